@@ -1,0 +1,140 @@
+use super::{affine_rank, linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
+use crate::math::Real;
+
+/// One facet of the hull of the primitive wrenches: `{ w : normal · w = offset }`, with the hull
+/// on the side `normal · w ≤ offset`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Facet {
+    /// Unit outer normal `u_v`.
+    pub normal: Vec<Real>,
+    /// Signed distance of the facet's hyperplane from the origin (positive when the origin is
+    /// on the hull's side).
+    pub offset: Real,
+    /// The primitive wrenches (row indices of the input) that are vertices of this facet.
+    pub wrenches: Vec<usize>,
+}
+
+/// The result of the hull test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HullAnalysis {
+    /// The verdict.
+    pub verdict: ClosureVerdict,
+    /// The linear rank of `W_p`.
+    pub rank: usize,
+    /// `min_v offset_v`: the quality `Q` when FC (distance to the closest facet `F_Q`); zero or
+    /// negative otherwise; `None` when no hull could be built.
+    pub quality: Option<Real>,
+    /// The hull's facets (empty when no hull could be built).
+    pub facets: Vec<Facet>,
+    /// The index of the closest facet `F_Q` in `facets`.
+    pub closest: Option<usize>,
+    /// Per input wrench: whether it is a vertex of the hull.
+    pub is_vertex: Vec<bool>,
+}
+
+impl HullAnalysis {
+    fn without_hull(verdict: ClosureVerdict, rank: usize, m: usize) -> HullAnalysis {
+        HullAnalysis {
+            verdict,
+            rank,
+            quality: None,
+            facets: vec![],
+            closest: None,
+            is_vertex: vec![false; m],
+        }
+    }
+}
+
+/// The hull test of NOTES.md §3: rank check, then the convex hull of the primitive wrenches
+/// (rows of `wrenches`, each of length `dim`) with Qhull.
+///
+/// FC iff the rank is full and every facet lies farther than the tolerance from the origin on the
+/// far side; `Q = min_v offset_v`. Degenerate input is "not FC", never a panic.
+pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> HullAnalysis {
+    assert!(
+        dim > 0 && wrenches.len() % dim == 0,
+        "wrenches must be rows of length dim"
+    );
+    let m = wrenches.len() / dim;
+    let tol = settings.tolerance();
+    let rank = linear_rank(wrenches, dim, tol);
+    if m < dim + 1 {
+        let v = ClosureVerdict::NotForceClosure(NotClosure::TooFewWrenches {
+            count: m,
+            needed: dim + 1,
+        });
+        return HullAnalysis::without_hull(v, rank, m);
+    }
+    let arank = affine_rank(wrenches, dim, tol);
+    if rank < dim || arank < dim {
+        let v = ClosureVerdict::NotForceClosure(NotClosure::RankDeficient {
+            rank: rank.min(arank),
+            dim,
+        });
+        return HullAnalysis::without_hull(v, rank, m);
+    }
+    if wrenches.iter().any(|x| !x.is_finite()) {
+        let v = ClosureVerdict::Undecided {
+            status: "non-finite wrench".into(),
+        };
+        return HullAnalysis::without_hull(v, rank, m);
+    }
+    let qh = match qhull::Qh::builder()
+        .compute(true)
+        .build_managed(dim, wrenches.to_vec())
+    {
+        Ok(qh) => qh,
+        Err(e) => {
+            // QH6154 (flat input) and precision errors: the hull is degenerate, so not FC.
+            let _ = e;
+            let v = ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank: arank, dim });
+            return HullAnalysis::without_hull(v, rank, m);
+        }
+    };
+    let mut facets = Vec::new();
+    let mut is_vertex = vec![false; m];
+    for f in qh.facets() {
+        let Some(normal) = f.normal() else { continue };
+        let mut ws: Vec<usize> = f
+            .vertices()
+            .map(|vs| vs.iter().filter_map(|v| v.index(&qh)).collect())
+            .unwrap_or_default();
+        ws.sort_unstable();
+        for &w in &ws {
+            if w < m {
+                is_vertex[w] = true;
+            }
+        }
+        facets.push(Facet {
+            normal: normal.to_vec(),
+            offset: -f.offset(),
+            wrenches: ws,
+        });
+    }
+    if facets.is_empty() {
+        let v = ClosureVerdict::Undecided {
+            status: "Qhull returned no facets".into(),
+        };
+        return HullAnalysis::without_hull(v, rank, m);
+    }
+    let (closest, q) = facets
+        .iter()
+        .enumerate()
+        .map(|(k, f)| (k, f.offset))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("facets is not empty");
+    let scale = wrench_scale(wrenches);
+    let verdict = if q > tol * scale {
+        ClosureVerdict::ForceClosure
+    } else {
+        ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior)
+    };
+    HullAnalysis {
+        verdict,
+        rank,
+        quality: Some(q),
+        facets,
+        closest: Some(closest),
+        is_vertex,
+    }
+}

@@ -1,0 +1,257 @@
+use super::{linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
+use crate::math::Real;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+
+/// The verdict LP's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LpVerdict {
+    /// FC, not FC, or undecided when the solver did not report "solved".
+    pub verdict: ClosureVerdict,
+    /// The optimal margin `t*` (FC iff the rank is full and `t* > 0`).
+    pub margin: Option<Real>,
+    /// The solver's status.
+    pub status: String,
+}
+
+/// Both LP measures of a grasp, side by side with the hull's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LpAnalysis {
+    /// The verdict LP.
+    pub verdict: LpVerdict,
+    /// The ray quality along the closest facet's normal (equals `Q` for FC grasps), when asked.
+    pub ray_quality: Option<Real>,
+    /// The distance of a non-FC grasp from closure, `min ‖W λ‖` (QP), when not FC.
+    pub distance: Option<Real>,
+}
+
+fn settings() -> DefaultSettings<Real> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(200)
+        .build()
+        .expect("static solver settings are valid")
+}
+
+fn status_label(s: SolverStatus) -> String {
+    format!("{s:?}")
+}
+
+/// Column-major triplets for the `d × m` matrix whose columns are the rows of `w`.
+fn push_wrench_columns(
+    w: &[Real],
+    d: usize,
+    rows: &mut Vec<usize>,
+    cols: &mut Vec<usize>,
+    vals: &mut Vec<Real>,
+) {
+    let m = w.len() / d;
+    for i in 0..m {
+        for r in 0..d {
+            let v = w[i * d + r];
+            if v != 0.0 {
+                rows.push(r);
+                cols.push(i);
+                vals.push(v);
+            }
+        }
+    }
+}
+
+/// The verdict LP of NOTES.md §3: maximize `t` s.t. `W λ = 0`, `1ᵀλ = 1`, `λ_i ≥ t`.
+///
+/// FC iff `rank W = n + 2` and `t* > tolerance · scale`. Statuses other than solved give
+/// [`ClosureVerdict::Undecided`].
+pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) -> LpVerdict {
+    let m = wrenches.len() / dim;
+    let tol = settings_.tolerance();
+    if m < dim + 1 {
+        return LpVerdict {
+            verdict: ClosureVerdict::NotForceClosure(NotClosure::TooFewWrenches {
+                count: m,
+                needed: dim + 1,
+            }),
+            margin: None,
+            status: "skipped".into(),
+        };
+    }
+    let rank = linear_rank(wrenches, dim, tol);
+    // Variables x = (λ_1..λ_m, t). Rows: d + 1 equalities, then m inequalities t − λ_i ≤ 0.
+    let n = m + 1;
+    let (mut rows, mut cols, mut vals) = (vec![], vec![], vec![]);
+    push_wrench_columns(wrenches, dim, &mut rows, &mut cols, &mut vals);
+    for i in 0..m {
+        rows.push(dim);
+        cols.push(i);
+        vals.push(1.0);
+        rows.push(dim + 1 + i);
+        cols.push(i);
+        vals.push(-1.0);
+        rows.push(dim + 1 + i);
+        cols.push(m);
+        vals.push(1.0);
+    }
+    let a = CscMatrix::new_from_triplets(dim + 1 + m, n, rows, cols, vals);
+    let mut b = vec![0.0; dim + 1 + m];
+    b[dim] = 1.0;
+    let mut q = vec![0.0; n];
+    q[m] = -1.0;
+    let p = CscMatrix::<Real>::zeros((n, n));
+    let cones = [
+        SupportedConeT::ZeroConeT(dim + 1),
+        SupportedConeT::NonnegativeConeT(m),
+    ];
+    let Ok(mut solver) = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()) else {
+        return LpVerdict {
+            verdict: ClosureVerdict::Undecided {
+                status: "solver setup failed".into(),
+            },
+            margin: None,
+            status: "setup failed".into(),
+        };
+    };
+    solver.solve();
+    let status = solver.solution.status;
+    if status != SolverStatus::Solved {
+        return LpVerdict {
+            verdict: ClosureVerdict::Undecided {
+                status: status_label(status),
+            },
+            margin: None,
+            status: status_label(status),
+        };
+    }
+    let t = solver.solution.x[m];
+    // λ sums to 1, so the margin compares with the tolerance as it is; the wrench scale enters
+    // through the equality W λ = 0 being met only to the solver's accuracy.
+    let scale = wrench_scale(wrenches);
+    let verdict = if rank < dim {
+        ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank, dim })
+    } else if t > tol * scale.max(1.0) {
+        ClosureVerdict::ForceClosure
+    } else {
+        ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior)
+    };
+    LpVerdict {
+        verdict,
+        margin: Some(t),
+        status: status_label(status),
+    }
+}
+
+/// The ray quality along a unit direction `u` (NOTES.md §3): maximize `s` s.t. `s·u = W λ`,
+/// `1ᵀλ = 1`, `λ ≥ 0`. Along the normal of `F_Q` it equals `Q`; along any direction it is `≥ Q`.
+/// `None` when the solver does not report "solved".
+pub fn lp_ray_quality(wrenches: &[Real], dim: usize, u: &[Real]) -> Option<Real> {
+    let m = wrenches.len() / dim;
+    let n = m + 1;
+    let (mut rows, mut cols, mut vals) = (vec![], vec![], vec![]);
+    push_wrench_columns(wrenches, dim, &mut rows, &mut cols, &mut vals);
+    for (r, &ur) in u.iter().enumerate() {
+        if ur != 0.0 {
+            rows.push(r);
+            cols.push(m);
+            vals.push(-ur);
+        }
+    }
+    for i in 0..m {
+        rows.push(dim);
+        cols.push(i);
+        vals.push(1.0);
+        rows.push(dim + 1 + i);
+        cols.push(i);
+        vals.push(-1.0);
+    }
+    let a = CscMatrix::new_from_triplets(dim + 1 + m, n, rows, cols, vals);
+    let mut b = vec![0.0; dim + 1 + m];
+    b[dim] = 1.0;
+    let mut q = vec![0.0; n];
+    q[m] = -1.0;
+    let p = CscMatrix::<Real>::zeros((n, n));
+    let cones = [
+        SupportedConeT::ZeroConeT(dim + 1),
+        SupportedConeT::NonnegativeConeT(m),
+    ];
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()).ok()?;
+    solver.solve();
+    (solver.solution.status == SolverStatus::Solved).then(|| solver.solution.x[m])
+}
+
+/// The distance of a grasp from closure (NOTES.md §3): `min ‖W λ‖` s.t. `1ᵀλ = 1`, `λ ≥ 0`, a QP;
+/// zero for FC grasps. `None` when the solver does not report "solved".
+pub fn lp_distance(wrenches: &[Real], dim: usize) -> Option<Real> {
+    let m = wrenches.len() / dim;
+    // ½ λᵀ (WᵀW) λ, upper triangle.
+    let (mut pr, mut pc, mut pv) = (vec![], vec![], vec![]);
+    for i in 0..m {
+        for j in i..m {
+            let v: Real = (0..dim)
+                .map(|r| wrenches[i * dim + r] * wrenches[j * dim + r])
+                .sum();
+            if v != 0.0 {
+                pr.push(i);
+                pc.push(j);
+                pv.push(v);
+            }
+        }
+    }
+    let p = CscMatrix::new_from_triplets(m, m, pr, pc, pv);
+    let (mut rows, mut cols, mut vals) = (vec![], vec![], vec![]);
+    for i in 0..m {
+        rows.push(0);
+        cols.push(i);
+        vals.push(1.0);
+        rows.push(1 + i);
+        cols.push(i);
+        vals.push(-1.0);
+    }
+    let a = CscMatrix::new_from_triplets(1 + m, m, rows, cols, vals);
+    let mut b = vec![0.0; 1 + m];
+    b[0] = 1.0;
+    let q = vec![0.0; m];
+    let cones = [
+        SupportedConeT::ZeroConeT(1),
+        SupportedConeT::NonnegativeConeT(m),
+    ];
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()).ok()?;
+    solver.solve();
+    if solver.solution.status != SolverStatus::Solved {
+        return None;
+    }
+    let lam = &solver.solution.x;
+    let mut v = vec![0.0; dim];
+    for i in 0..m {
+        for r in 0..dim {
+            v[r] += lam[i] * wrenches[i * dim + r];
+        }
+    }
+    Some(v.iter().map(|x| x * x).sum::<Real>().sqrt())
+}
+
+/// The verdict LP, and the ray quality along `direction` (for FC grasps, when given) or the QP
+/// distance from closure (for grasps that are not FC).
+pub fn lp_analysis(
+    wrenches: &[Real],
+    dim: usize,
+    direction: Option<&[Real]>,
+    settings: &ClosureSettings,
+) -> LpAnalysis {
+    let verdict = lp_verdict(wrenches, dim, settings);
+    let fc = verdict.verdict.is_force_closure();
+    let ray_quality = match (fc, direction) {
+        (true, Some(u)) => lp_ray_quality(wrenches, dim, u),
+        _ => None,
+    };
+    let distance = if fc || wrenches.is_empty() {
+        None
+    } else {
+        lp_distance(wrenches, dim)
+    };
+    LpAnalysis {
+        verdict,
+        ray_quality,
+        distance,
+    }
+}

@@ -1,0 +1,190 @@
+//! Force closure, decided two independent ways (paper Section III-B, NOTES.md §3).
+//!
+//! A grasp is force-closure (FC) iff the origin lies in the **interior** of the convex hull of
+//! its primitive wrenches `W_p`; that needs `rank W_p = n + 2` first. [`hull_analysis`] decides it
+//! with Qhull and measures the quality `Q` (distance from the origin to the closest facet `F_Q`);
+//! [`lp_analysis`] decides it by linear programming with Clarabel, with no hull at all. Each checks
+//! the other. Outcomes are values ([`ClosureVerdict`]); only bad settings are errors.
+
+mod hull;
+mod lp;
+
+pub use hull::{hull_analysis, Facet, HullAnalysis};
+pub use lp::{lp_analysis, lp_distance, lp_ray_quality, lp_verdict, LpAnalysis, LpVerdict};
+
+use crate::math::Real;
+
+/// The answer to "is this grasp force-closure?".
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ClosureVerdict {
+    /// The origin is strictly inside the hull of the primitive wrenches.
+    ForceClosure,
+    /// It is not, for the reason given.
+    NotForceClosure(NotClosure),
+    /// The method could not decide (a solver status other than solved); never counted as FC.
+    Undecided {
+        /// What the method reported.
+        status: String,
+    },
+}
+
+impl ClosureVerdict {
+    /// Whether the verdict is force closure.
+    pub fn is_force_closure(&self) -> bool {
+        matches!(self, ClosureVerdict::ForceClosure)
+    }
+    /// A short label: `fc`, `not_fc` or `undecided`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            ClosureVerdict::ForceClosure => "fc",
+            ClosureVerdict::NotForceClosure(_) => "not_fc",
+            ClosureVerdict::Undecided { .. } => "undecided",
+        }
+    }
+}
+
+/// Why a grasp is not force-closure.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum NotClosure {
+    /// Fewer than `n + 3` primitive wrenches: they cannot positively span the space.
+    TooFewWrenches {
+        /// How many there are.
+        count: usize,
+        /// How many are needed at least.
+        needed: usize,
+    },
+    /// The wrenches span a subspace (or their hull is flat, Qhull's QH6154).
+    RankDeficient {
+        /// The (affine) rank found.
+        rank: usize,
+        /// The dimension of the wrench space.
+        dim: usize,
+    },
+    /// The origin lies outside the hull, or on its boundary (within the tolerance).
+    OriginNotInterior,
+}
+
+impl std::fmt::Display for ClosureVerdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ClosureVerdict::ForceClosure => write!(f, "force-closure"),
+            ClosureVerdict::NotForceClosure(NotClosure::TooFewWrenches { count, needed }) => {
+                write!(
+                    f,
+                    "not force-closure ({count} primitive wrenches, at least {needed} needed)"
+                )
+            }
+            ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank, dim }) => {
+                write!(
+                    f,
+                    "not force-closure (the wrenches span rank {rank} < {dim})"
+                )
+            }
+            ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior) => {
+                write!(
+                    f,
+                    "not force-closure (the origin is not inside the wrench hull)"
+                )
+            }
+            ClosureVerdict::Undecided { status } => write!(f, "undecided ({status})"),
+        }
+    }
+}
+
+/// Tolerances of the closure tests, through a validated builder.
+///
+/// `tolerance` is relative to the largest wrench component: a facet closer to the origin than
+/// `tolerance · scale`, or an LP margin below it, counts as "origin on the boundary", i.e. not FC.
+/// Verdicts of the two methods may differ only inside that band.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClosureSettings {
+    tolerance: Real,
+}
+
+impl Default for ClosureSettings {
+    fn default() -> Self {
+        ClosureSettings { tolerance: 1e-9 }
+    }
+}
+
+impl ClosureSettings {
+    /// A builder starting from the defaults.
+    pub fn builder() -> ClosureSettingsBuilder {
+        ClosureSettingsBuilder {
+            settings: ClosureSettings::default(),
+        }
+    }
+    /// The relative tolerance.
+    pub fn tolerance(&self) -> Real {
+        self.tolerance
+    }
+}
+
+/// Builder for [`ClosureSettings`].
+#[derive(Clone, Debug)]
+pub struct ClosureSettingsBuilder {
+    settings: ClosureSettings,
+}
+
+/// A closure setting out of range.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
+pub enum SettingsError {
+    /// The tolerance must lie in (0, 1e-2].
+    #[error("closure tolerance {value} must lie in (0, 0.01]")]
+    Tolerance {
+        /// The value given.
+        value: Real,
+    },
+}
+
+impl ClosureSettingsBuilder {
+    /// Sets the relative tolerance.
+    pub fn tolerance(mut self, value: Real) -> Self {
+        self.settings.tolerance = value;
+        self
+    }
+    /// Validates and returns the settings.
+    pub fn build(self) -> Result<ClosureSettings, SettingsError> {
+        let t = self.settings.tolerance;
+        if !(t > 0.0 && t <= 1e-2) {
+            return Err(SettingsError::Tolerance { value: t });
+        }
+        Ok(self.settings)
+    }
+}
+
+/// The scale that tolerances are relative to: the largest absolute wrench component (at least 1e-300).
+pub(crate) fn wrench_scale(w: &[Real]) -> Real {
+    w.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(1e-300)
+}
+
+/// The affine rank of `m` points of dimension `d` (rows of `w`), by SVD.
+pub(crate) fn affine_rank(w: &[Real], d: usize, rel_tol: Real) -> usize {
+    let m = w.len() / d;
+    if m < 2 {
+        return 0;
+    }
+    let centered = nalgebra::DMatrix::from_fn(m - 1, d, |r, c| w[(r + 1) * d + c] - w[c]);
+    let sv = centered.singular_values();
+    let smax = sv.iter().fold(0.0_f64, |a, b| a.max(*b));
+    sv.iter()
+        .filter(|s| **s > rel_tol * smax.max(1e-300) * 10.0)
+        .count()
+}
+
+/// The linear rank of the rows of `w`.
+pub(crate) fn linear_rank(w: &[Real], d: usize, rel_tol: Real) -> usize {
+    let m = w.len() / d;
+    if m == 0 {
+        return 0;
+    }
+    let a = nalgebra::DMatrix::from_row_slice(m, d, w);
+    let sv = a.singular_values();
+    let smax = sv.iter().fold(0.0_f64, |a, b| a.max(*b));
+    sv.iter()
+        .filter(|s| **s > rel_tol * smax.max(1e-300) * 10.0)
+        .count()
+}

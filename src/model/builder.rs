@@ -1,0 +1,148 @@
+use super::{Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
+use crate::math::{Point2, Vector3};
+
+/// Builds a [`PlanarModel`] in code, without a file: bodies in the x–y plane, each with its shapes
+/// in plane coordinates at the zero configuration.
+///
+/// ```
+/// use chaingrasp::model::{ModelBuilder, Shape};
+/// use chaingrasp::math::Point2;
+/// let rect = |x0: f64| Shape::polygon(vec![
+///     Point2::new(x0, -0.1), Point2::new(x0 + 1.0, -0.1),
+///     Point2::new(x0 + 1.0, 0.1), Point2::new(x0, 0.1)]);
+/// let model = ModelBuilder::new("two-links", rect(0.0))
+///     .hinge("elbow", "base", "tip", Point2::new(1.0, 0.0), rect(1.0))
+///     .build()
+///     .unwrap();
+/// assert_eq!(model.body_count(), 2);
+/// ```
+#[derive(Debug)]
+pub struct ModelBuilder {
+    model: PlanarModel,
+    error: Option<ModelError>,
+}
+
+impl ModelBuilder {
+    /// Starts a model whose root body `base` has one shape; its torque reference point is the origin.
+    pub fn new(name: impl Into<String>, root_shape: Shape) -> ModelBuilder {
+        ModelBuilder {
+            model: PlanarModel {
+                name: name.into(),
+                source: None,
+                plane: Plane::from_axis(&Vector3::z()),
+                bodies: vec![Body {
+                    name: "base".into(),
+                    links: vec!["base".into()],
+                    parent: None,
+                    joint: None,
+                    shapes: vec![root_shape],
+                    children: vec![],
+                }],
+                joints: vec![],
+                root_reference: Point2::origin(),
+            },
+            error: None,
+        }
+    }
+
+    /// Sets the root's torque reference point.
+    pub fn root_reference(mut self, at: Point2) -> ModelBuilder {
+        self.model.root_reference = at;
+        self
+    }
+
+    /// Adds a shape to an existing body.
+    pub fn shape(mut self, body: &str, shape: Shape) -> ModelBuilder {
+        match self.model.body_index(body) {
+            Some(b) => self.model.bodies[b].shapes.push(shape),
+            None => self.fail(body, "no such body"),
+        }
+        self
+    }
+
+    /// Adds body `child` hinged to body `parent` at `anchor` (counter-clockwise positive).
+    pub fn hinge(
+        self,
+        joint: &str,
+        parent: &str,
+        child: &str,
+        anchor: Point2,
+        shape: Shape,
+    ) -> ModelBuilder {
+        self.attach(
+            joint,
+            JointKind::Revolute { sense: 1.0 },
+            parent,
+            child,
+            anchor,
+            shape,
+        )
+    }
+
+    /// Adds body `child` joined to `parent` by a joint of any kind.
+    pub fn attach(
+        mut self,
+        joint: &str,
+        kind: JointKind,
+        parent: &str,
+        child: &str,
+        anchor: Point2,
+        shape: Shape,
+    ) -> ModelBuilder {
+        let Some(p) = self.model.body_index(parent) else {
+            self.fail(parent, "no such parent body");
+            return self;
+        };
+        if self.model.body_index(child).is_some() || self.model.joint_index(joint).is_some() {
+            self.fail(child, "duplicate body or joint name");
+            return self;
+        }
+        let c = self.model.bodies.len();
+        let j = self.model.joints.len();
+        self.model.joints.push(Joint {
+            name: joint.into(),
+            kind,
+            parent: Some(p),
+            child: c,
+            anchor,
+            limits: None,
+        });
+        self.model.bodies.push(Body {
+            name: child.into(),
+            links: vec![child.into()],
+            parent: Some(p),
+            joint: Some(j),
+            shapes: vec![shape],
+            children: vec![],
+        });
+        self.model.bodies[p].children.push(c);
+        self
+    }
+
+    /// Sets the range of a joint.
+    pub fn limits(mut self, joint: &str, lower: f64, upper: f64) -> ModelBuilder {
+        match self.model.joint_index(joint) {
+            Some(j) => self.model.joints[j].limits = Some((lower, upper)),
+            None => self.fail(joint, "no such joint"),
+        }
+        self
+    }
+
+    /// The model, or the first error met while building it.
+    pub fn build(self) -> Result<PlanarModel, ModelError> {
+        match self.error {
+            Some(e) => Err(e),
+            None => Ok(self.model),
+        }
+    }
+
+    fn fail(&mut self, element: &str, reason: &str) {
+        if self.error.is_none() {
+            self.error = Some(ModelError::Invalid {
+                file: "<memory>".into(),
+                element: format!("'{element}'"),
+                reason: reason.into(),
+            });
+        }
+    }
+}

@@ -1,0 +1,435 @@
+//! Algorithm 1 (paper Section IV): an initial force-closure grasp, and a random-restart
+//! baseline to compare it with.
+//!
+//! A grasp is a list of contacts, each a global index into `Ω` ([`crate::model::Boundary`]);
+//! contact `k` stays on the body its slot was allotted to ([`ContactPlan`]).
+
+use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
+use crate::math::Real;
+use crate::model::{Boundary, PlanarModel};
+use crate::wrench::WrenchTable;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashSet;
+
+/// How many contacts go on each body.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ContactPlan {
+    per_body: Vec<usize>,
+}
+
+/// A contact plan that cannot work.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// A body named in the plan does not exist.
+    #[error("contacts: no body named '{name}'")]
+    UnknownBody {
+        /// The name given.
+        name: String,
+    },
+    /// Too few primitive wrenches in total: at least `n + 3` are needed.
+    #[error("contacts: {contacts} contacts give {primitives} primitive wrenches, but a {dim}-dimensional wrench space needs at least {needed}")]
+    TooFew {
+        /// Contacts requested.
+        contacts: usize,
+        /// Primitive wrenches they give.
+        primitives: usize,
+        /// The dimension.
+        dim: usize,
+        /// The minimum.
+        needed: usize,
+    },
+    /// A leaf body has no contact, so its own torque component cannot be balanced (NOTES.md §6).
+    #[error("contacts: leaf body '{body}' has no contact, so its joint cannot be held")]
+    EmptyLeaf {
+        /// The leaf body.
+        body: String,
+    },
+    /// A body has fewer boundary points than contacts.
+    #[error("contacts: body '{body}' has {points} boundary points for {contacts} contacts")]
+    TooManyOnBody {
+        /// The body.
+        body: String,
+        /// Its points.
+        points: usize,
+        /// The contacts asked for.
+        contacts: usize,
+    },
+    /// Unparsable text.
+    #[error("contacts: cannot read '{text}' (expected auto, a number, or body=k,...)")]
+    Syntax {
+        /// The text given.
+        text: String,
+    },
+}
+
+impl ContactPlan {
+    /// The default: two contacts on every body at an end of the tree (a leaf, or a root with one
+    /// child), one on every other body. Ends need torques of both signs about their joint
+    /// (NOTES.md §6); middle bodies are also held through their children's joints.
+    pub fn auto(model: &PlanarModel) -> ContactPlan {
+        let per_body = model
+            .bodies()
+            .iter()
+            .map(|b| {
+                let degree = b.children.len() + usize::from(b.parent.is_some());
+                if degree <= 1 {
+                    2
+                } else {
+                    1
+                }
+            })
+            .collect();
+        ContactPlan { per_body }
+    }
+
+    /// `total` contacts spread over the bodies: first one per end body and per body, then the
+    /// rest to the ends, round-robin.
+    pub fn total(model: &PlanarModel, total: usize) -> ContactPlan {
+        let n = model.body_count();
+        let mut per_body = vec![0; n];
+        let ends: Vec<usize> = (0..n)
+            .filter(|&b| {
+                let body = &model.bodies()[b];
+                body.children.len() + usize::from(body.parent.is_some()) <= 1
+            })
+            .collect();
+        let mut order: Vec<usize> = ends.clone();
+        order.extend((0..n).filter(|b| !ends.contains(b)));
+        order.extend(ends.iter().copied());
+        let mut left = total;
+        let mut k = 0;
+        while left > 0 {
+            let b = if k < order.len() {
+                order[k]
+            } else {
+                ends[(k - order.len()) % ends.len().max(1)]
+            };
+            per_body[b] += 1;
+            left -= 1;
+            k += 1;
+        }
+        ContactPlan { per_body }
+    }
+
+    /// Explicit counts by body name; bodies not named get none.
+    pub fn explicit(
+        model: &PlanarModel,
+        counts: &[(String, usize)],
+    ) -> Result<ContactPlan, PlanError> {
+        let mut per_body = vec![0; model.body_count()];
+        for (name, k) in counts {
+            let b = model
+                .body_index(name)
+                .ok_or_else(|| PlanError::UnknownBody { name: name.clone() })?;
+            per_body[b] = *k;
+        }
+        Ok(ContactPlan { per_body })
+    }
+
+    /// Parses `auto`, `N` or `body=k,body=k`.
+    pub fn parse(model: &PlanarModel, text: &str) -> Result<ContactPlan, PlanError> {
+        let t = text.trim();
+        if t == "auto" {
+            return Ok(ContactPlan::auto(model));
+        }
+        if let Ok(n) = t.parse::<usize>() {
+            return Ok(ContactPlan::total(model, n));
+        }
+        let mut counts = Vec::new();
+        for part in t.split(',') {
+            let (name, k) = part
+                .split_once('=')
+                .ok_or_else(|| PlanError::Syntax { text: t.into() })?;
+            let k: usize = k
+                .trim()
+                .parse()
+                .map_err(|_| PlanError::Syntax { text: t.into() })?;
+            counts.push((name.trim().to_string(), k));
+        }
+        ContactPlan::explicit(model, &counts)
+    }
+
+    /// Contacts per body.
+    pub fn per_body(&self) -> &[usize] {
+        &self.per_body
+    }
+    /// The total number of contacts.
+    pub fn total_contacts(&self) -> usize {
+        self.per_body.iter().sum()
+    }
+    /// The body of each contact slot, in order.
+    pub fn slots(&self) -> Vec<usize> {
+        self.per_body
+            .iter()
+            .enumerate()
+            .flat_map(|(b, &k)| std::iter::repeat_n(b, k))
+            .collect()
+    }
+
+    /// Checks the plan against the model and `Ω`.
+    pub fn validate(
+        &self,
+        model: &PlanarModel,
+        boundary: &Boundary,
+        primitives_per_point: usize,
+    ) -> Result<(), PlanError> {
+        let dim = model.body_count() + 2;
+        let primitives = self.total_contacts() * primitives_per_point;
+        if primitives < dim + 1 {
+            return Err(PlanError::TooFew {
+                contacts: self.total_contacts(),
+                primitives,
+                dim,
+                needed: dim + 1,
+            });
+        }
+        for b in model.leaves() {
+            if self.per_body[b] == 0 {
+                return Err(PlanError::EmptyLeaf {
+                    body: model.bodies()[b].name.clone(),
+                });
+            }
+        }
+        for (b, &k) in self.per_body.iter().enumerate() {
+            let points = boundary.body_range(b).len();
+            if k > points {
+                return Err(PlanError::TooManyOnBody {
+                    body: model.bodies()[b].name.clone(),
+                    points,
+                    contacts: k,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Which search to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SearchMethod {
+    /// Algorithm 1 of the paper.
+    Paper,
+    /// Independent random grasps until one is FC (the baseline).
+    Random,
+}
+
+/// Settings of the grasp search.
+#[derive(Clone, Debug)]
+pub struct SearchSettings {
+    /// Which search.
+    pub method: SearchMethod,
+    /// The seed of the ChaCha8 stream: the same seed gives the same grasp on every platform.
+    pub seed: u64,
+    /// The bound on iterations (grasps tried).
+    pub max_iterations: usize,
+    /// Closure tolerances.
+    pub closure: ClosureSettings,
+}
+
+impl Default for SearchSettings {
+    fn default() -> Self {
+        SearchSettings {
+            method: SearchMethod::Paper,
+            seed: 1,
+            max_iterations: 20_000,
+            closure: ClosureSettings::default(),
+        }
+    }
+}
+
+/// What the search found.
+#[derive(Clone, Debug)]
+pub struct SearchOutcome {
+    /// The final grasp (FC when `found`), global indices into `Ω`.
+    pub grasp: Vec<usize>,
+    /// The first (random) grasp.
+    pub initial: Vec<usize>,
+    /// Whether the final grasp is FC.
+    pub found: bool,
+    /// Grasps tried (the paper's `m`).
+    pub iterations: usize,
+    /// The hull analysis of the final grasp.
+    pub hull: HullAnalysis,
+}
+
+fn random_grasp(rng: &mut ChaCha8Rng, slots: &[usize], boundary: &Boundary) -> Vec<usize> {
+    slots
+        .iter()
+        .map(|&b| {
+            let r = boundary.body_range(b);
+            rng.random_range(r)
+        })
+        .collect()
+}
+
+fn centroid_distance(table: &WrenchTable, grasp: &[usize]) -> Real {
+    let d = table.dim();
+    let w = table.grasp_primitives(grasp);
+    let m = (w.len() / d) as Real;
+    (0..d)
+        .map(|c| {
+            let s: Real = w.iter().skip(c).step_by(d).sum::<Real>() / m;
+            s * s
+        })
+        .sum::<Real>()
+        .sqrt()
+}
+
+/// Runs the grasp search of Section IV (or the random baseline).
+///
+/// Algorithm 1 as printed, with two choices the paper leaves open, documented here: the
+/// replaceable subset `G_R` is the contacts with a primitive wrench on **every** critical facet
+/// (when none has, those on **any** critical facet), and a replacement stays on its slot's body so
+/// the per-body contact counts hold. A grasp whose wrenches have no full-dimensional hull has no
+/// facets to steer by; one random contact is then redrawn. Visited grasps are never accepted again.
+pub fn find_grasp(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    plan: &ContactPlan,
+    settings: &SearchSettings,
+) -> SearchOutcome {
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let slots = plan.slots();
+    let d = table.dim();
+    let analyse = |g: &[usize]| hull_analysis(&table.grasp_primitives(g), d, &settings.closure);
+    let initial = random_grasp(&mut rng, &slots, boundary);
+    let mut grasp = initial.clone();
+    let mut visited: HashSet<Vec<usize>> = HashSet::new();
+    visited.insert(grasp.clone());
+    let mut iterations = 1;
+    let per = table.primitives_per_point();
+    loop {
+        let hull = analyse(&grasp);
+        if hull.verdict.is_force_closure() || iterations >= settings.max_iterations {
+            let found = hull.verdict.is_force_closure();
+            return SearchOutcome {
+                grasp,
+                initial,
+                found,
+                iterations,
+                hull,
+            };
+        }
+        iterations += 1;
+        if settings.method == SearchMethod::Random {
+            grasp = random_grasp(&mut rng, &slots, boundary);
+            continue;
+        }
+        let tol = settings.closure.tolerance();
+        let critical: Vec<&crate::closure::Facet> =
+            hull.facets.iter().filter(|f| f.offset <= tol).collect();
+        let next = if critical.is_empty() {
+            None
+        } else {
+            paper_step(
+                table, boundary, &slots, &grasp, &critical, per, &mut rng, &visited,
+            )
+        };
+        grasp = match next {
+            Some(g) => g,
+            None => {
+                // Nothing to steer by (a flat hull) or every candidate visited: redraw one contact.
+                let mut g = grasp.clone();
+                for _ in 0..64 {
+                    let k = rng.random_range(0..slots.len());
+                    g[k] = rng.random_range(boundary.body_range(slots[k]));
+                    if !visited.contains(&g) {
+                        break;
+                    }
+                }
+                g
+            }
+        };
+        visited.insert(grasp.clone());
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn paper_step(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    slots: &[usize],
+    grasp: &[usize],
+    critical: &[&crate::closure::Facet],
+    per: usize,
+    rng: &mut ChaCha8Rng,
+    visited: &HashSet<Vec<usize>>,
+) -> Option<Vec<usize>> {
+    // G_R: contacts with a primitive on every critical facet, else on any.
+    let on = |k: usize, f: &crate::closure::Facet| {
+        (0..per).any(|c| f.wrenches.binary_search(&(k * per + c)).is_ok())
+    };
+    let mut g_r: Vec<usize> = (0..grasp.len())
+        .filter(|&k| critical.iter().all(|f| on(k, f)))
+        .collect();
+    if g_r.is_empty() {
+        g_r = (0..grasp.len())
+            .filter(|&k| critical.iter().any(|f| on(k, f)))
+            .collect();
+    }
+    if g_r.is_empty() {
+        return None;
+    }
+    // Ω_C: points whose generalized wrench lies beyond every hyperplane through the origin parallel
+    // to a critical facet, on the side away from the centroid (u_v · W > 0), on a body of G_R.
+    let bodies: HashSet<usize> = g_r.iter().map(|&k| slots[k]).collect();
+    let mut candidates: Vec<usize> = Vec::new();
+    for &b in &bodies {
+        for i in boundary.body_range(b) {
+            let w = table.normal_wrench(i);
+            if critical.iter().all(|f| dot(&f.normal, w) > 0.0) {
+                candidates.push(i);
+            }
+        }
+    }
+    if candidates.is_empty() {
+        return None;
+    }
+    let current = centroid_distance(table, grasp);
+    // A few draws of W*, so that a visited neighbourhood does not stall the search.
+    for _ in 0..8 {
+        let star = candidates[rng.random_range(0..candidates.len())];
+        let ws = table.normal_wrench(star);
+        let body = boundary.points()[star].body;
+        // Contacts of G_R on the candidate's body, closest in the wrench space first.
+        let mut order: Vec<(Real, usize)> = g_r
+            .iter()
+            .filter(|&&k| slots[k] == body)
+            .map(|&k| (dist(table.normal_wrench(grasp[k]), ws), k))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut best: Option<(Real, Vec<usize>)> = None;
+        for (_, k) in order {
+            let mut aux = grasp.to_vec();
+            aux[k] = star;
+            if visited.contains(&aux) {
+                continue;
+            }
+            let dd = centroid_distance(table, &aux);
+            if dd < current {
+                return Some(aux);
+            }
+            if best.as_ref().is_none_or(|(bd, _)| dd < *bd) {
+                best = Some((dd, aux));
+            }
+        }
+        if let Some((_, g)) = best {
+            return Some(g);
+        }
+    }
+    None
+}
+
+fn dot(a: &[Real], b: &[Real]) -> Real {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn dist(a: &[Real], b: &[Real]) -> Real {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<Real>()
+        .sqrt()
+}

@@ -1,0 +1,225 @@
+//! The generalized wrench space of a planar tree (paper eqs. 1–4, NOTES.md §1–2).
+//!
+//! For a force `f` at point `P` on body `i`, with `Q_m` the reference point of body `m`:
+//!
+//! ```text
+//! W[0] = f_x,  W[1] = f_y
+//! W[2+m] = ((X_m − Q_m) × f) / λ   for m = i and every ancestor of i carrying an angle,
+//!                                   X_m = Q_c (c: the next hinged body on the path to i) or P
+//! W[2+m] = d_m · f                  for a body m on a slider of direction d_m
+//! W[2+m] = 0                        for every other body
+//! ```
+//!
+//! For a serial chain of hinges this is exactly eq. (3); sliders are the extension the paper's
+//! conclusion anticipates ("the appropriate Jacobian matrices"): the map is the transpose of the
+//! contact Jacobian in the coordinates of [`PosedModel::displaced_point`].
+
+use crate::kinematics::PosedModel;
+use crate::math::{cross, perp, Point2, Real, Vector2};
+use crate::model::{Boundary, ModelError};
+
+/// The torque scale `λ`: torque components are divided by it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TorqueScale {
+    /// The model's characteristic length (median body perimeter / 2π): the quality then does not
+    /// depend on the model's units.
+    Auto,
+    /// A fixed value; `1` is the paper's raw convention.
+    Fixed(Real),
+}
+
+#[derive(Clone, Debug)]
+enum Entry {
+    /// Angle component `comp` with lever from `from` to `to` (or to the contact point).
+    Angle {
+        comp: usize,
+        from: Point2,
+        to: Option<Point2>,
+    },
+    /// Slide component `comp` along `dir`.
+    Slide { comp: usize, dir: Vector2 },
+}
+
+/// The wrench map of one posed model with a torque scale.
+#[derive(Clone, Debug)]
+pub struct WrenchSpace {
+    dim: usize,
+    torque_scale: Real,
+    paths: Vec<Vec<Entry>>,
+}
+
+impl WrenchSpace {
+    /// Builds the map for a posed model.
+    pub fn new(posed: &PosedModel<'_>, scale: TorqueScale) -> Result<WrenchSpace, ModelError> {
+        let model = posed.model();
+        let lambda = match scale {
+            TorqueScale::Auto => model.characteristic_length(),
+            TorqueScale::Fixed(v) => v,
+        };
+        if !(lambda.is_finite() && lambda > 0.0) {
+            return Err(ModelError::Setting {
+                name: "torque scale",
+                value: lambda,
+                reason: "must be positive and finite".into(),
+            });
+        }
+        let n = model.body_count();
+        let mut paths = Vec::with_capacity(n);
+        for i in 0..n {
+            let mut entries = Vec::new();
+            // Walk from i to the root; `next_hinge` is the reference of the last hinged body seen.
+            let mut next_hinge: Option<Point2> = None;
+            let mut m = Some(i);
+            while let Some(b) = m {
+                if posed.owns_angle(b) {
+                    entries.push(Entry::Angle {
+                        comp: 2 + b,
+                        from: posed.reference(b),
+                        to: next_hinge,
+                    });
+                    next_hinge = Some(posed.reference(b));
+                } else {
+                    entries.push(Entry::Slide {
+                        comp: 2 + b,
+                        dir: posed
+                            .slide_direction(b)
+                            .expect("a body without angle is on a slider"),
+                    });
+                }
+                m = model.bodies()[b].parent;
+            }
+            paths.push(entries);
+        }
+        Ok(WrenchSpace {
+            dim: n + 2,
+            torque_scale: lambda,
+            paths,
+        })
+    }
+
+    /// The dimension `n + 2`.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+    /// The torque scale `λ` in use.
+    pub fn torque_scale(&self) -> Real {
+        self.torque_scale
+    }
+
+    /// Writes the generalized wrench of force `f` at `point` on `body` into `out` (length `dim`).
+    pub fn wrench_into(&self, body: usize, point: &Point2, f: &Vector2, out: &mut [Real]) {
+        out.fill(0.0);
+        out[0] = f.x;
+        out[1] = f.y;
+        for e in &self.paths[body] {
+            match e {
+                Entry::Angle { comp, from, to } => {
+                    let lever = to.unwrap_or(*point) - from;
+                    out[*comp] = cross(&lever, f) / self.torque_scale;
+                }
+                Entry::Slide { comp, dir } => out[*comp] = dir.dot(f),
+            }
+        }
+    }
+
+    /// The generalized wrench of force `f` at `point` on `body`.
+    pub fn wrench(&self, body: usize, point: &Point2, f: &Vector2) -> Vec<Real> {
+        let mut w = vec![0.0; self.dim];
+        self.wrench_into(body, point, f, &mut w);
+        w
+    }
+}
+
+/// The primitive forces of a contact with inward unit normal `n̂` (NOTES.md §2):
+/// `f^l = n̂ + μ t̂`, `f^r = n̂ − μ t̂` with `t̂ = n̂` turned by +90°; one force `n̂` when `μ = 0`.
+pub fn primitive_forces(normal: &Vector2, mu: Real) -> Vec<Vector2> {
+    if mu == 0.0 {
+        vec![*normal]
+    } else {
+        let t = perp(normal) * mu;
+        vec![normal + t, normal - t]
+    }
+}
+
+/// The wrenches of every point of `Ω`, computed once: per point its normal-force wrench `W`
+/// (used by Algorithm 1) and its primitive wrenches `W^l, W^r` (paper eq. 4).
+#[derive(Clone, Debug)]
+pub struct WrenchTable {
+    dim: usize,
+    primitives_per_point: usize,
+    normal: Vec<Real>,
+    primitive: Vec<Real>,
+    mu: Real,
+}
+
+impl WrenchTable {
+    /// Tabulates the wrenches of all points of `boundary` with friction coefficient `mu`.
+    pub fn new(
+        space: &WrenchSpace,
+        boundary: &Boundary,
+        mu: Real,
+    ) -> Result<WrenchTable, ModelError> {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(ModelError::Setting {
+                name: "mu",
+                value: mu,
+                reason: "must be finite and ≥ 0".into(),
+            });
+        }
+        let d = space.dim();
+        let k = if mu == 0.0 { 1 } else { 2 };
+        let mut normal = vec![0.0; boundary.len() * d];
+        let mut primitive = vec![0.0; boundary.len() * d * k];
+        for (i, p) in boundary.points().iter().enumerate() {
+            space.wrench_into(
+                p.body,
+                &p.position,
+                &p.normal,
+                &mut normal[i * d..(i + 1) * d],
+            );
+            for (c, f) in primitive_forces(&p.normal, mu).iter().enumerate() {
+                let at = (i * k + c) * d;
+                space.wrench_into(p.body, &p.position, f, &mut primitive[at..at + d]);
+            }
+        }
+        Ok(WrenchTable {
+            dim: d,
+            primitives_per_point: k,
+            normal,
+            primitive,
+            mu,
+        })
+    }
+    /// The dimension of the wrench space.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+    /// Primitive wrenches per contact: 2 with friction, 1 without.
+    pub fn primitives_per_point(&self) -> usize {
+        self.primitives_per_point
+    }
+    /// The friction coefficient.
+    pub fn mu(&self) -> Real {
+        self.mu
+    }
+    /// The normal-force wrench of point `i`.
+    pub fn normal_wrench(&self, i: usize) -> &[Real] {
+        &self.normal[i * self.dim..(i + 1) * self.dim]
+    }
+    /// Primitive wrench `c` of point `i`.
+    pub fn primitive(&self, i: usize, c: usize) -> &[Real] {
+        let at = (i * self.primitives_per_point + c) * self.dim;
+        &self.primitive[at..at + self.dim]
+    }
+    /// The primitive wrenches of a grasp (global point indices), concatenated row by row:
+    /// row `r = k·primitives_per_point + c` is primitive `c` of contact `k`.
+    pub fn grasp_primitives(&self, grasp: &[usize]) -> Vec<Real> {
+        let mut out = Vec::with_capacity(grasp.len() * self.primitives_per_point * self.dim);
+        for &i in grasp {
+            for c in 0..self.primitives_per_point {
+                out.extend_from_slice(self.primitive(i, c));
+            }
+        }
+        out
+    }
+}
