@@ -1,1 +1,487 @@
-//! TODO
+//! The JSON report, schema `chaingrasp/report-v1` (documented in `docs/report-v1.md`).
+//!
+//! All coordinates are plane coordinates; normals are inward unit normals; `reference` is the
+//! world position of a body's proximal joint (for the root: its torque reference point). Maps are
+//! ordered, so the same inputs give byte-identical reports apart from `timings_ms`.
+
+use crate::analysis::{Analysis, AnalysisSettings};
+use crate::closure::{HullAnalysis, LpAnalysis};
+use crate::kinematics::PosedModel;
+use crate::math::{Point2, Real, Vector2};
+use crate::model::{Boundary, JointKind};
+use crate::regions::{region_arc_length, ContactRegion, Verification};
+use crate::synthesis::SearchMethod;
+use crate::wrench::WrenchSpace;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The schema identifier.
+pub const SCHEMA: &str = "chaingrasp/report-v1";
+
+/// `model`: the object at its configuration.
+#[derive(Clone, Debug, Serialize)]
+pub struct ModelReport {
+    /// `<robot name>`.
+    pub name: String,
+    /// The file it came from.
+    pub source: Option<String>,
+    /// The plane normal in URDF coordinates.
+    pub plane_normal: [Real; 3],
+    /// The plane's axes `u`, `v` in URDF coordinates.
+    pub plane_axes: [[Real; 3]; 2],
+    /// Bodies, parents first.
+    pub bodies: Vec<BodyReport>,
+    /// Moving joints.
+    pub joints: Vec<JointReport>,
+    /// Joint values by name.
+    pub configuration: BTreeMap<String, Real>,
+    /// The boundary spacing of `Ω`.
+    pub spacing: Real,
+}
+
+/// One body.
+#[derive(Clone, Debug, Serialize)]
+pub struct BodyReport {
+    /// Name (its first link).
+    pub name: String,
+    /// URDF links merged into it.
+    pub links: Vec<String>,
+    /// Parent body name.
+    pub parent: Option<String>,
+    /// Joint to the parent.
+    pub joint: Option<String>,
+    /// `Q_m` in plane coordinates.
+    pub reference: [Real; 2],
+    /// Points of `Ω` on this body.
+    pub boundary_points: usize,
+    /// Number of shapes in its outline.
+    pub shapes: usize,
+    /// Outline length (sum of shape perimeters before the union).
+    pub outline_length: Real,
+}
+
+/// One moving joint.
+#[derive(Clone, Debug, Serialize)]
+pub struct JointReport {
+    /// Name.
+    pub name: String,
+    /// `revolute` or `prismatic`.
+    pub kind: &'static str,
+    /// Parent body (`null`: a geometry-less world).
+    pub parent: Option<String>,
+    /// Child body.
+    pub child: String,
+    /// Value at the configuration.
+    pub value: Real,
+    /// `[lower, upper]`, or `null` for none.
+    pub limits: Option<[Real; 2]>,
+    /// Position at the configuration, plane coordinates.
+    pub position: [Real; 2],
+}
+
+/// `wrench_space`.
+#[derive(Clone, Debug, Serialize)]
+pub struct WrenchSpaceReport {
+    /// `n + 2`.
+    pub dimension: usize,
+    /// λ.
+    pub torque_scale: Real,
+    /// What each component is: `fx`, `fy`, then `angle:BODY` or `slide:BODY`.
+    pub components: Vec<String>,
+}
+
+/// One contact.
+#[derive(Clone, Debug, Serialize)]
+pub struct ContactReport {
+    /// Body name.
+    pub body: String,
+    /// Index among the body's boundary points (stable across configurations).
+    pub index: usize,
+    /// Position.
+    pub point: [Real; 2],
+    /// Inward unit normal.
+    pub normal: [Real; 2],
+}
+
+/// The hull test's answer.
+#[derive(Clone, Debug, Serialize)]
+pub struct HullReport {
+    /// `fc`, `not_fc`, `undecided`.
+    pub verdict: &'static str,
+    /// In words.
+    pub detail: String,
+    /// Linear rank of `W_p`.
+    pub rank: usize,
+    /// Distance to the closest facet (`Q` when FC; ≤ 0 otherwise).
+    pub quality: Option<Real>,
+    /// Number of facets.
+    pub facets: usize,
+    /// Unit normal of `F_Q`.
+    pub closest_facet_normal: Option<Vec<Real>>,
+}
+
+/// The LP test's answer.
+#[derive(Clone, Debug, Serialize)]
+pub struct LpReport {
+    /// `fc`, `not_fc`, `undecided`.
+    pub verdict: &'static str,
+    /// The solver status.
+    pub status: String,
+    /// `t*` of the verdict LP.
+    pub margin: Option<Real>,
+    /// Ray quality along the normal of `F_Q` (equals `Q` for FC grasps).
+    pub ray_quality: Option<Real>,
+    /// QP distance from closure (for grasps that are not FC).
+    pub distance: Option<Real>,
+    /// Whether hull and LP verdicts agree.
+    pub agrees_with_hull: bool,
+}
+
+/// `grasp`.
+#[derive(Clone, Debug, Serialize)]
+pub struct GraspReport {
+    /// Hull verdict is FC.
+    pub force_closure: bool,
+    /// `Q` (hull), when FC.
+    pub quality: Option<Real>,
+    /// Grasps tried by the search (absent for `check`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+    /// The contacts.
+    pub contacts: Vec<ContactReport>,
+    /// The search's first grasp (absent for `check`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_contacts: Option<Vec<ContactReport>>,
+    /// Hull test.
+    pub hull: HullReport,
+    /// LP test.
+    pub lp: LpReport,
+}
+
+/// One ICR.
+#[derive(Clone, Debug, Serialize)]
+pub struct RegionReport {
+    /// The contact it belongs to (index into `grasp.contacts`).
+    pub contact: usize,
+    /// Body name.
+    pub body: String,
+    /// Indices among the body's boundary points, the contact's own first.
+    pub indices: Vec<usize>,
+    /// Positions.
+    pub points: Vec<[Real; 2]>,
+    /// Inward unit normals.
+    pub normals: Vec<[Real; 2]>,
+    /// Arc length along the boundary.
+    pub arc_length: Real,
+}
+
+/// `settings`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SettingsReport {
+    /// μ.
+    pub mu: Real,
+    /// λ.
+    pub torque_scale: Real,
+    /// Where torques are measured from.
+    pub torque_reference: &'static str,
+    /// Region rule.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rule: Option<&'static str>,
+    /// Absolute `q_min`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_quality: Option<Real>,
+    /// `R`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_quality_ratio: Option<Real>,
+    /// Seed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Contacts per body.
+    pub contacts: BTreeMap<String, usize>,
+    /// `paper` or `random`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub search: Option<&'static str>,
+    /// The iteration bound.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_iterations: Option<usize>,
+    /// Relative closure tolerance.
+    pub closure_tolerance: Real,
+}
+
+/// `verification`.
+#[derive(Clone, Debug, Serialize)]
+pub struct VerificationReport {
+    /// Grasps sampled.
+    pub samples: usize,
+    /// Sampled grasps not FC with quality ≥ `min_quality`.
+    pub violations: usize,
+    /// The lowest quality seen.
+    pub min_sampled_quality: Real,
+}
+
+/// The whole report.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// [`SCHEMA`].
+    pub schema: &'static str,
+    /// The model.
+    pub model: ModelReport,
+    /// Settings.
+    pub settings: SettingsReport,
+    /// The wrench space.
+    pub wrench_space: WrenchSpaceReport,
+    /// The grasp.
+    pub grasp: GraspReport,
+    /// The ICRs (analyze only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub icrs: Option<Vec<RegionReport>>,
+    /// The sampling check (when asked).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verification: Option<VerificationReport>,
+    /// Stage times in milliseconds (the only part that varies between identical runs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timings_ms: Option<BTreeMap<&'static str, Real>>,
+}
+
+fn p2(p: &Point2) -> [Real; 2] {
+    [p.x, p.y]
+}
+fn v2(v: &Vector2) -> [Real; 2] {
+    [v.x, v.y]
+}
+
+/// The `model` object.
+pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport {
+    let m = posed.model();
+    let name = |b: usize| m.bodies()[b].name.clone();
+    let plane = m.plane();
+    ModelReport {
+        name: m.name().to_string(),
+        source: m.source().map(|p| p.display().to_string()),
+        plane_normal: [plane.normal.x, plane.normal.y, plane.normal.z],
+        plane_axes: [[plane.u.x, plane.u.y, plane.u.z], [plane.v.x, plane.v.y, plane.v.z]],
+        bodies: m
+            .bodies()
+            .iter()
+            .enumerate()
+            .map(|(b, body)| BodyReport {
+                name: body.name.clone(),
+                links: body.links.clone(),
+                parent: body.parent.map(name),
+                joint: body.joint.map(|j| m.joints()[j].name.clone()),
+                reference: p2(&posed.reference(b)),
+                boundary_points: boundary.body_range(b).len(),
+                shapes: body.shapes.len(),
+                outline_length: body.shapes.iter().map(|s| s.perimeter()).sum(),
+            })
+            .collect(),
+        joints: m
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(j, joint)| JointReport {
+                name: joint.name.clone(),
+                kind: match joint.kind {
+                    JointKind::Revolute { .. } => "revolute",
+                    JointKind::Prismatic { .. } => "prismatic",
+                },
+                parent: joint.parent.map(name),
+                child: name(joint.child),
+                value: posed.joint_values()[j],
+                limits: joint.limits.map(|(a, b)| [a, b]),
+                position: p2(&(posed.pose(joint.child) * joint.anchor)),
+            })
+            .collect(),
+        configuration: posed.configuration().iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        spacing: boundary.spacing(),
+    }
+}
+
+/// The `wrench_space` object.
+pub fn wrench_space_report(posed: &PosedModel<'_>, space: &WrenchSpace) -> WrenchSpaceReport {
+    let m = posed.model();
+    let mut components = vec!["fx".to_string(), "fy".to_string()];
+    for (b, body) in m.bodies().iter().enumerate() {
+        let kind = if posed.owns_angle(b) { "angle" } else { "slide" };
+        components.push(format!("{kind}:{}", body.name));
+    }
+    WrenchSpaceReport {
+        dimension: space.dim(),
+        torque_scale: space.torque_scale(),
+        components,
+    }
+}
+
+/// The contacts of a grasp.
+pub fn contacts_report(posed: &PosedModel<'_>, boundary: &Boundary, grasp: &[usize]) -> Vec<ContactReport> {
+    grasp
+        .iter()
+        .map(|&i| {
+            let p = &boundary.points()[i];
+            ContactReport {
+                body: posed.model().bodies()[p.body].name.clone(),
+                index: p.local,
+                point: p2(&p.position),
+                normal: v2(&p.normal),
+            }
+        })
+        .collect()
+}
+
+/// The hull object.
+pub fn hull_report(h: &HullAnalysis) -> HullReport {
+    HullReport {
+        verdict: h.verdict.label(),
+        detail: h.verdict.to_string(),
+        rank: h.rank,
+        quality: h.quality,
+        facets: h.facets.len(),
+        closest_facet_normal: h.closest.map(|k| h.facets[k].normal.clone()),
+    }
+}
+
+/// The LP object.
+pub fn lp_report(lp: &LpAnalysis, hull: &HullAnalysis) -> LpReport {
+    LpReport {
+        verdict: lp.verdict.verdict.label(),
+        status: lp.verdict.status.clone(),
+        margin: lp.verdict.margin,
+        ray_quality: lp.ray_quality,
+        distance: lp.distance,
+        agrees_with_hull: lp.verdict.verdict.label() == hull.verdict.label(),
+    }
+}
+
+/// The region objects.
+pub fn regions_report(posed: &PosedModel<'_>, boundary: &Boundary, regions: &[ContactRegion]) -> Vec<RegionReport> {
+    regions
+        .iter()
+        .map(|r| {
+            let pts: Vec<_> = r.indices.iter().map(|&i| &boundary.points()[i]).collect();
+            RegionReport {
+                contact: r.contact,
+                body: posed.model().bodies()[r.body].name.clone(),
+                indices: pts.iter().map(|p| p.local).collect(),
+                points: pts.iter().map(|p| p2(&p.position)).collect(),
+                normals: pts.iter().map(|p| v2(&p.normal)).collect(),
+                arc_length: region_arc_length(boundary, r),
+            }
+        })
+        .collect()
+}
+
+fn contacts_by_body(posed: &PosedModel<'_>, per_body: &[usize]) -> BTreeMap<String, usize> {
+    posed
+        .model()
+        .bodies()
+        .iter()
+        .zip(per_body)
+        .map(|(b, &k)| (b.name.clone(), k))
+        .collect()
+}
+
+/// The full report of an analysis.
+pub fn analysis_report(a: &Analysis<'_>, settings: &AnalysisSettings, with_timings: bool) -> Report {
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    let t = &a.timings;
+    let timings = with_timings.then(|| {
+        BTreeMap::from([
+            ("load", ms(t.setup)),
+            ("synthesis", ms(t.synthesis)),
+            ("icr", ms(t.icr)),
+            ("lp", ms(t.lp)),
+            ("verify", ms(t.verify)),
+            ("total", ms(t.setup + t.synthesis + t.icr + t.lp + t.verify)),
+        ])
+    });
+    Report {
+        schema: SCHEMA,
+        model: model_report(&a.posed, &a.boundary),
+        settings: SettingsReport {
+            mu: settings.mu(),
+            torque_scale: a.space.torque_scale(),
+            torque_reference: "proximal joint of each body; the root's reference point",
+            rule: Some(settings.rule().label()),
+            min_quality: a.min_quality,
+            min_quality_ratio: Some(settings.min_quality_ratio()),
+            seed: Some(settings.search().seed),
+            contacts: contacts_by_body(&a.posed, a.plan.per_body()),
+            search: Some(match settings.search().method {
+                SearchMethod::Paper => "paper",
+                SearchMethod::Random => "random",
+            }),
+            max_iterations: Some(settings.search().max_iterations),
+            closure_tolerance: settings.search().closure.tolerance(),
+        },
+        wrench_space: wrench_space_report(&a.posed, &a.space),
+        grasp: GraspReport {
+            force_closure: a.search.hull.verdict.is_force_closure(),
+            quality: a.search.hull.verdict.is_force_closure().then_some(a.search.hull.quality).flatten(),
+            iterations: Some(a.search.iterations),
+            contacts: contacts_report(&a.posed, &a.boundary, &a.search.grasp),
+            initial_contacts: Some(contacts_report(&a.posed, &a.boundary, &a.search.initial)),
+            hull: hull_report(&a.search.hull),
+            lp: lp_report(&a.lp, &a.search.hull),
+        },
+        icrs: Some(regions_report(&a.posed, &a.boundary, &a.regions)),
+        verification: a.verification.as_ref().map(verification_report),
+        timings_ms: timings,
+    }
+}
+
+/// The verification object.
+pub fn verification_report(v: &Verification) -> VerificationReport {
+    VerificationReport {
+        samples: v.samples,
+        violations: v.violations,
+        min_sampled_quality: v.min_quality,
+    }
+}
+
+/// The report of `chaingrasp check`: one given grasp, no search and no regions.
+#[allow(clippy::too_many_arguments)]
+pub fn check_report(
+    posed: &PosedModel<'_>,
+    boundary: &Boundary,
+    space: &WrenchSpace,
+    mu: Real,
+    grasp: &[usize],
+    hull: &HullAnalysis,
+    lp: &LpAnalysis,
+    closure_tolerance: Real,
+) -> Report {
+    let mut per_body = vec![0; posed.model().body_count()];
+    for &i in grasp {
+        per_body[boundary.points()[i].body] += 1;
+    }
+    Report {
+        schema: SCHEMA,
+        model: model_report(posed, boundary),
+        settings: SettingsReport {
+            mu,
+            torque_scale: space.torque_scale(),
+            torque_reference: "proximal joint of each body; the root's reference point",
+            rule: None,
+            min_quality: None,
+            min_quality_ratio: None,
+            seed: None,
+            contacts: contacts_by_body(posed, &per_body),
+            search: None,
+            max_iterations: None,
+            closure_tolerance,
+        },
+        wrench_space: wrench_space_report(posed, space),
+        grasp: GraspReport {
+            force_closure: hull.verdict.is_force_closure(),
+            quality: hull.verdict.is_force_closure().then_some(hull.quality).flatten(),
+            iterations: None,
+            contacts: contacts_report(posed, boundary, grasp),
+            initial_contacts: None,
+            hull: hull_report(hull),
+            lp: lp_report(lp, hull),
+        },
+        icrs: None,
+        verification: None,
+        timings_ms: None,
+    }
+}

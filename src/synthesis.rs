@@ -128,29 +128,6 @@ impl ContactPlan {
         Ok(ContactPlan { per_body })
     }
 
-    /// Parses `auto`, `N` or `body=k,body=k`.
-    pub fn parse(model: &PlanarModel, text: &str) -> Result<ContactPlan, PlanError> {
-        let t = text.trim();
-        if t == "auto" {
-            return Ok(ContactPlan::auto(model));
-        }
-        if let Ok(n) = t.parse::<usize>() {
-            return Ok(ContactPlan::total(model, n));
-        }
-        let mut counts = Vec::new();
-        for part in t.split(',') {
-            let (name, k) = part
-                .split_once('=')
-                .ok_or_else(|| PlanError::Syntax { text: t.into() })?;
-            let k: usize = k
-                .trim()
-                .parse()
-                .map_err(|_| PlanError::Syntax { text: t.into() })?;
-            counts.push((name.trim().to_string(), k));
-        }
-        ContactPlan::explicit(model, &counts)
-    }
-
     /// Contacts per body.
     pub fn per_body(&self) -> &[usize] {
         &self.per_body

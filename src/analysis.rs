@@ -1,0 +1,441 @@
+//! The whole pipeline in one call: pose, sample `Ω`, tabulate wrenches, find an FC grasp
+//! (Algorithm 1), compute its ICRs (Algorithm 2) and check them by sampling.
+
+use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
+use crate::kinematics::PosedModel;
+use crate::math::Real;
+use crate::model::{default_spacing, sample_boundary, Boundary, Configuration, ModelError, PlanarModel};
+use crate::regions::{contact_regions, verify_regions, ContactRegion, RegionRule, Verification};
+use crate::synthesis::{find_grasp, ContactPlan, PlanError, SearchMethod, SearchOutcome, SearchSettings};
+use crate::wrench::{TorqueScale, WrenchSpace, WrenchTable};
+use std::time::{Duration, Instant};
+
+/// Why an analysis could not run: bad input, never "no grasp found".
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum AnalysisError {
+    /// The model, configuration or a sampling setting.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The contact plan.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// A setting out of range.
+    #[error("{name} = {value}: {reason}")]
+    Setting {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: String,
+        /// The accepted range.
+        reason: &'static str,
+    },
+}
+
+/// How the contacts are allotted to bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ContactSpec {
+    /// [`ContactPlan::auto`].
+    Auto,
+    /// A total, spread by [`ContactPlan::total`].
+    Total(usize),
+    /// Explicit counts by body name.
+    PerBody(Vec<(String, usize)>),
+}
+
+impl ContactSpec {
+    /// Parses `auto`, a total `N`, or `BODY=K,BODY=K`.
+    pub fn parse(text: &str) -> Result<ContactSpec, PlanError> {
+        let t = text.trim();
+        if t == "auto" {
+            return Ok(ContactSpec::Auto);
+        }
+        if let Ok(n) = t.parse::<usize>() {
+            return Ok(ContactSpec::Total(n));
+        }
+        let syntax = || PlanError::Syntax { text: t.to_string() };
+        let mut counts = Vec::new();
+        for part in t.split(',') {
+            let (name, k) = part.split_once('=').ok_or_else(syntax)?;
+            let k: usize = k.trim().parse().map_err(|_| syntax())?;
+            counts.push((name.trim().to_string(), k));
+        }
+        Ok(ContactSpec::PerBody(counts))
+    }
+
+    /// The plan for a model.
+    pub fn plan(&self, model: &PlanarModel) -> Result<ContactPlan, PlanError> {
+        Ok(match self {
+            ContactSpec::Auto => ContactPlan::auto(model),
+            ContactSpec::Total(n) => ContactPlan::total(model, *n),
+            ContactSpec::PerBody(c) => ContactPlan::explicit(model, c)?,
+        })
+    }
+}
+
+/// Validated settings of [`analyze`]; build them with [`AnalysisSettings::builder`].
+#[derive(Clone, Debug)]
+pub struct AnalysisSettings {
+    pub(crate) configuration: Configuration,
+    pub(crate) mu: Real,
+    pub(crate) torque_scale: TorqueScale,
+    pub(crate) spacing: Option<Real>,
+    pub(crate) contacts: ContactSpec,
+    pub(crate) search: SearchSettings,
+    pub(crate) rule: RegionRule,
+    pub(crate) min_quality_ratio: Real,
+    pub(crate) verify: usize,
+}
+
+impl AnalysisSettings {
+    /// A builder with the defaults: μ = 0.5 (the paper's), automatic torque scale and spacing,
+    /// automatic contacts, Algorithm 1 with seed 1 and at most 20 000 iterations, the `primitive`
+    /// rule, `q_min = Q`, no verification.
+    pub fn builder() -> AnalysisSettingsBuilder {
+        AnalysisSettingsBuilder {
+            s: AnalysisSettings {
+                configuration: Configuration::new(),
+                mu: 0.5,
+                torque_scale: TorqueScale::Auto,
+                spacing: None,
+                contacts: ContactSpec::Auto,
+                search: SearchSettings::default(),
+                rule: RegionRule::Primitive,
+                min_quality_ratio: 1.0,
+                verify: 0,
+            },
+        }
+    }
+    /// The friction coefficient.
+    pub fn mu(&self) -> Real {
+        self.mu
+    }
+    /// The region rule.
+    pub fn rule(&self) -> RegionRule {
+        self.rule
+    }
+    /// `R` in `q_min = R·Q`.
+    pub fn min_quality_ratio(&self) -> Real {
+        self.min_quality_ratio
+    }
+    /// The search settings.
+    pub fn search(&self) -> &SearchSettings {
+        &self.search
+    }
+    /// The configuration.
+    pub fn configuration(&self) -> &Configuration {
+        &self.configuration
+    }
+    /// Samples for the guarantee check (0 = off).
+    pub fn verify(&self) -> usize {
+        self.verify
+    }
+}
+
+/// Builder for [`AnalysisSettings`]; [`AnalysisSettingsBuilder::build`] validates every value.
+#[derive(Clone, Debug)]
+pub struct AnalysisSettingsBuilder {
+    s: AnalysisSettings,
+}
+
+impl AnalysisSettingsBuilder {
+    /// Joint values.
+    pub fn configuration(mut self, c: Configuration) -> Self {
+        self.s.configuration = c;
+        self
+    }
+    /// The friction coefficient μ ≥ 0.
+    pub fn mu(mut self, mu: Real) -> Self {
+        self.s.mu = mu;
+        self
+    }
+    /// The torque scale λ.
+    pub fn torque_scale(mut self, t: TorqueScale) -> Self {
+        self.s.torque_scale = t;
+        self
+    }
+    /// The boundary spacing (`None`: [`default_spacing`]).
+    pub fn spacing(mut self, s: Option<Real>) -> Self {
+        self.s.spacing = s;
+        self
+    }
+    /// The contact allotment.
+    pub fn contacts(mut self, c: ContactSpec) -> Self {
+        self.s.contacts = c;
+        self
+    }
+    /// Algorithm 1 or the random baseline.
+    pub fn search_method(mut self, m: SearchMethod) -> Self {
+        self.s.search.method = m;
+        self
+    }
+    /// The seed.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.s.search.seed = seed;
+        self
+    }
+    /// The iteration bound of the search.
+    pub fn max_iterations(mut self, n: usize) -> Self {
+        self.s.search.max_iterations = n;
+        self
+    }
+    /// Closure tolerances.
+    pub fn closure(mut self, c: ClosureSettings) -> Self {
+        self.s.search.closure = c;
+        self
+    }
+    /// The region rule.
+    pub fn rule(mut self, r: RegionRule) -> Self {
+        self.s.rule = r;
+        self
+    }
+    /// `R` in `q_min = R·Q`, `0 < R ≤ 1`.
+    pub fn min_quality_ratio(mut self, r: Real) -> Self {
+        self.s.min_quality_ratio = r;
+        self
+    }
+    /// Grasps to sample from the regions to check the guarantee (0 = off).
+    pub fn verify(mut self, n: usize) -> Self {
+        self.s.verify = n;
+        self
+    }
+    /// Validates and returns the settings.
+    pub fn build(self) -> Result<AnalysisSettings, AnalysisError> {
+        let s = self.s;
+        let bad = |name, value: String, reason| Err(AnalysisError::Setting { name, value, reason });
+        if !(s.mu.is_finite() && s.mu >= 0.0) {
+            return bad("mu", s.mu.to_string(), "must be finite and ≥ 0");
+        }
+        if let TorqueScale::Fixed(v) = s.torque_scale {
+            if !(v.is_finite() && v > 0.0) {
+                return bad("torque scale", v.to_string(), "must be positive and finite");
+            }
+        }
+        if let Some(sp) = s.spacing {
+            if !(sp.is_finite() && sp > 0.0) {
+                return bad("spacing", sp.to_string(), "must be positive and finite");
+            }
+        }
+        let r = s.min_quality_ratio;
+        if !(r > 0.0 && r <= 1.0) {
+            return bad("min quality ratio", r.to_string(), "must lie in (0, 1]");
+        }
+        if s.search.max_iterations == 0 {
+            return bad("max iterations", "0".into(), "must be at least 1");
+        }
+        Ok(s)
+    }
+}
+
+/// Wall-clock time of each stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Posing, sampling and tabulating wrenches.
+    pub setup: Duration,
+    /// Algorithm 1.
+    pub synthesis: Duration,
+    /// Algorithm 2.
+    pub icr: Duration,
+    /// The LP cross-check of the final grasp.
+    pub lp: Duration,
+    /// The sampling check.
+    pub verify: Duration,
+}
+
+/// Everything [`analyze`] found.
+#[derive(Clone, Debug)]
+pub struct Analysis<'m> {
+    /// The posed model.
+    pub posed: PosedModel<'m>,
+    /// `Ω`.
+    pub boundary: Boundary,
+    /// The wrench map.
+    pub space: WrenchSpace,
+    /// The tabulated wrenches.
+    pub table: WrenchTable,
+    /// The contact plan used.
+    pub plan: ContactPlan,
+    /// The search outcome (check `search.found`).
+    pub search: SearchOutcome,
+    /// The hull analysis of the initial grasp.
+    pub initial_hull: HullAnalysis,
+    /// The LP analysis of the final grasp.
+    pub lp: LpAnalysis,
+    /// `q_min`, when a grasp was found.
+    pub min_quality: Option<Real>,
+    /// The ICRs (empty when no grasp was found).
+    pub regions: Vec<ContactRegion>,
+    /// The sampling check, when asked and a grasp was found.
+    pub verification: Option<Verification>,
+    /// Stage timings.
+    pub timings: Timings,
+}
+
+/// Poses the model and builds `Ω`, the wrench map and the wrench table.
+pub fn prepare<'m>(
+    model: &'m PlanarModel,
+    settings: &AnalysisSettings,
+) -> Result<(PosedModel<'m>, Boundary, WrenchSpace, WrenchTable), AnalysisError> {
+    let posed = model.pose(&settings.configuration)?;
+    let spacing = settings.spacing.unwrap_or_else(|| default_spacing(model));
+    let boundary = sample_boundary(&posed, spacing)?;
+    let space = WrenchSpace::new(&posed, settings.torque_scale)?;
+    let table = WrenchTable::new(&space, &boundary, settings.mu)?;
+    Ok((posed, boundary, space, table))
+}
+
+/// Runs the pipeline. "No FC grasp within the iteration bound" is an outcome
+/// (`search.found == false`), not an error.
+pub fn analyze<'m>(model: &'m PlanarModel, settings: &AnalysisSettings) -> Result<Analysis<'m>, AnalysisError> {
+    let t0 = Instant::now();
+    let (posed, boundary, space, table) = prepare(model, settings)?;
+    let plan = settings.contacts.plan(model)?;
+    plan.validate(model, &boundary, table.primitives_per_point())?;
+    let t1 = Instant::now();
+    let search = find_grasp(&table, &boundary, &plan, &settings.search);
+    let t2 = Instant::now();
+    let closure = &settings.search.closure;
+    let initial_hull = hull_analysis(&table.grasp_primitives(&search.initial), table.dim(), closure);
+    let (min_quality, regions) = match (search.found, search.hull.quality) {
+        (true, Some(q)) => {
+            let q_min = settings.min_quality_ratio * q;
+            let r = contact_regions(&table, &boundary, &search.grasp, &search.hull, settings.rule, q_min);
+            (Some(q_min), r)
+        }
+        _ => (None, vec![]),
+    };
+    let t3 = Instant::now();
+    let direction = search.hull.closest.map(|k| search.hull.facets[k].normal.clone());
+    let lp = lp_analysis(&table.grasp_primitives(&search.grasp), table.dim(), direction.as_deref(), closure);
+    let t4 = Instant::now();
+    let verification = match (settings.verify, min_quality) {
+        (n, Some(q)) if n > 0 => Some(verify_regions(&table, &regions, q, n, settings.search.seed, closure)),
+        _ => None,
+    };
+    let t5 = Instant::now();
+    Ok(Analysis {
+        posed,
+        boundary,
+        space,
+        table,
+        plan,
+        search,
+        initial_hull,
+        lp,
+        min_quality,
+        regions,
+        verification,
+        timings: Timings {
+            setup: t1 - t0,
+            synthesis: t2 - t1,
+            icr: t3 - t2,
+            lp: t4 - t3,
+            verify: t5 - t4,
+        },
+    })
+}
+
+impl Analysis<'_> {
+    /// The picture of the paper's Figs. 6–9: the initial grasp beside the final grasp and its
+    /// regions (just the final panel when the search started from an FC grasp).
+    pub fn picture(&self, mu: Real) -> crate::render::Picture {
+        use crate::render::{Panel, Picture, PictureBody, PictureContact};
+        let model = self.posed.model();
+        let bodies: Vec<PictureBody> = model
+            .bodies()
+            .iter()
+            .enumerate()
+            .map(|(b, body)| PictureBody {
+                name: body.name.clone(),
+                shapes: body.shapes.iter().map(|s| s.transformed(self.posed.pose(b))).collect(),
+            })
+            .collect();
+        let joints: Vec<_> = model
+            .joints()
+            .iter()
+            .map(|j| self.posed.pose(j.child) * j.anchor)
+            .collect();
+        let contacts = |grasp: &[usize]| -> Vec<PictureContact> {
+            grasp
+                .iter()
+                .enumerate()
+                .map(|(k, &i)| {
+                    let p = &self.boundary.points()[i];
+                    PictureContact {
+                        point: p.position,
+                        normal: p.normal,
+                        mu,
+                        label: format!("c{} ({})", k + 1, model.bodies()[p.body].name),
+                    }
+                })
+                .collect()
+        };
+        let mut panels = Vec::new();
+        if self.search.initial != self.search.grasp {
+            panels.push(Panel {
+                caption: format!("a) initial grasp ({})", self.initial_hull.verdict),
+                bodies: bodies.clone(),
+                joints: joints.clone(),
+                contacts: contacts(&self.search.initial),
+                regions: vec![],
+            });
+        }
+        let caption = if self.search.found {
+            format!(
+                "{}FC grasp after {} iterations and its ICRs",
+                if panels.is_empty() { "" } else { "b) " },
+                self.search.iterations
+            )
+        } else {
+            format!("no FC grasp within {} iterations", self.search.iterations)
+        };
+        panels.push(Panel {
+            caption,
+            bodies,
+            joints,
+            contacts: contacts(&self.search.grasp),
+            regions: self.regions.iter().map(|r| region_runs(&self.boundary, &r.indices)).collect(),
+        });
+        let title = match (self.search.found, self.search.hull.quality, self.min_quality) {
+            (true, Some(q), Some(qm)) => format!("{}: Q = {q:.4}, q_min = {qm:.4}, mu = {mu}", model.name()),
+            _ => format!("{}: mu = {mu}", model.name()),
+        };
+        Picture { title, panels }
+    }
+}
+
+/// A region as runs of consecutive boundary points, each run followed along the `next` links.
+fn region_runs(boundary: &Boundary, indices: &[usize]) -> Vec<Vec<crate::math::Point2>> {
+    let inside: std::collections::HashSet<usize> = indices.iter().copied().collect();
+    let pts = boundary.points();
+    let mut done = std::collections::HashSet::new();
+    let mut runs = Vec::new();
+    // Starts: points whose predecessor is outside; then any left (a region that is a whole loop).
+    let mut starts: Vec<usize> = indices
+        .iter()
+        .copied()
+        .filter(|&i| pts[i].neighbors[0].is_none_or(|p| !inside.contains(&p)))
+        .collect();
+    starts.extend(indices.iter().copied());
+    for s in starts {
+        if done.contains(&s) {
+            continue;
+        }
+        let mut run = Vec::new();
+        let mut k = s;
+        loop {
+            done.insert(k);
+            run.push(pts[k].position);
+            match pts[k].neighbors[1] {
+                Some(n) if inside.contains(&n) && !done.contains(&n) => k = n,
+                Some(n) if n == s && run.len() > 2 => {
+                    run.push(pts[n].position);
+                    break;
+                }
+                _ => break,
+            }
+        }
+        runs.push(run);
+    }
+    runs
+}

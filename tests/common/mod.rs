@@ -1,0 +1,84 @@
+//! Shared fixtures and generators for the integration tests.
+#![allow(dead_code)]
+
+use chaingrasp::math::{Point2, Vector2};
+use chaingrasp::model::{JointKind, ModelBuilder, PlanarModel, Shape};
+use std::path::PathBuf;
+
+/// The shared real-world URDF fixtures.
+pub fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/fixtures/urdf").join(name)
+}
+
+/// A model shipped in `models/`.
+pub fn model_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models").join(name)
+}
+
+/// Every URDF in `models/`.
+pub fn shipped_models() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models"))
+        .expect("models/ exists")
+        .map(|e| e.expect("readable").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// An axis-aligned rectangle.
+pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Shape {
+    Shape::polygon(vec![Point2::new(x0, y0), Point2::new(x1, y0), Point2::new(x1, y1), Point2::new(x0, y1)])
+}
+
+/// A rectangle of length `len` and width `w` starting at `a` along direction `angle`.
+pub fn bar(a: Point2, angle: f64, len: f64, w: f64) -> Shape {
+    let e = Vector2::new(angle.cos(), angle.sin());
+    let n = Vector2::new(-e.y, e.x) * (w / 2.0);
+    Shape::polygon(vec![a - n, a + e * len - n, a + e * len + n, a + n])
+}
+
+/// A serial chain of bars with relative angles `angles` (one per joint).
+pub fn chain(angles: &[f64], len: f64, w: f64) -> PlanarModel {
+    let mut at = Point2::origin();
+    let mut th = 0.0;
+    let mut b = ModelBuilder::new("chain", bar(at, th, len, w));
+    let mut prev = "base".to_string();
+    for (k, q) in angles.iter().enumerate() {
+        at += Vector2::new(th.cos(), th.sin()) * len;
+        th += q;
+        let name = format!("link{}", k + 1);
+        b = b.hinge(&format!("j{}", k + 1), &prev, &name, at, bar(at, th, len, w));
+        prev = name;
+    }
+    b.build().expect("valid chain")
+}
+
+/// A random tree from a vector of numbers in [0, 1): body count, parents, anchors, joint kinds.
+pub fn random_tree(r: &[f64], with_sliders: bool) -> PlanarModel {
+    let n = 1 + (r[0] * 4.0) as usize; // 1..=4 bodies
+    let mut b = ModelBuilder::new("tree", bar(Point2::new(-0.1, 0.05), 0.3, 0.4, 0.08))
+        .root_reference(Point2::new(r[1] * 0.2, r[2] * 0.2));
+    let mut k = 3;
+    let mut next = || {
+        let v = r[k % r.len()];
+        k += 1;
+        v
+    };
+    for i in 1..n {
+        let parent = ((next() * i as f64) as usize).min(i - 1);
+        let pname = if parent == 0 { "base".to_string() } else { format!("b{parent}") };
+        let anchor = Point2::new(next() * 0.6 - 0.3, next() * 0.6 - 0.3);
+        let angle = next() * 6.28;
+        let shape = bar(anchor, angle, 0.2 + 0.3 * next(), 0.05 + 0.05 * next());
+        let slider = with_sliders && next() < 0.3;
+        let kind = if slider {
+            let a: f64 = next() * 6.28;
+            JointKind::Prismatic { direction: Vector2::new(a.cos(), a.sin()) }
+        } else {
+            JointKind::Revolute { sense: 1.0 }
+        };
+        b = b.attach(&format!("j{i}"), kind, &pname, &format!("b{i}"), anchor, shape);
+    }
+    b.build().expect("valid tree")
+}
