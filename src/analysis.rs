@@ -373,7 +373,7 @@ impl Analysis<'_> {
         let mut panels = Vec::new();
         if self.search.initial != self.search.grasp {
             panels.push(Panel {
-                caption: format!("a) initial grasp ({})", self.initial_hull.verdict),
+                caption: format!("a) initial grasp ({})", if self.initial_hull.verdict.is_force_closure() { "FC" } else { "not FC" }),
                 bodies: bodies.clone(),
                 joints: joints.clone(),
                 contacts: contacts(&self.search.initial),

@@ -167,7 +167,8 @@ pub fn render_svg(picture: &Picture) -> String {
     // Panels and captions.
     for (i, (panel, view)) in picture.panels.iter().zip(&views).enumerate() {
         let left = PAD + i as Real * (PANEL_WIDTH + GAP);
-        let top = panels_top + (row_h - view.height) / 2.0;
+        // Panels of different heights share their bottom line, right over the captions.
+        let top = panels_top + row_h - view.height;
         doc = doc.add(draw_panel(panel, view, left, top));
         let caption = clean_text(&panel.caption);
         if !caption.trim().is_empty() {
@@ -226,6 +227,8 @@ struct View {
     size: Real,
     /// Panel height in pixels.
     height: Real,
+    /// Whether the panel has no finite geometry at all.
+    empty: bool,
 }
 
 impl View {
@@ -250,14 +253,16 @@ impl View {
                 bb.add(p);
             }
         }
+        let empty = bb.is_empty();
         let (w0, h0) = bb.size();
         let mut size = w0.max(h0);
         if bb.is_empty() || !(size > 1e-100 && size.is_finite()) {
-            // Nothing, or a single point: an arbitrary unit box around it.
+            // Nothing, or a single point: an arbitrary 1 × 0.5 box around it (a low panel).
             size = 1.0;
-            let (cx, cy) = if bb.is_empty() { (0.0, 0.0) } else { bb.center() };
-            bb.add(&Point2::new(cx - 0.5, cy - 0.5));
-            bb.add(&Point2::new(cx + 0.5, cy + 0.5));
+            let (cx, cy) = bb.center();
+            bb = BBox::default();
+            bb.add(&Point2::new(cx - 0.5, cy - 0.25));
+            bb.add(&Point2::new(cx + 0.5, cy + 0.25));
         }
         // Cones and their tags.
         let view_size = size;
@@ -281,6 +286,7 @@ impl View {
             scale: if scale.is_finite() && scale > 0.0 { scale } else { 1.0 },
             size,
             height,
+            empty,
         }
     }
 
@@ -391,7 +397,7 @@ fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> Group {
                 let data = Data::new()
                     .move_to(a)
                     .line_to(e1)
-                    .elliptical_arc_to((r, r, 0, large, 0, e2.0, e2.1))
+                    .elliptical_arc_to((r, r, 0, large, 1, e2.0, e2.1))
                     .close();
                 cones = cones.add(
                     Path::new()
@@ -497,7 +503,14 @@ fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> Group {
         }
     }
 
-    g.add(cones).add(regions).add(joints).add(dots).add(tags)
+    g = g.add(cones).add(regions).add(joints).add(dots).add(tags);
+    if view.empty {
+        g = g.add(
+            text("(nothing to draw)", ox, oy + 0.35 * CAPTION_FONT, CAPTION_FONT, "middle")
+                .set("fill", "#999999"),
+        );
+    }
+    g
 }
 
 /// A friction cone in model coordinates: apex at the contact, opening along −normal.
@@ -621,7 +634,8 @@ impl CleanShape {
                 let l = d.norm();
                 let u = if l > 0.0 && l.is_finite() { d / l } else { Vector2::x() };
                 let w = perp(&u) * *r;
-                // Counter-clockwise in the model, hence clockwise (sweep 1) on the y-down screen.
+                // Counter-clockwise in the model: the flip of y keeps the visual turn but makes screen
+                // angles decrease, hence sweep flag 0 (and 1 for the cone's clockwise arc).
                 let p1 = map(&(a - w))?;
                 let p2 = map(&(b - w))?;
                 let p3 = map(&(b + w))?;
@@ -630,9 +644,9 @@ impl CleanShape {
                 let data = Data::new()
                     .move_to(p1)
                     .line_to(p2)
-                    .elliptical_arc_to((rp, rp, 0, 0, 1, p3.0, p3.1))
+                    .elliptical_arc_to((rp, rp, 0, 0, 0, p3.0, p3.1))
                     .line_to(p4)
-                    .elliptical_arc_to((rp, rp, 0, 0, 1, p1.0, p1.1))
+                    .elliptical_arc_to((rp, rp, 0, 0, 0, p1.0, p1.1))
                     .close();
                 Some(ShapeNode::Path(Path::new().set("d", data)))
             }
@@ -830,7 +844,12 @@ mod tests {
                 vec![Point2::new(0.3 * s, -0.05 * s)],
             ],
             vec![run(rot(0.1, 0.05), rot(0.3, 0.05), 8)],
-            vec![run(rot(0.39, 0.02), rot(0.39, -0.02), 3)],
+            vec![(0..=6)
+                .map(|i| {
+                    let phi = (i as Real - 3.0) * 0.2;
+                    rot(0.35 + 0.05 * phi.cos(), 0.05 * phi.sin())
+                })
+                .collect()],
         ];
         Picture {
             title: "two hinged links, Q = 0.123".into(),
@@ -853,6 +872,15 @@ mod tests {
         }
     }
 
+    /// The trimmed contents of the `<text>` elements.
+    fn texts(svg: &str) -> Vec<String> {
+        let doc = roxmltree::Document::parse(svg).expect("valid XML");
+        doc.descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .map(|n| n.text().unwrap_or("").trim().to_string())
+            .collect()
+    }
+
     fn parses(svg: &str) {
         assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
         roxmltree::Document::parse(svg).expect("valid XML");
@@ -867,9 +895,11 @@ mod tests {
         // panel b adds one single-point region; legend: 4 distinct contact labels.
         let expected = 2 * (2 + 1 + 4) + 1 + 4;
         assert_eq!(svg.matches("<circle").count(), expected);
-        assert_eq!(svg.matches("<polyline").count(), 5);
-        assert!(svg.contains("c4 (blade tip)"));
-        assert!(svg.contains("a) initial grasp (not FC)"));
+        assert_eq!(svg.matches("<polyline").count(), 4);
+        let texts = texts(&svg);
+        assert!(texts.iter().any(|t| t == "c4 (blade tip)"));
+        assert!(texts.iter().any(|t| t == "a) initial grasp (not FC)"));
+        assert!(texts.iter().any(|t| t == "two hinged links, Q = 0.123"));
     }
 
     #[test]
@@ -948,7 +978,7 @@ mod tests {
         };
         let svg = render_svg(&Picture { title: String::new(), panels: vec![point] });
         parses(&svg);
-        assert!(svg.contains(">c1<"));
+        assert!(texts(&svg).iter().any(|t| t == "c1"));
         // Extreme coordinates.
         let far = Panel {
             joints: vec![Point2::new(-1e149, 0.0), Point2::new(1e149, 1e-300)],
@@ -962,5 +992,38 @@ mod tests {
     #[test]
     fn tmp_write_check() {
         std::fs::write("/tmp/render_check.svg", render_svg(&hinged_picture(1.0))).unwrap();
+        std::fs::write("/tmp/render_empty.svg", render_svg(&Picture::default())).unwrap();
+        let mut pic = hinged_picture(0.02);
+        pic.panels[0].joints.push(Point2::new(Real::NAN, 0.0));
+        pic.panels[0].contacts.push(contact(Real::NAN, 0.0, 0.0, 1.0, 0.2, "bad"));
+        pic.panels.push(Panel { caption: "c) empty".into(), ..Panel::default() });
+        std::fs::write("/tmp/render_nan.svg", render_svg(&pic)).unwrap();
+    }
+
+    #[test]
+    fn tmp_write_check2() {
+        let mut contacts = Vec::new();
+        let mut regions = Vec::new();
+        for k in 0..12 {
+            let a = k as Real * std::f64::consts::TAU / 12.0;
+            let n = Vector2::new(-a.cos(), -a.sin());
+            let p = Point2::new(0.0, 9.0) - n * 3.0;
+            contacts.push(PictureContact { point: p, normal: n, mu: k as Real * 0.3, label: format!("c{} (disc, mu {:.1})", k + 1, k as Real * 0.3) });
+            regions.push(vec![(0..7).map(|i| { let b = a + (i as Real - 3.0) * 0.05; Point2::new(3.0 * b.cos(), 9.0 + 3.0 * b.sin()) }).collect()]);
+        }
+        let pic = Picture {
+            title: "tall: stadium + disc, 30 m".into(),
+            panels: vec![Panel {
+                caption: "final grasp".into(),
+                bodies: vec![
+                    PictureBody { name: "pole".into(), shapes: vec![Shape::Stadium { a: Point2::new(0.0, -15.0), b: Point2::new(0.0, 6.0), radius: 1.0 }] },
+                    PictureBody { name: "disc".into(), shapes: vec![Shape::Circle { center: Point2::new(0.0, 9.0), radius: 3.0 }, Shape::Stadium { a: Point2::new(-4.0, 9.0), b: Point2::new(4.0, 9.0), radius: 0.5 }] },
+                ],
+                joints: vec![Point2::new(0.0, 6.0)],
+                contacts,
+                regions,
+            }],
+        };
+        std::fs::write("/tmp/render_check2.svg", render_svg(&pic)).unwrap();
     }
 }
