@@ -44,7 +44,7 @@ struct ModelArgs {
     #[arg(long = "package-path", value_name = "NAME=DIR")]
     package_paths: Vec<String>,
     /// Boundary spacing of Ω in model units [default: median body perimeter / 300].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     spacing: Option<f64>,
 }
 
@@ -60,10 +60,10 @@ struct InspectArgs {
 #[derive(Args)]
 struct WrenchArgs {
     /// Friction coefficient μ ≥ 0 (0: frictionless contacts).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     mu: f64,
     /// Torque scale λ: `auto` (the model's characteristic length, unit-free quality) or a value (1: the paper's raw convention).
-    #[arg(long, default_value = "auto", value_name = "auto|VALUE")]
+    #[arg(long, default_value = "auto", value_name = "auto|VALUE", allow_negative_numbers = true)]
     torque_scale: String,
 }
 
@@ -116,7 +116,7 @@ struct AnalyzeArgs {
     #[arg(long, value_enum, default_value = "primitive")]
     rule: RuleArg,
     /// R in q_min = R·Q, 0 < R ≤ 1.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     min_quality_ratio: f64,
     /// Grasp search.
     #[arg(long, value_enum, default_value = "paper")]
@@ -136,7 +136,21 @@ struct AnalyzeArgs {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            // Usage errors as one line, like every other bad input.
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("usage error").trim_start_matches("error: ");
+            eprintln!("chaingrasp: {first} (see chaingrasp --help)");
+            return ExitCode::from(2);
+        }
+    };
     let result = match cli.command {
         Command::Inspect(a) => inspect(a),
         Command::Check(a) => check(a),

@@ -100,7 +100,11 @@ const HUGE: Real = 1e150;
 pub fn render_svg(picture: &Picture) -> String {
     let n = picture.panels.len();
     let title = clean_text(&picture.title);
-    let title_h = if title.trim().is_empty() { 0.0 } else { TITLE_FONT + 14.0 };
+    let title_h = if title.trim().is_empty() {
+        0.0
+    } else {
+        TITLE_FONT + 14.0
+    };
 
     let views: Vec<View> = picture.panels.iter().map(View::of_panel).collect();
     let row_h = views.iter().map(|v| v.height).fold(0.0, Real::max);
@@ -139,7 +143,11 @@ pub fn render_svg(picture: &Picture) -> String {
         placed.push((x, legend_top + (row as Real + 0.5) * row_step, j, label));
         x += entry_w;
     }
-    let legend_h = if placed.is_empty() { 0.0 } else { (row + 1) as Real * row_step + 8.0 };
+    let legend_h = if placed.is_empty() {
+        0.0
+    } else {
+        (row + 1) as Real * row_step + 8.0
+    };
     let height = panels_top + row_h + caption_h + legend_h + PAD;
 
     let mut doc = Document::new()
@@ -208,8 +216,14 @@ pub fn render_svg(picture: &Picture) -> String {
                     .set("stroke-width", 1),
             )
             .add(
-                text(label, x + 34.0, y + LEGEND_FONT * 0.35, LEGEND_FONT, "start")
-                    .set("fill", "#222222"),
+                text(
+                    label,
+                    x + 34.0,
+                    y + LEGEND_FONT * 0.35,
+                    LEGEND_FONT,
+                    "start",
+                )
+                .set("fill", "#222222"),
             );
     }
     doc.add(legend).to_string()
@@ -279,11 +293,19 @@ impl View {
         let (cx, cy) = bb.center();
         let height = (PANEL_WIDTH * h / w).clamp(PANEL_MIN_HEIGHT, PANEL_MAX_HEIGHT);
         let scale = (PANEL_WIDTH / w).min(height / h);
-        let height = if height.is_finite() { height } else { PANEL_MIN_HEIGHT };
+        let height = if height.is_finite() {
+            height
+        } else {
+            PANEL_MIN_HEIGHT
+        };
         View {
             cx,
             cy,
-            scale: if scale.is_finite() && scale > 0.0 { scale } else { 1.0 },
+            scale: if scale.is_finite() && scale > 0.0 {
+                scale
+            } else {
+                1.0
+            },
             size,
             height,
             empty,
@@ -390,10 +412,17 @@ fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> Group {
             None => continue,
         };
         if cone.half_angle > 1e-9 {
-            if let (Some(a), Some(e1), Some(e2), Some(r)) =
-                (map(&c.point), map(&cone.e1), map(&cone.e2), len(cone.length))
-            {
-                let large = if cone.half_angle > std::f64::consts::FRAC_PI_2 { 1 } else { 0 };
+            if let (Some(a), Some(e1), Some(e2), Some(r)) = (
+                map(&c.point),
+                map(&cone.e1),
+                map(&cone.e2),
+                len(cone.length),
+            ) {
+                let large = if cone.half_angle > std::f64::consts::FRAC_PI_2 {
+                    1
+                } else {
+                    0
+                };
                 let data = Data::new()
                     .move_to(a)
                     .line_to(e1)
@@ -420,7 +449,10 @@ fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> Group {
                     .set("y2", a.1)
                     .set("stroke", colour)
                     .set("stroke-width", thin)
-                    .set("stroke-dasharray", (px(3.0 * thin as Real), px(2.0 * thin as Real))),
+                    .set(
+                        "stroke-dasharray",
+                        (px(3.0 * thin as Real), px(2.0 * thin as Real)),
+                    ),
             );
         }
     }
@@ -477,7 +509,9 @@ fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> Group {
     let mut tags = Group::new().set("class", "tags");
     for (k, c) in panel.contacts.iter().enumerate() {
         let colour = PALETTE[k % PALETTE.len()];
-        let Some((x, y)) = map(&c.point) else { continue };
+        let Some((x, y)) = map(&c.point) else {
+            continue;
+        };
         dots = dots.add(
             Circle::new()
                 .set("cx", x)
@@ -495,9 +529,15 @@ fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> Group {
         if let Some(cone) = Cone::of(c, view.size) {
             if let Some((tx, ty)) = map(&cone.tag) {
                 tags = tags.add(
-                    text(&tag, tx as Real, ty as Real + 0.35 * TAG_FONT, TAG_FONT, "middle")
-                        .set("fill", colour)
-                        .set("font-weight", "bold"),
+                    text(
+                        &tag,
+                        tx as Real,
+                        ty as Real + 0.35 * TAG_FONT,
+                        TAG_FONT,
+                        "middle",
+                    )
+                    .set("fill", colour)
+                    .set("font-weight", "bold"),
                 );
             }
         }
@@ -506,8 +546,14 @@ fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> Group {
     g = g.add(cones).add(regions).add(joints).add(dots).add(tags);
     if view.empty {
         g = g.add(
-            text("(nothing to draw)", ox, oy + 0.35 * CAPTION_FONT, CAPTION_FONT, "middle")
-                .set("fill", "#999999"),
+            text(
+                "(nothing to draw)",
+                ox,
+                oy + 0.35 * CAPTION_FONT,
+                CAPTION_FONT,
+                "middle",
+            )
+            .set("fill", "#999999"),
         );
     }
     g
@@ -574,10 +620,9 @@ impl CleanShape {
     fn of(shape: &Shape) -> Option<CleanShape> {
         let radius_ok = |r: &Real| r.is_finite() && *r >= 0.0 && *r < HUGE;
         match shape {
-            Shape::Polygon { vertices } => {
-                (vertices.len() >= 2 && vertices.iter().all(finite_point))
-                    .then(|| CleanShape::Polygon(vertices.clone()))
-            }
+            Shape::Polygon { vertices } => (vertices.len() >= 2
+                && vertices.iter().all(finite_point))
+            .then(|| CleanShape::Polygon(vertices.clone())),
             Shape::Circle { center, radius } => (finite_point(center) && radius_ok(radius))
                 .then_some(CleanShape::Circle(*center, *radius)),
             Shape::Stadium { a, b, radius } => {
@@ -632,7 +677,11 @@ impl CleanShape {
             CleanShape::Stadium(a, b, r) => {
                 let d = b - a;
                 let l = d.norm();
-                let u = if l > 0.0 && l.is_finite() { d / l } else { Vector2::x() };
+                let u = if l > 0.0 && l.is_finite() {
+                    d / l
+                } else {
+                    Vector2::x()
+                };
                 let w = perp(&u) * *r;
                 // Counter-clockwise in the model: the flip of y keeps the visual turn but makes screen
                 // angles decrease, hence sweep flag 0 (and 1 for the cone's clockwise arc).
@@ -811,7 +860,13 @@ mod tests {
             },
             PictureBody {
                 name: "blade".into(),
-                shapes: vec![link2, Shape::Circle { center: rot(0.35, 0.0), radius: 0.05 * s }],
+                shapes: vec![
+                    link2,
+                    Shape::Circle {
+                        center: rot(0.35, 0.0),
+                        radius: 0.05 * s,
+                    },
+                ],
             },
         ];
         let n2 = Vector2::new(sn, -c); // inward normal of link 2's top side
@@ -835,12 +890,22 @@ mod tests {
         initial_contacts[0].point = Point2::new(0.3 * s, 0.05 * s);
         initial_contacts[1].point = Point2::new(0.35 * s, -0.05 * s);
         let run = |a: Point2, b: Point2, n: usize| -> Vec<Point2> {
-            (0..=n).map(|i| a + (b - a) * (i as Real / n as Real)).collect()
+            (0..=n)
+                .map(|i| a + (b - a) * (i as Real / n as Real))
+                .collect()
         };
         let regions = vec![
-            vec![run(Point2::new(0.05 * s, 0.05 * s), Point2::new(0.15 * s, 0.05 * s), 5)],
+            vec![run(
+                Point2::new(0.05 * s, 0.05 * s),
+                Point2::new(0.15 * s, 0.05 * s),
+                5,
+            )],
             vec![
-                run(Point2::new(0.12 * s, -0.05 * s), Point2::new(0.22 * s, -0.05 * s), 5),
+                run(
+                    Point2::new(0.12 * s, -0.05 * s),
+                    Point2::new(0.22 * s, -0.05 * s),
+                    5,
+                ),
                 vec![Point2::new(0.3 * s, -0.05 * s)],
             ],
             vec![run(rot(0.1, 0.05), rot(0.3, 0.05), 8)],
@@ -884,7 +949,10 @@ mod tests {
     fn parses(svg: &str) {
         assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
         roxmltree::Document::parse(svg).expect("valid XML");
-        assert!(!svg.contains("NaN") && !svg.contains("inf"), "non-finite number in output");
+        assert!(
+            !svg.contains("NaN") && !svg.contains("inf"),
+            "non-finite number in output"
+        );
     }
 
     #[test]
@@ -915,14 +983,20 @@ mod tests {
         // A contact on the top side of a box, inward normal −y: the cone must be above the dot,
         // i.e. at smaller SVG y.
         let panel = Panel {
-            bodies: vec![PictureBody { name: "b".into(), shapes: vec![rect(0.0, 0.0, 1.0, 1.0)] }],
+            bodies: vec![PictureBody {
+                name: "b".into(),
+                shapes: vec![rect(0.0, 0.0, 1.0, 1.0)],
+            }],
             contacts: vec![contact(0.5, 1.0, 0.0, -1.0, 0.5, "c1")],
             ..Panel::default()
         };
         let view = View::of_panel(&panel);
         let cone = Cone::of(&panel.contacts[0], view.size).unwrap();
         assert!(cone.tip.y > 1.0 && cone.e1.y > 1.0 && cone.e2.y > 1.0);
-        let svg = render_svg(&Picture { title: String::new(), panels: vec![panel] });
+        let svg = render_svg(&Picture {
+            title: String::new(),
+            panels: vec![panel],
+        });
         parses(&svg);
     }
 
@@ -934,17 +1008,32 @@ mod tests {
         p.bodies.push(PictureBody {
             name: "bad".into(),
             shapes: vec![
-                Shape::Polygon { vertices: vec![Point2::new(nan, 0.0), Point2::new(1.0, 1.0)] },
-                Shape::Circle { center: Point2::new(0.0, 0.0), radius: nan },
-                Shape::Stadium { a: Point2::origin(), b: Point2::new(Real::INFINITY, 0.0), radius: 1.0 },
+                Shape::Polygon {
+                    vertices: vec![Point2::new(nan, 0.0), Point2::new(1.0, 1.0)],
+                },
+                Shape::Circle {
+                    center: Point2::new(0.0, 0.0),
+                    radius: nan,
+                },
+                Shape::Stadium {
+                    a: Point2::origin(),
+                    b: Point2::new(Real::INFINITY, 0.0),
+                    radius: 1.0,
+                },
                 Shape::Polygon { vertices: vec![] },
             ],
         });
         p.joints.push(Point2::new(nan, nan));
         p.contacts.push(contact(nan, 0.0, 0.0, 1.0, 0.2, "bad"));
-        p.contacts.push(contact(0.0, 0.0, nan, 1.0, nan, "bad normal"));
-        p.contacts.push(contact(0.0, 0.0, 0.0, 0.0, Real::INFINITY, "zero normal"));
-        p.regions.push(vec![vec![Point2::new(nan, 1.0), Point2::new(0.0, 0.0), Point2::new(1e300, 0.0)]]);
+        p.contacts
+            .push(contact(0.0, 0.0, nan, 1.0, nan, "bad normal"));
+        p.contacts
+            .push(contact(0.0, 0.0, 0.0, 0.0, Real::INFINITY, "zero normal"));
+        p.regions.push(vec![vec![
+            Point2::new(nan, 1.0),
+            Point2::new(0.0, 0.0),
+            Point2::new(1e300, 0.0),
+        ]]);
         parses(&render_svg(&pic));
 
         let all_nan = Picture {
@@ -963,20 +1052,33 @@ mod tests {
     #[test]
     fn empty_and_degenerate_pictures_render() {
         parses(&render_svg(&Picture::default()));
-        parses(&render_svg(&Picture { title: "t".into(), panels: vec![Panel::default(); 3] }));
+        parses(&render_svg(&Picture {
+            title: "t".into(),
+            panels: vec![Panel::default(); 3],
+        }));
         // A single point, and a zero-size body.
         let point = Panel {
             contacts: vec![contact(5.0, 5.0, 1.0, 0.0, 0.4, "")],
             bodies: vec![PictureBody {
                 name: String::new(),
                 shapes: vec![
-                    Shape::Circle { center: Point2::new(5.0, 5.0), radius: 0.0 },
-                    Shape::Stadium { a: Point2::new(5.0, 5.0), b: Point2::new(5.0, 5.0), radius: 0.0 },
+                    Shape::Circle {
+                        center: Point2::new(5.0, 5.0),
+                        radius: 0.0,
+                    },
+                    Shape::Stadium {
+                        a: Point2::new(5.0, 5.0),
+                        b: Point2::new(5.0, 5.0),
+                        radius: 0.0,
+                    },
                 ],
             }],
             ..Panel::default()
         };
-        let svg = render_svg(&Picture { title: String::new(), panels: vec![point] });
+        let svg = render_svg(&Picture {
+            title: String::new(),
+            panels: vec![point],
+        });
         parses(&svg);
         assert!(texts(&svg).iter().any(|t| t == "c1"));
         // Extreme coordinates.
@@ -985,45 +1087,9 @@ mod tests {
             contacts: vec![contact(1e-320, 0.0, 0.0, 1.0, 1e300, "c")],
             ..Panel::default()
         };
-        parses(&render_svg(&Picture { title: String::new(), panels: vec![far] }));
-    }
-
-    // TEMPORARY: visual check
-    #[test]
-    fn tmp_write_check() {
-        std::fs::write("/tmp/render_check.svg", render_svg(&hinged_picture(1.0))).unwrap();
-        std::fs::write("/tmp/render_empty.svg", render_svg(&Picture::default())).unwrap();
-        let mut pic = hinged_picture(0.02);
-        pic.panels[0].joints.push(Point2::new(Real::NAN, 0.0));
-        pic.panels[0].contacts.push(contact(Real::NAN, 0.0, 0.0, 1.0, 0.2, "bad"));
-        pic.panels.push(Panel { caption: "c) empty".into(), ..Panel::default() });
-        std::fs::write("/tmp/render_nan.svg", render_svg(&pic)).unwrap();
-    }
-
-    #[test]
-    fn tmp_write_check2() {
-        let mut contacts = Vec::new();
-        let mut regions = Vec::new();
-        for k in 0..12 {
-            let a = k as Real * std::f64::consts::TAU / 12.0;
-            let n = Vector2::new(-a.cos(), -a.sin());
-            let p = Point2::new(0.0, 9.0) - n * 3.0;
-            contacts.push(PictureContact { point: p, normal: n, mu: k as Real * 0.3, label: format!("c{} (disc, mu {:.1})", k + 1, k as Real * 0.3) });
-            regions.push(vec![(0..7).map(|i| { let b = a + (i as Real - 3.0) * 0.05; Point2::new(3.0 * b.cos(), 9.0 + 3.0 * b.sin()) }).collect()]);
-        }
-        let pic = Picture {
-            title: "tall: stadium + disc, 30 m".into(),
-            panels: vec![Panel {
-                caption: "final grasp".into(),
-                bodies: vec![
-                    PictureBody { name: "pole".into(), shapes: vec![Shape::Stadium { a: Point2::new(0.0, -15.0), b: Point2::new(0.0, 6.0), radius: 1.0 }] },
-                    PictureBody { name: "disc".into(), shapes: vec![Shape::Circle { center: Point2::new(0.0, 9.0), radius: 3.0 }, Shape::Stadium { a: Point2::new(-4.0, 9.0), b: Point2::new(4.0, 9.0), radius: 0.5 }] },
-                ],
-                joints: vec![Point2::new(0.0, 6.0)],
-                contacts,
-                regions,
-            }],
-        };
-        std::fs::write("/tmp/render_check2.svg", render_svg(&pic)).unwrap();
+        parses(&render_svg(&Picture {
+            title: String::new(),
+            panels: vec![far],
+        }));
     }
 }

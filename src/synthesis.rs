@@ -351,7 +351,7 @@ fn paper_step(
     }
     // Ω_C: points whose generalized wrench lies beyond every hyperplane through the origin parallel
     // to a critical facet, on the side away from the centroid (u_v · W > 0), on a body of G_R.
-    let bodies: HashSet<usize> = g_r.iter().map(|&k| slots[k]).collect();
+    let bodies: std::collections::BTreeSet<usize> = g_r.iter().map(|&k| slots[k]).collect();
     let mut candidates: Vec<usize> = Vec::new();
     for &b in &bodies {
         for i in boundary.body_range(b) {

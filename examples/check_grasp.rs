@@ -1,0 +1,28 @@
+//! Load a model and check one grasp by hull and by LP.
+//!
+//! Run: `cargo run --example check_grasp`
+use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
+use chaingrasp::model::{default_spacing, load_urdf, sample_boundary, Configuration, LoadOptions};
+use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let model = load_urdf("models/stapler.urdf".as_ref(), &LoadOptions::default())?;
+    let posed = model.pose(&Configuration::new())?;
+    let boundary = sample_boundary(&posed, default_spacing(&model))?;
+    let space = WrenchSpace::new(&posed, TorqueScale::Auto)?;
+    let table = WrenchTable::new(&space, &boundary, 0.5)?;
+
+    // Two contacts on each body, spread along its boundary.
+    let grasp: Vec<usize> = (0..model.body_count())
+        .flat_map(|b| {
+            let r = boundary.body_range(b);
+            [r.start + r.len() / 4, r.start + 3 * r.len() / 4]
+        })
+        .collect();
+    let wrenches = table.grasp_primitives(&grasp);
+    let settings = ClosureSettings::default();
+    let hull = hull_analysis(&wrenches, table.dim(), &settings);
+    let lp = lp_verdict(&wrenches, table.dim(), &settings);
+    println!("hull: {} (Q = {:?}); LP: {} (margin {:?})", hull.verdict, hull.quality, lp.verdict, lp.margin);
+    Ok(())
+}

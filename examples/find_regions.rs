@@ -1,0 +1,23 @@
+//! Find a force-closure grasp (Algorithm 1) and its independent contact regions (Algorithm 2),
+//! then check the guarantee by sampling.
+//!
+//! Run: `cargo run --example find_regions`
+use chaingrasp::analysis::{analyze, AnalysisSettings};
+use chaingrasp::model::{load_urdf, LoadOptions};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let model = load_urdf("models/pliers.urdf".as_ref(), &LoadOptions::default())?;
+    let settings = AnalysisSettings::builder().seed(3).verify(500).build()?;
+    let a = analyze(&model, &settings)?;
+    if !a.search.found {
+        println!("no FC grasp within {} iterations", a.search.iterations);
+        return Ok(());
+    }
+    println!("FC after {} iterations, Q = {:.5}", a.search.iterations, a.search.hull.quality.unwrap_or(0.0));
+    for r in &a.regions {
+        println!("contact {} on {}: {} points", r.contact, model.bodies()[r.body].name, r.indices.len());
+    }
+    let v = a.verification.expect("verify was asked");
+    println!("{} sampled grasps, {} violations", v.samples, v.violations);
+    Ok(())
+}

@@ -1,0 +1,69 @@
+//! The ICR guarantee (NOTES.md §5), tested rather than assumed: on every shipped model, for both
+//! rules and two quality ratios, grasps sampled from the regions are all FC with quality ≥ q_min.
+mod common;
+use chaingrasp::analysis::{analyze, AnalysisSettings};
+use chaingrasp::model::{load_urdf, LoadOptions};
+use chaingrasp::regions::RegionRule;
+use common::shipped_models;
+use proptest::prelude::*;
+
+#[test]
+fn every_model_keeps_the_guarantee_for_both_rules_and_ratios() {
+    for path in shipped_models() {
+        let model = load_urdf(&path, &LoadOptions::default()).unwrap();
+        let mut sizes = vec![];
+        for rule in [RegionRule::Paper, RegionRule::Primitive] {
+            for ratio in [1.0, 0.5] {
+                let s = AnalysisSettings::builder().rule(rule).min_quality_ratio(ratio).verify(1000).build().unwrap();
+                let a = analyze(&model, &s).unwrap();
+                assert!(a.search.found, "{}: no FC grasp", path.display());
+                let v = a.verification.unwrap();
+                assert_eq!(v.violations, 0, "{} {:?} R={ratio}: {v:?}", path.display(), rule);
+                for (k, r) in a.regions.iter().enumerate() {
+                    assert_eq!(r.contact, k);
+                    assert_eq!(r.indices[0], a.search.grasp[k], "a region starts at its own contact");
+                }
+                sizes.push(a.regions.iter().map(|r| r.indices.len()).collect::<Vec<_>>());
+            }
+        }
+        // The primitive rule never gives smaller regions than the paper rule (same grasp, same seed).
+        for ratio in 0..2 {
+            for (p, q) in sizes[ratio].iter().zip(&sizes[2 + ratio]) {
+                assert!(q >= p, "{}: primitive region {q} < paper region {p}", path.display());
+            }
+        }
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_grasp_and_regions() {
+    let model = load_urdf(&common::model_path("paper-3link.urdf"), &LoadOptions::default()).unwrap();
+    let s = AnalysisSettings::builder().seed(7).build().unwrap();
+    let a = analyze(&model, &s).unwrap();
+    let b = analyze(&model, &s).unwrap();
+    assert_eq!(a.search.grasp, b.search.grasp);
+    assert_eq!(a.search.iterations, b.search.iterations);
+    assert_eq!(a.regions, b.regions);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// The guarantee on random chains, configurations, friction, seeds, rules and ratios.
+    #[test]
+    fn random_chains_keep_the_guarantee(angles in prop::collection::vec(-1.2f64..1.2, 1..4), mu in 0.2f64..0.9, seed in 0u64..1000, paper in any::<bool>(), ratio in 0.3f64..1.0) {
+        let model = common::chain(&angles, 0.3, 0.07);
+        let s = AnalysisSettings::builder()
+            .mu(mu)
+            .seed(seed)
+            .rule(if paper { RegionRule::Paper } else { RegionRule::Primitive })
+            .min_quality_ratio(ratio)
+            .verify(200)
+            .build()
+            .unwrap();
+        let a = analyze(&model, &s).unwrap();
+        if a.search.found {
+            let v = a.verification.unwrap();
+            prop_assert_eq!(v.violations, 0, "{:?}", v);
+        }
+    }
+}
