@@ -23,6 +23,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let settings = ClosureSettings::default();
     let hull = hull_analysis(&wrenches, table.dim(), &settings);
     let lp = lp_verdict(&wrenches, table.dim(), &settings);
-    println!("hull: {} (Q = {:?}); LP: {} (margin {:?})", hull.verdict, hull.quality, lp.verdict, lp.margin);
+    println!(
+        "hull: {} (Q = {:?}); LP: {} (margin {:?})",
+        hull.verdict, hull.quality, lp.verdict, lp.margin
+    );
     Ok(())
 }

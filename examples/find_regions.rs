@@ -13,9 +13,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("no FC grasp within {} iterations", a.search.iterations);
         return Ok(());
     }
-    println!("FC after {} iterations, Q = {:.5}", a.search.iterations, a.search.hull.quality.unwrap_or(0.0));
+    println!(
+        "FC after {} iterations, Q = {:.5}",
+        a.search.iterations,
+        a.search.hull.quality.unwrap_or(0.0)
+    );
     for r in &a.regions {
-        println!("contact {} on {}: {} points", r.contact, model.bodies()[r.body].name, r.indices.len());
+        println!(
+            "contact {} on {}: {} points",
+            r.contact,
+            model.bodies()[r.body].name,
+            r.indices.len()
+        );
     }
     let v = a.verification.expect("verify was asked");
     println!("{} sampled grasps, {} violations", v.samples, v.violations);

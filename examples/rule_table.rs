@@ -20,10 +20,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut points = vec![];
             let mut arcs = vec![];
             for rule in [RegionRule::Paper, RegionRule::Primitive] {
-                let s = AnalysisSettings::builder().rule(rule).min_quality_ratio(ratio).build()?;
+                let s = AnalysisSettings::builder()
+                    .rule(rule)
+                    .min_quality_ratio(ratio)
+                    .build()?;
                 let a = analyze(&model, &s)?;
                 points.push(a.regions.iter().map(|r| r.indices.len()).sum::<usize>());
-                arcs.push(a.regions.iter().map(|r| region_arc_length(&a.boundary, r)).sum::<f64>());
+                arcs.push(
+                    a.regions
+                        .iter()
+                        .map(|r| region_arc_length(&a.boundary, r))
+                        .sum::<f64>(),
+                );
             }
             println!(
                 "| {} | {ratio} | {} | {} | {:.4} | {:.4} | {:.1}× |",

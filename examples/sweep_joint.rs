@@ -14,7 +14,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .build()?;
         let a = analyze(&model, &settings)?;
         let sizes: Vec<usize> = a.regions.iter().map(|r| r.indices.len()).collect();
-        println!("{angle:+.2}  {:.5}  {sizes:?}", a.search.hull.quality.unwrap_or(f64::NAN));
+        println!(
+            "{angle:+.2}  {:.5}  {sizes:?}",
+            a.search.hull.quality.unwrap_or(f64::NAN)
+        );
     }
     Ok(())
 }

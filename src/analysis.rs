@@ -4,9 +4,13 @@
 use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
 use crate::math::Real;
-use crate::model::{default_spacing, sample_boundary, Boundary, Configuration, ModelError, PlanarModel};
+use crate::model::{
+    default_spacing, sample_boundary, Boundary, Configuration, ModelError, PlanarModel,
+};
 use crate::regions::{contact_regions, verify_regions, ContactRegion, RegionRule, Verification};
-use crate::synthesis::{find_grasp, ContactPlan, PlanError, SearchMethod, SearchOutcome, SearchSettings};
+use crate::synthesis::{
+    find_grasp, ContactPlan, PlanError, SearchMethod, SearchOutcome, SearchSettings,
+};
 use crate::wrench::{TorqueScale, WrenchSpace, WrenchTable};
 use std::time::{Duration, Instant};
 
@@ -53,7 +57,9 @@ impl ContactSpec {
         if let Ok(n) = t.parse::<usize>() {
             return Ok(ContactSpec::Total(n));
         }
-        let syntax = || PlanError::Syntax { text: t.to_string() };
+        let syntax = || PlanError::Syntax {
+            text: t.to_string(),
+        };
         let mut counts = Vec::new();
         for part in t.split(',') {
             let (name, k) = part.split_once('=').ok_or_else(syntax)?;
@@ -202,7 +208,13 @@ impl AnalysisSettingsBuilder {
     /// Validates and returns the settings.
     pub fn build(self) -> Result<AnalysisSettings, AnalysisError> {
         let s = self.s;
-        let bad = |name, value: String, reason| Err(AnalysisError::Setting { name, value, reason });
+        let bad = |name, value: String, reason| {
+            Err(AnalysisError::Setting {
+                name,
+                value,
+                reason,
+            })
+        };
         if !(s.mu.is_finite() && s.mu >= 0.0) {
             return bad("mu", s.mu.to_string(), "must be finite and ≥ 0");
         }
@@ -286,7 +298,10 @@ pub fn prepare<'m>(
 
 /// Runs the pipeline. "No FC grasp within the iteration bound" is an outcome
 /// (`search.found == false`), not an error.
-pub fn analyze<'m>(model: &'m PlanarModel, settings: &AnalysisSettings) -> Result<Analysis<'m>, AnalysisError> {
+pub fn analyze<'m>(
+    model: &'m PlanarModel,
+    settings: &AnalysisSettings,
+) -> Result<Analysis<'m>, AnalysisError> {
     let t0 = Instant::now();
     let (posed, boundary, space, table) = prepare(model, settings)?;
     let plan = settings.contacts.plan(model)?;
@@ -295,21 +310,47 @@ pub fn analyze<'m>(model: &'m PlanarModel, settings: &AnalysisSettings) -> Resul
     let search = find_grasp(&table, &boundary, &plan, &settings.search);
     let t2 = Instant::now();
     let closure = &settings.search.closure;
-    let initial_hull = hull_analysis(&table.grasp_primitives(&search.initial), table.dim(), closure);
+    let initial_hull = hull_analysis(
+        &table.grasp_primitives(&search.initial),
+        table.dim(),
+        closure,
+    );
     let (min_quality, regions) = match (search.found, search.hull.quality) {
         (true, Some(q)) => {
             let q_min = settings.min_quality_ratio * q;
-            let r = contact_regions(&table, &boundary, &search.grasp, &search.hull, settings.rule, q_min);
+            let r = contact_regions(
+                &table,
+                &boundary,
+                &search.grasp,
+                &search.hull,
+                settings.rule,
+                q_min,
+            );
             (Some(q_min), r)
         }
         _ => (None, vec![]),
     };
     let t3 = Instant::now();
-    let direction = search.hull.closest.map(|k| search.hull.facets[k].normal.clone());
-    let lp = lp_analysis(&table.grasp_primitives(&search.grasp), table.dim(), direction.as_deref(), closure);
+    let direction = search
+        .hull
+        .closest
+        .map(|k| search.hull.facets[k].normal.clone());
+    let lp = lp_analysis(
+        &table.grasp_primitives(&search.grasp),
+        table.dim(),
+        direction.as_deref(),
+        closure,
+    );
     let t4 = Instant::now();
     let verification = match (settings.verify, min_quality) {
-        (n, Some(q)) if n > 0 => Some(verify_regions(&table, &regions, q, n, settings.search.seed, closure)),
+        (n, Some(q)) if n > 0 => Some(verify_regions(
+            &table,
+            &regions,
+            q,
+            n,
+            settings.search.seed,
+            closure,
+        )),
         _ => None,
     };
     let t5 = Instant::now();
@@ -347,7 +388,11 @@ impl Analysis<'_> {
             .enumerate()
             .map(|(b, body)| PictureBody {
                 name: body.name.clone(),
-                shapes: body.shapes.iter().map(|s| s.transformed(self.posed.pose(b))).collect(),
+                shapes: body
+                    .shapes
+                    .iter()
+                    .map(|s| s.transformed(self.posed.pose(b)))
+                    .collect(),
             })
             .collect();
         let joints: Vec<_> = model
@@ -373,7 +418,14 @@ impl Analysis<'_> {
         let mut panels = Vec::new();
         if self.search.initial != self.search.grasp {
             panels.push(Panel {
-                caption: format!("a) initial grasp ({})", if self.initial_hull.verdict.is_force_closure() { "FC" } else { "not FC" }),
+                caption: format!(
+                    "a) initial grasp ({})",
+                    if self.initial_hull.verdict.is_force_closure() {
+                        "FC"
+                    } else {
+                        "not FC"
+                    }
+                ),
                 bodies: bodies.clone(),
                 joints: joints.clone(),
                 contacts: contacts(&self.search.initial),
@@ -394,10 +446,20 @@ impl Analysis<'_> {
             bodies,
             joints,
             contacts: contacts(&self.search.grasp),
-            regions: self.regions.iter().map(|r| region_runs(&self.boundary, &r.indices)).collect(),
+            regions: self
+                .regions
+                .iter()
+                .map(|r| region_runs(&self.boundary, &r.indices))
+                .collect(),
         });
-        let title = match (self.search.found, self.search.hull.quality, self.min_quality) {
-            (true, Some(q), Some(qm)) => format!("{}: Q = {q:.4}, q_min = {qm:.4}, mu = {mu}", model.name()),
+        let title = match (
+            self.search.found,
+            self.search.hull.quality,
+            self.min_quality,
+        ) {
+            (true, Some(q), Some(qm)) => {
+                format!("{}: Q = {q:.4}, q_min = {qm:.4}, mu = {mu}", model.name())
+            }
             _ => format!("{}: mu = {mu}", model.name()),
         };
         Picture { title, panels }

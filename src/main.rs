@@ -17,7 +17,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "chaingrasp", version, about = "Independent contact regions for planar articulated objects")]
+#[command(
+    name = "chaingrasp",
+    version,
+    about = "Independent contact regions for planar articulated objects"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -63,7 +67,12 @@ struct WrenchArgs {
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     mu: f64,
     /// Torque scale λ: `auto` (the model's characteristic length, unit-free quality) or a value (1: the paper's raw convention).
-    #[arg(long, default_value = "auto", value_name = "auto|VALUE", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value = "auto",
+        value_name = "auto|VALUE",
+        allow_negative_numbers = true
+    )]
     torque_scale: String,
 }
 
@@ -146,7 +155,11 @@ fn main() -> ExitCode {
         Err(e) => {
             // Usage errors as one line, like every other bad input.
             let text = e.to_string();
-            let first = text.lines().next().unwrap_or("usage error").trim_start_matches("error: ");
+            let first = text
+                .lines()
+                .next()
+                .unwrap_or("usage error")
+                .trim_start_matches("error: ");
             eprintln!("chaingrasp: {first} (see chaingrasp --help)");
             return ExitCode::from(2);
         }
@@ -175,7 +188,9 @@ fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
         let (name, dir) = p
             .split_once('=')
             .ok_or_else(|| anyhow!("--package-path '{p}': expected NAME=DIR"))?;
-        options.package_paths.insert(name.to_string(), PathBuf::from(dir));
+        options
+            .package_paths
+            .insert(name.to_string(), PathBuf::from(dir));
     }
     let model = load_urdf(&args.model, &options)?;
     let mut config = Configuration::new();
@@ -183,8 +198,11 @@ fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
         let (name, value) = j
             .split_once('=')
             .ok_or_else(|| anyhow!("--joint '{j}': expected NAME=ANGLE"))?;
-        let v = parse_angle(value)
-            .ok_or_else(|| anyhow!("--joint '{j}': '{value}' is not a finite angle (radians, or degrees with 'deg')"))?;
+        let v = parse_angle(value).ok_or_else(|| {
+            anyhow!(
+                "--joint '{j}': '{value}' is not a finite angle (radians, or degrees with 'deg')"
+            )
+        })?;
         config.set(name.trim(), v);
     }
     Ok((model, config))
@@ -210,7 +228,11 @@ fn write_output(path: &Path, contents: &str) -> Result<()> {
     let name = path
         .file_name()
         .ok_or_else(|| anyhow!("{}: not a file path", path.display()))?;
-    let tmp = path.with_file_name(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
     std::fs::write(&tmp, contents).with_context(|| format!("{}: cannot write", path.display()))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
@@ -243,8 +265,15 @@ fn inspect(a: InspectArgs) -> Result<ExitCode> {
         n[1],
         n[2]
     );
-    println!("boundary: {} points at spacing {:.4}", boundary.len(), boundary.spacing());
-    println!("{:<16} {:<16} {:<16} {:>7} {:>7} {:>10}  reference", "body", "parent", "joint", "shapes", "points", "outline");
+    println!(
+        "boundary: {} points at spacing {:.4}",
+        boundary.len(),
+        boundary.spacing()
+    );
+    println!(
+        "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10}  reference",
+        "body", "parent", "joint", "shapes", "points", "outline"
+    );
     for b in &r.bodies {
         println!(
             "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10.4}  ({:.4}, {:.4})",
@@ -259,8 +288,18 @@ fn inspect(a: InspectArgs) -> Result<ExitCode> {
         );
     }
     for j in &r.joints {
-        let limits = j.limits.map_or("none".to_string(), |[l, u]| format!("[{l}, {u}]"));
-        println!("joint {} ({}): {} -> {}, value {}, limits {}", j.name, j.kind, j.parent.as_deref().unwrap_or("world"), j.child, j.value, limits);
+        let limits = j
+            .limits
+            .map_or("none".to_string(), |[l, u]| format!("[{l}, {u}]"));
+        println!(
+            "joint {} ({}): {} -> {}, value {}, limits {}",
+            j.name,
+            j.kind,
+            j.parent.as_deref().unwrap_or("world"),
+            j.child,
+            j.value,
+            limits
+        );
     }
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
@@ -284,13 +323,22 @@ fn check(a: CheckArgs) -> Result<ExitCode> {
             .ok_or_else(|| anyhow!("--contact '{c}': expected BODY:INDEX"))?;
         let b = model
             .body_index(body)
-            .or_else(|| body.parse::<usize>().ok().filter(|&b| b < model.body_count()))
+            .or_else(|| {
+                body.parse::<usize>()
+                    .ok()
+                    .filter(|&b| b < model.body_count())
+            })
             .ok_or_else(|| anyhow!("--contact '{c}': no body '{body}'"))?;
         let k: usize = index
             .parse()
             .map_err(|_| anyhow!("--contact '{c}': index '{index}' is not a number"))?;
         let g = boundary.global_index(b, k).ok_or_else(|| {
-            anyhow!("--contact '{c}': body '{}' has {} boundary points (indices 0..{})", model.bodies()[b].name, boundary.body_range(b).len(), boundary.body_range(b).len())
+            anyhow!(
+                "--contact '{c}': body '{}' has {} boundary points (indices 0..{})",
+                model.bodies()[b].name,
+                boundary.body_range(b).len(),
+                boundary.body_range(b).len()
+            )
         })?;
         grasp.push(g);
     }
@@ -299,22 +347,70 @@ fn check(a: CheckArgs) -> Result<ExitCode> {
     let hull = hull_analysis(&w, table.dim(), &closure);
     let direction = hull.closest.map(|k| hull.facets[k].normal.clone());
     let lp = lp_analysis(&w, table.dim(), direction.as_deref(), &closure);
-    let r = report::check_report(&posed, &boundary, &space, a.wrench.mu, &grasp, &hull, &lp, closure.tolerance());
-    println!("model {}: wrench space dimension {}, torque scale {:.6}, mu {}", model.name(), space.dim(), space.torque_scale(), a.wrench.mu);
+    let r = report::check_report(
+        &posed,
+        &boundary,
+        &space,
+        a.wrench.mu,
+        &grasp,
+        &hull,
+        &lp,
+        closure.tolerance(),
+    );
+    println!(
+        "model {}: wrench space dimension {}, torque scale {:.6}, mu {}",
+        model.name(),
+        space.dim(),
+        space.torque_scale(),
+        a.wrench.mu
+    );
     for c in &r.grasp.contacts {
-        println!("contact {}:{} at ({:.5}, {:.5}) normal ({:.4}, {:.4})", c.body, c.index, c.point[0], c.point[1], c.normal[0], c.normal[1]);
+        println!(
+            "contact {}:{} at ({:.5}, {:.5}) normal ({:.4}, {:.4})",
+            c.body, c.index, c.point[0], c.point[1], c.normal[0], c.normal[1]
+        );
     }
     let fmt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.6}"));
     println!("{:<6} {:<10} {:>12}  detail", "method", "verdict", "value");
-    println!("{:<6} {:<10} {:>12}  distance to closest facet (Q when FC); {}; rank {}", "hull", r.grasp.hull.verdict, fmt(r.grasp.hull.quality), r.grasp.hull.detail, r.grasp.hull.rank);
-    println!("{:<6} {:<10} {:>12}  LP margin t* ({})", "lp", r.grasp.lp.verdict, fmt(r.grasp.lp.margin), r.grasp.lp.status);
+    println!(
+        "{:<6} {:<10} {:>12}  distance to closest facet (Q when FC); {}; rank {}",
+        "hull",
+        r.grasp.hull.verdict,
+        fmt(r.grasp.hull.quality),
+        r.grasp.hull.detail,
+        r.grasp.hull.rank
+    );
+    println!(
+        "{:<6} {:<10} {:>12}  LP margin t* ({})",
+        "lp",
+        r.grasp.lp.verdict,
+        fmt(r.grasp.lp.margin),
+        r.grasp.lp.status
+    );
     if let Some(q) = r.grasp.lp.ray_quality {
-        println!("{:<6} {:<10} {:>12}  LP ray quality along the closest facet's normal", "lp", "", format!("{q:.6}"));
+        println!(
+            "{:<6} {:<10} {:>12}  LP ray quality along the closest facet's normal",
+            "lp",
+            "",
+            format!("{q:.6}")
+        );
     }
     if let Some(d) = r.grasp.lp.distance {
-        println!("{:<6} {:<10} {:>12}  QP distance of the wrench hull from the origin", "qp", "", format!("{d:.6}"));
+        println!(
+            "{:<6} {:<10} {:>12}  QP distance of the wrench hull from the origin",
+            "qp",
+            "",
+            format!("{d:.6}")
+        );
     }
-    println!("hull and LP {}", if r.grasp.lp.agrees_with_hull { "agree" } else { "DISAGREE" });
+    println!(
+        "hull and LP {}",
+        if r.grasp.lp.agrees_with_hull {
+            "agree"
+        } else {
+            "DISAGREE"
+        }
+    );
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
     }
@@ -357,13 +453,25 @@ fn analyze_cmd(a: AnalyzeArgs) -> Result<ExitCode> {
     }
     if let Some(v) = &analysis.verification {
         if v.violations > 0 {
-            eprintln!("chaingrasp: {} of {} sampled grasps broke the region guarantee", v.violations, v.samples);
+            eprintln!(
+                "chaingrasp: {} of {} sampled grasps broke the region guarantee",
+                v.violations, v.samples
+            );
         }
     }
-    Ok(if analysis.search.found { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(if analysis.search.found {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
-fn print_summary(model: &PlanarModel, a: &Analysis<'_>, settings: &AnalysisSettings, r: &report::Report) {
+fn print_summary(
+    model: &PlanarModel,
+    a: &Analysis<'_>,
+    settings: &AnalysisSettings,
+    r: &report::Report,
+) {
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     println!(
         "model {}: {} bodies, {} moving joints, wrench space dimension {}, {} boundary points (spacing {:.4})",
@@ -403,7 +511,10 @@ fn print_summary(model: &PlanarModel, a: &Analysis<'_>, settings: &AnalysisSetti
         a.lp.verdict.margin.unwrap_or(f64::NAN),
         a.lp.ray_quality.map_or("-".into(), |v| format!("{v:.6}"))
     );
-    println!("{:<8} {:<16} {:>6} {:>22} {:>8} {:>11}", "contact", "body", "index", "point", "region", "arc length");
+    println!(
+        "{:<8} {:<16} {:>6} {:>22} {:>8} {:>11}",
+        "contact", "body", "index", "point", "region", "arc length"
+    );
     for (k, (c, reg)) in r.grasp.contacts.iter().zip(&a.regions).enumerate() {
         println!(
             "c{:<7} {:<16} {:>6} {:>22} {:>8} {:>11.5}",

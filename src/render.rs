@@ -578,7 +578,7 @@ impl Cone {
     /// The cone of a contact for a panel of model size `size`; `None` for a non-finite point or
     /// a zero or non-finite normal.
     fn of(c: &PictureContact, size: Real) -> Option<Cone> {
-        if !finite_point(&c.point) || !(c.normal.x.is_finite() && c.normal.y.is_finite()) {
+        if !(finite_point(&c.point) && c.normal.x.is_finite() && c.normal.y.is_finite()) {
             return None;
         }
         let norm = c.normal.norm();

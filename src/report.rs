@@ -259,7 +259,10 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
         name: m.name().to_string(),
         source: m.source().map(|p| p.display().to_string()),
         plane_normal: [plane.normal.x, plane.normal.y, plane.normal.z],
-        plane_axes: [[plane.u.x, plane.u.y, plane.u.z], [plane.v.x, plane.v.y, plane.v.z]],
+        plane_axes: [
+            [plane.u.x, plane.u.y, plane.u.z],
+            [plane.v.x, plane.v.y, plane.v.z],
+        ],
         bodies: m
             .bodies()
             .iter()
@@ -292,7 +295,11 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
                 position: p2(&(posed.pose(joint.child) * joint.anchor)),
             })
             .collect(),
-        configuration: posed.configuration().iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        configuration: posed
+            .configuration()
+            .iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect(),
         spacing: boundary.spacing(),
     }
 }
@@ -302,7 +309,11 @@ pub fn wrench_space_report(posed: &PosedModel<'_>, space: &WrenchSpace) -> Wrenc
     let m = posed.model();
     let mut components = vec!["fx".to_string(), "fy".to_string()];
     for (b, body) in m.bodies().iter().enumerate() {
-        let kind = if posed.owns_angle(b) { "angle" } else { "slide" };
+        let kind = if posed.owns_angle(b) {
+            "angle"
+        } else {
+            "slide"
+        };
         components.push(format!("{kind}:{}", body.name));
     }
     WrenchSpaceReport {
@@ -313,7 +324,11 @@ pub fn wrench_space_report(posed: &PosedModel<'_>, space: &WrenchSpace) -> Wrenc
 }
 
 /// The contacts of a grasp.
-pub fn contacts_report(posed: &PosedModel<'_>, boundary: &Boundary, grasp: &[usize]) -> Vec<ContactReport> {
+pub fn contacts_report(
+    posed: &PosedModel<'_>,
+    boundary: &Boundary,
+    grasp: &[usize],
+) -> Vec<ContactReport> {
     grasp
         .iter()
         .map(|&i| {
@@ -353,7 +368,11 @@ pub fn lp_report(lp: &LpAnalysis, hull: &HullAnalysis) -> LpReport {
 }
 
 /// The region objects.
-pub fn regions_report(posed: &PosedModel<'_>, boundary: &Boundary, regions: &[ContactRegion]) -> Vec<RegionReport> {
+pub fn regions_report(
+    posed: &PosedModel<'_>,
+    boundary: &Boundary,
+    regions: &[ContactRegion],
+) -> Vec<RegionReport> {
     regions
         .iter()
         .map(|r| {
@@ -381,7 +400,11 @@ fn contacts_by_body(posed: &PosedModel<'_>, per_body: &[usize]) -> BTreeMap<Stri
 }
 
 /// The full report of an analysis.
-pub fn analysis_report(a: &Analysis<'_>, settings: &AnalysisSettings, with_timings: bool) -> Report {
+pub fn analysis_report(
+    a: &Analysis<'_>,
+    settings: &AnalysisSettings,
+    with_timings: bool,
+) -> Report {
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     let t = &a.timings;
     let timings = with_timings.then(|| {
@@ -416,7 +439,13 @@ pub fn analysis_report(a: &Analysis<'_>, settings: &AnalysisSettings, with_timin
         wrench_space: wrench_space_report(&a.posed, &a.space),
         grasp: GraspReport {
             force_closure: a.search.hull.verdict.is_force_closure(),
-            quality: a.search.hull.verdict.is_force_closure().then_some(a.search.hull.quality).flatten(),
+            quality: a
+                .search
+                .hull
+                .verdict
+                .is_force_closure()
+                .then_some(a.search.hull.quality)
+                .flatten(),
             iterations: Some(a.search.iterations),
             contacts: contacts_report(&a.posed, &a.boundary, &a.search.grasp),
             initial_contacts: Some(contacts_report(&a.posed, &a.boundary, &a.search.initial)),
@@ -473,7 +502,11 @@ pub fn check_report(
         wrench_space: wrench_space_report(posed, space),
         grasp: GraspReport {
             force_closure: hull.verdict.is_force_closure(),
-            quality: hull.verdict.is_force_closure().then_some(hull.quality).flatten(),
+            quality: hull
+                .verdict
+                .is_force_closure()
+                .then_some(hull.quality)
+                .flatten(),
             iterations: None,
             contacts: contacts_report(posed, boundary, grasp),
             initial_contacts: None,

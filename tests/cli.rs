@@ -4,7 +4,10 @@ use common::{fixture, model_path};
 use std::process::{Command, Output};
 
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_chaingrasp")).args(args).output().expect("binary runs")
+    Command::new(env!("CARGO_BIN_EXE_chaingrasp"))
+        .args(args)
+        .output()
+        .expect("binary runs")
 }
 
 fn stderr(o: &Output) -> String {
@@ -17,13 +20,31 @@ fn analyze_writes_a_report_and_a_picture() {
     let json = dir.path().join("r.json");
     let svg = dir.path().join("r.svg");
     let m = model_path("scissors.urdf");
-    let o = run(&["analyze", m.to_str().unwrap(), "--verify", "200", "--json", json.to_str().unwrap(), "--svg", svg.to_str().unwrap()]);
+    let o = run(&[
+        "analyze",
+        m.to_str().unwrap(),
+        "--verify",
+        "200",
+        "--json",
+        json.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("0 violations"), "{out}");
-    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(r["schema"], "chaingrasp/report-v1");
-    for key in ["mu", "torque_scale", "rule", "min_quality", "min_quality_ratio", "seed", "contacts"] {
+    for key in [
+        "mu",
+        "torque_scale",
+        "rule",
+        "min_quality",
+        "min_quality_ratio",
+        "seed",
+        "contacts",
+    ] {
         assert!(!r["settings"][key].is_null(), "settings.{key} missing");
     }
     assert_eq!(r["wrench_space"]["dimension"], 4);
@@ -35,8 +56,14 @@ fn analyze_writes_a_report_and_a_picture() {
     assert_eq!(contacts.len(), icrs.len());
     for (k, reg) in icrs.iter().enumerate() {
         assert_eq!(reg["contact"], k);
-        assert_eq!(reg["indices"][0], contacts[k]["index"], "region k contains contact k's point");
-        assert_eq!(reg["points"].as_array().unwrap().len(), reg["indices"].as_array().unwrap().len());
+        assert_eq!(
+            reg["indices"][0], contacts[k]["index"],
+            "region k contains contact k's point"
+        );
+        assert_eq!(
+            reg["points"].as_array().unwrap().len(),
+            reg["indices"].as_array().unwrap().len()
+        );
     }
     for key in ["load", "synthesis", "icr", "total"] {
         assert!(r["timings_ms"][key].is_number());
@@ -53,9 +80,18 @@ fn the_same_seed_gives_byte_identical_json_apart_from_timings() {
     let mut texts = vec![];
     for k in 0..2 {
         let p = dir.path().join(format!("{k}.json"));
-        let o = run(&["analyze", m.to_str().unwrap(), "--seed", "42", "--quiet", "--json", p.to_str().unwrap()]);
+        let o = run(&[
+            "analyze",
+            m.to_str().unwrap(),
+            "--seed",
+            "42",
+            "--quiet",
+            "--json",
+            p.to_str().unwrap(),
+        ]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
         v.as_object_mut().unwrap().remove("timings_ms");
         texts.push(serde_json::to_string(&v).unwrap());
     }
@@ -65,9 +101,18 @@ fn the_same_seed_gives_byte_identical_json_apart_from_timings() {
 #[test]
 fn no_grasp_within_the_bound_exits_1_and_is_not_an_error() {
     let m = model_path("folding-ruler.urdf");
-    let o = run(&["analyze", m.to_str().unwrap(), "--max-iterations", "1", "--seed", "3"]);
+    let o = run(&[
+        "analyze",
+        m.to_str().unwrap(),
+        "--max-iterations",
+        "1",
+        "--seed",
+        "3",
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("no force-closure grasp within 1 iterations"));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("no force-closure grasp within 1 iterations")
+    );
     assert!(o.stderr.is_empty());
 }
 
@@ -76,11 +121,30 @@ fn inspect_and_check_agree_on_the_model() {
     let m = fixture("bulletphysics__bullet3__TwoJointRobot_wo_fixedJoints.urdf");
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("m.json");
-    let o = run(&["inspect", m.to_str().unwrap(), "--json", json.to_str().unwrap()]);
+    let o = run(&[
+        "inspect",
+        m.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(r["bodies"].as_array().unwrap().len(), 3);
-    let o = run(&["check", m.to_str().unwrap(), "--contact", "base_link:0", "--contact", "base_link:5", "--contact", "link_1:3", "--contact", "link_2:1", "--contact", "link_2:40"]);
+    let o = run(&[
+        "check",
+        m.to_str().unwrap(),
+        "--contact",
+        "base_link:0",
+        "--contact",
+        "base_link:5",
+        "--contact",
+        "link_1:3",
+        "--contact",
+        "link_2:1",
+        "--contact",
+        "link_2:40",
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("hull") && out.contains("lp"), "{out}");
@@ -97,9 +161,15 @@ fn bad_inputs_exit_2_with_one_line() {
     let furuta = fixture("RobotLocomotion__drake__FurutaPendulum.urdf");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["analyze", "/nonexistent/x.urdf"], "x.urdf"),
-        (vec!["analyze", dir.path().to_str().unwrap()], "is a directory"),
+        (
+            vec!["analyze", dir.path().to_str().unwrap()],
+            "is a directory",
+        ),
         (vec!["analyze", ms, "--joint", "nope=0.1"], "nope"),
-        (vec!["analyze", ms, "--joint", "pivot=7"], "outside the limits"),
+        (
+            vec!["analyze", ms, "--joint", "pivot=7"],
+            "outside the limits",
+        ),
         (vec!["analyze", ms, "--joint", "pivot=abc"], "abc"),
         (vec!["analyze", ms, "--mu", "-1"], "mu"),
         (vec!["analyze", ms, "--mu", "NaN"], "mu"),

@@ -1,14 +1,21 @@
 //! Force closure by hull and by LP: hand-worked cases and property tests (NOTES.md §3).
 mod common;
 use approx::assert_relative_eq;
-use chaingrasp::closure::{hull_analysis, lp_analysis, lp_ray_quality, lp_verdict, ClosureSettings};
+use chaingrasp::closure::{
+    hull_analysis, lp_analysis, lp_ray_quality, lp_verdict, ClosureSettings,
+};
 use chaingrasp::math::{Isometry2, Point2, Vector2};
 use chaingrasp::model::{sample_boundary, Boundary, Configuration, ModelBuilder, PlanarModel};
 use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
 use common::{chain, random_tree, rect};
 use proptest::prelude::*;
 
-fn table(model: &PlanarModel, spacing: f64, mu: f64, scale: TorqueScale) -> (Boundary, WrenchTable) {
+fn table(
+    model: &PlanarModel,
+    spacing: f64,
+    mu: f64,
+    scale: TorqueScale,
+) -> (Boundary, WrenchTable) {
     let posed = model.pose(&Configuration::new()).unwrap();
     let b = sample_boundary(&posed, spacing).unwrap();
     let ws = WrenchSpace::new(&posed, scale).unwrap();
@@ -31,23 +38,39 @@ fn nearest(b: &Boundary, body: usize, at: Point2) -> usize {
 fn rectangle_squeezed_across_its_width_is_force_closure() {
     // A 2 × 1 rectangle held at the middles of its short sides: the line between the contacts lies
     // inside both friction cones (μ = 0.5), the textbook two-finger FC grasp.
-    let m = ModelBuilder::new("rect", rect(0.0, 0.0, 2.0, 1.0)).root_reference(Point2::new(1.0, 0.5)).build().unwrap();
+    let m = ModelBuilder::new("rect", rect(0.0, 0.0, 2.0, 1.0))
+        .root_reference(Point2::new(1.0, 0.5))
+        .build()
+        .unwrap();
     let (b, t) = table(&m, 0.1, 0.5, TorqueScale::Fixed(1.0));
-    let g = [nearest(&b, 0, Point2::new(0.0, 0.45)), nearest(&b, 0, Point2::new(2.0, 0.55))];
+    let g = [
+        nearest(&b, 0, Point2::new(0.0, 0.45)),
+        nearest(&b, 0, Point2::new(2.0, 0.55)),
+    ];
     let w = t.grasp_primitives(&g);
     let s = ClosureSettings::default();
     let h = hull_analysis(&w, 3, &s);
     assert!(h.verdict.is_force_closure(), "{:?}", h.verdict);
     let lp = lp_analysis(&w, 3, h.closest.map(|k| h.facets[k].normal.as_slice()), &s);
     assert!(lp.verdict.verdict.is_force_closure());
-    assert_relative_eq!(lp.ray_quality.unwrap(), h.quality.unwrap(), max_relative = 1e-6);
+    assert_relative_eq!(
+        lp.ray_quality.unwrap(),
+        h.quality.unwrap(),
+        max_relative = 1e-6
+    );
 }
 
 #[test]
 fn rectangle_pushed_only_from_below_is_not_force_closure() {
-    let m = ModelBuilder::new("rect", rect(0.0, 0.0, 2.0, 1.0)).build().unwrap();
+    let m = ModelBuilder::new("rect", rect(0.0, 0.0, 2.0, 1.0))
+        .build()
+        .unwrap();
     let (b, t) = table(&m, 0.1, 0.5, TorqueScale::Fixed(1.0));
-    let g = [nearest(&b, 0, Point2::new(0.3, 0.0)), nearest(&b, 0, Point2::new(1.0, 0.0)), nearest(&b, 0, Point2::new(1.7, 0.0))];
+    let g = [
+        nearest(&b, 0, Point2::new(0.3, 0.0)),
+        nearest(&b, 0, Point2::new(1.0, 0.0)),
+        nearest(&b, 0, Point2::new(1.7, 0.0)),
+    ];
     let w = t.grasp_primitives(&g);
     let s = ClosureSettings::default();
     let h = hull_analysis(&w, 3, &s);
@@ -80,7 +103,13 @@ fn last_link_with_one_contact_that_cannot_turn_both_ways_is_never_force_closure(
     let s = ClosureSettings::default();
     let base_points: Vec<usize> = b.body_range(0).step_by(7).collect();
     for k in 0..base_points.len().saturating_sub(3) {
-        let g = [base_points[k], base_points[k + 1], base_points[k + 2], base_points[k + 3], tip];
+        let g = [
+            base_points[k],
+            base_points[k + 1],
+            base_points[k + 2],
+            base_points[k + 3],
+            tip,
+        ];
         let w = t.grasp_primitives(&g);
         assert!(!hull_analysis(&w, 4, &s).verdict.is_force_closure());
         assert!(!lp_verdict(&w, 4, &s).verdict.is_force_closure());
@@ -93,7 +122,9 @@ fn random_grasp(b: &Boundary, r: &[f64], per_body: usize, n: usize) -> Vec<usize
     for body in 0..n {
         let range = b.body_range(body);
         for _ in 0..per_body {
-            g.push(range.start + ((r[k % r.len()] * range.len() as f64) as usize).min(range.len() - 1));
+            g.push(
+                range.start + ((r[k % r.len()] * range.len() as f64) as usize).min(range.len() - 1),
+            );
             k += 1;
         }
     }

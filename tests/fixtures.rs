@@ -1,7 +1,9 @@
 //! The real public URDF files of `../shared/fixtures/urdf`: each loads, or fails with the clear
 //! error its quirk calls for.
 mod common;
-use chaingrasp::model::{default_spacing, load_urdf, sample_boundary, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::model::{
+    default_spacing, load_urdf, sample_boundary, Configuration, LoadOptions, PlanarModel,
+};
 use common::fixture;
 
 fn load(name: &str) -> Result<PlanarModel, String> {
@@ -11,7 +13,9 @@ fn load(name: &str) -> Result<PlanarModel, String> {
 fn sampled(model: &PlanarModel) -> Vec<usize> {
     let posed = model.pose(&Configuration::new()).unwrap();
     let b = sample_boundary(&posed, default_spacing(model)).unwrap();
-    (0..model.body_count()).map(|i| b.body_range(i).len()).collect()
+    (0..model.body_count())
+        .map(|i| b.body_range(i).len())
+        .collect()
 }
 
 #[test]
@@ -35,7 +39,10 @@ fn drake_four_dof_robot_uses_the_default_axis_and_the_yz_plane() {
 #[test]
 fn drake_double_pendulum_without_geometry_is_refused_naming_the_link() {
     let e = load("RobotLocomotion__drake__double_pendulum.urdf").unwrap_err();
-    assert!(e.contains("link 'link1'") && e.contains("no collision or visual geometry"), "{e}");
+    assert!(
+        e.contains("link 'link1'") && e.contains("no collision or visual geometry"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -43,26 +50,38 @@ fn bullet_cartpole_slider_in_the_plane_is_supported() {
     let m = load("bulletphysics__bullet3__cartpole.urdf").unwrap();
     assert_eq!(m.body_count(), 3);
     assert_eq!(m.plane().normal.y.abs(), 1.0);
-    assert!(matches!(m.joints()[0].kind, chaingrasp::model::JointKind::Prismatic { .. }));
+    assert!(matches!(
+        m.joints()[0].kind,
+        chaingrasp::model::JointKind::Prismatic { .. }
+    ));
 }
 
 #[test]
 fn drake_furuta_pendulum_is_not_planar() {
     let e = load("RobotLocomotion__drake__FurutaPendulum.urdf").unwrap_err();
-    assert!(e.contains("joint 'elbow'") && e.contains("not parallel"), "{e}");
+    assert!(
+        e.contains("joint 'elbow'") && e.contains("not parallel"),
+        "{e}"
+    );
 }
 
 #[test]
 fn drake_gripper_planar_joint_is_refused_naming_it() {
     let e = load("RobotLocomotion__drake__Manipulator2D_gripper.urdf").unwrap_err();
-    assert!(e.contains("joint 'floating_base'") && e.contains("'planar'"), "{e}");
+    assert!(
+        e.contains("joint 'floating_base'") && e.contains("'planar'"),
+        "{e}"
+    );
 }
 
 #[test]
 fn reacher_capsules_and_version_zero_load() {
     let m = load("erwincoumans__tiny-differentiable-simulator__reacher.urdf").unwrap();
     assert_eq!(m.body_count(), 3);
-    assert!(matches!(m.bodies()[1].shapes[0], chaingrasp::model::Shape::Stadium { .. }));
+    assert!(matches!(
+        m.bodies()[1].shapes[0],
+        chaingrasp::model::Shape::Stadium { .. }
+    ));
     // The fingertip (fixed joint, zero-length axis) merges into the last arm.
     assert_eq!(m.bodies()[2].links, vec!["body1", "fingertip"]);
 }

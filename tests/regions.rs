@@ -14,22 +14,45 @@ fn every_model_keeps_the_guarantee_for_both_rules_and_ratios() {
         let mut sizes = vec![];
         for rule in [RegionRule::Paper, RegionRule::Primitive] {
             for ratio in [1.0, 0.5] {
-                let s = AnalysisSettings::builder().rule(rule).min_quality_ratio(ratio).verify(1000).build().unwrap();
+                let s = AnalysisSettings::builder()
+                    .rule(rule)
+                    .min_quality_ratio(ratio)
+                    .verify(1000)
+                    .build()
+                    .unwrap();
                 let a = analyze(&model, &s).unwrap();
                 assert!(a.search.found, "{}: no FC grasp", path.display());
                 let v = a.verification.unwrap();
-                assert_eq!(v.violations, 0, "{} {:?} R={ratio}: {v:?}", path.display(), rule);
+                assert_eq!(
+                    v.violations,
+                    0,
+                    "{} {:?} R={ratio}: {v:?}",
+                    path.display(),
+                    rule
+                );
                 for (k, r) in a.regions.iter().enumerate() {
                     assert_eq!(r.contact, k);
-                    assert_eq!(r.indices[0], a.search.grasp[k], "a region starts at its own contact");
+                    assert_eq!(
+                        r.indices[0], a.search.grasp[k],
+                        "a region starts at its own contact"
+                    );
                 }
-                sizes.push(a.regions.iter().map(|r| r.indices.len()).collect::<Vec<_>>());
+                sizes.push(
+                    a.regions
+                        .iter()
+                        .map(|r| r.indices.len())
+                        .collect::<Vec<_>>(),
+                );
             }
         }
         // The primitive rule never gives smaller regions than the paper rule (same grasp, same seed).
         for ratio in 0..2 {
             for (p, q) in sizes[ratio].iter().zip(&sizes[2 + ratio]) {
-                assert!(q >= p, "{}: primitive region {q} < paper region {p}", path.display());
+                assert!(
+                    q >= p,
+                    "{}: primitive region {q} < paper region {p}",
+                    path.display()
+                );
             }
         }
     }
@@ -37,7 +60,11 @@ fn every_model_keeps_the_guarantee_for_both_rules_and_ratios() {
 
 #[test]
 fn the_same_seed_gives_the_same_grasp_and_regions() {
-    let model = load_urdf(&common::model_path("paper-3link.urdf"), &LoadOptions::default()).unwrap();
+    let model = load_urdf(
+        &common::model_path("paper-3link.urdf"),
+        &LoadOptions::default(),
+    )
+    .unwrap();
     let s = AnalysisSettings::builder().seed(7).build().unwrap();
     let a = analyze(&model, &s).unwrap();
     let b = analyze(&model, &s).unwrap();

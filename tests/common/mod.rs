@@ -7,28 +7,38 @@ use std::path::PathBuf;
 
 /// The shared real-world URDF fixtures.
 pub fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/fixtures/urdf").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/fixtures/urdf")
+        .join(name)
 }
 
 /// A model shipped in `models/`.
 pub fn model_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("models")
+        .join(name)
 }
 
 /// Every URDF in `models/`.
 pub fn shipped_models() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models"))
-        .expect("models/ exists")
-        .map(|e| e.expect("readable").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
-        .collect();
+    let mut v: Vec<PathBuf> =
+        std::fs::read_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models"))
+            .expect("models/ exists")
+            .map(|e| e.expect("readable").path())
+            .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
+            .collect();
     v.sort();
     v
 }
 
 /// An axis-aligned rectangle.
 pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Shape {
-    Shape::polygon(vec![Point2::new(x0, y0), Point2::new(x1, y0), Point2::new(x1, y1), Point2::new(x0, y1)])
+    Shape::polygon(vec![
+        Point2::new(x0, y0),
+        Point2::new(x1, y0),
+        Point2::new(x1, y1),
+        Point2::new(x0, y1),
+    ])
 }
 
 /// A rectangle of length `len` and width `w` starting at `a` along direction `angle`.
@@ -48,7 +58,13 @@ pub fn chain(angles: &[f64], len: f64, w: f64) -> PlanarModel {
         at += Vector2::new(th.cos(), th.sin()) * len;
         th += q;
         let name = format!("link{}", k + 1);
-        b = b.hinge(&format!("j{}", k + 1), &prev, &name, at, bar(at, th, len, w));
+        b = b.hinge(
+            &format!("j{}", k + 1),
+            &prev,
+            &name,
+            at,
+            bar(at, th, len, w),
+        );
         prev = name;
     }
     b.build().expect("valid chain")
@@ -67,18 +83,31 @@ pub fn random_tree(r: &[f64], with_sliders: bool) -> PlanarModel {
     };
     for i in 1..n {
         let parent = ((next() * i as f64) as usize).min(i - 1);
-        let pname = if parent == 0 { "base".to_string() } else { format!("b{parent}") };
+        let pname = if parent == 0 {
+            "base".to_string()
+        } else {
+            format!("b{parent}")
+        };
         let anchor = Point2::new(next() * 0.6 - 0.3, next() * 0.6 - 0.3);
-        let angle = next() * 6.28;
+        let angle = next() * std::f64::consts::TAU;
         let shape = bar(anchor, angle, 0.2 + 0.3 * next(), 0.05 + 0.05 * next());
         let slider = with_sliders && next() < 0.3;
         let kind = if slider {
-            let a: f64 = next() * 6.28;
-            JointKind::Prismatic { direction: Vector2::new(a.cos(), a.sin()) }
+            let a: f64 = next() * std::f64::consts::TAU;
+            JointKind::Prismatic {
+                direction: Vector2::new(a.cos(), a.sin()),
+            }
         } else {
             JointKind::Revolute { sense: 1.0 }
         };
-        b = b.attach(&format!("j{i}"), kind, &pname, &format!("b{i}"), anchor, shape);
+        b = b.attach(
+            &format!("j{i}"),
+            kind,
+            &pname,
+            &format!("b{i}"),
+            anchor,
+            shape,
+        );
     }
     b.build().expect("valid tree")
 }
