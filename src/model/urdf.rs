@@ -53,7 +53,7 @@ pub fn load_urdf_str(
             reason: "empty file".into(),
         });
     }
-    prescan(&text, &file)?;
+    let text = prescan(&text, &file)?;
     let robot = urdf_rs::read_from_string(&text).map_err(|e| ModelError::Urdf {
         file: file.clone(),
         reason: one_line(&e.to_string()),
@@ -77,9 +77,11 @@ fn one_line(s: &str) -> String {
 }
 
 /// Checks what the URDF parser would silently accept or report without a position: XML syntax
-/// (with line and column), the `<robot>` root, and closed loops, which chaingrasp refuses rather
-/// than analysing the open chain that remains.
-fn prescan(text: &str, file: &Path) -> Result<(), ModelError> {
+/// (with line and column), the `<robot>` root, joint types, and closed loops, which chaingrasp
+/// refuses rather than analysing the open chain that remains. Returns the text with the
+/// `effort`/`velocity` attributes that real files omit from `<limit>` filled in (they play no part
+/// in grasping, and the parser insists on them).
+fn prescan(text: &str, file: &Path) -> Result<String, ModelError> {
     let doc = roxmltree::Document::parse(text).map_err(|e| ModelError::Xml {
         file: file.to_path_buf(),
         reason: format!("not well-formed XML: {e}"),
@@ -94,8 +96,41 @@ fn prescan(text: &str, file: &Path) -> Result<(), ModelError> {
             ),
         });
     }
+    let mut inserts: Vec<(usize, &str)> = Vec::new();
     for node in root.children().filter(|n| n.is_element()) {
         let tag = node.tag_name().name();
+        if tag == "joint" {
+            let name = node.attribute("name").unwrap_or("?");
+            let line = doc.text_pos_at(node.range().start).row;
+            let kind = node.attribute("type").unwrap_or("");
+            match kind {
+                "revolute" | "continuous" | "prismatic" | "fixed" => {}
+                "ball" | "spherical" | "floating" | "planar" => {
+                    return Err(ModelError::Unsupported {
+                        file: file.to_path_buf(),
+                        element: format!("joint '{name}' (line {line})"),
+                        what: format!("joint type '{kind}'"),
+                        hint: "; use revolute, continuous, prismatic or fixed joints".into(),
+                    })
+                }
+                other => {
+                    return Err(ModelError::Invalid {
+                        file: file.to_path_buf(),
+                        element: format!("joint '{name}' (line {line})"),
+                        reason: format!("unknown joint type '{other}'"),
+                    })
+                }
+            }
+            for limit in node.children().filter(|c| c.has_tag_name("limit")) {
+                let at = limit.range().start + "<limit".len();
+                if limit.attribute("velocity").is_none() {
+                    inserts.push((at, " velocity=\"inf\""));
+                }
+                if limit.attribute("effort").is_none() {
+                    inserts.push((at, " effort=\"inf\""));
+                }
+            }
+        }
         if tag == "loop_joint" || tag == "loop" {
             let pos = doc.text_pos_at(node.range().start);
             return Err(ModelError::Unsupported {
@@ -111,7 +146,12 @@ fn prescan(text: &str, file: &Path) -> Result<(), ModelError> {
             });
         }
     }
-    Ok(())
+    let mut out = text.to_string();
+    inserts.sort_by(|a, b| b.0.cmp(&a.0));
+    for (at, attr) in inserts {
+        out.insert_str(at, attr);
+    }
+    Ok(out)
 }
 
 struct Builder {
