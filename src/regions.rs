@@ -187,5 +187,7 @@ pub fn region_arc_length(boundary: &Boundary, region: &ContactRegion) -> Real {
                 .contains(&next)
                 .then(|| (pts[next].position - pts[i].position).norm())
         })
-        .sum()
+        .sum::<Real>()
+        // An empty f64 sum is -0.0; a one-point region has length +0.
+        + 0.0
 }
