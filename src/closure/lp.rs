@@ -60,6 +60,32 @@ fn push_wrench_columns(
     }
 }
 
+/// Solves `max x[m]` over `x = (λ_1..λ_m, s)` subject to the `dim + 1` equalities and `m`
+/// inequalities given as triplets (rows `0..dim` the wrench equalities, row `dim` the convexity
+/// row `1ᵀλ = 1`, rows `dim + 1 + i` the inequalities `· ≤ 0`). Returns the status and `x[m]`.
+fn maximize_last(
+    dim: usize,
+    m: usize,
+    rows: Vec<usize>,
+    cols: Vec<usize>,
+    vals: Vec<Real>,
+) -> Option<(SolverStatus, Real)> {
+    let n = m + 1;
+    let a = CscMatrix::new_from_triplets(dim + 1 + m, n, rows, cols, vals);
+    let mut b = vec![0.0; dim + 1 + m];
+    b[dim] = 1.0;
+    let mut q = vec![0.0; n];
+    q[m] = -1.0;
+    let p = CscMatrix::<Real>::zeros((n, n));
+    let cones = [
+        SupportedConeT::ZeroConeT(dim + 1),
+        SupportedConeT::NonnegativeConeT(m),
+    ];
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()).ok()?;
+    solver.solve();
+    Some((solver.solution.status, solver.solution.x[m]))
+}
+
 /// The verdict LP of NOTES.md §3: maximize `t` s.t. `W λ = 0`, `1ᵀλ = 1`, `λ_i ≥ t`.
 ///
 /// FC iff `rank W = n + 2` and `t* > tolerance · scale`. Statuses other than solved give
@@ -79,7 +105,6 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
     }
     let rank = linear_rank(wrenches, dim, tol);
     // Variables x = (λ_1..λ_m, t). Rows: d + 1 equalities, then m inequalities t − λ_i ≤ 0.
-    let n = m + 1;
     let (mut rows, mut cols, mut vals) = (vec![], vec![], vec![]);
     push_wrench_columns(wrenches, dim, &mut rows, &mut cols, &mut vals);
     for i in 0..m {
@@ -93,17 +118,7 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
         cols.push(m);
         vals.push(1.0);
     }
-    let a = CscMatrix::new_from_triplets(dim + 1 + m, n, rows, cols, vals);
-    let mut b = vec![0.0; dim + 1 + m];
-    b[dim] = 1.0;
-    let mut q = vec![0.0; n];
-    q[m] = -1.0;
-    let p = CscMatrix::<Real>::zeros((n, n));
-    let cones = [
-        SupportedConeT::ZeroConeT(dim + 1),
-        SupportedConeT::NonnegativeConeT(m),
-    ];
-    let Ok(mut solver) = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()) else {
+    let Some((status, t)) = maximize_last(dim, m, rows, cols, vals) else {
         return LpVerdict {
             verdict: ClosureVerdict::Undecided {
                 status: "solver setup failed".into(),
@@ -112,8 +127,6 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
             status: "setup failed".into(),
         };
     };
-    solver.solve();
-    let status = solver.solution.status;
     if status != SolverStatus::Solved {
         return LpVerdict {
             verdict: ClosureVerdict::Undecided {
@@ -123,7 +136,6 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
             status: status_label(status),
         };
     }
-    let t = solver.solution.x[m];
     // λ sums to 1, so the margin compares with the tolerance as it is; the wrench scale enters
     // through the equality W λ = 0 being met only to the solver's accuracy.
     let scale = wrench_scale(wrenches);
@@ -146,7 +158,6 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
 /// `None` when the solver does not report "solved".
 pub fn lp_ray_quality(wrenches: &[Real], dim: usize, u: &[Real]) -> Option<Real> {
     let m = wrenches.len() / dim;
-    let n = m + 1;
     let (mut rows, mut cols, mut vals) = (vec![], vec![], vec![]);
     push_wrench_columns(wrenches, dim, &mut rows, &mut cols, &mut vals);
     for (r, &ur) in u.iter().enumerate() {
@@ -164,19 +175,8 @@ pub fn lp_ray_quality(wrenches: &[Real], dim: usize, u: &[Real]) -> Option<Real>
         cols.push(i);
         vals.push(-1.0);
     }
-    let a = CscMatrix::new_from_triplets(dim + 1 + m, n, rows, cols, vals);
-    let mut b = vec![0.0; dim + 1 + m];
-    b[dim] = 1.0;
-    let mut q = vec![0.0; n];
-    q[m] = -1.0;
-    let p = CscMatrix::<Real>::zeros((n, n));
-    let cones = [
-        SupportedConeT::ZeroConeT(dim + 1),
-        SupportedConeT::NonnegativeConeT(m),
-    ];
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()).ok()?;
-    solver.solve();
-    (solver.solution.status == SolverStatus::Solved).then(|| solver.solution.x[m])
+    let (status, s) = maximize_last(dim, m, rows, cols, vals)?;
+    (status == SolverStatus::Solved).then_some(s)
 }
 
 /// The distance of a grasp from closure (NOTES.md §3): `min ‖W λ‖` s.t. `1ᵀλ = 1`, `λ ≥ 0`, a QP;

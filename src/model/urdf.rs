@@ -147,7 +147,7 @@ fn prescan(text: &str, file: &Path) -> Result<String, ModelError> {
         }
     }
     let mut out = text.to_string();
-    inserts.sort_by(|a, b| b.0.cmp(&a.0));
+    inserts.sort_by_key(|&(at, _)| std::cmp::Reverse(at));
     for (at, attr) in inserts {
         out.insert_str(at, attr);
     }
