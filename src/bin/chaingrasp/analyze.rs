@@ -1,0 +1,196 @@
+//! `chaingrasp analyze`.
+
+use crate::common::{json, load, torque_scale, write_output, ModelArgs, WrenchArgs};
+use anyhow::Result;
+use chaingrasp::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
+use chaingrasp::model::PlanarModel;
+use chaingrasp::regions::{region_arc_length, RegionRule};
+use chaingrasp::report;
+use chaingrasp::synthesis::SearchMethod;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum RuleArg {
+    /// Algorithm 2 as printed.
+    Paper,
+    /// Per primitive wrench; never smaller regions.
+    Primitive,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum SearchArg {
+    /// Algorithm 1.
+    Paper,
+    /// Random restarts (baseline).
+    Random,
+}
+
+#[derive(Args)]
+pub(crate) struct AnalyzeArgs {
+    #[command(flatten)]
+    pub(crate) model: ModelArgs,
+    #[command(flatten)]
+    pub(crate) wrench: WrenchArgs,
+    /// Contacts: `auto` (2 on each end body, 1 on each middle body), a total N, or BODY=K,...
+    #[arg(long, default_value = "auto")]
+    pub(crate) contacts: String,
+    /// Seed of the (ChaCha8) random stream.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Bound on the grasps tried by the search.
+    #[arg(long, default_value_t = 20_000)]
+    pub(crate) max_iterations: usize,
+    /// Region rule.
+    #[arg(long, value_enum, default_value = "primitive")]
+    pub(crate) rule: RuleArg,
+    /// R in q_min = R·Q, 0 < R ≤ 1.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub(crate) min_quality_ratio: f64,
+    /// Grasp search.
+    #[arg(long, value_enum, default_value = "paper")]
+    pub(crate) search: SearchArg,
+    /// Sample this many grasps from the regions and check each (0: off).
+    #[arg(long, default_value_t = 0)]
+    pub(crate) verify: usize,
+    /// Write the full report as JSON here (`-` for stdout).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) json: Option<PathBuf>,
+    /// Write the picture as SVG here.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) svg: Option<PathBuf>,
+    /// No text summary on stdout.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+}
+
+pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
+    let (model, config) = load(&a.model)?;
+    let contacts = ContactSpec::parse(&a.contacts)?;
+    let settings = AnalysisSettings::builder()
+        .configuration(config)
+        .spacing(a.model.spacing)
+        .mu(a.wrench.mu)
+        .torque_scale(torque_scale(&a.wrench.torque_scale)?)
+        .contacts(contacts)
+        .seed(a.seed)
+        .max_iterations(a.max_iterations)
+        .rule(match a.rule {
+            RuleArg::Paper => RegionRule::Paper,
+            RuleArg::Primitive => RegionRule::Primitive,
+        })
+        .min_quality_ratio(a.min_quality_ratio)
+        .search_method(match a.search {
+            SearchArg::Paper => SearchMethod::Paper,
+            SearchArg::Random => SearchMethod::Random,
+        })
+        .verify(a.verify)
+        .build()?;
+    let analysis = analyze(&model, &settings)?;
+    let r = report::analysis_report(&analysis, &settings, true);
+    if !a.quiet {
+        print_summary(&model, &analysis, &settings, &r);
+    }
+    if let Some(path) = &a.json {
+        write_output(path, &json(&r))?;
+    }
+    if let Some(path) = &a.svg {
+        let picture = analysis.picture(settings.mu());
+        write_output(path, &chaingrasp::render::render_svg(&picture))?;
+    }
+    if let Some(v) = &analysis.verification {
+        if v.violations > 0 {
+            eprintln!(
+                "chaingrasp: {} of {} sampled grasps broke the region guarantee",
+                v.violations, v.samples
+            );
+        }
+    }
+    Ok(if analysis.search.found {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn print_summary(
+    model: &PlanarModel,
+    a: &Analysis<'_>,
+    settings: &AnalysisSettings,
+    r: &report::Report,
+) {
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    println!(
+        "model {}: {} bodies, {} moving joints, wrench space dimension {}, {} boundary points (spacing {:.4})",
+        model.name(),
+        model.body_count(),
+        model.joints().len(),
+        a.space.dim(),
+        a.boundary.len(),
+        a.boundary.spacing()
+    );
+    println!(
+        "settings: mu {}, torque scale {:.6}, rule {}, q_min = {}·Q, search {}, seed {}, contacts {}",
+        settings.mu(),
+        a.space.torque_scale(),
+        settings.rule().label(),
+        settings.min_quality_ratio(),
+        r.settings.search.unwrap_or("paper"),
+        settings.search().seed,
+        a.plan.total_contacts()
+    );
+    if !a.search.found {
+        println!(
+            "synthesis: no force-closure grasp within {} iterations ({:.1} ms)",
+            a.search.iterations,
+            ms(a.timings.synthesis)
+        );
+        return;
+    }
+    let q = a.search.hull.quality.unwrap_or(0.0);
+    println!(
+        "synthesis: force-closure after {} iterations in {:.2} ms; Q = {:.6} (hull, {} facets); LP {} (margin {:.3e}, ray quality {})",
+        a.search.iterations,
+        ms(a.timings.synthesis),
+        q,
+        a.search.hull.facets.len(),
+        r.grasp.lp.verdict,
+        a.lp.verdict.margin.unwrap_or(f64::NAN),
+        a.lp.ray_quality.map_or("-".into(), |v| format!("{v:.6}"))
+    );
+    println!(
+        "{:<8} {:<16} {:>6} {:>22} {:>8} {:>11}",
+        "contact", "body", "index", "point", "region", "arc length"
+    );
+    for (k, (c, reg)) in r.grasp.contacts.iter().zip(&a.regions).enumerate() {
+        println!(
+            "c{:<7} {:<16} {:>6} {:>22} {:>8} {:>11.5}",
+            k + 1,
+            c.body,
+            c.index,
+            format!("({:.4}, {:.4})", c.point[0], c.point[1]),
+            reg.indices.len(),
+            region_arc_length(&a.boundary, reg)
+        );
+    }
+    if let Some(v) = &a.verification {
+        println!(
+            "verify: {} sampled grasps, {} force-closure with quality >= q_min = {:.6}, {} violations (lowest sampled quality {:.6})",
+            v.samples,
+            v.samples - v.violations,
+            a.min_quality.unwrap_or(0.0),
+            v.violations,
+            v.min_quality
+        );
+    }
+    let t = &a.timings;
+    println!(
+        "times: load {:.2} ms, synthesis {:.2} ms, icr {:.2} ms, lp {:.2} ms, verify {:.2} ms",
+        ms(t.setup),
+        ms(t.synthesis),
+        ms(t.icr),
+        ms(t.lp),
+        ms(t.verify)
+    );
+}

@@ -1,0 +1,134 @@
+//! `chaingrasp check`.
+
+use crate::common::{json, load, torque_scale, write_output, ModelArgs, WrenchArgs};
+use anyhow::{anyhow, Result};
+use chaingrasp::analysis::{prepare, AnalysisSettings};
+use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings};
+use chaingrasp::report;
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub(crate) struct CheckArgs {
+    #[command(flatten)]
+    pub(crate) model: ModelArgs,
+    #[command(flatten)]
+    pub(crate) wrench: WrenchArgs,
+    /// A contact, BODY:INDEX (body name or number, index among its boundary points); repeatable.
+    #[arg(long = "contact", value_name = "BODY:INDEX", required = true)]
+    pub(crate) contacts: Vec<String>,
+    /// Write the report as JSON here (`-` for stdout).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) json: Option<PathBuf>,
+}
+
+pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
+    let (model, config) = load(&a.model)?;
+    let settings = AnalysisSettings::builder()
+        .configuration(config)
+        .spacing(a.model.spacing)
+        .mu(a.wrench.mu)
+        .torque_scale(torque_scale(&a.wrench.torque_scale)?)
+        .build()?;
+    let (posed, boundary, space, table) = prepare(&model, &settings)?;
+    let mut grasp = Vec::new();
+    for c in &a.contacts {
+        let (body, index) = c
+            .rsplit_once(':')
+            .ok_or_else(|| anyhow!("--contact '{c}': expected BODY:INDEX"))?;
+        let b = model
+            .body_index(body)
+            .or_else(|| {
+                body.parse::<usize>()
+                    .ok()
+                    .filter(|&b| b < model.body_count())
+            })
+            .ok_or_else(|| anyhow!("--contact '{c}': no body '{body}'"))?;
+        let k: usize = index
+            .parse()
+            .map_err(|_| anyhow!("--contact '{c}': index '{index}' is not a number"))?;
+        let g = boundary.global_index(b, k).ok_or_else(|| {
+            anyhow!(
+                "--contact '{c}': body '{}' has {} boundary points (indices 0..{})",
+                model.bodies()[b].name,
+                boundary.body_range(b).len(),
+                boundary.body_range(b).len()
+            )
+        })?;
+        grasp.push(g);
+    }
+    let closure = ClosureSettings::default();
+    let w = table.grasp_primitives(&grasp);
+    let hull = hull_analysis(&w, table.dim(), &closure);
+    let direction = hull.closest.map(|k| hull.facets[k].normal.clone());
+    let lp = lp_analysis(&w, table.dim(), direction.as_deref(), &closure);
+    let r = report::check_report(
+        &posed,
+        &boundary,
+        &space,
+        a.wrench.mu,
+        &grasp,
+        &hull,
+        &lp,
+        closure.tolerance(),
+    );
+    println!(
+        "model {}: wrench space dimension {}, torque scale {:.6}, mu {}",
+        model.name(),
+        space.dim(),
+        space.torque_scale(),
+        a.wrench.mu
+    );
+    for c in &r.grasp.contacts {
+        println!(
+            "contact {}:{} at ({:.5}, {:.5}) normal ({:.4}, {:.4})",
+            c.body, c.index, c.point[0], c.point[1], c.normal[0], c.normal[1]
+        );
+    }
+    let fmt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.6}"));
+    println!("{:<6} {:<10} {:>12}  detail", "method", "verdict", "value");
+    println!(
+        "{:<6} {:<10} {:>12}  distance to closest facet (Q when FC); {}; rank {}",
+        "hull",
+        r.grasp.hull.verdict,
+        fmt(r.grasp.hull.quality),
+        r.grasp.hull.detail,
+        r.grasp.hull.rank
+    );
+    println!(
+        "{:<6} {:<10} {:>12}  LP margin t* ({})",
+        "lp",
+        r.grasp.lp.verdict,
+        fmt(r.grasp.lp.margin),
+        r.grasp.lp.status
+    );
+    if let Some(q) = r.grasp.lp.ray_quality {
+        println!(
+            "{:<6} {:<10} {:>12}  LP ray quality along the closest facet's normal",
+            "lp",
+            "",
+            format!("{q:.6}")
+        );
+    }
+    if let Some(d) = r.grasp.lp.distance {
+        println!(
+            "{:<6} {:<10} {:>12}  QP distance of the wrench hull from the origin",
+            "qp",
+            "",
+            format!("{d:.6}")
+        );
+    }
+    println!(
+        "hull and LP {}",
+        if r.grasp.lp.agrees_with_hull {
+            "agree"
+        } else {
+            "DISAGREE"
+        }
+    );
+    if let Some(path) = &a.json {
+        write_output(path, &json(&r))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,106 @@
+//! What every command shares: model loading, wrench options, output writing.
+
+use anyhow::{anyhow, Context, Result};
+use chaingrasp::model::{load_urdf, parse_angle, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::wrench::TorqueScale;
+use clap::Args;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Args)]
+pub(crate) struct ModelArgs {
+    /// The URDF file.
+    pub(crate) model: PathBuf,
+    /// A joint value, NAME=ANGLE (radians, or degrees with a `deg` suffix); repeatable.
+    #[arg(long = "joint", value_name = "NAME=ANGLE")]
+    pub(crate) joints: Vec<String>,
+    /// Where `package://NAME/` URIs point, NAME=DIR; repeatable.
+    #[arg(long = "package-path", value_name = "NAME=DIR")]
+    pub(crate) package_paths: Vec<String>,
+    /// Boundary spacing of Ω in model units [default: median body perimeter / 300].
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) spacing: Option<f64>,
+}
+
+#[derive(Args)]
+pub(crate) struct WrenchArgs {
+    /// Friction coefficient μ ≥ 0 (0: frictionless contacts).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub(crate) mu: f64,
+    /// Torque scale λ: `auto` (the model's characteristic length, unit-free quality) or a value (1: the paper's raw convention).
+    #[arg(
+        long,
+        default_value = "auto",
+        value_name = "auto|VALUE",
+        allow_negative_numbers = true
+    )]
+    pub(crate) torque_scale: String,
+}
+
+pub(crate) fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
+    let mut options = LoadOptions::default();
+    for p in &args.package_paths {
+        let (name, dir) = p
+            .split_once('=')
+            .ok_or_else(|| anyhow!("--package-path '{p}': expected NAME=DIR"))?;
+        options
+            .package_paths
+            .insert(name.to_string(), PathBuf::from(dir));
+    }
+    let model = load_urdf(&args.model, &options)?;
+    let mut config = Configuration::new();
+    for j in &args.joints {
+        let (name, value) = j
+            .split_once('=')
+            .ok_or_else(|| anyhow!("--joint '{j}': expected NAME=ANGLE"))?;
+        let v = parse_angle(value).ok_or_else(|| {
+            anyhow!(
+                "--joint '{j}': '{value}' is not a finite angle (radians, or degrees with 'deg')"
+            )
+        })?;
+        config.set(name.trim(), v);
+    }
+    Ok((model, config))
+}
+
+pub(crate) fn torque_scale(text: &str) -> Result<TorqueScale> {
+    if text == "auto" {
+        return Ok(TorqueScale::Auto);
+    }
+    let v: f64 = text
+        .parse()
+        .map_err(|_| anyhow!("--torque-scale '{text}': expected 'auto' or a positive number"))?;
+    Ok(TorqueScale::Fixed(v))
+}
+
+/// Writes `contents` to `path` through a temporary file in the same folder, so a failed run
+/// never leaves a half-written file; `-` writes to stdout.
+pub(crate) fn write_output(path: &Path, contents: &str) -> Result<()> {
+    if path == Path::new("-") {
+        std::io::stdout().write_all(contents.as_bytes())?;
+        return Ok(());
+    }
+    let name = path
+        .file_name()
+        .ok_or_else(|| anyhow!("{}: not a file path", path.display()))?;
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, contents).with_context(|| format!("{}: cannot write", path.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        anyhow!("{}: cannot write: {e}", path.display())
+    })
+}
+
+pub(crate) fn json(value: &impl serde::Serialize) -> String {
+    let mut s = serde_json::to_string_pretty(value).expect("reports serialize");
+    s.push('\n');
+    s
+}

@@ -1,0 +1,79 @@
+//! `chaingrasp inspect`.
+
+use crate::common::{json, load, write_output, ModelArgs};
+use anyhow::Result;
+use chaingrasp::analysis::{prepare, AnalysisSettings};
+use chaingrasp::report;
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub(crate) struct InspectArgs {
+    #[command(flatten)]
+    pub(crate) model: ModelArgs,
+    /// Write the report's `model` object as JSON here (`-` for stdout).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) json: Option<PathBuf>,
+}
+
+pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
+    let (model, config) = load(&a.model)?;
+    let settings = AnalysisSettings::builder()
+        .configuration(config)
+        .spacing(a.model.spacing)
+        .build()?;
+    let (posed, boundary, space, _) = prepare(&model, &settings)?;
+    let r = report::model_report(&posed, &boundary);
+    let n = r.plane_normal;
+    println!(
+        "model {}: {} bodies, {} moving joints, wrench space dimension {}, plane normal ({}, {}, {})",
+        r.name,
+        r.bodies.len(),
+        r.joints.len(),
+        space.dim(),
+        n[0],
+        n[1],
+        n[2]
+    );
+    println!(
+        "boundary: {} points at spacing {:.4}",
+        boundary.len(),
+        boundary.spacing()
+    );
+    println!(
+        "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10}  reference",
+        "body", "parent", "joint", "shapes", "points", "outline"
+    );
+    for b in &r.bodies {
+        println!(
+            "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10.4}  ({:.4}, {:.4})",
+            b.name,
+            b.parent.as_deref().unwrap_or("-"),
+            b.joint.as_deref().unwrap_or("-"),
+            b.shapes,
+            b.boundary_points,
+            b.outline_length,
+            b.reference[0],
+            b.reference[1]
+        );
+    }
+    for j in &r.joints {
+        let limits = j
+            .limits
+            .map_or("none".to_string(), |[l, u]| format!("[{l}, {u}]"));
+        println!(
+            "joint {} ({}): {} -> {}, value {}, limits {}",
+            j.name,
+            j.kind,
+            j.parent.as_deref().unwrap_or("world"),
+            j.child,
+            j.value,
+            limits
+        );
+    }
+    if let Some(path) = &a.json {
+        write_output(path, &json(&r))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,67 @@
+//! The `chaingrasp` command line: parses arguments into validated settings once, runs the
+//! library, writes outputs atomically, and maps outcomes to exit codes
+//! (0 done, 1 no force-closure grasp found, 2 bad input or usage).
+#![forbid(unsafe_code)]
+
+mod analyze;
+mod check;
+mod common;
+mod inspect;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "chaingrasp",
+    version,
+    about = "Independent contact regions for planar articulated objects"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Show the model: bodies, joints, plane, outlines and boundary points.
+    Inspect(inspect::InspectArgs),
+    /// Decide force closure of a given grasp by hull and by LP, side by side.
+    Check(check::CheckArgs),
+    /// Find a force-closure grasp (Algorithm 1) and its independent contact regions (Algorithm 2).
+    Analyze(analyze::AnalyzeArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            // Usage errors as one line, like every other bad input.
+            let text = e.to_string();
+            let first = text
+                .lines()
+                .next()
+                .unwrap_or("usage error")
+                .trim_start_matches("error: ");
+            eprintln!("chaingrasp: {first} (see chaingrasp --help)");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Inspect(a) => inspect::inspect(a),
+        Command::Check(a) => check::check(a),
+        Command::Analyze(a) => analyze::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("chaingrasp: {}", common::one_line(&format!("{e:#}")));
+            ExitCode::from(2)
+        }
+    }
+}
