@@ -24,6 +24,9 @@
 
 pub mod analysis;
 pub mod closure;
+pub mod crosscheck;
+pub mod experiment;
+pub mod generate;
 pub mod kinematics;
 pub mod math;
 pub mod model;

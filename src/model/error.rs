@@ -54,6 +54,33 @@ pub enum ModelError {
         /// A hint on what to do instead, starting with `; ` (or empty).
         hint: String,
     },
+    /// An outline file is malformed, or one of its outlines is not a valid closed outline.
+    #[error("{}", outline_message(file, line, column, element, reason))]
+    Outline {
+        /// The outline file.
+        file: PathBuf,
+        /// The line of the offending entry (1-based), where known.
+        line: Option<usize>,
+        /// The column of the offending entry (1-based), where known.
+        column: Option<usize>,
+        /// The element at fault, such as `link 'blade', outline 2 (path)` (empty when the error
+        /// is not inside one link's entry).
+        element: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A `<mesh>` geometry could not be resolved or read.
+    #[error("{file}: link '{link}' mesh '{uri}': {reason}")]
+    Mesh {
+        /// The URDF file.
+        file: PathBuf,
+        /// The link whose geometry it is.
+        link: String,
+        /// The mesh's `filename` as written in the URDF.
+        uri: String,
+        /// What went wrong, naming the resolved file where there is one.
+        reason: String,
+    },
     /// A joint value of a configuration is unknown or out of range.
     #[error("{file}: joint '{joint}': {reason}")]
     Configuration {
@@ -74,4 +101,24 @@ pub enum ModelError {
         /// The range it must lie in.
         reason: String,
     },
+}
+
+fn outline_message(
+    file: &std::path::Path,
+    line: &Option<usize>,
+    column: &Option<usize>,
+    element: &str,
+    reason: &str,
+) -> String {
+    let at = match (line, column) {
+        (Some(l), Some(c)) => format!(":{l}:{c}"),
+        (Some(l), None) => format!(":{l}"),
+        _ => String::new(),
+    };
+    let element = if element.is_empty() {
+        String::new()
+    } else {
+        format!(" {element}:")
+    };
+    format!("{}{at}:{element} {reason}", file.display())
 }

@@ -8,6 +8,8 @@
 mod builder;
 mod config;
 mod error;
+mod mesh;
+mod outline_file;
 mod sampling;
 mod shape;
 mod urdf;
@@ -15,6 +17,7 @@ mod urdf;
 pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
+pub use outline_file::{link_axes, sidecar_path, LinkOutlines, OutlineFile, MAX_OUTLINE_VERTICES};
 pub use sampling::{default_spacing, sample_boundary, Boundary, BoundaryPoint};
 pub use shape::Shape;
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions};

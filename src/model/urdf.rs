@@ -1,21 +1,30 @@
 //! URDF → [`PlanarModel`]: the plane, the tree of bodies, and the projected outlines.
 
-use super::{Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
+use super::outline_file::{link_axes, sidecar_path, OutlineFile};
+use super::{mesh, Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
 use crate::math::{Isometry3, Point2, Point3, Real, Vector3};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
-/// Options for [`load_urdf`].
+/// Options for [`load_urdf`] and [`load_urdf_str`].
 #[derive(Clone, Debug, Default)]
 pub struct LoadOptions {
-    /// Folders for `package://NAME/...` URIs, by package name.
+    /// Folders for `package://NAME/...` URIs, by package name (used to find mesh files; ROS is
+    /// never asked).
     pub package_paths: BTreeMap<String, PathBuf>,
+    /// An outline file ([`crate::model::OutlineFile`]) whose outlines replace the URDF geometry
+    /// of the links it names. `None`: [`load_urdf`] uses `NAME.outlines.yaml` beside `NAME.urdf`
+    /// when that file exists, and [`load_urdf_str`] uses none.
+    pub outlines: Option<PathBuf>,
 }
 
 /// How parallel two axes must be (|cos| of their angle) to count as parallel.
 const PARALLEL_TOL: Real = 1e-6;
 
 /// Loads a URDF file. See [`load_urdf_str`] for what is accepted.
+///
+/// Unless [`LoadOptions::outlines`] names an outline file, the sidecar `NAME.outlines.yaml` beside
+/// `NAME.urdf` is used when it exists (see [`crate::model::sidecar_path`]).
 pub fn load_urdf(path: &Path, options: &LoadOptions) -> Result<PlanarModel, ModelError> {
     let read_err = |reason: String| ModelError::Read {
         file: path.to_path_buf(),
@@ -26,6 +35,17 @@ pub fn load_urdf(path: &Path, options: &LoadOptions) -> Result<PlanarModel, Mode
     }
     let bytes = std::fs::read(path).map_err(|e| read_err(e.to_string()))?;
     let text = String::from_utf8(bytes).map_err(|e| read_err(format!("not UTF-8 text ({e})")))?;
+    let sidecar = sidecar_path(path);
+    let discovered;
+    let options = if options.outlines.is_none() && sidecar.is_file() {
+        discovered = LoadOptions {
+            outlines: Some(sidecar),
+            ..options.clone()
+        };
+        &discovered
+    } else {
+        options
+    };
     let mut model = load_urdf_str(&text, Some(path), options)?;
     model.source = Some(path.to_path_buf());
     Ok(model)
@@ -36,13 +56,21 @@ pub fn load_urdf(path: &Path, options: &LoadOptions) -> Result<PlanarModel, Mode
 /// The plane is the one normal to the hinge axes, which must all be parallel or antiparallel
 /// (a missing `<axis>` is the URDF default `1 0 0`). Fixed joints merge links into one body; a
 /// geometry-less root (such as `world`, declared or only referenced as a parent) is not a body.
-/// Prismatic joints are accepted when they slide inside the plane. Outlines come from each
-/// link's `<collision>` geometry, or `<visual>` when it has none.
+/// Prismatic joints are accepted when they slide inside the plane. Outlines come from the outline
+/// file of [`LoadOptions::outlines`] for the links it names, else from each link's `<collision>`
+/// geometry, or `<visual>` when it has none. A `<mesh>` (STL or OBJ) contributes the convex hull
+/// of its scaled vertices projected onto the plane; its file name is resolved relative to the
+/// folder of `file` (the current folder without one), as a `file://` absolute path, or as
+/// `package://NAME/rest` through [`LoadOptions::package_paths`].
 pub fn load_urdf_str(
     text: &str,
     file: Option<&Path>,
-    _options: &LoadOptions,
+    options: &LoadOptions,
 ) -> Result<PlanarModel, ModelError> {
+    let base_dir = file
+        .and_then(Path::parent)
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
     let file: PathBuf = file
         .map(Path::to_path_buf)
         .unwrap_or_else(|| "<memory>".into());
@@ -58,7 +86,18 @@ pub fn load_urdf_str(
         file: file.clone(),
         reason: one_line(&e.to_string()),
     })?;
-    Builder { file, robot }.build()
+    let outlines = match &options.outlines {
+        Some(path) => Some(OutlineFile::load(path)?),
+        None => None,
+    };
+    Builder {
+        file,
+        robot,
+        base_dir,
+        package_paths: options.package_paths.clone(),
+        outlines,
+    }
+    .build()
 }
 
 /// Real files carry declarations such as `<?xml version="0.0"?>` that strict parsers refuse; the
@@ -157,6 +196,10 @@ fn prescan(text: &str, file: &Path) -> Result<String, ModelError> {
 struct Builder {
     file: PathBuf,
     robot: urdf_rs::Robot,
+    /// The folder relative mesh file names start from.
+    base_dir: PathBuf,
+    package_paths: BTreeMap<String, PathBuf>,
+    outlines: Option<OutlineFile>,
 }
 
 /// What a URDF link is while the tree is built.
@@ -177,8 +220,26 @@ impl Builder {
         }
     }
 
+    /// Whether a link has an outline: outlines from the outline file, or URDF geometry.
+    fn has_geometry(&self, l: &urdf_rs::Link) -> bool {
+        self.outlines
+            .as_ref()
+            .is_some_and(|o| o.get(&l.name).is_some())
+            || !l.collision.is_empty()
+            || !l.visual.is_empty()
+    }
+
     fn build(self) -> Result<PlanarModel, ModelError> {
         let robot = &self.robot;
+        if let Some(o) = &self.outlines {
+            if let Some(l) = o
+                .links()
+                .iter()
+                .find(|l| !robot.links.iter().any(|r| r.name == l.link))
+            {
+                return Err(o.unknown_link(l, &self.file));
+            }
+        }
         // Links by name; duplicates are errors.
         let mut index: HashMap<&str, usize> = HashMap::new();
         let mut links: Vec<LinkInfo> = Vec::new();
@@ -351,7 +412,7 @@ impl Builder {
             let group = fixed_group(root, &links, robot, &index);
             group
                 .iter()
-                .any(|&l| links[l].link.is_some_and(has_geometry))
+                .any(|&l| links[l].link.is_some_and(|l| self.has_geometry(l)))
         };
         let mut world_links: Vec<usize> = vec![];
         if root_geometry {
@@ -497,6 +558,14 @@ impl Builder {
             let Some(link) = links[l].link else { continue };
             names.push(link.name.clone());
             let ln = format!("link '{}'", link.name);
+            if let Some(o) = self.outlines.as_ref().and_then(|o| o.get(&link.name)) {
+                let world = &links[l].world;
+                let (a, b) = link_axes(&(world.rotation.inverse() * plane.normal));
+                let map =
+                    |p: &Point2| plane.project_point(&(world * Point3::from(a * p.x + b * p.y)));
+                shapes.extend(o.shapes.iter().map(|s| place(s, &map)));
+                continue;
+            }
             let geoms: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if link.collision.is_empty() {
                 link.visual
                     .iter()
@@ -512,7 +581,7 @@ impl Builder {
                 check_finite(self, &ln, "geometry origin", &origin.xyz.0)?;
                 check_finite(self, &ln, "geometry origin rpy", &origin.rpy.0)?;
                 let t = links[l].world * pose(origin);
-                shapes.push(self.project(&ln, &t, geom, plane)?);
+                shapes.push(self.project(&link.name, &t, geom, plane)?);
             }
         }
         let name = names.first().cloned().unwrap_or_default();
@@ -535,15 +604,16 @@ impl Builder {
         })
     }
 
-    /// The outline of one URDF geometry projected onto the plane.
+    /// The outline of one URDF geometry of link `link` projected onto the plane.
     fn project(
         &self,
-        ln: &str,
+        link: &str,
         t: &Isometry3,
         geom: &urdf_rs::Geometry,
         plane: &Plane,
     ) -> Result<Shape, ModelError> {
         use urdf_rs::Geometry as G;
+        let ln = &format!("link '{link}'");
         let positive = |what: &str, v: Real| -> Result<Real, ModelError> {
             if v.is_finite() && v > 0.0 {
                 Ok(v)
@@ -606,12 +676,34 @@ impl Builder {
                 center,
                 radius: positive("sphere radius", *radius)?,
             }),
-            G::Mesh { filename, .. } => Err(ModelError::Unsupported {
-                file: self.file.clone(),
-                element: format!("{ln} mesh '{filename}'"),
-                what: "mesh geometry".into(),
-                hint: " yet; give the link a box, cylinder, sphere or capsule".into(),
-            }),
+            G::Mesh { filename, scale } => {
+                let mesh_err = |reason: String| ModelError::Mesh {
+                    file: self.file.clone(),
+                    link: link.to_string(),
+                    uri: filename.clone(),
+                    reason,
+                };
+                let s = scale.as_ref().map_or([1.0; 3], |s| s.0);
+                if !s.iter().all(|v| v.is_finite()) {
+                    return Err(mesh_err(format!("scale {s:?} has a non-finite value")));
+                }
+                let path = mesh::resolve(filename, &self.base_dir, &self.package_paths)
+                    .map_err(mesh_err)?;
+                let vertices = mesh::load_vertices(&path).map_err(mesh_err)?;
+                let pts: Vec<Point2> = vertices
+                    .iter()
+                    .map(|v| {
+                        let p = Point3::new(v.x * s[0], v.y * s[1], v.z * s[2]);
+                        plane.project_point(&(t * p))
+                    })
+                    .collect();
+                self.hull_polygon(ln, pts).map_err(|_| {
+                    mesh_err(format!(
+                        "{}: the mesh projects to a shape of zero area in the motion plane",
+                        path.display()
+                    ))
+                })
+            }
         }
     }
 
@@ -632,10 +724,6 @@ impl Builder {
     }
 }
 
-fn has_geometry(l: &urdf_rs::Link) -> bool {
-    !l.collision.is_empty() || !l.visual.is_empty()
-}
-
 /// `first` and every link reachable from it through fixed joints.
 fn fixed_group(
     first: usize,
@@ -654,6 +742,23 @@ fn fixed_group(
         k += 1;
     }
     group
+}
+
+/// An outline moved from outline coordinates to plane coordinates by `map`, a rigid motion of
+/// the plane (possibly a reflection, which [`Shape::polygon`] turns back counter-clockwise).
+fn place(shape: &Shape, map: &impl Fn(&Point2) -> Point2) -> Shape {
+    match shape {
+        Shape::Polygon { vertices } => Shape::polygon(vertices.iter().map(map).collect()),
+        Shape::Circle { center, radius } => Shape::Circle {
+            center: map(center),
+            radius: *radius,
+        },
+        Shape::Stadium { a, b, radius } => Shape::Stadium {
+            a: map(a),
+            b: map(b),
+            radius: *radius,
+        },
+    }
 }
 
 fn pose(p: &urdf_rs::Pose) -> Isometry3 {

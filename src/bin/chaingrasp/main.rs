@@ -6,6 +6,9 @@
 mod analyze;
 mod check;
 mod common;
+mod crosscheck;
+mod experiment;
+mod generate;
 mod inspect;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +33,14 @@ enum Command {
     Check(check::CheckArgs),
     /// Find a force-closure grasp (Algorithm 1) and its independent contact regions (Algorithm 2).
     Analyze(analyze::AnalyzeArgs),
+    /// Run a YAML experiment: the cartesian product of models, joint grids and settings.
+    Experiment(experiment::ExperimentArgs),
+    /// Join the output folders of experiment shards into one.
+    Merge(experiment::MergeArgs),
+    /// Decide random grasps by hull and by LP and compare the verdicts.
+    Crosscheck(crosscheck::CrosscheckArgs),
+    /// Write a generated model (the peer's box chain) as URDF.
+    Generate(generate::GenerateArgs),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +67,10 @@ fn main() -> ExitCode {
         Command::Inspect(a) => inspect::inspect(a),
         Command::Check(a) => check::check(a),
         Command::Analyze(a) => analyze::run(a),
+        Command::Experiment(a) => experiment::run(a),
+        Command::Merge(a) => experiment::merge(a),
+        Command::Crosscheck(a) => crosscheck::run(a),
+        Command::Generate(a) => generate::run(a),
     };
     match result {
         Ok(code) => code,

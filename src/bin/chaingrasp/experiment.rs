@@ -1,0 +1,366 @@
+//! `chaingrasp experiment` and `chaingrasp merge`: run the cartesian product of a YAML experiment
+//! in parallel, append each row as it finishes, resume, shard, and merge shards.
+
+use crate::common::write_output;
+use anyhow::{anyhow, bail, Context, Result};
+use chaingrasp::experiment::{run_one, summarize, Experiment, RunRow, Summary};
+use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub(crate) struct ExperimentArgs {
+    /// The experiment file (YAML).
+    experiment: PathBuf,
+    /// Output folder [default: the file's `output`].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run only the K-th of N disjoint slices of the run list (runs with index ≡ K−1 mod N).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Skip runs already recorded in the output folder.
+    #[arg(long)]
+    resume: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct MergeArgs {
+    /// Output folders of the shards.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Where to write the merged results.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// `experiment.json` in every output folder: which experiment and which slice of it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Manifest {
+    schema: String,
+    name: String,
+    fingerprint: String,
+    runs_total: usize,
+    shard: Option<String>,
+}
+
+const MANIFEST_SCHEMA: &str = "chaingrasp/experiment-v1";
+
+fn parse_shard(text: &str) -> Result<(usize, usize)> {
+    let bad = || anyhow!("--shard '{text}': expected K/N with 1 <= K <= N");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+fn read_manifest(dir: &Path) -> Result<Manifest> {
+    let path = dir.join("experiment.json");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    serde_json::from_str(&text)
+        .map_err(|e| anyhow!("{}: not an experiment manifest: {e}", path.display()))
+}
+
+/// The rows of `results.jsonl`; a torn last line (an interrupted write) is dropped.
+fn read_rows(dir: &Path) -> Result<Vec<RunRow>> {
+    let path = dir.join("results.jsonl");
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
+        Err(e) => bail!("{}: cannot read: {e}", path.display()),
+    };
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+    let mut rows = Vec::with_capacity(lines.len());
+    for (k, line) in lines.iter().enumerate() {
+        match serde_json::from_str::<RunRow>(line) {
+            Ok(r) => rows.push(r),
+            Err(_) if k + 1 == lines.len() => {}
+            Err(e) => bail!("{}:{}: not a result row: {e}", path.display(), k + 1),
+        }
+    }
+    Ok(rows)
+}
+
+fn csv_text(rows: &[RunRow], header: bool) -> Result<String> {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(header)
+        .from_writer(vec![]);
+    for r in rows {
+        w.serialize(r)?;
+    }
+    Ok(String::from_utf8(
+        w.into_inner().map_err(|e| anyhow!("{e}"))?,
+    )?)
+}
+
+fn jsonl_text(rows: &[RunRow]) -> String {
+    rows.iter()
+        .map(|r| serde_json::to_string(r).expect("rows serialize") + "\n")
+        .collect()
+}
+
+/// Writes the complete, run-ordered results files atomically.
+fn write_results(dir: &Path, rows: &mut Vec<RunRow>) -> Result<()> {
+    rows.sort_by_key(|r| r.run);
+    rows.dedup_by_key(|r| r.run);
+    write_output(&dir.join("results.jsonl"), &jsonl_text(rows))?;
+    write_output(&dir.join("results.csv"), &csv_text(rows, true)?)?;
+    Ok(())
+}
+
+fn fmt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |x| format!("{x:.digits$}"))
+}
+
+fn print_summary(s: &Summary) {
+    let rate = if s.runs > 0 {
+        100.0 * s.fc as f64 / s.runs as f64
+    } else {
+        0.0
+    };
+    println!(
+        "runs {}, force-closure {} ({rate:.1}%), errors {}, hull/LP disagreements {}, guarantee violations {}",
+        s.runs, s.fc, s.errors, s.disagreements, s.violations
+    );
+    println!(
+        "{:<28} {:<10} {:>5} {:>5} {:>6} {:>10} {:>12} {:>9} {:>10} {:>11}",
+        "model",
+        "rule",
+        "runs",
+        "fc",
+        "errors",
+        "iterations",
+        "synthesis ms",
+        "icr ms",
+        "quality",
+        "icr points"
+    );
+    for l in &s.lines {
+        println!(
+            "{:<28} {:<10} {:>5} {:>5} {:>6} {:>10} {:>12} {:>9} {:>10} {:>11}",
+            l.model,
+            l.rule,
+            l.runs,
+            l.fc,
+            l.errors,
+            fmt(l.median_iterations, 1),
+            fmt(l.median_synthesis_ms, 2),
+            fmt(l.median_icr_ms, 2),
+            fmt(l.median_quality, 5),
+            fmt(l.median_icr_points, 1)
+        );
+    }
+    println!("(medians over force-closure runs)");
+}
+
+fn finish(dir: &Path, rows: &[RunRow]) -> Result<Summary> {
+    let s = summarize(rows);
+    let mut text = serde_json::to_string_pretty(&s)?;
+    text.push('\n');
+    write_output(&dir.join("summary.json"), &text)?;
+    print_summary(&s);
+    Ok(s)
+}
+
+pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
+    let exp = Experiment::load(&a.experiment)?;
+    let out = a
+        .out
+        .clone()
+        .or_else(|| exp.output.clone())
+        .ok_or_else(|| {
+            anyhow!(
+                "{}: no output folder: set `output:` or give --out",
+                a.experiment.display()
+            )
+        })?;
+    let (k, n) = match &a.shard {
+        Some(s) => parse_shard(s)?,
+        None => (1, 1),
+    };
+    if a.jobs == Some(0) {
+        bail!("--jobs 0: expected at least 1");
+    }
+    std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
+    let manifest = Manifest {
+        schema: MANIFEST_SCHEMA.into(),
+        name: exp.name.clone(),
+        fingerprint: exp.fingerprint(),
+        runs_total: exp.runs.len(),
+        shard: a.shard.as_ref().map(|_| format!("{k}/{n}")),
+    };
+    let mut done_rows = Vec::new();
+    if out.join("experiment.json").exists() {
+        let old = read_manifest(&out)?;
+        if old != manifest {
+            bail!(
+                "{}: holds results of another experiment or shard ('{}', fingerprint {}, shard {:?}); use another --out",
+                out.display(),
+                old.name,
+                old.fingerprint,
+                old.shard
+            );
+        }
+        done_rows = read_rows(&out)?;
+        if !a.resume && !done_rows.is_empty() {
+            bail!("{}: already holds {} result rows; add --resume to complete them, or use another --out", out.display(), done_rows.len());
+        }
+    }
+    write_output(
+        &out.join("experiment.json"),
+        &(serde_json::to_string_pretty(&manifest)? + "\n"),
+    )?;
+    // Rewrite what is kept, so a torn line from an interrupted run is gone before appending.
+    write_results(&out, &mut done_rows)?;
+    let done: BTreeSet<usize> = done_rows.iter().map(|r| r.run).collect();
+    let pending: Vec<_> = exp
+        .runs
+        .iter()
+        .filter(|r| r.run % n == k - 1 && !done.contains(&r.run))
+        .cloned()
+        .collect();
+    // Each model file is loaded once; a model that fails to load makes error rows, not an exit.
+    let mut models: BTreeMap<PathBuf, Result<PlanarModel, String>> = BTreeMap::new();
+    for r in &pending {
+        models.entry(r.model_path.clone()).or_insert_with(|| {
+            load_urdf(&r.model_path, &LoadOptions::default()).map_err(|e| e.to_string())
+        });
+    }
+    if exp.save_json || exp.save_svg {
+        std::fs::create_dir_all(out.join("runs"))?;
+    }
+    let bar = ProgressBar::new(pending.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed} elapsed, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut jsonl = std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(out.join("results.jsonl"))?;
+    let mut csv_file = std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(out.join("results.csv"))?;
+    let mut header_written = !done_rows.is_empty();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| anyhow!("cannot start worker threads: {e}"))?;
+    let (tx, rx) = std::sync::mpsc::channel();
+    let mut new_rows = Vec::new();
+    let mut io_error: Option<anyhow::Error> = None;
+    std::thread::scope(|scope| {
+        let models = &models;
+        let pending = &pending;
+        let exp = &exp;
+        scope.spawn(move || {
+            pool.install(|| {
+                pending.par_iter().for_each_with(tx, |tx, spec| {
+                    let model = models[&spec.model_path].as_ref().map_err(|e| e.as_str());
+                    let outcome = run_one(spec, model, exp.save_json, exp.save_svg);
+                    let _ = tx.send(outcome);
+                });
+            });
+        });
+        for outcome in rx {
+            let row = outcome.row;
+            let result = (|| -> Result<()> {
+                jsonl.write_all((serde_json::to_string(&row)? + "\n").as_bytes())?;
+                jsonl.flush()?;
+                csv_file
+                    .write_all(csv_text(std::slice::from_ref(&row), !header_written)?.as_bytes())?;
+                csv_file.flush()?;
+                header_written = true;
+                if let Some(r) = &outcome.report {
+                    write_output(
+                        &out.join("runs").join(format!("run-{:06}.json", row.run)),
+                        r,
+                    )?;
+                }
+                if let Some(s) = &outcome.svg {
+                    write_output(&out.join("runs").join(format!("run-{:06}.svg", row.run)), s)?;
+                }
+                Ok(())
+            })();
+            if let Err(e) = result {
+                io_error.get_or_insert(e);
+            }
+            new_rows.push(row);
+            bar.inc(1);
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = io_error {
+        return Err(e);
+    }
+    let mut rows = done_rows;
+    rows.extend(new_rows);
+    write_results(&out, &mut rows)?;
+    let s = finish(&out, &rows)?;
+    println!("results: {}", out.join("results.csv").display());
+    Ok(
+        if s.violations > 0 || (exp.crosscheck && s.disagreements > 0) {
+            ExitCode::from(1)
+        } else {
+            ExitCode::SUCCESS
+        },
+    )
+}
+
+pub(crate) fn merge(a: MergeArgs) -> Result<ExitCode> {
+    let mut first: Option<(PathBuf, Manifest)> = None;
+    let mut rows = Vec::new();
+    for dir in &a.dirs {
+        let m = read_manifest(dir)?;
+        if let Some((d0, m0)) = &first {
+            if (&m0.name, &m0.fingerprint) != (&m.name, &m.fingerprint) {
+                bail!(
+                    "{}: experiment '{}' ({}) is not the experiment of {} ('{}', {})",
+                    dir.display(),
+                    m.name,
+                    m.fingerprint,
+                    d0.display(),
+                    m0.name,
+                    m0.fingerprint
+                );
+            }
+        } else {
+            first = Some((dir.clone(), m.clone()));
+        }
+        rows.extend(read_rows(dir)?);
+    }
+    let (_, m0) = first.ok_or_else(|| anyhow!("merge: no folders given"))?;
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("{}: cannot create", a.out.display()))?;
+    let manifest = Manifest { shard: None, ..m0 };
+    write_output(
+        &a.out.join("experiment.json"),
+        &(serde_json::to_string_pretty(&manifest)? + "\n"),
+    )?;
+    write_results(&a.out, &mut rows)?;
+    let missing = manifest.runs_total.saturating_sub(rows.len());
+    finish(&a.out, &rows)?;
+    if missing > 0 {
+        println!(
+            "{missing} of {} runs are missing (a shard not run or not finished)",
+            manifest.runs_total
+        );
+    }
+    println!("results: {}", a.out.join("results.csv").display());
+    Ok(ExitCode::SUCCESS)
+}

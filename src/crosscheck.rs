@@ -1,0 +1,83 @@
+//! Hull versus LP on random grasps: the two force-closure tests must agree (NOTES.md §3).
+
+use crate::closure::{hull_analysis, lp_ray_quality, lp_verdict, ClosureSettings, ClosureVerdict};
+use crate::math::Real;
+use crate::model::Boundary;
+use crate::synthesis::ContactPlan;
+use crate::wrench::WrenchTable;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The band around the boundary of closure inside which the two methods may disagree: a grasp
+/// whose hull quality `|Q|` (signed distance of the closest facet) is below `BAND` times the
+/// largest wrench component is "on the boundary" to within round-off.
+pub const BAND: Real = 1e-6;
+
+/// Counts of a crosscheck.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct CrosscheckCounts {
+    /// Grasps drawn.
+    pub samples: usize,
+    /// FC by both.
+    pub both_fc: usize,
+    /// Not FC by both.
+    pub both_not_fc: usize,
+    /// Disagreements with `|Q|` inside the band.
+    pub disagree_in_band: usize,
+    /// Disagreements outside the band (must be zero).
+    pub disagree_outside_band: usize,
+    /// LP runs that did not solve.
+    pub lp_undecided: usize,
+    /// The largest `|ray quality − Q| / max(1, Q)` over FC grasps.
+    pub worst_quality_mismatch: Real,
+}
+
+/// Draws `samples` grasps uniformly from `Ω` following a contact plan and decides each by hull and by
+/// LP; for FC grasps also compares the LP ray quality along the closest facet's normal with `Q`.
+pub fn crosscheck(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    plan: &ContactPlan,
+    samples: usize,
+    seed: u64,
+    settings: &ClosureSettings,
+) -> CrosscheckCounts {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let slots = plan.slots();
+    let d = table.dim();
+    let mut c = CrosscheckCounts {
+        samples,
+        ..Default::default()
+    };
+    for _ in 0..samples {
+        let g: Vec<usize> = slots
+            .iter()
+            .map(|&b| rng.random_range(boundary.body_range(b)))
+            .collect();
+        let w = table.grasp_primitives(&g);
+        let h = hull_analysis(&w, d, settings);
+        let lp = lp_verdict(&w, d, settings);
+        if matches!(lp.verdict, ClosureVerdict::Undecided { .. }) {
+            c.lp_undecided += 1;
+            continue;
+        }
+        let (hf, lf) = (h.verdict.is_force_closure(), lp.verdict.is_force_closure());
+        let scale = w.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(1e-300);
+        let in_band = h.quality.is_none_or(|q| q.abs() <= BAND * scale);
+        match (hf, lf) {
+            (true, true) => c.both_fc += 1,
+            (false, false) => c.both_not_fc += 1,
+            _ if in_band => c.disagree_in_band += 1,
+            _ => c.disagree_outside_band += 1,
+        }
+        if hf && lf {
+            if let (Some(k), Some(q)) = (h.closest, h.quality) {
+                if let Some(rq) = lp_ray_quality(&w, d, &h.facets[k].normal) {
+                    c.worst_quality_mismatch =
+                        c.worst_quality_mismatch.max((rq - q).abs() / q.max(1.0));
+                }
+            }
+        }
+    }
+    c
+}

@@ -1,0 +1,12 @@
+//! YAML-configured experiments: the cartesian product of models, joint grids, friction
+//! coefficients, seeds, contact plans, rules and quality ratios, each run of it analysed and
+//! recorded as one row; shards of the run list and their merge.
+//!
+//! The library expands the experiment and runs single runs; the binary schedules them in
+//! parallel, writes the rows as they finish and prints the summary.
+
+mod record;
+mod spec;
+
+pub use record::{run_one, summarize, RunOutcome, RunRow, Summary, SummaryLine};
+pub use spec::{Experiment, ExperimentError, RunSpec};

@@ -1,0 +1,297 @@
+//! One run of an experiment, its result row, and the summary over rows.
+
+use super::RunSpec;
+use crate::analysis::{analyze, AnalysisSettings, ContactSpec};
+use crate::math::Real;
+use crate::model::{Configuration, PlanarModel};
+use crate::regions::RegionRule;
+use crate::report::analysis_report;
+use crate::synthesis::SearchMethod;
+use crate::wrench::TorqueScale;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// One row of `results.csv` / `results.jsonl`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRow {
+    /// The run's index in the experiment's run list.
+    pub run: usize,
+    /// The model as written in the experiment file.
+    pub model: String,
+    /// Joint values, `name=value` separated by `;` (empty: all zero).
+    pub joints: String,
+    /// μ.
+    pub mu: Real,
+    /// Seed.
+    pub seed: u64,
+    /// Contact plan.
+    pub contacts: String,
+    /// Region rule.
+    pub rule: String,
+    /// `R`.
+    pub min_quality_ratio: Real,
+    /// Grasp search.
+    pub search: String,
+    /// `fc`, `no_fc` or `error`.
+    pub status: String,
+    /// Grasps tried.
+    pub iterations: Option<usize>,
+    /// `Q` of the final grasp when FC.
+    pub quality: Option<Real>,
+    /// Algorithm 1 time.
+    pub synthesis_ms: Option<Real>,
+    /// Algorithm 2 time.
+    pub icr_ms: Option<Real>,
+    /// Points in all regions.
+    pub icr_points: Option<usize>,
+    /// Points in the smallest region.
+    pub icr_min_points: Option<usize>,
+    /// Grasps sampled from the regions.
+    pub verify_samples: Option<usize>,
+    /// Sampled grasps that broke the guarantee.
+    pub verify_violations: Option<usize>,
+    /// Hull verdict of the final grasp.
+    pub hull_fc: Option<bool>,
+    /// LP verdict of the final grasp.
+    pub lp_fc: Option<bool>,
+    /// Whether they agree.
+    pub agree: Option<bool>,
+    /// The error message of a failed run.
+    pub error: String,
+}
+
+/// A finished run: its row and, when asked, its report and picture.
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    /// The row.
+    pub row: RunRow,
+    /// The JSON report.
+    pub report: Option<String>,
+    /// The SVG picture.
+    pub svg: Option<String>,
+}
+
+fn joints_text(j: &BTreeMap<String, Real>) -> String {
+    j.iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect::<Vec<_>>()
+        .join(";")
+}
+
+/// Runs one point of the experiment on an already loaded model (or the error of loading it).
+/// Never panics on bad settings: they become an `error` row.
+pub fn run_one(
+    spec: &RunSpec,
+    model: Result<&PlanarModel, &str>,
+    want_report: bool,
+    want_svg: bool,
+) -> RunOutcome {
+    let mut row = RunRow {
+        run: spec.run,
+        model: spec.model.clone(),
+        joints: joints_text(&spec.joints),
+        mu: spec.mu,
+        seed: spec.seed,
+        contacts: spec.contacts.clone(),
+        rule: spec.rule.clone(),
+        min_quality_ratio: spec.min_quality_ratio,
+        search: spec.search.clone(),
+        status: "error".into(),
+        iterations: None,
+        quality: None,
+        synthesis_ms: None,
+        icr_ms: None,
+        icr_points: None,
+        icr_min_points: None,
+        verify_samples: None,
+        verify_violations: None,
+        hull_fc: None,
+        lp_fc: None,
+        agree: None,
+        error: String::new(),
+    };
+    let fail = |mut row: RunRow, e: String| RunOutcome {
+        row: {
+            row.error = e.split_whitespace().collect::<Vec<_>>().join(" ");
+            row
+        },
+        report: None,
+        svg: None,
+    };
+    let model = match model {
+        Ok(m) => m,
+        Err(e) => return fail(row, e.to_string()),
+    };
+    let mut config = Configuration::new();
+    for (k, v) in &spec.joints {
+        config.set(k.clone(), *v);
+    }
+    let contacts = match ContactSpec::parse(&spec.contacts) {
+        Ok(c) => c,
+        Err(e) => return fail(row, e.to_string()),
+    };
+    let scale = if spec.torque_scale == "auto" {
+        TorqueScale::Auto
+    } else {
+        TorqueScale::Fixed(spec.torque_scale.parse().unwrap_or(Real::NAN))
+    };
+    let settings = AnalysisSettings::builder()
+        .configuration(config)
+        .mu(spec.mu)
+        .seed(spec.seed)
+        .contacts(contacts)
+        .rule(if spec.rule == "paper" {
+            RegionRule::Paper
+        } else {
+            RegionRule::Primitive
+        })
+        .min_quality_ratio(spec.min_quality_ratio)
+        .search_method(if spec.search == "random" {
+            SearchMethod::Random
+        } else {
+            SearchMethod::Paper
+        })
+        .torque_scale(scale)
+        .max_iterations(spec.max_iterations)
+        .spacing(spec.spacing)
+        .verify(spec.verify)
+        .build();
+    let settings = match settings {
+        Ok(s) => s,
+        Err(e) => return fail(row, e.to_string()),
+    };
+    let a = match analyze(model, &settings) {
+        Ok(a) => a,
+        Err(e) => return fail(row, e.to_string()),
+    };
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    row.status = if a.search.found { "fc" } else { "no_fc" }.into();
+    row.iterations = Some(a.search.iterations);
+    row.quality = a.search.found.then_some(a.search.hull.quality).flatten();
+    row.synthesis_ms = Some(ms(a.timings.synthesis));
+    row.icr_ms = Some(ms(a.timings.icr));
+    if a.search.found {
+        row.icr_points = Some(a.regions.iter().map(|r| r.indices.len()).sum());
+        row.icr_min_points = a.regions.iter().map(|r| r.indices.len()).min();
+    }
+    if let Some(v) = &a.verification {
+        row.verify_samples = Some(v.samples);
+        row.verify_violations = Some(v.violations);
+    }
+    let hull_fc = a.search.hull.verdict.is_force_closure();
+    let lp_fc = a.lp.verdict.verdict.is_force_closure();
+    row.hull_fc = Some(hull_fc);
+    row.lp_fc = Some(lp_fc);
+    row.agree = Some(hull_fc == lp_fc);
+    let report = want_report.then(|| {
+        let mut s = serde_json::to_string_pretty(&analysis_report(&a, &settings, true))
+            .expect("reports serialize");
+        s.push('\n');
+        s
+    });
+    let svg = want_svg.then(|| crate::render::render_svg(&a.picture(spec.mu)));
+    RunOutcome { row, report, svg }
+}
+
+/// One line of the summary: the runs of one model and rule.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SummaryLine {
+    /// Model.
+    pub model: String,
+    /// Rule.
+    pub rule: String,
+    /// Runs.
+    pub runs: usize,
+    /// Runs that found an FC grasp.
+    pub fc: usize,
+    /// Runs that failed with an error.
+    pub errors: usize,
+    /// Medians over FC runs.
+    pub median_iterations: Option<Real>,
+    /// Median Algorithm 1 time.
+    pub median_synthesis_ms: Option<Real>,
+    /// Median Algorithm 2 time.
+    pub median_icr_ms: Option<Real>,
+    /// Median `Q`.
+    pub median_quality: Option<Real>,
+    /// Median region points (all regions of a run).
+    pub median_icr_points: Option<Real>,
+    /// Hull–LP disagreements.
+    pub disagreements: usize,
+    /// Guarantee violations (sampled grasps).
+    pub violations: usize,
+}
+
+/// The summary over all rows.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Runs in all.
+    pub runs: usize,
+    /// FC runs.
+    pub fc: usize,
+    /// Error runs.
+    pub errors: usize,
+    /// Hull–LP disagreements.
+    pub disagreements: usize,
+    /// Guarantee violations.
+    pub violations: usize,
+    /// Per model and rule.
+    pub lines: Vec<SummaryLine>,
+}
+
+fn median(mut v: Vec<Real>) -> Option<Real> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(Real::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+/// Summarizes rows: runs, FC rate, medians of iterations, times, quality and region sizes per
+/// model and rule, disagreements and violations.
+pub fn summarize(rows: &[RunRow]) -> Summary {
+    let mut groups: BTreeMap<(String, String), Vec<&RunRow>> = BTreeMap::new();
+    for r in rows {
+        groups
+            .entry((r.model.clone(), r.rule.clone()))
+            .or_default()
+            .push(r);
+    }
+    let count = |rs: &[&RunRow], f: &dyn Fn(&RunRow) -> bool| rs.iter().filter(|r| f(r)).count();
+    let lines = groups
+        .into_iter()
+        .map(|((model, rule), rs)| {
+            let fc: Vec<&RunRow> = rs.iter().copied().filter(|r| r.status == "fc").collect();
+            let med = |f: &dyn Fn(&RunRow) -> Option<Real>| {
+                median(fc.iter().filter_map(|r| f(r)).collect())
+            };
+            SummaryLine {
+                model,
+                rule,
+                runs: rs.len(),
+                fc: fc.len(),
+                errors: count(&rs, &|r| r.status == "error"),
+                median_iterations: med(&|r| r.iterations.map(|i| i as Real)),
+                median_synthesis_ms: med(&|r| r.synthesis_ms),
+                median_icr_ms: med(&|r| r.icr_ms),
+                median_quality: med(&|r| r.quality),
+                median_icr_points: med(&|r| r.icr_points.map(|i| i as Real)),
+                disagreements: count(&rs, &|r| r.agree == Some(false)),
+                violations: rs.iter().filter_map(|r| r.verify_violations).sum(),
+            }
+        })
+        .collect::<Vec<_>>();
+    Summary {
+        runs: rows.len(),
+        fc: rows.iter().filter(|r| r.status == "fc").count(),
+        errors: rows.iter().filter(|r| r.status == "error").count(),
+        disagreements: rows.iter().filter(|r| r.agree == Some(false)).count(),
+        violations: rows.iter().filter_map(|r| r.verify_violations).sum(),
+        lines,
+    }
+}
