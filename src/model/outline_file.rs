@@ -456,18 +456,57 @@ fn yaml_error(text: &str, file: &Path, e: &serde_saphyr::Error) -> ModelError {
     if let Some((m, _)) = msg.split_once(", set DuplicateKeyPolicy") {
         msg = format!("{m} (given twice)");
     }
-    let msg = msg.split_whitespace().collect::<Vec<_>>().join(" ");
+    let mut msg = msg.split_whitespace().collect::<Vec<_>>().join(" ");
+    // Scalar errors such as "invalid floating point" do not quote the value: quote it.
+    if let Some(token) = loc
+        .as_ref()
+        .and_then(|l| token_at(text, l.line(), l.column()))
+    {
+        let plain = !token.starts_with(['[', '{', '-', '"', '\'']);
+        if msg.starts_with("invalid")
+            && !msg.starts_with("invalid length")
+            && plain
+            && !msg.contains(&token)
+        {
+            msg = format!("{msg} '{token}'");
+        }
+    }
     let element = loc
         .as_ref()
         .and_then(|l| link_at(text, (l.line(), l.column())))
         .map(|name| format!("link '{name}'"))
         .unwrap_or_default();
-    let reason = if text.trim().is_empty() {
+    let empty = text
+        .lines()
+        .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'));
+    let reason = if empty {
         "the file is empty (expected a 'links:' mapping)".to_string()
     } else {
-        msg
+        match msg.as_str() {
+            "expected sequence start" => "expected a list here".to_string(),
+            "expected mapping start" => "expected a mapping here".to_string(),
+            "expected string key for externally tagged enum" => {
+                "expected one of `polygon:`, `circle:` or `path:`".to_string()
+            }
+            _ => msg,
+        }
     };
     error(file, loc.as_ref(), &element, reason)
+}
+
+/// The plain scalar that starts at a 1-based line and column of `text`, if any.
+fn token_at(text: &str, line: u64, column: u64) -> Option<String> {
+    let l = text
+        .lines()
+        .nth(usize::try_from(line).ok()?.checked_sub(1)?)?;
+    let start = usize::try_from(column).ok()?.checked_sub(1)?;
+    let token: String = l
+        .chars()
+        .skip(start)
+        .take_while(|c| !matches!(c, ',' | ']' | '}' | '#'))
+        .collect();
+    let token = token.trim();
+    (!token.is_empty() && token.len() <= 40).then(|| token.to_string())
 }
 
 /// The link whose entry in `text` holds position `at`, found by a lenient second reading that

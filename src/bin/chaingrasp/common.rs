@@ -14,9 +14,13 @@ pub(crate) struct ModelArgs {
     /// A joint value, NAME=ANGLE (radians, or degrees with a `deg` suffix); repeatable.
     #[arg(long = "joint", value_name = "NAME=ANGLE")]
     pub(crate) joints: Vec<String>,
-    /// Where `package://NAME/` URIs point, NAME=DIR; repeatable.
+    /// Where `package://NAME/` URIs of mesh files point, NAME=DIR; repeatable.
     #[arg(long = "package-path", value_name = "NAME=DIR")]
     pub(crate) package_paths: Vec<String>,
+    /// An outline file whose outlines replace the URDF geometry of the links it names
+    /// [default: MODEL's NAME.outlines.yaml beside NAME.urdf, when it exists].
+    #[arg(long, value_name = "PATH")]
+    pub(crate) outlines: Option<PathBuf>,
     /// Boundary spacing of Ω in model units [default: median body perimeter / 300].
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) spacing: Option<f64>,
@@ -47,10 +51,18 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
         let (name, dir) = p
             .split_once('=')
             .ok_or_else(|| anyhow!("--package-path '{p}': expected NAME=DIR"))?;
+        let (name, dir) = (name.trim(), dir.trim());
+        if name.is_empty() || dir.is_empty() {
+            return Err(anyhow!("--package-path '{p}': expected NAME=DIR"));
+        }
+        if !Path::new(dir).is_dir() {
+            return Err(anyhow!("--package-path '{p}': '{dir}' is not a folder"));
+        }
         options
             .package_paths
             .insert(name.to_string(), PathBuf::from(dir));
     }
+    options.outlines = args.outlines.clone();
     let model = load_urdf(&args.model, &options)?;
     let mut config = Configuration::new();
     for j in &args.joints {
