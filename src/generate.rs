@@ -187,7 +187,7 @@ mod tests {
             }
         }
         let mut out = vec![];
-        let (mut at, mut th) = (Vector2::zeros(), 0.0);
+        let (mut at, mut th): (Vector2, Real) = (Vector2::zeros(), 0.0);
         for i in 0..n {
             if i > 0 {
                 th += q[i - 1];
@@ -216,14 +216,30 @@ mod tests {
             let b = sample_boundary(&posed, 0.005).unwrap();
             let peer = peer_points(links, l, w, 0.005, &spec.joint_angles());
             assert_eq!(b.len(), peer.len());
-            for (p, (pp, pn)) in b.points().iter().zip(&peer) {
-                assert!((p.position - pp).norm() < 1e-12, "{p:?} vs {pp}");
-                assert!((p.normal - pn).norm() < 1e-12);
+            // Per body: the same points with the same normals in the same counter-clockwise
+            // order; the loader's polygon (a 2D hull) may start at another corner, so the
+            // order is the peer's up to a cyclic shift, which the root (angle 0) does not have.
+            let m = b.body_range(0).len();
+            for body in 0..links {
+                let ours = &b.points()[b.body_range(body)];
+                let theirs = &peer[body * m..(body + 1) * m];
+                assert_eq!(ours.len(), m);
+                let shift = (0..m)
+                    .find(|&s| (ours[s].position - theirs[0].0).norm() < 1e-12)
+                    .expect("the peer's first point is one of ours");
+                if body == 0 {
+                    assert_eq!(shift, 0);
+                }
+                for (k, (pp, pn)) in theirs.iter().enumerate() {
+                    let p = &ours[(k + shift) % m];
+                    assert!((p.position - pp).norm() < 1e-12, "{p:?} vs {pp}");
+                    assert!((p.normal - pn).norm() < 1e-12);
+                }
             }
             // The root's torque reference is its frame origin, the peer's Q_0.
             assert!(posed.reference(0).coords.norm() < 1e-15);
             // Every other reference is the proximal joint, the peer's Q_i.
-            let (mut at, mut th) = (Vector2::zeros(), 0.0);
+            let (mut at, mut th): (Vector2, Real) = (Vector2::zeros(), 0.0);
             for (i, qi) in spec.joint_angles().iter().enumerate() {
                 at += Vector2::new(th.cos(), th.sin()) * l;
                 th += qi;
