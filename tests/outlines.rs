@@ -495,3 +495,22 @@ fn the_cli_takes_outlines_and_package_paths() {
     assert_eq!(code, Some(2));
     assert!(err.contains("x.outlines.yaml"), "{err}");
 }
+
+#[test]
+fn the_shipped_paper_2link_is_outlined_by_curves_with_concave_notches() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/paper-2link.urdf");
+    let m = load_urdf(&path, &LoadOptions::default()).unwrap();
+    for body in m.bodies() {
+        assert_eq!(body.shapes.len(), 1, "{}: {:?}", body.name, body.shapes);
+        let v = polygon(&body.shapes[0]);
+        assert!(v.len() > 50, "{}: {} vertices", body.name, v.len());
+        // Counter-clockwise with at least one reflex (concave) vertex.
+        let n = v.len();
+        let reflex = (0..n).any(|k| {
+            let (a, b, c) = (v[(k + n - 1) % n], v[k], v[(k + 1) % n]);
+            (b - a).perp(&(c - b)) < -1e-12
+        });
+        assert!(reflex, "{} is convex", body.name);
+    }
+    assert_samples_on_boundary(&m);
+}

@@ -313,16 +313,6 @@ pub(crate) fn checked_polygon(mut v: Vec<Point2>) -> Result<Shape, String> {
             v.len()
         ));
     }
-    v.dedup();
-    while v.len() > 1 && v.first() == v.last() {
-        v.pop();
-    }
-    let n = v.len();
-    if n < 3 {
-        return Err(format!(
-            "has {n} distinct vertices; a polygon needs at least 3"
-        ));
-    }
     let (lo, hi) = v.iter().fold(
         (
             Point2::new(Real::INFINITY, Real::INFINITY),
@@ -331,6 +321,19 @@ pub(crate) fn checked_polygon(mut v: Vec<Point2>) -> Result<Shape, String> {
         |(lo, hi), p| (lo.inf(p), hi.sup(p)),
     );
     let diag = (hi - lo).norm();
+    // Vertices closer than this to their predecessor are round-off copies (such as the end of
+    // a flattened arc that returns to the start) and are dropped.
+    let same = diag * 1e-9;
+    v.dedup_by(|b, a| (*b - *a).norm() <= same);
+    while v.len() > 1 && (v[0] - v[v.len() - 1]).norm() <= same {
+        v.pop();
+    }
+    let n = v.len();
+    if n < 3 {
+        return Err(format!(
+            "has {n} distinct vertices; a polygon needs at least 3"
+        ));
+    }
     let area_eps = 1e-12 * diag * diag;
     let area = super::shape::signed_area(&v);
     if n == 3 && area.abs() <= area_eps {
