@@ -28,6 +28,8 @@ pub struct CrosscheckCounts {
     pub disagree_outside_band: usize,
     /// LP runs that did not solve.
     pub lp_undecided: usize,
+    /// The solver statuses of those runs, with the hull's verdict: `(status, hull_fc) → count`.
+    pub undecided_statuses: std::collections::BTreeMap<String, usize>,
     /// The largest `|ray quality − Q| / max(1, Q)` over FC grasps.
     pub worst_quality_mismatch: Real,
 }
@@ -59,6 +61,13 @@ pub fn crosscheck(
         let lp = lp_verdict(&w, d, settings);
         if matches!(lp.verdict, ClosureVerdict::Undecided { .. }) {
             c.lp_undecided += 1;
+            let key = format!(
+                "{} (hull: {}, Q = {:.3e})",
+                lp.status,
+                h.verdict.label(),
+                h.quality.unwrap_or(Real::NAN)
+            );
+            *c.undecided_statuses.entry(key).or_default() += 1;
             continue;
         }
         let (hf, lf) = (h.verdict.is_force_closure(), lp.verdict.is_force_closure());

@@ -323,3 +323,57 @@ fn crosscheck_agrees_on_every_model() {
         assert!(out.contains("disagreements outside it    0"), "{out}");
     }
 }
+
+#[test]
+fn a_killed_experiment_keeps_its_rows_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!(
+        "name: long\nmodels:\n  - path: {}\nseeds: {{count: 24}}\nverify: 1500\n",
+        repo("models/stapler.urdf").display()
+    );
+    let exp = write(dir.path(), "long.yaml", &text);
+    let e = exp.to_str().unwrap();
+    let part = dir.path().join("part");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_chaingrasp"))
+        .args([
+            "experiment",
+            e,
+            "--out",
+            part.to_str().unwrap(),
+            "--jobs",
+            "1",
+        ])
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait (bounded) until a few rows are on disk, then kill the process outright.
+    let rows_on_disk =
+        || std::fs::read_to_string(part.join("results.jsonl")).map_or(0, |t| t.lines().count());
+    let start = std::time::Instant::now();
+    while rows_on_disk() < 3 && start.elapsed() < std::time::Duration::from_secs(120) {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    let kept = rows_on_disk();
+    assert!(kept >= 3, "rows were not flushed as runs finished");
+    if status.success() {
+        // The machine was fast enough to finish before the kill; resuming is then a no-op.
+        assert_eq!(kept, 24);
+    }
+    let o = run(&["experiment", e, "--out", part.to_str().unwrap(), "--resume"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let full = dir.path().join("full");
+    assert_eq!(
+        run(&["experiment", e, "--out", full.to_str().unwrap()])
+            .status
+            .code(),
+        Some(0)
+    );
+    assert_eq!(rows(&part), rows(&full));
+}

@@ -127,6 +127,16 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
             status: "setup failed".into(),
         };
     };
+    if status == SolverStatus::PrimalInfeasible {
+        // `t` is free, so the LP is infeasible exactly when no affine combination of the wrenches
+        // is the origin: Clarabel's certificate proves the origin lies outside their affine hull
+        // (which happens only when that hull is flat), so the grasp is not FC.
+        return LpVerdict {
+            verdict: ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior),
+            margin: None,
+            status: status_label(status),
+        };
+    }
     if status != SolverStatus::Solved {
         return LpVerdict {
             verdict: ClosureVerdict::Undecided {

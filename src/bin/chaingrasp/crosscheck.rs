@@ -59,6 +59,9 @@ pub(crate) fn run(a: CrosscheckArgs) -> Result<ExitCode> {
     );
     println!("disagreements outside it    {}", c.disagree_outside_band);
     println!("LP undecided                {}", c.lp_undecided);
+    for (status, k) in &c.undecided_statuses {
+        println!("  {k} x {status}");
+    }
     println!(
         "worst |LP ray quality - Q|  {:.3e} (relative, over grasps FC by both)",
         c.worst_quality_mismatch
