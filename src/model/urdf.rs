@@ -21,6 +21,9 @@ pub struct LoadOptions {
 /// How parallel two axes must be (|cos| of their angle) to count as parallel.
 const PARALLEL_TOL: Real = 1e-6;
 
+/// The largest URDF file accepted.
+pub const MAX_URDF_BYTES: u64 = 16 << 20;
+
 /// Loads a URDF file. See [`load_urdf_str`] for what is accepted.
 ///
 /// Unless [`LoadOptions::outlines`] names an outline file, the sidecar `NAME.outlines.yaml` beside
@@ -32,6 +35,18 @@ pub fn load_urdf(path: &Path, options: &LoadOptions) -> Result<PlanarModel, Mode
     };
     if path.is_dir() {
         return Err(read_err("is a directory".into()));
+    }
+    // A URDF describes links and joints, never bulk data (meshes live in their own files): a
+    // file this large is a mistake, and refusing it bounds memory and time.
+    let size = std::fs::metadata(path)
+        .map_err(|e| read_err(e.to_string()))?
+        .len();
+    if size > MAX_URDF_BYTES {
+        return Err(read_err(format!(
+            "the file is {:.1} MiB; URDF files over {} MiB are refused",
+            size as f64 / (1024.0 * 1024.0),
+            MAX_URDF_BYTES >> 20
+        )));
     }
     let bytes = std::fs::read(path).map_err(|e| read_err(e.to_string()))?;
     let text = String::from_utf8(bytes).map_err(|e| read_err(format!("not UTF-8 text ({e})")))?;
@@ -138,6 +153,9 @@ fn prescan(text: &str, file: &Path) -> Result<String, ModelError> {
     let mut inserts: Vec<(usize, &str)> = Vec::new();
     for node in root.children().filter(|n| n.is_element()) {
         let tag = node.tag_name().name();
+        if tag == "joint" || tag == "link" {
+            check_numbers(&doc, node, file)?;
+        }
         if tag == "joint" {
             let name = node.attribute("name").unwrap_or("?");
             let line = doc.text_pos_at(node.range().start).row;
@@ -191,6 +209,53 @@ fn prescan(text: &str, file: &Path) -> Result<String, ModelError> {
         out.insert_str(at, attr);
     }
     Ok(out)
+}
+
+/// The numeric attributes of a URDF, by element: a value that is not a list of numbers is named
+/// with its element, attribute, owner and line (the URDF parser says only "invalid float").
+const NUMERIC: &[(&str, &[&str])] = &[
+    ("origin", &["xyz", "rpy"]),
+    ("axis", &["xyz"]),
+    ("limit", &["lower", "upper", "effort", "velocity"]),
+    ("box", &["size"]),
+    ("cylinder", &["radius", "length"]),
+    ("capsule", &["radius", "length"]),
+    ("sphere", &["radius"]),
+    ("mesh", &["scale"]),
+];
+
+fn check_numbers(
+    doc: &roxmltree::Document,
+    owner: roxmltree::Node,
+    file: &Path,
+) -> Result<(), ModelError> {
+    for node in owner.descendants().filter(|n| n.is_element()) {
+        let tag = node.tag_name().name();
+        let Some((_, attrs)) = NUMERIC.iter().find(|(t, _)| *t == tag) else {
+            continue;
+        };
+        for attr in *attrs {
+            let Some(value) = node.attribute(*attr) else {
+                continue;
+            };
+            if let Some(bad) = value
+                .split_whitespace()
+                .find(|t| t.parse::<Real>().is_err())
+            {
+                let line = doc.text_pos_at(node.range().start).row;
+                return Err(ModelError::Invalid {
+                    file: file.to_path_buf(),
+                    element: format!(
+                        "{} '{}' (line {line})",
+                        owner.tag_name().name(),
+                        owner.attribute("name").unwrap_or("?")
+                    ),
+                    reason: format!("<{tag} {attr}=\"{value}\">: '{bad}' is not a number"),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 struct Builder {
@@ -708,6 +773,13 @@ impl Builder {
     }
 
     fn hull_polygon(&self, ln: &str, pts: Vec<Point2>) -> Result<Shape, ModelError> {
+        // parry's hull panics on coincident or collinear points, so those are refused first.
+        if !spans_area(&pts) {
+            return Err(self.invalid(
+                ln.to_string(),
+                "geometry projects to a shape of zero area in the motion plane",
+            ));
+        }
         let hull = parry2d_f64::transformation::convex_hull(&pts);
         let poly = Shape::polygon(hull);
         match &poly {
@@ -759,6 +831,32 @@ fn place(shape: &Shape, map: &impl Fn(&Point2) -> Point2) -> Shape {
             radius: *radius,
         },
     }
+}
+
+/// Whether finite points enclose a positive area, relative to their extent (not all coincident or
+/// on one line).
+fn spans_area(pts: &[Point2]) -> bool {
+    let Some(p0) = pts.first() else { return false };
+    if pts.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return false;
+    }
+    let Some(p1) = pts
+        .iter()
+        .max_by(|a, b| (*a - p0).norm().total_cmp(&(*b - p0).norm()))
+    else {
+        return false;
+    };
+    let e = p1 - p0;
+    let len = e.norm();
+    let scale = 1.0 + p0.coords.norm();
+    if !(len > 1e-12 * scale) {
+        return false;
+    }
+    let width = pts
+        .iter()
+        .map(|p| crate::math::cross(&e, &(p - p0)).abs() / len)
+        .fold(0.0, Real::max);
+    width > 1e-12 * scale
 }
 
 fn pose(p: &urdf_rs::Pose) -> Isometry3 {
