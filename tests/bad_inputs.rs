@@ -54,7 +54,7 @@ fn parse(path: &Path) -> Case {
     let mut bytes = Vec::new();
     let mut rest = s.as_str();
     while let Some(at) = rest.find('{') {
-        bytes.extend_from_slice(rest[..at].as_bytes());
+        bytes.extend_from_slice(&rest.as_bytes()[..at]);
         let end = rest[at..].find('}').map(|e| at + e);
         match end.map(|e| &rest[at + 1..e]) {
             Some("latin1") => bytes.push(0xE9),

@@ -849,7 +849,7 @@ fn spans_area(pts: &[Point2]) -> bool {
     let e = p1 - p0;
     let len = e.norm();
     let scale = 1.0 + p0.coords.norm();
-    if !(len > 1e-12 * scale) {
+    if len.is_nan() || len <= 1e-12 * scale {
         return false;
     }
     let width = pts
