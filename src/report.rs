@@ -25,6 +25,8 @@ pub struct ModelReport {
     pub name: String,
     /// The file it came from.
     pub source: Option<String>,
+    /// The outline file that replaced URDF geometry of some links, if any.
+    pub outline_file: Option<String>,
     /// The plane normal in URDF coordinates.
     pub plane_normal: [Real; 3],
     /// The plane's axes `u`, `v` in URDF coordinates.
@@ -258,6 +260,7 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
     ModelReport {
         name: m.name().to_string(),
         source: m.source().map(|p| p.display().to_string()),
+        outline_file: m.outline_file().map(|p| p.display().to_string()),
         plane_normal: [plane.normal.x, plane.normal.y, plane.normal.z],
         plane_axes: [
             [plane.u.x, plane.u.y, plane.u.z],

@@ -40,6 +40,7 @@ impl ModelBuilder {
                 }],
                 joints: vec![],
                 root_reference: Point2::origin(),
+                outline_file: None,
             },
             error: None,
         }

@@ -141,6 +141,8 @@ pub struct PlanarModel {
     pub(crate) joints: Vec<Joint>,
     /// The root's torque reference point `Q_0` in plane coordinates at the zero configuration.
     pub(crate) root_reference: Point2,
+    /// The outline file that replaced URDF geometry, if any.
+    pub(crate) outline_file: Option<PathBuf>,
 }
 
 impl PlanarModel {
@@ -157,6 +159,10 @@ impl PlanarModel {
         self.source
             .clone()
             .unwrap_or_else(|| PathBuf::from("<memory>"))
+    }
+    /// The outline file whose outlines replaced URDF geometry, if one was used.
+    pub fn outline_file(&self) -> Option<&Path> {
+        self.outline_file.as_deref()
     }
     /// The motion plane.
     pub fn plane(&self) -> &Plane {

@@ -105,14 +105,16 @@ pub fn load_urdf_str(
         Some(path) => Some(OutlineFile::load(path)?),
         None => None,
     };
-    Builder {
+    let mut model = Builder {
         file,
         robot,
         base_dir,
         package_paths: options.package_paths.clone(),
         outlines,
     }
-    .build()
+    .build()?;
+    model.outline_file = options.outlines.clone();
+    Ok(model)
 }
 
 /// Real files carry declarations such as `<?xml version="0.0"?>` that strict parsers refuse; the
@@ -599,6 +601,7 @@ impl Builder {
             bodies,
             joints,
             root_reference,
+            outline_file: None,
         })
     }
 

@@ -36,6 +36,9 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         n[1],
         n[2]
     );
+    if let Some(f) = &r.outline_file {
+        println!("outlines: {f} (replaces the URDF geometry of the links it names)");
+    }
     println!(
         "boundary: {} points at spacing {:.4}",
         boundary.len(),
