@@ -434,9 +434,10 @@ impl Analysis<'_> {
         }
         let caption = if self.search.found {
             format!(
-                "{}FC grasp after {} iterations and its ICRs",
+                "{}FC grasp after {} iteration{} and its ICRs",
                 if panels.is_empty() { "" } else { "b) " },
-                self.search.iterations
+                self.search.iterations,
+                if self.search.iterations == 1 { "" } else { "s" }
             )
         } else {
             format!("no FC grasp within {} iterations", self.search.iterations)
