@@ -194,3 +194,18 @@ fn bad_inputs_exit_2_with_one_line() {
         assert!(!out.exists(), "{args:?} left an output file");
     }
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    let m = model_path("stapler.urdf");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_chaingrasp"))
+        .args(["analyze", m.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+}

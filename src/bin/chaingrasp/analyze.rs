@@ -1,6 +1,6 @@
 //! `chaingrasp analyze`.
 
-use crate::common::{json, load, torque_scale, write_output, ModelArgs, WrenchArgs};
+use crate::common::{count, json, load, torque_scale, write_output, ModelArgs, WrenchArgs};
 use anyhow::Result;
 use chaingrasp::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
 use chaingrasp::model::PlanarModel;
@@ -90,7 +90,7 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     let analysis = analyze(&model, &settings)?;
     let r = report::analysis_report(&analysis, &settings, true);
     if !a.quiet {
-        print_summary(&model, &analysis, &settings, &r);
+        print_summary(&model, &analysis, &settings, &r)?;
     }
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
@@ -119,18 +119,18 @@ fn print_summary(
     a: &Analysis<'_>,
     settings: &AnalysisSettings,
     r: &report::Report,
-) {
+) -> Result<()> {
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
-    println!(
-        "model {}: {} bodies, {} moving joints, wrench space dimension {}, {} boundary points (spacing {:.4})",
+    say!(
+        "model {}: {}, {}, wrench space dimension {}, {} boundary points (spacing {:.4})",
         model.name(),
-        model.body_count(),
-        model.joints().len(),
+        count(model.body_count(), "body", "bodies"),
+        count(model.joints().len(), "moving joint", "moving joints"),
         a.space.dim(),
         a.boundary.len(),
         a.boundary.spacing()
     );
-    println!(
+    say!(
         "settings: mu {}, torque scale {:.6}, rule {}, q_min = {}·Q, search {}, seed {}, contacts {}",
         settings.mu(),
         a.space.torque_scale(),
@@ -140,16 +140,21 @@ fn print_summary(
         settings.search().seed,
         a.plan.total_contacts()
     );
+    let q0 = a.posed.reference(0);
+    say!(
+        "torques about each body's proximal joint (root: ({:.4}, {:.4})), divided by the torque scale",
+        q0.x, q0.y
+    );
     if !a.search.found {
-        println!(
+        say!(
             "synthesis: no force-closure grasp within {} iterations ({:.1} ms)",
             a.search.iterations,
             ms(a.timings.synthesis)
         );
-        return;
+        return Ok(());
     }
     let q = a.search.hull.quality.unwrap_or(0.0);
-    println!(
+    say!(
         "synthesis: force-closure after {} iterations in {:.2} ms; Q = {:.6} (hull, {} facets); LP {} (margin {:.3e}, ray quality {})",
         a.search.iterations,
         ms(a.timings.synthesis),
@@ -159,12 +164,17 @@ fn print_summary(
         a.lp.verdict.margin.unwrap_or(f64::NAN),
         a.lp.ray_quality.map_or("-".into(), |v| format!("{v:.6}"))
     );
-    println!(
+    say!(
         "{:<8} {:<16} {:>6} {:>22} {:>8} {:>11}",
-        "contact", "body", "index", "point", "region", "arc length"
+        "contact",
+        "body",
+        "index",
+        "point",
+        "region",
+        "arc length"
     );
     for (k, (c, reg)) in r.grasp.contacts.iter().zip(&a.regions).enumerate() {
-        println!(
+        say!(
             "c{:<7} {:<16} {:>6} {:>22} {:>8} {:>11.5}",
             k + 1,
             c.body,
@@ -175,7 +185,7 @@ fn print_summary(
         );
     }
     if let Some(v) = &a.verification {
-        println!(
+        say!(
             "verify: {} sampled grasps, {} force-closure with quality >= q_min = {:.6}, {} violations (lowest sampled quality {:.6})",
             v.samples,
             v.samples - v.violations,
@@ -185,7 +195,7 @@ fn print_summary(
         );
     }
     let t = &a.timings;
-    println!(
+    say!(
         "times: load {:.2} ms, synthesis {:.2} ms, icr {:.2} ms, lp {:.2} ms, verify {:.2} ms",
         ms(t.setup),
         ms(t.synthesis),
@@ -193,4 +203,5 @@ fn print_summary(
         ms(t.lp),
         ms(t.verify)
     );
+    Ok(())
 }

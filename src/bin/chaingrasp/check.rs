@@ -73,7 +73,12 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         &lp,
         closure.tolerance(),
     );
-    println!(
+    let q0 = posed.reference(0);
+    say!(
+        "torques about each body's proximal joint (root: ({:.4}, {:.4})), divided by the torque scale",
+        q0.x, q0.y
+    );
+    say!(
         "model {}: wrench space dimension {}, torque scale {:.6}, mu {}",
         model.name(),
         space.dim(),
@@ -81,14 +86,19 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         a.wrench.mu
     );
     for c in &r.grasp.contacts {
-        println!(
+        say!(
             "contact {}:{} at ({:.5}, {:.5}) normal ({:.4}, {:.4})",
-            c.body, c.index, c.point[0], c.point[1], c.normal[0], c.normal[1]
+            c.body,
+            c.index,
+            c.point[0],
+            c.point[1],
+            c.normal[0],
+            c.normal[1]
         );
     }
     let fmt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.6}"));
-    println!("{:<6} {:<10} {:>12}  detail", "method", "verdict", "value");
-    println!(
+    say!("{:<6} {:<10} {:>12}  detail", "method", "verdict", "value");
+    say!(
         "{:<6} {:<10} {:>12}  distance to closest facet (Q when FC); {}; rank {}",
         "hull",
         r.grasp.hull.verdict,
@@ -96,7 +106,7 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         r.grasp.hull.detail,
         r.grasp.hull.rank
     );
-    println!(
+    say!(
         "{:<6} {:<10} {:>12}  LP margin t* ({})",
         "lp",
         r.grasp.lp.verdict,
@@ -104,7 +114,7 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         r.grasp.lp.status
     );
     if let Some(q) = r.grasp.lp.ray_quality {
-        println!(
+        say!(
             "{:<6} {:<10} {:>12}  LP ray quality along the closest facet's normal",
             "lp",
             "",
@@ -112,14 +122,14 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         );
     }
     if let Some(d) = r.grasp.lp.distance {
-        println!(
+        say!(
             "{:<6} {:<10} {:>12}  QP distance of the wrench hull from the origin",
             "qp",
             "",
             format!("{d:.6}")
         );
     }
-    println!(
+    say!(
         "hull and LP {}",
         if r.grasp.lp.agrees_with_hull {
             "agree"

@@ -1,5 +1,13 @@
 //! What every command shares: model loading, wrench options, output writing.
 
+/// `println!` that returns an error instead of panicking when stdout is closed (a pipe into
+/// `head`); `main` ends quietly on a broken pipe.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        crate::common::say_line(format_args!($($arg)*))?
+    };
+}
+
 use anyhow::{anyhow, Context, Result};
 use chaingrasp::model::{load_urdf, parse_angle, Configuration, LoadOptions, PlanarModel};
 use chaingrasp::wrench::TorqueScale;
@@ -115,4 +123,24 @@ pub(crate) fn json(value: &impl serde::Serialize) -> String {
     let mut s = serde_json::to_string_pretty(value).expect("reports serialize");
     s.push('\n');
     s
+}
+
+/// `1 body`, `2 bodies`.
+pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// Writes one line to stdout.
+pub(crate) fn say_line(args: std::fmt::Arguments<'_>) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_fmt(args)?;
+    out.write_all(b"\n")
+}
+
+/// Whether an error is stdout closing under us (a broken pipe).
+pub(crate) fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }

@@ -44,25 +44,25 @@ pub(crate) fn run(a: CrosscheckArgs) -> Result<ExitCode> {
         a.seed,
         &ClosureSettings::default(),
     );
-    println!(
+    say!(
         "model {}: {} random grasps of {} contacts, mu {}",
         model.name(),
         c.samples,
         plan.total_contacts(),
         a.wrench.mu
     );
-    println!("force-closure by both       {}", c.both_fc);
-    println!("not force-closure by both   {}", c.both_not_fc);
-    println!(
+    say!("force-closure by both       {}", c.both_fc);
+    say!("not force-closure by both   {}", c.both_not_fc);
+    say!(
         "disagreements in the band   {} (|Q| <= {BAND:e} x largest wrench component)",
         c.disagree_in_band
     );
-    println!("disagreements outside it    {}", c.disagree_outside_band);
-    println!("LP undecided                {}", c.lp_undecided);
+    say!("disagreements outside it    {}", c.disagree_outside_band);
+    say!("LP undecided                {}", c.lp_undecided);
     for (status, k) in &c.undecided_statuses {
-        println!("  {k} x {status}");
+        say!("  {k} x {status}");
     }
-    println!(
+    say!(
         "worst |LP ray quality - Q|  {:.3e} (relative, over grasps FC by both)",
         c.worst_quality_mismatch
     );

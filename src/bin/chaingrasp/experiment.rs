@@ -126,17 +126,17 @@ fn fmt(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |x| format!("{x:.digits$}"))
 }
 
-fn print_summary(s: &Summary) {
+fn print_summary(s: &Summary) -> Result<()> {
     let rate = if s.runs > 0 {
         100.0 * s.fc as f64 / s.runs as f64
     } else {
         0.0
     };
-    println!(
+    say!(
         "runs {}, force-closure {} ({rate:.1}%), errors {}, hull/LP disagreements {}, guarantee violations {}",
         s.runs, s.fc, s.errors, s.disagreements, s.violations
     );
-    println!(
+    say!(
         "{:<28} {:<10} {:>5} {:>5} {:>6} {:>10} {:>12} {:>9} {:>10} {:>11}",
         "model",
         "rule",
@@ -150,7 +150,7 @@ fn print_summary(s: &Summary) {
         "icr points"
     );
     for l in &s.lines {
-        println!(
+        say!(
             "{:<28} {:<10} {:>5} {:>5} {:>6} {:>10} {:>12} {:>9} {:>10} {:>11}",
             l.model,
             l.rule,
@@ -164,7 +164,8 @@ fn print_summary(s: &Summary) {
             fmt(l.median_icr_points, 1)
         );
     }
-    println!("(medians over force-closure runs)");
+    say!("(medians over force-closure runs)");
+    Ok(())
 }
 
 fn finish(dir: &Path, rows: &[RunRow]) -> Result<Summary> {
@@ -172,7 +173,7 @@ fn finish(dir: &Path, rows: &[RunRow]) -> Result<Summary> {
     let mut text = serde_json::to_string_pretty(&s)?;
     text.push('\n');
     write_output(&dir.join("summary.json"), &text)?;
-    print_summary(&s);
+    print_summary(&s)?;
     Ok(s)
 }
 
@@ -312,7 +313,7 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
     rows.extend(new_rows);
     write_results(&out, &mut rows)?;
     let s = finish(&out, &rows)?;
-    println!("results: {}", out.join("results.csv").display());
+    say!("results: {}", out.join("results.csv").display());
     Ok(
         if s.violations > 0 || (exp.crosscheck && s.disagreements > 0) {
             ExitCode::from(1)
@@ -356,11 +357,11 @@ pub(crate) fn merge(a: MergeArgs) -> Result<ExitCode> {
     let missing = manifest.runs_total.saturating_sub(rows.len());
     finish(&a.out, &rows)?;
     if missing > 0 {
-        println!(
+        say!(
             "{missing} of {} runs are missing (a shard not run or not finished)",
             manifest.runs_total
         );
     }
-    println!("results: {}", a.out.join("results.csv").display());
+    say!("results: {}", a.out.join("results.csv").display());
     Ok(ExitCode::SUCCESS)
 }

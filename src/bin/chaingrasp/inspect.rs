@@ -1,6 +1,6 @@
 //! `chaingrasp inspect`.
 
-use crate::common::{json, load, write_output, ModelArgs};
+use crate::common::{count, json, load, write_output, ModelArgs};
 use anyhow::Result;
 use chaingrasp::analysis::{prepare, AnalysisSettings};
 use chaingrasp::report;
@@ -26,30 +26,35 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
     let (posed, boundary, space, _) = prepare(&model, &settings)?;
     let r = report::model_report(&posed, &boundary);
     let n = r.plane_normal;
-    println!(
-        "model {}: {} bodies, {} moving joints, wrench space dimension {}, plane normal ({}, {}, {})",
+    say!(
+        "model {}: {}, {}, wrench space dimension {}, plane normal ({}, {}, {})",
         r.name,
-        r.bodies.len(),
-        r.joints.len(),
+        count(r.bodies.len(), "body", "bodies"),
+        count(r.joints.len(), "moving joint", "moving joints"),
         space.dim(),
         n[0],
         n[1],
         n[2]
     );
     if let Some(f) = &r.outline_file {
-        println!("outlines: {f} (replaces the URDF geometry of the links it names)");
+        say!("outlines: {f} (replaces the URDF geometry of the links it names)");
     }
-    println!(
+    say!(
         "boundary: {} points at spacing {:.4}",
         boundary.len(),
         boundary.spacing()
     );
-    println!(
+    say!(
         "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10}  reference",
-        "body", "parent", "joint", "shapes", "points", "outline"
+        "body",
+        "parent",
+        "joint",
+        "shapes",
+        "points",
+        "outline"
     );
     for b in &r.bodies {
-        println!(
+        say!(
             "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10.4}  ({:.4}, {:.4})",
             b.name,
             b.parent.as_deref().unwrap_or("-"),
@@ -65,7 +70,7 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         let limits = j
             .limits
             .map_or("none".to_string(), |[l, u]| format!("[{l}, {u}]"));
-        println!(
+        say!(
             "joint {} ({}): {} -> {}, value {}, limits {}",
             j.name,
             j.kind,

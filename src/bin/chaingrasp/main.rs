@@ -3,9 +3,10 @@
 //! (0 done, 1 no force-closure grasp found, 2 bad input or usage).
 #![forbid(unsafe_code)]
 
+#[macro_use]
+mod common;
 mod analyze;
 mod check;
-mod common;
 mod crosscheck;
 mod experiment;
 mod generate;
@@ -74,6 +75,7 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        Err(e) if common::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("chaingrasp: {}", common::one_line(&format!("{e:#}")));
             ExitCode::from(2)
