@@ -3,8 +3,9 @@
 
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
 use crate::math::Real;
+use crate::math::Vector2;
 use crate::model::Boundary;
-use crate::wrench::WrenchTable;
+use crate::wrench::{primitive_forces, WrenchTable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -40,11 +41,153 @@ pub struct ContactRegion {
     pub indices: Vec<usize>,
 }
 
-/// The search zone `S` of one contact: a list of constraint sets, each a list of facets `(u_v)`;
-/// a point is admitted when, for every set, one of its primitives satisfies `u_v · w ≥ q_min` for
-/// all facets of the set.
+/// The search zone `S` of one contact in its body's chart (see [`crate::wrench::BodyChart`]): a
+/// list of constraint sets, each a list of projected facet normals `g_v = M_bᵀ u_v`; a point is
+/// admitted when, for every set, one of its primitives `x = (f_x, f_y, τ)` satisfies
+/// `g_v · x ≥ q_min` for all facets of the set. (`u_v · W = g_v · x` exactly: three numbers per
+/// facet instead of `n + 2`.)
 struct Zone {
-    sets: Vec<Vec<usize>>,
+    sets: Vec<Vec<[Real; 3]>>,
+}
+
+/// Relative size of the margins that separate "surely in" and "surely out" from "decide by the
+/// direct test": far above round-off, so the interval shortcut never changes a decision.
+const MARGIN: Real = 1e-9;
+
+/// For one normal direction (so fixed primitive forces `f_c`), the admission test of a constraint
+/// set and primitive `c` is an interval of the torque `τ`: `g_v·x ≥ q ⇔ g_v[2]·τ ≥ q − g_v[0..2]·f`.
+#[derive(Clone, Debug)]
+struct TauInterval {
+    /// Below `lo_out` some constraint surely fails; above `lo_in` every lower bound surely holds.
+    lo_out: Real,
+    lo_in: Real,
+    /// Above `hi_out` some constraint surely fails; below `hi_in` every upper bound surely holds.
+    hi_out: Real,
+    hi_in: Real,
+    /// A constraint independent of `τ` surely fails.
+    dead: bool,
+    /// A constraint independent of `τ` is too close to call: use the direct test.
+    unsure: bool,
+}
+
+impl TauInterval {
+    fn new(set: &[[Real; 3]], f: &Vector2, q: Real) -> TauInterval {
+        let mut t = TauInterval {
+            lo_out: Real::NEG_INFINITY,
+            lo_in: Real::NEG_INFINITY,
+            hi_out: Real::INFINITY,
+            hi_in: Real::INFINITY,
+            dead: false,
+            unsure: false,
+        };
+        for g in set {
+            let (gx, gy) = (g[0] * f.x, g[1] * f.y);
+            let b = q - (gx + gy);
+            let err = MARGIN * (q.abs() + gx.abs() + gy.abs());
+            let a = g[2];
+            if a == 0.0 {
+                if b > err {
+                    t.dead = true;
+                } else if b >= -err {
+                    t.unsure = true;
+                }
+                continue;
+            }
+            let bound = b / a;
+            let m = err / a.abs() + MARGIN * bound.abs();
+            if a > 0.0 {
+                t.lo_out = t.lo_out.max(bound - m);
+                t.lo_in = t.lo_in.max(bound + m);
+            } else {
+                t.hi_out = t.hi_out.min(bound + m);
+                t.hi_in = t.hi_in.min(bound - m);
+            }
+        }
+        t
+    }
+
+    /// `Some(verdict)` when `τ` (known to within `err`) is surely inside or outside, `None` when
+    /// the direct test must decide.
+    fn decide(&self, tau: Real, err: Real) -> Option<bool> {
+        if self.dead || tau + err < self.lo_out || tau - err > self.hi_out {
+            return Some(false);
+        }
+        if !self.unsure && tau - err > self.lo_in && tau + err < self.hi_in {
+            return Some(true);
+        }
+        None
+    }
+}
+
+/// The intervals of every (set, primitive) pair for one normal.
+struct NormalEntry {
+    key: (u64, u64),
+    forces: Vec<Vector2>,
+    intervals: Vec<TauInterval>,
+}
+
+/// The admission test of one contact's zone, with a small cache of intervals per normal
+/// (consecutive points of a polygon edge share their normal, so the test costs two cross
+/// products and a few comparisons there).
+struct Admission<'a> {
+    zone: &'a Zone,
+    chart: &'a crate::wrench::BodyChart,
+    mu: Real,
+    per: usize,
+    q: Real,
+    cache: Vec<NormalEntry>,
+    next_slot: usize,
+}
+
+impl<'a> Admission<'a> {
+    const CACHE: usize = 4;
+
+    fn entry(&mut self, normal: &Vector2) -> usize {
+        let key = (normal.x.to_bits(), normal.y.to_bits());
+        if let Some(k) = self.cache.iter().position(|e| e.key == key) {
+            return k;
+        }
+        let forces = primitive_forces(normal, self.mu);
+        let mut intervals = Vec::with_capacity(self.zone.sets.len() * self.per);
+        for set in &self.zone.sets {
+            for f in &forces {
+                intervals.push(TauInterval::new(set, f, self.q));
+            }
+        }
+        let e = NormalEntry {
+            key,
+            forces,
+            intervals,
+        };
+        if self.cache.len() < Self::CACHE {
+            self.cache.push(e);
+            self.cache.len() - 1
+        } else {
+            let k = self.next_slot;
+            self.next_slot = (k + 1) % Self::CACHE;
+            self.cache[k] = e;
+            k
+        }
+    }
+
+    fn admits(&mut self, point: &crate::model::BoundaryPoint) -> bool {
+        let k = self.entry(&point.normal);
+        let e = &self.cache[k];
+        let r = point.position - self.chart.reference;
+        self.zone.sets.iter().enumerate().all(|(s, set)| {
+            e.forces.iter().enumerate().any(|(c, f)| {
+                let (a, b) = (r.x * f.y, r.y * f.x);
+                let tau = a - b;
+                let err = MARGIN * (a.abs() + b.abs());
+                match e.intervals[s * self.per + c].decide(tau, err) {
+                    Some(v) => v,
+                    None => set
+                        .iter()
+                        .all(|g| g[0] * f.x + g[1] * f.y + g[2] * tau >= self.q),
+                }
+            })
+        })
+    }
 }
 
 /// Computes the ICRs of an FC grasp (Algorithm 2).
@@ -52,6 +195,11 @@ struct Zone {
 /// `hull` must be the hull analysis of the grasp's primitive wrenches and be FC;
 /// `min_quality` is `q_min` (the paper's choice is `Q`; `0 < q_min ≤ Q`). Any choice of one point
 /// per region is then FC with quality `≥ q_min` (NOTES.md §5).
+///
+/// Each facet normal is first projected into the contact body's chart (three numbers,
+/// [`crate::wrench::BodyChart`]); a candidate point then costs, per primitive, a torque and a
+/// comparison against an interval of torques cached per normal, with the direct test
+/// `g_v·x ≥ q_min` over the facets of its own contact only when the interval cannot decide.
 pub fn contact_regions(
     table: &WrenchTable,
     boundary: &Boundary,
@@ -61,7 +209,6 @@ pub fn contact_regions(
     min_quality: Real,
 ) -> Vec<ContactRegion> {
     let per = table.primitives_per_point();
-    let d = table.dim();
     // Facets incident to each primitive row.
     let mut incident: Vec<Vec<usize>> = vec![Vec::new(); grasp.len() * per];
     for (v, f) in hull.facets.iter().enumerate() {
@@ -71,13 +218,17 @@ pub fn contact_regions(
             }
         }
     }
+    let pts = boundary.points();
+    let mut seen = vec![false; boundary.len()];
     let mut out = Vec::with_capacity(grasp.len());
     for (k, &start) in grasp.iter().enumerate() {
+        let body = pts[start].body;
+        let chart = table.chart(body);
         let rows: Vec<usize> = (0..per)
             .map(|c| k * per + c)
             .filter(|&r| hull.is_vertex[r])
             .collect();
-        let zone = match rule {
+        let facet_sets: Vec<Vec<usize>> = match rule {
             RegionRule::Paper => {
                 let mut all: Vec<usize> = rows
                     .iter()
@@ -85,39 +236,59 @@ pub fn contact_regions(
                     .collect();
                 all.sort_unstable();
                 all.dedup();
-                Zone { sets: vec![all] }
+                vec![all]
             }
-            RegionRule::Primitive => Zone {
-                sets: rows.iter().map(|&r| incident[r].clone()).collect(),
-            },
+            RegionRule::Primitive => rows.iter().map(|&r| incident[r].clone()).collect(),
         };
-        let admits = |i: usize| -> bool {
-            zone.sets.iter().all(|set| {
-                (0..per).any(|c| {
-                    let w = table.primitive(i, c);
-                    set.iter().all(|&v| {
-                        let u = &hull.facets[v].normal;
-                        (0..d).map(|j| u[j] * w[j]).sum::<Real>() >= min_quality
-                    })
+        let zone = Zone {
+            sets: facet_sets
+                .iter()
+                .map(|set| {
+                    let mut g: Vec<[Real; 3]> = set
+                        .iter()
+                        .map(|&v| chart.project(&hull.facets[v].normal))
+                        .collect();
+                    // Equal projections are one constraint.
+                    g.sort_unstable_by(|a, b| {
+                        a.iter()
+                            .zip(b)
+                            .map(|(x, y)| x.total_cmp(y))
+                            .find(|o| o.is_ne())
+                            .unwrap_or(std::cmp::Ordering::Equal)
+                    });
+                    g.dedup();
+                    g
                 })
-            })
+                .collect(),
         };
-        let body = boundary.points()[start].body;
-        let mut seen = vec![false; boundary.len()];
+        let mut test = Admission {
+            zone: &zone,
+            chart,
+            mu: table.mu(),
+            per,
+            q: min_quality,
+            cache: Vec::new(),
+            next_slot: 0,
+        };
         seen[start] = true;
+        let mut touched = vec![start];
         let mut indices = vec![start];
         let mut open = 0;
         while open < indices.len() {
             let u = indices[open];
             open += 1;
-            for s in boundary.points()[u].neighbors.into_iter().flatten() {
+            for s in pts[u].neighbors.into_iter().flatten() {
                 if !seen[s] {
                     seen[s] = true;
-                    if admits(s) {
+                    touched.push(s);
+                    if test.admits(&pts[s]) {
                         indices.push(s);
                     }
                 }
             }
+        }
+        for t in touched {
+            seen[t] = false;
         }
         out.push(ContactRegion {
             contact: k,

@@ -277,9 +277,34 @@ pub fn find_grasp(
     visited.insert(grasp.clone());
     let mut iterations = 1;
     let per = table.primitives_per_point();
+    let mut first = true;
+    let mut scratch = Vec::new();
     loop {
+        let is_last = iterations >= settings.max_iterations;
+        if settings.method == SearchMethod::Random && !is_last {
+            // The random search needs only the verdict until it meets an FC grasp: a grasp whose
+            // wrenches a hyperplane through the origin separates is not FC, which the hull test
+            // would say too, so it is skipped without building the hull.
+            table.grasp_primitives_into(&grasp, &mut scratch);
+            if strictly_separated(&scratch, d) {
+                iterations += 1;
+                first = false;
+                grasp = random_grasp(&mut rng, &slots, boundary);
+                continue;
+            }
+        }
         let hull = analyse(&grasp);
-        if hull.verdict.is_force_closure() || iterations >= settings.max_iterations {
+        if first {
+            // The pipeline asks for the first grasp's hull again; keep it.
+            first = false;
+            crate::closure::remember(
+                &table.grasp_primitives(&initial),
+                d,
+                &settings.closure,
+                &hull,
+            );
+        }
+        if hull.verdict.is_force_closure() || is_last {
             let found = hull.verdict.is_force_closure();
             return SearchOutcome {
                 grasp,
@@ -397,6 +422,71 @@ fn paper_step(
         }
     }
     None
+}
+
+/// Whether a hyperplane through the origin strictly separates the wrenches (rows of `w`) from it:
+/// then the origin is outside their hull and the grasp is not FC (the hull test agrees: its
+/// closest facet is on the far side of the origin). A coordinate with no negative (or no
+/// positive) entry proves it at once; otherwise a few steps of Gilbert's algorithm towards the
+/// point of the hull closest to the origin look for a certificate `p` with `p · w_i > 0` for all
+/// `i`, checked directly. `false` means "not shown", never "FC".
+pub(crate) fn strictly_separated(w: &[Real], d: usize) -> bool {
+    let m = w.len() / d;
+    if m == 0 {
+        return false;
+    }
+    for k in 0..d {
+        let (mut pos, mut neg) = (false, false);
+        for i in 0..m {
+            let x = w[i * d + k];
+            pos |= x > 0.0;
+            neg |= x < 0.0;
+        }
+        if !(pos && neg) {
+            return true;
+        }
+    }
+    let row = |i: usize| &w[i * d..(i + 1) * d];
+    let norm2 = |v: &[Real]| v.iter().map(|x| x * x).sum::<Real>();
+    let start = (0..m)
+        .min_by(|&a, &b| norm2(row(a)).total_cmp(&norm2(row(b))))
+        .expect("m > 0");
+    let mut p: Vec<Real> = row(start).to_vec();
+    for _ in 0..(4 * d + 16) {
+        let pp = norm2(&p);
+        if pp <= 1e-300 {
+            return false;
+        }
+        let pn = pp.sqrt();
+        // The row least on p's side.
+        let (mut worst, mut worst_margin) = (0, Real::INFINITY);
+        for i in 0..m {
+            let wi = row(i);
+            let margin = dot(&p, wi) / (pn * norm2(wi).sqrt().max(1e-300));
+            if margin < worst_margin {
+                worst = i;
+                worst_margin = margin;
+            }
+        }
+        if worst_margin > 1e-9 {
+            return true;
+        }
+        // Step to the point of the segment [p, w_worst] closest to the origin.
+        let wi = row(worst);
+        let dv: Vec<Real> = wi.iter().zip(&p).map(|(a, b)| a - b).collect();
+        let dd = norm2(&dv);
+        if dd <= 1e-300 {
+            return false;
+        }
+        let t = (-dot(&p, &dv) / dd).clamp(0.0, 1.0);
+        if t <= 0.0 {
+            return false;
+        }
+        for (x, v) in p.iter_mut().zip(&dv) {
+            *x += t * v;
+        }
+    }
+    false
 }
 
 fn dot(a: &[Real], b: &[Real]) -> Real {

@@ -122,11 +122,81 @@ impl WrenchSpace {
         }
     }
 
+    /// The wrench map of `body` as a `dim × 3` linear map (see [`BodyChart`]).
+    pub fn chart(&self, body: usize) -> BodyChart {
+        let d = self.dim;
+        let mut chart = BodyChart {
+            reference: Point2::origin(),
+            fx: vec![0.0; d],
+            fy: vec![0.0; d],
+            tau: vec![0.0; d],
+        };
+        chart.fx[0] = 1.0;
+        chart.fy[1] = 1.0;
+        for e in &self.paths[body] {
+            match e {
+                Entry::Angle {
+                    comp,
+                    from,
+                    to: Some(to),
+                } => {
+                    // cross(a, f) / λ = (a.x f_y − a.y f_x) / λ
+                    let a = to - from;
+                    chart.fx[*comp] = -a.y / self.torque_scale;
+                    chart.fy[*comp] = a.x / self.torque_scale;
+                }
+                Entry::Angle {
+                    comp,
+                    from,
+                    to: None,
+                } => {
+                    chart.reference = *from;
+                    chart.tau[*comp] = 1.0 / self.torque_scale;
+                }
+                Entry::Slide { comp, dir } => {
+                    chart.fx[*comp] = dir.x;
+                    chart.fy[*comp] = dir.y;
+                }
+            }
+        }
+        chart
+    }
+
     /// The generalized wrench of force `f` at `point` on `body`.
     pub fn wrench(&self, body: usize, point: &Point2, f: &Vector2) -> Vec<Real> {
         let mut w = vec![0.0; self.dim];
         self.wrench_into(body, point, f, &mut w);
         w
+    }
+}
+
+/// The wrench map of one body as a linear map of three numbers: a force `f` at `P` on the body
+/// has the generalized wrench `W = f_x·fx + f_y·fy + τ·tau`, with `τ = (P − reference) × f` its
+/// torque about the body's own reference point (zero columns `tau` for a body on a slider).
+///
+/// So `u · W = (u·fx, u·fy, u·tau) · (f_x, f_y, τ)`: a facet normal of the `n + 2`-dimensional
+/// wrench space acts on the contacts of one body through three numbers (Algorithm 2's inner test).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyChart {
+    /// The body's torque reference point `Q_i` at the configuration.
+    pub reference: Point2,
+    /// The column multiplying `f_x`.
+    pub fx: Vec<Real>,
+    /// The column multiplying `f_y`.
+    pub fy: Vec<Real>,
+    /// The column multiplying `τ`.
+    pub tau: Vec<Real>,
+}
+
+impl BodyChart {
+    /// `(u·fx, u·fy, u·tau)`: the three numbers through which `u` acts on this body's wrenches.
+    pub fn project(&self, u: &[Real]) -> [Real; 3] {
+        let dot = |c: &[Real]| c.iter().zip(u).map(|(a, b)| a * b).sum::<Real>();
+        [dot(&self.fx), dot(&self.fy), dot(&self.tau)]
+    }
+    /// `(f_x, f_y, τ)` of force `f` at `point`.
+    pub fn coordinates(&self, point: &Point2, f: &Vector2) -> [Real; 3] {
+        [f.x, f.y, cross(&(point - self.reference), f)]
     }
 }
 
@@ -150,6 +220,7 @@ pub struct WrenchTable {
     normal: Vec<Real>,
     primitive: Vec<Real>,
     mu: Real,
+    charts: Vec<BodyChart>,
 }
 
 impl WrenchTable {
@@ -188,6 +259,7 @@ impl WrenchTable {
             normal,
             primitive,
             mu,
+            charts: (0..space.paths.len()).map(|b| space.chart(b)).collect(),
         })
     }
     /// The dimension of the wrench space.
@@ -202,6 +274,10 @@ impl WrenchTable {
     pub fn mu(&self) -> Real {
         self.mu
     }
+    /// The wrench map of `body` as three numbers per force (see [`BodyChart`]).
+    pub fn chart(&self, body: usize) -> &BodyChart {
+        &self.charts[body]
+    }
     /// The normal-force wrench of point `i`.
     pub fn normal_wrench(&self, i: usize) -> &[Real] {
         &self.normal[i * self.dim..(i + 1) * self.dim]
@@ -215,11 +291,15 @@ impl WrenchTable {
     /// row `r = k·primitives_per_point + c` is primitive `c` of contact `k`.
     pub fn grasp_primitives(&self, grasp: &[usize]) -> Vec<Real> {
         let mut out = Vec::with_capacity(grasp.len() * self.primitives_per_point * self.dim);
-        for &i in grasp {
-            for c in 0..self.primitives_per_point {
-                out.extend_from_slice(self.primitive(i, c));
-            }
-        }
+        self.grasp_primitives_into(grasp, &mut out);
         out
+    }
+    /// [`WrenchTable::grasp_primitives`] into a reused buffer (cleared first).
+    pub fn grasp_primitives_into(&self, grasp: &[usize], out: &mut Vec<Real>) {
+        out.clear();
+        for &i in grasp {
+            let at = i * self.primitives_per_point * self.dim;
+            out.extend_from_slice(&self.primitive[at..at + self.primitives_per_point * self.dim]);
+        }
     }
 }

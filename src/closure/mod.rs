@@ -9,6 +9,7 @@
 mod hull;
 mod lp;
 
+pub(crate) use hull::remember;
 pub use hull::{hull_analysis, Facet, HullAnalysis};
 pub use lp::{lp_analysis, lp_distance, lp_ray_quality, lp_verdict, LpAnalysis, LpVerdict};
 
