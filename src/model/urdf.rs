@@ -142,6 +142,21 @@ fn prescan(text: &str, file: &Path) -> Result<String, ModelError> {
         file: file.to_path_buf(),
         reason: format!("not well-formed XML: {e}"),
     })?;
+    // urdf-rs re-serializes the document through RustyXML, which panics on names with an empty
+    // namespace prefix (`:name`) once a default namespace is declared; refuse them here.
+    for node in doc.descendants().filter(|n| n.is_element()) {
+        let start = node.range().start;
+        if let Some(at) = empty_prefix_name(&text[start..]) {
+            let pos = doc.text_pos_at(start + at);
+            return Err(ModelError::Xml {
+                file: file.to_path_buf(),
+                reason: format!(
+                    "a name with an empty namespace prefix (':…') at {}:{}",
+                    pos.row, pos.col
+                ),
+            });
+        }
+    }
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(ModelError::Xml {
@@ -211,6 +226,27 @@ fn prescan(text: &str, file: &Path) -> Result<String, ModelError> {
         out.insert_str(at, attr);
     }
     Ok(out)
+}
+
+/// In a start tag (`text` begins with `<`), the offset of an element or attribute name that begins
+/// with `:`, if any.
+fn empty_prefix_name(text: &str) -> Option<usize> {
+    let bytes = text.as_bytes();
+    if bytes.get(1) == Some(&b':') {
+        return Some(1);
+    }
+    let mut quote: Option<u8> = None;
+    for (k, &b) in bytes.iter().enumerate().skip(1) {
+        match quote {
+            Some(q) if b == q => quote = None,
+            Some(_) => {}
+            None if b == b'"' || b == b'\'' => quote = Some(b),
+            None if b == b'>' => return None,
+            None if b == b':' && bytes[k - 1].is_ascii_whitespace() => return Some(k),
+            None => {}
+        }
+    }
+    None
 }
 
 /// The numeric attributes of a URDF, by element: a value that is not a list of numbers is named
