@@ -209,6 +209,15 @@ pub fn contact_regions(
     min_quality: Real,
 ) -> Vec<ContactRegion> {
     let per = table.primitives_per_point();
+    if hull.facets.is_empty() && hull.method == crate::closure::HullMethod::LpBound {
+        return ball_regions(
+            table,
+            boundary,
+            grasp,
+            hull.quality.unwrap_or(0.0),
+            min_quality,
+        );
+    }
     // Facets incident to each primitive row.
     let mut incident: Vec<Vec<usize>> = vec![Vec::new(); grasp.len() * per];
     for (v, f) in hull.facets.iter().enumerate() {
@@ -297,6 +306,71 @@ pub fn contact_regions(
         });
     }
     out
+}
+
+/// The regions of a grasp whose hull was not built ([`crate::closure::HullMethod::LpBound`]):
+/// a point joins contact `k`'s region when each of its primitive wrenches lies within
+/// `ε = q_lb − q_min` of the same primitive of the contact (`q_lb ≤ Q` the certified quality
+/// bound). Sound for any choice of one point per region: the support function of the hull moves
+/// by at most `ε` when every point moves by less than `ε`, so the new quality is
+/// `> Q − ε ≥ q_min`. It needs no facets at all, and gives only the contact points themselves
+/// when `q_min = q_lb` (the paper's `R = 1`); ask for `R < 1` to get regions.
+///
+/// [`contact_regions`] uses it automatically for a hull without facets.
+pub fn ball_regions(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    grasp: &[usize],
+    quality_bound: Real,
+    min_quality: Real,
+) -> Vec<ContactRegion> {
+    let per = table.primitives_per_point();
+    // Strictly inside the ball, with a relative margin far above round-off.
+    let eps = (quality_bound - min_quality) * (1.0 - 1e-9);
+    let eps2 = if eps > 0.0 { eps * eps } else { -1.0 };
+    let pts = boundary.points();
+    let mut seen = vec![false; boundary.len()];
+    grasp
+        .iter()
+        .enumerate()
+        .map(|(k, &start)| {
+            let admits = |i: usize| {
+                (0..per).all(|c| {
+                    let (a, b) = (table.primitive(i, c), table.primitive(start, c));
+                    a.iter()
+                        .zip(b)
+                        .map(|(x, y)| (x - y) * (x - y))
+                        .sum::<Real>()
+                        < eps2
+                })
+            };
+            seen[start] = true;
+            let mut touched = vec![start];
+            let mut indices = vec![start];
+            let mut open = 0;
+            while open < indices.len() {
+                let u = indices[open];
+                open += 1;
+                for s in pts[u].neighbors.into_iter().flatten() {
+                    if !seen[s] {
+                        seen[s] = true;
+                        touched.push(s);
+                        if admits(s) {
+                            indices.push(s);
+                        }
+                    }
+                }
+            }
+            for t in touched {
+                seen[t] = false;
+            }
+            ContactRegion {
+                contact: k,
+                body: pts[start].body,
+                indices,
+            }
+        })
+        .collect()
 }
 
 /// The outcome of [`verify_regions`].

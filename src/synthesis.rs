@@ -320,8 +320,15 @@ pub fn find_grasp(
             continue;
         }
         let tol = settings.closure.tolerance();
+        let synthetic;
         let critical: Vec<&crate::closure::Facet> =
-            hull.facets.iter().filter(|f| f.offset <= tol).collect();
+            if hull.method == crate::closure::HullMethod::LpBound {
+                // No hull: steer by the supporting hyperplane nearest the origin.
+                synthetic = separating_facet(&table.grasp_primitives(&grasp), d);
+                synthetic.iter().filter(|f| f.offset <= tol).collect()
+            } else {
+                hull.facets.iter().filter(|f| f.offset <= tol).collect()
+            };
         let next = if critical.is_empty() {
             None
         } else {
@@ -430,7 +437,7 @@ fn paper_step(
 /// positive) entry proves it at once; otherwise a few steps of Gilbert's algorithm towards the
 /// point of the hull closest to the origin look for a certificate `p` with `p · w_i > 0` for all
 /// `i`, checked directly. `false` means "not shown", never "FC".
-pub(crate) fn strictly_separated(w: &[Real], d: usize) -> bool {
+pub fn strictly_separated(w: &[Real], d: usize) -> bool {
     let m = w.len() / d;
     if m == 0 {
         return false;
@@ -446,16 +453,25 @@ pub(crate) fn strictly_separated(w: &[Real], d: usize) -> bool {
             return true;
         }
     }
+    gilbert(w, d, 4 * d + 16, true).1
+}
+
+/// Gilbert's algorithm towards the point `p` of the hull of the rows of `w` closest to the
+/// origin, for at most `steps` steps; returns `p` and whether `p · w_i > 0` was shown for every
+/// row (with a relative margin of `1e-9`), stopping there when `stop` is set.
+fn gilbert(w: &[Real], d: usize, steps: usize, stop: bool) -> (Vec<Real>, bool) {
+    let m = w.len() / d;
     let row = |i: usize| &w[i * d..(i + 1) * d];
     let norm2 = |v: &[Real]| v.iter().map(|x| x * x).sum::<Real>();
     let start = (0..m)
         .min_by(|&a, &b| norm2(row(a)).total_cmp(&norm2(row(b))))
         .expect("m > 0");
     let mut p: Vec<Real> = row(start).to_vec();
-    for _ in 0..(4 * d + 16) {
+    let mut shown = false;
+    for _ in 0..steps {
         let pp = norm2(&p);
         if pp <= 1e-300 {
-            return false;
+            return (p, false);
         }
         let pn = pp.sqrt();
         // The row least on p's side.
@@ -468,25 +484,54 @@ pub(crate) fn strictly_separated(w: &[Real], d: usize) -> bool {
                 worst_margin = margin;
             }
         }
-        if worst_margin > 1e-9 {
-            return true;
+        shown = worst_margin > 1e-9;
+        if shown && stop {
+            return (p, true);
         }
         // Step to the point of the segment [p, w_worst] closest to the origin.
         let wi = row(worst);
         let dv: Vec<Real> = wi.iter().zip(&p).map(|(a, b)| a - b).collect();
         let dd = norm2(&dv);
         if dd <= 1e-300 {
-            return false;
+            break;
         }
         let t = (-dot(&p, &dv) / dd).clamp(0.0, 1.0);
         if t <= 0.0 {
-            return false;
+            break;
         }
         for (x, v) in p.iter_mut().zip(&dv) {
             *x += t * v;
         }
     }
-    false
+    (p, shown)
+}
+
+/// Algorithm 1 without a hull ([`crate::closure::HullMethod::LpBound`]): the one critical
+/// "facet" is the supporting hyperplane at the point `p` of the hull closest to the origin (by
+/// Gilbert's algorithm), outer normal `−p/|p|`, through the rows on it. `None` when the origin
+/// is not shown outside.
+fn separating_facet(w: &[Real], d: usize) -> Option<crate::closure::Facet> {
+    let m = w.len() / d;
+    if m == 0 {
+        return None;
+    }
+    let (p, _) = gilbert(w, d, 50 * (m + d), false);
+    let pn = p.iter().map(|x| x * x).sum::<Real>().sqrt();
+    if pn <= 1e-12 * crate::closure::wrench_scale(w) {
+        return None;
+    }
+    let normal: Vec<Real> = p.iter().map(|x| -x / pn).collect();
+    let heights: Vec<Real> = (0..m)
+        .map(|i| dot(&normal, &w[i * d..(i + 1) * d]))
+        .collect();
+    let offset = heights.iter().copied().fold(Real::NEG_INFINITY, Real::max);
+    let band = 1e-6 * crate::closure::wrench_scale(w);
+    let wrenches: Vec<usize> = (0..m).filter(|&i| heights[i] >= offset - band).collect();
+    Some(crate::closure::Facet {
+        normal,
+        offset,
+        wrenches,
+    })
 }
 
 fn dot(a: &[Real], b: &[Real]) -> Real {

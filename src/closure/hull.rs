@@ -1,3 +1,4 @@
+use super::lp::{lp_quality_lower_bound, lp_verdict};
 use super::{affine_rank, linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
 use crate::math::Real;
 
@@ -30,6 +31,29 @@ pub struct HullAnalysis {
     pub closest: Option<usize>,
     /// Per input wrench: whether it is a vertex of the hull.
     pub is_vertex: Vec<bool>,
+    /// How the answer was found.
+    pub method: HullMethod,
+}
+
+/// How [`hull_analysis`] answered.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HullMethod {
+    /// The hull, built with Qhull: facets, exact `Q`.
+    Qhull,
+    /// No hull (the dimension is above [`ClosureSettings::max_hull_dim`], or asked for): the
+    /// verdict LP decides, `quality` is a certified **lower bound** on `Q`
+    /// ([`crate::closure::lp_quality_lower_bound`]), and there are no facets.
+    LpBound,
+}
+
+impl HullMethod {
+    /// `qhull` or `lp-bound`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            HullMethod::Qhull => "qhull",
+            HullMethod::LpBound => "lp-bound",
+        }
+    }
 }
 
 impl HullAnalysis {
@@ -41,6 +65,7 @@ impl HullAnalysis {
             facets: vec![],
             closest: None,
             is_vertex: vec![false; m],
+            method: HullMethod::Qhull,
         }
     }
 }
@@ -81,6 +106,42 @@ fn remembered(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> Opti
     })
 }
 
+/// The closure test without a hull ([`HullMethod::LpBound`]): the rank check and the verdict LP
+/// decide; for FC grasps `quality` is [`lp_quality_lower_bound`] (`≤ Q`, certified), never more;
+/// no facets. [`hull_analysis`] answers this way above [`ClosureSettings::max_hull_dim`].
+pub fn hull_free_analysis(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+) -> HullAnalysis {
+    let m = wrenches.len() / dim;
+    let tol = settings.tolerance();
+    let rank = linear_rank(wrenches, dim, tol);
+    let lp = lp_verdict(wrenches, dim, settings);
+    let quality = if lp.verdict.is_force_closure() {
+        lp_quality_lower_bound(wrenches, dim)
+    } else {
+        None
+    };
+    let verdict = match (lp.verdict, quality) {
+        // FC needs its certified quality too: without it the grasp is undecided, never FC.
+        (ClosureVerdict::ForceClosure, Some(q)) if q > 0.0 => ClosureVerdict::ForceClosure,
+        (ClosureVerdict::ForceClosure, _) => ClosureVerdict::Undecided {
+            status: "no certified quality bound".into(),
+        },
+        (v, _) => v,
+    };
+    HullAnalysis {
+        verdict,
+        rank,
+        quality,
+        facets: vec![],
+        closest: None,
+        is_vertex: vec![false; m],
+        method: HullMethod::LpBound,
+    }
+}
+
 /// The hull test of NOTES.md §3: rank check, then the convex hull of the primitive wrenches
 /// (rows of `wrenches`, each of length `dim`) with Qhull.
 ///
@@ -93,6 +154,9 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
     );
     if let Some(h) = remembered(wrenches, dim, settings) {
         return h;
+    }
+    if dim > settings.max_hull_dim() {
+        return hull_free_analysis(wrenches, dim, settings);
     }
     let m = wrenches.len() / dim;
     let tol = settings.tolerance();
@@ -175,5 +239,6 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
         facets,
         closest: Some(closest),
         is_vertex,
+        method: HullMethod::Qhull,
     }
 }

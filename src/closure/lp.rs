@@ -189,6 +189,32 @@ pub fn lp_ray_quality(wrenches: &[Real], dim: usize, u: &[Real]) -> Option<Real>
     (status == SolverStatus::Solved).then_some(s)
 }
 
+/// A certified lower bound on the quality `Q`, with no hull: the ray qualities `a_k^±` along the
+/// `2(n + 2)` coordinate directions `±e_k` put the cross-polytope `conv{±a_k e_k}`,
+/// `a_k = min(a_k^+, a_k^-)`, inside the hull, and that contains the ball of radius
+/// `(Σ_k a_k^-2)^(-1/2)`; so `Q` is at least that. Each ray quality is first shrunk by a relative
+/// `1e-6` and an absolute `1e-7 ·` (largest wrench component) against the solver's accuracy.
+/// `None` when a solve fails or a ray quality is not positive (then the grasp is not shown FC).
+pub fn lp_quality_lower_bound(wrenches: &[Real], dim: usize) -> Option<Real> {
+    let scale = wrench_scale(wrenches);
+    let mut inv2 = 0.0;
+    let mut u = vec![0.0; dim];
+    for k in 0..dim {
+        let mut a = Real::INFINITY;
+        for sign in [1.0, -1.0] {
+            u.fill(0.0);
+            u[k] = sign;
+            a = a.min(lp_ray_quality(wrenches, dim, &u)?);
+        }
+        let a = a * (1.0 - 1e-6) - 1e-7 * scale;
+        if !(a > 0.0 && a.is_finite()) {
+            return None;
+        }
+        inv2 += 1.0 / (a * a);
+    }
+    Some(1.0 / inv2.sqrt())
+}
+
 /// The distance of a grasp from closure (NOTES.md §3): `min ‖W λ‖` s.t. `1ᵀλ = 1`, `λ ≥ 0`, a QP;
 /// zero for FC grasps. `None` when the solver does not report "solved".
 pub fn lp_distance(wrenches: &[Real], dim: usize) -> Option<Real> {

@@ -10,8 +10,11 @@ mod hull;
 mod lp;
 
 pub(crate) use hull::remember;
-pub use hull::{hull_analysis, Facet, HullAnalysis};
-pub use lp::{lp_analysis, lp_distance, lp_ray_quality, lp_verdict, LpAnalysis, LpVerdict};
+pub use hull::{hull_analysis, hull_free_analysis, Facet, HullAnalysis, HullMethod};
+pub use lp::{
+    lp_analysis, lp_distance, lp_quality_lower_bound, lp_ray_quality, lp_verdict, LpAnalysis,
+    LpVerdict,
+};
 
 use crate::math::Real;
 
@@ -99,14 +102,23 @@ impl std::fmt::Display for ClosureVerdict {
 /// `tolerance` is relative to the largest wrench component: a facet closer to the origin than
 /// `tolerance · scale`, or an LP margin below it, counts as "origin on the boundary", i.e. not FC.
 /// Verdicts of the two methods may differ only inside that band.
+///
+/// `max_hull_dim` is the largest wrench-space dimension for which [`hull_analysis`] builds the
+/// hull with Qhull (default 10, a chain of 8 bodies): the facet count grows about threefold per
+/// added body (BENCHMARKS.md), so above it the hull test answers without the hull
+/// ([`HullMethod::LpBound`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosureSettings {
     tolerance: Real,
+    max_hull_dim: usize,
 }
 
 impl Default for ClosureSettings {
     fn default() -> Self {
-        ClosureSettings { tolerance: 1e-9 }
+        ClosureSettings {
+            tolerance: 1e-9,
+            max_hull_dim: 10,
+        }
     }
 }
 
@@ -120,6 +132,10 @@ impl ClosureSettings {
     /// The relative tolerance.
     pub fn tolerance(&self) -> Real {
         self.tolerance
+    }
+    /// The largest dimension for which the hull is built.
+    pub fn max_hull_dim(&self) -> usize {
+        self.max_hull_dim
     }
 }
 
@@ -145,6 +161,11 @@ impl ClosureSettingsBuilder {
     /// Sets the relative tolerance.
     pub fn tolerance(mut self, value: Real) -> Self {
         self.settings.tolerance = value;
+        self
+    }
+    /// Sets the largest dimension for which the hull is built (at least 1).
+    pub fn max_hull_dim(mut self, value: usize) -> Self {
+        self.settings.max_hull_dim = value.max(1);
         self
     }
     /// Validates and returns the settings.

@@ -1,0 +1,212 @@
+//! Criterion benches of every stage of the pipeline, on the paper-like models (CLI defaults) and
+//! on the peer's generated chains (spacing 0.005, μ = 0.5, torque scale 1, two contacts per body).
+//!
+//! `cargo bench --bench pipeline` runs them all; pass criterion's options after `--`, e.g.
+//! `cargo bench --bench pipeline -- --measurement-time 1 --warm-up-time 0.3 algorithm2`.
+//! These are measurements, not tests: nothing here fails on timing.
+
+mod common;
+
+use chaingrasp::analysis::{analyze, AnalysisSettings};
+use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
+use chaingrasp::model::{load_urdf, sample_boundary, LoadOptions, PlanarModel};
+use chaingrasp::regions::{contact_regions, RegionRule};
+use chaingrasp::synthesis::{find_grasp, SearchMethod};
+use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::Configuration;
+use common::*;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::hint::black_box;
+use std::time::Duration;
+
+/// A named problem: the model and the settings it runs with.
+struct Case {
+    name: String,
+    model: PlanarModel,
+    settings: AnalysisSettings,
+}
+
+fn cases() -> Vec<Case> {
+    let mut v: Vec<Case> = PAPER_MODELS
+        .iter()
+        .map(|n| Case {
+            name: n.to_string(),
+            model: paper_model(n),
+            settings: default_settings(SearchMethod::Paper, 1),
+        })
+        .collect();
+    for links in [2, 4, 6] {
+        let model = chain(links);
+        let settings = peer_settings(&model, 0.005, SearchMethod::Paper, 1);
+        v.push(Case {
+            name: format!("chain-{links}"),
+            model,
+            settings,
+        });
+    }
+    v
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(1))
+        .sample_size(20)
+}
+
+fn load_and_sample(c: &mut Criterion) {
+    let mut g = c.benchmark_group("load_and_sample");
+    for name in PAPER_MODELS {
+        let path = model_path(name);
+        g.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                let m = load_urdf(&path, &LoadOptions::default()).unwrap();
+                let posed = m.pose(&Configuration::new()).unwrap();
+                let spacing = chaingrasp::model::default_spacing(&m);
+                black_box(sample_boundary(&posed, spacing).unwrap().len())
+            })
+        });
+    }
+    for links in [2, 6] {
+        let model = chain(links);
+        g.bench_function(BenchmarkId::from_parameter(format!("chain-{links}")), |b| {
+            b.iter(|| {
+                let posed = model.pose(&Configuration::new()).unwrap();
+                black_box(sample_boundary(&posed, 0.005).unwrap().len())
+            })
+        });
+    }
+    g.finish();
+}
+
+fn wrench_table(c: &mut Criterion) {
+    let mut g = c.benchmark_group("wrench_table");
+    for case in cases() {
+        let posed = case.model.pose(&Configuration::new()).unwrap();
+        let spacing = if case.name.starts_with("chain") {
+            0.005
+        } else {
+            chaingrasp::model::default_spacing(&case.model)
+        };
+        let boundary = sample_boundary(&posed, spacing).unwrap();
+        let scale = if case.name.starts_with("chain") {
+            TorqueScale::Fixed(1.0)
+        } else {
+            TorqueScale::Auto
+        };
+        let space = WrenchSpace::new(&posed, scale).unwrap();
+        g.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter(|| black_box(WrenchTable::new(&space, &boundary, 0.5).unwrap().dim()))
+        });
+    }
+    g.finish();
+}
+
+/// The FC grasp Algorithm 1 finds with seed 1, as primitive wrenches.
+fn fc_wrenches(case: &Case) -> (Vec<f64>, usize) {
+    let (boundary, table, plan) = setup(&case.model, &case.settings);
+    let out = find_grasp(&table, &boundary, &plan, case.settings.search());
+    assert!(out.found, "{}: no FC grasp", case.name);
+    (table.grasp_primitives(&out.grasp), table.dim())
+}
+
+fn hull_and_lp(c: &mut Criterion) {
+    let closure = ClosureSettings::default();
+    let mut hull = c.benchmark_group("hull_test");
+    let cases = cases();
+    let grasps: Vec<_> = cases.iter().map(fc_wrenches).collect();
+    for (case, (w, d)) in cases.iter().zip(&grasps) {
+        hull.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter(|| black_box(hull_analysis(w, *d, &closure).facets.len()))
+        });
+    }
+    hull.finish();
+    let mut lp = c.benchmark_group("lp_test");
+    for (case, (w, d)) in cases.iter().zip(&grasps) {
+        lp.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter(|| black_box(lp_verdict(w, *d, &closure).margin))
+        });
+    }
+    lp.finish();
+}
+
+fn searches(c: &mut Criterion) {
+    for (group, method) in [
+        ("algorithm1", SearchMethod::Paper),
+        ("random_search", SearchMethod::Random),
+    ] {
+        let mut g = c.benchmark_group(group);
+        for case in cases() {
+            if method == SearchMethod::Paper && case.name == "chain-6" {
+                // Algorithm 1 needs a hull per iteration: seconds here (see BENCHMARKS.md).
+                continue;
+            }
+            let s = settings_for(&case, method);
+            let (boundary, table, plan) = setup(&case.model, &s);
+            g.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+                // Seeds 1..=16 in turn, so the time is the mean over seeds.
+                let mut seed = 0u64;
+                b.iter(|| {
+                    seed = seed % 16 + 1;
+                    let mut search = s.search().clone();
+                    search.seed = seed;
+                    black_box(find_grasp(&table, &boundary, &plan, &search).iterations)
+                })
+            });
+        }
+        g.finish();
+    }
+}
+
+fn settings_for(case: &Case, method: SearchMethod) -> AnalysisSettings {
+    if case.name.starts_with("chain") {
+        peer_settings(&case.model, 0.005, method, 1)
+    } else {
+        default_settings(method, 1)
+    }
+}
+
+fn algorithm2(c: &mut Criterion) {
+    let mut g = c.benchmark_group("algorithm2");
+    for case in cases() {
+        let (boundary, table, plan) = setup(&case.model, &case.settings);
+        let out = find_grasp(&table, &boundary, &plan, case.settings.search());
+        let q = out.hull.quality.unwrap();
+        g.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter(|| {
+                black_box(
+                    contact_regions(
+                        &table,
+                        &boundary,
+                        &out.grasp,
+                        &out.hull,
+                        RegionRule::Primitive,
+                        q,
+                    )
+                    .len(),
+                )
+            })
+        });
+    }
+    g.finish();
+}
+
+fn whole_analysis(c: &mut Criterion) {
+    let mut g = c.benchmark_group("analysis");
+    for case in cases() {
+        if case.name == "chain-6" {
+            continue;
+        }
+        g.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter(|| black_box(analyze(&case.model, &case.settings).unwrap().regions.len()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = load_and_sample, wrench_table, hull_and_lp, searches, algorithm2, whole_analysis
+}
+criterion_main!(benches);
