@@ -276,8 +276,13 @@ fn scaling_links() {
         let w = table.grasp_primitives(&grasp);
         let (lp_t, _) = best_of(3, || lp_verdict(&w, table.dim(), &closure));
         let (hull_t, facets, per_prim, a2) = if n <= 10 {
+            // The hull itself, whatever the dimension.
+            let always = ClosureSettings::builder()
+                .max_hull_dim(usize::MAX)
+                .build()
+                .expect("valid");
             let t = Instant::now();
-            let h = hull_analysis(&w, table.dim(), &closure);
+            let h = hull_analysis(&w, table.dim(), &always);
             let hull_t = t.elapsed();
             let mut counts = vec![0usize; w.len() / table.dim()];
             for f in &h.facets {

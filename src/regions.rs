@@ -253,20 +253,9 @@ pub fn contact_regions(
             sets: facet_sets
                 .iter()
                 .map(|set| {
-                    let mut g: Vec<[Real; 3]> = set
-                        .iter()
+                    set.iter()
                         .map(|&v| chart.project(&hull.facets[v].normal))
-                        .collect();
-                    // Equal projections are one constraint.
-                    g.sort_unstable_by(|a, b| {
-                        a.iter()
-                            .zip(b)
-                            .map(|(x, y)| x.total_cmp(y))
-                            .find(|o| o.is_ne())
-                            .unwrap_or(std::cmp::Ordering::Equal)
-                    });
-                    g.dedup();
-                    g
+                        .collect()
                 })
                 .collect(),
         };

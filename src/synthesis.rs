@@ -286,7 +286,7 @@ pub fn find_grasp(
             // wrenches a hyperplane through the origin separates is not FC, which the hull test
             // would say too, so it is skipped without building the hull.
             table.grasp_primitives_into(&grasp, &mut scratch);
-            if strictly_separated(&scratch, d) {
+            if strictly_separated(&scratch, d) || clearly_outside(&scratch, d, &settings.closure) {
                 iterations += 1;
                 first = false;
                 grasp = random_grasp(&mut rng, &slots, boundary);
@@ -454,6 +454,19 @@ pub fn strictly_separated(w: &[Real], d: usize) -> bool {
         }
     }
     gilbert(w, d, 4 * d + 16, true).1
+}
+
+/// The verdict LP's margin is clearly negative: no convex combination of the wrenches is the
+/// origin, so the hull test says "not FC" too. Cheaper than the hull from six bodies on; a margin
+/// near zero (or any solver trouble) says nothing, and the hull decides.
+fn clearly_outside(w: &[Real], d: usize, closure: &crate::closure::ClosureSettings) -> bool {
+    if d < 7 {
+        return false;
+    }
+    let v = crate::closure::lp_verdict(w, d, closure);
+    v.status == "Solved"
+        && v.margin
+            .is_some_and(|t| t < -1e-6 * crate::closure::wrench_scale(w).max(1.0))
 }
 
 /// Gilbert's algorithm towards the point `p` of the hull of the rows of `w` closest to the

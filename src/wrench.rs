@@ -191,8 +191,17 @@ pub struct BodyChart {
 impl BodyChart {
     /// `(u·fx, u·fy, u·tau)`: the three numbers through which `u` acts on this body's wrenches.
     pub fn project(&self, u: &[Real]) -> [Real; 3] {
-        let dot = |c: &[Real]| c.iter().zip(u).map(|(a, b)| a * b).sum::<Real>();
-        [dot(&self.fx), dot(&self.fy), dot(&self.tau)]
+        // The columns are sparse (the body's ancestors only): skip the zeros.
+        let mut g = [0.0; 3];
+        for (k, &uk) in u.iter().enumerate() {
+            let (a, b, c) = (self.fx[k], self.fy[k], self.tau[k]);
+            if a != 0.0 || b != 0.0 || c != 0.0 {
+                g[0] += a * uk;
+                g[1] += b * uk;
+                g[2] += c * uk;
+            }
+        }
+        g
     }
     /// `(f_x, f_y, τ)` of force `f` at `point`.
     pub fn coordinates(&self, point: &Point2, f: &Vector2) -> [Real; 3] {
