@@ -217,16 +217,32 @@ mod tests {
     #[test]
     fn plane_axes_follow_the_documented_choice() {
         let p = Plane::from_axis(&Vector3::z());
-        assert_eq!((p.u, p.v, p.normal), (Vector3::x(), Vector3::y(), Vector3::z()));
+        assert_eq!(
+            (p.u, p.v, p.normal),
+            (Vector3::x(), Vector3::y(), Vector3::z())
+        );
         let p = Plane::from_axis(&-Vector3::z());
-        assert_eq!((p.u, p.v, p.normal), (Vector3::x(), Vector3::y(), Vector3::z()));
+        assert_eq!(
+            (p.u, p.v, p.normal),
+            (Vector3::x(), Vector3::y(), Vector3::z())
+        );
         let p = Plane::from_axis(&Vector3::x());
-        assert_eq!((p.u, p.v, p.normal), (Vector3::y(), Vector3::z(), Vector3::x()));
+        assert_eq!(
+            (p.u, p.v, p.normal),
+            (Vector3::y(), Vector3::z(), Vector3::x())
+        );
         let p = Plane::from_axis(&Vector3::y());
-        assert_eq!((p.u, p.v, p.normal), (Vector3::x(), Vector3::z(), -Vector3::y()));
+        assert_eq!(
+            (p.u, p.v, p.normal),
+            (Vector3::x(), Vector3::z(), -Vector3::y())
+        );
         let oblique = Vector3::new(1.0, 2.0, 3.0);
         let p = Plane::from_axis(&oblique);
-        assert_relative_eq!(p.normal.cross(&oblique.normalize()).norm(), 0.0, epsilon = 1e-12);
+        assert_relative_eq!(
+            p.normal.cross(&oblique.normalize()).norm(),
+            0.0,
+            epsilon = 1e-12
+        );
         assert_relative_eq!(p.u.dot(&p.v), 0.0, epsilon = 1e-12);
         assert_relative_eq!(p.u.norm() * p.v.norm(), 1.0, epsilon = 1e-12);
     }
