@@ -137,15 +137,22 @@ struct Admission<'a> {
     q: Real,
     cache: Vec<NormalEntry>,
     next_slot: usize,
+    last_miss: Option<(u64, u64)>,
 }
 
 impl<'a> Admission<'a> {
     const CACHE: usize = 4;
 
-    fn entry(&mut self, normal: &Vector2) -> usize {
+    /// The cached intervals of this normal: built when the normal comes a second time (a polygon
+    /// edge), so that curved outlines, whose every point has its own normal, pay no interval set-up.
+    fn entry(&mut self, normal: &Vector2) -> Option<usize> {
         let key = (normal.x.to_bits(), normal.y.to_bits());
         if let Some(k) = self.cache.iter().position(|e| e.key == key) {
-            return k;
+            return Some(k);
+        }
+        if self.last_miss != Some(key) {
+            self.last_miss = Some(key);
+            return None;
         }
         let forces = primitive_forces(normal, self.mu);
         let mut intervals = Vec::with_capacity(self.zone.sets.len() * self.per);
@@ -161,19 +168,36 @@ impl<'a> Admission<'a> {
         };
         if self.cache.len() < Self::CACHE {
             self.cache.push(e);
-            self.cache.len() - 1
+            Some(self.cache.len() - 1)
         } else {
             let k = self.next_slot;
             self.next_slot = (k + 1) % Self::CACHE;
             self.cache[k] = e;
-            k
+            Some(k)
         }
     }
 
     fn admits(&mut self, point: &crate::model::BoundaryPoint) -> bool {
-        let k = self.entry(&point.normal);
-        let e = &self.cache[k];
         let r = point.position - self.chart.reference;
+        let q = self.q;
+        let direct = |set: &[[Real; 3]], f: &Vector2, tau: Real| {
+            set.iter()
+                .all(|g| g[0] * f.x + g[1] * f.y + g[2] * tau >= q)
+        };
+        let Some(k) = self.entry(&point.normal) else {
+            // A normal met once: the direct test.
+            let n = point.normal;
+            let t = crate::math::perp(&n) * self.mu;
+            let forces = [n + t, n - t];
+            let forces = &forces[..self.per];
+            return self.zone.sets.iter().all(|set| {
+                forces.iter().any(|f| {
+                    let tau = r.x * f.y - r.y * f.x;
+                    direct(set, f, tau)
+                })
+            });
+        };
+        let e = &self.cache[k];
         self.zone.sets.iter().enumerate().all(|(s, set)| {
             e.forces.iter().enumerate().any(|(c, f)| {
                 let (a, b) = (r.x * f.y, r.y * f.x);
@@ -181,9 +205,7 @@ impl<'a> Admission<'a> {
                 let err = MARGIN * (a.abs() + b.abs());
                 match e.intervals[s * self.per + c].decide(tau, err) {
                     Some(v) => v,
-                    None => set
-                        .iter()
-                        .all(|g| g[0] * f.x + g[1] * f.y + g[2] * tau >= self.q),
+                    None => direct(set, f, tau),
                 }
             })
         })
@@ -237,7 +259,10 @@ pub fn contact_regions(
             .map(|c| k * per + c)
             .filter(|&r| hull.is_vertex[r])
             .collect();
-        let facet_sets: Vec<Vec<usize>> = match rule {
+        let project = |set: &mut dyn Iterator<Item = usize>| -> Vec<[Real; 3]> {
+            set.map(|v| chart.project(&hull.facets[v].normal)).collect()
+        };
+        let sets: Vec<Vec<[Real; 3]>> = match rule {
             RegionRule::Paper => {
                 let mut all: Vec<usize> = rows
                     .iter()
@@ -245,20 +270,14 @@ pub fn contact_regions(
                     .collect();
                 all.sort_unstable();
                 all.dedup();
-                vec![all]
+                vec![project(&mut all.into_iter())]
             }
-            RegionRule::Primitive => rows.iter().map(|&r| incident[r].clone()).collect(),
-        };
-        let zone = Zone {
-            sets: facet_sets
+            RegionRule::Primitive => rows
                 .iter()
-                .map(|set| {
-                    set.iter()
-                        .map(|&v| chart.project(&hull.facets[v].normal))
-                        .collect()
-                })
+                .map(|&r| project(&mut incident[r].iter().copied()))
                 .collect(),
         };
+        let zone = Zone { sets };
         let mut test = Admission {
             zone: &zone,
             chart,
@@ -267,6 +286,7 @@ pub fn contact_regions(
             q: min_quality,
             cache: Vec::new(),
             next_slot: 0,
+            last_miss: None,
         };
         seen[start] = true;
         let mut touched = vec![start];

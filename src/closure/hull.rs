@@ -149,7 +149,7 @@ pub fn hull_free_analysis(
 /// far side; `Q = min_v offset_v`. Degenerate input is "not FC", never a panic.
 pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> HullAnalysis {
     assert!(
-        dim > 0 && wrenches.len() % dim == 0,
+        dim > 0 && wrenches.len().is_multiple_of(dim),
         "wrenches must be rows of length dim"
     );
     if let Some(h) = remembered(wrenches, dim, settings) {
