@@ -137,22 +137,31 @@ struct Admission<'a> {
     q: Real,
     cache: Vec<NormalEntry>,
     next_slot: usize,
-    last_miss: Option<(u64, u64)>,
+    last_miss: Option<((u64, u64), usize)>,
 }
 
 impl<'a> Admission<'a> {
     const CACHE: usize = 4;
+    const DIRECT_FIRST: usize = 8;
 
-    /// The cached intervals of this normal: built when the normal comes a second time (a polygon
-    /// edge), so that curved outlines, whose every point has its own normal, pay no interval set-up.
+    /// The cached intervals of this normal, built once it has come more than a few times in a row
+    /// (a polygon edge), so that curved outlines and short edges pay no interval set-up.
     fn entry(&mut self, normal: &Vector2) -> Option<usize> {
         let key = (normal.x.to_bits(), normal.y.to_bits());
         if let Some(k) = self.cache.iter().position(|e| e.key == key) {
             return Some(k);
         }
-        if self.last_miss != Some(key) {
-            self.last_miss = Some(key);
-            return None;
+        // Direct tests for the first few points of a normal: the intervals pay off on long edges.
+        match &mut self.last_miss {
+            Some((k, count)) if *k == key && *count >= Self::DIRECT_FIRST => {}
+            Some((k, count)) if *k == key => {
+                *count += 1;
+                return None;
+            }
+            _ => {
+                self.last_miss = Some((key, 1));
+                return None;
+            }
         }
         let forces = primitive_forces(normal, self.mu);
         let mut intervals = Vec::with_capacity(self.zone.sets.len() * self.per);
