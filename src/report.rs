@@ -108,6 +108,9 @@ pub struct ContactReport {
 /// The hull test's answer.
 #[derive(Clone, Debug, Serialize)]
 pub struct HullReport {
+    /// `qhull` (the hull, exact `Q`), or `lp-bound` (above the hull's dimension limit: the verdict
+    /// LP, and `quality` a certified lower bound on `Q`).
+    pub method: &'static str,
     /// `fc`, `not_fc`, `undecided`.
     pub verdict: &'static str,
     /// In words.
@@ -349,6 +352,7 @@ pub fn contacts_report(
 /// The hull object.
 pub fn hull_report(h: &HullAnalysis) -> HullReport {
     HullReport {
+        method: h.method.label(),
         verdict: h.verdict.label(),
         detail: h.verdict.to_string(),
         rank: h.rank,

@@ -155,11 +155,10 @@ fn print_summary(
     }
     let q = a.search.hull.quality.unwrap_or(0.0);
     say!(
-        "synthesis: force-closure after {} iterations in {:.2} ms; Q = {:.6} (hull, {} facets); LP {} (margin {:.3e}, ray quality {})",
+        "synthesis: force-closure after {} iterations in {:.2} ms; {}; LP {} (margin {:.3e}, ray quality {})",
         a.search.iterations,
         ms(a.timings.synthesis),
-        q,
-        a.search.hull.facets.len(),
+        quality_text(&a.search.hull, q),
         r.grasp.lp.verdict,
         a.lp.verdict.margin.unwrap_or(f64::NAN),
         a.lp.ray_quality.map_or("-".into(), |v| format!("{v:.6}"))
@@ -204,4 +203,17 @@ fn print_summary(
         ms(t.verify)
     );
     Ok(())
+}
+
+/// `Q = …` with how it was measured.
+fn quality_text(h: &chaingrasp::closure::HullAnalysis, q: f64) -> String {
+    match h.method {
+        chaingrasp::closure::HullMethod::Qhull => {
+            format!("Q = {q:.6} (hull, {} facets)", h.facets.len())
+        }
+        _ => format!(
+            "Q >= {q:.6} (no hull above dimension {}: LP verdict and certified lower bound)",
+            chaingrasp::closure::ClosureSettings::default().max_hull_dim()
+        ),
+    }
 }
