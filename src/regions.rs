@@ -400,11 +400,16 @@ pub struct Verification {
     pub violations: usize,
     /// The smallest quality met (over all samples).
     pub min_quality: Real,
+    /// Sampled grasps the hull-free test ([`crate::closure::HullMethod::LpBound`], long chains)
+    /// could neither confirm nor refute: the verdict LP says FC but the certified quality bound
+    /// is below `q_min` (the true quality may still be above it). Always 0 with the hull.
+    pub undecided: usize,
 }
 
 /// Samples `samples` grasps with one point drawn uniformly from every region and checks each with
 /// the hull test: every one must be FC with quality `≥ q_min` (up to a relative round-off of
-/// `1e-9`).
+/// `1e-9`). Without a hull (long chains) a sample counts as a violation only when the verdict LP
+/// says it is not FC; one whose quality bound falls short of `q_min` is `undecided`.
 pub fn verify_regions(
     table: &WrenchTable,
     regions: &[ContactRegion],
@@ -415,6 +420,7 @@ pub fn verify_regions(
 ) -> Verification {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
     let mut violations = 0;
+    let mut undecided = 0;
     let mut worst = Real::INFINITY;
     let slack = 1e-9 * min_quality.abs().max(1e-12);
     for _ in 0..samples {
@@ -425,7 +431,18 @@ pub fn verify_regions(
         let h = hull_analysis(&table.grasp_primitives(&g), table.dim(), settings);
         let q = h.quality.unwrap_or(Real::NEG_INFINITY);
         worst = worst.min(q);
-        if !h.verdict.is_force_closure() || q < min_quality - slack {
+        let short = !h.verdict.is_force_closure() || q < min_quality - slack;
+        if h.method == crate::closure::HullMethod::LpBound {
+            // Only a "not FC" verdict proves a violation; a low bound proves nothing.
+            if matches!(
+                h.verdict,
+                crate::closure::ClosureVerdict::NotForceClosure(_)
+            ) {
+                violations += 1;
+            } else if short {
+                undecided += 1;
+            }
+        } else if short {
             violations += 1;
         }
     }
@@ -433,6 +450,7 @@ pub fn verify_regions(
         samples,
         violations,
         min_quality: worst,
+        undecided,
     }
 }
 

@@ -107,6 +107,7 @@ fn without_a_hull_the_pipeline_still_finds_grasps_and_regions_that_keep_the_guar
                 let q_min = a.min_quality.unwrap();
                 let v = verify_regions(&a.table, &a.regions, q_min, 200, seed, &with_hull);
                 assert_eq!(v.violations, 0, "{v:?}");
+                assert_eq!(v.undecided, 0, "the hull decides every sample");
             }
         }
     }
@@ -116,9 +117,24 @@ fn without_a_hull_the_pipeline_still_finds_grasps_and_regions_that_keep_the_guar
 fn a_twelve_link_chain_is_analysed_end_to_end() {
     let model = chain_model(&ChainSpec::new(12)).unwrap();
     for method in [SearchMethod::Random, SearchMethod::Paper] {
-        let s = settings(&model, method, 1, 0.5);
+        let mut s = settings(&model, method, 1, 0.5);
+        if method == SearchMethod::Random {
+            // Sampled grasps checked without a hull: none may be shown not FC.
+            s = AnalysisSettings::builder()
+                .spacing(Some(0.01))
+                .torque_scale(TorqueScale::Fixed(1.0))
+                .contacts(two_per_body(&model))
+                .search_method(method)
+                .min_quality_ratio(0.5)
+                .verify(20)
+                .build()
+                .unwrap();
+        }
         let a = analyze(&model, &s).unwrap();
         assert!(a.search.found);
+        if let Some(v) = &a.verification {
+            assert_eq!(v.violations, 0, "{v:?}");
+        }
         assert_eq!(a.search.hull.method, HullMethod::LpBound);
         assert_eq!(a.regions.len(), 24);
         assert!(a.lp.verdict.verdict.is_force_closure());

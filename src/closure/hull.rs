@@ -23,7 +23,8 @@ pub struct HullAnalysis {
     /// The linear rank of `W_p`.
     pub rank: usize,
     /// `min_v offset_v`: the quality `Q` when FC (distance to the closest facet `F_Q`); zero or
-    /// negative otherwise; `None` when no hull could be built.
+    /// negative otherwise; `None` when no hull could be built. With [`HullMethod::LpBound`]: a
+    /// certified lower bound on `Q` for FC grasps, `None` otherwise.
     pub quality: Option<Real>,
     /// The hull's facets (empty when no hull could be built).
     pub facets: Vec<Facet>,
