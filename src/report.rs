@@ -222,6 +222,8 @@ pub struct VerificationReport {
     pub violations: usize,
     /// The lowest quality seen.
     pub min_sampled_quality: Real,
+    /// Samples the hull-free test could neither confirm nor refute (always 0 with the hull).
+    pub undecided: usize,
 }
 
 /// The whole report.
@@ -471,6 +473,7 @@ pub fn verification_report(v: &Verification) -> VerificationReport {
         samples: v.samples,
         violations: v.violations,
         min_sampled_quality: v.min_quality,
+        undecided: v.undecided,
     }
 }
 

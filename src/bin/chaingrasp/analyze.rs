@@ -187,11 +187,17 @@ fn print_summary(
         say!(
             "verify: {} sampled grasps, {} force-closure with quality >= q_min = {:.6}, {} violations (lowest sampled quality {:.6})",
             v.samples,
-            v.samples - v.violations,
+            v.samples - v.violations - v.undecided,
             a.min_quality.unwrap_or(0.0),
             v.violations,
             v.min_quality
         );
+        if v.undecided > 0 {
+            say!(
+                "verify: {} samples undecided: FC by LP, but the certified quality bound is below q_min (no hull to measure Q)",
+                v.undecided
+            );
+        }
     }
     let t = &a.timings;
     say!(
