@@ -50,6 +50,9 @@ pub struct RunRow {
     pub verify_samples: Option<usize>,
     /// Sampled grasps that broke the guarantee.
     pub verify_violations: Option<usize>,
+    /// Sampled grasps the hull-free test could not decide (long chains only).
+    #[serde(default)]
+    pub verify_undecided: Option<usize>,
     /// Hull verdict of the final grasp.
     pub hull_fc: Option<bool>,
     /// LP verdict of the final grasp.
@@ -105,6 +108,7 @@ pub fn run_one(
         icr_min_points: None,
         verify_samples: None,
         verify_violations: None,
+        verify_undecided: None,
         hull_fc: None,
         lp_fc: None,
         agree: None,
@@ -177,6 +181,7 @@ pub fn run_one(
     if let Some(v) = &a.verification {
         row.verify_samples = Some(v.samples);
         row.verify_violations = Some(v.violations);
+        row.verify_undecided = Some(v.undecided);
     }
     let hull_fc = a.search.hull.verdict.is_force_closure();
     let lp_fc = a.lp.verdict.verdict.is_force_closure();
