@@ -4,7 +4,7 @@
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
 use crate::math::Real;
 use crate::math::Vector2;
-use crate::model::Boundary;
+use crate::model::{Boundary, BoundaryPoint};
 use crate::wrench::{primitive_forces, WrenchTable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -297,26 +297,7 @@ pub fn contact_regions(
             next_slot: 0,
             last_miss: None,
         };
-        seen[start] = true;
-        let mut touched = vec![start];
-        let mut indices = vec![start];
-        let mut open = 0;
-        while open < indices.len() {
-            let u = indices[open];
-            open += 1;
-            for s in pts[u].neighbors.into_iter().flatten() {
-                if !seen[s] {
-                    seen[s] = true;
-                    touched.push(s);
-                    if test.admits(&pts[s]) {
-                        indices.push(s);
-                    }
-                }
-            }
-        }
-        for t in touched {
-            seen[t] = false;
-        }
+        let indices = flood_fill(pts, start, &mut seen, |s| test.admits(&pts[s]));
         out.push(ContactRegion {
             contact: k,
             body,
@@ -324,6 +305,37 @@ pub fn contact_regions(
         });
     }
     out
+}
+
+/// The flood fill of Algorithm 2 (steps 9–15): from `start`, every neighbour not yet seen is
+/// tested once and, when admitted, opened in turn. `seen` is all false on entry and on return.
+fn flood_fill(
+    pts: &[BoundaryPoint],
+    start: usize,
+    seen: &mut [bool],
+    mut admits: impl FnMut(usize) -> bool,
+) -> Vec<usize> {
+    seen[start] = true;
+    let mut touched = vec![start];
+    let mut indices = vec![start];
+    let mut open = 0;
+    while open < indices.len() {
+        let u = indices[open];
+        open += 1;
+        for s in pts[u].neighbors.into_iter().flatten() {
+            if !seen[s] {
+                seen[s] = true;
+                touched.push(s);
+                if admits(s) {
+                    indices.push(s);
+                }
+            }
+        }
+    }
+    for t in touched {
+        seen[t] = false;
+    }
+    indices
 }
 
 /// The regions of a grasp whose hull was not built ([`crate::closure::HullMethod::LpBound`]):
@@ -362,26 +374,7 @@ pub fn ball_regions(
                         < eps2
                 })
             };
-            seen[start] = true;
-            let mut touched = vec![start];
-            let mut indices = vec![start];
-            let mut open = 0;
-            while open < indices.len() {
-                let u = indices[open];
-                open += 1;
-                for s in pts[u].neighbors.into_iter().flatten() {
-                    if !seen[s] {
-                        seen[s] = true;
-                        touched.push(s);
-                        if admits(s) {
-                            indices.push(s);
-                        }
-                    }
-                }
-            }
-            for t in touched {
-                seen[t] = false;
-            }
+            let indices = flood_fill(pts, start, &mut seen, admits);
             ContactRegion {
                 contact: k,
                 body: pts[start].body,

@@ -1,6 +1,6 @@
 //! `chaingrasp analyze`.
 
-use crate::common::{count, json, load, torque_scale, write_output, ModelArgs, WrenchArgs};
+use crate::common::{count, json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::Result;
 use chaingrasp::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
 use chaingrasp::model::PlanarModel;
@@ -68,11 +68,9 @@ pub(crate) struct AnalyzeArgs {
 pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     let (model, config) = load(&a.model)?;
     let contacts = ContactSpec::parse(&a.contacts)?;
-    let settings = AnalysisSettings::builder()
-        .configuration(config)
-        .spacing(a.model.spacing)
-        .mu(a.wrench.mu)
-        .torque_scale(torque_scale(&a.wrench.torque_scale)?)
+    let settings = a
+        .wrench
+        .settings(config, a.model.spacing)?
         .contacts(contacts)
         .seed(a.seed)
         .max_iterations(a.max_iterations)

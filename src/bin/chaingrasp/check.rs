@@ -1,8 +1,8 @@
 //! `chaingrasp check`.
 
-use crate::common::{json, load, torque_scale, write_output, ModelArgs, WrenchArgs};
+use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::{anyhow, Result};
-use chaingrasp::analysis::{prepare, AnalysisSettings};
+use chaingrasp::analysis::prepare;
 use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings};
 use chaingrasp::report;
 use clap::Args;
@@ -25,12 +25,7 @@ pub(crate) struct CheckArgs {
 
 pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
     let (model, config) = load(&a.model)?;
-    let settings = AnalysisSettings::builder()
-        .configuration(config)
-        .spacing(a.model.spacing)
-        .mu(a.wrench.mu)
-        .torque_scale(torque_scale(&a.wrench.torque_scale)?)
-        .build()?;
+    let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
     let (posed, boundary, space, table) = prepare(&model, &settings)?;
     let mut grasp = Vec::new();
     for c in &a.contacts {

@@ -144,3 +144,18 @@ pub(crate) fn is_broken_pipe(e: &anyhow::Error) -> bool {
             .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
     })
 }
+
+impl WrenchArgs {
+    /// Analysis settings with this friction, torque scale, configuration and spacing.
+    pub(crate) fn settings(
+        &self,
+        config: Configuration,
+        spacing: Option<f64>,
+    ) -> Result<chaingrasp::analysis::AnalysisSettingsBuilder> {
+        Ok(chaingrasp::analysis::AnalysisSettings::builder()
+            .configuration(config)
+            .spacing(spacing)
+            .mu(self.mu)
+            .torque_scale(torque_scale(&self.torque_scale)?))
+    }
+}

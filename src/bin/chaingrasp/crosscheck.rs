@@ -1,8 +1,8 @@
 //! `chaingrasp crosscheck`: random grasps decided by hull and by LP, compared.
 
-use crate::common::{load, torque_scale, ModelArgs, WrenchArgs};
+use crate::common::{load, ModelArgs, WrenchArgs};
 use anyhow::Result;
-use chaingrasp::analysis::{prepare, AnalysisSettings, ContactSpec};
+use chaingrasp::analysis::{prepare, ContactSpec};
 use chaingrasp::closure::ClosureSettings;
 use chaingrasp::crosscheck::{crosscheck, BAND};
 use clap::Args;
@@ -27,12 +27,7 @@ pub(crate) struct CrosscheckArgs {
 
 pub(crate) fn run(a: CrosscheckArgs) -> Result<ExitCode> {
     let (model, config) = load(&a.model)?;
-    let settings = AnalysisSettings::builder()
-        .configuration(config)
-        .spacing(a.model.spacing)
-        .mu(a.wrench.mu)
-        .torque_scale(torque_scale(&a.wrench.torque_scale)?)
-        .build()?;
+    let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
     let (_, boundary, _, table) = prepare(&model, &settings)?;
     let plan = ContactSpec::parse(&a.contacts)?.plan(&model)?;
     plan.validate(&model, &boundary, table.primitives_per_point())?;
