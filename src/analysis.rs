@@ -9,7 +9,8 @@ use crate::model::{
 };
 use crate::regions::{contact_regions, verify_regions, ContactRegion, RegionRule, Verification};
 use crate::synthesis::{
-    find_grasp, ContactPlan, PlanError, SearchMethod, SearchOutcome, SearchSettings,
+    find_grasp, improve_grasp, ContactPlan, Improvement, PlanError, SearchMethod, SearchOutcome,
+    SearchSettings,
 };
 use crate::wrench::{TorqueScale, WrenchSpace, WrenchTable};
 use std::time::{Duration, Instant};
@@ -91,6 +92,7 @@ pub struct AnalysisSettings {
     pub(crate) rule: RegionRule,
     pub(crate) min_quality_ratio: Real,
     pub(crate) verify: usize,
+    pub(crate) improve: usize,
 }
 
 impl AnalysisSettings {
@@ -109,6 +111,7 @@ impl AnalysisSettings {
                 rule: RegionRule::Primitive,
                 min_quality_ratio: 1.0,
                 verify: 0,
+                improve: 0,
             },
         }
     }
@@ -135,6 +138,10 @@ impl AnalysisSettings {
     /// Samples for the guarantee check (0 = off).
     pub fn verify(&self) -> usize {
         self.verify
+    }
+    /// Tries of the quality improvement (0 = off).
+    pub fn improve(&self) -> usize {
+        self.improve
     }
 }
 
@@ -198,6 +205,12 @@ impl AnalysisSettingsBuilder {
     /// `R` in `q_min = R·Q`, `0 < R ≤ 1`.
     pub fn min_quality_ratio(mut self, r: Real) -> Self {
         self.s.min_quality_ratio = r;
+        self
+    }
+    /// Tries of [`crate::synthesis::improve_grasp`] between Algorithms 1 and 2 (0 = off, the
+    /// paper's pipeline).
+    pub fn improve(mut self, tries: usize) -> Self {
+        self.s.improve = tries;
         self
     }
     /// Grasps to sample from the regions to check the guarantee (0 = off).
@@ -267,8 +280,11 @@ pub struct Analysis<'m> {
     pub table: WrenchTable,
     /// The contact plan used.
     pub plan: ContactPlan,
-    /// The search outcome (check `search.found`).
+    /// The search outcome (check `search.found`); its grasp and hull are the improved ones when
+    /// an improvement ran.
     pub search: SearchOutcome,
+    /// What the quality improvement did, when it ran.
+    pub improvement: Option<Improvement>,
     /// The hull analysis of the initial grasp.
     pub initial_hull: HullAnalysis,
     /// The LP analysis of the final grasp.
@@ -307,7 +323,21 @@ pub fn analyze<'m>(
     let plan = settings.contacts.plan(model)?;
     plan.validate(model, &boundary, table.primitives_per_point())?;
     let t1 = Instant::now();
-    let search = find_grasp(&table, &boundary, &plan, &settings.search);
+    let mut search = find_grasp(&table, &boundary, &plan, &settings.search);
+    let improvement = (settings.improve > 0 && search.found).then(|| {
+        let (grasp, hull, report) = improve_grasp(
+            &table,
+            &boundary,
+            &search.grasp,
+            &search.hull,
+            settings.improve,
+            settings.search.seed,
+            &settings.search.closure,
+        );
+        search.grasp = grasp;
+        search.hull = hull;
+        report
+    });
     let t2 = Instant::now();
     let closure = &settings.search.closure;
     let initial_hull = hull_analysis(
@@ -361,6 +391,7 @@ pub fn analyze<'m>(
         table,
         plan,
         search,
+        improvement,
         initial_hull,
         lp,
         min_quality,

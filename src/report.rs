@@ -154,6 +154,10 @@ pub struct GraspReport {
     pub iterations: Option<usize>,
     /// The contacts.
     pub contacts: Vec<ContactReport>,
+    /// The quality improvement between Algorithms 1 and 2, when it ran: `tries`, `accepted`,
+    /// `quality_before`, `quality_after`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub improvement: Option<BTreeMap<&'static str, Real>>,
     /// The search's first grasp (absent for `check`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_contacts: Option<Vec<ContactReport>>,
@@ -456,6 +460,14 @@ pub fn analysis_report(
                 .then_some(a.search.hull.quality)
                 .flatten(),
             iterations: Some(a.search.iterations),
+            improvement: a.improvement.as_ref().map(|im| {
+                BTreeMap::from([
+                    ("tries", im.tries as Real),
+                    ("accepted", im.accepted as Real),
+                    ("quality_before", im.quality_before),
+                    ("quality_after", im.quality_after),
+                ])
+            }),
             contacts: contacts_report(&a.posed, &a.boundary, &a.search.grasp),
             initial_contacts: Some(contacts_report(&a.posed, &a.boundary, &a.search.initial)),
             hull: hull_report(&a.search.hull),
@@ -518,6 +530,7 @@ pub fn check_report(
                 .then_some(hull.quality)
                 .flatten(),
             iterations: None,
+            improvement: None,
             contacts: contacts_report(posed, boundary, grasp),
             initial_contacts: None,
             hull: hull_report(hull),

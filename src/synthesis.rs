@@ -558,3 +558,72 @@ fn dist(a: &[Real], b: &[Real]) -> Real {
         .sum::<Real>()
         .sqrt()
 }
+
+/// What [`improve_grasp`] did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Improvement {
+    /// Replacements tried.
+    pub tries: usize,
+    /// Replacements kept (each raised `Q`).
+    pub accepted: usize,
+    /// `Q` of the grasp Algorithm 1 found.
+    pub quality_before: Real,
+    /// `Q` after the improvement.
+    pub quality_after: Real,
+}
+
+/// Raises the quality of an FC grasp before its regions are computed, beyond the paper: `tries`
+/// times, one contact (chosen at random) is moved to a random boundary point of its own body, and
+/// the move is kept when the grasp stays FC with a larger `Q` (hill climbing, seeded like the
+/// search). Algorithm 1 stops at the first FC grasp, often barely inside closure; a higher `Q`
+/// leaves more slack `(1 − R)·Q` for Algorithm 2, so the regions tend to grow, and the guarantee
+/// (NOTES.md §5) holds for whatever grasp is handed to Algorithm 2.
+///
+/// Returns the grasp and its hull analysis unchanged when the grasp is not FC or `tries` is 0.
+pub fn improve_grasp(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    grasp: &[usize],
+    hull: &HullAnalysis,
+    tries: usize,
+    seed: u64,
+    settings: &ClosureSettings,
+) -> (Vec<usize>, HullAnalysis, Improvement) {
+    let before = hull.quality.unwrap_or(Real::NEG_INFINITY);
+    let mut best = (grasp.to_vec(), hull.clone());
+    let mut accepted = 0;
+    if hull.verdict.is_force_closure() && !grasp.is_empty() {
+        // A stream of its own, so improving does not change the search's draws.
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5851_f42d_4c95_7f2d);
+        let pts = boundary.points();
+        for _ in 0..tries {
+            let k = rng.random_range(0..grasp.len());
+            let body = pts[best.0[k]].body;
+            let candidate = rng.random_range(boundary.body_range(body));
+            if best.0.contains(&candidate) {
+                continue;
+            }
+            let mut g = best.0.clone();
+            g[k] = candidate;
+            let h = hull_analysis(&table.grasp_primitives(&g), table.dim(), settings);
+            let better = h.verdict.is_force_closure()
+                && h.quality.zip(best.1.quality).is_some_and(|(q, b)| q > b);
+            if better {
+                best = (g, h);
+                accepted += 1;
+            }
+        }
+    }
+    let after = best.1.quality.unwrap_or(Real::NEG_INFINITY);
+    let report = Improvement {
+        tries: if hull.verdict.is_force_closure() {
+            tries
+        } else {
+            0
+        },
+        accepted,
+        quality_before: before,
+        quality_after: after,
+    };
+    (best.0, best.1, report)
+}

@@ -94,3 +94,28 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn improving_the_grasp_raises_quality_and_keeps_the_guarantee() {
+    for name in ["toy-truck.urdf", "scissors.urdf", "paper-3link.urdf"] {
+        let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
+        let plain = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+        for ratio in [1.0, 0.5] {
+            let s = AnalysisSettings::builder()
+                .improve(200)
+                .min_quality_ratio(ratio)
+                .verify(500)
+                .build()
+                .unwrap();
+            let a = analyze(&model, &s).unwrap();
+            let im = a.improvement.clone().expect("improvement ran");
+            assert_eq!(im.quality_before, plain.search.hull.quality.unwrap());
+            assert!(im.quality_after >= im.quality_before);
+            assert_eq!(Some(im.quality_after), a.search.hull.quality);
+            assert_eq!(a.verification.unwrap().violations, 0, "{name} R={ratio}");
+            // Deterministic for a seed.
+            let b = analyze(&model, &s).unwrap();
+            assert_eq!(a.search.grasp, b.search.grasp);
+        }
+    }
+}

@@ -32,6 +32,9 @@ pub struct RunRow {
     pub min_quality_ratio: Real,
     /// Grasp search.
     pub search: String,
+    /// Tries of the quality improvement (0: off).
+    #[serde(default)]
+    pub improve: usize,
     /// `fc`, `no_fc` or `error`.
     pub status: String,
     /// Grasps tried.
@@ -99,6 +102,7 @@ pub fn run_one(
         rule: spec.rule.clone(),
         min_quality_ratio: spec.min_quality_ratio,
         search: spec.search.clone(),
+        improve: spec.improve,
         status: "error".into(),
         iterations: None,
         quality: None,
@@ -159,6 +163,7 @@ pub fn run_one(
         .max_iterations(spec.max_iterations)
         .spacing(spec.spacing)
         .verify(spec.verify)
+        .improve(spec.improve)
         .build();
     let settings = match settings {
         Ok(s) => s,

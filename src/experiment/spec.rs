@@ -147,6 +147,8 @@ struct ExperimentFile {
     #[serde(default)]
     verify: usize,
     #[serde(default)]
+    improve: Option<Spanned<OneOrMany<usize>>>,
+    #[serde(default)]
     crosscheck: bool,
     #[serde(default)]
     save: Save,
@@ -183,6 +185,9 @@ pub struct RunSpec {
     pub spacing: Option<Real>,
     /// Grasps sampled from the regions (0: off).
     pub verify: usize,
+    /// Tries of the quality improvement before Algorithm 2 (0: off).
+    #[serde(default)]
+    pub improve: usize,
 }
 
 /// A parsed experiment: its name, output folder, per-run outputs and run list.
@@ -371,6 +376,10 @@ impl Experiment {
             }
             Some(sp) => Some(sp.value),
         };
+        let improves: Vec<usize> = match &f.improve {
+            None => vec![0],
+            Some(sp) => cx.nonempty(sp.value.clone().into_vec(), "improve", &sp.referenced)?,
+        };
         let models = cx.nonempty(f.models.value.clone(), "models", &f.models.referenced)?;
         let mut runs = Vec::new();
         for entry in &models {
@@ -449,23 +458,26 @@ impl Experiment {
                             for &ratio in &ratios {
                                 for search in &searches {
                                     for scale in &scales {
-                                        for &seed in &seeds {
-                                            runs.push(RunSpec {
-                                                run: runs.len(),
-                                                model_path: model_path.clone(),
-                                                model: entry.path.value.clone(),
-                                                joints: joints.clone(),
-                                                mu,
-                                                seed,
-                                                contacts: contacts.clone(),
-                                                rule: rule.clone(),
-                                                min_quality_ratio: ratio,
-                                                search: search.clone(),
-                                                torque_scale: scale.clone(),
-                                                max_iterations,
-                                                spacing,
-                                                verify: f.verify,
-                                            });
+                                        for &improve in &improves {
+                                            for &seed in &seeds {
+                                                runs.push(RunSpec {
+                                                    run: runs.len(),
+                                                    model_path: model_path.clone(),
+                                                    model: entry.path.value.clone(),
+                                                    joints: joints.clone(),
+                                                    mu,
+                                                    seed,
+                                                    contacts: contacts.clone(),
+                                                    rule: rule.clone(),
+                                                    min_quality_ratio: ratio,
+                                                    search: search.clone(),
+                                                    torque_scale: scale.clone(),
+                                                    max_iterations,
+                                                    spacing,
+                                                    verify: f.verify,
+                                                    improve,
+                                                });
+                                            }
                                         }
                                     }
                                 }

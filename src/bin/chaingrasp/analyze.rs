@@ -51,6 +51,10 @@ pub(crate) struct AnalyzeArgs {
     /// Grasp search.
     #[arg(long, value_enum, default_value = "paper")]
     pub(crate) search: SearchArg,
+    /// Before Algorithm 2, try this many single-contact moves that raise Q, keeping each that does
+    /// (0: off, the paper's pipeline). Larger Q leaves more room for the regions.
+    #[arg(long, default_value_t = 0)]
+    pub(crate) improve: usize,
     /// Sample this many grasps from the regions and check each (0: off).
     #[arg(long, default_value_t = 0)]
     pub(crate) verify: usize,
@@ -84,6 +88,7 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
             SearchArg::Random => SearchMethod::Random,
         })
         .verify(a.verify)
+        .improve(a.improve)
         .build()?;
     let analysis = analyze(&model, &settings)?;
     let r = report::analysis_report(&analysis, &settings, true);
@@ -161,6 +166,15 @@ fn print_summary(
         a.lp.verdict.margin.unwrap_or(f64::NAN),
         a.lp.ray_quality.map_or("-".into(), |v| format!("{v:.6}"))
     );
+    if let Some(im) = &a.improvement {
+        say!(
+            "improvement: Q {:.6} -> {:.6} ({} of {} moves kept)",
+            im.quality_before,
+            im.quality_after,
+            im.accepted,
+            im.tries
+        );
+    }
     say!(
         "{:<8} {:<16} {:>6} {:>22} {:>8} {:>11}",
         "contact",
