@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 pub(crate) struct ModelArgs {
     /// The URDF file.
     pub(crate) model: PathBuf,
-    /// A joint value, NAME=ANGLE (radians, or degrees with a `deg` suffix); repeatable.
+    /// A joint value, NAME=ANGLE: radians, or degrees with a `deg` suffix (a slider: its offset in model units); repeatable.
     #[arg(long = "joint", value_name = "NAME=ANGLE")]
     pub(crate) joints: Vec<String>,
     /// Where `package://NAME/` URIs of mesh files point, NAME=DIR; repeatable.
