@@ -95,20 +95,16 @@ impl ContactPlan {
                 body.children.len() + usize::from(body.parent.is_some()) <= 1
             })
             .collect();
-        let mut order: Vec<usize> = ends.clone();
-        order.extend((0..n).filter(|b| !ends.contains(b)));
-        order.extend(ends.iter().copied());
-        let mut left = total;
-        let mut k = 0;
-        while left > 0 {
-            let b = if k < order.len() {
-                order[k]
-            } else {
-                ends[(k - order.len()) % ends.len().max(1)]
-            };
+        // One per end, one per middle body, then the ends again, round-robin.
+        let middles = (0..n).filter(|b| !ends.contains(b));
+        for b in ends
+            .iter()
+            .copied()
+            .chain(middles)
+            .chain(ends.iter().copied().cycle())
+            .take(total)
+        {
             per_body[b] += 1;
-            left -= 1;
-            k += 1;
         }
         ContactPlan { per_body }
     }

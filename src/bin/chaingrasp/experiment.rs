@@ -281,7 +281,7 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
         for outcome in rx {
             let row = outcome.row;
             let result = (|| -> Result<()> {
-                jsonl.write_all((serde_json::to_string(&row)? + "\n").as_bytes())?;
+                jsonl.write_all(jsonl_text(std::slice::from_ref(&row)).as_bytes())?;
                 jsonl.flush()?;
                 csv_file
                     .write_all(csv_text(std::slice::from_ref(&row), !header_written)?.as_bytes())?;
