@@ -7,7 +7,9 @@ use crate::math::Real;
 use crate::model::{
     default_spacing, sample_boundary, Boundary, Configuration, ModelError, PlanarModel,
 };
-use crate::regions::{contact_regions, verify_regions, ContactRegion, RegionRule, Verification};
+use crate::regions::{
+    contact_regions, verify_regions_observed, ContactRegion, RegionRule, Verification,
+};
 use crate::synthesis::{
     find_grasp, improve_grasp, ContactPlan, Improvement, PlanError, SearchMethod, SearchOutcome,
     SearchSettings,
@@ -312,11 +314,34 @@ pub fn prepare<'m>(
     Ok((posed, boundary, space, table))
 }
 
+/// A long stage of [`analyze_observed`] reporting how far it has come.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Progress {
+    /// The sampling check: `done` of `total` grasps decided.
+    Verify {
+        /// Grasps decided so far.
+        done: usize,
+        /// Grasps to decide.
+        total: usize,
+    },
+}
+
 /// Runs the pipeline. "No FC grasp within the iteration bound" is an outcome
 /// (`search.found == false`), not an error.
 pub fn analyze<'m>(
     model: &'m PlanarModel,
     settings: &AnalysisSettings,
+) -> Result<Analysis<'m>, AnalysisError> {
+    analyze_observed(model, settings, &mut |_| {})
+}
+
+/// [`analyze`], reporting the progress of its long stages to `observe`, so that a front end can
+/// draw a progress bar.
+pub fn analyze_observed<'m>(
+    model: &'m PlanarModel,
+    settings: &AnalysisSettings,
+    observe: &mut dyn FnMut(Progress),
 ) -> Result<Analysis<'m>, AnalysisError> {
     let t0 = Instant::now();
     let (posed, boundary, space, table) = prepare(model, settings)?;
@@ -373,13 +398,14 @@ pub fn analyze<'m>(
     );
     let t4 = Instant::now();
     let verification = match (settings.verify, min_quality) {
-        (n, Some(q)) if n > 0 => Some(verify_regions(
+        (n, Some(q)) if n > 0 => Some(verify_regions_observed(
             &table,
             &regions,
             q,
             n,
             settings.search.seed,
             closure,
+            &mut |done| observe(Progress::Verify { done, total: n }),
         )),
         _ => None,
     };

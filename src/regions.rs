@@ -411,12 +411,34 @@ pub fn verify_regions(
     seed: u64,
     settings: &ClosureSettings,
 ) -> Verification {
+    verify_regions_observed(
+        table,
+        regions,
+        min_quality,
+        samples,
+        seed,
+        settings,
+        &mut |_| {},
+    )
+}
+
+/// [`verify_regions`], calling `done(k)` after the `k`-th sample so that a front end can show
+/// progress (the library itself never prints).
+pub fn verify_regions_observed(
+    table: &WrenchTable,
+    regions: &[ContactRegion],
+    min_quality: Real,
+    samples: usize,
+    seed: u64,
+    settings: &ClosureSettings,
+    done: &mut dyn FnMut(usize),
+) -> Verification {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
     let mut violations = 0;
     let mut undecided = 0;
     let mut worst = Real::INFINITY;
     let slack = 1e-9 * min_quality.abs().max(1e-12);
-    for _ in 0..samples {
+    for k in 0..samples {
         let g: Vec<usize> = regions
             .iter()
             .map(|r| r.indices[rng.random_range(0..r.indices.len())])
@@ -438,6 +460,7 @@ pub fn verify_regions(
         } else if short {
             violations += 1;
         }
+        done(k + 1);
     }
     Verification {
         samples,

@@ -118,7 +118,9 @@ fn no_grasp_within_the_bound_exits_1_and_is_not_an_error() {
 
 #[test]
 fn inspect_and_check_agree_on_the_model() {
-    let m = fixture("bulletphysics__bullet3__TwoJointRobot_wo_fixedJoints.urdf");
+    let Some(m) = fixture("bulletphysics__bullet3__TwoJointRobot_wo_fixedJoints.urdf") else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("m.json");
     let o = run(&[
@@ -159,7 +161,8 @@ fn bad_inputs_exit_2_with_one_line() {
     let m = model_path("scissors.urdf");
     let ms = m.to_str().unwrap();
     let furuta = fixture("RobotLocomotion__drake__FurutaPendulum.urdf");
-    let cases: Vec<(Vec<&str>, &str)> = vec![
+    let furuta = furuta.as_ref().and_then(|p| p.to_str());
+    let mut cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["analyze", "/nonexistent/x.urdf"], "x.urdf"),
         (
             vec!["analyze", dir.path().to_str().unwrap()],
@@ -181,8 +184,9 @@ fn bad_inputs_exit_2_with_one_line() {
         (vec!["analyze", ms, "--spacing", "0"], "spacing"),
         (vec!["check", ms, "--contact", "blade_a:99999"], "99999"),
         (vec!["check", ms, "--contact", "nobody:1"], "nobody"),
-        (vec!["analyze", furuta.to_str().unwrap()], "not parallel"),
     ];
+    // A real file whose joint axes are not parallel, when the fixtures are beside the checkout.
+    cases.extend(furuta.map(|f| (vec!["analyze", f], "not parallel")));
     for (mut args, needle) in cases {
         args.extend(["--json", out_s]);
         let o = run(&args);

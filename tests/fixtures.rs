@@ -6,8 +6,10 @@ use chaingrasp::model::{
 };
 use common::fixture;
 
-fn load(name: &str) -> Result<PlanarModel, String> {
-    load_urdf(&fixture(name), &LoadOptions::default()).map_err(|e| e.to_string())
+/// `None` when the fixtures are not beside the checkout (the test is then skipped).
+fn load(name: &str) -> Option<Result<PlanarModel, String>> {
+    let path = fixture(name)?;
+    Some(load_urdf(&path, &LoadOptions::default()).map_err(|e| e.to_string()))
 }
 
 fn sampled(model: &PlanarModel) -> Vec<usize> {
@@ -20,7 +22,10 @@ fn sampled(model: &PlanarModel) -> Vec<usize> {
 
 #[test]
 fn bullet_two_joint_robot_is_a_planar_chain_in_xy() {
-    let m = load("bulletphysics__bullet3__TwoJointRobot_wo_fixedJoints.urdf").unwrap();
+    let Some(r) = load("bulletphysics__bullet3__TwoJointRobot_wo_fixedJoints.urdf") else {
+        return;
+    };
+    let m = r.unwrap();
     assert_eq!(m.body_count(), 3);
     assert_eq!(m.plane().normal.z.abs(), 1.0);
     // The last link merges a box and a cylinder through a fixed joint.
@@ -30,7 +35,10 @@ fn bullet_two_joint_robot_is_a_planar_chain_in_xy() {
 
 #[test]
 fn drake_four_dof_robot_uses_the_default_axis_and_the_yz_plane() {
-    let m = load("RobotLocomotion__drake__four_dof_robot.urdf").unwrap();
+    let Some(r) = load("RobotLocomotion__drake__four_dof_robot.urdf") else {
+        return;
+    };
+    let m = r.unwrap();
     assert_eq!(m.body_count(), 5);
     assert_eq!(m.plane().normal.x.abs(), 1.0);
     assert_eq!(m.joints().len(), 4);
@@ -38,7 +46,10 @@ fn drake_four_dof_robot_uses_the_default_axis_and_the_yz_plane() {
 
 #[test]
 fn drake_double_pendulum_without_geometry_is_refused_naming_the_link() {
-    let e = load("RobotLocomotion__drake__double_pendulum.urdf").unwrap_err();
+    let Some(r) = load("RobotLocomotion__drake__double_pendulum.urdf") else {
+        return;
+    };
+    let e = r.unwrap_err();
     assert!(
         e.contains("link 'link1'") && e.contains("no collision or visual geometry"),
         "{e}"
@@ -47,7 +58,10 @@ fn drake_double_pendulum_without_geometry_is_refused_naming_the_link() {
 
 #[test]
 fn bullet_cartpole_slider_in_the_plane_is_supported() {
-    let m = load("bulletphysics__bullet3__cartpole.urdf").unwrap();
+    let Some(r) = load("bulletphysics__bullet3__cartpole.urdf") else {
+        return;
+    };
+    let m = r.unwrap();
     assert_eq!(m.body_count(), 3);
     assert_eq!(m.plane().normal.y.abs(), 1.0);
     assert!(matches!(
@@ -58,7 +72,10 @@ fn bullet_cartpole_slider_in_the_plane_is_supported() {
 
 #[test]
 fn drake_furuta_pendulum_is_not_planar() {
-    let e = load("RobotLocomotion__drake__FurutaPendulum.urdf").unwrap_err();
+    let Some(r) = load("RobotLocomotion__drake__FurutaPendulum.urdf") else {
+        return;
+    };
+    let e = r.unwrap_err();
     assert!(
         e.contains("joint 'elbow'") && e.contains("not parallel"),
         "{e}"
@@ -67,7 +84,10 @@ fn drake_furuta_pendulum_is_not_planar() {
 
 #[test]
 fn drake_gripper_planar_joint_is_refused_naming_it() {
-    let e = load("RobotLocomotion__drake__Manipulator2D_gripper.urdf").unwrap_err();
+    let Some(r) = load("RobotLocomotion__drake__Manipulator2D_gripper.urdf") else {
+        return;
+    };
+    let e = r.unwrap_err();
     assert!(
         e.contains("joint 'floating_base'") && e.contains("'planar'"),
         "{e}"
@@ -76,7 +96,10 @@ fn drake_gripper_planar_joint_is_refused_naming_it() {
 
 #[test]
 fn reacher_capsules_and_version_zero_load() {
-    let m = load("erwincoumans__tiny-differentiable-simulator__reacher.urdf").unwrap();
+    let Some(r) = load("erwincoumans__tiny-differentiable-simulator__reacher.urdf") else {
+        return;
+    };
+    let m = r.unwrap();
     assert_eq!(m.body_count(), 3);
     assert!(matches!(
         m.bodies()[1].shapes[0],
@@ -88,7 +111,10 @@ fn reacher_capsules_and_version_zero_load() {
 
 #[test]
 fn gepetto_double_pendulum_zero_range_limits_mean_no_range() {
-    let m = load("Gepetto__example-robot-data__double_pendulum_simple.urdf").unwrap();
+    let Some(r) = load("Gepetto__example-robot-data__double_pendulum_simple.urdf") else {
+        return;
+    };
+    let m = r.unwrap();
     assert_eq!(m.body_count(), 3);
     assert_eq!(m.plane().normal.x.abs(), 1.0);
     assert!(m.joints().iter().all(|j| j.limits.is_none()));

@@ -7,6 +7,7 @@
 
 mod record;
 mod spec;
+mod yaml_error;
 
 pub use record::{run_one, summarize, RunOutcome, RunRow, Summary, SummaryLine};
-pub use spec::{Experiment, ExperimentError, RunSpec};
+pub use spec::{Experiment, ExperimentError, RunSpec, DEFAULT_MAX_RUNS};

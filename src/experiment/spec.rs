@@ -20,15 +20,7 @@ pub enum ExperimentError {
         /// What the operating system said.
         reason: String,
     },
-    /// Syntax, unknown keys, wrong types (the YAML parser's message carries line and column).
-    #[error("{file}: {reason}")]
-    Yaml {
-        /// The file.
-        file: PathBuf,
-        /// The parser's message.
-        reason: String,
-    },
-    /// A value that parses but cannot be used.
+    /// Syntax, unknown keys, wrong types, or a value that parses but cannot be used.
     #[error("{file}:{line}:{column}: {reason}")]
     Value {
         /// The file.
@@ -152,7 +144,14 @@ struct ExperimentFile {
     crosscheck: bool,
     #[serde(default)]
     save: Save,
+    #[serde(default)]
+    max_runs: Option<Spanned<usize>>,
 }
+
+/// The most runs an experiment may expand to unless its file raises the bound with `max_runs:`.
+/// Each run is a few hundred bytes before it runs, so this refuses a grid written by mistake
+/// (a million steps times a million seeds) before it takes the machine's memory.
+pub const DEFAULT_MAX_RUNS: usize = 100_000;
 
 /// One run of an experiment: a point of the cartesian product, fully resolved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -242,6 +241,64 @@ impl Ctx<'_> {
     }
 }
 
+impl Ctx<'_> {
+    /// Refuses, before anything is expanded, an experiment whose grid has more runs than its
+    /// bound: the product of every list's length, with joint ranges and seed counts taken from
+    /// their `steps` and `count` without building them.
+    fn check_run_count(&self, f: &ExperimentFile) -> Result<(), ExperimentError> {
+        fn len<T>(s: &Option<Spanned<OneOrMany<T>>>) -> u128 {
+            s.as_ref().map_or(1, |sp| match &sp.value {
+                OneOrMany::Many(v) => v.len() as u128,
+                OneOrMany::One(_) => 1,
+            })
+        }
+        let seeds: u128 = f.seeds.as_ref().map_or(1, |sp| match &sp.value {
+            Seeds::Count(c) => u128::from(c.count),
+            Seeds::Many(v) => v.len() as u128,
+            Seeds::One(_) => 1,
+        });
+        let per_model = [
+            len(&f.mu),
+            len(&f.contacts),
+            len(&f.rule),
+            len(&f.min_quality_ratio),
+            len(&f.search),
+            len(&f.torque_scale),
+            len(&f.improve),
+            seeds,
+        ]
+        .iter()
+        .fold(1u128, |a, &b| a.saturating_mul(b));
+        let total = f.models.value.iter().fold(0u128, |sum, entry| {
+            let grid = entry.joints.values().fold(1u128, |a, v| {
+                a.saturating_mul(match &v.value {
+                    JointValues::Range(r) => r.steps as u128,
+                    JointValues::Many(v) => v.len() as u128,
+                    JointValues::One(_) => 1,
+                })
+            });
+            sum.saturating_add(grid.saturating_mul(per_model))
+        });
+        let (limit, at) = match &f.max_runs {
+            Some(sp) if sp.value == 0 => {
+                return self.err(&sp.referenced, "max_runs must be at least 1")
+            }
+            Some(sp) => (sp.value, &sp.referenced),
+            None => (DEFAULT_MAX_RUNS, &f.models.referenced),
+        };
+        if total > limit as u128 {
+            return self.err(
+                at,
+                format!(
+                    "the experiment expands to {total} runs, over the limit of {limit}; \
+                     shrink the grid, split it, or raise the limit with max_runs:"
+                ),
+            );
+        }
+        Ok(())
+    }
+}
+
 fn angle(v: &NumOrText) -> Option<Real> {
     match v {
         NumOrText::Num(x) => x.is_finite().then_some(*x),
@@ -262,16 +319,10 @@ impl Experiment {
 
     /// Parses experiment YAML; `file` names it in messages and `base` anchors relative paths.
     pub fn from_yaml(text: &str, file: &Path, base: &Path) -> Result<Experiment, ExperimentError> {
-        let f: ExperimentFile =
-            serde_saphyr::from_str(text).map_err(|e| ExperimentError::Yaml {
-                file: file.to_path_buf(),
-                reason: e
-                    .to_string()
-                    .split_whitespace()
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            })?;
+        let f: ExperimentFile = serde_saphyr::from_str(text)
+            .map_err(|e| super::yaml_error::yaml_error(text, file, &e))?;
         let cx = Ctx { file };
+        cx.check_run_count(&f)?;
         let top = |s: &Option<Spanned<OneOrMany<Real>>>,
                    default: Real,
                    what: &str|
@@ -302,7 +353,10 @@ impl Experiment {
                 Seeds::Count(c) if c.count == 0 => {
                     return cx.err(&sp.referenced, "seeds: count must be at least 1")
                 }
-                Seeds::Count(c) => (c.start..c.start + c.count).collect(),
+                Seeds::Count(c) => match c.start.checked_add(c.count) {
+                    Some(end) => (c.start..end).collect(),
+                    None => return cx.err(&sp.referenced, "seeds: start + count overflows"),
+                },
                 Seeds::Many(v) => cx.nonempty(v.clone(), "seeds", &sp.referenced)?,
                 Seeds::One(s) => vec![*s],
             },

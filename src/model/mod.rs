@@ -18,7 +18,9 @@ pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
 pub use outline_file::{link_axes, sidecar_path, LinkOutlines, OutlineFile, MAX_OUTLINE_VERTICES};
-pub use sampling::{default_spacing, sample_boundary, Boundary, BoundaryPoint};
+pub use sampling::{
+    default_spacing, sample_boundary, Boundary, BoundaryPoint, MAX_POINTS_PER_BODY,
+};
 pub use shape::Shape;
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions};
 

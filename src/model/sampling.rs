@@ -58,6 +58,11 @@ impl Boundary {
     }
 }
 
+/// The most boundary points one body may get. The region search and the wrench table hold a few
+/// numbers per point, so this bounds memory at a few hundred MB per body; Algorithm 2 stays fast
+/// far beyond what any finger placement needs.
+pub const MAX_POINTS_PER_BODY: usize = 1_000_000;
+
 /// The default spacing: the median body perimeter divided by 300, so a typical body gets a few
 /// hundred points whatever the model's units.
 pub fn default_spacing(model: &PlanarModel) -> Real {
@@ -82,21 +87,27 @@ pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary
             reason: "must be positive and finite".into(),
         });
     }
-    let mut points = Vec::new();
-    let mut offsets = vec![0];
-    for (b, body) in model.bodies().iter().enumerate() {
-        let local = sample_union(&body.shapes, spacing);
-        if local.len() > 20_000_000 {
+    // Refuse before allocating: a tiny spacing would otherwise take the machine's memory.
+    for body in model.bodies() {
+        let perimeter: Real = body.shapes.iter().map(Shape::perimeter).sum();
+        let estimate = perimeter / spacing;
+        if estimate > MAX_POINTS_PER_BODY as Real {
             return Err(ModelError::Setting {
                 name: "spacing",
                 value: spacing,
                 reason: format!(
-                    "gives {} points on body '{}'; choose a larger spacing",
-                    local.len(),
-                    body.name
+                    "would give body '{}' about {estimate:.1e} boundary points, over the limit of \
+                     {MAX_POINTS_PER_BODY} a body; choose a spacing of at least {:.3e}",
+                    body.name,
+                    perimeter / MAX_POINTS_PER_BODY as Real
                 ),
             });
         }
+    }
+    let mut points = Vec::new();
+    let mut offsets = vec![0];
+    for (b, body) in model.bodies().iter().enumerate() {
+        let local = sample_union(&body.shapes, spacing);
         let pose = posed.pose(b);
         let base = points.len();
         for (k, s) in local.iter().enumerate() {

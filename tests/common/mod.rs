@@ -5,11 +5,30 @@ use chaingrasp::math::{Point2, Vector2};
 use chaingrasp::model::{JointKind, ModelBuilder, PlanarModel, Shape};
 use std::path::PathBuf;
 
-/// The shared real-world URDF fixtures.
-pub fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/fixtures/urdf")
-        .join(name)
+/// One of the real public URDF files of `../shared/fixtures/urdf/`, which stands beside the
+/// checkout in the project's workspace but not in a bare clone.
+///
+/// When the folder is missing the calling test is skipped with one line on stderr, so that
+/// `cargo test` passes on a fresh clone; under CI (`CI=true`) a missing folder fails the test
+/// instead, so CI never silently stops running the fixture tests.
+pub fn fixture(name: &str) -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/fixtures/urdf");
+    if dir.is_dir() {
+        return Some(dir.join(name));
+    }
+    let test = std::thread::current()
+        .name()
+        .unwrap_or("a fixture test")
+        .to_string();
+    assert!(
+        std::env::var("CI").map_or(true, |v| v != "true"),
+        "{test}: CI=true but the fixtures folder {} is missing",
+        dir.display()
+    );
+    eprintln!(
+        "skipped {test}: the real URDF fixtures (../shared/fixtures/urdf beside the checkout) are not here"
+    );
+    None
 }
 
 /// A model shipped in `models/`.

@@ -2,7 +2,7 @@
 
 use crate::common::{count, json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::Result;
-use chaingrasp::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
+use chaingrasp::analysis::{analyze_observed, Analysis, AnalysisSettings, ContactSpec, Progress};
 use chaingrasp::model::PlanarModel;
 use chaingrasp::regions::{region_arc_length, RegionRule};
 use chaingrasp::report;
@@ -90,7 +90,12 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         .verify(a.verify)
         .improve(a.improve)
         .build()?;
-    let analysis = analyze(&model, &settings)?;
+    let mut bar = crate::common::LazyBar::new("grasps verified");
+    let analysis = analyze_observed(&model, &settings, &mut |p| {
+        if let Progress::Verify { done, total } = p {
+            bar.update(done, total);
+        }
+    })?;
     let r = report::analysis_report(&analysis, &settings, true);
     if !a.quiet {
         print_summary(&model, &analysis, &settings, &r)?;

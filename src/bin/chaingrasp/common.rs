@@ -159,3 +159,41 @@ impl WrenchArgs {
             .torque_scale(torque_scale(&self.torque_scale)?))
     }
 }
+
+/// A progress bar on stderr that appears only once a stage has run for a second, so quick runs
+/// print nothing extra; indicatif hides it when stderr is not a terminal.
+pub(crate) struct LazyBar {
+    started: std::time::Instant,
+    bar: Option<indicatif::ProgressBar>,
+    what: &'static str,
+}
+
+impl LazyBar {
+    /// A bar counting `what` (for instance "grasps verified").
+    pub(crate) fn new(what: &'static str) -> LazyBar {
+        LazyBar {
+            started: std::time::Instant::now(),
+            bar: None,
+            what,
+        }
+    }
+
+    /// `done` of `total` finished.
+    pub(crate) fn update(&mut self, done: usize, total: usize) {
+        if self.bar.is_none() && self.started.elapsed() >= std::time::Duration::from_secs(1) {
+            let bar = indicatif::ProgressBar::new(total as u64);
+            let template = format!("{{bar:40}} {{pos}}/{{len}} {}  {{eta}} left", self.what);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(&template)
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            self.bar = Some(bar);
+        }
+        if let Some(bar) = &self.bar {
+            bar.set_position(done as u64);
+            if done >= total {
+                bar.finish_and_clear();
+            }
+        }
+    }
+}
