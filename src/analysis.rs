@@ -82,6 +82,42 @@ impl ContactSpec {
     }
 }
 
+impl std::str::FromStr for ContactSpec {
+    type Err = PlanError;
+    fn from_str(text: &str) -> Result<ContactSpec, PlanError> {
+        ContactSpec::parse(text)
+    }
+}
+
+impl std::fmt::Display for ContactSpec {
+    /// The text [`ContactSpec::parse`] reads back: `auto`, `N` or `BODY=K,BODY=K`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ContactSpec::Auto => f.write_str("auto"),
+            ContactSpec::Total(n) => write!(f, "{n}"),
+            ContactSpec::PerBody(counts) => {
+                for (k, (name, n)) in counts.iter().enumerate() {
+                    write!(f, "{}{name}={n}", if k == 0 { "" } else { "," })?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl serde::Serialize for ContactSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for ContactSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let text = <String as serde::Deserialize>::deserialize(d)?;
+        text.parse().map_err(serde::de::Error::custom)
+    }
+}
+
 /// Validated settings of [`analyze`]; build them with [`AnalysisSettings::builder`].
 #[derive(Clone, Debug)]
 pub struct AnalysisSettings {

@@ -28,6 +28,8 @@ pub mod crosscheck;
 pub mod experiment;
 pub mod generate;
 pub mod kinematics;
+mod labels;
+pub use labels::LabelError;
 pub mod math;
 pub mod model;
 pub mod regions;

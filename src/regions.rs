@@ -20,15 +20,10 @@ pub enum RegionRule {
     Primitive,
 }
 
-impl RegionRule {
-    /// `paper` or `primitive`.
-    pub fn label(&self) -> &'static str {
-        match self {
-            RegionRule::Paper => "paper",
-            RegionRule::Primitive => "primitive",
-        }
-    }
-}
+crate::labels::labelled_enum!(RegionRule, "rule", {
+    Paper => "paper",
+    Primitive => "primitive",
+});
 
 /// One region per contact: global indices into `Ω`, the contact's own point first.
 #[derive(Clone, Debug, PartialEq)]

@@ -131,7 +131,7 @@ pub struct LpReport {
     /// `fc`, `not_fc`, `undecided`.
     pub verdict: &'static str,
     /// The solver status.
-    pub status: String,
+    pub status: crate::closure::LpStatus,
     /// `t*` of the verdict LP.
     pub margin: Option<Real>,
     /// Ray quality along the normal of `F_Q` (equals `Q` for FC grasps).
@@ -372,7 +372,7 @@ pub fn hull_report(h: &HullAnalysis) -> HullReport {
 pub fn lp_report(lp: &LpAnalysis, hull: &HullAnalysis) -> LpReport {
     LpReport {
         verdict: lp.verdict.verdict.label(),
-        status: lp.verdict.status.clone(),
+        status: lp.verdict.status,
         margin: lp.verdict.margin,
         ray_quality: lp.ray_quality,
         distance: lp.distance,

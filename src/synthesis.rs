@@ -188,6 +188,11 @@ pub enum SearchMethod {
     Random,
 }
 
+crate::labels::labelled_enum!(SearchMethod, "search", {
+    Paper => "paper",
+    Random => "random",
+});
+
 /// Settings of the grasp search.
 #[derive(Clone, Debug)]
 pub struct SearchSettings {
@@ -460,7 +465,7 @@ fn clearly_outside(w: &[Real], d: usize, closure: &crate::closure::ClosureSettin
         return false;
     }
     let v = crate::closure::lp_verdict(w, d, closure);
-    v.status == "Solved"
+    v.status == crate::closure::LpStatus::Solved
         && v.margin
             .is_some_and(|t| t < -1e-6 * crate::closure::wrench_scale(w).max(1.0))
 }

@@ -28,6 +28,53 @@ pub enum TorqueScale {
     Fixed(Real),
 }
 
+/// A torque scale that is neither `auto` nor a positive finite number.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("torque scale '{text}': expected auto or a positive number")]
+#[non_exhaustive]
+pub struct TorqueScaleError {
+    /// The text given.
+    pub text: String,
+}
+
+impl std::str::FromStr for TorqueScale {
+    type Err = TorqueScaleError;
+    /// `auto`, or a number (whose range the settings builders check, so that every front end
+    /// reports an out-of-range value the same way).
+    fn from_str(text: &str) -> Result<TorqueScale, TorqueScaleError> {
+        if text == "auto" {
+            return Ok(TorqueScale::Auto);
+        }
+        text.parse::<Real>()
+            .map(TorqueScale::Fixed)
+            .map_err(|_| TorqueScaleError {
+                text: text.to_string(),
+            })
+    }
+}
+
+impl std::fmt::Display for TorqueScale {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TorqueScale::Auto => f.write_str("auto"),
+            TorqueScale::Fixed(v) => write!(f, "{v}"),
+        }
+    }
+}
+
+impl serde::Serialize for TorqueScale {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for TorqueScale {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let text = <String as serde::Deserialize>::deserialize(d)?;
+        text.parse().map_err(serde::de::Error::custom)
+    }
+}
+
 #[derive(Clone, Debug)]
 enum Entry {
     /// Angle component `comp` with lever from `from` to `to` (or to the contact point).

@@ -47,15 +47,10 @@ pub enum HullMethod {
     LpBound,
 }
 
-impl HullMethod {
-    /// `qhull` or `lp-bound`.
-    pub fn label(&self) -> &'static str {
-        match self {
-            HullMethod::Qhull => "qhull",
-            HullMethod::LpBound => "lp-bound",
-        }
-    }
-}
+crate::labels::labelled_enum!(HullMethod, "closure method", {
+    Qhull => "qhull",
+    LpBound => "lp-bound",
+});
 
 impl HullAnalysis {
     fn without_hull(verdict: ClosureVerdict, rank: usize, m: usize) -> HullAnalysis {

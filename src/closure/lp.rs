@@ -13,7 +13,74 @@ pub struct LpVerdict {
     /// The optimal margin `t*` (FC iff the rank is full and `t* > 0`).
     pub margin: Option<Real>,
     /// The solver's status.
-    pub status: String,
+    pub status: LpStatus,
+}
+
+/// The LP solver's status, as Clarabel reports it; only [`LpStatus::Solved`] (and the
+/// infeasibility certificate, see [`lp_verdict`]) decides a verdict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum LpStatus {
+    /// Solved to the requested accuracy.
+    Solved,
+    /// Solved to a reduced accuracy.
+    AlmostSolved,
+    /// A certificate that the problem is primal infeasible.
+    PrimalInfeasible,
+    /// Primal infeasible to a reduced accuracy.
+    AlmostPrimalInfeasible,
+    /// A certificate that the problem is dual infeasible.
+    DualInfeasible,
+    /// Dual infeasible to a reduced accuracy.
+    AlmostDualInfeasible,
+    /// The iteration limit was reached.
+    MaxIterations,
+    /// The time limit was reached.
+    MaxTime,
+    /// The solver met a numerical error.
+    NumericalError,
+    /// The solver made too little progress.
+    InsufficientProgress,
+    /// Not solved, for any other reason.
+    Unsolved,
+    /// Not run: too few wrenches to span the space, so the verdict needs no LP.
+    Skipped,
+    /// The solver could not be set up.
+    SetupFailed,
+}
+
+crate::labels::labelled_enum!(LpStatus, "LP status", {
+    Solved => "Solved",
+    AlmostSolved => "AlmostSolved",
+    PrimalInfeasible => "PrimalInfeasible",
+    AlmostPrimalInfeasible => "AlmostPrimalInfeasible",
+    DualInfeasible => "DualInfeasible",
+    AlmostDualInfeasible => "AlmostDualInfeasible",
+    MaxIterations => "MaxIterations",
+    MaxTime => "MaxTime",
+    NumericalError => "NumericalError",
+    InsufficientProgress => "InsufficientProgress",
+    Unsolved => "Unsolved",
+    Skipped => "skipped",
+    SetupFailed => "setup failed",
+});
+
+impl From<SolverStatus> for LpStatus {
+    fn from(s: SolverStatus) -> LpStatus {
+        match s {
+            SolverStatus::Solved => LpStatus::Solved,
+            SolverStatus::AlmostSolved => LpStatus::AlmostSolved,
+            SolverStatus::PrimalInfeasible => LpStatus::PrimalInfeasible,
+            SolverStatus::AlmostPrimalInfeasible => LpStatus::AlmostPrimalInfeasible,
+            SolverStatus::DualInfeasible => LpStatus::DualInfeasible,
+            SolverStatus::AlmostDualInfeasible => LpStatus::AlmostDualInfeasible,
+            SolverStatus::MaxIterations => LpStatus::MaxIterations,
+            SolverStatus::MaxTime => LpStatus::MaxTime,
+            SolverStatus::NumericalError => LpStatus::NumericalError,
+            SolverStatus::InsufficientProgress => LpStatus::InsufficientProgress,
+            _ => LpStatus::Unsolved,
+        }
+    }
 }
 
 /// Both LP measures of a grasp, side by side with the hull's.
@@ -33,10 +100,6 @@ fn settings() -> DefaultSettings<Real> {
         .max_iter(200)
         .build()
         .expect("static solver settings are valid")
-}
-
-fn status_label(s: SolverStatus) -> String {
-    format!("{s:?}")
 }
 
 /// Column-major triplets for the `d × m` matrix whose columns are the rows of `w`.
@@ -100,7 +163,7 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
                 needed: dim + 1,
             }),
             margin: None,
-            status: "skipped".into(),
+            status: LpStatus::Skipped,
         };
     }
     let rank = linear_rank(wrenches, dim, tol);
@@ -121,10 +184,10 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
     let Some((status, t)) = maximize_last(dim, m, rows, cols, vals) else {
         return LpVerdict {
             verdict: ClosureVerdict::Undecided {
-                status: "solver setup failed".into(),
+                status: LpStatus::SetupFailed.to_string(),
             },
             margin: None,
-            status: "setup failed".into(),
+            status: LpStatus::SetupFailed,
         };
     };
     if status == SolverStatus::PrimalInfeasible {
@@ -134,16 +197,16 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
         return LpVerdict {
             verdict: ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior),
             margin: None,
-            status: status_label(status),
+            status: status.into(),
         };
     }
     if status != SolverStatus::Solved {
         return LpVerdict {
             verdict: ClosureVerdict::Undecided {
-                status: status_label(status),
+                status: LpStatus::from(status).to_string(),
             },
             margin: None,
-            status: status_label(status),
+            status: status.into(),
         };
     }
     // λ sums to 1, so the margin compares with the tolerance as it is; the wrench scale enters
@@ -159,7 +222,7 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
     LpVerdict {
         verdict,
         margin: Some(t),
-        status: status_label(status),
+        status: status.into(),
     }
 }
 

@@ -1,13 +1,10 @@
 //! One run of an experiment, its result row, and the summary over rows.
 
 use super::RunSpec;
-use crate::analysis::{analyze, AnalysisSettings, ContactSpec};
+use crate::analysis::{analyze, AnalysisSettings};
 use crate::math::Real;
 use crate::model::{Configuration, PlanarModel};
-use crate::regions::RegionRule;
 use crate::report::analysis_report;
-use crate::synthesis::SearchMethod;
-use crate::wrench::TorqueScale;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -98,10 +95,10 @@ pub fn run_one(
         joints: joints_text(&spec.joints),
         mu: spec.mu,
         seed: spec.seed,
-        contacts: spec.contacts.clone(),
-        rule: spec.rule.clone(),
+        contacts: spec.contacts.to_string(),
+        rule: spec.rule.to_string(),
         min_quality_ratio: spec.min_quality_ratio,
-        search: spec.search.clone(),
+        search: spec.search.to_string(),
         improve: spec.improve,
         status: "error".into(),
         iterations: None,
@@ -134,32 +131,15 @@ pub fn run_one(
     for (k, v) in &spec.joints {
         config.set(k.clone(), *v);
     }
-    let contacts = match ContactSpec::parse(&spec.contacts) {
-        Ok(c) => c,
-        Err(e) => return fail(row, e.to_string()),
-    };
-    let scale = if spec.torque_scale == "auto" {
-        TorqueScale::Auto
-    } else {
-        TorqueScale::Fixed(spec.torque_scale.parse().unwrap_or(Real::NAN))
-    };
     let settings = AnalysisSettings::builder()
         .configuration(config)
         .mu(spec.mu)
         .seed(spec.seed)
-        .contacts(contacts)
-        .rule(if spec.rule == "paper" {
-            RegionRule::Paper
-        } else {
-            RegionRule::Primitive
-        })
+        .contacts(spec.contacts.clone())
+        .rule(spec.rule)
         .min_quality_ratio(spec.min_quality_ratio)
-        .search_method(if spec.search == "random" {
-            SearchMethod::Random
-        } else {
-            SearchMethod::Paper
-        })
-        .torque_scale(scale)
+        .search_method(spec.search)
+        .torque_scale(spec.torque_scale)
         .max_iterations(spec.max_iterations)
         .spacing(spec.spacing)
         .verify(spec.verify)

@@ -1,7 +1,11 @@
 //! The YAML experiment file and the run list it expands to.
 
+use crate::analysis::ContactSpec;
 use crate::math::Real;
 use crate::model::parse_angle;
+use crate::regions::RegionRule;
+use crate::synthesis::SearchMethod;
+use crate::wrench::TorqueScale;
 use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 use std::collections::BTreeMap;
@@ -168,16 +172,16 @@ pub struct RunSpec {
     pub mu: Real,
     /// Seed.
     pub seed: u64,
-    /// Contact plan text (`auto`, `N`, `BODY=K,...`).
-    pub contacts: String,
-    /// `primitive` or `paper`.
-    pub rule: String,
+    /// Contact plan (`auto`, `N`, `BODY=K,...`).
+    pub contacts: ContactSpec,
+    /// Region rule.
+    pub rule: RegionRule,
     /// `R`.
     pub min_quality_ratio: Real,
-    /// `paper` or `random`.
-    pub search: String,
-    /// `auto` or a number.
-    pub torque_scale: String,
+    /// Grasp search.
+    pub search: SearchMethod,
+    /// Torque scale.
+    pub torque_scale: TorqueScale,
     /// Iteration bound.
     pub max_iterations: usize,
     /// Boundary spacing, if set.
@@ -299,6 +303,303 @@ impl Ctx<'_> {
     }
 }
 
+/// The swept settings, each a validated list; every combination is one run.
+struct Axes {
+    mus: Vec<Real>,
+    contacts: Vec<ContactSpec>,
+    rules: Vec<RegionRule>,
+    ratios: Vec<Real>,
+    searches: Vec<SearchMethod>,
+    scales: Vec<TorqueScale>,
+    improves: Vec<usize>,
+    seeds: Vec<u64>,
+}
+
+/// The settings every run shares.
+struct FixedSettings {
+    max_iterations: usize,
+    spacing: Option<Real>,
+    verify: usize,
+}
+
+impl Axes {
+    /// Appends the runs of one model: every joint setting × every combination of the axes, in
+    /// the order joints, mu, contacts, rule, ratio, search, torque scale, improve, seed (the
+    /// last varying fastest), which is the run order shards and resumes rely on.
+    fn expand(
+        &self,
+        model: &str,
+        model_path: &Path,
+        grid: &[BTreeMap<String, Real>],
+        fixed: &FixedSettings,
+        runs: &mut Vec<RunSpec>,
+    ) {
+        let lens = [
+            grid.len(),
+            self.mus.len(),
+            self.contacts.len(),
+            self.rules.len(),
+            self.ratios.len(),
+            self.searches.len(),
+            self.scales.len(),
+            self.improves.len(),
+            self.seeds.len(),
+        ];
+        let total: usize = lens.iter().product();
+        for flat in 0..total {
+            // Mixed-radix digits of `flat`, the last axis fastest.
+            let mut digit = [0usize; 9];
+            let mut rest = flat;
+            for (d, len) in digit.iter_mut().zip(lens).rev() {
+                *d = rest % len;
+                rest /= len;
+            }
+            runs.push(RunSpec {
+                run: runs.len(),
+                model_path: model_path.to_path_buf(),
+                model: model.to_string(),
+                joints: grid[digit[0]].clone(),
+                mu: self.mus[digit[1]],
+                contacts: self.contacts[digit[2]].clone(),
+                rule: self.rules[digit[3]],
+                min_quality_ratio: self.ratios[digit[4]],
+                search: self.searches[digit[5]],
+                torque_scale: self.scales[digit[6]],
+                improve: self.improves[digit[7]],
+                seed: self.seeds[digit[8]],
+                max_iterations: fixed.max_iterations,
+                spacing: fixed.spacing,
+                verify: fixed.verify,
+            });
+        }
+    }
+}
+
+impl Ctx<'_> {
+    /// A value or a list, or `default` when the key is absent; an empty list is an error.
+    fn list<T: Clone>(
+        &self,
+        s: &Option<Spanned<OneOrMany<T>>>,
+        default: T,
+        what: &str,
+    ) -> Result<Vec<T>, ExperimentError> {
+        match s {
+            None => Ok(vec![default]),
+            Some(sp) => self.nonempty(sp.value.clone().into_vec(), what, &sp.referenced),
+        }
+    }
+
+    fn mus(&self, s: &Option<Spanned<OneOrMany<Real>>>) -> Result<Vec<Real>, ExperimentError> {
+        let mus = self.list(s, 0.5, "mu")?;
+        match (s, mus.iter().find(|m| !(m.is_finite() && **m >= 0.0))) {
+            (Some(sp), Some(m)) => {
+                self.err(&sp.referenced, format!("mu {m} must be finite and >= 0"))
+            }
+            _ => Ok(mus),
+        }
+    }
+
+    fn ratios(&self, s: &Option<Spanned<OneOrMany<Real>>>) -> Result<Vec<Real>, ExperimentError> {
+        let ratios = self.list(s, 1.0, "min_quality_ratio")?;
+        match (s, ratios.iter().find(|r| !(**r > 0.0 && **r <= 1.0))) {
+            (Some(sp), Some(r)) => self.err(
+                &sp.referenced,
+                format!("min_quality_ratio {r} must lie in (0, 1]"),
+            ),
+            _ => Ok(ratios),
+        }
+    }
+
+    fn seeds(&self, s: &Option<Spanned<Seeds>>) -> Result<Vec<u64>, ExperimentError> {
+        let Some(sp) = s else {
+            return Ok(vec![1]);
+        };
+        match &sp.value {
+            Seeds::Count(c) if c.count == 0 => {
+                self.err(&sp.referenced, "seeds: count must be at least 1")
+            }
+            Seeds::Count(c) => match c.start.checked_add(c.count) {
+                Some(end) => Ok((c.start..end).collect()),
+                None => self.err(&sp.referenced, "seeds: start + count overflows"),
+            },
+            Seeds::Many(v) => self.nonempty(v.clone(), "seeds", &sp.referenced),
+            Seeds::One(seed) => Ok(vec![*seed]),
+        }
+    }
+
+    /// A key whose values are the labels of a setting enum (`rule`, `search`).
+    fn labels<T>(
+        &self,
+        s: &Option<Spanned<OneOrMany<String>>>,
+        default: T,
+    ) -> Result<Vec<T>, ExperimentError>
+    where
+        T: std::str::FromStr<Err = crate::LabelError>,
+    {
+        let Some(sp) = s else {
+            return Ok(vec![default]);
+        };
+        let words = self.nonempty(sp.value.clone().into_vec(), "list", &sp.referenced)?;
+        words
+            .iter()
+            .map(|w| {
+                w.parse()
+                    .or_else(|e: crate::LabelError| self.err(&sp.referenced, e.to_string()))
+            })
+            .collect()
+    }
+
+    fn contacts(
+        &self,
+        s: &Option<Spanned<OneOrMany<NumOrText>>>,
+    ) -> Result<Vec<ContactSpec>, ExperimentError> {
+        let Some(sp) = s else {
+            return Ok(vec![ContactSpec::Auto]);
+        };
+        let values = self.nonempty(sp.value.clone().into_vec(), "contacts", &sp.referenced)?;
+        values
+            .iter()
+            .map(|v| {
+                let text = match v {
+                    NumOrText::Num(x) => x.to_string(),
+                    NumOrText::Text(t) => t.clone(),
+                };
+                ContactSpec::parse(&text)
+                    .or_else(|e| self.err(&sp.referenced, format!("contacts: {e}")))
+            })
+            .collect()
+    }
+
+    fn torque_scales(
+        &self,
+        s: &Option<Spanned<OneOrMany<NumOrText>>>,
+    ) -> Result<Vec<TorqueScale>, ExperimentError> {
+        let Some(sp) = s else {
+            return Ok(vec![TorqueScale::Auto]);
+        };
+        let values = self.nonempty(sp.value.clone().into_vec(), "torque_scale", &sp.referenced)?;
+        values
+            .iter()
+            .map(|v| {
+                let (scale, text) = match v {
+                    NumOrText::Num(x) => (Some(TorqueScale::Fixed(*x)), x.to_string()),
+                    NumOrText::Text(t) => (t.parse().ok(), t.clone()),
+                };
+                match scale {
+                    Some(TorqueScale::Fixed(x)) if !(x.is_finite() && x > 0.0) => None,
+                    other => other,
+                }
+                .map_or_else(
+                    || {
+                        self.err(
+                            &sp.referenced,
+                            format!("torque_scale '{text}': expected auto or a positive number"),
+                        )
+                    },
+                    Ok,
+                )
+            })
+            .collect()
+    }
+
+    fn max_iterations(&self, s: &Option<Spanned<usize>>) -> Result<usize, ExperimentError> {
+        match s {
+            None => Ok(20_000),
+            Some(sp) if sp.value == 0 => {
+                self.err(&sp.referenced, "max_iterations must be at least 1")
+            }
+            Some(sp) => Ok(sp.value),
+        }
+    }
+
+    fn spacing(&self, s: &Option<Spanned<Real>>) -> Result<Option<Real>, ExperimentError> {
+        match s {
+            None => Ok(None),
+            Some(sp) if !(sp.value.is_finite() && sp.value > 0.0) => self.err(
+                &sp.referenced,
+                format!("spacing {} must be positive and finite", sp.value),
+            ),
+            Some(sp) => Ok(Some(sp.value)),
+        }
+    }
+
+    fn model_path(&self, entry: &ModelEntry, base: &Path) -> Result<PathBuf, ExperimentError> {
+        let model_path = base.join(&entry.path.value);
+        if model_path.is_file() {
+            return Ok(model_path);
+        }
+        self.err(
+            &entry.path.referenced,
+            format!(
+                "model '{}' not found (looked for {})",
+                entry.path.value,
+                model_path.display()
+            ),
+        )
+    }
+
+    /// One joint's values: a range `{from, to, steps}`, a list, or one value.
+    fn joint_values(
+        &self,
+        name: &str,
+        values: &Spanned<JointValues>,
+    ) -> Result<Vec<Real>, ExperimentError> {
+        let at = &values.referenced;
+        let one = |x: &NumOrText| {
+            angle(x).map_or_else(
+                || self.err(at, format!("joint '{name}': {x:?} is not an angle")),
+                Ok,
+            )
+        };
+        match &values.value {
+            JointValues::Range(r) => {
+                let (Some(a), Some(b)) = (angle(&r.from), angle(&r.to)) else {
+                    return self.err(
+                        at,
+                        format!("joint '{name}': from/to must be angles (radians or 'deg')"),
+                    );
+                };
+                match r.steps {
+                    0 => self.err(at, format!("joint '{name}': steps must be at least 1")),
+                    1 => Ok(vec![a]),
+                    n => Ok((0..n)
+                        .map(|k| a + (b - a) * k as Real / (n - 1) as Real)
+                        .collect()),
+                }
+            }
+            JointValues::Many(v) => self
+                .nonempty(v.clone(), &format!("joints.{name}"), at)?
+                .iter()
+                .map(one)
+                .collect(),
+            JointValues::One(x) => Ok(vec![one(x)?]),
+        }
+    }
+
+    /// The joint grid of a model entry: every combination of the listed values, in joint-name
+    /// order.
+    fn joint_grid(
+        &self,
+        entry: &ModelEntry,
+    ) -> Result<Vec<BTreeMap<String, Real>>, ExperimentError> {
+        let mut grid: Vec<BTreeMap<String, Real>> = vec![BTreeMap::new()];
+        for (name, values) in &entry.joints {
+            let list = self.joint_values(name, values)?;
+            grid = grid
+                .into_iter()
+                .flat_map(|g| {
+                    list.iter().map(move |&v| {
+                        let mut g = g.clone();
+                        g.insert(name.clone(), v);
+                        g
+                    })
+                })
+                .collect();
+        }
+        Ok(grid)
+    }
+}
+
 fn angle(v: &NumOrText) -> Option<Real> {
     match v {
         NumOrText::Num(x) => x.is_finite().then_some(*x),
@@ -318,228 +619,33 @@ impl Experiment {
     }
 
     /// Parses experiment YAML; `file` names it in messages and `base` anchors relative paths.
+    /// Every value is validated here, once: a run list holds only settings that parse.
     pub fn from_yaml(text: &str, file: &Path, base: &Path) -> Result<Experiment, ExperimentError> {
         let f: ExperimentFile = serde_saphyr::from_str(text)
             .map_err(|e| super::yaml_error::yaml_error(text, file, &e))?;
         let cx = Ctx { file };
         cx.check_run_count(&f)?;
-        let top = |s: &Option<Spanned<OneOrMany<Real>>>,
-                   default: Real,
-                   what: &str|
-         -> Result<Vec<Real>, ExperimentError> {
-            match s {
-                None => Ok(vec![default]),
-                Some(sp) => cx.nonempty(sp.value.clone().into_vec(), what, &sp.referenced),
-            }
+        let axes = Axes {
+            mus: cx.mus(&f.mu)?,
+            contacts: cx.contacts(&f.contacts)?,
+            rules: cx.labels(&f.rule, RegionRule::Primitive)?,
+            ratios: cx.ratios(&f.min_quality_ratio)?,
+            searches: cx.labels(&f.search, SearchMethod::Paper)?,
+            scales: cx.torque_scales(&f.torque_scale)?,
+            improves: cx.list(&f.improve, 0, "improve")?,
+            seeds: cx.seeds(&f.seeds)?,
         };
-        let mus = top(&f.mu, 0.5, "mu")?;
-        if let Some(sp) = &f.mu {
-            if let Some(m) = mus.iter().find(|m| !(m.is_finite() && **m >= 0.0)) {
-                return cx.err(&sp.referenced, format!("mu {m} must be finite and >= 0"));
-            }
-        }
-        let ratios = top(&f.min_quality_ratio, 1.0, "min_quality_ratio")?;
-        if let Some(sp) = &f.min_quality_ratio {
-            if let Some(r) = ratios.iter().find(|r| !(**r > 0.0 && **r <= 1.0)) {
-                return cx.err(
-                    &sp.referenced,
-                    format!("min_quality_ratio {r} must lie in (0, 1]"),
-                );
-            }
-        }
-        let seeds: Vec<u64> = match &f.seeds {
-            None => vec![1],
-            Some(sp) => match &sp.value {
-                Seeds::Count(c) if c.count == 0 => {
-                    return cx.err(&sp.referenced, "seeds: count must be at least 1")
-                }
-                Seeds::Count(c) => match c.start.checked_add(c.count) {
-                    Some(end) => (c.start..end).collect(),
-                    None => return cx.err(&sp.referenced, "seeds: start + count overflows"),
-                },
-                Seeds::Many(v) => cx.nonempty(v.clone(), "seeds", &sp.referenced)?,
-                Seeds::One(s) => vec![*s],
-            },
-        };
-        let words = |s: &Option<Spanned<OneOrMany<String>>>,
-                     default: &str,
-                     allowed: &[&str],
-                     what: &str|
-         -> Result<Vec<String>, ExperimentError> {
-            match s {
-                None => Ok(vec![default.to_string()]),
-                Some(sp) => {
-                    let v = cx.nonempty(sp.value.clone().into_vec(), what, &sp.referenced)?;
-                    for w in &v {
-                        if !allowed.contains(&w.as_str()) {
-                            return cx.err(
-                                &sp.referenced,
-                                format!("{what} '{w}': expected one of {}", allowed.join(", ")),
-                            );
-                        }
-                    }
-                    Ok(v)
-                }
-            }
-        };
-        let rules = words(&f.rule, "primitive", &["primitive", "paper"], "rule")?;
-        let searches = words(&f.search, "paper", &["paper", "random"], "search")?;
-        let texts = |s: &Option<Spanned<OneOrMany<NumOrText>>>,
-                     default: &str,
-                     what: &str|
-         -> Result<Vec<String>, ExperimentError> {
-            match s {
-                None => Ok(vec![default.to_string()]),
-                Some(sp) => Ok(cx
-                    .nonempty(sp.value.clone().into_vec(), what, &sp.referenced)?
-                    .into_iter()
-                    .map(|v| match v {
-                        NumOrText::Num(x) => x.to_string(),
-                        NumOrText::Text(t) => t,
-                    })
-                    .collect()),
-            }
-        };
-        let contacts = texts(&f.contacts, "auto", "contacts")?;
-        let scales = texts(&f.torque_scale, "auto", "torque_scale")?;
-        if let Some(sp) = &f.torque_scale {
-            let ok = |s: &String| {
-                s == "auto" || s.parse::<Real>().is_ok_and(|v| v.is_finite() && v > 0.0)
-            };
-            if let Some(s) = scales.iter().find(|s| !ok(s)) {
-                return cx.err(
-                    &sp.referenced,
-                    format!("torque_scale '{s}': expected auto or a positive number"),
-                );
-            }
-        }
-        let max_iterations = match &f.max_iterations {
-            None => 20_000,
-            Some(sp) if sp.value == 0 => {
-                return cx.err(&sp.referenced, "max_iterations must be at least 1")
-            }
-            Some(sp) => sp.value,
-        };
-        let spacing = match &f.spacing {
-            None => None,
-            Some(sp) if !(sp.value.is_finite() && sp.value > 0.0) => {
-                return cx.err(
-                    &sp.referenced,
-                    format!("spacing {} must be positive and finite", sp.value),
-                )
-            }
-            Some(sp) => Some(sp.value),
-        };
-        let improves: Vec<usize> = match &f.improve {
-            None => vec![0],
-            Some(sp) => cx.nonempty(sp.value.clone().into_vec(), "improve", &sp.referenced)?,
+        let fixed = FixedSettings {
+            max_iterations: cx.max_iterations(&f.max_iterations)?,
+            spacing: cx.spacing(&f.spacing)?,
+            verify: f.verify,
         };
         let models = cx.nonempty(f.models.value.clone(), "models", &f.models.referenced)?;
         let mut runs = Vec::new();
         for entry in &models {
-            let model_path = base.join(&entry.path.value);
-            if !model_path.is_file() {
-                return cx.err(
-                    &entry.path.referenced,
-                    format!(
-                        "model '{}' not found (looked for {})",
-                        entry.path.value,
-                        model_path.display()
-                    ),
-                );
-            }
-            // The joint grid: every combination of the listed values, in joint-name order.
-            let mut grid: Vec<BTreeMap<String, Real>> = vec![BTreeMap::new()];
-            for (name, values) in &entry.joints {
-                let at = &values.referenced;
-                let list: Vec<Real> = match &values.value {
-                    JointValues::Range(r) => {
-                        let (Some(a), Some(b)) = (angle(&r.from), angle(&r.to)) else {
-                            return cx.err(
-                                at,
-                                format!(
-                                    "joint '{name}': from/to must be angles (radians or 'deg')"
-                                ),
-                            );
-                        };
-                        match r.steps {
-                            0 => {
-                                return cx
-                                    .err(at, format!("joint '{name}': steps must be at least 1"))
-                            }
-                            1 => vec![a],
-                            n => (0..n)
-                                .map(|k| a + (b - a) * k as Real / (n - 1) as Real)
-                                .collect(),
-                        }
-                    }
-                    JointValues::Many(v) => {
-                        let v = cx.nonempty(v.clone(), &format!("joints.{name}"), at)?;
-                        let mut out = Vec::new();
-                        for x in &v {
-                            match angle(x) {
-                                Some(a) => out.push(a),
-                                None => {
-                                    return cx
-                                        .err(at, format!("joint '{name}': {x:?} is not an angle"))
-                                }
-                            }
-                        }
-                        out
-                    }
-                    JointValues::One(x) => match angle(x) {
-                        Some(a) => vec![a],
-                        None => {
-                            return cx.err(at, format!("joint '{name}': {x:?} is not an angle"))
-                        }
-                    },
-                };
-                grid = grid
-                    .into_iter()
-                    .flat_map(|g| {
-                        list.iter().map(move |&v| {
-                            let mut g = g.clone();
-                            g.insert(name.clone(), v);
-                            g
-                        })
-                    })
-                    .collect();
-            }
-            for joints in &grid {
-                for &mu in &mus {
-                    for contacts in &contacts {
-                        for rule in &rules {
-                            for &ratio in &ratios {
-                                for search in &searches {
-                                    for scale in &scales {
-                                        for &improve in &improves {
-                                            for &seed in &seeds {
-                                                runs.push(RunSpec {
-                                                    run: runs.len(),
-                                                    model_path: model_path.clone(),
-                                                    model: entry.path.value.clone(),
-                                                    joints: joints.clone(),
-                                                    mu,
-                                                    seed,
-                                                    contacts: contacts.clone(),
-                                                    rule: rule.clone(),
-                                                    min_quality_ratio: ratio,
-                                                    search: search.clone(),
-                                                    torque_scale: scale.clone(),
-                                                    max_iterations,
-                                                    spacing,
-                                                    verify: f.verify,
-                                                    improve,
-                                                });
-                                            }
-                                        }
-                                    }
-                                }
-                            }
-                        }
-                    }
-                }
-            }
+            let model_path = cx.model_path(entry, base)?;
+            let grid = cx.joint_grid(entry)?;
+            axes.expand(&entry.path.value, &model_path, &grid, &fixed, &mut runs);
         }
         Ok(Experiment {
             name: f.name,

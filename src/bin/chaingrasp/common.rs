@@ -88,13 +88,13 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
 }
 
 pub(crate) fn torque_scale(text: &str) -> Result<TorqueScale> {
-    if text == "auto" {
-        return Ok(TorqueScale::Auto);
-    }
-    let v: f64 = text
-        .parse()
-        .map_err(|_| anyhow!("--torque-scale '{text}': expected 'auto' or a positive number"))?;
-    Ok(TorqueScale::Fixed(v))
+    text.parse()
+        .map_err(|e: chaingrasp::wrench::TorqueScaleError| {
+            anyhow!(
+                "--torque-scale '{}': expected 'auto' or a positive number",
+                e.text
+            )
+        })
 }
 
 /// Writes `contents` to `path` through a temporary file in the same folder, so a failed run
