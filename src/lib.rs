@@ -23,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod basis;
 pub mod closure;
 pub mod crosscheck;
 pub mod experiment;

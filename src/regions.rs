@@ -239,7 +239,6 @@ pub fn contact_regions(
     rule: RegionRule,
     min_quality: Real,
 ) -> Vec<ContactRegion> {
-    let per = table.primitives_per_point();
     if hull.facets.is_empty() && hull.method == crate::closure::HullMethod::LpBound {
         return ball_regions(
             table,
@@ -249,12 +248,176 @@ pub fn contact_regions(
             min_quality,
         );
     }
+    facet_regions(
+        table,
+        boundary,
+        grasp,
+        &hull.facets,
+        &|r| Some(r),
+        &hull.is_vertex,
+        rule,
+        min_quality,
+    )
+}
+
+/// A sub-polytope `P = conv(S)` of a grasp's primitive wrenches (NOTES.md §7, `docs/regions.md`
+/// §2): `rows` are grasp primitive rows (`r = k·primitives_per_point + c`, contact `k`,
+/// primitive `c`), sorted and distinct, and `hull` is the hull analysis of exactly those rows, in
+/// that order, so that a facet's `wrenches` index into `rows`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegionBasis {
+    /// The grasp primitive rows in `S`, sorted.
+    pub rows: Vec<usize>,
+    /// The hull analysis of the rows of `S` (facet vertex indices are positions in `rows`).
+    pub hull: HullAnalysis,
+}
+
+impl RegionBasis {
+    /// `Q(P)`: the distance from the origin to the closest facet of `conv(S)` (`None` without
+    /// a hull). The regions of [`subpolytope_regions`] guarantee `q_min` only when this is `≥ q_min`.
+    pub fn quality(&self) -> Option<Real> {
+        (self.hull.verdict.is_force_closure() && !self.hull.facets.is_empty())
+            .then_some(self.hull.quality)
+            .flatten()
+    }
+    /// The facet count of `conv(S)`.
+    pub fn facet_count(&self) -> usize {
+        self.hull.facets.len()
+    }
+    /// Per grasp row (of a grasp with `rows_total` primitive rows): whether it is a vertex of
+    /// `conv(S)`, i.e. whether it constrains its contact's region.
+    pub fn constrained_rows(&self, rows_total: usize) -> Vec<bool> {
+        let mut v = vec![false; rows_total];
+        for (j, &r) in self.rows.iter().enumerate() {
+            if r < rows_total && self.hull.is_vertex.get(j).copied().unwrap_or(false) {
+                v[r] = true;
+            }
+        }
+        v
+    }
+}
+
+/// The hull of the grasp primitive rows `rows` (sorted, distinct): the [`RegionBasis`] of
+/// `S = rows`, built with Qhull in any dimension (keep `S` small above a dozen dimensions). With
+/// every row it is the grasp's own hull (NOTES.md §5 is the case `S` = all).
+pub fn basis_hull(
+    table: &WrenchTable,
+    grasp: &[usize],
+    rows: &[usize],
+    settings: &ClosureSettings,
+) -> RegionBasis {
+    let d = table.dim();
+    let per = table.primitives_per_point();
+    let mut w = Vec::with_capacity(rows.len() * d);
+    for &r in rows {
+        w.extend_from_slice(table.primitive(grasp[r / per], r % per));
+    }
+    // Always Qhull, whatever `max_hull_dim` says: the caller keeps `S` small enough (a basis of
+    // `d + k` points has few facets in any dimension), and the rule needs facets.
+    let always = ClosureSettings::builder()
+        .tolerance(settings.tolerance())
+        .max_hull_dim(usize::MAX)
+        .build()
+        .expect("the tolerance comes from valid settings");
+    RegionBasis {
+        rows: rows.to_vec(),
+        hull: hull_analysis(&w, d, &always),
+    }
+}
+
+/// Why [`subpolytope_regions`] refused a basis.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BasisError {
+    /// `conv(S)` has no hull, or the origin is not inside it.
+    #[error("the sub-polytope has no full-dimensional hull around the origin")]
+    NotClosure,
+    /// `Q(conv(S)) < q_min`: the ball of radius `q_min` is not inside `conv(S)`.
+    #[error("the sub-polytope's quality {quality} is below q_min = {min_quality}")]
+    TooSmall {
+        /// `Q(conv(S))`.
+        quality: Real,
+        /// The `q_min` asked for.
+        min_quality: Real,
+    },
+    /// A row of `S` is not a primitive row of the grasp, or the rows are not sorted and distinct.
+    #[error("row {row} of the basis is not a primitive row of the grasp (or rows are not sorted)")]
+    BadRow {
+        /// The offending row.
+        row: usize,
+    },
+}
+
+/// Algorithm 2 with the facets of a sub-polytope `P = conv(S)` instead of the grasp's hull
+/// (NOTES.md §7, proved in `docs/regions.md` §2): for every vertex `w` of `P` (a row of `S` on
+/// some facet), the replacing primitive must satisfy `u_F · w' ≥ q_min` for the facets `F` of `P`
+/// at `w` (primitive rule; the paper rule takes the facets of both primitives of the contact).
+/// Rows of the grasp outside `S`, and rows of `S` that are not vertices of `P`, are
+/// unconstrained; a contact with no constrained row gets every point of its body that the flood
+/// fill reaches from it.
+///
+/// Sound for any choice of one point per region **only** when `Q(P) ≥ q_min`, which is checked
+/// here: the error says why not. With `S` = every row it gives exactly [`contact_regions`].
+pub fn subpolytope_regions(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    grasp: &[usize],
+    basis: &RegionBasis,
+    rule: RegionRule,
+    min_quality: Real,
+) -> Result<Vec<ContactRegion>, BasisError> {
+    let total = grasp.len() * table.primitives_per_point();
+    for (j, &r) in basis.rows.iter().enumerate() {
+        if r >= total || (j > 0 && basis.rows[j - 1] >= r) {
+            return Err(BasisError::BadRow { row: r });
+        }
+    }
+    let quality = basis.quality().ok_or(BasisError::NotClosure)?;
+    if !(quality >= min_quality) {
+        return Err(BasisError::TooSmall {
+            quality,
+            min_quality,
+        });
+    }
+    let rows = &basis.rows;
+    Ok(facet_regions(
+        table,
+        boundary,
+        grasp,
+        &basis.hull.facets,
+        &|j| rows.get(j).copied(),
+        &basis.constrained_rows(total),
+        rule,
+        min_quality,
+    ))
+}
+
+/// Algorithm 2's flood fill with the zones of a set of facets: `row_of` maps a facet's vertex
+/// index to a grasp primitive row (`None`: not a grasp row), `is_vertex[r]` says whether grasp row
+/// `r` is constrained at all. A contact without a constrained row admits every point of its body
+/// that the flood fill reaches (an empty zone): that is NOTES.md §7's "unconstrained contact",
+/// sound only when the facets are those of a sub-polytope containing the ball of radius
+/// `q_min` ([`subpolytope_regions`] checks it).
+#[allow(clippy::too_many_arguments)]
+fn facet_regions(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    grasp: &[usize],
+    facets: &[crate::closure::Facet],
+    row_of: &dyn Fn(usize) -> Option<usize>,
+    is_vertex: &[bool],
+    rule: RegionRule,
+    min_quality: Real,
+) -> Vec<ContactRegion> {
+    let per = table.primitives_per_point();
     // Facets incident to each primitive row.
     let mut incident: Vec<Vec<usize>> = vec![Vec::new(); grasp.len() * per];
-    for (v, f) in hull.facets.iter().enumerate() {
-        for &r in &f.wrenches {
-            if r < incident.len() {
-                incident[r].push(v);
+    for (v, f) in facets.iter().enumerate() {
+        for &w in &f.wrenches {
+            if let Some(r) = row_of(w) {
+                if r < incident.len() {
+                    incident[r].push(v);
+                }
             }
         }
     }
@@ -266,10 +429,10 @@ pub fn contact_regions(
         let chart = table.chart(body);
         let rows: Vec<usize> = (0..per)
             .map(|c| k * per + c)
-            .filter(|&r| hull.is_vertex[r])
+            .filter(|&r| is_vertex[r])
             .collect();
         let project = |set: &mut dyn Iterator<Item = usize>| -> Vec<[Real; 3]> {
-            set.map(|v| chart.project(&hull.facets[v].normal)).collect()
+            set.map(|v| chart.project(&facets[v].normal)).collect()
         };
         let sets: Vec<Vec<[Real; 3]>> = match rule {
             RegionRule::Paper => {
@@ -464,4 +627,29 @@ pub fn region_arc_length(boundary: &Boundary, region: &ContactRegion) -> Real {
         .sum::<Real>()
         // An empty f64 sum is -0.0; a one-point region has length +0.
         + 0.0
+}
+
+/// The total boundary length of `body`: the sum of the distances between neighbouring points of
+/// the body (every loop of its outline, holes included), in model units.
+pub fn body_perimeter(boundary: &Boundary, body: usize) -> Real {
+    let pts = boundary.points();
+    boundary
+        .body_range(body)
+        .filter_map(|i| {
+            let next = pts[i].neighbors[1]?;
+            (pts[next].body == body).then(|| (pts[next].position - pts[i].position).norm())
+        })
+        .sum::<Real>()
+        + 0.0
+}
+
+/// A region's share of its body's boundary: [`region_arc_length`] ÷ [`body_perimeter`], in
+/// `[0, 1]` (0 for a region that is its contact alone; 0 for a body without length).
+pub fn boundary_fraction(boundary: &Boundary, region: &ContactRegion) -> Real {
+    let p = body_perimeter(boundary, region.body);
+    if p > 0.0 {
+        (region_arc_length(boundary, region) / p).min(1.0)
+    } else {
+        0.0
+    }
 }

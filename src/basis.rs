@@ -1,0 +1,546 @@
+//! Choosing the sub-polytope `P = conv(S)` whose facets define the regions (NOTES.md §7,
+//! `docs/regions.md` §2–3), beyond the paper.
+//!
+//! [`crate::regions::subpolytope_regions`] is sound for any subset `S` of the grasp's primitive
+//! wrenches with `Q(conv(S)) ≥ q_min`; which `S` gives the largest weakest region is an
+//! optimization of its own. [`choose_basis`] tries, and keeps the best by [`RegionScore`]:
+//!
+//! 1. the whole grasp (`S` = every row, the paper's Algorithm 2), when the wrench dimension is at
+//!    most [`BasisSettings::full_hull_max_dim`];
+//! 2. a basis **grown** from a simplex of `d + 1` rows ([`grow_basis`]): while the closest facet
+//!    of `conv(S)` is nearer than `q_min`, add the row farthest beyond it. It ends with
+//!    `Q(conv(S)) ≥ q_min` after a few dozen points at most, with few facets in any dimension, so
+//!    it is what long chains use. Then a few more rows are added beyond the closest facet at the
+//!    weakest contact's vertices, which gives those vertices slack;
+//! 3. **freeing** contacts: for the weakest contact, `S` without its rows (its region is then its
+//!    whole body), from the best basis so far and grown afresh without them.
+//!
+//! Every hull is counted, and [`BasisSettings::max_facets`] bounds the facets of any hull built,
+//! so the cost is bounded on long chains.
+
+use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, HullMethod};
+use crate::math::Real;
+use crate::model::Boundary;
+use crate::regions::{
+    basis_hull, body_perimeter, subpolytope_regions, ContactRegion, RegionBasis, RegionRule,
+};
+use crate::wrench::WrenchTable;
+
+/// How large a grasp's regions are, as the objective of `--objective regions` ranks them
+/// (issue: "the weakest region measured as the fraction of its body's boundary, ties broken by
+/// the total").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RegionScore {
+    /// The smallest share of a body's boundary covered by one region.
+    pub weakest: Real,
+    /// The sum of the shares over all regions.
+    pub total: Real,
+    /// The contact of the weakest region.
+    pub weakest_contact: usize,
+    /// The number of boundary points of the weakest region.
+    pub weakest_points: usize,
+}
+
+impl RegionScore {
+    /// The score of no regions at all: below every real one.
+    pub fn none() -> RegionScore {
+        RegionScore {
+            weakest: Real::NEG_INFINITY,
+            total: Real::NEG_INFINITY,
+            weakest_contact: 0,
+            weakest_points: 0,
+        }
+    }
+    /// Lexicographic: the weakest share first, then the total (relative ties within `1e-12`).
+    pub fn better_than(&self, other: &RegionScore) -> bool {
+        let tie = |a: Real, b: Real| (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()));
+        if !tie(self.weakest, other.weakest) {
+            return self.weakest > other.weakest;
+        }
+        if !tie(self.total, other.total) {
+            return self.total > other.total;
+        }
+        false
+    }
+}
+
+/// Per-body boundary lengths, computed once per boundary so that scoring a grasp costs one pass
+/// over its regions.
+#[derive(Clone, Debug)]
+pub struct Perimeters {
+    lengths: Vec<Real>,
+}
+
+impl Perimeters {
+    /// The perimeter of every body of `boundary` ([`body_perimeter`]).
+    pub fn new(boundary: &Boundary) -> Perimeters {
+        let bodies = boundary.points().iter().map(|p| p.body + 1).max().unwrap_or(0);
+        Perimeters {
+            lengths: (0..bodies).map(|b| body_perimeter(boundary, b)).collect(),
+        }
+    }
+    /// The perimeter of `body`.
+    pub fn of(&self, body: usize) -> Real {
+        self.lengths.get(body).copied().unwrap_or(0.0)
+    }
+}
+
+/// Scores regions: each region's arc length ÷ its body's perimeter (the `boundary_fraction`).
+pub fn score_regions(
+    boundary: &Boundary,
+    perimeters: &Perimeters,
+    regions: &[ContactRegion],
+) -> RegionScore {
+    let pts = boundary.points();
+    let mut mark = vec![false; boundary.len()];
+    let mut s = RegionScore {
+        weakest: Real::INFINITY,
+        total: 0.0,
+        weakest_contact: 0,
+        weakest_points: 0,
+    };
+    for r in regions {
+        for &i in &r.indices {
+            mark[i] = true;
+        }
+        let arc: Real = r
+            .indices
+            .iter()
+            .filter_map(|&i| {
+                let n = pts[i].neighbors[1]?;
+                mark[n].then(|| (pts[n].position - pts[i].position).norm())
+            })
+            .sum();
+        for &i in &r.indices {
+            mark[i] = false;
+        }
+        let p = perimeters.of(r.body);
+        // + 0.0: an empty sum is -0.0, and a one-point region has share +0.
+        let f = if p > 0.0 { (arc / p).min(1.0) + 0.0 } else { 0.0 };
+        s.total += f;
+        if f < s.weakest {
+            s.weakest = f;
+            s.weakest_contact = r.contact;
+            s.weakest_points = r.indices.len();
+        }
+    }
+    if regions.is_empty() {
+        return RegionScore::none();
+    }
+    s
+}
+
+/// Validated settings of [`choose_basis`]; [`BasisSettings::default`] or the builder.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BasisSettings {
+    max_facets: usize,
+    full_hull_max_dim: usize,
+    extra_rows: usize,
+    free_rounds: usize,
+}
+
+impl Default for BasisSettings {
+    fn default() -> Self {
+        BasisSettings {
+            max_facets: 50_000,
+            full_hull_max_dim: 12,
+            extra_rows: 8,
+            free_rounds: 8,
+        }
+    }
+}
+
+/// A basis setting out of range.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
+pub enum BasisSettingsError {
+    /// At least `d + 1` facets are needed for any hull.
+    #[error("max facets = {value}: must be at least 3")]
+    MaxFacets {
+        /// The value given.
+        value: usize,
+    },
+}
+
+/// Builder for [`BasisSettings`].
+#[derive(Clone, Debug)]
+pub struct BasisSettingsBuilder {
+    s: BasisSettings,
+}
+
+impl BasisSettings {
+    /// A builder from the defaults: at most 50 000 facets per hull, the whole grasp's hull tried up
+    /// to dimension 12, 8 extra rows grown, 8 freeing rounds.
+    pub fn builder() -> BasisSettingsBuilder {
+        BasisSettingsBuilder {
+            s: BasisSettings::default(),
+        }
+    }
+    /// A cheaper setting for scoring many candidate grasps (the region search): the whole hull
+    /// (up to dimension 10), 2 extra rows, 2 freeing rounds.
+    pub fn quick() -> BasisSettings {
+        BasisSettings {
+            max_facets: 20_000,
+            full_hull_max_dim: 10,
+            extra_rows: 2,
+            free_rounds: 2,
+        }
+    }
+    /// The facet budget of any one hull.
+    pub fn max_facets(&self) -> usize {
+        self.max_facets
+    }
+    /// The largest dimension for which the whole grasp's hull is tried.
+    pub fn full_hull_max_dim(&self) -> usize {
+        self.full_hull_max_dim
+    }
+}
+
+impl BasisSettingsBuilder {
+    /// The facet budget of any one hull built while choosing.
+    pub fn max_facets(mut self, n: usize) -> Self {
+        self.s.max_facets = n;
+        self
+    }
+    /// The largest dimension for which the whole grasp's hull is tried (0: never).
+    pub fn full_hull_max_dim(mut self, d: usize) -> Self {
+        self.s.full_hull_max_dim = d;
+        self
+    }
+    /// Rows added beyond the first basis that reaches `q_min`.
+    pub fn extra_rows(mut self, n: usize) -> Self {
+        self.s.extra_rows = n;
+        self
+    }
+    /// Attempts to free the weakest contact.
+    pub fn free_rounds(mut self, n: usize) -> Self {
+        self.s.free_rounds = n;
+        self
+    }
+    /// Validates.
+    pub fn build(self) -> Result<BasisSettings, BasisSettingsError> {
+        if self.s.max_facets < 3 {
+            return Err(BasisSettingsError::MaxFacets {
+                value: self.s.max_facets,
+            });
+        }
+        Ok(self.s)
+    }
+}
+
+/// What [`choose_basis`] chose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BasisChoice {
+    /// The sub-polytope; `Q(conv(S)) ≥ q_min`.
+    pub basis: RegionBasis,
+    /// Its regions ([`subpolytope_regions`]).
+    pub regions: Vec<ContactRegion>,
+    /// Their score.
+    pub score: RegionScore,
+    /// Whether `S` is every row of the grasp (the paper's Algorithm 2).
+    pub full: bool,
+    /// Hulls built while choosing.
+    pub hulls: usize,
+}
+
+/// A sub-polytope with `Q(conv(S)) ≥ q_target`, grown from a simplex (`docs/regions.md` §3):
+/// the first `d + 1` rows are chosen affinely independent (each the farthest from the affine span
+/// of those before), then, while the closest facet `F` of `conv(S)` has `offset < q_target`, the
+/// allowed row farthest beyond `F` (largest `u_F · w`) joins. Every step strictly enlarges the
+/// hull, so it ends: with a basis, or `None` when the allowed rows cannot reach `q_target`, are
+/// rank deficient, or a hull has more than `max_facets` facets. `forbidden[r]` keeps row `r` out.
+/// `hulls` counts the hulls built.
+#[allow(clippy::too_many_arguments)]
+pub fn grow_basis(
+    table: &WrenchTable,
+    grasp: &[usize],
+    q_target: Real,
+    forbidden: &[bool],
+    max_facets: usize,
+    closure: &ClosureSettings,
+    hulls: &mut usize,
+) -> Option<RegionBasis> {
+    let d = table.dim();
+    let per = table.primitives_per_point();
+    let total = grasp.len() * per;
+    let row = |r: usize| table.primitive(grasp[r / per], r % per);
+    let allowed: Vec<usize> = (0..total)
+        .filter(|&r| !forbidden.get(r).copied().unwrap_or(false))
+        .collect();
+    if allowed.len() < d + 1 {
+        return None;
+    }
+    let mut s = initial_simplex(&allowed, d, &row)?;
+    loop {
+        s.sort_unstable();
+        let b = basis_hull(table, grasp, &s, closure);
+        *hulls += 1;
+        if b.hull.facets.is_empty() || b.hull.facets.len() > max_facets {
+            return None;
+        }
+        let (fi, off) = closest_facet(&b.hull)?;
+        if off >= q_target && b.hull.verdict.is_force_closure() {
+            return Some(b);
+        }
+        let next = farthest_beyond(&b.hull.facets[fi].normal, off, &allowed, &s, &row)?;
+        s.push(next);
+    }
+}
+
+/// `d + 1` affinely independent rows of `allowed`, greedily spread: the row of largest norm, then
+/// each time the row farthest from the affine span of those chosen (Gram–Schmidt on differences).
+fn initial_simplex<'a>(
+    allowed: &[usize],
+    d: usize,
+    row: &dyn Fn(usize) -> &'a [Real],
+) -> Option<Vec<usize>> {
+    let norm2 = |v: &[Real]| v.iter().map(|x| x * x).sum::<Real>();
+    let first = *allowed
+        .iter()
+        .max_by(|&&a, &&b| norm2(row(a)).total_cmp(&norm2(row(b))))?;
+    let scale = norm2(row(first)).sqrt().max(1e-300);
+    let origin = row(first).to_vec();
+    let mut chosen = vec![first];
+    let mut basis: Vec<Vec<Real>> = Vec::new();
+    while chosen.len() < d + 1 {
+        let mut best: Option<(Real, usize, Vec<Real>)> = None;
+        for &r in allowed {
+            if chosen.contains(&r) {
+                continue;
+            }
+            let mut v: Vec<Real> = row(r).iter().zip(&origin).map(|(a, b)| a - b).collect();
+            for e in &basis {
+                let p: Real = v.iter().zip(e).map(|(a, b)| a * b).sum();
+                for (x, y) in v.iter_mut().zip(e) {
+                    *x -= p * y;
+                }
+            }
+            let n = norm2(&v).sqrt();
+            if best.as_ref().is_none_or(|(bn, _, _)| n > *bn) {
+                best = Some((n, r, v));
+            }
+        }
+        let (n, r, v) = best?;
+        if n <= 1e-9 * scale {
+            return None;
+        }
+        basis.push(v.iter().map(|x| x / n).collect());
+        chosen.push(r);
+    }
+    Some(chosen)
+}
+
+fn closest_facet(h: &HullAnalysis) -> Option<(usize, Real)> {
+    h.facets
+        .iter()
+        .enumerate()
+        .map(|(k, f)| (k, f.offset))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The allowed row not in `s` farthest beyond the hyperplane `u · w = offset`, if any lies beyond
+/// it by more than round-off.
+fn farthest_beyond<'a>(
+    u: &[Real],
+    offset: Real,
+    allowed: &[usize],
+    s: &[usize],
+    row: &dyn Fn(usize) -> &'a [Real],
+) -> Option<usize> {
+    let mut best: Option<(Real, usize)> = None;
+    for &r in allowed {
+        if s.contains(&r) {
+            continue;
+        }
+        let h: Real = u.iter().zip(row(r)).map(|(a, b)| a * b).sum();
+        if best.is_none_or(|(bh, _)| h > bh) {
+            best = Some((h, r));
+        }
+    }
+    let (h, r) = best?;
+    (h > offset + 1e-10 * (1.0 + offset.abs())).then_some(r)
+}
+
+/// The facets of `basis` at the vertices of contact `k`, closest first.
+fn facets_at_contact(basis: &RegionBasis, k: usize, per: usize) -> Vec<usize> {
+    let mut v: Vec<usize> = basis
+        .hull
+        .facets
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.wrenches.iter().any(|&j| basis.rows[j] / per == k))
+        .map(|(i, _)| i)
+        .collect();
+    v.sort_by(|&a, &b| {
+        basis.hull.facets[a]
+            .offset
+            .total_cmp(&basis.hull.facets[b].offset)
+    });
+    v
+}
+
+/// Chooses the sub-polytope whose regions score best (module docs): the whole hull, a grown
+/// basis with extra rows at the weakest contact, and bases that free the weakest contact.
+/// `None` when no basis reaches `q_min` (then the grasp itself is not FC with quality `≥ q_min`,
+/// or, above the facet budget, the grown bases did not get there).
+///
+/// `full` may pass the grasp's own hull when already built (it must be the hull of every row,
+/// in order: `hull_analysis(&table.grasp_primitives(grasp), ..)`); it is then not rebuilt.
+#[allow(clippy::too_many_arguments)]
+pub fn choose_basis(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    perimeters: &Perimeters,
+    grasp: &[usize],
+    full: Option<&HullAnalysis>,
+    rule: RegionRule,
+    min_quality: Real,
+    settings: &BasisSettings,
+    closure: &ClosureSettings,
+) -> Option<BasisChoice> {
+    let d = table.dim();
+    let per = table.primitives_per_point();
+    let total = grasp.len() * per;
+    let mut hulls = 0;
+    let mut best: Option<BasisChoice> = None;
+    let consider = |b: RegionBasis, is_full: bool, best: &mut Option<BasisChoice>| {
+        if let Ok(regions) = subpolytope_regions(table, boundary, grasp, &b, rule, min_quality) {
+            let score = score_regions(boundary, perimeters, &regions);
+            if best.as_ref().is_none_or(|c| score.better_than(&c.score)) {
+                *best = Some(BasisChoice {
+                    basis: b,
+                    regions,
+                    score,
+                    full: is_full,
+                    hulls: 0,
+                });
+            }
+        }
+    };
+    // 1. The whole grasp.
+    let all: Vec<usize> = (0..total).collect();
+    match full {
+        Some(h) if h.method == HullMethod::Qhull && !h.facets.is_empty() => consider(
+            RegionBasis {
+                rows: all.clone(),
+                hull: h.clone(),
+            },
+            true,
+            &mut best,
+        ),
+        _ if d <= settings.full_hull_max_dim => {
+            let b = basis_hull(table, grasp, &all, closure);
+            hulls += 1;
+            if b.hull.facets.len() <= settings.max_facets {
+                consider(b, true, &mut best);
+            }
+        }
+        _ => {}
+    }
+    // 2. Grown from a simplex, then extra rows at the weakest contact's closest facets.
+    let none = vec![false; total];
+    let row = |r: usize| table.primitive(grasp[r / per], r % per);
+    if let Some(g) = grow_basis(
+        table,
+        grasp,
+        min_quality,
+        &none,
+        settings.max_facets,
+        closure,
+        &mut hulls,
+    ) {
+        let mut current = g.clone();
+        consider(g, false, &mut best);
+        for _ in 0..settings.extra_rows {
+            let weak = best.as_ref().map_or(0, |c| c.score.weakest_contact);
+            let mut candidates = facets_at_contact(&current, weak, per);
+            if candidates.is_empty() {
+                candidates = closest_facet(&current.hull).map(|(i, _)| i).into_iter().collect();
+            }
+            let next = candidates.iter().find_map(|&fi| {
+                let f = &current.hull.facets[fi];
+                farthest_beyond(&f.normal, f.offset, &all, &current.rows, &row)
+            });
+            let Some(next) = next else { break };
+            let mut rows = current.rows.clone();
+            rows.push(next);
+            rows.sort_unstable();
+            let b = basis_hull(table, grasp, &rows, closure);
+            hulls += 1;
+            if b.hull.facets.is_empty() || b.hull.facets.len() > settings.max_facets {
+                break;
+            }
+            current = b.clone();
+            consider(b, rows.len() == total, &mut best);
+        }
+    }
+    // 3. Free the weakest contact, from the best so far and grown afresh without its rows.
+    let mut tried = vec![false; grasp.len()];
+    for _ in 0..settings.free_rounds {
+        let Some(c) = best.as_ref() else { break };
+        let k = c.score.weakest_contact;
+        if tried[k] {
+            break;
+        }
+        tried[k] = true;
+        // Contacts already free in the best basis stay free (their rows stay out), and so do
+        // contact k's rows.
+        let constrained = c.basis.constrained_rows(total);
+        let free: Vec<bool> = (0..grasp.len())
+            .map(|j| (0..per).all(|p| !constrained[j * per + p]))
+            .collect();
+        let forbidden: Vec<bool> = (0..total).map(|r| r / per == k || free[r / per]).collect();
+        let without: Vec<usize> = c
+            .basis
+            .rows
+            .iter()
+            .copied()
+            .filter(|&r| r / per != k)
+            .collect();
+        if without.len() > d {
+            let b = basis_hull(table, grasp, &without, closure);
+            hulls += 1;
+            if b.hull.facets.len() <= settings.max_facets {
+                consider(b, false, &mut best);
+            }
+        }
+        if let Some(g) = grow_basis(
+            table,
+            grasp,
+            min_quality,
+            &forbidden,
+            settings.max_facets,
+            closure,
+            &mut hulls,
+        ) {
+            consider(g, false, &mut best);
+        }
+    }
+    best.map(|mut c| {
+        c.hulls = hulls;
+        c
+    })
+}
+
+/// The hull of a grasp for Algorithm 2, when the facet budget allows it: Qhull up to
+/// `full_hull_max_dim` (in any case when the closure settings would build it), otherwise the
+/// hull-free analysis ([`HullMethod::LpBound`]: certified quality bound, no facets). The region
+/// rule then falls back on [`choose_basis`]'s grown bases (`docs/regions.md` §3).
+pub fn final_hull(
+    table: &WrenchTable,
+    grasp: &[usize],
+    full_hull_max_dim: usize,
+    closure: &ClosureSettings,
+) -> HullAnalysis {
+    let w = table.grasp_primitives(grasp);
+    if table.dim() <= full_hull_max_dim.max(closure.max_hull_dim()) {
+        let always = ClosureSettings::builder()
+            .tolerance(closure.tolerance())
+            .max_hull_dim(usize::MAX)
+            .build()
+            .expect("the tolerance comes from valid settings");
+        hull_analysis(&w, table.dim(), &always)
+    } else {
+        crate::closure::hull_free_analysis(&w, table.dim(), closure)
+    }
+}
