@@ -31,6 +31,7 @@ pub mod generate;
 pub mod kinematics;
 pub mod math;
 pub mod model;
+pub mod objective;
 pub mod regions;
 pub mod render;
 pub mod report;

@@ -1,0 +1,178 @@
+//! Measurements for `docs/regions.md` and BENCHMARKS.md ("Regions a fixture designer can use"):
+//! on every shipped model, the default pipeline's weakest region beside the region search's
+//! (`--objective regions --min-quality Q0`, `Q0` the default pipeline's `Q` at the same seed);
+//! on generated chains and the 10-slat folding rule, the default pipeline's regions at `R = 0.5`
+//! beside the sub-polytope regions of the same grasp. Every guarantee is checked by sampling.
+//!
+//! Run: `cargo run --release --example region_search [models|chains] [candidates]`
+use chaingrasp::analysis::{analyze, AnalysisSettings};
+use chaingrasp::basis::{score_regions, BasisSettings, Perimeters};
+use chaingrasp::closure::ClosureSettings;
+use chaingrasp::generate::{chain_model, ChainSpec};
+use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::objective::{region_outcome, search_regions, RegionSearchSettings};
+use chaingrasp::regions::{verify_regions, RegionRule};
+use chaingrasp::synthesis::improve_grasp;
+use std::time::Instant;
+
+fn shipped() -> Vec<PlanarModel> {
+    let mut paths: Vec<_> = std::fs::read_dir("models")
+        .expect("run from the repository root")
+        .map(|e| e.expect("readable").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
+        .collect();
+    paths.sort();
+    paths
+        .iter()
+        .map(|p| load_urdf(p, &LoadOptions::default()).expect("shipped models load"))
+        .collect()
+}
+
+/// Closure settings that build the real hull up to `dim` for the sampling check.
+fn real_hull(dim: usize) -> ClosureSettings {
+    ClosureSettings::builder().max_hull_dim(dim).build().expect("valid")
+}
+
+fn models(candidates: usize) {
+    println!("model | dim | Q0 | default weakest | search weakest | ratio | total before → after | candidates | ms | candidates/s | violations/1000");
+    let mut ratios = vec![];
+    for model in shipped() {
+        let s = AnalysisSettings::builder().build().expect("defaults");
+        let a = analyze(&model, &s).expect("analyses");
+        let per = Perimeters::new(&a.boundary);
+        let before = score_regions(&a.boundary, &per, &a.regions);
+        let q0 = a.search.hull.quality.expect("FC");
+        let closure = ClosureSettings::default();
+        let t = Instant::now();
+        let (improved, _, _) = improve_grasp(
+            &a.table,
+            &a.boundary,
+            &a.search.grasp,
+            &a.search.hull,
+            300,
+            1,
+            &closure,
+        );
+        let settings = RegionSearchSettings::builder(q0)
+            .candidates(candidates)
+            .seed(1)
+            .build()
+            .expect("valid");
+        let out = search_regions(
+            &a.table,
+            &a.boundary,
+            &[a.search.grasp.clone(), improved],
+            &settings,
+            &mut |_, _| {},
+        )
+        .expect("the start reaches its own Q");
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        let v = verify_regions(&a.table, out.regions(), q0, 1000, 1, &real_hull(10));
+        let after = out.outcome.score;
+        let ratio = if before.weakest > 0.0 {
+            format!("{:.1}×", after.weakest / before.weakest)
+        } else {
+            "from 0".into()
+        };
+        ratios.push(if before.weakest > 0.0 {
+            after.weakest / before.weakest
+        } else {
+            Real::INFINITY
+        });
+        println!(
+            "{} | {} | {:.5} | {:.2} % ({} pts) | {:.2} % ({} pts) | {} | {:.2} → {:.2} | {} | {:.0} | {:.0} | {}",
+            model.name(),
+            a.table.dim(),
+            q0,
+            100.0 * before.weakest,
+            before.weakest_points,
+            100.0 * after.weakest,
+            after.weakest_points,
+            ratio,
+            before.total,
+            after.total,
+            out.candidates,
+            ms,
+            out.rate(),
+            v.violations
+        );
+    }
+    ratios.sort_by(|a, b| a.total_cmp(b));
+    println!("median ratio: {:.1}×", ratios[ratios.len() / 2]);
+}
+
+type Real = f64;
+
+fn chains() {
+    println!("model | dim | contacts | q_min | default smallest (pts) | sub-polytope smallest / median (pts) | rows in S | full hull | ms | violations (samples, check)");
+    let mut list: Vec<PlanarModel> = [10, 12, 21]
+        .iter()
+        .map(|&n| chain_model(&ChainSpec::new(n)).expect("chain"))
+        .collect();
+    list.push(
+        load_urdf("models/folding-ruler-10.urdf".as_ref(), &LoadOptions::default())
+            .expect("the 10-slat rule loads"),
+    );
+    for model in list {
+        let s = AnalysisSettings::builder()
+            .min_quality_ratio(0.5)
+            .build()
+            .expect("valid");
+        let a = analyze(&model, &s).expect("analyses");
+        let q_min = a.min_quality.expect("FC");
+        let default_min = a.regions.iter().map(|r| r.indices.len()).min().unwrap_or(0);
+        let t = Instant::now();
+        let o = region_outcome(
+            &a.table,
+            &a.boundary,
+            &a.search.grasp,
+            q_min,
+            RegionRule::Primitive,
+            &BasisSettings::default(),
+            &ClosureSettings::default(),
+        );
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        let Some(o) = o else {
+            println!("{} | {} | no basis within the facet budget", model.name(), a.table.dim());
+            continue;
+        };
+        let mut sizes: Vec<usize> = o.regions.iter().map(|r| r.indices.len()).collect();
+        sizes.sort_unstable();
+        let (samples, check) = if a.table.dim() <= 12 {
+            (500, "real hull")
+        } else {
+            (500, "LP verdict")
+        };
+        let v = verify_regions(&a.table, &o.regions, q_min, samples, 1, &real_hull(12));
+        println!(
+            "{} | {} | {} | {:.5} | {} | {} / {} | {}/{} | {} | {:.0} | {} ({} {check}, {} undecided)",
+            model.name(),
+            a.table.dim(),
+            a.search.grasp.len(),
+            q_min,
+            default_min,
+            sizes[0],
+            sizes[sizes.len() / 2],
+            o.basis.rows.len(),
+            a.search.grasp.len() * a.table.primitives_per_point(),
+            o.full,
+            ms,
+            v.violations,
+            v.samples,
+            v.undecided
+        );
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let candidates = args.get(1).map_or(600, |a| a.parse().expect("a count"));
+    match args.first().map(String::as_str) {
+        Some("chains") => chains(),
+        Some("models") => models(candidates),
+        _ => {
+            models(candidates);
+            chains();
+        }
+    }
+}
