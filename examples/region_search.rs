@@ -105,7 +105,7 @@ type Real = f64;
 
 fn chains() {
     println!("model | dim | contacts | q_min | default smallest (pts) | sub-polytope smallest / median (pts) | rows in S | full hull | ms | violations (samples, check)");
-    let mut list: Vec<PlanarModel> = [10, 12, 21]
+    let mut list: Vec<PlanarModel> = std::env::var("CHAINS").unwrap_or("10,12,21".into()).split(',').filter(|x| !x.is_empty()).map(|x| x.parse::<usize>().expect("links")).collect::<Vec<_>>()
         .iter()
         .map(|&n| chain_model(&ChainSpec::new(n)).expect("chain"))
         .collect();
@@ -144,8 +144,12 @@ fn chains() {
             (500, "LP verdict")
         };
         let v = verify_regions(&a.table, &o.regions, q_min, samples, 1, &real_hull(12));
+        if std::env::var("LPCHECK").is_ok() {
+            let w = verify_regions(&a.table, &o.regions, q_min, samples, 1, &real_hull(2));
+            println!("LP check: {w:?}");
+        }
         println!(
-            "{} | {} | {} | {:.5} | {} | {} / {} | {}/{} | {} | {:.0} | {} ({} {check}, {} undecided)",
+            "{} | {} | {} | {:.5} | {} | {} / {} | {}/{} | {} | {:.0} | {} ({} {check}, {} undecided, worst q/q_min {:.9})",
             model.name(),
             a.table.dim(),
             a.search.grasp.len(),
@@ -159,7 +163,8 @@ fn chains() {
             ms,
             v.violations,
             v.samples,
-            v.undecided
+            v.undecided,
+            v.min_quality / q_min
         );
     }
 }

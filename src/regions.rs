@@ -564,8 +564,9 @@ pub struct Verification {
 
 /// Samples `samples` grasps with one point drawn uniformly from every region and checks each with
 /// the hull test: every one must be FC with quality `≥ q_min` (up to a relative round-off of
-/// `1e-9`). Without a hull (long chains) a sample counts as a violation only when the verdict LP
-/// says it is not FC; one whose quality bound falls short of `q_min` is `undecided`.
+/// `1e-9`). Without a hull (long chains, or a sample whose hull Qhull cannot build) a sample counts
+/// as a violation only when the verdict LP says it is not FC; one whose quality bound falls short
+/// of `q_min` is `undecided`.
 pub fn verify_regions(
     table: &WrenchTable,
     regions: &[ContactRegion],
@@ -584,7 +585,13 @@ pub fn verify_regions(
             .iter()
             .map(|r| r.indices[rng.random_range(0..r.indices.len())])
             .collect();
-        let h = hull_analysis(&table.grasp_primitives(&g), table.dim(), settings);
+        let w = table.grasp_primitives(&g);
+        let mut h = hull_analysis(&w, table.dim(), settings);
+        if h.quality.is_none() && h.method == crate::closure::HullMethod::Qhull {
+            // Qhull could not build the hull (a precision error on thin bodies, or a flat hull):
+            // the LP decides that sample instead, as above the hull dimension.
+            h = crate::closure::hull_free_analysis(&w, table.dim(), settings);
+        }
         let q = h.quality.unwrap_or(Real::NEG_INFINITY);
         worst = worst.min(q);
         let short = !h.verdict.is_force_closure() || q < min_quality - slack;
