@@ -51,13 +51,23 @@ fn main() {
             Some(&full),
             RegionRule::Primitive,
             ratio * q,
-            &BasisSettings::builder().full_hull_max_dim(fullmax).build().unwrap(),
+            &BasisSettings::builder()
+                .full_hull_max_dim(fullmax)
+                .build()
+                .unwrap(),
             &closure,
         )
         .unwrap();
         let el = t.elapsed();
         let real = ClosureSettings::builder().max_hull_dim(14).build().unwrap();
-        let v = verify_regions(&a.table, &c.regions, ratio * q, if a.table.dim() <= 12 { 300 } else { 0 }, 1, &real);
+        let v = verify_regions(
+            &a.table,
+            &c.regions,
+            ratio * q,
+            if a.table.dim() <= 12 { 300 } else { 0 },
+            1,
+            &real,
+        );
         println!(
             "{:20} q={:.5} {} d={} default weakest {:.4} ({} pts) | basis weakest {:.4} ({} pts) total {:.3} rows {}/{} full {} hulls {} {:?} viol {} minq/qmin {:.4}",
             model.name(),

@@ -30,7 +30,10 @@ fn shipped() -> Vec<PlanarModel> {
 
 /// Closure settings that build the real hull up to `dim` for the sampling check.
 fn real_hull(dim: usize) -> ClosureSettings {
-    ClosureSettings::builder().max_hull_dim(dim).build().expect("valid")
+    ClosureSettings::builder()
+        .max_hull_dim(dim)
+        .build()
+        .expect("valid")
 }
 
 fn models(candidates: usize) {
@@ -105,13 +108,21 @@ type Real = f64;
 
 fn chains() {
     println!("model | dim | contacts | q_min | default smallest (pts) | sub-polytope smallest / median (pts) | rows in S | full hull | ms | violations (samples, check)");
-    let mut list: Vec<PlanarModel> = std::env::var("CHAINS").unwrap_or("10,12,21".into()).split(',').filter(|x| !x.is_empty()).map(|x| x.parse::<usize>().expect("links")).collect::<Vec<_>>()
+    let mut list: Vec<PlanarModel> = std::env::var("CHAINS")
+        .unwrap_or("10,12,21".into())
+        .split(',')
+        .filter(|x| !x.is_empty())
+        .map(|x| x.parse::<usize>().expect("links"))
+        .collect::<Vec<_>>()
         .iter()
         .map(|&n| chain_model(&ChainSpec::new(n)).expect("chain"))
         .collect();
     list.push(
-        load_urdf("models/folding-ruler-10.urdf".as_ref(), &LoadOptions::default())
-            .expect("the 10-slat rule loads"),
+        load_urdf(
+            "models/folding-ruler-10.urdf".as_ref(),
+            &LoadOptions::default(),
+        )
+        .expect("the 10-slat rule loads"),
     );
     for model in list {
         let s = AnalysisSettings::builder()
@@ -133,7 +144,11 @@ fn chains() {
         );
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let Some(o) = o else {
-            println!("{} | {} | no basis within the facet budget", model.name(), a.table.dim());
+            println!(
+                "{} | {} | no basis within the facet budget",
+                model.name(),
+                a.table.dim()
+            );
             continue;
         };
         let mut sizes: Vec<usize> = o.regions.iter().map(|r| r.indices.len()).collect();

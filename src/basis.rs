@@ -74,7 +74,12 @@ pub struct Perimeters {
 impl Perimeters {
     /// The perimeter of every body of `boundary` ([`body_perimeter`]).
     pub fn new(boundary: &Boundary) -> Perimeters {
-        let bodies = boundary.points().iter().map(|p| p.body + 1).max().unwrap_or(0);
+        let bodies = boundary
+            .points()
+            .iter()
+            .map(|p| p.body + 1)
+            .max()
+            .unwrap_or(0);
         Perimeters {
             lengths: (0..bodies).map(|b| body_perimeter(boundary, b)).collect(),
         }
@@ -116,7 +121,11 @@ pub fn score_regions(
         }
         let p = perimeters.of(r.body);
         // + 0.0: an empty sum is -0.0, and a one-point region has share +0.
-        let f = if p > 0.0 { (arc / p).min(1.0) + 0.0 } else { 0.0 };
+        let f = if p > 0.0 {
+            (arc / p).min(1.0) + 0.0
+        } else {
+            0.0
+        };
         s.total += f;
         if f < s.weakest {
             s.weakest = f;
@@ -455,7 +464,10 @@ pub fn choose_basis(
             let weak = best.as_ref().map_or(0, |c| c.score.weakest_contact);
             let mut candidates = facets_at_contact(&current, weak, per);
             if candidates.is_empty() {
-                candidates = closest_facet(&current.hull).map(|(i, _)| i).into_iter().collect();
+                candidates = closest_facet(&current.hull)
+                    .map(|(i, _)| i)
+                    .into_iter()
+                    .collect();
             }
             let next = candidates.iter().find_map(|&fi| {
                 let f = &current.hull.facets[fi];

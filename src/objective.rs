@@ -30,9 +30,7 @@
 //! [`crate::regions::boundary_fraction`] per region, and [`RegionScore::weakest_contact`] names
 //! the weakest.
 
-use crate::basis::{
-    choose_basis, final_hull, BasisChoice, BasisSettings, Perimeters, RegionScore,
-};
+use crate::basis::{choose_basis, final_hull, BasisChoice, BasisSettings, Perimeters, RegionScore};
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
 use crate::math::Real;
 use crate::model::Boundary;
@@ -260,7 +258,11 @@ fn evaluate(
     settings: &RegionSearchSettings,
     basis: &BasisSettings,
 ) -> Option<(BasisChoice, Real)> {
-    let hull = hull_analysis(&table.grasp_primitives(grasp), table.dim(), &settings.closure);
+    let hull = hull_analysis(
+        &table.grasp_primitives(grasp),
+        table.dim(),
+        &settings.closure,
+    );
     let q = hull.quality.filter(|_| hull.verdict.is_force_closure())?;
     if q < settings.floor {
         return None;
@@ -310,8 +312,7 @@ pub fn search_regions(
         }
         done += 1;
         progress(done, total);
-        if let Some((c, q)) = evaluate(table, boundary, &perimeters, g, settings, &settings.basis)
-        {
+        if let Some((c, q)) = evaluate(table, boundary, &perimeters, g, settings, &settings.basis) {
             let key = (c.score, q);
             if best.as_ref().is_none_or(|(_, b)| better(&key, b)) {
                 best = Some((g.clone(), key));
@@ -373,19 +374,25 @@ pub fn search_regions(
         &settings.final_basis,
         &settings.closure,
     );
-    let quick = evaluate(table, boundary, &perimeters, &grasp, settings, &settings.basis).map(
-        |(c, _)| RegionOutcome {
-            hull: hull_analysis(
-                &table.grasp_primitives(&grasp),
-                table.dim(),
-                &settings.closure,
-            ),
-            basis: c.basis,
-            full: c.full,
-            regions: c.regions,
-            score: c.score,
-        },
-    );
+    let quick = evaluate(
+        table,
+        boundary,
+        &perimeters,
+        &grasp,
+        settings,
+        &settings.basis,
+    )
+    .map(|(c, _)| RegionOutcome {
+        hull: hull_analysis(
+            &table.grasp_primitives(&grasp),
+            table.dim(),
+            &settings.closure,
+        ),
+        basis: c.basis,
+        full: c.full,
+        regions: c.regions,
+        score: c.score,
+    });
     let outcome = match (thorough, quick) {
         (Some(t), Some(q)) => {
             if q.score.better_than(&t.score) {

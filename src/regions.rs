@@ -373,7 +373,8 @@ pub fn subpolytope_regions(
         }
     }
     let quality = basis.quality().ok_or(BasisError::NotClosure)?;
-    if !(quality >= min_quality) {
+    // A NaN `q_min` is refused too.
+    if quality.partial_cmp(&min_quality).is_none_or(|o| o.is_lt()) {
         return Err(BasisError::TooSmall {
             quality,
             min_quality,

@@ -17,7 +17,10 @@ use chaingrasp::regions::{
 use proptest::prelude::*;
 
 fn real_hull(dim: usize) -> ClosureSettings {
-    ClosureSettings::builder().max_hull_dim(dim).build().unwrap()
+    ClosureSettings::builder()
+        .max_hull_dim(dim)
+        .build()
+        .unwrap()
 }
 
 #[test]
@@ -32,7 +35,12 @@ fn the_whole_grasp_as_basis_gives_algorithm_2s_regions() {
             let a = analyze(&model, &s).unwrap();
             let q_min = a.min_quality.unwrap();
             let rows: Vec<usize> = (0..a.search.grasp.len() * 2).collect();
-            let b = basis_hull(&a.table, &a.search.grasp, &rows, &ClosureSettings::default());
+            let b = basis_hull(
+                &a.table,
+                &a.search.grasp,
+                &rows,
+                &ClosureSettings::default(),
+            );
             for rule in [RegionRule::Primitive, RegionRule::Paper] {
                 let sub =
                     subpolytope_regions(&a.table, &a.boundary, &a.search.grasp, &b, rule, q_min)
@@ -186,7 +194,10 @@ fn grown_bases_on_long_chains_keep_the_guarantee_with_the_real_hull() {
         assert!(a.search.found);
         let q_min = a.min_quality.unwrap();
         // The whole hull never tried: the grown bases alone.
-        let only_grown = BasisSettings::builder().full_hull_max_dim(0).build().unwrap();
+        let only_grown = BasisSettings::builder()
+            .full_hull_max_dim(0)
+            .build()
+            .unwrap();
         let o = region_outcome(
             &a.table,
             &a.boundary,
