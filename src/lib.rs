@@ -23,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod basis;
 pub mod closure;
 pub mod crosscheck;
 pub mod experiment;
@@ -32,6 +33,7 @@ mod labels;
 pub use labels::LabelError;
 pub mod math;
 pub mod model;
+pub mod objective;
 pub mod regions;
 pub mod render;
 pub mod report;
