@@ -39,6 +39,10 @@ pub struct ModelReport {
     pub configuration: BTreeMap<String, Real>,
     /// The boundary spacing of `Ω`.
     pub spacing: Real,
+    /// The joints of a planar floating base that loading dropped (empty when none).
+    pub floating_base: Vec<String>,
+    /// What loading noticed and worked around, one line each (empty when nothing).
+    pub warnings: Vec<String>,
 }
 
 /// One body.
@@ -313,6 +317,8 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
             .map(|(k, v)| (k.to_string(), v))
             .collect(),
         spacing: boundary.spacing(),
+        floating_base: m.floating_base().to_vec(),
+        warnings: m.warnings().to_vec(),
     }
 }
 

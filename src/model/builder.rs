@@ -41,6 +41,8 @@ impl ModelBuilder {
                 joints: vec![],
                 root_reference: Point2::origin(),
                 outline_file: None,
+                warnings: vec![],
+                floating_base: vec![],
             },
             error: None,
         }

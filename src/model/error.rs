@@ -23,11 +23,27 @@ pub enum ModelError {
         /// The parser's message, with line and column where known.
         reason: String,
     },
+    /// Elements nest deeper than any URDF needs ([`crate::model::MAX_XML_DEPTH`]); refused
+    /// before any parser runs.
+    #[error(
+        "{file}:{line}: elements nested more than {limit} deep (a URDF needs about 5); refused"
+    )]
+    TooDeep {
+        /// The file.
+        file: PathBuf,
+        /// The line (1-based) of the first element past the limit.
+        line: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// The URDF parser rejected an element or value.
-    #[error("{file}: invalid URDF: {reason}")]
+    #[error("{file}: {element}: invalid URDF: {reason}")]
     Urdf {
         /// The file.
         file: PathBuf,
+        /// The element the parser refused, with its line, such as `link 'a' (line 3)` (the
+        /// parser gives no position; chaingrasp finds the element), or `<robot>`.
+        element: String,
         /// The parser's message.
         reason: String,
     },

@@ -10,6 +10,7 @@ mod config;
 mod error;
 mod mesh;
 mod outline_file;
+mod prescan;
 mod sampling;
 mod shape;
 mod urdf;
@@ -18,6 +19,7 @@ pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
 pub use outline_file::{link_axes, sidecar_path, LinkOutlines, OutlineFile, MAX_OUTLINE_VERTICES};
+pub use prescan::MAX_XML_DEPTH;
 pub use sampling::{default_spacing, sample_boundary, Boundary, BoundaryPoint};
 pub use shape::Shape;
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions};
@@ -143,6 +145,10 @@ pub struct PlanarModel {
     pub(crate) root_reference: Point2,
     /// The outline file that replaced URDF geometry, if any.
     pub(crate) outline_file: Option<PathBuf>,
+    /// What loading noticed and worked around, one line each.
+    pub(crate) warnings: Vec<String>,
+    /// The joints of a planar floating base that loading dropped.
+    pub(crate) floating_base: Vec<String>,
 }
 
 impl PlanarModel {
@@ -163,6 +169,19 @@ impl PlanarModel {
     /// The outline file whose outlines replaced URDF geometry, if one was used.
     pub fn outline_file(&self) -> Option<&Path> {
         self.outline_file.as_deref()
+    }
+    /// What loading noticed and worked around (zero-size geometry ignored, inverted limits taken
+    /// as none, ...), each a line naming the file and the element. The library never prints
+    /// them; the binary does, on stderr.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+    /// The joints of the planar floating base that loading dropped, root side first (empty when
+    /// there was none): sliders in the plane and at most one hinge that carry the object, through
+    /// links without geometry, from a geometry-less root. They are the object's own motion in the
+    /// plane, which the wrench space's first three coordinates already stand for.
+    pub fn floating_base(&self) -> &[String] {
+        &self.floating_base
     }
     /// The motion plane.
     pub fn plane(&self) -> &Plane {

@@ -1,9 +1,9 @@
 //! URDF → [`PlanarModel`]: the plane, the tree of bodies, and the projected outlines.
 
 use super::outline_file::{link_axes, sidecar_path, OutlineFile};
-use super::{mesh, Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
+use super::{mesh, prescan, Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
 use crate::math::{Isometry3, Point2, Point3, Real, Vector3};
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 /// Options for [`load_urdf`] and [`load_urdf_str`].
@@ -89,211 +89,38 @@ pub fn load_urdf_str(
     let file: PathBuf = file
         .map(Path::to_path_buf)
         .unwrap_or_else(|| "<memory>".into());
-    let text = strip_declaration(text);
+    let text = prescan::normalize(text);
     if text.trim().is_empty() {
         return Err(ModelError::Xml {
             file,
             reason: "empty file".into(),
         });
     }
-    let text = prescan(&text, &file)?;
-    let robot = urdf_rs::read_from_string(&text).map_err(|e| ModelError::Urdf {
-        file: file.clone(),
-        reason: one_line(&e.to_string()),
-    })?;
     let outlines = match &options.outlines {
         Some(path) => Some(OutlineFile::load(path)?),
         None => None,
     };
+    let outlined: HashSet<String> = outlines
+        .iter()
+        .flat_map(|o| o.links().iter().map(|l| l.link.clone()))
+        .collect();
+    let pre = prescan::prescan(&text, &file, &outlined)?;
+    let robot = urdf_rs::read_from_string(&pre.text).map_err(|e| {
+        prescan::locate_urdf_error(&pre.text, &file, &prescan::one_line(&e.to_string()))
+    })?;
     let mut model = Builder {
         file,
         robot,
         base_dir,
         package_paths: options.package_paths.clone(),
         outlines,
+        unlimited: pre.unlimited,
+        zero_size_only: pre.zero_size_only,
     }
     .build()?;
+    model.warnings = pre.warnings;
     model.outline_file = options.outlines.clone();
     Ok(model)
-}
-
-/// Real files carry declarations such as `<?xml version="0.0"?>` that strict parsers refuse; the
-/// declaration says nothing a URDF needs, so it is dropped (the text must be UTF-8 anyway).
-fn strip_declaration(text: &str) -> String {
-    let t = text.trim_start_matches('\u{feff}').trim_start();
-    let t = match (t.starts_with("<?xml"), t.find("?>")) {
-        (true, Some(end)) => &t[end + 2..],
-        _ => t,
-    };
-    t.replace("\r\n", "\n")
-}
-
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
-/// Checks what the URDF parser would silently accept or report without a position: XML syntax
-/// (with line and column), the `<robot>` root, joint types, and closed loops, which chaingrasp
-/// refuses rather than analysing the open chain that remains. Returns the text with the
-/// `effort`/`velocity` attributes that real files omit from `<limit>` filled in (they play no part
-/// in grasping, and the parser insists on them).
-fn prescan(text: &str, file: &Path) -> Result<String, ModelError> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| ModelError::Xml {
-        file: file.to_path_buf(),
-        reason: format!("not well-formed XML: {e}"),
-    })?;
-    // urdf-rs re-serializes the document through RustyXML, which panics on names with an empty
-    // namespace prefix (`:name`) once a default namespace is declared; refuse them here.
-    for node in doc.descendants().filter(|n| n.is_element()) {
-        let start = node.range().start;
-        if let Some(at) = empty_prefix_name(&text[start..]) {
-            let pos = doc.text_pos_at(start + at);
-            return Err(ModelError::Xml {
-                file: file.to_path_buf(),
-                reason: format!(
-                    "a name with an empty namespace prefix (':…') at {}:{}",
-                    pos.row, pos.col
-                ),
-            });
-        }
-    }
-    let root = doc.root_element();
-    if root.tag_name().name() != "robot" {
-        return Err(ModelError::Xml {
-            file: file.to_path_buf(),
-            reason: format!(
-                "the root element is <{}>, not <robot>",
-                root.tag_name().name()
-            ),
-        });
-    }
-    let mut inserts: Vec<(usize, &str)> = Vec::new();
-    for node in root.children().filter(|n| n.is_element()) {
-        let tag = node.tag_name().name();
-        if tag == "joint" || tag == "link" {
-            check_numbers(&doc, node, file)?;
-        }
-        if tag == "joint" {
-            let name = node.attribute("name").unwrap_or("?");
-            let line = doc.text_pos_at(node.range().start).row;
-            let kind = node.attribute("type").unwrap_or("");
-            match kind {
-                "revolute" | "continuous" | "prismatic" | "fixed" => {}
-                "ball" | "spherical" | "floating" | "planar" => {
-                    return Err(ModelError::Unsupported {
-                        file: file.to_path_buf(),
-                        element: format!("joint '{name}' (line {line})"),
-                        what: format!("joint type '{kind}'"),
-                        hint: "; use revolute, continuous, prismatic or fixed joints".into(),
-                    })
-                }
-                other => {
-                    return Err(ModelError::Invalid {
-                        file: file.to_path_buf(),
-                        element: format!("joint '{name}' (line {line})"),
-                        reason: format!("unknown joint type '{other}'"),
-                    })
-                }
-            }
-            for limit in node.children().filter(|c| c.has_tag_name("limit")) {
-                let at = limit.range().start + "<limit".len();
-                if limit.attribute("velocity").is_none() {
-                    inserts.push((at, " velocity=\"inf\""));
-                }
-                if limit.attribute("effort").is_none() {
-                    inserts.push((at, " effort=\"inf\""));
-                }
-            }
-        }
-        if tag == "loop_joint" || tag == "loop" {
-            let pos = doc.text_pos_at(node.range().start);
-            return Err(ModelError::Unsupported {
-                file: file.to_path_buf(),
-                element: format!(
-                    "<{tag} name='{}'> (line {})",
-                    node.attribute("name").unwrap_or("?"),
-                    pos.row
-                ),
-                what: "a closed kinematic loop".into(),
-                hint: "; chaingrasp analyses open trees only and will not drop the loop silently"
-                    .into(),
-            });
-        }
-    }
-    let mut out = text.to_string();
-    inserts.sort_by_key(|&(at, _)| std::cmp::Reverse(at));
-    for (at, attr) in inserts {
-        out.insert_str(at, attr);
-    }
-    Ok(out)
-}
-
-/// In a start tag (`text` begins with `<`), the offset of an element or attribute name that begins
-/// with `:`, if any.
-fn empty_prefix_name(text: &str) -> Option<usize> {
-    let bytes = text.as_bytes();
-    if bytes.get(1) == Some(&b':') {
-        return Some(1);
-    }
-    let mut quote: Option<u8> = None;
-    for (k, &b) in bytes.iter().enumerate().skip(1) {
-        match quote {
-            Some(q) if b == q => quote = None,
-            Some(_) => {}
-            None if b == b'"' || b == b'\'' => quote = Some(b),
-            None if b == b'>' => return None,
-            None if b == b':' && bytes[k - 1].is_ascii_whitespace() => return Some(k),
-            None => {}
-        }
-    }
-    None
-}
-
-/// The numeric attributes of a URDF, by element: a value that is not a list of numbers is named
-/// with its element, attribute, owner and line (the URDF parser says only "invalid float").
-const NUMERIC: &[(&str, &[&str])] = &[
-    ("origin", &["xyz", "rpy"]),
-    ("axis", &["xyz"]),
-    ("limit", &["lower", "upper", "effort", "velocity"]),
-    ("box", &["size"]),
-    ("cylinder", &["radius", "length"]),
-    ("capsule", &["radius", "length"]),
-    ("sphere", &["radius"]),
-    ("mesh", &["scale"]),
-];
-
-fn check_numbers(
-    doc: &roxmltree::Document,
-    owner: roxmltree::Node,
-    file: &Path,
-) -> Result<(), ModelError> {
-    for node in owner.descendants().filter(|n| n.is_element()) {
-        let tag = node.tag_name().name();
-        let Some((_, attrs)) = NUMERIC.iter().find(|(t, _)| *t == tag) else {
-            continue;
-        };
-        for attr in *attrs {
-            let Some(value) = node.attribute(*attr) else {
-                continue;
-            };
-            if let Some(bad) = value
-                .split_whitespace()
-                .find(|t| t.parse::<Real>().is_err())
-            {
-                let line = doc.text_pos_at(node.range().start).row;
-                return Err(ModelError::Invalid {
-                    file: file.to_path_buf(),
-                    element: format!(
-                        "{} '{}' (line {line})",
-                        owner.tag_name().name(),
-                        owner.attribute("name").unwrap_or("?")
-                    ),
-                    reason: format!("<{tag} {attr}=\"{value}\">: '{bad}' is not a number"),
-                });
-            }
-        }
-    }
-    Ok(())
 }
 
 struct Builder {
@@ -303,6 +130,11 @@ struct Builder {
     base_dir: PathBuf,
     package_paths: BTreeMap<String, PathBuf>,
     outlines: Option<OutlineFile>,
+    /// Joints whose inverted limits mean "no limit" (see [`prescan::prescan`]).
+    unlimited: HashSet<String>,
+    /// Links whose only geometry had zero size and was dropped, for the message when such a
+    /// link is left without an outline.
+    zero_size_only: HashSet<String>,
 }
 
 /// What a URDF link is while the tree is built.
@@ -510,15 +342,16 @@ impl Builder {
         let mut body_of: Vec<Option<usize>> = vec![None; links.len()];
         let mut bodies: Vec<Body> = Vec::new();
         let mut joints: Vec<Joint> = Vec::new();
-        let root_geometry = {
-            // The root group: every link reachable from the root through fixed joints.
-            let group = fixed_group(root, &links, robot, &index);
-            group
+        let group_has_geometry = |first: usize| {
+            fixed_group(first, &links, robot, &index)
                 .iter()
                 .any(|&l| links[l].link.is_some_and(|l| self.has_geometry(l)))
         };
         let mut world_links: Vec<usize> = vec![];
-        if root_geometry {
+        let mut floating: Vec<usize> = vec![];
+        // The link whose frame is the root body's: its torque reference without a joint.
+        let mut root_link = root;
+        if group_has_geometry(root) {
             bodies.push(self.new_body(
                 root,
                 &links,
@@ -531,12 +364,37 @@ impl Builder {
             )?);
         } else {
             world_links = fixed_group(root, &links, robot, &index);
+            if let Some((chain, first)) = self.floating_base(
+                &world_links,
+                &links,
+                &index,
+                &axis_world,
+                &plane,
+                &group_has_geometry,
+            ) {
+                for &j in &chain[..chain.len() - 1] {
+                    let child = index[robot.joints[j].child.link.as_str()];
+                    world_links.extend(fixed_group(child, &links, robot, &index));
+                }
+                floating = chain;
+                root_link = first;
+                bodies.push(self.new_body(
+                    first,
+                    &links,
+                    robot,
+                    &index,
+                    &mut body_of,
+                    None,
+                    None,
+                    &plane,
+                )?);
+            }
         }
         // Moving joints, in parent-first link order.
         for &l in &order {
             for &j in &links[l].child_joints {
                 let joint = &robot.joints[j];
-                if matches!(joint.joint_type, urdf_rs::JointType::Fixed) {
+                if matches!(joint.joint_type, urdf_rs::JointType::Fixed) || floating.contains(&j) {
                     continue;
                 }
                 let jn = format!("joint '{}'", joint.name);
@@ -579,14 +437,13 @@ impl Builder {
                 };
                 let limits = match joint.joint_type {
                     urdf_rs::JointType::Continuous => None,
+                    _ if self.unlimited.contains(&joint.name) => None,
                     _ => {
                         let (lo, hi) = (joint.limit.lower, joint.limit.upper);
                         if lo.is_nan() || hi.is_nan() {
                             return Err(self.invalid(jn, "limit is NaN"));
                         }
-                        if lo > hi {
-                            return Err(self.invalid(jn, format!("limit lower {lo} > upper {hi}")));
-                        }
+                        // lower > upper means no limit, as in Bullet (the prescan has warned).
                         (lo < hi).then_some((lo, hi))
                     }
                 };
@@ -619,16 +476,21 @@ impl Builder {
             }
         }
         if bodies.is_empty() {
-            return Err(self.invalid(
-                format!("link '{}'", link_name(root)),
-                "no link has geometry: there is no body to grasp",
-            ));
+            let mut zero: Vec<&String> = self.zero_size_only.iter().collect();
+            zero.sort();
+            let reason = match zero.first() {
+                Some(z) => format!(
+                    "no link has geometry (the zero-size geometry of link '{z}' is not a shape): there is no body to grasp"
+                ),
+                None => "no link has geometry: there is no body to grasp".into(),
+            };
+            return Err(self.invalid(format!("link '{}'", link_name(root)), reason));
         }
         // The root's torque reference: its proximal joint when attached to a world, else its
         // frame origin.
         let root_reference = match bodies[0].joint {
             Some(j) => joints[j].anchor,
-            None => plane.project_point(&Point3::from(links[root].world.translation.vector)),
+            None => plane.project_point(&Point3::from(links[root_link].world.translation.vector)),
         };
         Ok(PlanarModel {
             name: robot.name.clone(),
@@ -638,7 +500,66 @@ impl Builder {
             joints,
             root_reference,
             outline_file: None,
+            warnings: vec![],
+            floating_base: floating
+                .iter()
+                .map(|&j| robot.joints[j].name.clone())
+                .collect(),
         })
+    }
+
+    /// The planar floating base under the geometry-less root group `world`, if there is one: the
+    /// joints, root side first, and the first link with geometry, which becomes the root body.
+    ///
+    /// It is a chain of at least two joints, each the only moving joint out of a geometry-less
+    /// group of links: sliders along the plane and at most one hinge (every hinge is about the
+    /// plane normal by now), as compass-gait walkers model their freedom (world, slider x, slider
+    /// z, hinge, first real body). That freedom is the object's own motion in the plane, already
+    /// the first three coordinates of the wrench space, so the chain is dropped like `world`. A
+    /// single joint from the root is kept as it always was: it moves the whole object and adds
+    /// no dimension.
+    fn floating_base(
+        &self,
+        world: &[usize],
+        links: &[LinkInfo],
+        index: &HashMap<&str, usize>,
+        axis_world: &[Option<Vector3>],
+        plane: &Plane,
+        has_geometry: &impl Fn(usize) -> bool,
+    ) -> Option<(Vec<usize>, usize)> {
+        let robot = &self.robot;
+        let mut group = world.to_vec();
+        let mut chain = vec![];
+        let mut hinges = 0;
+        loop {
+            let moving: Vec<usize> = group
+                .iter()
+                .flat_map(|&l| links[l].child_joints.iter().copied())
+                .filter(|&j| !matches!(robot.joints[j].joint_type, urdf_rs::JointType::Fixed))
+                .collect();
+            let &[j] = moving.as_slice() else {
+                return None;
+            };
+            let joint = &robot.joints[j];
+            let fits = match joint.joint_type {
+                urdf_rs::JointType::Prismatic => {
+                    axis_world[j].is_some_and(|w| w.dot(&plane.normal).abs() <= PARALLEL_TOL)
+                }
+                _ => {
+                    hinges += 1;
+                    hinges == 1
+                }
+            };
+            if !fits {
+                return None;
+            }
+            chain.push(j);
+            let child = index[joint.child.link.as_str()];
+            if has_geometry(child) {
+                return (chain.len() >= 2).then_some((chain, child));
+            }
+            group = fixed_group(child, links, robot, index);
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -690,12 +611,17 @@ impl Builder {
         }
         let name = names.first().cloned().unwrap_or_default();
         if shapes.is_empty() {
+            let reason = if names.iter().any(|n| self.zero_size_only.contains(n)) {
+                "has no collision or visual geometry left (all of it has zero size), so its body has no outline"
+            } else {
+                "has no collision or visual geometry, so its body has no outline"
+            };
             return Err(self.invalid(
                 format!(
                     "link '{}'",
                     links[first].link.map_or("?", |l| l.name.as_str())
                 ),
-                "has no collision or visual geometry, so its body has no outline",
+                reason,
             ));
         }
         Ok(Body {

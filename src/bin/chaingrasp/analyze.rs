@@ -64,9 +64,6 @@ pub(crate) struct AnalyzeArgs {
     /// Write the picture as SVG here.
     #[arg(long, value_name = "PATH")]
     pub(crate) svg: Option<PathBuf>,
-    /// No text summary on stdout.
-    #[arg(long)]
-    pub(crate) quiet: bool,
 }
 
 pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
@@ -92,7 +89,7 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         .build()?;
     let analysis = analyze(&model, &settings)?;
     let r = report::analysis_report(&analysis, &settings, true);
-    if !a.quiet {
+    if !a.model.quiet {
         print_summary(&model, &analysis, &settings, &r)?;
     }
     if let Some(path) = &a.json {

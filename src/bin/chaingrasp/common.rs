@@ -32,6 +32,9 @@ pub(crate) struct ModelArgs {
     /// Boundary spacing of Ω in model units [default: median body perimeter / 300].
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) spacing: Option<f64>,
+    /// Print no warnings about the model on stderr (`analyze`: and no text summary on stdout).
+    #[arg(long)]
+    pub(crate) quiet: bool,
 }
 
 #[derive(Args)]
@@ -72,6 +75,12 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
     }
     options.outlines = args.outlines.clone();
     let model = load_urdf(&args.model, &options)?;
+    if !args.quiet {
+        WARNINGS
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .extend(model.warnings().iter().cloned());
+    }
     let mut config = Configuration::new();
     for j in &args.joints {
         let (name, value) = j
@@ -85,6 +94,19 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
         config.set(name.trim(), v);
     }
     Ok((model, config))
+}
+
+/// The model warnings of this run, printed by [`print_warnings`] once the command has succeeded,
+/// so that a run that fails prints only its error line.
+static WARNINGS: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// Prints the collected model warnings on stderr, one `warning: ...` line each.
+pub(crate) fn print_warnings() {
+    let warnings = std::mem::take(&mut *WARNINGS.lock().unwrap_or_else(|e| e.into_inner()));
+    let mut err = std::io::stderr().lock();
+    for w in warnings {
+        let _ = writeln!(err, "warning: {}", one_line(&w));
+    }
 }
 
 pub(crate) fn torque_scale(text: &str) -> Result<TorqueScale> {

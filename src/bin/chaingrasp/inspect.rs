@@ -36,6 +36,13 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         n[1],
         n[2]
     );
+    if !r.floating_base.is_empty() {
+        say!(
+            "floating base: joints {} dropped: they are the object's own motion in the plane, already the wrench space's fx, fy and the angle of root body {}",
+            r.floating_base.join(", "),
+            r.bodies[0].name
+        );
+    }
     if let Some(f) = &r.outline_file {
         say!("outlines: {f} (replaces the URDF geometry of the links it names)");
     }

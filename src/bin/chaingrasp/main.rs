@@ -74,7 +74,10 @@ fn main() -> ExitCode {
         Command::Generate(a) => generate::run(a),
     };
     match result {
-        Ok(code) => code,
+        Ok(code) => {
+            common::print_warnings();
+            code
+        }
         Err(e) if common::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("chaingrasp: {}", common::one_line(&format!("{e:#}")));
