@@ -5,7 +5,8 @@
 //! (`input:` names it, default `input.urdf`). In `args`, `{input}` is that file, `{out}`, `{out2}`
 //! and `{outdir}` are output paths that must not exist afterwards, `{dir}` a folder, `{missing}` a
 //! file that does not exist, and in the input `{model}` is a shipped model, `{latin1}` a byte that
-//! is not UTF-8 and `{padN}` N bytes of filler.
+//! is not UTF-8, `{padN}` N bytes of filler and `{nestN}` N nested elements (`<a>` N times, then
+//! `</a>` N times), so that hostile files are made here rather than committed.
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -60,6 +61,11 @@ fn parse(path: &Path) -> Case {
             Some("latin1") => bytes.push(0xE9),
             Some(p) if p.starts_with("pad") && p[3..].parse::<usize>().is_ok() => {
                 bytes.resize(bytes.len() + p[3..].parse::<usize>().unwrap(), b'x')
+            }
+            Some(p) if p.starts_with("nest") && p[4..].parse::<usize>().is_ok() => {
+                let n = p[4..].parse::<usize>().unwrap();
+                bytes.extend_from_slice("<a>".repeat(n).as_bytes());
+                bytes.extend_from_slice("</a>".repeat(n).as_bytes());
             }
             _ => {
                 bytes.push(b'{');

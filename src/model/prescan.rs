@@ -689,7 +689,6 @@ pub(super) fn locate_urdf_error(text: &str, file: &Path, reason: &str) -> ModelE
             continue;
         };
         let tag = node.tag_name().name();
-        let name = node.attribute("name").unwrap_or("?");
         let mut line = lines.line(node.range().start);
         if tag == "link" {
             let culprit = node.children().filter(|c| c.is_element()).find(|c| {
@@ -699,7 +698,11 @@ pub(super) fn locate_urdf_error(text: &str, file: &Path, reason: &str) -> ModelE
                 line = lines.line(c.range().start);
             }
         }
-        return error(format!("{tag} '{name}' (line {line})"), m);
+        let element = match node.attribute("name") {
+            Some(name) => format!("{tag} '{name}' (line {line})"),
+            None => format!("<{tag}> (line {line})"),
+        };
+        return error(element, m);
     }
     error("<robot>".into(), reason)
 }
