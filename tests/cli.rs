@@ -1,6 +1,7 @@
 //! The binary as a user runs it: exit codes, one-line errors, reports, determinism, pictures.
 mod common;
 use common::{fixture, model_path};
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn run(args: &[&str]) -> Output {
@@ -208,4 +209,164 @@ fn a_closed_stdout_is_not_a_panic() {
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!stderr(&o).contains("panicked"));
+}
+
+/// Two bodies, a zero-radius collision sphere and an inverted limit: two warnings.
+const WARNED: &str = r#"<robot name="warned">
+  <link name="a">
+    <collision><geometry><box size="1 0.2 0.2"/></geometry></collision>
+    <collision><geometry><sphere radius="0"/></geometry></collision>
+  </link>
+  <link name="b"><collision><origin xyz="0.5 0 0"/><geometry><box size="1 0.2 0.2"/></geometry></collision></link>
+  <joint name="j" type="revolute">
+    <parent link="a"/><child link="b"/><origin xyz="0.5 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="1" upper="-1"/>
+  </joint>
+</robot>"#;
+
+fn warned(dir: &tempfile::TempDir) -> String {
+    let path = dir.path().join("warned.urdf");
+    std::fs::write(&path, WARNED).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn model_warnings_go_to_stderr_one_line_each_and_quiet_silences_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = warned(&dir);
+    let commands: [&[&str]; 4] = [
+        &["inspect"],
+        &["analyze", "--max-iterations", "300"],
+        &[
+            "check",
+            "--contact",
+            "a:0",
+            "--contact",
+            "a:40",
+            "--contact",
+            "b:10",
+            "--contact",
+            "b:60",
+        ],
+        &["crosscheck", "--samples", "20"],
+    ];
+    for c in commands {
+        let mut args = vec![c[0], m.as_str()];
+        args.extend(&c[1..]);
+        let o = run(&args);
+        let e = stderr(&o);
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{args:?}: {e}");
+        let lines: Vec<&str> = e.lines().collect();
+        assert_eq!(lines.len(), 2, "{args:?}: {e}");
+        assert!(
+            lines
+                .iter()
+                .all(|l| l.starts_with("warning: ") && l.contains("warned.urdf")),
+            "{args:?}: {e}"
+        );
+        assert!(
+            lines[0].contains("link 'a' (line 4)") && lines[0].contains("zero size"),
+            "{e}"
+        );
+        assert!(
+            lines[1].contains("joint 'j'") && lines[1].contains("unlimited"),
+            "{e}"
+        );
+        args.push("--quiet");
+        let o = run(&args);
+        assert!(o.stderr.is_empty(), "{args:?}: {}", stderr(&o));
+        if c[0] == "analyze" {
+            assert!(o.stdout.is_empty(), "analyze --quiet prints no summary");
+        }
+    }
+}
+
+#[test]
+fn an_error_run_prints_only_its_error_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = warned(&dir);
+    let o = run(&["analyze", &m, "--contacts", "ghost=2"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(
+        e.starts_with("chaingrasp: ") && !e.contains("warning"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_report_carries_the_model_warnings() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = warned(&dir);
+    let json = dir.path().join("r.json");
+    let o = run(&[
+        "analyze",
+        &m,
+        "--quiet",
+        "--max-iterations",
+        "300",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let w = r["model"]["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(w[0].as_str().unwrap().contains("zero size"), "{w:?}");
+    assert_eq!(r["model"]["floating_base"], serde_json::json!([]));
+    // A model without warnings has an empty list, not a missing key.
+    let o = run(&[
+        "inspect",
+        model_path("stapler.urdf").to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(r["warnings"], serde_json::json!([]));
+}
+
+#[test]
+fn inspect_says_when_a_planar_floating_base_was_dropped() {
+    let m = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/compass-gait.urdf");
+    let o = run(&["inspect", m.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains(
+            "floating base: joints floating_base_x, floating_base_z, floating_base_pitch dropped"
+        ),
+        "{out}"
+    );
+}
+
+#[test]
+fn a_deeply_nested_file_is_refused_within_a_second() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("deep.urdf");
+    let n = 200_000;
+    std::fs::write(
+        &path,
+        format!(
+            "<robot name=\"deep\">{}{}</robot>",
+            "<a>".repeat(n),
+            "</a>".repeat(n)
+        ),
+    )
+    .unwrap();
+    let start = std::time::Instant::now();
+    let o = run(&["inspect", path.to_str().unwrap()]);
+    let took = start.elapsed();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(
+        e.contains("deep.urdf:1:") && e.contains("more than 100 deep"),
+        "{e}"
+    );
+    assert!(took.as_secs_f64() < 1.0, "took {took:?}");
 }
