@@ -95,3 +95,18 @@ fn gepetto_double_pendulum_zero_range_limits_mean_no_range() {
     // The geometry-less end effector merges into link2 through its fixed joint.
     assert!(m.bodies()[2].links.contains(&"link3".to_string()));
 }
+
+#[test]
+fn real_files_that_load_need_no_warnings_and_have_no_floating_base() {
+    for name in [
+        "bulletphysics__bullet3__TwoJointRobot_wo_fixedJoints.urdf",
+        "RobotLocomotion__drake__four_dof_robot.urdf",
+        "bulletphysics__bullet3__cartpole.urdf",
+        "erwincoumans__tiny-differentiable-simulator__reacher.urdf",
+        "Gepetto__example-robot-data__double_pendulum_simple.urdf",
+    ] {
+        let m = load(name).unwrap();
+        assert!(m.warnings().is_empty(), "{name}: {:?}", m.warnings());
+        assert!(m.floating_base().is_empty(), "{name}");
+    }
+}

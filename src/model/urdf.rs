@@ -77,6 +77,15 @@ pub fn load_urdf(path: &Path, options: &LoadOptions) -> Result<PlanarModel, Mode
 /// of its scaled vertices projected onto the plane; its file name is resolved relative to the
 /// folder of `file` (the current folder without one), as a `file://` absolute path, or as
 /// `package://NAME/rest` through [`LoadOptions::package_paths`].
+///
+/// Real files load as simulators load them. Elements the analysis never reads (`<inertial>`,
+/// `<material>`, `<transmission>`, `<gazebo>`, `<dynamics>`, `<mimic>`, ...) are never a reason
+/// to refuse. Geometry of zero size is not a shape and is ignored; a `<limit>` with
+/// `lower > upper` means no limit (as in Bullet); both are reported in
+/// [`PlanarModel::warnings`]. A planar floating base (sliders in the plane and at most one hinge
+/// from a geometry-less root through links without geometry) is dropped, and the first body with
+/// geometry becomes the root ([`PlanarModel::floating_base`]). Elements nested more than
+/// [`crate::model::MAX_XML_DEPTH`] deep are refused before any parser runs.
 pub fn load_urdf_str(
     text: &str,
     file: Option<&Path>,
