@@ -126,7 +126,7 @@ const UNUSED: &str = r#"
   </link>
   <link name="b">
     <inertial><mass value="1"/><inertia ixx="1"/></inertial>
-    <collision><origin xyz="0.1 0 0"/><geometry><box size="0.2 0.05 0.05"/></geometry><drake:proximity_properties/></collision>
+    <collision><origin xyz="0.1 0 0"/><geometry><box size="0.2 0.05 0.05"/></geometry><drake:proximity_properties><origin xyz="x"/></drake:proximity_properties></collision>
     <visual><geometry><box size="-1 nan 1"/></geometry></visual>
   </link>
   <joint name="j" type="revolute">

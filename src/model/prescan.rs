@@ -344,11 +344,12 @@ impl<'a> Scan<'a> {
             self.zero_size_only.insert(name.to_string());
         }
         for g in used {
-            for c in g.children().filter(|n| n.is_element()) {
-                if !matches!(c.tag_name().name(), "origin" | "geometry") {
-                    // <material> (perhaps without a name), simulator extensions, ...
-                    self.blank.push(c.range());
-                }
+            for c in g
+                .children()
+                .filter(|n| n.is_element() && !kept_in_geometry(*n))
+            {
+                // <material> (perhaps without a name), simulator extensions, ...
+                self.blank.push(c.range());
             }
         }
         Ok(())
@@ -365,7 +366,9 @@ impl<'a> Scan<'a> {
         let name = link.attribute("name").unwrap_or("?");
         let mut kept = vec![];
         for &el in els {
-            self.check_numbers(link, el, &NUMERIC)?;
+            for c in el.children().filter(|n| kept_in_geometry(*n)) {
+                self.check_numbers(link, c, &NUMERIC)?;
+            }
             match size(el) {
                 Size::Shape => kept.push(el),
                 Size::Zero(shape) => {
@@ -567,6 +570,11 @@ const NUMERIC: [(&str, &[&str]); 8] = [
     ("sphere", &["radius"]),
     ("mesh", &["scale"]),
 ];
+
+/// Whether a child of `<collision>` or `<visual>` is one the analysis reads.
+fn kept_in_geometry(node: roxmltree::Node) -> bool {
+    node.is_element() && matches!(node.tag_name().name(), "origin" | "geometry")
+}
 
 /// The size of the geometry of a `<collision>` or `<visual>` element.
 fn size<'a, 'i>(el: roxmltree::Node<'a, 'i>) -> Size<'a, 'i> {
