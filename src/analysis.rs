@@ -1,14 +1,18 @@
 //! The whole pipeline in one call: pose, sample `Ω`, tabulate wrenches, find an FC grasp
 //! (Algorithm 1), compute its ICRs (Algorithm 2) and check them by sampling.
 
+use crate::basis::BasisSettings;
+use crate::closure::HullMethod;
 use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
 use crate::math::Real;
 use crate::model::{
     default_spacing, sample_boundary, Boundary, Configuration, ModelError, PlanarModel,
 };
+use crate::objective::{region_outcome, search_regions, RegionSearchSettings};
 use crate::regions::{
-    contact_regions, verify_regions_observed, ContactRegion, RegionRule, Verification,
+    ball_regions, boundary_fraction, contact_regions, verify_regions_observed, ContactRegion,
+    RegionRule, Verification,
 };
 use crate::synthesis::{
     find_grasp, improve_grasp, ContactPlan, Improvement, PlanError, SearchMethod, SearchOutcome,
@@ -27,6 +31,9 @@ pub enum AnalysisError {
     /// The contact plan.
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// A region-search setting.
+    #[error(transparent)]
+    RegionSearch(#[from] crate::objective::RegionSearchError),
     /// A setting out of range.
     #[error("{name} = {value}: {reason}")]
     Setting {
@@ -118,6 +125,38 @@ impl<'de> serde::Deserialize<'de> for ContactSpec {
     }
 }
 
+/// What the grasp handed to the regions is chosen for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// The paper's pipeline: Algorithm 1's first force-closure grasp.
+    First,
+    /// Algorithm 1's grasp, then a seeded hill climb on `Q` ([`improve_grasp`]).
+    Quality,
+    /// A seeded search for the grasp whose weakest region is largest at the quality floor
+    /// ([`search_regions`]; `docs/regions.md`).
+    Regions,
+}
+
+crate::labels::labelled_enum!(Objective, "objective", {
+    First => "first",
+    Quality => "quality",
+    Regions => "regions",
+});
+
+/// The quality every grasp chosen from the regions keeps: `q_min`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum QualityFloor {
+    /// `q_min = R·Q` of Algorithm 1's grasp, `0 < R ≤ 1` (the paper: `R = 1`).
+    Ratio(Real),
+    /// An absolute `q_min` (unit-free under the automatic torque scale).
+    Absolute(Real),
+}
+
+/// Candidates the quality hill climb tries when no count is given.
+pub const DEFAULT_QUALITY_CANDIDATES: usize = 300;
+/// Candidates the region search evaluates when no count is given.
+pub const DEFAULT_REGION_CANDIDATES: usize = 600;
+
 /// Validated settings of [`analyze`]; build them with [`AnalysisSettings::builder`].
 #[derive(Clone, Debug)]
 pub struct AnalysisSettings {
@@ -128,9 +167,11 @@ pub struct AnalysisSettings {
     pub(crate) contacts: ContactSpec,
     pub(crate) search: SearchSettings,
     pub(crate) rule: RegionRule,
-    pub(crate) min_quality_ratio: Real,
+    pub(crate) floor: QualityFloor,
     pub(crate) verify: usize,
-    pub(crate) improve: usize,
+    pub(crate) objective: Objective,
+    pub(crate) candidates: Option<usize>,
+    pub(crate) budget: Option<Duration>,
 }
 
 impl AnalysisSettings {
@@ -147,10 +188,14 @@ impl AnalysisSettings {
                 contacts: ContactSpec::Auto,
                 search: SearchSettings::default(),
                 rule: RegionRule::Primitive,
-                min_quality_ratio: 1.0,
+                floor: QualityFloor::Ratio(1.0),
                 verify: 0,
-                improve: 0,
+                objective: Objective::First,
+                candidates: None,
+                budget: None,
             },
+            ratio_set: false,
+            absolute_set: false,
         }
     }
     /// The friction coefficient.
@@ -161,9 +206,32 @@ impl AnalysisSettings {
     pub fn rule(&self) -> RegionRule {
         self.rule
     }
-    /// `R` in `q_min = R·Q`.
-    pub fn min_quality_ratio(&self) -> Real {
-        self.min_quality_ratio
+    /// `R` in `q_min = R·Q`, when the floor is a ratio.
+    pub fn min_quality_ratio(&self) -> Option<Real> {
+        match self.floor {
+            QualityFloor::Ratio(r) => Some(r),
+            QualityFloor::Absolute(_) => None,
+        }
+    }
+    /// The quality floor.
+    pub fn floor(&self) -> QualityFloor {
+        self.floor
+    }
+    /// What the grasp is chosen for.
+    pub fn objective(&self) -> Objective {
+        self.objective
+    }
+    /// Candidate grasps the objective evaluates (0 for [`Objective::First`]).
+    pub fn candidates(&self) -> usize {
+        match self.objective {
+            Objective::First => 0,
+            Objective::Quality => self.candidates.unwrap_or(DEFAULT_QUALITY_CANDIDATES),
+            Objective::Regions => self.candidates.unwrap_or(DEFAULT_REGION_CANDIDATES),
+        }
+    }
+    /// The wall-time cap of the objective's search, if any.
+    pub fn budget(&self) -> Option<Duration> {
+        self.budget
     }
     /// The search settings.
     pub fn search(&self) -> &SearchSettings {
@@ -177,9 +245,12 @@ impl AnalysisSettings {
     pub fn verify(&self) -> usize {
         self.verify
     }
-    /// Tries of the quality improvement (0 = off).
+    /// Tries of the quality improvement (0 unless the objective is [`Objective::Quality`]).
     pub fn improve(&self) -> usize {
-        self.improve
+        match self.objective {
+            Objective::Quality => self.candidates(),
+            _ => 0,
+        }
     }
 }
 
@@ -187,6 +258,8 @@ impl AnalysisSettings {
 #[derive(Clone, Debug)]
 pub struct AnalysisSettingsBuilder {
     s: AnalysisSettings,
+    ratio_set: bool,
+    absolute_set: bool,
 }
 
 impl AnalysisSettingsBuilder {
@@ -240,15 +313,44 @@ impl AnalysisSettingsBuilder {
         self.s.rule = r;
         self
     }
-    /// `R` in `q_min = R·Q`, `0 < R ≤ 1`.
+    /// `R` in `q_min = R·Q`, `0 < R ≤ 1`; conflicts with [`Self::min_quality`].
     pub fn min_quality_ratio(mut self, r: Real) -> Self {
-        self.s.min_quality_ratio = r;
+        self.s.floor = QualityFloor::Ratio(r);
+        self.ratio_set = true;
         self
     }
-    /// Tries of [`crate::synthesis::improve_grasp`] between Algorithms 1 and 2 (0 = off, the
-    /// paper's pipeline).
+    /// An absolute quality floor `q_min > 0` (`None`: the ratio); conflicts with
+    /// [`Self::min_quality_ratio`].
+    pub fn min_quality(mut self, q: Option<Real>) -> Self {
+        if let Some(q) = q {
+            self.s.floor = QualityFloor::Absolute(q);
+            self.absolute_set = true;
+        }
+        self
+    }
+    /// What the grasp is chosen for.
+    pub fn objective(mut self, o: Objective) -> Self {
+        self.s.objective = o;
+        self
+    }
+    /// Candidate grasps the objective evaluates (`None`: its default). The count, not time, bounds
+    /// the search, so one seed gives one result on every machine.
+    pub fn candidates(mut self, n: Option<usize>) -> Self {
+        self.s.candidates = n;
+        self
+    }
+    /// A wall-time cap on the objective's search, on top of the candidate count.
+    pub fn budget(mut self, t: Option<Duration>) -> Self {
+        self.s.budget = t;
+        self
+    }
+    /// Tries of [`crate::synthesis::improve_grasp`] between Algorithms 1 and 2: the same as
+    /// `objective(Quality)` with `candidates(tries)`; 0 leaves the objective alone.
     pub fn improve(mut self, tries: usize) -> Self {
-        self.s.improve = tries;
+        if tries > 0 {
+            self.s.objective = Objective::Quality;
+            self.s.candidates = Some(tries);
+        }
         self
     }
     /// Grasps to sample from the regions to check the guarantee (0 = off).
@@ -279,9 +381,27 @@ impl AnalysisSettingsBuilder {
                 return bad("spacing", sp.to_string(), "must be positive and finite");
             }
         }
-        let r = s.min_quality_ratio;
-        if !(r > 0.0 && r <= 1.0) {
-            return bad("min quality ratio", r.to_string(), "must lie in (0, 1]");
+        if self.ratio_set && self.absolute_set {
+            return bad(
+                "min quality",
+                "and min quality ratio".into(),
+                "give one of the two floors, not both",
+            );
+        }
+        match s.floor {
+            QualityFloor::Ratio(r) if !(r > 0.0 && r <= 1.0) => {
+                return bad("min quality ratio", r.to_string(), "must lie in (0, 1]");
+            }
+            QualityFloor::Absolute(q) if !(q.is_finite() && q > 0.0) => {
+                return bad("min quality", q.to_string(), "must be positive and finite");
+            }
+            _ => {}
+        }
+        if s.candidates == Some(0) {
+            return bad("candidates", "0".into(), "must be at least 1");
+        }
+        if s.budget.is_some_and(|b| b.is_zero()) {
+            return bad("budget", "0 ms".into(), "must be positive");
         }
         if s.search.max_iterations == 0 {
             return bad("max iterations", "0".into(), "must be at least 1");
@@ -327,14 +447,144 @@ pub struct Analysis<'m> {
     pub initial_hull: HullAnalysis,
     /// The LP analysis of the final grasp.
     pub lp: LpAnalysis,
-    /// `q_min`, when a grasp was found.
+    /// `q_min` (the floor), when a grasp was found.
     pub min_quality: Option<Real>,
-    /// The ICRs (empty when no grasp was found).
+    /// The ICRs: empty when no grasp was found, or when the grasp's `Q` is below an absolute
+    /// floor (see [`Analysis::below_floor`]).
     pub regions: Vec<ContactRegion>,
+    /// Which facets the regions were computed from.
+    pub region_basis: RegionBasisInfo,
+    /// What the region search did, for [`Objective::Regions`].
+    pub region_search: Option<RegionSearchReport>,
     /// The sampling check, when asked and a grasp was found.
     pub verification: Option<Verification>,
     /// Stage timings.
     pub timings: Timings,
+}
+
+/// The facets the regions of a grasp were computed from (`docs/regions.md`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum RegionBasisInfo {
+    /// No regions.
+    None,
+    /// The whole hull of the grasp's primitive wrenches (Algorithm 2).
+    FullHull,
+    /// The hull of a subset of `rows` of the grasp's `of` primitive wrenches, with `facets`
+    /// facets (`docs/regions.md` §3); primitives outside it are unconstrained.
+    SubPolytope {
+        /// Primitive wrenches in the subset.
+        rows: usize,
+        /// Primitive wrenches of the grasp.
+        of: usize,
+        /// Facets of the subset's hull.
+        facets: usize,
+    },
+    /// No facets at all: balls of radius `Q_lb − q_min` around each primitive (long chains when
+    /// no sub-polytope reaches the floor).
+    Balls,
+}
+
+/// What the region search did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RegionSearchReport {
+    /// Candidate grasps evaluated (the deterministic count, unless time stopped it first).
+    pub candidates: usize,
+    /// Moves kept.
+    pub accepted: usize,
+    /// The weakest region's share of its body's boundary for Algorithm 1's grasp.
+    pub start_weakest: Real,
+    /// Whether the wall-time budget stopped the search.
+    pub stopped_by_time: bool,
+    /// Candidates evaluated per second.
+    pub rate: Real,
+}
+
+fn basis_info(
+    basis: &crate::regions::RegionBasis,
+    full: bool,
+    table: &WrenchTable,
+    grasp: &[usize],
+) -> RegionBasisInfo {
+    if full {
+        RegionBasisInfo::FullHull
+    } else {
+        RegionBasisInfo::SubPolytope {
+            rows: basis.rows.len(),
+            of: grasp.len() * table.primitives_per_point(),
+            facets: basis.facet_count(),
+        }
+    }
+}
+
+/// The regions of the grasp the search settled on, for the objectives that do not choose the
+/// grasp for its regions: Algorithm 2 on the whole hull when it was built; on long chains
+/// (no hull) the best sub-polytope (`docs/regions.md` §3), falling back to balls.
+fn regions_of_grasp(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    search: &SearchOutcome,
+    rule: RegionRule,
+    floor: Real,
+    closure: &ClosureSettings,
+) -> (Vec<ContactRegion>, RegionBasisInfo) {
+    if search.hull.method == HullMethod::Qhull {
+        let r = contact_regions(table, boundary, &search.grasp, &search.hull, rule, floor);
+        return (r, RegionBasisInfo::FullHull);
+    }
+    match region_outcome(
+        table,
+        boundary,
+        &search.grasp,
+        floor,
+        rule,
+        &BasisSettings::default(),
+        closure,
+    ) {
+        Some(o) => {
+            let info = basis_info(&o.basis, o.full, table, &search.grasp);
+            (o.regions, info)
+        }
+        None => {
+            let q = search.hull.quality.unwrap_or(0.0);
+            (
+                ball_regions(table, boundary, &search.grasp, q, floor),
+                RegionBasisInfo::Balls,
+            )
+        }
+    }
+}
+
+impl Analysis<'_> {
+    /// Each region's share of its body's boundary, in contact order.
+    pub fn region_fractions(&self) -> Vec<Real> {
+        self.regions
+            .iter()
+            .map(|r| boundary_fraction(&self.boundary, r))
+            .collect()
+    }
+
+    /// The weakest region: the smallest share of its body's boundary (fewest points on a tie),
+    /// which sets how far a finger may land off target.
+    pub fn weakest_region(&self) -> Option<usize> {
+        let f = self.region_fractions();
+        (0..self.regions.len()).min_by(|&a, &b| {
+            f[a].total_cmp(&f[b]).then(
+                self.regions[a]
+                    .indices
+                    .len()
+                    .cmp(&self.regions[b].indices.len()),
+            )
+        })
+    }
+
+    /// `Some(Q)` when the grasp is force-closure but its quality is below an absolute floor, so
+    /// that no region can carry the guarantee; `--objective regions` or `quality` may reach it.
+    pub fn below_floor(&self) -> Option<Real> {
+        let q = self.search.hull.quality?;
+        let floor = self.min_quality?;
+        (self.search.found && self.regions.is_empty() && q < floor).then_some(q)
+    }
 }
 
 /// Poses the model and builds `Ω`, the wrench map and the wrench table.
@@ -361,6 +611,13 @@ pub enum Progress {
         /// Grasps to decide.
         total: usize,
     },
+    /// The region search: `done` of `total` candidate grasps evaluated.
+    RegionSearch {
+        /// Candidates evaluated so far.
+        done: usize,
+        /// The candidate budget.
+        total: usize,
+    },
 }
 
 /// Runs the pipeline. "No FC grasp within the iteration bound" is an outcome
@@ -385,41 +642,83 @@ pub fn analyze_observed<'m>(
     plan.validate(model, &boundary, table.primitives_per_point())?;
     let t1 = Instant::now();
     let mut search = find_grasp(&table, &boundary, &plan, &settings.search);
-    let improvement = (settings.improve > 0 && search.found).then(|| {
-        let (grasp, hull, report) = improve_grasp(
-            &table,
-            &boundary,
-            &search.grasp,
-            &search.hull,
-            settings.improve,
-            settings.search.seed,
-            &settings.search.closure,
-        );
-        search.grasp = grasp;
-        search.hull = hull;
-        report
-    });
-    let t2 = Instant::now();
     let closure = &settings.search.closure;
+    let floor = match (settings.floor, search.found, search.hull.quality) {
+        (QualityFloor::Absolute(q), _, _) => Some(q),
+        (QualityFloor::Ratio(r), true, Some(q)) => Some(r * q),
+        _ => None,
+    };
+    let mut improvement = None;
+    let mut region_search = None;
+    let mut chosen = None;
+    if let (true, Some(floor)) = (search.found, floor) {
+        match settings.objective {
+            Objective::First => {}
+            Objective::Quality => {
+                let (grasp, hull, report) = improve_grasp(
+                    &table,
+                    &boundary,
+                    &search.grasp,
+                    &search.hull,
+                    settings.candidates(),
+                    settings.search.seed,
+                    closure,
+                );
+                search.grasp = grasp;
+                search.hull = hull;
+                improvement = Some(report);
+            }
+            Objective::Regions => {
+                let rs = RegionSearchSettings::builder(floor)
+                    .candidates(settings.candidates())
+                    .time_budget(settings.budget)
+                    .seed(settings.search.seed)
+                    .rule(settings.rule)
+                    .closure(closure.clone())
+                    .build()?;
+                let starts = [search.grasp.clone()];
+                if let Some(out) =
+                    search_regions(&table, &boundary, &starts, &rs, &mut |done, total| {
+                        observe(Progress::RegionSearch { done, total })
+                    })
+                {
+                    search.grasp = out.grasp.clone();
+                    search.hull = out.outcome.hull.clone();
+                    region_search = Some(RegionSearchReport {
+                        candidates: out.candidates,
+                        accepted: out.accepted,
+                        start_weakest: out.start_score.weakest,
+                        stopped_by_time: out.stopped_by_time,
+                        rate: out.rate(),
+                    });
+                    chosen = Some((
+                        out.outcome.regions,
+                        basis_info(&out.outcome.basis, out.outcome.full, &table, &search.grasp),
+                    ));
+                }
+            }
+        }
+    }
+    let t2 = Instant::now();
     let initial_hull = hull_analysis(
         &table.grasp_primitives(&search.initial),
         table.dim(),
         closure,
     );
-    let (min_quality, regions) = match (search.found, search.hull.quality) {
-        (true, Some(q)) => {
-            let q_min = settings.min_quality_ratio * q;
-            let r = contact_regions(
-                &table,
-                &boundary,
-                &search.grasp,
-                &search.hull,
-                settings.rule,
-                q_min,
-            );
-            (Some(q_min), r)
-        }
-        _ => (None, vec![]),
+    let (min_quality, regions, region_basis) = match (search.found, search.hull.quality, floor) {
+        (true, Some(q), Some(floor)) if q >= floor * (1.0 - 1e-12) => match chosen {
+            Some((regions, basis)) => (Some(floor), regions, basis),
+            None => {
+                let (r, b) =
+                    regions_of_grasp(&table, &boundary, &search, settings.rule, floor, closure);
+                (Some(floor), r, b)
+            }
+        },
+        _ => (
+            floor.filter(|_| search.found),
+            vec![],
+            RegionBasisInfo::None,
+        ),
     };
     let t3 = Instant::now();
     let direction = search
@@ -434,7 +733,7 @@ pub fn analyze_observed<'m>(
     );
     let t4 = Instant::now();
     let verification = match (settings.verify, min_quality) {
-        (n, Some(q)) if n > 0 => Some(verify_regions_observed(
+        (n, Some(q)) if n > 0 && !regions.is_empty() => Some(verify_regions_observed(
             &table,
             &regions,
             q,
@@ -458,6 +757,8 @@ pub fn analyze_observed<'m>(
         lp,
         min_quality,
         regions,
+        region_basis,
+        region_search,
         verification,
         timings: Timings {
             setup: t1 - t0,

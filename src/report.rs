@@ -4,12 +4,13 @@
 //! world position of a body's proximal joint (for the root: its torque reference point). Maps are
 //! ordered, so the same inputs give byte-identical reports apart from `timings_ms`.
 
+use crate::analysis::RegionBasisInfo;
 use crate::analysis::{Analysis, AnalysisSettings};
 use crate::closure::{HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
 use crate::math::{Point2, Real, Vector2};
 use crate::model::{Boundary, JointKind};
-use crate::regions::{region_arc_length, ContactRegion, Verification};
+use crate::regions::{boundary_fraction, region_arc_length, ContactRegion, Verification};
 use crate::synthesis::SearchMethod;
 use crate::wrench::WrenchSpace;
 use serde::Serialize;
@@ -165,10 +166,62 @@ pub struct GraspReport {
     /// The search's first grasp (absent for `check`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_contacts: Option<Vec<ContactReport>>,
+    /// Which facets the regions were computed from (absent for `check`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub region_basis: Option<RegionBasisReport>,
+    /// What the region search did (`--objective regions` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub region_search: Option<RegionSearchJson>,
     /// Hull test.
     pub hull: HullReport,
     /// LP test.
     pub lp: LpReport,
+}
+
+/// `grasp.region_basis`.
+#[derive(Clone, Debug, Serialize)]
+pub struct RegionBasisReport {
+    /// `none`, `full_hull`, `sub_polytope` or `balls`.
+    pub kind: &'static str,
+    /// Primitive wrenches in the sub-polytope.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rows: Option<usize>,
+    /// Primitive wrenches of the grasp.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub of: Option<usize>,
+    /// Facets of the sub-polytope.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub facets: Option<usize>,
+}
+
+/// `grasp.region_search`.
+#[derive(Clone, Debug, Serialize)]
+pub struct RegionSearchJson {
+    /// Candidate grasps evaluated.
+    pub candidates: usize,
+    /// Moves kept.
+    pub accepted: usize,
+    /// The weakest region's share of its body's boundary for Algorithm 1's grasp.
+    pub start_weakest_fraction: Real,
+    /// Whether the wall-time budget stopped the search before the candidate count.
+    pub stopped_by_time: bool,
+}
+
+fn region_basis_report(b: &RegionBasisInfo) -> RegionBasisReport {
+    let (kind, rows, of, facets) = match *b {
+        RegionBasisInfo::FullHull => ("full_hull", None, None, None),
+        RegionBasisInfo::SubPolytope { rows, of, facets } => {
+            ("sub_polytope", Some(rows), Some(of), Some(facets))
+        }
+        RegionBasisInfo::Balls => ("balls", None, None, None),
+        _ => ("none", None, None, None),
+    };
+    RegionBasisReport {
+        kind,
+        rows,
+        of,
+        facets,
+    }
 }
 
 /// One ICR.
@@ -184,8 +237,12 @@ pub struct RegionReport {
     pub points: Vec<[Real; 2]>,
     /// Inward unit normals.
     pub normals: Vec<[Real; 2]>,
-    /// Arc length along the boundary.
+    /// Arc length along the boundary, in model units.
     pub arc_length: Real,
+    /// The region's share of its body's boundary length (0 for the contact point alone).
+    pub boundary_fraction: Real,
+    /// Whether this is the weakest region (the smallest share; it sets the grasp's tolerance).
+    pub weakest: bool,
 }
 
 /// `settings`.
@@ -203,9 +260,15 @@ pub struct SettingsReport {
     /// Absolute `q_min`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_quality: Option<Real>,
-    /// `R`.
+    /// `R`, when the floor is a ratio of `Q` (absent with an absolute `--min-quality`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_quality_ratio: Option<Real>,
+    /// `first`, `quality` or `regions`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<&'static str>,
+    /// Candidate grasps the objective evaluates (absent for `first`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub candidates: Option<usize>,
     /// Seed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
@@ -403,6 +466,8 @@ pub fn regions_report(
                 points: pts.iter().map(|p| p2(&p.position)).collect(),
                 normals: pts.iter().map(|p| v2(&p.normal)).collect(),
                 arc_length: region_arc_length(boundary, r),
+                boundary_fraction: boundary_fraction(boundary, r),
+                weakest: false,
             }
         })
         .collect()
@@ -445,7 +510,9 @@ pub fn analysis_report(
             torque_reference: "proximal joint of each body; the root's reference point",
             rule: Some(settings.rule().label()),
             min_quality: a.min_quality,
-            min_quality_ratio: Some(settings.min_quality_ratio()),
+            min_quality_ratio: settings.min_quality_ratio(),
+            objective: Some(settings.objective().label()),
+            candidates: (settings.candidates() > 0).then(|| settings.candidates()),
             seed: Some(settings.search().seed),
             contacts: contacts_by_body(&a.posed, a.plan.per_body()),
             search: Some(match settings.search().method {
@@ -476,10 +543,23 @@ pub fn analysis_report(
             }),
             contacts: contacts_report(&a.posed, &a.boundary, &a.search.grasp),
             initial_contacts: Some(contacts_report(&a.posed, &a.boundary, &a.search.initial)),
+            region_basis: Some(region_basis_report(&a.region_basis)),
+            region_search: a.region_search.map(|r| RegionSearchJson {
+                candidates: r.candidates,
+                accepted: r.accepted,
+                start_weakest_fraction: r.start_weakest,
+                stopped_by_time: r.stopped_by_time,
+            }),
             hull: hull_report(&a.search.hull),
             lp: lp_report(&a.lp, &a.search.hull),
         },
-        icrs: Some(regions_report(&a.posed, &a.boundary, &a.regions)),
+        icrs: Some({
+            let mut icrs = regions_report(&a.posed, &a.boundary, &a.regions);
+            if let Some(k) = a.weakest_region() {
+                icrs[k].weakest = true;
+            }
+            icrs
+        }),
         verification: a.verification.as_ref().map(verification_report),
         timings_ms: timings,
     }
@@ -521,6 +601,8 @@ pub fn check_report(
             rule: None,
             min_quality: None,
             min_quality_ratio: None,
+            objective: None,
+            candidates: None,
             seed: None,
             contacts: contacts_by_body(posed, &per_body),
             search: None,
@@ -539,6 +621,8 @@ pub fn check_report(
             improvement: None,
             contacts: contacts_report(posed, boundary, grasp),
             initial_contacts: None,
+            region_basis: None,
+            region_search: None,
             hull: hull_report(hull),
             lp: lp_report(lp, hull),
         },

@@ -32,6 +32,12 @@ pub struct RunRow {
     /// Tries of the quality improvement (0: off).
     #[serde(default)]
     pub improve: usize,
+    /// `first`, `quality` or `regions`.
+    #[serde(default)]
+    pub objective: String,
+    /// The floor `q_min` the regions guarantee (`R·Q`, or the absolute `min_quality`).
+    #[serde(default)]
+    pub min_quality: Option<Real>,
     /// `fc`, `no_fc` or `error`.
     pub status: String,
     /// Grasps tried.
@@ -46,6 +52,9 @@ pub struct RunRow {
     pub icr_points: Option<usize>,
     /// Points in the smallest region.
     pub icr_min_points: Option<usize>,
+    /// The weakest region's share of its body's boundary (it sets the grasp's tolerance).
+    #[serde(default)]
+    pub icr_min_fraction: Option<Real>,
     /// Grasps sampled from the regions.
     pub verify_samples: Option<usize>,
     /// Sampled grasps that broke the guarantee.
@@ -100,6 +109,8 @@ pub fn run_one(
         min_quality_ratio: spec.min_quality_ratio,
         search: spec.search.to_string(),
         improve: spec.improve,
+        objective: spec.objective.to_string(),
+        min_quality: None,
         status: "error".into(),
         iterations: None,
         quality: None,
@@ -107,6 +118,7 @@ pub fn run_one(
         icr_ms: None,
         icr_points: None,
         icr_min_points: None,
+        icr_min_fraction: None,
         verify_samples: None,
         verify_violations: None,
         verify_undecided: None,
@@ -137,14 +149,20 @@ pub fn run_one(
         .seed(spec.seed)
         .contacts(spec.contacts.clone())
         .rule(spec.rule)
-        .min_quality_ratio(spec.min_quality_ratio)
+        .min_quality(spec.min_quality)
+        .objective(spec.objective)
+        .candidates(spec.candidates)
         .search_method(spec.search)
         .torque_scale(spec.torque_scale)
         .max_iterations(spec.max_iterations)
         .spacing(spec.spacing)
         .verify(spec.verify)
-        .improve(spec.improve)
-        .build();
+        .improve(spec.improve);
+    let settings = match spec.min_quality {
+        Some(_) => settings,
+        None => settings.min_quality_ratio(spec.min_quality_ratio),
+    }
+    .build();
     let settings = match settings {
         Ok(s) => s,
         Err(e) => return fail(row, e.to_string()),
@@ -162,7 +180,9 @@ pub fn run_one(
     if a.search.found {
         row.icr_points = Some(a.regions.iter().map(|r| r.indices.len()).sum());
         row.icr_min_points = a.regions.iter().map(|r| r.indices.len()).min();
+        row.icr_min_fraction = a.region_fractions().into_iter().reduce(Real::min);
     }
+    row.min_quality = a.min_quality;
     if let Some(v) = &a.verification {
         row.verify_samples = Some(v.samples);
         row.verify_violations = Some(v.violations);

@@ -1,6 +1,6 @@
 //! The YAML experiment file and the run list it expands to.
 
-use crate::analysis::ContactSpec;
+use crate::analysis::{ContactSpec, Objective};
 use crate::math::Real;
 use crate::model::parse_angle;
 use crate::regions::RegionRule;
@@ -150,6 +150,12 @@ struct ExperimentFile {
     save: Save,
     #[serde(default)]
     max_runs: Option<Spanned<usize>>,
+    #[serde(default)]
+    objective: Option<Spanned<OneOrMany<String>>>,
+    #[serde(default)]
+    min_quality: Option<Spanned<OneOrMany<Real>>>,
+    #[serde(default)]
+    candidates: Option<Spanned<usize>>,
 }
 
 /// The most runs an experiment may expand to unless its file raises the bound with `max_runs:`.
@@ -191,6 +197,24 @@ pub struct RunSpec {
     /// Tries of the quality improvement before Algorithm 2 (0: off).
     #[serde(default)]
     pub improve: usize,
+    /// What the grasp is chosen for. Left out of the fingerprint when `first`, so experiments
+    /// written before the key existed keep theirs.
+    #[serde(default = "first", skip_serializing_if = "is_first")]
+    pub objective: Objective,
+    /// An absolute quality floor, instead of `min_quality_ratio`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_quality: Option<Real>,
+    /// Candidate grasps the objective evaluates (`None`: its default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub candidates: Option<usize>,
+}
+
+fn first() -> Objective {
+    Objective::First
+}
+
+fn is_first(o: &Objective) -> bool {
+    *o == Objective::First
 }
 
 /// A parsed experiment: its name, output folder, per-run outputs and run list.
@@ -269,6 +293,8 @@ impl Ctx<'_> {
             len(&f.search),
             len(&f.torque_scale),
             len(&f.improve),
+            len(&f.objective),
+            len(&f.min_quality),
             seeds,
         ]
         .iter()
@@ -312,6 +338,9 @@ struct Axes {
     searches: Vec<SearchMethod>,
     scales: Vec<TorqueScale>,
     improves: Vec<usize>,
+    objectives: Vec<Objective>,
+    /// `None`: the ratio floor; `Some(q)`: an absolute floor.
+    floors: Vec<Option<Real>>,
     seeds: Vec<u64>,
 }
 
@@ -320,11 +349,13 @@ struct FixedSettings {
     max_iterations: usize,
     spacing: Option<Real>,
     verify: usize,
+    candidates: Option<usize>,
 }
 
 impl Axes {
     /// Appends the runs of one model: every joint setting × every combination of the axes, in
-    /// the order joints, mu, contacts, rule, ratio, search, torque scale, improve, seed (the
+    /// the order joints, mu, contacts, rule, ratio, search, torque scale, improve, objective,
+    /// floor, seed (the
     /// last varying fastest), which is the run order shards and resumes rely on.
     fn expand(
         &self,
@@ -343,12 +374,14 @@ impl Axes {
             self.searches.len(),
             self.scales.len(),
             self.improves.len(),
+            self.objectives.len(),
+            self.floors.len(),
             self.seeds.len(),
         ];
         let total: usize = lens.iter().product();
         for flat in 0..total {
             // Mixed-radix digits of `flat`, the last axis fastest.
-            let mut digit = [0usize; 9];
+            let mut digit = [0usize; 11];
             let mut rest = flat;
             for (d, len) in digit.iter_mut().zip(lens).rev() {
                 *d = rest % len;
@@ -366,7 +399,10 @@ impl Axes {
                 search: self.searches[digit[5]],
                 torque_scale: self.scales[digit[6]],
                 improve: self.improves[digit[7]],
-                seed: self.seeds[digit[8]],
+                objective: self.objectives[digit[8]],
+                min_quality: self.floors[digit[9]],
+                seed: self.seeds[digit[10]],
+                candidates: fixed.candidates,
                 max_iterations: fixed.max_iterations,
                 spacing: fixed.spacing,
                 verify: fixed.verify,
@@ -502,6 +538,39 @@ impl Ctx<'_> {
             .collect()
     }
 
+    /// Absolute floors (`min_quality:`), which exclude `min_quality_ratio:`; `[None]` without.
+    fn floors(
+        &self,
+        s: &Option<Spanned<OneOrMany<Real>>>,
+        ratio: &Option<Spanned<OneOrMany<Real>>>,
+    ) -> Result<Vec<Option<Real>>, ExperimentError> {
+        let Some(sp) = s else {
+            return Ok(vec![None]);
+        };
+        if ratio.is_some() {
+            return self.err(
+                &sp.referenced,
+                "min_quality and min_quality_ratio exclude each other: give one floor",
+            );
+        }
+        let floors = self.nonempty(sp.value.clone().into_vec(), "min_quality", &sp.referenced)?;
+        match floors.iter().find(|q| !(q.is_finite() && **q > 0.0)) {
+            Some(q) => self.err(
+                &sp.referenced,
+                format!("min_quality {q} must be positive and finite"),
+            ),
+            None => Ok(floors.into_iter().map(Some).collect()),
+        }
+    }
+
+    fn candidates(&self, s: &Option<Spanned<usize>>) -> Result<Option<usize>, ExperimentError> {
+        match s {
+            Some(sp) if sp.value == 0 => self.err(&sp.referenced, "candidates must be at least 1"),
+            Some(sp) => Ok(Some(sp.value)),
+            None => Ok(None),
+        }
+    }
+
     fn max_iterations(&self, s: &Option<Spanned<usize>>) -> Result<usize, ExperimentError> {
         match s {
             None => Ok(20_000),
@@ -633,12 +702,15 @@ impl Experiment {
             searches: cx.labels(&f.search, SearchMethod::Paper)?,
             scales: cx.torque_scales(&f.torque_scale)?,
             improves: cx.list(&f.improve, 0, "improve")?,
+            objectives: cx.labels(&f.objective, Objective::First)?,
+            floors: cx.floors(&f.min_quality, &f.min_quality_ratio)?,
             seeds: cx.seeds(&f.seeds)?,
         };
         let fixed = FixedSettings {
             max_iterations: cx.max_iterations(&f.max_iterations)?,
             spacing: cx.spacing(&f.spacing)?,
             verify: f.verify,
+            candidates: cx.candidates(&f.candidates)?,
         };
         let models = cx.nonempty(f.models.value.clone(), "models", &f.models.referenced)?;
         let mut runs = Vec::new();

@@ -42,6 +42,9 @@ fn accepts(path: &[String]) -> Option<&'static str> {
         ("verify", _) => "a whole number (0: off)",
         ("improve", _) => "a whole number or a list of whole numbers",
         ("crosscheck", _) => "true or false",
+        ("objective", _) => "first, quality or regions (or a list of these)",
+        ("min_quality", _) => "a positive number or a list of numbers",
+        ("candidates", _) => "a whole number of at least 1",
         ("save", _) => "{json: true|false, svg: true|false}",
         _ => return None,
     })

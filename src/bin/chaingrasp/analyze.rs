@@ -2,29 +2,21 @@
 
 use crate::common::{count, json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::Result;
-use chaingrasp::analysis::{analyze_observed, Analysis, AnalysisSettings, ContactSpec, Progress};
+use chaingrasp::analysis::{
+    analyze_observed, Analysis, AnalysisSettings, ContactSpec, Objective, Progress, QualityFloor,
+};
 use chaingrasp::model::PlanarModel;
 use chaingrasp::regions::{region_arc_length, RegionRule};
 use chaingrasp::report;
 use chaingrasp::synthesis::SearchMethod;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum RuleArg {
-    /// Algorithm 2 as printed.
-    Paper,
-    /// Per primitive wrench; never smaller regions.
-    Primitive,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum SearchArg {
-    /// Algorithm 1.
-    Paper,
-    /// Random restarts (baseline).
-    Random,
+/// A setting enum from its label (one text form per enum, kept by the library).
+fn label<T: std::str::FromStr<Err = chaingrasp::LabelError>>(text: &str) -> Result<T, String> {
+    text.parse()
+        .map_err(|e: chaingrasp::LabelError| e.to_string())
 }
 
 #[derive(Args)]
@@ -42,18 +34,35 @@ pub(crate) struct AnalyzeArgs {
     /// Bound on the grasps tried by the search.
     #[arg(long, default_value_t = 20_000)]
     pub(crate) max_iterations: usize,
-    /// Region rule.
-    #[arg(long, value_enum, default_value = "primitive")]
-    pub(crate) rule: RuleArg,
-    /// R in q_min = R·Q, 0 < R ≤ 1.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    pub(crate) min_quality_ratio: f64,
-    /// Grasp search.
-    #[arg(long, value_enum, default_value = "paper")]
-    pub(crate) search: SearchArg,
-    /// Before Algorithm 2, try this many single-contact moves that raise Q, keeping each that does
-    /// (0: off, the paper's pipeline). Larger Q leaves more room for the regions.
-    #[arg(long, default_value_t = 0)]
+    /// Region rule: `primitive` (per primitive wrench; never smaller regions) or `paper`
+    /// (Algorithm 2 as printed).
+    #[arg(long, default_value = "primitive", value_parser = label::<RegionRule>)]
+    pub(crate) rule: RegionRule,
+    /// R in q_min = R·Q, 0 < R ≤ 1 [default: 1].
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "min_quality")]
+    pub(crate) min_quality_ratio: Option<f64>,
+    /// An absolute quality floor q_min > 0 (unit-free under the default torque scale): every
+    /// choice of one point per region is force-closure with quality at least this.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) min_quality: Option<f64>,
+    /// Grasp search: `paper` (Algorithm 1) or `random` (random restarts, the baseline).
+    #[arg(long, default_value = "paper", value_parser = label::<SearchMethod>)]
+    pub(crate) search: SearchMethod,
+    /// What the grasp is chosen for: `first` (the paper: Algorithm 1's first force-closure
+    /// grasp), `quality` (then a hill climb on Q) or `regions` (a search for the largest weakest
+    /// region at the floor).
+    #[arg(long, default_value = "first", value_parser = label::<Objective>)]
+    pub(crate) objective: Objective,
+    /// Candidate grasps the objective evaluates [default: 300 for quality, 600 for regions]: a
+    /// count, so one seed gives one result on every machine.
+    #[arg(long)]
+    pub(crate) candidates: Option<usize>,
+    /// Also stop the objective's search after this many milliseconds (the result then depends on
+    /// the machine).
+    #[arg(long)]
+    pub(crate) budget_ms: Option<u64>,
+    /// The same as `--objective quality --candidates N` (0: off).
+    #[arg(long, default_value_t = 0, conflicts_with_all = ["objective", "candidates"])]
     pub(crate) improve: usize,
     /// Sample this many grasps from the regions and check each (0: off).
     #[arg(long, default_value_t = 0)]
@@ -75,23 +84,25 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         .contacts(contacts)
         .seed(a.seed)
         .max_iterations(a.max_iterations)
-        .rule(match a.rule {
-            RuleArg::Paper => RegionRule::Paper,
-            RuleArg::Primitive => RegionRule::Primitive,
-        })
-        .min_quality_ratio(a.min_quality_ratio)
-        .search_method(match a.search {
-            SearchArg::Paper => SearchMethod::Paper,
-            SearchArg::Random => SearchMethod::Random,
-        })
+        .rule(a.rule)
+        .min_quality(a.min_quality)
+        .search_method(a.search)
+        .objective(a.objective)
+        .candidates(a.candidates)
+        .budget(a.budget_ms.map(std::time::Duration::from_millis))
         .verify(a.verify)
-        .improve(a.improve)
-        .build()?;
-    let mut bar = crate::common::LazyBar::new("grasps verified");
-    let analysis = analyze_observed(&model, &settings, &mut |p| {
-        if let Progress::Verify { done, total } = p {
-            bar.update(done, total);
-        }
+        .improve(a.improve);
+    let settings = match a.min_quality_ratio {
+        Some(r) => settings.min_quality_ratio(r),
+        None => settings,
+    }
+    .build()?;
+    let mut verify_bar = crate::common::LazyBar::new("grasps verified");
+    let mut search_bar = crate::common::LazyBar::new("candidate grasps");
+    let analysis = analyze_observed(&model, &settings, &mut |p| match p {
+        Progress::Verify { done, total } => verify_bar.update(done, total),
+        Progress::RegionSearch { done, total } => search_bar.update(done, total),
+        _ => {}
     })?;
     let r = report::analysis_report(&analysis, &settings, true);
     if !a.model.quiet {
@@ -112,11 +123,14 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
             );
         }
     }
-    Ok(if analysis.search.found {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    // A grasp below an absolute floor carries no regions: like "no grasp found", an answer.
+    Ok(
+        if analysis.search.found && analysis.below_floor().is_none() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
 }
 
 fn print_summary(
@@ -136,12 +150,16 @@ fn print_summary(
         a.boundary.spacing()
     );
     say!(
-        "settings: mu {}, torque scale {:.6}, rule {}, q_min = {}·Q, search {}, seed {}, contacts {}",
+        "settings: mu {}, torque scale {:.6}, rule {}, {}, search {}, objective {}, seed {}, contacts {}",
         settings.mu(),
         a.space.torque_scale(),
-        settings.rule().label(),
-        settings.min_quality_ratio(),
-        r.settings.search.unwrap_or("paper"),
+        settings.rule(),
+        match settings.floor() {
+            QualityFloor::Ratio(r) => format!("q_min = {r}·Q"),
+            QualityFloor::Absolute(q) => format!("q_min = {q}"),
+        },
+        settings.search().method,
+        settings.objective(),
         settings.search().seed,
         a.plan.total_contacts()
     );
@@ -177,26 +195,24 @@ fn print_summary(
             im.tries
         );
     }
-    say!(
-        "{:<8} {:<16} {:>6} {:>22} {:>8} {:>11}",
-        "contact",
-        "body",
-        "index",
-        "point",
-        "region",
-        "arc length"
-    );
-    for (k, (c, reg)) in r.grasp.contacts.iter().zip(&a.regions).enumerate() {
+    if let Some(rs) = &a.region_search {
         say!(
-            "c{:<7} {:<16} {:>6} {:>22} {:>8} {:>11.5}",
-            k + 1,
-            c.body,
-            c.index,
-            format!("({:.4}, {:.4})", c.point[0], c.point[1]),
-            reg.indices.len(),
-            region_arc_length(&a.boundary, reg)
+            "objective regions: {} candidate grasps ({} moves kept{}); weakest region {:.2}% of its body's boundary, Algorithm 1's grasp {:.2}%",
+            rs.candidates,
+            rs.accepted,
+            if rs.stopped_by_time { ", stopped by --budget-ms" } else { "" },
+            100.0 * a.region_fractions().iter().copied().fold(f64::INFINITY, f64::min),
+            100.0 * rs.start_weakest
         );
     }
+    if let Some(q) = a.below_floor() {
+        say!(
+            "regions: none: the grasp's Q = {q:.6} is below the floor q_min = {:.6}, so no region can carry the guarantee; try --objective regions or --objective quality",
+            a.min_quality.unwrap_or(f64::NAN)
+        );
+        return Ok(());
+    }
+    print_regions(a, r)?;
     if let Some(v) = &a.verification {
         say!(
             "verify: {} sampled grasps, {} force-closure with quality >= q_min = {:.6}, {} violations (lowest sampled quality {:.6})",
@@ -222,6 +238,52 @@ fn print_summary(
         ms(t.lp),
         ms(t.verify)
     );
+    Ok(())
+}
+
+/// The contact table with each region's size, then the weakest region and what would help.
+fn print_regions(a: &Analysis<'_>, r: &report::Report) -> Result<()> {
+    say!(
+        "{:<8} {:<16} {:>6} {:>22} {:>8} {:>11} {:>8}",
+        "contact",
+        "body",
+        "index",
+        "point",
+        "region",
+        "arc length",
+        "share"
+    );
+    let shares = a.region_fractions();
+    for (k, (c, reg)) in r.grasp.contacts.iter().zip(&a.regions).enumerate() {
+        say!(
+            "c{:<7} {:<16} {:>6} {:>22} {:>8} {:>11.5} {:>7.2}%",
+            k + 1,
+            c.body,
+            c.index,
+            format!("({:.4}, {:.4})", c.point[0], c.point[1]),
+            reg.indices.len(),
+            region_arc_length(&a.boundary, reg),
+            100.0 * shares[k]
+        );
+    }
+    let Some(w) = a.weakest_region() else {
+        return Ok(());
+    };
+    let reg = &a.regions[w];
+    say!(
+        "weakest region: c{} on {}, {}, arc length {:.5} ({:.2}% of its body's boundary)",
+        w + 1,
+        r.grasp.contacts[w].body,
+        count(reg.indices.len(), "point", "points"),
+        region_arc_length(&a.boundary, reg),
+        100.0 * shares[w]
+    );
+    if reg.indices.len() == 1 {
+        say!(
+            "the region of c{} is the contact point alone: a finger must land exactly there. Larger regions: --objective regions, a lower floor (--min-quality-ratio below 1 or --min-quality), or a finer --spacing",
+            w + 1
+        );
+    }
     Ok(())
 }
 
