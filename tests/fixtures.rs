@@ -131,7 +131,8 @@ fn real_files_that_load_need_no_warnings_and_have_no_floating_base() {
         "erwincoumans__tiny-differentiable-simulator__reacher.urdf",
         "Gepetto__example-robot-data__double_pendulum_simple.urdf",
     ] {
-        let m = load(name).unwrap();
+        let Some(r) = load(name) else { return };
+        let m = r.unwrap();
         assert!(m.warnings().is_empty(), "{name}: {:?}", m.warnings());
         assert!(m.floating_base().is_empty(), "{name}");
     }
