@@ -199,7 +199,8 @@ pub fn run_one(
         s.push('\n');
         s
     });
-    let svg = want_svg.then(|| crate::render::render_svg(&a.picture(spec.mu)));
+    let svg =
+        want_svg.then(|| crate::render::render_svg(&crate::render::analysis_picture(&a, spec.mu)));
     RunOutcome { row, report, svg }
 }
 

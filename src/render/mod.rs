@@ -5,6 +5,7 @@
 //! shows the bodies (light grey, thin dark outline), the joints (small white circles), every
 //! contact as a dot with its friction cone drawn outside the object, and every region as a thick
 //! stroke along the boundary in the contact's colour. A legend of the contacts closes the picture.
+//! [`analysis_picture`] builds that picture from an [`Analysis`](crate::analysis::Analysis).
 //!
 //! Model coordinates are metres with `y` up; each panel is scaled to a fixed width, so every size
 //! (stroke widths, dots, cones) is a fixed fraction of the panel's model size and a 2 cm object
@@ -13,8 +14,11 @@
 mod layout;
 mod legend;
 mod panel;
+mod picture;
 mod shapes;
 mod text;
+
+pub use picture::analysis_picture;
 
 use crate::math::{Point2, Real, Vector2};
 use crate::model::Shape;

@@ -1,0 +1,164 @@
+//! Building a [`Picture`] from an analysis: the step between the pipeline and the drawing, kept
+//! on the render side so that the analysis knows nothing of pictures.
+
+use super::{Panel, Picture, PictureBody, PictureContact};
+use crate::analysis::Analysis;
+use crate::math::{Point2, Real};
+use crate::model::Boundary;
+use std::collections::HashSet;
+
+/// The picture of the paper's Figs. 6–9: the initial grasp beside the final grasp and its
+/// regions (just the final panel when the search started from an FC grasp). `mu` is the friction
+/// coefficient the cones are drawn with.
+pub fn analysis_picture(analysis: &Analysis<'_>, mu: Real) -> Picture {
+    let bodies = posed_bodies(analysis);
+    let joints = joint_points(analysis);
+    let mut panels = Vec::new();
+    let search = &analysis.search;
+    if search.initial != search.grasp {
+        panels.push(Panel {
+            caption: format!(
+                "a) initial grasp ({})",
+                if analysis.initial_hull.verdict.is_force_closure() {
+                    "FC"
+                } else {
+                    "not FC"
+                }
+            ),
+            bodies: bodies.clone(),
+            joints: joints.clone(),
+            contacts: grasp_contacts(analysis, &search.initial, mu),
+            regions: vec![],
+        });
+    }
+    let caption = final_caption(analysis, !panels.is_empty());
+    panels.push(Panel {
+        caption,
+        bodies,
+        joints,
+        contacts: grasp_contacts(analysis, &search.grasp, mu),
+        regions: analysis
+            .regions
+            .iter()
+            .map(|r| region_runs(&analysis.boundary, &r.indices))
+            .collect(),
+    });
+    Picture {
+        title: title(analysis, mu),
+        panels,
+    }
+}
+
+/// The bodies, each shape moved to its body's pose.
+fn posed_bodies(analysis: &Analysis<'_>) -> Vec<PictureBody> {
+    let posed = &analysis.posed;
+    posed
+        .model()
+        .bodies()
+        .iter()
+        .enumerate()
+        .map(|(b, body)| PictureBody {
+            name: body.name.clone(),
+            shapes: body
+                .shapes
+                .iter()
+                .map(|s| s.transformed(posed.pose(b)))
+                .collect(),
+        })
+        .collect()
+}
+
+/// The joint positions in the plane.
+fn joint_points(analysis: &Analysis<'_>) -> Vec<Point2> {
+    let posed = &analysis.posed;
+    posed
+        .model()
+        .joints()
+        .iter()
+        .map(|j| posed.pose(j.child) * j.anchor)
+        .collect()
+}
+
+/// The contacts of a grasp (boundary point indices), labelled `cK (BODY)`.
+fn grasp_contacts(analysis: &Analysis<'_>, grasp: &[usize], mu: Real) -> Vec<PictureContact> {
+    let model = analysis.posed.model();
+    grasp
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            let p = &analysis.boundary.points()[i];
+            PictureContact {
+                point: p.position,
+                normal: p.normal,
+                mu,
+                label: format!("c{} ({})", k + 1, model.bodies()[p.body].name),
+            }
+        })
+        .collect()
+}
+
+/// The caption of the final panel; lettered `b)` when the initial grasp is drawn beside it.
+fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
+    let search = &analysis.search;
+    if search.found {
+        format!(
+            "{}FC grasp after {} iteration{} and its ICRs",
+            if second { "b) " } else { "" },
+            search.iterations,
+            if search.iterations == 1 { "" } else { "s" }
+        )
+    } else {
+        format!("no FC grasp within {} iterations", search.iterations)
+    }
+}
+
+/// The title: the model's name, with `Q` and `q_min` when a grasp was found.
+fn title(analysis: &Analysis<'_>, mu: Real) -> String {
+    let name = analysis.posed.model().name();
+    match (
+        analysis.search.found,
+        analysis.search.hull.quality,
+        analysis.min_quality,
+    ) {
+        (true, Some(q), Some(qm)) => {
+            format!("{name}: Q = {q:.4}, q_min = {qm:.4}, mu = {mu}")
+        }
+        _ => format!("{name}: mu = {mu}"),
+    }
+}
+
+/// A region as runs of consecutive boundary points, each run followed along the `next` links.
+fn region_runs(boundary: &Boundary, indices: &[usize]) -> Vec<Vec<Point2>> {
+    let inside: HashSet<usize> = indices.iter().copied().collect();
+    let pts = boundary.points();
+    let mut done = HashSet::new();
+    let mut runs = Vec::new();
+    // Starts: points whose predecessor is outside; then any left (a region that is a whole loop).
+    let mut starts: Vec<usize> = indices
+        .iter()
+        .copied()
+        .filter(|&i| pts[i].neighbors[0].is_none_or(|p| !inside.contains(&p)))
+        .collect();
+    starts.extend(indices.iter().copied());
+    for s in starts {
+        if done.contains(&s) {
+            continue;
+        }
+        let mut run = Vec::new();
+        let mut k = s;
+        loop {
+            done.insert(k);
+            run.push(pts[k].position);
+            match pts[k].neighbors[1] {
+                Some(n) if inside.contains(&n) && !done.contains(&n) => k = n,
+                Some(n) if n == s && run.len() > 2 => {
+                    run.push(pts[n].position);
+                    break;
+                }
+                _ => break,
+            }
+        }
+        runs.push(run);
+    }
+    runs
+}
