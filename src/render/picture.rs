@@ -27,7 +27,7 @@ pub fn analysis_picture(analysis: &Analysis<'_>, mu: Real) -> Picture {
             ),
             bodies: bodies.clone(),
             joints: joints.clone(),
-            contacts: grasp_contacts(analysis, &search.initial, mu),
+            contacts: grasp_contacts(analysis, &search.initial, mu, true),
             regions: vec![],
         });
     }
@@ -36,7 +36,7 @@ pub fn analysis_picture(analysis: &Analysis<'_>, mu: Real) -> Picture {
         caption,
         bodies,
         joints,
-        contacts: grasp_contacts(analysis, &search.grasp, mu),
+        contacts: grasp_contacts(analysis, &search.grasp, mu, true),
         regions: analysis
             .regions
             .iter()
@@ -79,9 +79,24 @@ fn joint_points(analysis: &Analysis<'_>) -> Vec<Point2> {
         .collect()
 }
 
-/// The contacts of a grasp (boundary point indices), labelled `cK (BODY)`.
-fn grasp_contacts(analysis: &Analysis<'_>, grasp: &[usize], mu: Real) -> Vec<PictureContact> {
+/// The contacts of a grasp (boundary point indices), labelled `cK (BODY)`; with `sizes`, each
+/// label also gives the share of the body's boundary that contact `k`'s region covers and names
+/// the weakest region, the one that sets how far a finger may land off target. Both panels carry
+/// the same labels, so the shared legend lists each contact once.
+fn grasp_contacts(
+    analysis: &Analysis<'_>,
+    grasp: &[usize],
+    mu: Real,
+    sizes: bool,
+) -> Vec<PictureContact> {
     let model = analysis.posed.model();
+    let shares = analysis.region_fractions();
+    let weakest = analysis.weakest_region();
+    let size = |k: usize| match shares.get(k).filter(|_| sizes) {
+        Some(f) if weakest == Some(k) => format!(": {:.1}% of its body, weakest", 100.0 * f),
+        Some(f) => format!(": {:.1}%", 100.0 * f),
+        None => String::new(),
+    };
     grasp
         .iter()
         .enumerate()
@@ -91,7 +106,7 @@ fn grasp_contacts(analysis: &Analysis<'_>, grasp: &[usize], mu: Real) -> Vec<Pic
                 point: p.position,
                 normal: p.normal,
                 mu,
-                label: format!("c{} ({})", k + 1, model.bodies()[p.body].name),
+                label: format!("c{} ({}){}", k + 1, model.bodies()[p.body].name, size(k)),
             }
         })
         .collect()
@@ -100,6 +115,13 @@ fn grasp_contacts(analysis: &Analysis<'_>, grasp: &[usize], mu: Real) -> Vec<Pic
 /// The caption of the final panel; lettered `b)` when the initial grasp is drawn beside it.
 fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
     let search = &analysis.search;
+    let letter = if second { "b) " } else { "" };
+    if let Some(rs) = &analysis.region_search {
+        return format!(
+            "{letter}grasp chosen for its regions ({} candidates) and its ICRs",
+            rs.candidates
+        );
+    }
     if search.found {
         format!(
             "{}FC grasp after {} iteration{} and its ICRs",
