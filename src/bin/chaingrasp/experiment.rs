@@ -168,11 +168,12 @@ fn print_summary(s: &Summary) -> Result<()> {
     Ok(())
 }
 
-fn finish(dir: &Path, rows: &[RunRow]) -> Result<Summary> {
+fn finish(dir: &Path, name: &str, rows: &[RunRow]) -> Result<Summary> {
     let s = summarize(rows);
     let mut text = serde_json::to_string_pretty(&s)?;
     text.push('\n');
     write_output(&dir.join("summary.json"), &text)?;
+    crate::plot::write_summary(dir, name)?;
     print_summary(&s)?;
     Ok(s)
 }
@@ -312,7 +313,7 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
     let mut rows = done_rows;
     rows.extend(new_rows);
     write_results(&out, &mut rows)?;
-    let s = finish(&out, &rows)?;
+    let s = finish(&out, &exp.name, &rows)?;
     say!("results: {}", out.join("results.csv").display());
     Ok(
         if s.violations > 0 || (exp.crosscheck && s.disagreements > 0) {
@@ -355,7 +356,7 @@ pub(crate) fn merge(a: MergeArgs) -> Result<ExitCode> {
     )?;
     write_results(&a.out, &mut rows)?;
     let missing = manifest.runs_total.saturating_sub(rows.len());
-    finish(&a.out, &rows)?;
+    finish(&a.out, &manifest.name, &rows)?;
     if missing > 0 {
         say!(
             "{missing} of {} runs are missing (a shard not run or not finished)",

@@ -11,6 +11,7 @@ mod crosscheck;
 mod experiment;
 mod generate;
 mod inspect;
+mod plot;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -38,6 +39,8 @@ enum Command {
     Experiment(experiment::ExperimentArgs),
     /// Join the output folders of experiment shards into one.
     Merge(experiment::MergeArgs),
+    /// Plot two columns of an experiment's results.csv, one series per model (or --group).
+    Plot(plot::PlotArgs),
     /// Decide random grasps by hull and by LP and compare the verdicts.
     Crosscheck(crosscheck::CrosscheckArgs),
     /// Write a generated model (the peer's box chain) as URDF.
@@ -70,6 +73,7 @@ fn main() -> ExitCode {
         Command::Analyze(a) => analyze::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Merge(a) => experiment::merge(a),
+        Command::Plot(a) => plot::run(a),
         Command::Crosscheck(a) => crosscheck::run(a),
         Command::Generate(a) => generate::run(a),
     };
