@@ -173,7 +173,10 @@ fn finish(dir: &Path, name: &str, rows: &[RunRow]) -> Result<Summary> {
     let mut text = serde_json::to_string_pretty(&s)?;
     text.push('\n');
     write_output(&dir.join("summary.json"), &text)?;
-    crate::plot::write_summary(dir, name)?;
+    // The picture is a convenience: the results are written, so a failure to draw is a warning.
+    if let Err(e) = crate::plot::write_summary(dir, name) {
+        eprintln!("chaingrasp: summary.svg not written: {e:#}");
+    }
     print_summary(&s)?;
     Ok(s)
 }

@@ -6,7 +6,7 @@
 //! of another version plots as long as it has the columns asked for, and this module does not
 //! depend on library internals.
 
-use crate::common::write_output;
+use crate::common::{count, write_output};
 use anyhow::{anyhow, bail, Result};
 use clap::Args;
 use plotters::coord::Shift;
@@ -71,9 +71,12 @@ impl Table {
             .iter()
             .map(str::to_string)
             .collect();
-        if headers.iter().all(String::is_empty) {
-            bail!("{}: no header line: not a results file", path.display());
-        }
+        // An empty file (a shard with no runs) has no header; a plot of it says "no runs".
+        let headers = if headers.iter().all(String::is_empty) {
+            vec![]
+        } else {
+            headers
+        };
         let mut rows = Vec::new();
         for record in reader.records() {
             let record = record.map_err(bad)?;
@@ -218,6 +221,25 @@ fn display_names(models: &[String]) -> Vec<String> {
     } else {
         models.to_vec()
     }
+}
+
+/// Legend labels; a group with nothing drawn says so, rather than showing a colour found nowhere.
+fn legend(names: Vec<String>, panels: &[Panel], note: &str) -> Vec<String> {
+    let drawn: BTreeSet<usize> = panels
+        .iter()
+        .flat_map(|p| p.series.iter().map(|s| s.key))
+        .collect();
+    names
+        .into_iter()
+        .enumerate()
+        .map(|(k, n)| {
+            if drawn.contains(&k) {
+                n
+            } else {
+                format!("{n} ({note})")
+            }
+        })
+        .collect()
 }
 
 /// Numbers, or categories drawn at 0, 1, 2, ...
@@ -736,6 +758,23 @@ fn swept(t: &Table, rows: &[&[String]]) -> Vec<Column> {
 /// The figure of `summary.svg`: for each swept setting, Q above the weakest region's size, one
 /// series per model.
 fn summary_figure(t: &Table, title: &str) -> Result<Figure> {
+    if t.headers.is_empty() {
+        let empty = |y: &str| Panel {
+            x_label: String::new(),
+            y_label: y.into(),
+            axis: Axis::Numbers,
+            xs: vec![],
+            series: vec![],
+        };
+        return Ok(Figure {
+            title: format!("{title}: no runs"),
+            panels: vec![empty("Q (unit-free)"), empty("weakest region")],
+            columns: 1,
+            legend_title: "model".into(),
+            legend: vec![],
+            caption: vec![],
+        });
+    }
     let rows = t.usable();
     let model = t.column("model")?;
     let models = t.distinct(&rows, &model);
@@ -769,14 +808,15 @@ fn summary_figure(t: &Table, title: &str) -> Result<Figure> {
     };
     Ok(Figure {
         title: format!(
-            "{title}: {} runs, {} force-closure, {errors} errors",
-            t.rows.len(),
-            fc.len()
+            "{title}: {}, {} force-closure, {}",
+            count(t.rows.len(), "run", "runs"),
+            fc.len(),
+            count(errors, "error", "errors")
         ),
         columns: variables.len().max(1),
+        legend: legend(display_names(&models), &panels, "no force-closure run"),
         panels,
         legend_title: "model".into(),
-        legend: display_names(&models),
         caption: vec![
             "Dots and lines: medians over seeds and the other swept settings; bands: minimum to maximum. Force-closure runs only.".into(),
             format!("Q is unit-free with the default torque scale (auto); {region_note}."),
@@ -806,6 +846,9 @@ fn file_part(name: &str) -> String {
 
 pub(crate) fn run(a: PlotArgs) -> Result<ExitCode> {
     let t = Table::read(&a.csv)?;
+    if t.headers.is_empty() {
+        bail!("{}: empty: not a results file", a.csv.display());
+    }
     let (x, y, g) = (t.column(&a.x)?, t.column(&a.y)?, t.column(&a.group)?);
     let rows = t.usable();
     if let Some(v) = rows
@@ -831,11 +874,12 @@ pub(crate) fn run(a: PlotArgs) -> Result<ExitCode> {
         groups.iter().position(|x| x == v)
     };
     let p = panel(&t, &rows, &x, &y, &group_of, groups.len());
-    let legend = if g.name() == "model" {
+    let names = if g.name() == "model" {
         display_names(&groups)
     } else {
         groups.clone()
     };
+    let legend = legend(names, std::slice::from_ref(&p), "no values");
     let fig = Figure {
         title: format!("{} against {}", a.y, a.x),
         panels: vec![p],
