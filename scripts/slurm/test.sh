@@ -54,8 +54,14 @@ array_id=$(head -n 1 <<<"$ids")
 merge_id=$(tail -n 1 <<<"$ids")
 [[ $(wc -l <<<"$ids") -eq 2 && $array_id =~ ^[0-9]+$ && $merge_id =~ ^[0-9]+$ && $merge_id != "$array_id" ]] ||
   fail "submit.sh printed '$ids', not two job ids"
-scontrol show job "$merge_id" | grep -q "JobName=chaingrasp-scissors-sweep-merge" ||
-  fail "job $merge_id, printed last, is not the merge job"
+# (Captured first: `scontrol | grep -q` under pipefail could fail on a closed pipe.)
+merge_job=$(scontrol -o show job "$merge_id")
+[[ $merge_job == *"JobName=chaingrasp-scissors-sweep-merge "* ]] ||
+  fail "job $merge_id, printed last, is not the merge job: $merge_job"
+# While it waits, it waits for the array (once the array is done Slurm forgets the dependency).
+if [[ $merge_job == *"JobState=PENDING "* && $merge_job != *"Dependency=afterok:${array_id}_"* ]]; then
+  fail "merge job $merge_id does not wait for array $array_id: $merge_job"
+fi
 
 # The unsharded run, on this machine, while the cluster works.
 "$CHAINGRASP" experiment "$exp" --out "$work/local" --jobs 1 >/dev/null || fail "the local run failed"
@@ -69,8 +75,8 @@ elapsed=$(($(date +%s) - t0))
 
 states=$(scontrol -o show job "$array_id" | grep -o 'JobState=[A-Z_]*' | sort | uniq -c | tr -s ' ')
 [[ $states == " $shards JobState=COMPLETED" ]] || fail "array tasks ended as:$states"
-scontrol -o show job "$merge_id" | grep -q 'JobState=COMPLETED.*ExitCode=0:0' ||
-  fail "merge job: $(scontrol -o show job "$merge_id" | grep -o 'JobState=[A-Z_]* .*ExitCode=[0-9:]*' | head -c 200)"
+merge_job=$(scontrol -o show job "$merge_id")
+[[ $merge_job == *"JobState=COMPLETED "*"ExitCode=0:0"* ]] || fail "merge job $merge_id did not succeed: $merge_job"
 
 # The rows without the timing columns (*_ms), sorted by run. Fields are split by hand so that
 # quoted fields with commas (contact plans, error messages) stay whole.
@@ -107,6 +113,7 @@ if [[ $merged_rows != "$local_rows" ]]; then
   diff <(echo "$local_rows") <(echo "$merged_rows") | head -n 20
   fail "merged rows differ from the unsharded run (local <, merged >)"
 fi
+[[ -s $work/out/merged/summary.svg ]] || fail "the merge wrote no summary.svg"
 for k in $(seq 1 "$shards"); do
   [[ -s $work/out/shards/$k/results.csv ]] || fail "shard $k wrote no results"
 done
