@@ -119,3 +119,72 @@ fn improving_the_grasp_raises_quality_and_keeps_the_guarantee() {
         }
     }
 }
+
+/// `--min-quality`: whatever objective chooses the grasp, grasps sampled from its regions keep
+/// the absolute floor, and the region search never does worse than the first grasp.
+#[test]
+fn an_absolute_floor_holds_under_every_objective() {
+    use chaingrasp::analysis::Objective;
+    for name in ["paper-2link.urdf", "pliers.urdf", "toy-truck.urdf"] {
+        let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
+        let first = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+        let floor = 0.5 * first.search.hull.quality.unwrap();
+        let mut weakest = vec![];
+        for objective in [Objective::First, Objective::Quality, Objective::Regions] {
+            let s = AnalysisSettings::builder()
+                .min_quality(Some(floor))
+                .objective(objective)
+                .candidates(Some(150))
+                .verify(500)
+                .build()
+                .unwrap();
+            let a = analyze(&model, &s).unwrap();
+            assert_eq!(a.min_quality, Some(floor), "{name} {objective}");
+            assert!(
+                a.search.hull.quality.unwrap() >= floor,
+                "{name} {objective}"
+            );
+            let v = a.verification.unwrap();
+            assert_eq!(v.violations, 0, "{name} {objective}: {v:?}");
+            assert!(
+                v.min_quality >= floor * (1.0 - 1e-9),
+                "{name} {objective}: {v:?}"
+            );
+            let w = a.weakest_region().unwrap();
+            weakest.push(a.region_fractions()[w]);
+        }
+        assert!(
+            weakest[2] >= weakest[0],
+            "{name}: the region search's weakest region {} is below the first grasp's {}",
+            weakest[2],
+            weakest[0]
+        );
+    }
+}
+
+/// A floor above the grasp's quality is an answer, not an error: no regions, and the analysis
+/// says by how much the grasp falls short.
+#[test]
+fn a_grasp_below_the_floor_gets_no_regions() {
+    let model = load_urdf(&common::model_path("stapler.urdf"), &LoadOptions::default()).unwrap();
+    let s = AnalysisSettings::builder()
+        .min_quality(Some(10.0))
+        .verify(10)
+        .build()
+        .unwrap();
+    let a = analyze(&model, &s).unwrap();
+    assert!(a.search.found);
+    assert!(a.regions.is_empty());
+    assert!(a.verification.is_none());
+    assert!(a.below_floor().is_some_and(|q| q < 10.0));
+}
+
+#[test]
+fn the_two_floors_exclude_each_other() {
+    let e = AnalysisSettings::builder()
+        .min_quality_ratio(0.5)
+        .min_quality(Some(0.01))
+        .build()
+        .unwrap_err();
+    assert!(e.to_string().contains("min quality"), "{e}");
+}

@@ -76,10 +76,7 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
     options.outlines = args.outlines.clone();
     let model = load_urdf(&args.model, &options)?;
     if !args.quiet {
-        WARNINGS
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .extend(model.warnings().iter().cloned());
+        note_warnings(model.warnings().iter().cloned());
     }
     let mut config = Configuration::new();
     for j in &args.joints {
@@ -99,6 +96,14 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
 /// The model warnings of this run, printed by [`print_warnings`] once the command has succeeded,
 /// so that a run that fails prints only its error line.
 static WARNINGS: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// Keeps model warnings for [`print_warnings`].
+pub(crate) fn note_warnings(warnings: impl IntoIterator<Item = String>) {
+    WARNINGS
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .extend(warnings);
+}
 
 /// Prints the collected model warnings on stderr, one `warning: ...` line each.
 pub(crate) fn print_warnings() {

@@ -30,6 +30,9 @@ pub(crate) struct ExperimentArgs {
     /// Skip runs already recorded in the output folder.
     #[arg(long)]
     resume: bool,
+    /// Print no warnings about the models on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(Args)]
@@ -244,6 +247,14 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
         models.entry(r.model_path.clone()).or_insert_with(|| {
             load_urdf(&r.model_path, &LoadOptions::default()).map_err(|e| e.to_string())
         });
+    }
+    if !a.quiet {
+        for (path, model) in &models {
+            if let Ok(m) = model {
+                let file = path.display();
+                crate::common::note_warnings(m.warnings().iter().map(|w| format!("{file}: {w}")));
+            }
+        }
     }
     if exp.save_json || exp.save_svg {
         std::fs::create_dir_all(out.join("runs"))?;
