@@ -144,7 +144,7 @@ fn an_absolute_floor_holds_under_every_objective() {
                 a.search.hull.quality.unwrap() >= floor,
                 "{name} {objective}"
             );
-            let v = a.verification.unwrap();
+            let v = a.verification.as_ref().unwrap();
             assert_eq!(v.violations, 0, "{name} {objective}: {v:?}");
             assert!(
                 v.min_quality >= floor * (1.0 - 1e-9),
