@@ -1,11 +1,13 @@
 //! Outline files (polygons, circles, SVG paths) and mesh geometry (STL, OBJ): loading, every
 //! refusal as one line naming the file and the link, sampling on the boundary, analysis.
+mod common;
 use chaingrasp::analysis::{analyze, AnalysisSettings};
 use chaingrasp::math::Point2;
 use chaingrasp::model::{
     default_spacing, load_urdf, load_urdf_str, sample_boundary, sidecar_path, Configuration,
     LoadOptions, OutlineFile, PlanarModel, Shape,
 };
+use common::mesh_urdf;
 use std::path::{Path, PathBuf};
 
 fn data(name: &str) -> PathBuf {
@@ -301,16 +303,6 @@ fn bad_outlines_are_one_line_errors_naming_file_link_and_position() {
 
 /// A two-body model whose links are meshes: a 12 × 3 cm bar from the cube and a triangle from
 /// the tetrahedron, hinged at the bar's end.
-fn mesh_urdf(cube: &str, tetra: &str) -> String {
-    format!(
-        r#"<robot name="meshy">
-  <link name="bar"><collision><geometry><mesh filename="{cube}" scale="0.12 0.03 0.01"/></geometry></collision></link>
-  <link name="tri"><visual><origin xyz="0 -0.02 0"/><geometry><mesh filename="{tetra}" scale="0.1 0.05 0.01"/></geometry></visual></link>
-  <joint name="j" type="revolute"><parent link="bar"/><child link="tri"/><origin xyz="0.06 0 0" rpy="0 0 0.5"/><axis xyz="0 0 1"/><limit lower="-1" upper="1"/></joint>
-</robot>"#
-    )
-}
-
 fn check_mesh_model(m: &PlanarModel) {
     assert_eq!(m.body_count(), 2);
     let bar = polygon(&m.bodies()[0].shapes[0]);
@@ -456,44 +448,6 @@ fn the_outlined_shapes_model_analyses_with_the_guarantee() {
     let a = analyze(&m, &s).unwrap();
     assert!(a.search.found, "no force-closure grasp");
     assert_eq!(a.verification.unwrap().violations, 0);
-}
-
-#[test]
-fn the_cli_takes_outlines_and_package_paths() {
-    let exe = env!("CARGO_BIN_EXE_chaingrasp");
-    let dir = tempfile::tempdir().unwrap();
-    let urdf = dir.path().join("meshy.urdf");
-    std::fs::write(
-        &urdf,
-        mesh_urdf(
-            "package://testmeshes/cube.stl",
-            "package://testmeshes/tetra.obj",
-        ),
-    )
-    .unwrap();
-    let run = |args: &[&str]| {
-        let out = std::process::Command::new(exe).args(args).output().unwrap();
-        (
-            out.status.code(),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        )
-    };
-    let u = urdf.to_str().unwrap();
-    let pkg = format!("testmeshes={}", data("meshes").display());
-    let (code, out, err) = run(&["inspect", u, "--package-path", &pkg]);
-    assert_eq!(code, Some(0), "{err}");
-    assert!(out.contains("2 bodies"), "{out}");
-    let (code, _, err) = run(&["inspect", u]);
-    assert_eq!(code, Some(2));
-    assert!(err.contains("unknown package 'testmeshes'"), "{err}");
-    let o = dir.path().join("other.outlines.yaml");
-    std::fs::write(&o, "links:\n  bar:\n    - circle: {center: [0, 0], radius: 0.03}\n  tri:\n    - polygon: [[0, 0], [0.1, 0], [0.1, 0.02]]\n").unwrap();
-    let (code, _, err) = run(&["inspect", u, "--outlines", o.to_str().unwrap()]);
-    assert_eq!(code, Some(0), "{err}");
-    let (code, _, err) = run(&["inspect", u, "--outlines", "/nonexistent/x.outlines.yaml"]);
-    assert_eq!(code, Some(2));
-    assert!(err.contains("x.outlines.yaml"), "{err}");
 }
 
 #[test]

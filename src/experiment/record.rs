@@ -35,11 +35,14 @@ pub struct RunRow {
     /// `first`, `quality` or `regions`.
     #[serde(default)]
     pub objective: String,
-    /// The floor `q_min` the regions guarantee (`R·Q`, or the absolute `min_quality`).
+    /// The absolute quality floor asked for (empty when the floor is `min_quality_ratio`).
     #[serde(default)]
     pub min_quality: Option<Real>,
     /// `fc`, `no_fc` or `error`.
     pub status: String,
+    /// The floor `q_min` the regions guarantee: `R·Q`, or `min_quality`.
+    #[serde(default)]
+    pub q_min: Option<Real>,
     /// Grasps tried.
     pub iterations: Option<usize>,
     /// `Q` of the final grasp when FC.
@@ -110,8 +113,9 @@ pub fn run_one(
         search: spec.search.to_string(),
         improve: spec.improve,
         objective: spec.objective.to_string(),
-        min_quality: None,
+        min_quality: spec.min_quality,
         status: "error".into(),
+        q_min: None,
         iterations: None,
         quality: None,
         synthesis_ms: None,
@@ -182,7 +186,7 @@ pub fn run_one(
         row.icr_min_points = a.regions.iter().map(|r| r.indices.len()).min();
         row.icr_min_fraction = a.region_fractions().into_iter().reduce(Real::min);
     }
-    row.min_quality = a.min_quality;
+    row.q_min = a.min_quality;
     if let Some(v) = &a.verification {
         row.verify_samples = Some(v.samples);
         row.verify_violations = Some(v.violations);

@@ -12,7 +12,7 @@ use std::path::PathBuf;
 /// `cargo test` passes on a fresh clone; under CI (`CI=true`) a missing folder fails the test
 /// instead, so CI never silently stops running the fixture tests.
 pub fn fixture(name: &str) -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/fixtures/urdf");
+    let dir = repo().join("../shared/fixtures/urdf");
     if dir.is_dir() {
         return Some(dir.join(name));
     }
@@ -31,21 +31,39 @@ pub fn fixture(name: &str) -> Option<PathBuf> {
     None
 }
 
+/// The repository's top folder, from the library's tests or the command line's (whose package
+/// lives in `crates/`): the nearest folder above the package holding `models/`.
+pub fn repo() -> PathBuf {
+    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    here.ancestors()
+        .find(|p| p.join("models").is_dir() && p.join("Cargo.toml").is_file())
+        .unwrap_or(&here)
+        .to_path_buf()
+}
+
 /// A model shipped in `models/`.
 pub fn model_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("models")
-        .join(name)
+    repo().join("models").join(name)
+}
+
+/// A URDF of two meshes, a box-like bar and a tetrahedron, with the given mesh file names.
+pub fn mesh_urdf(cube: &str, tetra: &str) -> String {
+    format!(
+        r#"<robot name="meshy">
+  <link name="bar"><collision><geometry><mesh filename="{cube}" scale="0.12 0.03 0.01"/></geometry></collision></link>
+  <link name="tri"><visual><origin xyz="0 -0.02 0"/><geometry><mesh filename="{tetra}" scale="0.1 0.05 0.01"/></geometry></visual></link>
+  <joint name="j" type="revolute"><parent link="bar"/><child link="tri"/><origin xyz="0.06 0 0" rpy="0 0 0.5"/><axis xyz="0 0 1"/><limit lower="-1" upper="1"/></joint>
+</robot>"#
+    )
 }
 
 /// Every URDF in `models/`.
 pub fn shipped_models() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> =
-        std::fs::read_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models"))
-            .expect("models/ exists")
-            .map(|e| e.expect("readable").path())
-            .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
-            .collect();
+    let mut v: Vec<PathBuf> = std::fs::read_dir(repo().join("models"))
+        .expect("models/ exists")
+        .map(|e| e.expect("readable").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
+        .collect();
     v.sort();
     v
 }

@@ -1,5 +1,6 @@
 //! Experiments: the run grid, YAML errors with line and column, sharding and merging, resuming,
 //! failing runs, and crosscheck on every shipped model.
+#[path = "../../../tests/common/mod.rs"]
 mod common;
 use chaingrasp::experiment::Experiment;
 use std::path::{Path, PathBuf};
@@ -13,7 +14,7 @@ fn run(args: &[&str]) -> Output {
 }
 
 fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+    common::repo().join(p)
 }
 
 /// The rows without the timing columns, sorted by run.

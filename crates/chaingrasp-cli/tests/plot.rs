@@ -1,5 +1,7 @@
 //! Plots: `summary.svg` in experiment and merge folders, `chaingrasp plot` on a results file,
 //! one series per model, and one-line errors for unknown or non-numeric columns.
+#[path = "../../../tests/common/mod.rs"]
+mod common;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -21,7 +23,7 @@ fn ok(o: &Output) {
 }
 
 fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+    common::repo().join(p)
 }
 
 /// What a plot draws, read from its SVG: the legend entries, each with its colour (the fill of the

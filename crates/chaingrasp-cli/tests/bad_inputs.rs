@@ -7,6 +7,8 @@
 //! file that does not exist, and in the input `{model}` is a shipped model, `{latin1}` a byte that
 //! is not UTF-8, `{padN}` N bytes of filler and `{nestN}` N nested elements (`<a>` N times, then
 //! `</a>` N times), so that hostile files are made here rather than committed.
+#[path = "../../../tests/common/mod.rs"]
+mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -44,7 +46,7 @@ fn parse(path: &Path) -> Case {
             other => panic!("{}: unknown key {other}", path.display()),
         }
     }
-    let model = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/stapler.urdf");
+    let model = common::repo().join("models/stapler.urdf");
     let mut body = body
         .replace("{model}", model.to_str().unwrap())
         .into_bytes();

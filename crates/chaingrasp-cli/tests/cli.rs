@@ -1,7 +1,7 @@
 //! The binary as a user runs it: exit codes, one-line errors, reports, determinism, pictures.
+#[path = "../../../tests/common/mod.rs"]
 mod common;
 use common::{fixture, model_path};
-use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn run(args: &[&str]) -> Output {
@@ -336,7 +336,7 @@ fn the_report_carries_the_model_warnings() {
 
 #[test]
 fn inspect_says_when_a_planar_floating_base_was_dropped() {
-    let m = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/compass-gait.urdf");
+    let m = common::repo().join("tests/data/compass-gait.urdf");
     let o = run(&["inspect", m.to_str().unwrap(), "--quiet"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
@@ -373,4 +373,45 @@ fn a_deeply_nested_file_is_refused_within_a_second() {
         "{e}"
     );
     assert!(took.as_secs_f64() < 1.0, "took {took:?}");
+}
+
+#[test]
+fn the_cli_takes_outlines_and_package_paths() {
+    let exe = env!("CARGO_BIN_EXE_chaingrasp");
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("meshy.urdf");
+    std::fs::write(
+        &urdf,
+        common::mesh_urdf(
+            "package://testmeshes/cube.stl",
+            "package://testmeshes/tetra.obj",
+        ),
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(exe).args(args).output().unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let u = urdf.to_str().unwrap();
+    let pkg = format!(
+        "testmeshes={}",
+        common::repo().join("tests/data/meshes").display()
+    );
+    let (code, out, err) = run(&["inspect", u, "--package-path", &pkg]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("2 bodies"), "{out}");
+    let (code, _, err) = run(&["inspect", u]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("unknown package 'testmeshes'"), "{err}");
+    let o = dir.path().join("other.outlines.yaml");
+    std::fs::write(&o, "links:\n  bar:\n    - circle: {center: [0, 0], radius: 0.03}\n  tri:\n    - polygon: [[0, 0], [0.1, 0], [0.1, 0.02]]\n").unwrap();
+    let (code, _, err) = run(&["inspect", u, "--outlines", o.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, _, err) = run(&["inspect", u, "--outlines", "/nonexistent/x.outlines.yaml"]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("x.outlines.yaml"), "{err}");
 }
