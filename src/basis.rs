@@ -1,5 +1,5 @@
-//! Choosing the sub-polytope `P = conv(S)` whose facets define the regions (NOTES.md §7,
-//! `docs/regions.md` §2–3), beyond the paper.
+//! Choosing the sub-polytope `P = conv(S)` whose facets define the regions
+//! (`docs/regions.md` §2–3), beyond the paper.
 //!
 //! [`crate::regions::subpolytope_regions`] is sound for any subset `S` of the grasp's primitive
 //! wrenches with `Q(conv(S)) ≥ q_min`; which `S` gives the largest weakest region is an

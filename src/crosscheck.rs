@@ -1,4 +1,4 @@
-//! Hull versus LP on random grasps: the two force-closure tests must agree (NOTES.md §3).
+//! Hull versus LP on random grasps: the two force-closure tests must agree (conventions §3).
 
 use crate::closure::{hull_analysis, lp_ray_quality, lp_verdict, ClosureSettings, ClosureVerdict};
 use crate::math::Real;

@@ -1,4 +1,4 @@
-//! Planar forward kinematics of the tree (paper Section III, Fig. 3; NOTES.md §1).
+//! Planar forward kinematics of the tree (paper Section III, Fig. 3; conventions §1).
 //!
 //! Every joint axis is normal to the plane, so each body's motion from the zero configuration is
 //! a planar rigid motion; [`PosedModel`] holds those motions for one configuration together with
@@ -151,7 +151,7 @@ impl<'m> PosedModel<'m> {
     }
 
     /// Where a point fixed on body `body` (at `point` in this configuration) goes when the
-    /// generalized coordinates `(x, y, q_1, …, q_n)` of NOTES.md §1 change by `delta`.
+    /// generalized coordinates `(x, y, q_1, …, q_n)` of conventions §1 change by `delta`.
     ///
     /// The coordinates are the root reference's position, then per body its **absolute** angle
     /// (root and hinged bodies) or its slide (bodies on sliders). This is forward kinematics

@@ -25,7 +25,7 @@ pub fn cross(a: &Vector2, b: &Vector2) -> Real {
     a.x * b.y - a.y * b.x
 }
 
-/// `v` rotated by +90° (counter-clockwise): the tangent `t̂` of NOTES.md §2 for a normal `n̂`.
+/// `v` rotated by +90° (counter-clockwise): the tangent `t̂` of conventions §2 for a normal `n̂`.
 #[inline]
 pub fn perp(v: &Vector2) -> Vector2 {
     Vector2::new(-v.y, v.x)

@@ -1,5 +1,5 @@
 //! Algorithm 2 (paper Section V): independent contact regions around a force-closure grasp, and
-//! the sampling check of their guarantee (NOTES.md §5).
+//! the sampling check of their guarantee (conventions §5).
 
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
 use crate::math::Real;
@@ -9,7 +9,7 @@ use crate::wrench::{primitive_forces, WrenchTable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Which test admits a neighbouring point into a region (NOTES.md §5).
+/// Which test admits a neighbouring point into a region (conventions §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RegionRule {
     /// Algorithm 2 as printed: one of the point's primitive wrenches lies beyond every `H'_v`
@@ -220,7 +220,7 @@ impl<'a> Admission<'a> {
 ///
 /// `hull` must be the hull analysis of the grasp's primitive wrenches and be FC;
 /// `min_quality` is `q_min` (the paper's choice is `Q`; `0 < q_min ≤ Q`). Any choice of one point
-/// per region is then FC with quality `≥ q_min` (NOTES.md §5).
+/// per region is then FC with quality `≥ q_min` (conventions §5).
 ///
 /// Each facet normal is first projected into the contact body's chart (three numbers,
 /// [`crate::wrench::BodyChart`]); a candidate point then costs, per primitive, a torque and a
@@ -255,7 +255,7 @@ pub fn contact_regions(
     )
 }
 
-/// A sub-polytope `P = conv(S)` of a grasp's primitive wrenches (NOTES.md §7, `docs/regions.md`
+/// A sub-polytope `P = conv(S)` of a grasp's primitive wrenches (`docs/regions.md`
 /// §2): `rows` are grasp primitive rows (`r = k·primitives_per_point + c`, contact `k`,
 /// primitive `c`), sorted and distinct, and `hull` is the hull analysis of exactly those rows, in
 /// that order, so that a facet's `wrenches` index into `rows`.
@@ -294,7 +294,7 @@ impl RegionBasis {
 
 /// The hull of the grasp primitive rows `rows` (sorted, distinct): the [`RegionBasis`] of
 /// `S = rows`, built with Qhull in any dimension (keep `S` small above a dozen dimensions). With
-/// every row it is the grasp's own hull (NOTES.md §5 is the case `S` = all).
+/// every row it is the grasp's own hull (conventions §5 is the case `S` = all).
 pub fn basis_hull(
     table: &WrenchTable,
     grasp: &[usize],
@@ -344,7 +344,7 @@ pub enum BasisError {
 }
 
 /// Algorithm 2 with the facets of a sub-polytope `P = conv(S)` instead of the grasp's hull
-/// (NOTES.md §7, proved in `docs/regions.md` §2): for every vertex `w` of `P` (a row of `S` on
+/// (proved in `docs/regions.md` §2): for every vertex `w` of `P` (a row of `S` on
 /// some facet), the replacing primitive must satisfy `u_F · w' ≥ q_min` for the facets `F` of `P`
 /// at `w` (primitive rule; the paper rule takes the facets of both primitives of the contact).
 /// Rows of the grasp outside `S`, and rows of `S` that are not vertices of `P`, are
@@ -391,7 +391,7 @@ pub fn subpolytope_regions(
 /// Algorithm 2's flood fill with the zones of a set of facets: `row_of` maps a facet's vertex
 /// index to a grasp primitive row (`None`: not a grasp row), `is_vertex[r]` says whether grasp row
 /// `r` is constrained at all. A contact without a constrained row admits every point of its body
-/// that the flood fill reaches (an empty zone): that is NOTES.md §7's "unconstrained contact",
+/// that the flood fill reaches (an empty zone): that is the "unconstrained contact" of `docs/regions.md` §2,
 /// sound only when the facets are those of a sub-polytope containing the ball of radius
 /// `q_min` ([`subpolytope_regions`] checks it).
 #[allow(clippy::too_many_arguments)]

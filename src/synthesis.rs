@@ -40,7 +40,7 @@ pub enum PlanError {
         /// The minimum.
         needed: usize,
     },
-    /// A leaf body has no contact, so its own torque component cannot be balanced (NOTES.md §6).
+    /// A leaf body has no contact, so its own torque component cannot be balanced (conventions §6).
     #[error("contacts: leaf body '{body}' has no contact, so its joint cannot be held")]
     EmptyLeaf {
         /// The leaf body.
@@ -67,7 +67,7 @@ pub enum PlanError {
 impl ContactPlan {
     /// The default: two contacts on every body at an end of the tree (a leaf, or a root with one
     /// child), one on every other body. Ends need torques of both signs about their joint
-    /// (NOTES.md §6); middle bodies are also held through their children's joints.
+    /// (conventions §6); middle bodies are also held through their children's joints.
     pub fn auto(model: &PlanarModel) -> ContactPlan {
         let per_body = model
             .bodies()
@@ -578,7 +578,7 @@ pub struct Improvement {
 /// the move is kept when the grasp stays FC with a larger `Q` (hill climbing, seeded like the
 /// search). Algorithm 1 stops at the first FC grasp, often barely inside closure; a higher `Q`
 /// leaves more slack `(1 − R)·Q` for Algorithm 2, so the regions tend to grow, and the guarantee
-/// (NOTES.md §5) holds for whatever grasp is handed to Algorithm 2.
+/// (conventions §5) holds for whatever grasp is handed to Algorithm 2.
 ///
 /// Returns the grasp and its hull analysis unchanged when the grasp is not FC or `tries` is 0.
 pub fn improve_grasp(

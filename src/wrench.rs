@@ -1,4 +1,4 @@
-//! The generalized wrench space of a planar tree (paper eqs. 1–4, NOTES.md §1–2).
+//! The generalized wrench space of a planar tree (paper eqs. 1–4, conventions §1–2).
 //!
 //! For a force `f` at point `P` on body `i`, with `Q_m` the reference point of body `m`:
 //!
@@ -256,7 +256,7 @@ impl BodyChart {
     }
 }
 
-/// The primitive forces of a contact with inward unit normal `n̂` (NOTES.md §2):
+/// The primitive forces of a contact with inward unit normal `n̂` (conventions §2):
 /// `f^l = n̂ + μ t̂`, `f^r = n̂ − μ t̂` with `t̂ = n̂` turned by +90°; one force `n̂` when `μ = 0`.
 pub fn primitive_forces(normal: &Vector2, mu: Real) -> Vec<Vector2> {
     if mu == 0.0 {

@@ -1,4 +1,4 @@
-//! Force closure by hull and by LP: hand-worked cases and property tests (NOTES.md §3).
+//! Force closure by hull and by LP: hand-worked cases and property tests (conventions §3).
 mod common;
 use approx::assert_relative_eq;
 use chaingrasp::closure::{
@@ -95,7 +95,7 @@ fn too_few_wrenches_and_flat_hulls_are_not_force_closure_and_do_not_panic() {
 #[test]
 fn last_link_with_one_contact_that_cannot_turn_both_ways_is_never_force_closure() {
     // Two bars; the tip bar has a single contact on its top face, whose friction cone gives
-    // torques of one sign only about the elbow (NOTES.md §6), so no grasp is FC whatever the
+    // torques of one sign only about the elbow (conventions §6), so no grasp is FC whatever the
     // base does.
     let m = chain(&[0.0], 1.0, 0.2);
     let (b, t) = table(&m, 0.02, 0.5, TorqueScale::Fixed(1.0));

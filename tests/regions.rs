@@ -1,4 +1,4 @@
-//! The ICR guarantee (NOTES.md §5), tested rather than assumed: on every shipped model, for both
+//! The ICR guarantee (conventions §5), tested rather than assumed: on every shipped model, for both
 //! rules and two quality ratios, grasps sampled from the regions are all FC with quality ≥ q_min.
 mod common;
 use chaingrasp::analysis::{analyze, AnalysisSettings};

@@ -1,4 +1,4 @@
-//! The sub-polytope region rule (NOTES.md §7, `docs/regions.md` §2), the region search and the
+//! The sub-polytope region rule (conventions §7, `docs/regions.md` §2), the region search and the
 //! long-chain bases, tested rather than assumed: grasps sampled from the regions are all FC with
 //! quality ≥ q_min, checked with the real hull (Qhull) wherever it can be built.
 mod common;
@@ -71,7 +71,7 @@ fn the_whole_grasp_as_basis_gives_algorithm_2s_regions() {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(32))]
-    /// NOTES.md §7 with an arbitrary subset S: whenever Q(conv(S)) ≥ q_min, sampled grasps from
+    /// conventions §7 with an arbitrary subset S: whenever Q(conv(S)) ≥ q_min, sampled grasps from
     /// the sub-polytope regions are FC with quality ≥ q_min (real hull), for both rules.
     #[test]
     fn any_subset_containing_the_ball_keeps_the_guarantee(

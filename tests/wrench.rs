@@ -1,4 +1,4 @@
-//! The generalized wrench map (NOTES.md §1): it equals the transpose of the contact Jacobian of
+//! The generalized wrench map (conventions §1): it equals the transpose of the contact Jacobian of
 //! forward kinematics in absolute-angle coordinates, on random trees with hinges and sliders.
 mod common;
 use chaingrasp::math::{Point2, Vector2};

@@ -138,7 +138,7 @@ pub fn hull_free_analysis(
     }
 }
 
-/// The hull test of NOTES.md §3: rank check, then the convex hull of the primitive wrenches
+/// The hull test of conventions §3: rank check, then the convex hull of the primitive wrenches
 /// (rows of `wrenches`, each of length `dim`) with Qhull.
 ///
 /// FC iff the rank is full and every facet lies farther than the tolerance from the origin on the

@@ -149,7 +149,7 @@ fn maximize_last(
     Some((solver.solution.status, solver.solution.x[m]))
 }
 
-/// The verdict LP of NOTES.md §3: maximize `t` s.t. `W λ = 0`, `1ᵀλ = 1`, `λ_i ≥ t`.
+/// The verdict LP of conventions §3: maximize `t` s.t. `W λ = 0`, `1ᵀλ = 1`, `λ_i ≥ t`.
 ///
 /// FC iff `rank W = n + 2` and `t* > tolerance · scale`. Statuses other than solved give
 /// [`ClosureVerdict::Undecided`].
@@ -226,7 +226,7 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
     }
 }
 
-/// The ray quality along a unit direction `u` (NOTES.md §3): maximize `s` s.t. `s·u = W λ`,
+/// The ray quality along a unit direction `u` (conventions §3): maximize `s` s.t. `s·u = W λ`,
 /// `1ᵀλ = 1`, `λ ≥ 0`. Along the normal of `F_Q` it equals `Q`; along any direction it is `≥ Q`.
 /// `None` when the solver does not report "solved".
 pub fn lp_ray_quality(wrenches: &[Real], dim: usize, u: &[Real]) -> Option<Real> {
@@ -278,7 +278,7 @@ pub fn lp_quality_lower_bound(wrenches: &[Real], dim: usize) -> Option<Real> {
     Some(1.0 / inv2.sqrt())
 }
 
-/// The distance of a grasp from closure (NOTES.md §3): `min ‖W λ‖` s.t. `1ᵀλ = 1`, `λ ≥ 0`, a QP;
+/// The distance of a grasp from closure (conventions §3): `min ‖W λ‖` s.t. `1ᵀλ = 1`, `λ ≥ 0`, a QP;
 /// zero for FC grasps. `None` when the solver does not report "solved".
 pub fn lp_distance(wrenches: &[Real], dim: usize) -> Option<Real> {
     let m = wrenches.len() / dim;

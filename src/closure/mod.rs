@@ -1,4 +1,4 @@
-//! Force closure, decided two independent ways (paper Section III-B, NOTES.md §3).
+//! Force closure, decided two independent ways (paper Section III-B, conventions §3).
 //!
 //! A grasp is force-closure (FC) iff the origin lies in the **interior** of the convex hull of
 //! its primitive wrenches `W_p`; that needs `rank W_p = n + 2` first. [`hull_analysis`] decides it
