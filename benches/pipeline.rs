@@ -12,7 +12,7 @@ use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
 use chaingrasp::model::{load_urdf, sample_boundary, LoadOptions, PlanarModel};
 use chaingrasp::regions::{contact_regions, RegionRule};
 use chaingrasp::synthesis::{find_grasp, SearchMethod};
-use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 use chaingrasp::Configuration;
 use common::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -96,7 +96,17 @@ fn wrench_table(c: &mut Criterion) {
         };
         let space = WrenchSpace::new(&posed, scale).unwrap();
         g.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
-            b.iter(|| black_box(WrenchTable::new(&space, &boundary, 0.5).unwrap().dim()))
+            b.iter(|| {
+                black_box(
+                    WrenchTable::new(
+                        &space,
+                        &boundary,
+                        &ContactModel::point_with_friction(0.5).unwrap(),
+                    )
+                    .unwrap()
+                    .dim(),
+                )
+            })
         });
     }
     g.finish();

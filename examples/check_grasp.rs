@@ -3,14 +3,14 @@
 //! Run: `cargo run --example check_grasp`
 use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
 use chaingrasp::model::{default_spacing, load_urdf, sample_boundary, Configuration, LoadOptions};
-use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = load_urdf("models/stapler.urdf".as_ref(), &LoadOptions::default())?;
     let posed = model.pose(&Configuration::new())?;
     let boundary = sample_boundary(&posed, default_spacing(&model))?;
     let space = WrenchSpace::new(&posed, TorqueScale::Auto)?;
-    let table = WrenchTable::new(&space, &boundary, 0.5)?;
+    let table = WrenchTable::new(&space, &boundary, &ContactModel::point_with_friction(0.5)?)?;
 
     // Two contacts on each body, spread along its boundary.
     let grasp: Vec<usize> = (0..model.body_count())

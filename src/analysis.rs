@@ -18,7 +18,7 @@ use crate::synthesis::{
     find_grasp, improve_grasp, ContactPlan, Improvement, PlanError, SearchMethod, SearchOutcome,
     SearchSettings,
 };
-use crate::wrench::{TorqueScale, WrenchSpace, WrenchTable};
+use crate::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 use std::time::{Duration, Instant};
 
 /// Why an analysis could not run: bad input, never "no grasp found".
@@ -161,7 +161,7 @@ pub const DEFAULT_REGION_CANDIDATES: usize = 600;
 #[derive(Clone, Debug)]
 pub struct AnalysisSettings {
     pub(crate) configuration: Configuration,
-    pub(crate) mu: Real,
+    pub(crate) contact: ContactModel,
     pub(crate) torque_scale: TorqueScale,
     pub(crate) spacing: Option<Real>,
     pub(crate) contacts: ContactSpec,
@@ -182,7 +182,7 @@ impl AnalysisSettings {
         AnalysisSettingsBuilder {
             s: AnalysisSettings {
                 configuration: Configuration::new(),
-                mu: 0.5,
+                contact: ContactModel::PointWithFriction { mu: 0.5 },
                 torque_scale: TorqueScale::Auto,
                 spacing: None,
                 contacts: ContactSpec::Auto,
@@ -200,7 +200,11 @@ impl AnalysisSettings {
     }
     /// The friction coefficient.
     pub fn mu(&self) -> Real {
-        self.mu
+        self.contact.friction()
+    }
+    /// The contact model.
+    pub fn contact_model(&self) -> &ContactModel {
+        &self.contact
     }
     /// The region rule.
     pub fn rule(&self) -> RegionRule {
@@ -270,7 +274,12 @@ impl AnalysisSettingsBuilder {
     }
     /// The friction coefficient μ ≥ 0.
     pub fn mu(mut self, mu: Real) -> Self {
-        self.s.mu = mu;
+        self.s.contact = ContactModel::PointWithFriction { mu };
+        self
+    }
+    /// The contact model (instead of [`Self::mu`]).
+    pub fn contact_model(mut self, c: ContactModel) -> Self {
+        self.s.contact = c;
         self
     }
     /// The torque scale λ.
@@ -368,8 +377,9 @@ impl AnalysisSettingsBuilder {
                 reason,
             })
         };
-        if !(s.mu.is_finite() && s.mu >= 0.0) {
-            return bad("mu", s.mu.to_string(), "must be finite and ≥ 0");
+        let mu = s.contact.friction();
+        if !(mu.is_finite() && mu >= 0.0) {
+            return bad("mu", mu.to_string(), "must be finite and ≥ 0");
         }
         if let TorqueScale::Fixed(v) = s.torque_scale {
             if !(v.is_finite() && v > 0.0) {
@@ -596,7 +606,7 @@ pub fn prepare<'m>(
     let spacing = settings.spacing.unwrap_or_else(|| default_spacing(model));
     let boundary = sample_boundary(&posed, spacing)?;
     let space = WrenchSpace::new(&posed, settings.torque_scale)?;
-    let table = WrenchTable::new(&space, &boundary, settings.mu)?;
+    let table = WrenchTable::new(&space, &boundary, &settings.contact)?;
     Ok((posed, boundary, space, table))
 }
 

@@ -5,7 +5,7 @@ use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
 use crate::math::Real;
 use crate::math::Vector2;
 use crate::model::{Boundary, BoundaryPoint};
-use crate::wrench::{primitive_forces, WrenchTable};
+use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -127,7 +127,7 @@ struct NormalEntry {
 struct Admission<'a> {
     zone: &'a Zone,
     chart: &'a crate::wrench::BodyChart,
-    mu: Real,
+    contact: &'a crate::wrench::ContactModel,
     per: usize,
     q: Real,
     cache: Vec<NormalEntry>,
@@ -158,7 +158,7 @@ impl<'a> Admission<'a> {
                 return None;
             }
         }
-        let forces = primitive_forces(normal, self.mu);
+        let forces = self.contact.primitive_forces(normal);
         let mut intervals = Vec::with_capacity(self.zone.sets.len() * self.per);
         for set in &self.zone.sets {
             for f in &forces {
@@ -190,9 +190,7 @@ impl<'a> Admission<'a> {
         };
         let Some(k) = self.entry(&point.normal) else {
             // A normal met once: the direct test.
-            let n = point.normal;
-            let t = crate::math::perp(&n) * self.mu;
-            let forces = [n + t, n - t];
+            let forces = self.contact.primitive_array(&point.normal);
             let forces = &forces[..self.per];
             return self.zone.sets.iter().all(|set| {
                 forces.iter().any(|f| {
@@ -449,7 +447,7 @@ fn facet_regions(
         let mut test = Admission {
             zone: &zone,
             chart,
-            mu: table.mu(),
+            contact: table.contact_model(),
             per,
             q: min_quality,
             cache: Vec::new(),

@@ -256,15 +256,72 @@ impl BodyChart {
     }
 }
 
+/// What a finger can push with at a contact (conventions §2): the cone of forces it may apply,
+/// given by its primitive forces. The wrench table, the region tests and the pictures ask the
+/// contact model instead of reading a friction coefficient, so a new model (a soft finger, a
+/// one-sided cone) changes this type, the picture of a contact and its report, and nothing else.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ContactModel {
+    /// A point contact with Coulomb friction `μ ≥ 0`: primitive forces `n̂ ± μ t̂`, or `n̂` alone
+    /// when `μ = 0` (frictionless).
+    PointWithFriction {
+        /// The friction coefficient.
+        mu: Real,
+    },
+}
+
+impl ContactModel {
+    /// A point contact with friction coefficient `mu`, which must be finite and `≥ 0`.
+    pub fn point_with_friction(mu: Real) -> Result<ContactModel, ModelError> {
+        if mu.is_finite() && mu >= 0.0 {
+            Ok(ContactModel::PointWithFriction { mu })
+        } else {
+            Err(ModelError::Setting {
+                name: "mu",
+                value: mu,
+                reason: "must be finite and ≥ 0".into(),
+            })
+        }
+    }
+
+    /// Primitive forces per contact: 2 with friction, 1 without.
+    pub fn primitives(&self) -> usize {
+        match *self {
+            ContactModel::PointWithFriction { mu: 0.0 } => 1,
+            ContactModel::PointWithFriction { .. } => 2,
+        }
+    }
+
+    /// The primitive forces at a contact with inward unit normal `normal`, in a fixed array
+    /// (the first [`ContactModel::primitives`] entries are used), so the region tests' hot loop
+    /// allocates nothing.
+    pub fn primitive_array(&self, normal: &Vector2) -> [Vector2; 2] {
+        match *self {
+            ContactModel::PointWithFriction { mu } => {
+                let t = perp(normal) * mu;
+                [normal + t, normal - t]
+            }
+        }
+    }
+
+    /// The primitive forces at a contact with inward unit normal `normal`.
+    pub fn primitive_forces(&self, normal: &Vector2) -> Vec<Vector2> {
+        self.primitive_array(normal)[..self.primitives()].to_vec()
+    }
+
+    /// The friction coefficient (0 for a frictionless contact), as reports and pictures show it.
+    pub fn friction(&self) -> Real {
+        match *self {
+            ContactModel::PointWithFriction { mu } => mu,
+        }
+    }
+}
+
 /// The primitive forces of a contact with inward unit normal `n̂` (conventions §2):
 /// `f^l = n̂ + μ t̂`, `f^r = n̂ − μ t̂` with `t̂ = n̂` turned by +90°; one force `n̂` when `μ = 0`.
 pub fn primitive_forces(normal: &Vector2, mu: Real) -> Vec<Vector2> {
-    if mu == 0.0 {
-        vec![*normal]
-    } else {
-        let t = perp(normal) * mu;
-        vec![normal + t, normal - t]
-    }
+    ContactModel::PointWithFriction { mu }.primitive_forces(normal)
 }
 
 /// The wrenches of every point of `Ω`, computed once: per point its normal-force wrench `W`
@@ -275,26 +332,19 @@ pub struct WrenchTable {
     primitives_per_point: usize,
     normal: Vec<Real>,
     primitive: Vec<Real>,
-    mu: Real,
+    contact: ContactModel,
     charts: Vec<BodyChart>,
 }
 
 impl WrenchTable {
-    /// Tabulates the wrenches of all points of `boundary` with friction coefficient `mu`.
+    /// Tabulates the wrenches of all points of `boundary` under a contact model.
     pub fn new(
         space: &WrenchSpace,
         boundary: &Boundary,
-        mu: Real,
+        contact: &ContactModel,
     ) -> Result<WrenchTable, ModelError> {
-        if !(mu.is_finite() && mu >= 0.0) {
-            return Err(ModelError::Setting {
-                name: "mu",
-                value: mu,
-                reason: "must be finite and ≥ 0".into(),
-            });
-        }
         let d = space.dim();
-        let k = if mu == 0.0 { 1 } else { 2 };
+        let k = contact.primitives();
         let mut normal = vec![0.0; boundary.len() * d];
         let mut primitive = vec![0.0; boundary.len() * d * k];
         for (i, p) in boundary.points().iter().enumerate() {
@@ -304,7 +354,7 @@ impl WrenchTable {
                 &p.normal,
                 &mut normal[i * d..(i + 1) * d],
             );
-            for (c, f) in primitive_forces(&p.normal, mu).iter().enumerate() {
+            for (c, f) in contact.primitive_forces(&p.normal).iter().enumerate() {
                 let at = (i * k + c) * d;
                 space.wrench_into(p.body, &p.position, f, &mut primitive[at..at + d]);
             }
@@ -314,7 +364,7 @@ impl WrenchTable {
             primitives_per_point: k,
             normal,
             primitive,
-            mu,
+            contact: *contact,
             charts: (0..space.paths.len()).map(|b| space.chart(b)).collect(),
         })
     }
@@ -326,9 +376,9 @@ impl WrenchTable {
     pub fn primitives_per_point(&self) -> usize {
         self.primitives_per_point
     }
-    /// The friction coefficient.
-    pub fn mu(&self) -> Real {
-        self.mu
+    /// The contact model the table was built with.
+    pub fn contact_model(&self) -> &ContactModel {
+        &self.contact
     }
     /// The wrench map of `body` as three numbers per force (see [`BodyChart`]).
     pub fn chart(&self, body: usize) -> &BodyChart {

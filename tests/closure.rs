@@ -6,7 +6,7 @@ use chaingrasp::closure::{
 };
 use chaingrasp::math::{Isometry2, Point2, Vector2};
 use chaingrasp::model::{sample_boundary, Boundary, Configuration, ModelBuilder, PlanarModel};
-use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 use common::{chain, random_tree, rect};
 use proptest::prelude::*;
 
@@ -19,7 +19,7 @@ fn table(
     let posed = model.pose(&Configuration::new()).unwrap();
     let b = sample_boundary(&posed, spacing).unwrap();
     let ws = WrenchSpace::new(&posed, scale).unwrap();
-    let t = WrenchTable::new(&ws, &b, mu).unwrap();
+    let t = WrenchTable::new(&ws, &b, &ContactModel::point_with_friction(mu).unwrap()).unwrap();
     (b, t)
 }
 

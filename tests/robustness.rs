@@ -5,7 +5,7 @@ use chaingrasp::analysis::{analyze, AnalysisSettings};
 use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
 use chaingrasp::math::Point2;
 use chaingrasp::model::{sample_boundary, Configuration, ModelBuilder, PlanarModel};
-use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 use common::bar;
 use proptest::prelude::*;
 
@@ -22,7 +22,7 @@ fn table_and_ranges(m: &PlanarModel, spacing: f64) -> (WrenchTable, Vec<std::ops
     let b = sample_boundary(&posed, spacing).unwrap();
     let ws = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
     (
-        WrenchTable::new(&ws, &b, 0.5).unwrap(),
+        WrenchTable::new(&ws, &b, &ContactModel::point_with_friction(0.5).unwrap()).unwrap(),
         vec![b.body_range(0), b.body_range(1)],
     )
 }
@@ -123,7 +123,7 @@ fn near_coincident_and_collinear_contacts_neither_panic_nor_disagree() {
     let posed = m.pose(&Configuration::new()).unwrap();
     let b = sample_boundary(&posed, 0.001).unwrap();
     let ws = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
-    let t = WrenchTable::new(&ws, &b, 0.5).unwrap();
+    let t = WrenchTable::new(&ws, &b, &ContactModel::point_with_friction(0.5).unwrap()).unwrap();
     let s = ClosureSettings::default();
     let r0 = b.body_range(0);
     let r1 = b.body_range(1);

@@ -203,8 +203,7 @@ pub fn run_one(
         s.push('\n');
         s
     });
-    let svg =
-        want_svg.then(|| crate::render::render_svg(&crate::render::analysis_picture(&a, spec.mu)));
+    let svg = want_svg.then(|| crate::render::render_svg(&crate::render::analysis_picture(&a)));
     RunOutcome { row, report, svg }
 }
 

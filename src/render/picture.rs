@@ -8,9 +8,10 @@ use crate::model::Boundary;
 use std::collections::HashSet;
 
 /// The picture of the paper's Figs. 6–9: the initial grasp beside the final grasp and its
-/// regions (just the final panel when the search started from an FC grasp). `mu` is the friction
-/// coefficient the cones are drawn with.
-pub fn analysis_picture(analysis: &Analysis<'_>, mu: Real) -> Picture {
+/// regions (just the final panel when the search started from an FC grasp).
+pub fn analysis_picture(analysis: &Analysis<'_>) -> Picture {
+    // The cones are drawn as the contact model shapes them.
+    let mu = analysis.table.contact_model().friction();
     let bodies = posed_bodies(analysis);
     let joints = joint_points(analysis);
     let mut panels = Vec::new();

@@ -112,7 +112,7 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         write_output(path, &json(&r))?;
     }
     if let Some(path) = &a.svg {
-        let picture = chaingrasp::render::analysis_picture(&analysis, settings.mu());
+        let picture = chaingrasp::render::analysis_picture(&analysis);
         write_output(path, &chaingrasp::render::render_svg(&picture))?;
     }
     if let Some(v) = &analysis.verification {
