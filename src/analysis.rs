@@ -11,8 +11,8 @@ use crate::model::{
 };
 use crate::objective::{region_outcome, search_regions, RegionSearchSettings};
 use crate::regions::{
-    ball_regions, boundary_fraction, contact_regions, verify_regions_observed, ContactRegion,
-    RegionRule, Verification,
+    ball_regions, boundary_fraction, contact_regions, subpolytope_regions, verify_regions_observed,
+    ContactRegion, RegionRule, Verification,
 };
 use crate::synthesis::{
     find_grasp, improve_grasp, ContactPlan, Improvement, PlanError, SearchMethod, SearchOutcome,
@@ -542,18 +542,27 @@ fn regions_of_grasp(
         let r = contact_regions(table, boundary, &search.grasp, &search.hull, rule, floor);
         return (r, RegionBasisInfo::FullHull);
     }
-    match region_outcome(
+    // The sub-polytope is chosen once, for the primitive rule, and the asked rule is applied on
+    // it: the paper rule then admits a subset of the primitive rule's points, contact by contact,
+    // as it does on the whole hull.
+    let outcome = region_outcome(
         table,
         boundary,
         &search.grasp,
         floor,
-        rule,
+        RegionRule::Primitive,
         &BasisSettings::default(),
         closure,
-    ) {
+    );
+    match outcome {
         Some(o) => {
             let info = basis_info(&o.basis, o.full, table, &search.grasp);
-            (o.regions, info)
+            let regions = match rule {
+                RegionRule::Primitive => o.regions,
+                _ => subpolytope_regions(table, boundary, &search.grasp, &o.basis, rule, floor)
+                    .unwrap_or(o.regions),
+            };
+            (regions, info)
         }
         None => {
             let q = search.hull.quality.unwrap_or(0.0);
