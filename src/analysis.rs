@@ -606,17 +606,139 @@ impl Analysis<'_> {
     }
 }
 
+/// The posed model, `Ω`, the wrench map and the wrench table: what every stage after the model
+/// reads.
+#[derive(Clone, Debug)]
+pub struct Prepared<'m> {
+    /// The model at the configuration.
+    pub posed: PosedModel<'m>,
+    /// `Ω`.
+    pub boundary: Boundary,
+    /// The wrench map (paper eqs. 1–4).
+    pub space: WrenchSpace,
+    /// The wrenches of every point of `Ω`.
+    pub table: WrenchTable,
+}
+
 /// Poses the model and builds `Ω`, the wrench map and the wrench table.
 pub fn prepare<'m>(
     model: &'m PlanarModel,
     settings: &AnalysisSettings,
-) -> Result<(PosedModel<'m>, Boundary, WrenchSpace, WrenchTable), AnalysisError> {
+) -> Result<Prepared<'m>, AnalysisError> {
     let posed = model.pose(&settings.configuration)?;
     let spacing = settings.spacing.unwrap_or_else(|| default_spacing(model));
     let boundary = sample_boundary(&posed, spacing)?;
     let space = WrenchSpace::new(&posed, settings.torque_scale)?;
     let table = WrenchTable::new(&space, &boundary, &settings.contact)?;
-    Ok((posed, boundary, space, table))
+    Ok(Prepared {
+        posed,
+        boundary,
+        space,
+        table,
+    })
+}
+
+/// What the objective did to Algorithm 1's grasp (which it replaces in place).
+#[derive(Default)]
+struct ObjectiveOutcome {
+    improvement: Option<Improvement>,
+    region_search: Option<RegionSearchReport>,
+    /// Regions the objective already computed with its grasp (the region search).
+    regions: Option<(Vec<ContactRegion>, RegionBasisInfo)>,
+}
+
+/// Runs the objective on Algorithm 1's grasp at the quality floor: nothing for
+/// [`Objective::First`], the hill climb on `Q`, or the region search.
+fn apply_objective(
+    p: &Prepared<'_>,
+    search: &mut SearchOutcome,
+    settings: &AnalysisSettings,
+    floor: Real,
+    observe: &mut dyn FnMut(Progress),
+) -> Result<ObjectiveOutcome, AnalysisError> {
+    let closure = &settings.search.closure;
+    let (table, boundary) = (&p.table, &p.boundary);
+    let mut out = ObjectiveOutcome::default();
+    match settings.objective {
+        Objective::First => {}
+        Objective::Quality => {
+            let (grasp, hull, report) = improve_grasp(
+                table,
+                boundary,
+                &search.grasp,
+                &search.hull,
+                settings.candidates(),
+                settings.search.seed,
+                closure,
+            );
+            search.grasp = grasp;
+            search.hull = hull;
+            out.improvement = Some(report);
+        }
+        Objective::Regions => {
+            let rs = RegionSearchSettings::builder(floor)
+                .candidates(settings.candidates())
+                .time_budget(settings.budget)
+                .seed(settings.search.seed)
+                .rule(settings.rule)
+                .closure(closure.clone())
+                .build()?;
+            let starts = [search.grasp.clone()];
+            let found = search_regions(table, boundary, &starts, &rs, &mut |done, total| {
+                observe(Progress::RegionSearch { done, total })
+            });
+            if let Some(found) = found {
+                search.grasp = found.grasp.clone();
+                search.hull = found.outcome.hull.clone();
+                out.region_search = Some(RegionSearchReport {
+                    candidates: found.candidates,
+                    accepted: found.accepted,
+                    start_weakest: found.start_score.weakest,
+                    stopped_by_time: found.stopped_by_time,
+                    rate: found.rate(),
+                });
+                let info = basis_info(
+                    &found.outcome.basis,
+                    found.outcome.full,
+                    table,
+                    &search.grasp,
+                );
+                out.regions = Some((found.outcome.regions, info));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The floor, the regions and where they came from: none when no grasp was found or its `Q` is
+/// below an absolute floor.
+fn final_regions(
+    p: &Prepared<'_>,
+    search: &SearchOutcome,
+    settings: &AnalysisSettings,
+    floor: Option<Real>,
+    chosen: Option<(Vec<ContactRegion>, RegionBasisInfo)>,
+) -> (Option<Real>, Vec<ContactRegion>, RegionBasisInfo) {
+    match (search.found, search.hull.quality, floor) {
+        (true, Some(q), Some(floor)) if q >= floor * (1.0 - 1e-12) => {
+            let (regions, basis) = chosen.unwrap_or_else(|| {
+                regions_of_grasp(
+                    &p.table,
+                    &p.boundary,
+                    search,
+                    settings.rule,
+                    floor,
+                    &settings.search.closure,
+                )
+            });
+            (Some(floor), regions, basis)
+        }
+        _ => (
+            floor.filter(|_| search.found),
+            vec![],
+            RegionBasisInfo::None,
+        ),
+    }
 }
 
 /// A long stage of [`analyze_observed`] reporting how far it has come.
@@ -656,104 +778,44 @@ pub fn analyze_observed<'m>(
     observe: &mut dyn FnMut(Progress),
 ) -> Result<Analysis<'m>, AnalysisError> {
     let t0 = Instant::now();
-    let (posed, boundary, space, table) = prepare(model, settings)?;
+    let p = prepare(model, settings)?;
     let plan = settings.contacts.plan(model)?;
-    plan.validate(model, &boundary, table.primitives_per_point())?;
+    plan.validate(model, &p.boundary, p.table.primitives_per_point())?;
     let t1 = Instant::now();
-    let mut search = find_grasp(&table, &boundary, &plan, &settings.search);
+    let mut search = find_grasp(&p.table, &p.boundary, &plan, &settings.search);
     let closure = &settings.search.closure;
     let floor = match (settings.floor, search.found, search.hull.quality) {
         (QualityFloor::Absolute(q), _, _) => Some(q),
         (QualityFloor::Ratio(r), true, Some(q)) => Some(r * q),
         _ => None,
     };
-    let mut improvement = None;
-    let mut region_search = None;
-    let mut chosen = None;
-    if let (true, Some(floor)) = (search.found, floor) {
-        match settings.objective {
-            Objective::First => {}
-            Objective::Quality => {
-                let (grasp, hull, report) = improve_grasp(
-                    &table,
-                    &boundary,
-                    &search.grasp,
-                    &search.hull,
-                    settings.candidates(),
-                    settings.search.seed,
-                    closure,
-                );
-                search.grasp = grasp;
-                search.hull = hull;
-                improvement = Some(report);
-            }
-            Objective::Regions => {
-                let rs = RegionSearchSettings::builder(floor)
-                    .candidates(settings.candidates())
-                    .time_budget(settings.budget)
-                    .seed(settings.search.seed)
-                    .rule(settings.rule)
-                    .closure(closure.clone())
-                    .build()?;
-                let starts = [search.grasp.clone()];
-                if let Some(out) =
-                    search_regions(&table, &boundary, &starts, &rs, &mut |done, total| {
-                        observe(Progress::RegionSearch { done, total })
-                    })
-                {
-                    search.grasp = out.grasp.clone();
-                    search.hull = out.outcome.hull.clone();
-                    region_search = Some(RegionSearchReport {
-                        candidates: out.candidates,
-                        accepted: out.accepted,
-                        start_weakest: out.start_score.weakest,
-                        stopped_by_time: out.stopped_by_time,
-                        rate: out.rate(),
-                    });
-                    chosen = Some((
-                        out.outcome.regions,
-                        basis_info(&out.outcome.basis, out.outcome.full, &table, &search.grasp),
-                    ));
-                }
-            }
-        }
-    }
+    let objective = match (search.found, floor) {
+        (true, Some(floor)) => apply_objective(&p, &mut search, settings, floor, observe)?,
+        _ => ObjectiveOutcome::default(),
+    };
     let t2 = Instant::now();
     let initial_hull = hull_analysis(
-        &table.grasp_primitives(&search.initial),
-        table.dim(),
+        &p.table.grasp_primitives(&search.initial),
+        p.table.dim(),
         closure,
     );
-    let (min_quality, regions, region_basis) = match (search.found, search.hull.quality, floor) {
-        (true, Some(q), Some(floor)) if q >= floor * (1.0 - 1e-12) => match chosen {
-            Some((regions, basis)) => (Some(floor), regions, basis),
-            None => {
-                let (r, b) =
-                    regions_of_grasp(&table, &boundary, &search, settings.rule, floor, closure);
-                (Some(floor), r, b)
-            }
-        },
-        _ => (
-            floor.filter(|_| search.found),
-            vec![],
-            RegionBasisInfo::None,
-        ),
-    };
+    let (min_quality, regions, region_basis) =
+        final_regions(&p, &search, settings, floor, objective.regions);
     let t3 = Instant::now();
     let direction = search
         .hull
         .closest
         .map(|k| search.hull.facets[k].normal.clone());
     let lp = lp_analysis(
-        &table.grasp_primitives(&search.grasp),
-        table.dim(),
+        &p.table.grasp_primitives(&search.grasp),
+        p.table.dim(),
         direction.as_deref(),
         closure,
     );
     let t4 = Instant::now();
     let verification = match (settings.verify, min_quality) {
         (n, Some(q)) if n > 0 && !regions.is_empty() => Some(verify_regions_observed(
-            &table,
+            &p.table,
             &regions,
             q,
             n,
@@ -764,6 +826,12 @@ pub fn analyze_observed<'m>(
         _ => None,
     };
     let t5 = Instant::now();
+    let Prepared {
+        posed,
+        boundary,
+        space,
+        table,
+    } = p;
     Ok(Analysis {
         posed,
         boundary,
@@ -771,13 +839,13 @@ pub fn analyze_observed<'m>(
         table,
         plan,
         search,
-        improvement,
+        improvement: objective.improvement,
         initial_hull,
         lp,
         min_quality,
         regions,
         region_basis,
-        region_search,
+        region_search: objective.region_search,
         verification,
         timings: Timings {
             setup: t1 - t0,

@@ -37,7 +37,9 @@ fn the_quality_bound_is_below_the_hulls_quality_and_the_ball_regions_keep_the_gu
         let model = chain_model(&ChainSpec::new(links)).unwrap();
         for seed in 1..=4 {
             let s = settings(&model, SearchMethod::Random, seed, 1.0);
-            let (_posed, boundary, _space, table) = prepare(&model, &s).unwrap();
+            let chaingrasp::analysis::Prepared {
+                boundary, table, ..
+            } = prepare(&model, &s).unwrap();
             let plan = two_per_body(&model).plan(&model).unwrap();
             let out = find_grasp(&table, &boundary, &plan, s.search());
             assert!(out.found);

@@ -79,6 +79,8 @@ pub fn plan(model: &PlanarModel) -> ContactPlan {
 
 /// `Ω`, the wrench table and the contact plan of a model under settings.
 pub fn setup(model: &PlanarModel, s: &AnalysisSettings) -> (Boundary, WrenchTable, ContactPlan) {
-    let (_posed, boundary, _space, table) = prepare(model, s).expect("prepares");
+    let chaingrasp::analysis::Prepared {
+        boundary, table, ..
+    } = prepare(model, s).expect("prepares");
     (boundary, table, plan(model))
 }

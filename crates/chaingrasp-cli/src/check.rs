@@ -26,7 +26,12 @@ pub(crate) struct CheckArgs {
 pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
     let (model, config) = load(&a.model)?;
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
-    let (posed, boundary, space, table) = prepare(&model, &settings)?;
+    let chaingrasp::analysis::Prepared {
+        posed,
+        boundary,
+        space,
+        table,
+    } = prepare(&model, &settings)?;
     let mut grasp = Vec::new();
     for c in &a.contacts {
         let (body, index) = c

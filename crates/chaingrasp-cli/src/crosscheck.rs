@@ -28,7 +28,9 @@ pub(crate) struct CrosscheckArgs {
 pub(crate) fn run(a: CrosscheckArgs) -> Result<ExitCode> {
     let (model, config) = load(&a.model)?;
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
-    let (_, boundary, _, table) = prepare(&model, &settings)?;
+    let chaingrasp::analysis::Prepared {
+        boundary, table, ..
+    } = prepare(&model, &settings)?;
     let plan = ContactSpec::parse(&a.contacts)?.plan(&model)?;
     plan.validate(&model, &boundary, table.primitives_per_point())?;
     let c = crosscheck(

@@ -23,7 +23,12 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         .configuration(config)
         .spacing(a.model.spacing)
         .build()?;
-    let (posed, boundary, space, _) = prepare(&model, &settings)?;
+    let chaingrasp::analysis::Prepared {
+        posed,
+        boundary,
+        space,
+        ..
+    } = prepare(&model, &settings)?;
     let r = report::model_report(&posed, &boundary);
     let n = r.plane_normal;
     say!(
