@@ -3,7 +3,9 @@
 
 use crate::common::write_output;
 use anyhow::{anyhow, bail, Context, Result};
-use chaingrasp::experiment::{run_one, summarize, Experiment, RunRow, Summary};
+use chaingrasp::experiment::{
+    run_one, summarize, Experiment, RunOutcome, RunRow, RunSpec, Summary,
+};
 use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -186,6 +188,43 @@ fn finish(dir: &Path, name: &str, rows: &[RunRow]) -> Result<Summary> {
 
 pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
     let exp = Experiment::load(&a.experiment)?;
+    if a.jobs == Some(0) {
+        bail!("--jobs 0: expected at least 1");
+    }
+    let (out, (k, n), done_rows) = open_output(&a, &exp)?;
+    let done: BTreeSet<usize> = done_rows.iter().map(|r| r.run).collect();
+    let pending: Vec<_> = exp
+        .runs
+        .iter()
+        .filter(|r| r.run % n == k - 1 && !done.contains(&r.run))
+        .cloned()
+        .collect();
+    let models = load_models(&pending, a.quiet);
+    if exp.save_json || exp.save_svg {
+        std::fs::create_dir_all(out.join("runs"))?;
+    }
+    let new_rows = run_pending(&exp, &pending, &models, &out, !done_rows.is_empty(), a.jobs)?;
+    let mut rows = done_rows;
+    rows.extend(new_rows);
+    write_results(&out, &mut rows)?;
+    let s = finish(&out, &exp.name, &rows)?;
+    say!("results: {}", out.join("results.csv").display());
+    Ok(
+        if s.violations > 0 || (exp.crosscheck && s.disagreements > 0) {
+            ExitCode::from(1)
+        } else {
+            ExitCode::SUCCESS
+        },
+    )
+}
+
+/// The output folder, checked against what it already holds: the shard `(K, N)` and the rows
+/// kept from an earlier run (only with `--resume`), with the manifest written and the results
+/// files rewritten so that a torn last line is gone before appending.
+fn open_output(
+    a: &ExperimentArgs,
+    exp: &Experiment,
+) -> Result<(PathBuf, (usize, usize), Vec<RunRow>)> {
     let out = a
         .out
         .clone()
@@ -200,9 +239,6 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
         Some(s) => parse_shard(s)?,
         None => (1, 1),
     };
-    if a.jobs == Some(0) {
-        bail!("--jobs 0: expected at least 1");
-    }
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
     let manifest = Manifest {
         schema: MANIFEST_SCHEMA.into(),
@@ -232,23 +268,20 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
         &out.join("experiment.json"),
         &(serde_json::to_string_pretty(&manifest)? + "\n"),
     )?;
-    // Rewrite what is kept, so a torn line from an interrupted run is gone before appending.
     write_results(&out, &mut done_rows)?;
-    let done: BTreeSet<usize> = done_rows.iter().map(|r| r.run).collect();
-    let pending: Vec<_> = exp
-        .runs
-        .iter()
-        .filter(|r| r.run % n == k - 1 && !done.contains(&r.run))
-        .cloned()
-        .collect();
-    // Each model file is loaded once; a model that fails to load makes error rows, not an exit.
+    Ok((out, (k, n), done_rows))
+}
+
+/// Each model file once; a model that fails to load makes error rows, not an exit. Its warnings
+/// are kept for stderr unless `quiet`.
+fn load_models(pending: &[RunSpec], quiet: bool) -> BTreeMap<PathBuf, Result<PlanarModel, String>> {
     let mut models: BTreeMap<PathBuf, Result<PlanarModel, String>> = BTreeMap::new();
-    for r in &pending {
+    for r in pending {
         models.entry(r.model_path.clone()).or_insert_with(|| {
             load_urdf(&r.model_path, &LoadOptions::default()).map_err(|e| e.to_string())
         });
     }
-    if !a.quiet {
+    if !quiet {
         for (path, model) in &models {
             if let Ok(m) = model {
                 let file = path.display();
@@ -256,34 +289,33 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
             }
         }
     }
-    if exp.save_json || exp.save_svg {
-        std::fs::create_dir_all(out.join("runs"))?;
-    }
+    models
+}
+
+/// Runs the pending runs in parallel, appending and flushing each row (and its report and
+/// picture, when asked) as it finishes, so an interrupted experiment keeps what it finished.
+fn run_pending(
+    exp: &Experiment,
+    pending: &[RunSpec],
+    models: &BTreeMap<PathBuf, Result<PlanarModel, String>>,
+    out: &Path,
+    header_written: bool,
+    jobs: Option<usize>,
+) -> Result<Vec<RunRow>> {
     let bar = ProgressBar::new(pending.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed} elapsed, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let mut jsonl = std::fs::OpenOptions::new()
-        .append(true)
-        .create(true)
-        .open(out.join("results.jsonl"))?;
-    let mut csv_file = std::fs::OpenOptions::new()
-        .append(true)
-        .create(true)
-        .open(out.join("results.csv"))?;
-    let mut header_written = !done_rows.is_empty();
+    let mut sink = RowSink::open(out, header_written)?;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.jobs.unwrap_or(0))
+        .num_threads(jobs.unwrap_or(0))
         .build()
         .map_err(|e| anyhow!("cannot start worker threads: {e}"))?;
     let (tx, rx) = std::sync::mpsc::channel();
     let mut new_rows = Vec::new();
     let mut io_error: Option<anyhow::Error> = None;
     std::thread::scope(|scope| {
-        let models = &models;
-        let pending = &pending;
-        let exp = &exp;
         scope.spawn(move || {
             pool.install(|| {
                 pending.par_iter().for_each_with(tx, |tx, spec| {
@@ -294,48 +326,62 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
             });
         });
         for outcome in rx {
-            let row = outcome.row;
-            let result = (|| -> Result<()> {
-                jsonl.write_all(jsonl_text(std::slice::from_ref(&row)).as_bytes())?;
-                jsonl.flush()?;
-                csv_file
-                    .write_all(csv_text(std::slice::from_ref(&row), !header_written)?.as_bytes())?;
-                csv_file.flush()?;
-                header_written = true;
-                if let Some(r) = &outcome.report {
-                    write_output(
-                        &out.join("runs").join(format!("run-{:06}.json", row.run)),
-                        r,
-                    )?;
-                }
-                if let Some(s) = &outcome.svg {
-                    write_output(&out.join("runs").join(format!("run-{:06}.svg", row.run)), s)?;
-                }
-                Ok(())
-            })();
-            if let Err(e) = result {
+            if let Err(e) = sink.write(&outcome) {
                 io_error.get_or_insert(e);
             }
-            new_rows.push(row);
+            new_rows.push(outcome.row);
             bar.inc(1);
         }
     });
     bar.finish_and_clear();
-    if let Some(e) = io_error {
-        return Err(e);
+    match io_error {
+        Some(e) => Err(e),
+        None => Ok(new_rows),
     }
-    let mut rows = done_rows;
-    rows.extend(new_rows);
-    write_results(&out, &mut rows)?;
-    let s = finish(&out, &exp.name, &rows)?;
-    say!("results: {}", out.join("results.csv").display());
-    Ok(
-        if s.violations > 0 || (exp.crosscheck && s.disagreements > 0) {
-            ExitCode::from(1)
-        } else {
-            ExitCode::SUCCESS
-        },
-    )
+}
+
+/// The appended results files of a running experiment.
+struct RowSink {
+    out: PathBuf,
+    jsonl: std::fs::File,
+    csv: std::fs::File,
+    header_written: bool,
+}
+
+impl RowSink {
+    fn open(out: &Path, header_written: bool) -> Result<RowSink> {
+        let append = |name: &str| {
+            std::fs::OpenOptions::new()
+                .append(true)
+                .create(true)
+                .open(out.join(name))
+        };
+        Ok(RowSink {
+            out: out.to_path_buf(),
+            jsonl: append("results.jsonl")?,
+            csv: append("results.csv")?,
+            header_written,
+        })
+    }
+
+    fn write(&mut self, outcome: &RunOutcome) -> Result<()> {
+        let row = &outcome.row;
+        self.jsonl
+            .write_all(jsonl_text(std::slice::from_ref(row)).as_bytes())?;
+        self.jsonl.flush()?;
+        self.csv
+            .write_all(csv_text(std::slice::from_ref(row), !self.header_written)?.as_bytes())?;
+        self.csv.flush()?;
+        self.header_written = true;
+        let runs = self.out.join("runs");
+        if let Some(r) = &outcome.report {
+            write_output(&runs.join(format!("run-{:06}.json", row.run)), r)?;
+        }
+        if let Some(s) = &outcome.svg {
+            write_output(&runs.join(format!("run-{:06}.svg", row.run)), s)?;
+        }
+        Ok(())
+    }
 }
 
 pub(crate) fn merge(a: MergeArgs) -> Result<ExitCode> {
