@@ -1,7 +1,7 @@
 //! One run of an experiment, its result row, and the summary over rows.
 
 use super::RunSpec;
-use crate::analysis::{analyze, AnalysisSettings};
+use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisSettings};
 use crate::math::Real;
 use crate::model::{Configuration, PlanarModel};
 use crate::report::analysis_report;
@@ -93,15 +93,56 @@ fn joints_text(j: &BTreeMap<String, Real>) -> String {
         .join(";")
 }
 
+/// Which per-run files [`run_one`] renders besides the row.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RunOutputs {
+    /// The JSON report.
+    pub report: bool,
+    /// The SVG picture.
+    pub svg: bool,
+}
+
 /// Runs one point of the experiment on an already loaded model (or the error of loading it).
 /// Never panics on bad settings: they become an `error` row.
 pub fn run_one(
     spec: &RunSpec,
     model: Result<&PlanarModel, &str>,
-    want_report: bool,
-    want_svg: bool,
+    outputs: RunOutputs,
 ) -> RunOutcome {
-    let mut row = RunRow {
+    let mut row = settings_row(spec);
+    let fail = |mut row: RunRow, e: String| RunOutcome {
+        row: {
+            row.error = e.split_whitespace().collect::<Vec<_>>().join(" ");
+            row
+        },
+        report: None,
+        svg: None,
+    };
+    let model = match model {
+        Ok(m) => m,
+        Err(e) => return fail(row, e.to_string()),
+    };
+    let analysed = run_settings(spec).and_then(|s| analyze(model, &s).map(|a| (s, a)));
+    let (settings, a) = match analysed {
+        Ok(x) => x,
+        Err(e) => return fail(row, e.to_string()),
+    };
+    record_analysis(&mut row, &a);
+    let report = outputs.report.then(|| {
+        let mut s = serde_json::to_string_pretty(&analysis_report(&a, &settings, true))
+            .expect("reports serialize");
+        s.push('\n');
+        s
+    });
+    let svg = outputs
+        .svg
+        .then(|| crate::render::render_svg(&crate::render::analysis_picture(&a)));
+    RunOutcome { row, report, svg }
+}
+
+/// A row with the run's settings filled in and every outcome column empty.
+fn settings_row(spec: &RunSpec) -> RunRow {
+    RunRow {
         run: spec.run,
         model: spec.model.clone(),
         joints: joints_text(&spec.joints),
@@ -130,19 +171,12 @@ pub fn run_one(
         lp_fc: None,
         agree: None,
         error: String::new(),
-    };
-    let fail = |mut row: RunRow, e: String| RunOutcome {
-        row: {
-            row.error = e.split_whitespace().collect::<Vec<_>>().join(" ");
-            row
-        },
-        report: None,
-        svg: None,
-    };
-    let model = match model {
-        Ok(m) => m,
-        Err(e) => return fail(row, e.to_string()),
-    };
+    }
+}
+
+/// The analysis settings of a run (validated again by the builder, which the experiment file's
+/// checks mirror).
+fn run_settings(spec: &RunSpec) -> Result<AnalysisSettings, AnalysisError> {
     let mut config = Configuration::new();
     for (k, v) in &spec.joints {
         config.set(k.clone(), *v);
@@ -162,19 +196,15 @@ pub fn run_one(
         .spacing(spec.spacing)
         .verify(spec.verify)
         .improve(spec.improve);
-    let settings = match spec.min_quality {
+    match spec.min_quality {
         Some(_) => settings,
         None => settings.min_quality_ratio(spec.min_quality_ratio),
     }
-    .build();
-    let settings = match settings {
-        Ok(s) => s,
-        Err(e) => return fail(row, e.to_string()),
-    };
-    let a = match analyze(model, &settings) {
-        Ok(a) => a,
-        Err(e) => return fail(row, e.to_string()),
-    };
+    .build()
+}
+
+/// Fills the outcome columns of a row from its analysis.
+fn record_analysis(row: &mut RunRow, a: &Analysis<'_>) {
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     row.status = if a.search.found { "fc" } else { "no_fc" }.into();
     row.iterations = Some(a.search.iterations);
@@ -197,14 +227,6 @@ pub fn run_one(
     row.hull_fc = Some(hull_fc);
     row.lp_fc = Some(lp_fc);
     row.agree = Some(hull_fc == lp_fc);
-    let report = want_report.then(|| {
-        let mut s = serde_json::to_string_pretty(&analysis_report(&a, &settings, true))
-            .expect("reports serialize");
-        s.push('\n');
-        s
-    });
-    let svg = want_svg.then(|| crate::render::render_svg(&crate::render::analysis_picture(&a)));
-    RunOutcome { row, report, svg }
 }
 
 /// One line of the summary: the runs of one model and rule.

@@ -213,6 +213,21 @@ fn print_summary(
         return Ok(());
     }
     print_regions(a, r)?;
+    print_verification(a)?;
+    let t = &a.timings;
+    say!(
+        "times: load {:.2} ms, synthesis {:.2} ms, icr {:.2} ms, lp {:.2} ms, verify {:.2} ms",
+        ms(t.setup),
+        ms(t.synthesis),
+        ms(t.icr),
+        ms(t.lp),
+        ms(t.verify)
+    );
+    Ok(())
+}
+
+/// The sampling check of the guarantee, when it ran.
+fn print_verification(a: &Analysis<'_>) -> Result<()> {
     if let Some(v) = &a.verification {
         say!(
             "verify: {} sampled grasps, {} force-closure with quality >= q_min = {:.6}, {} violations (lowest sampled quality {:.6})",
@@ -229,15 +244,6 @@ fn print_summary(
             );
         }
     }
-    let t = &a.timings;
-    say!(
-        "times: load {:.2} ms, synthesis {:.2} ms, icr {:.2} ms, lp {:.2} ms, verify {:.2} ms",
-        ms(t.setup),
-        ms(t.synthesis),
-        ms(t.icr),
-        ms(t.lp),
-        ms(t.verify)
-    );
     Ok(())
 }
 

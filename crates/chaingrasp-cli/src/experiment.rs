@@ -4,7 +4,7 @@
 use crate::common::write_output;
 use anyhow::{anyhow, bail, Context, Result};
 use chaingrasp::experiment::{
-    run_one, summarize, Experiment, RunOutcome, RunRow, RunSpec, Summary,
+    run_one, summarize, Experiment, RunOutcome, RunOutputs, RunRow, RunSpec, Summary,
 };
 use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use clap::Args;
@@ -320,7 +320,11 @@ fn run_pending(
             pool.install(|| {
                 pending.par_iter().for_each_with(tx, |tx, spec| {
                     let model = models[&spec.model_path].as_ref().map_err(|e| e.as_str());
-                    let outcome = run_one(spec, model, exp.save_json, exp.save_svg);
+                    let outputs = RunOutputs {
+                        report: exp.save_json,
+                        svg: exp.save_svg,
+                    };
+                    let outcome = run_one(spec, model, outputs);
                     let _ = tx.send(outcome);
                 });
             });
