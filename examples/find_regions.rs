@@ -9,14 +9,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = load_urdf("models/pliers.urdf".as_ref(), &LoadOptions::default())?;
     let settings = AnalysisSettings::builder().seed(3).verify(500).build()?;
     let a = analyze(&model, &settings)?;
-    if !a.search.found {
+    let Some(found) = a.search.force_closure() else {
         println!("no FC grasp within {} iterations", a.search.iterations);
         return Ok(());
-    }
+    };
     println!(
         "FC after {} iterations, Q = {:.5}",
-        a.search.iterations,
-        a.search.hull.quality.unwrap_or(0.0)
+        a.search.iterations, found.quality
     );
     for r in &a.regions {
         println!(

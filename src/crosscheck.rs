@@ -11,13 +11,16 @@ use rand_chacha::ChaCha8Rng;
 /// The band around the boundary of closure inside which the two methods may disagree: a grasp
 /// whose hull quality `|Q|` (signed distance of the closest facet) is below `BAND` times the
 /// largest wrench component is "on the boundary" to within round-off.
-pub const BAND: Real = 1e-6;
+pub(crate) const BAND: Real = 1e-6;
 
 /// Counts of a crosscheck.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct CrosscheckCounts {
     /// Grasps drawn.
     pub samples: usize,
+    /// The width of the band of round-off around `Q = 0`, relative to the largest wrench
+    /// component, inside which a disagreement is expected.
+    pub band: Real,
     /// FC by both.
     pub both_fc: usize,
     /// Not FC by both.
@@ -49,6 +52,7 @@ pub fn crosscheck(
     let d = table.dim();
     let mut c = CrosscheckCounts {
         samples,
+        band: BAND,
         ..Default::default()
     };
     for _ in 0..samples {

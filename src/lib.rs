@@ -1,24 +1,49 @@
 //! # chaingrasp
 //!
 //! Independent contact regions (ICRs) for immobilizing planar articulated objects: trees of rigid
-//! bodies joined by hinges (and in-plane sliders), described in URDF.
+//! bodies joined by hinges (and in-plane sliders), described in URDF. An ICR is one stretch of
+//! boundary per finger such that **any** choice of one point in each region still immobilizes the
+//! object, its joints included, with grasp quality at least a floor `q_min`.
+//!
+//! ```
+//! use chaingrasp::{analyze, load_urdf, AnalysisSettings, LoadOptions, Objective};
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stapler.urdf");
+//! let model = load_urdf(path.as_ref(), &LoadOptions::default())?;
+//! let settings = AnalysisSettings::builder()
+//!     .objective(Objective::Regions) // choose the grasp for its weakest region
+//!     .candidates(Some(100))
+//!     .verify(200) // sample 200 grasps from the regions and check each
+//!     .build()?;
+//! let a = analyze(&model, &settings)?;
+//! let found = a.search.force_closure().expect("the stapler has a force-closure grasp");
+//! assert!(found.quality >= a.min_quality.unwrap());
+//! assert_eq!(a.verification.as_ref().unwrap().violations, 0);
+//! let weakest = a.weakest_region().unwrap();
+//! println!("weakest region: {:.1}% of its body's boundary", 100.0 * a.region_fractions()[weakest]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 //!
 //! The pipeline follows Alvarado, Suárez and Roa, *Determining independent contact regions to
-//! immobilize 2D articulated objects* (the paper), with the conventions of the project's notes:
+//! immobilize 2D articulated objects* (the paper), with the conventions of `docs/conventions.md`,
+//! one module per stage, each depending only on the ones before it:
 //!
-//! 1. [`model`]: load a URDF into a [`PlanarModel`], pose it at a [`Configuration`], and sample
-//!    its boundary `Ω` ([`sample_boundary`]).
-//! 2. [`kinematics`]: planar forward kinematics of the tree.
+//! 1. [`model`]: load a URDF into a [`PlanarModel`] (and outline files, meshes).
+//! 2. [`kinematics`]: pose it at a [`Configuration`]; sample its boundary `Ω`.
 //! 3. [`wrench`]: the generalized wrench space of dimension `n + 2` (paper eqs. 1–4) and the
-//!    primitive wrenches of frictional contacts.
+//!    primitive wrenches of a [`ContactModel`].
 //! 4. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
-//!    linear programming (Clarabel).
-//! 5. [`synthesis`]: Algorithm 1 (an initial force-closure grasp) and a random-restart baseline.
-//! 6. [`regions`]: Algorithm 2 (the ICRs), with the paper's rule and the per-primitive rule.
-//! 7. [`report`] and [`render`]: the JSON report and the SVG picture.
+//!    linear programming (Clarabel), as values ([`ClosureVerdict`]).
+//! 5. [`synthesis`]: Algorithm 1 (an initial force-closure grasp), a random-restart baseline and
+//!    the hill climb on `Q`.
+//! 6. [`regions`], [`basis`], [`objective`]: Algorithm 2 (the ICRs), regions from sub-polytopes
+//!    of the grasp's wrenches (`docs/regions.md`), and the search for the grasp with the largest
+//!    weakest region.
+//! 7. [`analysis`]: the whole pipeline with validated settings ([`analyze`]).
+//! 8. [`report`] and [`render`]: the JSON report and the SVG picture.
 //!
 //! The library never prints and never touches the file system except to read the model files it
-//! is asked to load; the `chaingrasp` binary does the rest.
+//! is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`) does the rest.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -30,7 +55,6 @@ pub mod experiment;
 pub mod generate;
 pub mod kinematics;
 mod labels;
-pub use labels::LabelError;
 pub mod math;
 pub mod model;
 pub mod objective;
@@ -40,7 +64,12 @@ pub mod report;
 pub mod synthesis;
 pub mod wrench;
 
+pub use analysis::{analyze, Analysis, AnalysisError, AnalysisSettings, Objective, QualityFloor};
 pub use closure::{ClosureVerdict, HullAnalysis, LpAnalysis};
 pub use kinematics::PosedModel;
-pub use model::{sample_boundary, Boundary, Configuration, PlanarModel};
-pub use wrench::WrenchSpace;
+pub use labels::LabelError;
+pub use model::{
+    load_urdf, load_urdf_str, sample_boundary, Boundary, Configuration, LoadOptions, ModelError,
+    PlanarModel,
+};
+pub use wrench::{ContactModel, WrenchSpace};

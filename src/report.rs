@@ -386,7 +386,10 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
 }
 
 /// The `wrench_space` object.
-pub fn wrench_space_report(posed: &PosedModel<'_>, space: &WrenchSpace) -> WrenchSpaceReport {
+pub(crate) fn wrench_space_report(
+    posed: &PosedModel<'_>,
+    space: &WrenchSpace,
+) -> WrenchSpaceReport {
     let m = posed.model();
     let mut components = vec!["fx".to_string(), "fy".to_string()];
     for (b, body) in m.bodies().iter().enumerate() {
@@ -405,7 +408,7 @@ pub fn wrench_space_report(posed: &PosedModel<'_>, space: &WrenchSpace) -> Wrenc
 }
 
 /// The contacts of a grasp.
-pub fn contacts_report(
+pub(crate) fn contacts_report(
     posed: &PosedModel<'_>,
     boundary: &Boundary,
     grasp: &[usize],
@@ -425,7 +428,7 @@ pub fn contacts_report(
 }
 
 /// The hull object.
-pub fn hull_report(h: &HullAnalysis) -> HullReport {
+pub(crate) fn hull_report(h: &HullAnalysis) -> HullReport {
     HullReport {
         method: h.method.label(),
         verdict: h.verdict.label(),
@@ -438,7 +441,7 @@ pub fn hull_report(h: &HullAnalysis) -> HullReport {
 }
 
 /// The LP object.
-pub fn lp_report(lp: &LpAnalysis, hull: &HullAnalysis) -> LpReport {
+pub(crate) fn lp_report(lp: &LpAnalysis, hull: &HullAnalysis) -> LpReport {
     LpReport {
         verdict: lp.verdict.verdict.label(),
         status: lp.verdict.status,
@@ -450,7 +453,7 @@ pub fn lp_report(lp: &LpAnalysis, hull: &HullAnalysis) -> LpReport {
 }
 
 /// The region objects.
-pub fn regions_report(
+pub(crate) fn regions_report(
     posed: &PosedModel<'_>,
     boundary: &Boundary,
     regions: &[ContactRegion],
@@ -566,7 +569,7 @@ pub fn analysis_report(
 }
 
 /// The verification object.
-pub fn verification_report(v: &Verification) -> VerificationReport {
+pub(crate) fn verification_report(v: &Verification) -> VerificationReport {
     VerificationReport {
         samples: v.samples,
         violations: v.violations,

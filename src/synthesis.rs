@@ -232,6 +232,30 @@ pub struct SearchOutcome {
     pub hull: HullAnalysis,
 }
 
+/// A force-closure grasp with its hull and quality, as [`SearchOutcome::force_closure`] hands it
+/// out: there is no quality to unwrap when no grasp was found.
+#[derive(Clone, Copy, Debug)]
+pub struct FoundGrasp<'a> {
+    /// The grasp, global indices into `Ω`.
+    pub grasp: &'a [usize],
+    /// Its hull analysis.
+    pub hull: &'a HullAnalysis,
+    /// `Q` (or, without a hull on long chains, its certified lower bound).
+    pub quality: Real,
+}
+
+impl SearchOutcome {
+    /// The force-closure grasp, or `None` when the search found none within its bound.
+    pub fn force_closure(&self) -> Option<FoundGrasp<'_>> {
+        let quality = self.hull.quality.filter(|_| self.found)?;
+        Some(FoundGrasp {
+            grasp: &self.grasp,
+            hull: &self.hull,
+            quality,
+        })
+    }
+}
+
 fn random_grasp(rng: &mut ChaCha8Rng, slots: &[usize], boundary: &Boundary) -> Vec<usize> {
     slots
         .iter()

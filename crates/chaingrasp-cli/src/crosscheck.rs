@@ -4,7 +4,7 @@ use crate::common::{load, ModelArgs, WrenchArgs};
 use anyhow::Result;
 use chaingrasp::analysis::{prepare, ContactSpec};
 use chaingrasp::closure::ClosureSettings;
-use chaingrasp::crosscheck::{crosscheck, BAND};
+use chaingrasp::crosscheck::crosscheck;
 use clap::Args;
 use std::process::ExitCode;
 
@@ -51,8 +51,9 @@ pub(crate) fn run(a: CrosscheckArgs) -> Result<ExitCode> {
     say!("force-closure by both       {}", c.both_fc);
     say!("not force-closure by both   {}", c.both_not_fc);
     say!(
-        "disagreements in the band   {} (|Q| <= {BAND:e} x largest wrench component)",
-        c.disagree_in_band
+        "disagreements in the band   {} (|Q| <= {:e} x largest wrench component)",
+        c.disagree_in_band,
+        c.band
     );
     say!("disagreements outside it    {}", c.disagree_outside_band);
     say!("LP undecided                {}", c.lp_undecided);
