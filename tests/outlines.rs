@@ -189,6 +189,7 @@ fn outline_error(text: &str) -> (String, String) {
 }
 
 #[test]
+#[allow(clippy::too_many_lines)] // a table of cases, one per bad outline
 fn bad_outlines_are_one_line_errors_naming_file_link_and_position() {
     let arm = "  arm:\n    - circle: {center: [0.05, 0], radius: 0.01}\n";
     let cases: Vec<(String, &str, &[&str])> = vec![
