@@ -1,19 +1,10 @@
 //! The binary as a user runs it: exit codes, one-line errors, reports, determinism, pictures.
+mod bin;
 #[path = "../../../tests/common/mod.rs"]
 mod common;
+use bin::*;
 use common::{fixture, model_path};
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_chaingrasp"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
-}
+use std::process::Command;
 
 #[test]
 fn analyze_writes_a_report_and_a_picture() {

@@ -1,17 +1,12 @@
 //! Experiments: the run grid, YAML errors with line and column, sharding and merging, resuming,
 //! failing runs, and crosscheck on every shipped model.
+mod bin;
 #[path = "../../../tests/common/mod.rs"]
 mod common;
+use bin::*;
 use chaingrasp::experiment::Experiment;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_chaingrasp"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
+use std::process::Command;
 
 fn repo(p: &str) -> PathBuf {
     common::repo().join(p)

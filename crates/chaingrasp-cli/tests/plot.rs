@@ -1,26 +1,11 @@
 //! Plots: `summary.svg` in experiment and merge folders, `chaingrasp plot` on a results file,
 //! one series per model, and one-line errors for unknown or non-numeric columns.
+mod bin;
 #[path = "../../../tests/common/mod.rs"]
 mod common;
+use bin::*;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_chaingrasp"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn ok(o: &Output) {
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
 
 fn repo(p: &str) -> PathBuf {
     common::repo().join(p)
