@@ -10,7 +10,6 @@ mod config;
 mod error;
 mod mesh;
 mod outline_file;
-mod prescan;
 mod sampling;
 mod shape;
 mod urdf;
@@ -19,12 +18,11 @@ pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
 pub use outline_file::{link_axes, sidecar_path, LinkOutlines, OutlineFile, MAX_OUTLINE_VERTICES};
-pub use prescan::MAX_XML_DEPTH;
 pub use sampling::{
     default_spacing, sample_boundary, Boundary, BoundaryPoint, MAX_POINTS_PER_BODY,
 };
 pub use shape::Shape;
-pub use urdf::{load_urdf, load_urdf_str, LoadOptions};
+pub use urdf::{load_urdf, load_urdf_str, LoadOptions, MAX_XML_DEPTH};
 
 use crate::math::{Point2, Point3, Real, Vector2, Vector3};
 use std::path::{Path, PathBuf};

@@ -1,10 +1,14 @@
 //! URDF → [`PlanarModel`]: the plane, the tree of bodies, and the projected outlines.
 
 use super::outline_file::{link_axes, sidecar_path, OutlineFile};
-use super::{mesh, prescan, Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
+use super::{mesh, Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
 use crate::math::{Isometry3, Point2, Point3, Real, Vector3};
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::{Path, PathBuf};
+
+mod prescan;
+
+pub use prescan::MAX_XML_DEPTH;
 
 /// Options for [`load_urdf`] and [`load_urdf_str`].
 #[derive(Clone, Debug, Default)]

@@ -10,8 +10,8 @@
 //! were worse: teaching urdf-rs leniency needs a fork, and parsing everything then ignoring the
 //! failures would hide the errors in elements the analysis does use.
 
-use super::ModelError;
 use crate::math::Real;
+use crate::model::ModelError;
 use std::collections::HashSet;
 use std::ops::Range;
 use std::path::Path;
