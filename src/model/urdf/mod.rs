@@ -1,14 +1,38 @@
 //! URDF → [`PlanarModel`]: the plane, the tree of bodies, and the projected outlines.
+//!
+//! Loading runs in steps, one file each:
+//!
+//! 1. `prescan`: a pass over the XML before urdf-rs reads it, so that errors keep their lines
+//!    and elements the analysis never reads are never a reason to refuse;
+//! 2. `tree`: the links and joints as one tree, with every link's pose at the zero
+//!    configuration, and the planar floating base a walker hangs from;
+//! 3. `axes`: the moving joints' axes in the world frame, whose common direction is the plane
+//!    normal;
+//! 4. `bodies`: links merged across fixed joints into bodies, the root first, then one body per
+//!    moving joint with the joint's kind, anchor and range (`limits`);
+//! 5. `project`: each body's outline, link by link, from the outline file or the link's
+//!    geometry projected onto the plane (called by `bodies` as it makes each body).
+//!
+//! The outline file's link names are checked before step 2. Loading stops at the first problem,
+//! so a file with several gets the error of the earliest step.
 
-use super::outline_file::{link_axes, sidecar_path, OutlineFile};
-use super::{mesh, Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
-use crate::math::{Isometry3, Point2, Point3, Real, Vector3};
-use std::collections::{BTreeMap, HashMap, HashSet};
+use super::outline_file::{sidecar_path, OutlineFile};
+use super::{ModelError, PlanarModel};
+use crate::math::{Isometry3, Real};
+use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
 
+mod axes;
+mod bodies;
+mod limits;
 mod prescan;
+mod project;
+mod tree;
 
 pub use prescan::MAX_XML_DEPTH;
+
+/// How parallel two axes must be (|cos| of their angle) to count as parallel.
+const PARALLEL_TOL: Real = 1e-6;
 
 /// Options for [`load_urdf`] and [`load_urdf_str`].
 #[derive(Clone, Debug, Default)]
@@ -21,9 +45,6 @@ pub struct LoadOptions {
     /// when that file exists, and [`load_urdf_str`] uses none.
     pub outlines: Option<PathBuf>,
 }
-
-/// How parallel two axes must be (|cos| of their angle) to count as parallel.
-const PARALLEL_TOL: Real = 1e-6;
 
 /// The largest URDF file accepted.
 pub const MAX_URDF_BYTES: u64 = 16 << 20;
@@ -136,6 +157,8 @@ pub fn load_urdf_str(
     Ok(model)
 }
 
+/// What the steps after the prescan work from: the parsed file, with what the prescan and the
+/// options add.
 struct Builder {
     file: PathBuf,
     robot: urdf_rs::Robot,
@@ -150,16 +173,52 @@ struct Builder {
     zero_size_only: HashSet<String>,
 }
 
-/// What a URDF link is while the tree is built.
-struct LinkInfo<'a> {
-    link: Option<&'a urdf_rs::Link>,
-    parent_joint: Option<usize>,
-    child_joints: Vec<usize>,
-    /// World transform at the zero configuration.
-    world: Isometry3,
-}
-
 impl Builder {
+    /// The model from the parsed URDF: the steps of the module documentation after the prescan.
+    fn build(self) -> Result<PlanarModel, ModelError> {
+        self.check_outlined_links()?;
+        let tree = self.tree()?;
+        let axes = self.axes(&tree)?;
+        let mut found = self.root_body(&tree, &axes)?;
+        self.moving_bodies(&tree, &axes, &mut found)?;
+        if found.bodies.is_empty() {
+            return Err(self.no_body(&tree));
+        }
+        let root_reference = found.root_reference(&tree, &axes.plane);
+        let floating_base = found
+            .floating
+            .iter()
+            .map(|&j| self.robot.joints[j].name.clone())
+            .collect();
+        Ok(PlanarModel {
+            name: self.robot.name.clone(),
+            source: None,
+            plane: axes.plane,
+            bodies: found.bodies,
+            joints: found.joints,
+            root_reference,
+            outline_file: None,
+            warnings: vec![],
+            floating_base,
+        })
+    }
+
+    /// An outline file is written for one URDF: a link it names that the URDF lacks is a typo or
+    /// the wrong file, and is refused rather than ignored.
+    fn check_outlined_links(&self) -> Result<(), ModelError> {
+        let Some(o) = &self.outlines else {
+            return Ok(());
+        };
+        match o
+            .links()
+            .iter()
+            .find(|l| !self.robot.links.iter().any(|r| r.name == l.link))
+        {
+            Some(l) => Err(o.unknown_link(l, &self.file)),
+            None => Ok(()),
+        }
+    }
+
     fn invalid(&self, element: String, reason: impl Into<String>) -> ModelError {
         ModelError::Invalid {
             file: self.file.clone(),
@@ -168,675 +227,19 @@ impl Builder {
         }
     }
 
-    /// Whether a link has an outline: outlines from the outline file, or URDF geometry.
-    fn has_geometry(&self, l: &urdf_rs::Link) -> bool {
-        self.outlines
-            .as_ref()
-            .is_some_and(|o| o.get(&l.name).is_some())
-            || !l.collision.is_empty()
-            || !l.visual.is_empty()
-    }
-
-    fn build(self) -> Result<PlanarModel, ModelError> {
-        let robot = &self.robot;
-        if let Some(o) = &self.outlines {
-            if let Some(l) = o
-                .links()
-                .iter()
-                .find(|l| !robot.links.iter().any(|r| r.name == l.link))
-            {
-                return Err(o.unknown_link(l, &self.file));
-            }
-        }
-        // Links by name; duplicates are errors.
-        let mut index: HashMap<&str, usize> = HashMap::new();
-        let mut links: Vec<LinkInfo> = Vec::new();
-        for l in &robot.links {
-            if index.insert(&l.name, links.len()).is_some() {
-                return Err(self.invalid(format!("link '{}'", l.name), "declared twice"));
-            }
-            links.push(LinkInfo {
-                link: Some(l),
-                parent_joint: None,
-                child_joints: vec![],
-                world: Isometry3::identity(),
-            });
-        }
-        let mut joint_names: HashMap<&str, usize> = HashMap::new();
-        for (k, j) in robot.joints.iter().enumerate() {
-            let jn = format!("joint '{}'", j.name);
-            if joint_names.insert(&j.name, k).is_some() {
-                return Err(self.invalid(jn, "declared twice"));
-            }
-            check_finite(&self, &jn, "origin", &j.origin.xyz.0)?;
-            check_finite(&self, &jn, "origin rpy", &j.origin.rpy.0)?;
-            let child = *index.get(j.child.link.as_str()).ok_or_else(|| {
-                self.invalid(
-                    jn.clone(),
-                    format!("child link '{}' is not declared", j.child.link),
-                )
-            })?;
-            let parent = match index.get(j.parent.link.as_str()) {
-                Some(&p) => p,
-                // A parent that is only referenced is a geometry-less world, as real files use
-                // `world` without declaring it; any other name is a typo.
-                None if j.parent.link == "world" => {
-                    index.insert(&j.parent.link, links.len());
-                    links.push(LinkInfo {
-                        link: None,
-                        parent_joint: None,
-                        child_joints: vec![],
-                        world: Isometry3::identity(),
-                    });
-                    links.len() - 1
-                }
-                None => {
-                    return Err(self.invalid(
-                        jn,
-                        format!("parent link '{}' is not declared", j.parent.link),
-                    ))
-                }
-            };
-            if let Some(other) = links[child].parent_joint {
-                return Err(self.invalid(
-                    jn,
-                    format!(
-                        "link '{}' already has parent joint '{}' (a closed loop or two parents)",
-                        j.child.link, robot.joints[other].name
-                    ),
-                ));
-            }
-            links[child].parent_joint = Some(k);
-            links[parent].child_joints.push(k);
-        }
-        let roots: Vec<usize> = (0..links.len())
-            .filter(|&l| links[l].parent_joint.is_none())
-            .collect();
-        let link_name = |l: usize| -> String {
-            index
-                .iter()
-                .find(|(_, &v)| v == l)
-                .map(|(k, _)| k.to_string())
-                .unwrap_or_default()
-        };
-        let root = match roots.as_slice() {
-            [r] => *r,
-            [] if links.is_empty() => return Err(self.invalid("robot".into(), "has no links")),
-            [] => {
-                return Err(self.invalid(
-                    "robot".into(),
-                    "every link has a parent: the joints form a cycle",
-                ))
-            }
-            [a, b, ..] => {
-                return Err(self.invalid(
-                    "robot".into(),
-                    format!(
-                        "two root links '{}' and '{}': the links do not form one tree",
-                        link_name(*a),
-                        link_name(*b)
-                    ),
-                ))
-            }
-        };
-        // Zero-configuration world transforms, parents first; a cycle not through the root would
-        // leave links unvisited.
-        let mut order = vec![root];
-        let mut k = 0;
-        while k < order.len() {
-            let l = order[k];
-            for &j in &links[l].child_joints.clone() {
-                let joint = &robot.joints[j];
-                let c = index[joint.child.link.as_str()];
-                links[c].world = links[l].world * pose(&joint.origin);
-                order.push(c);
-            }
-            k += 1;
-        }
-        if order.len() != links.len() {
-            let lost = (0..links.len()).find(|l| !order.contains(l)).unwrap_or(0);
-            return Err(self.invalid(
-                format!("link '{}'", link_name(lost)),
-                "is on a cycle of joints",
-            ));
-        }
-
-        // Joint kinds and the plane.
-        let mut axis_world: Vec<Option<Vector3>> = vec![None; robot.joints.len()];
-        let mut plane_axis: Option<(usize, Vector3)> = None;
-        for (k, j) in robot.joints.iter().enumerate() {
-            let jn = format!("joint '{}'", j.name);
-            use urdf_rs::JointType as T;
-            match j.joint_type {
-                T::Fixed => continue,
-                T::Floating | T::Planar | T::Spherical => {
-                    let kind = match j.joint_type {
-                        T::Floating => "floating",
-                        T::Planar => "planar",
-                        _ => "ball",
-                    };
-                    return Err(ModelError::Unsupported {
-                        file: self.file.clone(),
-                        element: jn,
-                        what: format!("joint type '{kind}'"),
-                        hint: "; use revolute, continuous, prismatic or fixed joints".into(),
-                    });
-                }
-                T::Revolute | T::Continuous | T::Prismatic => {}
-            }
-            check_finite(&self, &jn, "axis", &j.axis.xyz.0)?;
-            let a = Vector3::from(j.axis.xyz.0);
-            if a.norm() < 1e-12 {
-                return Err(self.invalid(jn, "has a zero-length <axis>"));
-            }
-            let child = index[j.child.link.as_str()];
-            let w = links[child].world.rotation * a.normalize();
-            axis_world[k] = Some(w);
-            if !matches!(j.joint_type, T::Prismatic) {
-                match plane_axis {
-                    None => plane_axis = Some((k, w)),
-                    Some((first, p)) => {
-                        if (1.0 - p.dot(&w).abs()) > PARALLEL_TOL {
-                            return Err(self.invalid(
-                                jn,
-                                format!(
-                                    "axis {:?} (in the world frame) is not parallel to the axis {:?} of joint '{}': the mechanism is not planar",
-                                    round3(&w), round3(&p), robot.joints[first].name
-                                ),
-                            ));
-                        }
-                    }
-                }
-            }
-        }
-        let plane = Plane::from_axis(&plane_axis.map(|(_, a)| a).unwrap_or_else(Vector3::z));
-
-        // Bodies: the root's fixed-joint group, then each moving joint starts a new body.
-        let mut body_of: Vec<Option<usize>> = vec![None; links.len()];
-        let mut bodies: Vec<Body> = Vec::new();
-        let mut joints: Vec<Joint> = Vec::new();
-        let group_has_geometry = |first: usize| {
-            fixed_group(first, &links, robot, &index)
-                .iter()
-                .any(|&l| links[l].link.is_some_and(|l| self.has_geometry(l)))
-        };
-        let mut world_links: Vec<usize> = vec![];
-        let mut floating: Vec<usize> = vec![];
-        // The link whose frame is the root body's: its torque reference without a joint.
-        let mut root_link = root;
-        if group_has_geometry(root) {
-            bodies.push(self.new_body(
-                root,
-                &links,
-                robot,
-                &index,
-                &mut body_of,
-                None,
-                None,
-                &plane,
-            )?);
+    fn check_finite(&self, element: &str, what: &str, v: &[Real]) -> Result<(), ModelError> {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(())
         } else {
-            world_links = fixed_group(root, &links, robot, &index);
-            if let Some((chain, first)) = self.floating_base(
-                &world_links,
-                &links,
-                &index,
-                &axis_world,
-                &plane,
-                &group_has_geometry,
-            ) {
-                for &j in &chain[..chain.len() - 1] {
-                    let child = index[robot.joints[j].child.link.as_str()];
-                    world_links.extend(fixed_group(child, &links, robot, &index));
-                }
-                floating = chain;
-                root_link = first;
-                bodies.push(self.new_body(
-                    first,
-                    &links,
-                    robot,
-                    &index,
-                    &mut body_of,
-                    None,
-                    None,
-                    &plane,
-                )?);
-            }
-        }
-        // Moving joints, in parent-first link order.
-        for &l in &order {
-            for &j in &links[l].child_joints {
-                let joint = &robot.joints[j];
-                if matches!(joint.joint_type, urdf_rs::JointType::Fixed) || floating.contains(&j) {
-                    continue;
-                }
-                let jn = format!("joint '{}'", joint.name);
-                let child = index[joint.child.link.as_str()];
-                let parent_body = if world_links.contains(&l) {
-                    None
-                } else {
-                    Some(
-                        body_of[l]
-                            .ok_or_else(|| self.invalid(jn.clone(), "parent body unknown"))?,
-                    )
-                };
-                if parent_body.is_none() && !bodies.is_empty() {
-                    return Err(self.invalid(
-                        jn,
-                        format!(
-                            "the geometry-less root '{}' holds two separate objects (also '{}'); analyse one object per file",
-                            link_name(root),
-                            bodies[0].name
-                        ),
-                    ));
-                }
-                let w = axis_world[j].expect("moving joints have an axis");
-                let kind = if matches!(joint.joint_type, urdf_rs::JointType::Prismatic) {
-                    if w.dot(&plane.normal).abs() > PARALLEL_TOL {
-                        return Err(ModelError::Unsupported {
-                            file: self.file.clone(),
-                            element: jn,
-                            what: "a prismatic joint that slides out of the motion plane".into(),
-                            hint: String::new(),
-                        });
-                    }
-                    JointKind::Prismatic {
-                        direction: plane.project_vector(&w).normalize(),
-                    }
-                } else {
-                    JointKind::Revolute {
-                        sense: w.dot(&plane.normal).signum(),
-                    }
-                };
-                let limits = match joint.joint_type {
-                    urdf_rs::JointType::Continuous => None,
-                    _ if self.unlimited.contains(&joint.name) => None,
-                    _ => {
-                        let (lo, hi) = (joint.limit.lower, joint.limit.upper);
-                        if lo.is_nan() || hi.is_nan() {
-                            return Err(self.invalid(jn, "limit is NaN"));
-                        }
-                        // lower > upper means no limit, as in Bullet (the prescan has warned).
-                        (lo < hi).then_some((lo, hi))
-                    }
-                };
-                let anchor =
-                    plane.project_point(&Point3::from(links[child].world.translation.vector));
-                let jidx = joints.len();
-                joints.push(Joint {
-                    name: joint.name.clone(),
-                    kind,
-                    parent: parent_body,
-                    child: bodies.len(),
-                    anchor,
-                    limits,
-                });
-                let b = self.new_body(
-                    child,
-                    &links,
-                    robot,
-                    &index,
-                    &mut body_of,
-                    parent_body,
-                    Some(jidx),
-                    &plane,
-                )?;
-                if let Some(p) = parent_body {
-                    let c = bodies.len();
-                    bodies[p].children.push(c);
-                }
-                bodies.push(b);
-            }
-        }
-        if bodies.is_empty() {
-            let mut zero: Vec<&String> = self.zero_size_only.iter().collect();
-            zero.sort();
-            let reason = match zero.first() {
-                Some(z) => format!(
-                    "no link has geometry (the zero-size geometry of link '{z}' is not a shape): there is no body to grasp"
-                ),
-                None => "no link has geometry: there is no body to grasp".into(),
-            };
-            return Err(self.invalid(format!("link '{}'", link_name(root)), reason));
-        }
-        // The root's torque reference: its proximal joint when attached to a world, else its
-        // frame origin.
-        let root_reference = match bodies[0].joint {
-            Some(j) => joints[j].anchor,
-            None => plane.project_point(&Point3::from(links[root_link].world.translation.vector)),
-        };
-        Ok(PlanarModel {
-            name: robot.name.clone(),
-            source: None,
-            plane,
-            bodies,
-            joints,
-            root_reference,
-            outline_file: None,
-            warnings: vec![],
-            floating_base: floating
-                .iter()
-                .map(|&j| robot.joints[j].name.clone())
-                .collect(),
-        })
-    }
-
-    /// The planar floating base under the geometry-less root group `world`, if there is one: the
-    /// joints, root side first, and the first link with geometry, which becomes the root body.
-    ///
-    /// It is a chain of at least two joints, each the only moving joint out of a geometry-less
-    /// group of links: sliders along the plane and at most one hinge (every hinge is about the
-    /// plane normal by now), as compass-gait walkers model their freedom (world, slider x, slider
-    /// z, hinge, first real body). That freedom is the object's own motion in the plane, already
-    /// the first three coordinates of the wrench space, so the chain is dropped like `world`. A
-    /// single joint from the root is kept as it always was: it moves the whole object and adds
-    /// no dimension.
-    fn floating_base(
-        &self,
-        world: &[usize],
-        links: &[LinkInfo],
-        index: &HashMap<&str, usize>,
-        axis_world: &[Option<Vector3>],
-        plane: &Plane,
-        has_geometry: &impl Fn(usize) -> bool,
-    ) -> Option<(Vec<usize>, usize)> {
-        let robot = &self.robot;
-        let mut group = world.to_vec();
-        let mut chain = vec![];
-        let mut hinges = 0;
-        loop {
-            let moving: Vec<usize> = group
-                .iter()
-                .flat_map(|&l| links[l].child_joints.iter().copied())
-                .filter(|&j| !matches!(robot.joints[j].joint_type, urdf_rs::JointType::Fixed))
-                .collect();
-            let &[j] = moving.as_slice() else {
-                return None;
-            };
-            let joint = &robot.joints[j];
-            let fits = match joint.joint_type {
-                urdf_rs::JointType::Prismatic => {
-                    axis_world[j].is_some_and(|w| w.dot(&plane.normal).abs() <= PARALLEL_TOL)
-                }
-                _ => {
-                    hinges += 1;
-                    hinges == 1
-                }
-            };
-            if !fits {
-                return None;
-            }
-            chain.push(j);
-            let child = index[joint.child.link.as_str()];
-            if has_geometry(child) {
-                return (chain.len() >= 2).then_some((chain, child));
-            }
-            group = fixed_group(child, links, robot, index);
-        }
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn new_body(
-        &self,
-        first: usize,
-        links: &[LinkInfo],
-        robot: &urdf_rs::Robot,
-        index: &HashMap<&str, usize>,
-        body_of: &mut [Option<usize>],
-        parent: Option<usize>,
-        joint: Option<usize>,
-        plane: &Plane,
-    ) -> Result<Body, ModelError> {
-        let group = fixed_group(first, links, robot, index);
-        let id = body_of.iter().flatten().max().map_or(0, |m| m + 1);
-        let mut shapes = Vec::new();
-        let mut names = Vec::new();
-        for &l in &group {
-            body_of[l] = Some(id);
-            let Some(link) = links[l].link else { continue };
-            names.push(link.name.clone());
-            let ln = format!("link '{}'", link.name);
-            if let Some(o) = self.outlines.as_ref().and_then(|o| o.get(&link.name)) {
-                let world = &links[l].world;
-                let (a, b) = link_axes(&(world.rotation.inverse() * plane.normal));
-                let map =
-                    |p: &Point2| plane.project_point(&(world * Point3::from(a * p.x + b * p.y)));
-                shapes.extend(o.shapes.iter().map(|s| place(s, &map)));
-                continue;
-            }
-            let geoms: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if link.collision.is_empty() {
-                link.visual
-                    .iter()
-                    .map(|v| (&v.origin, &v.geometry))
-                    .collect()
-            } else {
-                link.collision
-                    .iter()
-                    .map(|c| (&c.origin, &c.geometry))
-                    .collect()
-            };
-            for (origin, geom) in geoms {
-                check_finite(self, &ln, "geometry origin", &origin.xyz.0)?;
-                check_finite(self, &ln, "geometry origin rpy", &origin.rpy.0)?;
-                let t = links[l].world * pose(origin);
-                shapes.push(self.project(&link.name, &t, geom, plane)?);
-            }
-        }
-        let name = names.first().cloned().unwrap_or_default();
-        if shapes.is_empty() {
-            let reason = if names.iter().any(|n| self.zero_size_only.contains(n)) {
-                "has no collision or visual geometry left (all of it has zero size), so its body has no outline"
-            } else {
-                "has no collision or visual geometry, so its body has no outline"
-            };
-            return Err(self.invalid(
-                format!(
-                    "link '{}'",
-                    links[first].link.map_or("?", |l| l.name.as_str())
-                ),
-                reason,
-            ));
-        }
-        Ok(Body {
-            name,
-            links: names,
-            parent,
-            joint,
-            shapes,
-            children: vec![],
-        })
-    }
-
-    /// The outline of one URDF geometry of link `link` projected onto the plane.
-    fn project(
-        &self,
-        link: &str,
-        t: &Isometry3,
-        geom: &urdf_rs::Geometry,
-        plane: &Plane,
-    ) -> Result<Shape, ModelError> {
-        use urdf_rs::Geometry as G;
-        let ln = &format!("link '{link}'");
-        let positive = |what: &str, v: Real| -> Result<Real, ModelError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(self.invalid(
-                    ln.to_string(),
-                    format!("{what} must be positive and finite, got {v}"),
-                ))
-            }
-        };
-        let center = plane.project_point(&Point3::from(t.translation.vector));
-        let axis = t.rotation * Vector3::z();
-        let normal_aligned = (1.0 - axis.dot(&plane.normal).abs()) < PARALLEL_TOL;
-        match geom {
-            G::Box { size } => {
-                let s: Vec<Real> = size
-                    .0
-                    .iter()
-                    .map(|&v| positive("box size", v))
-                    .collect::<Result<_, _>>()?;
-                let mut corners = Vec::with_capacity(8);
-                for k in 0..8 {
-                    let c = Vector3::new(
-                        if k & 1 == 0 { -0.5 } else { 0.5 } * s[0],
-                        if k & 2 == 0 { -0.5 } else { 0.5 } * s[1],
-                        if k & 4 == 0 { -0.5 } else { 0.5 } * s[2],
-                    );
-                    corners.push(plane.project_point(&(t * Point3::from(c))));
-                }
-                self.hull_polygon(ln, corners)
-            }
-            G::Cylinder { radius, length } => {
-                let r = positive("cylinder radius", *radius)?;
-                let l = positive("cylinder length", *length)?;
-                if normal_aligned {
-                    return Ok(Shape::Circle { center, radius: r });
-                }
-                // The projection of a cylinder is the hull of its two projected rims.
-                let mut pts = Vec::new();
-                for end in [-0.5 * l, 0.5 * l] {
-                    for k in 0..64 {
-                        let phi = 2.0 * std::f64::consts::PI * k as Real / 64.0;
-                        let c = Point3::new(r * phi.cos(), r * phi.sin(), end);
-                        pts.push(plane.project_point(&(t * c)));
-                    }
-                }
-                self.hull_polygon(ln, pts)
-            }
-            G::Capsule { radius, length } => {
-                let r = positive("capsule radius", *radius)?;
-                let l = positive("capsule length", *length)?;
-                if normal_aligned {
-                    return Ok(Shape::Circle { center, radius: r });
-                }
-                let a = plane.project_point(&(t * Point3::new(0.0, 0.0, -0.5 * l)));
-                let b = plane.project_point(&(t * Point3::new(0.0, 0.0, 0.5 * l)));
-                Ok(Shape::Stadium { a, b, radius: r })
-            }
-            G::Sphere { radius } => Ok(Shape::Circle {
-                center,
-                radius: positive("sphere radius", *radius)?,
-            }),
-            G::Mesh { filename, scale } => {
-                let mesh_err = |reason: String| ModelError::Mesh {
-                    file: self.file.clone(),
-                    link: link.to_string(),
-                    uri: filename.clone(),
-                    reason,
-                };
-                let s = scale.as_ref().map_or([1.0; 3], |s| s.0);
-                if !s.iter().all(|v| v.is_finite()) {
-                    return Err(mesh_err(format!("scale {s:?} has a non-finite value")));
-                }
-                let path = mesh::resolve(filename, &self.base_dir, &self.package_paths)
-                    .map_err(mesh_err)?;
-                let vertices = mesh::load_vertices(&path).map_err(mesh_err)?;
-                let pts: Vec<Point2> = vertices
-                    .iter()
-                    .map(|v| {
-                        let p = Point3::new(v.x * s[0], v.y * s[1], v.z * s[2]);
-                        plane.project_point(&(t * p))
-                    })
-                    .collect();
-                self.hull_polygon(ln, pts).map_err(|_| {
-                    mesh_err(format!(
-                        "{}: the mesh projects to a shape of zero area in the motion plane",
-                        path.display()
-                    ))
-                })
-            }
-        }
-    }
-
-    fn hull_polygon(&self, ln: &str, pts: Vec<Point2>) -> Result<Shape, ModelError> {
-        // parry's hull panics on coincident or collinear points, so those are refused first.
-        if !spans_area(&pts) {
-            return Err(self.invalid(
-                ln.to_string(),
-                "geometry projects to a shape of zero area in the motion plane",
-            ));
-        }
-        let hull = parry2d_f64::transformation::convex_hull(&pts);
-        let poly = Shape::polygon(hull);
-        match &poly {
-            Shape::Polygon { vertices }
-                if vertices.len() >= 3 && super::shape::signed_area(vertices) > 0.0 =>
-            {
-                Ok(poly)
-            }
-            _ => Err(self.invalid(
-                ln.to_string(),
-                "geometry projects to a shape of zero area in the motion plane",
-            )),
+            Err(self.invalid(
+                element.to_string(),
+                format!("{what} has a non-finite value {v:?}"),
+            ))
         }
     }
 }
 
-/// `first` and every link reachable from it through fixed joints.
-fn fixed_group(
-    first: usize,
-    links: &[LinkInfo],
-    robot: &urdf_rs::Robot,
-    index: &HashMap<&str, usize>,
-) -> Vec<usize> {
-    let mut group = vec![first];
-    let mut k = 0;
-    while k < group.len() {
-        for &j in &links[group[k]].child_joints {
-            if matches!(robot.joints[j].joint_type, urdf_rs::JointType::Fixed) {
-                group.push(index[robot.joints[j].child.link.as_str()]);
-            }
-        }
-        k += 1;
-    }
-    group
-}
-
-/// An outline moved from outline coordinates to plane coordinates by `map`, a rigid motion of
-/// the plane (possibly a reflection, which [`Shape::polygon`] turns back counter-clockwise).
-fn place(shape: &Shape, map: &impl Fn(&Point2) -> Point2) -> Shape {
-    match shape {
-        Shape::Polygon { vertices } => Shape::polygon(vertices.iter().map(map).collect()),
-        Shape::Circle { center, radius } => Shape::Circle {
-            center: map(center),
-            radius: *radius,
-        },
-        Shape::Stadium { a, b, radius } => Shape::Stadium {
-            a: map(a),
-            b: map(b),
-            radius: *radius,
-        },
-    }
-}
-
-/// Whether finite points enclose a positive area, relative to their extent (not all coincident or
-/// on one line).
-fn spans_area(pts: &[Point2]) -> bool {
-    let Some(p0) = pts.first() else { return false };
-    if pts.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
-        return false;
-    }
-    let Some(p1) = pts
-        .iter()
-        .max_by(|a, b| (*a - p0).norm().total_cmp(&(*b - p0).norm()))
-    else {
-        return false;
-    };
-    let e = p1 - p0;
-    let len = e.norm();
-    let scale = 1.0 + p0.coords.norm();
-    if len.is_nan() || len <= 1e-12 * scale {
-        return false;
-    }
-    let width = pts
-        .iter()
-        .map(|p| crate::math::cross(&e, &(p - p0)).abs() / len)
-        .fold(0.0, Real::max);
-    width > 1e-12 * scale
-}
-
+/// The rigid motion a URDF `<origin>` stands for.
 fn pose(p: &urdf_rs::Pose) -> Isometry3 {
     let [x, y, z] = p.xyz.0;
     let [r, pi, yaw] = p.rpy.0;
@@ -844,19 +247,4 @@ fn pose(p: &urdf_rs::Pose) -> Isometry3 {
         nalgebra::Translation3::new(x, y, z),
         nalgebra::UnitQuaternion::from_euler_angles(r, pi, yaw),
     )
-}
-
-fn check_finite(b: &Builder, element: &str, what: &str, v: &[Real]) -> Result<(), ModelError> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(b.invalid(
-            element.to_string(),
-            format!("{what} has a non-finite value {v:?}"),
-        ))
-    }
-}
-
-fn round3(v: &Vector3) -> [Real; 3] {
-    [v.x, v.y, v.z].map(|c| (c * 1000.0).round() / 1000.0 + 0.0)
 }

@@ -192,32 +192,9 @@ pub(super) fn prescan(
         reason: format!("not well-formed XML: {e}"),
     })?;
     let lines = Lines::new(text);
-    // Entities can add nesting that the raw text does not show.
-    let mut depth = vec![0usize; doc.descendants().count()];
-    for node in doc.descendants() {
-        let d = node.parent().map_or(0, |p| depth[p.id().get_usize()]) + node.is_element() as usize;
-        depth[node.id().get_usize()] = d;
-        if d > MAX_XML_DEPTH {
-            return Err(too_deep(file, lines.line(node.range().start)));
-        }
-    }
+    check_parsed_depth(&doc, &lines, file)?;
     let root = doc.root_element();
-    if root.tag_name().name() != "robot" {
-        return Err(ModelError::Xml {
-            file: file.to_path_buf(),
-            reason: format!(
-                "the root element is <{}>, not <robot>",
-                root.tag_name().name()
-            ),
-        });
-    }
-    let version = root
-        .attribute("version")
-        .and_then(|v| {
-            let (major, minor) = v.trim().split_once('.')?;
-            Some((major.parse::<u32>().ok()?, minor.parse::<u32>().ok()?))
-        })
-        .unwrap_or((1, 0));
+    let version = urdf_version(root, file)?;
     let mut scan = Scan {
         text,
         file,
@@ -259,6 +236,45 @@ pub(super) fn prescan(
         }
     }
     scan.finish(&doc)
+}
+
+/// The nesting check again on the parsed document: entities can add nesting that the raw text
+/// does not show.
+fn check_parsed_depth(
+    doc: &roxmltree::Document,
+    lines: &Lines,
+    file: &Path,
+) -> Result<(), ModelError> {
+    let mut depth = vec![0usize; doc.descendants().count()];
+    for node in doc.descendants() {
+        let d = node.parent().map_or(0, |p| depth[p.id().get_usize()]) + node.is_element() as usize;
+        depth[node.id().get_usize()] = d;
+        if d > MAX_XML_DEPTH {
+            return Err(too_deep(file, lines.line(node.range().start)));
+        }
+    }
+    Ok(())
+}
+
+/// The `version` of the `<robot>` root element as `(major, minor)`, `1.0` when it is absent or
+/// unreadable; a root that is not `<robot>` is an error.
+fn urdf_version(root: roxmltree::Node, file: &Path) -> Result<(u32, u32), ModelError> {
+    if root.tag_name().name() != "robot" {
+        return Err(ModelError::Xml {
+            file: file.to_path_buf(),
+            reason: format!(
+                "the root element is <{}>, not <robot>",
+                root.tag_name().name()
+            ),
+        });
+    }
+    Ok(root
+        .attribute("version")
+        .and_then(|v| {
+            let (major, minor) = v.trim().split_once('.')?;
+            Some((major.parse::<u32>().ok()?, minor.parse::<u32>().ok()?))
+        })
+        .unwrap_or((1, 0)))
 }
 
 /// The state of one [`prescan`].
