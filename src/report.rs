@@ -254,6 +254,14 @@ pub struct Report {
     pub timings_ms: Option<BTreeMap<&'static str, Real>>,
 }
 
+/// The text of a report file: pretty-printed JSON with a final newline, as `chaingrasp` writes
+/// `--json` files (and the Python package's `to_json()` returns).
+pub fn to_json(value: &impl Serialize) -> String {
+    let mut s = serde_json::to_string_pretty(value).expect("reports serialize");
+    s.push('\n');
+    s
+}
+
 fn p2(p: &Point2) -> [Real; 2] {
     [p.x, p.y]
 }

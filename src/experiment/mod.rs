@@ -9,5 +9,7 @@ mod record;
 mod spec;
 mod yaml_error;
 
-pub use record::{run_one, summarize, RunOutcome, RunRow, Summary, SummaryLine};
+pub use record::{
+    rows_csv, rows_jsonl, run_one, summarize, RunOutcome, RunRow, Summary, SummaryLine,
+};
 pub use spec::{Experiment, ExperimentError, RunSpec, DEFAULT_MAX_RUNS};

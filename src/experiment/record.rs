@@ -66,6 +66,26 @@ pub struct RunRow {
     pub error: String,
 }
 
+/// The rows as the text of `results.csv`: one line per row in field order, after a header line
+/// of the column names when `header` is set (leave it off to append to an existing file).
+pub fn rows_csv(rows: &[RunRow], header: bool) -> String {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(header)
+        .from_writer(vec![]);
+    for r in rows {
+        w.serialize(r).expect("rows serialize");
+    }
+    String::from_utf8(w.into_inner().expect("writing to memory cannot fail"))
+        .expect("rows are UTF-8")
+}
+
+/// The rows as the text of `results.jsonl`: one JSON object per line, each line ending in `\n`.
+pub fn rows_jsonl(rows: &[RunRow]) -> String {
+    rows.iter()
+        .map(|r| serde_json::to_string(r).expect("rows serialize") + "\n")
+        .collect()
+}
+
 /// A finished run: its row and, when asked, its report and picture.
 #[derive(Clone, Debug)]
 pub struct RunOutcome {
@@ -193,12 +213,7 @@ pub fn run_one(
     row.hull_fc = Some(hull_fc);
     row.lp_fc = Some(lp_fc);
     row.agree = Some(hull_fc == lp_fc);
-    let report = want_report.then(|| {
-        let mut s = serde_json::to_string_pretty(&analysis_report(&a, &settings, true))
-            .expect("reports serialize");
-        s.push('\n');
-        s
-    });
+    let report = want_report.then(|| crate::report::to_json(&analysis_report(&a, &settings, true)));
     let svg = want_svg.then(|| crate::render::render_svg(&a.picture(spec.mu)));
     RunOutcome { row, report, svg }
 }

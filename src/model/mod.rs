@@ -22,7 +22,7 @@ pub use sampling::{
     default_spacing, sample_boundary, Boundary, BoundaryPoint, MAX_POINTS_PER_BODY,
 };
 pub use shape::Shape;
-pub use urdf::{load_urdf, load_urdf_str, LoadOptions};
+pub use urdf::{load_urdf, load_urdf_str, LoadOptions, PackagePathError};
 
 use crate::math::{Point2, Point3, Real, Vector2, Vector3};
 use std::path::{Path, PathBuf};

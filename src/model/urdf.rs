@@ -18,6 +18,38 @@ pub struct LoadOptions {
     pub outlines: Option<PathBuf>,
 }
 
+/// Why [`LoadOptions::add_package_path`] refused a folder.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PackagePathError {
+    /// The package name is empty.
+    #[error("the package name is empty")]
+    EmptyName,
+    /// The folder does not exist or is not a folder.
+    #[error("'{}' is not a folder", .0.display())]
+    NotAFolder(PathBuf),
+}
+
+impl LoadOptions {
+    /// Points `package://NAME/...` URIs at the folder `dir`, which must exist: a mistyped folder
+    /// is refused here rather than later as a missing mesh.
+    pub fn add_package_path(
+        &mut self,
+        name: &str,
+        dir: impl Into<PathBuf>,
+    ) -> Result<(), PackagePathError> {
+        let dir = dir.into();
+        if name.is_empty() {
+            return Err(PackagePathError::EmptyName);
+        }
+        if !dir.is_dir() {
+            return Err(PackagePathError::NotAFolder(dir));
+        }
+        self.package_paths.insert(name.to_string(), dir);
+        Ok(())
+    }
+}
+
 /// How parallel two axes must be (|cos| of their angle) to count as parallel.
 const PARALLEL_TOL: Real = 1e-6;
 

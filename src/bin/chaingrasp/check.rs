@@ -2,8 +2,8 @@
 
 use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::{anyhow, Result};
-use chaingrasp::analysis::prepare;
-use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings};
+use chaingrasp::analysis::{check_grasp, parse_contact, prepare, GraspCheck};
+use chaingrasp::closure::ClosureSettings;
 use chaingrasp::report;
 use clap::Args;
 use std::path::PathBuf;
@@ -27,37 +27,13 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
     let (model, config) = load(&a.model)?;
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
     let (posed, boundary, space, table) = prepare(&model, &settings)?;
-    let mut grasp = Vec::new();
-    for c in &a.contacts {
-        let (body, index) = c
-            .rsplit_once(':')
-            .ok_or_else(|| anyhow!("--contact '{c}': expected BODY:INDEX"))?;
-        let b = model
-            .body_index(body)
-            .or_else(|| {
-                body.parse::<usize>()
-                    .ok()
-                    .filter(|&b| b < model.body_count())
-            })
-            .ok_or_else(|| anyhow!("--contact '{c}': no body '{body}'"))?;
-        let k: usize = index
-            .parse()
-            .map_err(|_| anyhow!("--contact '{c}': index '{index}' is not a number"))?;
-        let g = boundary.global_index(b, k).ok_or_else(|| {
-            anyhow!(
-                "--contact '{c}': body '{}' has {} boundary points (indices 0..{})",
-                model.bodies()[b].name,
-                boundary.body_range(b).len(),
-                boundary.body_range(b).len()
-            )
-        })?;
-        grasp.push(g);
-    }
+    let grasp = a
+        .contacts
+        .iter()
+        .map(|c| parse_contact(&model, &boundary, c).map_err(|e| anyhow!("--contact {e}")))
+        .collect::<Result<Vec<_>>>()?;
     let closure = ClosureSettings::default();
-    let w = table.grasp_primitives(&grasp);
-    let hull = hull_analysis(&w, table.dim(), &closure);
-    let direction = hull.closest.map(|k| hull.facets[k].normal.clone());
-    let lp = lp_analysis(&w, table.dim(), direction.as_deref(), &closure);
+    let GraspCheck { hull, lp } = check_grasp(&table, &grasp, &closure);
     let r = report::check_report(
         &posed,
         &boundary,

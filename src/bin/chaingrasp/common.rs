@@ -63,12 +63,9 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
         if name.is_empty() || dir.is_empty() {
             return Err(anyhow!("--package-path '{p}': expected NAME=DIR"));
         }
-        if !Path::new(dir).is_dir() {
-            return Err(anyhow!("--package-path '{p}': '{dir}' is not a folder"));
-        }
         options
-            .package_paths
-            .insert(name.to_string(), PathBuf::from(dir));
+            .add_package_path(name, dir)
+            .map_err(|e| anyhow!("--package-path '{p}': {e}"))?;
     }
     options.outlines = args.outlines.clone();
     let model = load_urdf(&args.model, &options)?;
@@ -119,11 +116,7 @@ pub(crate) fn write_output(path: &Path, contents: &str) -> Result<()> {
     })
 }
 
-pub(crate) fn json(value: &impl serde::Serialize) -> String {
-    let mut s = serde_json::to_string_pretty(value).expect("reports serialize");
-    s.push('\n');
-    s
-}
+pub(crate) use chaingrasp::report::to_json as json;
 
 /// `1 body`, `2 bodies`.
 pub(crate) fn count(n: usize, one: &str, many: &str) -> String {

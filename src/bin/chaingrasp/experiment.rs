@@ -96,21 +96,11 @@ fn read_rows(dir: &Path) -> Result<Vec<RunRow>> {
 }
 
 fn csv_text(rows: &[RunRow], header: bool) -> Result<String> {
-    let mut w = csv::WriterBuilder::new()
-        .has_headers(header)
-        .from_writer(vec![]);
-    for r in rows {
-        w.serialize(r)?;
-    }
-    Ok(String::from_utf8(
-        w.into_inner().map_err(|e| anyhow!("{e}"))?,
-    )?)
+    Ok(chaingrasp::experiment::rows_csv(rows, header))
 }
 
 fn jsonl_text(rows: &[RunRow]) -> String {
-    rows.iter()
-        .map(|r| serde_json::to_string(r).expect("rows serialize") + "\n")
-        .collect()
+    chaingrasp::experiment::rows_jsonl(rows)
 }
 
 /// Writes the complete, run-ordered results files atomically.
