@@ -140,3 +140,30 @@ fn rows_as_csv_and_jsonl() {
         .collect();
     assert_eq!(back, rows);
 }
+
+#[test]
+fn experiment_models_load_once_and_keep_their_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp_path = dir.path().join("e.yaml");
+    std::fs::write(
+        dir.path().join("bad.urdf"),
+        "<robot name='r'><link/></robot>",
+    )
+    .unwrap();
+    let stapler = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/stapler.urdf");
+    std::fs::write(
+        &exp_path,
+        format!(
+            "name: e\nmodels:\n  - path: {}\n  - path: bad.urdf\nmu: [0.3, 0.5]\n",
+            stapler.display()
+        ),
+    )
+    .unwrap();
+    let exp = chaingrasp::experiment::Experiment::load(&exp_path).unwrap();
+    assert_eq!(exp.runs.len(), 4);
+    let models = chaingrasp::experiment::load_models(&exp.runs);
+    assert_eq!(models.len(), 2);
+    assert!(models[&stapler].is_ok());
+    let bad = models[&dir.path().join("bad.urdf")].as_ref().unwrap_err();
+    assert!(bad.contains("bad.urdf"), "{bad}");
+}

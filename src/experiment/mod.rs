@@ -10,6 +10,6 @@ mod spec;
 mod yaml_error;
 
 pub use record::{
-    rows_csv, rows_jsonl, run_one, summarize, RunOutcome, RunRow, Summary, SummaryLine,
+    load_models, rows_csv, rows_jsonl, run_one, summarize, RunOutcome, RunRow, Summary, SummaryLine,
 };
 pub use spec::{Experiment, ExperimentError, RunSpec, DEFAULT_MAX_RUNS};

@@ -3,13 +3,14 @@
 use super::RunSpec;
 use crate::analysis::{analyze, AnalysisSettings, ContactSpec};
 use crate::math::Real;
-use crate::model::{Configuration, PlanarModel};
+use crate::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
 use crate::regions::RegionRule;
 use crate::report::analysis_report;
 use crate::synthesis::SearchMethod;
 use crate::wrench::TorqueScale;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 
 /// One row of `results.csv` / `results.jsonl`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -64,6 +65,19 @@ pub struct RunRow {
     pub agree: Option<bool>,
     /// The error message of a failed run.
     pub error: String,
+}
+
+/// Loads each model file named by `runs` once, with default load options (as experiments load
+/// them). A file that does not load is kept as its error message, so that its runs become
+/// `error` rows of [`run_one`] while the others go on.
+pub fn load_models(runs: &[RunSpec]) -> BTreeMap<PathBuf, Result<PlanarModel, String>> {
+    let mut models = BTreeMap::new();
+    for r in runs {
+        models.entry(r.model_path.clone()).or_insert_with(|| {
+            load_urdf(&r.model_path, &LoadOptions::default()).map_err(|e| e.to_string())
+        });
+    }
+    models
 }
 
 /// The rows as the text of `results.csv`: one line per row in field order, after a header line

@@ -1,0 +1,140 @@
+//! The `chaingrasp` Python package's extension module, `chaingrasp._chaingrasp`: thin wrappers of
+//! the library's functions (`load`, `analyze`, `check`, `run_experiment`) that take Python values,
+//! run the work with the interpreter released, and hand back results with numpy arrays.
+//!
+//! Every piece of work runs in [`work`]: outside the GIL (so Python threads analyse in parallel)
+//! and inside `catch_unwind` (so a Rust panic becomes `chaingrasp.InternalError`, never a
+//! `PanicException`).
+#![forbid(unsafe_code)]
+
+mod analysis;
+mod check;
+mod experiment;
+mod model;
+mod options;
+
+use pyo3::create_exception;
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use std::panic::AssertUnwindSafe;
+
+create_exception!(
+    chaingrasp,
+    ModelError,
+    PyValueError,
+    "A model file that cannot be loaded, configured or sampled; the message is the command \
+     line's one line, naming the file and the element."
+);
+create_exception!(
+    chaingrasp,
+    SettingsError,
+    PyValueError,
+    "An option out of range or of the wrong form (what the command line refuses)."
+);
+create_exception!(
+    chaingrasp,
+    ExperimentError,
+    PyValueError,
+    "An experiment file that cannot be read: FILE:LINE:COLUMN: what is wrong."
+);
+create_exception!(
+    chaingrasp,
+    InternalError,
+    PyRuntimeError,
+    "A bug in chaingrasp (a Rust panic), with its message; please report it."
+);
+
+/// Why a call failed, before it becomes a Python exception.
+#[derive(Debug)]
+pub(crate) enum Failure {
+    /// `ModelError`.
+    Model(String),
+    /// `SettingsError`.
+    Settings(String),
+    /// `ExperimentError`.
+    Experiment(String),
+    /// `OSError` (writing results).
+    Io(String),
+    /// `InternalError`.
+    Internal(String),
+}
+
+/// Whitespace runs as one space: the command line's one-line messages.
+pub(crate) fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+impl Failure {
+    pub(crate) fn settings(message: impl Into<String>) -> Failure {
+        Failure::Settings(message.into())
+    }
+}
+
+impl From<chaingrasp::model::ModelError> for Failure {
+    fn from(e: chaingrasp::model::ModelError) -> Failure {
+        Failure::Model(one_line(&e.to_string()))
+    }
+}
+
+impl From<chaingrasp::analysis::AnalysisError> for Failure {
+    fn from(e: chaingrasp::analysis::AnalysisError) -> Failure {
+        use chaingrasp::analysis::AnalysisError;
+        let text = one_line(&e.to_string());
+        match e {
+            AnalysisError::Model(_) => Failure::Model(text),
+            _ => Failure::Settings(text),
+        }
+    }
+}
+
+impl From<Failure> for PyErr {
+    fn from(f: Failure) -> PyErr {
+        match f {
+            Failure::Model(m) => ModelError::new_err(m),
+            Failure::Settings(m) => SettingsError::new_err(m),
+            Failure::Experiment(m) => ExperimentError::new_err(m),
+            Failure::Io(m) => PyOSError::new_err(m),
+            Failure::Internal(m) => InternalError::new_err(m),
+        }
+    }
+}
+
+/// Runs `f` with the interpreter released and panics caught.
+pub(crate) fn work<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> Result<T, Failure> + Send,
+) -> PyResult<T> {
+    py.detach(|| {
+        std::panic::catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(Failure::Internal(format!("internal error (a bug): {what}")))
+        })
+    })
+    .map_err(PyErr::from)
+}
+
+/// Independent contact regions for planar articulated objects (the Rust core of `chaingrasp`).
+#[pymodule]
+fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("ModelError", py.get_type::<ModelError>())?;
+    m.add("SettingsError", py.get_type::<SettingsError>())?;
+    m.add("ExperimentError", py.get_type::<ExperimentError>())?;
+    m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add_class::<model::Model>()?;
+    m.add_class::<analysis::Analysis>()?;
+    m.add_class::<analysis::Contact>()?;
+    m.add_class::<analysis::Region>()?;
+    m.add_class::<analysis::Verification>()?;
+    m.add_class::<check::Check>()?;
+    m.add_function(wrap_pyfunction!(model::load, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(check::check, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
+    Ok(())
+}
