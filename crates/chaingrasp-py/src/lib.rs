@@ -117,6 +117,13 @@ pub(crate) fn work<T: Send>(
     .map_err(PyErr::from)
 }
 
+/// Panics inside the guarded work with `message`: lets the tests see that a Rust panic reaches
+/// Python as `InternalError`.
+#[pyfunction]
+fn _panic_for_tests(py: Python<'_>, message: String) -> PyResult<()> {
+    work(py, move || -> Result<(), Failure> { panic!("{message}") })
+}
+
 /// Independent contact regions for planar articulated objects (the Rust core of `chaingrasp`).
 #[pymodule]
 fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -136,5 +143,6 @@ fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;
     m.add_function(wrap_pyfunction!(check::check, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }
