@@ -5,6 +5,8 @@ use crate::model::Model;
 use crate::{options, work, Failure};
 use chaingrasp::analysis::{check_grasp, parse_contact, prepare};
 use chaingrasp::report::{self, Report};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 
 /// The verdicts on one given grasp: the hull test and the LP test side by side. The fields carry
@@ -12,6 +14,8 @@ use pyo3::prelude::*;
 #[pyclass(frozen, module = "chaingrasp", name = "Check")]
 pub struct Check {
     report: Report,
+    wrenches: Vec<f64>,
+    dim: usize,
 }
 
 #[pymethods]
@@ -76,6 +80,15 @@ impl Check {
     #[getter]
     fn contacts(&self) -> Vec<Contact> {
         contact_list(&self.report.grasp.contacts)
+    }
+    /// The primitive wrenches of the grasp, the points whose convex hull decides: a float64 array
+    /// of shape (m, dimension), two rows per contact (one per edge of its friction cone, one with
+    /// mu = 0), torques divided by the torque scale.
+    #[getter]
+    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        Array2::from_shape_vec((self.wrenches.len() / self.dim, self.dim), self.wrenches.clone())
+            .expect("rows of the dimension")
+            .into_pyarray(py)
     }
     /// The JSON report `chaingrasp check --json` writes for the same grasp.
     fn to_json(&self) -> String {
@@ -147,6 +160,8 @@ pub fn check(
             .collect::<Result<Vec<_>, _>>()?;
         let c = check_grasp(&table, &grasp, closure);
         Ok(Check {
+            wrenches: table.grasp_primitives(&grasp),
+            dim: table.dim(),
             report: report::check_report(
                 &posed,
                 &boundary,

@@ -206,6 +206,10 @@ class Check:
     @property
     def contacts(self) -> List[Contact]:
         """The grasp's contacts."""
+    @property
+    def wrenches(self) -> _Floats:
+        """The primitive wrenches whose convex hull decides, shape (m, dimension): two rows per
+        contact (the edges of its friction cone; one with mu = 0)."""
     def to_json(self) -> str:
         """The JSON report that `chaingrasp check --json` writes for the same grasp."""
 
