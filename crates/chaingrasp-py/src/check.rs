@@ -86,9 +86,12 @@ impl Check {
     /// mu = 0), torques divided by the torque scale.
     #[getter]
     fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        Array2::from_shape_vec((self.wrenches.len() / self.dim, self.dim), self.wrenches.clone())
-            .expect("rows of the dimension")
-            .into_pyarray(py)
+        Array2::from_shape_vec(
+            (self.wrenches.len() / self.dim, self.dim),
+            self.wrenches.clone(),
+        )
+        .expect("rows of the dimension")
+        .into_pyarray(py)
     }
     /// The JSON report `chaingrasp check --json` writes for the same grasp.
     fn to_json(&self) -> String {
