@@ -2,12 +2,29 @@
 
 import os
 import pathlib
-from typing import Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union
+from typing import Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "Analysis",
+    "Check",
+    "Contact",
+    "ExperimentError",
+    "InternalError",
+    "Model",
+    "ModelError",
+    "Region",
+    "SettingsError",
+    "Verification",
+    "__version__",
+    "analyze",
+    "check",
+    "load",
+    "run_experiment",
+]
 
 _Path = Union[str, "os.PathLike[str]"]
 _Floats = npt.NDArray[np.float64]
@@ -26,6 +43,7 @@ class ExperimentError(ValueError):
 class InternalError(RuntimeError):
     """A bug in chaingrasp (a Rust panic), with its message; please report it."""
 
+@final
 class Model:
     """A planar articulated object loaded from URDF, posed at its joint values, with its
     sampled boundary Ω. Made by `load`; pass it to `analyze` and `check`."""
@@ -63,6 +81,7 @@ class Model:
         arrays of shape (k, 2) in plane coordinates, inward unit normals. Row i is the point
         `BODY:i` of `check` and of the report."""
 
+@final
 class Contact:
     """One contact of a grasp. `str(contact)` is `"BODY:INDEX"`, as `check` takes it."""
 
@@ -79,6 +98,7 @@ class Contact:
     def normal(self) -> _Floats:
         """Inward unit normal, float64 array of shape (2,)."""
 
+@final
 class Region:
     """One independent contact region: any choice of one point in every region is force-closure
     with quality at least `Analysis.min_quality`. `len(region)` is its number of points."""
@@ -103,6 +123,7 @@ class Region:
         """Arc length along the boundary, model units."""
     def __len__(self) -> int: ...
 
+@final
 class Verification:
     """The sampling check of the regions (`verify=N`)."""
 
@@ -119,6 +140,7 @@ class Verification:
     def min_sampled_quality(self) -> float:
         """The lowest quality seen over the samples."""
 
+@final
 class Analysis:
     """What `analyze` found; the fields carry the names of the JSON report (`to_json()`)."""
 
@@ -167,6 +189,7 @@ class Analysis:
     def to_svg(self) -> str:
         """The SVG picture that `chaingrasp analyze --svg` draws."""
 
+@final
 class Check:
     """The verdicts on one given grasp, hull and LP side by side (`chaingrasp check`)."""
 
