@@ -3,10 +3,11 @@
 use super::RunSpec;
 use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisSettings};
 use crate::math::Real;
-use crate::model::{Configuration, PlanarModel};
+use crate::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
 use crate::report::analysis_report;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 
 /// One row of `results.csv` / `results.jsonl`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -75,6 +76,39 @@ pub struct RunRow {
     pub error: String,
 }
 
+/// Loads each model file named by `runs` once, with default load options (as experiments load
+/// them). A file that does not load is kept as its error message, so that its runs become
+/// `error` rows of [`run_one`] while the others go on.
+pub fn load_models(runs: &[RunSpec]) -> BTreeMap<PathBuf, Result<PlanarModel, String>> {
+    let mut models = BTreeMap::new();
+    for r in runs {
+        models.entry(r.model_path.clone()).or_insert_with(|| {
+            load_urdf(&r.model_path, &LoadOptions::default()).map_err(|e| e.to_string())
+        });
+    }
+    models
+}
+
+/// The rows as the text of `results.csv`: one line per row in field order, after a header line
+/// of the column names when `header` is set (leave it off to append to an existing file).
+pub fn rows_csv(rows: &[RunRow], header: bool) -> String {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(header)
+        .from_writer(vec![]);
+    for r in rows {
+        w.serialize(r).expect("rows serialize");
+    }
+    String::from_utf8(w.into_inner().expect("writing to memory cannot fail"))
+        .expect("rows are UTF-8")
+}
+
+/// The rows as the text of `results.jsonl`: one JSON object per line, each line ending in `\n`.
+pub fn rows_jsonl(rows: &[RunRow]) -> String {
+    rows.iter()
+        .map(|r| serde_json::to_string(r).expect("rows serialize") + "\n")
+        .collect()
+}
+
 /// A finished run: its row and, when asked, its report and picture.
 #[derive(Clone, Debug)]
 pub struct RunOutcome {
@@ -128,12 +162,9 @@ pub fn run_one(
         Err(e) => return fail(row, e.to_string()),
     };
     record_analysis(&mut row, &a);
-    let report = outputs.report.then(|| {
-        let mut s = serde_json::to_string_pretty(&analysis_report(&a, &settings, true))
-            .expect("reports serialize");
-        s.push('\n');
-        s
-    });
+    let report = outputs
+        .report
+        .then(|| crate::report::to_json(&analysis_report(&a, &settings, true)));
     let svg = outputs
         .svg
         .then(|| crate::render::render_svg(&crate::render::analysis_picture(&a)));
