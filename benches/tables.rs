@@ -9,10 +9,10 @@
 mod common;
 
 use chaingrasp::analysis::analyze;
-use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
+use chaingrasp::closure::{hull_analysis, lp_verdict, strictly_separated, ClosureSettings};
 use chaingrasp::model::Boundary;
 use chaingrasp::regions::{contact_regions, ContactRegion, RegionRule};
-use chaingrasp::synthesis::{find_grasp, strictly_separated, SearchMethod};
+use chaingrasp::synthesis::{find_grasp, SearchMethod};
 use common::*;
 use rand::{Rng, SeedableRng};
 use std::time::{Duration, Instant};

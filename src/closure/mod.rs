@@ -8,6 +8,7 @@
 
 mod hull;
 mod lp;
+mod separation;
 
 pub(crate) use hull::remember;
 pub use hull::{hull_analysis, hull_free_analysis, Facet, HullAnalysis, HullMethod};
@@ -15,6 +16,9 @@ pub use lp::{
     lp_analysis, lp_distance, lp_quality_lower_bound, lp_ray_quality, lp_verdict, LpAnalysis,
     LpStatus, LpVerdict,
 };
+pub(crate) use separation::{clearly_outside, dot, separating_facet};
+// Public rather than crate-only: the benchmarks time the random search's separation filter.
+pub use separation::strictly_separated;
 
 use crate::math::Real;
 
