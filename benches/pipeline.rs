@@ -8,8 +8,10 @@
 mod common;
 
 use chaingrasp::analysis::{analyze, AnalysisSettings};
+use chaingrasp::boundary::{default_spacing, sample_boundary};
 use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
-use chaingrasp::model::{load_urdf, sample_boundary, LoadOptions, PlanarModel};
+use chaingrasp::kinematics::PosedModel;
+use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use chaingrasp::regions::{contact_regions, RegionRule};
 use chaingrasp::synthesis::{find_grasp, SearchMethod};
 use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
@@ -61,8 +63,8 @@ fn load_and_sample(c: &mut Criterion) {
         g.bench_function(BenchmarkId::from_parameter(name), |b| {
             b.iter(|| {
                 let m = load_urdf(&path, &LoadOptions::default()).unwrap();
-                let posed = m.pose(&Configuration::new()).unwrap();
-                let spacing = chaingrasp::model::default_spacing(&m);
+                let posed = PosedModel::new(&m, &Configuration::new()).unwrap();
+                let spacing = default_spacing(&m);
                 black_box(sample_boundary(&posed, spacing).unwrap().len())
             })
         });
@@ -71,7 +73,7 @@ fn load_and_sample(c: &mut Criterion) {
         let model = chain(links);
         g.bench_function(BenchmarkId::from_parameter(format!("chain-{links}")), |b| {
             b.iter(|| {
-                let posed = model.pose(&Configuration::new()).unwrap();
+                let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
                 black_box(sample_boundary(&posed, 0.005).unwrap().len())
             })
         });
@@ -82,11 +84,11 @@ fn load_and_sample(c: &mut Criterion) {
 fn wrench_table(c: &mut Criterion) {
     let mut g = c.benchmark_group("wrench_table");
     for case in cases() {
-        let posed = case.model.pose(&Configuration::new()).unwrap();
+        let posed = PosedModel::new(&case.model, &Configuration::new()).unwrap();
         let spacing = if case.name.starts_with("chain") {
             0.005
         } else {
-            chaingrasp::model::default_spacing(&case.model)
+            default_spacing(&case.model)
         };
         let boundary = sample_boundary(&posed, spacing).unwrap();
         let scale = if case.name.starts_with("chain") {

@@ -9,8 +9,8 @@
 mod common;
 
 use chaingrasp::analysis::analyze;
+use chaingrasp::boundary::Boundary;
 use chaingrasp::closure::{hull_analysis, lp_verdict, strictly_separated, ClosureSettings};
-use chaingrasp::model::Boundary;
 use chaingrasp::regions::{contact_regions, ContactRegion, RegionRule};
 use chaingrasp::synthesis::{find_grasp, SearchMethod};
 use common::*;
@@ -328,7 +328,7 @@ fn scaling_points() {
             let (boundary, table, plan) = setup(&model, &s);
             let setup_ms = ms(t0.elapsed());
             let mb = (boundary.len()
-                * (std::mem::size_of::<chaingrasp::model::BoundaryPoint>()
+                * (std::mem::size_of::<chaingrasp::boundary::BoundaryPoint>()
                     + (1 + table.primitives_per_point()) * table.dim() * 8))
                 as f64
                 / 1e6;

@@ -1,13 +1,15 @@
 //! Load a model and check one grasp by hull and by LP.
 //!
 //! Run: `cargo run --example check_grasp`
+use chaingrasp::boundary::{default_spacing, sample_boundary};
 use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
-use chaingrasp::model::{default_spacing, load_urdf, sample_boundary, Configuration, LoadOptions};
+use chaingrasp::kinematics::PosedModel;
+use chaingrasp::model::{load_urdf, Configuration, LoadOptions};
 use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = load_urdf("models/stapler.urdf".as_ref(), &LoadOptions::default())?;
-    let posed = model.pose(&Configuration::new())?;
+    let posed = PosedModel::new(&model, &Configuration::new())?;
     let boundary = sample_boundary(&posed, default_spacing(&model))?;
     let space = WrenchSpace::new(&posed, TorqueScale::Auto)?;
     let table = WrenchTable::new(&space, &boundary, 0.5)?;

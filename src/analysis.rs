@@ -2,13 +2,12 @@
 //! (Algorithm 1), compute its ICRs (Algorithm 2) and check them by sampling.
 
 use crate::basis::BasisSettings;
+use crate::boundary::{default_spacing, sample_boundary, Boundary};
 use crate::closure::HullMethod;
 use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
 use crate::math::Real;
-use crate::model::{
-    default_spacing, sample_boundary, Boundary, Configuration, ModelError, PlanarModel,
-};
+use crate::model::{Configuration, ModelError, PlanarModel};
 use crate::objective::{region_outcome, search_regions, RegionSearchSettings};
 use crate::regions::{
     ball_regions, boundary_fraction, contact_regions, verify_regions_observed, ContactRegion,
@@ -592,7 +591,7 @@ pub fn prepare<'m>(
     model: &'m PlanarModel,
     settings: &AnalysisSettings,
 ) -> Result<(PosedModel<'m>, Boundary, WrenchSpace, WrenchTable), AnalysisError> {
-    let posed = model.pose(&settings.configuration)?;
+    let posed = PosedModel::new(model, &settings.configuration)?;
     let spacing = settings.spacing.unwrap_or_else(|| default_spacing(model));
     let boundary = sample_boundary(&posed, spacing)?;
     let space = WrenchSpace::new(&posed, settings.torque_scale)?;

@@ -18,9 +18,9 @@
 //! Every hull is counted, and [`BasisSettings::max_facets`] bounds the facets of any hull built,
 //! so the cost is bounded on long chains.
 
+use crate::boundary::Boundary;
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, HullMethod};
 use crate::math::Real;
-use crate::model::Boundary;
 use crate::regions::{
     basis_hull, body_perimeter, subpolytope_regions, ContactRegion, RegionBasis, RegionRule,
 };

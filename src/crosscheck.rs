@@ -1,8 +1,8 @@
 //! Hull versus LP on random grasps: the two force-closure tests must agree (NOTES.md §3).
 
+use crate::boundary::Boundary;
 use crate::closure::{hull_analysis, lp_ray_quality, lp_verdict, ClosureSettings, ClosureVerdict};
 use crate::math::Real;
-use crate::model::Boundary;
 use crate::synthesis::ContactPlan;
 use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};

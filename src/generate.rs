@@ -168,8 +168,9 @@ pub fn chain_model(spec: &ChainSpec) -> Result<crate::PlanarModel, crate::model:
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::boundary::sample_boundary;
+    use crate::kinematics::PosedModel;
     use crate::math::{Point2, Vector2};
-    use crate::model::sample_boundary;
 
     /// The peer's `box_boundary` and `chain`, transcribed.
     fn peer_points(n: usize, l: Real, w: Real, step: Real, q: &[Real]) -> Vec<(Point2, Vector2)> {
@@ -212,7 +213,7 @@ mod tests {
             };
             let model = chain_model(&spec).unwrap();
             assert_eq!(model.body_count(), links);
-            let posed = model.pose(&crate::Configuration::new()).unwrap();
+            let posed = PosedModel::new(&model, &crate::Configuration::new()).unwrap();
             let b = sample_boundary(&posed, 0.005).unwrap();
             let peer = peer_points(links, l, w, 0.005, &spec.joint_angles());
             assert_eq!(b.len(), peer.len());

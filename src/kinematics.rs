@@ -16,48 +16,6 @@ pub struct PosedModel<'m> {
     references: Vec<Point2>,
 }
 
-impl PlanarModel {
-    /// Poses the model at a configuration, checking every named joint exists and lies within its
-    /// limits.
-    pub fn pose(&self, config: &Configuration) -> Result<PosedModel<'_>, ModelError> {
-        let err = |joint: &str, reason: String| ModelError::Configuration {
-            file: self.display_source(),
-            joint: joint.to_string(),
-            reason,
-        };
-        for (name, value) in config.iter() {
-            let Some(j) = self.joint_index(name) else {
-                let known: Vec<&str> = self.joints.iter().map(|j| j.name.as_str()).collect();
-                return Err(err(
-                    name,
-                    format!(
-                        "no such moving joint (the model has: {})",
-                        if known.is_empty() {
-                            "none".into()
-                        } else {
-                            known.join(", ")
-                        }
-                    ),
-                ));
-            };
-            if !value.is_finite() {
-                return Err(err(name, format!("value {value} is not finite")));
-            }
-            if let Some((lo, hi)) = self.joints[j].limits {
-                let slack = 1e-12 * (1.0 + lo.abs().max(hi.abs()));
-                if value < lo - slack || value > hi + slack {
-                    return Err(err(
-                        name,
-                        format!("value {value} is outside the limits [{lo}, {hi}]"),
-                    ));
-                }
-            }
-        }
-        let values: Vec<Real> = self.joints.iter().map(|j| config.get(&j.name)).collect();
-        Ok(PosedModel::from_values(self, values))
-    }
-}
-
 fn joint_motion(kind: &JointKind, anchor: &Point2, value: Real) -> Isometry2 {
     match kind {
         JointKind::Revolute { sense } => {
@@ -74,6 +32,52 @@ fn joint_motion(kind: &JointKind, anchor: &Point2, value: Real) -> Isometry2 {
 }
 
 impl<'m> PosedModel<'m> {
+    /// Poses `model` at a configuration, checking every named joint exists and lies within its
+    /// limits.
+    ///
+    /// A constructor here rather than a method of [`PlanarModel`]: the model is the first stage
+    /// and knows nothing of its kinematics.
+    pub fn new(
+        model: &'m PlanarModel,
+        config: &Configuration,
+    ) -> Result<PosedModel<'m>, ModelError> {
+        let err = |joint: &str, reason: String| ModelError::Configuration {
+            file: model.display_source(),
+            joint: joint.to_string(),
+            reason,
+        };
+        for (name, value) in config.iter() {
+            let Some(j) = model.joint_index(name) else {
+                let known: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+                return Err(err(
+                    name,
+                    format!(
+                        "no such moving joint (the model has: {})",
+                        if known.is_empty() {
+                            "none".into()
+                        } else {
+                            known.join(", ")
+                        }
+                    ),
+                ));
+            };
+            if !value.is_finite() {
+                return Err(err(name, format!("value {value} is not finite")));
+            }
+            if let Some((lo, hi)) = model.joints[j].limits {
+                let slack = 1e-12 * (1.0 + lo.abs().max(hi.abs()));
+                if value < lo - slack || value > hi + slack {
+                    return Err(err(
+                        name,
+                        format!("value {value} is outside the limits [{lo}, {hi}]"),
+                    ));
+                }
+            }
+        }
+        let values: Vec<Real> = model.joints.iter().map(|j| config.get(&j.name)).collect();
+        Ok(PosedModel::from_values(model, values))
+    }
+
     fn from_values(model: &'m PlanarModel, values: Vec<Real>) -> PosedModel<'m> {
         let n = model.bodies.len();
         let mut poses = vec![Isometry2::identity(); n];

@@ -6,16 +6,17 @@
 //! The pipeline follows Alvarado, Suárez and Roa, *Determining independent contact regions to
 //! immobilize 2D articulated objects* (the paper), with the conventions of the project's notes:
 //!
-//! 1. [`model`]: load a URDF into a [`PlanarModel`], pose it at a [`Configuration`], and sample
-//!    its boundary `Ω` ([`sample_boundary`]).
-//! 2. [`kinematics`]: planar forward kinematics of the tree.
-//! 3. [`wrench`]: the generalized wrench space of dimension `n + 2` (paper eqs. 1–4) and the
+//! 1. [`model`]: load a URDF into a [`PlanarModel`]; a [`Configuration`] names joint values.
+//! 2. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
+//!    ([`PosedModel::new`]).
+//! 3. [`boundary`]: the boundary sample set `Ω` of a posed model ([`sample_boundary`]).
+//! 4. [`wrench`]: the generalized wrench space of dimension `n + 2` (paper eqs. 1–4) and the
 //!    primitive wrenches of frictional contacts.
-//! 4. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
+//! 5. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
 //!    linear programming (Clarabel).
-//! 5. [`synthesis`]: Algorithm 1 (an initial force-closure grasp) and a random-restart baseline.
-//! 6. [`regions`]: Algorithm 2 (the ICRs), with the paper's rule and the per-primitive rule.
-//! 7. [`report`] and [`render`]: the JSON report and the SVG picture.
+//! 6. [`synthesis`]: Algorithm 1 (an initial force-closure grasp) and a random-restart baseline.
+//! 7. [`regions`]: Algorithm 2 (the ICRs), with the paper's rule and the per-primitive rule.
+//! 8. [`report`] and [`render`]: the JSON report and the SVG picture.
 //!
 //! The library never prints and never touches the file system except to read the model files it
 //! is asked to load; the `chaingrasp` binary does the rest.
@@ -24,6 +25,7 @@
 
 pub mod analysis;
 pub mod basis;
+pub mod boundary;
 pub mod closure;
 pub mod crosscheck;
 pub mod experiment;
@@ -40,7 +42,8 @@ pub mod report;
 pub mod synthesis;
 pub mod wrench;
 
+pub use boundary::{sample_boundary, Boundary};
 pub use closure::{ClosureVerdict, HullAnalysis, LpAnalysis};
 pub use kinematics::PosedModel;
-pub use model::{sample_boundary, Boundary, Configuration, PlanarModel};
+pub use model::{Configuration, PlanarModel};
 pub use wrench::WrenchSpace;

@@ -31,9 +31,9 @@
 //! the weakest.
 
 use crate::basis::{choose_basis, final_hull, BasisChoice, BasisSettings, Perimeters, RegionScore};
+use crate::boundary::Boundary;
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
 use crate::math::Real;
-use crate::model::Boundary;
 use crate::regions::{ContactRegion, RegionBasis, RegionRule};
 use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};

@@ -1,10 +1,10 @@
 //! Algorithm 2 (paper Section V): independent contact regions around a force-closure grasp, and
 //! the sampling check of their guarantee (NOTES.md §5).
 
+use crate::boundary::{Boundary, BoundaryPoint};
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
 use crate::math::Real;
 use crate::math::Vector2;
-use crate::model::{Boundary, BoundaryPoint};
 use crate::wrench::{primitive_forces, WrenchTable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -181,7 +181,7 @@ impl<'a> Admission<'a> {
         }
     }
 
-    fn admits(&mut self, point: &crate::model::BoundaryPoint) -> bool {
+    fn admits(&mut self, point: &BoundaryPoint) -> bool {
         let r = point.position - self.chart.reference;
         let q = self.q;
         let direct = |set: &[[Real; 3]], f: &Vector2, tau: Real| {

@@ -6,10 +6,11 @@
 
 use crate::analysis::RegionBasisInfo;
 use crate::analysis::{Analysis, AnalysisSettings};
+use crate::boundary::Boundary;
 use crate::closure::{HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
 use crate::math::{Point2, Real, Vector2};
-use crate::model::{Boundary, JointKind};
+use crate::model::JointKind;
 use crate::regions::{boundary_fraction, region_arc_length, ContactRegion, Verification};
 use crate::synthesis::SearchMethod;
 use crate::wrench::WrenchSpace;

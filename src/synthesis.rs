@@ -1,15 +1,16 @@
 //! Algorithm 1 (paper Section IV): an initial force-closure grasp, and a random-restart
 //! baseline to compare it with.
 //!
-//! A grasp is a list of contacts, each a global index into `Ω` ([`crate::model::Boundary`]);
+//! A grasp is a list of contacts, each a global index into `Ω` ([`crate::boundary::Boundary`]);
 //! contact `k` stays on the body its slot was allotted to ([`ContactPlan`]).
 
+use crate::boundary::Boundary;
 use crate::closure::{
     clearly_outside, dot, hull_analysis, separating_facet, strictly_separated, ClosureSettings,
     HullAnalysis,
 };
 use crate::math::Real;
-use crate::model::{Boundary, PlanarModel};
+use crate::model::PlanarModel;
 use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -14,9 +14,10 @@
 //! conclusion anticipates ("the appropriate Jacobian matrices"): the map is the transpose of the
 //! contact Jacobian in the coordinates of [`PosedModel::displaced_point`].
 
+use crate::boundary::Boundary;
 use crate::kinematics::PosedModel;
 use crate::math::{cross, perp, Point2, Real, Vector2};
-use crate::model::{Boundary, ModelError};
+use crate::model::ModelError;
 
 /// The torque scale `λ`: torque components are divided by it.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,11 +1,13 @@
 //! Force closure by hull and by LP: hand-worked cases and property tests (NOTES.md §3).
 mod common;
 use approx::assert_relative_eq;
+use chaingrasp::boundary::{sample_boundary, Boundary};
 use chaingrasp::closure::{
     hull_analysis, lp_analysis, lp_ray_quality, lp_verdict, ClosureSettings,
 };
+use chaingrasp::kinematics::PosedModel;
 use chaingrasp::math::{Isometry2, Point2, Vector2};
-use chaingrasp::model::{sample_boundary, Boundary, Configuration, ModelBuilder, PlanarModel};
+use chaingrasp::model::{Configuration, ModelBuilder, PlanarModel};
 use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
 use common::{chain, random_tree, rect};
 use proptest::prelude::*;
@@ -16,7 +18,7 @@ fn table(
     mu: f64,
     scale: TorqueScale,
 ) -> (Boundary, WrenchTable) {
-    let posed = model.pose(&Configuration::new()).unwrap();
+    let posed = PosedModel::new(model, &Configuration::new()).unwrap();
     let b = sample_boundary(&posed, spacing).unwrap();
     let ws = WrenchSpace::new(&posed, scale).unwrap();
     let t = WrenchTable::new(&ws, &b, mu).unwrap();

@@ -1,9 +1,9 @@
 //! The real public URDF files of `../shared/fixtures/urdf`: each loads, or fails with the clear
 //! error its quirk calls for.
 mod common;
-use chaingrasp::model::{
-    default_spacing, load_urdf, sample_boundary, Configuration, LoadOptions, PlanarModel,
-};
+use chaingrasp::boundary::{default_spacing, sample_boundary};
+use chaingrasp::kinematics::PosedModel;
+use chaingrasp::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
 use common::fixture;
 
 /// `None` when the fixtures are not beside the checkout (the test is then skipped).
@@ -13,7 +13,7 @@ fn load(name: &str) -> Option<Result<PlanarModel, String>> {
 }
 
 fn sampled(model: &PlanarModel) -> Vec<usize> {
-    let posed = model.pose(&Configuration::new()).unwrap();
+    let posed = PosedModel::new(model, &Configuration::new()).unwrap();
     let b = sample_boundary(&posed, default_spacing(model)).unwrap();
     (0..model.body_count())
         .map(|i| b.body_range(i).len())

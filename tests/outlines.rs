@@ -1,10 +1,12 @@
 //! Outline files (polygons, circles, SVG paths) and mesh geometry (STL, OBJ): loading, every
 //! refusal as one line naming the file and the link, sampling on the boundary, analysis.
 use chaingrasp::analysis::{analyze, AnalysisSettings};
+use chaingrasp::boundary::{default_spacing, sample_boundary};
+use chaingrasp::kinematics::PosedModel;
 use chaingrasp::math::Point2;
 use chaingrasp::model::{
-    default_spacing, load_urdf, load_urdf_str, sample_boundary, sidecar_path, Configuration,
-    LoadOptions, OutlineFile, PlanarModel, Shape,
+    load_urdf, load_urdf_str, sidecar_path, Configuration, LoadOptions, OutlineFile, PlanarModel,
+    Shape,
 };
 use std::path::{Path, PathBuf};
 
@@ -41,7 +43,7 @@ fn area(v: &[Point2]) -> f64 {
 /// Every sample of `Ω` lies on the boundary of one of its body's shapes and inside none.
 fn assert_samples_on_boundary(model: &PlanarModel) {
     let config = Configuration::new();
-    let posed = model.pose(&config).unwrap();
+    let posed = PosedModel::new(model, &config).unwrap();
     let spacing = default_spacing(model);
     let omega = sample_boundary(&posed, spacing).unwrap();
     assert!(omega.len() > 100);

@@ -2,9 +2,11 @@
 //! and an experiment killed mid-run.
 mod common;
 use chaingrasp::analysis::{analyze, AnalysisSettings};
+use chaingrasp::boundary::sample_boundary;
 use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
+use chaingrasp::kinematics::PosedModel;
 use chaingrasp::math::Point2;
-use chaingrasp::model::{sample_boundary, Configuration, ModelBuilder, PlanarModel};
+use chaingrasp::model::{Configuration, ModelBuilder, PlanarModel};
 use chaingrasp::wrench::{TorqueScale, WrenchSpace, WrenchTable};
 use common::bar;
 use proptest::prelude::*;
@@ -18,7 +20,7 @@ fn scaled_chain(s: f64, q: f64) -> PlanarModel {
 }
 
 fn table_and_ranges(m: &PlanarModel, spacing: f64) -> (WrenchTable, Vec<std::ops::Range<usize>>) {
-    let posed = m.pose(&Configuration::new()).unwrap();
+    let posed = PosedModel::new(m, &Configuration::new()).unwrap();
     let b = sample_boundary(&posed, spacing).unwrap();
     let ws = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
     (
@@ -120,7 +122,7 @@ fn a_symmetric_square_grasp_with_merged_facets_keeps_the_guarantee() {
 #[test]
 fn near_coincident_and_collinear_contacts_neither_panic_nor_disagree() {
     let m = scaled_chain(1.0, 0.3);
-    let posed = m.pose(&Configuration::new()).unwrap();
+    let posed = PosedModel::new(&m, &Configuration::new()).unwrap();
     let b = sample_boundary(&posed, 0.001).unwrap();
     let ws = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
     let t = WrenchTable::new(&ws, &b, 0.5).unwrap();

@@ -1,8 +1,10 @@
 //! The generalized wrench map (NOTES.md §1): it equals the transpose of the contact Jacobian of
 //! forward kinematics in absolute-angle coordinates, on random trees with hinges and sliders.
 mod common;
+use chaingrasp::boundary::sample_boundary;
+use chaingrasp::kinematics::PosedModel;
 use chaingrasp::math::{Point2, Vector2};
-use chaingrasp::model::{sample_boundary, Configuration};
+use chaingrasp::model::Configuration;
 use chaingrasp::wrench::{primitive_forces, TorqueScale, WrenchSpace};
 use common::{chain, random_tree};
 use proptest::prelude::*;
@@ -16,7 +18,7 @@ proptest! {
         for (j, q) in m.joints().iter().zip(&qs) {
             c.set(j.name.clone(), *q * if matches!(j.kind, chaingrasp::model::JointKind::Prismatic { .. }) { 0.1 } else { 1.0 });
         }
-        let posed = m.pose(&c).unwrap();
+        let posed = PosedModel::new(&m, &c).unwrap();
         let ws = WrenchSpace::new(&posed, scale.map_or(TorqueScale::Auto, TorqueScale::Fixed)).unwrap();
         let b = sample_boundary(&posed, 0.03).unwrap();
         let p = &b.points()[((pick * b.len() as f64) as usize).min(b.len() - 1)];
@@ -44,7 +46,7 @@ fn serial_chain_matches_the_papers_eq_3() {
     // Three bars along x with unit length: a force at the tip contributes r_1 × f and r_2 × f to
     // the earlier links and p_3 × f to its own (λ = 1).
     let m = chain(&[0.0, 0.0], 1.0, 0.2);
-    let posed = m.pose(&Configuration::new()).unwrap();
+    let posed = PosedModel::new(&m, &Configuration::new()).unwrap();
     let ws = WrenchSpace::new(&posed, TorqueScale::Fixed(1.0)).unwrap();
     let f = Vector2::new(0.0, 1.0);
     let w = ws.wrench(2, &Point2::new(2.5, 0.0), &f);

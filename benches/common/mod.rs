@@ -3,8 +3,9 @@
 #![allow(dead_code)]
 
 use chaingrasp::analysis::{prepare, AnalysisSettings, ContactSpec};
+use chaingrasp::boundary::Boundary;
 use chaingrasp::generate::{chain_model, ChainSpec};
-use chaingrasp::model::{load_urdf, Boundary, LoadOptions, PlanarModel};
+use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use chaingrasp::synthesis::{ContactPlan, SearchMethod};
 use chaingrasp::wrench::{TorqueScale, WrenchTable};
 use std::path::PathBuf;

@@ -1,9 +1,9 @@
-//! The planar articulated object: bodies, joints, outlines, configurations and the boundary
-//! sample set `Ω` (paper Section II).
+//! The planar articulated object: bodies, joints, outlines and configurations (paper Section II).
 //!
 //! A [`PlanarModel`] is a kinematic **tree** of rigid bodies (links merged across fixed joints).
 //! Geometry is stored in plane coordinates at the zero configuration; [`crate::kinematics`] poses
-//! it at any [`Configuration`].
+//! it at any [`Configuration`] and [`crate::boundary`] samples its boundary `Ω`. This module is
+//! the first stage: it uses neither of them.
 
 mod builder;
 mod config;
@@ -11,7 +11,6 @@ mod error;
 mod mesh;
 mod outline_file;
 mod prescan;
-mod sampling;
 mod shape;
 mod urdf;
 
@@ -20,9 +19,6 @@ pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
 pub use outline_file::{link_axes, sidecar_path, LinkOutlines, OutlineFile, MAX_OUTLINE_VERTICES};
 pub use prescan::MAX_XML_DEPTH;
-pub use sampling::{
-    default_spacing, sample_boundary, Boundary, BoundaryPoint, MAX_POINTS_PER_BODY,
-};
 pub use shape::Shape;
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions};
 

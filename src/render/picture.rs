@@ -3,8 +3,8 @@
 
 use super::{Panel, Picture, PictureBody, PictureContact};
 use crate::analysis::Analysis;
+use crate::boundary::Boundary;
 use crate::math::{Point2, Real};
-use crate::model::Boundary;
 use std::collections::HashSet;
 
 /// The picture of the paper's Figs. 6–9: the initial grasp beside the final grasp and its

@@ -1,9 +1,13 @@
 //! The boundary sample set `Ω` (paper Section II): points on each body's outline with their
 //! inward normals and their neighbours along the boundary.
+//!
+//! A stage of its own after [`crate::kinematics`]: `Ω` is sampled on the zero-configuration
+//! outlines and then moved by a [`PosedModel`], so it needs both the model and its kinematics,
+//! and neither of them needs it.
 
-use super::{ModelError, PlanarModel, Shape};
 use crate::kinematics::PosedModel;
 use crate::math::{Point2, Real, Vector2};
+use crate::model::{ModelError, PlanarModel, Shape};
 
 /// One point of `Ω`.
 #[derive(Clone, Copy, Debug, PartialEq)]
