@@ -407,16 +407,72 @@ pub fn choose_basis(
     settings: &BasisSettings,
     closure: &ClosureSettings,
 ) -> Option<BasisChoice> {
-    let d = table.dim();
     let per = table.primitives_per_point();
-    let total = grasp.len() * per;
-    let mut hulls = 0;
-    let mut best: Option<BasisChoice> = None;
-    let consider = |b: RegionBasis, is_full: bool, best: &mut Option<BasisChoice>| {
-        if let Ok(regions) = subpolytope_regions(table, boundary, grasp, &b, rule, min_quality) {
-            let score = score_regions(boundary, perimeters, &regions);
-            if best.as_ref().is_none_or(|c| score.better_than(&c.score)) {
-                *best = Some(BasisChoice {
+    let mut chooser = Chooser {
+        table,
+        boundary,
+        perimeters,
+        grasp,
+        rule,
+        min_quality,
+        settings,
+        closure,
+        per,
+        total: grasp.len() * per,
+        hulls: 0,
+        best: None,
+    };
+    // The steps of the module docs, in order: later steps start from the best of earlier ones.
+    chooser.whole_grasp(full);
+    chooser.grown();
+    chooser.free_weakest();
+    let hulls = chooser.hulls;
+    chooser.best.map(|mut c| {
+        c.hulls = hulls;
+        c
+    })
+}
+
+/// One [`choose_basis`] call: its arguments, the hulls built so far and the best choice so far.
+/// Each step may replace `best`; the order of the steps and of the candidates within a step
+/// decides ties, so it is the order of the module docs.
+struct Chooser<'a> {
+    table: &'a WrenchTable,
+    boundary: &'a Boundary,
+    perimeters: &'a Perimeters,
+    grasp: &'a [usize],
+    rule: RegionRule,
+    min_quality: Real,
+    settings: &'a BasisSettings,
+    closure: &'a ClosureSettings,
+    /// Rows per contact.
+    per: usize,
+    /// Rows of the grasp.
+    total: usize,
+    hulls: usize,
+    best: Option<BasisChoice>,
+}
+
+impl Chooser<'_> {
+    /// Keeps `b` when its regions score better than the best so far; a basis the region rule
+    /// refuses is skipped.
+    fn consider(&mut self, b: RegionBasis, is_full: bool) {
+        let regions = subpolytope_regions(
+            self.table,
+            self.boundary,
+            self.grasp,
+            &b,
+            self.rule,
+            self.min_quality,
+        );
+        if let Ok(regions) = regions {
+            let score = score_regions(self.boundary, self.perimeters, &regions);
+            if self
+                .best
+                .as_ref()
+                .is_none_or(|c| score.better_than(&c.score))
+            {
+                self.best = Some(BasisChoice {
                     basis: b,
                     regions,
                     score,
@@ -425,113 +481,135 @@ pub fn choose_basis(
                 });
             }
         }
-    };
-    // 1. The whole grasp.
-    let all: Vec<usize> = (0..total).collect();
-    match full {
-        Some(h) if h.method == HullMethod::Qhull && !h.facets.is_empty() => consider(
-            RegionBasis {
-                rows: all.clone(),
-                hull: h.clone(),
-            },
-            true,
-            &mut best,
-        ),
-        _ if d <= settings.full_hull_max_dim => {
-            let b = basis_hull(table, grasp, &all, closure);
-            hulls += 1;
-            if b.hull.facets.len() <= settings.max_facets {
-                consider(b, true, &mut best);
-            }
-        }
-        _ => {}
     }
-    // 2. Grown from a simplex, then extra rows at the weakest contact's closest facets.
-    let none = vec![false; total];
-    let row = |r: usize| table.primitive(grasp[r / per], r % per);
-    if let Some(g) = grow_basis(
-        table,
-        grasp,
-        min_quality,
-        &none,
-        settings.max_facets,
-        closure,
-        &mut hulls,
-    ) {
-        let mut current = g.clone();
-        consider(g, false, &mut best);
-        for _ in 0..settings.extra_rows {
-            let weak = best.as_ref().map_or(0, |c| c.score.weakest_contact);
-            let mut candidates = facets_at_contact(&current, weak, per);
-            if candidates.is_empty() {
-                candidates = closest_facet(&current.hull)
-                    .map(|(i, _)| i)
-                    .into_iter()
-                    .collect();
+
+    /// The hull of the rows `rows` (sorted), counted.
+    fn hull_of(&mut self, rows: &[usize]) -> RegionBasis {
+        self.hulls += 1;
+        basis_hull(self.table, self.grasp, rows, self.closure)
+    }
+
+    /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted.
+    fn grow(&mut self, forbidden: &[bool]) -> Option<RegionBasis> {
+        grow_basis(
+            self.table,
+            self.grasp,
+            self.min_quality,
+            forbidden,
+            self.settings.max_facets,
+            self.closure,
+            &mut self.hulls,
+        )
+    }
+
+    /// Step 1: the whole grasp, from its own hull when given, else built within the dimension
+    /// and facet budgets.
+    fn whole_grasp(&mut self, full: Option<&HullAnalysis>) {
+        let all: Vec<usize> = (0..self.total).collect();
+        match full {
+            Some(h) if h.method == HullMethod::Qhull && !h.facets.is_empty() => self.consider(
+                RegionBasis {
+                    rows: all,
+                    hull: h.clone(),
+                },
+                true,
+            ),
+            _ if self.table.dim() <= self.settings.full_hull_max_dim => {
+                let b = self.hull_of(&all);
+                if b.hull.facets.len() <= self.settings.max_facets {
+                    self.consider(b, true);
+                }
             }
-            let next = candidates.iter().find_map(|&fi| {
-                let f = &current.hull.facets[fi];
-                farthest_beyond(&f.normal, f.offset, &all, &current.rows, &row)
-            });
-            let Some(next) = next else { break };
+            _ => {}
+        }
+    }
+
+    /// Step 2: a basis grown from a simplex, then up to `extra_rows` rows beyond the weakest
+    /// contact's closest facets, each new basis considered.
+    fn grown(&mut self) {
+        let none = vec![false; self.total];
+        let Some(g) = self.grow(&none) else { return };
+        let mut current = g.clone();
+        self.consider(g, false);
+        for _ in 0..self.settings.extra_rows {
+            let Some(next) = self.extra_row(&current) else {
+                break;
+            };
             let mut rows = current.rows.clone();
             rows.push(next);
             rows.sort_unstable();
-            let b = basis_hull(table, grasp, &rows, closure);
-            hulls += 1;
-            if b.hull.facets.is_empty() || b.hull.facets.len() > settings.max_facets {
+            let b = self.hull_of(&rows);
+            if b.hull.facets.is_empty() || b.hull.facets.len() > self.settings.max_facets {
                 break;
             }
             current = b.clone();
-            consider(b, rows.len() == total, &mut best);
+            self.consider(b, rows.len() == self.total);
         }
     }
-    // 3. Free the weakest contact, from the best so far and grown afresh without its rows.
-    let mut tried = vec![false; grasp.len()];
-    for _ in 0..settings.free_rounds {
-        let Some(c) = best.as_ref() else { break };
-        let k = c.score.weakest_contact;
-        if tried[k] {
-            break;
+
+    /// The row to add to `current` next: the farthest beyond the closest facet at the best
+    /// choice's weakest contact that has a row beyond it (any closest facet when that contact has
+    /// no vertex in `current`).
+    fn extra_row(&self, current: &RegionBasis) -> Option<usize> {
+        let (table, grasp, per) = (self.table, self.grasp, self.per);
+        let row = |r: usize| table.primitive(grasp[r / per], r % per);
+        let all: Vec<usize> = (0..self.total).collect();
+        let weak = self.best.as_ref().map_or(0, |c| c.score.weakest_contact);
+        let mut candidates = facets_at_contact(current, weak, per);
+        if candidates.is_empty() {
+            candidates = closest_facet(&current.hull)
+                .map(|(i, _)| i)
+                .into_iter()
+                .collect();
         }
-        tried[k] = true;
-        // Contacts already free in the best basis stay free (their rows stay out), and so do
-        // contact k's rows.
-        let constrained = c.basis.constrained_rows(total);
-        let free: Vec<bool> = (0..grasp.len())
-            .map(|j| (0..per).all(|p| !constrained[j * per + p]))
-            .collect();
-        let forbidden: Vec<bool> = (0..total).map(|r| r / per == k || free[r / per]).collect();
-        let without: Vec<usize> = c
-            .basis
-            .rows
-            .iter()
-            .copied()
-            .filter(|&r| r / per != k)
-            .collect();
-        if without.len() > d {
-            let b = basis_hull(table, grasp, &without, closure);
-            hulls += 1;
-            if b.hull.facets.len() <= settings.max_facets {
-                consider(b, false, &mut best);
+        candidates.iter().find_map(|&fi| {
+            let f = &current.hull.facets[fi];
+            farthest_beyond(&f.normal, f.offset, &all, &current.rows, &row)
+        })
+    }
+
+    /// Step 3: up to `free_rounds` times, free the best choice's weakest contact (once each):
+    /// the best basis without its rows, and a basis grown afresh without them.
+    fn free_weakest(&mut self) {
+        let mut tried = vec![false; self.grasp.len()];
+        for _ in 0..self.settings.free_rounds {
+            let Some(c) = self.best.as_ref() else { break };
+            let k = c.score.weakest_contact;
+            if tried[k] {
+                break;
+            }
+            tried[k] = true;
+            let (forbidden, without) = freeing(c, k, self.grasp.len(), self.per);
+            if without.len() > self.table.dim() {
+                let b = self.hull_of(&without);
+                if b.hull.facets.len() <= self.settings.max_facets {
+                    self.consider(b, false);
+                }
+            }
+            if let Some(g) = self.grow(&forbidden) {
+                self.consider(g, false);
             }
         }
-        if let Some(g) = grow_basis(
-            table,
-            grasp,
-            min_quality,
-            &forbidden,
-            settings.max_facets,
-            closure,
-            &mut hulls,
-        ) {
-            consider(g, false, &mut best);
-        }
     }
-    best.map(|mut c| {
-        c.hulls = hulls;
-        c
-    })
+}
+
+/// The rows that freeing contact `k` of `choice` forbids (its own, and those of contacts already
+/// free in the choice, which stay free), and the choice's basis rows without contact `k`'s.
+fn freeing(choice: &BasisChoice, k: usize, contacts: usize, per: usize) -> (Vec<bool>, Vec<usize>) {
+    let total = contacts * per;
+    let constrained = choice.basis.constrained_rows(total);
+    let free: Vec<bool> = (0..contacts)
+        .map(|j| (0..per).all(|p| !constrained[j * per + p]))
+        .collect();
+    let forbidden: Vec<bool> = (0..total).map(|r| r / per == k || free[r / per]).collect();
+    let without: Vec<usize> = choice
+        .basis
+        .rows
+        .iter()
+        .copied()
+        .filter(|&r| r / per != k)
+        .collect();
+    (forbidden, without)
 }
 
 /// The hull of a grasp for Algorithm 2, when the facet budget allows it: Qhull up to

@@ -281,7 +281,10 @@ fn evaluate(
     Some((c, q))
 }
 
-fn better(a: &(RegionScore, Real), b: &(RegionScore, Real)) -> bool {
+/// How candidates are ranked: the regions' score, then `Q` (or its certified bound).
+type Key = (RegionScore, Real);
+
+fn better(a: &Key, b: &Key) -> bool {
     a.0.better_than(&b.0) || (!b.0.better_than(&a.0) && a.1 > b.1 * (1.0 + 1e-12))
 }
 
@@ -302,116 +305,188 @@ pub fn search_regions(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Option<RegionSearchOutcome> {
     let t0 = Instant::now();
-    let perimeters = Perimeters::new(boundary);
-    let total = settings.candidates;
-    let mut done = 0;
-    let mut best: Option<(Vec<usize>, (RegionScore, Real))> = None;
-    for g in starts {
-        if done >= total {
-            break;
-        }
-        done += 1;
-        progress(done, total);
-        if let Some((c, q)) = evaluate(table, boundary, &perimeters, g, settings, &settings.basis) {
-            let key = (c.score, q);
-            if best.as_ref().is_none_or(|(_, b)| better(&key, b)) {
-                best = Some((g.clone(), key));
-            }
-        }
-    }
-    let (mut grasp, mut key) = best?;
-    let start_score = key.0;
-    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed ^ 0x2545_f491_4f6c_dd1d);
-    let pts = boundary.points();
-    let mut accepted = 0;
-    let mut stopped_by_time = false;
-    while done < total {
-        if settings.time_budget.is_some_and(|b| t0.elapsed() >= b) {
-            stopped_by_time = true;
-            break;
-        }
-        done += 1;
-        let k = if rng.random_bool(0.5) {
-            key.0.weakest_contact.min(grasp.len() - 1)
-        } else {
-            rng.random_range(0..grasp.len())
-        };
-        let body = pts[grasp[k]].body;
-        let range = boundary.body_range(body);
-        let candidate = if rng.random_bool(0.5) {
-            rng.random_range(range.clone())
-        } else {
-            let n = range.len() as i64;
-            let reach = (n / 10).max(1);
-            let step = rng.random_range(-reach..=reach);
-            let local = (grasp[k] - range.start) as i64;
-            range.start + (local + step).rem_euclid(n) as usize
-        };
-        if grasp.contains(&candidate) {
-            progress(done, total);
-            continue;
-        }
-        let mut g = grasp.clone();
-        g[k] = candidate;
-        if let Some((c, q)) = evaluate(table, boundary, &perimeters, &g, settings, &settings.basis)
-        {
-            let next = (c.score, q);
-            if better(&next, &key) {
-                grasp = g;
-                key = next;
-                accepted += 1;
-            }
-        }
-        progress(done, total);
-    }
-    // The final grasp, thoroughly: the better of the thorough and the quick basis choice.
-    let thorough = region_outcome(
+    let mut search = Search {
         table,
         boundary,
-        &grasp,
-        settings.floor,
-        settings.rule,
-        &settings.final_basis,
-        &settings.closure,
-    );
-    let quick = evaluate(
-        table,
-        boundary,
-        &perimeters,
-        &grasp,
+        perimeters: Perimeters::new(boundary),
         settings,
-        &settings.basis,
-    )
-    .map(|(c, _)| RegionOutcome {
-        hull: hull_analysis(
-            &table.grasp_primitives(&grasp),
-            table.dim(),
+        done: 0,
+    };
+    let (grasp, key) = search.best_start(starts, progress)?;
+    let start_score = key.0;
+    let climb = search.climb(grasp, key, t0, progress);
+    let outcome = search.final_outcome(&climb.grasp)?;
+    Some(RegionSearchOutcome {
+        grasp: climb.grasp,
+        outcome,
+        start_score,
+        candidates: search.done,
+        accepted: climb.accepted,
+        stopped_by_time: climb.stopped_by_time,
+        elapsed: t0.elapsed(),
+    })
+}
+
+/// One [`search_regions`] call: what scoring a candidate needs, and the candidates counted so
+/// far (starts and moves share the one budget).
+struct Search<'a> {
+    table: &'a WrenchTable,
+    boundary: &'a Boundary,
+    perimeters: Perimeters,
+    settings: &'a RegionSearchSettings,
+    done: usize,
+}
+
+/// Where the hill climb ended.
+struct Climb {
+    grasp: Vec<usize>,
+    accepted: usize,
+    stopped_by_time: bool,
+}
+
+impl Search<'_> {
+    /// [`evaluate`] with the per-candidate basis settings.
+    fn evaluate(&self, grasp: &[usize]) -> Option<(BasisChoice, Real)> {
+        evaluate(
+            self.table,
+            self.boundary,
+            &self.perimeters,
+            grasp,
+            self.settings,
+            &self.settings.basis,
+        )
+    }
+
+    /// The best start grasp that reaches the floor, each start counted as a candidate.
+    fn best_start(
+        &mut self,
+        starts: &[Vec<usize>],
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Option<(Vec<usize>, Key)> {
+        let total = self.settings.candidates;
+        let mut best: Option<(Vec<usize>, Key)> = None;
+        for g in starts {
+            if self.done >= total {
+                break;
+            }
+            self.done += 1;
+            progress(self.done, total);
+            if let Some((c, q)) = self.evaluate(g) {
+                let key = (c.score, q);
+                if best.as_ref().is_none_or(|(_, b)| better(&key, b)) {
+                    best = Some((g.clone(), key));
+                }
+            }
+        }
+        best
+    }
+
+    /// The seeded hill climb from `grasp` (scored `key`) until the candidate count, or the time
+    /// budget counted from `t0`, runs out.
+    fn climb(
+        &mut self,
+        mut grasp: Vec<usize>,
+        mut key: Key,
+        t0: Instant,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Climb {
+        let total = self.settings.candidates;
+        let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed ^ 0x2545_f491_4f6c_dd1d);
+        let mut accepted = 0;
+        let mut stopped_by_time = false;
+        while self.done < total {
+            if self.settings.time_budget.is_some_and(|b| t0.elapsed() >= b) {
+                stopped_by_time = true;
+                break;
+            }
+            self.done += 1;
+            let (k, candidate) =
+                random_move(&mut rng, self.boundary, &grasp, key.0.weakest_contact);
+            if grasp.contains(&candidate) {
+                progress(self.done, total);
+                continue;
+            }
+            let mut g = grasp.clone();
+            g[k] = candidate;
+            if let Some((c, q)) = self.evaluate(&g) {
+                let next = (c.score, q);
+                if better(&next, &key) {
+                    grasp = g;
+                    key = next;
+                    accepted += 1;
+                }
+            }
+            progress(self.done, total);
+        }
+        Climb {
+            grasp,
+            accepted,
+            stopped_by_time,
+        }
+    }
+
+    /// The final grasp's regions, thoroughly: the better of the thorough and the quick basis
+    /// choice (the quick one is what the search scored). `None` when neither reaches the floor.
+    fn final_outcome(&self, grasp: &[usize]) -> Option<RegionOutcome> {
+        let (table, settings) = (self.table, self.settings);
+        let thorough = region_outcome(
+            table,
+            self.boundary,
+            grasp,
+            settings.floor,
+            settings.rule,
+            &settings.final_basis,
             &settings.closure,
-        ),
-        basis: c.basis,
-        full: c.full,
-        regions: c.regions,
-        score: c.score,
-    });
-    let outcome = match (thorough, quick) {
-        (Some(t), Some(q)) => {
-            if q.score.better_than(&t.score) {
+        );
+        let quick = self.evaluate(grasp).map(|(c, _)| RegionOutcome {
+            hull: hull_analysis(
+                &table.grasp_primitives(grasp),
+                table.dim(),
+                &settings.closure,
+            ),
+            basis: c.basis,
+            full: c.full,
+            regions: c.regions,
+            score: c.score,
+        });
+        match (thorough, quick) {
+            (Some(t), Some(q)) => Some(if q.score.better_than(&t.score) {
                 RegionOutcome { hull: t.hull, ..q }
             } else {
                 t
-            }
+            }),
+            (Some(t), None) => Some(t),
+            (None, Some(q)) => Some(q),
+            (None, None) => None,
         }
-        (Some(t), None) => t,
-        (None, Some(q)) => q,
-        (None, None) => return None,
+    }
+}
+
+/// One move of the search: a contact (the weakest region's, `weakest`, half of the time, else a
+/// random one) and the point of its body it moves to (a random one, or one within a tenth of the
+/// body's points of where it is, wrapping around). The draws are in a fixed order, so a seed
+/// gives one sequence of moves.
+fn random_move(
+    rng: &mut ChaCha8Rng,
+    boundary: &Boundary,
+    grasp: &[usize],
+    weakest: usize,
+) -> (usize, usize) {
+    let k = if rng.random_bool(0.5) {
+        weakest.min(grasp.len() - 1)
+    } else {
+        rng.random_range(0..grasp.len())
     };
-    Some(RegionSearchOutcome {
-        grasp,
-        outcome,
-        start_score,
-        candidates: done,
-        accepted,
-        stopped_by_time,
-        elapsed: t0.elapsed(),
-    })
+    let body = boundary.points()[grasp[k]].body;
+    let range = boundary.body_range(body);
+    let candidate = if rng.random_bool(0.5) {
+        rng.random_range(range.clone())
+    } else {
+        let n = range.len() as i64;
+        let reach = (n / 10).max(1);
+        let step = rng.random_range(-reach..=reach);
+        let local = (grasp[k] - range.start) as i64;
+        range.start + (local + step).rem_euclid(n) as usize
+    };
+    (k, candidate)
 }
