@@ -139,6 +139,27 @@ impl<'a> Admission<'a> {
     const CACHE: usize = 4;
     const DIRECT_FIRST: usize = 8;
 
+    /// The test of `zone` at `q_min = q` on the body of chart `chart`, with friction `mu` and
+    /// `per` primitives per contact; the interval cache starts empty.
+    fn new(
+        zone: &'a Zone,
+        chart: &'a crate::wrench::BodyChart,
+        mu: Real,
+        per: usize,
+        q: Real,
+    ) -> Admission<'a> {
+        Admission {
+            zone,
+            chart,
+            mu,
+            per,
+            q,
+            cache: Vec::new(),
+            next_slot: 0,
+            last_miss: None,
+        }
+    }
+
     /// The cached intervals of this normal, built once it has come more than a few times in a row
     /// (a polygon edge), so that curved outlines and short edges pay no interval set-up.
     fn entry(&mut self, normal: &Vector2) -> Option<usize> {
@@ -406,8 +427,32 @@ fn facet_regions(
     min_quality: Real,
 ) -> Vec<ContactRegion> {
     let per = table.primitives_per_point();
-    // Facets incident to each primitive row.
-    let mut incident: Vec<Vec<usize>> = vec![Vec::new(); grasp.len() * per];
+    let incident = incident_facets(facets, row_of, grasp.len() * per);
+    let pts = boundary.points();
+    let mut seen = vec![false; boundary.len()];
+    let mut out = Vec::with_capacity(grasp.len());
+    for (k, &start) in grasp.iter().enumerate() {
+        let body = pts[start].body;
+        let chart = table.chart(body);
+        let zone = contact_zone(facets, &incident, is_vertex, chart, k, per, rule);
+        let mut test = Admission::new(&zone, chart, table.mu(), per, min_quality);
+        let indices = flood_fill(pts, start, &mut seen, |s| test.admits(&pts[s]));
+        out.push(ContactRegion {
+            contact: k,
+            body,
+            indices,
+        });
+    }
+    out
+}
+
+/// The facets incident to each of `rows` grasp primitive rows (`row_of` as in [`facet_regions`]).
+fn incident_facets(
+    facets: &[crate::closure::Facet],
+    row_of: &dyn Fn(usize) -> Option<usize>,
+    rows: usize,
+) -> Vec<Vec<usize>> {
+    let mut incident: Vec<Vec<usize>> = vec![Vec::new(); rows];
     for (v, f) in facets.iter().enumerate() {
         for &w in &f.wrenches {
             if let Some(r) = row_of(w) {
@@ -417,53 +462,43 @@ fn facet_regions(
             }
         }
     }
-    let pts = boundary.points();
-    let mut seen = vec![false; boundary.len()];
-    let mut out = Vec::with_capacity(grasp.len());
-    for (k, &start) in grasp.iter().enumerate() {
-        let body = pts[start].body;
-        let chart = table.chart(body);
-        let rows: Vec<usize> = (0..per)
-            .map(|c| k * per + c)
-            .filter(|&r| is_vertex[r])
-            .collect();
-        let project = |set: &mut dyn Iterator<Item = usize>| -> Vec<[Real; 3]> {
-            set.map(|v| chart.project(&facets[v].normal)).collect()
-        };
-        let sets: Vec<Vec<[Real; 3]>> = match rule {
-            RegionRule::Paper => {
-                let mut all: Vec<usize> = rows
-                    .iter()
-                    .flat_map(|&r| incident[r].iter().copied())
-                    .collect();
-                all.sort_unstable();
-                all.dedup();
-                vec![project(&mut all.into_iter())]
-            }
-            RegionRule::Primitive => rows
+    incident
+}
+
+/// The search zone of contact `k`: the facets at its constrained rows, projected into its body's
+/// chart, one constraint set for the paper rule and one per row for the primitive rule.
+fn contact_zone(
+    facets: &[crate::closure::Facet],
+    incident: &[Vec<usize>],
+    is_vertex: &[bool],
+    chart: &crate::wrench::BodyChart,
+    k: usize,
+    per: usize,
+    rule: RegionRule,
+) -> Zone {
+    let rows: Vec<usize> = (0..per)
+        .map(|c| k * per + c)
+        .filter(|&r| is_vertex[r])
+        .collect();
+    let project = |set: &mut dyn Iterator<Item = usize>| -> Vec<[Real; 3]> {
+        set.map(|v| chart.project(&facets[v].normal)).collect()
+    };
+    let sets: Vec<Vec<[Real; 3]>> = match rule {
+        RegionRule::Paper => {
+            let mut all: Vec<usize> = rows
                 .iter()
-                .map(|&r| project(&mut incident[r].iter().copied()))
-                .collect(),
-        };
-        let zone = Zone { sets };
-        let mut test = Admission {
-            zone: &zone,
-            chart,
-            mu: table.mu(),
-            per,
-            q: min_quality,
-            cache: Vec::new(),
-            next_slot: 0,
-            last_miss: None,
-        };
-        let indices = flood_fill(pts, start, &mut seen, |s| test.admits(&pts[s]));
-        out.push(ContactRegion {
-            contact: k,
-            body,
-            indices,
-        });
-    }
-    out
+                .flat_map(|&r| incident[r].iter().copied())
+                .collect();
+            all.sort_unstable();
+            all.dedup();
+            vec![project(&mut all.into_iter())]
+        }
+        RegionRule::Primitive => rows
+            .iter()
+            .map(|&r| project(&mut incident[r].iter().copied()))
+            .collect(),
+    };
+    Zone { sets }
 }
 
 /// The flood fill of Algorithm 2 (steps 9–15): from `start`, every neighbour not yet seen is
@@ -677,5 +712,156 @@ pub fn boundary_fraction(boundary: &Boundary, region: &ContactRegion) -> Real {
         (region_arc_length(boundary, region) / p).min(1.0)
     } else {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::sample_boundary;
+    use crate::closure::hull_free_analysis;
+    use crate::kinematics::PosedModel;
+    use crate::math::Point2;
+    use crate::model::{bar_chain, Configuration};
+    use crate::synthesis::{find_grasp, ContactPlan, SearchSettings};
+    use crate::wrench::{TorqueScale, WrenchSpace};
+
+    /// A bent chain of three bars, its `Ω`, its wrench table and an FC grasp with its hull.
+    fn fixture() -> (Boundary, WrenchTable, Vec<usize>, HullAnalysis) {
+        let model = bar_chain(&[0.6, -0.9]).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+        let boundary = sample_boundary(&posed, 0.02).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        let table = WrenchTable::new(&space, &boundary, 0.5).unwrap();
+        let plan = ContactPlan::auto(&model);
+        let found = find_grasp(&table, &boundary, &plan, &SearchSettings::default());
+        assert!(found.found);
+        (boundary, table, found.grasp, found.hull)
+    }
+
+    #[test]
+    fn a_region_starts_with_its_own_contact_point() {
+        let (boundary, table, grasp, hull) = fixture();
+        let q = hull.quality.unwrap();
+        let pts = boundary.points();
+        let check = |regions: &[ContactRegion]| {
+            assert_eq!(regions.len(), grasp.len());
+            for (k, r) in regions.iter().enumerate() {
+                assert_eq!((r.contact, r.body), (k, pts[grasp[k]].body));
+                assert_eq!(r.indices[0], grasp[k]);
+                // Distinct points, all on the contact's body.
+                let mut sorted = r.indices.clone();
+                sorted.sort_unstable();
+                sorted.dedup();
+                assert_eq!(sorted.len(), r.indices.len());
+                assert!(r.indices.iter().all(|&i| pts[i].body == r.body));
+            }
+        };
+        for rule in [RegionRule::Paper, RegionRule::Primitive] {
+            for ratio in [1.0, 0.5] {
+                check(&contact_regions(
+                    &table,
+                    &boundary,
+                    &grasp,
+                    &hull,
+                    rule,
+                    ratio * q,
+                ));
+            }
+        }
+        // The hull-free regions too, with the certified bound in place of Q.
+        let w = table.grasp_primitives(&grasp);
+        let free = hull_free_analysis(&w, table.dim(), &ClosureSettings::default());
+        let bound = free.quality.unwrap();
+        for ratio in [1.0, 0.5] {
+            check(&ball_regions(
+                &table,
+                &boundary,
+                &grasp,
+                bound,
+                ratio * bound,
+            ));
+        }
+    }
+
+    #[test]
+    fn with_q_min_equal_to_q_each_contact_passes_its_own_primitive_rule_test() {
+        // docs/regions.md §2: the old rows must be admitted, which needs Q ≥ q_min. At q_min = Q
+        // the closest facet's vertices meet their test with equality, and the projected normals
+        // agree with Qhull's offsets only to round-off (on this grasp one contact fails at Q
+        // exactly), so q_min is Q less 1e-9 of it.
+        let (boundary, table, grasp, hull) = fixture();
+        let q = hull.quality.unwrap() * (1.0 - 1e-9);
+        let per = table.primitives_per_point();
+        let incident = incident_facets(&hull.facets, &|r| Some(r), grasp.len() * per);
+        // Only the primitive rule promises it: the paper rule asks one primitive to clear the
+        // facets of both, which the contact's own primitives need not do (on this grasp none
+        // does). The flood fill puts the contact in its region either way, which is sound: a
+        // contact that keeps its point keeps its vertices (conventions §5, the proof's first case).
+        let rule = RegionRule::Primitive;
+        for (k, &start) in grasp.iter().enumerate() {
+            let point = &boundary.points()[start];
+            let chart = table.chart(point.body);
+            let zone = contact_zone(
+                &hull.facets,
+                &incident,
+                &hull.is_vertex,
+                chart,
+                k,
+                per,
+                rule,
+            );
+            let mut test = Admission::new(&zone, chart, table.mu(), per, q);
+            assert!(test.admits(point), "contact {k}");
+        }
+    }
+
+    /// A loop of `n` points on one body; `cut` drops the link from point `cut` to the next.
+    fn ring(n: usize, cut: Option<usize>) -> Vec<BoundaryPoint> {
+        (0..n)
+            .map(|i| {
+                let a = i as Real / n as Real * std::f64::consts::TAU;
+                let next = (cut != Some(i)).then_some((i + 1) % n);
+                let prev = (cut != Some((i + n - 1) % n)).then_some((i + n - 1) % n);
+                BoundaryPoint {
+                    body: 0,
+                    local: i,
+                    position: Point2::new(a.cos(), a.sin()),
+                    normal: Vector2::new(-a.cos(), -a.sin()),
+                    neighbors: [prev, next],
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_flood_fill_leaves_seen_all_false_and_tests_each_point_once() {
+        for cut in [None, Some(3)] {
+            let pts = ring(12, cut);
+            let mut seen = vec![false; pts.len()];
+            // Admit everything but points 2 and 9: the fill stops at them from both sides.
+            let mut tested = vec![0; pts.len()];
+            let indices = flood_fill(&pts, 5, &mut seen, |s| {
+                tested[s] += 1;
+                s != 2 && s != 9
+            });
+            assert!(seen.iter().all(|s| !s), "cut {cut:?}");
+            assert_eq!(indices[0], 5);
+            assert!(tested.iter().all(|&t| t <= 1));
+            assert_eq!(tested[5], 0, "the start is never tested");
+            let mut got = indices.clone();
+            got.sort_unstable();
+            let want: Vec<usize> = match cut {
+                // From 5 up to 8 and down to 3 (the link 3 → 4 is kept).
+                None => (3..=8).collect(),
+                // The cut between 3 and 4 stops the fill going down at 4.
+                Some(_) => (4..=8).collect(),
+            };
+            assert_eq!(got, want, "cut {cut:?}");
+            // Run again with the same `seen`: the same answer, so nothing was left marked.
+            let again = flood_fill(&pts, 5, &mut seen, |s| s != 2 && s != 9);
+            assert_eq!(again, indices);
+            assert!(seen.iter().all(|s| !s));
+        }
     }
 }

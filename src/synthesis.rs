@@ -512,3 +512,112 @@ pub fn improve_grasp(
     };
     (best.0, best.1, report)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::sample_boundary;
+    use crate::kinematics::PosedModel;
+    use crate::math::Point2;
+    use crate::model::{bar_chain, Configuration, Shape};
+    use crate::wrench::{TorqueScale, WrenchSpace};
+
+    fn square(at: Point2) -> Shape {
+        let (x, y) = (at.x, at.y);
+        Shape::polygon(vec![
+            Point2::new(x - 0.1, y - 0.1),
+            Point2::new(x + 0.1, y - 0.1),
+            Point2::new(x + 0.1, y + 0.1),
+            Point2::new(x - 0.1, y + 0.1),
+        ])
+    }
+
+    #[test]
+    fn the_auto_plan_puts_two_contacts_on_each_end_body_and_one_on_middle_bodies() {
+        let chain = bar_chain(&[0.3, -0.3, 0.2]).build().unwrap();
+        assert_eq!(ContactPlan::auto(&chain).per_body(), &[2, 1, 1, 2]);
+        // A root with one child is an end, and so is a body alone.
+        let two = bar_chain(&[0.3]).build().unwrap();
+        assert_eq!(ContactPlan::auto(&two).per_body(), &[2, 2]);
+        let one = bar_chain(&[]).build().unwrap();
+        assert_eq!(ContactPlan::auto(&one).per_body(), &[2]);
+        // A root with three children is a middle body; the children are ends.
+        let star = bar_chain(&[])
+            .hinge(
+                "a",
+                "base",
+                "arm_a",
+                Point2::new(1.0, 0.0),
+                square(Point2::new(1.1, 0.0)),
+            )
+            .hinge(
+                "b",
+                "base",
+                "arm_b",
+                Point2::new(0.5, 0.1),
+                square(Point2::new(0.5, 0.2)),
+            )
+            .hinge(
+                "c",
+                "arm_a",
+                "tip",
+                Point2::new(1.2, 0.0),
+                square(Point2::new(1.3, 0.0)),
+            )
+            .hinge(
+                "d",
+                "base",
+                "arm_d",
+                Point2::new(0.0, 0.0),
+                square(Point2::new(-0.1, 0.0)),
+            )
+            .build()
+            .unwrap();
+        // base: 3 children; arm_a: parent and child; arm_b, tip, arm_d: leaves.
+        let names: Vec<&str> = star.bodies().iter().map(|b| b.name.as_str()).collect();
+        let plan = ContactPlan::auto(&star);
+        for (name, want) in [
+            ("base", 1),
+            ("arm_a", 1),
+            ("arm_b", 2),
+            ("tip", 2),
+            ("arm_d", 2),
+        ] {
+            let b = names.iter().position(|n| *n == name).unwrap();
+            assert_eq!(plan.per_body()[b], want, "{name}");
+        }
+        assert_eq!(plan.total_contacts(), 8);
+        assert_eq!(plan.slots().len(), 8);
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_grasp_twice() {
+        let model = bar_chain(&[0.6, -0.9]).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+        let boundary = sample_boundary(&posed, 0.05).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        let table = WrenchTable::new(&space, &boundary, 0.5).unwrap();
+        let plan = ContactPlan::auto(&model);
+        for method in [SearchMethod::Paper, SearchMethod::Random] {
+            let settings = |seed| SearchSettings {
+                method,
+                seed,
+                ..SearchSettings::default()
+            };
+            let a = find_grasp(&table, &boundary, &plan, &settings(11));
+            let b = find_grasp(&table, &boundary, &plan, &settings(11));
+            assert!(a.found, "{method:?}");
+            assert_eq!(a.initial, b.initial);
+            assert_eq!(a.grasp, b.grasp);
+            assert_eq!(a.iterations, b.iterations);
+            assert_eq!(a.hull, b.hull);
+            // Every contact stays on the body of its slot.
+            for (k, &body) in plan.slots().iter().enumerate() {
+                assert_eq!(boundary.points()[a.grasp[k]].body, body);
+            }
+            // Another seed starts from another grasp: the seed is what decides.
+            let c = find_grasp(&table, &boundary, &plan, &settings(12));
+            assert_ne!(a.initial, c.initial);
+        }
+    }
+}

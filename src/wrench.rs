@@ -360,3 +360,80 @@ impl WrenchTable {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::sample_boundary;
+    use crate::model::{bar_chain, Configuration};
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn a_force_at_the_root_reference_point_has_no_torque_components() {
+        // A reference point off the outline's corner and a bent chain, so that no component
+        // vanishes by accident of the geometry.
+        let model = bar_chain(&[0.5, -0.8])
+            .root_reference(Point2::new(0.4, 0.05))
+            .build()
+            .unwrap();
+        let config = Configuration::new().with("j1", 0.3).with("j2", -0.2);
+        let posed = PosedModel::new(&model, &config).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Fixed(0.7)).unwrap();
+        let q0 = posed.reference(0);
+        for angle in [0.0, 1.0, 2.5, -2.0] {
+            let f = Vector2::new(Real::cos(angle), Real::sin(angle)) * 3.0;
+            let w = space.wrench(0, &q0, &f);
+            assert_eq!(w.len(), 5);
+            assert_relative_eq!(w[0], f.x, epsilon = 1e-12);
+            assert_relative_eq!(w[1], f.y, epsilon = 1e-12);
+            for t in &w[2..] {
+                assert_relative_eq!(*t, 0.0, epsilon = 1e-12);
+            }
+        }
+        // Half a unit away from Q_0 the same kind of force does turn the root: the check above is
+        // not vacuous.
+        let w = space.wrench(0, &(q0 + Vector2::new(0.5, 0.0)), &Vector2::new(0.0, 1.0));
+        assert_relative_eq!(w[2], 0.5 / 0.7, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn primitive_forces_have_unit_normal_component_and_tangent_plus_minus_mu() {
+        for (angle, mu) in [(0.0, 0.5), (1.3, 0.2), (-2.4, 1.0), (3.0, 0.05)] {
+            let n = Vector2::new(Real::cos(angle), Real::sin(angle));
+            let t = perp(&n);
+            // t̂ is n̂ turned by +90° (conventions §2).
+            assert_relative_eq!(cross(&n, &t), 1.0, epsilon = 1e-12);
+            let f = primitive_forces(&n, mu);
+            assert_eq!(f.len(), 2);
+            for fc in &f {
+                assert_relative_eq!(fc.dot(&n), 1.0, epsilon = 1e-12);
+            }
+            assert_relative_eq!(f[0].dot(&t), mu, epsilon = 1e-12);
+            assert_relative_eq!(f[1].dot(&t), -mu, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_frictionless_contact_gives_one_primitive_the_normal_force() {
+        let n = Vector2::new(0.6, 0.8);
+        let f = primitive_forces(&n, 0.0);
+        assert_eq!(f.len(), 1);
+        assert_relative_eq!(f[0].x, n.x, epsilon = 1e-15);
+        assert_relative_eq!(f[0].y, n.y, epsilon = 1e-15);
+        // In the table too: one row per contact, the normal-force wrench itself.
+        let model = bar_chain(&[0.4]).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+        let boundary = sample_boundary(&posed, 0.1).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        let table = WrenchTable::new(&space, &boundary, 0.0).unwrap();
+        assert_eq!(table.primitives_per_point(), 1);
+        assert_eq!(table.grasp_primitives(&[0, 5]).len(), 2 * table.dim());
+        for i in 0..boundary.len() {
+            for (p, w) in table.primitive(i, 0).iter().zip(table.normal_wrench(i)) {
+                assert_relative_eq!(*p, *w, epsilon = 1e-15);
+            }
+        }
+        let frictional = WrenchTable::new(&space, &boundary, 0.3).unwrap();
+        assert_eq!(frictional.primitives_per_point(), 2);
+    }
+}

@@ -238,3 +238,67 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
         method: HullMethod::Qhull,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_sets::{flat, octahedron, shifted, square};
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn sets_around_the_origin_are_fc_with_the_known_quality() {
+        for (w, d, q) in [square(), octahedron()] {
+            let h = hull_analysis(&w, d, &ClosureSettings::default());
+            assert_eq!(h.verdict, ClosureVerdict::ForceClosure);
+            assert_eq!(h.method, HullMethod::Qhull);
+            assert_eq!(h.rank, d);
+            assert_relative_eq!(h.quality.unwrap(), q, epsilon = 1e-12);
+            let closest = &h.facets[h.closest.unwrap()];
+            assert_relative_eq!(closest.offset, q, epsilon = 1e-12);
+            // Every facet normal is a unit vector and every facet is at least Q away.
+            for f in &h.facets {
+                let n2: Real = f.normal.iter().map(|x| x * x).sum();
+                assert_relative_eq!(n2, 1.0, epsilon = 1e-12);
+                assert!(f.offset >= q - 1e-12);
+            }
+        }
+        // The square's edge midpoint (1, 0) lies on a facet but is no vertex.
+        let (w, d, _) = square();
+        let h = hull_analysis(&w, d, &ClosureSettings::default());
+        assert_eq!(h.is_vertex, vec![true, true, true, true, false]);
+    }
+
+    #[test]
+    fn sets_on_one_side_of_the_origin_are_not_fc() {
+        for (w, d) in [shifted(square(), 3.0), shifted(octahedron(), 3.0)] {
+            let h = hull_analysis(&w, d, &ClosureSettings::default());
+            assert_eq!(
+                h.verdict,
+                ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior)
+            );
+            // The closest facet is on the far side of the origin: a negative offset.
+            assert!(h.quality.unwrap() < 0.0);
+        }
+    }
+
+    #[test]
+    fn a_flat_set_is_not_fc_by_rank_never_a_panic() {
+        let (w, d) = flat();
+        let h = hull_analysis(&w, d, &ClosureSettings::default());
+        assert!(matches!(
+            h.verdict,
+            ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank: 2, dim: 3 })
+        ));
+        assert_eq!(h.quality, None);
+        assert!(h.facets.is_empty());
+        // Too few rows for the dimension: not FC either, before any hull.
+        let h = hull_analysis(&w[..9], d, &ClosureSettings::default());
+        assert!(matches!(
+            h.verdict,
+            ClosureVerdict::NotForceClosure(NotClosure::TooFewWrenches {
+                count: 3,
+                needed: 4
+            })
+        ));
+    }
+}

@@ -354,3 +354,57 @@ pub fn lp_analysis(
         distance,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::hull::hull_analysis;
+    use super::super::test_sets::{flat, octahedron, shifted, square};
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn the_lp_agrees_with_the_hull_on_sets_around_the_origin_and_finds_q_along_its_normal() {
+        let settings = ClosureSettings::default();
+        for (w, d, q) in [square(), octahedron()] {
+            let v = lp_verdict(&w, d, &settings);
+            assert_eq!(v.status, LpStatus::Solved);
+            assert_eq!(v.verdict, ClosureVerdict::ForceClosure);
+            assert!(v.margin.unwrap() > 0.0);
+            let h = hull_analysis(&w, d, &settings);
+            assert_eq!(v.verdict, h.verdict);
+            // Along the closest facet's normal the ray quality is Q (conventions §3), to the
+            // solver's accuracy.
+            let u = &h.facets[h.closest.unwrap()].normal;
+            assert_relative_eq!(lp_ray_quality(&w, d, u).unwrap(), q, epsilon = 1e-6);
+            // The certified bound never exceeds Q.
+            assert!(lp_quality_lower_bound(&w, d).unwrap() <= q);
+        }
+    }
+
+    #[test]
+    fn the_lp_agrees_with_the_hull_on_sets_on_one_side() {
+        let settings = ClosureSettings::default();
+        for (w, d) in [shifted(square(), 3.0), shifted(octahedron(), 3.0)] {
+            let v = lp_verdict(&w, d, &settings);
+            assert!(matches!(v.verdict, ClosureVerdict::NotForceClosure(_)));
+            assert_eq!(
+                v.verdict.is_force_closure(),
+                hull_analysis(&w, d, &settings).verdict.is_force_closure()
+            );
+            // Their distance from closure: the square's nearest point (2, 0) is 2 away, the
+            // octahedron's (1, 0, 0) is 1 away.
+            let dist = lp_distance(&w, d).unwrap();
+            assert_relative_eq!(dist, if d == 2 { 2.0 } else { 1.0 }, epsilon = 1e-6);
+        }
+    }
+
+    #[test]
+    fn a_flat_set_is_not_fc_by_rank_never_a_panic() {
+        let (w, d) = flat();
+        let v = lp_verdict(&w, d, &ClosureSettings::default());
+        assert!(matches!(
+            v.verdict,
+            ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank: 2, dim: 3 })
+        ));
+    }
+}

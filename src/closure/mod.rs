@@ -214,3 +214,48 @@ pub(crate) fn linear_rank(w: &[Real], d: usize, rel_tol: Real) -> usize {
         .filter(|s| **s > rel_tol * smax.max(1e-300) * 10.0)
         .count()
 }
+
+/// Small wrench sets whose answers are known by hand, shared by the closure tests.
+#[cfg(test)]
+pub(crate) mod test_sets {
+    use crate::math::Real;
+
+    /// The corners `(±1, ±1)` of a square around the origin in 2-D (plus its centre-free edge
+    /// midpoint `(1, 0)`, so that one row is not a vertex): FC with `Q = 1`.
+    pub fn square() -> (Vec<Real>, usize, Real) {
+        let w = vec![1.0, 1.0, -1.0, 1.0, -1.0, -1.0, 1.0, -1.0, 1.0, 0.0];
+        (w, 2, 1.0)
+    }
+
+    /// The octahedron `±2 e_k` in 3-D: FC with `Q = 2/√3` (the distance of the facet through
+    /// `2e_x, 2e_y, 2e_z`).
+    pub fn octahedron() -> (Vec<Real>, usize, Real) {
+        let mut w = Vec::new();
+        for k in 0..3 {
+            for s in [2.0, -2.0] {
+                let mut r = [0.0; 3];
+                r[k] = s;
+                w.extend_from_slice(&r);
+            }
+        }
+        (w, 3, 2.0 / Real::sqrt(3.0))
+    }
+
+    /// `set` moved by `+shift` along the first axis: for a shift beyond its extent, every row is
+    /// on one side of the origin, so not FC.
+    pub fn shifted(set: (Vec<Real>, usize, Real), shift: Real) -> (Vec<Real>, usize) {
+        let (mut w, d, _) = set;
+        for r in w.chunks_mut(d) {
+            r[0] += shift;
+        }
+        (w, d)
+    }
+
+    /// The square's corners in the plane `z = 0` of 3-D: around the origin, but flat (rank 2).
+    pub fn flat() -> (Vec<Real>, usize) {
+        let w = vec![
+            1.0, 1.0, 0.0, -1.0, 1.0, 0.0, -1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 0.5, 0.0, 0.0,
+        ];
+        (w, 3)
+    }
+}

@@ -11,9 +11,11 @@ use crate::math::Real;
 /// Whether a hyperplane through the origin strictly separates the wrenches (rows of `w`) from it:
 /// then the origin is outside their hull and the grasp is not FC (the hull test agrees: its
 /// closest facet is on the far side of the origin). A coordinate with no negative (or no
-/// positive) entry proves it at once; otherwise a few steps of Gilbert's algorithm towards the
-/// point of the hull closest to the origin look for a certificate `p` with `p · w_i > 0` for all
-/// `i`, checked directly. `false` means "not shown", never "FC".
+/// positive) entry answers `true` at once: the origin is then outside the hull's interior (on its
+/// boundary when that coordinate has zeros, the hull flat when it is zero on every row), which is
+/// not FC either. Otherwise a few steps of Gilbert's algorithm towards the point of the hull
+/// closest to the origin look for a certificate `p` with `p · w_i > 0` for all `i`, checked
+/// directly. `false` means "not shown", never "FC".
 pub fn strictly_separated(w: &[Real], d: usize) -> bool {
     let m = w.len() / d;
     if m == 0 {
@@ -127,4 +129,44 @@ pub(crate) fn separating_facet(w: &[Real], d: usize) -> Option<Facet> {
 /// The dot product of two wrenches (equal lengths).
 pub(crate) fn dot(a: &[Real], b: &[Real]) -> Real {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_sets::{flat, octahedron, shifted, square};
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn sets_on_one_side_are_shown_separated_and_sets_around_the_origin_are_not() {
+        for (w, d) in [shifted(square(), 3.0), shifted(octahedron(), 3.0)] {
+            assert!(strictly_separated(&w, d));
+        }
+        // Every coordinate has both signs here, so the certificate comes from Gilbert's steps:
+        // all three rows have x + y ≥ 2.
+        let w = [3.0, -1.0, -1.0, 3.0, 2.0, 2.0];
+        assert!(strictly_separated(&w, 2));
+        for (w, d, _) in [square(), octahedron()] {
+            assert!(!strictly_separated(&w, d));
+        }
+        // Flat: a coordinate that is zero on every row proves "not FC" at once.
+        let (w, d) = flat();
+        assert!(strictly_separated(&w, d));
+        assert!(!strictly_separated(&[], 3));
+    }
+
+    #[test]
+    fn the_separating_facet_is_the_supporting_hyperplane_nearest_the_origin() {
+        // The square moved to x ∈ [2, 4]: its point nearest the origin is (2, 0), so the facet
+        // has outer normal (−1, 0), offset −2, and holds the two corners with x = 2.
+        let (w, d) = shifted(square(), 3.0);
+        let f = separating_facet(&w, d).unwrap();
+        assert_relative_eq!(f.normal[0], -1.0, epsilon = 1e-9);
+        assert_relative_eq!(f.normal[1], 0.0, epsilon = 1e-9);
+        assert_relative_eq!(f.offset, -2.0, epsilon = 1e-9);
+        assert_eq!(f.wrenches, vec![1, 2]);
+        // Around the origin there is nothing to separate.
+        let (w, d, _) = square();
+        assert!(separating_facet(&w, d).is_none());
+    }
 }

@@ -149,3 +149,27 @@ impl ModelBuilder {
         }
     }
 }
+
+/// A serial chain of `angles.len() + 1` bars of length 1 and width 0.2, each turned by its
+/// relative angle at the hinge joining it to the one before: the small model the stages' unit
+/// tests share, built in code so that they do not depend on the URDF loader.
+#[cfg(test)]
+pub(crate) fn bar_chain(angles: &[crate::math::Real]) -> ModelBuilder {
+    use crate::math::Vector2;
+    let bar = |at: Point2, th: crate::math::Real| {
+        let e = Vector2::new(th.cos(), th.sin());
+        let n = Vector2::new(-e.y, e.x) * 0.1;
+        Shape::polygon(vec![at - n, at + e - n, at + e + n, at + n])
+    };
+    let (mut at, mut th) = (Point2::origin(), 0.0);
+    let mut b = ModelBuilder::new("bar-chain", bar(at, th));
+    let mut parent = "base".to_string();
+    for (k, q) in angles.iter().enumerate() {
+        at += Vector2::new(th.cos(), th.sin());
+        th += q;
+        let child = format!("link{}", k + 1);
+        b = b.hinge(&format!("j{}", k + 1), &parent, &child, at, bar(at, th));
+        parent = child;
+    }
+    b
+}

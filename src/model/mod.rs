@@ -14,6 +14,8 @@ mod prescan;
 mod shape;
 mod urdf;
 
+#[cfg(test)]
+pub(crate) use builder::bar_chain;
 pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
