@@ -28,19 +28,22 @@
 //! immobilize 2D articulated objects* (the paper), with the conventions of `docs/conventions.md`,
 //! one module per stage, each depending only on the ones before it:
 //!
-//! 1. [`model`]: load a URDF into a [`PlanarModel`] (and outline files, meshes).
-//! 2. [`kinematics`]: pose it at a [`Configuration`]; sample its boundary `Ω`.
-//! 3. [`wrench`]: the generalized wrench space of dimension `n + 2` (paper eqs. 1–4) and the
+//! 1. [`model`]: load a URDF into a [`PlanarModel`] (and outline files, meshes); a
+//!    [`Configuration`] names joint values.
+//! 2. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
+//!    ([`PosedModel::new`]).
+//! 3. [`boundary`]: the boundary sample set `Ω` of a posed model ([`sample_boundary`]).
+//! 4. [`wrench`]: the generalized wrench space of dimension `n + 2` (paper eqs. 1–4) and the
 //!    primitive wrenches of a [`ContactModel`].
-//! 4. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
+//! 5. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
 //!    linear programming (Clarabel), as values ([`ClosureVerdict`]).
-//! 5. [`synthesis`]: Algorithm 1 (an initial force-closure grasp), a random-restart baseline and
+//! 6. [`synthesis`]: Algorithm 1 (an initial force-closure grasp), a random-restart baseline and
 //!    the hill climb on `Q`.
-//! 6. [`regions`], [`basis`], [`objective`]: Algorithm 2 (the ICRs), regions from sub-polytopes
+//! 7. [`regions`], [`basis`], [`objective`]: Algorithm 2 (the ICRs), regions from sub-polytopes
 //!    of the grasp's wrenches (`docs/regions.md`), and the search for the grasp with the largest
 //!    weakest region.
-//! 7. [`analysis`]: the whole pipeline with validated settings ([`analyze`]).
-//! 8. [`report`] and [`render`]: the JSON report and the SVG picture.
+//! 8. [`analysis`]: the whole pipeline with validated settings ([`analyze`]).
+//! 9. [`report`] and [`render`]: the JSON report and the SVG picture.
 //!
 //! The library never prints and never touches the file system except to read the model files it
 //! is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`) does the rest.
@@ -49,6 +52,7 @@
 
 pub mod analysis;
 pub mod basis;
+pub mod boundary;
 pub mod closure;
 pub mod crosscheck;
 pub mod experiment;
@@ -65,11 +69,9 @@ pub mod synthesis;
 pub mod wrench;
 
 pub use analysis::{analyze, Analysis, AnalysisError, AnalysisSettings, Objective, QualityFloor};
+pub use boundary::{sample_boundary, Boundary};
 pub use closure::{ClosureVerdict, HullAnalysis, LpAnalysis};
 pub use kinematics::PosedModel;
 pub use labels::LabelError;
-pub use model::{
-    load_urdf, load_urdf_str, sample_boundary, Boundary, Configuration, LoadOptions, ModelError,
-    PlanarModel,
-};
+pub use model::{load_urdf, load_urdf_str, Configuration, LoadOptions, ModelError, PlanarModel};
 pub use wrench::{ContactModel, WrenchSpace};

@@ -2,7 +2,8 @@
 
 use crate::{work, Failure};
 use chaingrasp::analysis::{prepare, AnalysisSettings, AnalysisSettingsBuilder};
-use chaingrasp::model::{load_urdf, Boundary, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::boundary::Boundary;
+use chaingrasp::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
