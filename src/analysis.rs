@@ -501,7 +501,8 @@ pub struct RegionSearchReport {
     pub candidates: usize,
     /// Moves kept.
     pub accepted: usize,
-    /// The weakest region's share of its body's boundary for Algorithm 1's grasp.
+    /// The weakest region's share of its body's boundary for the best start grasp (Algorithm 1's,
+    /// or the same after the hill climb on `Q`), at the floor.
     pub start_weakest: Real,
     /// Whether the wall-time budget stopped the search.
     pub stopped_by_time: bool,
@@ -682,7 +683,18 @@ fn apply_objective(
                 .rule(settings.rule)
                 .closure(closure.clone())
                 .build()?;
-            let starts = [search.grasp.clone()];
+            // Two starts, as measured in BENCHMARKS.md: Algorithm 1's grasp, and the same grasp
+            // after the hill climb on `Q`, whose slack above the floor leaves room for regions.
+            let (improved, _, _) = improve_grasp(
+                table,
+                boundary,
+                &search.grasp,
+                &search.hull,
+                DEFAULT_QUALITY_CANDIDATES,
+                settings.search.seed,
+                closure,
+            );
+            let starts = [search.grasp.clone(), improved];
             let found = search_regions(table, boundary, &starts, &rs, &mut |done, total| {
                 observe(Progress::RegionSearch { done, total })
             });

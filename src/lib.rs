@@ -47,7 +47,7 @@
 //!
 //! The library never prints and never touches the file system except to read the model files it
 //! is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`) does the rest.
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod analysis;

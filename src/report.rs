@@ -202,7 +202,8 @@ pub struct RegionSearchJson {
     pub candidates: usize,
     /// Moves kept.
     pub accepted: usize,
-    /// The weakest region's share of its body's boundary for Algorithm 1's grasp.
+    /// The weakest region's share of its body's boundary for the best start grasp (Algorithm
+    /// 1's, or the same after the hill climb on `Q`), at the floor.
     pub start_weakest_fraction: Real,
     /// Whether the wall-time budget stopped the search before the candidate count.
     pub stopped_by_time: bool,

@@ -210,6 +210,7 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
             wrenches: ws,
         });
     }
+    release_short_memory(&qh);
     if facets.is_empty() {
         let v = ClosureVerdict::Undecided {
             status: "Qhull returned no facets".into(),
@@ -236,6 +237,27 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
         closest: Some(closest),
         is_vertex,
         method: HullMethod::Qhull,
+    }
+}
+
+/// Frees the memory Qhull keeps in its own short-memory pools, which the `qhull` crate's drop
+/// leaves allocated (it calls `qh_freeqhull(qh, !qh_ALL)` without the `qh_memfreeshort` that
+/// Qhull's documentation pairs with it): about 13 kB a hull, so a region search of thousands of
+/// hulls, or a long experiment in one process, would otherwise grow by gigabytes.
+///
+/// This is the one `unsafe` block of the library. It is sound because it runs Qhull's own
+/// documented shutdown sequence on a live `qhT` whose facets the caller has finished reading;
+/// the crate's drop then calls `qh_freeqhull` again on the cleared structure, where every list
+/// is empty and every buffer pointer is null, which Qhull's free routines accept.
+#[allow(unsafe_code)]
+fn release_short_memory(qh: &qhull::Qh<'_>) {
+    use qhull::sys;
+    let (mut curlong, mut totlong) = (0, 0);
+    // SAFETY: see the doc comment; `qh` is alive and no facet or vertex of it is used after this.
+    unsafe {
+        let raw = qhull::Qh::raw_ptr(qh);
+        sys::qh_freeqhull(raw, !sys::qh_ALL);
+        sys::qh_memfreeshort(raw, &mut curlong, &mut totlong);
     }
 }
 

@@ -197,7 +197,7 @@ fn print_summary(
     }
     if let Some(rs) = &a.region_search {
         say!(
-            "objective regions: {} candidate grasps ({} moves kept{}); weakest region {:.2}% of its body's boundary, Algorithm 1's grasp {:.2}%",
+            "objective regions: {} candidate grasps ({} moves kept{}); weakest region {:.2}% of its body's boundary, the best start grasp's {:.2}%",
             rs.candidates,
             rs.accepted,
             if rs.stopped_by_time { ", stopped by --budget-ms" } else { "" },

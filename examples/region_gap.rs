@@ -1,0 +1,140 @@
+//! How close the region search comes to the best grasp: on a coarse boundary (few points per
+//! body, so every grasp can be tried), every grasp of the contact plan is scored the way the
+//! search scores its final grasp (FC with `Q ≥` the floor, regions from the best of the whole
+//! hull and the sub-polytopes), and the best weakest region is compared with what
+//! `search_regions` finds from Algorithm 1's grasp on the same boundary.
+//!
+//! The optimum is over grasps for this region rule and basis choice: a better basis heuristic
+//! could raise both numbers.
+//!
+//! Run: `cargo run --release --example region_gap [MODEL.urdf] [POINTS_PER_BODY]`
+use chaingrasp::analysis::{analyze, prepare, AnalysisSettings, Prepared};
+use chaingrasp::basis::BasisSettings;
+use chaingrasp::closure::{hull_analysis, ClosureSettings};
+use chaingrasp::model::{load_urdf, LoadOptions};
+use chaingrasp::objective::{region_outcome, search_regions, RegionSearchSettings};
+use chaingrasp::regions::RegionRule;
+use chaingrasp::synthesis::ContactPlan;
+use std::time::Instant;
+
+/// Every grasp with `k` distinct points on each body of the plan, in order, as index lists.
+fn grasps(per_body: &[std::ops::Range<usize>], counts: &[usize]) -> Vec<Vec<usize>> {
+    let mut out = vec![vec![]];
+    for (range, &k) in per_body.iter().zip(counts) {
+        let mut next = vec![];
+        for g in &out {
+            for combo in combinations(range.clone(), k) {
+                let mut h = g.clone();
+                h.extend(combo);
+                next.push(h);
+            }
+        }
+        out = next;
+    }
+    out
+}
+
+fn combinations(range: std::ops::Range<usize>, k: usize) -> Vec<Vec<usize>> {
+    if k == 0 {
+        return vec![vec![]];
+    }
+    let items: Vec<usize> = range.collect();
+    let mut out = vec![];
+    for (i, &x) in items.iter().enumerate() {
+        let rest = (items[i] + 1)..(items.last().map_or(x, |l| l + 1));
+        for mut tail in combinations(rest, k - 1) {
+            tail.insert(0, x);
+            out.push(tail);
+        }
+    }
+    out
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let path = args.get(1).map_or("models/stapler.urdf", String::as_str);
+    let points: f64 = args.get(2).map_or(Ok(16.0), |s| s.parse())?;
+    let model = load_urdf(path.as_ref(), &LoadOptions::default())?;
+    // A spacing that gives the largest body about `points` boundary points, measured on the
+    // default sampling (outlines of many pieces get more points than their perimeter suggests).
+    let default = prepare(&model, &AnalysisSettings::builder().build()?)?;
+    let most = (0..model.body_count())
+        .map(|b| default.boundary.body_range(b).len())
+        .max()
+        .unwrap_or(1);
+    let spacing = default.boundary.spacing() * most as f64 / points;
+    let settings = AnalysisSettings::builder().spacing(Some(spacing)).build()?;
+    let first = analyze(&model, &settings)?;
+    let Some(found) = first.search.force_closure() else {
+        println!("{path}: no force-closure grasp at this spacing");
+        return Ok(());
+    };
+    let floor = found.quality;
+    let Prepared {
+        boundary, table, ..
+    } = prepare(&model, &settings)?;
+    let closure = ClosureSettings::default();
+    let thorough = BasisSettings::default();
+    let plan = ContactPlan::auto(&model);
+    let ranges: Vec<_> = (0..model.body_count())
+        .map(|b| boundary.body_range(b))
+        .collect();
+    let all = grasps(&ranges, plan.per_body());
+    let t = Instant::now();
+    let mut best = (f64::NEG_INFINITY, vec![]);
+    for g in &all {
+        let h = hull_analysis(&table.grasp_primitives(g), table.dim(), &closure);
+        if !h.verdict.is_force_closure() || h.quality.is_none_or(|q| q < floor) {
+            continue;
+        }
+        let Some(o) = region_outcome(
+            &table,
+            &boundary,
+            g,
+            floor,
+            RegionRule::Primitive,
+            &thorough,
+            &closure,
+        ) else {
+            continue;
+        };
+        if o.score.weakest > best.0 {
+            best = (o.score.weakest, g.clone());
+        }
+    }
+    let enumerate_ms = t.elapsed().as_secs_f64() * 1e3;
+    let rs = RegionSearchSettings::builder(floor)
+        .candidates(600)
+        .seed(1)
+        .rule(RegionRule::Primitive)
+        .closure(closure.clone())
+        .build()?;
+    let t = Instant::now();
+    let found = search_regions(
+        &table,
+        &boundary,
+        std::slice::from_ref(&first.search.grasp),
+        &rs,
+        &mut |_, _| {},
+    )
+    .ok_or("no start grasp reaches the floor")?;
+    let search_ms = t.elapsed().as_secs_f64() * 1e3;
+    let searched = found.outcome.score.weakest;
+    println!(
+        "{path}: {} boundary points, {} grasps of the plan {:?}, floor q_min = {floor:.6}",
+        boundary.len(),
+        all.len(),
+        plan.per_body()
+    );
+    println!(
+        "optimum (all grasps): weakest region {:.2}% of its body's boundary, in {enumerate_ms:.0} ms",
+        100.0 * best.0
+    );
+    println!(
+        "region search (600 candidates, seed 1): {:.2}%, in {search_ms:.0} ms; gap {:.2} points of share ({:.0}% of the optimum)",
+        100.0 * searched,
+        100.0 * (best.0 - searched),
+        100.0 * searched / best.0
+    );
+    Ok(())
+}
