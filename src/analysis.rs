@@ -898,11 +898,14 @@ pub fn analyze_observed<'m>(
         _ => ObjectiveOutcome::default(),
     };
     let t2 = Instant::now();
-    let initial_hull = hull_analysis(
-        &p.table.grasp_primitives(&search.initial),
-        p.table.dim(),
-        closure,
-    );
+    // The search hands on the first grasp's hull when it built it.
+    let initial_hull = search.initial_hull.clone().unwrap_or_else(|| {
+        hull_analysis(
+            &p.table.grasp_primitives(&search.initial),
+            p.table.dim(),
+            closure,
+        )
+    });
     let (min_quality, regions, region_basis) =
         final_regions(&p, &search, settings, floor, objective.regions);
     let t3 = Instant::now();

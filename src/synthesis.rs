@@ -234,6 +234,10 @@ pub struct SearchOutcome {
     pub iterations: usize,
     /// The hull analysis of the final grasp.
     pub hull: HullAnalysis,
+    /// The hull analysis of the first grasp, when the search built it (the random search skips
+    /// the hull of a grasp a hyperplane through the origin separates). Handed on so that the next
+    /// stage need not build it again, which for a long chain costs seconds.
+    pub initial_hull: Option<HullAnalysis>,
 }
 
 /// A force-closure grasp with its hull and quality, as [`SearchOutcome::force_closure`] hands it
@@ -307,6 +311,7 @@ pub fn find_grasp(
     let mut iterations = 1;
     let per = table.primitives_per_point();
     let mut first = true;
+    let mut initial_hull = None;
     let mut scratch = Vec::new();
     loop {
         let is_last = iterations >= settings.max_iterations;
@@ -324,14 +329,8 @@ pub fn find_grasp(
         }
         let hull = analyse(&grasp);
         if first {
-            // The pipeline asks for the first grasp's hull again; keep it.
             first = false;
-            crate::closure::remember(
-                &table.grasp_primitives(&initial),
-                d,
-                &settings.closure,
-                &hull,
-            );
+            initial_hull = Some(hull.clone());
         }
         if hull.verdict.is_force_closure() || is_last {
             let found = hull.verdict.is_force_closure();
@@ -341,6 +340,7 @@ pub fn find_grasp(
                 found,
                 iterations,
                 hull,
+                initial_hull,
             };
         }
         iterations += 1;

@@ -66,42 +66,6 @@ impl HullAnalysis {
     }
 }
 
-/// A remembered hull: its arguments and its answer.
-type Memo = Option<(Vec<Real>, usize, Real, HullAnalysis)>;
-
-thread_local! {
-    /// The last hull remembered by [`remember`]: Algorithm 1 computes the hull of its first grasp
-    /// and the pipeline asks for it again afterwards; for a long chain that hull costs seconds.
-    static MEMO: std::cell::RefCell<Memo> = const { std::cell::RefCell::new(None) };
-}
-
-/// Remembers `hull` as the answer of [`hull_analysis`] for these arguments (one entry per
-/// thread). The answer is a pure function of the arguments, so a remembered one is the same value.
-pub(crate) fn remember(
-    wrenches: &[Real],
-    dim: usize,
-    settings: &ClosureSettings,
-    hull: &HullAnalysis,
-) {
-    MEMO.with(|m| {
-        *m.borrow_mut() = Some((wrenches.to_vec(), dim, settings.tolerance(), hull.clone()))
-    });
-}
-
-fn remembered(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> Option<HullAnalysis> {
-    MEMO.with(|m| {
-        m.borrow().as_ref().and_then(|(w, d, t, h)| {
-            let same = *d == dim
-                && t.to_bits() == settings.tolerance().to_bits()
-                && w.len() == wrenches.len()
-                && w.iter()
-                    .zip(wrenches)
-                    .all(|(a, b)| a.to_bits() == b.to_bits());
-            same.then(|| h.clone())
-        })
-    })
-}
-
 /// The closure test without a hull ([`HullMethod::LpBound`]): the rank check and the verdict LP
 /// decide; for FC grasps `quality` is [`lp_quality_lower_bound`] (`≤ Q`, certified), never more;
 /// no facets. [`hull_analysis`] answers this way above [`ClosureSettings::max_hull_dim`].
@@ -148,9 +112,6 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
         dim > 0 && wrenches.len().is_multiple_of(dim),
         "wrenches must be rows of length dim"
     );
-    if let Some(h) = remembered(wrenches, dim, settings) {
-        return h;
-    }
     if dim > settings.max_hull_dim() {
         return hull_free_analysis(wrenches, dim, settings);
     }

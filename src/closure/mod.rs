@@ -10,7 +10,6 @@ mod hull;
 mod lp;
 mod separation;
 
-pub(crate) use hull::remember;
 pub use hull::{hull_analysis, hull_free_analysis, Facet, HullAnalysis, HullMethod};
 pub use lp::{
     lp_analysis, lp_distance, lp_quality_lower_bound, lp_ray_quality, lp_verdict, LpAnalysis,
