@@ -12,23 +12,28 @@ from conftest import REPO, cli_error
 import chaingrasp
 from chaingrasp import _chaingrasp
 
-CASES = sorted((REPO / "tests" / "bad_inputs").glob("*.case"))
+CASES = sorted((REPO / "crates" / "chaingrasp-cli" / "tests" / "bad_inputs").glob("*.case"))
+# The table moved with the command line once; an empty glob would make the tests below vanish.
+assert CASES, "the bad-input table is not where the tests look for it"
 STAPLER = REPO / "models" / "stapler.urdf"
 
 
 def read_case(path):
-    """The Python reading of a case file (the format of tests/bad_inputs.rs)."""
+    """The Python reading of a case file (the format of crates/chaingrasp-cli/tests/bad_inputs.rs)."""
     head, body = path.read_text().split("---\n", 1)
     keys = dict(line.split(": ", 1) for line in head.splitlines())
     body = body.replace("{model}", str(STAPLER))
     if body.endswith("\n"):
         body = body[:-1]
     data = bytearray()
-    for part in re.split(r"(\{latin1\}|\{pad\d+\})", body):
+    for part in re.split(r"(\{latin1\}|\{pad\d+\}|\{nest\d+\})", body):
         if part == "{latin1}":
             data.append(0xE9)
         elif re.fullmatch(r"\{pad\d+\}", part):
             data += b"x" * int(part[4:-1])
+        elif re.fullmatch(r"\{nest\d+\}", part):
+            n = int(part[5:-1])
+            data += b"<a>" * n + b"</a>" * n
         else:
             data += part.encode()
     return keys, bytes(data)
