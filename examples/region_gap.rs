@@ -2,7 +2,8 @@
 //! body, so every grasp can be tried), every grasp of the contact plan is scored the way the
 //! search scores its final grasp (FC with `Q ≥` the floor, regions from the best of the whole
 //! hull and the sub-polytopes), and the best weakest region is compared with what
-//! `search_regions` finds from Algorithm 1's grasp on the same boundary.
+//! `search_regions` finds on the same boundary from the starts `analyze --objective regions`
+//! uses (Algorithm 1's grasp and its Q-improved one).
 //!
 //! The optimum is over grasps for this region rule and basis choice: a better basis heuristic
 //! could raise both numbers.
@@ -14,7 +15,7 @@ use chaingrasp::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::model::{load_urdf, LoadOptions};
 use chaingrasp::objective::{region_outcome, search_regions, RegionSearchSettings};
 use chaingrasp::regions::RegionRule;
-use chaingrasp::synthesis::ContactPlan;
+use chaingrasp::synthesis::{improve_grasp, ContactPlan};
 use std::time::Instant;
 
 /// Every grasp with `k` distinct points on each body of the plan, in order, as index lists.
@@ -109,11 +110,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .rule(RegionRule::Primitive)
         .closure(closure.clone())
         .build()?;
+    // The starts `analyze --objective regions` uses: Algorithm 1's grasp and its Q-improved one.
+    let (improved, _, _) = improve_grasp(
+        &table,
+        &boundary,
+        &first.search.grasp,
+        &first.search.hull,
+        300,
+        1,
+        &closure,
+    );
     let t = Instant::now();
     let found = search_regions(
         &table,
         &boundary,
-        std::slice::from_ref(&first.search.grasp),
+        &[first.search.grasp.clone(), improved],
         &rs,
         &mut |_, _| {},
     )
