@@ -111,18 +111,7 @@ impl std::fmt::Display for ContactSpec {
     }
 }
 
-impl serde::Serialize for ContactSpec {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_str(self)
-    }
-}
-
-impl<'de> serde::Deserialize<'de> for ContactSpec {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let text = <String as serde::Deserialize>::deserialize(d)?;
-        text.parse().map_err(serde::de::Error::custom)
-    }
-}
+crate::labels::serde_as_text!(ContactSpec);
 
 /// What the grasp handed to the regions is chosen for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

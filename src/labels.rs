@@ -55,9 +55,17 @@ macro_rules! labelled_enum {
             }
         }
 
+        $crate::labels::serde_as_text!($ty);
+    };
+}
+
+/// Serializes a type as its `Display` text and reads it back through `FromStr`, so that reports,
+/// experiment files and the command line share one text form.
+macro_rules! serde_as_text {
+    ($ty:ty) => {
         impl serde::Serialize for $ty {
             fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                s.serialize_str(self.label())
+                s.collect_str(self)
             }
         }
 
@@ -71,3 +79,4 @@ macro_rules! labelled_enum {
 }
 
 pub(crate) use labelled_enum;
+pub(crate) use serde_as_text;

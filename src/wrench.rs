@@ -63,18 +63,7 @@ impl std::fmt::Display for TorqueScale {
     }
 }
 
-impl serde::Serialize for TorqueScale {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_str(self)
-    }
-}
-
-impl<'de> serde::Deserialize<'de> for TorqueScale {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let text = <String as serde::Deserialize>::deserialize(d)?;
-        text.parse().map_err(serde::de::Error::custom)
-    }
-}
+crate::labels::serde_as_text!(TorqueScale);
 
 #[derive(Clone, Debug)]
 enum Entry {
