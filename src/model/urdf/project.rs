@@ -19,6 +19,14 @@ struct Frame<'a> {
 }
 
 impl Frame<'_> {
+    /// The disc a cylinder or capsule of radius `r` projects to when it stands on the plane.
+    fn standing_disc(&self, r: Real) -> Option<Shape> {
+        self.normal_aligned.then_some(Shape::Circle {
+            center: self.center,
+            radius: r,
+        })
+    }
+
     /// Plane coordinates of a point given in the geometry's frame.
     fn project(&self, p: Point3) -> Point2 {
         self.plane.project_point(&(self.t * p))
@@ -120,11 +128,8 @@ impl Builder {
     ) -> Result<Shape, ModelError> {
         let r = self.positive(ln, "cylinder radius", radius)?;
         let l = self.positive(ln, "cylinder length", length)?;
-        if f.normal_aligned {
-            return Ok(Shape::Circle {
-                center: f.center,
-                radius: r,
-            });
+        if let Some(disc) = f.standing_disc(r) {
+            return Ok(disc);
         }
         let mut pts = Vec::new();
         for end in [-0.5 * l, 0.5 * l] {
@@ -146,11 +151,8 @@ impl Builder {
     ) -> Result<Shape, ModelError> {
         let r = self.positive(ln, "capsule radius", radius)?;
         let l = self.positive(ln, "capsule length", length)?;
-        if f.normal_aligned {
-            return Ok(Shape::Circle {
-                center: f.center,
-                radius: r,
-            });
+        if let Some(disc) = f.standing_disc(r) {
+            return Ok(disc);
         }
         let a = f.project(Point3::new(0.0, 0.0, -0.5 * l));
         let b = f.project(Point3::new(0.0, 0.0, 0.5 * l));
