@@ -328,7 +328,9 @@ impl Analysis {
 /// (the paper's pipeline), "quality" (a seeded hill climb that raises Q before the regions, the
 /// command line's `--improve 300`) or "regions" (a search for the grasp whose weakest region is
 /// largest at the floor, `--objective regions`). `search`: "paper" or "random". `verify`: grasps to sample
-/// from the regions and check. `torque_scale`: "auto" or a positive number.
+/// from the regions and check. `torque_scale`: "auto" or a positive number. `candidates`: the
+/// objective's candidate count (`--candidates`: 300 moves for "quality", 600 grasps for
+/// "regions"). `budget_ms`: a wall-time cap on the region search (`--budget-ms`).
 ///
 /// No grasp within `max_iterations` is an answer (`force_closure` False), not an error. Bad
 /// options raise `SettingsError`. The interpreter is released while it runs.
@@ -336,10 +338,10 @@ impl Analysis {
 #[pyo3(signature = (
     model, mu=0.5, seed=None, contacts=None, rule="primitive", min_quality_ratio=None,
     min_quality=None, objective="first", search="paper", verify=None, torque_scale=None,
-    max_iterations=None
+    max_iterations=None, candidates=None, budget_ms=None
 ), text_signature = "(model, mu=0.5, seed=1, contacts='auto', rule='primitive', \
     min_quality_ratio=None, min_quality=None, objective='first', search='paper', verify=0, \
-    torque_scale='auto', max_iterations=20000)")]
+    torque_scale='auto', max_iterations=20000, candidates=None, budget_ms=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn analyze(
     py: Python<'_>,
@@ -355,6 +357,8 @@ pub fn analyze(
     verify: Option<&Bound<'_, PyAny>>,
     torque_scale: Option<&Bound<'_, PyAny>>,
     max_iterations: Option<&Bound<'_, PyAny>>,
+    candidates: Option<&Bound<'_, PyAny>>,
+    budget_ms: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Analysis> {
     let m = model.get();
     let mut b = m
@@ -377,7 +381,14 @@ pub fn analyze(
     if let Some(n) = max_iterations {
         b = b.max_iterations(options::count(n, "max_iterations")?);
     }
-    let b = options::objective(b, objective, min_quality_ratio, min_quality)?;
+    let mut b = options::objective(b, objective, min_quality_ratio, min_quality)?;
+    if let Some(n) = candidates {
+        b = b.candidates(Some(options::count(n, "candidates")?));
+    }
+    if let Some(ms) = budget_ms {
+        let ms = options::count(ms, "budget_ms")?;
+        b = b.budget(Some(std::time::Duration::from_millis(ms as u64)));
+    }
     let owner = m.model.clone();
     work(py, move || {
         let settings = b.build()?;

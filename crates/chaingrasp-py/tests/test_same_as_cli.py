@@ -19,8 +19,8 @@ OPTION_SETS = [
     ),
     (dict(objective="quality", seed=2), ["--improve", 300, "--seed", 2]),
     (
-        dict(objective="regions", min_quality=0.005, verify=50),
-        ["--objective", "regions", "--min-quality", 0.005, "--verify", 50],
+        dict(objective="regions", min_quality=0.005, verify=50, candidates=200),
+        ["--objective", "regions", "--min-quality", 0.005, "--verify", 50, "--candidates", 200],
     ),
     (
         dict(search="random", torque_scale=1.0, max_iterations=500),

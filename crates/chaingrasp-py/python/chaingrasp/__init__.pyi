@@ -263,6 +263,8 @@ def analyze(
     verify: int = 0,
     torque_scale: Union[Literal["auto"], float] = "auto",
     max_iterations: int = 20000,
+    candidates: Optional[int] = None,
+    budget_ms: Optional[int] = None,
 ) -> Analysis:
     """Finds a force-closure grasp (Algorithm 1) and its independent contact regions
     (Algorithm 2), with the command line's options and defaults.
@@ -271,7 +273,9 @@ def analyze(
     q_min = R·Q, 0 < R <= 1 (default 1). min_quality: an absolute q_min (excludes
     min_quality_ratio). objective: "first" (the paper's pipeline), "quality" (a seeded hill climb
     raising Q before the regions; the command line's --improve 300) or "regions" (the grasp whose
-    weakest region is largest at the floor). verify: grasps sampled from the regions and checked. No grasp within max_iterations is an answer
+    weakest region is largest at the floor). verify: grasps sampled from the regions and checked.
+    candidates: the objective's candidate count (300 moves for "quality", 600 grasps for
+    "regions"). budget_ms: a wall-time cap on the region search. No grasp within max_iterations is an answer
     (force_closure False). Raises SettingsError for bad options."""
 
 def check(
