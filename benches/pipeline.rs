@@ -160,8 +160,7 @@ fn searches(c: &mut Criterion) {
                 let mut seed = 0u64;
                 b.iter(|| {
                     seed = seed % 16 + 1;
-                    let mut search = s.search().clone();
-                    search.seed = seed;
+                    let search = s.search().with_seed(seed);
                     black_box(find_grasp(&table, &boundary, &plan, &search).iterations)
                 })
             });

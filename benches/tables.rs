@@ -96,8 +96,7 @@ fn paper_models() {
         let (mut a1, mut it, mut rs, mut a2, mut whole, mut facets) =
             (vec![], vec![], vec![], vec![], vec![], vec![]);
         for seed in 1..=SEEDS {
-            let mut search = s.search().clone();
-            search.seed = seed;
+            let mut search = s.search().with_seed(seed);
             let (t, out) = best_of(3, || find_grasp(&table, &boundary, &plan, &search));
             a1.push(ms(t));
             it.push(out.iterations as f64);
@@ -114,7 +113,7 @@ fn paper_models() {
                 )
             });
             a2.push(ms(t));
-            search.method = SearchMethod::Random;
+            search = search.with_method(SearchMethod::Random);
             let (t, _) = best_of(3, || find_grasp(&table, &boundary, &plan, &search));
             rs.push(ms(t));
             let sa = default_settings(SearchMethod::Paper, seed);
@@ -180,8 +179,7 @@ fn chains_and_peer(links: &[usize]) {
         let (mut rs, mut a1, mut icr, mut facets, mut hull_ms, mut lp_ms) =
             (vec![], vec![], vec![], vec![], vec![], vec![]);
         for seed in 1..=SEEDS {
-            let mut search = s.search().clone();
-            search.seed = seed;
+            let mut search = s.search().with_seed(seed);
             let reps = if n <= 6 { 3 } else { 1 };
             let (t, out) = best_of(reps, || find_grasp(&table, &boundary, &plan, &search));
             rs.push(ms(t));
@@ -205,7 +203,7 @@ fn chains_and_peer(links: &[usize]) {
             let (t, _) = best_of(reps, || lp_verdict(&w, table.dim(), &closure));
             lp_ms.push(ms(t));
             if n <= 6 {
-                search.method = SearchMethod::Paper;
+                search = search.with_method(SearchMethod::Paper);
                 let (t, _) = best_of(reps, || find_grasp(&table, &boundary, &plan, &search));
                 a1.push(ms(t));
             }

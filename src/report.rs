@@ -526,14 +526,14 @@ pub fn analysis_report(
             min_quality_ratio: settings.min_quality_ratio(),
             objective: Some(settings.objective().label()),
             candidates: (settings.candidates() > 0).then(|| settings.candidates()),
-            seed: Some(settings.search().seed),
+            seed: Some(settings.search().seed()),
             contacts: contacts_by_body(&a.posed, a.plan.per_body()),
-            search: Some(match settings.search().method {
+            search: Some(match settings.search().method() {
                 SearchMethod::Paper => "paper",
                 SearchMethod::Random => "random",
             }),
-            max_iterations: Some(settings.search().max_iterations),
-            closure_tolerance: settings.search().closure.tolerance(),
+            max_iterations: Some(settings.search().max_iterations()),
+            closure_tolerance: settings.search().closure().tolerance(),
         },
         wrench_space: wrench_space_report(&a.posed, &a.space),
         grasp: GraspReport {

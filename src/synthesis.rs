@@ -197,17 +197,14 @@ crate::labels::labelled_enum!(SearchMethod, "search", {
     Random => "random",
 });
 
-/// Settings of the grasp search.
-#[derive(Clone, Debug)]
+/// Validated settings of the grasp search; [`SearchSettings::default`] or
+/// [`SearchSettings::builder`].
+#[derive(Clone, Debug, PartialEq)]
 pub struct SearchSettings {
-    /// Which search.
-    pub method: SearchMethod,
-    /// The seed of the ChaCha8 stream: the same seed gives the same grasp on every platform.
-    pub seed: u64,
-    /// The bound on iterations (grasps tried).
-    pub max_iterations: usize,
-    /// Closure tolerances.
-    pub closure: ClosureSettings,
+    pub(crate) method: SearchMethod,
+    pub(crate) seed: u64,
+    pub(crate) max_iterations: usize,
+    pub(crate) closure: ClosureSettings,
 }
 
 impl Default for SearchSettings {
@@ -218,6 +215,94 @@ impl Default for SearchSettings {
             max_iterations: 20_000,
             closure: ClosureSettings::default(),
         }
+    }
+}
+
+/// A search setting out of range.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SearchSettingsError {
+    /// The search must be allowed at least one grasp.
+    #[error("max iterations = {value}: must be at least 1")]
+    MaxIterations {
+        /// The value given.
+        value: usize,
+    },
+}
+
+/// Builder for [`SearchSettings`].
+#[derive(Clone, Debug)]
+pub struct SearchSettingsBuilder {
+    s: SearchSettings,
+}
+
+impl SearchSettings {
+    /// A builder from the defaults: Algorithm 1, seed 1, at most 20 000 iterations, default
+    /// closure settings.
+    pub fn builder() -> SearchSettingsBuilder {
+        SearchSettingsBuilder {
+            s: SearchSettings::default(),
+        }
+    }
+    /// Which search.
+    pub fn method(&self) -> SearchMethod {
+        self.method
+    }
+    /// The seed of the ChaCha8 stream: the same seed gives the same grasp on every platform.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    /// The bound on iterations (grasps tried).
+    pub fn max_iterations(&self) -> usize {
+        self.max_iterations
+    }
+    /// Closure tolerances.
+    pub fn closure(&self) -> &ClosureSettings {
+        &self.closure
+    }
+    /// The same settings with another seed (every seed is valid), for runs over seeds.
+    pub fn with_seed(&self, seed: u64) -> SearchSettings {
+        SearchSettings {
+            seed,
+            ..self.clone()
+        }
+    }
+    /// The same settings with another search method (every method is valid).
+    pub fn with_method(&self, method: SearchMethod) -> SearchSettings {
+        SearchSettings {
+            method,
+            ..self.clone()
+        }
+    }
+}
+
+impl SearchSettingsBuilder {
+    /// Algorithm 1 or the random baseline.
+    pub fn method(mut self, m: SearchMethod) -> Self {
+        self.s.method = m;
+        self
+    }
+    /// The seed.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.s.seed = seed;
+        self
+    }
+    /// The iteration bound (at least 1).
+    pub fn max_iterations(mut self, n: usize) -> Self {
+        self.s.max_iterations = n;
+        self
+    }
+    /// Closure tolerances.
+    pub fn closure(mut self, c: ClosureSettings) -> Self {
+        self.s.closure = c;
+        self
+    }
+    /// Validates.
+    pub fn build(self) -> Result<SearchSettings, SearchSettingsError> {
+        if self.s.max_iterations == 0 {
+            return Err(SearchSettingsError::MaxIterations { value: 0 });
+        }
+        Ok(self.s)
     }
 }
 
@@ -628,10 +713,12 @@ mod tests {
         .unwrap();
         let plan = ContactPlan::auto(&model);
         for method in [SearchMethod::Paper, SearchMethod::Random] {
-            let settings = |seed| SearchSettings {
-                method,
-                seed,
-                ..SearchSettings::default()
+            let settings = |seed| {
+                SearchSettings::builder()
+                    .method(method)
+                    .seed(seed)
+                    .build()
+                    .unwrap()
             };
             let a = find_grasp(&table, &boundary, &plan, &settings(11));
             let b = find_grasp(&table, &boundary, &plan, &settings(11));

@@ -158,9 +158,9 @@ fn print_summary(
             QualityFloor::Ratio(r) => format!("q_min = {r}·Q"),
             QualityFloor::Absolute(q) => format!("q_min = {q}"),
         },
-        settings.search().method,
+        settings.search().method(),
         settings.objective(),
-        settings.search().seed,
+        settings.search().seed(),
         a.plan.total_contacts()
     );
     let q0 = a.posed.reference(0);

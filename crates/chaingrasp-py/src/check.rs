@@ -152,7 +152,7 @@ pub fn check(
     let model = &m.model;
     work(py, move || {
         let settings = b.build()?;
-        let closure = &settings.search().closure;
+        let closure = settings.search().closure();
         let chaingrasp::analysis::Prepared {
             posed,
             boundary,
