@@ -827,11 +827,27 @@ pub struct GraspCheck {
 
 /// Decides the grasp `grasp` (global indices into `Ω`) by the hull and by LP.
 pub fn check_grasp(table: &WrenchTable, grasp: &[usize], closure: &ClosureSettings) -> GraspCheck {
-    let w = table.grasp_primitives(grasp);
-    let hull = hull_analysis(&w, table.dim(), closure);
-    let direction = hull.closest.map(|k| hull.facets[k].normal.clone());
-    let lp = lp_analysis(&w, table.dim(), direction.as_deref(), closure);
+    let hull = hull_analysis(&table.grasp_primitives(grasp), table.dim(), closure);
+    let lp = lp_beside_hull(table, grasp, &hull, closure);
     GraspCheck { hull, lp }
+}
+
+/// The LP test of a grasp whose hull analysis is `hull`, with the ray quality measured along the
+/// normal of the hull's closest facet: the LP half of [`check_grasp`], and what [`analyze`]
+/// reports beside the final grasp's hull.
+fn lp_beside_hull(
+    table: &WrenchTable,
+    grasp: &[usize],
+    hull: &HullAnalysis,
+    closure: &ClosureSettings,
+) -> LpAnalysis {
+    let direction = hull.closest.map(|k| hull.facets[k].normal.as_slice());
+    lp_analysis(
+        &table.grasp_primitives(grasp),
+        table.dim(),
+        direction,
+        closure,
+    )
 }
 
 /// A long stage of [`analyze_observed`] reporting how far it has come.
@@ -898,16 +914,7 @@ pub fn analyze_observed<'m>(
     let (min_quality, regions, region_basis) =
         final_regions(&p, &search, settings, floor, objective.regions);
     let t3 = Instant::now();
-    let direction = search
-        .hull
-        .closest
-        .map(|k| search.hull.facets[k].normal.clone());
-    let lp = lp_analysis(
-        &p.table.grasp_primitives(&search.grasp),
-        p.table.dim(),
-        direction.as_deref(),
-        closure,
-    );
+    let lp = lp_beside_hull(&p.table, &search.grasp, &search.hull, closure);
     let t4 = Instant::now();
     let verification = match (settings.verify, min_quality) {
         (n, Some(q)) if n > 0 && !regions.is_empty() => Some(verify_regions_observed(
