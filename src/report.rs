@@ -129,6 +129,10 @@ pub struct HullReport {
     pub facets: usize,
     /// Unit normal of `F_Q`.
     pub closest_facet_normal: Option<Vec<Real>>,
+    /// Present when Qhull failed on the wrenches as given and built the hull of a seeded
+    /// perturbation of them: the largest coordinate change (`quality` is lowered to match).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joggle: Option<Real>,
 }
 
 /// The LP test's answer.
@@ -447,6 +451,7 @@ pub(crate) fn hull_report(h: &HullAnalysis) -> HullReport {
         quality: h.quality,
         facets: h.facets.len(),
         closest_facet_normal: h.closest.map(|k| h.facets[k].normal.clone()),
+        joggle: (h.joggle > 0.0).then_some(h.joggle),
     }
 }
 

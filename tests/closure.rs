@@ -189,3 +189,58 @@ proptest! {
         }
     }
 }
+
+/// 29 primitive wrenches of a 21-link chain's grasp in 23 dimensions (a sub-polytope the greedy
+/// growth of `basis::grow_basis` builds; `cargo run --release --example long_chain_limits`),
+/// full rank, on which Qhull as given stops with a topology error (QH6271, a wide merge): the
+/// rows of one contact span a plane, so the set lies on many common hyperplanes.
+fn degenerate_23d() -> Vec<f64> {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/degenerate-23d.txt"
+    ))
+    .unwrap();
+    text.split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn a_hull_qhull_cannot_build_as_given_is_built_on_a_seeded_perturbation() {
+    let w = degenerate_23d();
+    let d = 23;
+    assert_eq!(w.len(), 29 * d);
+    // Qhull as given fails on these rows (what the hull test used to report as "rank deficient").
+    assert!(qhull::Qh::builder()
+        .compute(true)
+        .build_managed(d, w.clone())
+        .is_err());
+    let all = ClosureSettings::builder().max_hull_dim(d).build().unwrap();
+    let h = hull_analysis(&w, d, &all);
+    assert_eq!(h.rank, d);
+    assert!(h.joggle > 0.0 && h.joggle <= 1e-7 * 23.0, "{}", h.joggle);
+    assert!(!h.facets.is_empty());
+    // The perturbed hull answers for the rows as given: every row lies within the perturbation of
+    // every facet's side, and the verdict is the LP's.
+    let tol = h.joggle * (d as f64).sqrt() * 2.0;
+    for f in &h.facets {
+        for r in w.chunks(d) {
+            let s: f64 = f.normal.iter().zip(r).map(|(a, b)| a * b).sum();
+            assert!(
+                s <= f.offset + tol,
+                "row beyond a facet by {}",
+                s - f.offset
+            );
+        }
+    }
+    let lp = lp_verdict(&w, d, &all);
+    assert_eq!(
+        h.verdict.is_force_closure(),
+        lp.verdict.is_force_closure(),
+        "{:?} vs {:?}",
+        h.verdict,
+        lp.verdict
+    );
+    // The same hull every time: the perturbation is seeded.
+    assert_eq!(hull_analysis(&w, d, &all), h);
+}

@@ -34,6 +34,12 @@ pub struct HullAnalysis {
     pub is_vertex: Vec<bool>,
     /// How the answer was found.
     pub method: HullMethod,
+    /// The largest change made to any coordinate of the wrenches before Qhull built the hull: 0
+    /// for the wrenches as given; positive when Qhull failed on them (a precision or topology
+    /// error on degenerate input, common above a dozen dimensions) and succeeded on a
+    /// deterministic perturbation of them ([`hull_analysis`]). Then `quality` has been lowered
+    /// by the most the perturbation can move a support value, so it stays a lower bound on `Q`.
+    pub joggle: Real,
 }
 
 /// How [`hull_analysis`] answered.
@@ -62,6 +68,7 @@ impl HullAnalysis {
             closest: None,
             is_vertex: vec![false; m],
             method: HullMethod::Qhull,
+            joggle: 0.0,
         }
     }
 }
@@ -99,6 +106,7 @@ pub fn hull_free_analysis(
         closest: None,
         is_vertex: vec![false; m],
         method: HullMethod::LpBound,
+        joggle: 0.0,
     }
 }
 
@@ -139,17 +147,11 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
         };
         return HullAnalysis::without_hull(v, rank, m);
     }
-    let qh = match qhull::Qh::builder()
-        .compute(true)
-        .build_managed(dim, wrenches.to_vec())
-    {
-        Ok(qh) => qh,
-        Err(e) => {
-            // QH6154 (flat input) and precision errors: the hull is degenerate, so not FC.
-            let _ = e;
-            let v = ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank: arank, dim });
-            return HullAnalysis::without_hull(v, rank, m);
-        }
+    let Some((qh, joggle)) = build_or_joggle(wrenches, dim) else {
+        let v = ClosureVerdict::Undecided {
+            status: "Qhull failed on the wrenches and on every perturbation of them".into(),
+        };
+        return HullAnalysis::without_hull(v, rank, m);
     };
     let mut facets = Vec::new();
     let mut is_vertex = vec![false; m];
@@ -184,6 +186,8 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
         .map(|(k, f)| (k, f.offset))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .expect("facets is not empty");
+    // Each row moved by at most `joggle·√dim`, and so did every support value.
+    let q = q - joggle * (dim as Real).sqrt();
     let scale = wrench_scale(wrenches);
     let verdict = if q > tol * scale {
         ClosureVerdict::ForceClosure
@@ -198,7 +202,35 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
         closest: Some(closest),
         is_vertex,
         method: HullMethod::Qhull,
+        joggle,
     }
+}
+
+/// Relative sizes of the perturbations tried when Qhull fails on the wrenches as given, as
+/// Qhull's own option `QJ` does, but seeded so that a grasp always gets the same hull.
+const JOGGLES: [Real; 3] = [1e-11, 1e-9, 1e-7];
+
+/// Qhull's hull of the rows of `wrenches`, and the largest coordinate change made first (0: none).
+/// Full-rank input Qhull cannot triangulate as given (precision and topology errors such as
+/// QH6271 on rows that lie on many common hyperplanes, as a long chain's do) is perturbed by a
+/// seeded uniform noise of [`JOGGLES`] times the largest coordinate, and built again. `None` when
+/// every try fails.
+fn build_or_joggle(wrenches: &[Real], dim: usize) -> Option<(qhull::Qh<'static>, Real)> {
+    use rand::{Rng, SeedableRng};
+    let build = |w: Vec<Real>| qhull::Qh::builder().compute(true).build_managed(dim, w);
+    if let Ok(qh) = build(wrenches.to_vec()) {
+        return Some((qh, 0.0));
+    }
+    let scale = wrench_scale(wrenches);
+    JOGGLES.iter().find_map(|&rel| {
+        let size = rel * scale;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed_1e57);
+        let w = wrenches
+            .iter()
+            .map(|x| x + size * rng.random_range(-1.0..=1.0))
+            .collect();
+        build(w).ok().map(|qh| (qh, size))
+    })
 }
 
 /// Frees the memory Qhull keeps in its own short-memory pools, which the `qhull` crate's drop
