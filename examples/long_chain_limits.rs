@@ -9,7 +9,7 @@
 //!    facets and `Q(conv(S))`, until `Q(conv(S)) ≥ q_min` or the facet cap.
 //!
 //! Run: `cargo run --release --example long_chain_limits [LINKS] [MAX_FACETS]`
-//! (defaults 21 and 100000; each added row multiplies the facets by up to 17, so a larger cap
+//! (defaults 21 and 100000; each added row multiplies the facets by up to 18, so a larger cap
 //! costs minutes and gigabytes).
 use chaingrasp::analysis::{analyze, prepare, AnalysisSettings};
 use chaingrasp::closure::ClosureSettings;
