@@ -5,8 +5,8 @@
 //! wrenches with `Q(conv(S)) ≥ q_min`; which `S` gives the largest weakest region is an
 //! optimization of its own. [`choose_basis`] tries, and keeps the best by [`RegionScore`]:
 //!
-//! 1. the whole grasp (`S` = every row, the paper's Algorithm 2), when the wrench dimension is at
-//!    most [`BasisSettings::full_hull_max_dim`];
+//! 1. the whole grasp (`S` = every row, the paper's Algorithm 2), when its hull has at most
+//!    [`BasisSettings::whole_hull_facets`] facets ([`crate::closure::hull_analysis_within`]);
 //! 2. a basis **grown** from a simplex of `d + 1` rows ([`grow_basis`]): while the closest facet
 //!    of `conv(S)` is nearer than `q_min`, add the row farthest beyond it. It ends with
 //!    `Q(conv(S)) ≥ q_min` after a few dozen points at most, with few facets in any dimension, so
@@ -19,7 +19,10 @@
 //! so the cost is bounded on long chains.
 
 use crate::boundary::Boundary;
-use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, HullMethod};
+use crate::closure::{
+    hull_analysis, hull_analysis_within, hull_free_analysis, ClosureSettings, HullAnalysis,
+    HullMethod,
+};
 use crate::math::Real;
 use crate::regions::{
     basis_hull, body_perimeter, subpolytope_regions, ContactRegion, RegionBasis, RegionRule,
@@ -140,19 +143,32 @@ pub fn score_regions(
 }
 
 /// Validated settings of [`choose_basis`]; [`BasisSettings::default`] or the builder.
+///
+/// Two facet budgets, because the two kinds of hull differ: `max_facets` is checked on each
+/// sub-polytope's hull once built (a grown basis of `d + k` rows has few facets in any
+/// dimension), while the whole grasp's hull passes 10^5 facets from 14 dimensions up, so
+/// `whole_hull_facets` stops its build as soon as it is passed ([`hull_analysis_within`],
+/// `docs/regions.md` §3).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BasisSettings {
     max_facets: usize,
-    full_hull_max_dim: usize,
+    whole_hull_facets: usize,
     extra_rows: usize,
     free_rounds: usize,
 }
 
 impl Default for BasisSettings {
+    /// 50 000 facets per sub-polytope hull; 10 000 for the whole grasp's hull: it builds the
+    /// cheap whole hulls of 11- and 12-D grasps (9- and 10-link chains: 3 686 and 7 426 facets,
+    /// tens of milliseconds) and stops the costly ones early. The price of a facet
+    /// varies 50-fold with how much Qhull merges nearly degenerate wrenches (BENCHMARKS.md), so
+    /// finding a hull over this budget costs 0.03–2 s on chains with one contact per link but
+    /// 6–17 s on 12 links with two contacts each (48 wrenches in 14-D); 50 000 would add the
+    /// 12-link chain's hull (14-D, 33 735 facets, the same regions) and cost minutes there.
     fn default() -> Self {
         BasisSettings {
             max_facets: 50_000,
-            full_hull_max_dim: 12,
+            whole_hull_facets: 10_000,
             extra_rows: 8,
             free_rounds: 8,
         }
@@ -178,19 +194,22 @@ pub struct BasisSettingsBuilder {
 }
 
 impl BasisSettings {
-    /// A builder from the defaults: at most 50 000 facets per hull, the whole grasp's hull tried up
-    /// to dimension 12, 8 extra rows grown, 8 freeing rounds.
+    /// A builder from the defaults: at most 50 000 facets per sub-polytope hull, 10 000 for the
+    /// whole grasp's hull, 8 extra rows grown, 8 freeing rounds.
     pub fn builder() -> BasisSettingsBuilder {
         BasisSettingsBuilder {
             s: BasisSettings::default(),
         }
     }
     /// A cheaper setting for scoring many candidate grasps (the region search): the whole hull
-    /// (up to dimension 10), 2 extra rows, 2 freeing rounds.
+    /// only when the caller built it (the candidate's own hull test, up to
+    /// [`ClosureSettings::max_hull_dim`]), never tried here: finding a whole hull over its budget
+    /// costs the partial builds up to it, and the search scores hundreds of candidates. 20 000
+    /// facets per sub-polytope hull, 2 extra rows, 2 freeing rounds.
     pub fn quick() -> BasisSettings {
         BasisSettings {
             max_facets: 20_000,
-            full_hull_max_dim: 10,
+            whole_hull_facets: 0,
             extra_rows: 2,
             free_rounds: 2,
         }
@@ -199,9 +218,9 @@ impl BasisSettings {
     pub fn max_facets(&self) -> usize {
         self.max_facets
     }
-    /// The largest dimension for which the whole grasp's hull is tried.
-    pub fn full_hull_max_dim(&self) -> usize {
-        self.full_hull_max_dim
+    /// The facet budget of the whole grasp's hull ([`hull_analysis_within`]; 0: never built).
+    pub fn whole_hull_facets(&self) -> usize {
+        self.whole_hull_facets
     }
 }
 
@@ -211,9 +230,10 @@ impl BasisSettingsBuilder {
         self.s.max_facets = n;
         self
     }
-    /// The largest dimension for which the whole grasp's hull is tried (0: never).
-    pub fn full_hull_max_dim(mut self, d: usize) -> Self {
-        self.s.full_hull_max_dim = d;
+    /// The facet budget of the whole grasp's hull: its build stops once it passes this many
+    /// facets, and the whole hull is then not a candidate (0: never built).
+    pub fn whole_hull_facets(mut self, n: usize) -> Self {
+        self.s.whole_hull_facets = n;
         self
     }
     /// Rows added beyond the first basis that reaches `q_min`.
@@ -502,26 +522,31 @@ impl Chooser<'_> {
         )
     }
 
-    /// Step 1: the whole grasp, from its own hull when given, else built within the dimension
-    /// and facet budgets.
+    /// Step 1: the whole grasp, from its own hull when given, else built within
+    /// `whole_hull_facets`. A given hull without facets is not rebuilt: the caller's decision
+    /// ([`final_hull`]'s budget, the hull test's dimension) stands, so a hull over the budget is
+    /// never paid for twice.
     fn whole_grasp(&mut self, full: Option<&HullAnalysis>) {
         let all: Vec<usize> = (0..self.total).collect();
-        match full {
-            Some(h) if h.method == HullMethod::Qhull && !h.facets.is_empty() => self.consider(
-                RegionBasis {
-                    rows: all,
-                    hull: h.clone(),
-                },
-                true,
-            ),
-            _ if self.table.dim() <= self.settings.full_hull_max_dim => {
-                let b = self.hull_of(&all);
-                if b.hull.facets.len() <= self.settings.max_facets {
-                    self.consider(b, true);
+        let hull = match full {
+            Some(h) if h.method == HullMethod::Qhull && !h.facets.is_empty() => h.clone(),
+            Some(_) => return,
+            None => {
+                self.hulls += 1;
+                let w = self.table.grasp_primitives(self.grasp);
+                let within = hull_analysis_within(
+                    &w,
+                    self.table.dim(),
+                    self.closure,
+                    self.settings.whole_hull_facets,
+                );
+                match within {
+                    Ok(h) => h,
+                    Err(_) => return,
                 }
             }
-            _ => {}
-        }
+        };
+        self.consider(RegionBasis { rows: all, hull }, true);
     }
 
     /// Step 2: a basis grown from a simplex, then up to `extra_rows` rows beyond the weakest
@@ -612,25 +637,24 @@ fn freeing(choice: &BasisChoice, k: usize, contacts: usize, per: usize) -> (Vec<
     (forbidden, without)
 }
 
-/// The hull of a grasp for Algorithm 2, when the facet budget allows it: Qhull up to
-/// `full_hull_max_dim` (in any case when the closure settings would build it), otherwise the
+/// The hull of a grasp for Algorithm 2, when the facet budget allows it: the closure settings'
+/// own hull test up to [`ClosureSettings::max_hull_dim`]; above it, Qhull while the hull has at
+/// most `whole_hull_facets` facets ([`hull_analysis_within`]); otherwise, and when Qhull fails
+/// on a grasp that high up (precision errors on nearly degenerate wrenches, 18-D and up), the
 /// hull-free analysis ([`HullMethod::LpBound`]: certified quality bound, no facets). The region
 /// rule then falls back on [`choose_basis`]'s grown bases (`docs/regions.md` §3).
 pub fn final_hull(
     table: &WrenchTable,
     grasp: &[usize],
-    full_hull_max_dim: usize,
+    whole_hull_facets: usize,
     closure: &ClosureSettings,
 ) -> HullAnalysis {
     let w = table.grasp_primitives(grasp);
-    if table.dim() <= full_hull_max_dim.max(closure.max_hull_dim()) {
-        let always = ClosureSettings::builder()
-            .tolerance(closure.tolerance())
-            .max_hull_dim(usize::MAX)
-            .build()
-            .expect("the tolerance comes from valid settings");
-        hull_analysis(&w, table.dim(), &always)
-    } else {
-        crate::closure::hull_free_analysis(&w, table.dim(), closure)
+    if table.dim() <= closure.max_hull_dim() {
+        return hull_analysis(&w, table.dim(), closure);
+    }
+    match hull_analysis_within(&w, table.dim(), closure, whole_hull_facets) {
+        Ok(h) if !h.facets.is_empty() => h,
+        _ => hull_free_analysis(&w, table.dim(), closure),
     }
 }

@@ -195,7 +195,7 @@ pub fn region_outcome(
     basis: &BasisSettings,
     closure: &ClosureSettings,
 ) -> Option<RegionOutcome> {
-    let hull = final_hull(table, grasp, basis.full_hull_max_dim(), closure);
+    let hull = final_hull(table, grasp, basis.whole_hull_facets(), closure);
     let per = Perimeters::new(boundary);
     let c = choose_basis(
         table,

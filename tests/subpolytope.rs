@@ -195,7 +195,7 @@ fn grown_bases_on_long_chains_keep_the_guarantee_with_the_real_hull() {
         let q_min = a.min_quality.unwrap();
         // The whole hull never tried: the grown bases alone.
         let only_grown = BasisSettings::builder()
-            .full_hull_max_dim(0)
+            .whole_hull_facets(0)
             .build()
             .unwrap();
         let o = region_outcome(

@@ -41,7 +41,8 @@ pub struct HullAnalysis {
 pub enum HullMethod {
     /// The hull, built with Qhull: facets, exact `Q`.
     Qhull,
-    /// No hull (the dimension is above [`ClosureSettings::max_hull_dim`], or asked for): the
+    /// No hull (the dimension is above [`ClosureSettings::max_hull_dim`], the hull is over a
+    /// facet budget ([`crate::basis::final_hull`]), or asked for): the
     /// verdict LP decides, `quality` is a certified **lower bound** on `Q`
     /// ([`crate::closure::lp_quality_lower_bound`]), and there are no facets.
     LpBound,
@@ -106,7 +107,9 @@ pub fn hull_free_analysis(
 /// (rows of `wrenches`, each of length `dim`) with Qhull.
 ///
 /// FC iff the rank is full and every facet lies farther than the tolerance from the origin on the
-/// far side; `Q = min_v offset_v`. Degenerate input is "not FC", never a panic.
+/// far side; `Q = min_v offset_v`. Degenerate input is "not FC", never a panic. Above
+/// [`ClosureSettings::max_hull_dim`] it answers without the hull ([`hull_free_analysis`]); for a
+/// hull bounded by its facet count instead, see [`hull_analysis_within`].
 pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> HullAnalysis {
     assert!(
         dim > 0 && wrenches.len().is_multiple_of(dim),
@@ -115,15 +118,239 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
     if dim > settings.max_hull_dim() {
         return hull_free_analysis(wrenches, dim, settings);
     }
+    match before_hull(wrenches, dim, settings) {
+        BeforeHull::Decided(h) => h,
+        BeforeHull::Build(ranks) => {
+            from_qhull(plain_build(wrenches, dim), wrenches, dim, settings, ranks)
+        }
+    }
+}
+
+/// Why [`hull_analysis_within`] gave up: Qhull's incremental build of the hull passed the facet
+/// budget before it had taken in every point. The figures are those of the last partial build,
+/// the one that passed the budget.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "the convex hull of {points} wrenches passed the budget of {max_facets} facets: {facets} facets \
+     after adding {vertices_added} vertices to the initial simplex ({builds} Qhull builds)"
+)]
+#[non_exhaustive]
+pub struct HullOverBudget {
+    /// The budget asked for.
+    pub max_facets: usize,
+    /// The facets of the partial hull that passed it.
+    pub facets: usize,
+    /// The vertices Qhull had added to its initial simplex of `dim + 1` when it stopped.
+    pub vertices_added: usize,
+    /// The input rows.
+    pub points: usize,
+    /// Qhull builds made (every one but possibly the last stopped early, `TA<n>`).
+    pub builds: usize,
+}
+
+/// The most vertices one partial build of [`hull_analysis_within`] adds beyond the previous one:
+/// two keeps the build that passes the budget close to a hull known to be within it (a vertex
+/// multiplied the facet count by up to 9 on the chains of BENCHMARKS.md) while halving the
+/// rebuilds where the count grows slowly.
+const MAX_STEP: usize = 2;
+
+/// [`hull_analysis`] with the hull's size bounded by a facet budget rather than by the
+/// dimension (issue: "compute that hull whenever Qhull can, decided by a budget on facets"):
+/// whatever [`ClosureSettings::max_hull_dim`] says, the hull is built while it has at most
+/// `max_facets` facets.
+///
+/// - `Ok(h)`: `h` is exactly what [`hull_analysis`] returns when it builds the hull (the checks
+///   before the hull, Qhull's answer, or its error taken as "not FC"), and the hull has at most
+///   `max_facets` facets.
+/// - `Err(over)`: Qhull's build passed `max_facets` facets before it finished; nothing else is
+///   known (in principle the finished hull could have fewer facets than a partial one).
+///
+/// How the budget is enforced, deterministically (facet counts, never the clock): when the upper
+/// bound theorem allows at most `max_facets` facets for `m` points in `dim` dimensions, one plain
+/// build. Otherwise Qhull's own incremental build is stopped after `n` added vertices (option
+/// `TA<n>`) for increasing `n`, each time from scratch, and the facet count read. A build's
+/// operations up to its stop are those of the plain build, so a partial hull over the budget, or
+/// a Qhull error, is what the plain build would meet too. Each step adds the vertices that the
+/// last step's growth rate predicts will double the facet count, no more than it predicts keep
+/// within the budget, at least one and at most two; once the points still outside the partial
+/// hull are no more than the step, the plain build finishes. So the build that passes the budget
+/// adds at most two vertices to a hull within it, and the rebuilds cost about as much as the
+/// final build (measured in BENCHMARKS.md).
+pub fn hull_analysis_within(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+    max_facets: usize,
+) -> Result<HullAnalysis, HullOverBudget> {
+    assert!(
+        dim > 0 && wrenches.len().is_multiple_of(dim),
+        "wrenches must be rows of length dim"
+    );
+    let ranks = match before_hull(wrenches, dim, settings) {
+        BeforeHull::Decided(h) => return Ok(h),
+        BeforeHull::Build(ranks) => ranks,
+    };
+    let points = wrenches.len() / dim;
+    let over = |facets: usize, vertices: usize, builds: usize| HullOverBudget {
+        max_facets,
+        facets,
+        vertices_added: vertices.saturating_sub(dim + 1),
+        points,
+        builds,
+    };
+    // Qhull starts from a simplex of dim + 1 facets: a smaller budget is passed before any point.
+    if max_facets < dim + 1 {
+        return Err(over(dim + 1, dim + 1, 0));
+    }
+    let (mut added, mut facets, mut builds) = (0, dim + 1, 0);
+    let mut growth = None;
+    // Points that may still become vertices: those outside the partial hull.
+    let mut outside = if max_facet_count(points, dim) <= max_facets {
+        0
+    } else {
+        points - dim - 1
+    };
+    loop {
+        let step = next_step(facets, growth, max_facets);
+        if step >= outside {
+            builds += 1;
+            let built = plain_build(wrenches, dim);
+            if let Ok(qh) = &built {
+                let (f, v) = (qh.num_facets(), qh.num_vertices());
+                if f > max_facets {
+                    release_short_memory(qh);
+                    return Err(over(f, v, builds));
+                }
+            }
+            return Ok(from_qhull(built, wrenches, dim, settings, ranks));
+        }
+        builds += 1;
+        let Some(p) = partial_build(wrenches, dim, added + step) else {
+            // The plain build performs the same steps up to here, and fails the same way.
+            return Ok(degenerate(ranks, dim, points));
+        };
+        if p.facets > max_facets {
+            return Err(over(p.facets, p.vertices, builds));
+        }
+        // Stopped by `TA`: it had taken the next point off its outside set and not added it.
+        // Finished: it has fewer vertices than asked for, and nothing is left outside.
+        outside = if p.vertices >= dim + 1 + added + step {
+            p.outside + 1
+        } else {
+            0
+        };
+        growth = Some((p.facets as Real / facets as Real).powf(1.0 / step as Real));
+        added += step;
+        facets = p.facets;
+    }
+}
+
+/// The vertices the next partial build adds (see [`hull_analysis_within`]): at the last step's
+/// growth per vertex `g` (2 before any build, at least 1.1), enough to double `facets`, but no
+/// more than keep `g^step · facets` within `max_facets`; between 1 and [`MAX_STEP`].
+fn next_step(facets: usize, growth: Option<Real>, max_facets: usize) -> usize {
+    let g: Real = growth.unwrap_or(2.0).max(1.1);
+    let to_double = (std::f64::consts::LN_2 / g.ln()).ceil();
+    let room = ((max_facets as Real / facets.max(1) as Real).ln() / g.ln()).floor();
+    to_double.min(room).clamp(1.0, MAX_STEP as Real) as usize
+}
+
+/// The upper bound theorem (McMullen): a `d`-polytope with `n ≥ d + 1` vertices has at most
+/// `C(n − ⌈d/2⌉, ⌊d/2⌋) + C(n − ⌊d/2⌋ − 1, ⌈d/2⌉ − 1)` facets, the cyclic polytope's count
+/// (saturating at `usize::MAX`).
+fn max_facet_count(n: usize, d: usize) -> usize {
+    let (lo, hi) = (d / 2, d - d / 2);
+    if n < d + 1 {
+        return d + 1;
+    }
+    binomial(n - hi, lo).saturating_add(binomial(n - lo - 1, hi - 1))
+}
+
+/// `C(a, b)`, saturating at `usize::MAX`.
+fn binomial(a: usize, b: usize) -> usize {
+    if b > a {
+        return 0;
+    }
+    let b = b.min(a - b);
+    let mut c: u128 = 1;
+    for i in 1..=b as u128 {
+        // Exact: after this step `c` is C(a - b + i, i).
+        c = match c.checked_mul(a as u128 - b as u128 + i) {
+            Some(x) => x / i,
+            None => return usize::MAX,
+        };
+        if c > usize::MAX as u128 {
+            return usize::MAX;
+        }
+    }
+    c as usize
+}
+
+/// What a partial build of Qhull leaves.
+struct Partial {
+    facets: usize,
+    vertices: usize,
+    /// Points in the facets' outside sets: above the partial hull, not yet processed.
+    outside: usize,
+}
+
+/// Qhull stopped after adding `added` vertices to its initial simplex (option `TA<n>`), or
+/// `None` on a Qhull error. Its memory is released like a full hull's.
+fn partial_build(wrenches: &[Real], dim: usize, added: usize) -> Option<Partial> {
+    let qh = qhull::Qh::builder()
+        .compute(true)
+        .qhull_args([format!("TA{added}")])
+        .expect("a decimal option has no NUL byte")
+        .build_managed(dim, wrenches.to_vec())
+        .ok()?;
+    let outside = qh
+        .facets()
+        .map(|f| f.outside_set().map_or(0, |s| s.size(&qh)))
+        .sum();
+    let p = Partial {
+        facets: qh.num_facets(),
+        vertices: qh.num_vertices(),
+        outside,
+    };
+    release_short_memory(&qh);
+    Some(p)
+}
+
+/// The plain Qhull build of [`hull_analysis`].
+fn plain_build(
+    wrenches: &[Real],
+    dim: usize,
+) -> Result<qhull::Qh<'static>, qhull::QhError<'static>> {
+    qhull::Qh::builder()
+        .compute(true)
+        .build_managed(dim, wrenches.to_vec())
+}
+
+/// The checks before any hull: their answer, or the linear and affine ranks the hull needs.
+enum BeforeHull {
+    Decided(HullAnalysis),
+    Build((usize, usize)),
+}
+
+/// The checks of [`hull_analysis`] that need no hull: non-finite input, too few rows, rank.
+fn before_hull(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> BeforeHull {
     let m = wrenches.len() / dim;
     let tol = settings.tolerance();
+    if wrenches.iter().any(|x| !x.is_finite()) {
+        // First: the rank's SVD cannot sort NaN singular values (it panics), and no rank means
+        // anything here, so it is reported as 0.
+        let v = ClosureVerdict::Undecided {
+            status: "non-finite wrench".into(),
+        };
+        return BeforeHull::Decided(HullAnalysis::without_hull(v, 0, m));
+    }
     let rank = linear_rank(wrenches, dim, tol);
     if m < dim + 1 {
         let v = ClosureVerdict::NotForceClosure(NotClosure::TooFewWrenches {
             count: m,
             needed: dim + 1,
         });
-        return HullAnalysis::without_hull(v, rank, m);
+        return BeforeHull::Decided(HullAnalysis::without_hull(v, rank, m));
     }
     let arank = affine_rank(wrenches, dim, tol);
     if rank < dim || arank < dim {
@@ -131,25 +358,30 @@ pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) 
             rank: rank.min(arank),
             dim,
         });
-        return HullAnalysis::without_hull(v, rank, m);
+        return BeforeHull::Decided(HullAnalysis::without_hull(v, rank, m));
     }
-    if wrenches.iter().any(|x| !x.is_finite()) {
-        let v = ClosureVerdict::Undecided {
-            status: "non-finite wrench".into(),
-        };
-        return HullAnalysis::without_hull(v, rank, m);
-    }
-    let qh = match qhull::Qh::builder()
-        .compute(true)
-        .build_managed(dim, wrenches.to_vec())
-    {
-        Ok(qh) => qh,
-        Err(e) => {
-            // QH6154 (flat input) and precision errors: the hull is degenerate, so not FC.
-            let _ = e;
-            let v = ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank: arank, dim });
-            return HullAnalysis::without_hull(v, rank, m);
-        }
+    BeforeHull::Build((rank, arank))
+}
+
+/// The answer when Qhull fails: QH6154 (flat input) and precision errors make the hull
+/// degenerate, so not FC.
+fn degenerate((rank, arank): (usize, usize), dim: usize, m: usize) -> HullAnalysis {
+    let v = ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank: arank, dim });
+    HullAnalysis::without_hull(v, rank, m)
+}
+
+/// Reads the facets of a finished Qhull build (or takes its error), then frees its memory.
+fn from_qhull(
+    built: Result<qhull::Qh<'_>, qhull::QhError<'_>>,
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+    (rank, arank): (usize, usize),
+) -> HullAnalysis {
+    let m = wrenches.len() / dim;
+    let tol = settings.tolerance();
+    let Ok(qh) = built else {
+        return degenerate((rank, arank), dim, m);
     };
     let mut facets = Vec::new();
     let mut is_vertex = vec![false; m];
@@ -282,6 +514,139 @@ mod tests {
                 count: 3,
                 needed: 4
             })
+        ));
+    }
+
+    /// `m` points of `dim` coordinates uniform in [-1, 1], seeded.
+    fn random_points(m: usize, dim: usize, seed: u64) -> Vec<Real> {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        (0..m * dim).map(|_| rng.random_range(-1.0..1.0)).collect()
+    }
+
+    #[test]
+    fn the_upper_bound_theorem_counts() {
+        // Triangle, square pyramid's bound (2n - 4 in 3-D), cyclic 4-polytope, 12-D with 24 points.
+        assert_eq!(max_facet_count(3, 2), 3);
+        assert_eq!(max_facet_count(5, 2), 5);
+        assert_eq!(max_facet_count(4, 3), 4);
+        assert_eq!(max_facet_count(6, 3), 8);
+        assert_eq!(max_facet_count(8, 4), 20);
+        assert_eq!(max_facet_count(24, 12), 24_752);
+        assert_eq!(max_facet_count(2, 1), 2);
+        assert_eq!(max_facet_count(10_000, 200), usize::MAX);
+        assert_eq!(binomial(5, 7), 0);
+        assert_eq!(binomial(60, 30), 118_264_581_564_861_424);
+    }
+
+    #[test]
+    fn steps_double_the_facets_and_stay_within_the_budget() {
+        // No build yet: one vertex. Slow growth: the cap. Near the budget: one vertex.
+        assert_eq!(next_step(13, None, 50_000), 1);
+        assert_eq!(next_step(1000, Some(1.2), 50_000), MAX_STEP);
+        assert_eq!(next_step(1000, Some(1.0), 50_000), MAX_STEP);
+        assert_eq!(next_step(40_000, Some(1.2), 50_000), 1);
+        assert_eq!(next_step(50_000, Some(1.5), 50_000), 1);
+        assert_eq!(next_step(1000, Some(3.0), 50_000), 1);
+    }
+
+    #[test]
+    fn within_the_budget_the_answer_is_the_plain_hulls() {
+        let always = ClosureSettings::builder()
+            .max_hull_dim(usize::MAX)
+            .build()
+            .unwrap();
+        let mut sets = vec![];
+        for (w, d, _) in [square(), octahedron()] {
+            sets.push((w, d));
+        }
+        sets.push(shifted(octahedron(), 3.0));
+        // Beyond the upper bound theorem's shortcut: partial builds, then the plain one; with
+        // points inside the hull, so that a partial build may finish early.
+        for (m, d, seed) in [(40, 8, 1), (30, 9, 2), (60, 6, 3)] {
+            let mut w = random_points(m, d, seed);
+            w.extend(random_points(10, d, seed + 10).iter().map(|x| 0.01 * x));
+            sets.push((w, d));
+        }
+        for (w, d) in sets {
+            let plain = hull_analysis(&w, d, &always);
+            let n = plain.facets.len();
+            let within = hull_analysis_within(&w, d, &always, n.max(d + 1)).unwrap();
+            assert_eq!(within, plain, "{d}-D, {n} facets");
+            assert_eq!(
+                hull_analysis_within(&w, d, &always, usize::MAX).unwrap(),
+                plain
+            );
+            // One facet short: over the budget, from the last build's count.
+            let e = hull_analysis_within(&w, d, &always, n - 1).unwrap_err();
+            assert!(e.facets > n - 1 && e.builds >= 1, "{e:?}");
+        }
+        // The hull test in a dimension above `max_hull_dim` answers without the hull; the budget
+        // builds it anyway.
+        let (w, d, q) = octahedron();
+        let low = ClosureSettings::builder().max_hull_dim(2).build().unwrap();
+        assert_eq!(hull_analysis(&w, d, &low).method, HullMethod::LpBound);
+        let h = hull_analysis_within(&w, d, &low, 100).unwrap();
+        assert_eq!(h.method, HullMethod::Qhull);
+        assert_relative_eq!(h.quality.unwrap(), q, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn over_the_budget_it_stops_after_a_few_vertices() {
+        // 40 random points in 20-D: the whole hull has millions of facets; a budget of 2000 is
+        // passed after a handful of vertices, in a few small builds.
+        let (m, d) = (40, 20);
+        let w = random_points(m, d, 7);
+        let settings = ClosureSettings::default();
+        let t = std::time::Instant::now();
+        let e = hull_analysis_within(&w, d, &settings, 2000).unwrap_err();
+        let elapsed = t.elapsed();
+        assert_eq!(e.max_facets, 2000);
+        assert_eq!(e.points, m);
+        assert!(e.facets > 2000, "{e:?}");
+        // At most two vertices past a hull within the budget, each multiplying the count by at
+        // most d when its facets are simplicial.
+        assert!(e.facets <= 2000 * d * d, "{e:?}");
+        assert!(e.vertices_added < m - d - 1, "{e:?}");
+        assert!(e.builds <= e.vertices_added, "{e:?}");
+        assert!(elapsed.as_secs() < 30, "{elapsed:?}");
+        // The same answer every time: facet counts, not the clock.
+        assert_eq!(hull_analysis_within(&w, d, &settings, 2000), Err(e.clone()));
+        assert!(e.to_string().contains("2000 facets"), "{e}");
+    }
+
+    #[test]
+    fn degenerate_input_never_panics_whatever_the_budget() {
+        let (flat_w, flat_d) = flat();
+        let (sq, _, _) = square();
+        let same = vec![0.5; 4 * 6];
+        let nan = vec![1.0, f64::NAN, -1.0, 1.0, -1.0, -1.0, 1.0, -1.0];
+        // Thin in one direction: Qhull's precision limits, with the rank full.
+        let mut thin = random_points(30, 5, 4);
+        for r in thin.chunks_mut(5) {
+            r[4] *= 1e-13;
+        }
+        let cases: Vec<(&[Real], usize)> = vec![
+            (&flat_w, flat_d),
+            (&flat_w[..9], flat_d),
+            (&sq[..0], 2),
+            (&same, 6),
+            (&nan, 2),
+            (&thin, 5),
+        ];
+        for (w, d) in cases {
+            for budget in [0, 1, d + 1, 50, usize::MAX] {
+                if let Ok(h) = hull_analysis_within(w, d, &ClosureSettings::default(), budget) {
+                    assert!(h.facets.len() <= budget);
+                    assert!(!h.verdict.is_force_closure() || d == 5);
+                }
+            }
+        }
+        // The flat set is decided before any hull, so even a zero budget answers.
+        let h = hull_analysis_within(&flat_w, flat_d, &ClosureSettings::default(), 0).unwrap();
+        assert!(matches!(
+            h.verdict,
+            ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { .. })
         ));
     }
 }

@@ -10,7 +10,10 @@ mod hull;
 mod lp;
 mod separation;
 
-pub use hull::{hull_analysis, hull_free_analysis, Facet, HullAnalysis, HullMethod};
+pub use hull::{
+    hull_analysis, hull_analysis_within, hull_free_analysis, Facet, HullAnalysis, HullMethod,
+    HullOverBudget,
+};
 pub use lp::{
     lp_analysis, lp_distance, lp_quality_lower_bound, lp_ray_quality, lp_verdict, LpAnalysis,
     LpStatus, LpVerdict,
@@ -110,6 +113,13 @@ impl std::fmt::Display for ClosureVerdict {
 /// hull with Qhull (default 10, a chain of 8 bodies): the facet count grows about threefold per
 /// added body (BENCHMARKS.md), so above it the hull test answers without the hull
 /// ([`HullMethod::LpBound`]).
+///
+/// It stays a dimension rather than a facet budget ([`hull_analysis_within`]) because the hull
+/// test runs on every candidate grasp of the searches and every grasp `--verify` samples, and a
+/// budget is known to be passed only after partial builds up to it: each such call would pay
+/// them (0.3–6 s at 10 000 facets above 12 dimensions, BENCHMARKS.md) before the LP answered in
+/// milliseconds. The one hull per grasp that the regions use is decided by a facet budget
+/// ([`crate::basis::final_hull`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosureSettings {
     tolerance: Real,
