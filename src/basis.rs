@@ -160,9 +160,9 @@ pub struct BasisSettings {
 impl Default for BasisSettings {
     /// 50 000 facets per sub-polytope hull; 10 000 for the whole grasp's hull: it builds the
     /// cheap whole hulls of 11- and 12-D grasps (9- and 10-link chains: 3 686 and 7 426 facets,
-    /// tens of milliseconds) and stops the costly ones early. The price of a facet
-    /// varies 50-fold with how much Qhull merges nearly degenerate wrenches (BENCHMARKS.md), so
-    /// finding a hull over this budget costs 0.03–2 s on chains with one contact per link but
+    /// tens of milliseconds) and stops the costly ones early. The price of a facet varies over
+    /// 100-fold with how much Qhull merges nearly degenerate wrenches (BENCHMARKS.md), so
+    /// finding a hull over this budget costs 0.2–2.3 s on chains with one contact per link but
     /// 6–17 s on 12 links with two contacts each (48 wrenches in 14-D); 50 000 would add the
     /// 12-link chain's hull (14-D, 33 735 facets, the same regions) and cost minutes there.
     fn default() -> Self {

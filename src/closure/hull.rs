@@ -174,8 +174,8 @@ const MAX_STEP: usize = 2;
 /// last step's growth rate predicts will double the facet count, no more than it predicts keep
 /// within the budget, at least one and at most two; once the points still outside the partial
 /// hull are no more than the step, the plain build finishes. So the build that passes the budget
-/// adds at most two vertices to a hull within it, and the rebuilds cost about as much as the
-/// final build (measured in BENCHMARKS.md).
+/// adds at most two vertices to a hull within it, and a whole attempt costs one to three times
+/// its last build (measured in BENCHMARKS.md, "The whole hull, decided by a facet budget").
 pub fn hull_analysis_within(
     wrenches: &[Real],
     dim: usize,

@@ -117,7 +117,7 @@ impl std::fmt::Display for ClosureVerdict {
 /// It stays a dimension rather than a facet budget ([`hull_analysis_within`]) because the hull
 /// test runs on every candidate grasp of the searches and every grasp `--verify` samples, and a
 /// budget is known to be passed only after partial builds up to it: each such call would pay
-/// them (0.3–6 s at 10 000 facets above 12 dimensions, BENCHMARKS.md) before the LP answered in
+/// them (0.25–17 s at 10 000 facets above 12 dimensions, BENCHMARKS.md) before the LP answered in
 /// milliseconds. The one hull per grasp that the regions use is decided by a facet budget
 /// ([`crate::basis::final_hull`]).
 #[derive(Clone, Debug, PartialEq)]
