@@ -7,7 +7,7 @@
 use crate::boundary::Boundary;
 use crate::closure::{
     clearly_outside, dot, hull_analysis, separating_facet, strictly_separated, ClosureSettings,
-    HullAnalysis,
+    HullAnalysis, Witnesses,
 };
 use crate::math::Real;
 use crate::model::PlanarModel;
@@ -505,6 +505,13 @@ pub fn improve_grasp(
         // A stream of its own, so improving does not change the search's draws.
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5851_f42d_4c95_7f2d);
         let pts = boundary.points();
+        // Directions that show a candidate's `Q` below the best so far without its hull: the
+        // best grasp's closest facet, and those of candidates refused. The best only rises, so
+        // a direction once below it stays below; the hull decides everything they leave open,
+        // so the same moves are kept as with a hull per candidate.
+        let mut witnesses = Witnesses::new(16);
+        witnesses.push_closest(&best.1);
+        let mut rows = Vec::new();
         for _ in 0..tries {
             let k = rng.random_range(0..grasp.len());
             let body = pts[best.0[k]].body;
@@ -514,12 +521,19 @@ pub fn improve_grasp(
             }
             let mut g = best.0.clone();
             g[k] = candidate;
-            let h = hull_analysis(&table.grasp_primitives(&g), table.dim(), settings);
-            let better = h.verdict.is_force_closure()
-                && h.quality.zip(best.1.quality).is_some_and(|(q, b)| q > b);
+            table.grasp_primitives_into(&g, &mut rows);
+            let Some(b) = best.1.quality else { break };
+            if witnesses.refute(&rows, table.dim(), b) {
+                continue;
+            }
+            let h = hull_analysis(&rows, table.dim(), settings);
+            let better = h.verdict.is_force_closure() && h.quality.is_some_and(|q| q > b);
             if better {
+                witnesses.push_closest(&h);
                 best = (g, h);
                 accepted += 1;
+            } else {
+                witnesses.learn(&h, b);
             }
         }
     }
@@ -612,6 +626,77 @@ mod tests {
         }
         assert_eq!(plan.total_contacts(), 8);
         assert_eq!(plan.slots().len(), 8);
+    }
+
+    /// [`improve_grasp`] as it was before the witness directions: one hull per candidate.
+    fn improve_with_every_hull(
+        table: &WrenchTable,
+        boundary: &Boundary,
+        grasp: &[usize],
+        hull: &HullAnalysis,
+        tries: usize,
+        seed: u64,
+    ) -> (Vec<usize>, usize) {
+        let settings = ClosureSettings::default();
+        let mut best = (grasp.to_vec(), hull.clone());
+        let mut accepted = 0;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5851_f42d_4c95_7f2d);
+        let pts = boundary.points();
+        for _ in 0..tries {
+            let k = rng.random_range(0..grasp.len());
+            let candidate = rng.random_range(boundary.body_range(pts[best.0[k]].body));
+            if best.0.contains(&candidate) {
+                continue;
+            }
+            let mut g = best.0.clone();
+            g[k] = candidate;
+            let h = hull_analysis(&table.grasp_primitives(&g), table.dim(), &settings);
+            if h.verdict.is_force_closure()
+                && h.quality.zip(best.1.quality).is_some_and(|(q, b)| q > b)
+            {
+                best = (g, h);
+                accepted += 1;
+            }
+        }
+        (best.0, accepted)
+    }
+
+    #[test]
+    fn refusing_by_witness_keeps_every_move_of_one_hull_per_candidate() {
+        for (angles, seed) in [(vec![0.6, -0.9], 3), (vec![0.4, -0.5, 0.7], 5)] {
+            let model = bar_chain(&angles).build().unwrap();
+            let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+            let boundary = sample_boundary(&posed, 0.03).unwrap();
+            let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+            let table = WrenchTable::new(
+                &space,
+                &boundary,
+                &crate::wrench::ContactModel::PointWithFriction { mu: 0.5 },
+            )
+            .unwrap();
+            let plan = ContactPlan::auto(&model);
+            let settings = SearchSettings {
+                seed,
+                ..SearchSettings::default()
+            };
+            let found = find_grasp(&table, &boundary, &plan, &settings);
+            assert!(found.found);
+            let (grasp, hull, report) = improve_grasp(
+                &table,
+                &boundary,
+                &found.grasp,
+                &found.hull,
+                400,
+                seed,
+                &ClosureSettings::default(),
+            );
+            let (want, accepted) =
+                improve_with_every_hull(&table, &boundary, &found.grasp, &found.hull, 400, seed);
+            assert_eq!(grasp, want, "{angles:?}");
+            assert_eq!(report.accepted, accepted);
+            assert!(accepted > 0, "the climb moved");
+            assert_eq!(hull.quality, Some(report.quality_after));
+        }
     }
 
     #[test]

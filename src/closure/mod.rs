@@ -9,6 +9,7 @@
 mod hull;
 mod lp;
 mod separation;
+mod witness;
 
 pub use hull::{hull_analysis, hull_free_analysis, Facet, HullAnalysis, HullMethod};
 pub use lp::{
@@ -18,6 +19,7 @@ pub use lp::{
 pub(crate) use separation::{clearly_outside, dot, separating_facet};
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
+pub(crate) use witness::Witnesses;
 
 use crate::math::Real;
 
