@@ -4,7 +4,10 @@
 //! on generated chains and the 10-slat folding rule, the default pipeline's regions at `R = 0.5`
 //! beside the sub-polytope regions of the same grasp. Every guarantee is checked by sampling.
 //!
-//! Run: `cargo run --release --example region_search [models|chains] [candidates]`
+//! Run: `cargo run --release --example region_search [models|chains|seeds] [candidates] [N]`
+//! (`seeds`: the search's weakest region on every shipped model for search seeds 1..=N, default
+//! 10, with the mean and the smallest per model; Algorithm 1 and its starts stay at seed 1; the
+//! hull-free models above dimension 10 are skipped).
 use chaingrasp::analysis::{analyze, AnalysisSettings};
 use chaingrasp::basis::{score_regions, BasisSettings, Perimeters};
 use chaingrasp::closure::ClosureSettings;
@@ -106,6 +109,52 @@ fn models(candidates: usize) {
 
 type Real = f64;
 
+/// The search from the same starts for seeds `1..=n`: how much of a model's result is the seed.
+fn seeds(candidates: usize, n: u64) {
+    println!("model | weakest % for seeds 1..={n} | mean | smallest");
+    for model in shipped() {
+        let s = AnalysisSettings::builder().build().expect("defaults");
+        let a = analyze(&model, &s).expect("analyses");
+        let q0 = a.search.hull.quality.expect("FC");
+        let closure = ClosureSettings::default();
+        if a.table.dim() > closure.max_hull_dim() {
+            // Hull-free candidates: minutes per seed.
+            println!("{} | skipped (dimension {})", model.name(), a.table.dim());
+            continue;
+        }
+        let (improved, _, _) = improve_grasp(
+            &a.table,
+            &a.boundary,
+            &a.search.grasp,
+            &a.search.hull,
+            300,
+            1,
+            &closure,
+        );
+        let starts = [a.search.grasp.clone(), improved];
+        let shares: Vec<Real> = (1..=n)
+            .map(|seed| {
+                let settings = RegionSearchSettings::builder(q0)
+                    .candidates(candidates)
+                    .seed(seed)
+                    .build()
+                    .expect("valid");
+                let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_, _| {})
+                    .expect("the start reaches its own Q");
+                100.0 * out.outcome.score.weakest
+            })
+            .collect();
+        let mean = shares.iter().sum::<Real>() / shares.len() as Real;
+        let least = shares.iter().copied().fold(Real::INFINITY, Real::min);
+        let list: Vec<String> = shares.iter().map(|x| format!("{x:.2}")).collect();
+        println!(
+            "{} | {} | {mean:.2} | {least:.2}",
+            model.name(),
+            list.join(" ")
+        );
+    }
+}
+
 fn chains() {
     println!("model | dim | contacts | q_min | default smallest (pts) | sub-polytope smallest / median (pts) | rows in S | full hull | ms | violations (samples, check)");
     let mut list: Vec<PlanarModel> = std::env::var("CHAINS")
@@ -190,6 +239,10 @@ fn main() {
     match args.first().map(String::as_str) {
         Some("chains") => chains(),
         Some("models") => models(candidates),
+        Some("seeds") => seeds(
+            candidates,
+            args.get(2).map_or(10, |a| a.parse().expect("a count")),
+        ),
         _ => {
             models(candidates);
             chains();

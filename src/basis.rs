@@ -186,13 +186,15 @@ impl BasisSettings {
         }
     }
     /// A cheaper setting for scoring many candidate grasps (the region search): the whole hull
-    /// (up to dimension 10), 2 extra rows, 2 freeing rounds.
+    /// (up to dimension 10), 2 extra rows, no freeing rounds. Freeing took a third of a
+    /// candidate's time in 8 dimensions and barely changed where the search ends (the final grasp
+    /// is still freed, with the thorough settings).
     pub fn quick() -> BasisSettings {
         BasisSettings {
             max_facets: 20_000,
             full_hull_max_dim: 10,
             extra_rows: 2,
-            free_rounds: 2,
+            free_rounds: 0,
         }
     }
     /// The facet budget of any one hull.

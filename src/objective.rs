@@ -1,12 +1,14 @@
 //! `--objective regions`: choosing the grasp for its regions (beyond the paper; issue 12,
 //! `docs/regions.md` §4).
 //!
-//! An anytime, seeded local search over FC grasps with `Q ≥` the floor, maximizing the weakest
-//! region as a share of its body's boundary, ties broken by the total ([`RegionScore`]). Every
-//! candidate grasp is scored with `q_min` = the floor: its hull (or the hull-free bound on long
-//! chains), the `Q ≥ floor` check, then [`choose_basis`] with [`BasisSettings::quick`]. The bound
-//! is a **count of candidates**, so one seed gives one result on every machine; a wall-time
-//! budget may stop it earlier (then the result depends on the machine, and the outcome says so).
+//! An anytime, seeded search over FC grasps with `Q ≥` the floor, maximizing the weakest region
+//! as a share of its body's boundary, ties broken by the total ([`RegionScore`]): random grasps
+//! of the contact plan first, then hill climbs from the best few of them and of the starts
+//! ([`search_regions`]). Every candidate grasp is scored with `q_min` = the floor: its hull (or
+//! the hull-free bound on long chains), the `Q ≥ floor` check, then [`choose_basis`] with
+//! [`BasisSettings::quick`]. The bound is a **count of candidates** (starts, random grasps and
+//! moves alike), so one seed gives one result on every machine; a wall-time budget may stop it
+//! earlier (then the result depends on the machine, and the outcome says so).
 //!
 //! # How `analyze` calls it (integration, in this order)
 //!
@@ -32,12 +34,13 @@
 
 use crate::basis::{choose_basis, final_hull, BasisChoice, BasisSettings, Perimeters, RegionScore};
 use crate::boundary::Boundary;
-use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
+use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, Witnesses};
 use crate::math::Real;
 use crate::regions::{ContactRegion, RegionBasis, RegionRule};
 use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 /// Validated settings of [`search_regions`]; build with [`RegionSearchSettings::builder`].
@@ -247,40 +250,6 @@ impl RegionSearchOutcome {
     }
 }
 
-/// The score of a candidate grasp with `q_min` = the floor, or `None` when it is not FC with
-/// `Q ≥ floor` (or no basis reaches the floor). The third entry is `Q` (or its certified bound),
-/// the last tie-break: a grasp farther inside closure has more room for the next moves.
-fn evaluate(
-    table: &WrenchTable,
-    boundary: &Boundary,
-    perimeters: &Perimeters,
-    grasp: &[usize],
-    settings: &RegionSearchSettings,
-    basis: &BasisSettings,
-) -> Option<(BasisChoice, Real)> {
-    let hull = hull_analysis(
-        &table.grasp_primitives(grasp),
-        table.dim(),
-        &settings.closure,
-    );
-    let q = hull.quality.filter(|_| hull.verdict.is_force_closure())?;
-    if q < settings.floor {
-        return None;
-    }
-    let c = choose_basis(
-        table,
-        boundary,
-        perimeters,
-        grasp,
-        Some(&hull),
-        settings.rule,
-        settings.floor,
-        basis,
-        &settings.closure,
-    )?;
-    Some((c, q))
-}
-
 /// How candidates are ranked: the regions' score, then `Q` (or its certified bound).
 type Key = (RegionScore, Real);
 
@@ -288,15 +257,35 @@ fn better(a: &Key, b: &Key) -> bool {
     a.0.better_than(&b.0) || (!b.0.better_than(&a.0) && a.1 > b.1 * (1.0 + 1e-12))
 }
 
-/// Searches FC grasps with `Q ≥ floor` for the largest weakest region (module docs).
+/// Tenths of the candidate budget spent on random grasps before any climbing (`docs/regions.md`
+/// §4). Over ten seeds of the shipped models, 2–4 tenths did about equally well; 3 is the middle.
+const PROBE_TENTHS: usize = 3;
+/// Grasps kept for climbing: the best of the starts and the random grasps. 2–5 did about equally
+/// well; with 3, each trial climb still gets about a tenth of the budget.
+const POOL: usize = 3;
+/// Directions kept to refuse candidates below the floor without their hull ([`Witnesses`]).
+const WITNESSES: usize = 48;
+
+/// Searches FC grasps with `Q ≥ floor` for the largest weakest region (module docs,
+/// `docs/regions.md` §4).
 ///
-/// `starts` are grasps to begin from (Algorithm 1's, the Q-improved one): the best of them that
-/// reaches the floor is the first incumbent. Each step moves one contact (the weakest region's
-/// contact half of the time, else a random one) to a point of its own body: a random one, or one
-/// within a tenth of the body's points of where it is; the move is kept when the score improves
-/// (weakest share, then total, then `Q`). `progress(done, total)` is called after every candidate.
-/// The final grasp's regions are recomputed with the thorough basis settings and kept if better.
-/// `None` when no start grasp is FC with `Q ≥ floor`.
+/// `starts` are grasps to begin from (Algorithm 1's, the Q-improved one), each counted as a
+/// candidate. Then, in this order, all within the one candidate count:
+///
+/// 1. **Exploration**: three tenths of the count go to random grasps of the best start's contact
+///    plan (each contact on a random point of the same body as in that start). The best
+///    three grasps that reach the floor, starts included, are kept.
+/// 2. **Trial climbs**: each kept grasp is hill-climbed for an equal share of half of what is
+///    left. A move takes one contact (the weakest region's half of the time, else a random one) to
+///    a point of its own body: a random one, or one within a tenth of the body's points of where
+///    it is. It is kept when the score improves (weakest share, then total, then `Q`).
+/// 3. **The climb**: the best climbed grasp goes on climbing with the rest.
+///
+/// A grasp drawn twice is scored once (remembered), and a candidate that one of the directions
+/// of earlier refusals shows below the floor is refused without its hull; both only save time.
+/// `progress(done, total)` is called after every candidate. The final grasp's regions are
+/// recomputed with the thorough basis settings and kept if better. `None` when no start grasp is
+/// FC with `Q ≥ floor`.
 pub fn search_regions(
     table: &WrenchTable,
     boundary: &Boundary,
@@ -311,123 +300,232 @@ pub fn search_regions(
         perimeters: Perimeters::new(boundary),
         settings,
         done: 0,
+        t0,
+        stopped_by_time: false,
+        accepted: 0,
+        seen: HashMap::new(),
+        witnesses: Witnesses::new(WITNESSES),
+        rows: Vec::new(),
+        progress,
     };
-    let (grasp, key) = search.best_start(starts, progress)?;
-    let start_score = key.0;
-    let climb = search.climb(grasp, key, t0, progress);
-    let outcome = search.final_outcome(&climb.grasp)?;
+    let mut pool = search.starts(starts);
+    let start_score = pool.first()?.key.0;
+    search.explore(&mut pool, settings.candidates * PROBE_TENTHS / 10);
+    let best = search.climb_pool(pool);
+    let outcome = search.final_outcome(&best.grasp)?;
     Some(RegionSearchOutcome {
-        grasp: climb.grasp,
+        grasp: best.grasp,
         outcome,
         start_score,
         candidates: search.done,
-        accepted: climb.accepted,
-        stopped_by_time: climb.stopped_by_time,
+        accepted: search.accepted,
+        stopped_by_time: search.stopped_by_time,
         elapsed: t0.elapsed(),
     })
 }
 
+/// A grasp that reaches the floor, with its rank.
+#[derive(Clone, Debug)]
+struct Entry {
+    grasp: Vec<usize>,
+    key: Key,
+}
+
 /// One [`search_regions`] call: what scoring a candidate needs, and the candidates counted so
-/// far (starts and moves share the one budget).
-struct Search<'a> {
+/// far (starts, random grasps and moves share the one budget).
+struct Search<'a, 'p> {
     table: &'a WrenchTable,
     boundary: &'a Boundary,
     perimeters: Perimeters,
     settings: &'a RegionSearchSettings,
     done: usize,
-}
-
-/// Where the hill climb ended.
-struct Climb {
-    grasp: Vec<usize>,
-    accepted: usize,
+    t0: Instant,
     stopped_by_time: bool,
+    /// Moves kept, over all climbs.
+    accepted: usize,
+    /// Every grasp scored so far, with its key (`None`: below the floor). Scoring is a function
+    /// of the grasp alone, so a grasp drawn again gets the same answer without the work.
+    seen: HashMap<Vec<usize>, Option<Key>>,
+    /// Directions that showed earlier candidates below the floor.
+    witnesses: Witnesses,
+    /// The current candidate's primitive wrenches (a reused buffer).
+    rows: Vec<Real>,
+    progress: &'p mut dyn FnMut(usize, usize),
 }
 
-impl Search<'_> {
-    /// [`evaluate`] with the per-candidate basis settings.
-    fn evaluate(&self, grasp: &[usize]) -> Option<(BasisChoice, Real)> {
-        evaluate(
-            self.table,
+impl Search<'_, '_> {
+    /// Counts a candidate if the count and the time budget allow one more.
+    fn next(&mut self) -> bool {
+        if self.done >= self.settings.candidates {
+            return false;
+        }
+        if self
+            .settings
+            .time_budget
+            .is_some_and(|b| self.t0.elapsed() >= b)
+        {
+            self.stopped_by_time = true;
+            return false;
+        }
+        self.done += 1;
+        true
+    }
+
+    /// Reports the candidate just counted.
+    fn report(&mut self) {
+        (self.progress)(self.done, self.settings.candidates);
+    }
+
+    /// The key of `grasp`, or `None` below the floor (remembered).
+    fn key(&mut self, grasp: &[usize]) -> Option<Key> {
+        if let Some(k) = self.seen.get(grasp) {
+            return *k;
+        }
+        let k = self.evaluate(grasp).map(|(c, q)| (c.score, q));
+        self.seen.insert(grasp.to_vec(), k);
+        k
+    }
+
+    /// The score of a candidate grasp with `q_min` = the floor, or `None` when it is not FC with
+    /// `Q ≥ floor` (or no basis reaches the floor). The second entry is `Q` (or its certified
+    /// bound), the last tie-break: a grasp farther inside closure has more room for the next
+    /// moves. A witness direction that shows `Q < floor` refuses the grasp before its hull is
+    /// built (the hull would refuse it too); a hull that refuses one lends its closest facet as
+    /// the next witness.
+    fn evaluate(&mut self, grasp: &[usize]) -> Option<(BasisChoice, Real)> {
+        let (table, settings) = (self.table, self.settings);
+        table.grasp_primitives_into(grasp, &mut self.rows);
+        if self
+            .witnesses
+            .refute(&self.rows, table.dim(), settings.floor)
+        {
+            return None;
+        }
+        let hull = hull_analysis(&self.rows, table.dim(), &settings.closure);
+        let q = hull.quality.filter(|_| hull.verdict.is_force_closure());
+        let Some(q) = q.filter(|&q| q >= settings.floor) else {
+            self.witnesses.learn(&hull, settings.floor);
+            return None;
+        };
+        let c = choose_basis(
+            table,
             self.boundary,
             &self.perimeters,
             grasp,
-            self.settings,
-            &self.settings.basis,
-        )
+            Some(&hull),
+            settings.rule,
+            settings.floor,
+            &settings.basis,
+            &settings.closure,
+        )?;
+        Some((c, q))
     }
 
-    /// The best start grasp that reaches the floor, each start counted as a candidate.
-    fn best_start(
-        &mut self,
-        starts: &[Vec<usize>],
-        progress: &mut dyn FnMut(usize, usize),
-    ) -> Option<(Vec<usize>, Key)> {
-        let total = self.settings.candidates;
-        let mut best: Option<(Vec<usize>, Key)> = None;
+    /// The start grasps that reach the floor, best first, each start counted as a candidate.
+    fn starts(&mut self, starts: &[Vec<usize>]) -> Vec<Entry> {
+        let mut pool = vec![];
         for g in starts {
-            if self.done >= total {
+            // Starts are not cut short by the time budget: the search needs an incumbent.
+            if self.done >= self.settings.candidates {
                 break;
             }
             self.done += 1;
-            progress(self.done, total);
-            if let Some((c, q)) = self.evaluate(g) {
-                let key = (c.score, q);
-                if best.as_ref().is_none_or(|(_, b)| better(&key, b)) {
-                    best = Some((g.clone(), key));
-                }
+            self.report();
+            if let Some(key) = self.key(g) {
+                insert(
+                    &mut pool,
+                    Entry {
+                        grasp: g.clone(),
+                        key,
+                    },
+                    POOL,
+                );
             }
         }
-        best
+        pool
     }
 
-    /// The seeded hill climb from `grasp` (scored `key`) until the candidate count, or the time
-    /// budget counted from `t0`, runs out.
-    fn climb(
-        &mut self,
-        mut grasp: Vec<usize>,
-        mut key: Key,
-        t0: Instant,
-        progress: &mut dyn FnMut(usize, usize),
-    ) -> Climb {
+    /// `probes` random grasps of the best start's contact plan (each contact on a random point of
+    /// its body, all points distinct), each a candidate; those that reach the floor join `pool`,
+    /// which keeps the best [`POOL`].
+    fn explore(&mut self, pool: &mut Vec<Entry>, probes: usize) {
+        let Some(first) = pool.first() else { return };
+        let pts = self.boundary.points();
+        let bodies: Vec<usize> = first.grasp.iter().map(|&i| pts[i].body).collect();
+        // A stream of its own, so that the climbs' draws do not depend on how many were made here.
+        let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed ^ 0x9c6e_3f1b_a2d4_8e57);
+        let end = self.done + probes;
+        while self.done < end && self.next() {
+            let mut g: Vec<usize> = Vec::with_capacity(bodies.len());
+            for &b in &bodies {
+                let range = self.boundary.body_range(b);
+                let mut p = rng.random_range(range.clone());
+                // A point taken already is drawn again, a few times at most: a body with fewer
+                // points than contacts gives a repeated point, and that grasp is skipped.
+                for _ in 0..8 {
+                    if !g.contains(&p) {
+                        break;
+                    }
+                    p = rng.random_range(range.clone());
+                }
+                g.push(p);
+            }
+            let distinct = g.iter().enumerate().all(|(i, p)| !g[..i].contains(p));
+            if distinct {
+                if let Some(key) = self.key(&g) {
+                    insert(pool, Entry { grasp: g, key }, POOL);
+                }
+            }
+            self.report();
+        }
+    }
+
+    /// Climbs from every entry of `pool` for an equal share of half of the candidates left (the
+    /// trial climbs), then goes on from the best climbed grasp with the rest. Returns the best.
+    fn climb_pool(&mut self, pool: Vec<Entry>) -> Entry {
         let total = self.settings.candidates;
         let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed ^ 0x2545_f491_4f6c_dd1d);
-        let mut accepted = 0;
-        let mut stopped_by_time = false;
-        while self.done < total {
-            if self.settings.time_budget.is_some_and(|b| t0.elapsed() >= b) {
-                stopped_by_time = true;
-                break;
-            }
-            self.done += 1;
-            let (k, candidate) =
-                random_move(&mut rng, self.boundary, &grasp, key.0.weakest_contact);
-            if grasp.contains(&candidate) {
-                progress(self.done, total);
-                continue;
-            }
-            let mut g = grasp.clone();
-            g[k] = candidate;
-            if let Some((c, q)) = self.evaluate(&g) {
-                let next = (c.score, q);
-                if better(&next, &key) {
-                    grasp = g;
-                    key = next;
-                    accepted += 1;
+        let each = if pool.len() > 1 {
+            total.saturating_sub(self.done) / 2 / pool.len()
+        } else {
+            0
+        };
+        let mut climbed: Vec<Entry> = vec![];
+        for e in pool {
+            let end = self.done + each;
+            let e = self.climb(e, end, &mut rng);
+            insert(&mut climbed, e, usize::MAX);
+        }
+        let best = climbed.swap_remove(0);
+        self.climb(best, total, &mut rng)
+    }
+
+    /// The seeded hill climb from `e` until `end` candidates are counted (or the time budget
+    /// runs out).
+    fn climb(&mut self, mut e: Entry, end: usize, rng: &mut ChaCha8Rng) -> Entry {
+        while self.done < end && self.next() {
+            let (k, candidate) = random_move(rng, self.boundary, &e.grasp, e.key.0.weakest_contact);
+            if !e.grasp.contains(&candidate) {
+                let mut g = e.grasp.clone();
+                g[k] = candidate;
+                if let Some(next) = self.key(&g) {
+                    if better(&next, &e.key) {
+                        e = Entry {
+                            grasp: g,
+                            key: next,
+                        };
+                        self.accepted += 1;
+                    }
                 }
             }
-            progress(self.done, total);
+            self.report();
         }
-        Climb {
-            grasp,
-            accepted,
-            stopped_by_time,
-        }
+        e
     }
 
     /// The final grasp's regions, thoroughly: the better of the thorough and the quick basis
     /// choice (the quick one is what the search scored). `None` when neither reaches the floor.
-    fn final_outcome(&self, grasp: &[usize]) -> Option<RegionOutcome> {
+    fn final_outcome(&mut self, grasp: &[usize]) -> Option<RegionOutcome> {
         let (table, settings) = (self.table, self.settings);
         let thorough = region_outcome(
             table,
@@ -460,6 +558,20 @@ impl Search<'_> {
             (None, None) => None,
         }
     }
+}
+
+/// Puts `e` into `pool` (best first; an equal key goes after those already there) unless the
+/// same grasp is there, keeping at most `keep`.
+fn insert(pool: &mut Vec<Entry>, e: Entry, keep: usize) {
+    if pool.iter().any(|p| p.grasp == e.grasp) {
+        return;
+    }
+    let at = pool
+        .iter()
+        .position(|p| better(&e.key, &p.key))
+        .unwrap_or(pool.len());
+    pool.insert(at, e);
+    pool.truncate(keep);
 }
 
 /// One move of the search: a contact (the weakest region's, `weakest`, half of the time, else a

@@ -14,6 +14,7 @@ use chaingrasp::regions::{
     basis_hull, body_perimeter, boundary_fraction, contact_regions, region_arc_length,
     subpolytope_regions, verify_regions, BasisError, RegionRule,
 };
+use chaingrasp::synthesis::improve_grasp;
 use proptest::prelude::*;
 
 fn real_hull(dim: usize) -> ClosureSettings {
@@ -161,6 +162,92 @@ fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
         assert_eq!(again.grasp, out.grasp);
         assert_eq!(again.outcome.regions, out.outcome.regions);
     }
+}
+
+#[test]
+fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
+    // With the floor at Algorithm 1's own Q, no grasp one contact move away from the starts
+    // improves their regions: the climb alone stayed at 1.06 % (3 points; BENCHMARKS.md). The
+    // random grasps of the exploration give other starting points, and the same 600 candidates
+    // end far above it, on every seed tried.
+    let model = load_urdf(&common::model_path("stapler.urdf"), &LoadOptions::default()).unwrap();
+    let a = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+    let q0 = a.search.hull.quality.unwrap();
+    let closure = ClosureSettings::default();
+    let (improved, _, _) = improve_grasp(
+        &a.table,
+        &a.boundary,
+        &a.search.grasp,
+        &a.search.hull,
+        300,
+        1,
+        &closure,
+    );
+    let starts = [a.search.grasp.clone(), improved];
+    for seed in [1, 2, 3] {
+        let settings = RegionSearchSettings::builder(q0)
+            .candidates(600)
+            .seed(seed)
+            .build()
+            .unwrap();
+        let mut calls = 0;
+        let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |done, _| {
+            calls += 1;
+            assert_eq!(done, calls, "one report per candidate, in order");
+        })
+        .unwrap();
+        assert_eq!((out.candidates, calls), (600, 600));
+        let (start, after) = (out.start_score, out.outcome.score);
+        assert!(start.weakest < 0.02, "seed {seed}: the starts {start:?}");
+        assert!(
+            after.weakest >= 0.05 && after.weakest > 4.0 * start.weakest.max(0.0106),
+            "seed {seed}: {after:?} from {start:?}"
+        );
+        // The grasp reaches the floor, and grasps sampled from its regions keep it (real hull).
+        let h = hull_analysis(
+            &a.table.grasp_primitives(&out.grasp),
+            a.table.dim(),
+            &closure,
+        );
+        assert!(h.verdict.is_force_closure() && h.quality.unwrap() >= q0);
+        // Every contact stays on the body it had in the starts.
+        for (g, s) in out.grasp.iter().zip(&a.search.grasp) {
+            assert_eq!(a.boundary.points()[*g].body, a.boundary.points()[*s].body);
+        }
+        let v = verify_regions(&a.table, out.regions(), q0, 1000, seed, &real_hull(10));
+        assert_eq!(v.violations, 0, "seed {seed}: {v:?}");
+        assert!(v.min_quality >= q0 * (1.0 - 1e-9));
+        // The same seed, the same grasp and regions.
+        let again =
+            search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_, _| {}).unwrap();
+        assert_eq!(again.grasp, out.grasp);
+        assert_eq!(again.outcome.regions, out.outcome.regions);
+    }
+}
+
+#[test]
+fn a_time_budget_stops_the_region_search_after_its_starts() {
+    let model = load_urdf(&common::model_path("pliers.urdf"), &LoadOptions::default()).unwrap();
+    let a = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+    let q0 = a.search.hull.quality.unwrap();
+    let settings = RegionSearchSettings::builder(q0)
+        .time_budget(Some(std::time::Duration::from_nanos(1)))
+        .build()
+        .unwrap();
+    let out = search_regions(
+        &a.table,
+        &a.boundary,
+        std::slice::from_ref(&a.search.grasp),
+        &settings,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    // The start is always scored; nothing after it fits in the budget.
+    assert!(out.stopped_by_time);
+    assert_eq!(out.candidates, 1);
+    assert_eq!(out.grasp, a.search.grasp);
+    let v = verify_regions(&a.table, out.regions(), q0, 300, 1, &real_hull(10));
+    assert_eq!(v.violations, 0, "{v:?}");
 }
 
 #[test]
