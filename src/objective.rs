@@ -260,6 +260,11 @@ fn better(a: &Key, b: &Key) -> bool {
 /// Tenths of the candidate budget spent on random grasps before any climbing (`docs/regions.md`
 /// §4). Over ten seeds of the shipped models, 2–4 tenths did about equally well; 3 is the middle.
 const PROBE_TENTHS: usize = 3;
+/// Tenths of the budget the exploration may take while no grasp has a weakest region of more
+/// than one point. On the stapler's coarse boundary (about 20 points a body, `region_gap`) only
+/// 8 % of the grasps above the floor have one: with three tenths, 2 of 10 seeds met none and
+/// ended at share 0, with four 1 of 10; more took climbing from the pliers.
+const PROBE_TENTHS_FLAT: usize = 4;
 /// Grasps kept for climbing: the best of the starts and the random grasps. 2–5 did about equally
 /// well; with 3, each trial climb still gets about a tenth of the budget.
 const POOL: usize = 3;
@@ -273,8 +278,9 @@ const WITNESSES: usize = 48;
 /// candidate. Then, in this order, all within the one candidate count:
 ///
 /// 1. **Exploration**: three tenths of the count go to random grasps of the best start's contact
-///    plan (each contact on a random point of the same body as in that start). The best
-///    three grasps that reach the floor, starts included, are kept.
+///    plan (each contact on a random point of the same body as in that start), up to four
+///    tenths while every weakest region found is a single point. The best three grasps that reach the
+///    floor, starts included, are kept.
 /// 2. **Trial climbs**: each kept grasp is hill-climbed for an equal share of half of what is
 ///    left. A move takes one contact (the weakest region's half of the time, else a random one) to
 ///    a point of its own body: a random one, or one within a tenth of the body's points of where
@@ -310,7 +316,11 @@ pub fn search_regions(
     };
     let mut pool = search.starts(starts);
     let start_score = pool.first()?.key.0;
-    search.explore(&mut pool, settings.candidates * PROBE_TENTHS / 10);
+    let n = settings.candidates;
+    search.explore(
+        &mut pool,
+        (n * PROBE_TENTHS / 10, n * PROBE_TENTHS_FLAT / 10),
+    );
     let best = search.climb_pool(pool);
     let outcome = search.final_outcome(&best.grasp)?;
     Some(RegionSearchOutcome {
@@ -445,17 +455,21 @@ impl Search<'_, '_> {
         pool
     }
 
-    /// `probes` random grasps of the best start's contact plan (each contact on a random point of
-    /// its body, all points distinct), each a candidate; those that reach the floor join `pool`,
-    /// which keeps the best [`POOL`].
-    fn explore(&mut self, pool: &mut Vec<Entry>, probes: usize) {
+    /// `probes.0` random grasps of the best start's contact plan (each contact on a random point
+    /// of its body, all points distinct), each a candidate, and more up to `probes.1` while the
+    /// best weakest region has share 0; those that reach the floor join `pool`, which keeps the
+    /// best [`POOL`].
+    fn explore(&mut self, pool: &mut Vec<Entry>, probes: (usize, usize)) {
         let Some(first) = pool.first() else { return };
         let pts = self.boundary.points();
         let bodies: Vec<usize> = first.grasp.iter().map(|&i| pts[i].body).collect();
         // A stream of its own, so that the climbs' draws do not depend on how many were made here.
         let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed ^ 0x9c6e_3f1b_a2d4_8e57);
-        let end = self.done + probes;
-        while self.done < end && self.next() {
+        let (end, longest) = (self.done + probes.0, self.done + probes.1);
+        // While the best grasp's weakest region is a single point (share 0), the first criterion
+        // gives a climb nothing to follow (coarse boundaries), so exploring goes on.
+        let flat = |pool: &Vec<Entry>| pool.first().is_none_or(|e| e.key.0.weakest <= 0.0);
+        while (self.done < end || (self.done < longest && flat(pool))) && self.next() {
             let mut g: Vec<usize> = Vec::with_capacity(bodies.len());
             for &b in &bodies {
                 let range = self.boundary.body_range(b);
