@@ -8,14 +8,17 @@
 //! The optimum is over grasps for this region rule and basis choice: a better basis heuristic
 //! could raise both numbers.
 //!
-//! Run: `cargo run --release --example region_gap [MODEL.urdf] [POINTS_PER_BODY]`
+//! Run: `cargo run --release --example region_gap [MODEL.urdf] [POINTS_PER_BODY] [SEEDS]`
+//! (`SEEDS`: also the search's weakest region for seeds 1..=SEEDS, default 1).
 use chaingrasp::analysis::{analyze, prepare, AnalysisSettings, Prepared};
 use chaingrasp::basis::BasisSettings;
+use chaingrasp::boundary::Boundary;
 use chaingrasp::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::model::{load_urdf, LoadOptions};
 use chaingrasp::objective::{region_outcome, search_regions, RegionSearchSettings};
 use chaingrasp::regions::RegionRule;
 use chaingrasp::synthesis::{improve_grasp, ContactPlan};
+use chaingrasp::wrench::WrenchTable;
 use std::time::Instant;
 
 /// Every grasp with `k` distinct points on each body of the plan, in order, as index lists.
@@ -51,10 +54,41 @@ fn combinations(range: std::ops::Range<usize>, k: usize) -> Vec<Vec<usize>> {
     out
 }
 
+/// The search's weakest region for seeds `1..=seeds` from the same starts, against `optimum`.
+fn seed_spread(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    starts: &[Vec<usize>],
+    floor: f64,
+    seeds: u64,
+    optimum: f64,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut shares = vec![];
+    for seed in 1..=seeds {
+        let rs = RegionSearchSettings::builder(floor)
+            .candidates(600)
+            .seed(seed)
+            .build()?;
+        let out = search_regions(table, boundary, starts, &rs, &mut |_, _| {})
+            .ok_or("no start grasp reaches the floor")?;
+        shares.push(out.outcome.score.weakest);
+    }
+    let list: Vec<String> = shares.iter().map(|x| format!("{:.2}", 100.0 * x)).collect();
+    let mean = shares.iter().sum::<f64>() / shares.len() as f64;
+    println!(
+        "seeds 1..={seeds}: {} % (mean {:.2}%, {:.0}% of the optimum)",
+        list.join(" "),
+        100.0 * mean,
+        100.0 * mean / optimum
+    );
+    Ok(())
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let path = args.get(1).map_or("models/stapler.urdf", String::as_str);
     let points: f64 = args.get(2).map_or(Ok(16.0), |s| s.parse())?;
+    let seeds: u64 = args.get(3).map_or(Ok(1), |s| s.parse())?;
     let model = load_urdf(path.as_ref(), &LoadOptions::default())?;
     // A spacing that gives the largest body about `points` boundary points, measured on the
     // default sampling (outlines of many pieces get more points than their perimeter suggests).
@@ -83,6 +117,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let all = grasps(&ranges, plan.per_body());
     let t = Instant::now();
     let mut best = (f64::NEG_INFINITY, vec![]);
+    // Grasps that reach the floor, and those of them whose weakest region is more than a point.
+    let (mut above, mut wider) = (0, 0);
     for g in &all {
         let h = hull_analysis(&table.grasp_primitives(g), table.dim(), &closure);
         if !h.verdict.is_force_closure() || h.quality.is_none_or(|q| q < floor) {
@@ -99,6 +135,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ) else {
             continue;
         };
+        above += 1;
+        if o.score.weakest > 0.0 {
+            wider += 1;
+        }
         if o.score.weakest > best.0 {
             best = (o.score.weakest, g.clone());
         }
@@ -120,15 +160,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         1,
         &closure,
     );
+    let starts = [first.search.grasp.clone(), improved];
     let t = Instant::now();
-    let found = search_regions(
-        &table,
-        &boundary,
-        &[first.search.grasp.clone(), improved],
-        &rs,
-        &mut |_, _| {},
-    )
-    .ok_or("no start grasp reaches the floor")?;
+    let found = search_regions(&table, &boundary, &starts, &rs, &mut |_, _| {})
+        .ok_or("no start grasp reaches the floor")?;
     let search_ms = t.elapsed().as_secs_f64() * 1e3;
     let searched = found.outcome.score.weakest;
     println!(
@@ -142,10 +177,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         100.0 * best.0
     );
     println!(
+        "{above} grasps reach the floor, {wider} of them with a weakest region of more than one point"
+    );
+    println!(
         "region search (600 candidates, seed 1): {:.2}%, in {search_ms:.0} ms; gap {:.2} points of share ({:.0}% of the optimum)",
         100.0 * searched,
         100.0 * (best.0 - searched),
         100.0 * searched / best.0
     );
+    if seeds > 1 {
+        seed_spread(&table, &boundary, &starts, floor, seeds, best.0)?;
+    }
     Ok(())
 }
