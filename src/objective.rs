@@ -258,15 +258,18 @@ fn better(a: &Key, b: &Key) -> bool {
 }
 
 /// Tenths of the candidate budget spent on random grasps before any climbing (`docs/regions.md`
-/// §4). Over ten seeds of the shipped models, 2–4 tenths did about equally well; 3 is the middle.
+/// §4). Over ten seeds of the shipped models, two to three tenths did about equally well: a
+/// weakest region of 9.6–9.7 % averaged over models and seeds, against 7.1 % for the climb from
+/// the starts alone.
 const PROBE_TENTHS: usize = 3;
 /// Tenths of the budget the exploration may take while no grasp has a weakest region of more
 /// than one point. On the stapler's coarse boundary (about 20 points a body, `region_gap`) only
 /// 8 % of the grasps above the floor have one: with three tenths, 2 of 10 seeds met none and
 /// ended at share 0, with four 1 of 10; more took climbing from the pliers.
 const PROBE_TENTHS_FLAT: usize = 4;
-/// Grasps kept for climbing: the best of the starts and the random grasps. 2–5 did about equally
-/// well; with 3, each trial climb still gets about a tenth of the budget.
+/// Grasps kept for climbing: the best of the starts and the random grasps. Two to five did about
+/// equally well, the best one alone worse; with three, each trial climb still gets about a tenth
+/// of the budget.
 const POOL: usize = 3;
 /// Directions kept to refuse candidates below the floor without their hull ([`Witnesses`]).
 const WITNESSES: usize = 48;
