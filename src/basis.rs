@@ -205,13 +205,15 @@ impl BasisSettings {
     /// only when the caller built it (the candidate's own hull test, up to
     /// [`ClosureSettings::max_hull_dim`]), never tried here: finding a whole hull over its budget
     /// costs the partial builds up to it, and the search scores hundreds of candidates. 20 000
-    /// facets per sub-polytope hull, 2 extra rows, 2 freeing rounds.
+    /// facets per sub-polytope hull, 2 extra rows, no freeing rounds: freeing took a third of a
+    /// candidate's time in 8 dimensions and barely changed where the search ends (the final grasp
+    /// is still freed, with the thorough settings).
     pub fn quick() -> BasisSettings {
         BasisSettings {
             max_facets: 20_000,
             whole_hull_facets: 0,
             extra_rows: 2,
-            free_rounds: 2,
+            free_rounds: 0,
         }
     }
     /// The facet budget of any one hull.

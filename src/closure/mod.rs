@@ -9,6 +9,7 @@
 mod hull;
 mod lp;
 mod separation;
+mod witness;
 
 pub use hull::{
     hull_analysis, hull_analysis_within, hull_free_analysis, Facet, HullAnalysis, HullMethod,
@@ -21,6 +22,7 @@ pub use lp::{
 pub(crate) use separation::{clearly_outside, dot, separating_facet};
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
+pub(crate) use witness::Witnesses;
 
 use crate::math::Real;
 
