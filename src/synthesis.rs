@@ -645,6 +645,22 @@ mod tests {
     use crate::model::{bar_chain, Configuration, Shape};
     use crate::wrench::{TorqueScale, WrenchSpace};
 
+    /// The boundary, wrench table (μ = 0.5) and automatic plan of a bar chain with these joint
+    /// angles, sampled at `spacing`.
+    fn bar_chain_table(angles: &[Real], spacing: Real) -> (Boundary, WrenchTable, ContactPlan) {
+        let model = bar_chain(angles).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+        let boundary = sample_boundary(&posed, spacing).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        let table = WrenchTable::new(
+            &space,
+            &boundary,
+            &crate::wrench::ContactModel::PointWithFriction { mu: 0.5 },
+        )
+        .unwrap();
+        (boundary, table, ContactPlan::auto(&model))
+    }
+
     fn square(at: Point2) -> Shape {
         let (x, y) = (at.x, at.y);
         Shape::polygon(vec![
@@ -749,21 +765,8 @@ mod tests {
     #[test]
     fn refusing_by_witness_keeps_every_move_of_one_hull_per_candidate() {
         for (angles, seed) in [(vec![0.6, -0.9], 3), (vec![0.4, -0.5, 0.7], 5)] {
-            let model = bar_chain(&angles).build().unwrap();
-            let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
-            let boundary = sample_boundary(&posed, 0.03).unwrap();
-            let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
-            let table = WrenchTable::new(
-                &space,
-                &boundary,
-                &crate::wrench::ContactModel::PointWithFriction { mu: 0.5 },
-            )
-            .unwrap();
-            let plan = ContactPlan::auto(&model);
-            let settings = SearchSettings {
-                seed,
-                ..SearchSettings::default()
-            };
+            let (boundary, table, plan) = bar_chain_table(&angles, 0.03);
+            let settings = SearchSettings::default().with_seed(seed);
             let found = find_grasp(&table, &boundary, &plan, &settings);
             assert!(found.found);
             let (grasp, hull, report) = improve_grasp(
@@ -786,17 +789,7 @@ mod tests {
 
     #[test]
     fn the_same_seed_gives_the_same_grasp_twice() {
-        let model = bar_chain(&[0.6, -0.9]).build().unwrap();
-        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
-        let boundary = sample_boundary(&posed, 0.05).unwrap();
-        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
-        let table = WrenchTable::new(
-            &space,
-            &boundary,
-            &crate::wrench::ContactModel::PointWithFriction { mu: 0.5 },
-        )
-        .unwrap();
-        let plan = ContactPlan::auto(&model);
+        let (boundary, table, plan) = bar_chain_table(&[0.6, -0.9], 0.05);
         for method in [SearchMethod::Paper, SearchMethod::Random] {
             let settings = |seed| {
                 SearchSettings::builder()
