@@ -305,42 +305,46 @@ struct Partial {
     outside: usize,
 }
 
-/// Qhull stopped after adding `added` vertices to its initial simplex (option `TA<n>`), on the
-/// wrenches as given or, when Qhull fails on them, on the first perturbation of [`JOGGLES`] it
-/// builds; `None` when every try fails. Its memory is released like a full hull's.
+/// Qhull stopped after adding `added` vertices to its initial simplex (option `TA<n>`), built as
+/// [`qhull_build`] builds; `None` when every try fails. Its memory is released like a full hull's.
 fn partial_build(wrenches: &[Real], dim: usize, added: usize) -> Option<Partial> {
-    (0..=JOGGLES.len()).find_map(|level| {
-        let (w, _) = joggled(wrenches, level);
-        let qh = qhull::Qh::builder()
-            .compute(true)
-            .qhull_args([format!("TA{added}")])
-            .expect("a decimal option has no NUL byte")
-            .build_managed(dim, w)
-            .ok()?;
-        let outside = qh
-            .facets()
-            .map(|f| f.outside_set().map_or(0, |s| s.size(&qh)))
-            .sum();
-        let p = Partial {
-            facets: qh.num_facets(),
-            vertices: qh.num_vertices(),
-            outside,
-        };
-        release_short_memory(&qh);
-        Some(p)
-    })
+    let (qh, _) = qhull_build(wrenches, dim, Some(added))?;
+    let outside = qh
+        .facets()
+        .map(|f| f.outside_set().map_or(0, |s| s.size(&qh)))
+        .sum();
+    let p = Partial {
+        facets: qh.num_facets(),
+        vertices: qh.num_vertices(),
+        outside,
+    };
+    release_short_memory(&qh);
+    Some(p)
 }
 
-/// The plain Qhull build of [`hull_analysis`]: on the wrenches as given, or, when Qhull fails on
-/// them, on the first perturbation of [`JOGGLES`] it builds, with the largest coordinate change
-/// made (0: none). `None` when every try fails.
+/// The plain Qhull build of [`hull_analysis`] ([`qhull_build`] to the end).
 fn plain_build(wrenches: &[Real], dim: usize) -> Option<(qhull::Qh<'static>, Real)> {
+    qhull_build(wrenches, dim, None)
+}
+
+/// Qhull's build of the rows of `wrenches`, stopped after `stop_after` added vertices when given
+/// (option `TA<n>`): on the wrenches as given, or, when Qhull fails on them, on the first
+/// perturbation of [`JOGGLES`] it builds, with the largest coordinate change made (0: none).
+/// `None` when every try fails.
+fn qhull_build(
+    wrenches: &[Real],
+    dim: usize,
+    stop_after: Option<usize>,
+) -> Option<(qhull::Qh<'static>, Real)> {
     (0..=JOGGLES.len()).find_map(|level| {
         let (w, size) = joggled(wrenches, level);
-        let qh = qhull::Qh::builder()
-            .compute(true)
-            .build_managed(dim, w)
-            .ok()?;
+        let mut builder = qhull::Qh::builder().compute(true);
+        if let Some(n) = stop_after {
+            builder = builder
+                .qhull_args([format!("TA{n}")])
+                .expect("a decimal option has no NUL byte");
+        }
+        let qh = builder.build_managed(dim, w).ok()?;
         Some((qh, size))
     })
 }
