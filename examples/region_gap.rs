@@ -15,9 +15,9 @@ use chaingrasp::basis::BasisSettings;
 use chaingrasp::boundary::Boundary;
 use chaingrasp::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::model::{load_urdf, LoadOptions};
-use chaingrasp::objective::{region_outcome, search_regions, RegionSearchSettings};
+use chaingrasp::objective::{region_outcome, search_regions, search_starts, RegionSearchSettings};
 use chaingrasp::regions::RegionRule;
-use chaingrasp::synthesis::{improve_grasp, ContactPlan};
+use chaingrasp::synthesis::ContactPlan;
 use chaingrasp::wrench::WrenchTable;
 use std::time::Instant;
 
@@ -151,16 +151,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .closure(closure.clone())
         .build()?;
     // The starts `analyze --objective regions` uses: Algorithm 1's grasp and its Q-improved one.
-    let (improved, _, _) = improve_grasp(
+    let starts = search_starts(
         &table,
         &boundary,
         &first.search.grasp,
         &first.search.hull,
-        300,
         1,
         &closure,
     );
-    let starts = [first.search.grasp.clone(), improved];
     let t = Instant::now();
     let found = search_regions(&table, &boundary, &starts, &rs, &mut |_, _| {})
         .ok_or("no start grasp reaches the floor")?;

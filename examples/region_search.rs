@@ -13,9 +13,8 @@ use chaingrasp::basis::{score_regions, BasisSettings, Perimeters};
 use chaingrasp::closure::ClosureSettings;
 use chaingrasp::generate::{chain_model, ChainSpec};
 use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
-use chaingrasp::objective::{region_outcome, search_regions, RegionSearchSettings};
+use chaingrasp::objective::{region_outcome, search_regions, search_starts, RegionSearchSettings};
 use chaingrasp::regions::{verify_regions, RegionRule};
-use chaingrasp::synthesis::improve_grasp;
 use std::time::Instant;
 
 fn shipped() -> Vec<PlanarModel> {
@@ -50,12 +49,11 @@ fn models(candidates: usize) {
         let q0 = a.search.hull.quality.expect("FC");
         let closure = ClosureSettings::default();
         let t = Instant::now();
-        let (improved, _, _) = improve_grasp(
+        let starts = search_starts(
             &a.table,
             &a.boundary,
             &a.search.grasp,
             &a.search.hull,
-            300,
             1,
             &closure,
         );
@@ -64,14 +62,8 @@ fn models(candidates: usize) {
             .seed(1)
             .build()
             .expect("valid");
-        let out = search_regions(
-            &a.table,
-            &a.boundary,
-            &[a.search.grasp.clone(), improved],
-            &settings,
-            &mut |_, _| {},
-        )
-        .expect("the start reaches its own Q");
+        let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_, _| {})
+            .expect("the start reaches its own Q");
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let v = verify_regions(&a.table, out.regions(), q0, 1000, 1, &real_hull(10));
         let after = out.outcome.score;
@@ -122,16 +114,14 @@ fn seeds(candidates: usize, n: u64) {
             println!("{} | skipped (dimension {})", model.name(), a.table.dim());
             continue;
         }
-        let (improved, _, _) = improve_grasp(
+        let starts = search_starts(
             &a.table,
             &a.boundary,
             &a.search.grasp,
             &a.search.hull,
-            300,
             1,
             &closure,
         );
-        let starts = [a.search.grasp.clone(), improved];
         let shares: Vec<Real> = (1..=n)
             .map(|seed| {
                 let settings = RegionSearchSettings::builder(q0)

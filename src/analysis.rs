@@ -8,7 +8,7 @@ use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, 
 use crate::kinematics::PosedModel;
 use crate::math::Real;
 use crate::model::{Configuration, ModelError, PlanarModel};
-use crate::objective::{region_outcome, search_regions, RegionSearchSettings};
+use crate::objective::{region_outcome, search_regions, search_starts, RegionSearchSettings};
 use crate::regions::{
     ball_regions, boundary_fraction, contact_regions, subpolytope_regions, verify_regions_observed,
     ContactRegion, RegionRule, Verification,
@@ -672,18 +672,14 @@ fn apply_objective(
                 .rule(settings.rule)
                 .closure(closure.clone())
                 .build()?;
-            // Two starts, as measured in BENCHMARKS.md: Algorithm 1's grasp, and the same grasp
-            // after the hill climb on `Q`, whose slack above the floor leaves room for regions.
-            let (improved, _, _) = improve_grasp(
+            let starts = search_starts(
                 table,
                 boundary,
                 &search.grasp,
                 &search.hull,
-                DEFAULT_QUALITY_CANDIDATES,
                 settings.search.seed,
                 closure,
             );
-            let starts = [search.grasp.clone(), improved];
             let found = search_regions(table, boundary, &starts, &rs, &mut |done, total| {
                 observe(Progress::RegionSearch { done, total })
             });

@@ -642,8 +642,8 @@ fn freeing(choice: &BasisChoice, k: usize, contacts: usize, per: usize) -> (Vec<
 /// The hull of a grasp for Algorithm 2, when the facet budget allows it: the closure settings'
 /// own hull test up to [`ClosureSettings::max_hull_dim`]; above it, Qhull while the hull has at
 /// most `whole_hull_facets` facets ([`hull_analysis_within`]); otherwise, and when Qhull fails
-/// on a grasp that high up (precision errors on nearly degenerate wrenches, 18-D and up), the
-/// hull-free analysis ([`HullMethod::LpBound`]: certified quality bound, no facets). The region
+/// on the grasp even after the perturbation fallback of [`hull_analysis`], the hull-free
+/// analysis ([`HullMethod::LpBound`]: certified quality bound, no facets). The region
 /// rule then falls back on [`choose_basis`]'s grown bases (`docs/regions.md` §3).
 pub fn final_hull(
     table: &WrenchTable,

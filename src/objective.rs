@@ -37,6 +37,7 @@ use crate::boundary::Boundary;
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, Witnesses};
 use crate::math::Real;
 use crate::regions::{ContactRegion, RegionBasis, RegionRule};
+use crate::synthesis::improve_grasp;
 use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -248,6 +249,34 @@ impl RegionSearchOutcome {
     pub fn rate(&self) -> Real {
         self.candidates as Real / self.elapsed.as_secs_f64().max(1e-9)
     }
+}
+
+/// Tries of the hill climb on `Q` that gives [`search_starts`] its second grasp (the default of
+/// `--objective quality`).
+pub const START_CLIMB_TRIES: usize = 300;
+
+/// The grasps [`search_regions`] starts from when `analyze --objective regions` calls it
+/// (measured in BENCHMARKS.md): `grasp` (Algorithm 1's, with its hull analysis `hull`), and the
+/// same grasp after [`START_CLIMB_TRIES`] tries of the seeded hill climb on `Q`
+/// ([`improve_grasp`]), whose slack above the floor leaves room for regions.
+pub fn search_starts(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    grasp: &[usize],
+    hull: &HullAnalysis,
+    seed: u64,
+    closure: &ClosureSettings,
+) -> [Vec<usize>; 2] {
+    let (improved, _, _) = improve_grasp(
+        table,
+        boundary,
+        grasp,
+        hull,
+        START_CLIMB_TRIES,
+        seed,
+        closure,
+    );
+    [grasp.to_vec(), improved]
 }
 
 /// How candidates are ranked: the regions' score, then `Q` (or its certified bound).

@@ -8,13 +8,12 @@ use chaingrasp::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::generate::{chain_model, ChainSpec};
 use chaingrasp::model::{load_urdf, LoadOptions};
 use chaingrasp::objective::{
-    region_outcome, search_regions, RegionSearchError, RegionSearchSettings,
+    region_outcome, search_regions, search_starts, RegionSearchError, RegionSearchSettings,
 };
 use chaingrasp::regions::{
     basis_hull, body_perimeter, boundary_fraction, contact_regions, region_arc_length,
     subpolytope_regions, verify_regions, BasisError, RegionRule,
 };
-use chaingrasp::synthesis::improve_grasp;
 use proptest::prelude::*;
 
 fn real_hull(dim: usize) -> ClosureSettings {
@@ -174,16 +173,14 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
     let a = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
     let q0 = a.search.hull.quality.unwrap();
     let closure = ClosureSettings::default();
-    let (improved, _, _) = improve_grasp(
+    let starts = search_starts(
         &a.table,
         &a.boundary,
         &a.search.grasp,
         &a.search.hull,
-        300,
         1,
         &closure,
     );
-    let starts = [a.search.grasp.clone(), improved];
     for seed in [1, 2, 3] {
         let settings = RegionSearchSettings::builder(q0)
             .candidates(600)
