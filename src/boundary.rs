@@ -32,6 +32,10 @@ pub struct Boundary {
     /// Body `b` owns global indices `offsets[b]..offsets[b + 1]`.
     offsets: Vec<usize>,
     spacing: Real,
+    /// `covered[i]`: point `i` lies inside another body's outline at this configuration, so no
+    /// in-plane finger reaches it (`docs/conventions.md`). Not a candidate contact, not a region
+    /// point.
+    covered: Vec<bool>,
 }
 
 impl Boundary {
@@ -54,6 +58,11 @@ impl Boundary {
     /// The global index range of a body's points.
     pub fn body_range(&self, body: usize) -> std::ops::Range<usize> {
         self.offsets[body]..self.offsets[body + 1]
+    }
+    /// Whether a finger can reach point `i`: it is not covered by another body. Contacts and
+    /// region points are drawn only from reachable points.
+    pub fn reachable(&self, i: usize) -> bool {
+        !self.covered.get(i).copied().unwrap_or(false)
     }
     /// The global index of a body's `local`-th point, if it exists.
     pub fn global_index(&self, body: usize, local: usize) -> Option<usize> {
@@ -125,10 +134,12 @@ pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary
         }
         offsets.push(points.len());
     }
+    let covered = vec![false; points.len()];
     Ok(Boundary {
         points,
         offsets,
         spacing,
+        covered,
     })
 }
 
