@@ -20,6 +20,7 @@ use chaingrasp::model::{load_urdf, LoadOptions};
 use chaingrasp::objective::region_outcome;
 use chaingrasp::regions::RegionRule;
 use chaingrasp::wrench::TorqueScale;
+use chaingrasp::Objective;
 use std::time::Instant;
 
 fn env_or(name: &str, default: f64) -> f64 {
@@ -27,7 +28,9 @@ fn env_or(name: &str, default: f64) -> f64 {
 }
 
 fn settings() -> AnalysisSettings {
-    let mut b = AnalysisSettings::builder().min_quality_ratio(0.5);
+    let mut b = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .min_quality_ratio(0.5);
     if let Ok(c) = std::env::var("CONTACTS") {
         b = b.contacts(ContactSpec::parse(&c).expect("a contact spec"));
     }

@@ -16,6 +16,7 @@ use chaingrasp::closure::ClosureSettings;
 use chaingrasp::generate::{chain_model, ChainSpec};
 use chaingrasp::regions::basis_hull;
 use chaingrasp::wrench::WrenchTable;
+use chaingrasp::Objective;
 use std::time::Instant;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -75,7 +76,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let links: usize = args.get(1).map_or(Ok(21), |s| s.parse())?;
     let cap: usize = args.get(2).map_or(Ok(100_000), |s| s.parse())?;
     let model = chain_model(&ChainSpec::new(links))?;
-    let settings = AnalysisSettings::builder().min_quality_ratio(0.5).build()?;
+    let settings = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .min_quality_ratio(0.5)
+        .build()?;
     let a = analyze(&model, &settings)?;
     let (Some(q_min), Some(bound)) = (a.min_quality, a.search.hull.quality) else {
         println!("chain of {links} links: no force-closure grasp");

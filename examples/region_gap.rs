@@ -8,8 +8,9 @@
 //! The optimum is over grasps for this region rule and basis choice: a better basis heuristic
 //! could raise both numbers.
 //!
-//! Run: `cargo run --release --example region_gap [MODEL.urdf] [POINTS_PER_BODY] [SEEDS]`
-//! (`SEEDS`: also the search's weakest region for seeds 1..=SEEDS, default 1).
+//! Run: `cargo run --release --example region_gap [MODEL.urdf] [POINTS_PER_BODY] [SEEDS]
+//! [CANDIDATES]` (`SEEDS`: also the search's weakest region for seeds 1..=SEEDS, default 1;
+//! `CANDIDATES`: the search's budget, default the library's).
 use chaingrasp::analysis::{analyze, prepare, AnalysisSettings, Prepared};
 use chaingrasp::basis::BasisSettings;
 use chaingrasp::boundary::Boundary;
@@ -19,57 +20,28 @@ use chaingrasp::objective::{region_outcome, search_regions, search_starts, Regio
 use chaingrasp::regions::RegionRule;
 use chaingrasp::synthesis::ContactPlan;
 use chaingrasp::wrench::WrenchTable;
+use chaingrasp::Objective;
 use std::time::Instant;
 
-/// Every grasp with `k` distinct points on each body of the plan, in order, as index lists.
-fn grasps(per_body: &[std::ops::Range<usize>], counts: &[usize]) -> Vec<Vec<usize>> {
-    let mut out = vec![vec![]];
-    for (range, &k) in per_body.iter().zip(counts) {
-        let mut next = vec![];
-        for g in &out {
-            for combo in combinations(range.clone(), k) {
-                let mut h = g.clone();
-                h.extend(combo);
-                next.push(h);
-            }
-        }
-        out = next;
-    }
-    out
-}
-
-fn combinations(range: std::ops::Range<usize>, k: usize) -> Vec<Vec<usize>> {
-    if k == 0 {
-        return vec![vec![]];
-    }
-    let items: Vec<usize> = range.collect();
-    let mut out = vec![];
-    for (i, &x) in items.iter().enumerate() {
-        let rest = (items[i] + 1)..(items.last().map_or(x, |l| l + 1));
-        for mut tail in combinations(rest, k - 1) {
-            tail.insert(0, x);
-            out.push(tail);
-        }
-    }
-    out
-}
+#[path = "../tests/common/enumerate.rs"]
+mod enumerate;
+use enumerate::grasps;
 
 /// The search's weakest region for seeds `1..=seeds` from the same starts, against `optimum`.
 fn seed_spread(
-    table: &WrenchTable,
-    boundary: &Boundary,
+    (table, boundary): (&WrenchTable, &Boundary),
     starts: &[Vec<usize>],
     floor: f64,
-    seeds: u64,
+    (seeds, candidates): (u64, usize),
     optimum: f64,
 ) -> Result<(), Box<dyn std::error::Error>> {
     let mut shares = vec![];
     for seed in 1..=seeds {
         let rs = RegionSearchSettings::builder(floor)
-            .candidates(600)
+            .candidates(candidates)
             .seed(seed)
             .build()?;
-        let out = search_regions(table, boundary, starts, &rs, &mut |_, _| {})
+        let out = search_regions(table, boundary, starts, &rs, &mut |_| {})
             .ok_or("no start grasp reaches the floor")?;
         shares.push(out.outcome.score.weakest);
     }
@@ -89,16 +61,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = args.get(1).map_or("models/stapler.urdf", String::as_str);
     let points: f64 = args.get(2).map_or(Ok(16.0), |s| s.parse())?;
     let seeds: u64 = args.get(3).map_or(Ok(1), |s| s.parse())?;
+    let candidates: usize = args
+        .get(4)
+        .map_or(Ok(chaingrasp::objective::DEFAULT_CANDIDATES), |s| s.parse())?;
     let model = load_urdf(path.as_ref(), &LoadOptions::default())?;
     // A spacing that gives the largest body about `points` boundary points, measured on the
     // default sampling (outlines of many pieces get more points than their perimeter suggests).
-    let default = prepare(&model, &AnalysisSettings::builder().build()?)?;
+    let default = prepare(
+        &model,
+        &AnalysisSettings::builder()
+            .objective(Objective::First)
+            .build()?,
+    )?;
     let most = (0..model.body_count())
         .map(|b| default.boundary.body_range(b).len())
         .max()
         .unwrap_or(1);
     let spacing = default.boundary.spacing() * most as f64 / points;
-    let settings = AnalysisSettings::builder().spacing(Some(spacing)).build()?;
+    let settings = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .spacing(Some(spacing))
+        .build()?;
     let first = analyze(&model, &settings)?;
     let Some(found) = first.search.force_closure() else {
         println!("{path}: no force-closure grasp at this spacing");
@@ -145,7 +128,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let enumerate_ms = t.elapsed().as_secs_f64() * 1e3;
     let rs = RegionSearchSettings::builder(floor)
-        .candidates(600)
+        .candidates(candidates)
         .seed(1)
         .rule(RegionRule::Primitive)
         .closure(closure.clone())
@@ -160,7 +143,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &closure,
     );
     let t = Instant::now();
-    let found = search_regions(&table, &boundary, &starts, &rs, &mut |_, _| {})
+    let found = search_regions(&table, &boundary, &starts, &rs, &mut |_| {})
         .ok_or("no start grasp reaches the floor")?;
     let search_ms = t.elapsed().as_secs_f64() * 1e3;
     let searched = found.outcome.score.weakest;
@@ -178,13 +161,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{above} grasps reach the floor, {wider} of them with a weakest region of more than one point"
     );
     println!(
-        "region search (600 candidates, seed 1): {:.2}%, in {search_ms:.0} ms; gap {:.2} points of share ({:.0}% of the optimum)",
+        "region search ({} candidates, seed 1): {:.2}%, in {search_ms:.0} ms; gap {:.2} points of share ({:.0}% of the optimum)",
+        rs.candidates(),
         100.0 * searched,
         100.0 * (best.0 - searched),
         100.0 * searched / best.0
     );
+    println!(
+        "work: {} candidates, {} refused without a hull, {} hulls, {} regions computed",
+        found.candidates,
+        found.counts.refused_without_hull,
+        found.counts.hulls,
+        found.counts.scored
+    );
+    if let Some(l) = &found.lattice {
+        println!(
+            "lattice: {} grasps in {:.0} ms, {} scored, exhaustive {}, lattice optimum {:.2}%, box bound {:.2}% (the bound is never below the optimum: {})",
+            l.grasps,
+            l.elapsed.as_secs_f64() * 1e3,
+            l.scored,
+            l.exhaustive,
+            100.0 * l.optimum.map_or(0.0, |o| o.weakest),
+            100.0 * l.bound,
+            l.bound >= best.0 * (1.0 - 1e-9)
+        );
+    }
     if seeds > 1 {
-        seed_spread(&table, &boundary, &starts, floor, seeds, best.0)?;
+        seed_spread(
+            (&table, &boundary),
+            &starts,
+            floor,
+            (seeds, candidates),
+            best.0,
+        )?;
     }
     Ok(())
 }

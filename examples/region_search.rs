@@ -15,6 +15,7 @@ use chaingrasp::generate::{chain_model, ChainSpec};
 use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use chaingrasp::objective::{region_outcome, search_regions, search_starts, RegionSearchSettings};
 use chaingrasp::regions::{verify_regions, RegionRule};
+use chaingrasp::Objective;
 use std::time::Instant;
 
 fn shipped() -> Vec<PlanarModel> {
@@ -42,7 +43,10 @@ fn models(candidates: usize) {
     println!("model | dim | Q0 | default weakest | search weakest | ratio | total before → after | candidates | ms | candidates/s | violations/1000");
     let mut ratios = vec![];
     for model in shipped() {
-        let s = AnalysisSettings::builder().build().expect("defaults");
+        let s = AnalysisSettings::builder()
+            .objective(Objective::First)
+            .build()
+            .expect("defaults");
         let a = analyze(&model, &s).expect("analyses");
         let per = Perimeters::new(&a.boundary);
         let before = score_regions(&a.boundary, &per, &a.regions);
@@ -62,7 +66,7 @@ fn models(candidates: usize) {
             .seed(1)
             .build()
             .expect("valid");
-        let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_, _| {})
+        let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_| {})
             .expect("the start reaches its own Q");
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let v = verify_regions(&a.table, out.regions(), q0, 1000, 1, &real_hull(10));
@@ -105,7 +109,10 @@ type Real = f64;
 fn seeds(candidates: usize, n: u64) {
     println!("model | weakest % for seeds 1..={n} | mean | smallest");
     for model in shipped() {
-        let s = AnalysisSettings::builder().build().expect("defaults");
+        let s = AnalysisSettings::builder()
+            .objective(Objective::First)
+            .build()
+            .expect("defaults");
         let a = analyze(&model, &s).expect("analyses");
         let q0 = a.search.hull.quality.expect("FC");
         let closure = ClosureSettings::default();
@@ -129,7 +136,7 @@ fn seeds(candidates: usize, n: u64) {
                     .seed(seed)
                     .build()
                     .expect("valid");
-                let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_, _| {})
+                let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_| {})
                     .expect("the start reaches its own Q");
                 100.0 * out.outcome.score.weakest
             })
@@ -165,6 +172,7 @@ fn chains() {
     );
     for model in list {
         let s = AnalysisSettings::builder()
+            .objective(Objective::First)
             .min_quality_ratio(0.5)
             .build()
             .expect("valid");

@@ -5,6 +5,7 @@
 use chaingrasp::analysis::{analyze, AnalysisSettings};
 use chaingrasp::model::{load_urdf, LoadOptions};
 use chaingrasp::regions::{region_arc_length, RegionRule};
+use chaingrasp::Objective;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut paths: Vec<_> = std::fs::read_dir("models")?
@@ -21,6 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut arcs = vec![];
             for rule in [RegionRule::Paper, RegionRule::Primitive] {
                 let s = AnalysisSettings::builder()
+                    .objective(Objective::First)
                     .rule(rule)
                     .min_quality_ratio(ratio)
                     .build()?;

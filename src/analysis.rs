@@ -142,8 +142,9 @@ pub enum QualityFloor {
 
 /// Candidates the quality hill climb tries when no count is given.
 pub const DEFAULT_QUALITY_CANDIDATES: usize = 300;
-/// Candidates the region search evaluates when no count is given.
-pub const DEFAULT_REGION_CANDIDATES: usize = 600;
+/// Candidates the region search evaluates when no count is given, up to dimension 6
+/// ([`crate::objective::default_candidates`] for every dimension).
+pub const DEFAULT_REGION_CANDIDATES: usize = crate::objective::DEFAULT_CANDIDATES;
 
 /// Validated settings of [`analyze`]; build them with [`AnalysisSettings::builder`].
 #[derive(Clone, Debug)]
@@ -178,7 +179,7 @@ impl AnalysisSettings {
                 rule: RegionRule::Primitive,
                 floor: QualityFloor::Ratio(1.0),
                 verify: 0,
-                objective: Objective::First,
+                objective: Objective::Regions,
                 candidates: None,
                 budget: None,
             },
@@ -213,7 +214,17 @@ impl AnalysisSettings {
     pub fn objective(&self) -> Objective {
         self.objective
     }
-    /// Candidate grasps the objective evaluates (0 for [`Objective::First`]).
+    /// Candidate grasps the objective evaluates in a wrench space of dimension `dim`: the count
+    /// given, else the objective's default (0 for [`Objective::First`]).
+    pub fn candidates_for(&self, dim: usize) -> usize {
+        match (self.objective, self.candidates) {
+            (Objective::Regions, None) => crate::objective::default_candidates(dim),
+            _ => self.candidates(),
+        }
+    }
+    /// Candidate grasps the objective evaluates (0 for [`Objective::First`]; for
+    /// [`Objective::Regions`] without a count, the default up to dimension 6: see
+    /// [`AnalysisSettings::candidates_for`]).
     pub fn candidates(&self) -> usize {
         match self.objective {
             Objective::First => 0,
@@ -447,6 +458,8 @@ pub struct Analysis<'m> {
     pub lp: LpAnalysis,
     /// `q_min` (the floor), when a grasp was found.
     pub min_quality: Option<Real>,
+    /// `Q` of Algorithm 1's grasp (before the objective replaced it), when one was found.
+    pub algorithm1_quality: Option<Real>,
     /// The ICRs: empty when no grasp was found, or when the grasp's `Q` is below an absolute
     /// floor (see [`Analysis::below_floor`]).
     pub regions: Vec<ContactRegion>,
@@ -483,11 +496,19 @@ pub enum RegionBasisInfo {
     Balls,
 }
 
-/// What the region search did.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What the region search did, and its evidence (`docs/regions.md` §4).
+#[derive(Clone, Debug, PartialEq)]
 pub struct RegionSearchReport {
     /// Candidate grasps evaluated (the deterministic count, unless time stopped it first).
     pub candidates: usize,
+    /// The candidate budget.
+    pub budget: usize,
+    /// Work done: refused without a hull, hulls built, regions computed.
+    pub counts: crate::objective::SearchCounts,
+    /// The lattice phase: its resolution, the lattice optimum and the box bound.
+    pub lattice: Option<crate::objective::LatticeEvidence>,
+    /// Whether the best grasp came late enough that more candidates would likely help.
+    pub still_improving: bool,
     /// Moves kept.
     pub accepted: usize,
     /// The weakest region's share of its body's boundary for the best start grasp (Algorithm 1's,
@@ -666,7 +687,7 @@ fn apply_objective(
         }
         Objective::Regions => {
             let rs = RegionSearchSettings::builder(floor)
-                .candidates(settings.candidates())
+                .candidates(settings.candidates_for(table.dim()))
                 .time_budget(settings.budget)
                 .seed(settings.search.seed)
                 .rule(settings.rule)
@@ -680,18 +701,26 @@ fn apply_objective(
                 settings.search.seed,
                 closure,
             );
-            let found = search_regions(table, boundary, &starts, &rs, &mut |done, total| {
-                observe(Progress::RegionSearch { done, total })
+            let found = search_regions(table, boundary, &starts, &rs, &mut |p| {
+                observe(Progress::RegionSearch {
+                    done: p.done,
+                    total: p.total,
+                    best_weakest: p.best_weakest,
+                })
             });
             if let Some(found) = found {
                 search.grasp = found.grasp.clone();
                 search.hull = found.outcome.hull.clone();
                 out.region_search = Some(RegionSearchReport {
                     candidates: found.candidates,
+                    budget: settings.candidates_for(table.dim()),
                     accepted: found.accepted,
                     start_weakest: found.start_score.weakest,
                     stopped_by_time: found.stopped_by_time,
                     rate: found.rate(),
+                    counts: found.counts,
+                    lattice: found.lattice.clone(),
+                    still_improving: found.still_improving(),
                 });
                 let info = basis_info(
                     &found.outcome.basis,
@@ -847,7 +876,7 @@ fn lp_beside_hull(
 }
 
 /// A long stage of [`analyze_observed`] reporting how far it has come.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum Progress {
     /// The sampling check: `done` of `total` grasps decided.
@@ -863,6 +892,8 @@ pub enum Progress {
         done: usize,
         /// The candidate budget.
         total: usize,
+        /// The best weakest region's share so far.
+        best_weakest: Option<Real>,
     },
 }
 
@@ -894,6 +925,7 @@ pub fn analyze_observed<'m>(
         (QualityFloor::Ratio(r), true, Some(q)) => Some(r * q),
         _ => None,
     };
+    let algorithm1_quality = search.hull.quality.filter(|_| search.found);
     let objective = match (search.found, floor) {
         (true, Some(floor)) => apply_objective(&p, &mut search, settings, floor, observe)?,
         _ => ObjectiveOutcome::default(),
@@ -942,6 +974,7 @@ pub fn analyze_observed<'m>(
         initial_hull,
         lp,
         min_quality,
+        algorithm1_quality,
         regions,
         region_basis,
         region_search: objective.region_search,

@@ -5,7 +5,7 @@
 //! ordered, so the same inputs give byte-identical reports apart from `timings_ms`.
 
 use crate::analysis::RegionBasisInfo;
-use crate::analysis::{Analysis, AnalysisSettings};
+use crate::analysis::{Analysis, AnalysisSettings, QualityFloor};
 use crate::boundary::Boundary;
 use crate::closure::{HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
@@ -213,6 +213,140 @@ pub struct RegionSearchJson {
     pub stopped_by_time: bool,
 }
 
+/// `objective`: what the grasp was chosen for and the floor every region keeps.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectiveReport {
+    /// `first`, `quality` or `regions`.
+    pub name: &'static str,
+    /// `q_min`, when a grasp was found.
+    pub floor: Option<Real>,
+    /// Where the floor came from: `ratio` (`R·Q` of Algorithm 1's grasp) or `absolute`
+    /// (`--min-quality`).
+    pub floor_source: &'static str,
+    /// `R`, for a ratio floor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor_ratio: Option<Real>,
+    /// `Q` of Algorithm 1's grasp, before the objective changed it.
+    pub algorithm1_quality: Option<Real>,
+    /// The region search's evidence, for `regions`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchEvidenceReport>,
+}
+
+/// `objective.search`: what the region search did and how close to the optimum it got.
+#[derive(Clone, Debug, Serialize)]
+pub struct SearchEvidenceReport {
+    /// Candidate grasps evaluated (the deterministic count, unless time stopped it first).
+    pub candidates: usize,
+    /// The candidate budget (`--candidates`).
+    pub budget: usize,
+    /// Candidates a witness direction refused without a hull.
+    pub refused_without_hull: usize,
+    /// Hulls built for the floor test.
+    pub hulls: usize,
+    /// Candidates whose regions were computed.
+    pub scored: usize,
+    /// The weakest region's share for the best start grasp.
+    pub start_weakest_fraction: Real,
+    /// The final grasp's weakest region's share.
+    pub weakest_fraction: Real,
+    /// The lattice phase, when the plan allowed one.
+    pub lattice: Option<LatticeReport>,
+    /// An upper bound on the weakest region's share of every ICR set of this contact plan at
+    /// this floor (the lattice's box bound), when computed.
+    pub bound_fraction: Option<Real>,
+    /// `weakest_fraction / bound_fraction`: the search reached at least this share of the
+    /// optimum.
+    pub of_bound: Option<Real>,
+    /// Whether the best grasp came in the last tenth of the budget, so more candidates would
+    /// likely help.
+    pub still_improving: bool,
+    /// Whether the wall-time budget stopped the search.
+    pub stopped_by_time: bool,
+}
+
+/// `objective.search.lattice`: the coarse lattice every grasp of which was tested.
+#[derive(Clone, Debug, Serialize)]
+pub struct LatticeReport {
+    /// Per body of the plan: lattice points and the largest gap between them, in boundary points.
+    pub bodies: BTreeMap<String, LatticeBodyReport>,
+    /// Grasps of the plan on the lattice.
+    pub grasps: usize,
+    /// Of them, tested against the floor.
+    pub tested: usize,
+    /// Of them, shown below the floor.
+    pub refuted: usize,
+    /// Lattice grasps whose regions were computed at full resolution.
+    pub scored: usize,
+    /// Whether `optimum_weakest_fraction` is proven the best over all lattice grasps.
+    pub exhaustive: bool,
+    /// The best lattice grasp's weakest region's share (at full resolution).
+    pub optimum_weakest_fraction: Option<Real>,
+}
+
+/// One body's lattice.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct LatticeBodyReport {
+    /// Lattice points.
+    pub points: usize,
+    /// Boundary points from one lattice point to the next, at most.
+    pub gap: usize,
+}
+
+fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveReport {
+    let (floor_source, floor_ratio) = match settings.floor() {
+        QualityFloor::Ratio(r) => ("ratio", Some(r)),
+        QualityFloor::Absolute(_) => ("absolute", None),
+    };
+    let weakest = a
+        .weakest_region()
+        .map_or(0.0, |k| boundary_fraction(&a.boundary, &a.regions[k]));
+    ObjectiveReport {
+        name: settings.objective().label(),
+        floor: a.min_quality,
+        floor_source,
+        floor_ratio,
+        algorithm1_quality: a.algorithm1_quality,
+        search: a.region_search.as_ref().map(|r| {
+            let bound = r.lattice.as_ref().map(|l| l.bound);
+            SearchEvidenceReport {
+                candidates: r.candidates,
+                budget: r.budget,
+                refused_without_hull: r.counts.refused_without_hull,
+                hulls: r.counts.hulls,
+                scored: r.counts.scored,
+                start_weakest_fraction: r.start_weakest,
+                weakest_fraction: weakest,
+                lattice: r.lattice.as_ref().map(|l| LatticeReport {
+                    bodies: l
+                        .bodies
+                        .iter()
+                        .map(|b| {
+                            (
+                                a.posed.model().bodies()[b.body].name.clone(),
+                                LatticeBodyReport {
+                                    points: b.points,
+                                    gap: b.gap,
+                                },
+                            )
+                        })
+                        .collect(),
+                    grasps: l.grasps,
+                    tested: l.tested,
+                    refuted: l.refuted,
+                    scored: l.scored,
+                    exhaustive: l.exhaustive,
+                    optimum_weakest_fraction: l.optimum.map(|o| o.weakest),
+                }),
+                bound_fraction: bound,
+                of_bound: bound.filter(|&b| b > 0.0).map(|b| (weakest / b).min(1.0)),
+                still_improving: r.still_improving,
+                stopped_by_time: r.stopped_by_time,
+            }
+        }),
+    }
+}
+
 fn region_basis_report(b: &RegionBasisInfo) -> RegionBasisReport {
     let (kind, rows, of, facets) = match *b {
         RegionBasisInfo::FullHull => ("full_hull", None, None, None),
@@ -316,6 +450,10 @@ pub struct Report {
     pub wrench_space: WrenchSpaceReport,
     /// The grasp.
     pub grasp: GraspReport,
+    /// What the grasp was chosen for, the floor and where it came from, and the region
+    /// search's evidence (analyze only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<ObjectiveReport>,
     /// The ICRs (analyze only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub icrs: Option<Vec<RegionReport>>,
@@ -530,7 +668,7 @@ pub fn analysis_report(
             min_quality: a.min_quality,
             min_quality_ratio: settings.min_quality_ratio(),
             objective: Some(settings.objective().label()),
-            candidates: (settings.candidates() > 0).then(|| settings.candidates()),
+            candidates: (settings.candidates() > 0).then(|| settings.candidates_for(a.space.dim())),
             seed: Some(settings.search().seed()),
             contacts: contacts_by_body(&a.posed, a.plan.per_body()),
             search: Some(match settings.search().method() {
@@ -562,7 +700,7 @@ pub fn analysis_report(
             contacts: contacts_report(&a.posed, &a.boundary, &a.search.grasp),
             initial_contacts: Some(contacts_report(&a.posed, &a.boundary, &a.search.initial)),
             region_basis: Some(region_basis_report(&a.region_basis)),
-            region_search: a.region_search.map(|r| RegionSearchJson {
+            region_search: a.region_search.as_ref().map(|r| RegionSearchJson {
                 candidates: r.candidates,
                 accepted: r.accepted,
                 start_weakest_fraction: r.start_weakest,
@@ -571,6 +709,7 @@ pub fn analysis_report(
             hull: hull_report(&a.search.hull),
             lp: lp_report(&a.lp, &a.search.hull),
         },
+        objective: Some(objective_report(a, settings)),
         icrs: Some({
             let mut icrs = regions_report(&a.posed, &a.boundary, &a.regions);
             if let Some(k) = a.weakest_region() {
@@ -644,6 +783,7 @@ pub fn check_report(
             hull: hull_report(hull),
             lp: lp_report(lp, hull),
         },
+        objective: None,
         icrs: None,
         verification: None,
         timings_ms: None,

@@ -9,6 +9,7 @@ use chaingrasp::model::{
     load_urdf, load_urdf_str, sidecar_path, Configuration, LoadOptions, OutlineFile, PlanarModel,
     Shape,
 };
+use chaingrasp::Objective;
 use common::mesh_urdf;
 use std::path::{Path, PathBuf};
 
@@ -437,7 +438,11 @@ fn a_mesh_based_body_analyses_with_the_guarantee() {
         &LoadOptions::default(),
     )
     .unwrap();
-    let s = AnalysisSettings::builder().verify(200).build().unwrap();
+    let s = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .verify(200)
+        .build()
+        .unwrap();
     let a = analyze(&m, &s).unwrap();
     assert!(a.search.found, "no force-closure grasp");
     let v = a.verification.unwrap();
@@ -447,7 +452,11 @@ fn a_mesh_based_body_analyses_with_the_guarantee() {
 #[test]
 fn the_outlined_shapes_model_analyses_with_the_guarantee() {
     let m = load_urdf(&data("shapes.urdf"), &LoadOptions::default()).unwrap();
-    let s = AnalysisSettings::builder().verify(200).build().unwrap();
+    let s = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .verify(200)
+        .build()
+        .unwrap();
     let a = analyze(&m, &s).unwrap();
     assert!(a.search.found, "no force-closure grasp");
     assert_eq!(a.verification.unwrap().violations, 0);

@@ -4,6 +4,7 @@ mod common;
 use chaingrasp::analysis::{analyze, AnalysisSettings};
 use chaingrasp::model::{load_urdf, LoadOptions};
 use chaingrasp::regions::RegionRule;
+use chaingrasp::Objective;
 use common::shipped_models;
 use proptest::prelude::*;
 
@@ -15,6 +16,7 @@ fn every_model_keeps_the_guarantee_for_both_rules_and_ratios() {
         for rule in [RegionRule::Paper, RegionRule::Primitive] {
             for ratio in [1.0, 0.5] {
                 let s = AnalysisSettings::builder()
+                    .objective(Objective::First)
                     .rule(rule)
                     .min_quality_ratio(ratio)
                     .verify(1000)
@@ -65,7 +67,11 @@ fn the_same_seed_gives_the_same_grasp_and_regions() {
         &LoadOptions::default(),
     )
     .unwrap();
-    let s = AnalysisSettings::builder().seed(7).build().unwrap();
+    let s = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .seed(7)
+        .build()
+        .unwrap();
     let a = analyze(&model, &s).unwrap();
     let b = analyze(&model, &s).unwrap();
     assert_eq!(a.search.grasp, b.search.grasp);
@@ -79,7 +85,7 @@ proptest! {
     #[test]
     fn random_chains_keep_the_guarantee(angles in prop::collection::vec(-1.2f64..1.2, 1..4), mu in 0.2f64..0.9, seed in 0u64..1000, paper in any::<bool>(), ratio in 0.3f64..1.0) {
         let model = common::chain(&angles, 0.3, 0.07);
-        let s = AnalysisSettings::builder()
+        let s = AnalysisSettings::builder().objective(Objective::First)
             .mu(mu)
             .seed(seed)
             .rule(if paper { RegionRule::Paper } else { RegionRule::Primitive })
@@ -99,9 +105,17 @@ proptest! {
 fn improving_the_grasp_raises_quality_and_keeps_the_guarantee() {
     for name in ["toy-truck.urdf", "scissors.urdf", "paper-3link.urdf"] {
         let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
-        let plain = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+        let plain = analyze(
+            &model,
+            &AnalysisSettings::builder()
+                .objective(Objective::First)
+                .build()
+                .unwrap(),
+        )
+        .unwrap();
         for ratio in [1.0, 0.5] {
             let s = AnalysisSettings::builder()
+                .objective(Objective::First)
                 .improve(200)
                 .min_quality_ratio(ratio)
                 .verify(500)
@@ -127,11 +141,19 @@ fn an_absolute_floor_holds_under_every_objective() {
     use chaingrasp::analysis::Objective;
     for name in ["paper-2link.urdf", "pliers.urdf", "toy-truck.urdf"] {
         let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
-        let first = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+        let first = analyze(
+            &model,
+            &AnalysisSettings::builder()
+                .objective(Objective::First)
+                .build()
+                .unwrap(),
+        )
+        .unwrap();
         let floor = 0.5 * first.search.hull.quality.unwrap();
         let mut weakest = vec![];
         for objective in [Objective::First, Objective::Quality, Objective::Regions] {
             let s = AnalysisSettings::builder()
+                .objective(Objective::First)
                 .min_quality(Some(floor))
                 .objective(objective)
                 .candidates(Some(150))
@@ -168,6 +190,7 @@ fn an_absolute_floor_holds_under_every_objective() {
 fn a_grasp_below_the_floor_gets_no_regions() {
     let model = load_urdf(&common::model_path("stapler.urdf"), &LoadOptions::default()).unwrap();
     let s = AnalysisSettings::builder()
+        .objective(Objective::First)
         .min_quality(Some(10.0))
         .verify(10)
         .build()
@@ -182,6 +205,7 @@ fn a_grasp_below_the_floor_gets_no_regions() {
 #[test]
 fn the_two_floors_exclude_each_other() {
     let e = AnalysisSettings::builder()
+        .objective(Objective::First)
         .min_quality_ratio(0.5)
         .min_quality(Some(0.01))
         .build()

@@ -8,6 +8,7 @@ use chaingrasp::kinematics::PosedModel;
 use chaingrasp::math::Point2;
 use chaingrasp::model::{Configuration, ModelBuilder, PlanarModel};
 use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::Objective;
 use common::bar;
 use proptest::prelude::*;
 
@@ -63,6 +64,7 @@ fn scaled_models_give_the_same_analysis() {
     for s in [1e-3, 1.0, 1e3] {
         let m = scaled_chain(s, 0.4);
         let settings = AnalysisSettings::builder()
+            .objective(Objective::First)
             .spacing(Some(0.01 * s))
             .verify(100)
             .build()
@@ -109,6 +111,7 @@ fn a_symmetric_square_grasp_with_merged_facets_keeps_the_guarantee() {
     let sq = common::rect(-1.0, -1.0, 1.0, 1.0);
     let m = ModelBuilder::new("square", sq).build().unwrap();
     let settings = AnalysisSettings::builder()
+        .objective(Objective::First)
         .spacing(Some(0.05))
         .contacts(chaingrasp::analysis::ContactSpec::Total(4))
         .verify(300)

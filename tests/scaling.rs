@@ -12,6 +12,7 @@ use chaingrasp::model::PlanarModel;
 use chaingrasp::regions::{contact_regions, verify_regions, RegionRule};
 use chaingrasp::synthesis::{find_grasp, SearchMethod};
 use chaingrasp::wrench::TorqueScale;
+use chaingrasp::Objective;
 
 fn two_per_body(model: &PlanarModel) -> ContactSpec {
     ContactSpec::PerBody(model.bodies().iter().map(|b| (b.name.clone(), 2)).collect())
@@ -19,6 +20,7 @@ fn two_per_body(model: &PlanarModel) -> ContactSpec {
 
 fn settings(model: &PlanarModel, method: SearchMethod, seed: u64, ratio: f64) -> AnalysisSettings {
     AnalysisSettings::builder()
+        .objective(Objective::First)
         .spacing(Some(0.01))
         .torque_scale(TorqueScale::Fixed(1.0))
         .contacts(two_per_body(model))
@@ -90,6 +92,7 @@ fn without_a_hull_the_pipeline_still_finds_grasps_and_regions_that_keep_the_guar
         for method in [SearchMethod::Paper, SearchMethod::Random] {
             for seed in 1..=3 {
                 let s = AnalysisSettings::builder()
+                    .objective(Objective::First)
                     .spacing(Some(0.01))
                     .torque_scale(TorqueScale::Fixed(1.0))
                     .contacts(two_per_body(&model))
@@ -123,6 +126,7 @@ fn a_twelve_link_chain_is_analysed_end_to_end() {
         if method == SearchMethod::Random {
             // Sampled grasps checked without a hull: none may be shown not FC.
             s = AnalysisSettings::builder()
+                .objective(Objective::First)
                 .spacing(Some(0.01))
                 .torque_scale(TorqueScale::Fixed(1.0))
                 .contacts(two_per_body(&model))

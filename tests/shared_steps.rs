@@ -8,6 +8,7 @@ use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings};
 use chaingrasp::experiment::{rows_csv, rows_jsonl, RunRow};
 use chaingrasp::model::{load_urdf, LoadOptions, PackagePathError};
 use chaingrasp::report::{analysis_report, to_json};
+use chaingrasp::Objective;
 use std::path::PathBuf;
 
 fn stapler() -> chaingrasp::PlanarModel {
@@ -18,7 +19,10 @@ fn stapler() -> chaingrasp::PlanarModel {
 #[test]
 fn contacts_by_name_or_number_and_their_errors() {
     let model = stapler();
-    let settings = AnalysisSettings::builder().build().unwrap();
+    let settings = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .build()
+        .unwrap();
     let chaingrasp::analysis::Prepared { boundary, .. } = prepare(&model, &settings).unwrap();
     let arm = model.body_index("arm").unwrap();
     let g = parse_contact(&model, &boundary, "arm:5").unwrap();
@@ -46,7 +50,10 @@ fn contacts_by_name_or_number_and_their_errors() {
 #[test]
 fn check_grasp_is_the_hull_and_the_lp_along_the_closest_facet() {
     let model = stapler();
-    let settings = AnalysisSettings::builder().build().unwrap();
+    let settings = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .build()
+        .unwrap();
     let a = analyze(&model, &settings).unwrap();
     assert!(a.search.found);
     let closure = ClosureSettings::default();
@@ -86,7 +93,10 @@ fn package_paths_must_be_folders() {
 #[test]
 fn report_text_is_pretty_json_with_a_final_newline() {
     let model = stapler();
-    let settings = AnalysisSettings::builder().build().unwrap();
+    let settings = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .build()
+        .unwrap();
     let a = analyze(&model, &settings).unwrap();
     let r = analysis_report(&a, &settings, false);
     let text = to_json(&r);

@@ -14,6 +14,7 @@ use chaingrasp::regions::{
     basis_hull, body_perimeter, boundary_fraction, contact_regions, region_arc_length,
     subpolytope_regions, verify_regions, BasisError, RegionRule,
 };
+use chaingrasp::Objective;
 use proptest::prelude::*;
 
 fn real_hull(dim: usize) -> ClosureSettings {
@@ -29,6 +30,7 @@ fn the_whole_grasp_as_basis_gives_algorithm_2s_regions() {
         let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
         for ratio in [1.0, 0.5] {
             let s = AnalysisSettings::builder()
+                .objective(Objective::First)
                 .min_quality_ratio(ratio)
                 .build()
                 .unwrap();
@@ -83,7 +85,7 @@ proptest! {
         ratio in 0.05f64..0.8,
     ) {
         let model = common::chain(&angles, 0.3, 0.07);
-        let s = AnalysisSettings::builder().mu(mu).seed(seed).build().unwrap();
+        let s = AnalysisSettings::builder().objective(Objective::First).mu(mu).seed(seed).build().unwrap();
         let a = analyze(&model, &s).unwrap();
         prop_assume!(a.search.found);
         let total = a.search.grasp.len() * a.table.primitives_per_point();
@@ -103,7 +105,14 @@ proptest! {
 fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
     for name in ["paper-2link.urdf", "pliers.urdf", "toy-truck.urdf"] {
         let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
-        let a = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+        let a = analyze(
+            &model,
+            &AnalysisSettings::builder()
+                .objective(Objective::First)
+                .build()
+                .unwrap(),
+        )
+        .unwrap();
         let q0 = a.search.hull.quality.unwrap();
         let per = Perimeters::new(&a.boundary);
         let before = score_regions(&a.boundary, &per, &a.regions);
@@ -112,20 +121,20 @@ fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
             .seed(3)
             .build()
             .unwrap();
-        let mut calls = 0;
+        let mut last = 0;
         let out = search_regions(
             &a.table,
             &a.boundary,
             std::slice::from_ref(&a.search.grasp),
             &settings,
-            &mut |done, total| {
-                calls += 1;
-                assert!(done <= total && total == 150);
+            &mut |p| {
+                assert!(p.done >= last && p.done <= p.total && p.total == 150);
+                last = p.done;
             },
         )
         .unwrap();
         assert_eq!(out.candidates, 150);
-        assert_eq!(calls, 150);
+        assert_eq!(last, 150, "the last report is the whole count");
         assert!(!out.stopped_by_time);
         let after = out.outcome.score;
         assert!(
@@ -155,7 +164,7 @@ fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
             &a.boundary,
             std::slice::from_ref(&a.search.grasp),
             &settings,
-            &mut |_, _| {},
+            &mut |_| {},
         )
         .unwrap();
         assert_eq!(again.grasp, out.grasp);
@@ -166,11 +175,18 @@ fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
 #[test]
 fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
     // With the floor at Algorithm 1's own Q, no grasp one contact move away from the starts
-    // improves their regions: the climb alone stayed at 1.06 % (3 points; BENCHMARKS.md). The
-    // random grasps of the exploration give other starting points, and the same 600 candidates
-    // end far above it, on every seed tried.
+    // improves their regions: a climb alone stays at 1.06 % (3 points; BENCHMARKS.md). The
+    // lattice gives other starting points, and 600 candidates end far above it, on every seed
+    // tried.
     let model = load_urdf(&common::model_path("stapler.urdf"), &LoadOptions::default()).unwrap();
-    let a = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+    let a = analyze(
+        &model,
+        &AnalysisSettings::builder()
+            .objective(Objective::First)
+            .build()
+            .unwrap(),
+    )
+    .unwrap();
     let q0 = a.search.hull.quality.unwrap();
     let closure = ClosureSettings::default();
     let starts = search_starts(
@@ -187,13 +203,13 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
             .seed(seed)
             .build()
             .unwrap();
-        let mut calls = 0;
-        let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |done, _| {
-            calls += 1;
-            assert_eq!(done, calls, "one report per candidate, in order");
+        let mut last = 0;
+        let out = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |p| {
+            assert!(p.done >= last, "reports in order");
+            last = p.done;
         })
         .unwrap();
-        assert_eq!((out.candidates, calls), (600, 600));
+        assert_eq!((out.candidates, last), (600, 600));
         let (start, after) = (out.start_score, out.outcome.score);
         assert!(start.weakest < 0.02, "seed {seed}: the starts {start:?}");
         assert!(
@@ -215,8 +231,7 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
         assert_eq!(v.violations, 0, "seed {seed}: {v:?}");
         assert!(v.min_quality >= q0 * (1.0 - 1e-9));
         // The same seed, the same grasp and regions.
-        let again =
-            search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_, _| {}).unwrap();
+        let again = search_regions(&a.table, &a.boundary, &starts, &settings, &mut |_| {}).unwrap();
         assert_eq!(again.grasp, out.grasp);
         assert_eq!(again.outcome.regions, out.outcome.regions);
     }
@@ -225,7 +240,14 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
 #[test]
 fn a_time_budget_stops_the_region_search_after_its_starts() {
     let model = load_urdf(&common::model_path("pliers.urdf"), &LoadOptions::default()).unwrap();
-    let a = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
+    let a = analyze(
+        &model,
+        &AnalysisSettings::builder()
+            .objective(Objective::First)
+            .build()
+            .unwrap(),
+    )
+    .unwrap();
     let q0 = a.search.hull.quality.unwrap();
     let settings = RegionSearchSettings::builder(q0)
         .time_budget(Some(std::time::Duration::from_nanos(1)))
@@ -236,7 +258,7 @@ fn a_time_budget_stops_the_region_search_after_its_starts() {
         &a.boundary,
         std::slice::from_ref(&a.search.grasp),
         &settings,
-        &mut |_, _| {},
+        &mut |_| {},
     )
     .unwrap();
     // The start is always scored; nothing after it fits in the budget.
@@ -271,6 +293,7 @@ fn grown_bases_on_long_chains_keep_the_guarantee_with_the_real_hull() {
     for links in [6, 8, 10] {
         let model = chain_model(&ChainSpec::new(links)).unwrap();
         let s = AnalysisSettings::builder()
+            .objective(Objective::First)
             .min_quality_ratio(0.5)
             .build()
             .unwrap();

@@ -8,6 +8,7 @@ use chaingrasp::generate::{chain_model, ChainSpec};
 use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use chaingrasp::synthesis::{ContactPlan, SearchMethod};
 use chaingrasp::wrench::{TorqueScale, WrenchTable};
+use chaingrasp::Objective;
 use std::path::PathBuf;
 
 /// The paper-like models (`models/paper-*.urdf`).
@@ -38,6 +39,7 @@ pub fn chain(links: usize) -> PlanarModel {
 /// The CLI's default settings (what `chaingrasp analyze MODEL` runs).
 pub fn default_settings(method: SearchMethod, seed: u64) -> AnalysisSettings {
     AnalysisSettings::builder()
+        .objective(Objective::First)
         .search_method(method)
         .seed(seed)
         .build()
@@ -52,6 +54,7 @@ pub fn peer_settings(
     seed: u64,
 ) -> AnalysisSettings {
     AnalysisSettings::builder()
+        .objective(Objective::First)
         .spacing(Some(spacing))
         .mu(0.5)
         .torque_scale(TorqueScale::Fixed(1.0))

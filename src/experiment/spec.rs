@@ -702,7 +702,7 @@ impl Experiment {
             searches: cx.labels(&f.search, SearchMethod::Paper)?,
             scales: cx.torque_scales(&f.torque_scale)?,
             improves: cx.list(&f.improve, 0, "improve")?,
-            objectives: cx.labels(&f.objective, Objective::First)?,
+            objectives: cx.labels(&f.objective, Objective::Regions)?,
             floors: cx.floors(&f.min_quality, &f.min_quality_ratio)?,
             seeds: cx.seeds(&f.seeds)?,
         };

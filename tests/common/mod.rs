@@ -148,3 +148,4 @@ pub fn random_tree(r: &[f64], with_sliders: bool) -> PlanarModel {
     }
     b.build().expect("valid tree")
 }
+pub mod enumerate;

@@ -48,12 +48,12 @@ pub(crate) struct AnalyzeArgs {
     /// Grasp search: `paper` (Algorithm 1) or `random` (random restarts, the baseline).
     #[arg(long, default_value = "paper", value_parser = label::<SearchMethod>)]
     pub(crate) search: SearchMethod,
-    /// What the grasp is chosen for: `first` (the paper: Algorithm 1's first force-closure
-    /// grasp), `quality` (then a hill climb on Q) or `regions` (a search for the largest weakest
-    /// region at the floor).
-    #[arg(long, default_value = "first", value_parser = label::<Objective>)]
+    /// What the grasp is chosen for: `regions` (a search for the largest weakest region at the
+    /// floor), `first` (the paper: Algorithm 1's first force-closure grasp) or `quality` (then a
+    /// hill climb on Q).
+    #[arg(long, default_value = "regions", value_parser = label::<Objective>)]
     pub(crate) objective: Objective,
-    /// Candidate grasps the objective evaluates [default: 300 for quality, 600 for regions]: a
+    /// Candidate grasps the objective evaluates [default: 300 for quality; for regions 6000 up to dimension 6, 2000 at 7–8, 600 above]: a
     /// count, so one seed gives one result on every machine.
     #[arg(long)]
     pub(crate) candidates: Option<usize>,
@@ -101,7 +101,14 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     let mut search_bar = crate::common::LazyBar::new("candidate grasps");
     let analysis = analyze_observed(&model, &settings, &mut |p| match p {
         Progress::Verify { done, total } => verify_bar.update(done, total),
-        Progress::RegionSearch { done, total } => search_bar.update(done, total),
+        Progress::RegionSearch {
+            done,
+            total,
+            best_weakest,
+        } => search_bar.update_with(done, total, || match best_weakest {
+            Some(w) => format!("best weakest region {:.2}%", 100.0 * w),
+            None => String::new(),
+        }),
         _ => {}
     })?;
     let r = report::analysis_report(&analysis, &settings, true);
@@ -195,15 +202,9 @@ fn print_summary(
             im.tries
         );
     }
-    if let Some(rs) = &a.region_search {
-        say!(
-            "objective regions: {} candidate grasps ({} moves kept{}); weakest region {:.2}% of its body's boundary, the best start grasp's {:.2}%",
-            rs.candidates,
-            rs.accepted,
-            if rs.stopped_by_time { ", stopped by --budget-ms" } else { "" },
-            100.0 * a.region_fractions().iter().copied().fold(f64::INFINITY, f64::min),
-            100.0 * rs.start_weakest
-        );
+    print_floor(a, settings)?;
+    if let Some(e) = r.objective.as_ref().and_then(|o| o.search.as_ref()) {
+        print_search(e)?;
     }
     if let Some(q) = a.below_floor() {
         say!(
@@ -223,6 +224,79 @@ fn print_summary(
         ms(t.lp),
         ms(t.verify)
     );
+    Ok(())
+}
+
+/// The floor every region keeps, and where it came from.
+fn print_floor(a: &Analysis<'_>, settings: &AnalysisSettings) -> Result<()> {
+    let (Some(floor), Some(q1)) = (a.min_quality, a.algorithm1_quality) else {
+        return Ok(());
+    };
+    match settings.floor() {
+        QualityFloor::Ratio(r) => say!(
+            "floor: q_min = {floor:.6} = {r}·Q of Algorithm 1's grasp (Q = {q1:.6}); set it with --min-quality-ratio or --min-quality"
+        ),
+        QualityFloor::Absolute(_) => say!(
+            "floor: q_min = {floor:.6}, from --min-quality (Algorithm 1's grasp has Q = {q1:.6})"
+        ),
+    }
+    Ok(())
+}
+
+/// What the region search did, and how close to the optimum it got.
+fn print_search(e: &report::SearchEvidenceReport) -> Result<()> {
+    let pct = |x: f64| format!("{:.2}%", 100.0 * x);
+    say!(
+        "objective regions: {} of {} candidate grasps{} ({} refused without a hull, {} hulls, {} regions computed); weakest region {}, the best start grasp's {}",
+        e.candidates,
+        e.budget,
+        if e.stopped_by_time { ", stopped by --budget-ms" } else { "" },
+        e.refused_without_hull,
+        e.hulls,
+        e.scored,
+        pct(e.weakest_fraction),
+        pct(e.start_weakest_fraction)
+    );
+    if let Some(l) = &e.lattice {
+        let sizes: Vec<String> = l
+            .bodies
+            .iter()
+            .map(|(name, b)| {
+                format!(
+                    "{name} {} (every {})",
+                    b.points,
+                    count(b.gap, "point", "points")
+                )
+            })
+            .collect();
+        say!(
+            "lattice: {} grasps on {} lattice points a body, {} below the floor, {} scored; {} {}",
+            l.grasps,
+            sizes.join(", "),
+            l.refuted,
+            l.scored,
+            if l.exhaustive {
+                "lattice optimum"
+            } else {
+                "best lattice grasp (not proven optimal)"
+            },
+            l.optimum_weakest_fraction.map_or("none".into(), pct)
+        );
+    }
+    if let (Some(b), Some(of)) = (e.bound_fraction, e.of_bound) {
+        say!(
+            "bound: no ICR set of this contact plan at this floor has a weakest region above {}; this one reaches {} of that bound",
+            pct(b),
+            format!("{:.0}%", 100.0 * of)
+        );
+    }
+    if e.still_improving {
+        say!(
+            "the search was still improving when its {} candidates ran out: --candidates {} may find larger regions",
+            e.budget,
+            3 * e.budget
+        );
+    }
     Ok(())
 }
 
@@ -286,12 +360,24 @@ fn print_regions(a: &Analysis<'_>, r: &report::Report) -> Result<()> {
     );
     if reg.indices.len() == 1 {
         say!(
-            "the region of c{} is the contact point alone: a finger must land exactly there. Larger regions: --objective regions, a lower floor (--min-quality-ratio below 1 or --min-quality), or a finer --spacing",
-            w + 1
+            "the region of c{} is the contact point alone: a finger must land exactly there. Larger regions: {}a lower floor (--min-quality-ratio below 1 or --min-quality), or a finer --spacing",
+            w + 1,
+            if a.region_search.is_none() { "--objective regions, " } else { "more --candidates, " }
+        );
+    } else if shares[w] < SMALL_SHARE {
+        say!(
+            "regions are small: the weakest, c{}, allows a finger to land only {:.5} along the boundary (under {:.0}% of its body's boundary). Larger regions: {}a lower floor (--min-quality-ratio below 1 or --min-quality)",
+            w + 1,
+            region_arc_length(&a.boundary, reg),
+            100.0 * SMALL_SHARE,
+            if a.region_search.is_none() { "--objective regions, " } else { "more --candidates, " }
         );
     }
     Ok(())
 }
+
+/// A weakest region below this share of its body's boundary is called small in the summary.
+const SMALL_SHARE: f64 = 0.02;
 
 /// `Q = …` with how it was measured.
 fn quality_text(h: &chaingrasp::closure::HullAnalysis, q: f64) -> String {

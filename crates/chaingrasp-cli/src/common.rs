@@ -198,11 +198,22 @@ impl LazyBar {
         }
     }
 
+    /// `done` of `total` finished, with a note beside the count (the best result so far).
+    pub(crate) fn update_with(&mut self, done: usize, total: usize, note: impl FnOnce() -> String) {
+        self.update(done, total);
+        if let Some(bar) = &self.bar {
+            bar.set_message(note());
+        }
+    }
+
     /// `done` of `total` finished.
     pub(crate) fn update(&mut self, done: usize, total: usize) {
         if self.bar.is_none() && self.started.elapsed() >= std::time::Duration::from_secs(1) {
             let bar = indicatif::ProgressBar::new(total as u64);
-            let template = format!("{{bar:40}} {{pos}}/{{len}} {}  {{eta}} left", self.what);
+            let template = format!(
+                "{{bar:40}} {{pos}}/{{len}} {}  {{msg}}  {{eta}} left",
+                self.what
+            );
             bar.set_style(
                 indicatif::ProgressStyle::with_template(&template)
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),

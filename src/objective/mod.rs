@@ -1,0 +1,419 @@
+//! `--objective regions` (the default): choosing the grasp for its regions (beyond the paper;
+//! `docs/regions.md` §4).
+//!
+//! A seeded search over FC grasps with `Q ≥` the floor, maximizing the weakest region as a share
+//! of its body's boundary, ties broken by the total ([`RegionScore`]), in three phases
+//! ([`search_regions`]):
+//!
+//! 1. **Starts**: Algorithm 1's grasp and its Q-improved one ([`search_starts`]).
+//! 2. **The lattice** (global): every grasp of the contact plan on a coarse lattice of `Ω`, as
+//!    fine as the budget allows, is tested against the floor on all threads; the refuted ones give
+//!    an upper bound on the weakest region of *any* ICR set of the plan (the box bound), and a
+//!    branch and bound scores lattice grasps at full resolution, best potential first, until no
+//!    unscored one can beat the best: then the best is the optimum over the lattice. Plans too
+//!    large for a lattice of two points a body get random grasps instead.
+//! 3. **Climbs** (local, full resolution): trial hill climbs from the best few grasps, then the
+//!    best climbs on.
+//!
+//! Every candidate is scored with `q_min` = the floor: its hull (or the hull-free bound on long
+//! chains), the `Q ≥ floor` check, then [`choose_basis`] with [`BasisSettings::quick`]. The bound
+//! is a **count of candidates** (starts, lattice grasps and moves alike), so one seed gives one
+//! result on every machine, whatever the thread count; a wall-time budget may stop it earlier
+//! (then the result depends on the machine, and the outcome says so).
+
+mod global;
+mod lattice;
+mod search;
+
+pub use global::{LatticeBody, LatticeEvidence};
+pub use search::SearchCounts;
+
+use crate::basis::{choose_basis, final_hull, BasisSettings, Perimeters, RegionScore};
+use crate::boundary::Boundary;
+use crate::closure::{ClosureSettings, HullAnalysis};
+use crate::math::Real;
+use crate::regions::{ContactRegion, RegionBasis, RegionRule};
+use crate::synthesis::improve_grasp;
+use crate::wrench::WrenchTable;
+use search::{Scorer, Search};
+use std::time::{Duration, Instant};
+
+/// Validated settings of [`search_regions`]; build with [`RegionSearchSettings::builder`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegionSearchSettings {
+    floor: Real,
+    candidates: usize,
+    time_budget: Option<Duration>,
+    seed: u64,
+    rule: RegionRule,
+    closure: ClosureSettings,
+    basis: BasisSettings,
+    final_basis: BasisSettings,
+    threads: usize,
+}
+
+/// A region-search setting out of range.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
+pub enum RegionSearchError {
+    /// The floor must be positive and finite.
+    #[error("min quality = {value}: must be positive and finite")]
+    Floor {
+        /// The value given.
+        value: Real,
+    },
+    /// At least one candidate.
+    #[error("candidates = {value}: must be at least 1")]
+    Candidates {
+        /// The value given.
+        value: usize,
+    },
+    /// A positive time budget.
+    #[error("time budget = {value_ms} ms: must be positive")]
+    TimeBudget {
+        /// The value given, in milliseconds.
+        value_ms: u128,
+    },
+}
+
+/// Builder for [`RegionSearchSettings`].
+#[derive(Clone, Debug)]
+pub struct RegionSearchSettingsBuilder {
+    s: RegionSearchSettings,
+}
+
+impl RegionSearchSettings {
+    /// Defaults around a floor: [`DEFAULT_CANDIDATES`] candidates, no time budget, seed 1, the
+    /// primitive rule, default closure settings, [`BasisSettings::quick`] per candidate,
+    /// [`BasisSettings::default`] for the final grasp, and every core of the machine.
+    pub fn builder(floor: Real) -> RegionSearchSettingsBuilder {
+        RegionSearchSettingsBuilder {
+            s: RegionSearchSettings {
+                floor,
+                candidates: DEFAULT_CANDIDATES,
+                time_budget: None,
+                seed: 1,
+                rule: RegionRule::Primitive,
+                closure: ClosureSettings::default(),
+                basis: BasisSettings::quick(),
+                final_basis: BasisSettings::default(),
+                threads: 0,
+            },
+        }
+    }
+    /// The quality floor `q_min`.
+    pub fn floor(&self) -> Real {
+        self.floor
+    }
+    /// The candidate budget.
+    pub fn candidates(&self) -> usize {
+        self.candidates
+    }
+    /// The seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    /// Threads of the lattice phase (at least 1): the setting, or every core when it is 0.
+    pub fn threads(&self) -> usize {
+        match self.threads {
+            0 => std::thread::available_parallelism().map_or(1, usize::from),
+            n => n,
+        }
+    }
+}
+
+/// Candidates the region search evaluates when no count is given, up to dimension 6 (measured
+/// in BENCHMARKS.md, "Near-optimal regions by default").
+pub const DEFAULT_CANDIDATES: usize = 6000;
+
+/// The default candidate count for a wrench space of dimension `dim`: [`DEFAULT_CANDIDATES`] up
+/// to 6, then less as each candidate's hull grows (a third at 7–8, a tenth above), so that a
+/// default run stays within seconds.
+pub fn default_candidates(dim: usize) -> usize {
+    match dim {
+        0..=6 => DEFAULT_CANDIDATES,
+        7..=8 => DEFAULT_CANDIDATES / 3,
+        _ => DEFAULT_CANDIDATES / 10,
+    }
+}
+
+impl RegionSearchSettingsBuilder {
+    /// Candidate grasps to evaluate (the deterministic bound).
+    pub fn candidates(mut self, n: usize) -> Self {
+        self.s.candidates = n;
+        self
+    }
+    /// An optional wall-time cap on top of the candidate count.
+    pub fn time_budget(mut self, t: Option<Duration>) -> Self {
+        self.s.time_budget = t;
+        self
+    }
+    /// The seed of the search's ChaCha8 stream.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.s.seed = seed;
+        self
+    }
+    /// The region rule.
+    pub fn rule(mut self, r: RegionRule) -> Self {
+        self.s.rule = r;
+        self
+    }
+    /// Closure tolerances (and the dimension above which candidates are judged hull-free).
+    pub fn closure(mut self, c: ClosureSettings) -> Self {
+        self.s.closure = c;
+        self
+    }
+    /// Basis choice per candidate.
+    pub fn basis(mut self, b: BasisSettings) -> Self {
+        self.s.basis = b;
+        self
+    }
+    /// Basis choice for the final grasp.
+    pub fn final_basis(mut self, b: BasisSettings) -> Self {
+        self.s.final_basis = b;
+        self
+    }
+    /// Threads for the lattice phase; 0 (the default) uses every core. The result does not
+    /// depend on it.
+    pub fn threads(mut self, n: usize) -> Self {
+        self.s.threads = n;
+        self
+    }
+    /// Validates.
+    pub fn build(self) -> Result<RegionSearchSettings, RegionSearchError> {
+        let s = self.s;
+        if !(s.floor.is_finite() && s.floor > 0.0) {
+            return Err(RegionSearchError::Floor { value: s.floor });
+        }
+        if s.candidates == 0 {
+            return Err(RegionSearchError::Candidates { value: 0 });
+        }
+        if let Some(t) = s.time_budget {
+            if t.is_zero() {
+                return Err(RegionSearchError::TimeBudget { value_ms: 0 });
+            }
+        }
+        Ok(s)
+    }
+}
+
+/// The regions of one grasp at one `q_min`, with the basis they came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegionOutcome {
+    /// The hull of the grasp (Qhull, or hull-free above the budget).
+    pub hull: HullAnalysis,
+    /// The sub-polytope the regions follow (every row: the paper's Algorithm 2).
+    pub basis: RegionBasis,
+    /// Whether the basis is every row.
+    pub full: bool,
+    /// The regions; any choice of one point per region is FC with quality `≥ q_min`.
+    pub regions: Vec<ContactRegion>,
+    /// Their score.
+    pub score: RegionScore,
+}
+
+/// The best regions of a fixed grasp (`--objective first`, or any grasp): the whole hull when the
+/// budget allows it and the sub-polytopes of [`choose_basis`]. `None` when no basis reaches `q_min`.
+pub fn region_outcome(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    grasp: &[usize],
+    min_quality: Real,
+    rule: RegionRule,
+    basis: &BasisSettings,
+    closure: &ClosureSettings,
+) -> Option<RegionOutcome> {
+    let hull = final_hull(table, grasp, basis.whole_hull_facets(), closure);
+    let per = Perimeters::new(boundary);
+    let c = choose_basis(
+        table,
+        boundary,
+        &per,
+        grasp,
+        Some(&hull),
+        rule,
+        min_quality,
+        basis,
+        closure,
+    )?;
+    Some(RegionOutcome {
+        hull,
+        basis: c.basis,
+        full: c.full,
+        regions: c.regions,
+        score: c.score,
+    })
+}
+
+/// What [`search_regions`] found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegionSearchOutcome {
+    /// The chosen grasp (global indices into `Ω`); FC with `Q ≥` the floor.
+    pub grasp: Vec<usize>,
+    /// Its regions, basis and hull, at `q_min` = the floor.
+    pub outcome: RegionOutcome,
+    /// The score of the best start grasp, for comparison.
+    pub start_score: RegionScore,
+    /// Candidate grasps evaluated (the deterministic count: starts, lattice grasps and moves).
+    pub candidates: usize,
+    /// Moves kept.
+    pub accepted: usize,
+    /// Work done: candidates refused without a hull, hulls built, regions computed.
+    pub counts: SearchCounts,
+    /// The lattice phase's evidence (`None` when the plan was too large for a lattice).
+    pub lattice: Option<LatticeEvidence>,
+    /// The candidate count at which the best grasp was first scored.
+    pub best_found_at: usize,
+    /// Whether the time budget stopped the search before the candidate count.
+    pub stopped_by_time: bool,
+    /// Wall time of the search.
+    pub elapsed: Duration,
+}
+
+impl RegionSearchOutcome {
+    /// The regions.
+    pub fn regions(&self) -> &[ContactRegion] {
+        &self.outcome.regions
+    }
+    /// Candidates evaluated per second.
+    pub fn rate(&self) -> Real {
+        self.candidates as Real / self.elapsed.as_secs_f64().max(1e-9)
+    }
+    /// Whether more candidates would likely help: the best grasp was found in the last tenth of
+    /// the count, by a climb still improving when the count ran out (`docs/regions.md` §4.5).
+    pub fn still_improving(&self) -> bool {
+        let lattice_optimal = self.lattice.as_ref().is_some_and(|l| {
+            l.exhaustive
+                && l.optimum
+                    .is_some_and(|o| o.weakest >= l.bound * (1.0 - 1e-9))
+        });
+        !lattice_optimal && self.best_found_at * 10 > self.candidates * 9
+    }
+}
+
+/// How far a search's progress has come: `done` of `total` candidates, and the best weakest
+/// region's share so far (`None` before any grasp reached the floor).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SearchProgress {
+    /// Candidates counted so far.
+    pub done: usize,
+    /// The candidate budget.
+    pub total: usize,
+    /// The best weakest region's share of its body's boundary so far.
+    pub best_weakest: Option<Real>,
+}
+
+/// Tries of the hill climb on `Q` that gives [`search_starts`] its second grasp (the default of
+/// `--objective quality`).
+pub const START_CLIMB_TRIES: usize = 300;
+
+/// The grasps [`search_regions`] starts from when `analyze --objective regions` calls it
+/// (measured in BENCHMARKS.md): `grasp` (Algorithm 1's, with its hull analysis `hull`), and the
+/// same grasp after [`START_CLIMB_TRIES`] tries of the seeded hill climb on `Q`
+/// ([`improve_grasp`]), whose slack above the floor leaves room for regions.
+pub fn search_starts(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    grasp: &[usize],
+    hull: &HullAnalysis,
+    seed: u64,
+    closure: &ClosureSettings,
+) -> [Vec<usize>; 2] {
+    let (improved, _, _) = improve_grasp(
+        table,
+        boundary,
+        grasp,
+        hull,
+        START_CLIMB_TRIES,
+        seed,
+        closure,
+    );
+    [grasp.to_vec(), improved]
+}
+
+/// Tenths of the candidate count that may go to the lattice's grasps (the lattice is the finest
+/// whose grasp count fits). The rest climbs.
+const LATTICE_TENTHS: usize = 6;
+/// Hundredths of the candidate count the branch and bound may score at full resolution (each
+/// scoring is one region computation of a grasp already counted, the costliest step).
+const SCORE_PERCENT: usize = 10;
+/// Tenths of the count that go to random grasps when the plan is too large for a lattice, and
+/// the most while every weakest region found is a single point.
+const PROBE_TENTHS: (usize, usize) = (3, 4);
+/// Grasps kept for climbing: the best of the starts and the lattice (or random) grasps. Two to
+/// five did about equally well; with three, each trial climb gets about a tenth of the budget.
+const POOL: usize = 3;
+
+/// Searches FC grasps with `Q ≥ floor` for the largest weakest region (module docs,
+/// `docs/regions.md` §4).
+///
+/// `starts` are grasps to begin from (Algorithm 1's, the Q-improved one), each counted as a
+/// candidate; the best one's bodies are the contact plan. Then, within the one candidate count:
+///
+/// 1. **The lattice**: the finest lattice whose grasp count fits six tenths of the count; every
+///    lattice grasp is tested against the floor (in parallel), the refuted ones bound the weakest
+///    region of every ICR set ([`LatticeEvidence::bound`]), and the lattice grasps are scored at
+///    full resolution, highest potential first, until the best reaches the potential of every
+///    unscored one (at most a tenth of the count scorings). Too large a plan gets three to
+///    four tenths of random grasps instead.
+/// 2. **Trial climbs**: each of the best three grasps is hill-climbed for an equal share of half
+///    of what is left. A move takes one contact (the weakest region's half of the time, else a
+///    random one) to a reachable point of its own body: a random one, or one within a tenth of
+///    the body's points of where it is. It is kept when the score improves (weakest share, then
+///    total, then `Q`).
+/// 3. **The climb**: the best climbed grasp goes on climbing with the rest.
+///
+/// A grasp seen twice is scored once, and a candidate that one of the directions of earlier
+/// refusals shows below the floor is refused without its hull; both only save time. The final
+/// grasp's regions are recomputed with the thorough basis settings and kept if better. `None`
+/// when no start grasp is FC with `Q ≥ floor`.
+pub fn search_regions(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    starts: &[Vec<usize>],
+    settings: &RegionSearchSettings,
+    progress: &mut dyn FnMut(SearchProgress),
+) -> Option<RegionSearchOutcome> {
+    let t0 = Instant::now();
+    let perimeters = Perimeters::new(boundary);
+    let scorer = Scorer::new(table, boundary, &perimeters, settings);
+    let mut search = Search::new(scorer, progress);
+    let mut pool = search.starts(starts, POOL);
+    let first = pool.first()?;
+    let start_score = first.key.0;
+    let pts = boundary.points();
+    let bodies: Vec<usize> = first.grasp.iter().map(|&i| pts[i].body).collect();
+    let n = settings.candidates;
+    let room = n.saturating_sub(search.done);
+    let lattice =
+        lattice::choose_lattice(boundary, &perimeters, &bodies, room * LATTICE_TENTHS / 10).map(
+            |(lattices, _)| {
+                global::lattice_phase(
+                    &mut search,
+                    &lattices,
+                    &bodies,
+                    &mut pool,
+                    POOL,
+                    n * SCORE_PERCENT / 100,
+                )
+            },
+        );
+    if lattice.is_none() {
+        let probes = (n * PROBE_TENTHS.0 / 10, n * PROBE_TENTHS.1 / 10);
+        search.explore(&mut pool, &bodies, probes, POOL);
+    }
+    let best = search.climb_pool(pool);
+    let outcome = search.final_outcome(&best.grasp)?;
+    Some(RegionSearchOutcome {
+        grasp: best.grasp,
+        outcome,
+        start_score,
+        candidates: search.done,
+        accepted: search.accepted,
+        counts: search.counts(),
+        lattice,
+        best_found_at: search.best.map_or(0, |(_, at)| at),
+        stopped_by_time: search.stopped_by_time,
+        elapsed: t0.elapsed(),
+    })
+}

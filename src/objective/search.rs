@@ -1,0 +1,441 @@
+//! The state of one region search: scoring candidates, the starts, the random exploration (for
+//! plans too large for a lattice) and the hill climbs (`docs/regions.md` §4).
+
+use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
+use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
+use crate::boundary::Boundary;
+use crate::closure::{hull_analysis, ClosureVerdict, HullAnalysis, Witnesses};
+use crate::math::Real;
+use crate::wrench::WrenchTable;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+use std::time::Instant;
+
+/// How candidates are ranked: the regions' score, then `Q` (or its certified bound).
+pub(super) type Key = (RegionScore, Real);
+
+/// Whether `a` ranks above `b`.
+pub(super) fn better(a: &Key, b: &Key) -> bool {
+    a.0.better_than(&b.0) || (!b.0.better_than(&a.0) && a.1 > b.1 * (1.0 + 1e-12))
+}
+
+/// Directions kept to refuse candidates below the floor without their hull ([`Witnesses`]).
+const WITNESSES: usize = 48;
+
+/// Work counted while scoring, reported as the search's evidence.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SearchCounts {
+    /// Candidates a witness direction showed below the floor, without a hull.
+    pub refused_without_hull: usize,
+    /// Hulls built for the floor test.
+    pub hulls: usize,
+    /// Candidates whose regions were computed (the basis choice), those above the floor.
+    pub scored: usize,
+}
+
+impl SearchCounts {
+    fn add(&mut self, o: &SearchCounts) {
+        self.refused_without_hull += o.refused_without_hull;
+        self.hulls += o.hulls;
+        self.scored += o.scored;
+    }
+}
+
+/// The floor test of one grasp.
+pub(super) enum FloorTest {
+    /// Shown below the floor (by a witness direction or the hull), or not FC.
+    Below,
+    /// The hull could not decide; refutes nothing.
+    Undecided,
+    /// FC with `Q` at the floor up to round-off (`Q ≥ floor·(1 − 1e-9)`): the hull and `Q`.
+    Above(HullAnalysis, Real),
+}
+
+/// Scores candidate grasps against the floor: what a thread of the search needs.
+pub(super) struct Scorer<'a> {
+    pub(super) table: &'a WrenchTable,
+    pub(super) boundary: &'a Boundary,
+    pub(super) perimeters: &'a Perimeters,
+    pub(super) settings: &'a RegionSearchSettings,
+    witnesses: Witnesses,
+    rows: Vec<Real>,
+    pub(super) counts: SearchCounts,
+}
+
+impl<'a> Scorer<'a> {
+    pub(super) fn new(
+        table: &'a WrenchTable,
+        boundary: &'a Boundary,
+        perimeters: &'a Perimeters,
+        settings: &'a RegionSearchSettings,
+    ) -> Self {
+        Scorer {
+            table,
+            boundary,
+            perimeters,
+            settings,
+            witnesses: Witnesses::new(WITNESSES),
+            rows: Vec::new(),
+            counts: SearchCounts::default(),
+        }
+    }
+
+    /// The floor test: a witness direction that shows `Q < floor` refuses the grasp before its
+    /// hull is built (the hull would refuse it too); a hull that refuses one lends its closest
+    /// facet as the next witness.
+    pub(super) fn floor_test(&mut self, grasp: &[usize]) -> FloorTest {
+        let (table, floor) = (self.table, self.settings.floor);
+        table.grasp_primitives_into(grasp, &mut self.rows);
+        if self.witnesses.refute(&self.rows, table.dim(), floor) {
+            self.counts.refused_without_hull += 1;
+            return FloorTest::Below;
+        }
+        self.counts.hulls += 1;
+        let hull = hull_analysis(&self.rows, table.dim(), &self.settings.closure);
+        if matches!(hull.verdict, ClosureVerdict::Undecided { .. }) {
+            return FloorTest::Undecided;
+        }
+        match hull.quality.filter(|_| hull.verdict.is_force_closure()) {
+            Some(q) if q >= floor * (1.0 - 1e-9) => FloorTest::Above(hull, q),
+            _ => {
+                self.witnesses.learn(&hull, floor);
+                FloorTest::Below
+            }
+        }
+    }
+
+    /// The regions of a grasp that passed the floor test, with `q_min` = the floor and the
+    /// per-candidate basis settings; `None` when `Q` is below the floor or no basis reaches it.
+    pub(super) fn regions(
+        &mut self,
+        grasp: &[usize],
+        hull: &HullAnalysis,
+        q: Real,
+    ) -> Option<BasisChoice> {
+        let settings = self.settings;
+        if q < settings.floor {
+            return None;
+        }
+        self.counts.scored += 1;
+        choose_basis(
+            self.table,
+            self.boundary,
+            self.perimeters,
+            grasp,
+            Some(hull),
+            settings.rule,
+            settings.floor,
+            &settings.basis,
+            &settings.closure,
+        )
+    }
+
+    /// The score of a candidate with `q_min` = the floor, or `None` when it is not FC with
+    /// `Q ≥ floor` (or no basis reaches the floor). The second entry is `Q` (or its certified
+    /// bound), the last tie-break: a grasp farther inside closure has more room for the next
+    /// moves.
+    pub(super) fn evaluate(&mut self, grasp: &[usize]) -> Option<(BasisChoice, Real)> {
+        match self.floor_test(grasp) {
+            FloorTest::Above(hull, q) => self.regions(grasp, &hull, q).map(|c| (c, q)),
+            _ => None,
+        }
+    }
+}
+
+/// A grasp that reaches the floor, with its rank.
+#[derive(Clone, Debug)]
+pub(super) struct Entry {
+    pub(super) grasp: Vec<usize>,
+    pub(super) key: Key,
+}
+
+/// Puts `e` into `pool` (best first; an equal key goes after those already there) unless the
+/// same grasp is there, keeping at most `keep`.
+pub(super) fn insert(pool: &mut Vec<Entry>, e: Entry, keep: usize) {
+    if pool.iter().any(|p| p.grasp == e.grasp) {
+        return;
+    }
+    let at = pool
+        .iter()
+        .position(|p| better(&e.key, &p.key))
+        .unwrap_or(pool.len());
+    pool.insert(at, e);
+    pool.truncate(keep);
+}
+
+/// One [`super::search_regions`] call: the sequential scorer, the candidates counted so far
+/// (starts, lattice grasps, random grasps and moves share the one budget) and the best so far.
+pub(super) struct Search<'a, 'p> {
+    pub(super) scorer: Scorer<'a>,
+    pub(super) done: usize,
+    pub(super) t0: Instant,
+    pub(super) stopped_by_time: bool,
+    /// Moves kept, over all climbs.
+    pub(super) accepted: usize,
+    /// Every grasp scored so far, with its key (`None`: below the floor). Scoring is a function
+    /// of the grasp alone, so a grasp drawn again gets the same answer without the work.
+    pub(super) seen: HashMap<Vec<usize>, Option<Key>>,
+    /// The best key so far, and the candidate count when it was found.
+    pub(super) best: Option<(Key, usize)>,
+    /// Work done on other threads (the lattice phase).
+    pub(super) side_counts: SearchCounts,
+    progress: &'p mut dyn FnMut(SearchProgress),
+}
+
+impl<'a, 'p> Search<'a, 'p> {
+    pub(super) fn new(scorer: Scorer<'a>, progress: &'p mut dyn FnMut(SearchProgress)) -> Self {
+        Search {
+            scorer,
+            done: 0,
+            t0: Instant::now(),
+            stopped_by_time: false,
+            accepted: 0,
+            seen: HashMap::new(),
+            best: None,
+            side_counts: SearchCounts::default(),
+            progress,
+        }
+    }
+
+    fn settings(&self) -> &'a RegionSearchSettings {
+        self.scorer.settings
+    }
+
+    /// All work counted, on every thread.
+    pub(super) fn counts(&self) -> SearchCounts {
+        let mut c = self.scorer.counts;
+        c.add(&self.side_counts);
+        c
+    }
+
+    pub(super) fn add_counts(&mut self, c: &SearchCounts) {
+        self.side_counts.add(c);
+    }
+
+    /// Whether the time budget has run out (and records it).
+    pub(super) fn out_of_time(&mut self) -> bool {
+        let over = self
+            .settings()
+            .time_budget
+            .is_some_and(|b| self.t0.elapsed() >= b);
+        self.stopped_by_time |= over;
+        over
+    }
+
+    /// Counts a candidate if the count and the time budget allow one more.
+    fn next(&mut self) -> bool {
+        if self.done >= self.settings().candidates || self.out_of_time() {
+            return false;
+        }
+        self.done += 1;
+        true
+    }
+
+    /// Reports the candidates counted so far.
+    pub(super) fn report(&mut self) {
+        let p = SearchProgress {
+            done: self.done,
+            total: self.settings().candidates,
+            best_weakest: self.best.map(|(k, _)| k.0.weakest),
+        };
+        (self.progress)(p);
+    }
+
+    /// Remembers `key` as the best so far if it is.
+    pub(super) fn offer(&mut self, key: &Key) {
+        if self.best.is_none_or(|(b, _)| better(key, &b)) {
+            self.best = Some((*key, self.done));
+        }
+    }
+
+    /// The key of `grasp`, or `None` below the floor (remembered).
+    pub(super) fn key(&mut self, grasp: &[usize]) -> Option<Key> {
+        if let Some(k) = self.seen.get(grasp) {
+            return *k;
+        }
+        let k = self.scorer.evaluate(grasp).map(|(c, q)| (c.score, q));
+        self.seen.insert(grasp.to_vec(), k);
+        if let Some(k) = &k {
+            self.offer(k);
+        }
+        k
+    }
+
+    /// The start grasps that reach the floor, best first, each start counted as a candidate.
+    pub(super) fn starts(&mut self, starts: &[Vec<usize>], keep: usize) -> Vec<Entry> {
+        let mut pool = vec![];
+        for g in starts {
+            // Starts are not cut short by the time budget: the search needs an incumbent.
+            if self.done >= self.settings().candidates {
+                break;
+            }
+            self.done += 1;
+            if let Some(key) = self.key(g) {
+                insert(
+                    &mut pool,
+                    Entry {
+                        grasp: g.clone(),
+                        key,
+                    },
+                    keep,
+                );
+            }
+            self.report();
+        }
+        pool
+    }
+
+    /// Random grasps of the contact plan `bodies` (each contact on a random reachable point of
+    /// its body, all points distinct), each a candidate, `probes.0` of them and more up to
+    /// `probes.1` while the best weakest region has share 0; those that reach the floor join
+    /// `pool`, which keeps the best `keep`. The fallback of plans too large for a lattice.
+    pub(super) fn explore(
+        &mut self,
+        pool: &mut Vec<Entry>,
+        bodies: &[usize],
+        probes: (usize, usize),
+        keep: usize,
+    ) {
+        let boundary = self.scorer.boundary;
+        // A stream of its own, so that the climbs' draws do not depend on how many were made here.
+        let mut rng = ChaCha8Rng::seed_from_u64(self.settings().seed ^ 0x9c6e_3f1b_a2d4_8e57);
+        let (end, longest) = (self.done + probes.0, self.done + probes.1);
+        // While the best grasp's weakest region is a single point (share 0), the first criterion
+        // gives a climb nothing to follow (coarse boundaries), so exploring goes on.
+        let flat = |pool: &Vec<Entry>| pool.first().is_none_or(|e| e.key.0.weakest <= 0.0);
+        while (self.done < end || (self.done < longest && flat(pool))) && self.next() {
+            let mut g: Vec<usize> = Vec::with_capacity(bodies.len());
+            for &b in bodies {
+                let range = boundary.body_range(b);
+                let mut p = rng.random_range(range.clone());
+                // A point taken already (or out of reach) is drawn again, a few times at most: a
+                // body with fewer points than contacts gives a repeated point, and that grasp is
+                // skipped.
+                for _ in 0..8 {
+                    if !g.contains(&p) && boundary.reachable(p) {
+                        break;
+                    }
+                    p = rng.random_range(range.clone());
+                }
+                g.push(p);
+            }
+            let distinct = g.iter().enumerate().all(|(i, p)| !g[..i].contains(p));
+            if distinct && g.iter().all(|&p| boundary.reachable(p)) {
+                if let Some(key) = self.key(&g) {
+                    insert(pool, Entry { grasp: g, key }, keep);
+                }
+            }
+            self.report();
+        }
+    }
+
+    /// Climbs from every entry of `pool` for an equal share of half of the candidates left (the
+    /// trial climbs), then goes on from the best climbed grasp with the rest. Returns the best.
+    pub(super) fn climb_pool(&mut self, pool: Vec<Entry>) -> Entry {
+        let total = self.settings().candidates;
+        let mut rng = ChaCha8Rng::seed_from_u64(self.settings().seed ^ 0x2545_f491_4f6c_dd1d);
+        let each = if pool.len() > 1 {
+            total.saturating_sub(self.done) / 2 / pool.len()
+        } else {
+            0
+        };
+        let mut climbed: Vec<Entry> = vec![];
+        for e in pool {
+            let end = self.done + each;
+            let e = self.climb(e, end, &mut rng);
+            insert(&mut climbed, e, usize::MAX);
+        }
+        let best = climbed.swap_remove(0);
+        self.climb(best, total, &mut rng)
+    }
+
+    /// The seeded hill climb from `e` until `end` candidates are counted (or the time budget
+    /// runs out).
+    fn climb(&mut self, mut e: Entry, end: usize, rng: &mut ChaCha8Rng) -> Entry {
+        let boundary = self.scorer.boundary;
+        while self.done < end && self.next() {
+            let (k, candidate) = random_move(rng, boundary, &e.grasp, e.key.0.weakest_contact);
+            if !e.grasp.contains(&candidate) && boundary.reachable(candidate) {
+                let mut g = e.grasp.clone();
+                g[k] = candidate;
+                if let Some(next) = self.key(&g) {
+                    if better(&next, &e.key) {
+                        e = Entry {
+                            grasp: g,
+                            key: next,
+                        };
+                        self.accepted += 1;
+                    }
+                }
+            }
+            self.report();
+        }
+        e
+    }
+
+    /// The final grasp's regions, thoroughly: the better of the thorough and the quick basis
+    /// choice (the quick one is what the search scored). `None` when neither reaches the floor.
+    pub(super) fn final_outcome(&mut self, grasp: &[usize]) -> Option<RegionOutcome> {
+        let (table, settings) = (self.scorer.table, self.settings());
+        let thorough = super::region_outcome(
+            table,
+            self.scorer.boundary,
+            grasp,
+            settings.floor,
+            settings.rule,
+            &settings.final_basis,
+            &settings.closure,
+        );
+        let quick = self.scorer.evaluate(grasp).map(|(c, _)| RegionOutcome {
+            hull: hull_analysis(
+                &table.grasp_primitives(grasp),
+                table.dim(),
+                &settings.closure,
+            ),
+            basis: c.basis,
+            full: c.full,
+            regions: c.regions,
+            score: c.score,
+        });
+        match (thorough, quick) {
+            (Some(t), Some(q)) => Some(if q.score.better_than(&t.score) {
+                RegionOutcome { hull: t.hull, ..q }
+            } else {
+                t
+            }),
+            (Some(t), None) => Some(t),
+            (None, Some(q)) => Some(q),
+            (None, None) => None,
+        }
+    }
+}
+
+/// One move of the search: a contact (the weakest region's, `weakest`, half of the time, else a
+/// random one) and the point of its body it moves to (a random one, or one within a tenth of the
+/// body's points of where it is, wrapping around). The draws are in a fixed order, so a seed
+/// gives one sequence of moves.
+fn random_move(
+    rng: &mut ChaCha8Rng,
+    boundary: &Boundary,
+    grasp: &[usize],
+    weakest: usize,
+) -> (usize, usize) {
+    let k = if rng.random_bool(0.5) {
+        weakest.min(grasp.len() - 1)
+    } else {
+        rng.random_range(0..grasp.len())
+    };
+    let body = boundary.points()[grasp[k]].body;
+    let range = boundary.body_range(body);
+    let candidate = if rng.random_bool(0.5) {
+        rng.random_range(range.clone())
+    } else {
+        let n = range.len() as i64;
+        let reach = (n / 10).max(1);
+        let step = rng.random_range(-reach..=reach);
+        let local = (grasp[k] - range.start) as i64;
+        range.start + (local + step).rem_euclid(n) as usize
+    };
+    (k, candidate)
+}
