@@ -5,7 +5,7 @@ use anyhow::Result;
 use chaingrasp::analysis::{
     analyze_observed, Analysis, AnalysisSettings, ContactSpec, Objective, Progress, QualityFloor,
 };
-use chaingrasp::model::PlanarModel;
+use chaingrasp::model::{Configuration, PlanarModel};
 use chaingrasp::regions::{region_arc_length, RegionRule};
 use chaingrasp::report;
 use chaingrasp::synthesis::SearchMethod;
@@ -73,10 +73,15 @@ pub(crate) struct AnalyzeArgs {
     /// Write the picture as SVG here.
     #[arg(long, value_name = "PATH")]
     pub(crate) svg: Option<PathBuf>,
+    /// Write one self-contained HTML page here: the picture and the contact table, each region
+    /// showing its contact, arc length and share under the pointer.
+    #[arg(long, value_name = "PATH")]
+    pub(crate) html: Option<PathBuf>,
 }
 
-pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
-    let (model, config) = load(&a.model)?;
+/// The validated settings of these arguments at the joint values `config` (what `analyze`
+/// runs; `view` answers with the same).
+pub(crate) fn settings(a: &AnalyzeArgs, config: Configuration) -> Result<AnalysisSettings> {
     let contacts = ContactSpec::parse(&a.contacts)?;
     let settings = a
         .wrench
@@ -92,11 +97,16 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         .budget(a.budget_ms.map(std::time::Duration::from_millis))
         .verify(a.verify)
         .improve(a.improve);
-    let settings = match a.min_quality_ratio {
+    Ok(match a.min_quality_ratio {
         Some(r) => settings.min_quality_ratio(r),
         None => settings,
     }
-    .build()?;
+    .build()?)
+}
+
+pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
+    let (model, config) = load(&a.model)?;
+    let settings = settings(&a, config)?;
     let mut verify_bar = crate::common::LazyBar::new("grasps verified");
     let mut search_bar = crate::common::LazyBar::new("candidate grasps");
     let analysis = analyze_observed(&model, &settings, &mut |p| match p {
@@ -114,6 +124,9 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     if let Some(path) = &a.svg {
         let picture = chaingrasp::render::analysis_picture(&analysis);
         write_output(path, &chaingrasp::render::render_svg(&picture))?;
+    }
+    if let Some(path) = &a.html {
+        write_output(path, &crate::view::html_page(&analysis, &r))?;
     }
     if let Some(v) = &analysis.verification {
         if v.violations > 0 {

@@ -4,6 +4,7 @@ use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::{anyhow, Result};
 use chaingrasp::analysis::{check_grasp, parse_contact, prepare, GraspCheck};
 use chaingrasp::closure::ClosureSettings;
+use chaingrasp::model::{Configuration, PlanarModel};
 use chaingrasp::report;
 use clap::Args;
 use std::path::PathBuf;
@@ -23,23 +24,28 @@ pub(crate) struct CheckArgs {
     pub(crate) json: Option<PathBuf>,
 }
 
-pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
-    let (model, config) = load(&a.model)?;
+/// The report of `check` for these arguments at the joint values `config` (what `view`'s
+/// `/api/check` answers too).
+pub(crate) fn check_report(
+    model: &PlanarModel,
+    config: Configuration,
+    a: &CheckArgs,
+) -> Result<report::Report> {
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
     let chaingrasp::analysis::Prepared {
         posed,
         boundary,
         space,
         table,
-    } = prepare(&model, &settings)?;
+    } = prepare(model, &settings)?;
     let grasp = a
         .contacts
         .iter()
-        .map(|c| parse_contact(&model, &boundary, c).map_err(|e| anyhow!("--contact {e}")))
+        .map(|c| parse_contact(model, &boundary, c).map_err(|e| anyhow!("--contact {e}")))
         .collect::<Result<Vec<_>>>()?;
     let closure = ClosureSettings::default();
     let GraspCheck { hull, lp } = check_grasp(&table, &grasp, &closure);
-    let r = report::check_report(
+    Ok(report::check_report(
         &posed,
         &boundary,
         &space,
@@ -48,17 +54,22 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         &hull,
         &lp,
         closure.tolerance(),
-    );
-    let q0 = posed.reference(0);
+    ))
+}
+
+pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
+    let (model, config) = load(&a.model)?;
+    let r = check_report(&model, config, &a)?;
+    let q0 = r.model.bodies[0].reference;
     say!(
         "torques about each body's proximal joint (root: ({:.4}, {:.4})), divided by the torque scale",
-        q0.x, q0.y
+        q0[0], q0[1]
     );
     say!(
         "model {}: wrench space dimension {}, torque scale {:.6}, mu {}",
         model.name(),
-        space.dim(),
-        space.torque_scale(),
+        r.wrench_space.dimension,
+        r.wrench_space.torque_scale,
         a.wrench.mu
     );
     for c in &r.grasp.contacts {

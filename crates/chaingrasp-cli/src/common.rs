@@ -52,11 +52,28 @@ pub(crate) struct WrenchArgs {
     pub(crate) torque_scale: String,
 }
 
+/// A usage error of clap as the one line the command line prints after `chaingrasp: `.
+pub(crate) fn usage_line(e: &clap::Error) -> String {
+    let text = e.to_string();
+    let first = text
+        .lines()
+        .next()
+        .unwrap_or("usage error")
+        .trim_start_matches("error: ");
+    format!("{first} (see chaingrasp --help)")
+}
+
 pub(crate) fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
+    let model = load_model(args)?;
+    Ok((model, configuration(args)?))
+}
+
+/// The model alone (its warnings kept for [`print_warnings`] unless `--quiet`).
+pub(crate) fn load_model(args: &ModelArgs) -> Result<PlanarModel> {
     let mut options = LoadOptions::default();
     for p in &args.package_paths {
         let (name, dir) = p
@@ -75,6 +92,11 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
     if !args.quiet {
         note_warnings(model.warnings().iter().cloned());
     }
+    Ok(model)
+}
+
+/// The joint values of `--joint` (a later value of the same joint wins).
+pub(crate) fn configuration(args: &ModelArgs) -> Result<Configuration> {
     let mut config = Configuration::new();
     for j in &args.joints {
         let (name, value) = j
@@ -87,7 +109,7 @@ pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
         })?;
         config.set(name.trim(), v);
     }
-    Ok((model, config))
+    Ok(config)
 }
 
 /// The model warnings of this run, printed by [`print_warnings`] once the command has succeeded,

@@ -3,6 +3,7 @@
 use crate::common::{count, json, load, write_output, ModelArgs};
 use anyhow::Result;
 use chaingrasp::analysis::{prepare, AnalysisSettings};
+use chaingrasp::model::{Configuration, PlanarModel};
 use chaingrasp::report;
 use clap::Args;
 use std::path::PathBuf;
@@ -17,26 +18,37 @@ pub(crate) struct InspectArgs {
     pub(crate) json: Option<PathBuf>,
 }
 
-pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
-    let (model, config) = load(&a.model)?;
+/// The report of `inspect` at the joint values `config` with the boundary spacing `spacing`
+/// (what `view`'s `/api/model` answers too), and the wrench space's dimension.
+pub(crate) fn model_report(
+    model: &PlanarModel,
+    config: Configuration,
+    spacing: Option<f64>,
+) -> Result<(report::ModelReport, usize)> {
     let settings = AnalysisSettings::builder()
         .configuration(config)
-        .spacing(a.model.spacing)
+        .spacing(spacing)
         .build()?;
     let chaingrasp::analysis::Prepared {
         posed,
         boundary,
         space,
         ..
-    } = prepare(&model, &settings)?;
-    let r = report::model_report(&posed, &boundary);
+    } = prepare(model, &settings)?;
+    Ok((report::model_report(&posed, &boundary), space.dim()))
+}
+
+pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
+    let (model, config) = load(&a.model)?;
+    let (r, dim) = model_report(&model, config, a.model.spacing)?;
+    let boundary_len: usize = r.bodies.iter().map(|b| b.boundary_points).sum();
     let n = r.plane_normal;
     say!(
         "model {}: {}, {}, wrench space dimension {}, plane normal ({}, {}, {})",
         r.name,
         count(r.bodies.len(), "body", "bodies"),
         count(r.joints.len(), "moving joint", "moving joints"),
-        space.dim(),
+        dim,
         n[0],
         n[1],
         n[2]
@@ -53,8 +65,8 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
     }
     say!(
         "boundary: {} points at spacing {:.4}",
-        boundary.len(),
-        boundary.spacing()
+        boundary_len,
+        r.spacing
     );
     say!(
         "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10}  reference",

@@ -12,6 +12,7 @@ mod experiment;
 mod generate;
 mod inspect;
 mod plot;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -45,6 +46,8 @@ enum Command {
     Crosscheck(crosscheck::CrosscheckArgs),
     /// Write a generated model (the peer's box chain) as URDF.
     Generate(generate::GenerateArgs),
+    /// Serve a live page of the model in the browser: joints, settings, picture and regions.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -57,13 +60,7 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             // Usage errors as one line, like every other bad input.
-            let text = e.to_string();
-            let first = text
-                .lines()
-                .next()
-                .unwrap_or("usage error")
-                .trim_start_matches("error: ");
-            eprintln!("chaingrasp: {first} (see chaingrasp --help)");
+            eprintln!("chaingrasp: {}", common::usage_line(&e));
             return ExitCode::from(2);
         }
     };
@@ -76,6 +73,7 @@ fn main() -> ExitCode {
         Command::Plot(a) => plot::run(a),
         Command::Crosscheck(a) => crosscheck::run(a),
         Command::Generate(a) => generate::run(a),
+        Command::View(a) => view::run(a),
     };
     match result {
         Ok(code) => {
