@@ -127,8 +127,7 @@ impl Reply {
     /// The response, with headers that keep the browser from caching, sniffing or framing it.
     pub(super) fn into_response(self) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
         let header = |name: &str, value: &str| {
-            tiny_http::Header::from_bytes(name.as_bytes(), value.as_bytes())
-                .expect("static header")
+            tiny_http::Header::from_bytes(name.as_bytes(), value.as_bytes()).expect("static header")
         };
         tiny_http::Response::from_data(self.body)
             .with_status_code(self.status)
@@ -167,7 +166,12 @@ pub(super) fn route(state: &Arc<State>, url: &str) -> Reply {
 }
 
 /// The argument list of `command` for a query whose keys must be among `keys`.
-fn arguments(state: &State, command: &str, query: &str, keys: &[&str]) -> Result<Vec<String>, Reply> {
+fn arguments(
+    state: &State,
+    command: &str,
+    query: &str,
+    keys: &[&str],
+) -> Result<Vec<String>, Reply> {
     let mut args = vec![command.to_string()];
     args.extend(state.base.iter().cloned());
     for (key, value) in form_urlencoded::parse(query.as_bytes()) {
@@ -175,7 +179,10 @@ fn arguments(state: &State, command: &str, query: &str, keys: &[&str]) -> Result
             let key: String = key.chars().take(40).collect();
             return Err(Reply::error(
                 400,
-                &format!("unknown query key '{key}' (expected one of: {})", keys.join(", ")),
+                &format!(
+                    "unknown query key '{key}' (expected one of: {})",
+                    keys.join(", ")
+                ),
             ));
         }
         args.push(format!("--{}={value}", key.replace('_', "-")));
@@ -223,10 +230,18 @@ pub(super) fn over_cap(a: &AnalyzeArgs) -> Option<String> {
     };
     let caps = [
         ("verify", a.verify as u64, MAX_VERIFY as u64),
-        ("candidates", a.candidates.unwrap_or(0) as u64, MAX_CANDIDATES as u64),
+        (
+            "candidates",
+            a.candidates.unwrap_or(0) as u64,
+            MAX_CANDIDATES as u64,
+        ),
         ("improve", a.improve as u64, MAX_CANDIDATES as u64),
         ("budget_ms", a.budget_ms.unwrap_or(0), MAX_BUDGET_MS),
-        ("max_iterations", a.max_iterations as u64, MAX_ITERATIONS as u64),
+        (
+            "max_iterations",
+            a.max_iterations as u64,
+            MAX_ITERATIONS as u64,
+        ),
         ("contacts", contacts as u64, MAX_CONTACTS as u64),
     ];
     caps.iter()
@@ -243,7 +258,10 @@ fn analysis_reply(state: &Arc<State>, query: &str, svg: bool) -> Result<Reply, R
     }
     let cached = {
         let cache = state.cache.lock().unwrap_or_else(|e| e.into_inner());
-        cache.iter().find(|(k, _)| *k == args).map(|(_, v)| Arc::clone(v))
+        cache
+            .iter()
+            .find(|(k, _)| *k == args)
+            .map(|(_, v)| Arc::clone(v))
     };
     let answer = match cached {
         Some(answer) => answer,
@@ -330,7 +348,9 @@ fn boundary_reply(state: &Arc<State>, query: &str) -> Result<Reply, Reply> {
                 serde_json::json!({ "name": body.name, "points": points })
             })
             .collect();
-        Ok(serde_json::to_string(&serde_json::json!({ "bodies": bodies }))?)
+        Ok(serde_json::to_string(
+            &serde_json::json!({ "bodies": bodies }),
+        )?)
     })?;
     Ok(Reply::ok("application/json", body))
 }
@@ -419,15 +439,27 @@ mod tests {
         assert_eq!(a.wrench.mu, -1.0);
         let (status, message) = error_of(analyze_args("seed=--json").err().expect("bad seed"));
         assert_eq!(status, 400);
-        assert!(message.contains("invalid value '--json' for '--seed"), "{message}");
+        assert!(
+            message.contains("invalid value '--json' for '--seed"),
+            "{message}"
+        );
     }
 
     #[test]
     fn unknown_and_file_naming_keys_are_refused() {
-        for query in ["json=out.json", "svg=x.svg", "outlines=/etc/passwd", "foo=1", "=1"] {
+        for query in [
+            "json=out.json",
+            "svg=x.svg",
+            "outlines=/etc/passwd",
+            "foo=1",
+            "=1",
+        ] {
             let (status, message) = error_of(analyze_args(query).err().expect(query));
             assert_eq!(status, 400, "{query}");
-            assert!(message.starts_with("unknown query key"), "{query}: {message}");
+            assert!(
+                message.starts_with("unknown query key"),
+                "{query}: {message}"
+            );
         }
     }
 
@@ -445,7 +477,9 @@ mod tests {
             let message = over_cap(&a).expect(query);
             assert!(message.starts_with(&format!("{name}=")), "{message}");
         }
-        let a = analyze_args("verify=5000&candidates=2000").ok().expect("parses");
+        let a = analyze_args("verify=5000&candidates=2000")
+            .ok()
+            .expect("parses");
         assert_eq!(over_cap(&a), None);
     }
 }

@@ -9,6 +9,12 @@ use std::fmt::Write;
 const TEMPLATE: &str = include_str!("assets/report.html");
 const STYLE: &str = include_str!("assets/view.css");
 const REPORT_JS: &str = include_str!("assets/report.js");
+/// The picture's colours (Tableau 10, as `chaingrasp::render` draws them): contact `k` in
+/// colour `k % 10`.
+const PALETTE: [&str; 10] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
+];
 
 /// The page of an analysis and its report.
 pub(crate) fn html_page(analysis: &Analysis<'_>, r: &Report) -> String {
@@ -33,8 +39,9 @@ pub(crate) fn html_page(analysis: &Analysis<'_>, r: &Report) -> String {
         let region = icrs.get(k);
         let _ = writeln!(
             rows,
-            "        <tr data-contact=\"{k}\"{}><td>c{}</td><td>{}</td><td>{}</td><td>({:.4}, {:.4})</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "        <tr data-contact=\"{k}\"{}><td><span class=\"swatch\" style=\"background:{}\"></span>c{}</td><td>{}</td><td>{}</td><td>({:.4}, {:.4})</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             if region.is_some_and(|g| g.weakest) { " class=\"weakest\"" } else { "" },
+            PALETTE[k % PALETTE.len()],
             k + 1,
             escape(&c.body),
             c.index,
@@ -110,7 +117,8 @@ fn script_json(value: &serde_json::Value) -> String {
 /// The template with each `{{name}}` replaced by its value, in one pass, so that a value that
 /// happens to hold `{{` is left as it is.
 fn fill(template: &str, values: &[(&str, String)]) -> String {
-    let mut out = String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
+    let mut out =
+        String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
     let mut rest = template;
     while let Some(start) = rest.find("{{") {
         out.push_str(&rest[..start]);
@@ -148,7 +156,10 @@ mod tests {
 
     #[test]
     fn text_and_script_data_cannot_break_out() {
-        assert_eq!(escape("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");
+        assert_eq!(
+            escape("<a href=\"x\">&'"),
+            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
+        );
         let v = serde_json::json!({"body": "</script><script>alert(1)</script>"});
         let s = script_json(&v);
         assert!(!s.contains('<'), "{s}");

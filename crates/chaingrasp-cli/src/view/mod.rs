@@ -87,7 +87,10 @@ fn serve(state: &Arc<State>, request: tiny_http::Request, addr: SocketAddr, loop
     let reply = if loopback && !host_is_local(&request, addr.port()) {
         // A page elsewhere could reach a loopback server through a name it controls (DNS
         // rebinding); such a request names that host, not this one.
-        Reply::error(403, "this server answers requests for its loopback address only")
+        Reply::error(
+            403,
+            "this server answers requests for its loopback address only",
+        )
     } else if *request.method() != tiny_http::Method::Get {
         Reply::error(405, "only GET requests")
     } else {

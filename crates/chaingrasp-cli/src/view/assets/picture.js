@@ -84,7 +84,29 @@
       (r.weakest ? ' (the weakest region)' : '');
   }
 
+  // "weakest region: c2 on base, 3 points, arc length 0.00360 (0.94% of its body's
+  // boundary)", the command line's words.
+  function weakestText(r) {
+    const n = r.indices ? r.indices.length : r.points.length;
+    return 'weakest region: c' + (r.contact + 1) + ' on ' + r.body + ', ' + n +
+      (n === 1 ? ' point' : ' points') + ', arc length ' + r.arc_length.toFixed(5) + ' (' +
+      (100 * r.boundary_fraction).toFixed(2) + "% of its body's boundary)";
+  }
+
+  // Puts the tooltip `tip` beside the pointer inside `container`, on the side with room.
+  function placeTip(tip, container, clientX, clientY) {
+    const box = container.getBoundingClientRect();
+    tip.hidden = false;
+    const w = tip.offsetWidth;
+    let x = clientX - box.left + 14;
+    if (clientX + 14 + w > document.documentElement.clientWidth) x = clientX - box.left - 14 - w;
+    tip.style.left = Math.max(0, x) + 'px';
+    tip.style.top = clientY - box.top + 14 + 'px';
+  }
+
   global.ChaingraspPicture = {
+    weakestText: weakestText,
+    placeTip: placeTip,
     panels: panels,
     svgPoint: svgPoint,
     panelAt: panelAt,

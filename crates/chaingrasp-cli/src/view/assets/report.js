@@ -22,10 +22,7 @@
     }
     const r = data.regions[hit.region];
     tip.textContent = P.regionText(r);
-    const box = view.getBoundingClientRect();
-    tip.style.left = ev.clientX - box.left + 14 + 'px';
-    tip.style.top = ev.clientY - box.top + 14 + 'px';
-    tip.hidden = false;
+    P.placeTip(tip, view, ev.clientX, ev.clientY);
     const row = document.querySelector('#contacts tr[data-contact="' + r.contact + '"]');
     if (row) row.classList.add('hovered');
   });

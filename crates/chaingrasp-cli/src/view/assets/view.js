@@ -152,8 +152,7 @@
       quality.dataset.value = '';
     }
     const weakest = (report.icrs || []).find((r) => r.weakest);
-    $('[data-role=weakest]').textContent = weakest
-      ? 'weakest region: ' + P.regionText(weakest).replace(' (the weakest region)', '')
+    $('[data-role=weakest]').textContent = weakest ? P.weakestText(weakest)
       : report.grasp.force_closure ? 'no regions at this floor' : '';
     $('[data-role=check]').textContent =
       'Click the outline of a body to move the nearest contact there: the moved grasp is ' +
@@ -363,10 +362,7 @@
     }
     const r = view.report.icrs[hit.region];
     tip.textContent = P.regionText(r);
-    const box = $('.view').getBoundingClientRect();
-    tip.style.left = ev.clientX - box.left + 14 + 'px';
-    tip.style.top = ev.clientY - box.top + 14 + 'px';
-    tip.hidden = false;
+    P.placeTip(tip, $('.view'), ev.clientX, ev.clientY);
     const row = document.querySelector('#contacts tr[data-contact="' + r.contact + '"]');
     if (row) row.classList.add('hovered');
   }

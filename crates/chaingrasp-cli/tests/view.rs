@@ -1,0 +1,343 @@
+//! `chaingrasp view` over real sockets, on the loopback address only: the API answers what the
+//! command line writes, bad requests get a 4xx in the command line's words, and 200 requests
+//! from 8 threads (20 of them malformed) leave it serving. Every request has a time-out and the
+//! server is stopped when its test ends.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::Duration;
+
+const BIN: &str = env!("CARGO_BIN_EXE_chaingrasp");
+const STAPLER: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/stapler.urdf");
+
+/// A running `chaingrasp view`, stopped on drop.
+struct Server {
+    child: Child,
+    addr: SocketAddr,
+}
+
+impl Server {
+    fn start(model: &str) -> Server {
+        let mut child = Command::new(BIN)
+            .args(["view", model, "--port", "0"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start chaingrasp view");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().expect("stdout"))
+            .read_line(&mut line)
+            .expect("the URL line");
+        let url = line.trim();
+        let addr = url
+            .strip_prefix("http://")
+            .and_then(|s| s.strip_suffix('/'))
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("first stdout line is the URL, got {url:?}"));
+        Server { child, addr }
+    }
+
+    fn get(&self, target: &str) -> (u16, String) {
+        let port = self.addr.port();
+        self.raw(
+            format!("GET {target} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nConnection: close\r\n\r\n")
+                .as_bytes(),
+        )
+    }
+
+    /// Sends bytes as they are; the status and the body of the answer.
+    fn raw(&self, request: &[u8]) -> (u16, String) {
+        let mut s =
+            TcpStream::connect_timeout(&self.addr, Duration::from_secs(5)).expect("connect");
+        s.set_read_timeout(Some(Duration::from_secs(60)))
+            .expect("timeout");
+        s.set_write_timeout(Some(Duration::from_secs(10)))
+            .expect("timeout");
+        s.write_all(request).expect("send");
+        let mut answer = Vec::new();
+        s.read_to_end(&mut answer).expect("read the answer");
+        let text = String::from_utf8(answer).expect("UTF-8 answer");
+        let (head, body) = text.split_once("\r\n\r\n").unwrap_or((&text, ""));
+        let status = head
+            .split_whitespace()
+            .nth(1)
+            .and_then(|c| c.parse().ok())
+            .unwrap_or_else(|| panic!("no status line in {head:?}"));
+        (status, body.to_string())
+    }
+
+    fn still_up(&mut self) -> bool {
+        self.child.try_wait().expect("wait").is_none() && self.get("/api/model").0 == 200
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn cli(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("run chaingrasp")
+}
+
+/// A report without its timings, the one part that differs between identical runs.
+fn untimed(text: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(text).expect("a JSON report");
+    v.as_object_mut().expect("an object").remove("timings_ms");
+    v
+}
+
+/// The command line's report and picture for these options.
+fn cli_analysis(options: &[&str]) -> (serde_json::Value, String) {
+    let mut args = vec!["analyze", STAPLER, "--quiet"];
+    args.extend_from_slice(options);
+    let json = cli(&[&args[..], &["--json", "-"]].concat());
+    let svg = cli(&[&args[..], &["--svg", "-"]].concat());
+    (
+        untimed(&String::from_utf8(json.stdout).expect("UTF-8")),
+        String::from_utf8(svg.stdout).expect("UTF-8"),
+    )
+}
+
+const CONTACTS: &str = "contact=base:0&contact=base:100&contact=arm:0&contact=arm:100";
+const CLI_CONTACTS: [&str; 4] = [
+    "--contact=base:0",
+    "--contact=base:100",
+    "--contact=arm:0",
+    "--contact=arm:100",
+];
+
+#[test]
+fn the_api_answers_what_the_command_line_writes() {
+    let server = Server::start(STAPLER);
+    for (query, options) in [
+        ("", vec![]),
+        (
+            "joint=hinge%3D0.2&mu=0.4",
+            vec!["--joint=hinge=0.2", "--mu=0.4"],
+        ),
+        (
+            "seed=3&rule=paper&min_quality_ratio=0.5",
+            vec!["--seed=3", "--rule=paper", "--min-quality-ratio=0.5"],
+        ),
+        (
+            "objective=quality&candidates=40&verify=50",
+            vec!["--objective=quality", "--candidates=40", "--verify=50"],
+        ),
+    ] {
+        let (report, svg) = cli_analysis(&options);
+        let (status, body) = server.get(&format!("/api/analyze?{query}"));
+        assert_eq!(status, 200, "{query}: {body}");
+        assert_eq!(untimed(&body), report, "/api/analyze?{query}");
+        let (status, body) = server.get(&format!("/api/svg?{query}"));
+        assert_eq!(status, 200, "{query}");
+        assert_eq!(body, svg, "/api/svg?{query}");
+    }
+    let (status, body) = server.get(&format!("/api/check?{CONTACTS}&joint=hinge=-0.1&mu=0.3"));
+    assert_eq!(status, 200, "{body}");
+    let mut args = vec![
+        "check",
+        STAPLER,
+        "--quiet",
+        "--joint=hinge=-0.1",
+        "--mu=0.3",
+    ];
+    args.extend_from_slice(&CLI_CONTACTS);
+    args.extend_from_slice(&["--json", "-"]);
+    let out = cli(&args);
+    let text = String::from_utf8(out.stdout).expect("UTF-8");
+    let json_start = text.find("{\n").expect("the JSON after the text");
+    assert_eq!(body, text[json_start..]);
+    let (status, body) = server.get("/api/model?joint=hinge%3D0.3");
+    assert_eq!(status, 200, "{body}");
+    let out = cli(&[
+        "inspect",
+        STAPLER,
+        "--quiet",
+        "--joint=hinge=0.3",
+        "--json",
+        "-",
+    ]);
+    let text = String::from_utf8(out.stdout).expect("UTF-8");
+    assert_eq!(body, text[text.find("{\n").expect("JSON")..]);
+}
+
+#[test]
+fn bad_values_get_400_in_the_command_lines_words() {
+    let server = Server::start(STAPLER);
+    for (query, option) in [
+        ("mu=-1", "--mu=-1"),
+        ("mu=abc", "--mu=abc"),
+        ("joint=hinge%3Dfast", "--joint=hinge=fast"),
+        ("joint=nope%3D1", "--joint=nope=1"),
+        ("contacts=elbow%3D2", "--contacts=elbow=2"),
+        (
+            "min_quality=0.1&min_quality_ratio=0.5",
+            "--min-quality=0.1 --min-quality-ratio=0.5",
+        ),
+        ("objective=best", "--objective=best"),
+    ] {
+        let mut args = vec!["analyze", STAPLER, "--quiet"];
+        args.extend(option.split(' '));
+        let out = cli(&args);
+        assert_eq!(out.status.code(), Some(2), "{option}");
+        let stderr = String::from_utf8(out.stderr).expect("UTF-8");
+        let line = stderr
+            .lines()
+            .last()
+            .expect("a line")
+            .trim_start_matches("chaingrasp: ");
+        let (status, body) = server.get(&format!("/api/analyze?{query}"));
+        assert_eq!(status, 400, "{query}: {body}");
+        let v: serde_json::Value = serde_json::from_str(&body).expect("JSON error");
+        assert_eq!(v["error"], line, "{query}");
+    }
+}
+
+/// The malformed requests of the load test, each with the class of status it must get.
+fn malformed(server: &Server, k: usize) -> (u16, String) {
+    let long = format!("/api/analyze?mu={}", "1".repeat(5000));
+    match k % 20 {
+        0 => server.get("/api/analyze?mu=abc"),
+        1 => server.get("/api/analyze?bogus=1"),
+        2 => server.get("/api/analyze?verify=999999"),
+        3 => server.get("/../../Cargo.toml"),
+        4 => server.get(&long),
+        5 => server.get("/api/check"),
+        6 => server.get("/api/check?contact=base:99999"),
+        7 => server.get("/etc/passwd"),
+        8 => server.raw(b"GARBAGE\r\n\r\n"),
+        9 => server.raw(b"POST /api/analyze HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 2\r\nConnection: close\r\n\r\n{}"),
+        10 => server.get("/api/analyze?joint=hinge%3Dabc"),
+        11 => server.get("/api/analyze?mu=1&mu=2"),
+        12 => server.get("/api/model?joint=hinge%3D99"),
+        13 => server.get("/api/svg?contacts=1000"),
+        14 => server.get("/api/analyze?json=%2Ftmp%2Fx.json"),
+        15 => server.get("/%2e%2e/%2e%2e/README.md"),
+        16 => server.raw(b"GET /api/model HTTP/1.1\r\nHost: attacker.example:80\r\nConnection: close\r\n\r\n"),
+        17 => server.get("/api/analyze?min_quality=0.1&min_quality_ratio=0.5"),
+        18 => server.get("/api/boundary?mu=1"),
+        _ => server.get("/api/analyze?candidates=99999999&objective=regions"),
+    }
+}
+
+#[test]
+fn two_hundred_requests_from_eight_threads_twenty_malformed() {
+    let mut server = Server::start(STAPLER);
+    // The good requests and what each must answer.
+    // More analyses than the server keeps, so that answers are computed as well as recalled.
+    let seeds = 1u64..=20;
+    let mut expected = Vec::new();
+    for s in seeds {
+        let (report, svg) = cli_analysis(&[&format!("--seed={s}")]);
+        expected.push((format!("/api/analyze?seed={s}"), Some(report), None));
+        expected.push((format!("/api/svg?seed={s}"), None, Some(svg)));
+    }
+    let model = server.get("/api/model").1;
+    expected.push(("/api/model".to_string(), None, Some(model)));
+    let check = server.get(&format!("/api/check?{CONTACTS}")).1;
+    expected.push((format!("/api/check?{CONTACTS}"), None, Some(check)));
+    let total = 200;
+    let threads = 8;
+    let results = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let (server, expected) = (&server, &expected);
+                scope.spawn(move || {
+                    let mut bad = Vec::new();
+                    let (mut good_ok, mut malformed_4xx) = (0, 0);
+                    for i in (t..total).step_by(threads) {
+                        if i % 10 == 0 {
+                            let (status, body) = malformed(server, i / 10);
+                            if (400..500).contains(&status) {
+                                malformed_4xx += 1;
+                            } else {
+                                bad.push(format!("malformed #{}: {status} {body}", i / 10));
+                            }
+                            continue;
+                        }
+                        let (target, report, text) = &expected[i % expected.len()];
+                        let (status, body) = server.get(target);
+                        let right = status == 200
+                            && match (report, text) {
+                                (Some(r), _) => untimed(&body) == *r,
+                                (_, Some(t)) => body == *t,
+                                _ => false,
+                            };
+                        if right {
+                            good_ok += 1;
+                        } else {
+                            bad.push(format!("{target}: {status}"));
+                        }
+                    }
+                    (good_ok, malformed_4xx, bad)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a client thread"))
+            .collect::<Vec<_>>()
+    });
+    let good: usize = results.iter().map(|r| r.0).sum();
+    let refused: usize = results.iter().map(|r| r.1).sum();
+    let wrong: Vec<&String> = results.iter().flat_map(|r| &r.2).collect();
+    assert!(wrong.is_empty(), "{wrong:#?}");
+    assert_eq!((good, refused), (180, 20));
+    assert!(server.still_up(), "the server stopped serving");
+}
+
+#[test]
+fn analyze_html_is_one_self_contained_page() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = |name: &str| dir.path().join(name).to_str().expect("UTF-8").to_string();
+    let (html, svg, json) = (path("s.html"), path("s.svg"), path("s.json"));
+    let out = cli(&[
+        "analyze", STAPLER, "--quiet", "--html", &html, "--svg", &svg, "--json", &json,
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let page = std::fs::read_to_string(&html).expect("the page");
+    let picture = std::fs::read_to_string(&svg).expect("the picture");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("the report")).expect("JSON");
+    assert!(page.starts_with("<!doctype html>"));
+    assert!(
+        page.contains(&picture),
+        "the picture inline, as --svg writes it"
+    );
+    for outside in ["<script src", "<link", "http://", "https://"] {
+        let outside_svg = page.replace(&picture, "");
+        assert!(
+            !outside_svg.contains(outside),
+            "{outside}: the page needs nothing beside it"
+        );
+    }
+    let contacts = report["grasp"]["contacts"].as_array().expect("contacts");
+    assert_eq!(page.matches("<tr data-contact=").count(), contacts.len());
+    let q = report["grasp"]["quality"].as_f64().expect("Q");
+    assert!(page.contains(&format!("Q = {q:.6}")));
+    let start = page
+        .find(r#"<script type="application/json" id="analysis">"#)
+        .expect("data");
+    let data = &page[start..];
+    let data = &data[data.find('>').expect(">") + 1..data.find("</script>").expect("end")];
+    let data: serde_json::Value = serde_json::from_str(data).expect("the page's data is JSON");
+    let icrs = report["icrs"].as_array().expect("icrs");
+    assert_eq!(data["regions"].as_array().map(Vec::len), Some(icrs.len()));
+    for (r, g) in data["regions"]
+        .as_array()
+        .expect("regions")
+        .iter()
+        .zip(icrs)
+    {
+        assert_eq!(r["points"], g["points"]);
+        assert_eq!(r["arc_length"], g["arc_length"]);
+        assert_eq!(r["boundary_fraction"], g["boundary_fraction"]);
+    }
+}
