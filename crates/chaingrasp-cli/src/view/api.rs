@@ -221,7 +221,7 @@ fn bad_input(e: &anyhow::Error) -> Reply {
     Reply::error(400, &one_line(&format!("{e:#}")))
 }
 
-/// `Err` naming the first setting over its cap.
+/// The first setting over this server's cap, in words (`None` when all are within).
 pub(super) fn over_cap(a: &AnalyzeArgs) -> Option<String> {
     let contacts = match ContactSpec::parse(&a.contacts) {
         Ok(ContactSpec::Total(n)) => n,

@@ -180,6 +180,32 @@ def test_a_slider_changes_the_picture_and_q_as_the_command_line_does(server, dri
     shot(driver, "2-slider-moved")
 
 
+def test_an_older_answer_never_replaces_a_newer_one(server, driver):
+    driver.get(server)
+    settle(driver)
+    # Answers for seed 2 arrive 1.5 s late and cannot be cancelled.
+    driver.execute_script(
+        """
+        const real = window.fetch;
+        window.fetch = (url) => real(url).then((r) => String(url).includes('seed=2')
+          ? new Promise((done) => setTimeout(() => done(r), 1500)) : r);
+        """
+    )
+    seed = driver.find_element(By.ID, "seed")
+    seed.send_keys(Keys.CONTROL, "a")
+    seed.send_keys("2")
+    time.sleep(0.5)  # past the debounce: the request for seed 2 is out
+    assert view(driver, "inFlight") == 1
+    seed.send_keys(Keys.CONTROL, "a")
+    seed.send_keys("3")
+    settle(driver)  # idle: the late answers for seed 2 have come in too
+    assert view(driver, "appliedQuery") == "seed=3"
+    report = cli_report("--seed=3")
+    assert untimed(view(driver, "reportText")) == report
+    assert driver.find_element(By.CSS_SELECTOR, "[data-role=quality]").text == quality_text(report)
+    shot(driver, "8-newer-answer-kept")
+
+
 def test_a_bad_mu_shows_the_error_and_the_page_still_works(server, driver):
     driver.get(server)
     settle(driver)
