@@ -112,9 +112,9 @@ fn the_box_bound_is_never_below_the_enumerated_optimum() {
     // points holds ⌊n / gap⌋ lattice points.
     for (name, points, budget) in [
         ("stapler.urdf", 10.0, 400),
-        ("pliers.urdf", 10.0, 150),
+        ("pliers.urdf", 10.0, 600),
         ("paper-2link.urdf", 9.0, 2000),
-        ("nutcracker.urdf", 9.0, 120),
+        ("nutcracker.urdf", 9.0, 300),
     ] {
         let c = coarse(name, points);
         let p = prepare(&c.model, &c.settings).unwrap();

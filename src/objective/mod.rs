@@ -332,17 +332,22 @@ pub fn search_starts(
 }
 
 /// Tenths of the candidate count that may go to the lattice's grasps (the lattice is the finest
-/// whose grasp count fits). The rest climbs.
-const LATTICE_TENTHS: usize = 6;
+/// whose grasp count fits), unless the whole boundary fits in [`WHOLE_TENTHS`]. The rest climbs.
+/// Over the shipped models at seed 1, three tenths with six climbers did best: four tenths lost
+/// a point of share on the folding ruler, six tenths with three climbers on three models
+/// (BENCHMARKS.md, "Near-optimal regions by default").
+const LATTICE_TENTHS: usize = 3;
+/// Tenths of the count the lattice may take when it is the whole boundary (gap 1): every grasp
+/// of the plan is then tested, and the lattice optimum is the optimum.
+const WHOLE_TENTHS: usize = 6;
 /// Hundredths of the candidate count the branch and bound may score at full resolution (each
 /// scoring is one region computation of a grasp already counted, the costliest step).
 const SCORE_PERCENT: usize = 10;
 /// Tenths of the count that go to random grasps when the plan is too large for a lattice, and
 /// the most while every weakest region found is a single point.
 const PROBE_TENTHS: (usize, usize) = (3, 4);
-/// Grasps kept for climbing: the best of the starts and the lattice (or random) grasps. Two to
-/// five did about equally well; with three, each trial climb gets about a tenth of the budget.
-const POOL: usize = 3;
+/// Grasps kept for climbing: the best of the starts and the lattice (or random) grasps.
+const POOL: usize = 6;
 
 /// Searches FC grasps with `Q ≥ floor` for the largest weakest region (module docs,
 /// `docs/regions.md` §4).
@@ -350,13 +355,14 @@ const POOL: usize = 3;
 /// `starts` are grasps to begin from (Algorithm 1's, the Q-improved one), each counted as a
 /// candidate; the best one's bodies are the contact plan. Then, within the one candidate count:
 ///
-/// 1. **The lattice**: the finest lattice whose grasp count fits six tenths of the count; every
+/// 1. **The lattice**: the whole boundary when its grasps fit six tenths of the count, else the
+///    finest lattice whose grasp count fits three tenths; every
 ///    lattice grasp is tested against the floor (in parallel), the refuted ones bound the weakest
 ///    region of every ICR set ([`LatticeEvidence::bound`]), and the lattice grasps are scored at
 ///    full resolution, highest potential first, until the best reaches the potential of every
 ///    unscored one (at most a tenth of the count scorings). Too large a plan gets three to
 ///    four tenths of random grasps instead.
-/// 2. **Trial climbs**: each of the best three grasps is hill-climbed for an equal share of half
+/// 2. **Trial climbs**: each of the best six grasps is hill-climbed for an equal share of half
 ///    of what is left. A move takes one contact (the weakest region's half of the time, else a
 ///    random one) to a reachable point of its own body: a random one, or one within a tenth of
 ///    the body's points of where it is. It is kept when the score improves (weakest share, then
