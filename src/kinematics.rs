@@ -113,6 +113,20 @@ impl<'m> PosedModel<'m> {
     pub fn pose(&self, b: usize) -> &Isometry2 {
         &self.poses[b]
     }
+    /// Body `body`'s outline at this configuration: the loops of [`PlanarModel::outline`] moved
+    /// by the body's pose, in plane coordinates (a rigid motion keeps outer loops
+    /// counter-clockwise and holes clockwise).
+    ///
+    /// # Panics
+    /// If `body` is not a body index.
+    pub fn outline(&self, body: usize) -> Vec<Vec<Point2>> {
+        let pose = &self.poses[body];
+        self.model
+            .outline(body)
+            .into_iter()
+            .map(|l| l.iter().map(|p| pose * p).collect())
+            .collect()
+    }
     /// Joint values, by joint index.
     pub fn joint_values(&self) -> &[Real] {
         &self.values

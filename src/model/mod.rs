@@ -11,6 +11,7 @@ mod error;
 mod mesh;
 mod outline_file;
 mod shape;
+mod union;
 mod urdf;
 
 #[cfg(test)]
@@ -20,6 +21,7 @@ pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
 pub use outline_file::{link_axes, sidecar_path, LinkOutlines, OutlineFile, MAX_OUTLINE_VERTICES};
 pub use shape::Shape;
+pub use union::{loops_perimeter, union_loops, ARC_SEGMENTS};
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions, PackagePathError, MAX_XML_DEPTH};
 
 use crate::math::{Point2, Point3, Real, Vector2, Vector3};
