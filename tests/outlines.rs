@@ -426,7 +426,10 @@ fn bad_meshes_are_one_line_errors_naming_link_and_file() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("link 'bar'") && e.contains("zero area"), "{e}");
+    assert!(
+        e.contains("body 'bar'") && e.contains("flat") && e.contains("no outline"),
+        "{e}"
+    );
 }
 
 #[test]

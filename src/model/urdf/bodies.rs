@@ -2,10 +2,11 @@
 //! joint in parent-first order.
 
 use super::axes::Axes;
+use super::project::{convex_width, Piece, FLAT_PIECE_TOL};
 use super::tree::{is_fixed, Tree};
 use super::Builder;
-use crate::math::{Point2, Point3};
-use crate::model::{Body, Joint, ModelError, Plane};
+use crate::math::{Point2, Point3, Real};
+use crate::model::{Body, Joint, ModelError, Plane, Shape};
 
 /// The bodies and moving joints found so far.
 pub(super) struct Assembly {
@@ -171,7 +172,7 @@ impl Builder {
         joint: Option<usize>,
     ) -> Result<Body, ModelError> {
         let id = body_of.iter().flatten().max().map_or(0, |m| m + 1);
-        let mut shapes = Vec::new();
+        let mut pieces = Vec::new();
         let mut names = Vec::new();
         for l in tree.fixed_group(first) {
             body_of[l] = Some(id);
@@ -179,8 +180,11 @@ impl Builder {
                 continue;
             };
             names.push(link.name.clone());
-            shapes.extend(self.link_shapes(link, &tree.links[l].world, plane)?);
+            for piece in self.link_shapes(link, &tree.links[l].world, plane)? {
+                pieces.push((link.name.clone(), piece));
+            }
         }
+        let shapes = self.drop_flat_pieces(pieces);
         if shapes.is_empty() {
             return Err(self.no_outline(tree, first, &names));
         }
@@ -194,8 +198,69 @@ impl Builder {
         })
     }
 
+    /// The shapes of one body's pieces, without the mesh pieces that project flat (zero area, or
+    /// a width under [`FLAT_PIECE_TOL`] of the body's extent), each skipped with a warning naming
+    /// the file and the link.
+    fn drop_flat_pieces(&self, pieces: Vec<(String, Piece)>) -> Vec<Shape> {
+        let extent = {
+            let pts: Vec<Point2> = pieces
+                .iter()
+                .filter_map(|(_, p)| p.shape.as_ref())
+                .flat_map(Shape::polygonized)
+                .collect();
+            let (mut lo, mut hi) = (
+                Point2::new(Real::MAX, Real::MAX),
+                Point2::new(Real::MIN, Real::MIN),
+            );
+            for p in &pts {
+                lo = lo.inf(p);
+                hi = hi.sup(p);
+            }
+            if pts.is_empty() {
+                0.0
+            } else {
+                (hi - lo).norm()
+            }
+        };
+        let mut shapes = Vec::with_capacity(pieces.len());
+        for (link, piece) in pieces {
+            let flat = match (&piece.shape, &piece.mesh) {
+                (None, _) => true,
+                (Some(Shape::Polygon { vertices }), Some(_)) => {
+                    convex_width(vertices) <= FLAT_PIECE_TOL * extent
+                }
+                _ => false,
+            };
+            match (flat, piece.shape, piece.mesh) {
+                (true, _, Some(mesh)) => {
+                    self.flat.borrow_mut().push(format!(
+                        "{}: link '{link}': mesh {} projects flat onto the motion plane (zero area); skipped, it adds nothing to the outline",
+                        self.file.display(),
+                        mesh.display()
+                    ));
+                    *self.flat_skipped.borrow_mut().entry(link).or_default() += 1;
+                }
+                (_, Some(shape), _) => shapes.push(shape),
+                (_, None, _) => {}
+            }
+        }
+        shapes
+    }
+
     /// The error for a body without shapes, started by link `first`, of links `names`.
     fn no_outline(&self, tree: &Tree, first: usize, names: &[String]) -> ModelError {
+        let flat: usize = names
+            .iter()
+            .filter_map(|n| self.flat_skipped.borrow().get(n).copied())
+            .sum();
+        if flat > 0 {
+            return self.invalid(
+                format!("body '{}' (links {})", names[0], names.join(", ")),
+                format!(
+                    "every mesh piece of the body projects flat onto the motion plane ({flat} skipped), so the body has no outline"
+                ),
+            );
+        }
         let reason = if names.iter().any(|n| self.zero_size_only.contains(n)) {
             "has no collision or visual geometry left (all of it has zero size), so its body has no outline"
         } else {

@@ -182,9 +182,13 @@ pub fn load_urdf_str(
         outlines,
         unlimited: pre.unlimited,
         zero_size_only: pre.zero_size_only,
+        flat: Default::default(),
+        flat_skipped: Default::default(),
     }
     .build()?;
-    model.warnings = pre.warnings;
+    let mut warnings = pre.warnings;
+    warnings.append(&mut model.warnings);
+    model.warnings = warnings;
     model.outline_file = options.outlines.clone();
     Ok(model)
 }
@@ -203,6 +207,10 @@ struct Builder {
     /// Links whose only geometry had zero size and was dropped, for the message when such a
     /// link is left without an outline.
     zero_size_only: HashSet<String>,
+    /// Warnings for mesh pieces skipped as flat, in the order met.
+    flat: std::cell::RefCell<Vec<String>>,
+    /// How many flat mesh pieces each link lost, for the message when a body has none left.
+    flat_skipped: std::cell::RefCell<BTreeMap<String, usize>>,
 }
 
 impl Builder {
@@ -230,7 +238,7 @@ impl Builder {
             joints: found.joints,
             root_reference,
             outline_file: None,
-            warnings: vec![],
+            warnings: self.flat.take(),
             floating_base,
         })
     }

@@ -34,18 +34,25 @@ impl Frame<'_> {
 }
 
 impl Builder {
-    /// The shapes of one link in plane coordinates, the link posed at `world`: from the outline
+    /// The pieces of one link in plane coordinates, the link posed at `world`: from the outline
     /// file when it names the link, else from its `<collision>` geometry, or `<visual>` without.
     pub(super) fn link_shapes(
         &self,
         link: &urdf_rs::Link,
         world: &Isometry3,
         plane: &Plane,
-    ) -> Result<Vec<Shape>, ModelError> {
+    ) -> Result<Vec<Piece>, ModelError> {
         if let Some(o) = self.outlines.as_ref().and_then(|o| o.get(&link.name)) {
             let (a, b) = link_axes(&(world.rotation.inverse() * plane.normal));
             let map = |p: &Point2| plane.project_point(&(world * Point3::from(a * p.x + b * p.y)));
-            return Ok(o.shapes.iter().map(|s| place(s, &map)).collect());
+            return Ok(o
+                .shapes
+                .iter()
+                .map(|s| Piece {
+                    shape: Some(place(s, &map)),
+                    mesh: None,
+                })
+                .collect());
         }
         let ln = format!("link '{}'", link.name);
         let geoms: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if link.collision.is_empty() {
@@ -59,14 +66,14 @@ impl Builder {
                 .map(|c| (&c.origin, &c.geometry))
                 .collect()
         };
-        let mut shapes = Vec::with_capacity(geoms.len());
+        let mut pieces = Vec::with_capacity(geoms.len());
         for (origin, geom) in geoms {
             self.check_finite(&ln, "geometry origin", &origin.xyz.0)?;
             self.check_finite(&ln, "geometry origin rpy", &origin.rpy.0)?;
             let t = world * pose(origin);
-            shapes.push(self.project(&link.name, &t, geom, plane)?);
+            pieces.push(self.project(&link.name, &t, geom, plane)?);
         }
-        Ok(shapes)
+        Ok(pieces)
     }
 
     /// The outline of one URDF geometry of link `link` projected onto the plane.
@@ -76,7 +83,7 @@ impl Builder {
         t: &Isometry3,
         geom: &urdf_rs::Geometry,
         plane: &Plane,
-    ) -> Result<Shape, ModelError> {
+    ) -> Result<Piece, ModelError> {
         use urdf_rs::Geometry as G;
         let ln = &format!("link '{link}'");
         let axis = t.rotation * Vector3::z();
@@ -86,7 +93,7 @@ impl Builder {
             center: plane.project_point(&Point3::from(t.translation.vector)),
             normal_aligned: (1.0 - axis.dot(&plane.normal).abs()) < PARALLEL_TOL,
         };
-        match geom {
+        let shape = match geom {
             G::Box { size } => self.box_outline(ln, &f, &size.0),
             G::Cylinder { radius, length } => self.cylinder_outline(ln, &f, *radius, *length),
             G::Capsule { radius, length } => self.capsule_outline(ln, &f, *radius, *length),
@@ -95,9 +102,13 @@ impl Builder {
                 radius: self.positive(ln, "sphere radius", *radius)?,
             }),
             G::Mesh { filename, scale } => {
-                self.mesh_outline(link, ln, &f, filename, scale.as_ref().map(|s| s.0))
+                return self.mesh_outline(link, &f, filename, scale.as_ref().map(|s| s.0));
             }
-        }
+        }?;
+        Ok(Piece {
+            shape: Some(shape),
+            mesh: None,
+        })
     }
 
     /// A box projects to the hull of its eight projected corners.
@@ -159,15 +170,15 @@ impl Builder {
         Ok(Shape::Stadium { a, b, radius: r })
     }
 
-    /// The hull of a mesh file's scaled vertices, projected.
+    /// The hull of a mesh file's scaled vertices, projected; no shape when the mesh projects to
+    /// zero area (a flat sheet seen edge-on), which [`Builder::new_body`] skips with a warning.
     fn mesh_outline(
         &self,
         link: &str,
-        ln: &str,
         f: &Frame,
         filename: &str,
         scale: Option<[Real; 3]>,
-    ) -> Result<Shape, ModelError> {
+    ) -> Result<Piece, ModelError> {
         let mesh_err = |reason: String| ModelError::Mesh {
             file: self.file.clone(),
             link: link.to_string(),
@@ -185,11 +196,9 @@ impl Builder {
             .iter()
             .map(|v| f.project(Point3::new(v.x * s[0], v.y * s[1], v.z * s[2])))
             .collect();
-        self.hull_polygon(ln, pts).map_err(|_| {
-            mesh_err(format!(
-                "{}: the mesh projects to a shape of zero area in the motion plane",
-                path.display()
-            ))
+        Ok(Piece {
+            shape: self.hull_polygon("", pts).ok(),
+            mesh: Some(path),
         })
     }
 
@@ -227,6 +236,37 @@ impl Builder {
             )),
         }
     }
+}
+
+/// One geometry element of a link, projected.
+pub(super) struct Piece {
+    /// Its outline; `None` for a mesh that projects to zero area.
+    pub(super) shape: Option<Shape>,
+    /// The mesh file it was read from, for a `<mesh>`.
+    pub(super) mesh: Option<std::path::PathBuf>,
+}
+
+/// Pieces narrower than this fraction of their body's extent project flat: they add no area to
+/// the outline, only a sliver whose boundary no finger could tell from the body's.
+pub(super) const FLAT_PIECE_TOL: Real = 1e-7;
+
+/// The width of a convex counter-clockwise polygon: the least, over its edges, of its extent
+/// normal to that edge.
+pub(super) fn convex_width(vertices: &[Point2]) -> Real {
+    let n = vertices.len();
+    (0..n)
+        .filter_map(|k| {
+            let (a, b) = (vertices[k], vertices[(k + 1) % n]);
+            let e = b - a;
+            let len = e.norm();
+            (len > 0.0).then(|| {
+                vertices
+                    .iter()
+                    .map(|p| crate::math::cross(&e, &(p - a)).abs() / len)
+                    .fold(0.0, Real::max)
+            })
+        })
+        .fold(Real::INFINITY, Real::min)
 }
 
 /// An outline moved from outline coordinates to plane coordinates by `map`, a rigid motion of
