@@ -2,7 +2,7 @@
 //! (Algorithm 1), compute its ICRs (Algorithm 2) and check them by sampling.
 
 use crate::basis::BasisSettings;
-use crate::boundary::{default_spacing, sample_boundary, Boundary};
+use crate::boundary::{default_spacing, sample_boundary, Boundary, CoveredPoints};
 use crate::closure::HullMethod;
 use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
@@ -160,6 +160,7 @@ pub struct AnalysisSettings {
     pub(crate) objective: Objective,
     pub(crate) candidates: Option<usize>,
     pub(crate) budget: Option<Duration>,
+    pub(crate) covered: CoveredPoints,
 }
 
 impl AnalysisSettings {
@@ -181,10 +182,16 @@ impl AnalysisSettings {
                 objective: Objective::First,
                 candidates: None,
                 budget: None,
+                covered: CoveredPoints::Exclude,
             },
             ratio_set: false,
             absolute_set: false,
         }
+    }
+    /// What covered boundary points are: unreachable (the default) or kept as any other point
+    /// (`docs/conventions.md` §3).
+    pub fn covered(&self) -> CoveredPoints {
+        self.covered
     }
     /// The friction coefficient.
     pub fn mu(&self) -> Real {
@@ -258,6 +265,11 @@ impl AnalysisSettingsBuilder {
     /// Joint values.
     pub fn configuration(mut self, c: Configuration) -> Self {
         self.s.configuration = c;
+        self
+    }
+    /// What covered boundary points are ([`CoveredPoints`]; default `Exclude`).
+    pub fn covered(mut self, c: CoveredPoints) -> Self {
+        self.s.covered = c;
         self
     }
     /// The friction coefficient μ ≥ 0.
@@ -616,7 +628,7 @@ pub fn prepare<'m>(
 ) -> Result<Prepared<'m>, AnalysisError> {
     let posed = PosedModel::new(model, &settings.configuration)?;
     let spacing = settings.spacing.unwrap_or_else(|| default_spacing(model));
-    let boundary = sample_boundary(&posed, spacing)?;
+    let boundary = sample_boundary(&posed, spacing)?.with_covered(settings.covered);
     let space = WrenchSpace::new(&posed, settings.torque_scale)?;
     let table = WrenchTable::new(&space, &boundary, &settings.contact)?;
     Ok(Prepared {

@@ -6,8 +6,8 @@
 //! and neither of them needs it.
 
 use crate::kinematics::PosedModel;
-use crate::math::{Point2, Real, Vector2};
-use crate::model::{ModelError, PlanarModel, Shape};
+use crate::math::{perp, Point2, Real, Vector2};
+use crate::model::{union_loops, ModelError, PlanarModel, Shape};
 
 /// One point of `Ω`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,8 +20,8 @@ pub struct BoundaryPoint {
     pub position: Point2,
     /// Inward unit normal at the configuration.
     pub normal: Vector2,
-    /// The previous and next points along the boundary (global indices); `None` where the
-    /// boundary of a union of shapes could not be followed across a junction.
+    /// The previous and next points along the boundary (global indices); `None` only for a
+    /// point alone on its loop.
     pub neighbors: [Option<usize>; 2],
 }
 
@@ -36,7 +36,26 @@ pub struct Boundary {
     /// in-plane finger reaches it (`docs/conventions.md`). Not a candidate contact, not a region
     /// point.
     covered: Vec<bool>,
+    /// Whether covered points are kept reachable all the same ([`CoveredPoints::Allow`]).
+    allow_covered: bool,
 }
+
+/// What to do with boundary points that lie inside another body's outline at the analysed
+/// configuration (`docs/conventions.md` §3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum CoveredPoints {
+    /// No finger reaches them: they are neither candidate contacts nor region points.
+    #[default]
+    Exclude,
+    /// Keep them as any other point: the paper's pipeline as printed.
+    Allow,
+}
+
+crate::labels::labelled_enum!(CoveredPoints, "covered", {
+    Exclude => "exclude",
+    Allow => "allow",
+});
 
 impl Boundary {
     /// All points, grouped by body.
@@ -62,7 +81,39 @@ impl Boundary {
     /// Whether a finger can reach point `i`: it is not covered by another body. Contacts and
     /// region points are drawn only from reachable points.
     pub fn reachable(&self, i: usize) -> bool {
-        !self.covered.get(i).copied().unwrap_or(false)
+        self.allow_covered || !self.covered(i)
+    }
+    /// Whether point `i` lies inside another body's outline at this configuration, deeper than
+    /// one spacing (whatever [`CoveredPoints`] says of it).
+    pub fn covered(&self, i: usize) -> bool {
+        self.covered.get(i).copied().unwrap_or(false)
+    }
+    /// How many of a body's points are covered by another body.
+    pub fn covered_count(&self, body: usize) -> usize {
+        self.body_range(body).filter(|&i| self.covered(i)).count()
+    }
+    /// The boundary with covered points treated as `rule` says: reachable or not.
+    pub fn with_covered(mut self, rule: CoveredPoints) -> Boundary {
+        self.allow_covered = rule == CoveredPoints::Allow;
+        self
+    }
+    /// A point of `body` drawn uniformly among its reachable points: redrawn while covered (so
+    /// the draws are today's when nothing is covered), a few times, then the next reachable one
+    /// after the last draw; any point when none is reachable.
+    pub fn draw_reachable<R: rand::Rng + ?Sized>(&self, rng: &mut R, body: usize) -> usize {
+        let r = self.body_range(body);
+        let mut i = rng.random_range(r.clone());
+        for _ in 0..16 {
+            if self.reachable(i) {
+                return i;
+            }
+            i = rng.random_range(r.clone());
+        }
+        let n = r.len();
+        (0..n)
+            .map(|k| r.start + (i - r.start + k) % n)
+            .find(|&j| self.reachable(j))
+            .unwrap_or(i)
     }
     /// The global index of a body's `local`-th point, if it exists.
     pub fn global_index(&self, body: usize, local: usize) -> Option<usize> {
@@ -84,13 +135,13 @@ pub fn default_spacing(model: &PlanarModel) -> Real {
 
 /// Samples the boundary of every body of a posed model at about `spacing` apart.
 ///
-/// Samples are taken on each shape at the midpoints of equal steps (so never on a polygon
-/// corner), in the body's zero-configuration coordinates, so a point's `(body, local)` index is the
-/// same at every configuration; then moved to the configuration. A sample of one shape that lies
-/// inside another shape of the same body, or whose outside is covered by one, is not on the
-/// boundary of the union and is dropped. Neighbours follow each shape's loop; where a shape's
-/// boundary enters another shape, the loose end is joined to the nearest loose start on the same
-/// body within three spacings.
+/// Samples are taken on the boundary of the union of each body's shapes (its outline,
+/// [`PlanarModel::outline`]): a body of one shape at the midpoints of equal steps of that shape
+/// (so never on a polygon corner), a body of several shapes equally spaced by arc length along
+/// each loop of the union, so a tiny feature gets few points and a long edge many
+/// (`docs/conventions.md` §3). Sampling is done in the body's zero-configuration coordinates, so
+/// a point's `(body, local)` index is the same at every configuration; the samples are then moved
+/// to the configuration. Neighbours follow each loop.
 pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary, ModelError> {
     let model = posed.model();
     if !(spacing.is_finite() && spacing > 0.0) {
@@ -101,8 +152,8 @@ pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary
         });
     }
     // Refuse before allocating: a tiny spacing would otherwise take the machine's memory.
-    for body in model.bodies() {
-        let perimeter: Real = body.shapes.iter().map(Shape::perimeter).sum();
+    for (b, body) in model.bodies().iter().enumerate() {
+        let perimeter = model.perimeter(b);
         let estimate = perimeter / spacing;
         if estimate > MAX_POINTS_PER_BODY as Real {
             return Err(ModelError::Setting {
@@ -134,13 +185,66 @@ pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary
         }
         offsets.push(points.len());
     }
-    let covered = vec![false; points.len()];
+    let covered = covered_mask(posed, &points, spacing);
     Ok(Boundary {
         points,
         offsets,
         spacing,
         covered,
+        allow_covered: false,
     })
+}
+
+/// `covered[i]`: point `i` lies inside the outline of a body other than its own, farther than
+/// one spacing from that outline's boundary (so a point at a hinge, where two outlines meet, is
+/// not covered by the other's edge).
+fn covered_mask(posed: &PosedModel<'_>, points: &[BoundaryPoint], spacing: Real) -> Vec<bool> {
+    let n = posed.model().body_count();
+    let mut covered = vec![false; points.len()];
+    if n < 2 {
+        return covered;
+    }
+    for c in 0..n {
+        let loops = posed.outline(c);
+        let (mut lo, mut hi) = (
+            Point2::new(Real::MAX, Real::MAX),
+            Point2::new(Real::MIN, Real::MIN),
+        );
+        for p in loops.iter().flatten() {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        for (i, pt) in points.iter().enumerate() {
+            let p = pt.position;
+            if covered[i] || pt.body == c || p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y {
+                continue;
+            }
+            covered[i] = depth_inside(&loops, &p) > spacing;
+        }
+    }
+    covered
+}
+
+/// How far `p` lies inside the region bounded by `loops` (crossing parity), as its distance to
+/// the nearest edge; 0 outside.
+fn depth_inside(loops: &[Vec<Point2>], p: &Point2) -> Real {
+    let mut inside = false;
+    let mut dist = Real::INFINITY;
+    for lp in loops {
+        let n = lp.len();
+        for k in 0..n {
+            let (a, b) = (lp[k], lp[(k + 1) % n]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+                inside = !inside;
+            }
+            dist = dist.min(crate::model::segment_distance(p, &a, &b));
+        }
+    }
+    if inside {
+        dist
+    } else {
+        0.0
+    }
 }
 
 struct LocalSample {
@@ -149,89 +253,102 @@ struct LocalSample {
     neighbors: [Option<usize>; 2],
 }
 
+/// The samples of one body whose outline is the union of `shapes`, in the body's frame.
+///
+/// A lone shape is sampled on itself ([`Shape::sample`]: exact normals on discs and stadiums,
+/// samples at the middle of equal steps of each polygon edge). Several shapes are sampled on the
+/// loops of their union ([`union_loops`]), each loop at `round(L / spacing)` points (at least
+/// three) equally spaced by arc length, at the middle of each step; a sample on a disc's or a
+/// stadium's arc is moved onto the true arc, with its true normal. Neighbours follow each loop.
 fn sample_union(shapes: &[Shape], spacing: Real) -> Vec<LocalSample> {
-    let tol = spacing * 1e-6;
-    let eps = spacing * 1e-2;
-    let mut out: Vec<LocalSample> = Vec::new();
-    // Loose run ends (index of the last sample of a run) and loose starts.
-    let mut ends: Vec<usize> = Vec::new();
-    let mut starts: Vec<usize> = Vec::new();
-    for (k, shape) in shapes.iter().enumerate() {
-        let samples = shape.sample(spacing);
-        let keep: Vec<bool> = samples
+    if let [one] = shapes {
+        let samples = one.sample(spacing);
+        let m = samples.len();
+        return samples
             .iter()
-            .map(|s| {
-                shapes.iter().enumerate().all(|(o, other)| {
-                    if o == k {
-                        return true;
-                    }
-                    let d = other.signed_distance(&s.position);
-                    if d < -tol {
-                        return false;
-                    }
-                    if other.signed_distance(&(s.position - s.normal * eps)) < 0.0 {
-                        return false;
-                    }
-                    // The same boundary stretch on two shapes is kept once.
-                    !(d.abs() <= tol && o < k)
-                })
+            .enumerate()
+            .map(|(i, s)| LocalSample {
+                position: s.position,
+                normal: s.normal,
+                neighbors: if m > 1 {
+                    [Some((i + m - 1) % m), Some((i + 1) % m)]
+                } else {
+                    [None, None]
+                },
             })
             .collect();
-        let m = samples.len();
-        let first = out.len();
-        let mut global = vec![usize::MAX; m];
-        for (i, s) in samples.iter().enumerate() {
-            if keep[i] {
-                global[i] = out.len();
-                out.push(LocalSample {
-                    position: s.position,
-                    normal: s.normal,
-                    neighbors: [None, None],
-                });
-            }
-        }
-        if out.len() == first {
-            continue;
-        }
-        for i in 0..m {
-            if !keep[i] {
-                continue;
-            }
-            let j = (i + 1) % m;
-            if keep[j] && (m > 1) {
-                out[global[i]].neighbors[1] = Some(global[j]);
-                out[global[j]].neighbors[0] = Some(global[i]);
-            }
-        }
-        for i in 0..m {
-            if keep[i] {
-                if out[global[i]].neighbors[1].is_none() {
-                    ends.push(global[i]);
-                }
-                if out[global[i]].neighbors[0].is_none() {
-                    starts.push(global[i]);
-                }
-            }
-        }
     }
-    // Join loose ends to the nearest loose starts, closest pairs first.
-    let mut pairs: Vec<(Real, usize, usize)> = Vec::new();
-    for &e in &ends {
-        for &s in &starts {
-            let d = (out[e].position - out[s].position).norm();
-            if s != e && d <= 3.0 * spacing {
-                pairs.push((d, e, s));
-            }
-        }
-    }
-    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (_, e, s) in pairs {
-        if out[e].neighbors[1].is_none() && out[s].neighbors[0].is_none() {
-            out[e].neighbors[1] = Some(s);
-            out[s].neighbors[0] = Some(e);
-        }
+    let mut out = Vec::new();
+    for lp in union_loops(shapes) {
+        sample_loop(&lp, shapes, spacing, &mut out);
     }
     out
+}
+
+/// Samples one loop (material on its left) equally by arc length, appending to `out`.
+fn sample_loop(lp: &[Point2], shapes: &[Shape], spacing: Real, out: &mut Vec<LocalSample>) {
+    let n = lp.len();
+    let mut cum = Vec::with_capacity(n + 1);
+    cum.push(0.0);
+    for k in 0..n {
+        let len = (lp[(k + 1) % n] - lp[k]).norm();
+        cum.push(cum[k] + len);
+    }
+    let total = cum[n];
+    if total <= 0.0 {
+        return;
+    }
+    let m = ((total / spacing).round() as usize).max(3);
+    let base = out.len();
+    let mut k = 0;
+    for s in 0..m {
+        let t = (s as Real + 0.5) * total / m as Real;
+        while k + 1 < n && cum[k + 1] < t {
+            k += 1;
+        }
+        let (a, b) = (lp[k], lp[(k + 1) % n]);
+        let e = b - a;
+        let len = e.norm().max(Real::MIN_POSITIVE);
+        let mut position = a + e * ((t - cum[k]) / len).clamp(0.0, 1.0);
+        let mut normal = perp(&e) / len;
+        if let Some((p, nrm)) = on_round_part(shapes, &position) {
+            position = p;
+            normal = nrm;
+        }
+        out.push(LocalSample {
+            position,
+            normal,
+            neighbors: [Some(base + (s + m - 1) % m), Some(base + (s + 1) % m)],
+        });
+    }
+}
+
+/// The point of a disc's or stadium's boundary nearest `p` and the inward normal there, when
+/// `p` lies on that boundary up to the polygonization's sag (an arc's polygon lies within
+/// `7.5·10⁻⁵` radii of the arc).
+fn on_round_part(shapes: &[Shape], p: &Point2) -> Option<(Point2, Vector2)> {
+    shapes.iter().find_map(|s| {
+        let (core, radius) = match s {
+            Shape::Circle { center, radius } => (*center, *radius),
+            Shape::Stadium { a, b, radius } => {
+                let e = b - a;
+                let l2 = e.norm_squared();
+                let t = if l2 > 0.0 {
+                    ((p - a).dot(&e) / l2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                (a + e * t, *radius)
+            }
+            Shape::Polygon { .. } => return None,
+        };
+        let d = p - core;
+        let dist = d.norm();
+        ((dist - radius).abs() <= 2e-4 * radius && dist > 0.0).then(|| {
+            let dir = d / dist;
+            (core + dir * radius, -dir)
+        })
+    })
 }
 
 #[cfg(test)]

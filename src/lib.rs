@@ -69,7 +69,7 @@ pub mod synthesis;
 pub mod wrench;
 
 pub use analysis::{analyze, Analysis, AnalysisError, AnalysisSettings, Objective, QualityFloor};
-pub use boundary::{sample_boundary, Boundary};
+pub use boundary::{sample_boundary, Boundary, CoveredPoints};
 pub use closure::{ClosureVerdict, HullAnalysis, LpAnalysis};
 pub use kinematics::PosedModel;
 pub use labels::LabelError;

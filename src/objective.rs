@@ -504,15 +504,14 @@ impl Search<'_, '_> {
         while (self.done < end || (self.done < longest && flat(pool))) && self.next() {
             let mut g: Vec<usize> = Vec::with_capacity(bodies.len());
             for &b in &bodies {
-                let range = self.boundary.body_range(b);
-                let mut p = rng.random_range(range.clone());
+                let mut p = self.boundary.draw_reachable(&mut rng, b);
                 // A point taken already is drawn again, a few times at most: a body with fewer
                 // points than contacts gives a repeated point, and that grasp is skipped.
                 for _ in 0..8 {
                     if !g.contains(&p) {
                         break;
                     }
-                    p = rng.random_range(range.clone());
+                    p = self.boundary.draw_reachable(&mut rng, b);
                 }
                 g.push(p);
             }
@@ -638,13 +637,19 @@ fn random_move(
     let body = boundary.points()[grasp[k]].body;
     let range = boundary.body_range(body);
     let candidate = if rng.random_bool(0.5) {
-        rng.random_range(range.clone())
+        boundary.draw_reachable(rng, body)
     } else {
         let n = range.len() as i64;
         let reach = (n / 10).max(1);
         let step = rng.random_range(-reach..=reach);
         let local = (grasp[k] - range.start) as i64;
         range.start + (local + step).rem_euclid(n) as usize
+    };
+    // A finger reaches no covered point: a step onto one becomes a random reachable point.
+    let candidate = if boundary.reachable(candidate) {
+        candidate
+    } else {
+        boundary.draw_reachable(rng, body)
     };
     (k, candidate)
 }

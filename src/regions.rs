@@ -434,7 +434,9 @@ fn facet_regions(
         let chart = table.chart(body);
         let zone = contact_zone(facets, &incident, is_vertex, chart, k, per, rule);
         let mut test = Admission::new(&zone, chart, table.contact_model(), per, min_quality);
-        let indices = flood_fill(pts, start, &mut seen, |s| test.admits(&pts[s]));
+        let indices = flood_fill(pts, start, &mut seen, |s| {
+            boundary.reachable(s) && test.admits(&pts[s])
+        });
         out.push(ContactRegion {
             contact: k,
             body,
@@ -557,14 +559,15 @@ pub fn ball_regions(
         .enumerate()
         .map(|(k, &start)| {
             let admits = |i: usize| {
-                (0..per).all(|c| {
-                    let (a, b) = (table.primitive(i, c), table.primitive(start, c));
-                    a.iter()
-                        .zip(b)
-                        .map(|(x, y)| (x - y) * (x - y))
-                        .sum::<Real>()
-                        < eps2
-                })
+                boundary.reachable(i)
+                    && (0..per).all(|c| {
+                        let (a, b) = (table.primitive(i, c), table.primitive(start, c));
+                        a.iter()
+                            .zip(b)
+                            .map(|(x, y)| (x - y) * (x - y))
+                            .sum::<Real>()
+                            < eps2
+                    })
             };
             let indices = flood_fill(pts, start, &mut seen, admits);
             ContactRegion {

@@ -62,10 +62,18 @@ pub struct BodyReport {
     pub reference: [Real; 2],
     /// Points of `Ω` on this body.
     pub boundary_points: usize,
-    /// Number of shapes in its outline.
+    /// Number of shapes (pieces) whose union is its outline.
     pub shapes: usize,
-    /// Outline length (sum of shape perimeters before the union).
+    /// Outline length: the perimeter of the union of its shapes ([`PlanarModel::perimeter`]).
+    ///
+    /// [`PlanarModel::perimeter`]: crate::model::PlanarModel::perimeter
     pub outline_length: Real,
+    /// Its points of `Ω` inside another body's outline at the configuration, which no finger
+    /// reaches (`docs/conventions.md` §3).
+    pub covered_points: usize,
+    /// Its outline at the configuration, in plane coordinates: loops of `[x, y]`, outer loops
+    /// counter-clockwise, holes clockwise ([`PosedModel::outline`]).
+    pub outline: Vec<Vec<[Real; 2]>>,
 }
 
 /// One moving joint.
@@ -286,6 +294,9 @@ pub struct SettingsReport {
     /// The iteration bound.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_iterations: Option<usize>,
+    /// Covered boundary points: `exclude` or `allow` (`docs/conventions.md` §3).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub covered: Option<&'static str>,
     /// Relative closure tolerance.
     pub closure_tolerance: Real,
 }
@@ -335,6 +346,16 @@ pub fn to_json(value: &impl Serialize) -> String {
     s
 }
 
+/// A number as a person reads it: round-off around zero (`−0`, `4e-16`) printed as `0`.
+/// Plane axes are unit vectors and limits are radians or model units, so `1e-12` is noise.
+fn tidy(x: Real) -> Real {
+    if x.abs() < 1e-12 {
+        0.0
+    } else {
+        x
+    }
+}
+
 fn p2(p: &Point2) -> [Real; 2] {
     [p.x, p.y]
 }
@@ -351,10 +372,10 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
         name: m.name().to_string(),
         source: m.source().map(|p| p.display().to_string()),
         outline_file: m.outline_file().map(|p| p.display().to_string()),
-        plane_normal: [plane.normal.x, plane.normal.y, plane.normal.z],
+        plane_normal: [plane.normal.x, plane.normal.y, plane.normal.z].map(tidy),
         plane_axes: [
-            [plane.u.x, plane.u.y, plane.u.z],
-            [plane.v.x, plane.v.y, plane.v.z],
+            [plane.u.x, plane.u.y, plane.u.z].map(tidy),
+            [plane.v.x, plane.v.y, plane.v.z].map(tidy),
         ],
         bodies: m
             .bodies()
@@ -368,7 +389,13 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
                 reference: p2(&posed.reference(b)),
                 boundary_points: boundary.body_range(b).len(),
                 shapes: body.shapes.len(),
-                outline_length: body.shapes.iter().map(|s| s.perimeter()).sum(),
+                outline_length: m.perimeter(b),
+                covered_points: boundary.covered_count(b),
+                outline: posed
+                    .outline(b)
+                    .iter()
+                    .map(|l| l.iter().map(p2).collect())
+                    .collect(),
             })
             .collect(),
         joints: m
@@ -384,7 +411,7 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
                 parent: joint.parent.map(name),
                 child: name(joint.child),
                 value: posed.joint_values()[j],
-                limits: joint.limits.map(|(a, b)| [a, b]),
+                limits: joint.limits.map(|(a, b)| [tidy(a), tidy(b)]),
                 position: p2(&(posed.pose(joint.child) * joint.anchor)),
             })
             .collect(),
@@ -538,6 +565,7 @@ pub fn analysis_report(
                 SearchMethod::Random => "random",
             }),
             max_iterations: Some(settings.search().max_iterations()),
+            covered: Some(settings.covered().label()),
             closure_tolerance: settings.search().closure().tolerance(),
         },
         wrench_space: wrench_space_report(&a.posed, &a.space),
@@ -625,6 +653,7 @@ pub fn check_report(
             contacts: contacts_by_body(posed, &per_body),
             search: None,
             max_iterations: None,
+            covered: None,
             closure_tolerance,
         },
         wrench_space: wrench_space_report(posed, space),

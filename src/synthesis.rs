@@ -352,10 +352,7 @@ impl SearchOutcome {
 fn random_grasp(rng: &mut ChaCha8Rng, slots: &[usize], boundary: &Boundary) -> Vec<usize> {
     slots
         .iter()
-        .map(|&b| {
-            let r = boundary.body_range(b);
-            rng.random_range(r)
-        })
+        .map(|&b| boundary.draw_reachable(rng, b))
         .collect()
 }
 
@@ -457,7 +454,7 @@ pub fn find_grasp(
                 let mut g = grasp.clone();
                 for _ in 0..64 {
                     let k = rng.random_range(0..slots.len());
-                    g[k] = rng.random_range(boundary.body_range(slots[k]));
+                    g[k] = boundary.draw_reachable(&mut rng, slots[k]);
                     if !visited.contains(&g) {
                         break;
                     }
@@ -500,7 +497,7 @@ fn paper_step(
     let bodies: std::collections::BTreeSet<usize> = g_r.iter().map(|&k| slots[k]).collect();
     let mut candidates: Vec<usize> = Vec::new();
     for &b in &bodies {
-        for i in boundary.body_range(b) {
+        for i in boundary.body_range(b).filter(|&i| boundary.reachable(i)) {
             let w = table.normal_wrench(i);
             if critical.iter().all(|f| dot(&f.normal, w) > 0.0) {
                 candidates.push(i);
@@ -600,7 +597,7 @@ pub fn improve_grasp(
         for _ in 0..tries {
             let k = rng.random_range(0..grasp.len());
             let body = pts[best.0[k]].body;
-            let candidate = rng.random_range(boundary.body_range(body));
+            let candidate = boundary.draw_reachable(&mut rng, body);
             if best.0.contains(&candidate) {
                 continue;
             }

@@ -109,6 +109,7 @@ fn rows_as_csv_and_jsonl() {
         search: "paper".into(),
         improve: 0,
         objective: "first".into(),
+        covered: "exclude".into(),
         min_quality: None,
         status: status.into(),
         q_min: Some(0.25),

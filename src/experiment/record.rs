@@ -36,6 +36,9 @@ pub struct RunRow {
     /// `first`, `quality` or `regions`.
     #[serde(default)]
     pub objective: String,
+    /// Covered boundary points: `exclude` or `allow` (`docs/conventions.md` §3).
+    #[serde(default)]
+    pub covered: String,
     /// The absolute quality floor asked for (empty when the floor is `min_quality_ratio`).
     #[serde(default)]
     pub min_quality: Option<Real>,
@@ -185,6 +188,7 @@ fn settings_row(spec: &RunSpec) -> RunRow {
         search: spec.search.to_string(),
         improve: spec.improve,
         objective: spec.objective.to_string(),
+        covered: spec.covered.to_string(),
         min_quality: spec.min_quality,
         status: "error".into(),
         q_min: None,
@@ -220,6 +224,7 @@ fn run_settings(spec: &RunSpec) -> Result<AnalysisSettings, AnalysisError> {
         .rule(spec.rule)
         .min_quality(spec.min_quality)
         .objective(spec.objective)
+        .covered(spec.covered)
         .candidates(spec.candidates)
         .search_method(spec.search)
         .torque_scale(spec.torque_scale)

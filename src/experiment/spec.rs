@@ -1,6 +1,7 @@
 //! The YAML experiment file and the run list it expands to.
 
 use crate::analysis::{ContactSpec, Objective};
+use crate::boundary::CoveredPoints;
 use crate::math::Real;
 use crate::model::parse_angle;
 use crate::regions::RegionRule;
@@ -156,6 +157,8 @@ struct ExperimentFile {
     min_quality: Option<Spanned<OneOrMany<Real>>>,
     #[serde(default)]
     candidates: Option<Spanned<usize>>,
+    #[serde(default)]
+    covered: Option<Spanned<String>>,
 }
 
 /// The most runs an experiment may expand to unless its file raises the bound with `max_runs:`.
@@ -207,6 +210,14 @@ pub struct RunSpec {
     /// Candidate grasps the objective evaluates (`None`: its default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub candidates: Option<usize>,
+    /// Covered boundary points (`covered: exclude|allow`). Left out of the fingerprint when
+    /// `exclude`, the default.
+    #[serde(default, skip_serializing_if = "is_exclude")]
+    pub covered: CoveredPoints,
+}
+
+fn is_exclude(c: &CoveredPoints) -> bool {
+    *c == CoveredPoints::Exclude
 }
 
 fn first() -> Objective {
@@ -350,6 +361,7 @@ struct FixedSettings {
     spacing: Option<Real>,
     verify: usize,
     candidates: Option<usize>,
+    covered: CoveredPoints,
 }
 
 impl Axes {
@@ -403,6 +415,7 @@ impl Axes {
                 min_quality: self.floors[digit[9]],
                 seed: self.seeds[digit[10]],
                 candidates: fixed.candidates,
+                covered: fixed.covered,
                 max_iterations: fixed.max_iterations,
                 spacing: fixed.spacing,
                 verify: fixed.verify,
@@ -711,6 +724,13 @@ impl Experiment {
             spacing: cx.spacing(&f.spacing)?,
             verify: f.verify,
             candidates: cx.candidates(&f.candidates)?,
+            covered: match &f.covered {
+                None => CoveredPoints::Exclude,
+                Some(sp) => sp
+                    .value
+                    .parse()
+                    .or_else(|e: crate::LabelError| cx.err(&sp.referenced, e.to_string()))?,
+            },
         };
         let models = cx.nonempty(f.models.value.clone(), "models", &f.models.referenced)?;
         let mut runs = Vec::new();

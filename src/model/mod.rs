@@ -20,6 +20,7 @@ pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
 pub use outline_file::{link_axes, sidecar_path, LinkOutlines, OutlineFile, MAX_OUTLINE_VERTICES};
+pub(crate) use shape::segment_distance;
 pub use shape::Shape;
 pub use union::{loops_perimeter, union_loops, ARC_SEGMENTS};
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions, PackagePathError, MAX_XML_DEPTH};
@@ -215,14 +216,10 @@ impl PlanarModel {
     pub fn leaves(&self) -> impl Iterator<Item = usize> + '_ {
         (0..self.bodies.len()).filter(|&b| self.bodies[b].children.is_empty())
     }
-    /// A characteristic length of the model: the median body perimeter divided by `2π`
-    /// (for a disc, its radius).
+    /// A characteristic length of the model: the median body perimeter (of the union of the
+    /// body's shapes, [`PlanarModel::perimeter`]) divided by `2π` (for a disc, its radius).
     pub fn characteristic_length(&self) -> Real {
-        let mut per: Vec<Real> = self
-            .bodies
-            .iter()
-            .map(|b| b.shapes.iter().map(Shape::perimeter).sum::<Real>())
-            .collect();
+        let mut per: Vec<Real> = (0..self.bodies.len()).map(|b| self.perimeter(b)).collect();
         per.sort_by(Real::total_cmp);
         per[per.len() / 2] / (2.0 * std::f64::consts::PI)
     }

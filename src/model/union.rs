@@ -115,7 +115,11 @@ impl PlanarModel {
     /// # Panics
     /// If `body` is not a body index.
     pub fn perimeter(&self, body: usize) -> Real {
-        loops_perimeter(&self.outline(body))
+        match self.bodies[body].shapes.as_slice() {
+            // Exact for a lone disc or stadium, rather than its polygon's.
+            [one] => one.perimeter(),
+            shapes => loops_perimeter(&union_loops(shapes)),
+        }
     }
 }
 

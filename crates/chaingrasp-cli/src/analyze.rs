@@ -76,6 +76,7 @@ pub(crate) struct AnalyzeArgs {
 }
 
 pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
+    crate::common::json_on_stdout(a.json.as_deref());
     let (model, config) = load(&a.model)?;
     let contacts = ContactSpec::parse(&a.contacts)?;
     let settings = a
@@ -149,6 +150,20 @@ fn print_summary(
         a.boundary.len(),
         a.boundary.spacing()
     );
+    let lost: Vec<String> = (0..model.body_count())
+        .filter(|&b| a.boundary.covered_count(b) > 0)
+        .map(|b| format!("{} {}", model.bodies()[b].name, a.boundary.covered_count(b)))
+        .collect();
+    if !lost.is_empty() {
+        say!(
+            "covered: boundary points inside another body's outline ({}): {}",
+            lost.join(", "),
+            match settings.covered() {
+                chaingrasp::CoveredPoints::Allow => "kept (--covered allow)",
+                _ => "no finger reaches them, so they are neither contacts nor region points",
+            }
+        );
+    }
     say!(
         "settings: mu {}, torque scale {:.6}, rule {}, {}, search {}, objective {}, seed {}, contacts {}",
         settings.mu(),
@@ -170,16 +185,16 @@ fn print_summary(
     );
     if !a.search.found {
         say!(
-            "synthesis: no force-closure grasp within {} iterations ({:.1} ms)",
-            a.search.iterations,
+            "synthesis: no force-closure grasp within {} ({:.1} ms)",
+            count(a.search.iterations, "iteration", "iterations"),
             ms(a.timings.synthesis)
         );
         return Ok(());
     }
     let q = a.search.hull.quality.unwrap_or(0.0);
     say!(
-        "synthesis: force-closure after {} iterations in {:.2} ms; {}; LP {} (margin {:.3e}, ray quality {})",
-        a.search.iterations,
+        "synthesis: force-closure after {} in {:.2} ms; {}; LP {} (margin {:.3e}, ray quality {})",
+        count(a.search.iterations, "iteration", "iterations"),
         ms(a.timings.synthesis),
         quality_text(&a.search.hull, q),
         r.grasp.lp.verdict,

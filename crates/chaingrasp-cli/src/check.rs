@@ -24,6 +24,7 @@ pub(crate) struct CheckArgs {
 }
 
 pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
+    crate::common::json_on_stdout(a.json.as_deref());
     let (model, config) = load(&a.model)?;
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
     let chaingrasp::analysis::Prepared {
@@ -37,6 +38,16 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         .iter()
         .map(|c| parse_contact(&model, &boundary, c).map_err(|e| anyhow!("--contact {e}")))
         .collect::<Result<Vec<_>>>()?;
+    for &i in &grasp {
+        if !boundary.reachable(i) {
+            let p = &boundary.points()[i];
+            eprintln!(
+                "chaingrasp: warning: contact {}:{} lies inside the outline of another body at this configuration, where no finger reaches (docs/conventions.md §3); its verdict is given all the same (--covered allow: no warning)",
+                model.bodies()[p.body].name,
+                p.local
+            );
+        }
+    }
     let closure = ClosureSettings::default();
     let GraspCheck { hull, lp } = check_grasp(&table, &grasp, &closure);
     let r = report::check_report(

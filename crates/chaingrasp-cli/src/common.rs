@@ -50,6 +50,15 @@ pub(crate) struct WrenchArgs {
         allow_negative_numbers = true
     )]
     pub(crate) torque_scale: String,
+    /// Boundary points inside another body's outline at the configuration: `exclude` (no finger
+    /// reaches them: neither contacts nor region points) or `allow` (kept, the paper as printed).
+    #[arg(long, default_value = "exclude", value_parser = covered_label)]
+    pub(crate) covered: chaingrasp::CoveredPoints,
+}
+
+fn covered_label(text: &str) -> Result<chaingrasp::CoveredPoints, String> {
+    text.parse()
+        .map_err(|e: chaingrasp::LabelError| e.to_string())
 }
 
 pub(crate) fn one_line(s: &str) -> String {
@@ -150,8 +159,23 @@ pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
-/// Writes one line to stdout.
+/// Set when stdout carries JSON (`--json -`): the text summary then goes to stderr.
+static TEXT_TO_STDERR: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Sends the text summary to stderr when `json` is `-` (stdout), so that stdout is JSON alone.
+pub(crate) fn json_on_stdout(json: Option<&Path>) {
+    if json == Some(Path::new("-")) {
+        TEXT_TO_STDERR.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
+/// Writes one line of the text summary: to stdout, or to stderr when stdout carries JSON.
 pub(crate) fn say_line(args: std::fmt::Arguments<'_>) -> std::io::Result<()> {
+    if TEXT_TO_STDERR.load(std::sync::atomic::Ordering::Relaxed) {
+        let mut err = std::io::stderr().lock();
+        err.write_fmt(args)?;
+        return err.write_all(b"\n");
+    }
     let mut out = std::io::stdout().lock();
     out.write_fmt(args)?;
     out.write_all(b"\n")
@@ -175,6 +199,7 @@ impl WrenchArgs {
         Ok(chaingrasp::analysis::AnalysisSettings::builder()
             .configuration(config)
             .spacing(spacing)
+            .covered(self.covered)
             .mu(self.mu)
             .torque_scale(torque_scale(&self.torque_scale)?))
     }

@@ -18,6 +18,7 @@ pub(crate) struct InspectArgs {
 }
 
 pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
+    crate::common::json_on_stdout(a.json.as_deref());
     let (model, config) = load(&a.model)?;
     let settings = AnalysisSettings::builder()
         .configuration(config)
@@ -52,27 +53,29 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         say!("outlines: {f} (replaces the URDF geometry of the links it names)");
     }
     say!(
-        "boundary: {} points at spacing {:.4}",
+        "boundary: {} points at spacing {:.4}; outline: the union of each body's pieces, its perimeter; covered: points inside another body's outline, which no finger reaches",
         boundary.len(),
         boundary.spacing()
     );
     say!(
-        "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10}  reference",
+        "{:<16} {:<16} {:<16} {:>7} {:>7} {:>8} {:>10}  reference",
         "body",
         "parent",
         "joint",
-        "shapes",
+        "pieces",
         "points",
+        "covered",
         "outline"
     );
     for b in &r.bodies {
         say!(
-            "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10.4}  ({:.4}, {:.4})",
+            "{:<16} {:<16} {:<16} {:>7} {:>7} {:>8} {:>10.4}  ({:.4}, {:.4})",
             b.name,
             b.parent.as_deref().unwrap_or("-"),
             b.joint.as_deref().unwrap_or("-"),
             b.shapes,
             b.boundary_points,
+            b.covered_points,
             b.outline_length,
             b.reference[0],
             b.reference[1]
