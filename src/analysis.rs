@@ -189,7 +189,7 @@ impl AnalysisSettings {
         }
     }
     /// What covered boundary points are: unreachable (the default) or kept as any other point
-    /// (`docs/conventions.md` §3).
+    /// (`docs/conventions.md` §7).
     pub fn covered(&self) -> CoveredPoints {
         self.covered
     }

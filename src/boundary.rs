@@ -41,7 +41,7 @@ pub struct Boundary {
 }
 
 /// What to do with boundary points that lie inside another body's outline at the analysed
-/// configuration (`docs/conventions.md` §3).
+/// configuration (`docs/conventions.md` §7).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum CoveredPoints {
@@ -139,7 +139,7 @@ pub fn default_spacing(model: &PlanarModel) -> Real {
 /// [`PlanarModel::outline`]): a body of one shape at the midpoints of equal steps of that shape
 /// (so never on a polygon corner), a body of several shapes equally spaced by arc length along
 /// each loop of the union, so a tiny feature gets few points and a long edge many
-/// (`docs/conventions.md` §3). Sampling is done in the body's zero-configuration coordinates, so
+/// (`docs/conventions.md` §7). Sampling is done in the body's zero-configuration coordinates, so
 /// a point's `(body, local)` index is the same at every configuration; the samples are then moved
 /// to the configuration. Neighbours follow each loop.
 pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary, ModelError> {

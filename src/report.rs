@@ -69,7 +69,7 @@ pub struct BodyReport {
     /// [`PlanarModel::perimeter`]: crate::model::PlanarModel::perimeter
     pub outline_length: Real,
     /// Its points of `Ω` inside another body's outline at the configuration, which no finger
-    /// reaches (`docs/conventions.md` §3).
+    /// reaches (`docs/conventions.md` §7).
     pub covered_points: usize,
     /// Its outline at the configuration, in plane coordinates: loops of `[x, y]`, outer loops
     /// counter-clockwise, holes clockwise ([`PosedModel::outline`]).
@@ -294,7 +294,7 @@ pub struct SettingsReport {
     /// The iteration bound.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_iterations: Option<usize>,
-    /// Covered boundary points: `exclude` or `allow` (`docs/conventions.md` §3).
+    /// Covered boundary points: `exclude` or `allow` (`docs/conventions.md` §7).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub covered: Option<&'static str>,
     /// Relative closure tolerance.

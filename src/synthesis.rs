@@ -742,7 +742,7 @@ mod tests {
         let pts = boundary.points();
         for _ in 0..tries {
             let k = rng.random_range(0..grasp.len());
-            let candidate = rng.random_range(boundary.body_range(pts[best.0[k]].body));
+            let candidate = boundary.draw_reachable(&mut rng, pts[best.0[k]].body);
             if best.0.contains(&candidate) {
                 continue;
             }

@@ -36,7 +36,7 @@ pub struct RunRow {
     /// `first`, `quality` or `regions`.
     #[serde(default)]
     pub objective: String,
-    /// Covered boundary points: `exclude` or `allow` (`docs/conventions.md` §3).
+    /// Covered boundary points: `exclude` or `allow` (`docs/conventions.md` §7).
     #[serde(default)]
     pub covered: String,
     /// The absolute quality floor asked for (empty when the floor is `min_quality_ratio`).

@@ -1,4 +1,4 @@
-//! A body's true outline: the union of its shapes as polygon loops (`docs/conventions.md` §3).
+//! A body's true outline: the union of its shapes as polygon loops (`docs/conventions.md` §7).
 //!
 //! The shapes of a body overlap (a dataset's mesh pieces, a URDF link's several `<collision>`
 //! elements), so its boundary is the boundary of their union, not the sum of their boundaries.

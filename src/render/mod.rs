@@ -52,6 +52,9 @@ pub struct Panel {
     /// consecutive boundary points (each run a polyline to stroke; a run of one point is drawn as
     /// a dot).
     pub regions: Vec<Vec<Vec<Point2>>>,
+    /// Runs of covered boundary points (inside another body's outline, which no finger reaches;
+    /// `docs/conventions.md` §7), drawn faintly over the bodies.
+    pub covered: Vec<Vec<Point2>>,
 }
 
 /// A body to draw: its name and outline shapes.
@@ -81,6 +84,7 @@ pub struct PictureContact {
 pub fn render_svg(picture: &Picture) -> String {
     let title = clean_text(&picture.title);
     let page = Page::of(picture, &title);
+    let title = text::fit(&title, page.width - 2.0 * PAD, TITLE_FONT);
     let mut doc = blank_page(page.width, page.height);
     if page.title_h > 0.0 {
         doc = doc.add(
@@ -260,6 +264,7 @@ mod tests {
                     joints: vec![Point2::new(0.4 * s, 0.0)],
                     contacts: initial_contacts,
                     regions: vec![],
+                    covered: vec![],
                 },
                 Panel {
                     caption: "b) final grasp and ICRs".into(),
@@ -267,6 +272,7 @@ mod tests {
                     joints: vec![Point2::new(0.4 * s, 0.0)],
                     contacts: final_contacts,
                     regions: hinged_regions(s),
+                    covered: vec![],
                 },
             ],
         }
@@ -357,6 +363,7 @@ mod tests {
                 joints: vec![Point2::new(nan, nan)],
                 contacts: vec![contact(nan, nan, nan, nan, nan, "x")],
                 regions: vec![vec![vec![Point2::new(nan, nan)]]],
+                covered: vec![vec![Point2::new(nan, nan), Point2::new(0.0, 0.0)]],
                 ..Panel::default()
             }],
         };

@@ -10,7 +10,7 @@ use super::layout::{
     REGION_WIDTH, TAG_FONT,
 };
 use super::shapes::{CleanShape, Cone};
-use super::text::{clean_text, contact_label, text};
+use super::text::{clean_text, contact_label, text, text_width};
 use super::{Panel, PictureBody, PictureContact};
 use crate::math::{Point2, Real};
 use svg::node::element::path::Data;
@@ -23,6 +23,7 @@ pub(super) fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> G
         .set("class", "panel")
         .add(background(&frame))
         .add(bodies(panel, &frame))
+        .add(covered(panel, &frame))
         .add(cones(panel, &frame))
         .add(regions(panel, &frame))
         .add(joints(panel, &frame))
@@ -199,6 +200,26 @@ fn normal_line(c: &PictureContact, cone: &Cone, frame: &Frame, colour: &str) -> 
     )
 }
 
+/// The covered boundary, which no finger reaches: its outline washed out by a wide stroke of
+/// the body colour, so it reads as faint.
+fn covered(panel: &Panel, frame: &Frame) -> Group {
+    let width = px(frame.view.frac(OUTLINE_WIDTH).max(0.5) * 2.5);
+    let mut g = Group::new()
+        .set("class", "covered")
+        .set("fill", "none")
+        .set("stroke", "#e8e8e8")
+        .set("stroke-opacity", 0.8)
+        .set("stroke-linecap", "round")
+        .set("stroke-linejoin", "round")
+        .set("stroke-width", width);
+    for piece in panel.covered.iter().flat_map(|run| pieces(run, frame)) {
+        if piece.len() >= 2 {
+            g = g.add(Polyline::new().set("points", piece));
+        }
+    }
+    g
+}
+
 /// The regions: thick strokes along the boundary, over the bodies, under the dots.
 fn regions(panel: &Panel, frame: &Frame) -> Group {
     let stroke = frame.frac_px(REGION_WIDTH);
@@ -277,29 +298,80 @@ fn contact_dots(panel: &Panel, frame: &Frame) -> Group {
 /// a contact can be matched with its legend entry.
 fn contact_tags(panel: &Panel, frame: &Frame) -> Group {
     let mut tags = Group::new().set("class", "tags");
+    let mut placed: Vec<TagBox> = Vec::new();
     for (k, c) in panel.contacts.iter().enumerate() {
-        if frame.map(&c.point).is_none() {
+        let Some(dot) = frame.map(&c.point) else {
             continue;
-        }
+        };
         let Some(cone) = Cone::of(c, frame.view.size) else {
             continue;
         };
-        let Some((tx, ty)) = frame.map(&cone.tag) else {
+        let Some(at) = frame.map(&cone.tag) else {
             continue;
         };
         let label = contact_label(c, k);
         let tag = label.split_whitespace().next().unwrap_or("");
+        let (tx, ty) = free_spot(tag, dot, at, &placed);
+        placed.push(TagBox::of(tag, tx, ty));
         tags = tags.add(
-            text(
-                tag,
-                tx as Real,
-                ty as Real + 0.35 * TAG_FONT,
-                TAG_FONT,
-                "middle",
-            )
-            .set("fill", PALETTE[k % PALETTE.len()])
-            .set("font-weight", "bold"),
+            text(tag, tx, ty + 0.35 * TAG_FONT, TAG_FONT, "middle")
+                .set("fill", PALETTE[k % PALETTE.len()])
+                .set("font-weight", "bold"),
         );
     }
     tags
+}
+
+/// The box a centred tag covers, in pixels, with a little air around it.
+#[derive(Clone, Copy)]
+pub(super) struct TagBox {
+    x0: Real,
+    y0: Real,
+    x1: Real,
+    y1: Real,
+}
+
+impl TagBox {
+    /// The box of `tag` centred on (`x`, `y`).
+    pub(super) fn of(tag: &str, x: Real, y: Real) -> TagBox {
+        let w = text_width(tag, TAG_FONT) / 2.0 + 1.5;
+        let h = TAG_FONT / 2.0 + 1.0;
+        TagBox {
+            x0: x - w,
+            y0: y - h,
+            x1: x + w,
+            y1: y + h,
+        }
+    }
+
+    /// Whether two boxes overlap.
+    pub(super) fn overlaps(&self, o: &TagBox) -> bool {
+        self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
+    }
+}
+
+/// Where to centre a tag: at the cone's end `at` when no tag placed so far is there, else
+/// farther out from the dot along the same line, or beside it, whichever first is free.
+fn free_spot(tag: &str, dot: (f32, f32), at: (f32, f32), placed: &[TagBox]) -> (Real, Real) {
+    let (ax, ay) = (at.0 as Real, at.1 as Real);
+    let (dx, dy) = (ax - dot.0 as Real, ay - dot.1 as Real);
+    let len = (dx * dx + dy * dy).sqrt();
+    let (ux, uy) = if len > 0.0 {
+        (dx / len, dy / len)
+    } else {
+        (0.0, -1.0)
+    };
+    let step = TAG_FONT;
+    for ring in 0..40 {
+        let r = ring as Real * step;
+        for side in [0.0, 1.0, -1.0] {
+            let s = side * 0.5 * r;
+            let (x, y) = (ax + ux * r - uy * s, ay + uy * r + ux * s);
+            let b = TagBox::of(tag, x, y);
+            if placed.iter().all(|p| !p.overlaps(&b)) {
+                return (x, y);
+            }
+        }
+    }
+    (ax, ay)
 }

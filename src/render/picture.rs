@@ -14,6 +14,10 @@ pub fn analysis_picture(analysis: &Analysis<'_>) -> Picture {
     let mu = analysis.table.contact_model().friction();
     let bodies = posed_bodies(analysis);
     let joints = joint_points(analysis);
+    let covered: Vec<usize> = (0..analysis.boundary.len())
+        .filter(|&i| analysis.boundary.covered(i))
+        .collect();
+    let covered = region_runs(&analysis.boundary, &covered);
     let mut panels = Vec::new();
     let search = &analysis.search;
     if search.initial != search.grasp {
@@ -30,6 +34,7 @@ pub fn analysis_picture(analysis: &Analysis<'_>) -> Picture {
             joints: joints.clone(),
             contacts: grasp_contacts(analysis, &search.initial, mu, true),
             regions: vec![],
+            covered: covered.clone(),
         });
     }
     let caption = final_caption(analysis, !panels.is_empty());
@@ -43,6 +48,7 @@ pub fn analysis_picture(analysis: &Analysis<'_>) -> Picture {
             .iter()
             .map(|r| region_runs(&analysis.boundary, &r.indices))
             .collect(),
+        covered,
     });
     Picture {
         title: title(analysis, mu),

@@ -42,7 +42,7 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         if !boundary.reachable(i) {
             let p = &boundary.points()[i];
             eprintln!(
-                "chaingrasp: warning: contact {}:{} lies inside the outline of another body at this configuration, where no finger reaches (docs/conventions.md §3); its verdict is given all the same (--covered allow: no warning)",
+                "chaingrasp: warning: contact {}:{} lies inside the outline of another body at this configuration, where no finger reaches (docs/conventions.md §7); its verdict is given all the same (--covered allow: no warning)",
                 model.bodies()[p.body].name,
                 p.local
             );
