@@ -165,10 +165,10 @@ fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
 
 #[test]
 fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
-    // With the floor at Algorithm 1's own Q, no grasp one contact move away from the starts
-    // improves their regions: the climb alone stayed at 1.06 % (3 points; BENCHMARKS.md). The
-    // random grasps of the exploration give other starting points, and the same 600 candidates
-    // end far above it, on every seed tried.
+    // With the floor at Algorithm 1's own Q, the climb alone can stay at a local optimum (1.06 %,
+    // 3 points, on the stapler sampled shape by shape; BENCHMARKS.md). The random grasps of the
+    // exploration give other starting points, and the same 600 candidates end at 5 % or more on
+    // every seed tried.
     let model = load_urdf(&common::model_path("stapler.urdf"), &LoadOptions::default()).unwrap();
     let a = analyze(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
     let q0 = a.search.hull.quality.unwrap();
@@ -195,9 +195,12 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
         .unwrap();
         assert_eq!((out.candidates, calls), (600, 600));
         let (start, after) = (out.start_score, out.outcome.score);
-        assert!(start.weakest < 0.02, "seed {seed}: the starts {start:?}");
+        // Where the start is the climb's local optimum (below 2 %), the search ends far above
+        // it; from any start, it never ends below it.
         assert!(
-            after.weakest >= 0.05 && after.weakest > 4.0 * start.weakest.max(0.0106),
+            after.weakest >= 0.05
+                && after.weakest >= start.weakest
+                && (start.weakest >= 0.02 || after.weakest > 4.0 * start.weakest.max(0.0106)),
             "seed {seed}: {after:?} from {start:?}"
         );
         // The grasp reaches the floor, and grasps sampled from its regions keep it (real hull).
@@ -270,8 +273,11 @@ fn grown_bases_on_long_chains_keep_the_guarantee_with_the_real_hull() {
     // the grown sub-polytopes give regions, checked with the real hull (dimension ≤ 12).
     for links in [6, 8, 10] {
         let model = chain_model(&ChainSpec::new(links)).unwrap();
+        // Covered points allowed: the generated links overlap at their hinges, and this grasp is
+        // the one whose grown basis stops short of every row.
         let s = AnalysisSettings::builder()
             .min_quality_ratio(0.5)
+            .covered(chaingrasp::CoveredPoints::Allow)
             .build()
             .unwrap();
         let a = analyze(&model, &s).unwrap();

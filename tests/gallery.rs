@@ -1,0 +1,50 @@
+//! The shipped gallery pictures (`models/gallery/`, regenerated with `chaingrasp analyze
+//! models/NAME.urdf --svg models/gallery/NAME.svg`): no two contact tags of one panel overlap.
+use std::path::PathBuf;
+
+/// The box a centred tag covers, as the renderer estimates text: 0.6 em a character, 1 em tall.
+fn tag_box(node: roxmltree::Node) -> (f64, f64, f64, f64) {
+    let num = |a: &str| node.attribute(a).unwrap().parse::<f64>().unwrap();
+    let (x, y, font) = (num("x"), num("y"), num("font-size"));
+    let w = 0.6 * font * node.text().unwrap_or("").trim().chars().count() as f64 / 2.0;
+    // `y` is the baseline, 0.35 em below the tag's centre.
+    let cy = y - 0.35 * font;
+    (x - w, cy - font / 2.0, x + w, cy + font / 2.0)
+}
+
+#[test]
+fn contact_tags_in_the_gallery_never_overlap() {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/models/gallery"));
+    let mut pictures = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "svg") {
+            continue;
+        }
+        pictures += 1;
+        let text = std::fs::read_to_string(&path).unwrap();
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        let groups = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("tags"));
+        for g in groups {
+            let boxes: Vec<_> = g
+                .children()
+                .filter(|n| n.has_tag_name("text"))
+                .map(tag_box)
+                .collect();
+            assert!(!boxes.is_empty(), "{}", path.display());
+            for (i, a) in boxes.iter().enumerate() {
+                for b in &boxes[..i] {
+                    let overlap = a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+                    assert!(
+                        !overlap,
+                        "{}: tags at {a:?} and {b:?} overlap",
+                        path.display()
+                    );
+                }
+            }
+        }
+    }
+    assert!(pictures >= 10);
+}
