@@ -38,16 +38,7 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         .iter()
         .map(|c| parse_contact(&model, &boundary, c).map_err(|e| anyhow!("--contact {e}")))
         .collect::<Result<Vec<_>>>()?;
-    for &i in &grasp {
-        if !boundary.reachable(i) {
-            let p = &boundary.points()[i];
-            eprintln!(
-                "chaingrasp: warning: contact {}:{} lies inside the outline of another body at this configuration, where no finger reaches (docs/conventions.md §7); its verdict is given all the same (--covered allow: no warning)",
-                model.bodies()[p.body].name,
-                p.local
-            );
-        }
-    }
+    warn_covered(&model, &boundary, &grasp);
     let closure = ClosureSettings::default();
     let GraspCheck { hull, lp } = check_grasp(&table, &grasp, &closure);
     let r = report::check_report(
@@ -128,4 +119,18 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
         write_output(path, &json(&r))?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Names each contact of `grasp` that no finger reaches (`docs/conventions.md` §7) on stderr.
+fn warn_covered(model: &chaingrasp::PlanarModel, boundary: &chaingrasp::Boundary, grasp: &[usize]) {
+    for &i in grasp {
+        if !boundary.reachable(i) {
+            let p = &boundary.points()[i];
+            eprintln!(
+                "chaingrasp: warning: contact {}:{} lies inside the outline of another body at this configuration, where no finger reaches (docs/conventions.md §7); its verdict is given all the same (--covered allow: no warning)",
+                model.bodies()[p.body].name,
+                p.local
+            );
+        }
+    }
 }
