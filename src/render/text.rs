@@ -32,7 +32,7 @@ pub(super) fn text_width(s: &str, font: Real) -> Real {
 /// name to an ellipsis first (a dataset's `partnet_<hash>` names are long, the numbers after them
 /// matter), then the end of the rest.
 pub(super) fn fit(s: &str, width: Real, font: Real) -> String {
-    let max = (width / (0.6 * font)).floor().max(1.0) as usize;
+    let max = (width / (0.6 * font) + 1e-9).floor().max(1.0) as usize;
     let n = s.chars().count();
     if n <= max {
         return s.to_string();
