@@ -406,3 +406,43 @@ fn the_cli_takes_outlines_and_package_paths() {
     assert_eq!(code, Some(2));
     assert!(err.contains("x.outlines.yaml"), "{err}");
 }
+
+#[test]
+fn json_on_stdout_is_json_alone_and_a_covered_contact_is_named_in_a_warning() {
+    let m = model_path("stapler.urdf");
+    for cmd in ["inspect", "analyze"] {
+        let o = run(&[cmd, m.to_str().unwrap(), "--json", "-"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+        assert!(v.is_object(), "{cmd}");
+        assert!(
+            stderr(&o).contains("boundary"),
+            "{cmd}: the text went to stderr"
+        );
+    }
+    // A point of the stapler's base under the arm, found with the library's own mask.
+    let model = chaingrasp::load_urdf(&m, &Default::default()).unwrap();
+    let settings = chaingrasp::AnalysisSettings::builder().build().unwrap();
+    let p = chaingrasp::analysis::prepare(&model, &settings).unwrap();
+    let i = (0..p.boundary.len())
+        .find(|&i| !p.boundary.reachable(i))
+        .expect("a covered point");
+    let pt = p.boundary.points()[i];
+    let covered = format!("{}:{}", model.bodies()[pt.body].name, pt.local);
+    let mut args = vec!["check", m.to_str().unwrap(), "--contact", &covered];
+    let others = ["base:10", "arm:5", "arm:150"];
+    for c in &others {
+        args.extend(["--contact", c]);
+    }
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("contact {covered} lies inside")),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("hull"));
+    args.extend(["--covered", "allow"]);
+    let o = run(&args);
+    assert!(!stderr(&o).contains("lies inside"), "{}", stderr(&o));
+}
