@@ -392,6 +392,32 @@ mod tests {
     }
 
     #[test]
+    fn a_union_is_sampled_equally_by_arc_length_so_a_tiny_bump_gets_few_points() {
+        // A 2 × 1 slab with a 0.01 × 0.01 bump on top: the union's perimeter is 6.02.
+        let shapes = vec![rect(0.0, 0.0, 2.0, 1.0), rect(1.0, 0.5, 1.01, 1.01)];
+        let s = sample_union(&shapes, 0.05);
+        assert_eq!(s.len(), (6.02_f64 / 0.05).round() as usize);
+        let on_bump = s.iter().filter(|p| p.position.y > 1.0 + 1e-9).count();
+        assert!(on_bump <= 1, "{on_bump} points on the bump's top");
+        // Consecutive samples are one arc-length step apart (less across a corner).
+        let step = 6.02 / s.len() as Real;
+        for (i, p) in s.iter().enumerate() {
+            let next = &s[p.neighbors[1].unwrap()];
+            let d = (next.position - p.position).norm();
+            assert!(d <= step * (1.0 + 1e-9), "{i}: {d} > {step}");
+            assert_eq!(next.neighbors[0], Some(i));
+        }
+        // A lone shape keeps its own samples.
+        let one = sample_union(&shapes[..1], 0.05);
+        let direct = shapes[0].sample(0.05);
+        assert_eq!(one.len(), direct.len());
+        assert!(one
+            .iter()
+            .zip(&direct)
+            .all(|(a, b)| a.position == b.position));
+    }
+
+    #[test]
     fn abutting_boxes_drop_the_shared_edge() {
         let shapes = vec![rect(0.0, 0.0, 1.0, 1.0), rect(1.0, 0.0, 2.0, 1.0)];
         let s = sample_union(&shapes, 0.1);
