@@ -391,19 +391,23 @@ pub fn search_regions(
     let bodies: Vec<usize> = first.grasp.iter().map(|&i| pts[i].body).collect();
     let n = settings.candidates;
     let room = n.saturating_sub(search.done);
-    let lattice =
-        lattice::choose_lattice(boundary, &perimeters, &bodies, room * LATTICE_TENTHS / 10).map(
-            |(lattices, _)| {
-                global::lattice_phase(
-                    &mut search,
-                    &lattices,
-                    &bodies,
-                    &mut pool,
-                    POOL,
-                    n * SCORE_PERCENT / 100,
-                )
-            },
-        );
+    let most = bodies.iter().map(|&b| boundary.body_range(b).len()).max();
+    let whole = most.map(|p| lattice::lattices_with(boundary, &perimeters, &bodies, p));
+    let lattices = match whole {
+        Some((l, count)) if count <= room * WHOLE_TENTHS / 10 => Some(l),
+        _ => lattice::choose_lattice(boundary, &perimeters, &bodies, room * LATTICE_TENTHS / 10)
+            .map(|(l, _)| l),
+    };
+    let lattice = lattices.map(|lattices| {
+        global::lattice_phase(
+            &mut search,
+            &lattices,
+            &bodies,
+            &mut pool,
+            POOL,
+            n * SCORE_PERCENT / 100,
+        )
+    });
     if lattice.is_none() {
         let probes = (n * PROBE_TENTHS.0 / 10, n * PROBE_TENTHS.1 / 10);
         search.explore(&mut pool, &bodies, probes, POOL);

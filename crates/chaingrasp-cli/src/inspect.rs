@@ -39,6 +39,7 @@ pub(crate) fn model_report(
 }
 
 pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
+    crate::common::json_on_stdout(a.json.as_deref());
     let (model, config) = load(&a.model)?;
     let (r, dim) = model_report(&model, config, a.model.spacing)?;
     let boundary_len: usize = r.bodies.iter().map(|b| b.boundary_points).sum();
@@ -64,27 +65,29 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         say!("outlines: {f} (replaces the URDF geometry of the links it names)");
     }
     say!(
-        "boundary: {} points at spacing {:.4}",
+        "boundary: {} points at spacing {:.4}; outline: the union of each body's pieces, its perimeter; covered: points inside another body's outline, which no finger reaches",
         boundary_len,
         r.spacing
     );
     say!(
-        "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10}  reference",
+        "{:<16} {:<16} {:<16} {:>7} {:>7} {:>8} {:>10}  reference",
         "body",
         "parent",
         "joint",
-        "shapes",
+        "pieces",
         "points",
+        "covered",
         "outline"
     );
     for b in &r.bodies {
         say!(
-            "{:<16} {:<16} {:<16} {:>7} {:>7} {:>10.4}  ({:.4}, {:.4})",
+            "{:<16} {:<16} {:<16} {:>7} {:>7} {:>8} {:>10.4}  ({:.4}, {:.4})",
             b.name,
             b.parent.as_deref().unwrap_or("-"),
             b.joint.as_deref().unwrap_or("-"),
             b.shapes,
             b.boundary_points,
+            b.covered_points,
             b.outline_length,
             b.reference[0],
             b.reference[1]
