@@ -1,5 +1,5 @@
-use super::{Body, Joint, JointKind, ModelError, PlanarModel, Plane, Shape};
-use crate::math::{Point2, Vector3};
+use super::{Body, Joint, JointKind, LoopJoint, LoopKind, ModelError, PlanarModel, Plane, Shape};
+use crate::math::{Point2, Vector2, Vector3};
 
 /// Builds a [`PlanarModel`] in code, without a file: bodies in the x–y plane, each with its shapes
 /// in plane coordinates at the zero configuration.
@@ -43,6 +43,7 @@ impl ModelBuilder {
                 outline_file: None,
                 warnings: vec![],
                 floating_base: vec![],
+                loops: vec![],
             },
             error: None,
         }
@@ -119,6 +120,64 @@ impl ModelBuilder {
             children: vec![],
         });
         self.model.bodies[p].children.push(c);
+        self
+    }
+
+    /// Closes a loop with a hinge between bodies `a` and `b` at `on_a` (fixed on `a`) and `on_b`
+    /// (fixed on `b`), plane coordinates at the zero configuration, which need not coincide:
+    /// posing the model closes the loop (conventions §7).
+    pub fn loop_hinge(
+        self,
+        name: &str,
+        a: &str,
+        b: &str,
+        on_a: Point2,
+        on_b: Point2,
+    ) -> ModelBuilder {
+        self.close_loop(name, LoopKind::Revolute, [a, b], [on_a, on_b])
+    }
+
+    /// Closes a loop with a slider: body `b`'s point `on_b` stays on the line through `on_a` along
+    /// `direction` (fixed on body `a`), and the two bodies keep their zero-configuration relative
+    /// orientation.
+    pub fn loop_slider(
+        self,
+        name: &str,
+        [a, b]: [&str; 2],
+        [on_a, on_b]: [Point2; 2],
+        direction: Vector2,
+    ) -> ModelBuilder {
+        let kind = LoopKind::Prismatic {
+            direction: direction.normalize(),
+            twist: 0.0,
+        };
+        self.close_loop(name, kind, [a, b], [on_a, on_b])
+    }
+
+    fn close_loop(
+        mut self,
+        name: &str,
+        kind: LoopKind,
+        [a, b]: [&str; 2],
+        points: [Point2; 2],
+    ) -> ModelBuilder {
+        let (Some(ia), Some(ib)) = (self.model.body_index(a), self.model.body_index(b)) else {
+            self.fail(name, "a loop joint names a body that does not exist");
+            return self;
+        };
+        if ia == ib || self.model.loops.iter().any(|l| l.name == name) {
+            self.fail(
+                name,
+                "a loop joint joins a body to itself, or its name is taken",
+            );
+            return self;
+        }
+        self.model.loops.push(LoopJoint {
+            name: name.into(),
+            kind,
+            bodies: [ia, ib],
+            points,
+        });
         self
     }
 

@@ -107,6 +107,17 @@ pub enum ModelError {
         /// What is wrong with the value.
         reason: String,
     },
+    /// The loop joints cannot be closed at the configuration asked for, or they over-constrain the
+    /// mechanism (conventions §7).
+    #[error("{file}: loop_joint '{joint}': {reason}")]
+    LoopClosure {
+        /// The model's file.
+        file: PathBuf,
+        /// The loop joint that does not close (or the first of an over-constrained set).
+        joint: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// A setting passed to sampling or construction is out of range.
     #[error("{name} = {value}: {reason}")]
     Setting {

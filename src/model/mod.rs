@@ -8,6 +8,7 @@
 mod builder;
 mod config;
 mod error;
+mod loops;
 mod mesh;
 mod outline_file;
 mod shape;
@@ -18,6 +19,7 @@ pub(crate) use builder::bar_chain;
 pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
+pub use loops::{LoopJoint, LoopKind};
 pub use outline_file::{link_axes, sidecar_path, LinkOutlines, OutlineFile, MAX_OUTLINE_VERTICES};
 pub use shape::Shape;
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions, PackagePathError, MAX_XML_DEPTH};
@@ -147,6 +149,8 @@ pub struct PlanarModel {
     pub(crate) warnings: Vec<String>,
     /// The joints of a planar floating base that loading dropped.
     pub(crate) floating_base: Vec<String>,
+    /// Joints that close loops of the tree (conventions §7).
+    pub(crate) loops: Vec<LoopJoint>,
 }
 
 impl PlanarModel {
@@ -181,6 +185,17 @@ impl PlanarModel {
     pub fn floating_base(&self) -> &[String] {
         &self.floating_base
     }
+    /// The joints that close loops of the tree; empty for an open tree.
+    pub fn loops(&self) -> &[LoopJoint] {
+        &self.loops
+    }
+    /// Grübler's count of the mechanism's degrees of freedom, without the object's own motion
+    /// in the plane: `n − 1` tree joints less two for every loop joint (conventions §7). The
+    /// constraint Jacobian's rank decides the mobility actually used; this is the count it is
+    /// checked against.
+    pub fn grubler_dof(&self) -> i64 {
+        self.bodies.len() as i64 - 1 - 2 * self.loops.len() as i64
+    }
     /// The motion plane.
     pub fn plane(&self) -> &Plane {
         &self.plane
@@ -209,9 +224,16 @@ impl PlanarModel {
     pub fn joint_index(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)
     }
-    /// Bodies with no children.
+    /// Bodies with no children and no loop joint: the ends of the mechanism.
     pub fn leaves(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.bodies.len()).filter(|&b| self.bodies[b].children.is_empty())
+        (0..self.bodies.len()).filter(|&b| self.degree(b) <= usize::from(b != 0))
+    }
+    /// How many joints body `b` has: its parent joint, one per child, and its loop joints.
+    pub fn degree(&self, b: usize) -> usize {
+        let body = &self.bodies[b];
+        body.children.len()
+            + usize::from(body.parent.is_some())
+            + self.loops.iter().filter(|l| l.bodies.contains(&b)).count()
     }
     /// A characteristic length of the model: the median body perimeter divided by `2π`
     /// (for a disc, its radius).

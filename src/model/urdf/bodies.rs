@@ -21,9 +21,16 @@ pub(super) struct Assembly {
     pub(super) floating: Vec<usize>,
     /// The link whose frame is the root body's: its torque reference without a joint.
     root_link: usize,
+    /// What was dropped on the way (an environment above a floating base), one line each.
+    pub(super) warnings: Vec<String>,
 }
 
 impl Assembly {
+    /// The body link `l` belongs to, if any.
+    pub(super) fn body_of_link(&self, l: usize) -> Option<usize> {
+        self.body_of[l]
+    }
+
     /// The root's torque reference: its proximal joint when attached to a world, else its frame
     /// origin.
     pub(super) fn root_reference(&self, tree: &Tree, plane: &Plane) -> Point2 {
@@ -47,8 +54,21 @@ impl Builder {
             world_links: vec![],
             floating: vec![],
             root_link: tree.root,
+            warnings: vec![],
         };
-        if self.group_has_geometry(tree, tree.root) {
+        let environment = self.group_has_geometry(tree, tree.root)
+            && self
+                .floating_base(&tree.fixed_group(tree.root), tree, axes)
+                .is_some();
+        if environment {
+            // A fixed environment (a ground box) that a floating base rises from: the base is the
+            // object's own planar freedom, so the environment goes with it.
+            found.warnings.push(format!(
+                "{}: link '{}' carries the object through a planar floating base; it is taken as the environment and dropped",
+                self.file.display(),
+                tree.link_name(tree.root)
+            ));
+        } else if self.group_has_geometry(tree, tree.root) {
             let body =
                 self.new_body(tree, &axes.plane, &mut found.body_of, tree.root, None, None)?;
             found.bodies.push(body);

@@ -25,6 +25,7 @@ use std::path::{Path, PathBuf};
 mod axes;
 mod bodies;
 mod limits;
+mod loops;
 mod prescan;
 mod project;
 mod tree;
@@ -182,9 +183,12 @@ pub fn load_urdf_str(
         outlines,
         unlimited: pre.unlimited,
         zero_size_only: pre.zero_size_only,
+        loops: pre.loops,
     }
     .build()?;
-    model.warnings = pre.warnings;
+    let mut warnings = pre.warnings;
+    warnings.append(&mut model.warnings);
+    model.warnings = warnings;
     model.outline_file = options.outlines.clone();
     Ok(model)
 }
@@ -203,6 +207,8 @@ struct Builder {
     /// Links whose only geometry had zero size and was dropped, for the message when such a
     /// link is left without an outline.
     zero_size_only: HashSet<String>,
+    /// The `<loop_joint>`s the prescan read.
+    loops: Vec<loops::LoopSpec>,
 }
 
 impl Builder {
@@ -217,6 +223,7 @@ impl Builder {
             return Err(self.no_body(&tree));
         }
         let root_reference = found.root_reference(&tree, &axes.plane);
+        let loops = self.loop_joints(&self.loops, &tree, &axes.plane, &found)?;
         let floating_base = found
             .floating
             .iter()
@@ -230,8 +237,9 @@ impl Builder {
             joints: found.joints,
             root_reference,
             outline_file: None,
-            warnings: vec![],
+            warnings: found.warnings,
             floating_base,
+            loops,
         })
     }
 

@@ -38,6 +38,8 @@ pub(super) struct Prescanned {
     pub(super) unlimited: HashSet<String>,
     /// Links that had geometry, all of it of zero size (and so ignored).
     pub(super) zero_size_only: HashSet<String>,
+    /// The `<loop_joint>`s, read here (urdf-rs does not know them) and blanked for urdf-rs.
+    pub(super) loops: Vec<super::loops::LoopSpec>,
 }
 
 /// The text as the parsers should see it: without a byte-order mark, with `\n` line ends, and
@@ -172,8 +174,8 @@ impl Lines {
 /// Checks the document and blanks what the analysis does not read (see the module comment).
 ///
 /// Refused here: XML syntax (with line and column), nesting past [`MAX_XML_DEPTH`], a root that
-/// is not `<robot>`, unsupported or unknown joint types, closed loops (refused rather than
-/// analysing the open chain that remains), attribute values that are not numbers, NaN limits,
+/// is not `<robot>`, unsupported or unknown joint types, `<loop>` elements, malformed `<loop_joint>`s (which are
+/// read here and blanked), attribute values that are not numbers, NaN limits,
 /// and negative or non-finite sizes of the geometry that is used. Kept for urdf-rs: `<robot>`'s
 /// `<link>`s and `<joint>`s; a link's `<collision>`s, or its `<visual>`s when no collision is
 /// left, with their `<origin>` and `<geometry>`; a joint's `<origin>`, `<parent>`, `<child>`,
@@ -212,23 +214,28 @@ pub(super) fn prescan(
         suppressed: 0,
         unlimited: HashSet::new(),
         zero_size_only: HashSet::new(),
+        loops: vec![],
     };
     for node in root.children().filter(|n| n.is_element()) {
         match node.tag_name().name() {
             "link" => scan.link(node)?,
             "joint" => scan.joint(node)?,
-            tag @ ("loop_joint" | "loop") => {
+            "loop_joint" => {
+                let line = scan.line(node);
+                scan.loops
+                    .push(super::loops::read_loop_joint(node, line, file)?);
+                scan.blank.push(node.range());
+            }
+            "loop" => {
                 return Err(ModelError::Unsupported {
                     file: file.to_path_buf(),
                     element: format!(
-                        "<{tag} name='{}'> (line {})",
+                        "<loop name='{}'> (line {})",
                         node.attribute("name").unwrap_or("?"),
                         scan.lines.line(node.range().start)
                     ),
-                    what: "a closed kinematic loop".into(),
-                    hint:
-                        "; chaingrasp analyses open trees only and will not drop the loop silently"
-                            .into(),
+                    what: "a closed kinematic loop written as <loop>".into(),
+                    hint: "; write it as Drake's <loop_joint> with <link1> and <link2>".into(),
                 })
             }
             // <material>, <transmission>, <gazebo>, Drake's <frame>, ...: nothing to analyse.
@@ -294,6 +301,7 @@ struct Scan<'a> {
     suppressed: usize,
     unlimited: HashSet<String>,
     zero_size_only: HashSet<String>,
+    loops: Vec<super::loops::LoopSpec>,
 }
 
 /// What the size of one `<collision>` or `<visual>` geometry is.
@@ -571,6 +579,7 @@ impl<'a> Scan<'a> {
             warnings: self.warnings,
             unlimited: self.unlimited,
             zero_size_only: self.zero_size_only,
+            loops: self.loops,
         })
     }
 }
