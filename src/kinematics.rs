@@ -4,6 +4,7 @@
 //! a planar rigid motion; [`PosedModel`] holds those motions for one configuration together with
 //! the torque reference points `Q_m` of the generalized wrench map.
 
+use crate::loops::LoopClosure;
 use crate::math::{Isometry2, Point2, Real, Vector2};
 use crate::model::{Configuration, JointKind, ModelError, PlanarModel};
 
@@ -14,6 +15,8 @@ pub struct PosedModel<'m> {
     values: Vec<Real>,
     poses: Vec<Isometry2>,
     references: Vec<Point2>,
+    /// How the loops were closed, for a model with loop joints.
+    closure: Option<LoopClosure>,
 }
 
 fn joint_motion(kind: &JointKind, anchor: &Point2, value: Real) -> Isometry2 {
@@ -33,7 +36,8 @@ fn joint_motion(kind: &JointKind, anchor: &Point2, value: Real) -> Isometry2 {
 
 impl<'m> PosedModel<'m> {
     /// Poses `model` at a configuration, checking every named joint exists and lies within its
-    /// limits.
+    /// limits. With loop joints, the joints the configuration does not set are solved for so
+    /// that every loop closes (conventions §7, [`crate::loops`]).
     ///
     /// A constructor here rather than a method of [`PlanarModel`]: the model is the first stage
     /// and knows nothing of its kinematics.
@@ -74,11 +78,25 @@ impl<'m> PosedModel<'m> {
                 }
             }
         }
-        let values: Vec<Real> = model.joints.iter().map(|j| config.get(&j.name)).collect();
-        Ok(PosedModel::from_values(model, values))
+        let mut values: Vec<Real> = model.joints.iter().map(|j| config.get(&j.name)).collect();
+        let closure = if model.loops.is_empty() {
+            None
+        } else {
+            Some(crate::loops::assemble(model, config, &mut values)?)
+        };
+        let mut posed = PosedModel::from_values(model, values);
+        posed.closure = closure;
+        Ok(posed)
     }
 
-    fn from_values(model: &'m PlanarModel, values: Vec<Real>) -> PosedModel<'m> {
+    /// How the loops were closed (conventions §7); `None` for an open tree.
+    pub fn loop_closure(&self) -> Option<&LoopClosure> {
+        self.closure.as_ref()
+    }
+
+    /// The model posed at joint values `values` (by joint index) as they are, loops closed or
+    /// not.
+    pub(crate) fn from_values(model: &'m PlanarModel, values: Vec<Real>) -> PosedModel<'m> {
         let n = model.bodies.len();
         let mut poses = vec![Isometry2::identity(); n];
         let mut references = vec![Point2::origin(); n];
@@ -102,6 +120,7 @@ impl<'m> PosedModel<'m> {
             values,
             poses,
             references,
+            closure: None,
         }
     }
 

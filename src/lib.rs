@@ -31,9 +31,11 @@
 //! 1. [`model`]: load a URDF into a [`PlanarModel`] (and outline files, meshes); a
 //!    [`Configuration`] names joint values.
 //! 2. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
-//!    ([`PosedModel::new`]).
+//!    ([`PosedModel::new`]); [`loops`] closes the loops of a closed chain and gives the motions
+//!    that keep them closed.
 //! 3. [`boundary`]: the boundary sample set `Ω` of a posed model ([`sample_boundary`]).
-//! 4. [`wrench`]: the generalized wrench space of dimension `n + 2` (paper eqs. 1–4) and the
+//! 4. [`wrench`]: the generalized wrench space of dimension `n + 2`, `3 + DOF` for a closed
+//!    chain (paper eqs. 1–4, conventions §7), and the
 //!    primitive wrenches of a [`ContactModel`].
 //! 5. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
 //!    linear programming (Clarabel), as values ([`ClosureVerdict`]).
@@ -59,6 +61,7 @@ pub mod experiment;
 pub mod generate;
 pub mod kinematics;
 mod labels;
+pub mod loops;
 pub mod math;
 pub mod model;
 pub mod objective;

@@ -68,23 +68,33 @@ pub enum PlanError {
     },
 }
 
+/// The wrench space's dimension by the counts: `n + 2` for a tree, `3 +` Grübler's count for a
+/// closed chain (which the constraint rank exceeds only at singular poses).
+fn wrench_dim(model: &PlanarModel) -> usize {
+    (3 + model.grubler_dof()).max(3) as usize
+}
+
 impl ContactPlan {
-    /// The default: two contacts on every body at an end of the tree (a leaf, or a root with one
-    /// child), one on every other body. Ends need torques of both signs about their joint
-    /// (conventions §6); middle bodies are also held through their children's joints.
+    /// The default: two contacts on every body at an end of the mechanism (a leaf, or a root with
+    /// one child, without loop joints), one on every other body. Ends need torques of both signs
+    /// about their joint (conventions §6); middle bodies are also held through their children's
+    /// joints. A closed chain gets at least `dim + 1` contacts (conventions §7).
     pub fn auto(model: &PlanarModel) -> ContactPlan {
-        let per_body = model
-            .bodies()
-            .iter()
-            .map(|b| {
-                let degree = b.children.len() + usize::from(b.parent.is_some());
-                if degree <= 1 {
-                    2
-                } else {
-                    1
-                }
-            })
+        let mut per_body: Vec<usize> = (0..model.body_count())
+            .map(|b| if model.degree(b) <= 1 { 2 } else { 1 })
             .collect();
+        // A closed chain's bodies are held through its loops as well, so one contact each is the
+        // rule; a single loop leaves that one short of `dim + 1` frictionless primitives
+        // (conventions §7), and the extra contacts go to the bodies in order.
+        if !model.loops().is_empty() {
+            let needed = wrench_dim(model) + 1;
+            let mut b = 0;
+            while per_body.iter().sum::<usize>() < needed {
+                let n = per_body.len();
+                per_body[b % n] += 1;
+                b += 1;
+            }
+        }
         ContactPlan { per_body }
     }
 
@@ -93,12 +103,7 @@ impl ContactPlan {
     pub fn total(model: &PlanarModel, total: usize) -> ContactPlan {
         let n = model.body_count();
         let mut per_body = vec![0; n];
-        let ends: Vec<usize> = (0..n)
-            .filter(|&b| {
-                let body = &model.bodies()[b];
-                body.children.len() + usize::from(body.parent.is_some()) <= 1
-            })
-            .collect();
+        let ends: Vec<usize> = (0..n).filter(|&b| model.degree(b) <= 1).collect();
         // One per end, one per middle body, then the ends again, round-robin.
         let middles = (0..n).filter(|b| !ends.contains(b));
         for b in ends
@@ -152,7 +157,7 @@ impl ContactPlan {
         boundary: &Boundary,
         primitives_per_point: usize,
     ) -> Result<(), PlanError> {
-        let dim = model.body_count() + 2;
+        let dim = wrench_dim(model);
         let primitives = self.total_contacts() * primitives_per_point;
         if primitives < dim + 1 {
             return Err(PlanError::TooFew {

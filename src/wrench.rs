@@ -78,16 +78,66 @@ enum Entry {
 }
 
 /// The wrench map of one posed model with a torque scale.
+///
+/// For a closed chain the map is restricted to the feasible motions (conventions §7): a wrench
+/// is `Nᵀ W` for the tree's wrench `W` and an orthonormal basis `N` of the motions that keep the
+/// loops closed, so every stage after this one works in dimension `3 + DOF` unchanged.
 #[derive(Clone, Debug)]
 pub struct WrenchSpace {
     dim: usize,
     torque_scale: Real,
     paths: Vec<Vec<Entry>>,
+    /// `N`, `(n + 2) × dim`, when the map is restricted.
+    basis: Option<nalgebra::DMatrix<Real>>,
 }
 
 impl WrenchSpace {
-    /// Builds the map for a posed model.
+    /// Builds the map for a posed model: the tree's ([`WrenchSpace::tree`]), restricted to the
+    /// feasible motions ([`crate::loops::feasible_motions`]) when the model has loop joints.
     pub fn new(posed: &PosedModel<'_>, scale: TorqueScale) -> Result<WrenchSpace, ModelError> {
+        let tree = WrenchSpace::tree(posed, scale)?;
+        if posed.model().loops().is_empty() {
+            return Ok(tree);
+        }
+        let basis = crate::loops::feasible_motions(posed, &tree);
+        tree.restricted(basis)
+    }
+
+    /// Restricts the map to the motions spanned by the orthonormal columns of `basis`
+    /// (`(n + 2) × k`, conventions §7): a wrench becomes `basisᵀ W`. Any orthonormal basis of
+    /// the same motions gives the same verdicts, qualities and regions.
+    pub fn restricted(mut self, basis: nalgebra::DMatrix<Real>) -> Result<WrenchSpace, ModelError> {
+        let d = self.tree_dim();
+        let gram = basis.transpose() * &basis;
+        let off = (&gram - nalgebra::DMatrix::identity(gram.nrows(), gram.ncols())).amax();
+        if basis.nrows() != d || off.is_nan() || off > 1e-9 {
+            return Err(ModelError::Setting {
+                name: "feasible-motion basis",
+                value: off,
+                reason: format!("needs {d} rows and orthonormal columns"),
+            });
+        }
+        let basis = match self.basis.take() {
+            Some(old) => old * basis,
+            None => basis,
+        };
+        self.dim = basis.ncols();
+        self.basis = Some(basis);
+        Ok(self)
+    }
+
+    /// The feasible-motion basis `N` when the map is restricted (conventions §7).
+    pub fn feasible_motions(&self) -> Option<&nalgebra::DMatrix<Real>> {
+        self.basis.as_ref()
+    }
+
+    /// The dimension `n + 2` of the tree's wrench space, before any restriction.
+    pub fn tree_dim(&self) -> usize {
+        self.paths.len() + 2
+    }
+
+    /// The tree's own map (conventions §1), loops ignored.
+    pub fn tree(posed: &PosedModel<'_>, scale: TorqueScale) -> Result<WrenchSpace, ModelError> {
         let model = posed.model();
         let lambda = match scale {
             TorqueScale::Auto => model.characteristic_length(),
@@ -131,10 +181,11 @@ impl WrenchSpace {
             dim: n + 2,
             torque_scale: lambda,
             paths,
+            basis: None,
         })
     }
 
-    /// The dimension `n + 2`.
+    /// The dimension: `n + 2` for a tree, `3 + DOF` for a closed chain.
     pub fn dim(&self) -> usize {
         self.dim
     }
@@ -145,6 +196,15 @@ impl WrenchSpace {
 
     /// Writes the generalized wrench of force `f` at `point` on `body` into `out` (length `dim`).
     pub fn wrench_into(&self, body: usize, point: &Point2, f: &Vector2, out: &mut [Real]) {
+        let Some(basis) = &self.basis else {
+            return self.tree_wrench_into(body, point, f, out);
+        };
+        let mut full = vec![0.0; basis.nrows()];
+        self.tree_wrench_into(body, point, f, &mut full);
+        project(basis, &full, out);
+    }
+
+    fn tree_wrench_into(&self, body: usize, point: &Point2, f: &Vector2, out: &mut [Real]) {
         out.fill(0.0);
         out[0] = f.x;
         out[1] = f.y;
@@ -161,7 +221,25 @@ impl WrenchSpace {
 
     /// The wrench map of `body` as a `dim × 3` linear map (see [`BodyChart`]).
     pub fn chart(&self, body: usize) -> BodyChart {
-        let d = self.dim;
+        let tree = self.tree_chart(body);
+        let Some(basis) = &self.basis else {
+            return tree;
+        };
+        let column = |c: &[Real]| {
+            let mut out = vec![0.0; self.dim];
+            project(basis, c, &mut out);
+            out
+        };
+        BodyChart {
+            reference: tree.reference,
+            fx: column(&tree.fx),
+            fy: column(&tree.fy),
+            tau: column(&tree.tau),
+        }
+    }
+
+    fn tree_chart(&self, body: usize) -> BodyChart {
+        let d = self.tree_dim();
         let mut chart = BodyChart {
             reference: Point2::origin(),
             fx: vec![0.0; d],
@@ -204,6 +282,13 @@ impl WrenchSpace {
         let mut w = vec![0.0; self.dim];
         self.wrench_into(body, point, f, &mut w);
         w
+    }
+}
+
+/// `out = basisᵀ w`.
+fn project(basis: &nalgebra::DMatrix<Real>, w: &[Real], out: &mut [Real]) {
+    for (k, o) in out.iter_mut().enumerate() {
+        *o = basis.column(k).iter().zip(w).map(|(b, x)| b * x).sum();
     }
 }
 
