@@ -384,8 +384,16 @@ fn closure_failure(
         })
         .unwrap_or(0);
     let name = &model.loops()[worst].name;
-    let jac = jacobian(model, start, unknown, scale);
-    if rank(&jac) < jac.nrows().min(jac.ncols()) && gap > 1e-3 * scale {
+    // Newton ends at a stationary point of the gap when the lengths cannot meet; anywhere else
+    // it was stuck, which starts on a singular pose do.
+    let jac = jacobian(model, &at, unknown, scale);
+    let gradient = jac.transpose() * &r;
+    let stationary = gradient.norm() <= 1e-6 * (jac.norm() * r.norm()).max(1e-300);
+    let singular_start = {
+        let j0 = jacobian(model, start, unknown, scale);
+        rank(&j0) < j0.nrows().min(j0.ncols())
+    };
+    if singular_start && !stationary {
         return loop_error(
             model,
             name,
@@ -462,4 +470,83 @@ pub fn null_space(c: &DMatrix<Real>) -> DMatrix<Real> {
 /// [`constraint_jacobian`].
 pub fn feasible_motions(posed: &PosedModel, tree: &WrenchSpace) -> DMatrix<Real> {
     null_space(&constraint_jacobian(posed, tree))
+}
+
+/// One entry of the report's `model.loops` (`docs/report-v1.md`).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LoopReport {
+    /// The `<loop_joint>` name.
+    pub name: String,
+    /// `revolute` or `prismatic`.
+    pub kind: &'static str,
+    /// The two bodies, `link1`'s first.
+    pub bodies: [String; 2],
+    /// The joint point at the configuration, plane coordinates: a hinge's pin, a slider's frame
+    /// origin on the second body.
+    pub position: [Real; 2],
+    /// A slider's unit direction at the configuration; absent for a hinge.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axis: Option<[Real; 2]>,
+    /// The assembly branch ([`LoopClosure::branches`]).
+    pub branch: i8,
+}
+
+/// The report's `model.loop_closure`: how the loops were closed.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ClosureReport {
+    /// The joints solved for, by name.
+    pub solved: Vec<String>,
+    /// The largest residual of the loop equations, in model units.
+    pub residual: Real,
+    /// The degrees of freedom by the constraint rank.
+    pub dof: usize,
+    /// Grübler's count.
+    pub grubler_dof: i64,
+}
+
+/// `model.loops` of a posed model (empty for a tree).
+pub fn loop_reports(posed: &PosedModel) -> Vec<LoopReport> {
+    let m = posed.model();
+    let branches = posed.loop_closure().map(|c| c.branches.clone());
+    m.loops()
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let [a, b] = l.bodies;
+            let p = match l.kind {
+                LoopKind::Revolute => posed.pose(a) * l.points[0],
+                _ => posed.pose(b) * l.points[1],
+            };
+            LoopReport {
+                name: l.name.clone(),
+                kind: l.kind_name(),
+                bodies: [m.bodies()[a].name.clone(), m.bodies()[b].name.clone()],
+                position: [p.x, p.y],
+                axis: match &l.kind {
+                    LoopKind::Prismatic { direction, .. } => {
+                        let d = posed.pose(a).rotation * direction;
+                        Some([d.x, d.y])
+                    }
+                    LoopKind::Revolute => None,
+                },
+                branch: branches.as_ref().map_or(0, |v| v[k]),
+            }
+        })
+        .collect()
+}
+
+/// `model.loop_closure` of a posed model (`None` for a tree).
+pub fn closure_report(posed: &PosedModel) -> Option<ClosureReport> {
+    let c = posed.loop_closure()?;
+    let m = posed.model();
+    Some(ClosureReport {
+        solved: c
+            .solved
+            .iter()
+            .map(|&j| m.joints()[j].name.clone())
+            .collect(),
+        residual: c.residual,
+        dof: c.dof,
+        grubler_dof: c.grubler_dof,
+    })
 }

@@ -45,6 +45,12 @@ pub struct ModelReport {
     pub floating_base: Vec<String>,
     /// What loading noticed and worked around, one line each (empty when nothing).
     pub warnings: Vec<String>,
+    /// The loop joints of a closed chain at the configuration (absent for a tree).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub loops: Vec<crate::loops::LoopReport>,
+    /// How the loops were closed (absent for a tree).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub loop_closure: Option<crate::loops::ClosureReport>,
 }
 
 /// One body.
@@ -85,17 +91,27 @@ pub struct JointReport {
     pub limits: Option<[Real; 2]>,
     /// Position at the configuration, plane coordinates.
     pub position: [Real; 2],
+    /// `true` when the value was solved to close the loops (absent for a tree).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solved: Option<bool>,
 }
 
 /// `wrench_space`.
 #[derive(Clone, Debug, Serialize)]
 pub struct WrenchSpaceReport {
-    /// `n + 2`.
+    /// `n + 2`; `3 + DOF` for a closed chain.
     pub dimension: usize,
     /// λ.
     pub torque_scale: Real,
-    /// What each component is: `fx`, `fy`, then `angle:BODY` or `slide:BODY`.
+    /// What each component is: `fx`, `fy`, then `angle:BODY` or `slide:BODY`. For a closed chain
+    /// these are the tree's components, the rows of `feasible_motions`.
     pub components: Vec<String>,
+    /// The mechanism's degrees of freedom: `dimension − 3`.
+    pub dof: usize,
+    /// A closed chain's orthonormal feasible-motion basis `N`, one row per tree component and one
+    /// column per wrench coordinate: a wrench is `Nᵀ` times the tree's (conventions §7).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub feasible_motions: Option<Vec<Vec<Real>>>,
 }
 
 /// One contact.
@@ -386,6 +402,7 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
                 value: posed.joint_values()[j],
                 limits: joint.limits.map(|(a, b)| [a, b]),
                 position: p2(&(posed.pose(joint.child) * joint.anchor)),
+                solved: posed.loop_closure().map(|c| c.solved.contains(&j)),
             })
             .collect(),
         configuration: posed
@@ -396,6 +413,8 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
         spacing: boundary.spacing(),
         floating_base: m.floating_base().to_vec(),
         warnings: m.warnings().to_vec(),
+        loops: crate::loops::loop_reports(posed),
+        loop_closure: crate::loops::closure_report(posed),
     }
 }
 
@@ -418,6 +437,12 @@ pub(crate) fn wrench_space_report(
         dimension: space.dim(),
         torque_scale: space.torque_scale(),
         components,
+        dof: space.dim().saturating_sub(3),
+        feasible_motions: space.feasible_motions().map(|n| {
+            (0..n.nrows())
+                .map(|r| n.row(r).iter().copied().collect())
+                .collect()
+        }),
     }
 }
 

@@ -72,12 +72,17 @@ fn posed_bodies(analysis: &Analysis<'_>) -> Vec<PictureBody> {
 /// The joint positions in the plane.
 fn joint_points(analysis: &Analysis<'_>) -> Vec<Point2> {
     let posed = &analysis.posed;
-    posed
+    let tree = posed
         .model()
         .joints()
         .iter()
-        .map(|j| posed.pose(j.child) * j.anchor)
-        .collect()
+        .map(|j| posed.pose(j.child) * j.anchor);
+    tree.chain(
+        crate::loops::loop_reports(posed)
+            .into_iter()
+            .map(|l| Point2::new(l.position[0], l.position[1])),
+    )
+    .collect()
 }
 
 /// The contacts of a grasp (boundary point indices), labelled `cK (BODY)`; with `sizes`, each
@@ -135,9 +140,19 @@ fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
     }
 }
 
-/// The title: the model's name, with `Q` and `q_min` when a grasp was found.
+/// The title: the model's name (with "closed chain, DOF k" for a closed chain), with `Q` and
+/// `q_min` when a grasp was found.
 fn title(analysis: &Analysis<'_>, mu: Real) -> String {
-    let name = analysis.posed.model().name();
+    let model = analysis.posed.model();
+    let name = if model.loops().is_empty() {
+        model.name().to_string()
+    } else {
+        format!(
+            "{} (closed chain, DOF {})",
+            model.name(),
+            analysis.space.dim().saturating_sub(3)
+        )
+    };
     match (
         analysis.search.found,
         analysis.search.hull.quality,

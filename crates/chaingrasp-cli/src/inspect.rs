@@ -83,13 +83,46 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
             .limits
             .map_or("none".to_string(), |[l, u]| format!("[{l}, {u}]"));
         say!(
-            "joint {} ({}): {} -> {}, value {}, limits {}",
+            "joint {} ({}): {} -> {}, value {}{}, limits {}",
             j.name,
             j.kind,
             j.parent.as_deref().unwrap_or("world"),
             j.child,
             j.value,
+            if j.solved == Some(true) {
+                " (solved)"
+            } else {
+                ""
+            },
             limits
+        );
+    }
+    for l in &r.loops {
+        let axis = l
+            .axis
+            .map_or(String::new(), |[x, y]| format!(", axis ({x:.4}, {y:.4})"));
+        say!(
+            "loop joint {} ({}): {} -- {} at ({:.4}, {:.4}){axis}, branch {:+}",
+            l.name,
+            l.kind,
+            l.bodies[0],
+            l.bodies[1],
+            l.position[0],
+            l.position[1],
+            l.branch
+        );
+    }
+    if let Some(c) = &r.loop_closure {
+        say!(
+            "closed chain: DOF {} by the constraint rank (Grübler's count {}), {} solved, residual {:.2e}",
+            c.dof,
+            c.grubler_dof,
+            if c.solved.is_empty() {
+                "no joint".to_string()
+            } else {
+                c.solved.join(", ")
+            },
+            c.residual
         );
     }
     if let Some(path) = &a.json {
