@@ -109,7 +109,7 @@ fn rank(a: &DMatrix<Real>) -> usize {
 /// Damped Newton (Levenberg–Marquardt in its minimum-norm form) on the joints `unknown`, from
 /// `values`, which it updates. Returns the final residual's largest entry.
 fn newton(model: &PlanarModel, values: &mut [Real], unknown: &[usize], scale: Real) -> Real {
-    let tol = 1e-11 * scale;
+    let tol = 1e-13 * scale;
     let mut r = residuals(model, values, scale);
     let mut damping = 1e-4;
     for _ in 0..MAX_STEPS {
