@@ -550,3 +550,104 @@ pub fn closure_report(posed: &PosedModel) -> Option<ClosureReport> {
         grubler_dof: c.grubler_dof,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vector2;
+    use crate::model::{ModelBuilder, Shape};
+    use crate::wrench::TorqueScale;
+    use approx::assert_relative_eq;
+
+    fn bar(from: Point2, to: Point2) -> Shape {
+        let n = perp(&(to - from).normalize()) * 0.05;
+        Shape::polygon(vec![from - n, to - n, to + n, from + n])
+    }
+
+    /// A four-bar whose coupler's loop point sits `gap` away from the rocker's at the zero
+    /// configuration.
+    fn four_bar(gap: Real) -> PlanarModel {
+        let (a, b, c, d) = (
+            Point2::origin(),
+            Point2::new(0.3, 0.5),
+            Point2::new(1.1, 0.6),
+            Point2::new(1.2, 0.0),
+        );
+        ModelBuilder::new("four-bar", bar(a, d))
+            .hinge("crank", "base", "l1", a, bar(a, b))
+            .hinge("coupler", "l1", "l2", b, bar(b, c))
+            .hinge("rocker", "base", "l3", d, bar(d, c))
+            .loop_hinge("close", "l2", "l3", c + Vector2::new(gap, 0.0), c)
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn the_null_space_is_orthonormal_and_annihilated() {
+        let c = DMatrix::from_row_slice(2, 5, &[1.0, 2.0, 0.0, -1.0, 0.5, 0.0, 1.0, 1.0, 1.0, 0.0]);
+        let n = null_space(&c);
+        assert_eq!(n.ncols(), 3);
+        assert_relative_eq!((&c * &n).amax(), 0.0, epsilon = 1e-12);
+        let gram = n.transpose() * &n;
+        assert_relative_eq!(
+            (gram - DMatrix::identity(3, 3)).amax(),
+            0.0,
+            epsilon = 1e-12
+        );
+        // A redundant row does not change it.
+        let mut c3 = c.clone().insert_row(2, 0.0);
+        let sum = c.row(0) + c.row(1);
+        c3.set_row(2, &sum);
+        assert_eq!(null_space(&c3).ncols(), 3);
+    }
+
+    #[test]
+    fn an_open_zero_configuration_is_closed_keeping_the_set_joint() {
+        let model = four_bar(0.08);
+        let config = Configuration::new().with("crank", 0.2);
+        let posed = PosedModel::new(&model, &config).unwrap();
+        let c = posed.loop_closure().unwrap();
+        assert!(c.residual < 1e-10, "residual {}", c.residual);
+        assert_eq!((c.dof, c.grubler_dof), (1, 1));
+        let names: Vec<&str> = c
+            .solved
+            .iter()
+            .map(|&j| model.joints()[j].name.as_str())
+            .collect();
+        assert_eq!(names, ["coupler", "rocker"]);
+        assert_relative_eq!(posed.joint_values()[0], 0.2, epsilon = 1e-15);
+        let l = &model.loops()[0];
+        let gap = posed.pose(l.bodies[0]) * l.points[0] - posed.pose(l.bodies[1]) * l.points[1];
+        assert!(gap.norm() < 1e-10);
+        assert_ne!(c.branches[0], 0);
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        assert_eq!(space.dim(), 4);
+        assert_eq!(space.tree_dim(), 6);
+    }
+
+    #[test]
+    fn the_constraint_rows_vanish_along_the_rigid_turn() {
+        let model = four_bar(0.0);
+        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+        let tree = WrenchSpace::tree(&posed, TorqueScale::Fixed(0.7)).unwrap();
+        let c = constraint_jacobian(&posed, &tree);
+        assert_eq!((c.nrows(), c.ncols()), (2, 6));
+        // Turning the whole object about the root's reference: every absolute angle by the same
+        // amount, times λ in these coordinates; and translating it.
+        let turn = DVector::from_vec(vec![0.0, 0.0, 0.7, 0.7, 0.7, 0.7]);
+        assert_relative_eq!((&c * turn).amax(), 0.0, epsilon = 1e-12);
+        let slide = DVector::from_vec(vec![1.0, -2.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_relative_eq!((&c * slide).amax(), 0.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn lengths_that_cannot_meet_are_refused_naming_the_loop_joint() {
+        let model = four_bar(3.0);
+        let err = PosedModel::new(&model, &Configuration::new()).unwrap_err();
+        let text = err.to_string();
+        assert!(
+            text.contains("loop_joint 'close'") && text.contains("cannot close"),
+            "{text}"
+        );
+    }
+}
