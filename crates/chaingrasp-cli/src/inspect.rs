@@ -97,6 +97,15 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
             limits
         );
     }
+    print_loops(&r)?;
+    if let Some(path) = &a.json {
+        write_output(path, &json(&r))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The loop joints and how they were closed (nothing for a tree).
+fn print_loops(r: &report::ModelReport) -> Result<()> {
     for l in &r.loops {
         let axis = l
             .axis
@@ -125,8 +134,5 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
             c.residual
         );
     }
-    if let Some(path) = &a.json {
-        write_output(path, &json(&r))?;
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
