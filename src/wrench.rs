@@ -104,10 +104,10 @@ impl WrenchSpace {
     }
 
     /// Restricts the map to the motions spanned by the orthonormal columns of `basis`
-    /// (`(n + 2) × k`, conventions §7): a wrench becomes `basisᵀ W`. Any orthonormal basis of
-    /// the same motions gives the same verdicts, qualities and regions.
+    /// (`dim × k`, conventions §7): a wrench becomes `basisᵀ W`. Any orthonormal basis of the
+    /// same motions gives the same verdicts, qualities and regions.
     pub fn restricted(mut self, basis: nalgebra::DMatrix<Real>) -> Result<WrenchSpace, ModelError> {
-        let d = self.tree_dim();
+        let d = self.dim;
         let gram = basis.transpose() * &basis;
         let off = (&gram - nalgebra::DMatrix::identity(gram.nrows(), gram.ncols())).amax();
         if basis.nrows() != d || off.is_nan() || off > 1e-9 {
