@@ -274,7 +274,7 @@ pub fn contact_regions(
     )
 }
 
-/// A sub-polytope `P = conv(S)` of a grasp's primitive wrenches (NOTES.md §7, `docs/regions.md`
+/// A sub-polytope `P = conv(S)` of a grasp's primitive wrenches (docs/conventions.md §5, `docs/regions.md`
 /// §2): `rows` are grasp primitive rows (`r = k·primitives_per_point + c`, contact `k`,
 /// primitive `c`), sorted and distinct, and `hull` is the hull analysis of exactly those rows, in
 /// that order, so that a facet's `wrenches` index into `rows`.
@@ -363,7 +363,7 @@ pub enum BasisError {
 }
 
 /// Algorithm 2 with the facets of a sub-polytope `P = conv(S)` instead of the grasp's hull
-/// (NOTES.md §7, proved in `docs/regions.md` §2): for every vertex `w` of `P` (a row of `S` on
+/// (docs/conventions.md §5, proved in `docs/regions.md` §2): for every vertex `w` of `P` (a row of `S` on
 /// some facet), the replacing primitive must satisfy `u_F · w' ≥ q_min` for the facets `F` of `P`
 /// at `w` (primitive rule; the paper rule takes the facets of both primitives of the contact).
 /// Rows of the grasp outside `S`, and rows of `S` that are not vertices of `P`, are
@@ -410,7 +410,7 @@ pub fn subpolytope_regions(
 /// Algorithm 2's flood fill with the zones of a set of facets: `row_of` maps a facet's vertex
 /// index to a grasp primitive row (`None`: not a grasp row), `is_vertex[r]` says whether grasp row
 /// `r` is constrained at all. A contact without a constrained row admits every point of its body
-/// that the flood fill reaches (an empty zone): that is NOTES.md §7's "unconstrained contact",
+/// that the flood fill reaches (an empty zone): that is docs/conventions.md §5's "unconstrained contact",
 /// sound only when the facets are those of a sub-polytope containing the ball of radius
 /// `q_min` ([`subpolytope_regions`] checks it).
 #[allow(clippy::too_many_arguments)]

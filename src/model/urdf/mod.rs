@@ -25,6 +25,7 @@ use std::path::{Path, PathBuf};
 mod axes;
 mod bodies;
 mod limits;
+mod loops;
 mod prescan;
 mod project;
 mod tree;
@@ -184,6 +185,7 @@ pub fn load_urdf_str(
         zero_size_only: pre.zero_size_only,
         flat: Default::default(),
         flat_skipped: Default::default(),
+        loops: pre.loops,
     }
     .build()?;
     let mut warnings = pre.warnings;
@@ -211,6 +213,8 @@ struct Builder {
     flat: std::cell::RefCell<Vec<String>>,
     /// How many flat mesh pieces each link lost, for the message when a body has none left.
     flat_skipped: std::cell::RefCell<BTreeMap<String, usize>>,
+    /// The `<loop_joint>`s the prescan read.
+    loops: Vec<loops::LoopSpec>,
 }
 
 impl Builder {
@@ -225,6 +229,7 @@ impl Builder {
             return Err(self.no_body(&tree));
         }
         let root_reference = found.root_reference(&tree, &axes.plane);
+        let loops = self.loop_joints(&self.loops, &tree, &axes.plane, &found)?;
         let floating_base = found
             .floating
             .iter()
@@ -238,8 +243,13 @@ impl Builder {
             joints: found.joints,
             root_reference,
             outline_file: None,
-            warnings: self.flat.take(),
+            warnings: {
+                let mut w = self.flat.take();
+                w.extend(found.warnings);
+                w
+            },
             floating_base,
+            loops,
         })
     }
 
