@@ -1,6 +1,6 @@
 //! The default objective and the paper's pipeline: `analyze MODEL` searches for regions, and
-//! `--objective first` still gives the reports it always gave (`tests/data/paper-pipeline/`,
-//! timings removed), on every shipped model.
+//! `--objective first --covered allow` (the paper's pipeline as printed) gives the reports of
+//! `tests/data/paper-pipeline/` (timings removed) on every shipped model.
 mod bin;
 #[path = "../../../tests/common/mod.rs"]
 mod common;
@@ -60,6 +60,8 @@ fn objective_first_gives_the_paper_pipeline_s_reports_on_every_shipped_model() {
             path.to_str().unwrap(),
             "--objective",
             "first",
+            "--covered",
+            "allow",
             "--quiet",
             "--json",
             "-",
