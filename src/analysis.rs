@@ -472,6 +472,8 @@ pub struct Analysis<'m> {
     pub min_quality: Option<Real>,
     /// `Q` of Algorithm 1's grasp (before the objective replaced it), when one was found.
     pub algorithm1_quality: Option<Real>,
+    /// Where `min_quality` came from: a ratio of `algorithm1_quality` or an absolute value.
+    pub floor: QualityFloor,
     /// The ICRs: empty when no grasp was found, or when the grasp's `Q` is below an absolute
     /// floor (see [`Analysis::below_floor`]).
     pub regions: Vec<ContactRegion>,
@@ -987,6 +989,7 @@ pub fn analyze_observed<'m>(
         lp,
         min_quality,
         algorithm1_quality,
+        floor: settings.floor,
         regions,
         region_basis,
         region_search: objective.region_search,

@@ -129,8 +129,14 @@ fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
     let search = &analysis.search;
     let letter = if second { "b) " } else { "" };
     if let Some(rs) = &analysis.region_search {
+        let floor = match analysis.floor {
+            crate::analysis::QualityFloor::Ratio(r) => {
+                format!("q_min = {r}·Q of Algorithm 1's grasp")
+            }
+            crate::analysis::QualityFloor::Absolute(_) => "q_min given".to_string(),
+        };
         return format!(
-            "{letter}grasp chosen for its regions ({} candidates) and its ICRs",
+            "{letter}grasp chosen for its regions ({} candidates, {floor}) and its ICRs",
             rs.candidates
         );
     }
