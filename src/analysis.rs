@@ -43,6 +43,9 @@ pub enum AnalysisError {
         /// The accepted range.
         reason: &'static str,
     },
+    /// Both an absolute floor and a ratio floor were given.
+    #[error("min quality and min quality ratio: give one of the two floors, not both")]
+    TwoFloors,
 }
 
 /// How the contacts are allotted to bodies.
@@ -380,11 +383,7 @@ impl AnalysisSettingsBuilder {
             }
         }
         if self.ratio_set && self.absolute_set {
-            return bad(
-                "min quality",
-                "and min quality ratio".into(),
-                "give one of the two floors, not both",
-            );
+            return Err(AnalysisError::TwoFloors);
         }
         match s.floor {
             QualityFloor::Ratio(r) if !(r > 0.0 && r <= 1.0) => {
@@ -765,7 +764,11 @@ pub enum ContactError {
         index: String,
     },
     /// The index is past the body's boundary points.
-    #[error("'{text}': body '{body}' has {count} boundary points (indices 0..{count})")]
+    #[error(
+        "'{text}': body '{body}' has {} (indices 0 to {})",
+        crate::summary::count(*.count, "boundary point", "boundary points"),
+        .count.saturating_sub(1)
+    )]
     OutOfRange {
         /// The text.
         text: String,

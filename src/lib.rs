@@ -43,7 +43,8 @@
 //!    of the grasp's wrenches (`docs/regions.md`), and the search for the grasp with the largest
 //!    weakest region.
 //! 8. [`analysis`]: the whole pipeline with validated settings ([`analyze`]).
-//! 9. [`report`] and [`render`]: the JSON report and the SVG picture.
+//! 9. [`report`], [`summary`] and [`render`]: the JSON report, its text summary and the SVG
+//!    picture.
 //!
 //! The library never prints and never touches the file system except to read the model files it
 //! is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`) does the rest.
@@ -65,6 +66,7 @@ pub mod objective;
 pub mod regions;
 pub mod render;
 pub mod report;
+pub mod summary;
 pub mod synthesis;
 pub mod wrench;
 

@@ -421,8 +421,8 @@ pub(crate) fn wrench_space_report(
     }
 }
 
-/// The contacts of a grasp.
-pub(crate) fn contacts_report(
+/// The contacts of a grasp (global indices into `Ω`).
+pub fn contacts_report(
     posed: &PosedModel<'_>,
     boundary: &Boundary,
     grasp: &[usize],

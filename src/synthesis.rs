@@ -33,7 +33,11 @@ pub enum PlanError {
         name: String,
     },
     /// Too few primitive wrenches in total: at least `n + 3` are needed.
-    #[error("contacts: {contacts} contacts give {primitives} primitive wrenches, but a {dim}-dimensional wrench space needs at least {needed}")]
+    #[error(
+        "contacts: {} {} {primitives} primitive wrenches, but a {dim}-dimensional wrench space needs at least {needed}",
+        crate::summary::count(*.contacts, "contact", "contacts"),
+        if *.contacts == 1 { "gives" } else { "give" }
+    )]
     TooFew {
         /// Contacts requested.
         contacts: usize,
@@ -51,7 +55,11 @@ pub enum PlanError {
         body: String,
     },
     /// A body has fewer boundary points than contacts.
-    #[error("contacts: body '{body}' has {points} boundary points for {contacts} contacts")]
+    #[error(
+        "contacts: body '{body}' has {} for {}",
+        crate::summary::count(*.points, "boundary point", "boundary points"),
+        crate::summary::count(*.contacts, "contact", "contacts")
+    )]
     TooManyOnBody {
         /// The body.
         body: String,

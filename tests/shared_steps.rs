@@ -34,7 +34,10 @@ fn contacts_by_name_or_number_and_their_errors() {
         ("arm:x", "'arm:x': index 'x' is not a number".to_string()),
         (
             &*format!("arm:{n}"),
-            format!("'arm:{n}': body 'arm' has {n} boundary points (indices 0..{n})"),
+            format!(
+                "'arm:{n}': body 'arm' has {n} boundary points (indices 0 to {})",
+                n - 1
+            ),
         ),
     ];
     for (text, message) in cases {

@@ -11,6 +11,8 @@ Defaults: models/stapler.urdf, written to stapler-regions.png in the current fol
 import sys
 from pathlib import Path
 
+import numpy as np
+
 import chaingrasp
 
 try:
@@ -32,15 +34,20 @@ if not a.force_closure:
 
 fig, ax = plt.subplots(figsize=(8, 5))
 for body in model.bodies:
-    points, _ = model.boundary(body)
-    ax.scatter(points[:, 0], points[:, 1], s=1, color="0.55")
+    # Closed loops along the boundary (holes included): no chord across the body.
+    for loop in model.outline(body):
+        closed = np.vstack([loop, loop[:1]])
+        ax.fill(closed[:, 0], closed[:, 1], color="0.92", lw=0)
+        ax.plot(closed[:, 0], closed[:, 1], color="0.45", lw=0.8)
 colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
 arrow = 0.04 * max(ax.get_xlim()[1] - ax.get_xlim()[0], ax.get_ylim()[1] - ax.get_ylim()[0])
 for k, (contact, region) in enumerate(zip(a.contacts, a.regions)):
     color = colors[k % len(colors)]
     ax.scatter(
         region.points[:, 0], region.points[:, 1], s=14, color=color,
-        label=f"c{k + 1} on {region.body}: {len(region)} points",
+        label=f"c{k + 1} on {region.body}: {len(region)} points, "
+        f"{100 * region.boundary_fraction:.2f}% of its boundary"
+        + (" (weakest)" if region.weakest else ""),
     )
     x, y = contact.point
     nx, ny = contact.normal
@@ -52,7 +59,8 @@ for k, (contact, region) in enumerate(zip(a.contacts, a.regions)):
 ax.set_aspect("equal")
 ax.set_title(
     f"{model.name}: Q = {a.quality:.4f}, q_min = {a.min_quality:.4f}, "
-    f"{a.verification.samples} sampled grasps, {a.verification.violations} violations"
+    f"{a.verification.samples} sampled grasps, {a.verification.violations} violations",
+    fontsize=9,
 )
 ax.legend(loc="best", fontsize=8)
 fig.tight_layout()

@@ -12,9 +12,10 @@ import chaingrasp
 
 MODEL = Path(__file__).resolve().parents[2] / "models" / "scissors.urdf"
 
+closed = chaingrasp.load(MODEL)
 print(f"{'pivot':>6} {'Q':>9}  region points per contact   arc length")
 for angle in np.linspace(-0.3, 0.5, 9):
-    model = chaingrasp.load(MODEL, joints={"pivot": float(angle)})
+    model = closed.with_joints(pivot=float(angle))  # the file is read once
     a = chaingrasp.analyze(model, mu=0.5, seed=1)
     if not a.force_closure:
         print(f"{angle:6.2f} {'-':>9}  no force-closure grasp in {a.iterations} iterations")

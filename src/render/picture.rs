@@ -131,7 +131,10 @@ fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
             if search.iterations == 1 { "" } else { "s" }
         )
     } else {
-        format!("no FC grasp within {} iterations", search.iterations)
+        format!(
+            "no FC grasp within {}",
+            crate::summary::count(search.iterations, "iteration", "iterations")
+        )
     }
 }
 

@@ -1,12 +1,9 @@
 //! `chaingrasp analyze`.
 
-use crate::common::{count, json, load, write_output, ModelArgs, WrenchArgs};
+use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::Result;
-use chaingrasp::analysis::{
-    analyze_observed, Analysis, AnalysisSettings, ContactSpec, Objective, Progress, QualityFloor,
-};
-use chaingrasp::model::PlanarModel;
-use chaingrasp::regions::{region_arc_length, RegionRule};
+use chaingrasp::analysis::{analyze_observed, ContactSpec, Objective, Progress};
+use chaingrasp::regions::RegionRule;
 use chaingrasp::report;
 use chaingrasp::synthesis::SearchMethod;
 use clap::Args;
@@ -106,7 +103,9 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     })?;
     let r = report::analysis_report(&analysis, &settings, true);
     if !a.model.quiet {
-        print_summary(&model, &analysis, &settings, &r)?;
+        for line in chaingrasp::summary::analysis_summary(&analysis, &settings, &r).lines() {
+            say!("{line}");
+        }
     }
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
@@ -131,177 +130,4 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
             ExitCode::from(1)
         },
     )
-}
-
-fn print_summary(
-    model: &PlanarModel,
-    a: &Analysis<'_>,
-    settings: &AnalysisSettings,
-    r: &report::Report,
-) -> Result<()> {
-    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
-    say!(
-        "model {}: {}, {}, wrench space dimension {}, {} boundary points (spacing {:.4})",
-        model.name(),
-        count(model.body_count(), "body", "bodies"),
-        count(model.joints().len(), "moving joint", "moving joints"),
-        a.space.dim(),
-        a.boundary.len(),
-        a.boundary.spacing()
-    );
-    say!(
-        "settings: mu {}, torque scale {:.6}, rule {}, {}, search {}, objective {}, seed {}, contacts {}",
-        settings.mu(),
-        a.space.torque_scale(),
-        settings.rule(),
-        match settings.floor() {
-            QualityFloor::Ratio(r) => format!("q_min = {r}·Q"),
-            QualityFloor::Absolute(q) => format!("q_min = {q}"),
-        },
-        settings.search().method(),
-        settings.objective(),
-        settings.search().seed(),
-        a.plan.total_contacts()
-    );
-    let q0 = a.posed.reference(0);
-    say!(
-        "torques about each body's proximal joint (root: ({:.4}, {:.4})), divided by the torque scale",
-        q0.x, q0.y
-    );
-    if !a.search.found {
-        say!(
-            "synthesis: no force-closure grasp within {} iterations ({:.1} ms)",
-            a.search.iterations,
-            ms(a.timings.synthesis)
-        );
-        return Ok(());
-    }
-    let q = a.search.hull.quality.unwrap_or(0.0);
-    say!(
-        "synthesis: force-closure after {} iterations in {:.2} ms; {}; LP {} (margin {:.3e}, ray quality {})",
-        a.search.iterations,
-        ms(a.timings.synthesis),
-        quality_text(&a.search.hull, q),
-        r.grasp.lp.verdict,
-        a.lp.verdict.margin.unwrap_or(f64::NAN),
-        a.lp.ray_quality.map_or("-".into(), |v| format!("{v:.6}"))
-    );
-    if let Some(im) = &a.improvement {
-        say!(
-            "improvement: Q {:.6} -> {:.6} ({} of {} moves kept)",
-            im.quality_before,
-            im.quality_after,
-            im.accepted,
-            im.tries
-        );
-    }
-    if let Some(rs) = &a.region_search {
-        say!(
-            "objective regions: {} candidate grasps ({} moves kept{}); weakest region {:.2}% of its body's boundary, the best start grasp's {:.2}%",
-            rs.candidates,
-            rs.accepted,
-            if rs.stopped_by_time { ", stopped by --budget-ms" } else { "" },
-            100.0 * a.region_fractions().iter().copied().fold(f64::INFINITY, f64::min),
-            100.0 * rs.start_weakest
-        );
-    }
-    if let Some(q) = a.below_floor() {
-        say!(
-            "regions: none: the grasp's Q = {q:.6} is below the floor q_min = {:.6}, so no region can carry the guarantee; try --objective regions or --objective quality",
-            a.min_quality.unwrap_or(f64::NAN)
-        );
-        return Ok(());
-    }
-    print_regions(a, r)?;
-    print_verification(a)?;
-    let t = &a.timings;
-    say!(
-        "times: load {:.2} ms, synthesis {:.2} ms, icr {:.2} ms, lp {:.2} ms, verify {:.2} ms",
-        ms(t.setup),
-        ms(t.synthesis),
-        ms(t.icr),
-        ms(t.lp),
-        ms(t.verify)
-    );
-    Ok(())
-}
-
-/// The sampling check of the guarantee, when it ran.
-fn print_verification(a: &Analysis<'_>) -> Result<()> {
-    if let Some(v) = &a.verification {
-        say!(
-            "verify: {} sampled grasps, {} force-closure with quality >= q_min = {:.6}, {} violations (lowest sampled quality {:.6})",
-            v.samples,
-            v.samples - v.violations - v.undecided,
-            a.min_quality.unwrap_or(0.0),
-            v.violations,
-            v.min_quality
-        );
-        if v.undecided > 0 {
-            say!(
-                "verify: {} samples undecided: FC by LP, but the certified quality bound is below q_min (no hull to measure Q)",
-                v.undecided
-            );
-        }
-    }
-    Ok(())
-}
-
-/// The contact table with each region's size, then the weakest region and what would help.
-fn print_regions(a: &Analysis<'_>, r: &report::Report) -> Result<()> {
-    say!(
-        "{:<8} {:<16} {:>6} {:>22} {:>8} {:>11} {:>8}",
-        "contact",
-        "body",
-        "index",
-        "point",
-        "region",
-        "arc length",
-        "share"
-    );
-    let shares = a.region_fractions();
-    for (k, (c, reg)) in r.grasp.contacts.iter().zip(&a.regions).enumerate() {
-        say!(
-            "c{:<7} {:<16} {:>6} {:>22} {:>8} {:>11.5} {:>7.2}%",
-            k + 1,
-            c.body,
-            c.index,
-            format!("({:.4}, {:.4})", c.point[0], c.point[1]),
-            reg.indices.len(),
-            region_arc_length(&a.boundary, reg),
-            100.0 * shares[k]
-        );
-    }
-    let Some(w) = a.weakest_region() else {
-        return Ok(());
-    };
-    let reg = &a.regions[w];
-    say!(
-        "weakest region: c{} on {}, {}, arc length {:.5} ({:.2}% of its body's boundary)",
-        w + 1,
-        r.grasp.contacts[w].body,
-        count(reg.indices.len(), "point", "points"),
-        region_arc_length(&a.boundary, reg),
-        100.0 * shares[w]
-    );
-    if reg.indices.len() == 1 {
-        say!(
-            "the region of c{} is the contact point alone: a finger must land exactly there. Larger regions: --objective regions, a lower floor (--min-quality-ratio below 1 or --min-quality), or a finer --spacing",
-            w + 1
-        );
-    }
-    Ok(())
-}
-
-/// `Q = …` with how it was measured.
-fn quality_text(h: &chaingrasp::closure::HullAnalysis, q: f64) -> String {
-    match h.method {
-        chaingrasp::closure::HullMethod::Qhull => {
-            format!("Q = {q:.6} (hull, {} facets)", h.facets.len())
-        }
-        _ => format!(
-            "Q >= {q:.6} (no hull above dimension {}: LP verdict and certified lower bound)",
-            chaingrasp::closure::ClosureSettings::default().max_hull_dim()
-        ),
-    }
 }

@@ -103,7 +103,7 @@ fn no_grasp_within_the_bound_exits_1_and_is_not_an_error() {
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
-        String::from_utf8_lossy(&o.stdout).contains("no force-closure grasp within 1 iterations")
+        String::from_utf8_lossy(&o.stdout).contains("no force-closure grasp within 1 iteration (")
     );
     assert!(o.stderr.is_empty());
 }

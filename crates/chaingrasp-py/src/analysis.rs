@@ -1,14 +1,18 @@
 //! `chaingrasp.analyze` and what it returns: `Analysis`, `Contact`, `Region`, `Verification`.
 
 use crate::model::Model;
-use crate::{options, work};
-use chaingrasp::analysis::AnalysisSettings;
+use crate::options::count_noun;
+use crate::{options, work, Failure};
+use chaingrasp::analysis::{AnalysisSettings, QualityFloor};
 use chaingrasp::model::PlanarModel;
 use chaingrasp::report::{self, ContactReport, RegionReport, Report};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use std::collections::hash_map::DefaultHasher;
 use std::collections::BTreeMap;
+use std::hash::{Hash, Hasher};
 use std::sync::{Arc, OnceLock};
 
 self_cell::self_cell!(
@@ -57,6 +61,37 @@ pub(crate) fn contacts(list: &[ContactReport]) -> Vec<Contact> {
 
 #[pymethods]
 impl Contact {
+    /// A contact at `BODY:INDEX` with its point and inward normal (what pickling rebuilds; the
+    /// contacts of an analysis or a check come with their model's values).
+    #[new]
+    fn new(body: String, index: usize, point: [f64; 2], normal: [f64; 2]) -> Contact {
+        Contact {
+            body,
+            index,
+            point,
+            normal,
+        }
+    }
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let c = slf.get();
+        let args = (c.body.clone(), c.index, c.point, c.normal).into_pyobject(slf.py())?;
+        Ok((slf.get_type().into_any(), args))
+    }
+    /// Equal contacts: the same body, index, point and normal.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<Contact>().is_ok_and(|o| {
+            let o = o.get();
+            self.body == o.body
+                && self.index == o.index
+                && self.point == o.point
+                && self.normal == o.normal
+        })
+    }
+    fn __hash__(&self) -> u64 {
+        hash_of(&(&self.body, self.index))
+    }
     /// The body's name.
     #[getter]
     fn body(&self) -> &str {
@@ -94,6 +129,12 @@ impl Contact {
 #[pyclass(frozen, module = "chaingrasp", name = "Region")]
 pub struct Region {
     r: RegionReport,
+}
+
+fn hash_of(value: &impl Hash) -> u64 {
+    let mut h = DefaultHasher::new();
+    value.hash(&mut h);
+    h.finish()
 }
 
 fn rows<'py>(py: Python<'py>, v: &[[f64; 2]]) -> Bound<'py, PyArray2<f64>> {
@@ -135,16 +176,46 @@ impl Region {
     fn arc_length(&self) -> f64 {
         self.r.arc_length
     }
+    /// The region's share of its body's boundary length (`arc_length / model.perimeter(body)`;
+    /// 0 for the contact point alone): the "share" column of the command line's table.
+    #[getter]
+    fn boundary_fraction(&self) -> f64 {
+        self.r.boundary_fraction
+    }
+    /// Whether this is the weakest region (the smallest share): it sets the grasp's tolerance.
+    #[getter]
+    fn weakest(&self) -> bool {
+        self.r.weakest
+    }
     fn __len__(&self) -> usize {
         self.r.indices.len()
     }
+    /// Equal regions: the same contact, body, points and sizes.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<Region>().is_ok_and(|o| {
+            let (a, b) = (&self.r, &o.get().r);
+            a.contact == b.contact
+                && a.body == b.body
+                && a.indices == b.indices
+                && a.points == b.points
+                && a.normals == b.normals
+                && a.arc_length == b.arc_length
+                && a.boundary_fraction == b.boundary_fraction
+                && a.weakest == b.weakest
+        })
+    }
+    fn __hash__(&self) -> u64 {
+        hash_of(&(self.r.contact, &self.r.body, &self.r.indices))
+    }
     fn __repr__(&self) -> String {
         format!(
-            "<chaingrasp.Region of contact {} on {}: {} points, arc length {:.5}>",
+            "<chaingrasp.Region of contact {} on {}: {}, arc length {:.5}, {:.2}% of the body's boundary{}>",
             self.r.contact,
             self.r.body,
-            self.r.indices.len(),
-            self.r.arc_length
+            count_noun(self.r.indices.len(), "point", "points"),
+            self.r.arc_length,
+            100.0 * self.r.boundary_fraction,
+            if self.r.weakest { ", the weakest" } else { "" }
         )
     }
 }
@@ -186,12 +257,18 @@ impl Verification {
 }
 
 /// What `analyze` found: the grasp, its quality, its regions, the check and the timings.
-/// The fields carry the names of the JSON report (`to_json()`), schema `chaingrasp/report-v1`.
+/// The fields carry the names of the JSON report (`to_json()`), schema `chaingrasp/report-v1`;
+/// `str(analysis)` is the command line's text summary.
 #[pyclass(frozen, module = "chaingrasp", name = "Analysis")]
 pub struct Analysis {
     held: Held,
     settings: AnalysisSettings,
     report: OnceLock<Report>,
+    /// The model and the keyword arguments `analyze` was given: what pickling runs again.
+    model: Py<Model>,
+    kwargs: Py<PyDict>,
+    /// `min_quality_ratio`, `min_quality` or `default`: where the floor came from.
+    floor_source: &'static str,
 }
 
 impl Analysis {
@@ -246,6 +323,17 @@ impl Analysis {
             .map(|r| Region { r: r.clone() })
             .collect()
     }
+    /// The weakest region (the smallest share of its body's boundary), or None without regions:
+    /// the summary's "weakest region" line.
+    #[getter]
+    fn weakest(&self) -> Option<Region> {
+        self.report()
+            .icrs
+            .iter()
+            .flatten()
+            .find(|r| r.weakest)
+            .map(|r| Region { r: r.clone() })
+    }
     /// q_min, the quality every choice of one point per region keeps (None without a grasp).
     #[getter]
     fn min_quality(&self) -> Option<f64> {
@@ -264,6 +352,57 @@ impl Analysis {
     #[getter]
     fn improvement(&self) -> Option<BTreeMap<&'static str, f64>> {
         self.report().grasp.improvement.clone()
+    }
+    /// What the grasp search did, as a dict: `iterations` (Algorithm 1's grasps tried),
+    /// `region_basis` (which facets the regions came from: full_hull, sub_polytope, balls or
+    /// none), and under `objective="regions"` the region search's statistics: `candidates`
+    /// (grasps scored), `accepted` (moves kept), `stopped_by_time`, `start_weakest_fraction`
+    /// (the best start grasp's weakest share, the evidence the search improved on it),
+    /// `weakest_fraction` (the final grasp's) and `candidates_per_second`.
+    #[getter]
+    fn search<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let r = self.report();
+        let a = self.held.borrow_dependent();
+        let d = PyDict::new(py);
+        d.set_item("iterations", r.grasp.iterations)?;
+        d.set_item(
+            "region_basis",
+            r.grasp.region_basis.as_ref().map(|b| b.kind),
+        )?;
+        if let (Some(rs), Some(lib)) = (&r.grasp.region_search, &a.region_search) {
+            d.set_item("candidates", rs.candidates)?;
+            d.set_item("accepted", rs.accepted)?;
+            d.set_item("stopped_by_time", rs.stopped_by_time)?;
+            d.set_item("start_weakest_fraction", rs.start_weakest_fraction)?;
+            let weakest = r
+                .icrs
+                .iter()
+                .flatten()
+                .find(|i| i.weakest)
+                .map(|i| i.boundary_fraction);
+            d.set_item("weakest_fraction", weakest)?;
+            d.set_item("candidates_per_second", lib.rate)?;
+        }
+        Ok(d)
+    }
+    /// The settings the analysis ran with, as a dict: the report's `settings` (mu, torque_scale,
+    /// rule, min_quality, min_quality_ratio, objective, candidates, seed, contacts, search,
+    /// max_iterations, closure_tolerance) and `floor`: `{"kind": "ratio" or "absolute",
+    /// "value": R or q_min, "source": "min_quality_ratio", "min_quality" or "default"}`.
+    #[getter]
+    fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let d = pythonize::pythonize(py, &self.report().settings)?;
+        let floor = PyDict::new(py);
+        let (kind, value) = match self.settings.floor() {
+            QualityFloor::Ratio(r) => ("ratio", r),
+            QualityFloor::Absolute(q) => ("absolute", q),
+        };
+        floor.set_item("kind", kind)?;
+        floor.set_item("value", value)?;
+        floor.set_item("source", self.floor_source)?;
+        d.set_item("floor", floor)?;
+        d.set_item("verify", self.settings.verify())?;
+        Ok(d)
     }
     /// Whether the LP test also finds the final grasp force-closure.
     #[getter]
@@ -286,6 +425,11 @@ impl Analysis {
     fn timings(&self) -> BTreeMap<&'static str, f64> {
         self.report().timings_ms.clone().unwrap_or_default()
     }
+    /// The model it analysed.
+    #[getter]
+    fn model(&self, py: Python<'_>) -> Py<Model> {
+        self.model.clone_ref(py)
+    }
     /// The JSON report, schema `chaingrasp/report-v1`: the text `chaingrasp analyze --json`
     /// writes for the same model and options (timings apart).
     fn to_json(&self) -> String {
@@ -301,104 +445,281 @@ impl Analysis {
             ))
         })
     }
+    /// The picture (Jupyter shows it inline).
+    fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
+        self.to_svg(py)
+    }
+    /// The picture with the contact table: each region's size, arc length and share, the
+    /// weakest marked (Jupyter's rich display).
+    fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
+        let svg = self.to_svg(py)?;
+        let r = self.report();
+        let headline = match r.grasp.quality {
+            Some(q) if r.grasp.force_closure => format!(
+                "force-closure, Q = {q:.6}, q_min = {:.6}",
+                r.settings.min_quality.unwrap_or(f64::NAN)
+            ),
+            _ => "no force-closure grasp".to_string(),
+        };
+        let mut html = format!(
+            "<div><p><b>{}</b>: {headline}</p>{svg}<table><tr><th>contact</th><th>body</th>\
+             <th>index</th><th>point</th><th>region points</th><th>arc length</th>\
+             <th>share</th></tr>",
+            crate::model::escape(&r.model.name)
+        );
+        for (k, reg) in r.icrs.iter().flatten().enumerate() {
+            let c = &r.grasp.contacts[reg.contact];
+            let cell = |s: String| {
+                if reg.weakest {
+                    format!("<b>{s}</b>")
+                } else {
+                    s
+                }
+            };
+            html.push_str(&format!(
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>({:.4}, {:.4})</td><td>{}</td>\
+                 <td>{:.5}</td><td>{}</td></tr>",
+                cell(format!("c{}", k + 1)),
+                crate::model::escape(&c.body),
+                c.index,
+                c.point[0],
+                c.point[1],
+                reg.indices.len(),
+                reg.arc_length,
+                cell(format!("{:.2}%", 100.0 * reg.boundary_fraction))
+            ));
+        }
+        html.push_str("</table></div>");
+        Ok(html)
+    }
+    /// The text summary `chaingrasp analyze` prints (without `--quiet`).
+    fn __str__(&self) -> String {
+        chaingrasp::summary::analysis_summary(
+            self.held.borrow_dependent(),
+            &self.settings,
+            self.report(),
+        )
+    }
+    /// Pickles as the same `analyze` call on the (pickled) model: the same seed gives the same
+    /// grasp and regions (timings apart; `budget_ms` makes a search depend on the machine).
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let f = py
+            .import("chaingrasp._chaingrasp")?
+            .getattr("_analysis_from")?;
+        let args = (self.model.clone_ref(py), self.kwargs.clone_ref(py)).into_pyobject(py)?;
+        Ok((f, args))
+    }
     fn __repr__(&self) -> String {
         let r = self.report();
         let points: usize = r.icrs.iter().flatten().map(|i| i.indices.len()).sum();
         match r.grasp.quality {
             Some(q) if r.grasp.force_closure => format!(
-                "<chaingrasp.Analysis {}: force-closure, Q = {q:.6}, {} contacts, {points} region points>",
+                "<chaingrasp.Analysis {}: force-closure, Q = {q:.6}, {}, {}>",
                 r.model.name,
-                r.grasp.contacts.len()
+                count_noun(r.grasp.contacts.len(), "contact", "contacts"),
+                count_noun(points, "region point", "region points")
             ),
             _ => format!(
-                "<chaingrasp.Analysis {}: no force-closure grasp in {} iterations>",
+                "<chaingrasp.Analysis {}: no force-closure grasp in {}>",
                 r.model.name,
-                r.grasp.iterations.unwrap_or(0)
+                count_noun(r.grasp.iterations.unwrap_or(0), "iteration", "iterations")
             ),
         }
     }
 }
 
-/// Finds a force-closure grasp (Algorithm 1) and its independent contact regions (Algorithm 2),
-/// with the command line's options and defaults (`chaingrasp analyze`).
-///
-/// `contacts`: "auto", a total N, "BODY=K,..." or a dict body -> count. `rule`: "primitive" or
-/// "paper". `min_quality_ratio`: R in q_min = R·Q, 0 < R <= 1 (default 1). `min_quality`: an
-/// absolute q_min, whatever grasp is chosen (excludes `min_quality_ratio`). `objective`: "first"
-/// (the paper's pipeline), "quality" (a seeded hill climb that raises Q before the regions, the
-/// command line's `--improve 300`) or "regions" (a search for the grasp whose weakest region is
-/// largest at the floor, `--objective regions`). `search`: "paper" or "random". `verify`: grasps to sample
-/// from the regions and check. `torque_scale`: "auto" or a positive number. `candidates`: the
-/// objective's candidate count (`--candidates`: 300 moves for "quality", 600 grasps for
-/// "regions"). `budget_ms`: a wall-time cap on the region search (`--budget-ms`).
-///
-/// No grasp within `max_iterations` is an answer (`force_closure` False), not an error. Bad
-/// options raise `SettingsError`. The interpreter is released while it runs.
+/// `analyze(model, **kwargs)`: what an unpickled `Analysis` runs.
 #[pyfunction]
-#[pyo3(signature = (
-    model, mu=0.5, seed=None, contacts=None, rule="primitive", min_quality_ratio=None,
-    min_quality=None, objective="first", search="paper", verify=None, torque_scale=None,
-    max_iterations=None, candidates=None, budget_ms=None
-), text_signature = "(model, mu=0.5, seed=1, contacts='auto', rule='primitive', \
-    min_quality_ratio=None, min_quality=None, objective='first', search='paper', verify=0, \
-    torque_scale='auto', max_iterations=20000, candidates=None, budget_ms=None)")]
-#[allow(clippy::too_many_arguments)]
-pub fn analyze(
+pub fn _analysis_from(
     py: Python<'_>,
     model: &Bound<'_, Model>,
-    mu: f64,
-    seed: Option<&Bound<'_, PyAny>>,
-    contacts: Option<&Bound<'_, PyAny>>,
-    rule: &str,
-    min_quality_ratio: Option<f64>,
-    min_quality: Option<f64>,
-    objective: &str,
-    search: &str,
-    verify: Option<&Bound<'_, PyAny>>,
-    torque_scale: Option<&Bound<'_, PyAny>>,
-    max_iterations: Option<&Bound<'_, PyAny>>,
-    candidates: Option<&Bound<'_, PyAny>>,
-    budget_ms: Option<&Bound<'_, PyAny>>,
+    kwargs: &Bound<'_, PyDict>,
 ) -> PyResult<Analysis> {
-    let m = model.get();
-    let mut b = m
-        .settings()
-        .mu(mu)
-        .rule(options::rule(rule)?)
-        .search_method(options::search(search)?);
-    if let Some(s) = seed {
-        b = b.seed(options::seed(s)?);
+    let get = |k: &str| kwargs.get_item(k).ok().flatten().filter(|v| !v.is_none());
+    run(py, model, |k| get(k), kwargs.copy()?)
+}
+
+/// The keyword arguments of `analyze`, in its order.
+pub(crate) const ANALYZE_OPTIONS: [&str; 14] = [
+    "mu",
+    "seed",
+    "contacts",
+    "rule",
+    "min_quality_ratio",
+    "min_quality",
+    "objective",
+    "search",
+    "verify",
+    "torque_scale",
+    "max_iterations",
+    "candidates",
+    "budget_ms",
+    "improve",
+];
+
+/// The settings of `analyze` from its keyword values (`get(name)`: the value given, None for the
+/// library's default), and where the floor came from.
+fn analysis_settings<'py>(
+    model: &Model,
+    get: impl Fn(&str) -> Option<Bound<'py, PyAny>>,
+) -> Result<(chaingrasp::analysis::AnalysisSettingsBuilder, &'static str), Failure> {
+    let mut b = model.settings();
+    if let Some(v) = get("mu") {
+        b = b.mu(options::number(&v, "mu")?);
     }
-    if let Some(c) = contacts {
-        b = b.contacts(options::contacts(c)?);
+    if let Some(v) = get("seed") {
+        b = b.seed(options::seed(&v)?);
     }
-    if let Some(v) = verify {
-        b = b.verify(options::count(v, "verify")?);
+    if let Some(v) = get("contacts") {
+        b = b.contacts(options::contacts(&v)?);
     }
-    if let Some(t) = torque_scale {
-        b = b.torque_scale(options::torque_scale(t)?);
+    if let Some(v) = get("rule") {
+        b = b.rule(options::rule(&v)?);
     }
-    if let Some(n) = max_iterations {
-        b = b.max_iterations(options::count(n, "max_iterations")?);
+    if let Some(v) = get("search") {
+        b = b.search_method(options::search(&v)?);
     }
-    let mut b = options::objective(b, objective, min_quality_ratio, min_quality)?;
-    if let Some(n) = candidates {
-        b = b.candidates(Some(options::count(n, "candidates")?));
+    if let Some(v) = get("verify") {
+        b = b.verify(options::count(&v, "verify")?);
     }
-    if let Some(ms) = budget_ms {
-        let ms = options::count(ms, "budget_ms")?;
+    if let Some(v) = get("torque_scale") {
+        b = b.torque_scale(options::torque_scale(&v)?);
+    }
+    if let Some(v) = get("max_iterations") {
+        b = b.max_iterations(options::count(&v, "max_iterations")?);
+    }
+    let ratio = get("min_quality_ratio")
+        .map(|v| options::number(&v, "min_quality_ratio"))
+        .transpose()?;
+    let absolute = get("min_quality")
+        .map(|v| options::number(&v, "min_quality"))
+        .transpose()?;
+    let source = match (ratio, absolute) {
+        (_, Some(_)) => "min_quality",
+        (Some(_), None) => "min_quality_ratio",
+        (None, None) => "default",
+    };
+    b = options::floor(b, ratio, absolute);
+    if let Some(n) = get("improve") {
+        if get("objective").is_some() || get("candidates").is_some() {
+            return Err(Failure::settings(
+                "improve: excludes objective and candidates (improve=N is \
+                 objective='quality', candidates=N)",
+            ));
+        }
+        b = b.improve(options::count(&n, "improve")?);
+    }
+    if let Some(v) = get("objective") {
+        b = b.objective(options::objective(&v)?);
+    }
+    if let Some(n) = get("candidates") {
+        b = b.candidates(Some(options::count(&n, "candidates")?));
+    }
+    if let Some(ms) = get("budget_ms") {
+        let ms = options::count(&ms, "budget_ms")?;
         b = b.budget(Some(std::time::Duration::from_millis(ms as u64)));
     }
+    Ok((b, source))
+}
+
+fn run<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, Model>,
+    get: impl Fn(&str) -> Option<Bound<'py, PyAny>>,
+    kwargs: Bound<'py, PyDict>,
+) -> PyResult<Analysis> {
+    let m = model.get();
+    let (b, floor_source) = analysis_settings(m, get)?;
     let owner = m.model.clone();
-    work(py, move || {
+    let (held, settings) = work(py, move || {
         let settings = b.build()?;
         let held = Held::try_new(owner, |model| {
             chaingrasp::analysis::analyze(model, &settings)
         })?;
-        Ok(Analysis {
-            held,
-            settings,
-            report: OnceLock::new(),
-        })
+        Ok((held, settings))
+    })?;
+    Ok(Analysis {
+        held,
+        settings,
+        report: OnceLock::new(),
+        model: model.clone().unbind(),
+        kwargs: kwargs.unbind(),
+        floor_source,
     })
+}
+
+/// Finds a force-closure grasp (Algorithm 1) and its independent contact regions (Algorithm 2),
+/// with the command line's options (`chaingrasp analyze`). An option left None takes the
+/// library's default, which is the command line's.
+///
+/// `mu`: friction coefficient. `seed`: the random stream's seed. `contacts`: "auto", a total N,
+/// "BODY=K,..." or a dict body -> count. `rule`: "primitive" or "paper". `min_quality_ratio`: R
+/// in q_min = R·Q, 0 < R <= 1. `min_quality`: an absolute q_min, whatever grasp is chosen
+/// (excludes `min_quality_ratio`). `objective`: "first" (the paper's pipeline), "quality" (a
+/// seeded hill climb that raises Q before the regions) or "regions" (a search for the grasp whose
+/// weakest region is largest at the floor). `search`: "paper" or "random". `verify`: grasps to
+/// sample from the regions and check. `torque_scale`: "auto" or a positive number.
+/// `max_iterations`: the bound on Algorithm 1's grasps. `candidates`: the objective's candidate
+/// count. `budget_ms`: a wall-time cap on the objective's search. `improve`: the command line's
+/// `--improve N`, the same as objective="quality", candidates=N.
+///
+/// No grasp within `max_iterations` is an answer (`force_closure` False), not an error. Bad
+/// options raise `SettingsError` naming the option. The interpreter is released while it runs.
+#[pyfunction]
+#[pyo3(signature = (
+    model, mu=None, seed=None, contacts=None, rule=None, min_quality_ratio=None,
+    min_quality=None, objective=None, search=None, verify=None, torque_scale=None,
+    max_iterations=None, candidates=None, budget_ms=None, improve=None
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn analyze<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, Model>,
+    mu: Option<Bound<'py, PyAny>>,
+    seed: Option<Bound<'py, PyAny>>,
+    contacts: Option<Bound<'py, PyAny>>,
+    rule: Option<Bound<'py, PyAny>>,
+    min_quality_ratio: Option<Bound<'py, PyAny>>,
+    min_quality: Option<Bound<'py, PyAny>>,
+    objective: Option<Bound<'py, PyAny>>,
+    search: Option<Bound<'py, PyAny>>,
+    verify: Option<Bound<'py, PyAny>>,
+    torque_scale: Option<Bound<'py, PyAny>>,
+    max_iterations: Option<Bound<'py, PyAny>>,
+    candidates: Option<Bound<'py, PyAny>>,
+    budget_ms: Option<Bound<'py, PyAny>>,
+    improve: Option<Bound<'py, PyAny>>,
+) -> PyResult<Analysis> {
+    let values = [
+        mu,
+        seed,
+        contacts,
+        rule,
+        min_quality_ratio,
+        min_quality,
+        objective,
+        search,
+        verify,
+        torque_scale,
+        max_iterations,
+        candidates,
+        budget_ms,
+        improve,
+    ];
+    let kwargs = PyDict::new(py);
+    for (name, v) in ANALYZE_OPTIONS.iter().zip(&values) {
+        if let Some(v) = v {
+            kwargs.set_item(name, v)?;
+        }
+    }
+    let get = |k: &str| {
+        ANALYZE_OPTIONS
+            .iter()
+            .position(|n| *n == k)
+            .and_then(|i| values[i].clone())
+    };
+    run(py, model, get, kwargs)
 }

@@ -1,21 +1,58 @@
-//! `chaingrasp.check`: a given grasp decided by hull and by LP (`chaingrasp check`).
+//! `chaingrasp.check` and `chaingrasp.check_many`: given grasps decided by hull and by LP
+//! (`chaingrasp check`), on the stages the model prepared once.
 
 use crate::analysis::{contacts as contact_list, Contact};
-use crate::model::Model;
+use crate::model::{Model, PreparedCell, TableKey};
 use crate::{options, work, Failure};
-use chaingrasp::analysis::{check_grasp, parse_contact, prepare};
+use chaingrasp::analysis::{parse_contact, AnalysisSettings};
+use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis};
 use chaingrasp::report::{self, Report};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
+use pyo3::exceptions::PyDeprecationWarning;
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString, PyTuple};
+use std::sync::{Arc, OnceLock};
 
 /// The verdicts on one given grasp: the hull test and the LP test side by side. The fields carry
-/// the names of `chaingrasp check --json`'s report (`to_json()`).
+/// the names of `chaingrasp check --json`'s report (`to_json()`). The hull is decided at once;
+/// the LP (and with it the report) the first time one of its fields is read.
 #[pyclass(frozen, module = "chaingrasp", name = "Check")]
 pub struct Check {
-    report: Report,
-    wrenches: Vec<f64>,
-    dim: usize,
+    prepared: Arc<PreparedCell>,
+    grasp: Vec<usize>,
+    mu: f64,
+    closure: ClosureSettings,
+    hull: HullAnalysis,
+    report: OnceLock<Report>,
+    /// The model and the arguments, for pickling.
+    model: Py<Model>,
+    mu_arg: Option<Py<PyAny>>,
+    torque_scale_arg: Option<Py<PyAny>>,
+}
+
+impl Check {
+    fn report(&self) -> &Report {
+        self.report.get_or_init(|| {
+            let p = self.prepared.borrow_dependent();
+            let direction = self
+                .hull
+                .closest
+                .map(|k| self.hull.facets[k].normal.as_slice());
+            let w = p.table.grasp_primitives(&self.grasp);
+            let lp = lp_analysis(&w, p.table.dim(), direction, &self.closure);
+            report::check_report(
+                &p.posed,
+                &p.boundary,
+                &p.space,
+                self.mu,
+                &self.grasp,
+                &self.hull,
+                &lp,
+                self.closure.tolerance(),
+            )
+        })
+    }
 }
 
 #[pymethods]
@@ -23,163 +60,376 @@ impl Check {
     /// Whether the hull test finds the grasp force-closure.
     #[getter]
     fn hull_force_closure(&self) -> bool {
-        self.report.grasp.force_closure
+        self.hull.verdict.is_force_closure()
     }
     /// Whether the LP test finds it force-closure.
     #[getter]
     fn lp_force_closure(&self) -> bool {
-        self.report.grasp.lp.verdict == "fc"
+        self.report().grasp.lp.verdict == "fc"
     }
     /// Q when force-closure, else None.
     #[getter]
     fn quality(&self) -> Option<f64> {
-        self.report.grasp.quality
+        self.hull
+            .verdict
+            .is_force_closure()
+            .then_some(self.hull.quality)
+            .flatten()
     }
     /// The signed distance from the origin to the closest facet of the wrench hull (Q when
     /// force-closure, <= 0 otherwise); None when the hull is flat.
     #[getter]
     fn hull_quality(&self) -> Option<f64> {
-        self.report.grasp.hull.quality
+        self.hull.quality
     }
     /// The hull verdict: "fc", "not_fc" or "undecided".
     #[getter]
     fn hull_verdict(&self) -> &'static str {
-        self.report.grasp.hull.verdict
+        self.hull.verdict.label()
     }
     /// The LP verdict: "fc", "not_fc" or "undecided".
     #[getter]
     fn lp_verdict(&self) -> &'static str {
-        self.report.grasp.lp.verdict
+        self.report().grasp.lp.verdict
     }
     /// t* of the verdict LP (positive iff force-closure).
     #[getter]
     fn lp_margin(&self) -> Option<f64> {
-        self.report.grasp.lp.margin
+        self.report().grasp.lp.margin
     }
     /// The LP ray quality along the closest facet's normal (equals Q when force-closure).
     #[getter]
     fn lp_ray_quality(&self) -> Option<f64> {
-        self.report.grasp.lp.ray_quality
+        self.report().grasp.lp.ray_quality
     }
-    /// The QP distance of the wrench hull from the origin (grasps that are not force-closure).
+    /// The QP distance of the wrench hull from the origin (grasps that are not force-closure;
+    /// the `qp` row of `chaingrasp check`).
     #[getter]
-    fn lp_distance(&self) -> Option<f64> {
-        self.report.grasp.lp.distance
+    fn qp_distance(&self) -> Option<f64> {
+        self.report().grasp.lp.distance
+    }
+    /// Deprecated name of `qp_distance`, kept for one release.
+    #[getter]
+    fn lp_distance(&self, py: Python<'_>) -> PyResult<Option<f64>> {
+        PyErr::warn(
+            py,
+            &py.get_type::<PyDeprecationWarning>(),
+            c"Check.lp_distance is deprecated: use Check.qp_distance",
+            1,
+        )?;
+        Ok(self.qp_distance())
     }
     /// Whether the hull and LP verdicts agree.
     #[getter]
     fn agree(&self) -> bool {
-        self.report.grasp.lp.agrees_with_hull
+        self.report().grasp.lp.agrees_with_hull
     }
     /// The linear rank of the primitive wrenches.
     #[getter]
     fn rank(&self) -> usize {
-        self.report.grasp.hull.rank
+        self.hull.rank
     }
     /// The grasp's contacts.
     #[getter]
     fn contacts(&self) -> Vec<Contact> {
-        contact_list(&self.report.grasp.contacts)
+        let p = self.prepared.borrow_dependent();
+        contact_list(&report::contacts_report(&p.posed, &p.boundary, &self.grasp))
     }
     /// The primitive wrenches of the grasp, the points whose convex hull decides: a float64 array
     /// of shape (m, dimension), two rows per contact (one per edge of its friction cone, one with
     /// mu = 0), torques divided by the torque scale.
     #[getter]
     fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        Array2::from_shape_vec(
-            (self.wrenches.len() / self.dim, self.dim),
-            self.wrenches.clone(),
-        )
-        .expect("rows of the dimension")
-        .into_pyarray(py)
+        let table = &self.prepared.borrow_dependent().table;
+        let w = table.grasp_primitives(&self.grasp);
+        Array2::from_shape_vec((w.len() / table.dim(), table.dim()), w)
+            .expect("rows of the dimension")
+            .into_pyarray(py)
     }
     /// The JSON report `chaingrasp check --json` writes for the same grasp.
     fn to_json(&self) -> String {
-        report::to_json(&self.report)
+        report::to_json(self.report())
+    }
+    /// Pickles as the same `check` call on the (pickled) model.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let f = py.import("chaingrasp._chaingrasp")?.getattr("check")?;
+        let p = self.prepared.borrow_dependent();
+        let texts: Vec<String> = self
+            .grasp
+            .iter()
+            .map(|&i| {
+                let b = &p.boundary.points()[i];
+                format!("{}:{}", p.posed.model().bodies()[b.body].name, b.local)
+            })
+            .collect();
+        let args = (
+            self.model.clone_ref(py),
+            texts,
+            self.mu_arg.as_ref().map(|v| v.clone_ref(py)),
+            self.torque_scale_arg.as_ref().map(|v| v.clone_ref(py)),
+        )
+            .into_pyobject(py)?;
+        Ok((f, args))
     }
     fn __repr__(&self) -> String {
         format!(
-            "<chaingrasp.Check hull {}, LP {}, quality {}>",
-            self.report.grasp.hull.verdict,
-            self.report.grasp.lp.verdict,
-            self.report
-                .grasp
-                .hull
-                .quality
-                .map_or("-".into(), |q| format!("{q:.6}"))
+            "<chaingrasp.Check hull {}, quality {}>",
+            self.hull.verdict.label(),
+            self.hull.quality.map_or("-".into(), |q| format!("{q:.6}"))
         )
     }
 }
 
-/// One contact: `"BODY:INDEX"` text, or a `Contact` of an analysis.
-#[derive(FromPyObject)]
-pub enum ContactArg {
-    Text(String),
-    Contact(Py<Contact>),
+/// One contact as `BODY:INDEX` text: from that text, a `(body, index)` pair (body name or
+/// number) or a `Contact`.
+fn contact_text(item: &Bound<'_, PyAny>, name: &str) -> Result<String, Failure> {
+    if let Ok(s) = item.cast::<PyString>() {
+        return Ok(s.to_string());
+    }
+    if let Ok(c) = item.cast::<Contact>() {
+        let c = c.get();
+        return Ok(format!("{}:{}", c.body_name(), c.local_index()));
+    }
+    if let Ok(t) = item.cast::<PyTuple>() {
+        if t.len() == 2 {
+            let (body, index) = (t.get_item(0)?, t.get_item(1)?);
+            let body = match body.cast::<PyString>() {
+                Ok(s) => s.to_string(),
+                Err(_) => options::integer(&body, &format!("{name} body"))?.to_string(),
+            };
+            let index = options::integer(&index, &format!("{name} index"))?;
+            return Ok(format!("{body}:{index}"));
+        }
+    }
+    Err(Failure::settings(format!(
+        "{name}: expected 'BODY:INDEX', (body, index) or a Contact, got {}",
+        options::described(item)
+    )))
+}
+
+/// A grasp's contacts as text, each checked for its form; empty or not a list raises.
+fn grasp_texts(value: &Bound<'_, PyAny>, name: &str) -> Result<Vec<String>, Failure> {
+    let what = "a list of contacts ('BODY:INDEX', (body, index) or Contact)";
+    if value.is_instance_of::<PyString>() {
+        return Err(Failure::settings(format!(
+            "{name}: expected {what}, got {}; wrap one contact in a list",
+            options::described(value)
+        )));
+    }
+    let items: Vec<Bound<'_, PyAny>> = match value.try_iter() {
+        Ok(it) => it.collect::<PyResult<_>>()?,
+        Err(_) => {
+            return Err(Failure::settings(format!(
+                "{name}: expected {what}, got {}",
+                options::described(value)
+            )))
+        }
+    };
+    if items.is_empty() {
+        return Err(Failure::settings(format!(
+            "{name}: an empty grasp: give at least one contact"
+        )));
+    }
+    items
+        .iter()
+        .enumerate()
+        .map(|(k, item)| contact_text(item, &format!("{name}[{k}]")))
+        .collect()
+}
+
+/// The global indices of a grasp written as text, with the command line's messages.
+fn parse_grasp(cell: &PreparedCell, texts: &[String]) -> Result<Vec<usize>, Failure> {
+    let p = cell.borrow_dependent();
+    texts
+        .iter()
+        .map(|t| {
+            parse_contact(p.posed.model(), &p.boundary, t)
+                .map_err(|e| Failure::settings(format!("contact {e}")))
+        })
+        .collect()
+}
+
+/// The model's prepared stages for `mu` and `torque_scale` (None: the library's defaults).
+fn prepared_for(
+    py: Python<'_>,
+    m: &Model,
+    mu: Option<&Bound<'_, PyAny>>,
+    torque_scale: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Arc<PreparedCell>, AnalysisSettings)> {
+    let mu = mu.map(|v| options::number(v, "mu")).transpose()?;
+    let torque = torque_scale.map(options::torque_scale).transpose()?;
+    let mut b = m.settings();
+    if let Some(mu) = mu {
+        b = b.mu(mu);
+    }
+    if let Some(t) = torque {
+        b = b.torque_scale(t);
+    }
+    let key = TableKey::new(mu, torque.as_ref());
+    let settings = work(py, || Ok(b.build()?))?;
+    let cell = work(py, || m.prepared(key, &settings))?;
+    Ok((cell, settings))
+}
+
+fn none_is_absent(v: Option<Bound<'_, PyAny>>) -> Option<Bound<'_, PyAny>> {
+    v.filter(|v| !v.is_none())
 }
 
 /// Decides a given grasp by the convex hull and by linear programming, side by side
 /// (`chaingrasp check`).
 ///
-/// `contacts`: a list of `"BODY:INDEX"` (body name or number, index among its boundary points)
-/// or `Contact` objects. `mu`: friction coefficient. `torque_scale`: "auto" or a positive number.
-/// Raises `SettingsError` for a contact that names no boundary point.
+/// `contacts`: a list of contacts, each `"BODY:INDEX"` (body name or number, index among its
+/// boundary points), a `(body, index)` pair or a `Contact`. `mu`: friction coefficient.
+/// `torque_scale`: "auto" or a positive number (None: the library's defaults). The model keeps
+/// Ω and the wrench table per μ and torque scale, so repeated calls build them once. Raises
+/// `SettingsError` for an empty list or a contact that names no boundary point.
 #[pyfunction]
-#[pyo3(signature = (model, contacts, mu=0.5, torque_scale=None),
-       text_signature = "(model, contacts, mu=0.5, torque_scale='auto')")]
+#[pyo3(signature = (model, contacts, mu=None, torque_scale=None))]
 pub fn check(
     py: Python<'_>,
     model: &Bound<'_, Model>,
-    contacts: Vec<ContactArg>,
-    mu: f64,
-    torque_scale: Option<&Bound<'_, PyAny>>,
+    contacts: &Bound<'_, PyAny>,
+    mu: Option<Bound<'_, PyAny>>,
+    torque_scale: Option<Bound<'_, PyAny>>,
 ) -> PyResult<Check> {
+    let (mu, torque_scale) = (none_is_absent(mu), none_is_absent(torque_scale));
     let m = model.get();
-    let mut b = m.settings().mu(mu);
-    if let Some(t) = torque_scale {
-        b = b.torque_scale(options::torque_scale(t)?);
-    }
-    let texts: Vec<String> = contacts
-        .into_iter()
-        .map(|c| match c {
-            ContactArg::Text(t) => t,
-            ContactArg::Contact(c) => {
-                let c = c.get();
-                format!("{}:{}", c.body_name(), c.local_index())
+    let texts = grasp_texts(contacts, "contacts")?;
+    let (prepared, settings) = prepared_for(py, m, mu.as_ref(), torque_scale.as_ref())?;
+    let closure = settings.search().closure().clone();
+    let (grasp, hull) = work(py, || {
+        let grasp = parse_grasp(&prepared, &texts)?;
+        let table = &prepared.borrow_dependent().table;
+        let hull = hull_analysis(&table.grasp_primitives(&grasp), table.dim(), &closure);
+        Ok((grasp, hull))
+    })?;
+    Ok(Check {
+        prepared,
+        grasp,
+        mu: settings.mu(),
+        closure,
+        hull,
+        report: OnceLock::new(),
+        model: model.clone().unbind(),
+        mu_arg: mu.map(Bound::unbind),
+        torque_scale_arg: torque_scale.map(Bound::unbind),
+    })
+}
+
+/// Decides many grasps by the convex hull at once (for learning pipelines that score thousands):
+/// the hull test of `check` on each, on worker threads, with the interpreter released.
+///
+/// `grasps`: a list of grasps, each a list of contacts as `check` takes them (`"BODY:INDEX"`,
+/// `(body, index)` or `Contact`). Returns a dict of numpy arrays, one entry per grasp:
+/// `force_closure` (bool), `quality` (float64, Q when force-closure, NaN otherwise),
+/// `hull_quality` (float64, the signed distance to the closest facet, NaN for a flat hull) and
+/// `rank` (int64). `check(model, grasps[i])` gives the same hull values, and the LP side too.
+/// `jobs`: worker threads (default: all cores).
+#[pyfunction]
+#[pyo3(signature = (model, grasps, mu=None, torque_scale=None, jobs=None))]
+pub fn check_many<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, Model>,
+    grasps: &Bound<'py, PyAny>,
+    mu: Option<Bound<'py, PyAny>>,
+    torque_scale: Option<Bound<'py, PyAny>>,
+    jobs: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (mu, torque_scale) = (none_is_absent(mu), none_is_absent(torque_scale));
+    let m = model.get();
+    let jobs = match none_is_absent(jobs) {
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        Some(j) => match options::count(&j, "jobs")? {
+            0 => return Err(Failure::settings("jobs = 0: expected at least 1").into()),
+            n => n,
+        },
+    };
+    let list: Vec<Bound<'py, PyAny>> = if grasps.is_instance_of::<PyString>() {
+        return Err(Failure::settings(format!(
+            "grasps: expected a list of grasps, got {}",
+            options::described(grasps)
+        ))
+        .into());
+    } else {
+        match grasps.try_iter() {
+            Ok(it) => it.collect::<PyResult<_>>()?,
+            Err(_) => {
+                return Err(Failure::settings(format!(
+                    "grasps: expected a list of grasps, got {}",
+                    options::described(grasps)
+                ))
+                .into())
             }
-        })
-        .collect();
-    let model = &m.model;
-    work(py, move || {
-        let settings = b.build()?;
-        let closure = settings.search().closure();
-        let chaingrasp::analysis::Prepared {
-            posed,
-            boundary,
-            space,
-            table,
-        } = prepare(model, &settings)?;
-        let grasp = texts
+        }
+    };
+    let texts: Vec<Vec<String>> = list
+        .iter()
+        .enumerate()
+        .map(|(k, g)| grasp_texts(g, &format!("grasps[{k}]")))
+        .collect::<Result<_, _>>()?;
+    let (prepared, settings) = prepared_for(py, m, mu.as_ref(), torque_scale.as_ref())?;
+    let closure = settings.search().closure().clone();
+    let hulls = work(py, || {
+        let parsed: Vec<Vec<usize>> = texts
             .iter()
-            .map(|t| {
-                parse_contact(model, &boundary, t)
-                    .map_err(|e| Failure::settings(format!("contact {e}")))
+            .enumerate()
+            .map(|(k, t)| {
+                parse_grasp(&prepared, t).map_err(|e| match e {
+                    Failure::Settings(s) => Failure::Settings(format!("grasps[{k}]: {s}")),
+                    e => e,
+                })
             })
-            .collect::<Result<Vec<_>, _>>()?;
-        let c = check_grasp(&table, &grasp, closure);
-        Ok(Check {
-            wrenches: table.grasp_primitives(&grasp),
-            dim: table.dim(),
-            report: report::check_report(
-                &posed,
-                &boundary,
-                &space,
-                settings.mu(),
-                &grasp,
-                &c.hull,
-                &c.lp,
-                closure.tolerance(),
-            ),
-        })
+            .collect::<Result<_, _>>()?;
+        Ok(decide_all(&prepared, &parsed, &closure, jobs))
+    })?;
+    let n = hulls.len();
+    let mut fc = Vec::with_capacity(n);
+    let mut quality = Vec::with_capacity(n);
+    let mut hull_quality = Vec::with_capacity(n);
+    let mut rank = Vec::with_capacity(n);
+    for h in &hulls {
+        let is_fc = h.verdict.is_force_closure();
+        fc.push(is_fc);
+        quality.push(if is_fc {
+            h.quality.unwrap_or(f64::NAN)
+        } else {
+            f64::NAN
+        });
+        hull_quality.push(h.quality.unwrap_or(f64::NAN));
+        rank.push(h.rank as i64);
+    }
+    let d = PyDict::new(py);
+    d.set_item("force_closure", PyArray1::from_vec(py, fc))?;
+    d.set_item("quality", PyArray1::from_vec(py, quality))?;
+    d.set_item("hull_quality", PyArray1::from_vec(py, hull_quality))?;
+    d.set_item("rank", PyArray1::from_vec(py, rank))?;
+    Ok(d)
+}
+
+/// The hull analysis of every grasp, split over `jobs` threads in contiguous chunks.
+fn decide_all(
+    prepared: &PreparedCell,
+    grasps: &[Vec<usize>],
+    closure: &ClosureSettings,
+    jobs: usize,
+) -> Vec<HullAnalysis> {
+    let table = &prepared.borrow_dependent().table;
+    let one = |g: &Vec<usize>| hull_analysis(&table.grasp_primitives(g), table.dim(), closure);
+    let chunk = grasps.len().div_ceil(jobs.max(1)).max(1);
+    if jobs <= 1 || grasps.len() < 2 * chunk.min(64) {
+        return grasps.iter().map(one).collect();
+    }
+    std::thread::scope(|s| {
+        let handles: Vec<_> = grasps
+            .chunks(chunk)
+            .map(|part| s.spawn(move || part.iter().map(one).collect::<Vec<_>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a hull analysis does not panic"))
+            .collect()
     })
 }

@@ -14,8 +14,10 @@ mod model;
 mod options;
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple, PyType};
 use std::panic::AssertUnwindSafe;
 
 create_exception!(
@@ -44,11 +46,44 @@ create_exception!(
     "A bug in chaingrasp (a Rust panic), with its message; please report it."
 );
 
+/// `ModelFileNotFoundError`: a subclass of both `ModelError` and `FileNotFoundError`, made at
+/// import (a class with two bases, which `create_exception!` cannot declare).
+static MODEL_FILE_NOT_FOUND: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+fn model_file_not_found(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    MODEL_FILE_NOT_FOUND
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(
+                py,
+                [
+                    py.get_type::<ModelError>().into_any(),
+                    py.get_type::<PyFileNotFoundError>().into_any(),
+                ],
+            )?;
+            let namespace = PyDict::new(py);
+            namespace.set_item("__module__", "chaingrasp")?;
+            namespace.set_item(
+                "__doc__",
+                "A model file that does not exist: a ModelError and a FileNotFoundError, with the \
+                 command line's one line.",
+            )?;
+            let class = py.import("builtins")?.getattr("type")?.call1((
+                "ModelFileNotFoundError",
+                bases,
+                namespace,
+            ))?;
+            Ok(class.cast_into::<PyType>()?.unbind())
+        })
+        .map(|t| t.bind(py))
+}
+
 /// Why a call failed, before it becomes a Python exception.
 #[derive(Debug)]
 pub(crate) enum Failure {
     /// `ModelError`.
     Model(String),
+    /// `ModelFileNotFoundError`.
+    ModelNotFound(String),
     /// `SettingsError`.
     Settings(String),
     /// `ExperimentError`.
@@ -57,6 +92,14 @@ pub(crate) enum Failure {
     Io(String),
     /// `InternalError`.
     Internal(String),
+    /// An exception raised by Python code the call ran (an iterator, a `__float__`).
+    Python(PyErr),
+}
+
+impl From<PyErr> for Failure {
+    fn from(e: PyErr) -> Failure {
+        Failure::Python(e)
+    }
 }
 
 /// Whitespace runs as one space: the command line's one-line messages.
@@ -67,6 +110,18 @@ pub(crate) fn one_line(s: &str) -> String {
 impl Failure {
     pub(crate) fn settings(message: impl Into<String>) -> Failure {
         Failure::Settings(message.into())
+    }
+}
+
+impl Failure {
+    /// A model that did not load: `ModelFileNotFoundError` when the file is not there.
+    pub(crate) fn load(e: chaingrasp::model::ModelError) -> Failure {
+        match &e {
+            chaingrasp::model::ModelError::Read { file, .. } if !file.exists() => {
+                Failure::ModelNotFound(one_line(&e.to_string()))
+            }
+            _ => Failure::from(e),
+        }
     }
 }
 
@@ -82,6 +137,9 @@ impl From<chaingrasp::analysis::AnalysisError> for Failure {
         let text = one_line(&e.to_string());
         match e {
             AnalysisError::Model(_) => Failure::Model(text),
+            AnalysisError::TwoFloors => Failure::Settings(
+                "min_quality and min_quality_ratio: give one of the two floors, not both".into(),
+            ),
             _ => Failure::Settings(text),
         }
     }
@@ -91,10 +149,15 @@ impl From<Failure> for PyErr {
     fn from(f: Failure) -> PyErr {
         match f {
             Failure::Model(m) => ModelError::new_err(m),
+            Failure::ModelNotFound(m) => Python::attach(|py| match model_file_not_found(py) {
+                Ok(class) => PyErr::from_type(class.clone(), m),
+                Err(e) => e,
+            }),
             Failure::Settings(m) => SettingsError::new_err(m),
             Failure::Experiment(m) => ExperimentError::new_err(m),
             Failure::Io(m) => PyOSError::new_err(m),
             Failure::Internal(m) => InternalError::new_err(m),
+            Failure::Python(e) => e,
         }
     }
 }
@@ -133,6 +196,7 @@ fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SettingsError", py.get_type::<SettingsError>())?;
     m.add("ExperimentError", py.get_type::<ExperimentError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add("ModelFileNotFoundError", model_file_not_found(py)?)?;
     m.add_class::<model::Model>()?;
     m.add_class::<analysis::Analysis>()?;
     m.add_class::<analysis::Contact>()?;
@@ -142,6 +206,9 @@ fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::load, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;
     m.add_function(wrap_pyfunction!(check::check, m)?)?;
+    m.add_function(wrap_pyfunction!(check::check_many, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::_analysis_from, m)?)?;
+    m.add_class::<experiment::ExperimentResult>()?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())

@@ -1,29 +1,72 @@
-//! `chaingrasp.load` and `chaingrasp.Model`.
+//! `chaingrasp.load` and `chaingrasp.Model`: a loaded model at one configuration, with the
+//! prepared stages (`Ω`, the wrench map and table) that `check` reuses.
 
+use crate::options;
 use crate::{work, Failure};
-use chaingrasp::analysis::{prepare, AnalysisSettings, AnalysisSettingsBuilder};
+use chaingrasp::analysis::{prepare, AnalysisSettings, AnalysisSettingsBuilder, Prepared};
 use chaingrasp::boundary::Boundary;
 use chaingrasp::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::wrench::TorqueScale;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// Two float64 arrays of shape (k, 2).
 type Rows2<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
 
+self_cell::self_cell!(
+    /// The prepared stages of a model at one configuration, friction and torque scale, together
+    /// with the model they borrow.
+    pub(crate) struct PreparedCell {
+        owner: Arc<PlanarModel>,
+        #[covariant]
+        dependent: Prepared,
+    }
+);
+
+/// What the wrench table depends on besides the configuration: μ and the torque scale, as given
+/// (`None`: the library's default).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct TableKey {
+    mu: Option<u64>,
+    torque_scale: Option<String>,
+}
+
+impl TableKey {
+    pub(crate) fn new(mu: Option<f64>, torque_scale: Option<&TorqueScale>) -> TableKey {
+        TableKey {
+            mu: mu.map(f64::to_bits),
+            torque_scale: torque_scale.map(|t| t.to_string()),
+        }
+    }
+}
+
+/// Tables kept per model beyond the default one: enough for a sweep over a few μ values.
+const TABLES_KEPT: usize = 8;
+
+/// How the model was loaded: what pickling needs to load it again.
+#[derive(Clone, Debug)]
+pub(crate) struct Source {
+    path: PathBuf,
+    package_paths: Vec<(String, PathBuf)>,
+    outlines: Option<PathBuf>,
+}
+
 /// A planar articulated object loaded from URDF, posed at its joint values, with its sampled
-/// boundary Ω. Made by `chaingrasp.load`; pass it to `analyze` and `check`.
+/// boundary Ω. Made by `chaingrasp.load`; pass it to `analyze` and `check`. Immutable:
+/// `with_joints` and `posed` return the model at other joint values.
 #[pyclass(frozen, module = "chaingrasp", name = "Model")]
 pub struct Model {
     pub(crate) model: Arc<PlanarModel>,
     pub(crate) configuration: Configuration,
     pub(crate) spacing: Option<f64>,
-    boundary: Boundary,
-    dimension: usize,
+    source: Source,
+    base: Arc<PreparedCell>,
+    tables: Mutex<Vec<(TableKey, Arc<PreparedCell>)>>,
 }
 
 impl Model {
@@ -34,7 +77,34 @@ impl Model {
             .spacing(self.spacing)
     }
 
-    fn body(&self, body: &Bound<'_, PyAny>) -> PyResult<usize> {
+    fn boundary_set(&self) -> &Boundary {
+        &self.base.borrow_dependent().boundary
+    }
+
+    /// The prepared stages for μ and torque scale `key`, built once per model and kept.
+    pub(crate) fn prepared(
+        &self,
+        key: TableKey,
+        settings: &AnalysisSettings,
+    ) -> Result<Arc<PreparedCell>, Failure> {
+        if key == TableKey::new(None, None) {
+            return Ok(self.base.clone());
+        }
+        let mut tables = self.tables.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, cell)) = tables.iter().find(|(k, _)| *k == key) {
+            return Ok(cell.clone());
+        }
+        let cell = Arc::new(PreparedCell::try_new(self.model.clone(), |m| {
+            prepare(m, settings)
+        })?);
+        if tables.len() >= TABLES_KEPT {
+            tables.remove(0);
+        }
+        tables.push((key, cell.clone()));
+        Ok(cell)
+    }
+
+    pub(crate) fn body(&self, body: &Bound<'_, PyAny>) -> PyResult<usize> {
         if let Ok(name) = body.extract::<String>() {
             return self.model.body_index(&name).ok_or_else(|| {
                 Failure::settings(format!(
@@ -44,14 +114,14 @@ impl Model {
                 .into()
             });
         }
-        let k: i64 = body.extract()?;
+        let k = options::integer(body, "body")?;
         usize::try_from(k)
             .ok()
             .filter(|&k| k < self.model.body_count())
             .ok_or_else(|| {
                 Failure::settings(format!(
-                    "no body {k} (the model has {} bodies)",
-                    self.model.body_count()
+                    "no body {k} (the model has {})",
+                    options::count_noun(self.model.body_count(), "body", "bodies")
                 ))
                 .into()
             })
@@ -60,6 +130,138 @@ impl Model {
     fn body_names(&self) -> Vec<String> {
         self.model.bodies().iter().map(|b| b.name.clone()).collect()
     }
+
+    fn joint_values(&self) -> BTreeMap<String, f64> {
+        self.model
+            .joints()
+            .iter()
+            .map(|j| (j.name.clone(), self.configuration.get(&j.name)))
+            .collect()
+    }
+
+    /// The same model at other joint values (the rest as they are): the loaded model is shared,
+    /// Ω and the wrench table are built for the new configuration.
+    fn reposed(&self, py: Python<'_>, changes: Configuration) -> PyResult<Model> {
+        let mut configuration = self.configuration.clone();
+        for (name, value) in changes.iter() {
+            configuration.set(name, value);
+        }
+        let model = self.model.clone();
+        let (spacing, source) = (self.spacing, self.source.clone());
+        work(py, move || {
+            prepared_model(model, configuration, spacing, source)
+        })
+    }
+}
+
+/// The model at `configuration`, its default stages prepared.
+fn prepared_model(
+    model: Arc<PlanarModel>,
+    configuration: Configuration,
+    spacing: Option<f64>,
+    source: Source,
+) -> Result<Model, Failure> {
+    let settings = AnalysisSettings::builder()
+        .configuration(configuration.clone())
+        .spacing(spacing)
+        .build()?;
+    let base = Arc::new(PreparedCell::try_new(model.clone(), |m| {
+        prepare(m, &settings)
+    })?);
+    Ok(Model {
+        model,
+        configuration,
+        spacing,
+        source,
+        base,
+        tables: Mutex::new(Vec::new()),
+    })
+}
+
+fn rows<'py>(py: Python<'py>, v: &[[f64; 2]]) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_vec((v.len(), 2), v.iter().flatten().copied().collect())
+        .expect("rows of 2")
+        .into_pyarray(py)
+}
+
+/// The closed loops of a body's sampled boundary in plane coordinates, each walked along the
+/// points' `neighbors` links, so consecutive rows are neighbours along the outline and no row
+/// joins two loops. A run whose link breaks (a junction of shapes that could not be followed) is
+/// returned as it is, open.
+pub(crate) fn boundary_loops(boundary: &Boundary, body: usize) -> Vec<Vec<[f64; 2]>> {
+    let range = boundary.body_range(body);
+    let pts = boundary.points();
+    let mut seen = vec![false; range.len()];
+    let mut loops = Vec::new();
+    let in_body = |i: usize| range.contains(&i);
+    for start in range.clone() {
+        if seen[start - range.start] {
+            continue;
+        }
+        // Walk back to the start of an open run, so an open run comes out whole.
+        let mut first = start;
+        while let Some(p) = pts[first].neighbors[0].filter(|&p| in_body(p)) {
+            if p == start || seen[p - range.start] {
+                break;
+            }
+            first = p;
+        }
+        let mut run = Vec::new();
+        let mut i = first;
+        loop {
+            seen[i - range.start] = true;
+            run.push([pts[i].position.x, pts[i].position.y]);
+            match pts[i].neighbors[1].filter(|&n| in_body(n)) {
+                Some(n) if !seen[n - range.start] => i = n,
+                _ => break,
+            }
+        }
+        loops.push(run);
+    }
+    loops
+}
+
+/// A picture of the posed model alone: its bodies and joints, no grasp.
+fn model_picture(cell: &PreparedCell) -> chaingrasp::render::Picture {
+    use chaingrasp::render::{Panel, Picture, PictureBody};
+    let posed = &cell.borrow_dependent().posed;
+    let m = posed.model();
+    let bodies = m
+        .bodies()
+        .iter()
+        .enumerate()
+        .map(|(b, body)| PictureBody {
+            name: body.name.clone(),
+            shapes: body
+                .shapes
+                .iter()
+                .map(|s| s.transformed(posed.pose(b)))
+                .collect(),
+        })
+        .collect();
+    let joints = m
+        .joints()
+        .iter()
+        .map(|j| posed.pose(j.child) * j.anchor)
+        .collect();
+    Picture {
+        title: m.name().to_string(),
+        panels: vec![Panel {
+            caption: String::new(),
+            bodies,
+            joints,
+            contacts: vec![],
+            regions: vec![],
+        }],
+    }
+}
+
+/// Text for HTML.
+pub(crate) fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 #[pymethods]
@@ -95,117 +297,243 @@ impl Model {
         self.model.joints().iter().map(|j| j.name.clone()).collect()
     }
 
-    /// The joint values the model is posed at: every moving joint, name → value (radians, or
-    /// model units for a slider).
+    /// The joint values the model is posed at, every moving joint, name → value (radians, or
+    /// model units for a slider): a read-only mapping. `with_joints` returns the model at
+    /// other values.
     #[getter]
-    fn configuration(&self) -> BTreeMap<String, f64> {
+    fn configuration<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let proxy = py.import("types")?.getattr("MappingProxyType")?;
+        proxy.call1((self.joint_values().into_pyobject(py)?,))
+    }
+
+    /// Joint ranges, name → `(lower, upper)` (radians, or model units for a slider), or None for
+    /// a joint without limits (`inspect`'s `limits`).
+    #[getter]
+    fn limits(&self) -> BTreeMap<String, Option<(f64, f64)>> {
         self.model
             .joints()
             .iter()
-            .map(|j| (j.name.clone(), self.configuration.get(&j.name)))
+            .map(|j| (j.name.clone(), j.limits))
+            .collect()
+    }
+
+    /// Each body's parent body, name → name (None for the root), as `inspect` lists them.
+    #[getter]
+    fn parents(&self) -> BTreeMap<String, Option<String>> {
+        let bodies = self.model.bodies();
+        bodies
+            .iter()
+            .map(|b| (b.name.clone(), b.parent.map(|p| bodies[p].name.clone())))
             .collect()
     }
 
     /// The dimension of the generalized wrench space, n + 2 for n bodies.
     #[getter]
     fn dimension(&self) -> usize {
-        self.dimension
+        self.base.borrow_dependent().space.dim()
     }
 
     /// The boundary spacing of Ω in model units (the default when `load` was given none).
     #[getter]
     fn spacing(&self) -> f64 {
-        self.boundary.spacing()
+        self.boundary_set().spacing()
     }
 
     /// Points of Ω in all (`len(model.boundary(b)[0])` summed over bodies).
     #[getter]
     fn boundary_points(&self) -> usize {
-        self.boundary.len()
+        self.boundary_set().len()
     }
 
     /// The sampled boundary of one body (name or number) at the model's configuration:
     /// `(points, normals)`, two float64 arrays of shape (k, 2) in plane coordinates; normals are
-    /// inward unit normals. Row i is the point `BODY:i` of `check` and of the report.
+    /// inward unit normals. Row i is the point `BODY:i` of `check` and of the report. Rows follow
+    /// the sampling, not one loop: `outline(body)` gives the closed loops to draw.
     fn boundary<'py>(&self, py: Python<'py>, body: &Bound<'py, PyAny>) -> PyResult<Rows2<'py>> {
         let b = self.body(body)?;
-        let pts = &self.boundary.points()[self.boundary.body_range(b)];
-        let k = pts.len();
-        let points: Vec<f64> = pts
+        let boundary = self.boundary_set();
+        let pts = &boundary.points()[boundary.body_range(b)];
+        let points: Vec<[f64; 2]> = pts.iter().map(|p| [p.position.x, p.position.y]).collect();
+        let normals: Vec<[f64; 2]> = pts.iter().map(|p| [p.normal.x, p.normal.y]).collect();
+        Ok((rows(py, &points), rows(py, &normals)))
+    }
+
+    /// The outline of one body (name or number) at the model's configuration: a list of closed
+    /// loops, each a float64 array of shape (k, 2) in plane coordinates whose last row joins its
+    /// first. Consecutive rows are neighbours along the boundary, so `plot(loop[:, 0], loop[:, 1])`
+    /// over the loop with its first row appended draws the outline without chords.
+    fn outline<'py>(
+        &self,
+        py: Python<'py>,
+        body: &Bound<'py, PyAny>,
+    ) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
+        let b = self.body(body)?;
+        Ok(boundary_loops(self.boundary_set(), b)
             .iter()
-            .flat_map(|p| [p.position.x, p.position.y])
-            .collect();
-        let normals: Vec<f64> = pts.iter().flat_map(|p| [p.normal.x, p.normal.y]).collect();
-        let shape = |v: Vec<f64>| {
-            Array2::from_shape_vec((k, 2), v)
-                .expect("k rows of 2")
-                .into_pyarray(py)
+            .map(|l| rows(py, l))
+            .collect())
+    }
+
+    /// The boundary length of one body (name or number) in model units: what a region's
+    /// `boundary_fraction` is a share of (the sum of the distances between neighbouring points of
+    /// Ω on the body, every loop included).
+    fn perimeter(&self, body: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let b = self.body(body)?;
+        Ok(chaingrasp::regions::body_perimeter(self.boundary_set(), b))
+    }
+
+    /// What `chaingrasp inspect --json` writes for this model at its configuration, as a dict:
+    /// bodies (parent, joint, reference point, boundary points, shapes), joints (kind, value,
+    /// limits, position), the plane, spacing and warnings.
+    fn inspect<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let p = self.base.borrow_dependent();
+        let r = chaingrasp::report::model_report(&p.posed, &p.boundary);
+        Ok(pythonize::pythonize(py, &r)?)
+    }
+
+    /// The same model at other joint values, given as keywords (`model.with_joints(pivot=0.3)`);
+    /// joints not named keep their values. Values are radians (model units for a slider) or text
+    /// as on the command line (`"30deg"`).
+    #[pyo3(signature = (**joints))]
+    fn with_joints(&self, py: Python<'_>, joints: Option<&Bound<'_, PyDict>>) -> PyResult<Model> {
+        let changes = match joints {
+            Some(j) => options::joints(j.as_any(), "joints")?,
+            None => Configuration::new(),
         };
-        Ok((shape(points), shape(normals)))
+        self.reposed(py, changes)
+    }
+
+    /// The same model at the joint values of a mapping (`model.posed({"pivot": 0.3})`); joints
+    /// not named keep their values.
+    fn posed(&self, py: Python<'_>, joints: &Bound<'_, PyAny>) -> PyResult<Model> {
+        let changes = options::joints(joints, "joints")?;
+        self.reposed(py, changes)
+    }
+
+    /// Pickles as `load` of the same file with the same options and joint values.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let load = py.import("chaingrasp._chaingrasp")?.getattr("load")?;
+        let paths = PyDict::new(py);
+        for (name, dir) in &self.source.package_paths {
+            paths.set_item(name, dir)?;
+        }
+        let args = (
+            self.source.path.clone(),
+            self.joint_values(),
+            paths,
+            self.source.outlines.clone(),
+            self.spacing,
+        )
+            .into_pyobject(py)?;
+        Ok((load, args))
+    }
+
+    /// The model drawn as SVG (Jupyter shows it inline): its bodies and joints at the model's
+    /// configuration.
+    fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
+        let cell = &self.base;
+        work(py, || {
+            Ok(chaingrasp::render::render_svg(&model_picture(cell)))
+        })
+    }
+
+    /// The picture with a table of the bodies (Jupyter's rich display).
+    fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
+        let svg = self._repr_svg_(py)?;
+        let p = self.base.borrow_dependent();
+        let r = chaingrasp::report::model_report(&p.posed, &p.boundary);
+        let mut html = format!(
+            "<div><p><b>{}</b>: {}, {}, wrench space dimension {}</p>{svg}\
+             <table><tr><th>body</th><th>parent</th><th>joint</th><th>boundary points</th>\
+             <th>perimeter</th></tr>",
+            escape(&r.name),
+            options::count_noun(r.bodies.len(), "body", "bodies"),
+            options::count_noun(r.joints.len(), "moving joint", "moving joints"),
+            p.space.dim()
+        );
+        for (b, body) in r.bodies.iter().enumerate() {
+            html.push_str(&format!(
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.5}</td></tr>",
+                escape(&body.name),
+                escape(body.parent.as_deref().unwrap_or("-")),
+                escape(body.joint.as_deref().unwrap_or("-")),
+                body.boundary_points,
+                chaingrasp::regions::body_perimeter(&p.boundary, b)
+            ));
+        }
+        html.push_str("</table></div>");
+        Ok(html)
     }
 
     fn __repr__(&self) -> String {
         format!(
-            "<chaingrasp.Model {}: {} bodies, {} moving joints, dimension {}, {} boundary points>",
+            "<chaingrasp.Model {}: {}, {}, dimension {}, {}>",
             self.model.name(),
-            self.model.body_count(),
-            self.model.joints().len(),
-            self.dimension,
-            self.boundary.len()
+            options::count_noun(self.model.body_count(), "body", "bodies"),
+            options::count_noun(self.model.joints().len(), "moving joint", "moving joints"),
+            self.dimension(),
+            options::count_noun(
+                self.boundary_set().len(),
+                "boundary point",
+                "boundary points"
+            )
         )
     }
 }
 
 /// Loads a URDF file as a planar model.
 ///
-/// `joints`: joint values, name → radians (model units for a slider); others are 0.
+/// `joints`: joint values, name → radians (model units for a slider) or text as on the command
+/// line (`"30deg"`); others are 0.
 /// `package_paths`: where `package://NAME/` mesh URIs point, NAME → folder.
 /// `outlines`: an outline file replacing the URDF geometry of the links it names (default:
 /// NAME.outlines.yaml beside NAME.urdf, when it exists).
 /// `spacing`: the boundary spacing of Ω in model units (default: median body perimeter / 300).
 ///
-/// Raises `ModelError` for a file that cannot be loaded (the command line's message) and
-/// `SettingsError` for a bad spacing or package folder.
+/// Raises `ModelFileNotFoundError` (a `ModelError` and a `FileNotFoundError`) for a missing
+/// file, `ModelError` for a file that cannot be loaded (the command line's message) and
+/// `SettingsError` for a bad value.
 #[pyfunction]
 #[pyo3(signature = (path, joints=None, package_paths=None, outlines=None, spacing=None))]
 pub fn load(
     py: Python<'_>,
-    path: PathBuf,
-    joints: Option<BTreeMap<String, f64>>,
-    package_paths: Option<&Bound<'_, PyDict>>,
-    outlines: Option<PathBuf>,
-    spacing: Option<f64>,
+    path: &Bound<'_, PyAny>,
+    joints: Option<&Bound<'_, PyAny>>,
+    package_paths: Option<&Bound<'_, PyAny>>,
+    outlines: Option<&Bound<'_, PyAny>>,
+    spacing: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Model> {
+    let path = options::path(path, "path")?;
+    let outlines = outlines.map(|o| options::path(o, "outlines")).transpose()?;
+    let spacing = spacing.map(|s| options::number(s, "spacing")).transpose()?;
     let mut options = LoadOptions::default();
+    let mut package_list = Vec::new();
     if let Some(paths) = package_paths {
+        let paths = options::mapping(paths, "package_paths")?;
         for (name, dir) in paths.iter() {
-            let name: String = name.extract()?;
-            let dir: PathBuf = dir.extract()?;
+            let name = options::text(&name, "package_paths key")?;
+            let dir = options::path(&dir, &format!("package_paths['{name}']"))?;
             options
-                .add_package_path(&name, dir)
+                .add_package_path(&name, &dir)
                 .map_err(|e| Failure::settings(format!("package_paths['{name}']: {e}")))?;
+            package_list.push((name, dir));
         }
     }
-    options.outlines = outlines;
-    let mut configuration = Configuration::new();
-    for (name, value) in joints.unwrap_or_default() {
-        configuration.set(name, value);
-    }
+    options.outlines = outlines.clone();
+    let configuration = match joints {
+        Some(j) => options::joints(j, "joints")?,
+        None => Configuration::new(),
+    };
+    let source = Source {
+        path: path.clone(),
+        package_paths: package_list,
+        outlines,
+    };
     work(py, move || {
-        let model = load_urdf(&path, &options)?;
-        let settings = AnalysisSettings::builder()
-            .configuration(configuration.clone())
-            .spacing(spacing)
-            .build()?;
-        let chaingrasp::analysis::Prepared {
-            boundary, space, ..
-        } = prepare(&model, &settings)?;
-        Ok(Model {
-            dimension: space.dim(),
-            model: Arc::new(model),
-            configuration,
-            spacing,
-            boundary,
-        })
+        let model = load_urdf(&path, &options).map_err(Failure::load)?;
+        prepared_model(Arc::new(model), configuration, spacing, source)
     })
 }

@@ -4,6 +4,7 @@ import csv
 import io
 import json
 
+import numpy as np
 import pytest
 from conftest import MODELS, REPO, cli_json, report, run_cli
 
@@ -33,7 +34,7 @@ def test_check_is_the_cli_check(tmp_path, model_path):
         assert c.hull_quality == g["hull"]["quality"]
         assert c.lp_margin == g["lp"]["margin"]
         assert c.lp_ray_quality == g["lp"]["ray_quality"]
-        assert c.lp_distance == g["lp"]["distance"]
+        assert c.qp_distance == g["lp"]["distance"]
         assert c.agree == g["lp"]["agrees_with_hull"]
         assert c.rank == g["hull"]["rank"]
         assert [str(x) for x in c.contacts] == grasp
@@ -88,8 +89,9 @@ def test_run_experiment_is_the_cli_experiment(tmp_path):
         )
     )
     run_cli("experiment", exp, "--out", tmp_path / "cli", "--jobs", 2)
-    rows = chaingrasp.run_experiment(exp, out=tmp_path / "py", jobs=2)
-    assert len(rows) == (2 + 1 + 1) * 2 * 2 * 2  # (2 scissors angles, stapler, broken) x mu x seeds x improve
+    result = chaingrasp.run_experiment(exp, out=tmp_path / "py", jobs=2)
+    rows = result.rows
+    assert len(result) == len(rows) == (2 + 1 + 1) * 2 * 2 * 2  # (2 scissors angles, stapler, broken) x mu x seeds x improve
     cli_csv = (tmp_path / "cli/results.csv").read_text()
     py_csv = (tmp_path / "py/results.csv").read_text()
     assert cli_csv.splitlines()[0] == py_csv.splitlines()[0]
@@ -100,24 +102,95 @@ def test_run_experiment_is_the_cli_experiment(tmp_path):
         for k in TIMING_COLUMNS:
             r.pop(k)
     assert py_rows == cli_rows
-    # The returned dicts are the rows, with the columns of results.csv in their order.
-    assert rows == cli_rows
+    # The command line's other files, the same apart from timings.
+    for name in ("experiment.json", "summary.json"):
+        cli_file = json.loads((tmp_path / "cli" / name).read_text())
+        py_file = json.loads((tmp_path / "py" / name).read_text())
+        if name == "summary.json":
+            for d in [cli_file, py_file, result.summary]:
+                for line in d["lines"]:
+                    for k in ("median_synthesis_ms", "median_icr_ms"):
+                        line.pop(k)
+            assert result.summary == py_file
+        assert py_file == cli_file, name
+    assert result.violations == 0 and not result.failed
+    assert result.disagreements == cli_file["disagreements"]
+    # The rows: the CLI's, with the model's name beside its path, a numeric column per joint
+    # and None for what is absent.
     header = py_csv.splitlines()[0].split(",")
-    assert [k for k in header if k not in TIMING_COLUMNS] == list(rows[0])
+    columns = [k for k in header if k not in TIMING_COLUMNS]
+    at = columns.index("joints")
+    columns[at : at + 1] = ["pivot"]
+    columns.insert(columns.index("model") + 1, "model_path")
+    assert list(rows[0]) == columns
+    names = {"scissors.urdf": "scissors", "stapler.urdf": "stapler", "broken.urdf": None}
+    for row, cli in zip(rows, cli_rows):
+        assert row["model_path"] == cli["model"]
+        assert row["model"] == names[cli["model"].rsplit("/", 1)[-1]]
+        joints = dict(p.split("=") for p in cli["joints"].split(";") if p)
+        assert row["pivot"] == (float(joints["pivot"]) if joints else None)
+        assert row["error"] == (cli["error"] or None)
+        for k in set(cli) - {"model", "joints", "error"}:
+            assert row[k] == cli[k], k
     statuses = {r["status"] for r in rows}
     assert statuses <= {"fc", "no_fc", "error"} and "error" in statuses and "fc" in statuses
     broken = [r for r in rows if r["status"] == "error"]
     assert len(broken) == 8 and all("broken.urdf" in r["error"] for r in broken)
     assert all(r["verify_violations"] == 0 for r in rows if r["status"] == "fc")
+    assert [r["run"] for r in result] == list(range(len(rows))) and result[0] == rows[0]
+
+
+def test_experiment_result_to_pandas():
+    pandas = pytest.importorskip("pandas")
+    result = chaingrasp.run_experiment(REPO / "models/experiments/scissors-sweep.yaml", jobs=1)
+    df = result.to_pandas()
+    assert isinstance(df, pandas.DataFrame)
+    assert list(df.columns) == result.columns and len(df) == len(result)
+    assert df["pivot"].dtype.kind == "f"
+    assert set(df["model"]) == {"scissors"}
 
 
 def test_run_experiment_rows_do_not_depend_on_jobs(tmp_path):
     exp = REPO / "models/experiments/scissors-sweep.yaml"
-    one = chaingrasp.run_experiment(exp, jobs=1)
-    two = chaingrasp.run_experiment(exp, jobs=2)
+    one = chaingrasp.run_experiment(exp, jobs=1).rows
+    two = chaingrasp.run_experiment(exp, jobs=2).rows
     assert len(one) == 40
     for r in one + two:
         for k in TIMING_COLUMNS:
             r.pop(k)
     assert one == two
     assert not (tmp_path / "results.csv").exists()
+
+
+def test_check_reuses_the_models_table_and_check_many_agrees():
+    m = chaingrasp.load("models/scissors.urdf")
+    a = chaingrasp.analyze(m)
+    bodies = m.bodies
+    sizes = [len(m.boundary(b)[0]) for b in bodies]
+    import random
+
+    rng = random.Random(4)
+    grasps = [list(a.contacts)]
+    for _ in range(60):
+        grasps.append([(b, rng.randrange(sizes[k])) for k, b in enumerate(bodies) for _ in range(2)])
+    for mu in (None, 0.3):
+        kw = {} if mu is None else {"mu": mu}
+        many = chaingrasp.check_many(m, grasps, **kw)
+        assert set(many) == {"force_closure", "quality", "hull_quality", "rank"}
+        assert many["force_closure"].dtype == bool and many["quality"].dtype == np.float64
+        assert many["rank"].dtype == np.int64 and len(many["rank"]) == len(grasps)
+        for k, g in enumerate(grasps):
+            c = chaingrasp.check(m, g, **kw)
+            assert many["force_closure"][k] == c.hull_force_closure
+            assert (np.isnan(many["quality"][k]) and c.quality is None) or many["quality"][k] == c.quality
+            hq = c.hull_quality
+            assert (np.isnan(many["hull_quality"][k]) and hq is None) or many["hull_quality"][k] == hq
+            assert many["rank"][k] == c.rank
+        assert many["force_closure"][0]
+        single = chaingrasp.check_many(m, grasps, jobs=1, **kw)
+        for key in many:
+            assert np.array_equal(single[key], many[key], equal_nan=True)
+    with pytest.raises(chaingrasp.SettingsError, match=r"grasps\[1\]: contacts: an empty grasp|grasps\[1\]: an empty grasp"):
+        chaingrasp.check_many(m, [grasps[0], []])
+    with pytest.raises(chaingrasp.SettingsError, match=r"grasps\[0\]: contact 'blade_a:99999'"):
+        chaingrasp.check_many(m, [["blade_a:99999", "blade_b:1"]])

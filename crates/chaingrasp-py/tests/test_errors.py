@@ -164,10 +164,13 @@ def test_options_only_the_package_has():
         (dict(search="dfs"), "search 'dfs': expected one of paper, random"),
         (dict(objective="fast"), "objective 'fast': expected one of first, quality, regions"),
         (dict(min_quality=-1.0), "min quality = -1: must be positive and finite"),
-        (dict(min_quality=0.01, min_quality_ratio=0.5), "give one of the two floors, not both"),
+        (
+            dict(min_quality=0.01, min_quality_ratio=0.5),
+            "min_quality and min_quality_ratio: give one of the two floors, not both",
+        ),
         (dict(verify=-1), "verify = -1: must be ≥ 0"),
         (dict(max_iterations=-5), "max_iterations = -5: must be ≥ 0"),
-        (dict(seed=-1), "seed -1: expected an integer"),
+        (dict(seed=-1), "seed: expected an integer from 0 to 2**64 - 1, got int -1"),
         (dict(contacts=[1, 2]), "contacts [1, 2]: expected"),
         (dict(torque_scale=[1]), "torque_scale [1]: expected 'auto' or a positive number"),
     ]

@@ -7,17 +7,22 @@ The Rust core of the ``chaingrasp`` command line, for Python::
     a = chaingrasp.analyze(model, mu=0.5, verify=1000)
     a.quality, [str(c) for c in a.contacts], [len(r) for r in a.regions]
 
-* ``load(path, ...)`` -> ``Model``: bodies, joints, wrench-space dimension, ``boundary(body)``
-  as numpy arrays.
+* ``load(path, ...)`` -> ``Model``: bodies, joints, limits, parents, wrench-space dimension,
+  ``boundary(body)`` and ``outline(body)`` as numpy arrays, ``inspect()``, and
+  ``with_joints(...)`` for the model at other joint values.
 * ``analyze(model, ...)`` -> ``Analysis``: a force-closure grasp (Algorithm 1), its independent
-  contact regions (Algorithm 2), ``to_json()`` (the report of ``chaingrasp analyze --json``) and
-  ``to_svg()``.
-* ``check(model, ["BODY:INDEX", ...])`` -> ``Check``: a given grasp decided by hull and by LP.
-* ``run_experiment(path, out=None, jobs=None)``: a YAML experiment's rows.
+  contact regions (Algorithm 2) with the weakest marked, the settings and the search's
+  statistics; ``str(analysis)`` is the command line's summary, ``to_json()`` its report and
+  ``to_svg()`` its picture (Jupyter draws both models and analyses inline).
+* ``check(model, ["BODY:INDEX", ...])`` -> ``Check``: a given grasp decided by hull and by LP;
+  ``check_many(model, grasps)`` decides thousands by the hull at once.
+* ``run_experiment(path, out=None, jobs=None)`` -> ``ExperimentResult``: a YAML experiment's
+  rows, summary and violations.
 
 Options and results carry the command line's and the report's names. Bad models raise
-``ModelError``, bad options ``SettingsError`` (both ``ValueError``). The work runs with the
-interpreter released, so threads analyse in parallel.
+``ModelError`` (``ModelFileNotFoundError`` for a missing file), bad options ``SettingsError``
+(both ``ValueError``). The work runs with the interpreter released, so threads analyse in
+parallel. Models, analyses and checks pickle.
 """
 
 from ._chaingrasp import (
@@ -25,15 +30,18 @@ from ._chaingrasp import (
     Check,
     Contact,
     ExperimentError,
+    ExperimentResult,
     InternalError,
     Model,
     ModelError,
+    ModelFileNotFoundError,
     Region,
     SettingsError,
     Verification,
     __version__,
     analyze,
     check,
+    check_many,
     load,
     run_experiment,
 )
@@ -43,15 +51,18 @@ __all__ = [
     "Check",
     "Contact",
     "ExperimentError",
+    "ExperimentResult",
     "InternalError",
     "Model",
     "ModelError",
+    "ModelFileNotFoundError",
     "Region",
     "SettingsError",
     "Verification",
     "__version__",
     "analyze",
     "check",
+    "check_many",
     "load",
     "run_experiment",
 ]

@@ -2,7 +2,19 @@
 
 import os
 import pathlib
-from typing import Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
+from typing import (
+    Any,
+    Dict,
+    Iterator,
+    List,
+    Literal,
+    Mapping,
+    Optional,
+    Sequence,
+    Tuple,
+    Union,
+    final,
+)
 
 import numpy as np
 import numpy.typing as npt
@@ -13,15 +25,18 @@ __all__ = [
     "Check",
     "Contact",
     "ExperimentError",
+    "ExperimentResult",
     "InternalError",
     "Model",
     "ModelError",
+    "ModelFileNotFoundError",
     "Region",
     "SettingsError",
     "Verification",
     "__version__",
     "analyze",
     "check",
+    "check_many",
     "load",
     "run_experiment",
 ]
@@ -29,10 +44,16 @@ __all__ = [
 _Path = Union[str, "os.PathLike[str]"]
 _Floats = npt.NDArray[np.float64]
 _Ints = npt.NDArray[np.int64]
+_Bools = npt.NDArray[np.bool_]
+_Joint = Union[float, str]
+_ContactArg = Union[str, Tuple[Union[str, int], int], "Contact"]
 
 class ModelError(ValueError):
     """A model file that cannot be loaded, configured or sampled; the message is the command
     line's one line, naming the file and the element."""
+
+class ModelFileNotFoundError(ModelError, FileNotFoundError):
+    """A model file that does not exist: a ModelError and a FileNotFoundError."""
 
 class SettingsError(ValueError):
     """An option out of range or of the wrong form (what the command line refuses)."""
@@ -65,8 +86,15 @@ class Model:
     def joints(self) -> List[str]:
         """Names of the moving joints (hinges and in-plane sliders), in body order."""
     @property
-    def configuration(self) -> Dict[str, float]:
-        """Every moving joint's value, name -> radians (model units for a slider)."""
+    def configuration(self) -> Mapping[str, float]:
+        """Every moving joint's value, name -> radians (model units for a slider); read-only
+        (a mapping proxy): `with_joints` returns the model at other values."""
+    @property
+    def limits(self) -> Dict[str, Optional[Tuple[float, float]]]:
+        """Joint ranges, name -> (lower, upper), or None for a joint without limits."""
+    @property
+    def parents(self) -> Dict[str, Optional[str]]:
+        """Each body's parent body (None for the root)."""
     @property
     def dimension(self) -> int:
         """The dimension of the generalized wrench space, n + 2 for n bodies."""
@@ -80,10 +108,28 @@ class Model:
         """The sampled boundary of one body (name or number): `(points, normals)`, two float64
         arrays of shape (k, 2) in plane coordinates, inward unit normals. Row i is the point
         `BODY:i` of `check` and of the report."""
+    def outline(self, body: Union[str, int]) -> List[_Floats]:
+        """The body's outline as closed loops, each a float64 array of shape (k, 2) in plane
+        coordinates whose last row joins its first: plot each loop closed, with no chords."""
+    def perimeter(self, body: Union[str, int]) -> float:
+        """The body's boundary length: what a region's boundary_fraction is a share of."""
+    def inspect(self) -> Dict[str, Any]:
+        """What `chaingrasp inspect --json` writes for this model at its configuration."""
+    def with_joints(self, **joints: _Joint) -> "Model":
+        """The same model at other joint values (`"30deg"` as on the command line)."""
+    def posed(self, joints: Mapping[str, _Joint]) -> "Model":
+        """The same model at the joint values of a mapping."""
+    def _repr_svg_(self) -> str: ...
+    def _repr_html_(self) -> str: ...
 
 @final
 class Contact:
-    """One contact of a grasp. `str(contact)` is `"BODY:INDEX"`, as `check` takes it."""
+    """One contact of a grasp. `str(contact)` is `"BODY:INDEX"`, as `check` takes it. Equal
+    contacts (same body, index, point and normal) compare equal and hash alike."""
+
+    def __init__(
+        self, body: str, index: int, point: Tuple[float, float], normal: Tuple[float, float]
+    ) -> None: ...
 
     @property
     def body(self) -> str:
@@ -121,6 +167,12 @@ class Region:
     @property
     def arc_length(self) -> float:
         """Arc length along the boundary, model units."""
+    @property
+    def boundary_fraction(self) -> float:
+        """Share of its body's boundary length (the summary's "share"), 0 for a point alone."""
+    @property
+    def weakest(self) -> bool:
+        """Whether this is the weakest region (the smallest share)."""
     def __len__(self) -> int: ...
 
 @final
@@ -142,7 +194,8 @@ class Verification:
 
 @final
 class Analysis:
-    """What `analyze` found; the fields carry the names of the JSON report (`to_json()`)."""
+    """What `analyze` found; the fields carry the names of the JSON report (`to_json()`);
+    `str(analysis)` is the command line's text summary. Pickles by running the same analysis."""
 
     @property
     def force_closure(self) -> bool:
@@ -162,6 +215,20 @@ class Analysis:
     @property
     def regions(self) -> List[Region]:
         """The independent contact regions, one per contact (empty without a grasp)."""
+    @property
+    def weakest(self) -> Optional[Region]:
+        """The weakest region (the smallest share of its body's boundary)."""
+    @property
+    def search(self) -> Dict[str, Any]:
+        """iterations, region_basis and, under objective="regions", the region search's
+        candidates, accepted, stopped_by_time, start_weakest_fraction, weakest_fraction and
+        candidates_per_second."""
+    @property
+    def settings(self) -> Dict[str, Any]:
+        """The report's settings plus verify and floor: {"kind", "value", "source"}."""
+    @property
+    def model(self) -> Model:
+        """The model it analysed."""
     @property
     def min_quality(self) -> Optional[float]:
         """q_min, the quality every choice of one point per region keeps."""
@@ -188,6 +255,8 @@ class Analysis:
         writes for the same model and options, timings apart."""
     def to_svg(self) -> str:
         """The SVG picture that `chaingrasp analyze --svg` draws."""
+    def _repr_svg_(self) -> str: ...
+    def _repr_html_(self) -> str: ...
 
 @final
 class Check:
@@ -218,8 +287,11 @@ class Check:
     def lp_ray_quality(self) -> Optional[float]:
         """The LP ray quality along the closest facet's normal (equals Q when FC)."""
     @property
-    def lp_distance(self) -> Optional[float]:
+    def qp_distance(self) -> Optional[float]:
         """The QP distance of the wrench hull from the origin (grasps that are not FC)."""
+    @property
+    def lp_distance(self) -> Optional[float]:
+        """Deprecated name of qp_distance (a DeprecationWarning), kept for one release."""
     @property
     def agree(self) -> bool:
         """Whether the hull and LP verdicts agree."""
@@ -236,64 +308,96 @@ class Check:
     def to_json(self) -> str:
         """The JSON report that `chaingrasp check --json` writes for the same grasp."""
 
+@final
+class ExperimentResult:
+    """What run_experiment returns; iterating, len() and indexing go over the rows."""
+
+    @property
+    def rows(self) -> List[Dict[str, Any]]:
+        """One dict per run, in run order: the results.csv columns, with model (its name) and
+        model_path, one numeric column per joint, and None for absent values."""
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """summary.json: counts and one line per model and rule with medians."""
+    @property
+    def violations(self) -> int:
+        """Sampled grasps that broke the region guarantee, over all runs (must be 0)."""
+    @property
+    def disagreements(self) -> int:
+        """Runs whose hull and LP verdicts disagree."""
+    @property
+    def failed(self) -> bool:
+        """Whether the command line would exit 1 on this result."""
+    @property
+    def columns(self) -> List[str]:
+        """The rows' column names, in order."""
+    def to_pandas(self) -> Any:
+        """The rows as a pandas DataFrame (needs pandas, not a dependency)."""
+    def __len__(self) -> int: ...
+    def __getitem__(self, k: int) -> Dict[str, Any]: ...
+    def __iter__(self) -> Iterator[Dict[str, Any]]: ...
+
 def load(
     path: _Path,
-    joints: Optional[Mapping[str, float]] = None,
+    joints: Optional[Mapping[str, _Joint]] = None,
     package_paths: Optional[Mapping[str, _Path]] = None,
     outlines: Optional[_Path] = None,
     spacing: Optional[float] = None,
 ) -> Model:
     """Loads a URDF file as a planar model.
 
-    joints: name -> radians (model units for a slider); others are 0. package_paths: where
-    `package://NAME/` mesh URIs point, NAME -> folder. outlines: an outline file (default:
-    NAME.outlines.yaml beside NAME.urdf, when it exists). spacing: boundary spacing of Ω
-    (default: median body perimeter / 300). Raises ModelError or SettingsError."""
+    joints: name -> radians (model units for a slider) or text as on the command line
+    ("30deg"); others are 0. package_paths: where `package://NAME/` mesh URIs point, NAME ->
+    folder. outlines: an outline file (default: NAME.outlines.yaml beside NAME.urdf, when it
+    exists). spacing: boundary spacing of Ω (default: median body perimeter / 300). Raises
+    ModelFileNotFoundError, ModelError or SettingsError."""
 
 def analyze(
     model: Model,
-    mu: float = 0.5,
-    seed: int = 1,
-    contacts: Union[str, int, Mapping[str, int]] = "auto",
-    rule: Literal["primitive", "paper"] = "primitive",
+    mu: Optional[float] = None,
+    seed: Optional[int] = None,
+    contacts: Union[None, str, int, Mapping[str, int]] = None,
+    rule: Optional[Literal["primitive", "paper"]] = None,
     min_quality_ratio: Optional[float] = None,
     min_quality: Optional[float] = None,
-    objective: Literal["first", "quality", "regions"] = "first",
-    search: Literal["paper", "random"] = "paper",
-    verify: int = 0,
-    torque_scale: Union[Literal["auto"], float] = "auto",
-    max_iterations: int = 20000,
+    objective: Optional[Literal["first", "quality", "regions"]] = None,
+    search: Optional[Literal["paper", "random"]] = None,
+    verify: Optional[int] = None,
+    torque_scale: Union[None, Literal["auto"], float] = None,
+    max_iterations: Optional[int] = None,
     candidates: Optional[int] = None,
     budget_ms: Optional[int] = None,
+    improve: Optional[int] = None,
 ) -> Analysis:
     """Finds a force-closure grasp (Algorithm 1) and its independent contact regions
-    (Algorithm 2), with the command line's options and defaults.
-
-    contacts: "auto", a total N, "BODY=K,..." or a dict body -> count. min_quality_ratio: R in
-    q_min = R·Q, 0 < R <= 1 (default 1). min_quality: an absolute q_min (excludes
-    min_quality_ratio). objective: "first" (the paper's pipeline), "quality" (a seeded hill climb
-    raising Q before the regions; the command line's --improve 300) or "regions" (the grasp whose
-    weakest region is largest at the floor). verify: grasps sampled from the regions and checked.
-    candidates: the objective's candidate count (300 moves for "quality", 600 grasps for
-    "regions"). budget_ms: a wall-time cap on the region search. No grasp within max_iterations is an answer
-    (force_closure False). Raises SettingsError for bad options."""
+    (Algorithm 2), with the command line's options; None takes the library's default (the
+    command line's). Raises SettingsError naming the option for a bad value."""
 
 def check(
     model: Model,
-    contacts: Sequence[Union[str, Contact]],
-    mu: float = 0.5,
-    torque_scale: Union[Literal["auto"], float] = "auto",
+    contacts: Sequence[_ContactArg],
+    mu: Optional[float] = None,
+    torque_scale: Union[None, Literal["auto"], float] = None,
 ) -> Check:
-    """Decides a given grasp, contacts as "BODY:INDEX" (or Contact objects), by the convex hull
-    and by linear programming (`chaingrasp check`). Raises SettingsError for a contact that
-    names no boundary point."""
+    """Decides a given grasp by the convex hull and by linear programming (`chaingrasp
+    check`), on the wrench table the model keeps per mu and torque scale. Raises SettingsError
+    for an empty grasp or a contact that names no boundary point."""
+
+def check_many(
+    model: Model,
+    grasps: Sequence[Sequence[_ContactArg]],
+    mu: Optional[float] = None,
+    torque_scale: Union[None, Literal["auto"], float] = None,
+    jobs: Optional[int] = None,
+) -> Dict[str, Union[_Bools, _Floats, _Ints]]:
+    """The hull test of many grasps at once: force_closure, quality (NaN when not FC),
+    hull_quality and rank arrays, one entry per grasp."""
 
 def run_experiment(
     path: _Path,
     out: Optional[_Path] = None,
     jobs: Optional[int] = None,
-) -> List[Dict[str, Union[str, int, float, bool, None]]]:
-    """Runs a YAML experiment (the format of `chaingrasp experiment`) and returns one dict per
-    run, in run order, with the columns of results.csv. out: a folder to write results.csv and
-    results.jsonl to, in the command line's format. jobs: worker threads (default: all
-    cores). Raises ExperimentError for a file that cannot be read or parsed."""
+) -> ExperimentResult:
+    """Runs a YAML experiment (the format of `chaingrasp experiment`); with out, writes the
+    command line's experiment.json, results.csv, results.jsonl and summary.json there. Raises
+    ExperimentError for a file that cannot be read or parsed."""
