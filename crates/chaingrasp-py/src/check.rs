@@ -2,9 +2,11 @@
 //! (`chaingrasp check`), on the stages the model prepared once.
 
 use crate::analysis::{contacts as contact_list, Contact};
-use crate::model::{Model, PreparedCell, TableKey};
+use crate::model::{Model, PreparedCell, Stage, TableKey};
 use crate::{options, work, Failure};
-use chaingrasp::analysis::{parse_contact, AnalysisSettings};
+use chaingrasp::analysis::parse_contact;
+use chaingrasp::analysis::AnalysisSettingsBuilder;
+use chaingrasp::closure::strictly_separated;
 use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis};
 use chaingrasp::report::{self, Report};
 use numpy::ndarray::Array2;
@@ -19,7 +21,7 @@ use std::sync::{Arc, OnceLock};
 /// the LP (and with it the report) the first time one of its fields is read.
 #[pyclass(frozen, module = "chaingrasp", name = "Check")]
 pub struct Check {
-    prepared: Arc<PreparedCell>,
+    stage: Arc<Stage>,
     grasp: Vec<usize>,
     mu: f64,
     closure: ClosureSettings,
@@ -34,7 +36,7 @@ pub struct Check {
 impl Check {
     fn report(&self) -> &Report {
         self.report.get_or_init(|| {
-            let p = self.prepared.borrow_dependent();
+            let p = self.stage.cell.borrow_dependent();
             let direction = self
                 .hull
                 .closest
@@ -132,7 +134,7 @@ impl Check {
     /// The grasp's contacts.
     #[getter]
     fn contacts(&self) -> Vec<Contact> {
-        let p = self.prepared.borrow_dependent();
+        let p = self.stage.cell.borrow_dependent();
         contact_list(&report::contacts_report(&p.posed, &p.boundary, &self.grasp))
     }
     /// The primitive wrenches of the grasp, the points whose convex hull decides: a float64 array
@@ -140,7 +142,7 @@ impl Check {
     /// mu = 0), torques divided by the torque scale.
     #[getter]
     fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let table = &self.prepared.borrow_dependent().table;
+        let table = &self.stage.cell.borrow_dependent().table;
         let w = table.grasp_primitives(&self.grasp);
         Array2::from_shape_vec((w.len() / table.dim(), table.dim()), w)
             .expect("rows of the dimension")
@@ -156,7 +158,7 @@ impl Check {
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let f = py.import("chaingrasp._chaingrasp")?.getattr("check")?;
-        let p = self.prepared.borrow_dependent();
+        let p = self.stage.cell.borrow_dependent();
         let texts: Vec<String> = self
             .grasp
             .iter()
@@ -252,26 +254,26 @@ fn parse_grasp(cell: &PreparedCell, texts: &[String]) -> Result<Vec<usize>, Fail
         .collect()
 }
 
-/// The model's prepared stages for `mu` and `torque_scale` (None: the library's defaults).
-fn prepared_for(
-    py: Python<'_>,
-    m: &Model,
+/// The key and settings change of `mu` and `torque_scale` (None: the library's defaults).
+type Adjust = Box<dyn FnOnce(AnalysisSettingsBuilder) -> AnalysisSettingsBuilder + Send>;
+
+fn table_options(
     mu: Option<&Bound<'_, PyAny>>,
     torque_scale: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(Arc<PreparedCell>, AnalysisSettings)> {
+) -> Result<(TableKey, Adjust), Failure> {
     let mu = mu.map(|v| options::number(v, "mu")).transpose()?;
     let torque = torque_scale.map(options::torque_scale).transpose()?;
-    let mut b = m.settings();
-    if let Some(mu) = mu {
-        b = b.mu(mu);
-    }
-    if let Some(t) = torque {
-        b = b.torque_scale(t);
-    }
     let key = TableKey::new(mu, torque.as_ref());
-    let settings = work(py, || Ok(b.build()?))?;
-    let cell = work(py, || m.prepared(key, &settings))?;
-    Ok((cell, settings))
+    let adjust: Adjust = Box::new(move |mut b| {
+        if let Some(mu) = mu {
+            b = b.mu(mu);
+        }
+        if let Some(t) = torque {
+            b = b.torque_scale(t);
+        }
+        b
+    });
+    Ok((key, adjust))
 }
 
 fn none_is_absent(v: Option<Bound<'_, PyAny>>) -> Option<Bound<'_, PyAny>> {
@@ -298,19 +300,20 @@ pub fn check(
     let (mu, torque_scale) = (none_is_absent(mu), none_is_absent(torque_scale));
     let m = model.get();
     let texts = grasp_texts(contacts, "contacts")?;
-    let (prepared, settings) = prepared_for(py, m, mu.as_ref(), torque_scale.as_ref())?;
-    let closure = settings.search().closure().clone();
-    let (grasp, hull) = work(py, || {
-        let grasp = parse_grasp(&prepared, &texts)?;
-        let table = &prepared.borrow_dependent().table;
-        let hull = hull_analysis(&table.grasp_primitives(&grasp), table.dim(), &closure);
-        Ok((grasp, hull))
+    let (key, adjust) = table_options(mu.as_ref(), torque_scale.as_ref())?;
+    let (stage, grasp, hull) = work(py, || {
+        let stage = m.stage(key, adjust)?;
+        let grasp = parse_grasp(&stage.cell, &texts)?;
+        let table = &stage.cell.borrow_dependent().table;
+        let closure = stage.settings.search().closure();
+        let hull = hull_analysis(&table.grasp_primitives(&grasp), table.dim(), closure);
+        Ok((stage, grasp, hull))
     })?;
     Ok(Check {
-        prepared,
+        mu: stage.settings.mu(),
+        closure: stage.settings.search().closure().clone(),
+        stage,
         grasp,
-        mu: settings.mu(),
-        closure,
         hull,
         report: OnceLock::new(),
         model: model.clone().unbind(),
@@ -323,10 +326,11 @@ pub fn check(
 /// the hull test of `check` on each, on worker threads, with the interpreter released.
 ///
 /// `grasps`: a list of grasps, each a list of contacts as `check` takes them (`"BODY:INDEX"`,
-/// `(body, index)` or `Contact`). Returns a dict of numpy arrays, one entry per grasp:
-/// `force_closure` (bool), `quality` (float64, Q when force-closure, NaN otherwise),
-/// `hull_quality` (float64, the signed distance to the closest facet, NaN for a flat hull) and
-/// `rank` (int64). `check(model, grasps[i])` gives the same hull values, and the LP side too.
+/// `(body, index)` or `Contact`). Returns a dict of two numpy arrays, one entry per grasp:
+/// `force_closure` (bool) and `quality` (float64, Q when force-closure, NaN otherwise), what
+/// `check(model, grasps[i])` gives as `hull_force_closure` and `quality` (`check` has the rest:
+/// the hull's facets and rank, and the LP side). A grasp whose wrenches a hyperplane through the
+/// origin separates gets no hull: it cannot be force-closure.
 /// `jobs`: worker threads (default: all cores).
 #[pyfunction]
 #[pyo3(signature = (model, grasps, mu=None, torque_scale=None, jobs=None))]
@@ -370,56 +374,45 @@ pub fn check_many<'py>(
         .enumerate()
         .map(|(k, g)| grasp_texts(g, &format!("grasps[{k}]")))
         .collect::<Result<_, _>>()?;
-    let (prepared, settings) = prepared_for(py, m, mu.as_ref(), torque_scale.as_ref())?;
-    let closure = settings.search().closure().clone();
-    let hulls = work(py, || {
+    let (key, adjust) = table_options(mu.as_ref(), torque_scale.as_ref())?;
+    let qualities = work(py, || {
+        let stage = m.stage(key, adjust)?;
         let parsed: Vec<Vec<usize>> = texts
             .iter()
             .enumerate()
             .map(|(k, t)| {
-                parse_grasp(&prepared, t).map_err(|e| match e {
+                parse_grasp(&stage.cell, t).map_err(|e| match e {
                     Failure::Settings(s) => Failure::Settings(format!("grasps[{k}]: {s}")),
                     e => e,
                 })
             })
             .collect::<Result<_, _>>()?;
-        Ok(decide_all(&prepared, &parsed, &closure, jobs))
+        Ok(decide_all(&stage, &parsed, jobs))
     })?;
-    let n = hulls.len();
-    let mut fc = Vec::with_capacity(n);
-    let mut quality = Vec::with_capacity(n);
-    let mut hull_quality = Vec::with_capacity(n);
-    let mut rank = Vec::with_capacity(n);
-    for h in &hulls {
-        let is_fc = h.verdict.is_force_closure();
-        fc.push(is_fc);
-        quality.push(if is_fc {
-            h.quality.unwrap_or(f64::NAN)
-        } else {
-            f64::NAN
-        });
-        hull_quality.push(h.quality.unwrap_or(f64::NAN));
-        rank.push(h.rank as i64);
-    }
+    let fc: Vec<bool> = qualities.iter().map(Option::is_some).collect();
+    let quality: Vec<f64> = qualities.iter().map(|q| q.unwrap_or(f64::NAN)).collect();
     let d = PyDict::new(py);
     d.set_item("force_closure", PyArray1::from_vec(py, fc))?;
     d.set_item("quality", PyArray1::from_vec(py, quality))?;
-    d.set_item("hull_quality", PyArray1::from_vec(py, hull_quality))?;
-    d.set_item("rank", PyArray1::from_vec(py, rank))?;
     Ok(d)
 }
 
-/// The hull analysis of every grasp, split over `jobs` threads in contiguous chunks.
-fn decide_all(
-    prepared: &PreparedCell,
-    grasps: &[Vec<usize>],
-    closure: &ClosureSettings,
-    jobs: usize,
-) -> Vec<HullAnalysis> {
-    let table = &prepared.borrow_dependent().table;
-    let one = |g: &Vec<usize>| hull_analysis(&table.grasp_primitives(g), table.dim(), closure);
+/// `Q` of every force-closure grasp (None for the others), split over `jobs` threads in
+/// contiguous chunks. A grasp whose wrenches a hyperplane through the origin separates is not
+/// force-closure, as its hull would say, so it needs no hull.
+fn decide_all(stage: &Stage, grasps: &[Vec<usize>], jobs: usize) -> Vec<Option<f64>> {
+    let table = &stage.cell.borrow_dependent().table;
+    let closure = stage.settings.search().closure();
+    let one = |g: &Vec<usize>| {
+        let w = table.grasp_primitives(g);
+        if strictly_separated(&w, table.dim()) {
+            return None;
+        }
+        let h = hull_analysis(&w, table.dim(), closure);
+        h.verdict.is_force_closure().then_some(h.quality).flatten()
+    };
     let chunk = grasps.len().div_ceil(jobs.max(1)).max(1);
-    if jobs <= 1 || grasps.len() < 2 * chunk.min(64) {
+    if jobs <= 1 || grasps.len() < 64 {
         return grasps.iter().map(one).collect();
     }
     std::thread::scope(|s| {

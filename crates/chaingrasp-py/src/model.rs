@@ -45,6 +45,12 @@ impl TableKey {
     }
 }
 
+/// The prepared stages with the settings they were prepared for.
+pub(crate) struct Stage {
+    pub(crate) cell: PreparedCell,
+    pub(crate) settings: AnalysisSettings,
+}
+
 /// Tables kept per model beyond the default one: enough for a sweep over a few μ values.
 const TABLES_KEPT: usize = 8;
 
@@ -65,8 +71,8 @@ pub struct Model {
     pub(crate) configuration: Configuration,
     pub(crate) spacing: Option<f64>,
     source: Source,
-    base: Arc<PreparedCell>,
-    tables: Mutex<Vec<(TableKey, Arc<PreparedCell>)>>,
+    base: Arc<Stage>,
+    tables: Mutex<Vec<(TableKey, Arc<Stage>)>>,
 }
 
 impl Model {
@@ -78,30 +84,31 @@ impl Model {
     }
 
     fn boundary_set(&self) -> &Boundary {
-        &self.base.borrow_dependent().boundary
+        &self.base.cell.borrow_dependent().boundary
     }
 
-    /// The prepared stages for μ and torque scale `key`, built once per model and kept.
-    pub(crate) fn prepared(
+    /// The prepared stages for μ and torque scale `key`, built once per model and kept;
+    /// `settings` makes the builder of their settings when they are not kept yet.
+    pub(crate) fn stage(
         &self,
         key: TableKey,
-        settings: &AnalysisSettings,
-    ) -> Result<Arc<PreparedCell>, Failure> {
+        settings: impl FnOnce(AnalysisSettingsBuilder) -> AnalysisSettingsBuilder,
+    ) -> Result<Arc<Stage>, Failure> {
         if key == TableKey::new(None, None) {
             return Ok(self.base.clone());
         }
         let mut tables = self.tables.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((_, cell)) = tables.iter().find(|(k, _)| *k == key) {
-            return Ok(cell.clone());
+        if let Some((_, stage)) = tables.iter().find(|(k, _)| *k == key) {
+            return Ok(stage.clone());
         }
-        let cell = Arc::new(PreparedCell::try_new(self.model.clone(), |m| {
-            prepare(m, settings)
-        })?);
+        let settings = settings(self.settings()).build()?;
+        let cell = PreparedCell::try_new(self.model.clone(), |m| prepare(m, &settings))?;
+        let stage = Arc::new(Stage { cell, settings });
         if tables.len() >= TABLES_KEPT {
             tables.remove(0);
         }
-        tables.push((key, cell.clone()));
-        Ok(cell)
+        tables.push((key, stage.clone()));
+        Ok(stage)
     }
 
     pub(crate) fn body(&self, body: &Bound<'_, PyAny>) -> PyResult<usize> {
@@ -165,9 +172,8 @@ fn prepared_model(
         .configuration(configuration.clone())
         .spacing(spacing)
         .build()?;
-    let base = Arc::new(PreparedCell::try_new(model.clone(), |m| {
-        prepare(m, &settings)
-    })?);
+    let cell = PreparedCell::try_new(model.clone(), |m| prepare(m, &settings))?;
+    let base = Arc::new(Stage { cell, settings });
     Ok(Model {
         model,
         configuration,
@@ -222,9 +228,9 @@ pub(crate) fn boundary_loops(boundary: &Boundary, body: usize) -> Vec<Vec<[f64; 
 }
 
 /// A picture of the posed model alone: its bodies and joints, no grasp.
-fn model_picture(cell: &PreparedCell) -> chaingrasp::render::Picture {
+fn model_picture(stage: &Stage) -> chaingrasp::render::Picture {
     use chaingrasp::render::{Panel, Picture, PictureBody};
-    let posed = &cell.borrow_dependent().posed;
+    let posed = &stage.cell.borrow_dependent().posed;
     let m = posed.model();
     let bodies = m
         .bodies()
@@ -330,7 +336,7 @@ impl Model {
     /// The dimension of the generalized wrench space, n + 2 for n bodies.
     #[getter]
     fn dimension(&self) -> usize {
-        self.base.borrow_dependent().space.dim()
+        self.base.cell.borrow_dependent().space.dim()
     }
 
     /// The boundary spacing of Ω in model units (the default when `load` was given none).
@@ -386,9 +392,11 @@ impl Model {
     /// bodies (parent, joint, reference point, boundary points, shapes), joints (kind, value,
     /// limits, position), the plane, spacing and warnings.
     fn inspect<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let p = self.base.borrow_dependent();
+        let p = self.base.cell.borrow_dependent();
         let r = chaingrasp::report::model_report(&p.posed, &p.boundary);
-        Ok(pythonize::pythonize(py, &r)?)
+        // Through the JSON text, so the dict is exactly what the file holds (lists, not tuples).
+        py.import("json")?
+            .call_method1("loads", (chaingrasp::report::to_json(&r),))
     }
 
     /// The same model at other joint values, given as keywords (`model.with_joints(pivot=0.3)`);
@@ -434,16 +442,16 @@ impl Model {
     /// The model drawn as SVG (Jupyter shows it inline): its bodies and joints at the model's
     /// configuration.
     fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
-        let cell = &self.base;
+        let stage = &self.base;
         work(py, || {
-            Ok(chaingrasp::render::render_svg(&model_picture(cell)))
+            Ok(chaingrasp::render::render_svg(&model_picture(stage)))
         })
     }
 
     /// The picture with a table of the bodies (Jupyter's rich display).
     fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
         let svg = self._repr_svg_(py)?;
-        let p = self.base.borrow_dependent();
+        let p = self.base.cell.borrow_dependent();
         let r = chaingrasp::report::model_report(&p.posed, &p.boundary);
         let mut html = format!(
             "<div><p><b>{}</b>: {}, {}, wrench space dimension {}</p>{svg}\

@@ -55,6 +55,7 @@ def test_model_fields():
     assert m.name == "scissors"
     assert m.joints == ["pivot"]
     assert m.configuration == {"pivot": 0.25}
+    assert m.joints == list(m.limits) and m.parents == {"blade_a": None, "blade_b": "blade_a"}
     assert str(m.source) == "models/scissors.urdf"
     assert m.outline_file is None
     assert chaingrasp.load("models/paper-2link.urdf").outline_file.name == (
@@ -73,8 +74,12 @@ def test_docstrings_and_stubs_ship():
     assert (files / "py.typed").is_file()
     for f in (chaingrasp.load, chaingrasp.analyze, chaingrasp.check, chaingrasp.run_experiment):
         assert f.__doc__ and len(f.__doc__) > 80, f
-    assert "objective='first'" in chaingrasp.analyze.__text_signature__
+    # Defaults are the library's: the signature leaves them to it.
+    assert "objective=None" in chaingrasp.analyze.__text_signature__
     assert chaingrasp.Analysis.to_json.__doc__
     assert chaingrasp.Region.indices.__doc__
     assert issubclass(chaingrasp.ModelError, ValueError)
     assert issubclass(chaingrasp.SettingsError, ValueError)
+    assert issubclass(chaingrasp.ModelFileNotFoundError, chaingrasp.ModelError)
+    assert issubclass(chaingrasp.ModelFileNotFoundError, FileNotFoundError)
+    assert chaingrasp.ModelFileNotFoundError.__module__ == "chaingrasp"

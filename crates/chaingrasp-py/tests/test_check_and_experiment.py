@@ -176,17 +176,16 @@ def test_check_reuses_the_models_table_and_check_many_agrees():
     for mu in (None, 0.3):
         kw = {} if mu is None else {"mu": mu}
         many = chaingrasp.check_many(m, grasps, **kw)
-        assert set(many) == {"force_closure", "quality", "hull_quality", "rank"}
+        assert set(many) == {"force_closure", "quality"}
         assert many["force_closure"].dtype == bool and many["quality"].dtype == np.float64
-        assert many["rank"].dtype == np.int64 and len(many["rank"]) == len(grasps)
+        assert len(many["quality"]) == len(grasps)
         for k, g in enumerate(grasps):
             c = chaingrasp.check(m, g, **kw)
             assert many["force_closure"][k] == c.hull_force_closure
             assert (np.isnan(many["quality"][k]) and c.quality is None) or many["quality"][k] == c.quality
-            hq = c.hull_quality
-            assert (np.isnan(many["hull_quality"][k]) and hq is None) or many["hull_quality"][k] == hq
-            assert many["rank"][k] == c.rank
         assert many["force_closure"][0]
+        # Both answers occur, so the separation shortcut and the hull are both exercised.
+        assert 0 < many["force_closure"].sum() < len(grasps)
         single = chaingrasp.check_many(m, grasps, jobs=1, **kw)
         for key in many:
             assert np.array_equal(single[key], many[key], equal_nan=True)

@@ -389,9 +389,10 @@ def check_many(
     mu: Optional[float] = None,
     torque_scale: Union[None, Literal["auto"], float] = None,
     jobs: Optional[int] = None,
-) -> Dict[str, Union[_Bools, _Floats, _Ints]]:
-    """The hull test of many grasps at once: force_closure, quality (NaN when not FC),
-    hull_quality and rank arrays, one entry per grasp."""
+) -> Dict[str, Union[_Bools, _Floats]]:
+    """The hull test of many grasps at once, on worker threads: force_closure and quality (NaN
+    when not FC) arrays, one entry per grasp, as check's hull_force_closure and quality. mu and
+    torque_scale as for check; jobs: worker threads (default: all cores)."""
 
 def run_experiment(
     path: _Path,

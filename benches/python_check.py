@@ -1,9 +1,10 @@
 """Times `check` on a prepared model against scipy's ConvexHull on the same wrenches, and
 `check_many` against a loop of `check` (a benchmark, not a test; needs scipy).
 
-    python examples/python/bench_check.py [MODEL.urdf ...]
+    python benches/python_check.py [MODEL.urdf ...]
 
-For each model: 1,000 random grasps (2 contacts per body, fixed seed), decided three ways in the
+For each model: 1,000 random grasps (on the bodies of the analysis's contacts, as
+`benches/python_overhead.py` draws them; fixed seed), decided three ways in the
 same process: a loop of `chaingrasp.check`, a loop of `scipy.spatial.ConvexHull` on each grasp's
 primitive wrenches (`Check.wrenches`, taken beforehand) with its quality read off the facet
 offsets, and then 10,000 grasps by `check_many` against a loop of `check`. Prints the best of
@@ -23,8 +24,9 @@ try:
 except ImportError:
     sys.exit("this benchmark compares with scipy: pip install scipy")
 
-REPO = Path(__file__).resolve().parents[2]
-DEFAULT = ["stapler.urdf", "scissors.urdf", "paper-4link-b.urdf"]
+REPO = Path(__file__).resolve().parents[1]
+DEFAULT = ["paper-2link.urdf", "paper-3link.urdf", "paper-4link-a.urdf", "paper-4link-b.urdf",
+           "stapler.urdf"]
 
 
 def best(f, repeats=3):
@@ -36,12 +38,9 @@ def best(f, repeats=3):
     return min(times)
 
 
-def random_grasps(model, n, rng):
+def random_grasps(model, bodies, n, rng):
     sizes = {b: len(model.boundary(b)[0]) for b in model.bodies}
-    return [
-        [(b, int(rng.integers(sizes[b]))) for b in model.bodies for _ in range(2)]
-        for _ in range(n)
-    ]
+    return [[f"{b}:{rng.integers(sizes[b])}" for b in bodies] for _ in range(n)]
 
 
 def scipy_quality(w):
@@ -58,16 +57,18 @@ def main(paths):
           f" {'check x1e4':>11} {'check_many x1e4':>16} {'ratio':>6}")
     for path in paths:
         model = chaingrasp.load(path)
-        grasps = random_grasps(model, 1000, rng)
+        bodies = [c.body for c in chaingrasp.analyze(model).contacts]
+        grasps = random_grasps(model, bodies, 1000, rng)
         wrenches = [chaingrasp.check(model, g).wrenches for g in grasps]
         t_check = best(lambda: [chaingrasp.check(model, g) for g in grasps])
         t_scipy = best(lambda: [scipy_quality(w) for w in wrenches])
-        many = random_grasps(model, 10_000, rng)
+        many = random_grasps(model, bodies, 10_000, rng)
         t_loop = best(lambda: [chaingrasp.check(model, g) for g in many], repeats=1)
         t_many = best(lambda: chaingrasp.check_many(model, many))
+        fc = chaingrasp.check_many(model, many)["force_closure"].mean()
         print(f"{model.name:<16} {model.dimension:>3} {t_check * 1e3:>10.1f}ms {t_scipy * 1e3:>10.1f}ms"
               f" {t_scipy / t_check:>5.2f}x {t_loop * 1e3:>9.0f}ms {t_many * 1e3:>14.1f}ms"
-              f" {t_loop / t_many:>5.1f}x")
+              f" {t_loop / t_many:>5.1f}x  ({fc:.0%} force-closure)")
 
 
 if __name__ == "__main__":
