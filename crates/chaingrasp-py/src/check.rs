@@ -17,15 +17,19 @@ use pyo3::types::{PyDict, PyString, PyTuple};
 use std::sync::{Arc, OnceLock};
 
 /// The verdicts on one given grasp: the hull test and the LP test side by side. The fields carry
-/// the names of `chaingrasp check --json`'s report (`to_json()`). The hull is decided at once;
-/// the LP (and with it the report) the first time one of its fields is read.
+/// the names of `chaingrasp check --json`'s report (`to_json()`). Force closure and `Q` are
+/// decided at once: a grasp whose wrenches a hyperplane through the origin separates is not
+/// force-closure without a hull (the hull, when asked for, says so too), every other grasp gets
+/// its hull. The rest (that hull, the LP, the report) is computed the first time it is read.
 #[pyclass(frozen, module = "chaingrasp", name = "Check")]
 pub struct Check {
     stage: Arc<Stage>,
     grasp: Vec<usize>,
     mu: f64,
     closure: ClosureSettings,
-    hull: HullAnalysis,
+    /// A separating hyperplane was found: not force-closure, and the hull waits until asked for.
+    separated: bool,
+    hull: OnceLock<HullAnalysis>,
     report: OnceLock<Report>,
     /// The model and the arguments, for pickling.
     model: Py<Model>,
@@ -34,13 +38,18 @@ pub struct Check {
 }
 
 impl Check {
+    fn hull(&self) -> &HullAnalysis {
+        self.hull.get_or_init(|| {
+            let table = &self.stage.cell.borrow_dependent().table;
+            hull_analysis(&table.grasp_primitives(&self.grasp), table.dim(), &self.closure)
+        })
+    }
+
     fn report(&self) -> &Report {
         self.report.get_or_init(|| {
             let p = self.stage.cell.borrow_dependent();
-            let direction = self
-                .hull
-                .closest
-                .map(|k| self.hull.facets[k].normal.as_slice());
+            let hull = self.hull();
+            let direction = hull.closest.map(|k| hull.facets[k].normal.as_slice());
             let w = p.table.grasp_primitives(&self.grasp);
             let lp = lp_analysis(&w, p.table.dim(), direction, &self.closure);
             report::check_report(
@@ -49,7 +58,7 @@ impl Check {
                 &p.space,
                 self.mu,
                 &self.grasp,
-                &self.hull,
+                hull,
                 &lp,
                 self.closure.tolerance(),
             )
@@ -62,7 +71,7 @@ impl Check {
     /// Whether the hull test finds the grasp force-closure.
     #[getter]
     fn hull_force_closure(&self) -> bool {
-        self.hull.verdict.is_force_closure()
+        !self.separated && self.hull().verdict.is_force_closure()
     }
     /// Whether the LP test finds it force-closure.
     #[getter]
@@ -72,22 +81,22 @@ impl Check {
     /// Q when force-closure, else None.
     #[getter]
     fn quality(&self) -> Option<f64> {
-        self.hull
-            .verdict
-            .is_force_closure()
-            .then_some(self.hull.quality)
-            .flatten()
+        if self.separated {
+            return None;
+        }
+        let hull = self.hull();
+        hull.verdict.is_force_closure().then_some(hull.quality).flatten()
     }
     /// The signed distance from the origin to the closest facet of the wrench hull (Q when
     /// force-closure, <= 0 otherwise); None when the hull is flat.
     #[getter]
     fn hull_quality(&self) -> Option<f64> {
-        self.hull.quality
+        self.hull().quality
     }
     /// The hull verdict: "fc", "not_fc" or "undecided".
     #[getter]
     fn hull_verdict(&self) -> &'static str {
-        self.hull.verdict.label()
+        self.hull().verdict.label()
     }
     /// The LP verdict: "fc", "not_fc" or "undecided".
     #[getter]
@@ -129,7 +138,7 @@ impl Check {
     /// The linear rank of the primitive wrenches.
     #[getter]
     fn rank(&self) -> usize {
-        self.hull.rank
+        self.hull().rank
     }
     /// The grasp's contacts.
     #[getter]
@@ -177,11 +186,10 @@ impl Check {
         Ok((f, args))
     }
     fn __repr__(&self) -> String {
-        format!(
-            "<chaingrasp.Check hull {}, quality {}>",
-            self.hull.verdict.label(),
-            self.hull.quality.map_or("-".into(), |q| format!("{q:.6}"))
-        )
+        match self.quality() {
+            Some(q) => format!("<chaingrasp.Check force-closure, Q = {q:.6}>"),
+            None => "<chaingrasp.Check not force-closure>".to_string(),
+        }
     }
 }
 
@@ -301,19 +309,25 @@ pub fn check(
     let m = model.get();
     let texts = grasp_texts(contacts, "contacts")?;
     let (key, adjust) = table_options(mu.as_ref(), torque_scale.as_ref())?;
-    let (stage, grasp, hull) = work(py, || {
+    let (stage, grasp, separated, hull) = work(py, || {
         let stage = m.stage(key, adjust)?;
         let grasp = parse_grasp(&stage.cell, &texts)?;
         let table = &stage.cell.borrow_dependent().table;
         let closure = stage.settings.search().closure();
-        let hull = hull_analysis(&table.grasp_primitives(&grasp), table.dim(), closure);
-        Ok((stage, grasp, hull))
+        let w = table.grasp_primitives(&grasp);
+        let separated = strictly_separated(&w, table.dim());
+        let hull = OnceLock::new();
+        if !separated {
+            let _ = hull.set(hull_analysis(&w, table.dim(), closure));
+        }
+        Ok((stage, grasp, separated, hull))
     })?;
     Ok(Check {
         mu: stage.settings.mu(),
         closure: stage.settings.search().closure().clone(),
         stage,
         grasp,
+        separated,
         hull,
         report: OnceLock::new(),
         model: model.clone().unbind(),
@@ -331,7 +345,8 @@ pub fn check(
 /// `check(model, grasps[i])` gives as `hull_force_closure` and `quality` (`check` has the rest:
 /// the hull's facets and rank, and the LP side). A grasp whose wrenches a hyperplane through the
 /// origin separates gets no hull: it cannot be force-closure.
-/// `jobs`: worker threads (default: all cores).
+/// `mu` and `torque_scale` as for `check` (one wrench table serves every grasp). `jobs`: worker
+/// threads (default: all cores).
 #[pyfunction]
 #[pyo3(signature = (model, grasps, mu=None, torque_scale=None, jobs=None))]
 pub fn check_many<'py>(
