@@ -27,7 +27,7 @@ if [ "$status" -eq 5 ]; then
 fi
 if [ "$status" -eq 0 ] && [ "$#" -eq 0 ]; then
   "$venv/bin/python" -m ipykernel install --prefix "$venv" --name python3 >/dev/null
-  MPLBACKEND=Agg JUPYTER_PATH="$venv/share/jupyter" "$venv/bin/python" - <<'PY' || status=$?
+  JUPYTER_PATH="$venv/share/jupyter" "$venv/bin/python" - <<'PY' || status=$?
 import nbclient
 import nbformat
 

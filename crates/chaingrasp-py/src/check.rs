@@ -41,7 +41,11 @@ impl Check {
     fn hull(&self) -> &HullAnalysis {
         self.hull.get_or_init(|| {
             let table = &self.stage.cell.borrow_dependent().table;
-            hull_analysis(&table.grasp_primitives(&self.grasp), table.dim(), &self.closure)
+            hull_analysis(
+                &table.grasp_primitives(&self.grasp),
+                table.dim(),
+                &self.closure,
+            )
         })
     }
 
@@ -85,7 +89,10 @@ impl Check {
             return None;
         }
         let hull = self.hull();
-        hull.verdict.is_force_closure().then_some(hull.quality).flatten()
+        hull.verdict
+            .is_force_closure()
+            .then_some(hull.quality)
+            .flatten()
     }
     /// The signed distance from the origin to the closest facet of the wrench hull (Q when
     /// force-closure, <= 0 otherwise); None when the hull is flat.

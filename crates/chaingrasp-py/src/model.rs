@@ -190,43 +190,6 @@ fn rows<'py>(py: Python<'py>, v: &[[f64; 2]]) -> Bound<'py, PyArray2<f64>> {
         .into_pyarray(py)
 }
 
-/// The closed loops of a body's sampled boundary in plane coordinates, each walked along the
-/// points' `neighbors` links, so consecutive rows are neighbours along the outline and no row
-/// joins two loops. A run whose link breaks (a junction of shapes that could not be followed) is
-/// returned as it is, open.
-pub(crate) fn boundary_loops(boundary: &Boundary, body: usize) -> Vec<Vec<[f64; 2]>> {
-    let range = boundary.body_range(body);
-    let pts = boundary.points();
-    let mut seen = vec![false; range.len()];
-    let mut loops = Vec::new();
-    let in_body = |i: usize| range.contains(&i);
-    for start in range.clone() {
-        if seen[start - range.start] {
-            continue;
-        }
-        // Walk back to the start of an open run, so an open run comes out whole.
-        let mut first = start;
-        while let Some(p) = pts[first].neighbors[0].filter(|&p| in_body(p)) {
-            if p == start || seen[p - range.start] {
-                break;
-            }
-            first = p;
-        }
-        let mut run = Vec::new();
-        let mut i = first;
-        loop {
-            seen[i - range.start] = true;
-            run.push([pts[i].position.x, pts[i].position.y]);
-            match pts[i].neighbors[1].filter(|&n| in_body(n)) {
-                Some(n) if !seen[n - range.start] => i = n,
-                _ => break,
-            }
-        }
-        loops.push(run);
-    }
-    loops
-}
-
 /// A picture of the posed model alone: its bodies and joints, no grasp.
 fn model_picture(stage: &Stage) -> chaingrasp::render::Picture {
     use chaingrasp::render::{Panel, Picture, PictureBody};
@@ -364,26 +327,40 @@ impl Model {
         Ok((rows(py, &points), rows(py, &normals)))
     }
 
-    /// The outline of one body (name or number) at the model's configuration: a list of closed
-    /// loops, each a float64 array of shape (k, 2) in plane coordinates whose last row joins its
-    /// first. Consecutive rows are neighbours along the boundary, so `plot(loop[:, 0], loop[:, 1])`
-    /// over the loop with its first row appended draws the outline without chords.
+    /// The outline of one body (name or number) at the model's configuration: the union of its
+    /// shapes as closed loops, each a float64 array of shape (k, 2) in plane coordinates, its
+    /// first vertex not repeated at the end; outer loops counter-clockwise, holes clockwise
+    /// (discs and capsules as polygons of 256 edges a turn). Draw each loop with its first row
+    /// appended: no chords, holes as holes.
     fn outline<'py>(
         &self,
         py: Python<'py>,
         body: &Bound<'py, PyAny>,
     ) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
         let b = self.body(body)?;
-        Ok(boundary_loops(self.boundary_set(), b)
+        let posed = &self.base.cell.borrow_dependent().posed;
+        Ok(posed
+            .outline(b)
             .iter()
-            .map(|l| rows(py, l))
+            .map(|l| {
+                let v: Vec<[f64; 2]> = l.iter().map(|p| [p.x, p.y]).collect();
+                rows(py, &v)
+            })
             .collect())
     }
 
-    /// The boundary length of one body (name or number) in model units: what a region's
-    /// `boundary_fraction` is a share of (the sum of the distances between neighbouring points of
-    /// Ω on the body, every loop included).
+    /// The length of one body's outline (name or number) in model units: the perimeter of the
+    /// union of its shapes, holes included (the loops of `outline`). The sampled boundary is a
+    /// little shorter (its chords cut corners): see `boundary_length`.
     fn perimeter(&self, body: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let b = self.body(body)?;
+        Ok(self.model.perimeter(b))
+    }
+
+    /// The length of one body's sampled boundary (name or number) in model units: the sum of the
+    /// distances between neighbouring points of Ω on the body, every loop included. A region's
+    /// `boundary_fraction` is its `arc_length` over this (the summary's "share").
+    fn boundary_length(&self, body: &Bound<'_, PyAny>) -> PyResult<f64> {
         let b = self.body(body)?;
         Ok(chaingrasp::regions::body_perimeter(self.boundary_set(), b))
     }
@@ -469,7 +446,7 @@ impl Model {
                 escape(body.parent.as_deref().unwrap_or("-")),
                 escape(body.joint.as_deref().unwrap_or("-")),
                 body.boundary_points,
-                chaingrasp::regions::body_perimeter(&p.boundary, b)
+                self.model.perimeter(b)
             ));
         }
         html.push_str("</table></div>");

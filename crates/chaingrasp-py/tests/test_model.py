@@ -16,28 +16,42 @@ def rel(path):
     return str(path.relative_to(path.parents[1]))
 
 
+def signed_area(loop):
+    x, y = loop[:, 0], loop[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def distance_to_loops(p, loops):
+    """The distance from point p to the nearest edge of any closed loop."""
+    best = math.inf
+    for loop in loops:
+        a, b = loop, np.roll(loop, -1, axis=0)
+        ab = b - a
+        t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300), 0, 1)
+        best = min(best, float(np.min(np.linalg.norm(a + t[:, None] * ab - p, axis=1))))
+    return best
+
+
 @pytest.mark.parametrize("model_path", MODELS, ids=lambda p: p.stem)
-def test_outline_loops_are_closed_chains_of_neighbours(model_path):
+def test_outline_loops_are_the_boundary_of_the_union(model_path):
     m = chaingrasp.load(rel(model_path))
     for body in m.bodies:
         loops = m.outline(body)
-        points, _ = m.boundary(body)
         assert loops, body
-        rows = np.concatenate(loops)
-        # Every boundary point once, in some loop.
-        assert len(rows) == len(points)
-        assert sorted(map(tuple, rows.tolist())) == sorted(map(tuple, points.tolist()))
         for loop in loops:
             assert loop.dtype == np.float64 and loop.ndim == 2 and loop.shape[1] == 2
-            closed = np.vstack([loop, loop[:1]])
-            steps = np.linalg.norm(np.diff(closed, axis=0), axis=1)
-            # No chord: consecutive rows (the closing one too) are neighbours, about one
-            # spacing apart, never across the body.
-            assert steps.max() < 3.0 * m.spacing, (body, steps.max(), m.spacing)
-        # The perimeter is the loops' length: what a region's share divides by.
-        length = sum(
-            np.linalg.norm(np.diff(np.vstack([l, l[:1]]), axis=0), axis=1).sum() for l in loops
-        )
+            assert len(loop) >= 3 and not np.array_equal(loop[0], loop[-1])
+        areas = [signed_area(l) for l in loops]
+        # Outer loops counter-clockwise, holes clockwise: the enclosed area is positive.
+        assert max(areas) > 0 and sum(areas) > 0
+        # Every sampled boundary point lies on the outline (discs are 256-gons: within 1e-4 of
+        # the size), so the loops draw the boundary Ω was sampled on, without chords.
+        points, _ = m.boundary(body)
+        size = float(np.ptp(points, axis=0).max())
+        for p in points[:: max(1, len(points) // 40)]:
+            assert distance_to_loops(p, loops) < 1e-4 * size, (body, p)
+        # The perimeter is the loops' length.
+        length = sum(np.linalg.norm(np.roll(l, -1, axis=0) - l, axis=1).sum() for l in loops)
         assert math.isclose(m.perimeter(body), length, rel_tol=1e-9)
 
 
@@ -46,12 +60,25 @@ def test_outline_of_the_scissors_draws_no_chord_where_boundary_rows_do():
     points, _ = m.boundary("blade_a")
     jumps = np.linalg.norm(np.diff(points, axis=0), axis=1)
     assert jumps.max() > 10 * m.spacing  # the rows of boundary() jump across the blade
+    # Each edge of the outline runs along the boundary, never across the blade: its midpoint
+    # is within a spacing of a sampled point.
     for loop in m.outline("blade_a"):
-        closed = np.vstack([loop, loop[:1]])
-        assert np.linalg.norm(np.diff(closed, axis=0), axis=1).max() < 3 * m.spacing
+        mids = 0.5 * (loop + np.roll(loop, -1, axis=0))
+        for mid in mids:
+            assert np.min(np.linalg.norm(points - mid, axis=1)) < 1.5 * m.spacing
 
 
-def test_shares_are_arc_length_over_perimeter(tmp_path):
+def test_the_outline_moves_with_the_joints():
+    m = chaingrasp.load("models/scissors.urdf")
+    opened = m.with_joints(pivot=0.4)
+    for a, b in zip(m.outline("blade_a"), opened.outline("blade_a")):
+        assert np.allclose(a, b)
+    moved = [np.array_equal(a, b) for a, b in zip(m.outline("blade_b"), opened.outline("blade_b"))]
+    assert not any(moved)
+    assert math.isclose(m.perimeter("blade_b"), opened.perimeter("blade_b"), rel_tol=1e-12)
+
+
+def test_shares_are_arc_length_over_the_boundary_length(tmp_path):
     m = chaingrasp.load("models/scissors.urdf")
     a = chaingrasp.analyze(m, objective="regions", candidates=100)
     r = report(cli_json(tmp_path, "analyze", "models/scissors.urdf", "--quiet",
@@ -60,9 +87,13 @@ def test_shares_are_arc_length_over_perimeter(tmp_path):
         assert reg.boundary_fraction == rr["boundary_fraction"]
         assert reg.weakest == rr["weakest"]
         if len(reg) > 1:
+            # The share's denominator is the sampled boundary's length, a little shorter than
+            # the outline's perimeter (chords cut the corners).
             assert math.isclose(
-                reg.boundary_fraction, reg.arc_length / m.perimeter(reg.body), rel_tol=1e-12
+                reg.boundary_fraction, reg.arc_length / m.boundary_length(reg.body), rel_tol=1e-12
             )
+    for body in m.bodies:
+        assert 0.95 * m.perimeter(body) < m.boundary_length(body) <= m.perimeter(body) * (1 + 1e-9)
 
 
 def test_inspect_is_the_cli_inspect(tmp_path):

@@ -112,7 +112,10 @@ class Model:
         """The body's outline as closed loops, each a float64 array of shape (k, 2) in plane
         coordinates whose last row joins its first: plot each loop closed, with no chords."""
     def perimeter(self, body: Union[str, int]) -> float:
-        """The body's boundary length: what a region's boundary_fraction is a share of."""
+        """The length of the body's outline (the union of its shapes, holes included)."""
+    def boundary_length(self, body: Union[str, int]) -> float:
+        """The length of the body's sampled boundary: what a region's boundary_fraction is a
+        share of."""
     def inspect(self) -> Dict[str, Any]:
         """What `chaingrasp inspect --json` writes for this model at its configuration."""
     def with_joints(self, **joints: _Joint) -> "Model":
