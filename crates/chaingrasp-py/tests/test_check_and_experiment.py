@@ -193,3 +193,21 @@ def test_check_reuses_the_models_table_and_check_many_agrees():
         chaingrasp.check_many(m, [grasps[0], []])
     with pytest.raises(chaingrasp.SettingsError, match=r"grasps\[0\]: contact 'blade_a:99999'"):
         chaingrasp.check_many(m, [["blade_a:99999", "blade_b:1"]])
+
+
+def test_checks_shortcut_is_the_hulls_verdict():
+    """A grasp decided without its hull (a separating hyperplane) gets the answer its hull gives
+    when asked for."""
+    m = chaingrasp.load("models/paper-3link.urdf")
+    sizes = {b: len(m.boundary(b)[0]) for b in m.bodies}
+    rng = np.random.default_rng(3)
+    seen = set()
+    for _ in range(150):
+        grasp = [(b, int(rng.integers(sizes[b]))) for b in m.bodies for _ in range(2)]
+        fast = chaingrasp.check(m, grasp)
+        fc, q = fast.hull_force_closure, fast.quality
+        assert fc == (fast.hull_verdict == "fc")
+        assert q == (fast.hull_quality if fc else None)
+        assert fast.agree == (fast.lp_force_closure == fc)
+        seen.add(fc)
+    assert seen == {True, False}

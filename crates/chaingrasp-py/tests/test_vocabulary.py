@@ -24,6 +24,7 @@ CLI_ONLY_COMMANDS = {
     "plot",  # draws results.csv columns; in Python, ExperimentResult.to_pandas() and matplotlib
     "crosscheck",  # a diagnostic of the hull and LP tests over random grasps
     "generate",  # writes generated URDF files
+    "view",  # a local web server and page; in notebooks, models and analyses draw inline
 }
 
 # Options of the command line alone, with the Python form that replaces each.
