@@ -20,6 +20,8 @@ try:
 
     matplotlib.use("Agg")  # files only, no window
     import matplotlib.pyplot as plt
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MplPath
 except ImportError:
     sys.exit("this example draws with matplotlib: pip install matplotlib")
 
@@ -34,18 +36,22 @@ if not a.force_closure:
 
 fig, ax = plt.subplots(figsize=(8, 5))
 for body in model.bodies:
-    # Closed loops along the boundary (holes included): no chord across the body.
-    for loop in model.outline(body):
-        closed = np.vstack([loop, loop[:1]])
-        ax.fill(closed[:, 0], closed[:, 1], color="0.92", lw=0)
-        ax.plot(closed[:, 0], closed[:, 1], color="0.45", lw=0.8)
+    # One compound path per body: outer loops counter-clockwise, holes clockwise, so the fill
+    # leaves the holes open and no edge crosses the body.
+    loops = model.outline(body)
+    vertices = np.vstack([np.vstack([loop, loop[:1]]) for loop in loops])
+    codes = np.concatenate(
+        [[MplPath.MOVETO] + [MplPath.LINETO] * (len(loop) - 1) + [MplPath.CLOSEPOLY] for loop in loops]
+    )
+    ax.add_patch(PathPatch(MplPath(vertices, codes), facecolor="0.92", edgecolor="0.45", lw=0.8))
 colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+ax.autoscale_view()
 arrow = 0.04 * max(ax.get_xlim()[1] - ax.get_xlim()[0], ax.get_ylim()[1] - ax.get_ylim()[0])
 for k, (contact, region) in enumerate(zip(a.contacts, a.regions)):
     color = colors[k % len(colors)]
     ax.scatter(
         region.points[:, 0], region.points[:, 1], s=14, color=color,
-        label=f"c{k + 1} on {region.body}: {len(region)} points, "
+        label=f"c{k + 1} on {region.body}: {len(region)} point{'s' if len(region) != 1 else ''}, "
         f"{100 * region.boundary_fraction:.2f}% of its boundary"
         + (" (weakest)" if region.weakest else ""),
     )
