@@ -36,3 +36,17 @@ def test_examples_run(tmp_path):
     else:
         assert plot.returncode == 0, plot.stderr
         assert (tmp_path / "stapler-regions.png").stat().st_size > 10_000
+
+
+def test_the_tour_notebook_reads_attributes_not_json():
+    """The tour (executed by scripts/python-tests.sh) gets every figure it shows from attributes:
+    no JSON report is parsed."""
+    import json
+
+    nb = json.loads((REPO / "examples/python/tour.ipynb").read_text())
+    code = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
+    assert "to_json" not in code and "json" not in code
+    for used in ("chaingrasp.load", "chaingrasp.analyze", "with_joints", ".outline(",
+                 ".weakest", "boundary_fraction", "print(a)", "check_many"):
+        assert used in code, used
+    assert all(not c.get("outputs") for c in nb["cells"] if c["cell_type"] == "code")
