@@ -160,7 +160,7 @@ def test_svg_is_the_cli_picture(tmp_path, name):
 
 def test_quality_objective_raises_q():
     m = chaingrasp.load("models/toy-truck.urdf")
-    first = chaingrasp.analyze(m)
+    first = chaingrasp.analyze(m, objective="first")
     better = chaingrasp.analyze(m, objective="quality")
     assert first.improvement is None
     im = better.improvement
