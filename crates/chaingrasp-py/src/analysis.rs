@@ -543,7 +543,7 @@ pub fn _analysis_from(
 }
 
 /// The keyword arguments of `analyze`, in its order.
-pub(crate) const ANALYZE_OPTIONS: [&str; 14] = [
+pub(crate) const ANALYZE_OPTIONS: [&str; 15] = [
     "mu",
     "seed",
     "contacts",
@@ -558,6 +558,7 @@ pub(crate) const ANALYZE_OPTIONS: [&str; 14] = [
     "candidates",
     "budget_ms",
     "improve",
+    "covered",
 ];
 
 /// The settings of `analyze` from its keyword values (`get(name)`: the value given, None for the
@@ -581,6 +582,9 @@ fn analysis_settings<'py>(
     }
     if let Some(v) = get("search") {
         b = b.search_method(options::search(&v)?);
+    }
+    if let Some(v) = get("covered") {
+        b = b.covered(options::covered(&v)?);
     }
     if let Some(v) = get("verify") {
         b = b.verify(options::count(&v, "verify")?);
@@ -664,7 +668,8 @@ fn run<'py>(
 /// sample from the regions and check. `torque_scale`: "auto" or a positive number.
 /// `max_iterations`: the bound on Algorithm 1's grasps. `candidates`: the objective's candidate
 /// count. `budget_ms`: a wall-time cap on the objective's search. `improve`: the command line's
-/// `--improve N`, the same as objective="quality", candidates=N.
+/// `--improve N`, the same as objective="quality", candidates=N. `covered`: "exclude" (no contact
+/// or region point inside another body's outline) or "allow".
 ///
 /// No grasp within `max_iterations` is an answer (`force_closure` False), not an error. Bad
 /// options raise `SettingsError` naming the option. The interpreter is released while it runs.
@@ -672,7 +677,7 @@ fn run<'py>(
 #[pyo3(signature = (
     model, mu=None, seed=None, contacts=None, rule=None, min_quality_ratio=None,
     min_quality=None, objective=None, search=None, verify=None, torque_scale=None,
-    max_iterations=None, candidates=None, budget_ms=None, improve=None
+    max_iterations=None, candidates=None, budget_ms=None, improve=None, covered=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn analyze<'py>(
@@ -692,6 +697,7 @@ pub fn analyze<'py>(
     candidates: Option<Bound<'py, PyAny>>,
     budget_ms: Option<Bound<'py, PyAny>>,
     improve: Option<Bound<'py, PyAny>>,
+    covered: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Analysis> {
     let values = [
         mu,
@@ -708,6 +714,7 @@ pub fn analyze<'py>(
         candidates,
         budget_ms,
         improve,
+        covered,
     ];
     let kwargs = PyDict::new(py);
     for (name, v) in ANALYZE_OPTIONS.iter().zip(&values) {

@@ -217,6 +217,11 @@ pub(crate) fn search(value: &Bound<'_, PyAny>) -> Result<SearchMethod, Failure> 
     label(value, "search")
 }
 
+/// `covered`: `exclude` or `allow`.
+pub(crate) fn covered(value: &Bound<'_, PyAny>) -> Result<chaingrasp::CoveredPoints, Failure> {
+    label(value, "covered")
+}
+
 /// `objective`: `first`, `quality` or `regions`.
 pub(crate) fn objective(value: &Bound<'_, PyAny>) -> Result<chaingrasp::Objective, Failure> {
     label(value, "objective")

@@ -371,6 +371,7 @@ def analyze(
     candidates: Optional[int] = None,
     budget_ms: Optional[int] = None,
     improve: Optional[int] = None,
+    covered: Optional[Literal["exclude", "allow"]] = None,
 ) -> Analysis:
     """Finds a force-closure grasp (Algorithm 1) and its independent contact regions
     (Algorithm 2), with the command line's options; None takes the library's default (the
