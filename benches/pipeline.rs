@@ -9,9 +9,10 @@ mod common;
 
 use chaingrasp::analysis::{analyze, AnalysisSettings};
 use chaingrasp::boundary::{default_spacing, sample_boundary};
-use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
+use chaingrasp::closure::{hull_analysis, lp_verdict, small_hull_analysis, ClosureSettings};
 use chaingrasp::kinematics::PosedModel;
 use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::objective::{search_regions, search_starts, RegionSearchSettings};
 use chaingrasp::regions::{contact_regions, RegionRule};
 use chaingrasp::synthesis::{find_grasp, SearchMethod};
 use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
@@ -133,6 +134,13 @@ fn hull_and_lp(c: &mut Criterion) {
         });
     }
     hull.finish();
+    let mut small = c.benchmark_group("small_hull_test");
+    for (case, (w, d)) in cases.iter().zip(&grasps) {
+        small.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter(|| black_box(small_hull_analysis(w, *d, &closure).facets.len()))
+        });
+    }
+    small.finish();
     let mut lp = c.benchmark_group("lp_test");
     for (case, (w, d)) in cases.iter().zip(&grasps) {
         lp.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
@@ -167,6 +175,66 @@ fn searches(c: &mut Criterion) {
         }
         g.finish();
     }
+}
+
+/// Algorithm 1 per iteration (per grasp tried): seeds 1, 2, ... in turn, the time over the
+/// iterations they took.
+fn algorithm1_per_iteration(c: &mut Criterion) {
+    let mut g = c.benchmark_group("algorithm1_per_iteration");
+    for case in cases() {
+        if case.name == "chain-6" {
+            continue;
+        }
+        let (boundary, table, plan) = setup(&case.model, &case.settings);
+        g.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter_custom(|iters| {
+                let (mut done, mut seed) = (0u64, 0u64);
+                let t = std::time::Instant::now();
+                while done < iters {
+                    seed += 1;
+                    let search = case.settings.search().with_seed(seed);
+                    done += find_grasp(&table, &boundary, &plan, &search).iterations as u64;
+                }
+                t.elapsed().mul_f64(iters as f64 / done as f64)
+            })
+        });
+    }
+    g.finish();
+}
+
+/// The region search per candidate grasp (`--objective regions` at the floor `Q` of Algorithm 1's
+/// grasp, 600 candidates from its two starts, seeds in turn): the time over the candidates
+/// evaluated.
+fn region_search_per_candidate(c: &mut Criterion) {
+    let mut g = c.benchmark_group("region_search_per_candidate");
+    for case in cases() {
+        if case.name.starts_with("chain") {
+            continue;
+        }
+        let (boundary, table, plan) = setup(&case.model, &case.settings);
+        let closure = ClosureSettings::default();
+        let found = find_grasp(&table, &boundary, &plan, case.settings.search());
+        let q = found.hull.quality.expect("FC");
+        let starts = search_starts(&table, &boundary, &found.grasp, &found.hull, 1, &closure);
+        g.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter_custom(|iters| {
+                let (mut done, mut seed) = (0u64, 0u64);
+                let t = std::time::Instant::now();
+                while done < iters {
+                    seed += 1;
+                    let rs = RegionSearchSettings::builder(q)
+                        .candidates(600)
+                        .seed(seed)
+                        .build()
+                        .expect("valid");
+                    let out = search_regions(&table, &boundary, &starts, &rs, &mut |_, _| {});
+                    done += out.map_or(600, |o| o.candidates) as u64;
+                }
+                t.elapsed().mul_f64(iters as f64 / done as f64)
+            })
+        });
+    }
+    g.finish();
 }
 
 fn settings_for(case: &Case, method: SearchMethod) -> AnalysisSettings {
@@ -218,6 +286,7 @@ fn whole_analysis(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = config();
-    targets = load_and_sample, wrench_table, hull_and_lp, searches, algorithm2, whole_analysis
+    targets = load_and_sample, wrench_table, hull_and_lp, searches, algorithm1_per_iteration,
+        region_search_per_candidate, algorithm2, whole_analysis
 }
 criterion_main!(benches);

@@ -170,8 +170,8 @@ fn run_peer(links: usize, spacing: f64) -> Option<(f64, f64, usize)> {
 fn chains_and_peer(links: &[usize]) {
     const SEEDS: u64 = 5;
     println!("### Generated chains against the peer (spacing 0.005, mu 0.5, torque scale 1, 2 contacts per body), medians over seeds 1..={SEEDS} (peer: its seeds 0..4)\n");
-    println!("| links | dim | points/body | peer random search ms | ours random search ms | speed-up | ours Alg. 1 ms | peer ICR ms | ours ICR (Alg. 2) ms | speed-up | peer facets | our facets | hull of the FC grasp ms | LP verdict ms |");
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("| links | dim | points/body | peer random search ms | ours random search ms | speed-up | ours Alg. 1 ms | Alg. 1 speed-up | peer ICR ms | ours ICR (Alg. 2) ms | speed-up | peer facets | our facets | hull of the FC grasp ms | LP verdict ms |");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for &n in links {
         let model = chain(n);
         let s = peer_settings(&model, 0.005, SearchMethod::Random, 1);
@@ -210,18 +210,16 @@ fn chains_and_peer(links: &[usize]) {
         }
         let peer = run_peer(n, 0.005);
         let (rs, icr) = (median(rs), median(icr));
+        let a1 = (!a1.is_empty()).then(|| median(a1));
         let fmt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.2}"));
         println!(
-            "| {n} | {} | {} | {} | {rs:.3} | {} | {} | {} | {icr:.3} | {} | {} | {} | {:.2} | {:.3} |",
+            "| {n} | {} | {} | {} | {rs:.3} | {} | {} | {} | {} | {icr:.3} | {} | {} | {} | {:.2} | {:.3} |",
             table.dim(),
             boundary.body_range(0).len(),
             fmt(peer.map(|p| p.0)),
             fmt(peer.map(|p| p.0 / rs)),
-            if a1.is_empty() {
-                "-".into()
-            } else {
-                format!("{:.3}", median(a1))
-            },
+            a1.map_or("-".into(), |t| format!("{t:.3}")),
+            fmt(peer.zip(a1).map(|(p, t)| p.0 / t)),
             fmt(peer.map(|p| p.1)),
             fmt(peer.map(|p| p.1 / icr)),
             peer.map_or("-".into(), |p| p.2.to_string()),
@@ -371,6 +369,11 @@ fn main() {
         "## chaingrasp tables (release, one thread{})\n",
         if full { ", full" } else { ", quick" }
     );
+    if std::env::var("CHAINGRASP_TABLES").is_ok_and(|v| v == "peer") {
+        // The peer table alone, 2–6 links: the Algorithm 1 ratio, side by side in one run.
+        chains_and_peer(&[2, 3, 4, 5, 6]);
+        return;
+    }
     paper_models();
     if full {
         chains_and_peer(&[2, 3, 4, 5, 6, 8]);

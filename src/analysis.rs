@@ -884,6 +884,29 @@ pub fn analyze_observed<'m>(
 ) -> Result<Analysis<'m>, AnalysisError> {
     let t0 = Instant::now();
     let p = prepare(model, settings)?;
+    analyze_from(model, p, settings, observe, t0)
+}
+
+/// [`analyze`] on a model already prepared for these settings ([`prepare`] with the same
+/// configuration, spacing, contact model and torque scale), so that runs sharing them (an
+/// experiment's seeds, rules and ratios) pose, sample and tabulate once: the same analysis, with
+/// `timings.setup` counting only the contact plan's checks.
+pub fn analyze_prepared<'m>(
+    model: &'m PlanarModel,
+    prepared: Prepared<'m>,
+    settings: &AnalysisSettings,
+) -> Result<Analysis<'m>, AnalysisError> {
+    analyze_from(model, prepared, settings, &mut |_| {}, Instant::now())
+}
+
+/// The stages after [`prepare`], timed from `t0`.
+fn analyze_from<'m>(
+    model: &'m PlanarModel,
+    p: Prepared<'m>,
+    settings: &AnalysisSettings,
+    observe: &mut dyn FnMut(Progress),
+    t0: Instant,
+) -> Result<Analysis<'m>, AnalysisError> {
     let plan = settings.contacts.plan(model)?;
     plan.validate(model, &p.boundary, p.table.primitives_per_point())?;
     let t1 = Instant::now();

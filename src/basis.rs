@@ -20,12 +20,13 @@
 
 use crate::boundary::Boundary;
 use crate::closure::{
-    hull_analysis, hull_analysis_within, hull_free_analysis, ClosureSettings, HullAnalysis,
-    HullMethod,
+    hull_analysis, hull_analysis_within, hull_free_analysis, small_hull_analysis, ClosureSettings,
+    HullAnalysis, HullMethod,
 };
 use crate::math::Real;
 use crate::regions::{
-    basis_hull, body_perimeter, subpolytope_regions, ContactRegion, RegionBasis, RegionRule,
+    basis_hull_by, body_perimeter, subpolytope_regions, ContactRegion, HullFn, RegionBasis,
+    RegionRule,
 };
 use crate::wrench::WrenchTable;
 
@@ -155,6 +156,7 @@ pub struct BasisSettings {
     whole_hull_facets: usize,
     extra_rows: usize,
     free_rounds: usize,
+    small_hulls: bool,
 }
 
 impl Default for BasisSettings {
@@ -171,6 +173,7 @@ impl Default for BasisSettings {
             whole_hull_facets: 10_000,
             extra_rows: 8,
             free_rounds: 8,
+            small_hulls: false,
         }
     }
 }
@@ -207,14 +210,21 @@ impl BasisSettings {
     /// costs the partial builds up to it, and the search scores hundreds of candidates. 20 000
     /// facets per sub-polytope hull, 2 extra rows, no freeing rounds: freeing took a third of a
     /// candidate's time in 8 dimensions and barely changed where the search ends (the final grasp
-    /// is still freed, with the thorough settings).
+    /// is still freed, with the thorough settings). The sub-polytope hulls are built by
+    /// [`crate::closure::small_hull_analysis`] (Qhull for what it leaves), as the candidates' own.
     pub fn quick() -> BasisSettings {
         BasisSettings {
             max_facets: 20_000,
             whole_hull_facets: 0,
             extra_rows: 2,
             free_rounds: 0,
+            small_hulls: true,
         }
+    }
+    /// Whether sub-polytope hulls are built by [`crate::closure::small_hull_analysis`] rather
+    /// than always by Qhull (the same hulls, facets in another order).
+    pub fn small_hulls(&self) -> bool {
+        self.small_hulls
     }
     /// The facet budget of any one hull.
     pub fn max_facets(&self) -> usize {
@@ -246,6 +256,12 @@ impl BasisSettingsBuilder {
     /// Attempts to free the weakest contact.
     pub fn free_rounds(mut self, n: usize) -> Self {
         self.s.free_rounds = n;
+        self
+    }
+    /// Builds sub-polytope hulls with [`crate::closure::small_hull_analysis`] (Qhull for what it
+    /// leaves) instead of always with Qhull.
+    pub fn small_hulls(mut self, on: bool) -> Self {
+        self.s.small_hulls = on;
         self
     }
     /// Validates.
@@ -291,6 +307,20 @@ pub fn grow_basis(
     closure: &ClosureSettings,
     hulls: &mut usize,
 ) -> Option<RegionBasis> {
+    let limits = (max_facets, closure);
+    grow_basis_by(table, grasp, q_target, forbidden, limits, hull_analysis, hulls)
+}
+
+/// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull).
+fn grow_basis_by(
+    table: &WrenchTable,
+    grasp: &[usize],
+    q_target: Real,
+    forbidden: &[bool],
+    (max_facets, closure): (usize, &ClosureSettings),
+    hull: HullFn,
+    hulls: &mut usize,
+) -> Option<RegionBasis> {
     let d = table.dim();
     let per = table.primitives_per_point();
     let total = grasp.len() * per;
@@ -304,7 +334,7 @@ pub fn grow_basis(
     let mut s = initial_simplex(&allowed, d, &row)?;
     loop {
         s.sort_unstable();
-        let b = basis_hull(table, grasp, &s, closure);
+        let b = basis_hull_by(table, grasp, &s, closure, hull);
         *hulls += 1;
         if b.hull.facets.is_empty() || b.hull.facets.len() > max_facets {
             return None;
@@ -508,18 +538,27 @@ impl Chooser<'_> {
     /// The hull of the rows `rows` (sorted), counted.
     fn hull_of(&mut self, rows: &[usize]) -> RegionBasis {
         self.hulls += 1;
-        basis_hull(self.table, self.grasp, rows, self.closure)
+        basis_hull_by(self.table, self.grasp, rows, self.closure, self.hull_fn())
+    }
+
+    /// How sub-polytope hulls are built ([`BasisSettings::small_hulls`]).
+    fn hull_fn(&self) -> HullFn {
+        if self.settings.small_hulls {
+            small_hull_analysis
+        } else {
+            hull_analysis
+        }
     }
 
     /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted.
     fn grow(&mut self, forbidden: &[bool]) -> Option<RegionBasis> {
-        grow_basis(
+        grow_basis_by(
             self.table,
             self.grasp,
             self.min_quality,
             forbidden,
-            self.settings.max_facets,
-            self.closure,
+            (self.settings.max_facets, self.closure),
+            self.hull_fn(),
             &mut self.hulls,
         )
     }

@@ -34,7 +34,9 @@
 
 use crate::basis::{choose_basis, final_hull, BasisChoice, BasisSettings, Perimeters, RegionScore};
 use crate::boundary::Boundary;
-use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, Witnesses};
+use crate::closure::{
+    hull_analysis, small_hull_analysis, ClosureSettings, HullAnalysis, Witnesses,
+};
 use crate::math::Real;
 use crate::regions::{ContactRegion, RegionBasis, RegionRule};
 use crate::synthesis::improve_grasp;
@@ -443,7 +445,7 @@ impl Search<'_, '_> {
         {
             return None;
         }
-        let hull = hull_analysis(&self.rows, table.dim(), &settings.closure);
+        let hull = small_hull_analysis(&self.rows, table.dim(), &settings.closure);
         let q = hull.quality.filter(|_| hull.verdict.is_force_closure());
         let Some(q) = q.filter(|&q| q >= settings.floor) else {
             self.witnesses.learn(&hull, settings.floor);

@@ -320,6 +320,21 @@ pub fn basis_hull(
     rows: &[usize],
     settings: &ClosureSettings,
 ) -> RegionBasis {
+    basis_hull_by(table, grasp, rows, settings, hull_analysis)
+}
+
+/// A hull test with [`hull_analysis`]'s signature: Qhull's, or the small hull's
+/// ([`crate::closure::small_hull_analysis`]).
+pub(crate) type HullFn = fn(&[Real], usize, &ClosureSettings) -> HullAnalysis;
+
+/// [`basis_hull`] with the hull built by `hull`.
+pub(crate) fn basis_hull_by(
+    table: &WrenchTable,
+    grasp: &[usize],
+    rows: &[usize],
+    settings: &ClosureSettings,
+    hull: HullFn,
+) -> RegionBasis {
     let d = table.dim();
     let per = table.primitives_per_point();
     let mut w = Vec::with_capacity(rows.len() * d);
@@ -335,7 +350,7 @@ pub fn basis_hull(
         .expect("the tolerance comes from valid settings");
     RegionBasis {
         rows: rows.to_vec(),
-        hull: hull_analysis(&w, d, &always),
+        hull: hull(&w, d, &always),
     }
 }
 

@@ -10,7 +10,7 @@ mod spec;
 mod yaml_error;
 
 pub use record::{
-    load_models, rows_csv, rows_jsonl, run_one, summarize, RunOutcome, RunOutputs, RunRow, Summary,
-    SummaryLine,
+    load_models, rows_csv, rows_jsonl, run_one, run_one_cached, summarize, PreparedCache,
+    RunOutcome, RunOutputs, RunRow, Summary, SummaryBuilder, SummaryLine,
 };
 pub use spec::{Experiment, ExperimentError, RunSpec, DEFAULT_MAX_RUNS};

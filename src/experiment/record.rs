@@ -1,13 +1,14 @@
 //! One run of an experiment, its result row, and the summary over rows.
 
 use super::RunSpec;
-use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisSettings};
+use crate::analysis::{analyze_prepared, prepare, Analysis, AnalysisError, AnalysisSettings, Prepared};
 use crate::math::Real;
 use crate::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
 use crate::report::analysis_report;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
 
 /// One row of `results.csv` / `results.jsonl`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -136,11 +137,84 @@ pub struct RunOutputs {
     pub svg: bool,
 }
 
+/// Prepared models ([`prepare`]: posed model, `Ω`, wrench map and table) shared by the runs that
+/// have the same model file, joint values, spacing, friction coefficient and torque scale, so
+/// that seeds, rules and ratios of one configuration sample and tabulate once. Safe to share
+/// between threads; it keeps the most recent [`PreparedCache::CAPACITY`] configurations (runs
+/// are expanded configuration by configuration, so a sweep over many joint values does not
+/// keep them all).
+pub struct PreparedCache<'m> {
+    map: Mutex<HashMap<String, Arc<Result<Prepared<'m>, String>>>>,
+}
+
+impl Default for PreparedCache<'_> {
+    fn default() -> Self {
+        PreparedCache {
+            map: Mutex::new(HashMap::new()),
+        }
+    }
+}
+
+impl<'m> PreparedCache<'m> {
+    /// Configurations kept at once; when full, the cache starts afresh.
+    pub const CAPACITY: usize = 64;
+
+    /// An empty cache.
+    pub fn new() -> Self {
+        PreparedCache::default()
+    }
+
+    /// The map; a worker that panicked while holding it left it whole (entries are inserted
+    /// complete), so a poisoned lock is taken over.
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<Result<Prepared<'m>, String>>>> {
+        self.map.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The prepared model of `spec`'s configuration, prepared now if no run had it yet (or the
+    /// message of the error preparing it).
+    fn get(
+        &self,
+        spec: &RunSpec,
+        model: &'m PlanarModel,
+        settings: &AnalysisSettings,
+    ) -> Arc<Result<Prepared<'m>, String>> {
+        let key = format!(
+            "{}|{:?}|{:?}|{:?}|{:?}",
+            spec.model_path.display(),
+            spec.joints,
+            spec.spacing,
+            spec.mu,
+            spec.torque_scale
+        );
+        if let Some(p) = self.lock().get(&key) {
+            return Arc::clone(p);
+        }
+        // Prepared outside the lock: another thread may prepare the same one meanwhile, and the
+        // first to finish is kept; both are the same.
+        let p = Arc::new(prepare(model, settings).map_err(|e| e.to_string()));
+        let mut map = self.lock();
+        if map.len() >= Self::CAPACITY {
+            map.clear();
+        }
+        Arc::clone(map.entry(key).or_insert(p))
+    }
+}
+
 /// Runs one point of the experiment on an already loaded model (or the error of loading it).
 /// Never panics on bad settings: they become an `error` row.
 pub fn run_one(
     spec: &RunSpec,
     model: Result<&PlanarModel, &str>,
+    outputs: RunOutputs,
+) -> RunOutcome {
+    run_one_cached(spec, model, &PreparedCache::new(), outputs)
+}
+
+/// [`run_one`], with the prepared model taken from (or put into) `cache`: the same row.
+pub fn run_one_cached<'m>(
+    spec: &RunSpec,
+    model: Result<&'m PlanarModel, &str>,
+    cache: &PreparedCache<'m>,
     outputs: RunOutputs,
 ) -> RunOutcome {
     let mut row = settings_row(spec);
@@ -156,9 +230,16 @@ pub fn run_one(
         Ok(m) => m,
         Err(e) => return fail(row, e.to_string()),
     };
-    let analysed = run_settings(spec).and_then(|s| analyze(model, &s).map(|a| (s, a)));
-    let (settings, a) = match analysed {
-        Ok(x) => x,
+    let settings = match run_settings(spec) {
+        Ok(s) => s,
+        Err(e) => return fail(row, e.to_string()),
+    };
+    let prepared = match cache.get(spec, model, &settings).as_ref() {
+        Ok(p) => p.clone(),
+        Err(e) => return fail(row, e.clone()),
+    };
+    let a = match analyze_prepared(model, prepared, &settings) {
+        Ok(a) => a,
         Err(e) => return fail(row, e.to_string()),
     };
     record_analysis(&mut row, &a);
@@ -319,46 +400,105 @@ fn median(mut v: Vec<Real>) -> Option<Real> {
     })
 }
 
-/// Summarizes rows: runs, FC rate, medians of iterations, times, quality and region sizes per
-/// model and rule, disagreements and violations.
-pub fn summarize(rows: &[RunRow]) -> Summary {
-    let mut groups: BTreeMap<(String, String), Vec<&RunRow>> = BTreeMap::new();
-    for r in rows {
-        groups
-            .entry((r.model.clone(), r.rule.clone()))
-            .or_default()
-            .push(r);
+/// The summary built row by row, so that an experiment of any size is summarized while its rows
+/// are read from disk: per model and rule, counts and the few values whose medians it reports.
+#[derive(Clone, Debug, Default)]
+pub struct SummaryBuilder {
+    groups: BTreeMap<(String, String), Group>,
+    runs: usize,
+    fc: usize,
+    errors: usize,
+    disagreements: usize,
+    violations: usize,
+}
+
+/// One model and rule: counts, and per FC run the values of the medians.
+#[derive(Clone, Debug, Default)]
+struct Group {
+    runs: usize,
+    fc: usize,
+    errors: usize,
+    disagreements: usize,
+    violations: usize,
+    iterations: Vec<Real>,
+    synthesis_ms: Vec<Real>,
+    icr_ms: Vec<Real>,
+    quality: Vec<Real>,
+    icr_points: Vec<Real>,
+}
+
+impl SummaryBuilder {
+    /// An empty summary.
+    pub fn new() -> Self {
+        SummaryBuilder::default()
     }
-    let count = |rs: &[&RunRow], f: &dyn Fn(&RunRow) -> bool| rs.iter().filter(|r| f(r)).count();
-    let lines = groups
-        .into_iter()
-        .map(|((model, rule), rs)| {
-            let fc: Vec<&RunRow> = rs.iter().copied().filter(|r| r.status == "fc").collect();
-            let med = |f: &dyn Fn(&RunRow) -> Option<Real>| {
-                median(fc.iter().filter_map(|r| f(r)).collect())
-            };
-            SummaryLine {
+
+    /// Counts one row.
+    pub fn add(&mut self, r: &RunRow) {
+        let g = self
+            .groups
+            .entry((r.model.clone(), r.rule.clone()))
+            .or_default();
+        let (fc, error) = (r.status == "fc", r.status == "error");
+        let disagrees = r.agree == Some(false);
+        let violations = r.verify_violations.unwrap_or(0);
+        g.runs += 1;
+        g.fc += usize::from(fc);
+        g.errors += usize::from(error);
+        g.disagreements += usize::from(disagrees);
+        g.violations += violations;
+        if fc {
+            let keep = |v: &mut Vec<Real>, x: Option<Real>| v.extend(x);
+            keep(&mut g.iterations, r.iterations.map(|i| i as Real));
+            keep(&mut g.synthesis_ms, r.synthesis_ms);
+            keep(&mut g.icr_ms, r.icr_ms);
+            keep(&mut g.quality, r.quality);
+            keep(&mut g.icr_points, r.icr_points.map(|i| i as Real));
+        }
+        self.runs += 1;
+        self.fc += usize::from(fc);
+        self.errors += usize::from(error);
+        self.disagreements += usize::from(disagrees);
+        self.violations += violations;
+    }
+
+    /// The summary of the rows added.
+    pub fn finish(self) -> Summary {
+        let lines = self
+            .groups
+            .into_iter()
+            .map(|((model, rule), g)| SummaryLine {
                 model,
                 rule,
-                runs: rs.len(),
-                fc: fc.len(),
-                errors: count(&rs, &|r| r.status == "error"),
-                median_iterations: med(&|r| r.iterations.map(|i| i as Real)),
-                median_synthesis_ms: med(&|r| r.synthesis_ms),
-                median_icr_ms: med(&|r| r.icr_ms),
-                median_quality: med(&|r| r.quality),
-                median_icr_points: med(&|r| r.icr_points.map(|i| i as Real)),
-                disagreements: count(&rs, &|r| r.agree == Some(false)),
-                violations: rs.iter().filter_map(|r| r.verify_violations).sum(),
-            }
-        })
-        .collect::<Vec<_>>();
-    Summary {
-        runs: rows.len(),
-        fc: rows.iter().filter(|r| r.status == "fc").count(),
-        errors: rows.iter().filter(|r| r.status == "error").count(),
-        disagreements: rows.iter().filter(|r| r.agree == Some(false)).count(),
-        violations: rows.iter().filter_map(|r| r.verify_violations).sum(),
-        lines,
+                runs: g.runs,
+                fc: g.fc,
+                errors: g.errors,
+                median_iterations: median(g.iterations),
+                median_synthesis_ms: median(g.synthesis_ms),
+                median_icr_ms: median(g.icr_ms),
+                median_quality: median(g.quality),
+                median_icr_points: median(g.icr_points),
+                disagreements: g.disagreements,
+                violations: g.violations,
+            })
+            .collect();
+        Summary {
+            runs: self.runs,
+            fc: self.fc,
+            errors: self.errors,
+            disagreements: self.disagreements,
+            violations: self.violations,
+            lines,
+        }
     }
+}
+
+/// Summarizes rows: runs, FC rate, medians of iterations, times, quality and region sizes per
+/// model and rule, disagreements and violations ([`SummaryBuilder`] over the rows).
+pub fn summarize(rows: &[RunRow]) -> Summary {
+    let mut b = SummaryBuilder::new();
+    for r in rows {
+        b.add(r);
+    }
+    b.finish()
 }

@@ -4,7 +4,8 @@
 use crate::common::write_output;
 use anyhow::{anyhow, bail, Context, Result};
 use chaingrasp::experiment::{
-    run_one, summarize, Experiment, RunOutcome, RunOutputs, RunRow, RunSpec, Summary,
+    run_one_cached, Experiment, PreparedCache, RunOutcome, RunOutputs, RunRow, RunSpec, Summary,
+    SummaryBuilder,
 };
 use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use clap::Args;
@@ -12,7 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
-use std::io::Write;
+use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -80,24 +81,143 @@ fn read_manifest(dir: &Path) -> Result<Manifest> {
         .map_err(|e| anyhow!("{}: not an experiment manifest: {e}", path.display()))
 }
 
-/// The rows of `results.jsonl`; a torn last line (an interrupted write) is dropped.
-fn read_rows(dir: &Path) -> Result<Vec<RunRow>> {
-    let path = dir.join("results.jsonl");
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
+/// Where one row lies in a results file.
+#[derive(Clone, Copy, Debug)]
+struct RowAt {
+    run: usize,
+    /// Which of the files read.
+    file: usize,
+    offset: u64,
+    len: usize,
+}
+
+/// Where the rows of `path` (a `results.jsonl`) lie, in file order; none when it does not exist.
+/// A torn last line (an interrupted write) is dropped.
+fn scan_rows(path: &Path, file: usize) -> Result<Vec<RowAt>> {
+    let f = match std::fs::File::open(path) {
+        Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
         Err(e) => bail!("{}: cannot read: {e}", path.display()),
     };
-    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
-    let mut rows = Vec::with_capacity(lines.len());
-    for (k, line) in lines.iter().enumerate() {
-        match serde_json::from_str::<RunRow>(line) {
-            Ok(r) => rows.push(r),
-            Err(_) if k + 1 == lines.len() => {}
-            Err(e) => bail!("{}:{}: not a result row: {e}", path.display(), k + 1),
+    let mut reader = BufReader::new(f);
+    let (mut rows, mut offset, mut line) = (Vec::new(), 0u64, Vec::new());
+    let mut torn: Option<(usize, serde_json::Error)> = None;
+    for number in 1.. {
+        line.clear();
+        let len = reader
+            .read_until(b'\n', &mut line)
+            .with_context(|| format!("{}: cannot read", path.display()))?;
+        if len == 0 {
+            break;
+        }
+        let at = offset;
+        offset += len as u64;
+        if line.iter().all(u8::is_ascii_whitespace) {
+            continue;
+        }
+        if let Some((k, e)) = torn.take() {
+            bail!("{}:{k}: not a result row: {e}", path.display());
+        }
+        match serde_json::from_slice::<RunRow>(&line) {
+            Ok(r) => rows.push(RowAt {
+                run: r.run,
+                file,
+                offset: at,
+                len,
+            }),
+            Err(e) => torn = Some((number, e)),
         }
     }
     Ok(rows)
+}
+
+/// A file written through a temporary file beside it and renamed into place on
+/// [`Staged::commit`], so that a failed run never leaves it half-written.
+struct Staged {
+    path: PathBuf,
+    tmp: PathBuf,
+    w: BufWriter<std::fs::File>,
+}
+
+impl Staged {
+    fn create(path: PathBuf) -> Result<Staged> {
+        let name = path.file_name().unwrap_or_default().to_string_lossy();
+        let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+        let f = std::fs::File::create(&tmp)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+        Ok(Staged {
+            path,
+            tmp,
+            w: BufWriter::new(f),
+        })
+    }
+
+    fn commit(mut self) -> Result<()> {
+        self.w
+            .flush()
+            .with_context(|| format!("{}: cannot write", self.path.display()))?;
+        std::fs::rename(&self.tmp, &self.path).map_err(|e| {
+            let _ = std::fs::remove_file(&self.tmp);
+            anyhow!("{}: cannot write: {e}", self.path.display())
+        })
+    }
+}
+
+/// What [`write_ordered`] wrote: the runs, in order, and their summary.
+struct Ordered {
+    runs: Vec<usize>,
+    summary: Summary,
+}
+
+/// Writes `dir`'s `results.jsonl` and `results.csv` with the rows of the files `sources`, in run
+/// order, each run once (the first row read for it), atomically. Works from disk: a merge by run
+/// index over where the rows lie, reading one row at a time, so its memory does not grow with the
+/// rows' size (one small index entry per row).
+fn write_ordered(dir: &Path, sources: &[PathBuf]) -> Result<Ordered> {
+    let mut index = Vec::new();
+    for (k, path) in sources.iter().enumerate() {
+        index.extend(scan_rows(path, k)?);
+    }
+    // Stable: of two rows of one run, the first read stays first and is kept.
+    index.sort_by_key(|r| r.run);
+    index.dedup_by_key(|r| r.run);
+    // Only files with rows are opened (a fresh folder has no results file yet).
+    let mut readers = Vec::with_capacity(sources.len());
+    for (k, p) in sources.iter().enumerate() {
+        let reader = match index.iter().any(|r| r.file == k) {
+            true => Some(BufReader::new(
+                std::fs::File::open(p).with_context(|| format!("{}: cannot read", p.display()))?,
+            )),
+            false => None,
+        };
+        readers.push((reader, 0u64));
+    }
+    let mut jsonl = Staged::create(dir.join("results.jsonl"))?;
+    let mut csv = Staged::create(dir.join("results.csv"))?;
+    let mut summary = SummaryBuilder::new();
+    let mut line = Vec::new();
+    for (k, at) in index.iter().enumerate() {
+        let (Some(reader), pos) = &mut readers[at.file] else {
+            bail!("{}: not open", sources[at.file].display());
+        };
+        // Rows finish nearly in run order, so this is mostly a step within the buffer.
+        reader.seek_relative(at.offset as i64 - *pos as i64)?;
+        line.resize(at.len, 0);
+        std::io::Read::read_exact(reader, &mut line)?;
+        *pos = at.offset + at.len as u64;
+        let row: RunRow = serde_json::from_slice(&line)
+            .with_context(|| format!("{}: changed while read", sources[at.file].display()))?;
+        jsonl.w.write_all(jsonl_text(std::slice::from_ref(&row)).as_bytes())?;
+        csv.w
+            .write_all(csv_text(std::slice::from_ref(&row), k == 0)?.as_bytes())?;
+        summary.add(&row);
+    }
+    jsonl.commit()?;
+    csv.commit()?;
+    Ok(Ordered {
+        runs: index.iter().map(|r| r.run).collect(),
+        summary: summary.finish(),
+    })
 }
 
 fn csv_text(rows: &[RunRow], header: bool) -> Result<String> {
@@ -106,15 +226,6 @@ fn csv_text(rows: &[RunRow], header: bool) -> Result<String> {
 
 fn jsonl_text(rows: &[RunRow]) -> String {
     chaingrasp::experiment::rows_jsonl(rows)
-}
-
-/// Writes the complete, run-ordered results files atomically.
-fn write_results(dir: &Path, rows: &mut Vec<RunRow>) -> Result<()> {
-    rows.sort_by_key(|r| r.run);
-    rows.dedup_by_key(|r| r.run);
-    write_output(&dir.join("results.jsonl"), &jsonl_text(rows))?;
-    write_output(&dir.join("results.csv"), &csv_text(rows, true)?)?;
-    Ok(())
 }
 
 fn fmt(v: Option<f64>, digits: usize) -> String {
@@ -163,8 +274,7 @@ fn print_summary(s: &Summary) -> Result<()> {
     Ok(())
 }
 
-fn finish(dir: &Path, name: &str, rows: &[RunRow]) -> Result<Summary> {
-    let s = summarize(rows);
+fn finish(dir: &Path, name: &str, s: Summary) -> Result<Summary> {
     let mut text = serde_json::to_string_pretty(&s)?;
     text.push('\n');
     write_output(&dir.join("summary.json"), &text)?;
@@ -181,23 +291,19 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
     if a.jobs == Some(0) {
         bail!("--jobs 0: expected at least 1");
     }
-    let (out, (k, n), done_rows) = open_output(&a, &exp)?;
-    let done: BTreeSet<usize> = done_rows.iter().map(|r| r.run).collect();
-    let pending: Vec<_> = exp
+    let (out, (k, n), done) = open_output(&a, &exp)?;
+    let pending: Vec<&RunSpec> = exp
         .runs
         .iter()
         .filter(|r| r.run % n == k - 1 && !done.contains(&r.run))
-        .cloned()
         .collect();
     let models = load_models(&pending, a.quiet);
     if exp.save_json || exp.save_svg {
         std::fs::create_dir_all(out.join("runs"))?;
     }
-    let new_rows = run_pending(&exp, &pending, &models, &out, !done_rows.is_empty(), a.jobs)?;
-    let mut rows = done_rows;
-    rows.extend(new_rows);
-    write_results(&out, &mut rows)?;
-    let s = finish(&out, &exp.name, &rows)?;
+    run_pending(&exp, &pending, &models, &out, !done.is_empty(), a.jobs)?;
+    let ordered = write_ordered(&out, &[out.join("results.jsonl")])?;
+    let s = finish(&out, &exp.name, ordered.summary)?;
     say!("results: {}", out.join("results.csv").display());
     Ok(
         if s.violations > 0 || (exp.crosscheck && s.disagreements > 0) {
@@ -208,13 +314,13 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
     )
 }
 
-/// The output folder, checked against what it already holds: the shard `(K, N)` and the rows
+/// The output folder, checked against what it already holds: the shard `(K, N)` and the runs
 /// kept from an earlier run (only with `--resume`), with the manifest written and the results
 /// files rewritten so that a torn last line is gone before appending.
 fn open_output(
     a: &ExperimentArgs,
     exp: &Experiment,
-) -> Result<(PathBuf, (usize, usize), Vec<RunRow>)> {
+) -> Result<(PathBuf, (usize, usize), BTreeSet<usize>)> {
     let out = a
         .out
         .clone()
@@ -237,7 +343,7 @@ fn open_output(
         runs_total: exp.runs.len(),
         shard: a.shard.as_ref().map(|_| format!("{k}/{n}")),
     };
-    let mut done_rows = Vec::new();
+    let results = out.join("results.jsonl");
     if out.join("experiment.json").exists() {
         let old = read_manifest(&out)?;
         if old != manifest {
@@ -249,22 +355,22 @@ fn open_output(
                 old.shard
             );
         }
-        done_rows = read_rows(&out)?;
-        if !a.resume && !done_rows.is_empty() {
-            bail!("{}: already holds {} result rows; add --resume to complete them, or use another --out", out.display(), done_rows.len());
+        let done_rows = scan_rows(&results, 0)?.len();
+        if !a.resume && done_rows > 0 {
+            bail!("{}: already holds {} result rows; add --resume to complete them, or use another --out", out.display(), done_rows);
         }
     }
     write_output(
         &out.join("experiment.json"),
         &(serde_json::to_string_pretty(&manifest)? + "\n"),
     )?;
-    write_results(&out, &mut done_rows)?;
-    Ok((out, (k, n), done_rows))
+    let done = write_ordered(&out, &[results])?.runs.into_iter().collect();
+    Ok((out, (k, n), done))
 }
 
 /// Each model file once; a model that fails to load makes error rows, not an exit. Its warnings
 /// are kept for stderr unless `quiet`.
-fn load_models(pending: &[RunSpec], quiet: bool) -> BTreeMap<PathBuf, Result<PlanarModel, String>> {
+fn load_models(pending: &[&RunSpec], quiet: bool) -> BTreeMap<PathBuf, Result<PlanarModel, String>> {
     let mut models: BTreeMap<PathBuf, Result<PlanarModel, String>> = BTreeMap::new();
     for r in pending {
         models.entry(r.model_path.clone()).or_insert_with(|| {
@@ -286,12 +392,12 @@ fn load_models(pending: &[RunSpec], quiet: bool) -> BTreeMap<PathBuf, Result<Pla
 /// picture, when asked) as it finishes, so an interrupted experiment keeps what it finished.
 fn run_pending(
     exp: &Experiment,
-    pending: &[RunSpec],
+    pending: &[&RunSpec],
     models: &BTreeMap<PathBuf, Result<PlanarModel, String>>,
     out: &Path,
     header_written: bool,
     jobs: Option<usize>,
-) -> Result<Vec<RunRow>> {
+) -> Result<()> {
     let bar = ProgressBar::new(pending.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed} elapsed, {eta} left")
@@ -303,7 +409,7 @@ fn run_pending(
         .build()
         .map_err(|e| anyhow!("cannot start worker threads: {e}"))?;
     let (tx, rx) = std::sync::mpsc::channel();
-    let mut new_rows = Vec::new();
+    let cache = PreparedCache::new();
     let mut io_error: Option<anyhow::Error> = None;
     std::thread::scope(|scope| {
         scope.spawn(move || {
@@ -314,7 +420,7 @@ fn run_pending(
                         report: exp.save_json,
                         svg: exp.save_svg,
                     };
-                    let outcome = run_one(spec, model, outputs);
+                    let outcome = run_one_cached(spec, model, &cache, outputs);
                     let _ = tx.send(outcome);
                 });
             });
@@ -323,14 +429,13 @@ fn run_pending(
             if let Err(e) = sink.write(&outcome) {
                 io_error.get_or_insert(e);
             }
-            new_rows.push(outcome.row);
             bar.inc(1);
         }
     });
     bar.finish_and_clear();
     match io_error {
         Some(e) => Err(e),
-        None => Ok(new_rows),
+        None => Ok(()),
     }
 }
 
@@ -380,7 +485,6 @@ impl RowSink {
 
 pub(crate) fn merge(a: MergeArgs) -> Result<ExitCode> {
     let mut first: Option<(PathBuf, Manifest)> = None;
-    let mut rows = Vec::new();
     for dir in &a.dirs {
         let m = read_manifest(dir)?;
         if let Some((d0, m0)) = &first {
@@ -398,7 +502,6 @@ pub(crate) fn merge(a: MergeArgs) -> Result<ExitCode> {
         } else {
             first = Some((dir.clone(), m.clone()));
         }
-        rows.extend(read_rows(dir)?);
     }
     let (_, m0) = first.ok_or_else(|| anyhow!("merge: no folders given"))?;
     std::fs::create_dir_all(&a.out)
@@ -408,9 +511,10 @@ pub(crate) fn merge(a: MergeArgs) -> Result<ExitCode> {
         &a.out.join("experiment.json"),
         &(serde_json::to_string_pretty(&manifest)? + "\n"),
     )?;
-    write_results(&a.out, &mut rows)?;
-    let missing = manifest.runs_total.saturating_sub(rows.len());
-    finish(&a.out, &manifest.name, &rows)?;
+    let sources: Vec<PathBuf> = a.dirs.iter().map(|d| d.join("results.jsonl")).collect();
+    let ordered = write_ordered(&a.out, &sources)?;
+    let missing = manifest.runs_total.saturating_sub(ordered.runs.len());
+    finish(&a.out, &manifest.name, ordered.summary)?;
     if missing > 0 {
         say!(
             "{missing} of {} runs are missing (a shard not run or not finished)",

@@ -1,0 +1,682 @@
+//! A convex hull of its own for the searches' many small hulls (conventions §3): dimension 2–8,
+//! at most 32 rows, in general position.
+//!
+//! The region search and Algorithm 1 score thousands of grasps whose hulls are a dozen points in
+//! 4–8 dimensions; for those, most of a Qhull call is its fixed cost (option parsing, memory
+//! pools, the temporary error file), not the hull (BENCHMARKS.md, "Where the time goes").
+//! [`small_hull_analysis`] builds them by beneath-beyond: a simplex of `d + 1` well-spread rows,
+//! then each further row replaces the facets it sees by cones from their horizon ridges, with
+//! the facets' adjacency kept so that the horizon is read off directly. Facets are simplices
+//! (each has exactly `d` vertices), which is what Qhull returns too as long as no row lies on or
+//! near the hyperplane of a facet it is not a vertex of.
+//!
+//! It is kept honest by falling back to [`hull_analysis`] (Qhull) whenever the input is not
+//! clearly in general position: a simplex that is nearly flat, a row within `1e-9` (relative to
+//! the largest coordinate) of a facet's hyperplane, an ill-conditioned facet, a horizon that
+//! does not close, or more rows, dimensions or facets than it is meant for. When it answers, the
+//! answer is the one [`hull_analysis`] gives, facet for facet (normals and offsets to rounding),
+//! in another facet order; the unit tests and `examples/small_hull.rs` compare the two.
+
+use super::hull::{hull_analysis, Facet, HullAnalysis, HullMethod};
+use super::{wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
+use crate::math::Real;
+use std::cell::RefCell;
+
+/// The largest dimension served.
+const MAX_DIM: usize = 8;
+/// The most rows served (vertex sets are bit masks of one `u32`).
+const MAX_ROWS: usize = 32;
+/// The most facets built, live or removed, before giving the input to Qhull.
+const MAX_FACETS: usize = 16_384;
+/// A row closer than this (relative to the largest coordinate) to a facet's hyperplane that it
+/// is not a vertex of makes the input degenerate here. Far above the round-off of the facets'
+/// own normals and offsets (about `1e-15`), and far above the distances at which Qhull merges
+/// facets, so that whenever this hull answers, Qhull's facets are simplices too.
+const DEGENERATE: Real = 1e-9;
+/// A row closer than this (relative) to a facet's hyperplane lies on it: exactly, up to
+/// round-off, as the wrenches of two contacts on one straight edge do (the four span a plane), so
+/// that facets sharing a hyperplane are merged into one, as Qhull merges them. Between this and
+/// [`DEGENERATE`] the input is left to Qhull.
+const COPLANAR: Real = 1e-11;
+/// A pivot of a facet's normal (or a height of the first simplex) below this, relative to the
+/// largest coordinate, makes the input ill-conditioned here: the normal's error grows like its
+/// inverse times the round-off.
+const PIVOT: Real = 1e-6;
+
+/// One simplicial facet while the hull is built.
+#[derive(Clone, Copy, Debug)]
+struct Face {
+    /// Outer unit normal (first `d` entries).
+    normal: [Real; MAX_DIM],
+    /// `normal · v` for the facet's vertices `v`.
+    offset: Real,
+    /// The facet's `d` vertices (row indices).
+    verts: [u8; MAX_DIM],
+    /// `neigh[i]`: the facet across the ridge opposite `verts[i]`.
+    neigh: [u32; MAX_DIM],
+    /// The vertices as a bit mask.
+    mask: u32,
+    /// How many rows of the insertion order had been taken in when the facet was made.
+    born: usize,
+    alive: bool,
+}
+
+/// Buffers kept between calls, so that a search's inner loop allocates only its answer.
+#[derive(Default)]
+struct Scratch {
+    faces: Vec<Face>,
+    visible: Vec<u32>,
+    is_visible: Vec<bool>,
+    created: Vec<u32>,
+    ridges: Vec<(u32, u32, u8)>,
+    /// Union-find parents over facets (merging those on one hyperplane).
+    parent: Vec<u32>,
+    /// The merged facets: a representative facet and the union of the vertex masks.
+    groups: Vec<(u32, u32)>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+/// [`hull_analysis`], built by this module's beneath-beyond hull when the input suits it (2–8
+/// dimensions, at most 32 rows, in general position) and by Qhull otherwise: the same verdict,
+/// rank, facets, `Q`, closest facet and vertices, with the facets in another order. For the
+/// searches' candidate scoring ([`crate::objective::search_regions`], [`crate::synthesis::find_grasp`],
+/// [`crate::synthesis::improve_grasp`]); the hull a report shows stays Qhull's.
+pub fn small_hull_analysis(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+) -> HullAnalysis {
+    try_small_hull(wrenches, dim, settings).unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
+}
+
+/// The hull of this module alone: `Some` exactly when [`small_hull_analysis`] answers without
+/// Qhull, `None` when it leaves the input to Qhull (module docs). For counting how often that is.
+pub fn try_small_hull(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+) -> Option<HullAnalysis> {
+    if !(2..=MAX_DIM.min(settings.max_hull_dim())).contains(&dim)
+        || !wrenches.len().is_multiple_of(dim)
+    {
+        return None;
+    }
+    let m = wrenches.len() / dim;
+    if m < dim + 1 || m > MAX_ROWS || wrenches.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let scale = wrench_scale(wrenches);
+    // Two rows at one point (a contact taken twice): which is Qhull's vertex is its own choice.
+    let rows: Vec<&[Real]> = wrenches.chunks_exact(dim).collect();
+    let near = |a: &[Real], b: &[Real]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * scale);
+    if (1..m).any(|i| (0..i).any(|j| near(rows[i], rows[j]))) {
+        return None;
+    }
+    SCRATCH.with(|s| {
+        let mut s = s.borrow_mut();
+        Builder {
+            w: wrenches,
+            d: dim,
+            eps: DEGENERATE * scale,
+            cop: COPLANAR * scale,
+            pivot: PIVOT * scale,
+            s: &mut s,
+        }
+        .build()?;
+        Some(analysis(&s.faces, &s.groups, wrenches, dim, scale, settings))
+    })
+}
+
+/// One build: the rows, the tolerances and the buffers.
+struct Builder<'a> {
+    w: &'a [Real],
+    d: usize,
+    eps: Real,
+    cop: Real,
+    pivot: Real,
+    s: &'a mut Scratch,
+}
+
+impl Builder<'_> {
+    fn row(&self, i: usize) -> &[Real] {
+        &self.w[i * self.d..(i + 1) * self.d]
+    }
+
+    /// The whole hull, or `None` on input this module leaves to Qhull.
+    fn build(mut self) -> Option<()> {
+        let m = self.w.len() / self.d;
+        let simplex = self.initial_simplex()?;
+        let mut centre = [0.0; MAX_DIM];
+        for &i in &simplex {
+            for (c, x) in centre.iter_mut().zip(self.row(i)) {
+                *c += x / (self.d + 1) as Real;
+            }
+        }
+        let mut order: Vec<usize> = simplex.clone();
+        order.extend((0..m).filter(|i| !simplex.contains(i)));
+        self.s.faces.clear();
+        self.simplex_faces(&simplex, &centre)?;
+        for (step, &p) in order.iter().enumerate().skip(self.d + 1) {
+            self.insert(p, step + 1, &centre)?;
+        }
+        self.check_final(&order)?;
+        self.merge()?;
+        self.check_vertices()
+    }
+
+    /// `d + 1` rows spanning the space: the row farthest from the mean, then each time the row
+    /// farthest from the affine span of those chosen; `None` when a height is below the pivot
+    /// tolerance (flat or nearly flat input: Qhull and the rank check decide it).
+    fn initial_simplex(&self) -> Option<Vec<usize>> {
+        let (d, m) = (self.d, self.w.len() / self.d);
+        let mut mean = [0.0; MAX_DIM];
+        for i in 0..m {
+            for (c, x) in mean.iter_mut().zip(self.row(i)) {
+                *c += x / m as Real;
+            }
+        }
+        let far = |v: &[Real]| (0..d).map(|c| (v[c] - mean[c]).powi(2)).sum::<Real>();
+        let first = (0..m).max_by(|&a, &b| far(self.row(a)).total_cmp(&far(self.row(b))))?;
+        let mut chosen = vec![first];
+        let mut basis: Vec<[Real; MAX_DIM]> = Vec::with_capacity(d);
+        while chosen.len() < d + 1 {
+            let mut best: Option<(Real, usize, [Real; MAX_DIM])> = None;
+            for r in (0..m).filter(|r| !chosen.contains(r)) {
+                let mut v = [0.0; MAX_DIM];
+                for c in 0..d {
+                    v[c] = self.row(r)[c] - self.row(first)[c];
+                }
+                for e in &basis {
+                    let p: Real = (0..d).map(|c| v[c] * e[c]).sum();
+                    for c in 0..d {
+                        v[c] -= p * e[c];
+                    }
+                }
+                let n = (0..d).map(|c| v[c] * v[c]).sum::<Real>().sqrt();
+                if best.is_none_or(|(bn, _, _)| n > bn) {
+                    best = Some((n, r, v));
+                }
+            }
+            let (n, r, mut v) = best?;
+            if n <= self.pivot {
+                return None;
+            }
+            for x in v.iter_mut().take(d) {
+                *x /= n;
+            }
+            basis.push(v);
+            chosen.push(r);
+        }
+        Some(chosen)
+    }
+
+    /// The `d + 1` facets of the first simplex, each opposite one of its vertices.
+    fn simplex_faces(&mut self, simplex: &[usize], centre: &[Real; MAX_DIM]) -> Option<()> {
+        let d = self.d;
+        for skip in 0..=d {
+            let mut verts = [0u8; MAX_DIM];
+            let mut neigh = [0u32; MAX_DIM];
+            let mut k = 0;
+            for (j, &v) in simplex.iter().enumerate() {
+                if j != skip {
+                    verts[k] = v as u8;
+                    // Across the ridge without vertex `v` lies the facet opposite `v`.
+                    neigh[k] = j as u32;
+                    k += 1;
+                }
+            }
+            let f = self.face(verts, neigh, centre, d + 1)?;
+            self.s.faces.push(f);
+        }
+        Some(())
+    }
+
+    /// A facet on `verts`, oriented away from `centre`; `None` when ill-conditioned.
+    fn face(
+        &self,
+        verts: [u8; MAX_DIM],
+        neigh: [u32; MAX_DIM],
+        centre: &[Real; MAX_DIM],
+        born: usize,
+    ) -> Option<Face> {
+        let d = self.d;
+        let mut normal = hyperplane_normal(self.w, d, &verts[..d], self.pivot)?;
+        let v0 = self.row(verts[0] as usize);
+        let mut offset: Real = (0..d).map(|c| normal[c] * v0[c]).sum();
+        let inside: Real = (0..d).map(|c| normal[c] * centre[c]).sum::<Real>() - offset;
+        if inside.abs() <= self.eps {
+            return None;
+        }
+        if inside > 0.0 {
+            for x in normal.iter_mut().take(d) {
+                *x = -*x;
+            }
+            offset = -offset;
+        }
+        let mask = verts[..d].iter().fold(0u32, |a, &v| a | (1 << v));
+        Some(Face {
+            normal,
+            offset,
+            verts,
+            neigh,
+            mask,
+            born,
+            alive: true,
+        })
+    }
+
+    fn distance(&self, f: &Face, p: usize) -> Real {
+        let r = self.row(p);
+        (0..self.d).map(|c| f.normal[c] * r[c]).sum::<Real>() - f.offset
+    }
+
+    /// Takes row `p` in (the `born`-th row of the insertion order): the facets it sees are
+    /// replaced by the cones from their horizon ridges to `p`.
+    fn insert(&mut self, p: usize, born: usize, centre: &[Real; MAX_DIM]) -> Option<()> {
+        let d = self.d;
+        let n = self.s.faces.len();
+        self.s.visible.clear();
+        self.s.is_visible.clear();
+        self.s.is_visible.resize(n, false);
+        for k in 0..n {
+            let f = self.s.faces[k];
+            if !f.alive {
+                continue;
+            }
+            let h = self.distance(&f, p);
+            if h.abs() > self.cop && h.abs() <= self.eps {
+                return None;
+            }
+            // On the facet's hyperplane counts as beneath it: cones from the horizon then lie
+            // on that hyperplane too, and are merged with the facet at the end.
+            if h > self.eps {
+                self.s.visible.push(k as u32);
+                self.s.is_visible[k] = true;
+            }
+        }
+        if self.s.visible.is_empty() {
+            return Some(());
+        }
+        self.s.created.clear();
+        self.s.ridges.clear();
+        for vi in 0..self.s.visible.len() {
+            let k = self.s.visible[vi] as usize;
+            for i in 0..d {
+                let g = self.s.faces[k].neigh[i] as usize;
+                if self.s.is_visible[g] {
+                    continue;
+                }
+                self.cone(k, i, g, p, born, centre)?;
+            }
+        }
+        for vi in 0..self.s.visible.len() {
+            let k = self.s.visible[vi] as usize;
+            self.s.faces[k].alive = false;
+        }
+        self.link_cones()
+    }
+
+    /// The new facet on the ridge of visible facet `k` opposite its `i`-th vertex (shared with
+    /// the hidden facet `g`) and `p`.
+    fn cone(
+        &mut self,
+        k: usize,
+        i: usize,
+        g: usize,
+        p: usize,
+        born: usize,
+        centre: &[Real; MAX_DIM],
+    ) -> Option<()> {
+        let d = self.d;
+        let old = self.s.faces[k];
+        let mut verts = old.verts;
+        verts[i] = p as u8;
+        let mut neigh = [u32::MAX; MAX_DIM];
+        neigh[i] = g as u32;
+        let f = self.face(verts, neigh, centre, born)?;
+        let id = self.s.faces.len();
+        if id >= MAX_FACETS {
+            return None;
+        }
+        self.s.faces.push(f);
+        let slot = self.s.faces[g].neigh[..d].iter().position(|&x| x as usize == k)?;
+        self.s.faces[g].neigh[slot] = id as u32;
+        self.s.created.push(id as u32);
+        // The new facet's other ridges each contain `p` and all but one vertex `v` of the old
+        // ridge: the key is that old ridge's mask without `v`.
+        let ridge = old.mask & !(1 << old.verts[i]);
+        for j in (0..d).filter(|&j| j != i) {
+            self.s
+                .ridges
+                .push((ridge & !(1 << verts[j]), id as u32, j as u8));
+        }
+        Some(())
+    }
+
+    /// Pairs the new facets across the ridges through the new vertex; each such ridge must be
+    /// shared by exactly two of them.
+    fn link_cones(&mut self) -> Option<()> {
+        self.s.ridges.sort_unstable_by_key(|r| r.0);
+        let ridges = std::mem::take(&mut self.s.ridges);
+        let mut ok = ridges.len().is_multiple_of(2);
+        for pair in ridges.chunks_exact(2) {
+            let ((ka, fa, sa), (kb, fb, sb)) = (pair[0], pair[1]);
+            if ka != kb {
+                ok = false;
+                break;
+            }
+            self.s.faces[fa as usize].neigh[sa as usize] = fb;
+            self.s.faces[fb as usize].neigh[sb as usize] = fa;
+        }
+        self.s.ridges = ridges;
+        ok.then_some(())
+    }
+
+    /// Every row not a vertex of a live facet is on its hyperplane or inside it by more than
+    /// the degeneracy margin. Rows taken in after a facet was made were tested against it then;
+    /// the rest are here.
+    fn check_final(&self, order: &[usize]) -> Option<()> {
+        for f in self.s.faces.iter().filter(|f| f.alive) {
+            for &p in &order[..f.born] {
+                let h = self.distance(f, p);
+                if f.mask & (1 << p) == 0 && h >= -self.eps && h.abs() > self.cop {
+                    return None;
+                }
+            }
+        }
+        Some(())
+    }
+
+    /// Merges neighbouring facets whose hyperplanes agree (the vertex of one that the other
+    /// lacks lies on the other's hyperplane) into the groups of the scratch buffer, in the order
+    /// of their first facet; `None` when two neighbours are neither merged nor clearly convex.
+    fn merge(&mut self) -> Option<()> {
+        let n = self.s.faces.len();
+        let mut parent = std::mem::take(&mut self.s.parent);
+        parent.clear();
+        parent.extend(0..n as u32);
+        fn root(parent: &mut [u32], mut k: usize) -> usize {
+            while parent[k] as usize != k {
+                parent[k] = parent[parent[k] as usize];
+                k = parent[k] as usize;
+            }
+            k
+        }
+        for k in (0..n).filter(|&k| self.s.faces[k].alive) {
+            let f = self.s.faces[k];
+            for &g in &f.neigh[..self.d] {
+                let other = self.s.faces[g as usize].mask & !f.mask;
+                let h = self.distance(&f, other.trailing_zeros() as usize);
+                if h.abs() <= self.cop {
+                    let (a, b) = (root(&mut parent, k), root(&mut parent, g as usize));
+                    // The smaller index stays the representative: the first facet made.
+                    parent[a.max(b)] = a.min(b) as u32;
+                } else if h >= -self.eps {
+                    return None;
+                }
+            }
+        }
+        self.s.groups.clear();
+        let mut slot = vec![u32::MAX; n];
+        for k in (0..n).filter(|&k| self.s.faces[k].alive) {
+            let r = root(&mut parent, k);
+            if slot[r] == u32::MAX {
+                slot[r] = self.s.groups.len() as u32;
+                self.s.groups.push((r as u32, 0));
+            }
+            self.s.groups[slot[r] as usize].1 |= self.s.faces[k].mask;
+        }
+        self.s.parent = parent;
+        Some(())
+    }
+
+    /// Every vertex of a merged facet is a vertex of the hull: the normals of the merged facets
+    /// through it span the space. A vertex left in the middle of a merged face (a row taken in
+    /// before rows beyond it on the same face) is not, and Qhull would not list it; such input is
+    /// left to Qhull.
+    fn check_vertices(&self) -> Option<()> {
+        let d = self.d;
+        let all = self.s.groups.iter().fold(0u32, |a, g| a | g.1);
+        for v in (0..32).filter(|v| all & (1 << v) != 0) {
+            let mut basis: Vec<[Real; MAX_DIM]> = Vec::with_capacity(d);
+            for &(rep, mask) in &self.s.groups {
+                if mask & (1 << v) == 0 || basis.len() == d {
+                    continue;
+                }
+                let mut u = self.s.faces[rep as usize].normal;
+                for e in &basis {
+                    let p: Real = (0..d).map(|c| u[c] * e[c]).sum();
+                    for c in 0..d {
+                        u[c] -= p * e[c];
+                    }
+                }
+                let len = (0..d).map(|c| u[c] * u[c]).sum::<Real>().sqrt();
+                if len > 1e-6 {
+                    for x in u.iter_mut().take(d) {
+                        *x /= len;
+                    }
+                    basis.push(u);
+                } else if len > 1e-9 {
+                    return None;
+                }
+            }
+            if basis.len() < d {
+                return None;
+            }
+        }
+        Some(())
+    }
+}
+
+/// The unit normal of the hyperplane through rows `verts` of `w` (`d` of them), by Gaussian
+/// elimination with full pivoting on their differences; `None` when a pivot is below `pivot`.
+fn hyperplane_normal(w: &[Real], d: usize, verts: &[u8], pivot: Real) -> Option<[Real; MAX_DIM]> {
+    let row = |i: u8| &w[i as usize * d..(i as usize + 1) * d];
+    let v0 = row(verts[0]);
+    let mut a = [[0.0; MAX_DIM]; MAX_DIM];
+    for (r, &v) in verts[1..d].iter().enumerate() {
+        for c in 0..d {
+            a[r][c] = row(v)[c] - v0[c];
+        }
+    }
+    let rows = d - 1;
+    let mut cols: [usize; MAX_DIM] = [0, 1, 2, 3, 4, 5, 6, 7];
+    for k in 0..rows {
+        let (mut br, mut bc, mut bv) = (k, k, -1.0);
+        for (r, ar) in a.iter().enumerate().take(rows).skip(k) {
+            for (c, &col) in cols.iter().enumerate().take(d).skip(k) {
+                if ar[col].abs() > bv {
+                    (br, bc, bv) = (r, c, ar[col].abs());
+                }
+            }
+        }
+        if bv <= pivot {
+            return None;
+        }
+        a.swap(k, br);
+        cols.swap(k, bc);
+        let pc = cols[k];
+        for r in k + 1..rows {
+            let f = a[r][pc] / a[k][pc];
+            if f != 0.0 {
+                for &c in &cols[k..d] {
+                    a[r][c] -= f * a[k][c];
+                }
+            }
+        }
+    }
+    // The column left without a pivot is free: its coordinate 1, the others by back substitution.
+    let mut n = [0.0; MAX_DIM];
+    let free = cols[rows];
+    n[free] = 1.0;
+    for k in (0..rows).rev() {
+        let pc = cols[k];
+        let s: Real = cols[k + 1..d].iter().map(|&c| a[k][c] * n[c]).sum();
+        n[pc] = -s / a[k][pc];
+    }
+    let len = n[..d].iter().map(|x| x * x).sum::<Real>().sqrt();
+    for x in n.iter_mut().take(d) {
+        *x /= len;
+    }
+    Some(n)
+}
+
+/// The [`HullAnalysis`] of the merged facets, as [`hull_analysis`] would state it.
+fn analysis(
+    faces: &[Face],
+    groups: &[(u32, u32)],
+    w: &[Real],
+    d: usize,
+    scale: Real,
+    settings: &ClosureSettings,
+) -> HullAnalysis {
+    let m = w.len() / d;
+    let mut is_vertex = vec![false; m];
+    let facets: Vec<Facet> = groups
+        .iter()
+        .map(|&(rep, mask)| {
+            let f = &faces[rep as usize];
+            let ws: Vec<usize> = (0..m).filter(|&v| mask & (1 << v) != 0).collect();
+            for &v in &ws {
+                is_vertex[v] = true;
+            }
+            Facet {
+                normal: f.normal[..d].to_vec(),
+                offset: f.offset,
+                wrenches: ws,
+            }
+        })
+        .collect();
+    let (closest, q) = facets
+        .iter()
+        .enumerate()
+        .map(|(k, f)| (k, f.offset))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("a simplex has facets");
+    let verdict = if q > settings.tolerance() * scale {
+        ClosureVerdict::ForceClosure
+    } else {
+        ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior)
+    };
+    HullAnalysis {
+        verdict,
+        rank: d,
+        quality: Some(q),
+        facets,
+        closest: Some(closest),
+        is_vertex,
+        method: HullMethod::Qhull,
+        joggle: 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_sets::{flat, octahedron, shifted, square};
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Whether `a` (this module's) and `b` (Qhull's) are the same analysis: verdict, rank,
+    /// vertices, the same facets by vertex set with normals and offsets within `tol`, and `Q`.
+    pub(crate) fn same_hull(a: &HullAnalysis, b: &HullAnalysis, tol: Real) -> Result<(), String> {
+        if a.verdict != b.verdict || a.rank != b.rank || a.is_vertex != b.is_vertex {
+            return Err(format!("verdict/rank/vertices: {a:?} vs {b:?}"));
+        }
+        if a.facets.len() != b.facets.len() {
+            return Err(format!("{} vs {} facets", a.facets.len(), b.facets.len()));
+        }
+        let mut fb: Vec<&Facet> = b.facets.iter().collect();
+        fb.sort_by(|x, y| x.wrenches.cmp(&y.wrenches));
+        for f in &a.facets {
+            let k = fb
+                .binary_search_by(|g| g.wrenches.cmp(&f.wrenches))
+                .map_err(|_| format!("facet {:?} not in Qhull's", f.wrenches))?;
+            let g = fb[k];
+            let dn = f.normal.iter().zip(&g.normal).map(|(x, y)| (x - y).abs());
+            if dn.fold(0.0, Real::max) > tol || (f.offset - g.offset).abs() > tol {
+                return Err(format!("facet {:?}: {f:?} vs {g:?}", f.wrenches));
+            }
+        }
+        match (a.quality, b.quality) {
+            (Some(x), Some(y)) if (x - y).abs() <= tol => Ok(()),
+            (x, y) => Err(format!("Q {x:?} vs {y:?}")),
+        }
+    }
+
+    #[test]
+    fn known_sets_agree_with_qhull() {
+        let s = ClosureSettings::default();
+        // The regular tetrahedron around the origin: facets `±x ± y ± z = −1`, Q = 1/√3.
+        let tetra = vec![
+            1.0, 1.0, 1.0, 1.0, -1.0, -1.0, -1.0, 1.0, -1.0, -1.0, -1.0, 1.0,
+        ];
+        let h = try_small_hull(&tetra, 3, &s).expect("in general position");
+        assert!((h.quality.unwrap() - 1.0 / Real::sqrt(3.0)).abs() < 1e-12);
+        assert_eq!(h.facets.len(), 4);
+        same_hull(&h, &hull_analysis(&tetra, 3, &s), 1e-12).unwrap();
+        // The square's edge midpoint lies on a facet, and the octahedron's equator is a square
+        // on the way (four vertices in one plane): both left to Qhull.
+        let (w, d, _) = square();
+        assert!(try_small_hull(&w, d, &s).is_none());
+        let (w, d, _) = octahedron();
+        assert!(try_small_hull(&w, d, &s).is_none());
+        let (w, d) = shifted((tetra, 3, 0.0), 3.0);
+        let h = try_small_hull(&w, d, &s).unwrap();
+        assert!(!h.verdict.is_force_closure());
+        same_hull(&h, &hull_analysis(&w, d, &s), 1e-12).unwrap();
+    }
+
+    #[test]
+    fn random_sets_agree_with_qhull_in_every_served_dimension() {
+        let s = ClosureSettings::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(20);
+        let mut served = 0;
+        for trial in 0..600 {
+            let d = 2 + trial % 7;
+            let m = rng.random_range(d + 1..=(3 * d).min(MAX_ROWS));
+            let shift: Real = rng.random_range(-0.5..0.5);
+            let w: Vec<Real> = (0..m * d)
+                .map(|_| rng.random_range(-1.0..1.0) + shift)
+                .collect();
+            let q = hull_analysis(&w, d, &s);
+            if let Some(h) = try_small_hull(&w, d, &s) {
+                served += 1;
+                same_hull(&h, &q, 1e-9).unwrap_or_else(|e| panic!("{d}-D, {m} rows: {e}"));
+            }
+            assert_eq!(small_hull_analysis(&w, d, &s).verdict, q.verdict);
+        }
+        assert!(served > 590, "{served} of 600 in general position");
+    }
+
+    #[test]
+    fn degenerate_input_goes_to_qhull() {
+        let s = ClosureSettings::default();
+        // Flat, too few rows, a repeated row, a row on a facet, non-finite, too many rows.
+        let (fw, fd) = flat();
+        let (mut sq, _, _) = square();
+        sq.extend([1.0, 1.0]);
+        let (mut oct, _, _) = octahedron();
+        oct.extend([1.0, 1.0, 0.0]);
+        let nan = vec![1.0, Real::NAN, -1.0, 1.0, -1.0, -1.0, 1.0, -1.0];
+        let many: Vec<Real> = (0..40 * 3).map(|k| (k as Real * 0.37).sin()).collect();
+        let cases: Vec<(&[Real], usize)> = vec![
+            (&fw, fd),
+            (&fw[..9], fd),
+            (&sq, 2),
+            (&oct, 3),
+            (&nan, 2),
+            (&many, 3),
+        ];
+        for (w, d) in cases {
+            assert!(try_small_hull(w, d, &s).is_none(), "{d}-D {w:?}");
+            assert_eq!(small_hull_analysis(w, d, &s), hull_analysis(w, d, &s));
+        }
+        // Above the hull test's dimension limit, the hull-free answer, as hull_analysis gives.
+        let low = ClosureSettings::builder().max_hull_dim(2).build().unwrap();
+        let (w, d, _) = octahedron();
+        assert_eq!(small_hull_analysis(&w, d, &low), hull_analysis(&w, d, &low));
+    }
+}
