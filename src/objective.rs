@@ -445,7 +445,14 @@ impl Search<'_, '_> {
         {
             return None;
         }
-        let hull = small_hull_analysis(&self.rows, table.dim(), &settings.closure);
+        // The small hull refuses what is clearly below the floor (far more than round-off, so
+        // Qhull's hull would too); Qhull's hull scores the rest.
+        let small = small_hull_analysis(&self.rows, table.dim(), &settings.closure);
+        if small.quality.is_none_or(|q| q < settings.floor * (1.0 - 1e-9)) {
+            self.witnesses.learn(&small, settings.floor);
+            return None;
+        }
+        let hull = hull_analysis(&self.rows, table.dim(), &settings.closure);
         let q = hull.quality.filter(|_| hull.verdict.is_force_closure());
         let Some(q) = q.filter(|&q| q >= settings.floor) else {
             self.witnesses.learn(&hull, settings.floor);

@@ -319,10 +319,9 @@ pub struct SearchOutcome {
     pub iterations: usize,
     /// The hull analysis of the final grasp.
     pub hull: HullAnalysis,
-    /// The hull analysis of the first grasp (Qhull's), when it is also the final grasp. Handed on
-    /// so that the next stage need not build it again, which for a long chain costs seconds; the
-    /// hulls of the grasps tried on the way are the small hull's
-    /// ([`crate::closure::small_hull_analysis`]), which only steer.
+    /// The hull analysis of the first grasp, when the search built it (the random search skips
+    /// the hull of a grasp a hyperplane through the origin separates). Handed on so that the next
+    /// stage need not build it again, which for a long chain costs seconds.
     pub initial_hull: Option<HullAnalysis>,
 }
 
@@ -389,10 +388,7 @@ pub fn find_grasp(
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let slots = plan.slots();
     let d = table.dim();
-    // The grasps tried are steered by the small hull; the one handed out is Qhull's.
-    let analyse =
-        |g: &[usize]| small_hull_analysis(&table.grasp_primitives(g), d, &settings.closure);
-    let qhull = |g: &[usize]| hull_analysis(&table.grasp_primitives(g), d, &settings.closure);
+    let analyse = |g: &[usize]| hull_analysis(&table.grasp_primitives(g), d, &settings.closure);
     let initial = random_grasp(&mut rng, &slots, boundary);
     let mut grasp = initial.clone();
     let mut visited: HashSet<Vec<usize>> = HashSet::new();
@@ -417,11 +413,11 @@ pub fn find_grasp(
             }
         }
         let hull = analyse(&grasp);
+        if first {
+            first = false;
+            initial_hull = Some(hull.clone());
+        }
         if hull.verdict.is_force_closure() || is_last {
-            let hull = qhull(&grasp);
-            if first {
-                initial_hull = Some(hull.clone());
-            }
             let found = hull.verdict.is_force_closure();
             return SearchOutcome {
                 grasp,
@@ -432,7 +428,6 @@ pub fn find_grasp(
                 initial_hull,
             };
         }
-        first = false;
         iterations += 1;
         if settings.method == SearchMethod::Random {
             grasp = random_grasp(&mut rng, &slots, boundary);
@@ -616,7 +611,15 @@ pub fn improve_grasp(
             if witnesses.refute(&rows, table.dim(), b) {
                 continue;
             }
-            let h = small_hull_analysis(&rows, table.dim(), settings);
+            // The small hull refuses what is clearly not better (its `Q` below the best by far
+            // more than round-off, so Qhull's is too); Qhull decides the rest, ties included,
+            // so that the same moves are kept.
+            let small = small_hull_analysis(&rows, table.dim(), settings);
+            if small.quality.is_none_or(|q| q < b - 1e-9 * b.abs()) {
+                witnesses.learn(&small, b);
+                continue;
+            }
+            let h = hull_analysis(&rows, table.dim(), settings);
             let better = h.verdict.is_force_closure() && h.quality.is_some_and(|q| q > b);
             if better {
                 witnesses.push_closest(&h);
@@ -626,10 +629,6 @@ pub fn improve_grasp(
                 witnesses.learn(&h, b);
             }
         }
-    }
-    if accepted > 0 {
-        // The candidates were scored by the small hull; the grasp handed on gets Qhull's.
-        best.1 = hull_analysis(&table.grasp_primitives(&best.0), table.dim(), settings);
     }
     let after = best.1.quality.unwrap_or(Real::NEG_INFINITY);
     let report = Improvement {

@@ -38,6 +38,9 @@ const DEGENERATE: Real = 1e-9;
 /// that facets sharing a hyperplane are merged into one, as Qhull merges them. Between this and
 /// [`DEGENERATE`] the input is left to Qhull.
 const COPLANAR: Real = 1e-11;
+/// How far (relative) a facet computed from its neighbours' hyperplanes may pass from its own
+/// vertices: a few hundred times the round-off of a dot product.
+const FIT: Real = 1e-13;
 /// A pivot of a facet's normal (or a height of the first simplex) below this, relative to the
 /// largest coordinate, makes the input ill-conditioned here: the normal's error grows like its
 /// inverse times the round-off.
@@ -69,6 +72,10 @@ struct Scratch {
     is_visible: Vec<bool>,
     created: Vec<u32>,
     ridges: Vec<(u32, u32, u8)>,
+    /// Each facet's distance to the row being taken in.
+    dist: Vec<Real>,
+    /// Open-addressing table pairing the new facets' ridges: (key, facet, slot).
+    table: Vec<(u32, u32, u8)>,
     /// Union-find parents over facets (merging those on one hyperplane).
     parent: Vec<u32>,
     /// The merged facets: a representative facet and the union of the vertex masks.
@@ -281,12 +288,15 @@ impl Builder<'_> {
         self.s.visible.clear();
         self.s.is_visible.clear();
         self.s.is_visible.resize(n, false);
+        self.s.dist.clear();
+        self.s.dist.resize(n, 0.0);
         for k in 0..n {
             let f = self.s.faces[k];
             if !f.alive {
                 continue;
             }
             let h = self.distance(&f, p);
+            self.s.dist[k] = h;
             if h.abs() > self.cop && h.abs() <= self.eps {
                 return None;
             }
@@ -336,7 +346,10 @@ impl Builder<'_> {
         verts[i] = p as u8;
         let mut neigh = [u32::MAX; MAX_DIM];
         neigh[i] = g as u32;
-        let f = self.face(verts, neigh, centre, born)?;
+        let f = match self.pencil(k, g, verts, neigh, born, centre) {
+            Some(f) => f,
+            None => self.face(verts, neigh, centre, born)?,
+        };
         let id = self.s.faces.len();
         if id >= MAX_FACETS {
             return None;
@@ -356,22 +369,90 @@ impl Builder<'_> {
         Some(())
     }
 
-    /// Pairs the new facets across the ridges through the new vertex; each such ridge must be
-    /// shared by exactly two of them.
-    fn link_cones(&mut self) -> Option<()> {
-        self.s.ridges.sort_unstable_by_key(|r| r.0);
-        let ridges = std::mem::take(&mut self.s.ridges);
-        let mut ok = ridges.len().is_multiple_of(2);
-        for pair in ridges.chunks_exact(2) {
-            let ((ka, fa, sa), (kb, fb, sb)) = (pair[0], pair[1]);
-            if ka != kb {
-                ok = false;
-                break;
-            }
-            self.s.faces[fa as usize].neigh[sa as usize] = fb;
-            self.s.faces[fb as usize].neigh[sb as usize] = fa;
+    /// The new facet on the ridge shared by the visible facet `k` and the hidden facet `g` and
+    /// on the row being taken in, from their hyperplanes: the one of their pencil (the
+    /// hyperplanes through the ridge) through that row, `d_k(p)·h_g − d_g(p)·h_k` normalized, in
+    /// `O(d)` rather than an elimination. Kept only when it passes within round-off of every
+    /// vertex and the row is far from `k`'s hyperplane (so the facet is not thin); otherwise
+    /// `None`, and the elimination decides.
+    fn pencil(
+        &self,
+        k: usize,
+        g: usize,
+        verts: [u8; MAX_DIM],
+        neigh: [u32; MAX_DIM],
+        born: usize,
+        centre: &[Real; MAX_DIM],
+    ) -> Option<Face> {
+        let d = self.d;
+        let (a, b) = (&self.s.faces[k], &self.s.faces[g]);
+        let (da, db) = (self.s.dist[k], self.s.dist[g]);
+        if da < self.pivot {
+            return None;
         }
+        let mut normal = [0.0; MAX_DIM];
+        for c in 0..d {
+            normal[c] = da * b.normal[c] - db * a.normal[c];
+        }
+        let len = normal[..d].iter().map(|x| x * x).sum::<Real>().sqrt();
+        if !(len > 0.0) {
+            return None;
+        }
+        for x in normal.iter_mut().take(d) {
+            *x /= len;
+        }
+        let offset = (da * b.offset - db * a.offset) / len;
+        let fit = FIT * self.eps / DEGENERATE;
+        let off = |x: &[Real]| (0..d).map(|c| normal[c] * x[c]).sum::<Real>() - offset;
+        if verts[..d].iter().any(|&v| off(self.row(v as usize)).abs() > fit)
+            || off(centre) >= -self.eps
+        {
+            return None;
+        }
+        Some(Face {
+            normal,
+            offset,
+            verts,
+            neigh,
+            mask: verts[..d].iter().fold(0u32, |m, &v| m | (1 << v)),
+            born,
+            alive: true,
+        })
+    }
+
+    /// Pairs the new facets across the ridges through the new vertex (a hash table on the
+    /// ridges' vertex masks); each such ridge must be shared by exactly two of them.
+    fn link_cones(&mut self) -> Option<()> {
+        const FREE: u32 = u32::MAX;
+        const USED: u32 = u32::MAX - 1;
+        let ridges = std::mem::take(&mut self.s.ridges);
+        let bits = (2 * ridges.len()).next_power_of_two().max(8).trailing_zeros();
+        let size = 1usize << bits;
+        let mut table = std::mem::take(&mut self.s.table);
+        table.clear();
+        table.resize(size, (FREE, 0, 0));
+        let mut paired = 0;
+        for &(key, f, slot) in &ridges {
+            let mut h = ((key as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
+            loop {
+                let (k2, f2, s2) = table[h];
+                if k2 == FREE {
+                    table[h] = (key, f, slot);
+                    break;
+                }
+                if k2 == key {
+                    self.s.faces[f as usize].neigh[slot as usize] = f2;
+                    self.s.faces[f2 as usize].neigh[s2 as usize] = f;
+                    table[h].0 = USED;
+                    paired += 1;
+                    break;
+                }
+                h = (h + 1) & (size - 1);
+            }
+        }
+        let ok = 2 * paired == ridges.len();
         self.s.ridges = ridges;
+        self.s.table = table;
         ok.then_some(())
     }
 
@@ -441,13 +522,14 @@ impl Builder<'_> {
         let d = self.d;
         let all = self.s.groups.iter().fold(0u32, |a, g| a | g.1);
         for v in (0..32).filter(|v| all & (1 << v) != 0) {
-            let mut basis: Vec<[Real; MAX_DIM]> = Vec::with_capacity(d);
+            let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
+            let mut rank = 0;
             for &(rep, mask) in &self.s.groups {
-                if mask & (1 << v) == 0 || basis.len() == d {
+                if mask & (1 << v) == 0 || rank == d {
                     continue;
                 }
                 let mut u = self.s.faces[rep as usize].normal;
-                for e in &basis {
+                for e in &basis[..rank] {
                     let p: Real = (0..d).map(|c| u[c] * e[c]).sum();
                     for c in 0..d {
                         u[c] -= p * e[c];
@@ -458,12 +540,13 @@ impl Builder<'_> {
                     for x in u.iter_mut().take(d) {
                         *x /= len;
                     }
-                    basis.push(u);
+                    basis[rank] = u;
+                    rank += 1;
                 } else if len > 1e-9 {
                     return None;
                 }
             }
-            if basis.len() < d {
+            if rank < d {
                 return None;
             }
         }
