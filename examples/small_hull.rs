@@ -80,11 +80,6 @@ fn main() {
             let s = try_small_hull(&w, d, &closure);
             t_s += t.elapsed();
             fc += usize::from(q.verdict.is_force_closure());
-            if std::env::var("SMALL_HULL_DEBUG").is_ok() && s.is_none() {
-                let simplicial = q.facets.iter().all(|f| f.wrenches.len() == d);
-                let dup = (0..w.len() / d).any(|i| (0..i).any(|j| w[i * d..(i + 1) * d] == w[j * d..(j + 1) * d]));
-                eprintln!("left: simplicial {simplicial} dup {dup} rank {} facets {}", q.rank, q.facets.len());
-            }
             most = most.max(q.facets.len());
             match s {
                 None => left += 1,

@@ -308,7 +308,15 @@ pub fn grow_basis(
     hulls: &mut usize,
 ) -> Option<RegionBasis> {
     let limits = (max_facets, closure);
-    grow_basis_by(table, grasp, q_target, forbidden, limits, hull_analysis, hulls)
+    grow_basis_by(
+        table,
+        grasp,
+        q_target,
+        forbidden,
+        limits,
+        hull_analysis,
+        hulls,
+    )
 }
 
 /// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull).

@@ -448,7 +448,10 @@ impl Search<'_, '_> {
         // The small hull refuses what is clearly below the floor (far more than round-off, so
         // Qhull's hull would too); Qhull's hull scores the rest.
         let small = small_hull_analysis(&self.rows, table.dim(), &settings.closure);
-        if small.quality.is_none_or(|q| q < settings.floor * (1.0 - 1e-9)) {
+        if small
+            .quality
+            .is_none_or(|q| q < settings.floor * (1.0 - 1e-9))
+        {
             self.witnesses.learn(&small, settings.floor);
             return None;
         }

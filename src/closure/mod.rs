@@ -20,8 +20,8 @@ pub use lp::{
     lp_analysis, lp_distance, lp_quality_lower_bound, lp_ray_quality, lp_verdict, LpAnalysis,
     LpStatus, LpVerdict,
 };
-pub use small_hull::{small_hull_analysis, try_small_hull};
 pub(crate) use separation::{clearly_outside, dot, separating_facet};
+pub use small_hull::{small_hull_analysis, try_small_hull};
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
 pub(crate) use witness::Witnesses;

@@ -37,7 +37,7 @@ const DEGENERATE: Real = 1e-9;
 /// round-off, as the wrenches of two contacts on one straight edge do (the four span a plane), so
 /// that facets sharing a hyperplane are merged into one, as Qhull merges them. Between this and
 /// [`DEGENERATE`] the input is left to Qhull.
-const COPLANAR: Real = 1e-11;
+const COPLANAR: Real = 1e-13;
 /// How far (relative) a facet computed from its neighbours' hyperplanes may pass from its own
 /// vertices: a few hundred times the round-off of a dot product.
 const FIT: Real = 1e-13;
@@ -96,7 +96,8 @@ pub fn small_hull_analysis(
     dim: usize,
     settings: &ClosureSettings,
 ) -> HullAnalysis {
-    try_small_hull(wrenches, dim, settings).unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
+    try_small_hull(wrenches, dim, settings)
+        .unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
 }
 
 /// The hull of this module alone: `Some` exactly when [`small_hull_analysis`] answers without
@@ -133,7 +134,9 @@ pub fn try_small_hull(
             s: &mut s,
         }
         .build()?;
-        Some(analysis(&s.faces, &s.groups, wrenches, dim, scale, settings))
+        Some(analysis(
+            &s.faces, &s.groups, wrenches, dim, scale, settings,
+        ))
     })
 }
 
@@ -171,7 +174,16 @@ impl Builder<'_> {
         }
         self.check_final(&order)?;
         self.merge()?;
-        self.check_vertices()
+        self.check_vertices()?;
+        // The origin on a facet's hyperplane: the grasp is on the boundary of closure, where
+        // wrenches in a common subspace through the origin also make Qhull fail and build on its
+        // perturbation (`HullAnalysis::joggle`); that hull is Qhull's to give.
+        let on_origin = self
+            .s
+            .groups
+            .iter()
+            .any(|&(rep, _)| self.s.faces[rep as usize].offset.abs() <= self.eps);
+        (!on_origin).then_some(())
     }
 
     /// `d + 1` rows spanning the space: the row farthest from the mean, then each time the row
@@ -355,7 +367,9 @@ impl Builder<'_> {
             return None;
         }
         self.s.faces.push(f);
-        let slot = self.s.faces[g].neigh[..d].iter().position(|&x| x as usize == k)?;
+        let slot = self.s.faces[g].neigh[..d]
+            .iter()
+            .position(|&x| x as usize == k)?;
         self.s.faces[g].neigh[slot] = id as u32;
         self.s.created.push(id as u32);
         // The new facet's other ridges each contain `p` and all but one vertex `v` of the old
@@ -404,7 +418,9 @@ impl Builder<'_> {
         let offset = (da * b.offset - db * a.offset) / len;
         let fit = FIT * self.eps / DEGENERATE;
         let off = |x: &[Real]| (0..d).map(|c| normal[c] * x[c]).sum::<Real>() - offset;
-        if verts[..d].iter().any(|&v| off(self.row(v as usize)).abs() > fit)
+        if verts[..d]
+            .iter()
+            .any(|&v| off(self.row(v as usize)).abs() > fit)
             || off(centre) >= -self.eps
         {
             return None;
@@ -426,7 +442,10 @@ impl Builder<'_> {
         const FREE: u32 = u32::MAX;
         const USED: u32 = u32::MAX - 1;
         let ridges = std::mem::take(&mut self.s.ridges);
-        let bits = (2 * ridges.len()).next_power_of_two().max(8).trailing_zeros();
+        let bits = (2 * ridges.len())
+            .next_power_of_two()
+            .max(8)
+            .trailing_zeros();
         let size = 1usize << bits;
         let mut table = std::mem::take(&mut self.s.table);
         table.clear();

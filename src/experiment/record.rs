@@ -1,7 +1,9 @@
 //! One run of an experiment, its result row, and the summary over rows.
 
 use super::RunSpec;
-use crate::analysis::{analyze_prepared, prepare, Analysis, AnalysisError, AnalysisSettings, Prepared};
+use crate::analysis::{
+    analyze_prepared, prepare, Analysis, AnalysisError, AnalysisSettings, Prepared,
+};
 use crate::math::Real;
 use crate::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
 use crate::report::analysis_report;
@@ -166,7 +168,9 @@ impl<'m> PreparedCache<'m> {
 
     /// The map; a worker that panicked while holding it left it whole (entries are inserted
     /// complete), so a poisoned lock is taken over.
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<Result<Prepared<'m>, String>>>> {
+    fn lock(
+        &self,
+    ) -> std::sync::MutexGuard<'_, HashMap<String, Arc<Result<Prepared<'m>, String>>>> {
         self.map.lock().unwrap_or_else(|e| e.into_inner())
     }
 

@@ -207,7 +207,9 @@ fn write_ordered(dir: &Path, sources: &[PathBuf]) -> Result<Ordered> {
         *pos = at.offset + at.len as u64;
         let row: RunRow = serde_json::from_slice(&line)
             .with_context(|| format!("{}: changed while read", sources[at.file].display()))?;
-        jsonl.w.write_all(jsonl_text(std::slice::from_ref(&row)).as_bytes())?;
+        jsonl
+            .w
+            .write_all(jsonl_text(std::slice::from_ref(&row)).as_bytes())?;
         csv.w
             .write_all(csv_text(std::slice::from_ref(&row), k == 0)?.as_bytes())?;
         summary.add(&row);
@@ -370,7 +372,10 @@ fn open_output(
 
 /// Each model file once; a model that fails to load makes error rows, not an exit. Its warnings
 /// are kept for stderr unless `quiet`.
-fn load_models(pending: &[&RunSpec], quiet: bool) -> BTreeMap<PathBuf, Result<PlanarModel, String>> {
+fn load_models(
+    pending: &[&RunSpec],
+    quiet: bool,
+) -> BTreeMap<PathBuf, Result<PlanarModel, String>> {
     let mut models: BTreeMap<PathBuf, Result<PlanarModel, String>> = BTreeMap::new();
     for r in pending {
         models.entry(r.model_path.clone()).or_insert_with(|| {
@@ -408,7 +413,9 @@ fn run_pending(
         .num_threads(jobs.unwrap_or(0))
         .build()
         .map_err(|e| anyhow!("cannot start worker threads: {e}"))?;
-    let (tx, rx) = std::sync::mpsc::channel();
+    // Bounded: when the writer falls behind (a loaded machine), workers wait rather than queue
+    // every finished row in memory.
+    let (tx, rx) = std::sync::mpsc::sync_channel(256);
     let cache = PreparedCache::new();
     let mut io_error: Option<anyhow::Error> = None;
     std::thread::scope(|scope| {
