@@ -70,7 +70,7 @@ fn random_grasps_of_the_shipped_models_get_qhulls_facets() {
             assert_same(&small_hull_analysis(&w, d, &closure), &qhull, &what);
         }
         // Coplanar facets are merged, so grasps off the boundary of closure are served; those
-        // with the origin on a facet's hyperplane go to Qhull (BENCHMARKS.md: 10–60 % served).
+        // with the origin on a facet's hyperplane go to Qhull (BENCHMARKS.md: 12–58 % served).
         assert!(served * 20 >= n, "{}: {served} of {n}", path.display());
         served_models += 1;
     }

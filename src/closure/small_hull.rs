@@ -205,8 +205,8 @@ impl Builder<'_> {
             let mut best: Option<(Real, usize, [Real; MAX_DIM])> = None;
             for r in (0..m).filter(|r| !chosen.contains(r)) {
                 let mut v = [0.0; MAX_DIM];
-                for c in 0..d {
-                    v[c] = self.row(r)[c] - self.row(first)[c];
+                for ((x, a), b) in v.iter_mut().zip(self.row(r)).zip(self.row(first)) {
+                    *x = a - b;
                 }
                 for e in &basis {
                     let p: Real = (0..d).map(|c| v[c] * e[c]).sum();
@@ -405,11 +405,11 @@ impl Builder<'_> {
             return None;
         }
         let mut normal = [0.0; MAX_DIM];
-        for c in 0..d {
-            normal[c] = da * b.normal[c] - db * a.normal[c];
+        for ((x, nb), na) in normal.iter_mut().zip(&b.normal).zip(&a.normal).take(d) {
+            *x = da * nb - db * na;
         }
         let len = normal[..d].iter().map(|x| x * x).sum::<Real>().sqrt();
-        if !(len > 0.0) {
+        if len.is_nan() || len <= 0.0 {
             return None;
         }
         for x in normal.iter_mut().take(d) {
