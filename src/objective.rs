@@ -34,9 +34,7 @@
 
 use crate::basis::{choose_basis, final_hull, BasisChoice, BasisSettings, Perimeters, RegionScore};
 use crate::boundary::Boundary;
-use crate::closure::{
-    hull_analysis, small_hull_analysis, ClosureSettings, HullAnalysis, Witnesses,
-};
+use crate::closure::{hull_analysis, small_hull_refusal, ClosureSettings, HullAnalysis, Witnesses};
 use crate::math::Real;
 use crate::regions::{ContactRegion, RegionBasis, RegionRule};
 use crate::synthesis::improve_grasp;
@@ -447,7 +445,7 @@ impl Search<'_, '_> {
         }
         // The small hull refuses what is clearly below the floor (far more than round-off, so
         // Qhull's hull would too); Qhull's hull scores the rest.
-        let small = small_hull_analysis(&self.rows, table.dim(), &settings.closure);
+        let small = small_hull_refusal(&self.rows, table.dim(), &settings.closure);
         if small
             .quality
             .is_none_or(|q| q < settings.floor * (1.0 - 1e-9))

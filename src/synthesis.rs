@@ -6,7 +6,7 @@
 
 use crate::boundary::Boundary;
 use crate::closure::{
-    clearly_outside, dot, hull_analysis, separating_facet, small_hull_analysis, strictly_separated,
+    clearly_outside, dot, hull_analysis, separating_facet, small_hull_refusal, strictly_separated,
     ClosureSettings, HullAnalysis, Witnesses,
 };
 use crate::math::Real;
@@ -614,7 +614,7 @@ pub fn improve_grasp(
             // The small hull refuses what is clearly not better (its `Q` below the best by far
             // more than round-off, so Qhull's is too); Qhull decides the rest, ties included,
             // so that the same moves are kept.
-            let small = small_hull_analysis(&rows, table.dim(), settings);
+            let small = small_hull_refusal(&rows, table.dim(), settings);
             if small.quality.is_none_or(|q| q < b - 1e-9 * b.abs()) {
                 witnesses.learn(&small, b);
                 continue;

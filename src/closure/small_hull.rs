@@ -107,6 +107,28 @@ pub fn try_small_hull(
     dim: usize,
     settings: &ClosureSettings,
 ) -> Option<HullAnalysis> {
+    build_small(wrenches, dim, settings, true)
+}
+
+/// The hull for refusing a candidate whose `Q` is below a bar by far more than round-off: this
+/// module's hull also when the origin lies on a facet's hyperplane, where Qhull may answer from
+/// a perturbation ([`HullAnalysis::joggle`]) whose quality is lowered to stay `≤ Q`, so a `Q`
+/// below the bar here is below it there too; Qhull's hull otherwise.
+pub(crate) fn small_hull_refusal(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+) -> HullAnalysis {
+    build_small(wrenches, dim, settings, false)
+        .unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
+}
+
+fn build_small(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+    strict: bool,
+) -> Option<HullAnalysis> {
     if !(2..=MAX_DIM.min(settings.max_hull_dim())).contains(&dim)
         || !wrenches.len().is_multiple_of(dim)
     {
@@ -131,6 +153,7 @@ pub fn try_small_hull(
             eps: DEGENERATE * scale,
             cop: COPLANAR * scale,
             pivot: PIVOT * scale,
+            strict,
             s: &mut s,
         }
         .build()?;
@@ -147,6 +170,9 @@ struct Builder<'a> {
     eps: Real,
     cop: Real,
     pivot: Real,
+    /// Whether the origin on a facet's hyperplane goes to Qhull (off only for
+    /// [`small_hull_refusal`], where Qhull's perturbed answer can only be lower).
+    strict: bool,
     s: &'a mut Scratch,
 }
 
@@ -183,7 +209,7 @@ impl Builder<'_> {
             .groups
             .iter()
             .any(|&(rep, _)| self.s.faces[rep as usize].offset.abs() <= self.eps);
-        (!on_origin).then_some(())
+        (!(self.strict && on_origin)).then_some(())
     }
 
     /// `d + 1` rows spanning the space: the row farthest from the mean, then each time the row
