@@ -7,13 +7,15 @@
 //! [`small_hull_analysis`] builds them by beneath-beyond: a simplex of `d + 1` well-spread rows,
 //! then each further row replaces the facets it sees by cones from their horizon ridges, with
 //! the facets' adjacency kept so that the horizon is read off directly. Facets are simplices
-//! (each has exactly `d` vertices), which is what Qhull returns too as long as no row lies on or
-//! near the hyperplane of a facet it is not a vertex of.
+//! (each has exactly `d` vertices) while they are built.
 //!
-//! It is kept honest by falling back to [`hull_analysis`] (Qhull) whenever the input is not
-//! clearly in general position: a simplex that is nearly flat, a row within `1e-9` (relative to
-//! the largest coordinate) of a facet's hyperplane, an ill-conditioned facet, a horizon that
-//! does not close, or more rows, dimensions or facets than it is meant for. When it answers, the
+//! Rows on a facet's hyperplane (within `1e-13` of the largest coordinate: wrenches of two
+//! contacts on one straight edge span a plane) are merged into that facet, as Qhull merges them.
+//! It is kept honest by falling back to [`hull_analysis`] (Qhull) whenever the input is
+//! ambiguous: a simplex that is nearly flat, a row between `1e-13` and `1e-9` of a facet's
+//! hyperplane, a repeated row, an ill-conditioned facet, a vertex left inside a merged face, a
+//! horizon that does not close, the origin on a facet's hyperplane (where Qhull may need its
+//! perturbation), or more rows, dimensions or facets than it is meant for. When it answers, the
 //! answer is the one [`hull_analysis`] gives, facet for facet (normals and offsets to rounding),
 //! in another facet order; the unit tests and `examples/small_hull.rs` compare the two.
 
@@ -746,11 +748,13 @@ mod tests {
         assert_eq!(h.facets.len(), 4);
         same_hull(&h, &hull_analysis(&tetra, 3, &s), 1e-12).unwrap();
         // The square's edge midpoint lies on a facet, and the octahedron's equator is a square
-        // on the way (four vertices in one plane): both left to Qhull.
-        let (w, d, _) = square();
-        assert!(try_small_hull(&w, d, &s).is_none());
-        let (w, d, _) = octahedron();
-        assert!(try_small_hull(&w, d, &s).is_none());
+        // on the way (four vertices in one plane): rows on facets, which are merged or skipped
+        // as Qhull does.
+        for (w, d, q) in [square(), octahedron()] {
+            let h = small_hull_analysis(&w, d, &s);
+            assert!((h.quality.unwrap() - q).abs() < 1e-12);
+            same_hull(&h, &hull_analysis(&w, d, &s), 1e-12).unwrap();
+        }
         let (w, d) = shifted((tetra, 3, 0.0), 3.0);
         let h = try_small_hull(&w, d, &s).unwrap();
         assert!(!h.verdict.is_force_closure());
@@ -782,26 +786,24 @@ mod tests {
     #[test]
     fn degenerate_input_goes_to_qhull() {
         let s = ClosureSettings::default();
-        // Flat, too few rows, a repeated row, a row on a facet, non-finite, too many rows.
+        // Flat, too few rows, a repeated row, non-finite, too many rows.
         let (fw, fd) = flat();
         let (mut sq, _, _) = square();
         sq.extend([1.0, 1.0]);
-        let (mut oct, _, _) = octahedron();
-        oct.extend([1.0, 1.0, 0.0]);
         let nan = vec![1.0, Real::NAN, -1.0, 1.0, -1.0, -1.0, 1.0, -1.0];
         let many: Vec<Real> = (0..40 * 3).map(|k| (k as Real * 0.37).sin()).collect();
-        let cases: Vec<(&[Real], usize)> = vec![
-            (&fw, fd),
-            (&fw[..9], fd),
-            (&sq, 2),
-            (&oct, 3),
-            (&nan, 2),
-            (&many, 3),
-        ];
+        let cases: Vec<(&[Real], usize)> =
+            vec![(&fw, fd), (&fw[..9], fd), (&sq, 2), (&nan, 2), (&many, 3)];
         for (w, d) in cases {
             assert!(try_small_hull(w, d, &s).is_none(), "{d}-D {w:?}");
             assert_eq!(small_hull_analysis(w, d, &s), hull_analysis(w, d, &s));
         }
+        // A row in the middle of an octahedron's edge lies on two facets: served, no vertex.
+        let (mut oct, _, _) = octahedron();
+        oct.extend([1.0, 1.0, 0.0]);
+        let h = small_hull_analysis(&oct, 3, &s);
+        assert!(!h.is_vertex[6]);
+        same_hull(&h, &hull_analysis(&oct, 3, &s), 1e-12).unwrap();
         // Above the hull test's dimension limit, the hull-free answer, as hull_analysis gives.
         let low = ClosureSettings::builder().max_hull_dim(2).build().unwrap();
         let (w, d, _) = octahedron();
