@@ -6,8 +6,8 @@
 
 use crate::boundary::Boundary;
 use crate::closure::{
-    clearly_outside, dot, hull_analysis, separating_facet, strictly_separated, ClosureSettings,
-    HullAnalysis, Witnesses,
+    clearly_outside, dot, hull_analysis, separating_facet, small_hull_refusal, strictly_separated,
+    ClosureSettings, HullAnalysis, Witnesses,
 };
 use crate::math::Real;
 use crate::model::PlanarModel;
@@ -619,6 +619,14 @@ pub fn improve_grasp(
             table.grasp_primitives_into(&g, &mut rows);
             let Some(b) = best.1.quality else { break };
             if witnesses.refute(&rows, table.dim(), b) {
+                continue;
+            }
+            // The small hull refuses what is clearly not better (its `Q` below the best by far
+            // more than round-off, so Qhull's is too); Qhull decides the rest, ties included,
+            // so that the same moves are kept.
+            let small = small_hull_refusal(&rows, table.dim(), settings);
+            if small.quality.is_none_or(|q| q < b - 1e-9 * b.abs()) {
+                witnesses.learn(&small, b);
                 continue;
             }
             let h = hull_analysis(&rows, table.dim(), settings);

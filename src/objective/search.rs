@@ -4,7 +4,7 @@
 use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::boundary::Boundary;
-use crate::closure::{hull_analysis, ClosureVerdict, HullAnalysis, Witnesses};
+use crate::closure::{hull_analysis, small_hull_refusal, ClosureVerdict, HullAnalysis, Witnesses};
 use crate::math::Real;
 use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};
@@ -92,6 +92,15 @@ impl<'a> Scorer<'a> {
             return FloorTest::Below;
         }
         self.counts.hulls += 1;
+        // The small hull refuses what is clearly below the floor (by more than round-off, so
+        // Qhull's hull would too); Qhull's hull decides the rest.
+        let small = small_hull_refusal(&self.rows, table.dim(), &self.settings.closure);
+        let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
+        let q_small = small.quality.filter(|_| small.verdict.is_force_closure());
+        if !undecided && q_small.is_none_or(|q| q < floor * (1.0 - 1e-9)) {
+            self.witnesses.learn(&small, floor);
+            return FloorTest::Below;
+        }
         let hull = hull_analysis(&self.rows, table.dim(), &self.settings.closure);
         if matches!(hull.verdict, ClosureVerdict::Undecided { .. }) {
             return FloorTest::Undecided;
