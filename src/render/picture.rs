@@ -128,17 +128,12 @@ fn grasp_contacts(
 fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
     let search = &analysis.search;
     let letter = if second { "b) " } else { "" };
-    if let Some(rs) = &analysis.region_search {
+    if analysis.region_search.is_some() {
         let floor = match analysis.floor {
-            crate::analysis::QualityFloor::Ratio(r) => {
-                format!("q_min = {r}·Q of Algorithm 1's grasp")
-            }
+            crate::analysis::QualityFloor::Ratio(r) => format!("q_min = {r}·Q of Algorithm 1"),
             crate::analysis::QualityFloor::Absolute(_) => "q_min given".to_string(),
         };
-        return format!(
-            "{letter}grasp chosen for its regions ({} candidates, {floor}) and its ICRs",
-            rs.candidates
-        );
+        return format!("{letter}chosen for its regions ({floor}) and its ICRs");
     }
     if search.found {
         format!(
