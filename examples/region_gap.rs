@@ -12,11 +12,12 @@
 //! [CANDIDATES]` (`SEEDS`: also the search's weakest region for seeds 1..=SEEDS, default 1;
 //! `CANDIDATES`: the search's budget, default the library's).
 use chaingrasp::analysis::{analyze, prepare, AnalysisSettings, Prepared};
-use chaingrasp::basis::BasisSettings;
 use chaingrasp::boundary::Boundary;
-use chaingrasp::closure::{hull_analysis, ClosureSettings};
+use chaingrasp::closure::ClosureSettings;
 use chaingrasp::model::{load_urdf, LoadOptions};
-use chaingrasp::objective::{region_outcome, search_regions, search_starts, RegionSearchSettings};
+use chaingrasp::objective::{
+    search_regions, search_starts, RegionSearchOutcome, RegionSearchSettings,
+};
 use chaingrasp::regions::RegionRule;
 use chaingrasp::synthesis::ContactPlan;
 use chaingrasp::wrench::WrenchTable;
@@ -56,6 +57,29 @@ fn seed_spread(
     Ok(())
 }
 
+/// What the search did, and its lattice's evidence against the enumerated `optimum`.
+fn print_evidence(found: &RegionSearchOutcome, optimum: f64) {
+    println!(
+        "work: {} candidates, {} refused without a hull, {} hulls, {} regions computed",
+        found.candidates,
+        found.counts.refused_without_hull,
+        found.counts.hulls,
+        found.counts.scored
+    );
+    if let Some(l) = &found.lattice {
+        println!(
+            "lattice: {} grasps in {:.0} ms, {} scored, exhaustive {}, lattice optimum {:.2}%, box bound {:.2}% (the bound is never below the optimum: {})",
+            l.grasps,
+            l.elapsed.as_secs_f64() * 1e3,
+            l.scored,
+            l.exhaustive,
+            100.0 * l.optimum.map_or(0.0, |o| o.weakest),
+            100.0 * l.bound,
+            l.bound >= optimum * (1.0 - 1e-9)
+        );
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let path = args.get(1).map_or("models/stapler.urdf", String::as_str);
@@ -92,40 +116,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         boundary, table, ..
     } = prepare(&model, &settings)?;
     let closure = ClosureSettings::default();
-    let thorough = BasisSettings::default();
     let plan = ContactPlan::auto(&model);
     let ranges: Vec<_> = (0..model.body_count())
         .map(|b| boundary.body_range(b))
         .collect();
     let all = grasps(&ranges, plan.per_body());
     let t = Instant::now();
-    let mut best = (f64::NEG_INFINITY, vec![]);
-    // Grasps that reach the floor, and those of them whose weakest region is more than a point.
-    let (mut above, mut wider) = (0, 0);
-    for g in &all {
-        let h = hull_analysis(&table.grasp_primitives(g), table.dim(), &closure);
-        if !h.verdict.is_force_closure() || h.quality.is_none_or(|q| q < floor) {
-            continue;
-        }
-        let Some(o) = region_outcome(
-            &table,
-            &boundary,
-            g,
-            floor,
-            RegionRule::Primitive,
-            &thorough,
-            &closure,
-        ) else {
-            continue;
-        };
-        above += 1;
-        if o.score.weakest > 0.0 {
-            wider += 1;
-        }
-        if o.score.weakest > best.0 {
-            best = (o.score.weakest, g.clone());
-        }
-    }
+    let optimum = enumerate::optimum(&table, &boundary, &all, floor);
+    let (best, above, wider) = (
+        (optimum.weakest, optimum.grasp),
+        optimum.above,
+        optimum.wider,
+    );
     let enumerate_ms = t.elapsed().as_secs_f64() * 1e3;
     let rs = RegionSearchSettings::builder(floor)
         .candidates(candidates)
@@ -167,25 +169,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         100.0 * (best.0 - searched),
         100.0 * searched / best.0
     );
-    println!(
-        "work: {} candidates, {} refused without a hull, {} hulls, {} regions computed",
-        found.candidates,
-        found.counts.refused_without_hull,
-        found.counts.hulls,
-        found.counts.scored
-    );
-    if let Some(l) = &found.lattice {
-        println!(
-            "lattice: {} grasps in {:.0} ms, {} scored, exhaustive {}, lattice optimum {:.2}%, box bound {:.2}% (the bound is never below the optimum: {})",
-            l.grasps,
-            l.elapsed.as_secs_f64() * 1e3,
-            l.scored,
-            l.exhaustive,
-            100.0 * l.optimum.map_or(0.0, |o| o.weakest),
-            100.0 * l.bound,
-            l.bound >= best.0 * (1.0 - 1e-9)
-        );
-    }
+    print_evidence(&found, best.0);
     if seeds > 1 {
         seed_spread(
             (&table, &boundary),

@@ -400,7 +400,7 @@ fn groups(bodies: &[usize]) -> Vec<std::ops::Range<usize>> {
 
 /// Calls `f` with every arrangement of `perm` that reorders entries within each group.
 fn permute_groups(
-    perm: &mut Vec<usize>,
+    perm: &mut [usize],
     groups: &[std::ops::Range<usize>],
     g: usize,
     f: &mut dyn FnMut(&[usize]),
@@ -574,7 +574,7 @@ mod tests {
     #[test]
     fn every_reordering_within_groups_is_visited() {
         let mut seen = vec![];
-        permute_groups(&mut vec![1, 2, 7, 3, 4], &[0..2, 2..3, 3..5], 0, &mut |p| {
+        permute_groups(&mut [1, 2, 7, 3, 4], &[0..2, 2..3, 3..5], 0, &mut |p| {
             seen.push(p.to_vec());
         });
         seen.sort();

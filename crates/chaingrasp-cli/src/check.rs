@@ -43,7 +43,7 @@ pub(crate) fn check_report(
         .iter()
         .map(|c| parse_contact(model, &boundary, c).map_err(|e| anyhow!("--contact {e}")))
         .collect::<Result<Vec<_>>>()?;
-    warn_covered(&model, &boundary, &grasp);
+    warn_covered(model, &boundary, &grasp);
     let closure = ClosureSettings::default();
     let GraspCheck { hull, lp } = check_grasp(&table, &grasp, &closure);
     Ok(report::check_report(
