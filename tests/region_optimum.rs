@@ -113,7 +113,7 @@ fn the_box_bound_is_never_below_the_enumerated_optimum() {
     for (name, points, budget) in [
         ("stapler.urdf", 10.0, 400),
         ("pliers.urdf", 10.0, 600),
-        ("paper-2link.urdf", 9.0, 2000),
+        ("scissors.urdf", 9.0, 500),
         ("nutcracker.urdf", 9.0, 300),
     ] {
         let c = coarse(name, points);

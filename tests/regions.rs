@@ -105,14 +105,7 @@ proptest! {
 fn improving_the_grasp_raises_quality_and_keeps_the_guarantee() {
     for name in ["toy-truck.urdf", "scissors.urdf", "paper-3link.urdf"] {
         let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
-        let plain = analyze(
-            &model,
-            &AnalysisSettings::builder()
-                .objective(Objective::First)
-                .build()
-                .unwrap(),
-        )
-        .unwrap();
+        let plain = common::paper_pipeline(&model);
         for ratio in [1.0, 0.5] {
             let s = AnalysisSettings::builder()
                 .objective(Objective::First)
@@ -141,14 +134,7 @@ fn an_absolute_floor_holds_under_every_objective() {
     use chaingrasp::analysis::Objective;
     for name in ["paper-2link.urdf", "pliers.urdf", "toy-truck.urdf"] {
         let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
-        let first = analyze(
-            &model,
-            &AnalysisSettings::builder()
-                .objective(Objective::First)
-                .build()
-                .unwrap(),
-        )
-        .unwrap();
+        let first = common::paper_pipeline(&model);
         let floor = 0.5 * first.search.hull.quality.unwrap();
         let mut weakest = vec![];
         for objective in [Objective::First, Objective::Quality, Objective::Regions] {

@@ -105,14 +105,7 @@ proptest! {
 fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
     for name in ["paper-2link.urdf", "pliers.urdf", "toy-truck.urdf"] {
         let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
-        let a = analyze(
-            &model,
-            &AnalysisSettings::builder()
-                .objective(Objective::First)
-                .build()
-                .unwrap(),
-        )
-        .unwrap();
+        let a = common::paper_pipeline(&model);
         let q0 = a.search.hull.quality.unwrap();
         let per = Perimeters::new(&a.boundary);
         let before = score_regions(&a.boundary, &per, &a.regions);
@@ -179,14 +172,7 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
     // lattice gives other starting points, and 600 candidates end far above it, on every seed
     // tried.
     let model = load_urdf(&common::model_path("stapler.urdf"), &LoadOptions::default()).unwrap();
-    let a = analyze(
-        &model,
-        &AnalysisSettings::builder()
-            .objective(Objective::First)
-            .build()
-            .unwrap(),
-    )
-    .unwrap();
+    let a = common::paper_pipeline(&model);
     let q0 = a.search.hull.quality.unwrap();
     let closure = ClosureSettings::default();
     let starts = search_starts(
@@ -243,14 +229,7 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
 #[test]
 fn a_time_budget_stops_the_region_search_after_its_starts() {
     let model = load_urdf(&common::model_path("pliers.urdf"), &LoadOptions::default()).unwrap();
-    let a = analyze(
-        &model,
-        &AnalysisSettings::builder()
-            .objective(Objective::First)
-            .build()
-            .unwrap(),
-    )
-    .unwrap();
+    let a = common::paper_pipeline(&model);
     let q0 = a.search.hull.quality.unwrap();
     let settings = RegionSearchSettings::builder(q0)
         .time_budget(Some(std::time::Duration::from_nanos(1)))

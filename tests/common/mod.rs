@@ -149,3 +149,12 @@ pub fn random_tree(r: &[f64], with_sliders: bool) -> PlanarModel {
     b.build().expect("valid tree")
 }
 pub mod enumerate;
+
+/// The paper's pipeline (`--objective first`) on `model` with every other setting at its default.
+pub fn paper_pipeline(model: &chaingrasp::PlanarModel) -> chaingrasp::Analysis<'_> {
+    let settings = chaingrasp::AnalysisSettings::builder()
+        .objective(chaingrasp::Objective::First)
+        .build()
+        .unwrap();
+    chaingrasp::analyze(model, &settings).unwrap()
+}
