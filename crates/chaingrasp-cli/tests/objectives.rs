@@ -54,6 +54,8 @@ fn objective_first_gives_the_paper_pipeline_s_reports_on_every_shipped_model() {
         let Ok(text) = std::fs::read_to_string(golden.join(format!("{name}.json"))) else {
             continue;
         };
+        // The golden files leave out the paths the model was read from (`model.source`,
+        // `model.outline_file`): they depend on where the checkout is.
         let want: Value = serde_json::from_str(&text).unwrap();
         let got = report(&[
             "analyze",

@@ -129,7 +129,10 @@ impl Reply {
         let header = |name: &str, value: &str| {
             tiny_http::Header::from_bytes(name.as_bytes(), value.as_bytes()).expect("static header")
         };
+        // The whole body with its length, never chunked: every answer is in memory already, and
+        // a client that reads to the end gets exactly the JSON or SVG.
         tiny_http::Response::from_data(self.body)
+            .with_chunked_threshold(usize::MAX)
             .with_status_code(self.status)
             .with_header(header("Content-Type", self.content_type))
             .with_header(header("Cache-Control", "no-store"))
