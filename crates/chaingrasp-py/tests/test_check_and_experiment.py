@@ -40,7 +40,13 @@ def test_check_is_the_cli_check(tmp_path, model_path):
         assert [str(x) for x in c.contacts] == grasp
     # With the default mu, the analysis's own verdict; Contact objects are accepted as well.
     c = chaingrasp.check(m, a.contacts)
-    assert c.hull_force_closure and c.quality == a.quality
+    assert c.hull_force_closure
+    if m.dimension <= 10:
+        assert c.quality == a.quality
+    else:
+        # Above dimension 10 check gives the certified lower bound on Q (no hull), while the
+        # region search's final hull is the whole hull when its facet budget allows.
+        assert c.quality <= a.quality
     assert c.lp_ray_quality == a.lp_ray_quality
 
 

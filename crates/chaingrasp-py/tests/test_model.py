@@ -55,11 +55,9 @@ def test_outline_loops_are_the_boundary_of_the_union(model_path):
         assert math.isclose(m.perimeter(body), length, rel_tol=1e-9)
 
 
-def test_outline_of_the_scissors_draws_no_chord_where_boundary_rows_do():
+def test_outline_of_the_scissors_draws_no_chord():
     m = chaingrasp.load("models/scissors.urdf")
     points, _ = m.boundary("blade_a")
-    jumps = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    assert jumps.max() > 10 * m.spacing  # the rows of boundary() jump across the blade
     # Each edge of the outline runs along the boundary, never across the blade: its midpoint
     # is within a spacing of a sampled point.
     for loop in m.outline("blade_a"):

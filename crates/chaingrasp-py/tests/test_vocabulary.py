@@ -35,6 +35,9 @@ CLI_ONLY_OPTIONS = {
     "html",  # Analysis._repr_html_() (Jupyter's rich display)
     "shard",  # splits a run list over machines; merged by `chaingrasp merge`
     "resume",  # continues a run in its output folder
+    # check's --covered only decides whether a covered contact is warned about on stderr;
+    # Python's check warns of nothing. For analyze it is the setting `covered=`.
+    "covered",
     "help",
     "version",
 }
