@@ -43,11 +43,12 @@ def test_check_is_the_cli_check(tmp_path, model_path):
     assert c.hull_force_closure
     if m.dimension <= 10:
         assert c.quality == a.quality
+        assert c.lp_ray_quality == a.lp_ray_quality
     else:
-        # Above dimension 10 check gives the certified lower bound on Q (no hull), while the
-        # region search's final hull is the whole hull when its facet budget allows.
+        # Above dimension 10 check gives the certified lower bound on Q and no closest facet to
+        # measure the LP along (no hull), while the region search's final hull is the whole hull
+        # when its facet budget allows.
         assert c.quality <= a.quality
-    assert c.lp_ray_quality == a.lp_ray_quality
 
 
 def test_check_by_body_number_and_torque_scale(tmp_path):
