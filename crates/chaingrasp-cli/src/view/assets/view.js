@@ -7,7 +7,7 @@
   const $ = (selector) => document.querySelector(selector);
   const PALETTE = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2',
     '#7f7f7f', '#bcbd22', '#17becf'];
-  const DEFAULTS = { mu: '0.5', seed: '1', objective: 'first', rule: 'primitive' };
+  const DEFAULTS = { mu: '0.5', seed: '1', objective: 'regions', rule: 'primitive' };
   const DEBOUNCE_MS = 150;
 
   // What the page shows, and what the tests read.
