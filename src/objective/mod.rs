@@ -343,8 +343,9 @@ const WHOLE_TENTHS: usize = 6;
 /// Hundredths of the candidate count the branch and bound may score at full resolution (each
 /// scoring is one region computation of a grasp already counted, the costliest step).
 const SCORE_PERCENT: usize = 10;
-/// Tenths of the count that go to random grasps when the plan is too large for a lattice, and
-/// the most while every weakest region found is a single point.
+/// Tenths of the candidate count that go to random grasps of the plan when it is too large for a
+/// lattice, or what of them a lattice with fewer than [`POOL`] grasps above the floor left; up
+/// to the second figure while every weakest region found is a single point.
 const PROBE_TENTHS: (usize, usize) = (3, 4);
 /// Grasps kept for climbing: the best of the starts and the lattice (or random) grasps.
 const POOL: usize = 6;
@@ -408,8 +409,20 @@ pub fn search_regions(
             n * SCORE_PERCENT / 100,
         )
     });
-    if lattice.is_none() {
-        let probes = (n * PROBE_TENTHS.0 / 10, n * PROBE_TENTHS.1 / 10);
+    // A lattice too coarse to fill the pool above the floor leaves what it did not use of the
+    // global phase's share to random grasps: on long chains the lattice that fits has two
+    // points a body, and its few grasps may all fall below the floor, which would leave the
+    // climbs nothing but the starts.
+    let used = match &lattice {
+        Some(l) if l.tested - l.refuted >= POOL => usize::MAX,
+        Some(l) => l.grasps,
+        None => 0,
+    };
+    let probes = (
+        (n * PROBE_TENTHS.0 / 10).saturating_sub(used),
+        (n * PROBE_TENTHS.1 / 10).saturating_sub(used),
+    );
+    if probes.1 > 0 {
         search.explore(&mut pool, &bodies, probes, POOL);
     }
     let best = search.climb_pool(pool);

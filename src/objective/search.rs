@@ -339,23 +339,28 @@ impl<'a, 'p> Search<'a, 'p> {
         }
     }
 
-    /// Climbs from every entry of `pool` for an equal share of half of the candidates left (the
-    /// trial climbs), then goes on from the best climbed grasp with the rest. Returns the best.
-    pub(super) fn climb_pool(&mut self, pool: Vec<Entry>) -> Entry {
+    /// Climbs from the entries of `pool` by successive halving: every entry climbs for an equal
+    /// share of a third of the candidates left, the better half of the climbed grasps for an
+    /// equal share of the next third, and so on until one climbs on with the rest. Committing to
+    /// one climb only after several rounds keeps a seed's early luck from deciding the basin.
+    /// Returns the best.
+    pub(super) fn climb_pool(&mut self, mut pool: Vec<Entry>) -> Entry {
         let total = self.settings().candidates;
         let mut rng = ChaCha8Rng::seed_from_u64(self.settings().seed ^ 0x2545_f491_4f6c_dd1d);
-        let each = if pool.len() > 1 {
-            total.saturating_sub(self.done) / 2 / pool.len()
-        } else {
-            0
-        };
-        let mut climbed: Vec<Entry> = vec![];
-        for e in pool {
-            let end = self.done + each;
-            let e = self.climb(e, end, &mut rng);
-            insert(&mut climbed, e, usize::MAX);
+        let left = total.saturating_sub(self.done);
+        let rounds = (usize::BITS - pool.len().max(1).leading_zeros()) as usize;
+        while pool.len() > 1 {
+            let each = left / rounds / pool.len();
+            let mut climbed: Vec<Entry> = vec![];
+            for e in pool {
+                let end = self.done + each;
+                let e = self.climb(e, end, &mut rng);
+                insert(&mut climbed, e, usize::MAX);
+            }
+            climbed.truncate(climbed.len().div_ceil(2));
+            pool = climbed;
         }
-        let best = climbed.swap_remove(0);
+        let best = pool.swap_remove(0);
         self.climb(best, total, &mut rng)
     }
 

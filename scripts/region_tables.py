@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""The region search's tables in BENCHMARKS.md ("Near-optimal regions by default"), rerun.
+
+    python3 scripts/region_tables.py spread  [MODEL ...]   # seeds 1-10, default run and at seed 1's floor
+    python3 scripts/region_tables.py anytime [MODEL ...]   # default vs 30x the candidates, seeds 1-5
+
+Runs the release binary (`cargo build --release -p chaingrasp-cli` first) on models/*.urdf (or
+the models named) and prints Markdown rows. Weakest regions are shares of their body's boundary,
+in %. `--jobs N` runs N analyses at once (default 2).
+"""
+import argparse
+import concurrent.futures as cf
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "target", "release", "chaingrasp")
+
+
+def analyze(model, *args):
+    """The report of `chaingrasp analyze MODEL ARGS --json`, and the user CPU seconds it took."""
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "r.json")
+        t0 = os.times()
+        subprocess.run([BIN, "analyze", model, "--quiet", "--json", out, *args],
+                       check=True, stdout=subprocess.DEVNULL)
+        t1 = os.times()
+        with open(out) as f:
+            report = json.load(f)
+    return report, t1.children_user - t0.children_user
+
+
+def weakest(report):
+    """The weakest region's share in %, 0 for a single point, None without regions."""
+    s = report["objective"].get("search")
+    if s is not None and s.get("weakest_fraction") is not None:
+        return 100.0 * s["weakest_fraction"]
+    fr = [r["boundary_fraction"] for r in report.get("icrs", {}).get("regions", [])]
+    return 100.0 * min(fr) if fr else None
+
+
+def fmt(x):
+    return "—" if x is None else f"{x:.2f}"
+
+
+def models(names):
+    if names:
+        return names
+    d = os.path.join(ROOT, "models")
+    return sorted(os.path.join("models", f) for f in os.listdir(d) if f.endswith(".urdf")
+                  and f != "folding-ruler-10.urdf")
+
+
+def spread(names, pool):
+    print("| model | floor Q0 (seed 1) | default, seeds 1–10 | min ÷ max | at Q0, seeds 1–10 | min ÷ max |")
+    print("|---|---:|---|---:|---|---:|")
+    for m in models(names):
+        runs = list(pool.map(lambda s: analyze(m, "--seed", str(s))[0], range(1, 11)))
+        q0 = runs[0]["objective"]["floor"]
+        fixed = list(pool.map(
+            lambda s: analyze(m, "--seed", str(s), "--min-quality", repr(q0))[0], range(1, 11)))
+        row = [os.path.basename(m)[:-5], f"{q0:.5f}"]
+        for rs in (runs, fixed):
+            w = [weakest(r) or 0.0 for r in rs]
+            row += [" ".join(fmt(x) for x in w), f"{min(w) / max(w):.2f}" if max(w) > 0 else "—"]
+        print("| " + " | ".join(row) + " |", flush=True)
+
+
+def anytime(names, pool):
+    print("| model | default (seed 1) | 30× the candidates, seeds 1–5 | best of them | default ÷ best | CPU s (default, 30×) |")
+    print("|---|---:|---|---:|---:|---|")
+    for m in models(names):
+        base, cpu = analyze(m, "--seed", "1")
+        q0 = base["objective"]["floor"]
+        n = base["objective"]["search"]["budget"]
+        big = list(pool.map(lambda s: analyze(m, "--seed", str(s), "--min-quality", repr(q0),
+                                              "--candidates", str(30 * n)), range(1, 6)))
+        w0 = weakest(base) or 0.0
+        ws = [weakest(r) or 0.0 for r, _ in big]
+        best = max(ws)
+        cpus = sum(c for _, c in big) / len(big)
+        ratio = f"{w0 / best:.2f}" if best > 0 else "—"
+        print(f"| {os.path.basename(m)[:-5]} | {fmt(w0)} | {' '.join(fmt(x) for x in ws)} | "
+              f"{fmt(best)} | {ratio} | {cpu:.2f}, {cpus:.1f} |", flush=True)
+
+
+def main():
+    global BIN
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("table", choices=["spread", "anytime"])
+    p.add_argument("models", nargs="*")
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--bin", default=BIN, help="the chaingrasp binary (default: the release build)")
+    a = p.parse_intermixed_args()
+    BIN = os.path.abspath(a.bin)
+    if not os.path.exists(BIN):
+        sys.exit(f"{BIN}: build it first with cargo build --release -p chaingrasp-cli")
+    os.chdir(ROOT)
+    with cf.ThreadPoolExecutor(a.jobs) as pool:
+        {"spread": spread, "anytime": anytime}[a.table](a.models, pool)
+
+
+if __name__ == "__main__":
+    main()
