@@ -11,9 +11,10 @@
 //!    an upper bound on the weakest region of *any* ICR set of the plan (the box bound), and a
 //!    branch and bound scores lattice grasps at full resolution, best potential first, until no
 //!    unscored one can beat the best: then the best is the optimum over the lattice. Plans too
-//!    large for a lattice of two points a body get random grasps instead.
-//! 3. **Climbs** (local, full resolution): trial hill climbs from the best few grasps, then the
-//!    best climbs on.
+//!    large for a lattice of two points a body, or lattices too coarse to fill the pool above the
+//!    floor, get random grasps too.
+//! 3. **Climbs** (local, full resolution): hill climbs from the best few grasps by successive
+//!    halving, until the best one climbs on alone.
 //!
 //! Every candidate is scored with `q_min` = the floor: its hull (or the hull-free bound on long
 //! chains), the `Q ≥ floor` check, then [`choose_basis`] with [`BasisSettings::quick`]. The bound
@@ -361,14 +362,16 @@ const POOL: usize = 6;
 ///    lattice grasp is tested against the floor (in parallel), the refuted ones bound the weakest
 ///    region of every ICR set ([`LatticeEvidence::bound`]), and the lattice grasps are scored at
 ///    full resolution, highest potential first, until the best reaches the potential of every
-///    unscored one (at most a tenth of the count scorings). Too large a plan gets three to
-///    four tenths of random grasps instead.
-/// 2. **Trial climbs**: each of the best six grasps is hill-climbed for an equal share of half
-///    of what is left. A move takes one contact (the weakest region's half of the time, else a
-///    random one) to a reachable point of its own body: a random one, or one within a tenth of
-///    the body's points of where it is. It is kept when the score improves (weakest share, then
-///    total, then `Q`).
-/// 3. **The climb**: the best climbed grasp goes on climbing with the rest.
+///    unscored one (at most a tenth of the count scorings).
+/// 2. **Random grasps**: a plan too large for a lattice, or a lattice with fewer than [`POOL`]
+///    grasps above the floor, gets what the lattice left of three (up to four) tenths of the
+///    count as random grasps of the plan.
+/// 3. **Climbs by successive halving**: the best six grasps
+///    are hill-climbed in rounds, each sharing an equal part of what is left among the grasps
+///    still in and keeping the better half, until one climbs on with the rest. A move takes one
+///    contact (the weakest region's half of the time, else a random one) to a reachable point
+///    of its own body: a random one, or one within a tenth of the body's points of where it is.
+///    It is kept when the score improves (weakest share, then total, then `Q`).
 ///
 /// A grasp seen twice is scored once, and a candidate that one of the directions of earlier
 /// refusals shows below the floor is refused without its hull; both only save time. The final
