@@ -20,6 +20,9 @@ pub(super) fn better(a: &Key, b: &Key) -> bool {
     a.0.better_than(&b.0) || (!b.0.better_than(&a.0) && a.1 > b.1 * (1.0 + 1e-12))
 }
 
+/// The share of climbing moves that move two contacts at once.
+const PAIR_MOVES: f64 = 0.25;
+
 /// Directions kept to refuse candidates below the floor without their hull ([`Witnesses`]).
 const WITNESSES: usize = 48;
 
@@ -369,10 +372,19 @@ impl<'a, 'p> Search<'a, 'p> {
     fn climb(&mut self, mut e: Entry, end: usize, rng: &mut ChaCha8Rng) -> Entry {
         let boundary = self.scorer.boundary;
         while self.done < end && self.next() {
-            let (k, candidate) = random_move(rng, boundary, &e.grasp, e.key.0.weakest_contact);
-            if !e.grasp.contains(&candidate) && boundary.reachable(candidate) {
-                let mut g = e.grasp.clone();
-                g[k] = candidate;
+            let mut g = e.grasp.clone();
+            let (k, candidate) = random_move(rng, boundary, &g, e.key.0.weakest_contact);
+            g[k] = candidate;
+            // A quarter of the moves take a second contact along: a basin that needs two
+            // contacts moved at once is out of reach of single moves.
+            if rng.random_bool(PAIR_MOVES) {
+                let (k2, c2) = random_move(rng, boundary, &e.grasp, k);
+                if k2 != k {
+                    g[k2] = c2;
+                }
+            }
+            let distinct = g.iter().enumerate().all(|(i, p)| !g[..i].contains(p));
+            if distinct && g != e.grasp && g.iter().all(|&p| boundary.reachable(p)) {
                 if let Some(next) = self.key(&g) {
                     if better(&next, &e.key) {
                         e = Entry {
