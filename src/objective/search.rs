@@ -23,6 +23,10 @@ pub(super) fn better(a: &Key, b: &Key) -> bool {
 /// The share of climbing moves that move two contacts at once.
 const PAIR_MOVES: f64 = 0.25;
 
+/// Moves without an improvement after which a climb whose moves mostly repeat earlier grasps is
+/// kicked (see `Search::climb`).
+const PATIENCE: usize = 64;
+
 /// Directions kept to refuse candidates below the floor without their hull ([`Witnesses`]).
 const WITNESSES: usize = 48;
 
@@ -368,36 +372,52 @@ impl<'a, 'p> Search<'a, 'p> {
     }
 
     /// The seeded hill climb from `e` until `end` candidates are counted (or the time budget
-    /// runs out).
-    fn climb(&mut self, mut e: Entry, end: usize, rng: &mut ChaCha8Rng) -> Entry {
+    /// runs out); returns the best grasp it met. A climb whose neighbourhood is spent (of the
+    /// last [`PATIENCE`] moves none improved, and most drew grasps scored before, as on coarse
+    /// boundaries) is kicked: it goes on from the best grasp with two contacts moved at random,
+    /// so that the count is not spent on grasps it has already seen.
+    fn climb(&mut self, e: Entry, end: usize, rng: &mut ChaCha8Rng) -> Entry {
         let boundary = self.scorer.boundary;
+        let mut best = e.clone();
+        let mut e = e;
+        let (mut stale, mut repeats) = (0usize, 0usize);
         while self.done < end && self.next() {
-            let mut g = e.grasp.clone();
-            let (k, candidate) = random_move(rng, boundary, &g, e.key.0.weakest_contact);
+            let kick = stale >= PATIENCE && repeats * 2 >= stale;
+            let from = if kick { &best } else { &e };
+            let mut g = from.grasp.clone();
+            let (k, candidate) = random_move(rng, boundary, &g, from.key.0.weakest_contact);
             g[k] = candidate;
-            // A quarter of the moves take a second contact along: a basin that needs two
-            // contacts moved at once is out of reach of single moves.
-            if rng.random_bool(PAIR_MOVES) {
-                let (k2, c2) = random_move(rng, boundary, &e.grasp, k);
+            // A quarter of the moves (and every kick) take a second contact along: a basin that
+            // needs two contacts moved at once is out of reach of single moves.
+            if kick || rng.random_bool(PAIR_MOVES) {
+                let (k2, c2) = random_move(rng, boundary, &from.grasp, k);
                 if k2 != k {
                     g[k2] = c2;
                 }
             }
             let distinct = g.iter().enumerate().all(|(i, p)| !g[..i].contains(p));
-            if distinct && g != e.grasp && g.iter().all(|&p| boundary.reachable(p)) {
+            if distinct && g != from.grasp && g.iter().all(|&p| boundary.reachable(p)) {
+                repeats += usize::from(self.seen.contains_key(&g));
                 if let Some(next) = self.key(&g) {
-                    if better(&next, &e.key) {
+                    if kick || better(&next, &e.key) {
                         e = Entry {
                             grasp: g,
                             key: next,
                         };
                         self.accepted += 1;
+                        (stale, repeats) = (0, 0);
+                        if better(&e.key, &best.key) {
+                            best = e.clone();
+                        }
+                        self.report();
+                        continue;
                     }
                 }
             }
+            stale += 1;
             self.report();
         }
-        e
+        best
     }
 
     /// The final grasp's regions, thoroughly: the better of the thorough and the quick basis
