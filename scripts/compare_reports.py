@@ -1,22 +1,30 @@
 #!/usr/bin/env python3
-"""Compares the `analyze --json` reports of two chaingrasp binaries, timings removed.
+"""Compares the outputs of two chaingrasp binaries: reports and pictures, experiment folders.
 
 Runs both binaries on every model and objective asked for (by default every shipped model under
 `models/`, objectives first, quality and regions, seed 1) and prints each report that differs,
-with the first differing paths. Exits 1 when any report differs, 0 when all are identical.
+with the first differing paths; `analyze --json` reports are compared with timings removed and,
+with `--svg`, the `analyze --svg` pictures byte for byte. With `--experiments`, each experiment
+file is run by both binaries too: their rows (`results.jsonl`) and `summary.json` are compared
+with timings removed, `experiment.json`, `results.csv` with its timing columns removed and
+`summary.svg` exactly. Exits 1 when anything differs, 0 when all is identical.
 
 Usage: scripts/compare_reports.py OLD_BINARY NEW_BINARY [--models FILE ...]
-           [--objectives first quality regions] [--seeds 1 2 ...] [--verify N] [-- EXTRA_ARGS]
+           [--objectives first quality regions] [--seeds 1 2 ...] [--verify N] [--svg]
+           [--experiments FILE.yaml ...] [-- EXTRA_ARGS]
 """
 import argparse
+import csv
 import glob
+import io
 import json
 import os
 import subprocess
 import sys
+import tempfile
 
 # Keys whose values are wall-clock measurements, removed before comparing.
-TIMING_KEYS = {"timings_ms"}
+TIMING_KEYS = {"timings_ms", "synthesis_ms", "icr_ms", "median_synthesis_ms", "median_icr_ms"}
 
 
 def strip(x):
@@ -42,13 +50,52 @@ def diffs(a, b, path="", out=None, limit=5):
     return out
 
 
-def report(binary, model, objective, seed, verify, extra):
-    cmd = [binary, "analyze", model, "--quiet", "--objective", objective, "--seed", str(seed),
-           "--json", "-"] + (["--verify", str(verify)] if verify else []) + extra
-    run = subprocess.run(cmd, capture_output=True, text=True)
-    if run.returncode not in (0, 1):
-        return {"exit": run.returncode, "stderr": run.stderr.strip()}
-    return strip(json.loads(run.stdout))
+def report(binary, model, objective, seed, verify, extra, svg=False):
+    with tempfile.TemporaryDirectory() as tmp:
+        picture = os.path.join(tmp, "picture.svg")
+        cmd = [binary, "analyze", model, "--quiet", "--objective", objective, "--seed", str(seed),
+               "--json", "-"] + (["--verify", str(verify)] if verify else []) + (
+                   ["--svg", picture] if svg else []) + extra
+        run = subprocess.run(cmd, capture_output=True, text=True)
+        if run.returncode not in (0, 1):
+            return {"exit": run.returncode, "stderr": run.stderr.strip()}
+        out = strip(json.loads(run.stdout))
+        if svg:
+            with open(picture, encoding="utf-8") as f:
+                out = {"report": out, "svg": f.read()}
+        return out
+
+
+def strip_csv(text):
+    """A results CSV without its timing columns."""
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows:
+        return rows
+    keep = [i for i, h in enumerate(rows[0]) if h not in TIMING_KEYS]
+    return [[r[i] for i in keep if i < len(r)] for r in rows]
+
+
+def experiment(binary, path):
+    """What `experiment` writes for `path`, timings removed: one entry per file."""
+    with tempfile.TemporaryDirectory() as out:
+        run = subprocess.run([binary, "experiment", path, "--out", out, "--quiet", "--jobs", "1"],
+                             capture_output=True, text=True)
+        files = {"exit": run.returncode}
+        for root, _, names in os.walk(out):
+            for name in sorted(names):
+                full = os.path.join(root, name)
+                rel = os.path.relpath(full, out)
+                with open(full, encoding="utf-8") as f:
+                    text = f.read()
+                if name.endswith(".jsonl"):
+                    files[rel] = [strip(json.loads(l)) for l in text.splitlines() if l.strip()]
+                elif name.endswith(".json"):
+                    files[rel] = strip(json.loads(text))
+                elif name.endswith(".csv"):
+                    files[rel] = strip_csv(text)
+                else:
+                    files[rel] = text
+        return files
 
 
 def main():
@@ -61,6 +108,9 @@ def main():
     ap.add_argument("--objectives", nargs="+", default=["first", "quality", "regions"])
     ap.add_argument("--seeds", nargs="+", type=int, default=[1])
     ap.add_argument("--verify", type=int, default=0)
+    ap.add_argument("--svg", action="store_true", help="also compare the analyze pictures")
+    ap.add_argument("--experiments", nargs="*", default=[],
+                    help="experiment files to run with both binaries and compare")
     ap.add_argument("extra", nargs="*", help="further analyze arguments (after --)")
     a = ap.parse_args()
     differing = 0
@@ -69,8 +119,8 @@ def main():
         for objective in a.objectives:
             for seed in a.seeds:
                 total += 1
-                old = report(a.old, model, objective, seed, a.verify, a.extra)
-                new = report(a.new, model, objective, seed, a.verify, a.extra)
+                old = report(a.old, model, objective, seed, a.verify, a.extra, a.svg)
+                new = report(a.new, model, objective, seed, a.verify, a.extra, a.svg)
                 name = f"{os.path.basename(model)} --objective {objective} --seed {seed}"
                 if old == new:
                     print(f"same     {name}")
@@ -80,7 +130,18 @@ def main():
                     for line in diffs(old, new):
                         print(f"    {line}")
     print(f"{total - differing} of {total} reports identical apart from timings")
-    return 1 if differing else 0
+    bad = differing
+    for path in a.experiments:
+        old, new = experiment(a.old, path), experiment(a.new, path)
+        name = f"experiment {os.path.basename(path)}"
+        if old == new:
+            print(f"same     {name} ({', '.join(k for k in sorted(old) if k != 'exit')})")
+        else:
+            bad += 1
+            print(f"DIFFERS  {name}")
+            for line in diffs(old, new):
+                print(f"    {line}")
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":
