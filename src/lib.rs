@@ -46,7 +46,7 @@
 //!    weakest region.
 //! 8. [`analysis`]: the whole pipeline with validated settings ([`analyze`]).
 //! 9. [`report`], [`summary`] and [`render`]: the JSON report, its text summary and the SVG
-//!    picture.
+//!    picture; [`plot`]: the plots of experiment results (`summary.svg`).
 //!
 //! The library never prints and never touches the file system except to read the model files it
 //! is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`) does the rest.
@@ -66,6 +66,7 @@ pub mod loops;
 pub mod math;
 pub mod model;
 pub mod objective;
+pub mod plot;
 pub mod regions;
 pub mod render;
 pub mod report;

@@ -3,10 +3,12 @@
 
 use crate::{options, work, Failure};
 use chaingrasp::experiment::{
-    load_models, rows_csv, rows_jsonl, run_one, summarize, Experiment, RunRow, Summary,
+    load_models, rows_csv, rows_jsonl, run_one, summarize, Experiment, RunOutputs, RunRow, Summary,
 };
 use chaingrasp::model::PlanarModel;
+use chaingrasp::plot::{summary_svg, ResultsTable};
 use chaingrasp::report::to_json;
+use pyo3::exceptions::PyRuntimeWarning;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::collections::{BTreeMap, BTreeSet};
@@ -121,30 +123,41 @@ fn manifest(exp: &Experiment) -> String {
     })
 }
 
-/// Writes the command line's files of a finished experiment into `dir`, each through a temporary
-/// file and a rename.
+/// Writes `text` to `dir/name` through a temporary file and a rename.
+fn write_file(dir: &Path, name: &str, text: &str) -> Result<(), Failure> {
+    let p = dir.join(name);
+    let file = p.file_name().unwrap_or_default().to_string_lossy();
+    let tmp = p.with_file_name(format!(".{file}.tmp{}", std::process::id()));
+    std::fs::write(&tmp, text)
+        .and_then(|_| std::fs::rename(&tmp, &p))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            Failure::Io(format!("{}: cannot write: {e}", p.display()))
+        })
+}
+
+/// Writes the command line's files of a finished experiment into `dir` (its runs' reports and
+/// pictures are written as they finish, by [`run_all`]). A `summary.svg` that cannot be drawn is
+/// not written, as on the command line: its message comes back, for a warning.
 fn write_outputs(
     dir: &Path,
     exp: &Experiment,
     rows: &[RunRow],
     s: &Summary,
-) -> Result<(), Failure> {
+) -> Result<Option<String>, Failure> {
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::Io(format!("{}: cannot create: {e}", dir.display())))?;
-    let write = |name: &str, text: String| {
-        let p = dir.join(name);
-        let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-        std::fs::write(&tmp, text)
-            .and_then(|_| std::fs::rename(&tmp, &p))
-            .map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                Failure::Io(format!("{}: cannot write: {e}", p.display()))
-            })
-    };
-    write("experiment.json", manifest(exp))?;
-    write("results.jsonl", rows_jsonl(rows))?;
-    write("results.csv", rows_csv(rows, true))?;
-    write("summary.json", to_json(s))
+    let csv = rows_csv(rows, true);
+    write_file(dir, "experiment.json", &manifest(exp))?;
+    write_file(dir, "results.jsonl", &rows_jsonl(rows))?;
+    write_file(dir, "results.csv", &csv)?;
+    write_file(dir, "summary.json", &to_json(s))?;
+    let source = dir.join("results.csv").display().to_string();
+    let svg = ResultsTable::parse(csv.as_bytes(), &source).and_then(|t| summary_svg(&t, &exp.name));
+    match svg {
+        Ok(svg) => write_file(dir, "summary.svg", &svg).map(|_| None),
+        Err(e) => Ok(Some(format!("summary.svg not written: {e}"))),
+    }
 }
 
 /// The rows as Python dicts, with model names, joint columns and None for absent values.
@@ -197,9 +210,10 @@ fn python_rows<'py>(
 /// Runs a YAML experiment (the format of `chaingrasp experiment`) and returns an
 /// `ExperimentResult`: its rows in run order, the summary and the violation count.
 ///
-/// `out`: a folder to write the command line's files to (`experiment.json`, `results.csv`,
-/// `results.jsonl`, `summary.json`, in its format; without it nothing is written and the file's
-/// `output:` is not used). `jobs`: worker threads (default: all cores). The rows do not depend on
+/// `out`: a folder to write the command line's files to, in its format (`experiment.json`,
+/// `results.csv`, `results.jsonl`, `summary.json`, `summary.svg`, and `runs/` with each run's
+/// report and picture when the file's `save:` asks for them); without it nothing is written and
+/// the file's `output:` is not used. `jobs`: worker threads (default: all cores). The rows do not depend on
 /// `jobs`, timings apart. Runs that fail (a model that does not load, a bad contact plan) are
 /// `error` rows, as on the command line. Raises `ExperimentError` for a file that cannot be read
 /// or parsed.
@@ -223,20 +237,25 @@ pub fn run_experiment(
             n => return Err(Failure::settings(format!("jobs = {n}: expected at least 1")).into()),
         },
     };
-    let (exp, names, rows, summary) = work(py, move || {
+    let (exp, names, rows, summary, warning) = work(py, move || {
         let exp = Experiment::load(&path).map_err(|e| Failure::Experiment(e.to_string()))?;
         let models = load_models(&exp.runs);
-        let rows = run_all(&exp, &models, jobs);
+        let rows = run_all(&exp, &models, jobs, out.as_deref())?;
         let summary = summarize(&rows);
-        if let Some(dir) = &out {
-            write_outputs(dir, &exp, &rows, &summary)?;
-        }
+        let warning = match &out {
+            Some(dir) => write_outputs(dir, &exp, &rows, &summary)?,
+            None => None,
+        };
         let names: BTreeMap<PathBuf, Option<String>> = models
             .iter()
             .map(|(p, m)| (p.clone(), m.as_ref().ok().map(|m| m.name().to_string())))
             .collect();
-        Ok((exp, names, rows, summary))
+        Ok((exp, names, rows, summary, warning))
     })?;
+    if let Some(w) = warning {
+        let w = std::ffi::CString::new(w).unwrap_or_default();
+        PyErr::warn(py, &py.get_type::<PyRuntimeWarning>(), &w, 1)?;
+    }
     let (list, columns) = python_rows(py, &exp, &names, &rows)?;
     Ok(ExperimentResult {
         rows: list.unbind(),
@@ -248,26 +267,54 @@ pub fn run_experiment(
     })
 }
 
-/// Every run of the experiment on `jobs` threads; the rows in run order.
+/// Every run of the experiment on `jobs` threads; the rows in run order. With `out`, each run's
+/// report and picture are written to `out/runs/` as it finishes, when the experiment saves them.
 fn run_all(
     exp: &Experiment,
     models: &BTreeMap<PathBuf, Result<PlanarModel, String>>,
     jobs: usize,
-) -> Vec<RunRow> {
+    out: Option<&Path>,
+) -> Result<Vec<RunRow>, Failure> {
+    let outputs = RunOutputs {
+        report: out.is_some() && exp.save_json,
+        svg: out.is_some() && exp.save_svg,
+    };
+    let runs_dir = out.map(|d| d.join("runs"));
+    if let (Some(dir), true) = (&runs_dir, outputs.report || outputs.svg) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| Failure::Io(format!("{}: cannot create: {e}", dir.display())))?;
+    }
     let next = AtomicUsize::new(0);
     let done: Mutex<Vec<RunRow>> = Mutex::new(Vec::with_capacity(exp.runs.len()));
+    let io_error: Mutex<Option<Failure>> = Mutex::new(None);
     std::thread::scope(|s| {
         for _ in 0..jobs.min(exp.runs.len()).max(1) {
             s.spawn(|| loop {
                 let k = next.fetch_add(1, Ordering::Relaxed);
                 let Some(spec) = exp.runs.get(k) else { break };
                 let model = models[&spec.model_path].as_ref().map_err(|e| e.as_str());
-                let row = run_one(spec, model, chaingrasp::experiment::RunOutputs::default()).row;
-                done.lock().expect("no worker panics holding it").push(row);
+                let outcome = run_one(spec, model, outputs);
+                if let Some(dir) = &runs_dir {
+                    let files = [("json", &outcome.report), ("svg", &outcome.svg)];
+                    for (ext, text) in files {
+                        let Some(text) = text else { continue };
+                        let name = format!("run-{:06}.{ext}", outcome.row.run);
+                        if let Err(e) = write_file(dir, &name, text) {
+                            let mut first = io_error.lock().expect("no worker panics holding it");
+                            first.get_or_insert(e);
+                        }
+                    }
+                }
+                done.lock()
+                    .expect("no worker panics holding it")
+                    .push(outcome.row);
             });
         }
     });
+    if let Some(e) = io_error.into_inner().expect("workers finished") {
+        return Err(e);
+    }
     let mut rows = done.into_inner().expect("workers finished");
     rows.sort_by_key(|r| r.run);
-    rows
+    Ok(rows)
 }

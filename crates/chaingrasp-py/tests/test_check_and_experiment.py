@@ -218,3 +218,43 @@ def test_checks_shortcut_is_the_hulls_verdict():
         assert fast.agree == (fast.lp_force_closure == fc)
         seen.add(fc)
     assert seen == {True, False}
+
+
+SAVING_EXPERIMENT = """\
+name: python-files
+models:
+  - path: {scissors}
+    joints:
+      pivot: [0.0, 0.3]
+mu: 0.5
+seeds: [1, 2]
+verify: 20
+save: {{json: true, svg: true}}
+"""
+
+
+def test_run_experiment_out_writes_every_file_the_cli_writes(tmp_path):
+    exp = tmp_path / "exp.yaml"
+    exp.write_text(SAVING_EXPERIMENT.format(scissors=REPO / "models/scissors.urdf"))
+    run_cli("experiment", exp, "--out", tmp_path / "cli", "--jobs", 1)
+    chaingrasp.run_experiment(exp, out=tmp_path / "py", jobs=2)
+    files = lambda d: sorted(str(p.relative_to(d)) for p in d.rglob("*") if p.is_file())
+    written = files(tmp_path / "cli")
+    assert {"experiment.json", "results.csv", "results.jsonl", "summary.json", "summary.svg",
+            "runs/run-000000.json", "runs/run-000000.svg"} <= set(written)
+    assert files(tmp_path / "py") == written
+    # The pictures equal the command line's byte for byte; the reports apart from timings.
+    for name in [n for n in written if n.endswith(".svg")]:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    for name in [n for n in written if n.startswith("runs/") and n.endswith(".json")]:
+        cli, py = (json.loads((tmp_path / d / name).read_text()) for d in ("cli", "py"))
+        cli.pop("timings_ms"), py.pop("timings_ms")
+        assert py == cli, name
+
+
+def test_run_experiment_summary_svg_is_the_cli_summary_of_a_shipped_experiment(tmp_path):
+    exp = REPO / "models/experiments/scissors-sweep.yaml"
+    run_cli("experiment", exp, "--out", tmp_path / "cli", "--jobs", 2)
+    chaingrasp.run_experiment(exp, out=tmp_path / "py", jobs=2)
+    svg = (tmp_path / "py/summary.svg").read_bytes()
+    assert svg.startswith(b"<svg") and svg == (tmp_path / "cli/summary.svg").read_bytes()

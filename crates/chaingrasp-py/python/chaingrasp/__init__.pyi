@@ -404,5 +404,6 @@ def run_experiment(
     jobs: Optional[int] = None,
 ) -> ExperimentResult:
     """Runs a YAML experiment (the format of `chaingrasp experiment`); with out, writes the
-    command line's experiment.json, results.csv, results.jsonl and summary.json there. Raises
+    command line's experiment.json, results.csv, results.jsonl, summary.json, summary.svg (and
+    runs/ when the file's save: asks for them) there. Raises
     ExperimentError for a file that cannot be read or parsed."""
