@@ -30,7 +30,7 @@ pub enum AnalysisError {
     /// The contact plan.
     #[error(transparent)]
     Plan(#[from] PlanError),
-    /// A region-search setting.
+    /// A region-search setting (checked by [`AnalysisSettingsBuilder::build`]).
     #[error(transparent)]
     RegionSearch(#[from] crate::objective::RegionSearchError),
     /// A setting out of range.
@@ -165,6 +165,19 @@ pub struct AnalysisSettings {
     pub(crate) candidates: Option<usize>,
     pub(crate) budget: Option<Duration>,
     pub(crate) covered: CoveredPoints,
+    /// The sub-polytope choice of the regions of a grasp the objective did not choose for its
+    /// regions (long chains without a hull).
+    pub(crate) basis: BasisSettings,
+    /// The region search's settings apart from its floor and candidate count, which depend on
+    /// Algorithm 1's grasp and the wrench space ([`RegionSearchSettings::around`]).
+    pub(crate) region_search: RegionSearchSettings,
+}
+
+impl Default for AnalysisSettings {
+    /// The defaults of [`AnalysisSettings::builder`], which are valid.
+    fn default() -> AnalysisSettings {
+        AnalysisSettings::builder().s
+    }
 }
 
 impl AnalysisSettings {
@@ -187,6 +200,10 @@ impl AnalysisSettings {
                 candidates: None,
                 budget: None,
                 covered: CoveredPoints::Exclude,
+                basis: BasisSettings::default(),
+                region_search: RegionSearchSettings::builder(1.0)
+                    .build()
+                    .expect("the region search's defaults are valid"),
             },
             ratio_set: false,
             absolute_set: false,
@@ -257,13 +274,6 @@ impl AnalysisSettings {
     /// Samples for the guarantee check (0 = off).
     pub fn verify(&self) -> usize {
         self.verify
-    }
-    /// Tries of the quality improvement (0 unless the objective is [`Objective::Quality`]).
-    pub fn improve(&self) -> usize {
-        match self.objective {
-            Objective::Quality => self.candidates(),
-            _ => 0,
-        }
     }
 }
 
@@ -367,23 +377,15 @@ impl AnalysisSettingsBuilder {
         self.s.budget = t;
         self
     }
-    /// Tries of [`crate::synthesis::improve_grasp`] between Algorithms 1 and 2: the same as
-    /// `objective(Quality)` with `candidates(tries)`; 0 leaves the objective alone.
-    pub fn improve(mut self, tries: usize) -> Self {
-        if tries > 0 {
-            self.s.objective = Objective::Quality;
-            self.s.candidates = Some(tries);
-        }
-        self
-    }
     /// Grasps to sample from the regions to check the guarantee (0 = off).
     pub fn verify(mut self, n: usize) -> Self {
         self.s.verify = n;
         self
     }
-    /// Validates and returns the settings.
+    /// Validates and returns the settings, with the region search's own (so that a built value
+    /// never fails later for a setting's sake).
     pub fn build(self) -> Result<AnalysisSettings, AnalysisError> {
-        let s = self.s;
+        let mut s = self.s;
         let bad = |name, value: String, reason| {
             Err(AnalysisError::Setting {
                 name,
@@ -426,6 +428,15 @@ impl AnalysisSettingsBuilder {
         if s.search.max_iterations == 0 {
             return bad("max iterations", "0".into(), "must be at least 1");
         }
+        // The floor and the candidate count are set per analysis; both are valid there (a
+        // force-closure grasp's `Q` is positive, and so is every default count).
+        s.region_search = RegionSearchSettings::builder(1.0)
+            .candidates(s.candidates.unwrap_or(DEFAULT_REGION_CANDIDATES))
+            .time_budget(s.budget)
+            .seed(s.search.seed)
+            .rule(s.rule)
+            .closure(s.search.closure.clone())
+            .build()?;
         Ok(s)
     }
 }
@@ -559,6 +570,7 @@ fn regions_of_grasp(
     search: &SearchOutcome,
     rule: RegionRule,
     floor: Real,
+    basis: &BasisSettings,
     closure: &ClosureSettings,
 ) -> (Vec<ContactRegion>, RegionBasisInfo) {
     if search.hull.method == HullMethod::Qhull {
@@ -574,7 +586,7 @@ fn regions_of_grasp(
         &search.grasp,
         floor,
         RegionRule::Primitive,
-        &BasisSettings::default(),
+        basis,
         closure,
     );
     match outcome {
@@ -678,7 +690,7 @@ fn apply_objective(
     settings: &AnalysisSettings,
     floor: Real,
     observe: &mut dyn FnMut(Progress),
-) -> Result<ObjectiveOutcome, AnalysisError> {
+) -> ObjectiveOutcome {
     let closure = &settings.search.closure;
     let (table, boundary) = (&p.table, &p.boundary);
     let mut out = ObjectiveOutcome::default();
@@ -699,13 +711,9 @@ fn apply_objective(
             out.improvement = Some(report);
         }
         Objective::Regions => {
-            let rs = RegionSearchSettings::builder(floor)
-                .candidates(settings.candidates_for(table.dim()))
-                .time_budget(settings.budget)
-                .seed(settings.search.seed)
-                .rule(settings.rule)
-                .closure(closure.clone())
-                .build()?;
+            let rs = settings
+                .region_search
+                .around(floor, settings.candidates_for(table.dim()));
             let starts = search_starts(
                 table,
                 boundary,
@@ -745,7 +753,7 @@ fn apply_objective(
             }
         }
     }
-    Ok(out)
+    out
 }
 
 /// The floor, the regions and where they came from: none when no grasp was found or its `Q` is
@@ -766,6 +774,7 @@ fn final_regions(
                     search,
                     settings.rule,
                     floor,
+                    &settings.basis,
                     &settings.search.closure,
                 )
             });
@@ -967,7 +976,7 @@ fn analyze_from<'m>(
     };
     let algorithm1_quality = search.hull.quality.filter(|_| search.found);
     let objective = match (search.found, floor) {
-        (true, Some(floor)) => apply_objective(&p, &mut search, settings, floor, observe)?,
+        (true, Some(floor)) => apply_objective(&p, &mut search, settings, floor, observe),
         _ => ObjectiveOutcome::default(),
     };
     let t2 = Instant::now();

@@ -220,12 +220,15 @@ pub struct SearchSettings {
     pub(crate) closure: ClosureSettings,
 }
 
+/// The search's iteration bound when none is given.
+pub const DEFAULT_MAX_ITERATIONS: usize = 20_000;
+
 impl Default for SearchSettings {
     fn default() -> Self {
         SearchSettings {
             method: SearchMethod::Paper,
             seed: 1,
-            max_iterations: 20_000,
+            max_iterations: DEFAULT_MAX_ITERATIONS,
             closure: ClosureSettings::default(),
         }
     }

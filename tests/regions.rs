@@ -108,8 +108,8 @@ fn improving_the_grasp_raises_quality_and_keeps_the_guarantee() {
         let plain = common::paper_pipeline(&model);
         for ratio in [1.0, 0.5] {
             let s = AnalysisSettings::builder()
-                .objective(Objective::First)
-                .improve(200)
+                .objective(Objective::Quality)
+                .candidates(Some(200))
                 .min_quality_ratio(ratio)
                 .verify(500)
                 .build()

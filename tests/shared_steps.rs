@@ -124,7 +124,7 @@ fn rows_as_csv_and_jsonl() {
         objective: "first".into(),
         covered: "exclude".into(),
         min_quality: None,
-        status: status.into(),
+        status: status.parse().unwrap(),
         q_min: Some(0.25),
         iterations: Some(3),
         quality: Some(0.25),
@@ -142,6 +142,10 @@ fn rows_as_csv_and_jsonl() {
         error: String::new(),
     };
     let rows = [row(0, "fc"), row(1, "no_fc")];
+    assert_eq!(
+        rows[1].status,
+        chaingrasp::experiment::RunStatus::NoForceClosure
+    );
     let csv = rows_csv(&rows, true);
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 3);

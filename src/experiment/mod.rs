@@ -11,6 +11,6 @@ mod yaml_error;
 
 pub use record::{
     load_models, rows_csv, rows_jsonl, run_one, run_one_cached, summarize, PreparedCache,
-    RunOutcome, RunOutputs, RunRow, Summary, SummaryBuilder, SummaryLine,
+    RunOutcome, RunOutputs, RunRow, RunStatus, Summary, SummaryBuilder, SummaryLine,
 };
 pub use spec::{Experiment, ExperimentError, RunSpec, DEFAULT_MAX_RUNS};

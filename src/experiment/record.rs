@@ -12,6 +12,23 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
+/// How a run ended, the `status` column: `fc`, `no_fc` or `error`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunStatus {
+    /// A force-closure grasp was found.
+    ForceClosure,
+    /// No force-closure grasp within the iteration bound.
+    NoForceClosure,
+    /// The run failed (a model that does not load, a bad contact plan); `error` says why.
+    Error,
+}
+
+crate::labels::labelled_enum!(RunStatus, "status", {
+    ForceClosure => "fc",
+    NoForceClosure => "no_fc",
+    Error => "error",
+});
+
 /// One row of `results.csv` / `results.jsonl`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunRow {
@@ -45,8 +62,8 @@ pub struct RunRow {
     /// The absolute quality floor asked for (empty when the floor is `min_quality_ratio`).
     #[serde(default)]
     pub min_quality: Option<Real>,
-    /// `fc`, `no_fc` or `error`.
-    pub status: String,
+    /// Whether the run found a force-closure grasp, or failed.
+    pub status: RunStatus,
     /// The floor `q_min` the regions guarantee: `R·Q`, or `min_quality`.
     #[serde(default)]
     pub q_min: Option<Real>,
@@ -275,7 +292,7 @@ fn settings_row(spec: &RunSpec) -> RunRow {
         objective: spec.objective.to_string(),
         covered: spec.covered.to_string(),
         min_quality: spec.min_quality,
-        status: "error".into(),
+        status: RunStatus::Error,
         q_min: None,
         iterations: None,
         quality: None,
@@ -308,15 +325,14 @@ fn run_settings(spec: &RunSpec) -> Result<AnalysisSettings, AnalysisError> {
         .contacts(spec.contacts.clone())
         .rule(spec.rule)
         .min_quality(spec.min_quality)
-        .objective(spec.objective)
+        .objective(spec.effective_objective())
         .covered(spec.covered)
-        .candidates(spec.candidates)
+        .candidates(spec.effective_candidates())
         .search_method(spec.search)
         .torque_scale(spec.torque_scale)
         .max_iterations(spec.max_iterations)
         .spacing(spec.spacing)
-        .verify(spec.verify)
-        .improve(spec.improve);
+        .verify(spec.verify);
     match spec.min_quality {
         Some(_) => settings,
         None => settings.min_quality_ratio(spec.min_quality_ratio),
@@ -327,7 +343,11 @@ fn run_settings(spec: &RunSpec) -> Result<AnalysisSettings, AnalysisError> {
 /// Fills the outcome columns of a row from its analysis.
 fn record_analysis(row: &mut RunRow, a: &Analysis<'_>) {
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
-    row.status = if a.search.found { "fc" } else { "no_fc" }.into();
+    row.status = if a.search.found {
+        RunStatus::ForceClosure
+    } else {
+        RunStatus::NoForceClosure
+    };
     row.iterations = Some(a.search.iterations);
     row.quality = a.search.found.then_some(a.search.hull.quality).flatten();
     row.synthesis_ms = Some(ms(a.timings.synthesis));
@@ -448,7 +468,10 @@ impl SummaryBuilder {
             .groups
             .entry((r.model.clone(), r.rule.clone()))
             .or_default();
-        let (fc, error) = (r.status == "fc", r.status == "error");
+        let (fc, error) = (
+            r.status == RunStatus::ForceClosure,
+            r.status == RunStatus::Error,
+        );
         let disagrees = r.agree == Some(false);
         let violations = r.verify_violations.unwrap_or(0);
         g.runs += 1;

@@ -1,6 +1,8 @@
 //! The YAML experiment file and the run list it expands to.
 
-use crate::analysis::{ContactSpec, Objective};
+use crate::analysis::{
+    AnalysisError, AnalysisSettings, AnalysisSettingsBuilder, ContactSpec, Objective,
+};
 use crate::boundary::CoveredPoints;
 use crate::math::Real;
 use crate::model::parse_angle;
@@ -216,6 +218,25 @@ pub struct RunSpec {
     pub covered: CoveredPoints,
 }
 
+impl RunSpec {
+    /// The objective the run uses: with `improve > 0`, the hill climb on `Q` whatever
+    /// `objective` says (`improve: N` is `objective: quality` with `candidates: N`).
+    pub fn effective_objective(&self) -> Objective {
+        match self.improve {
+            0 => self.objective,
+            _ => Objective::Quality,
+        }
+    }
+
+    /// The candidate count the run uses: `improve` when it is set, else `candidates`.
+    pub fn effective_candidates(&self) -> Option<usize> {
+        match self.improve {
+            0 => self.candidates,
+            n => Some(n),
+        }
+    }
+}
+
 fn is_exclude(c: &CoveredPoints) -> bool {
     *c == CoveredPoints::Exclude
 }
@@ -425,6 +446,27 @@ impl Axes {
 }
 
 impl Ctx<'_> {
+    /// Each of `values` checked by the analysis settings' own validation (`set` applies one to
+    /// the default settings), its refusal located at `at` and worded with the file's key.
+    fn checked<T: Clone>(
+        &self,
+        values: Vec<T>,
+        at: &serde_saphyr::Location,
+        key: &str,
+        set: impl Fn(AnalysisSettingsBuilder, T) -> AnalysisSettingsBuilder,
+    ) -> Result<Vec<T>, ExperimentError> {
+        for v in &values {
+            match set(AnalysisSettings::builder(), v.clone()).build() {
+                Ok(_) => {}
+                Err(AnalysisError::Setting { value, reason, .. }) => {
+                    return self.err(at, format!("{key} {value} {reason}"))
+                }
+                Err(e) => return self.err(at, format!("{key}: {e}")),
+            }
+        }
+        Ok(values)
+    }
+
     /// A value or a list, or `default` when the key is absent; an empty list is an error.
     fn list<T: Clone>(
         &self,
@@ -439,29 +481,32 @@ impl Ctx<'_> {
     }
 
     fn mus(&self, s: &Option<Spanned<OneOrMany<Real>>>) -> Result<Vec<Real>, ExperimentError> {
-        let mus = self.list(s, 0.5, "mu")?;
-        match (s, mus.iter().find(|m| !(m.is_finite() && **m >= 0.0))) {
-            (Some(sp), Some(m)) => {
-                self.err(&sp.referenced, format!("mu {m} must be finite and >= 0"))
+        match s {
+            None => Ok(vec![AnalysisSettings::default().mu()]),
+            Some(sp) => {
+                let mus = self.list(s, 0.0, "mu")?;
+                self.checked(mus, &sp.referenced, "mu", |b, m| b.mu(m))
             }
-            _ => Ok(mus),
         }
     }
 
     fn ratios(&self, s: &Option<Spanned<OneOrMany<Real>>>) -> Result<Vec<Real>, ExperimentError> {
-        let ratios = self.list(s, 1.0, "min_quality_ratio")?;
-        match (s, ratios.iter().find(|r| !(**r > 0.0 && **r <= 1.0))) {
-            (Some(sp), Some(r)) => self.err(
-                &sp.referenced,
-                format!("min_quality_ratio {r} must lie in (0, 1]"),
-            ),
-            _ => Ok(ratios),
+        match s {
+            None => Ok(vec![AnalysisSettings::default()
+                .min_quality_ratio()
+                .expect("the default floor is a ratio")]),
+            Some(sp) => {
+                let ratios = self.list(s, 0.0, "min_quality_ratio")?;
+                self.checked(ratios, &sp.referenced, "min_quality_ratio", |b, r| {
+                    b.min_quality_ratio(r)
+                })
+            }
         }
     }
 
     fn seeds(&self, s: &Option<Spanned<Seeds>>) -> Result<Vec<u64>, ExperimentError> {
         let Some(sp) = s else {
-            return Ok(vec![1]);
+            return Ok(vec![AnalysisSettings::default().search().seed]);
         };
         match &sp.value {
             Seeds::Count(c) if c.count == 0 => {
@@ -503,7 +548,7 @@ impl Ctx<'_> {
         s: &Option<Spanned<OneOrMany<NumOrText>>>,
     ) -> Result<Vec<ContactSpec>, ExperimentError> {
         let Some(sp) = s else {
-            return Ok(vec![ContactSpec::Auto]);
+            return Ok(vec![AnalysisSettings::default().contacts]);
         };
         let values = self.nonempty(sp.value.clone().into_vec(), "contacts", &sp.referenced)?;
         values
@@ -524,29 +569,25 @@ impl Ctx<'_> {
         s: &Option<Spanned<OneOrMany<NumOrText>>>,
     ) -> Result<Vec<TorqueScale>, ExperimentError> {
         let Some(sp) = s else {
-            return Ok(vec![TorqueScale::Auto]);
+            return Ok(vec![AnalysisSettings::default().torque_scale]);
         };
         let values = self.nonempty(sp.value.clone().into_vec(), "torque_scale", &sp.referenced)?;
         values
             .iter()
             .map(|v| {
-                let (scale, text) = match v {
-                    NumOrText::Num(x) => (Some(TorqueScale::Fixed(*x)), x.to_string()),
-                    NumOrText::Text(t) => (t.parse().ok(), t.clone()),
-                };
-                match scale {
-                    Some(TorqueScale::Fixed(x)) if !(x.is_finite() && x > 0.0) => None,
-                    other => other,
-                }
-                .map_or_else(
-                    || {
+                let scale = match v {
+                    NumOrText::Num(x) => TorqueScale::Fixed(*x),
+                    NumOrText::Text(t) => t.parse().or_else(|_| {
                         self.err(
                             &sp.referenced,
-                            format!("torque_scale '{text}': expected auto or a positive number"),
+                            format!("torque_scale '{t}': expected auto or a positive number"),
                         )
-                    },
-                    Ok,
-                )
+                    })?,
+                };
+                self.checked(vec![scale], &sp.referenced, "torque_scale", |b, t| {
+                    b.torque_scale(t)
+                })
+                .map(|_| scale)
             })
             .collect()
     }
@@ -567,41 +608,45 @@ impl Ctx<'_> {
             );
         }
         let floors = self.nonempty(sp.value.clone().into_vec(), "min_quality", &sp.referenced)?;
-        match floors.iter().find(|q| !(q.is_finite() && **q > 0.0)) {
-            Some(q) => self.err(
-                &sp.referenced,
-                format!("min_quality {q} must be positive and finite"),
-            ),
-            None => Ok(floors.into_iter().map(Some).collect()),
-        }
+        let floors = floors.into_iter().map(Some).collect();
+        self.checked(floors, &sp.referenced, "min_quality", |b, q| {
+            b.min_quality(q)
+        })
     }
 
     fn candidates(&self, s: &Option<Spanned<usize>>) -> Result<Option<usize>, ExperimentError> {
         match s {
-            Some(sp) if sp.value == 0 => self.err(&sp.referenced, "candidates must be at least 1"),
-            Some(sp) => Ok(Some(sp.value)),
+            Some(sp) => self
+                .checked(
+                    vec![Some(sp.value)],
+                    &sp.referenced,
+                    "candidates",
+                    |b, n| b.candidates(n),
+                )
+                .map(|_| Some(sp.value)),
             None => Ok(None),
         }
     }
 
     fn max_iterations(&self, s: &Option<Spanned<usize>>) -> Result<usize, ExperimentError> {
         match s {
-            None => Ok(20_000),
-            Some(sp) if sp.value == 0 => {
-                self.err(&sp.referenced, "max_iterations must be at least 1")
-            }
-            Some(sp) => Ok(sp.value),
+            None => Ok(AnalysisSettings::default().search().max_iterations),
+            Some(sp) => self
+                .checked(vec![sp.value], &sp.referenced, "max_iterations", |b, n| {
+                    b.max_iterations(n)
+                })
+                .map(|_| sp.value),
         }
     }
 
     fn spacing(&self, s: &Option<Spanned<Real>>) -> Result<Option<Real>, ExperimentError> {
         match s {
             None => Ok(None),
-            Some(sp) if !(sp.value.is_finite() && sp.value > 0.0) => self.err(
-                &sp.referenced,
-                format!("spacing {} must be positive and finite", sp.value),
-            ),
-            Some(sp) => Ok(Some(sp.value)),
+            Some(sp) => self
+                .checked(vec![Some(sp.value)], &sp.referenced, "spacing", |b, v| {
+                    b.spacing(v)
+                })
+                .map(|_| Some(sp.value)),
         }
     }
 
@@ -707,15 +752,16 @@ impl Experiment {
             .map_err(|e| super::yaml_error::yaml_error(text, file, &e))?;
         let cx = Ctx { file };
         cx.check_run_count(&f)?;
+        let defaults = AnalysisSettings::default();
         let axes = Axes {
             mus: cx.mus(&f.mu)?,
             contacts: cx.contacts(&f.contacts)?,
-            rules: cx.labels(&f.rule, RegionRule::Primitive)?,
+            rules: cx.labels(&f.rule, defaults.rule())?,
             ratios: cx.ratios(&f.min_quality_ratio)?,
-            searches: cx.labels(&f.search, SearchMethod::Paper)?,
+            searches: cx.labels(&f.search, defaults.search().method)?,
             scales: cx.torque_scales(&f.torque_scale)?,
             improves: cx.list(&f.improve, 0, "improve")?,
-            objectives: cx.labels(&f.objective, Objective::Regions)?,
+            objectives: cx.labels(&f.objective, defaults.objective())?,
             floors: cx.floors(&f.min_quality, &f.min_quality_ratio)?,
             seeds: cx.seeds(&f.seeds)?,
         };
@@ -725,7 +771,7 @@ impl Experiment {
             verify: f.verify,
             candidates: cx.candidates(&f.candidates)?,
             covered: match &f.covered {
-                None => CoveredPoints::Exclude,
+                None => defaults.covered(),
                 Some(sp) => sp
                     .value
                     .parse()

@@ -113,6 +113,17 @@ impl RegionSearchSettings {
     pub fn seed(&self) -> u64 {
         self.seed
     }
+    /// The same settings at the floor `floor` with `candidates` candidates, both valid (a
+    /// force-closure grasp's positive `Q` times a ratio in (0, 1], or a checked absolute floor;
+    /// a count of at least 1): what a validated analysis runs.
+    pub(crate) fn around(&self, floor: Real, candidates: usize) -> RegionSearchSettings {
+        debug_assert!(floor.is_finite() && floor > 0.0 && candidates > 0);
+        RegionSearchSettings {
+            floor,
+            candidates,
+            ..self.clone()
+        }
+    }
     /// Threads of the lattice phase (at least 1): the setting, or every core when it is 0.
     pub fn threads(&self) -> usize {
         match self.threads {

@@ -30,7 +30,7 @@ pub(crate) struct AnalyzeArgs {
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,
     /// Bound on the grasps tried by the search.
-    #[arg(long, default_value_t = 20_000)]
+    #[arg(long, default_value_t = chaingrasp::synthesis::DEFAULT_MAX_ITERATIONS)]
     pub(crate) max_iterations: usize,
     /// Region rule: `primitive` (per primitive wrench; never smaller regions) or `paper`
     /// (Algorithm 2 as printed).
@@ -93,8 +93,12 @@ pub(crate) fn settings(a: &AnalyzeArgs, config: Configuration) -> Result<Analysi
         .objective(a.objective)
         .candidates(a.candidates)
         .budget(a.budget_ms.map(std::time::Duration::from_millis))
-        .verify(a.verify)
-        .improve(a.improve);
+        .verify(a.verify);
+    // `--improve N` is `--objective quality --candidates N` (clap refuses it beside either).
+    let settings = match a.improve {
+        0 => settings,
+        n => settings.objective(Objective::Quality).candidates(Some(n)),
+    };
     Ok(match a.min_quality_ratio {
         Some(r) => settings.min_quality_ratio(r),
         None => settings,

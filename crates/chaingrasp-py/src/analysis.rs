@@ -614,7 +614,12 @@ fn analysis_settings<'py>(
                  objective='quality', candidates=N)",
             ));
         }
-        b = b.improve(options::count(&n, "improve")?);
+        b = match options::count(&n, "improve")? {
+            0 => b,
+            n => b
+                .objective(chaingrasp::Objective::Quality)
+                .candidates(Some(n)),
+        };
     }
     if let Some(v) = get("objective") {
         b = b.objective(options::objective(&v)?);

@@ -130,18 +130,16 @@ pub(crate) fn joints(value: &Bound<'_, PyAny>, name: &str) -> Result<Configurati
     Ok(c)
 }
 
-/// `torque_scale`: `"auto"` or a positive number.
+/// `torque_scale`: `"auto"` or a number, read as the library reads it (whose settings builder
+/// checks the range).
 pub(crate) fn torque_scale(value: &Bound<'_, PyAny>) -> Result<TorqueScale, Failure> {
     if let Ok(s) = value.cast::<PyString>() {
         let s = s.to_string();
-        return match s.trim() {
-            "auto" => Ok(TorqueScale::Auto),
-            t => t.parse::<f64>().map(TorqueScale::Fixed).map_err(|_| {
-                Failure::settings(format!(
-                    "torque_scale '{s}': expected 'auto' or a positive number"
-                ))
-            }),
-        };
+        return s.trim().parse().map_err(|_| {
+            Failure::settings(format!(
+                "torque_scale '{s}': expected 'auto' or a positive number"
+            ))
+        });
     }
     number(value, "torque_scale")
         .map(TorqueScale::Fixed)
