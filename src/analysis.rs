@@ -121,7 +121,7 @@ crate::labels::serde_as_text!(ContactSpec);
 pub enum Objective {
     /// The paper's pipeline: Algorithm 1's first force-closure grasp.
     First,
-    /// Algorithm 1's grasp, then a seeded hill climb on `Q` ([`improve_grasp`]).
+    /// Algorithm 1's grasp, then a seeded hill climb on `Q` (`improve_grasp`).
     Quality,
     /// A seeded search for the grasp whose weakest region is largest at the quality floor
     /// ([`search_regions`]; `docs/regions.md`).

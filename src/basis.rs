@@ -3,7 +3,7 @@
 //!
 //! [`crate::regions::subpolytope_regions`] is sound for any subset `S` of the grasp's primitive
 //! wrenches with `Q(conv(S)) ≥ q_min`; which `S` gives the largest weakest region is an
-//! optimization of its own. [`choose_basis`] tries, and keeps the best by [`RegionScore`]:
+//! optimization of its own. `choose_basis` tries, and keeps the best by [`RegionScore`]:
 //!
 //! 1. the whole grasp (`S` = every row, the paper's Algorithm 2), when its hull has at most
 //!    [`BasisSettings::whole_hull_facets`] facets ([`crate::closure::hull_analysis_within`]);
@@ -30,9 +30,8 @@ use crate::regions::{
 };
 use crate::wrench::WrenchTable;
 
-/// How large a grasp's regions are, as the objective of `--objective regions` ranks them
-/// (issue: "the weakest region measured as the fraction of its body's boundary, ties broken by
-/// the total").
+/// How large a grasp's regions are, as the objective of `--objective regions` ranks them: the
+/// weakest region measured as the fraction of its body's boundary, ties broken by the total.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RegionScore {
     /// The smallest share of a body's boundary covered by one region.
@@ -143,7 +142,7 @@ pub fn score_regions(
     s
 }
 
-/// Validated settings of [`choose_basis`]; [`BasisSettings::default`] or the builder.
+/// Validated settings of `choose_basis`; [`BasisSettings::default`] or the builder.
 ///
 /// Two facet budgets, because the two kinds of hull differ: `max_facets` is checked on each
 /// sub-polytope's hull once built (a grown basis of `d + k` rows has few facets in any
@@ -275,7 +274,7 @@ impl BasisSettingsBuilder {
     }
 }
 
-/// What [`choose_basis`] chose.
+/// What `choose_basis` chose.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BasisChoice {
     /// The sub-polytope; `Q(conv(S)) ≥ q_min`.
@@ -456,7 +455,7 @@ fn facets_at_contact(basis: &RegionBasis, k: usize, per: usize) -> Vec<usize> {
 /// `full` may pass the grasp's own hull when already built (it must be the hull of every row,
 /// in order: `hull_analysis(&table.grasp_primitives(grasp), ..)`); it is then not rebuilt.
 #[allow(clippy::too_many_arguments)]
-pub fn choose_basis(
+pub(crate) fn choose_basis(
     table: &WrenchTable,
     boundary: &Boundary,
     perimeters: &Perimeters,
@@ -493,7 +492,7 @@ pub fn choose_basis(
     })
 }
 
-/// One [`choose_basis`] call: its arguments, the hulls built so far and the best choice so far.
+/// One `choose_basis` call: its arguments, the hulls built so far and the best choice so far.
 /// Each step may replace `best`; the order of the steps and of the candidates within a step
 /// decides ties, so it is the order of the module docs.
 struct Chooser<'a> {
@@ -573,7 +572,7 @@ impl Chooser<'_> {
 
     /// Step 1: the whole grasp, from its own hull when given, else built within
     /// `whole_hull_facets`. A given hull without facets is not rebuilt: the caller's decision
-    /// ([`final_hull`]'s budget, the hull test's dimension) stands, so a hull over the budget is
+    /// (`final_hull`'s budget, the hull test's dimension) stands, so a hull over the budget is
     /// never paid for twice.
     fn whole_grasp(&mut self, full: Option<&HullAnalysis>) {
         let all: Vec<usize> = (0..self.total).collect();
@@ -691,8 +690,8 @@ fn freeing(choice: &BasisChoice, k: usize, contacts: usize, per: usize) -> (Vec<
 /// most `whole_hull_facets` facets ([`hull_analysis_within`]); otherwise, and when Qhull fails
 /// on the grasp even after the perturbation fallback of [`hull_analysis`], the hull-free
 /// analysis ([`HullMethod::LpBound`]: certified quality bound, no facets). The region
-/// rule then falls back on [`choose_basis`]'s grown bases (`docs/regions.md` §3).
-pub fn final_hull(
+/// rule then falls back on `choose_basis`'s grown bases (`docs/regions.md` §3).
+pub(crate) fn final_hull(
     table: &WrenchTable,
     grasp: &[usize],
     whole_hull_facets: usize,

@@ -355,19 +355,13 @@ fn on_round_part(shapes: &[Shape], p: &Point2) -> Option<(Point2, Vector2)> {
 mod tests {
     use super::*;
 
-    fn rect(x0: Real, y0: Real, x1: Real, y1: Real) -> Shape {
-        Shape::polygon(vec![
-            Point2::new(x0, y0),
-            Point2::new(x1, y0),
-            Point2::new(x1, y1),
-            Point2::new(x0, y1),
-        ])
-    }
-
     #[test]
     fn union_of_two_boxes_keeps_only_the_outer_boundary_and_closes_the_loop() {
         // An L shape from two overlapping boxes.
-        let shapes = vec![rect(0.0, 0.0, 2.0, 1.0), rect(1.0, 0.5, 2.0, 3.0)];
+        let shapes = vec![
+            Shape::rect(0.0, 0.0, 2.0, 1.0),
+            Shape::rect(1.0, 0.5, 2.0, 3.0),
+        ];
         let s = sample_union(&shapes, 0.05);
         for p in &s {
             for sh in &shapes {
@@ -394,7 +388,10 @@ mod tests {
     #[test]
     fn a_union_is_sampled_equally_by_arc_length_so_a_tiny_bump_gets_few_points() {
         // A 2 × 1 slab with a 0.01 × 0.01 bump on top: the union's perimeter is 6.02.
-        let shapes = vec![rect(0.0, 0.0, 2.0, 1.0), rect(1.0, 0.5, 1.01, 1.01)];
+        let shapes = vec![
+            Shape::rect(0.0, 0.0, 2.0, 1.0),
+            Shape::rect(1.0, 0.5, 1.01, 1.01),
+        ];
         let s = sample_union(&shapes, 0.05);
         assert_eq!(s.len(), (6.02_f64 / 0.05).round() as usize);
         let on_bump = s.iter().filter(|p| p.position.y > 1.0 + 1e-9).count();
@@ -419,7 +416,10 @@ mod tests {
 
     #[test]
     fn abutting_boxes_drop_the_shared_edge() {
-        let shapes = vec![rect(0.0, 0.0, 1.0, 1.0), rect(1.0, 0.0, 2.0, 1.0)];
+        let shapes = vec![
+            Shape::rect(0.0, 0.0, 1.0, 1.0),
+            Shape::rect(1.0, 0.0, 2.0, 1.0),
+        ];
         let s = sample_union(&shapes, 0.1);
         assert!(s.iter().all(|p| (p.position.x - 1.0).abs() > 1e-9));
         assert_eq!(s.len(), 60);

@@ -1,5 +1,5 @@
 //! Algorithm 2 (paper Section V): independent contact regions around a force-closure grasp, and
-//! the sampling check of their guarantee (NOTES.md §5).
+//! the sampling check of their guarantee (conventions §5).
 
 use crate::boundary::{Boundary, BoundaryPoint};
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
@@ -9,7 +9,7 @@ use crate::wrench::{ContactModel, WrenchTable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Which test admits a neighbouring point into a region (NOTES.md §5).
+/// Which test admits a neighbouring point into a region (conventions §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RegionRule {
     /// Algorithm 2 as printed: one of the point's primitive wrenches lies beyond every `H'_v`
@@ -239,7 +239,7 @@ impl<'a> Admission<'a> {
 ///
 /// `hull` must be the hull analysis of the grasp's primitive wrenches and be FC;
 /// `min_quality` is `q_min` (the paper's choice is `Q`; `0 < q_min ≤ Q`). Any choice of one point
-/// per region is then FC with quality `≥ q_min` (NOTES.md §5).
+/// per region is then FC with quality `≥ q_min` (conventions §5).
 ///
 /// Each facet normal is first projected into the contact body's chart (three numbers,
 /// [`crate::wrench::BodyChart`]); a candidate point then costs, per primitive, a torque and a
@@ -313,7 +313,7 @@ impl RegionBasis {
 
 /// The hull of the grasp primitive rows `rows` (sorted, distinct): the [`RegionBasis`] of
 /// `S = rows`, built with Qhull in any dimension (keep `S` small above a dozen dimensions). With
-/// every row it is the grasp's own hull (NOTES.md §5 is the case `S` = all).
+/// every row it is the grasp's own hull (conventions §5 is the case `S` = all).
 pub fn basis_hull(
     table: &WrenchTable,
     grasp: &[usize],
@@ -556,7 +556,7 @@ fn flood_fill(
 /// when `q_min = q_lb` (the paper's `R = 1`); ask for `R < 1` to get regions.
 ///
 /// [`contact_regions`] uses it automatically for a hull without facets.
-pub fn ball_regions(
+pub(crate) fn ball_regions(
     table: &WrenchTable,
     boundary: &Boundary,
     grasp: &[usize],
@@ -635,7 +635,7 @@ pub fn verify_regions(
 
 /// [`verify_regions`], calling `done(k)` after the `k`-th sample so that a front end can show
 /// progress (the library itself never prints).
-pub fn verify_regions_observed(
+pub(crate) fn verify_regions_observed(
     table: &WrenchTable,
     regions: &[ContactRegion],
     min_quality: Real,

@@ -566,7 +566,7 @@ fn dist(a: &[Real], b: &[Real]) -> Real {
         .sqrt()
 }
 
-/// What [`improve_grasp`] did.
+/// What `improve_grasp` did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Improvement {
     /// Replacements tried.
@@ -587,7 +587,7 @@ pub struct Improvement {
 /// (conventions §5) holds for whatever grasp is handed to Algorithm 2.
 ///
 /// Returns the grasp and its hull analysis unchanged when the grasp is not FC or `tries` is 0.
-pub fn improve_grasp(
+pub(crate) fn improve_grasp(
     table: &WrenchTable,
     boundary: &Boundary,
     grasp: &[usize],
@@ -750,7 +750,8 @@ mod tests {
         assert_eq!(plan.slots().len(), 8);
     }
 
-    /// [`improve_grasp`] as it was before the witness directions: one hull per candidate.
+    /// `improve_grasp` without the witness directions, the reference it must agree with: one
+    /// hull per candidate.
     fn improve_with_every_hull(
         table: &WrenchTable,
         boundary: &Boundary,

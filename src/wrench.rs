@@ -380,7 +380,9 @@ impl ContactModel {
         }
     }
 
-    /// The primitive forces at a contact with inward unit normal `normal`.
+    /// The primitive forces at a contact with inward unit normal `n̂` (conventions §2): with
+    /// friction, `f^l = n̂ + μ t̂` and `f^r = n̂ − μ t̂` with `t̂ = n̂` turned by +90°; one force `n̂`
+    /// when `μ = 0`.
     pub fn primitive_forces(&self, normal: &Vector2) -> Vec<Vector2> {
         self.primitive_array(normal)[..self.primitives()].to_vec()
     }
@@ -391,12 +393,6 @@ impl ContactModel {
             ContactModel::PointWithFriction { mu } => mu,
         }
     }
-}
-
-/// The primitive forces of a contact with inward unit normal `n̂` (conventions §2):
-/// `f^l = n̂ + μ t̂`, `f^r = n̂ − μ t̂` with `t̂ = n̂` turned by +90°; one force `n̂` when `μ = 0`.
-pub fn primitive_forces(normal: &Vector2, mu: Real) -> Vec<Vector2> {
-    ContactModel::PointWithFriction { mu }.primitive_forces(normal)
 }
 
 /// The wrenches of every point of `Ω`, computed once: per point its normal-force wrench `W`
@@ -527,7 +523,7 @@ mod tests {
             let t = perp(&n);
             // t̂ is n̂ turned by +90° (conventions §2).
             assert_relative_eq!(cross(&n, &t), 1.0, epsilon = 1e-12);
-            let f = primitive_forces(&n, mu);
+            let f = ContactModel::PointWithFriction { mu }.primitive_forces(&n);
             assert_eq!(f.len(), 2);
             for fc in &f {
                 assert_relative_eq!(fc.dot(&n), 1.0, epsilon = 1e-12);
@@ -540,7 +536,7 @@ mod tests {
     #[test]
     fn a_frictionless_contact_gives_one_primitive_the_normal_force() {
         let n = Vector2::new(0.6, 0.8);
-        let f = primitive_forces(&n, 0.0);
+        let f = ContactModel::PointWithFriction { mu: 0.0 }.primitive_forces(&n);
         assert_eq!(f.len(), 1);
         assert_relative_eq!(f[0].x, n.x, epsilon = 1e-15);
         assert_relative_eq!(f[0].y, n.y, epsilon = 1e-15);

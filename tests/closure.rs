@@ -210,7 +210,8 @@ fn a_hull_qhull_cannot_build_as_given_is_built_on_a_seeded_perturbation() {
     let w = degenerate_23d();
     let d = 23;
     assert_eq!(w.len(), 29 * d);
-    // Qhull as given fails on these rows (what the hull test used to report as "rank deficient").
+    // Qhull as given fails on these rows; without the perturbation the hull test would call the
+    // grasp "rank deficient".
     assert!(qhull::Qh::builder()
         .compute(true)
         .build_managed(d, w.clone())

@@ -94,10 +94,11 @@ proptest! {
             .build()
             .unwrap();
         let a = analyze(&model, &s).unwrap();
-        if a.search.found {
-            let v = a.verification.unwrap();
-            prop_assert_eq!(v.violations, 0, "{:?}", v);
-        }
+        // Chains without a force-closure grasp say nothing about the guarantee: others are drawn.
+        prop_assume!(a.search.found);
+        let v = a.verification.unwrap();
+        prop_assert!(v.samples > 0);
+        prop_assert_eq!(v.violations, 0, "{:?}", v);
     }
 }
 

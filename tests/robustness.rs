@@ -169,6 +169,18 @@ fn near_coincident_and_collinear_contacts_neither_panic_nor_disagree() {
     ]);
     let copy = w.clone();
     w.extend_from_slice(&copy);
-    let _ = hull_analysis(&w, t.dim(), &s);
-    let _ = lp_verdict(&w, t.dim(), &s);
+    // The same wrenches twice span the same hull: the same verdicts as once.
+    let (once, twice) = (
+        hull_analysis(&copy, t.dim(), &s),
+        hull_analysis(&w, t.dim(), &s),
+    );
+    assert_eq!(
+        twice.verdict.is_force_closure(),
+        once.verdict.is_force_closure()
+    );
+    let (lp_once, lp_twice) = (lp_verdict(&copy, t.dim(), &s), lp_verdict(&w, t.dim(), &s));
+    assert_eq!(
+        lp_twice.verdict.is_force_closure(),
+        lp_once.verdict.is_force_closure()
+    );
 }

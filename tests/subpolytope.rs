@@ -92,7 +92,9 @@ proptest! {
         let rows: Vec<usize> = (0..total).filter(|&r| keep[r % keep.len()]).collect();
         prop_assume!(rows.len() > a.table.dim());
         let b = basis_hull(&a.table, &a.search.grasp, &rows, &ClosureSettings::default());
-        let Some(qs) = b.quality() else { return Ok(()) };
+        // A subset whose hull is not force-closure has no regions to check: others are drawn.
+        prop_assume!(b.quality().is_some());
+        let qs = b.quality().unwrap();
         let q_min = ratio * qs;
         let rule = if paper { RegionRule::Paper } else { RegionRule::Primitive };
         let regions = subpolytope_regions(&a.table, &a.boundary, &a.search.grasp, &b, rule, q_min).unwrap();

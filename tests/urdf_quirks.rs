@@ -273,7 +273,7 @@ fn what_is_not_a_planar_floating_base_is_still_refused() {
         let e = load(&t).unwrap_err();
         assert!(e.contains(needle), "expected '{needle}' in: {e}");
     }
-    // A single joint from `world` is kept, as before.
+    // A single joint from `world` is kept.
     let body = format!(
         r#"{LINKS}<joint name="pin" type="continuous"><parent link="world"/><child link="a"/><axis xyz="0 0 1"/></joint>{}"#,
         hinge("")

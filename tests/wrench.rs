@@ -5,7 +5,7 @@ use chaingrasp::boundary::sample_boundary;
 use chaingrasp::kinematics::PosedModel;
 use chaingrasp::math::{Point2, Vector2};
 use chaingrasp::model::Configuration;
-use chaingrasp::wrench::{primitive_forces, TorqueScale, WrenchSpace};
+use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace};
 use common::{chain, random_tree};
 use proptest::prelude::*;
 
@@ -51,7 +51,12 @@ fn serial_chain_matches_the_papers_eq_3() {
     let f = Vector2::new(0.0, 1.0);
     let w = ws.wrench(2, &Point2::new(2.5, 0.0), &f);
     assert_eq!(w, vec![0.0, 1.0, 1.0, 1.0, 0.5]);
-    assert_eq!(primitive_forces(&Vector2::new(0.0, 1.0), 0.0).len(), 1);
-    let pf = primitive_forces(&Vector2::new(0.0, 1.0), 0.5);
+    assert_eq!(
+        ContactModel::PointWithFriction { mu: 0.0 }
+            .primitive_forces(&Vector2::new(0.0, 1.0))
+            .len(),
+        1
+    );
+    let pf = ContactModel::PointWithFriction { mu: 0.5 }.primitive_forces(&Vector2::new(0.0, 1.0));
     assert_eq!(pf, vec![Vector2::new(-0.5, 1.0), Vector2::new(0.5, 1.0)]);
 }

@@ -48,7 +48,7 @@ pub enum HullMethod {
     /// The hull, built with Qhull: facets, exact `Q`.
     Qhull,
     /// No hull (the dimension is above [`ClosureSettings::max_hull_dim`], the hull is over a
-    /// facet budget ([`crate::basis::final_hull`]), or asked for): the
+    /// facet budget (`final_hull`), or asked for): the
     /// verdict LP decides, `quality` is a certified **lower bound** on `Q`
     /// ([`crate::closure::lp_quality_lower_bound`]), and there are no facets.
     LpBound,
@@ -165,8 +165,7 @@ pub struct HullOverBudget {
 const MAX_STEP: usize = 2;
 
 /// [`hull_analysis`] with the hull's size bounded by a facet budget rather than by the
-/// dimension (issue: "compute that hull whenever Qhull can, decided by a budget on facets"):
-/// whatever [`ClosureSettings::max_hull_dim`] says, the hull is built while it has at most
+/// dimension, so that the hull is computed whenever Qhull can: whatever [`ClosureSettings::max_hull_dim`] says, the hull is built while it has at most
 /// `max_facets` facets.
 ///
 /// - `Ok(h)`: `h` is exactly what [`hull_analysis`] returns when it builds the hull (the checks

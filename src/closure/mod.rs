@@ -124,7 +124,7 @@ impl std::fmt::Display for ClosureVerdict {
 /// budget is known to be passed only after partial builds up to it: each such call would pay
 /// them (0.25–17 s at 10 000 facets above 12 dimensions, BENCHMARKS.md) before the LP answered in
 /// milliseconds. The one hull per grasp that the regions use is decided by a facet budget
-/// ([`crate::basis::final_hull`]).
+/// (`final_hull`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosureSettings {
     tolerance: Real,

@@ -92,7 +92,7 @@ thread_local! {
 /// dimensions, at most 32 rows, in general position) and by Qhull otherwise: the same verdict,
 /// rank, facets, `Q`, closest facet and vertices, with the facets in another order. For the
 /// searches' candidate scoring ([`crate::objective::search_regions`], [`crate::synthesis::find_grasp`],
-/// [`crate::synthesis::improve_grasp`]); the hull a report shows stays Qhull's.
+/// `improve_grasp`); the hull a report shows stays Qhull's.
 pub fn small_hull_analysis(
     wrenches: &[Real],
     dim: usize,

@@ -40,6 +40,19 @@ pub(crate) struct ShapeSample {
     pub normal: Vector2,
 }
 
+#[cfg(test)]
+impl Shape {
+    /// The rectangle `[x0, x1] × [y0, y1]`, counter-clockwise from `(x0, y0)`.
+    pub(crate) fn rect(x0: Real, y0: Real, x1: Real, y1: Real) -> Shape {
+        Shape::polygon(vec![
+            Point2::new(x0, y0),
+            Point2::new(x1, y0),
+            Point2::new(x1, y1),
+            Point2::new(x0, y1),
+        ])
+    }
+}
+
 impl Shape {
     /// A polygon from vertices in any orientation (made counter-clockwise).
     pub fn polygon(mut vertices: Vec<Point2>) -> Shape {

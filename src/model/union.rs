@@ -128,19 +128,13 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    fn rect(x0: Real, y0: Real, x1: Real, y1: Real) -> Shape {
-        Shape::polygon(vec![
-            Point2::new(x0, y0),
-            Point2::new(x1, y0),
-            Point2::new(x1, y1),
-            Point2::new(x0, y1),
-        ])
-    }
-
     #[test]
     fn overlapping_boxes_make_one_loop_with_the_union_perimeter() {
         // An L: 2×1 and 1×2.5 overlapping on a 1×0.5 patch.
-        let loops = union_loops(&[rect(0.0, 0.0, 2.0, 1.0), rect(1.0, 0.5, 2.0, 3.0)]);
+        let loops = union_loops(&[
+            Shape::rect(0.0, 0.0, 2.0, 1.0),
+            Shape::rect(1.0, 0.5, 2.0, 3.0),
+        ]);
         assert_eq!(loops.len(), 1);
         assert!(signed_area(&loops[0]) > 0.0);
         assert_relative_eq!(signed_area(&loops[0]), 2.0 + 2.5 - 0.5, epsilon = 1e-9);
@@ -149,15 +143,18 @@ mod tests {
 
     #[test]
     fn edge_touching_boxes_merge_and_a_ring_keeps_its_hole() {
-        let loops = union_loops(&[rect(0.0, 0.0, 1.0, 1.0), rect(1.0, 0.0, 2.0, 1.0)]);
+        let loops = union_loops(&[
+            Shape::rect(0.0, 0.0, 1.0, 1.0),
+            Shape::rect(1.0, 0.0, 2.0, 1.0),
+        ]);
         assert_eq!(loops.len(), 1);
         assert_relative_eq!(loops_perimeter(&loops), 6.0, epsilon = 1e-9);
         // A square ring from four bars.
         let ring = [
-            rect(0.0, 0.0, 3.0, 1.0),
-            rect(0.0, 2.0, 3.0, 3.0),
-            rect(0.0, 0.0, 1.0, 3.0),
-            rect(2.0, 0.0, 3.0, 3.0),
+            Shape::rect(0.0, 0.0, 3.0, 1.0),
+            Shape::rect(0.0, 2.0, 3.0, 3.0),
+            Shape::rect(0.0, 0.0, 1.0, 3.0),
+            Shape::rect(2.0, 0.0, 3.0, 3.0),
         ];
         let loops = union_loops(&ring);
         assert_eq!(loops.len(), 2);
@@ -173,7 +170,7 @@ mod tests {
             center: Point2::new(1.0, 2.0),
             radius: 0.5,
         };
-        let loops = union_loops(&[disc.clone(), rect(0.9, 1.9, 1.1, 2.1)]);
+        let loops = union_loops(&[disc.clone(), Shape::rect(0.9, 1.9, 1.1, 2.1)]);
         assert_eq!(loops.len(), 1);
         assert_relative_eq!(
             loops_perimeter(&loops),

@@ -16,7 +16,7 @@
 //!    best climbs on.
 //!
 //! Every candidate is scored with `q_min` = the floor: its hull (or the hull-free bound on long
-//! chains), the `Q ≥ floor` check, then [`choose_basis`] with [`BasisSettings::quick`]. The bound
+//! chains), the `Q ≥ floor` check, then `choose_basis` with [`BasisSettings::quick`]. The bound
 //! is a **count of candidates** (starts, lattice grasps and moves alike), so one seed gives one
 //! result on every machine, whatever the thread count; a wall-time budget may stop it earlier
 //! (then the result depends on the machine, and the outcome says so).
@@ -224,7 +224,7 @@ pub struct RegionOutcome {
 }
 
 /// The best regions of a fixed grasp (`--objective first`, or any grasp): the whole hull when the
-/// budget allows it and the sub-polytopes of [`choose_basis`]. `None` when no basis reaches `q_min`.
+/// budget allows it and the sub-polytopes of `choose_basis`. `None` when no basis reaches `q_min`.
 pub fn region_outcome(
     table: &WrenchTable,
     boundary: &Boundary,
@@ -321,7 +321,7 @@ pub const START_CLIMB_TRIES: usize = 300;
 /// The grasps [`search_regions`] starts from when `analyze --objective regions` calls it
 /// (measured in BENCHMARKS.md): `grasp` (Algorithm 1's, with its hull analysis `hull`), and the
 /// same grasp after [`START_CLIMB_TRIES`] tries of the seeded hill climb on `Q`
-/// ([`improve_grasp`]), whose slack above the floor leaves room for regions.
+/// (`improve_grasp`), whose slack above the floor leaves room for regions.
 pub fn search_starts(
     table: &WrenchTable,
     boundary: &Boundary,

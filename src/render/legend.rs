@@ -1,7 +1,7 @@
 //! The legend under the panels: one entry per distinct contact (its colour and label), in rows
 //! that wrap at the page width.
 
-use super::layout::{finite_point, px, LEGEND_FONT, PAD, PALETTE};
+use super::basics::{finite_point, px, LEGEND_FONT, PAD, PALETTE};
 use super::text::{contact_label, text, text_width};
 use super::Picture;
 use crate::math::Real;

@@ -11,6 +11,8 @@
 //! (stroke widths, dots, cones) is a fixed fraction of the panel's model size and a 2 cm object
 //! looks like a 30 m one. [`render_svg`] never panics: non-finite items are skipped.
 
+mod basics;
+mod elements;
 mod layout;
 mod legend;
 mod panel;
@@ -18,11 +20,12 @@ mod picture;
 mod shapes;
 mod text;
 
-pub use picture::analysis_picture;
+pub use picture::{analysis_picture, model_picture};
 
 use crate::math::{Point2, Real, Vector2};
 use crate::model::Shape;
-use layout::{px, Page, PAD, TITLE_FONT};
+use basics::{px, PAD, TITLE_FONT};
+use layout::Page;
 use panel::{caption, draw_panel};
 use svg::node::element::Rectangle;
 use svg::Document;

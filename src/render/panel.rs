@@ -5,10 +5,11 @@
 //! or hide it; the order of the layers is what makes the picture readable: regions over the
 //! bodies, dots over the regions.
 
-use super::layout::{
-    px, Frame, View, CAPTION_FONT, DOT_RADIUS, JOINT_RADIUS, OUTLINE_WIDTH, PALETTE, PANEL_WIDTH,
-    REGION_WIDTH, TAG_FONT,
+use super::basics::{
+    px, CAPTION_FONT, DOT_RADIUS, JOINT_RADIUS, OUTLINE_WIDTH, PALETTE, PANEL_WIDTH, REGION_WIDTH,
+    TAG_FONT,
 };
+use super::layout::{Frame, View};
 use super::shapes::{CleanShape, Cone};
 use super::text::{clean_text, contact_label, text, text_width};
 use super::{Panel, PictureBody, PictureContact};

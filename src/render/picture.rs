@@ -4,6 +4,7 @@
 use super::{Panel, Picture, PictureBody, PictureContact};
 use crate::analysis::Analysis;
 use crate::boundary::Boundary;
+use crate::kinematics::PosedModel;
 use crate::math::{Point2, Real};
 use std::collections::HashSet;
 
@@ -12,8 +13,8 @@ use std::collections::HashSet;
 pub fn analysis_picture(analysis: &Analysis<'_>) -> Picture {
     // The cones are drawn as the contact model shapes them.
     let mu = analysis.table.contact_model().friction();
-    let bodies = posed_bodies(analysis);
-    let joints = joint_points(analysis);
+    let bodies = posed_bodies(&analysis.posed);
+    let joints = joint_points(&analysis.posed);
     let covered: Vec<usize> = (0..analysis.boundary.len())
         .filter(|&i| analysis.boundary.covered(i))
         .collect();
@@ -56,9 +57,24 @@ pub fn analysis_picture(analysis: &Analysis<'_>) -> Picture {
     }
 }
 
+/// The picture of a posed model alone: its bodies and joints (loop joints too), no grasp, titled
+/// with the model's name.
+pub fn model_picture(posed: &PosedModel<'_>) -> Picture {
+    Picture {
+        title: posed.model().name().to_string(),
+        panels: vec![Panel {
+            caption: String::new(),
+            bodies: posed_bodies(posed),
+            joints: joint_points(posed),
+            contacts: vec![],
+            regions: vec![],
+            covered: vec![],
+        }],
+    }
+}
+
 /// The bodies, each shape moved to its body's pose.
-fn posed_bodies(analysis: &Analysis<'_>) -> Vec<PictureBody> {
-    let posed = &analysis.posed;
+fn posed_bodies(posed: &PosedModel<'_>) -> Vec<PictureBody> {
     posed
         .model()
         .bodies()
@@ -76,8 +92,7 @@ fn posed_bodies(analysis: &Analysis<'_>) -> Vec<PictureBody> {
 }
 
 /// The joint positions in the plane.
-fn joint_points(analysis: &Analysis<'_>) -> Vec<Point2> {
-    let posed = &analysis.posed;
+fn joint_points(posed: &PosedModel<'_>) -> Vec<Point2> {
     let tree = posed
         .model()
         .joints()

@@ -1,6 +1,6 @@
 //! Text: cleaning user strings for XML, contact labels, and `<text>` elements.
 
-use super::layout::px;
+use super::basics::px;
 use super::PictureContact;
 use crate::math::Real;
 use svg::node::element::Text;

@@ -190,42 +190,6 @@ fn rows<'py>(py: Python<'py>, v: &[[f64; 2]]) -> Bound<'py, PyArray2<f64>> {
         .into_pyarray(py)
 }
 
-/// A picture of the posed model alone: its bodies and joints, no grasp.
-fn model_picture(stage: &Stage) -> chaingrasp::render::Picture {
-    use chaingrasp::render::{Panel, Picture, PictureBody};
-    let posed = &stage.cell.borrow_dependent().posed;
-    let m = posed.model();
-    let bodies = m
-        .bodies()
-        .iter()
-        .enumerate()
-        .map(|(b, body)| PictureBody {
-            name: body.name.clone(),
-            shapes: body
-                .shapes
-                .iter()
-                .map(|s| s.transformed(posed.pose(b)))
-                .collect(),
-        })
-        .collect();
-    let joints = m
-        .joints()
-        .iter()
-        .map(|j| posed.pose(j.child) * j.anchor)
-        .collect();
-    Picture {
-        title: m.name().to_string(),
-        panels: vec![Panel {
-            caption: String::new(),
-            bodies,
-            joints,
-            contacts: vec![],
-            regions: vec![],
-            covered: vec![],
-        }],
-    }
-}
-
 /// Text for HTML.
 pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -422,7 +386,9 @@ impl Model {
     fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
         let stage = &self.base;
         work(py, || {
-            Ok(chaingrasp::render::render_svg(&model_picture(stage)))
+            Ok(chaingrasp::render::render_svg(
+                &chaingrasp::render::model_picture(&stage.cell.borrow_dependent().posed),
+            ))
         })
     }
 

@@ -237,8 +237,7 @@ impl Builder {
     /// plane normal by now), as compass-gait walkers model their freedom (world, slider x, slider
     /// z, hinge, first real body). That freedom is the object's own motion in the plane, already
     /// the first three coordinates of the wrench space, so the chain is dropped like `world`. A
-    /// single joint from the root is kept as it always was: it moves the whole object and adds
-    /// no dimension.
+    /// single joint from the root is kept: it moves the whole object and adds no dimension.
     pub(super) fn floating_base(
         &self,
         world: &[usize],
