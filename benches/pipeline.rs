@@ -7,15 +7,17 @@
 
 mod common;
 
-use chaingrasp::analysis::{analyze, AnalysisSettings};
-use chaingrasp::boundary::{default_spacing, sample_boundary};
-use chaingrasp::closure::{hull_analysis, lp_verdict, small_hull_analysis, ClosureSettings};
-use chaingrasp::kinematics::PosedModel;
-use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
-use chaingrasp::objective::{search_regions, search_starts, RegionSearchSettings};
-use chaingrasp::regions::{contact_regions, RegionRule};
-use chaingrasp::synthesis::{find_grasp, SearchMethod};
-use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
+use chaingrasp::stages::boundary::{default_spacing, sample_boundary};
+use chaingrasp::stages::closure::{
+    hull_analysis, lp_verdict, small_hull_analysis, ClosureSettings,
+};
+use chaingrasp::stages::kinematics::PosedModel;
+use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::stages::objective::{search_regions, search_starts, RegionSearchSettings};
+use chaingrasp::stages::regions::{contact_regions, RegionRule};
+use chaingrasp::stages::synthesis::{find_grasp, SearchMethod};
+use chaingrasp::stages::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 use chaingrasp::Configuration;
 use common::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};

@@ -2,8 +2,8 @@
 //! then check the guarantee by sampling.
 //!
 //! Run: `cargo run --example find_regions`
-use chaingrasp::analysis::{analyze, AnalysisSettings};
-use chaingrasp::model::{load_urdf, LoadOptions};
+use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
+use chaingrasp::stages::model::{load_urdf, LoadOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = load_urdf("models/pliers.urdf".as_ref(), &LoadOptions::default())?;

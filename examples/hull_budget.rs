@@ -13,13 +13,13 @@
 //! `TORQUE_SCALE` (a number) change the analysis settings as the command line's options do.
 //!
 //! Run: `cargo run --release --example hull_budget -- chain10.urdf chain12.urdf ...`
-use chaingrasp::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
-use chaingrasp::basis::BasisSettings;
-use chaingrasp::closure::{hull_analysis_within, ClosureSettings};
-use chaingrasp::model::{load_urdf, LoadOptions};
-use chaingrasp::objective::region_outcome;
-use chaingrasp::regions::RegionRule;
-use chaingrasp::wrench::TorqueScale;
+use chaingrasp::stages::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
+use chaingrasp::stages::basis::BasisSettings;
+use chaingrasp::stages::closure::{hull_analysis_within, ClosureSettings};
+use chaingrasp::stages::model::{load_urdf, LoadOptions};
+use chaingrasp::stages::objective::region_outcome;
+use chaingrasp::stages::regions::RegionRule;
+use chaingrasp::stages::wrench::TorqueScale;
 use chaingrasp::Objective;
 use std::time::Instant;
 

@@ -2,9 +2,9 @@
 //! (same seed) analysed with `--rule paper` and `--rule primitive`, for R = 1 and R = 0.5.
 //!
 //! Run: `cargo run --example rule_table`
-use chaingrasp::analysis::{analyze, AnalysisSettings};
-use chaingrasp::model::{load_urdf, LoadOptions};
-use chaingrasp::regions::{region_arc_length, RegionRule};
+use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
+use chaingrasp::stages::model::{load_urdf, LoadOptions};
+use chaingrasp::stages::regions::{region_arc_length, RegionRule};
 use chaingrasp::Objective;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -5,10 +5,10 @@
 //! left to Qhull; and the time per hull of each.
 //!
 //! Run: `cargo run --release --example small_hull [N]`. Exits non-zero on any disagreement.
-use chaingrasp::analysis::{prepare, AnalysisSettings};
-use chaingrasp::closure::{hull_analysis, try_small_hull, ClosureSettings, HullAnalysis};
-use chaingrasp::model::{load_urdf, LoadOptions};
-use chaingrasp::synthesis::ContactPlan;
+use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
+use chaingrasp::stages::closure::{hull_analysis, try_small_hull, ClosureSettings, HullAnalysis};
+use chaingrasp::stages::model::{load_urdf, LoadOptions};
+use chaingrasp::stages::synthesis::ContactPlan;
 use rand::{Rng, SeedableRng};
 use std::time::{Duration, Instant};
 

@@ -25,59 +25,54 @@
 //! ```
 //!
 //! The pipeline follows Alvarado, Suárez and Roa, *Determining independent contact regions to
-//! immobilize 2D articulated objects* (the paper), with the conventions of `docs/conventions.md`,
-//! one module per stage, each depending only on the ones before it:
+//! immobilize 2D articulated objects* (the paper), with the conventions of `docs/conventions.md`.
+//! Start here:
 //!
-//! 1. [`model`]: load a URDF into a [`PlanarModel`] (and outline files, meshes); a
-//!    [`Configuration`] names joint values.
-//! 2. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
-//!    ([`PosedModel::new`]); [`loops`] closes the loops of a closed chain and gives the motions
-//!    that keep them closed.
-//! 3. [`boundary`]: the boundary sample set `Ω` of a posed model ([`sample_boundary`]).
-//! 4. [`wrench`]: the generalized wrench space of dimension `n + 2`, `3 + DOF` for a closed
-//!    chain (paper eqs. 1–4, conventions §8), and the
-//!    primitive wrenches of a [`ContactModel`].
-//! 5. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
-//!    linear programming (Clarabel), as values ([`ClosureVerdict`]).
-//! 6. [`synthesis`]: Algorithm 1 (an initial force-closure grasp), a random-restart baseline and
-//!    the hill climb on `Q`.
-//! 7. [`regions`], [`basis`], [`objective`]: Algorithm 2 (the ICRs), regions from sub-polytopes
-//!    of the grasp's wrenches (`docs/regions.md`), and the search for the grasp with the largest
-//!    weakest region.
-//! 8. [`analysis`]: the whole pipeline with validated settings ([`analyze`]).
-//! 9. [`report`], [`summary`] and [`render`]: the JSON report, its text summary and the SVG
-//!    picture; [`plot`]: the plots of experiment results (`summary.svg`).
+//! - load: [`load_urdf`] (or [`load_urdf_str`]) gives a [`PlanarModel`]; a [`Configuration`]
+//!   names joint values;
+//! - analyse: [`analyze`] with [`AnalysisSettings`] (built and validated by
+//!   [`AnalysisSettings::builder`]) gives an [`Analysis`]: the grasp, its [`ContactRegion`]s and
+//!   their [`Verification`];
+//! - check a given grasp: [`parse_contact`] and [`check_grasp`];
+//! - read it: [`analysis_report`] (the JSON report, [`to_json`]), [`analysis_summary`] (the
+//!   text), [`analysis_picture`] and [`render_svg`] (the SVG picture);
+//! - sweep: [`Experiment`] and [`run_one`] give [`RunRow`]s, [`summarize`] their [`Summary`], and
+//!   [`summary_svg`] its plot.
 //!
-//! The library never prints and never touches the file system except to read the model files it
-//! is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`) does the rest.
+//! The lower level, one module per pipeline stage, is [`stages`].
+//!
+//! The library never prints and never touches the file system except to read the model and
+//! experiment files it is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`)
+//! does the rest.
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod analysis;
-pub mod basis;
-pub mod boundary;
-pub mod closure;
-pub mod crosscheck;
-pub mod experiment;
-pub mod generate;
-pub mod kinematics;
 mod labels;
-pub mod loops;
-pub mod math;
-pub mod model;
-pub mod objective;
-pub mod plot;
-pub mod regions;
-pub mod render;
-pub mod report;
-pub mod summary;
-pub mod synthesis;
-pub mod wrench;
+pub mod stages;
 
-pub use analysis::{analyze, Analysis, AnalysisError, AnalysisSettings, Objective, QualityFloor};
-pub use boundary::{sample_boundary, Boundary, CoveredPoints};
+// The stages by their short paths inside the crate (`crate::closure::...`).
+pub(crate) use stages::{
+    analysis, basis, boundary, closure, experiment, kinematics, loops, math, model, objective,
+    regions, render, report, summary, synthesis, wrench,
+};
+
+pub use analysis::{
+    analyze, check_grasp, parse_contact, Analysis, AnalysisError, AnalysisSettings,
+    AnalysisSettingsBuilder, ContactError, ContactSpec, GraspCheck, Objective, QualityFloor,
+};
+pub use boundary::{Boundary, CoveredPoints};
 pub use closure::{ClosureVerdict, HullAnalysis, LpAnalysis};
+pub use experiment::{
+    run_one, summarize, Experiment, ExperimentError, RunOutcome, RunOutputs, RunRow, RunStatus,
+    Summary,
+};
 pub use kinematics::PosedModel;
 pub use labels::LabelError;
 pub use model::{load_urdf, load_urdf_str, Configuration, LoadOptions, ModelError, PlanarModel};
-pub use wrench::{ContactModel, WrenchSpace};
+pub use regions::{ContactRegion, RegionRule, Verification};
+pub use render::{analysis_picture, model_picture, render_svg, Picture};
+pub use report::{analysis_report, to_json, Report};
+pub use stages::plot::{summary_svg, PlotError, ResultsTable};
+pub use stages::summary::analysis_summary;
+pub use synthesis::SearchMethod;
+pub use wrench::{ContactModel, TorqueScale};

@@ -1,14 +1,14 @@
 //! Force closure by hull and by LP: hand-worked cases and property tests (conventions §3).
 mod common;
 use approx::assert_relative_eq;
-use chaingrasp::boundary::{sample_boundary, Boundary};
-use chaingrasp::closure::{
+use chaingrasp::stages::boundary::{sample_boundary, Boundary};
+use chaingrasp::stages::closure::{
     hull_analysis, lp_analysis, lp_ray_quality, lp_verdict, ClosureSettings,
 };
-use chaingrasp::kinematics::PosedModel;
-use chaingrasp::math::{Isometry2, Point2, Vector2};
-use chaingrasp::model::{Configuration, ModelBuilder, PlanarModel};
-use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::stages::kinematics::PosedModel;
+use chaingrasp::stages::math::{Isometry2, Point2, Vector2};
+use chaingrasp::stages::model::{Configuration, ModelBuilder, PlanarModel};
+use chaingrasp::stages::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 use common::{chain, random_tree, rect};
 use proptest::prelude::*;
 

@@ -3,8 +3,8 @@
 //! the analysed configuration (deeper than one spacing), unless `covered: allow`. Inside-ness is
 //! decided here from the reported outlines alone (`PosedModel::outline`), with parry's
 //! point-in-polygon test, not with the library's own mask.
-use chaingrasp::math::{Point2, Real};
-use chaingrasp::model::{load_urdf, LoadOptions};
+use chaingrasp::stages::math::{Point2, Real};
+use chaingrasp::stages::model::{load_urdf, LoadOptions};
 use chaingrasp::{analyze, AnalysisSettings, CoveredPoints, Objective, PosedModel};
 use std::path::PathBuf;
 

@@ -1,11 +1,11 @@
 //! Outline files (polygons, circles, SVG paths) and mesh geometry (STL, OBJ): loading, every
 //! refusal as one line naming the file and the link, sampling on the boundary, analysis.
 mod common;
-use chaingrasp::analysis::{analyze, AnalysisSettings};
-use chaingrasp::boundary::{default_spacing, sample_boundary};
-use chaingrasp::kinematics::PosedModel;
-use chaingrasp::math::Point2;
-use chaingrasp::model::{
+use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
+use chaingrasp::stages::boundary::{default_spacing, sample_boundary};
+use chaingrasp::stages::kinematics::PosedModel;
+use chaingrasp::stages::math::Point2;
+use chaingrasp::stages::model::{
     load_urdf, load_urdf_str, sidecar_path, Configuration, LoadOptions, OutlineFile, PlanarModel,
     Shape,
 };
@@ -162,7 +162,7 @@ fn outlines_follow_the_link_frame_when_the_plane_is_not_x_y() {
     .unwrap();
     let m = load_urdf_str(urdf, None, &with_outlines(&o)).unwrap();
     let p = m.plane();
-    assert!((p.u - chaingrasp::math::Vector3::y()).norm() < 1e-12);
+    assert!((p.u - chaingrasp::stages::math::Vector3::y()).norm() < 1e-12);
     let a = polygon(&m.bodies()[0].shapes[0]);
     assert!(
         a.iter()

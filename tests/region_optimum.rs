@@ -5,12 +5,12 @@
 
 mod common;
 
-use chaingrasp::analysis::{analyze, prepare, AnalysisSettings, Prepared};
-use chaingrasp::closure::ClosureSettings;
-use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
-use chaingrasp::objective::{search_regions, search_starts, RegionSearchSettings};
-use chaingrasp::regions::verify_regions;
-use chaingrasp::synthesis::ContactPlan;
+use chaingrasp::stages::analysis::{analyze, prepare, AnalysisSettings, Prepared};
+use chaingrasp::stages::closure::ClosureSettings;
+use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::stages::objective::{search_regions, search_starts, RegionSearchSettings};
+use chaingrasp::stages::regions::verify_regions;
+use chaingrasp::stages::synthesis::ContactPlan;
 use chaingrasp::Objective;
 use common::enumerate;
 

@@ -2,12 +2,12 @@
 //! settings.
 #![allow(dead_code)]
 
-use chaingrasp::analysis::{prepare, AnalysisSettings, ContactSpec};
-use chaingrasp::boundary::Boundary;
-use chaingrasp::generate::{chain_model, ChainSpec};
-use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
-use chaingrasp::synthesis::{ContactPlan, SearchMethod};
-use chaingrasp::wrench::{TorqueScale, WrenchTable};
+use chaingrasp::stages::analysis::{prepare, AnalysisSettings, ContactSpec};
+use chaingrasp::stages::boundary::Boundary;
+use chaingrasp::stages::generate::{chain_model, ChainSpec};
+use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::stages::synthesis::{ContactPlan, SearchMethod};
+use chaingrasp::stages::wrench::{TorqueScale, WrenchTable};
 use chaingrasp::Objective;
 use std::path::PathBuf;
 
@@ -83,7 +83,7 @@ pub fn plan(model: &PlanarModel) -> ContactPlan {
 
 /// `Ω`, the wrench table and the contact plan of a model under settings.
 pub fn setup(model: &PlanarModel, s: &AnalysisSettings) -> (Boundary, WrenchTable, ContactPlan) {
-    let chaingrasp::analysis::Prepared {
+    let chaingrasp::stages::analysis::Prepared {
         boundary, table, ..
     } = prepare(model, s).expect("prepares");
     (boundary, table, plan(model))

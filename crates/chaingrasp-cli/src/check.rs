@@ -2,10 +2,10 @@
 
 use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::{anyhow, Result};
-use chaingrasp::analysis::{check_grasp, parse_contact, prepare, GraspCheck};
-use chaingrasp::closure::ClosureSettings;
-use chaingrasp::model::{Configuration, PlanarModel};
-use chaingrasp::report;
+use chaingrasp::stages::analysis::{check_grasp, parse_contact, prepare, GraspCheck};
+use chaingrasp::stages::closure::ClosureSettings;
+use chaingrasp::stages::model::{Configuration, PlanarModel};
+use chaingrasp::stages::report;
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,7 +32,7 @@ pub(crate) fn check_report(
     a: &CheckArgs,
 ) -> Result<report::Report> {
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
-    let chaingrasp::analysis::Prepared {
+    let chaingrasp::stages::analysis::Prepared {
         posed,
         boundary,
         space,

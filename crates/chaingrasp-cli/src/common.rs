@@ -9,8 +9,8 @@ macro_rules! say {
 }
 
 use anyhow::{anyhow, Context, Result};
-use chaingrasp::model::{load_urdf, parse_angle, Configuration, LoadOptions, PlanarModel};
-use chaingrasp::wrench::TorqueScale;
+use chaingrasp::stages::model::{load_urdf, parse_angle, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::stages::wrench::TorqueScale;
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -144,7 +144,7 @@ pub(crate) fn print_warnings() {
 
 pub(crate) fn torque_scale(text: &str) -> Result<TorqueScale> {
     text.parse()
-        .map_err(|e: chaingrasp::wrench::TorqueScaleError| {
+        .map_err(|e: chaingrasp::stages::wrench::TorqueScaleError| {
             anyhow!(
                 "--torque-scale '{}': expected 'auto' or a positive number",
                 e.text
@@ -174,7 +174,7 @@ pub(crate) fn write_output(path: &Path, contents: &str) -> Result<()> {
     })
 }
 
-pub(crate) use chaingrasp::report::to_json as json;
+pub(crate) use chaingrasp::stages::report::to_json as json;
 
 /// `1 body`, `2 bodies`.
 pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
@@ -217,8 +217,8 @@ impl WrenchArgs {
         &self,
         config: Configuration,
         spacing: Option<f64>,
-    ) -> Result<chaingrasp::analysis::AnalysisSettingsBuilder> {
-        Ok(chaingrasp::analysis::AnalysisSettings::builder()
+    ) -> Result<chaingrasp::stages::analysis::AnalysisSettingsBuilder> {
+        Ok(chaingrasp::stages::analysis::AnalysisSettings::builder()
             .configuration(config)
             .spacing(spacing)
             .covered(self.covered)

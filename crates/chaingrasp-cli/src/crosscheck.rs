@@ -2,9 +2,9 @@
 
 use crate::common::{load, ModelArgs, WrenchArgs};
 use anyhow::Result;
-use chaingrasp::analysis::{prepare, ContactSpec};
-use chaingrasp::closure::ClosureSettings;
-use chaingrasp::crosscheck::crosscheck;
+use chaingrasp::stages::analysis::{prepare, ContactSpec};
+use chaingrasp::stages::closure::ClosureSettings;
+use chaingrasp::stages::crosscheck::crosscheck;
 use clap::Args;
 use std::process::ExitCode;
 
@@ -28,7 +28,7 @@ pub(crate) struct CrosscheckArgs {
 pub(crate) fn run(a: CrosscheckArgs) -> Result<ExitCode> {
     let (model, config) = load(&a.model)?;
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
-    let chaingrasp::analysis::Prepared {
+    let chaingrasp::stages::analysis::Prepared {
         boundary, table, ..
     } = prepare(&model, &settings)?;
     let plan = ContactSpec::parse(&a.contacts)?.plan(&model)?;

@@ -3,11 +3,11 @@
 
 use crate::common::write_output;
 use anyhow::{anyhow, bail, Context, Result};
-use chaingrasp::experiment::{
+use chaingrasp::stages::experiment::{
     run_one_cached, Experiment, PreparedCache, RunOutcome, RunOutputs, RunRow, RunSpec, Summary,
     SummaryBuilder,
 };
-use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -223,11 +223,11 @@ fn write_ordered(dir: &Path, sources: &[PathBuf]) -> Result<Ordered> {
 }
 
 fn csv_text(rows: &[RunRow], header: bool) -> Result<String> {
-    Ok(chaingrasp::experiment::rows_csv(rows, header))
+    Ok(chaingrasp::stages::experiment::rows_csv(rows, header))
 }
 
 fn jsonl_text(rows: &[RunRow]) -> String {
-    chaingrasp::experiment::rows_jsonl(rows)
+    chaingrasp::stages::experiment::rows_jsonl(rows)
 }
 
 fn fmt(v: Option<f64>, digits: usize) -> String {

@@ -2,9 +2,9 @@
 
 use crate::common::{count, json, load, write_output, ModelArgs};
 use anyhow::Result;
-use chaingrasp::analysis::{prepare, AnalysisSettings};
-use chaingrasp::model::{Configuration, PlanarModel};
-use chaingrasp::report;
+use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
+use chaingrasp::stages::model::{Configuration, PlanarModel};
+use chaingrasp::stages::report;
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,7 +29,7 @@ pub(crate) fn model_report(
         .configuration(config)
         .spacing(spacing)
         .build()?;
-    let chaingrasp::analysis::Prepared {
+    let chaingrasp::stages::analysis::Prepared {
         posed,
         boundary,
         space,

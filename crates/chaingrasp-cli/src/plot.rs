@@ -1,9 +1,9 @@
 //! `chaingrasp plot` and the `summary.svg` of every experiment folder: the library's plots
-//! ([`chaingrasp::plot`]) of a results file read here, written where asked.
+//! ([`chaingrasp::stages::plot`]) of a results file read here, written where asked.
 
 use crate::common::write_output;
 use anyhow::{anyhow, Result};
-use chaingrasp::plot::{columns_svg, summary_svg, ResultsTable};
+use chaingrasp::stages::plot::{columns_svg, summary_svg, ResultsTable};
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

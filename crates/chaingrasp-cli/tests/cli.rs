@@ -423,7 +423,7 @@ fn json_on_stdout_is_json_alone_and_a_covered_contact_is_named_in_a_warning() {
     // A point of the stapler's base under the arm, found with the library's own mask.
     let model = chaingrasp::load_urdf(&m, &Default::default()).unwrap();
     let settings = chaingrasp::AnalysisSettings::builder().build().unwrap();
-    let p = chaingrasp::analysis::prepare(&model, &settings).unwrap();
+    let p = chaingrasp::stages::analysis::prepare(&model, &settings).unwrap();
     let i = (0..p.boundary.len())
         .find(|&i| !p.boundary.reachable(i))
         .expect("a covered point");

@@ -3,9 +3,9 @@
 use crate::model::Model;
 use crate::options::count_noun;
 use crate::{options, work, Failure};
-use chaingrasp::analysis::{AnalysisSettings, QualityFloor};
-use chaingrasp::model::PlanarModel;
-use chaingrasp::report::{self, ContactReport, RegionReport, Report};
+use chaingrasp::stages::analysis::{AnalysisSettings, QualityFloor};
+use chaingrasp::stages::model::PlanarModel;
+use chaingrasp::stages::report::{self, ContactReport, RegionReport, Report};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -24,7 +24,7 @@ self_cell::self_cell!(
     }
 );
 
-type LibAnalysis<'m> = chaingrasp::analysis::Analysis<'m>;
+type LibAnalysis<'m> = chaingrasp::stages::analysis::Analysis<'m>;
 
 /// One contact of a grasp.
 #[pyclass(frozen, module = "chaingrasp", name = "Contact")]
@@ -440,8 +440,8 @@ impl Analysis {
     fn to_svg(&self, py: Python<'_>) -> PyResult<String> {
         let held = &self.held;
         work(py, || {
-            Ok(chaingrasp::render::render_svg(
-                &chaingrasp::render::analysis_picture(held.borrow_dependent()),
+            Ok(chaingrasp::stages::render::render_svg(
+                &chaingrasp::stages::render::analysis_picture(held.borrow_dependent()),
             ))
         })
     }
@@ -494,7 +494,7 @@ impl Analysis {
     }
     /// The text summary `chaingrasp analyze` prints (without `--quiet`).
     fn __str__(&self) -> String {
-        chaingrasp::summary::analysis_summary(
+        chaingrasp::stages::summary::analysis_summary(
             self.held.borrow_dependent(),
             &self.settings,
             self.report(),
@@ -566,7 +566,13 @@ pub(crate) const ANALYZE_OPTIONS: [&str; 15] = [
 fn analysis_settings<'py>(
     model: &Model,
     get: impl Fn(&str) -> Option<Bound<'py, PyAny>>,
-) -> Result<(chaingrasp::analysis::AnalysisSettingsBuilder, &'static str), Failure> {
+) -> Result<
+    (
+        chaingrasp::stages::analysis::AnalysisSettingsBuilder,
+        &'static str,
+    ),
+    Failure,
+> {
     let mut b = model.settings();
     if let Some(v) = get("mu") {
         b = b.mu(options::number(&v, "mu")?);
@@ -646,7 +652,7 @@ fn run<'py>(
     let (held, settings) = work(py, move || {
         let settings = b.build()?;
         let held = Held::try_new(owner, |model| {
-            chaingrasp::analysis::analyze(model, &settings)
+            chaingrasp::stages::analysis::analyze(model, &settings)
         })?;
         Ok((held, settings))
     })?;

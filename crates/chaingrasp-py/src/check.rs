@@ -4,11 +4,11 @@
 use crate::analysis::{contacts as contact_list, Contact};
 use crate::model::{Model, PreparedCell, Stage, TableKey};
 use crate::{options, work, Failure};
-use chaingrasp::analysis::parse_contact;
-use chaingrasp::analysis::AnalysisSettingsBuilder;
-use chaingrasp::closure::strictly_separated;
-use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis};
-use chaingrasp::report::{self, Report};
+use chaingrasp::stages::analysis::parse_contact;
+use chaingrasp::stages::analysis::AnalysisSettingsBuilder;
+use chaingrasp::stages::closure::strictly_separated;
+use chaingrasp::stages::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis};
+use chaingrasp::stages::report::{self, Report};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyDeprecationWarning;

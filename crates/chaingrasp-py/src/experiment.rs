@@ -2,12 +2,12 @@
 //! and output files.
 
 use crate::{options, work, Failure};
-use chaingrasp::experiment::{
+use chaingrasp::stages::experiment::{
     load_models, rows_csv, rows_jsonl, run_one, summarize, Experiment, RunOutputs, RunRow, Summary,
 };
-use chaingrasp::model::PlanarModel;
-use chaingrasp::plot::{summary_svg, ResultsTable};
-use chaingrasp::report::to_json;
+use chaingrasp::stages::model::PlanarModel;
+use chaingrasp::stages::plot::{summary_svg, ResultsTable};
+use chaingrasp::stages::report::to_json;
 use pyo3::exceptions::PyRuntimeWarning;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};

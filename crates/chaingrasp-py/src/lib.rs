@@ -115,9 +115,9 @@ impl Failure {
 
 impl Failure {
     /// A model that did not load: `ModelFileNotFoundError` when the file is not there.
-    pub(crate) fn load(e: chaingrasp::model::ModelError) -> Failure {
+    pub(crate) fn load(e: chaingrasp::stages::model::ModelError) -> Failure {
         match &e {
-            chaingrasp::model::ModelError::Read { file, .. } if !file.exists() => {
+            chaingrasp::stages::model::ModelError::Read { file, .. } if !file.exists() => {
                 Failure::ModelNotFound(one_line(&e.to_string()))
             }
             _ => Failure::from(e),
@@ -125,15 +125,15 @@ impl Failure {
     }
 }
 
-impl From<chaingrasp::model::ModelError> for Failure {
-    fn from(e: chaingrasp::model::ModelError) -> Failure {
+impl From<chaingrasp::stages::model::ModelError> for Failure {
+    fn from(e: chaingrasp::stages::model::ModelError) -> Failure {
         Failure::Model(one_line(&e.to_string()))
     }
 }
 
-impl From<chaingrasp::analysis::AnalysisError> for Failure {
-    fn from(e: chaingrasp::analysis::AnalysisError) -> Failure {
-        use chaingrasp::analysis::AnalysisError;
+impl From<chaingrasp::stages::analysis::AnalysisError> for Failure {
+    fn from(e: chaingrasp::stages::analysis::AnalysisError) -> Failure {
+        use chaingrasp::stages::analysis::AnalysisError;
         let text = one_line(&e.to_string());
         match e {
             AnalysisError::Model(_) => Failure::Model(text),

@@ -9,10 +9,10 @@ use crate::analyze::AnalyzeArgs;
 use crate::check::CheckArgs;
 use crate::common::{configuration, json, one_line, usage_line, ModelArgs};
 use anyhow::{anyhow, Result};
-use chaingrasp::analysis::{prepare, AnalysisSettings, ContactSpec};
-use chaingrasp::model::PlanarModel;
-use chaingrasp::render::{analysis_picture, render_svg};
-use chaingrasp::report;
+use chaingrasp::stages::analysis::{prepare, AnalysisSettings, ContactSpec};
+use chaingrasp::stages::model::PlanarModel;
+use chaingrasp::stages::render::{analysis_picture, render_svg};
+use chaingrasp::stages::report;
 use clap::Parser;
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -288,7 +288,7 @@ fn analysis_reply(state: &Arc<State>, query: &str, svg: bool) -> Result<Reply, R
 /// What `analyze --json` and `--svg` write for these arguments.
 fn analyzed(state: &State, a: &AnalyzeArgs) -> Result<Analyzed> {
     let settings = crate::analyze::settings(a, configuration(&a.model)?)?;
-    let analysis = chaingrasp::analysis::analyze(&state.model, &settings)?;
+    let analysis = chaingrasp::stages::analysis::analyze(&state.model, &settings)?;
     let r = report::analysis_report(&analysis, &settings, true);
     Ok(Analyzed {
         report: json(&r),
@@ -406,7 +406,7 @@ mod tests {
 
     fn analyze_args(query: &str) -> Result<AnalyzeArgs, Reply> {
         let state = State {
-            model: chaingrasp::model::load_urdf_str(
+            model: chaingrasp::stages::model::load_urdf_str(
                 r#"<robot name="r"><link name="a"><collision><geometry><box size="0.2 0.05 0.05"/></geometry></collision></link></robot>"#,
                 None,
                 &Default::default(),
