@@ -31,7 +31,7 @@
 //!
 //! [`math`] holds the numeric types every stage shares.
 
-#[path = "analysis.rs"]
+#[path = "analysis/mod.rs"]
 pub mod analysis;
 #[path = "basis.rs"]
 pub mod basis;

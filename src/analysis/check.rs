@@ -1,0 +1,119 @@
+//! A given grasp: contacts written `BODY:INDEX`, and the grasp decided by the hull and by LP.
+
+use crate::boundary::Boundary;
+use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
+use crate::model::PlanarModel;
+use crate::wrench::WrenchTable;
+
+/// Why a contact written `BODY:INDEX` names no boundary point. The message starts with the text
+/// in quotes, so a front end can put the option's name before it (`--contact 'a:9': ...`).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ContactError {
+    /// Not of the form `BODY:INDEX`.
+    #[error("'{text}': expected BODY:INDEX")]
+    Syntax {
+        /// The text.
+        text: String,
+    },
+    /// No body of that name or number.
+    #[error("'{text}': no body '{body}'")]
+    UnknownBody {
+        /// The text.
+        text: String,
+        /// The body part.
+        body: String,
+    },
+    /// The index is not a number.
+    #[error("'{text}': index '{index}' is not a number")]
+    BadIndex {
+        /// The text.
+        text: String,
+        /// The index part.
+        index: String,
+    },
+    /// The index is past the body's boundary points.
+    #[error(
+        "'{text}': body '{body}' has {} (indices 0 to {})",
+        crate::summary::count(*.count, "boundary point", "boundary points"),
+        .count.saturating_sub(1)
+    )]
+    OutOfRange {
+        /// The text.
+        text: String,
+        /// The body's name.
+        body: String,
+        /// Its number of boundary points.
+        count: usize,
+    },
+}
+
+/// The global index into `Ω` of a contact written `BODY:INDEX`: a body name (or number) and an
+/// index among that body's boundary points, as `chaingrasp check --contact` and the report's
+/// contacts (`body`, `index`) write it.
+pub fn parse_contact(
+    model: &PlanarModel,
+    boundary: &Boundary,
+    text: &str,
+) -> Result<usize, ContactError> {
+    let (body, index) = text.rsplit_once(':').ok_or_else(|| ContactError::Syntax {
+        text: text.to_string(),
+    })?;
+    let b = model
+        .body_index(body)
+        .or_else(|| {
+            body.parse::<usize>()
+                .ok()
+                .filter(|&b| b < model.body_count())
+        })
+        .ok_or_else(|| ContactError::UnknownBody {
+            text: text.to_string(),
+            body: body.to_string(),
+        })?;
+    let k: usize = index.parse().map_err(|_| ContactError::BadIndex {
+        text: text.to_string(),
+        index: index.to_string(),
+    })?;
+    boundary
+        .global_index(b, k)
+        .ok_or_else(|| ContactError::OutOfRange {
+            text: text.to_string(),
+            body: model.bodies()[b].name.clone(),
+            count: boundary.body_range(b).len(),
+        })
+}
+
+/// A given grasp decided two ways, side by side: what `chaingrasp check` reports (with
+/// [`crate::report::check_report`]).
+#[derive(Clone, Debug)]
+pub struct GraspCheck {
+    /// The hull test (verdict, `Q`, facets).
+    pub hull: HullAnalysis,
+    /// The LP test; its ray quality is measured along the normal of the hull's closest facet.
+    pub lp: LpAnalysis,
+}
+
+/// Decides the grasp `grasp` (global indices into `Ω`) by the hull and by LP.
+pub fn check_grasp(table: &WrenchTable, grasp: &[usize], closure: &ClosureSettings) -> GraspCheck {
+    let hull = hull_analysis(&table.grasp_primitives(grasp), table.dim(), closure);
+    let lp = lp_beside_hull(table, grasp, &hull, closure);
+    GraspCheck { hull, lp }
+}
+
+/// The LP test of a grasp whose hull analysis is `hull`, with the ray quality measured along the
+/// normal of the hull's closest facet: the LP half of [`check_grasp`], and what [`analyze`]
+/// reports beside the final grasp's hull.
+pub(super) fn lp_beside_hull(
+    table: &WrenchTable,
+    grasp: &[usize],
+    hull: &HullAnalysis,
+    closure: &ClosureSettings,
+) -> LpAnalysis {
+    let direction = hull.closest.map(|k| hull.facets[k].normal.as_slice());
+    lp_analysis(
+        &table.grasp_primitives(grasp),
+        table.dim(),
+        direction,
+        closure,
+    )
+}

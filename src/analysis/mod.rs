@@ -1,0 +1,18 @@
+//! The whole pipeline in one call: pose, sample `Ω`, tabulate wrenches, find an FC grasp
+//! (Algorithm 1), compute its ICRs (Algorithm 2) and check them by sampling. Three files: the
+//! settings and their validation (`settings.rs`), the pipeline and what it found
+//! (`pipeline.rs`), and the check of a given grasp (`check.rs`).
+
+mod check;
+mod pipeline;
+mod settings;
+
+pub use check::{check_grasp, parse_contact, ContactError, GraspCheck};
+pub use pipeline::{
+    analyze, analyze_observed, analyze_prepared, prepare, Analysis, Prepared, Progress,
+    RegionBasisInfo, RegionSearchReport, Timings,
+};
+pub use settings::{
+    AnalysisError, AnalysisSettings, AnalysisSettingsBuilder, ContactSpec, Objective, QualityFloor,
+    DEFAULT_QUALITY_CANDIDATES, DEFAULT_REGION_CANDIDATES,
+};

@@ -1,0 +1,505 @@
+//! The pipeline: [`prepare`], then Algorithm 1, the objective, the regions and the sampling
+//! check, timed stage by stage.
+
+use super::check::lp_beside_hull;
+use super::settings::{AnalysisError, AnalysisSettings, Objective, QualityFloor};
+use crate::basis::BasisSettings;
+use crate::boundary::{default_spacing, sample_boundary, Boundary};
+use crate::closure::HullMethod;
+use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
+use crate::kinematics::PosedModel;
+use crate::math::Real;
+use crate::model::PlanarModel;
+use crate::objective::{region_outcome, search_regions, search_starts};
+use crate::regions::{
+    ball_regions, boundary_fraction, contact_regions, subpolytope_regions, verify_regions_observed,
+    ContactRegion, RegionRule, Verification,
+};
+use crate::synthesis::{find_grasp, improve_grasp, ContactPlan, Improvement, SearchOutcome};
+use crate::wrench::{WrenchSpace, WrenchTable};
+use std::time::{Duration, Instant};
+
+/// Wall-clock time of each stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Posing, sampling and tabulating wrenches.
+    pub setup: Duration,
+    /// Algorithm 1.
+    pub synthesis: Duration,
+    /// Algorithm 2.
+    pub icr: Duration,
+    /// The LP cross-check of the final grasp.
+    pub lp: Duration,
+    /// The sampling check.
+    pub verify: Duration,
+}
+
+/// Everything [`analyze`] found.
+#[derive(Clone, Debug)]
+pub struct Analysis<'m> {
+    /// The posed model.
+    pub posed: PosedModel<'m>,
+    /// `Ω`.
+    pub boundary: Boundary,
+    /// The wrench map.
+    pub space: WrenchSpace,
+    /// The tabulated wrenches.
+    pub table: WrenchTable,
+    /// The contact plan used.
+    pub plan: ContactPlan,
+    /// The search outcome (check `search.found`); its grasp and hull are the improved ones when
+    /// an improvement ran.
+    pub search: SearchOutcome,
+    /// What the quality improvement did, when it ran.
+    pub improvement: Option<Improvement>,
+    /// The hull analysis of the initial grasp.
+    pub initial_hull: HullAnalysis,
+    /// The LP analysis of the final grasp.
+    pub lp: LpAnalysis,
+    /// `q_min` (the floor), when a grasp was found.
+    pub min_quality: Option<Real>,
+    /// `Q` of Algorithm 1's grasp (before the objective replaced it), when one was found.
+    pub algorithm1_quality: Option<Real>,
+    /// Where `min_quality` came from: a ratio of `algorithm1_quality` or an absolute value.
+    pub floor: QualityFloor,
+    /// The ICRs: empty when no grasp was found, or when the grasp's `Q` is below an absolute
+    /// floor (see [`Analysis::below_floor`]).
+    pub regions: Vec<ContactRegion>,
+    /// Which facets the regions were computed from.
+    pub region_basis: RegionBasisInfo,
+    /// What the region search did, for [`Objective::Regions`].
+    pub region_search: Option<RegionSearchReport>,
+    /// The sampling check, when asked and a grasp was found.
+    pub verification: Option<Verification>,
+    /// Stage timings.
+    pub timings: Timings,
+}
+
+/// The facets the regions of a grasp were computed from (`docs/regions.md`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum RegionBasisInfo {
+    /// No regions.
+    None,
+    /// The whole hull of the grasp's primitive wrenches (Algorithm 2).
+    FullHull,
+    /// The hull of a subset of `rows` of the grasp's `of` primitive wrenches, with `facets`
+    /// facets (`docs/regions.md` §3); primitives outside it are unconstrained.
+    SubPolytope {
+        /// Primitive wrenches in the subset.
+        rows: usize,
+        /// Primitive wrenches of the grasp.
+        of: usize,
+        /// Facets of the subset's hull.
+        facets: usize,
+    },
+    /// No facets at all: balls of radius `Q_lb − q_min` around each primitive (long chains when
+    /// no sub-polytope reaches the floor).
+    Balls,
+}
+
+/// What the region search did, and its evidence (`docs/regions.md` §4).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegionSearchReport {
+    /// Candidate grasps evaluated (the deterministic count, unless time stopped it first).
+    pub candidates: usize,
+    /// The candidate budget.
+    pub budget: usize,
+    /// Work done: refused without a hull, hulls built, regions computed.
+    pub counts: crate::objective::SearchCounts,
+    /// The lattice phase: its resolution, the lattice optimum and the box bound.
+    pub lattice: Option<crate::objective::LatticeEvidence>,
+    /// Whether the best grasp came late enough that more candidates would likely help.
+    pub still_improving: bool,
+    /// Moves kept.
+    pub accepted: usize,
+    /// The weakest region's share of its body's boundary for the best start grasp (Algorithm 1's,
+    /// or the same after the hill climb on `Q`), at the floor.
+    pub start_weakest: Real,
+    /// Whether the wall-time budget stopped the search.
+    pub stopped_by_time: bool,
+    /// Candidates evaluated per second.
+    pub rate: Real,
+}
+
+fn basis_info(
+    basis: &crate::regions::RegionBasis,
+    full: bool,
+    table: &WrenchTable,
+    grasp: &[usize],
+) -> RegionBasisInfo {
+    if full {
+        RegionBasisInfo::FullHull
+    } else {
+        RegionBasisInfo::SubPolytope {
+            rows: basis.rows.len(),
+            of: grasp.len() * table.primitives_per_point(),
+            facets: basis.facet_count(),
+        }
+    }
+}
+
+/// The regions of the grasp the search settled on, for the objectives that do not choose the
+/// grasp for its regions: Algorithm 2 on the whole hull when it was built; on long chains
+/// (no hull) the best sub-polytope (`docs/regions.md` §3), falling back to balls.
+fn regions_of_grasp(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    search: &SearchOutcome,
+    rule: RegionRule,
+    floor: Real,
+    basis: &BasisSettings,
+    closure: &ClosureSettings,
+) -> (Vec<ContactRegion>, RegionBasisInfo) {
+    if search.hull.method == HullMethod::Qhull {
+        let r = contact_regions(table, boundary, &search.grasp, &search.hull, rule, floor);
+        return (r, RegionBasisInfo::FullHull);
+    }
+    // The sub-polytope is chosen once, for the primitive rule, and the asked rule is applied on
+    // it: the paper rule then admits a subset of the primitive rule's points, contact by contact,
+    // as it does on the whole hull.
+    let outcome = region_outcome(
+        table,
+        boundary,
+        &search.grasp,
+        floor,
+        RegionRule::Primitive,
+        basis,
+        closure,
+    );
+    match outcome {
+        Some(o) => {
+            let info = basis_info(&o.basis, o.full, table, &search.grasp);
+            let regions = match rule {
+                RegionRule::Primitive => o.regions,
+                _ => subpolytope_regions(table, boundary, &search.grasp, &o.basis, rule, floor)
+                    .unwrap_or(o.regions),
+            };
+            (regions, info)
+        }
+        None => {
+            let q = search.hull.quality.unwrap_or(0.0);
+            (
+                ball_regions(table, boundary, &search.grasp, q, floor),
+                RegionBasisInfo::Balls,
+            )
+        }
+    }
+}
+
+impl Analysis<'_> {
+    /// Each region's share of its body's boundary, in contact order.
+    pub fn region_fractions(&self) -> Vec<Real> {
+        self.regions
+            .iter()
+            .map(|r| boundary_fraction(&self.boundary, r))
+            .collect()
+    }
+
+    /// The weakest region: the smallest share of its body's boundary (fewest points on a tie),
+    /// which sets how far a finger may land off target.
+    pub fn weakest_region(&self) -> Option<usize> {
+        let f = self.region_fractions();
+        (0..self.regions.len()).min_by(|&a, &b| {
+            f[a].total_cmp(&f[b]).then(
+                self.regions[a]
+                    .indices
+                    .len()
+                    .cmp(&self.regions[b].indices.len()),
+            )
+        })
+    }
+
+    /// `Some(Q)` when the grasp is force-closure but its quality is below an absolute floor, so
+    /// that no region can carry the guarantee; `--objective regions` or `quality` may reach it.
+    pub fn below_floor(&self) -> Option<Real> {
+        let q = self.search.hull.quality?;
+        let floor = self.min_quality?;
+        (self.search.found && self.regions.is_empty() && q < floor).then_some(q)
+    }
+}
+
+/// The posed model, `Ω`, the wrench map and the wrench table: what every stage after the model
+/// reads.
+#[derive(Clone, Debug)]
+pub struct Prepared<'m> {
+    /// The model at the configuration.
+    pub posed: PosedModel<'m>,
+    /// `Ω`.
+    pub boundary: Boundary,
+    /// The wrench map (paper eqs. 1–4).
+    pub space: WrenchSpace,
+    /// The wrenches of every point of `Ω`.
+    pub table: WrenchTable,
+}
+
+/// Poses the model and builds `Ω`, the wrench map and the wrench table.
+pub fn prepare<'m>(
+    model: &'m PlanarModel,
+    settings: &AnalysisSettings,
+) -> Result<Prepared<'m>, AnalysisError> {
+    let posed = PosedModel::new(model, &settings.configuration)?;
+    let spacing = settings.spacing.unwrap_or_else(|| default_spacing(model));
+    let boundary = sample_boundary(&posed, spacing)?.with_covered(settings.covered);
+    let space = WrenchSpace::new(&posed, settings.torque_scale)?;
+    let table = WrenchTable::new(&space, &boundary, &settings.contact)?;
+    Ok(Prepared {
+        posed,
+        boundary,
+        space,
+        table,
+    })
+}
+
+/// What the objective did to Algorithm 1's grasp (which it replaces in place).
+#[derive(Default)]
+struct ObjectiveOutcome {
+    improvement: Option<Improvement>,
+    region_search: Option<RegionSearchReport>,
+    /// Regions the objective already computed with its grasp (the region search).
+    regions: Option<(Vec<ContactRegion>, RegionBasisInfo)>,
+}
+
+/// Runs the objective on Algorithm 1's grasp at the quality floor: nothing for
+/// [`Objective::First`], the hill climb on `Q`, or the region search.
+fn apply_objective(
+    p: &Prepared<'_>,
+    search: &mut SearchOutcome,
+    settings: &AnalysisSettings,
+    floor: Real,
+    observe: &mut dyn FnMut(Progress),
+) -> ObjectiveOutcome {
+    let closure = &settings.search.closure;
+    let (table, boundary) = (&p.table, &p.boundary);
+    let mut out = ObjectiveOutcome::default();
+    match settings.objective {
+        Objective::First => {}
+        Objective::Quality => {
+            let (grasp, hull, report) = improve_grasp(
+                table,
+                boundary,
+                &search.grasp,
+                &search.hull,
+                settings.candidates(),
+                settings.search.seed,
+                closure,
+            );
+            search.grasp = grasp;
+            search.hull = hull;
+            out.improvement = Some(report);
+        }
+        Objective::Regions => {
+            let rs = settings
+                .region_search
+                .around(floor, settings.candidates_for(table.dim()));
+            let starts = search_starts(
+                table,
+                boundary,
+                &search.grasp,
+                &search.hull,
+                settings.search.seed,
+                closure,
+            );
+            let found = search_regions(table, boundary, &starts, &rs, &mut |p| {
+                observe(Progress::RegionSearch {
+                    done: p.done,
+                    total: p.total,
+                    best_weakest: p.best_weakest,
+                })
+            });
+            if let Some(found) = found {
+                search.grasp = found.grasp.clone();
+                search.hull = found.outcome.hull.clone();
+                out.region_search = Some(RegionSearchReport {
+                    candidates: found.candidates,
+                    budget: settings.candidates_for(table.dim()),
+                    accepted: found.accepted,
+                    start_weakest: found.start_score.weakest,
+                    stopped_by_time: found.stopped_by_time,
+                    rate: found.rate(),
+                    counts: found.counts,
+                    lattice: found.lattice.clone(),
+                    still_improving: found.still_improving(),
+                });
+                let info = basis_info(
+                    &found.outcome.basis,
+                    found.outcome.full,
+                    table,
+                    &search.grasp,
+                );
+                out.regions = Some((found.outcome.regions, info));
+            }
+        }
+    }
+    out
+}
+
+/// The floor, the regions and where they came from: none when no grasp was found or its `Q` is
+/// below an absolute floor.
+fn final_regions(
+    p: &Prepared<'_>,
+    search: &SearchOutcome,
+    settings: &AnalysisSettings,
+    floor: Option<Real>,
+    chosen: Option<(Vec<ContactRegion>, RegionBasisInfo)>,
+) -> (Option<Real>, Vec<ContactRegion>, RegionBasisInfo) {
+    match (search.found, search.hull.quality, floor) {
+        (true, Some(q), Some(floor)) if q >= floor * (1.0 - 1e-12) => {
+            let (regions, basis) = chosen.unwrap_or_else(|| {
+                regions_of_grasp(
+                    &p.table,
+                    &p.boundary,
+                    search,
+                    settings.rule,
+                    floor,
+                    &settings.basis,
+                    &settings.search.closure,
+                )
+            });
+            (Some(floor), regions, basis)
+        }
+        _ => (
+            floor.filter(|_| search.found),
+            vec![],
+            RegionBasisInfo::None,
+        ),
+    }
+}
+
+/// A long stage of [`analyze_observed`] reporting how far it has come.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Progress {
+    /// The sampling check: `done` of `total` grasps decided.
+    Verify {
+        /// Grasps decided so far.
+        done: usize,
+        /// Grasps to decide.
+        total: usize,
+    },
+    /// The region search: `done` of `total` candidate grasps evaluated.
+    RegionSearch {
+        /// Candidates evaluated so far.
+        done: usize,
+        /// The candidate budget.
+        total: usize,
+        /// The best weakest region's share so far.
+        best_weakest: Option<Real>,
+    },
+}
+
+/// Runs the pipeline. "No FC grasp within the iteration bound" is an outcome
+/// (`search.found == false`), not an error.
+pub fn analyze<'m>(
+    model: &'m PlanarModel,
+    settings: &AnalysisSettings,
+) -> Result<Analysis<'m>, AnalysisError> {
+    analyze_observed(model, settings, &mut |_| {})
+}
+
+/// [`analyze`], reporting the progress of its long stages to `observe`, so that a front end can
+/// draw a progress bar.
+pub fn analyze_observed<'m>(
+    model: &'m PlanarModel,
+    settings: &AnalysisSettings,
+    observe: &mut dyn FnMut(Progress),
+) -> Result<Analysis<'m>, AnalysisError> {
+    let t0 = Instant::now();
+    let p = prepare(model, settings)?;
+    analyze_from(model, p, settings, observe, t0)
+}
+
+/// [`analyze`] on a model already prepared for these settings ([`prepare`] with the same
+/// configuration, spacing, contact model and torque scale), so that runs sharing them (an
+/// experiment's seeds, rules and ratios) pose, sample and tabulate once: the same analysis, with
+/// `timings.setup` counting only the contact plan's checks.
+pub fn analyze_prepared<'m>(
+    model: &'m PlanarModel,
+    prepared: Prepared<'m>,
+    settings: &AnalysisSettings,
+) -> Result<Analysis<'m>, AnalysisError> {
+    analyze_from(model, prepared, settings, &mut |_| {}, Instant::now())
+}
+
+/// The stages after [`prepare`], timed from `t0`.
+fn analyze_from<'m>(
+    model: &'m PlanarModel,
+    p: Prepared<'m>,
+    settings: &AnalysisSettings,
+    observe: &mut dyn FnMut(Progress),
+    t0: Instant,
+) -> Result<Analysis<'m>, AnalysisError> {
+    let plan = settings.contacts.plan(model)?;
+    plan.validate(model, &p.boundary, p.table.primitives_per_point())?;
+    let t1 = Instant::now();
+    let mut search = find_grasp(&p.table, &p.boundary, &plan, &settings.search);
+    let closure = &settings.search.closure;
+    let floor = match (settings.floor, search.found, search.hull.quality) {
+        (QualityFloor::Absolute(q), _, _) => Some(q),
+        (QualityFloor::Ratio(r), true, Some(q)) => Some(r * q),
+        _ => None,
+    };
+    let algorithm1_quality = search.hull.quality.filter(|_| search.found);
+    let objective = match (search.found, floor) {
+        (true, Some(floor)) => apply_objective(&p, &mut search, settings, floor, observe),
+        _ => ObjectiveOutcome::default(),
+    };
+    let t2 = Instant::now();
+    // The search hands on the first grasp's hull when it built it.
+    let initial_hull = search.initial_hull.clone().unwrap_or_else(|| {
+        hull_analysis(
+            &p.table.grasp_primitives(&search.initial),
+            p.table.dim(),
+            closure,
+        )
+    });
+    let (min_quality, regions, region_basis) =
+        final_regions(&p, &search, settings, floor, objective.regions);
+    let t3 = Instant::now();
+    let lp = lp_beside_hull(&p.table, &search.grasp, &search.hull, closure);
+    let t4 = Instant::now();
+    let verification = match (settings.verify, min_quality) {
+        (n, Some(q)) if n > 0 && !regions.is_empty() => Some(verify_regions_observed(
+            &p.table,
+            &regions,
+            q,
+            n,
+            settings.search.seed,
+            closure,
+            &mut |done| observe(Progress::Verify { done, total: n }),
+        )),
+        _ => None,
+    };
+    let t5 = Instant::now();
+    let Prepared {
+        posed,
+        boundary,
+        space,
+        table,
+    } = p;
+    Ok(Analysis {
+        posed,
+        boundary,
+        space,
+        table,
+        plan,
+        search,
+        improvement: objective.improvement,
+        initial_hull,
+        lp,
+        min_quality,
+        algorithm1_quality,
+        floor: settings.floor,
+        regions,
+        region_basis,
+        region_search: objective.region_search,
+        verification,
+        timings: Timings {
+            setup: t1 - t0,
+            synthesis: t2 - t1,
+            icr: t3 - t2,
+            lp: t4 - t3,
+            verify: t5 - t4,
+        },
+    })
+}

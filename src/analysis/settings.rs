@@ -1,0 +1,433 @@
+//! The settings of an analysis, validated once by [`AnalysisSettingsBuilder::build`].
+
+use crate::basis::BasisSettings;
+use crate::boundary::CoveredPoints;
+use crate::closure::ClosureSettings;
+use crate::math::Real;
+use crate::model::{Configuration, ModelError, PlanarModel};
+use crate::objective::RegionSearchSettings;
+use crate::regions::RegionRule;
+use crate::synthesis::{ContactPlan, PlanError, SearchMethod, SearchSettings};
+use crate::wrench::{ContactModel, TorqueScale};
+use std::time::Duration;
+
+/// Why an analysis could not run: bad input, never "no grasp found".
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum AnalysisError {
+    /// The model, configuration or a sampling setting.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The contact plan.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// A region-search setting (checked by [`AnalysisSettingsBuilder::build`]).
+    #[error(transparent)]
+    RegionSearch(#[from] crate::objective::RegionSearchError),
+    /// A setting out of range.
+    #[error("{name} = {value}: {reason}")]
+    Setting {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: String,
+        /// The accepted range.
+        reason: &'static str,
+    },
+    /// Both an absolute floor and a ratio floor were given.
+    #[error("min quality and min quality ratio: give one of the two floors, not both")]
+    TwoFloors,
+}
+
+/// How the contacts are allotted to bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ContactSpec {
+    /// [`ContactPlan::auto`].
+    Auto,
+    /// A total, spread by [`ContactPlan::total`].
+    Total(usize),
+    /// Explicit counts by body name.
+    PerBody(Vec<(String, usize)>),
+}
+
+impl ContactSpec {
+    /// Parses `auto`, a total `N`, or `BODY=K,BODY=K`.
+    pub fn parse(text: &str) -> Result<ContactSpec, PlanError> {
+        let t = text.trim();
+        if t == "auto" {
+            return Ok(ContactSpec::Auto);
+        }
+        if let Ok(n) = t.parse::<usize>() {
+            return Ok(ContactSpec::Total(n));
+        }
+        let syntax = || PlanError::Syntax {
+            text: t.to_string(),
+        };
+        let mut counts = Vec::new();
+        for part in t.split(',') {
+            let (name, k) = part.split_once('=').ok_or_else(syntax)?;
+            let k: usize = k.trim().parse().map_err(|_| syntax())?;
+            counts.push((name.trim().to_string(), k));
+        }
+        Ok(ContactSpec::PerBody(counts))
+    }
+
+    /// The plan for a model.
+    pub fn plan(&self, model: &PlanarModel) -> Result<ContactPlan, PlanError> {
+        Ok(match self {
+            ContactSpec::Auto => ContactPlan::auto(model),
+            ContactSpec::Total(n) => ContactPlan::total(model, *n),
+            ContactSpec::PerBody(c) => ContactPlan::explicit(model, c)?,
+        })
+    }
+}
+
+impl std::str::FromStr for ContactSpec {
+    type Err = PlanError;
+    fn from_str(text: &str) -> Result<ContactSpec, PlanError> {
+        ContactSpec::parse(text)
+    }
+}
+
+impl std::fmt::Display for ContactSpec {
+    /// The text [`ContactSpec::parse`] reads back: `auto`, `N` or `BODY=K,BODY=K`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ContactSpec::Auto => f.write_str("auto"),
+            ContactSpec::Total(n) => write!(f, "{n}"),
+            ContactSpec::PerBody(counts) => {
+                for (k, (name, n)) in counts.iter().enumerate() {
+                    write!(f, "{}{name}={n}", if k == 0 { "" } else { "," })?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+crate::labels::serde_as_text!(ContactSpec);
+
+/// What the grasp handed to the regions is chosen for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// The paper's pipeline: Algorithm 1's first force-closure grasp.
+    First,
+    /// Algorithm 1's grasp, then a seeded hill climb on `Q` (`improve_grasp`).
+    Quality,
+    /// A seeded search for the grasp whose weakest region is largest at the quality floor
+    /// ([`search_regions`](crate::objective::search_regions); `docs/regions.md`).
+    Regions,
+}
+
+crate::labels::labelled_enum!(Objective, "objective", {
+    First => "first",
+    Quality => "quality",
+    Regions => "regions",
+});
+
+/// The quality every grasp chosen from the regions keeps: `q_min`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum QualityFloor {
+    /// `q_min = R·Q` of Algorithm 1's grasp, `0 < R ≤ 1` (the paper: `R = 1`).
+    Ratio(Real),
+    /// An absolute `q_min` (unit-free under the automatic torque scale).
+    Absolute(Real),
+}
+
+/// Candidates the quality hill climb tries when no count is given.
+pub const DEFAULT_QUALITY_CANDIDATES: usize = 300;
+/// Candidates the region search evaluates when no count is given, up to dimension 6
+/// ([`crate::objective::default_candidates`] for every dimension).
+pub const DEFAULT_REGION_CANDIDATES: usize = crate::objective::DEFAULT_CANDIDATES;
+
+/// Validated settings of [`analyze`](super::analyze); build them with [`AnalysisSettings::builder`].
+#[derive(Clone, Debug)]
+pub struct AnalysisSettings {
+    pub(crate) configuration: Configuration,
+    pub(crate) contact: ContactModel,
+    pub(crate) torque_scale: TorqueScale,
+    pub(crate) spacing: Option<Real>,
+    pub(crate) contacts: ContactSpec,
+    pub(crate) search: SearchSettings,
+    pub(crate) rule: RegionRule,
+    pub(crate) floor: QualityFloor,
+    pub(crate) verify: usize,
+    pub(crate) objective: Objective,
+    pub(crate) candidates: Option<usize>,
+    pub(crate) budget: Option<Duration>,
+    pub(crate) covered: CoveredPoints,
+    /// The sub-polytope choice of the regions of a grasp the objective did not choose for its
+    /// regions (long chains without a hull).
+    pub(crate) basis: BasisSettings,
+    /// The region search's settings apart from its floor and candidate count, which depend on
+    /// Algorithm 1's grasp and the wrench space ([`RegionSearchSettings::around`]).
+    pub(crate) region_search: RegionSearchSettings,
+}
+
+impl Default for AnalysisSettings {
+    /// The defaults of [`AnalysisSettings::builder`], which are valid.
+    fn default() -> AnalysisSettings {
+        AnalysisSettings::builder().s
+    }
+}
+
+impl AnalysisSettings {
+    /// A builder with the defaults: μ = 0.5 (the paper's), automatic torque scale and spacing,
+    /// automatic contacts, Algorithm 1 with seed 1 and at most 20 000 iterations, the `primitive`
+    /// rule, `q_min = Q`, no verification.
+    pub fn builder() -> AnalysisSettingsBuilder {
+        AnalysisSettingsBuilder {
+            s: AnalysisSettings {
+                configuration: Configuration::new(),
+                contact: ContactModel::PointWithFriction { mu: 0.5 },
+                torque_scale: TorqueScale::Auto,
+                spacing: None,
+                contacts: ContactSpec::Auto,
+                search: SearchSettings::default(),
+                rule: RegionRule::Primitive,
+                floor: QualityFloor::Ratio(1.0),
+                verify: 0,
+                objective: Objective::Regions,
+                candidates: None,
+                budget: None,
+                covered: CoveredPoints::Exclude,
+                basis: BasisSettings::default(),
+                region_search: RegionSearchSettings::builder(1.0)
+                    .build()
+                    .expect("the region search's defaults are valid"),
+            },
+            ratio_set: false,
+            absolute_set: false,
+        }
+    }
+    /// What covered boundary points are: unreachable (the default) or kept as any other point
+    /// (`docs/conventions.md` §7).
+    pub fn covered(&self) -> CoveredPoints {
+        self.covered
+    }
+    /// The friction coefficient.
+    pub fn mu(&self) -> Real {
+        self.contact.friction()
+    }
+    /// The contact model.
+    pub fn contact_model(&self) -> &ContactModel {
+        &self.contact
+    }
+    /// The region rule.
+    pub fn rule(&self) -> RegionRule {
+        self.rule
+    }
+    /// `R` in `q_min = R·Q`, when the floor is a ratio.
+    pub fn min_quality_ratio(&self) -> Option<Real> {
+        match self.floor {
+            QualityFloor::Ratio(r) => Some(r),
+            QualityFloor::Absolute(_) => None,
+        }
+    }
+    /// The quality floor.
+    pub fn floor(&self) -> QualityFloor {
+        self.floor
+    }
+    /// What the grasp is chosen for.
+    pub fn objective(&self) -> Objective {
+        self.objective
+    }
+    /// Candidate grasps the objective evaluates in a wrench space of dimension `dim`: the count
+    /// given, else the objective's default (0 for [`Objective::First`]).
+    pub fn candidates_for(&self, dim: usize) -> usize {
+        match (self.objective, self.candidates) {
+            (Objective::Regions, None) => crate::objective::default_candidates(dim),
+            _ => self.candidates(),
+        }
+    }
+    /// Candidate grasps the objective evaluates (0 for [`Objective::First`]; for
+    /// [`Objective::Regions`] without a count, the default up to dimension 6: see
+    /// [`AnalysisSettings::candidates_for`]).
+    pub fn candidates(&self) -> usize {
+        match self.objective {
+            Objective::First => 0,
+            Objective::Quality => self.candidates.unwrap_or(DEFAULT_QUALITY_CANDIDATES),
+            Objective::Regions => self.candidates.unwrap_or(DEFAULT_REGION_CANDIDATES),
+        }
+    }
+    /// The wall-time cap of the objective's search, if any.
+    pub fn budget(&self) -> Option<Duration> {
+        self.budget
+    }
+    /// The search settings.
+    pub fn search(&self) -> &SearchSettings {
+        &self.search
+    }
+    /// The configuration.
+    pub fn configuration(&self) -> &Configuration {
+        &self.configuration
+    }
+    /// Samples for the guarantee check (0 = off).
+    pub fn verify(&self) -> usize {
+        self.verify
+    }
+}
+
+/// Builder for [`AnalysisSettings`]; [`AnalysisSettingsBuilder::build`] validates every value.
+#[derive(Clone, Debug)]
+pub struct AnalysisSettingsBuilder {
+    s: AnalysisSettings,
+    ratio_set: bool,
+    absolute_set: bool,
+}
+
+impl AnalysisSettingsBuilder {
+    /// Joint values.
+    pub fn configuration(mut self, c: Configuration) -> Self {
+        self.s.configuration = c;
+        self
+    }
+    /// What covered boundary points are ([`CoveredPoints`]; default `Exclude`).
+    pub fn covered(mut self, c: CoveredPoints) -> Self {
+        self.s.covered = c;
+        self
+    }
+    /// The friction coefficient μ ≥ 0.
+    pub fn mu(mut self, mu: Real) -> Self {
+        self.s.contact = ContactModel::PointWithFriction { mu };
+        self
+    }
+    /// The contact model (instead of [`Self::mu`]).
+    pub fn contact_model(mut self, c: ContactModel) -> Self {
+        self.s.contact = c;
+        self
+    }
+    /// The torque scale λ.
+    pub fn torque_scale(mut self, t: TorqueScale) -> Self {
+        self.s.torque_scale = t;
+        self
+    }
+    /// The boundary spacing (`None`: [`default_spacing`](crate::boundary::default_spacing)).
+    pub fn spacing(mut self, s: Option<Real>) -> Self {
+        self.s.spacing = s;
+        self
+    }
+    /// The contact allotment.
+    pub fn contacts(mut self, c: ContactSpec) -> Self {
+        self.s.contacts = c;
+        self
+    }
+    /// Algorithm 1 or the random baseline.
+    pub fn search_method(mut self, m: SearchMethod) -> Self {
+        self.s.search.method = m;
+        self
+    }
+    /// The seed.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.s.search.seed = seed;
+        self
+    }
+    /// The iteration bound of the search.
+    pub fn max_iterations(mut self, n: usize) -> Self {
+        self.s.search.max_iterations = n;
+        self
+    }
+    /// Closure tolerances.
+    pub fn closure(mut self, c: ClosureSettings) -> Self {
+        self.s.search.closure = c;
+        self
+    }
+    /// The region rule.
+    pub fn rule(mut self, r: RegionRule) -> Self {
+        self.s.rule = r;
+        self
+    }
+    /// `R` in `q_min = R·Q`, `0 < R ≤ 1`; conflicts with [`Self::min_quality`].
+    pub fn min_quality_ratio(mut self, r: Real) -> Self {
+        self.s.floor = QualityFloor::Ratio(r);
+        self.ratio_set = true;
+        self
+    }
+    /// An absolute quality floor `q_min > 0` (`None`: the ratio); conflicts with
+    /// [`Self::min_quality_ratio`].
+    pub fn min_quality(mut self, q: Option<Real>) -> Self {
+        if let Some(q) = q {
+            self.s.floor = QualityFloor::Absolute(q);
+            self.absolute_set = true;
+        }
+        self
+    }
+    /// What the grasp is chosen for.
+    pub fn objective(mut self, o: Objective) -> Self {
+        self.s.objective = o;
+        self
+    }
+    /// Candidate grasps the objective evaluates (`None`: its default). The count, not time, bounds
+    /// the search, so one seed gives one result on every machine.
+    pub fn candidates(mut self, n: Option<usize>) -> Self {
+        self.s.candidates = n;
+        self
+    }
+    /// A wall-time cap on the objective's search, on top of the candidate count.
+    pub fn budget(mut self, t: Option<Duration>) -> Self {
+        self.s.budget = t;
+        self
+    }
+    /// Grasps to sample from the regions to check the guarantee (0 = off).
+    pub fn verify(mut self, n: usize) -> Self {
+        self.s.verify = n;
+        self
+    }
+    /// Validates and returns the settings, with the region search's own (so that a built value
+    /// never fails later for a setting's sake).
+    pub fn build(self) -> Result<AnalysisSettings, AnalysisError> {
+        let mut s = self.s;
+        let bad = |name, value: String, reason| {
+            Err(AnalysisError::Setting {
+                name,
+                value,
+                reason,
+            })
+        };
+        let mu = s.contact.friction();
+        if !(mu.is_finite() && mu >= 0.0) {
+            return bad("mu", mu.to_string(), "must be finite and ≥ 0");
+        }
+        if let TorqueScale::Fixed(v) = s.torque_scale {
+            if !(v.is_finite() && v > 0.0) {
+                return bad("torque scale", v.to_string(), "must be positive and finite");
+            }
+        }
+        if let Some(sp) = s.spacing {
+            if !(sp.is_finite() && sp > 0.0) {
+                return bad("spacing", sp.to_string(), "must be positive and finite");
+            }
+        }
+        if self.ratio_set && self.absolute_set {
+            return Err(AnalysisError::TwoFloors);
+        }
+        match s.floor {
+            QualityFloor::Ratio(r) if !(r > 0.0 && r <= 1.0) => {
+                return bad("min quality ratio", r.to_string(), "must lie in (0, 1]");
+            }
+            QualityFloor::Absolute(q) if !(q.is_finite() && q > 0.0) => {
+                return bad("min quality", q.to_string(), "must be positive and finite");
+            }
+            _ => {}
+        }
+        if s.candidates == Some(0) {
+            return bad("candidates", "0".into(), "must be at least 1");
+        }
+        if s.budget.is_some_and(|b| b.is_zero()) {
+            return bad("budget", "0 ms".into(), "must be positive");
+        }
+        if s.search.max_iterations == 0 {
+            return bad("max iterations", "0".into(), "must be at least 1");
+        }
+        // The floor and the candidate count are set per analysis; both are valid there (a
+        // force-closure grasp's `Q` is positive, and so is every default count).
+        s.region_search = RegionSearchSettings::builder(1.0)
+            .candidates(s.candidates.unwrap_or(DEFAULT_REGION_CANDIDATES))
+            .time_budget(s.budget)
+            .seed(s.search.seed)
+            .rule(s.rule)
+            .closure(s.search.closure.clone())
+            .build()?;
+        Ok(s)
+    }
+}
