@@ -1,13 +1,13 @@
 //! Numerical robustness: unit changes, near-degenerate grasps, merged (non-simplicial) facets,
 //! and an experiment killed mid-run.
 mod common;
-use chaingrasp::analysis::{analyze, AnalysisSettings};
-use chaingrasp::boundary::sample_boundary;
-use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
-use chaingrasp::kinematics::PosedModel;
-use chaingrasp::math::Point2;
-use chaingrasp::model::{Configuration, ModelBuilder, PlanarModel};
-use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
+use chaingrasp::stages::boundary::sample_boundary;
+use chaingrasp::stages::closure::{hull_analysis, lp_verdict, ClosureSettings};
+use chaingrasp::stages::kinematics::PosedModel;
+use chaingrasp::stages::math::Point2;
+use chaingrasp::stages::model::{Configuration, ModelBuilder, PlanarModel};
+use chaingrasp::stages::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 use chaingrasp::Objective;
 use common::bar;
 use proptest::prelude::*;
@@ -113,7 +113,7 @@ fn a_symmetric_square_grasp_with_merged_facets_keeps_the_guarantee() {
     let settings = AnalysisSettings::builder()
         .objective(Objective::First)
         .spacing(Some(0.05))
-        .contacts(chaingrasp::analysis::ContactSpec::Total(4))
+        .contacts(chaingrasp::stages::analysis::ContactSpec::Total(4))
         .verify(300)
         .build()
         .unwrap();
@@ -169,6 +169,18 @@ fn near_coincident_and_collinear_contacts_neither_panic_nor_disagree() {
     ]);
     let copy = w.clone();
     w.extend_from_slice(&copy);
-    let _ = hull_analysis(&w, t.dim(), &s);
-    let _ = lp_verdict(&w, t.dim(), &s);
+    // The same wrenches twice span the same hull: the same verdicts as once.
+    let (once, twice) = (
+        hull_analysis(&copy, t.dim(), &s),
+        hull_analysis(&w, t.dim(), &s),
+    );
+    assert_eq!(
+        twice.verdict.is_force_closure(),
+        once.verdict.is_force_closure()
+    );
+    let (lp_once, lp_twice) = (lp_verdict(&copy, t.dim(), &s), lp_verdict(&w, t.dim(), &s));
+    assert_eq!(
+        lp_twice.verdict.is_force_closure(),
+        lp_once.verdict.is_force_closure()
+    );
 }

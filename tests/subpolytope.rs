@@ -2,15 +2,15 @@
 //! long-chain bases, tested rather than assumed: grasps sampled from the regions are all FC with
 //! quality ≥ q_min, checked with the real hull (Qhull) wherever it can be built.
 mod common;
-use chaingrasp::analysis::{analyze, AnalysisSettings};
-use chaingrasp::basis::{score_regions, BasisSettings, Perimeters};
-use chaingrasp::closure::{hull_analysis, ClosureSettings};
-use chaingrasp::generate::{chain_model, ChainSpec};
-use chaingrasp::model::{load_urdf, LoadOptions};
-use chaingrasp::objective::{
+use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
+use chaingrasp::stages::basis::{score_regions, BasisSettings, Perimeters};
+use chaingrasp::stages::closure::{hull_analysis, ClosureSettings};
+use chaingrasp::stages::generate::{chain_model, ChainSpec};
+use chaingrasp::stages::model::{load_urdf, LoadOptions};
+use chaingrasp::stages::objective::{
     region_outcome, search_regions, search_starts, RegionSearchError, RegionSearchSettings,
 };
-use chaingrasp::regions::{
+use chaingrasp::stages::regions::{
     basis_hull, body_perimeter, boundary_fraction, contact_regions, region_arc_length,
     subpolytope_regions, verify_regions, BasisError, RegionRule,
 };
@@ -92,7 +92,9 @@ proptest! {
         let rows: Vec<usize> = (0..total).filter(|&r| keep[r % keep.len()]).collect();
         prop_assume!(rows.len() > a.table.dim());
         let b = basis_hull(&a.table, &a.search.grasp, &rows, &ClosureSettings::default());
-        let Some(qs) = b.quality() else { return Ok(()) };
+        // A subset whose hull is not force-closure has no regions to check: others are drawn.
+        prop_assume!(b.quality().is_some());
+        let qs = b.quality().unwrap();
         let q_min = ratio * qs;
         let rule = if paper { RegionRule::Paper } else { RegionRule::Primitive };
         let regions = subpolytope_regions(&a.table, &a.boundary, &a.search.grasp, &b, rule, q_min).unwrap();

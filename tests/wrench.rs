@@ -1,11 +1,11 @@
 //! The generalized wrench map (conventions §1): it equals the transpose of the contact Jacobian of
 //! forward kinematics in absolute-angle coordinates, on random trees with hinges and sliders.
 mod common;
-use chaingrasp::boundary::sample_boundary;
-use chaingrasp::kinematics::PosedModel;
-use chaingrasp::math::{Point2, Vector2};
-use chaingrasp::model::Configuration;
-use chaingrasp::wrench::{primitive_forces, TorqueScale, WrenchSpace};
+use chaingrasp::stages::boundary::sample_boundary;
+use chaingrasp::stages::kinematics::PosedModel;
+use chaingrasp::stages::math::{Point2, Vector2};
+use chaingrasp::stages::model::Configuration;
+use chaingrasp::stages::wrench::{ContactModel, TorqueScale, WrenchSpace};
 use common::{chain, random_tree};
 use proptest::prelude::*;
 
@@ -16,7 +16,7 @@ proptest! {
         let m = random_tree(&shape, true);
         let mut c = Configuration::new();
         for (j, q) in m.joints().iter().zip(&qs) {
-            c.set(j.name.clone(), *q * if matches!(j.kind, chaingrasp::model::JointKind::Prismatic { .. }) { 0.1 } else { 1.0 });
+            c.set(j.name.clone(), *q * if matches!(j.kind, chaingrasp::stages::model::JointKind::Prismatic { .. }) { 0.1 } else { 1.0 });
         }
         let posed = PosedModel::new(&m, &c).unwrap();
         let ws = WrenchSpace::new(&posed, scale.map_or(TorqueScale::Auto, TorqueScale::Fixed)).unwrap();
@@ -51,7 +51,12 @@ fn serial_chain_matches_the_papers_eq_3() {
     let f = Vector2::new(0.0, 1.0);
     let w = ws.wrench(2, &Point2::new(2.5, 0.0), &f);
     assert_eq!(w, vec![0.0, 1.0, 1.0, 1.0, 0.5]);
-    assert_eq!(primitive_forces(&Vector2::new(0.0, 1.0), 0.0).len(), 1);
-    let pf = primitive_forces(&Vector2::new(0.0, 1.0), 0.5);
+    assert_eq!(
+        ContactModel::PointWithFriction { mu: 0.0 }
+            .primitive_forces(&Vector2::new(0.0, 1.0))
+            .len(),
+        1
+    );
+    let pf = ContactModel::PointWithFriction { mu: 0.5 }.primitive_forces(&Vector2::new(0.0, 1.0));
     assert_eq!(pf, vec![Vector2::new(-0.5, 1.0), Vector2::new(0.5, 1.0)]);
 }

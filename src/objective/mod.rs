@@ -17,7 +17,7 @@
 //!    halving, until the best one climbs on alone.
 //!
 //! Every candidate is scored with `q_min` = the floor: its hull (or the hull-free bound on long
-//! chains), the `Q ≥ floor` check, then [`choose_basis`] with [`BasisSettings::quick`]. The bound
+//! chains), the `Q ≥ floor` check, then `choose_basis` with [`BasisSettings::quick`]. The bound
 //! is a **count of candidates** (starts, lattice grasps and moves alike), so one seed gives one
 //! result on every machine, whatever the thread count; a wall-time budget may stop it earlier
 //! (then the result depends on the machine, and the outcome says so).
@@ -113,6 +113,17 @@ impl RegionSearchSettings {
     /// The seed.
     pub fn seed(&self) -> u64 {
         self.seed
+    }
+    /// The same settings at the floor `floor` with `candidates` candidates, both valid (a
+    /// force-closure grasp's positive `Q` times a ratio in (0, 1], or a checked absolute floor;
+    /// a count of at least 1): what a validated analysis runs.
+    pub(crate) fn around(&self, floor: Real, candidates: usize) -> RegionSearchSettings {
+        debug_assert!(floor.is_finite() && floor > 0.0 && candidates > 0);
+        RegionSearchSettings {
+            floor,
+            candidates,
+            ..self.clone()
+        }
     }
     /// Threads of the lattice phase (at least 1): the setting, or every core when it is 0.
     pub fn threads(&self) -> usize {
@@ -214,7 +225,7 @@ pub struct RegionOutcome {
 }
 
 /// The best regions of a fixed grasp (`--objective first`, or any grasp): the whole hull when the
-/// budget allows it and the sub-polytopes of [`choose_basis`]. `None` when no basis reaches `q_min`.
+/// budget allows it and the sub-polytopes of `choose_basis`. `None` when no basis reaches `q_min`.
 pub fn region_outcome(
     table: &WrenchTable,
     boundary: &Boundary,
@@ -311,7 +322,7 @@ pub const START_CLIMB_TRIES: usize = 300;
 /// The grasps [`search_regions`] starts from when `analyze --objective regions` calls it
 /// (measured in BENCHMARKS.md): `grasp` (Algorithm 1's, with its hull analysis `hull`), and the
 /// same grasp after [`START_CLIMB_TRIES`] tries of the seeded hill climb on `Q`
-/// ([`improve_grasp`]), whose slack above the floor leaves room for regions.
+/// (`improve_grasp`), whose slack above the floor leaves room for regions.
 pub fn search_starts(
     table: &WrenchTable,
     boundary: &Boundary,

@@ -3,18 +3,18 @@
 //! `SettingsError` naming the parameter ("mu: expected a number, got str '0.5'").
 
 use crate::Failure;
-use chaingrasp::analysis::{AnalysisSettingsBuilder, ContactSpec};
-use chaingrasp::model::{parse_angle, Configuration};
-use chaingrasp::regions::RegionRule;
-use chaingrasp::synthesis::SearchMethod;
-use chaingrasp::wrench::TorqueScale;
+use chaingrasp::stages::analysis::{AnalysisSettingsBuilder, ContactSpec};
+use chaingrasp::stages::model::{parse_angle, Configuration};
+use chaingrasp::stages::regions::RegionRule;
+use chaingrasp::stages::synthesis::SearchMethod;
+use chaingrasp::stages::wrench::TorqueScale;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use std::path::PathBuf;
 
 /// `1 body`, `2 bodies`: the library's own counting words.
 pub(crate) fn count_noun(n: usize, one: &str, many: &str) -> String {
-    chaingrasp::summary::count(n, one, many)
+    chaingrasp::stages::summary::count(n, one, many)
 }
 
 /// `str '0.5'`: a value's type and repr, for messages.
@@ -130,18 +130,16 @@ pub(crate) fn joints(value: &Bound<'_, PyAny>, name: &str) -> Result<Configurati
     Ok(c)
 }
 
-/// `torque_scale`: `"auto"` or a positive number.
+/// `torque_scale`: `"auto"` or a number, read as the library reads it (whose settings builder
+/// checks the range).
 pub(crate) fn torque_scale(value: &Bound<'_, PyAny>) -> Result<TorqueScale, Failure> {
     if let Ok(s) = value.cast::<PyString>() {
         let s = s.to_string();
-        return match s.trim() {
-            "auto" => Ok(TorqueScale::Auto),
-            t => t.parse::<f64>().map(TorqueScale::Fixed).map_err(|_| {
-                Failure::settings(format!(
-                    "torque_scale '{s}': expected 'auto' or a positive number"
-                ))
-            }),
-        };
+        return s.trim().parse().map_err(|_| {
+            Failure::settings(format!(
+                "torque_scale '{s}': expected 'auto' or a positive number"
+            ))
+        });
     }
     number(value, "torque_scale")
         .map(TorqueScale::Fixed)
