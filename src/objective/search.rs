@@ -166,6 +166,11 @@ pub(super) struct Entry {
     pub(super) key: Key,
 }
 
+/// Whether the contacts of `g` are at distinct points.
+fn distinct(g: &[usize]) -> bool {
+    g.iter().enumerate().all(|(i, p)| !g[..i].contains(p))
+}
+
 /// Puts `e` into `pool` (best first; an equal key goes after those already there) unless the
 /// same grasp is there, keeping at most `keep`.
 pub(super) fn insert(pool: &mut Vec<Entry>, e: Entry, keep: usize) {
@@ -336,8 +341,7 @@ impl<'a, 'p> Search<'a, 'p> {
                 }
                 g.push(p);
             }
-            let distinct = g.iter().enumerate().all(|(i, p)| !g[..i].contains(p));
-            if distinct && g.iter().all(|&p| boundary.reachable(p)) {
+            if distinct(&g) && g.iter().all(|&p| boundary.reachable(p)) {
                 if let Some(key) = self.key(&g) {
                     insert(pool, Entry { grasp: g, key }, keep);
                 }
@@ -346,9 +350,10 @@ impl<'a, 'p> Search<'a, 'p> {
         }
     }
 
-    /// Climbs from the entries of `pool` by successive halving: every entry climbs for an equal
-    /// share of a third of the candidates left, the better half of the climbed grasps for an
-    /// equal share of the next third, and so on until one climbs on with the rest. Committing to
+    /// Climbs from the entries of `pool` by successive halving: with `k` the number of binary
+    /// digits of the pool's size, every entry climbs for an equal share of `1/k` of the
+    /// candidates left, the better half of the climbed grasps (rounded up) for an equal share of
+    /// the next `1/k`, and so on until one climbs on with the rest. Committing to
     /// one climb only after several rounds keeps a seed's early luck from deciding the basin.
     /// Returns the best.
     pub(super) fn climb_pool(&mut self, mut pool: Vec<Entry>) -> Entry {
@@ -376,10 +381,9 @@ impl<'a, 'p> Search<'a, 'p> {
     /// last [`PATIENCE`] moves none improved, and most drew grasps scored before, as on coarse
     /// boundaries) is kicked: it goes on from the best grasp with two contacts moved at random,
     /// so that the count is not spent on grasps it has already seen.
-    fn climb(&mut self, e: Entry, end: usize, rng: &mut ChaCha8Rng) -> Entry {
+    fn climb(&mut self, mut e: Entry, end: usize, rng: &mut ChaCha8Rng) -> Entry {
         let boundary = self.scorer.boundary;
         let mut best = e.clone();
-        let mut e = e;
         let (mut stale, mut repeats) = (0usize, 0usize);
         while self.done < end && self.next() {
             let kick = stale >= PATIENCE && repeats * 2 >= stale;
@@ -395,26 +399,26 @@ impl<'a, 'p> Search<'a, 'p> {
                     g[k2] = c2;
                 }
             }
-            let distinct = g.iter().enumerate().all(|(i, p)| !g[..i].contains(p));
-            if distinct && g != from.grasp && g.iter().all(|&p| boundary.reachable(p)) {
+            let mut kept = false;
+            if distinct(&g) && g != from.grasp && g.iter().all(|&p| boundary.reachable(p)) {
                 repeats += usize::from(self.seen.contains_key(&g));
-                if let Some(next) = self.key(&g) {
-                    if kick || better(&next, &e.key) {
-                        e = Entry {
-                            grasp: g,
-                            key: next,
-                        };
-                        self.accepted += 1;
-                        (stale, repeats) = (0, 0);
-                        if better(&e.key, &best.key) {
-                            best = e.clone();
-                        }
-                        self.report();
-                        continue;
-                    }
+                if let Some(next) = self.key(&g).filter(|n| kick || better(n, &e.key)) {
+                    e = Entry {
+                        grasp: g,
+                        key: next,
+                    };
+                    kept = true;
                 }
             }
-            stale += 1;
+            if kept {
+                self.accepted += 1;
+                (stale, repeats) = (0, 0);
+                if better(&e.key, &best.key) {
+                    best = e.clone();
+                }
+            } else {
+                stale += 1;
+            }
             self.report();
         }
         best
