@@ -25,7 +25,7 @@ use crate::closure::{
 };
 use crate::math::Real;
 use crate::regions::{
-    basis_hull_by, body_perimeter, subpolytope_regions, ContactRegion, HullFn, RegionBasis,
+    basis_hull_by, body_perimeter, subpolytope_regions_of, ContactRegion, HullFn, RegionBasis,
     RegionRule,
 };
 use crate::wrench::WrenchTable;
@@ -279,7 +279,7 @@ impl BasisSettingsBuilder {
 pub struct BasisChoice {
     /// The sub-polytope; `Q(conv(S)) ≥ q_min`.
     pub basis: RegionBasis,
-    /// Its regions ([`subpolytope_regions`]).
+    /// Its regions ([`crate::regions::subpolytope_regions`]).
     pub regions: Vec<ContactRegion>,
     /// Their score.
     pub score: RegionScore,
@@ -515,12 +515,12 @@ struct Chooser<'a> {
 impl Chooser<'_> {
     /// Keeps `b` when its regions score better than the best so far; a basis the region rule
     /// refuses is skipped.
-    fn consider(&mut self, b: RegionBasis, is_full: bool) {
-        let regions = subpolytope_regions(
+    fn consider(&mut self, (rows, hull): (&[usize], &HullAnalysis), is_full: bool) {
+        let regions = subpolytope_regions_of(
             self.table,
             self.boundary,
             self.grasp,
-            &b,
+            (rows, hull),
             self.rule,
             self.min_quality,
         );
@@ -532,7 +532,10 @@ impl Chooser<'_> {
                 .is_none_or(|c| score.better_than(&c.score))
             {
                 self.best = Some(BasisChoice {
-                    basis: b,
+                    basis: RegionBasis {
+                        rows: rows.to_vec(),
+                        hull: hull.clone(),
+                    },
                     regions,
                     score,
                     full: is_full,
@@ -577,7 +580,10 @@ impl Chooser<'_> {
     fn whole_grasp(&mut self, full: Option<&HullAnalysis>) {
         let all: Vec<usize> = (0..self.total).collect();
         let hull = match full {
-            Some(h) if h.method == HullMethod::Qhull && !h.facets.is_empty() => h.clone(),
+            Some(h) if h.method == HullMethod::Qhull && !h.facets.is_empty() => {
+                self.consider((&all, h), true);
+                return;
+            }
             Some(_) => return,
             None => {
                 self.hulls += 1;
@@ -594,16 +600,17 @@ impl Chooser<'_> {
                 }
             }
         };
-        self.consider(RegionBasis { rows: all, hull }, true);
+        self.consider((&all, &hull), true);
     }
 
     /// Step 2: a basis grown from a simplex, then up to `extra_rows` rows beyond the weakest
     /// contact's closest facets, each new basis considered.
     fn grown(&mut self) {
         let none = vec![false; self.total];
-        let Some(g) = self.grow(&none) else { return };
-        let mut current = g.clone();
-        self.consider(g, false);
+        let Some(mut current) = self.grow(&none) else {
+            return;
+        };
+        self.consider((&current.rows, &current.hull), false);
         for _ in 0..self.settings.extra_rows {
             let Some(next) = self.extra_row(&current) else {
                 break;
@@ -615,8 +622,8 @@ impl Chooser<'_> {
             if b.hull.facets.is_empty() || b.hull.facets.len() > self.settings.max_facets {
                 break;
             }
-            current = b.clone();
-            self.consider(b, rows.len() == self.total);
+            self.consider((&b.rows, &b.hull), rows.len() == self.total);
+            current = b;
         }
     }
 
@@ -656,11 +663,11 @@ impl Chooser<'_> {
             if without.len() > self.table.dim() {
                 let b = self.hull_of(&without);
                 if b.hull.facets.len() <= self.settings.max_facets {
-                    self.consider(b, false);
+                    self.consider((&b.rows, &b.hull), false);
                 }
             }
             if let Some(g) = self.grow(&forbidden) {
-                self.consider(g, false);
+                self.consider((&g.rows, &g.hull), false);
             }
         }
     }

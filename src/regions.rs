@@ -290,9 +290,7 @@ impl RegionBasis {
     /// `Q(P)`: the distance from the origin to the closest facet of `conv(S)` (`None` without
     /// a hull). The regions of [`subpolytope_regions`] guarantee `q_min` only when this is `≥ q_min`.
     pub fn quality(&self) -> Option<Real> {
-        (self.hull.verdict.is_force_closure() && !self.hull.facets.is_empty())
-            .then_some(self.hull.quality)
-            .flatten()
+        basis_quality(&self.hull)
     }
     /// The facet count of `conv(S)`.
     pub fn facet_count(&self) -> usize {
@@ -301,13 +299,7 @@ impl RegionBasis {
     /// Per grasp row (of a grasp with `rows_total` primitive rows): whether it is a vertex of
     /// `conv(S)`, i.e. whether it constrains its contact's region.
     pub fn constrained_rows(&self, rows_total: usize) -> Vec<bool> {
-        let mut v = vec![false; rows_total];
-        for (j, &r) in self.rows.iter().enumerate() {
-            if r < rows_total && self.hull.is_vertex.get(j).copied().unwrap_or(false) {
-                v[r] = true;
-            }
-        }
-        v
+        constrained_rows(&self.rows, &self.hull, rows_total)
     }
 }
 
@@ -395,13 +387,33 @@ pub fn subpolytope_regions(
     rule: RegionRule,
     min_quality: Real,
 ) -> Result<Vec<ContactRegion>, BasisError> {
+    subpolytope_regions_of(
+        table,
+        boundary,
+        grasp,
+        (&basis.rows, &basis.hull),
+        rule,
+        min_quality,
+    )
+}
+
+/// [`subpolytope_regions`] of the basis `(rows, hull)` given by parts, so that a caller that
+/// keeps only the best of many bases copies none of the others.
+pub(crate) fn subpolytope_regions_of(
+    table: &WrenchTable,
+    boundary: &Boundary,
+    grasp: &[usize],
+    (rows, hull): (&[usize], &HullAnalysis),
+    rule: RegionRule,
+    min_quality: Real,
+) -> Result<Vec<ContactRegion>, BasisError> {
     let total = grasp.len() * table.primitives_per_point();
-    for (j, &r) in basis.rows.iter().enumerate() {
-        if r >= total || (j > 0 && basis.rows[j - 1] >= r) {
+    for (j, &r) in rows.iter().enumerate() {
+        if r >= total || (j > 0 && rows[j - 1] >= r) {
             return Err(BasisError::BadRow { row: r });
         }
     }
-    let quality = basis.quality().ok_or(BasisError::NotClosure)?;
+    let quality = basis_quality(hull).ok_or(BasisError::NotClosure)?;
     // A NaN `q_min` is refused too.
     if quality.partial_cmp(&min_quality).is_none_or(|o| o.is_lt()) {
         return Err(BasisError::TooSmall {
@@ -409,17 +421,34 @@ pub fn subpolytope_regions(
             min_quality,
         });
     }
-    let rows = &basis.rows;
     Ok(facet_regions(
         table,
         boundary,
         grasp,
-        &basis.hull.facets,
+        &hull.facets,
         &|j| rows.get(j).copied(),
-        &basis.constrained_rows(total),
+        &constrained_rows(rows, hull, total),
         rule,
         min_quality,
     ))
+}
+
+/// [`RegionBasis::quality`] of the hull of a basis.
+fn basis_quality(hull: &HullAnalysis) -> Option<Real> {
+    (hull.verdict.is_force_closure() && !hull.facets.is_empty())
+        .then_some(hull.quality)
+        .flatten()
+}
+
+/// [`RegionBasis::constrained_rows`] of the basis `(rows, hull)`.
+fn constrained_rows(rows: &[usize], hull: &HullAnalysis, rows_total: usize) -> Vec<bool> {
+    let mut v = vec![false; rows_total];
+    for (j, &r) in rows.iter().enumerate() {
+        if r < rows_total && hull.is_vertex.get(j).copied().unwrap_or(false) {
+            v[r] = true;
+        }
+    }
+    v
 }
 
 /// Algorithm 2's flood fill with the zones of a set of facets: `row_of` maps a facet's vertex
@@ -442,23 +471,55 @@ fn facet_regions(
     let per = table.primitives_per_point();
     let incident = incident_facets(facets, row_of, grasp.len() * per);
     let pts = boundary.points();
-    let mut seen = vec![false; boundary.len()];
-    let mut out = Vec::with_capacity(grasp.len());
-    for (k, &start) in grasp.iter().enumerate() {
-        let body = pts[start].body;
-        let chart = table.chart(body);
-        let zone = contact_zone(facets, &incident, is_vertex, chart, k, per, rule);
-        let mut test = Admission::new(&zone, chart, table.contact_model(), per, min_quality);
-        let indices = flood_fill(pts, start, &mut seen, |s| {
-            boundary.reachable(s) && test.admits(&pts[s])
-        });
-        out.push(ContactRegion {
-            contact: k,
-            body,
-            indices,
-        });
+    with_seen(boundary.len(), |seen| {
+        let mut out = Vec::with_capacity(grasp.len());
+        for (k, &start) in grasp.iter().enumerate() {
+            let body = pts[start].body;
+            let chart = table.chart(body);
+            let zone = contact_zone(facets, &incident, is_vertex, chart, k, per, rule);
+            let mut test = Admission::new(&zone, chart, table.contact_model(), per, min_quality);
+            let indices = flood_fill(pts, start, seen, |s| {
+                boundary.reachable(s) && test.admits(&pts[s])
+            });
+            out.push(ContactRegion {
+                contact: k,
+                body,
+                indices,
+            });
+        }
+        out
+    })
+}
+
+thread_local! {
+    /// The flood fill's marks, all false between calls ([`flood_fill`] clears what it set): the
+    /// region search floods thousands of bases, and a fresh boundary-sized buffer each time was
+    /// a tenth of its time.
+    static SEEN: std::cell::RefCell<Vec<bool>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` with `n` cleared marks, the thread's own when they are free (a nested call gets
+/// fresh ones).
+fn with_seen<T>(n: usize, f: impl FnOnce(&mut [bool]) -> T) -> T {
+    /// Clears the marks if `f` unwinds half way, so that the thread's next call starts clean.
+    struct Guard<'a>(&'a mut [bool]);
+    impl Drop for Guard<'_> {
+        fn drop(&mut self) {
+            if std::thread::panicking() {
+                self.0.fill(false);
+            }
+        }
     }
-    out
+    SEEN.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut seen) => {
+            if seen.len() < n {
+                seen.resize(n, false);
+            }
+            let guard = Guard(&mut seen[..n]);
+            f(guard.0)
+        }
+        Err(_) => f(&mut vec![false; n]),
+    })
 }
 
 /// The facets incident to each of `rows` grasp primitive rows (`row_of` as in [`facet_regions`]).

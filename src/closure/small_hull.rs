@@ -70,6 +70,9 @@ struct Face {
 #[derive(Default)]
 struct Scratch {
     faces: Vec<Face>,
+    /// The live facets' indices, ascending (removed ones stay in `faces`, which keeps every
+    /// facet's index, but are not scanned again).
+    live: Vec<u32>,
     visible: Vec<u32>,
     is_visible: Vec<bool>,
     created: Vec<u32>,
@@ -197,6 +200,8 @@ impl Builder<'_> {
         order.extend((0..m).filter(|i| !simplex.contains(i)));
         self.s.faces.clear();
         self.simplex_faces(&simplex, &centre)?;
+        self.s.live.clear();
+        self.s.live.extend(0..=self.d as u32);
         for (step, &p) in order.iter().enumerate().skip(self.d + 1) {
             self.insert(p, step + 1, &centre)?;
         }
@@ -330,12 +335,9 @@ impl Builder<'_> {
         self.s.is_visible.resize(n, false);
         self.s.dist.clear();
         self.s.dist.resize(n, 0.0);
-        for k in 0..n {
-            let f = self.s.faces[k];
-            if !f.alive {
-                continue;
-            }
-            let h = self.distance(&f, p);
+        for li in 0..self.s.live.len() {
+            let k = self.s.live[li] as usize;
+            let h = self.distance(&self.s.faces[k], p);
             self.s.dist[k] = h;
             if h.abs() > self.cop && h.abs() <= self.eps {
                 return None;
@@ -366,6 +368,10 @@ impl Builder<'_> {
             let k = self.s.visible[vi] as usize;
             self.s.faces[k].alive = false;
         }
+        // Still ascending: the new facets' indices are above every old one.
+        let faces = &self.s.faces;
+        self.s.live.retain(|&k| faces[k as usize].alive);
+        self.s.live.extend_from_slice(&self.s.created);
         self.link_cones()
     }
 

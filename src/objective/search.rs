@@ -108,6 +108,12 @@ impl<'a> Scorer<'a> {
             self.witnesses.learn(&small, floor);
             return FloorTest::Below;
         }
+        // Clearly above the floor, the small hull's answer is Qhull's to round-off (the origin is
+        // well inside, so the refusal's relaxed rule did not apply); within round-off of the
+        // floor, as the start grasps whose `Q` is the floor are, Qhull's own bits decide.
+        if let Some(q) = q_small.filter(|&q| !undecided && q > floor * (1.0 + 1e-9)) {
+            return FloorTest::Above(small, q);
+        }
         let hull = hull_analysis(&self.rows, table.dim(), &self.settings.closure);
         if matches!(hull.verdict, ClosureVerdict::Undecided { .. }) {
             return FloorTest::Undecided;
