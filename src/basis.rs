@@ -21,12 +21,12 @@
 use crate::boundary::Boundary;
 use crate::closure::{
     hull_analysis, hull_analysis_within, hull_free_analysis, small_hull_analysis, ClosureSettings,
-    HullAnalysis, HullMethod,
+    GrowingHull, HullAnalysis, HullMethod,
 };
 use crate::math::Real;
 use crate::regions::{
-    basis_hull_by, body_perimeter, subpolytope_regions_of, ContactRegion, HullFn, RegionBasis,
-    RegionRule,
+    basis_hull_by, body_perimeter, subpolytope_regions_of, with_marks, ContactRegion, EarlyStop,
+    HullFn, RegionBasis, RegionRule,
 };
 use crate::wrench::WrenchTable;
 
@@ -99,47 +99,59 @@ pub fn score_regions(
     perimeters: &Perimeters,
     regions: &[ContactRegion],
 ) -> RegionScore {
-    let pts = boundary.points();
-    let mut mark = vec![false; boundary.len()];
-    let mut s = RegionScore {
-        weakest: Real::INFINITY,
-        total: 0.0,
-        weakest_contact: 0,
-        weakest_points: 0,
-    };
-    for r in regions {
-        for &i in &r.indices {
-            mark[i] = true;
-        }
-        let arc: Real = r
-            .indices
-            .iter()
-            .filter_map(|&i| {
-                let n = pts[i].neighbors[1]?;
-                mark[n].then(|| (pts[n].position - pts[i].position).norm())
-            })
-            .sum();
-        for &i in &r.indices {
-            mark[i] = false;
-        }
-        let p = perimeters.of(r.body);
-        // + 0.0: an empty sum is -0.0, and a one-point region has share +0.
-        let f = if p > 0.0 {
-            (arc / p).min(1.0) + 0.0
-        } else {
-            0.0
-        };
-        s.total += f;
-        if f < s.weakest {
-            s.weakest = f;
-            s.weakest_contact = r.contact;
-            s.weakest_points = r.indices.len();
-        }
-    }
     if regions.is_empty() {
         return RegionScore::none();
     }
-    s
+    with_marks(boundary.len(), |mark| {
+        let mut s = RegionScore {
+            weakest: Real::INFINITY,
+            total: 0.0,
+            weakest_contact: 0,
+            weakest_points: 0,
+        };
+        for r in regions {
+            let f = region_share(boundary, perimeters, r, mark);
+            s.total += f;
+            if f < s.weakest {
+                s.weakest = f;
+                s.weakest_contact = r.contact;
+                s.weakest_points = r.indices.len();
+            }
+        }
+        s
+    })
+}
+
+/// One region's share of its body's boundary, as [`score_regions`] counts it; `mark` is all
+/// false on entry and on return.
+fn region_share(
+    boundary: &Boundary,
+    perimeters: &Perimeters,
+    r: &ContactRegion,
+    mark: &mut [bool],
+) -> Real {
+    let pts = boundary.points();
+    for &i in &r.indices {
+        mark[i] = true;
+    }
+    let arc: Real = r
+        .indices
+        .iter()
+        .filter_map(|&i| {
+            let n = pts[i].neighbors[1]?;
+            mark[n].then(|| (pts[n].position - pts[i].position).norm())
+        })
+        .sum();
+    for &i in &r.indices {
+        mark[i] = false;
+    }
+    let p = perimeters.of(r.body);
+    // + 0.0: an empty sum is -0.0, and a one-point region has share +0.
+    if p > 0.0 {
+        (arc / p).min(1.0) + 0.0
+    } else {
+        0.0
+    }
 }
 
 /// Validated settings of `choose_basis`; [`BasisSettings::default`] or the builder.
@@ -313,21 +325,24 @@ pub fn grow_basis(
         q_target,
         forbidden,
         limits,
-        hull_analysis,
+        (hull_analysis, None),
         hulls,
     )
+    .map(|(b, _)| b)
 }
 
-/// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull).
-fn grow_basis_by(
+/// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull),
+/// and, given the grasp's rows `rows_w`, grown row by row ([`GrowingHull`]) where the small hull
+/// serves them; also returns that growing hull, for rows added later.
+fn grow_basis_by<'w>(
     table: &WrenchTable,
     grasp: &[usize],
     q_target: Real,
     forbidden: &[bool],
     (max_facets, closure): (usize, &ClosureSettings),
-    hull: HullFn,
+    (hull, rows_w): (HullFn, Option<&'w [Real]>),
     hulls: &mut usize,
-) -> Option<RegionBasis> {
+) -> Option<(RegionBasis, Option<GrowingHull<'w>>)> {
     let d = table.dim();
     let per = table.primitives_per_point();
     let total = grasp.len() * per;
@@ -339,19 +354,40 @@ fn grow_basis_by(
         return None;
     }
     let mut s = initial_simplex(&allowed, d, &row)?;
+    let mut growing = rows_w.and_then(|w| GrowingHull::new(w, d, &s));
     loop {
         s.sort_unstable();
-        let b = basis_hull_by(table, grasp, &s, closure, hull);
+        let b = grown_hull(&mut growing, table, grasp, &s, closure, hull);
         *hulls += 1;
         if b.hull.facets.is_empty() || b.hull.facets.len() > max_facets {
             return None;
         }
         let (fi, off) = closest_facet(&b.hull)?;
         if off >= q_target && b.hull.verdict.is_force_closure() {
-            return Some(b);
+            return Some((b, growing));
         }
         let next = farthest_beyond(&b.hull.facets[fi].normal, off, &allowed, &s, &row)?;
         s.push(next);
+        growing = growing.and_then(|g| g.add(next));
+    }
+}
+
+/// The basis of the rows `rows` (sorted): from the growing hull when it has them and answers,
+/// else built by `hull` ([`basis_hull_by`]).
+fn grown_hull(
+    growing: &mut Option<GrowingHull<'_>>,
+    table: &WrenchTable,
+    grasp: &[usize],
+    rows: &[usize],
+    closure: &ClosureSettings,
+    hull: HullFn,
+) -> RegionBasis {
+    match growing.as_mut().and_then(|g| g.analysis(rows, closure)) {
+        Some(h) => RegionBasis {
+            rows: rows.to_vec(),
+            hull: h,
+        },
+        None => basis_hull_by(table, grasp, rows, closure, hull),
     }
 }
 
@@ -467,7 +503,9 @@ pub(crate) fn choose_basis(
     closure: &ClosureSettings,
 ) -> Option<BasisChoice> {
     let per = table.primitives_per_point();
+    let rows_w = settings.small_hulls.then(|| table.grasp_primitives(grasp));
     let mut chooser = Chooser {
+        rows_w: rows_w.as_deref(),
         table,
         boundary,
         perimeters,
@@ -496,6 +534,8 @@ pub(crate) fn choose_basis(
 /// Each step may replace `best`; the order of the steps and of the candidates within a step
 /// decides ties, so it is the order of the module docs.
 struct Chooser<'a> {
+    /// The grasp's primitive rows, when sub-polytope hulls are grown row by row.
+    rows_w: Option<&'a [Real]>,
     table: &'a WrenchTable,
     boundary: &'a Boundary,
     perimeters: &'a Perimeters,
@@ -512,10 +552,26 @@ struct Chooser<'a> {
     best: Option<BasisChoice>,
 }
 
-impl Chooser<'_> {
+impl<'a> Chooser<'a> {
     /// Keeps `b` when its regions score better than the best so far; a basis the region rule
     /// refuses is skipped.
     fn consider(&mut self, (rows, hull): (&[usize], &HullAnalysis), is_full: bool) {
+        // A region clearly smaller than the best choice's weakest settles that this basis is
+        // not better (`RegionScore::better_than` ranks the weakest first), so the best's weakest
+        // contact, likely the weakest again, is flooded first and the rest only when needed.
+        let (boundary, perimeters) = (self.boundary, self.perimeters);
+        let bar = self.best.as_ref().map(|c| c.score);
+        let mut stop = |r: &ContactRegion, mark: &mut [bool]| {
+            bar.is_some_and(|b| {
+                let f = region_share(boundary, perimeters, r, mark);
+                let clear = (f - b.weakest).abs() > 1e-12 * (1.0 + f.abs().max(b.weakest.abs()));
+                clear && f < b.weakest
+            })
+        };
+        let early = bar.map(|b| EarlyStop {
+            first: b.weakest_contact,
+            stop: &mut stop,
+        });
         let regions = subpolytope_regions_of(
             self.table,
             self.boundary,
@@ -523,8 +579,9 @@ impl Chooser<'_> {
             (rows, hull),
             self.rule,
             self.min_quality,
+            early,
         );
-        if let Ok(regions) = regions {
+        if let Ok(Some(regions)) = regions {
             let score = score_regions(self.boundary, self.perimeters, &regions);
             if self
                 .best
@@ -560,15 +617,15 @@ impl Chooser<'_> {
         }
     }
 
-    /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted.
-    fn grow(&mut self, forbidden: &[bool]) -> Option<RegionBasis> {
+    /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted, with its growing hull.
+    fn grow(&mut self, forbidden: &[bool]) -> Option<(RegionBasis, Option<GrowingHull<'a>>)> {
         grow_basis_by(
             self.table,
             self.grasp,
             self.min_quality,
             forbidden,
             (self.settings.max_facets, self.closure),
-            self.hull_fn(),
+            (self.hull_fn(), self.rows_w),
             &mut self.hulls,
         )
     }
@@ -607,7 +664,7 @@ impl Chooser<'_> {
     /// contact's closest facets, each new basis considered.
     fn grown(&mut self) {
         let none = vec![false; self.total];
-        let Some(mut current) = self.grow(&none) else {
+        let Some((mut current, mut growing)) = self.grow(&none) else {
             return;
         };
         self.consider((&current.rows, &current.hull), false);
@@ -618,7 +675,16 @@ impl Chooser<'_> {
             let mut rows = current.rows.clone();
             rows.push(next);
             rows.sort_unstable();
-            let b = self.hull_of(&rows);
+            growing = growing.and_then(|g| g.add(next));
+            self.hulls += 1;
+            let b = grown_hull(
+                &mut growing,
+                self.table,
+                self.grasp,
+                &rows,
+                self.closure,
+                self.hull_fn(),
+            );
             if b.hull.facets.is_empty() || b.hull.facets.len() > self.settings.max_facets {
                 break;
             }
@@ -666,7 +732,7 @@ impl Chooser<'_> {
                     self.consider((&b.rows, &b.hull), false);
                 }
             }
-            if let Some(g) = self.grow(&forbidden) {
+            if let Some((g, _)) = self.grow(&forbidden) {
                 self.consider((&g.rows, &g.hull), false);
             }
         }

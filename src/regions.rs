@@ -271,7 +271,9 @@ pub fn contact_regions(
         &hull.is_vertex,
         rule,
         min_quality,
+        None,
     )
+    .expect("no stop was asked for")
 }
 
 /// A sub-polytope `P = conv(S)` of a grasp's primitive wrenches (docs/conventions.md §5, `docs/regions.md`
@@ -394,7 +396,19 @@ pub fn subpolytope_regions(
         (&basis.rows, &basis.hull),
         rule,
         min_quality,
+        None,
     )
+    .map(|r| r.expect("no stop was asked for"))
+}
+
+/// Where [`subpolytope_regions_of`] may stop early: `first` is flooded before the other contacts,
+/// and once `stop` says yes of a finished region (given the flood's marks, all false, to use),
+/// the rest are not flooded and the answer is `None`.
+pub(crate) struct EarlyStop<'a> {
+    /// The contact flooded first.
+    pub(crate) first: usize,
+    /// Whether a finished region already settles that the caller does not want the regions.
+    pub(crate) stop: &'a mut dyn FnMut(&ContactRegion, &mut [bool]) -> bool,
 }
 
 /// [`subpolytope_regions`] of the basis `(rows, hull)` given by parts, so that a caller that
@@ -406,7 +420,8 @@ pub(crate) fn subpolytope_regions_of(
     (rows, hull): (&[usize], &HullAnalysis),
     rule: RegionRule,
     min_quality: Real,
-) -> Result<Vec<ContactRegion>, BasisError> {
+    early: Option<EarlyStop<'_>>,
+) -> Result<Option<Vec<ContactRegion>>, BasisError> {
     let total = grasp.len() * table.primitives_per_point();
     for (j, &r) in rows.iter().enumerate() {
         if r >= total || (j > 0 && rows[j - 1] >= r) {
@@ -430,6 +445,7 @@ pub(crate) fn subpolytope_regions_of(
         &constrained_rows(rows, hull, total),
         rule,
         min_quality,
+        early,
     ))
 }
 
@@ -467,13 +483,21 @@ fn facet_regions(
     is_vertex: &[bool],
     rule: RegionRule,
     min_quality: Real,
-) -> Vec<ContactRegion> {
+    mut early: Option<EarlyStop<'_>>,
+) -> Option<Vec<ContactRegion>> {
     let per = table.primitives_per_point();
     let incident = incident_facets(facets, row_of, grasp.len() * per);
     let pts = boundary.points();
-    with_seen(boundary.len(), |seen| {
-        let mut out = Vec::with_capacity(grasp.len());
-        for (k, &start) in grasp.iter().enumerate() {
+    let first = early
+        .as_ref()
+        .map_or(0, |e| e.first.min(grasp.len().saturating_sub(1)));
+    with_marks(boundary.len(), |seen| {
+        let mut out: Vec<Option<ContactRegion>> = vec![None; grasp.len()];
+        // Each region is flooded on its own, so the order changes nothing but where a stop
+        // comes.
+        let order = std::iter::once(first).chain((0..grasp.len()).filter(|&k| k != first));
+        for k in order.take(grasp.len()) {
+            let start = grasp[k];
             let body = pts[start].body;
             let chart = table.chart(body);
             let zone = contact_zone(facets, &incident, is_vertex, chart, k, per, rule);
@@ -481,13 +505,17 @@ fn facet_regions(
             let indices = flood_fill(pts, start, seen, |s| {
                 boundary.reachable(s) && test.admits(&pts[s])
             });
-            out.push(ContactRegion {
+            let region = ContactRegion {
                 contact: k,
                 body,
                 indices,
-            });
+            };
+            if early.as_mut().is_some_and(|e| (e.stop)(&region, seen)) {
+                return None;
+            }
+            out[k] = Some(region);
         }
-        out
+        out.into_iter().collect()
     })
 }
 
@@ -498,9 +526,9 @@ thread_local! {
     static SEEN: std::cell::RefCell<Vec<bool>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// Runs `f` with `n` cleared marks, the thread's own when they are free (a nested call gets
-/// fresh ones).
-fn with_seen<T>(n: usize, f: impl FnOnce(&mut [bool]) -> T) -> T {
+/// Runs `f` with `n` cleared marks (one per boundary point), the thread's own when they are free
+/// (a nested call gets fresh ones); `f` must leave them cleared.
+pub(crate) fn with_marks<T>(n: usize, f: impl FnOnce(&mut [bool]) -> T) -> T {
     /// Clears the marks if `f` unwinds half way, so that the thread's next call starts clean.
     struct Guard<'a>(&'a mut [bool]);
     impl Drop for Guard<'_> {

@@ -168,6 +168,177 @@ fn build_small(
     })
 }
 
+/// A hull grown one row at a time, for `docs/regions.md` §3's growth of a sub-polytope: each
+/// basis there is the last one and a row, so the row is taken in (beneath-beyond) rather than the
+/// hull built again. [`GrowingHull::analysis`] answers as [`small_hull_analysis`] would on the
+/// rows taken in, with the same fallbacks: `None` whenever that would leave the rows to Qhull,
+/// checked with the tolerances of the rows taken in so far, as a build from scratch would be.
+pub(crate) struct GrowingHull<'a> {
+    /// Every row a basis may take (the grasp's primitive rows).
+    w: &'a [Real],
+    d: usize,
+    /// The rows taken in, in that order: the simplex first.
+    order: Vec<usize>,
+    /// Inside every facet: the simplex's centroid.
+    centre: [Real; MAX_DIM],
+    s: Scratch,
+}
+
+thread_local! {
+    static GROW_SCRATCH: RefCell<Option<Scratch>> = const { RefCell::new(None) };
+}
+
+impl Drop for GrowingHull<'_> {
+    fn drop(&mut self) {
+        let s = std::mem::take(&mut self.s);
+        GROW_SCRATCH.with(|c| *c.borrow_mut() = Some(s));
+    }
+}
+
+impl<'a> GrowingHull<'a> {
+    /// The hull of the `d + 1` rows `simplex` of `w` (rows of dimension `d`); `None` when this
+    /// module does not serve it (dimension, row count, a flat simplex, a repeated row).
+    pub(crate) fn new(w: &'a [Real], d: usize, simplex: &[usize]) -> Option<GrowingHull<'a>> {
+        if !(2..=MAX_DIM).contains(&d) || !w.len().is_multiple_of(d) || simplex.len() != d + 1 {
+            return None;
+        }
+        let m = w.len() / d;
+        if m > MAX_ROWS || simplex.iter().any(|&r| r >= m) || w.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        let mut centre = [0.0; MAX_DIM];
+        for &i in simplex {
+            for (c, x) in centre.iter_mut().zip(&w[i * d..(i + 1) * d]) {
+                *c += x / (d + 1) as Real;
+            }
+        }
+        let mut g = GrowingHull {
+            w,
+            d,
+            order: Vec::with_capacity(m),
+            centre,
+            s: GROW_SCRATCH
+                .with(|c| c.borrow_mut().take())
+                .unwrap_or_default(),
+        };
+        for &r in simplex {
+            if !g.fresh(r) {
+                return None;
+            }
+            g.order.push(r);
+        }
+        let mut b = g.builder();
+        b.s.faces.clear();
+        b.simplex_faces(simplex, &centre)?;
+        b.s.live.clear();
+        b.s.live.extend(0..=d as u32);
+        Some(g)
+    }
+
+    /// Takes row `p` in; `None` (and the state dropped) when the row is one this module leaves to
+    /// Qhull, or was taken already.
+    pub(crate) fn add(mut self, p: usize) -> Option<GrowingHull<'a>> {
+        if p >= self.w.len() / self.d || !self.fresh(p) {
+            return None;
+        }
+        self.order.push(p);
+        let (born, centre) = (self.order.len(), self.centre);
+        self.builder().insert(p, born, &centre)?;
+        Some(self)
+    }
+
+    /// The analysis of the rows taken in, as [`small_hull_analysis`] states it for them in the
+    /// order `rows` (the same rows, sorted), or `None` where it would leave them to Qhull.
+    pub(crate) fn analysis(
+        &mut self,
+        rows: &[usize],
+        settings: &ClosureSettings,
+    ) -> Option<HullAnalysis> {
+        if rows.len() != self.order.len() || rows.iter().any(|r| !self.order.contains(r)) {
+            return None;
+        }
+        let (d, scale) = (self.d, self.scale());
+        // A build of these rows refuses two at one point, judged at their scale.
+        let row = |i: usize| &self.w[i * d..(i + 1) * d];
+        let near =
+            |a: &[Real], b: &[Real]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * scale);
+        if (1..rows.len()).any(|i| (0..i).any(|j| near(row(rows[i]), row(rows[j])))) {
+            return None;
+        }
+        let order = std::mem::take(&mut self.order);
+        let mut b = self.builder();
+        let checked = b.check_rows(&order, true).and_then(|()| b.merge());
+        let checked = checked.and_then(|()| b.check_vertices());
+        let eps = b.eps;
+        self.order = order;
+        checked?;
+        let on_origin = self
+            .s
+            .groups
+            .iter()
+            .any(|&(rep, _)| self.s.faces[rep as usize].offset.abs() <= eps);
+        if on_origin {
+            return None;
+        }
+        // Masks over the grasp's rows, as positions in `rows`.
+        let groups: Vec<(u32, u32)> = self
+            .s
+            .groups
+            .iter()
+            .map(|&(rep, mask)| {
+                let m = rows
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &r)| mask & (1 << r) != 0)
+                    .fold(0u32, |a, (j, _)| a | (1 << j));
+                (rep, m)
+            })
+            .collect();
+        let mut sub = Vec::with_capacity(rows.len() * d);
+        for &r in rows {
+            sub.extend_from_slice(&self.w[r * d..(r + 1) * d]);
+        }
+        Some(analysis(&self.s.faces, &groups, &sub, d, scale, settings))
+    }
+
+    /// The tolerances' scale: the largest coordinate of the rows taken in.
+    fn scale(&self) -> Real {
+        let d = self.d;
+        self.order
+            .iter()
+            .fold(0.0_f64, |a, &r| {
+                self.w[r * d..(r + 1) * d]
+                    .iter()
+                    .fold(a, |a, x| a.max(x.abs()))
+            })
+            .max(1e-300)
+    }
+
+    /// Whether row `p` is new and not at the point of a row taken in (with the tolerance a
+    /// build of all of them would use).
+    fn fresh(&self, p: usize) -> bool {
+        let d = self.d;
+        let row = |i: usize| &self.w[i * d..(i + 1) * d];
+        let scale = row(p).iter().fold(self.scale(), |a, x| a.max(x.abs()));
+        let near =
+            |a: &[Real], b: &[Real]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * scale);
+        !self.order.iter().any(|&r| r == p || near(row(r), row(p)))
+    }
+
+    fn builder(&mut self) -> Builder<'_> {
+        let scale = self.scale();
+        Builder {
+            w: self.w,
+            d: self.d,
+            eps: DEGENERATE * scale,
+            cop: COPLANAR * scale,
+            pivot: PIVOT * scale,
+            strict: true,
+            s: &mut self.s,
+        }
+    }
+}
+
 /// One build: the rows, the tolerances and the buffers.
 struct Builder<'a> {
     w: &'a [Real],
@@ -513,8 +684,15 @@ impl Builder<'_> {
     /// the degeneracy margin. Rows taken in after a facet was made were tested against it then;
     /// the rest are here.
     fn check_final(&self, order: &[usize]) -> Option<()> {
+        self.check_rows(order, false)
+    }
+
+    /// [`Builder::check_final`] over the rows of `order` taken in before each facet was made,
+    /// or over all of them (`all`: a hull grown across calls, whose tolerances grew with it).
+    fn check_rows(&self, order: &[usize], all: bool) -> Option<()> {
         for f in self.s.faces.iter().filter(|f| f.alive) {
-            for &p in &order[..f.born] {
+            let upto = if all { order.len() } else { f.born };
+            for &p in &order[..upto] {
                 let h = self.distance(f, p);
                 if f.mask & (1 << p) == 0 && h >= -self.eps && h.abs() > self.cop {
                     return None;
@@ -787,6 +965,55 @@ mod tests {
             assert_eq!(small_hull_analysis(&w, d, &s).verdict, q.verdict);
         }
         assert!(served > 590, "{served} of 600 in general position");
+    }
+
+    #[test]
+    fn a_hull_grown_row_by_row_is_the_hull_built_at_once() {
+        let s = ClosureSettings::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        let (mut steps, mut answered) = (0, 0);
+        for trial in 0..300 {
+            let d = 2 + trial % 7;
+            let m = rng.random_range(d + 2..=(3 * d).min(MAX_ROWS));
+            let shift: Real = rng.random_range(-0.5..0.5);
+            let w: Vec<Real> = (0..m * d)
+                .map(|_| rng.random_range(-1.0..1.0) + shift)
+                .collect();
+            // A random simplex, then the other rows in a random order, as a growth takes them.
+            let mut order: Vec<usize> = (0..m).collect();
+            for i in (1..m).rev() {
+                order.swap(i, rng.random_range(0..=i));
+            }
+            let Some(mut g) = GrowingHull::new(&w, d, &order[..=d]) else {
+                continue;
+            };
+            for k in d + 1..=m {
+                let mut rows = order[..k].to_vec();
+                rows.sort_unstable();
+                let sub: Vec<Real> = rows
+                    .iter()
+                    .flat_map(|&r| w[r * d..(r + 1) * d].to_vec())
+                    .collect();
+                steps += 1;
+                if let Some(h) = g.analysis(&rows, &s) {
+                    answered += 1;
+                    let at_once = try_small_hull(&sub, d, &s).expect("served when grown");
+                    same_hull(&h, &at_once, 1e-9)
+                        .unwrap_or_else(|e| panic!("{d}-D, {k} rows: {e}"));
+                    same_hull(&h, &hull_analysis(&sub, d, &s), 1e-9).unwrap();
+                }
+                if k < m {
+                    match g.add(order[k]) {
+                        Some(next) => g = next,
+                        None => break,
+                    }
+                }
+            }
+        }
+        assert!(
+            answered * 10 > steps * 9,
+            "{answered} of {steps} steps answered"
+        );
     }
 
     #[test]
