@@ -181,6 +181,8 @@ pub(crate) struct GrowingHull<'a> {
     order: Vec<usize>,
     /// Inside every facet: the simplex's centroid.
     centre: [Real; MAX_DIM],
+    /// The tolerances' scale when the simplex was built.
+    first_scale: Real,
     s: Scratch,
 }
 
@@ -217,6 +219,7 @@ impl<'a> GrowingHull<'a> {
             d,
             order: Vec::with_capacity(m),
             centre,
+            first_scale: 0.0,
             s: GROW_SCRATCH
                 .with(|c| c.borrow_mut().take())
                 .unwrap_or_default(),
@@ -227,6 +230,7 @@ impl<'a> GrowingHull<'a> {
             }
             g.order.push(r);
         }
+        g.first_scale = g.scale();
         let mut b = g.builder();
         b.s.faces.clear();
         b.simplex_faces(simplex, &centre)?;
@@ -266,8 +270,11 @@ impl<'a> GrowingHull<'a> {
             return None;
         }
         let order = std::mem::take(&mut self.order);
+        // Rows taken in after a facet was made were tested against it then, at the scale of
+        // that time: if the scale has grown since, every row is tested again at this one.
+        let all = scale != self.first_scale;
         let mut b = self.builder();
-        let checked = b.check_rows(&order, true).and_then(|()| b.merge());
+        let checked = b.check_rows(&order, all).and_then(|()| b.merge());
         let checked = checked.and_then(|()| b.check_vertices());
         let eps = b.eps;
         self.order = order;
@@ -752,7 +759,16 @@ impl Builder<'_> {
     fn check_vertices(&self) -> Option<()> {
         let d = self.d;
         let all = self.s.groups.iter().fold(0u32, |a, g| a | g.1);
-        for v in (0..32).filter(|v| all & (1 << v) != 0) {
+        // A vertex of an unmerged facet (exactly `d` vertices, no other row on its hyperplane)
+        // is a vertex of that simplex, so of the hull: only the others need the test.
+        let sure = self
+            .s
+            .groups
+            .iter()
+            .filter(|g| g.1.count_ones() as usize == d)
+            .fold(0u32, |a, g| a | g.1);
+        let unsure = all & !sure;
+        for v in (0..32).filter(|v| unsure & (1 << v) != 0) {
             let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
             let mut rank = 0;
             for &(rep, mask) in &self.s.groups {
