@@ -41,8 +41,30 @@ pub struct ContactRegion {
 /// admitted when, for every set, one of its primitives `x = (f_x, f_y, τ)` satisfies
 /// `g_v · x ≥ q_min` for all facets of the set. (`u_v · W = g_v · x` exactly: three numbers per
 /// facet instead of `n + 2`.)
+#[derive(Default)]
 struct Zone {
-    sets: Vec<Vec<[Real; 3]>>,
+    /// The sets' projected normals, one set after another.
+    normals: Vec<[Real; 3]>,
+    /// Where each set ends in `normals`.
+    ends: Vec<usize>,
+}
+
+impl Zone {
+    /// The constraint sets, in order.
+    fn sets(&self) -> impl Iterator<Item = &[[Real; 3]]> + '_ {
+        let starts = std::iter::once(0).chain(self.ends.iter().copied());
+        starts
+            .zip(self.ends.iter().copied())
+            .map(|(a, b)| &self.normals[a..b])
+    }
+    fn clear(&mut self) {
+        self.normals.clear();
+        self.ends.clear();
+    }
+    /// Closes the set of the normals pushed since the last one.
+    fn end_set(&mut self) {
+        self.ends.push(self.normals.len());
+    }
 }
 
 /// Relative size of the margins that separate "surely in" and "surely out" from "decide by the
@@ -180,8 +202,8 @@ impl<'a> Admission<'a> {
             }
         }
         let forces = self.contact.primitive_forces(normal);
-        let mut intervals = Vec::with_capacity(self.zone.sets.len() * self.per);
-        for set in &self.zone.sets {
+        let mut intervals = Vec::with_capacity(self.zone.ends.len() * self.per);
+        for set in self.zone.sets() {
             for f in &forces {
                 intervals.push(TauInterval::new(set, f, self.q));
             }
@@ -213,7 +235,7 @@ impl<'a> Admission<'a> {
             // A normal met once: the direct test.
             let forces = self.contact.primitive_array(&point.normal);
             let forces = &forces[..self.per];
-            return self.zone.sets.iter().all(|set| {
+            return self.zone.sets().all(|set| {
                 forces.iter().any(|f| {
                     let tau = r.x * f.y - r.y * f.x;
                     direct(set, f, tau)
@@ -221,7 +243,7 @@ impl<'a> Admission<'a> {
             });
         };
         let e = &self.cache[k];
-        self.zone.sets.iter().enumerate().all(|(s, set)| {
+        self.zone.sets().enumerate().all(|(s, set)| {
             e.forces.iter().enumerate().any(|(c, f)| {
                 let (a, b) = (r.x * f.y, r.y * f.x);
                 let tau = a - b;
@@ -486,12 +508,12 @@ fn facet_regions(
     mut early: Option<EarlyStop<'_>>,
 ) -> Option<Vec<ContactRegion>> {
     let per = table.primitives_per_point();
-    let incident = incident_facets(facets, row_of, grasp.len() * per);
     let pts = boundary.points();
     let first = early
         .as_ref()
         .map_or(0, |e| e.first.min(grasp.len().saturating_sub(1)));
-    with_marks(boundary.len(), |seen| {
+    with_buffers(boundary.len(), |b| {
+        b.incident.build(facets, row_of, grasp.len() * per);
         let mut out: Vec<Option<ContactRegion>> = vec![None; grasp.len()];
         // Each region is flooded on its own, so the order changes nothing but where a stop
         // comes.
@@ -500,9 +522,17 @@ fn facet_regions(
             let start = grasp[k];
             let body = pts[start].body;
             let chart = table.chart(body);
-            let zone = contact_zone(facets, &incident, is_vertex, chart, k, per, rule);
-            let mut test = Admission::new(&zone, chart, table.contact_model(), per, min_quality);
-            let indices = flood_fill(pts, start, seen, |s| {
+            contact_zone(
+                &mut b.zone,
+                facets,
+                &b.incident,
+                is_vertex,
+                chart,
+                (k, per),
+                rule,
+            );
+            let mut test = Admission::new(&b.zone, chart, table.contact_model(), per, min_quality);
+            let indices = flood_fill(pts, start, (&mut b.seen, &mut b.touched), |s| {
                 boundary.reachable(s) && test.admits(&pts[s])
             });
             let region = ContactRegion {
@@ -510,7 +540,10 @@ fn facet_regions(
                 body,
                 indices,
             };
-            if early.as_mut().is_some_and(|e| (e.stop)(&region, seen)) {
+            if early
+                .as_mut()
+                .is_some_and(|e| (e.stop)(&region, &mut b.seen))
+            {
                 return None;
             }
             out[k] = Some(region);
@@ -519,10 +552,49 @@ fn facet_regions(
     })
 }
 
+/// The buffers of one [`facet_regions`] call, kept per thread: the region search floods
+/// thousands of bases, and allocating them afresh each time was a tenth of its time.
+#[derive(Default)]
+struct Buffers {
+    /// The flood fill's marks, all false between calls ([`flood_fill`] clears what it set).
+    seen: Vec<bool>,
+    /// The points the flood fill marked.
+    touched: Vec<usize>,
+    zone: Zone,
+    incident: Incident,
+}
+
 thread_local! {
-    /// The flood fill's marks, all false between calls ([`flood_fill`] clears what it set): the
-    /// region search floods thousands of bases, and a fresh boundary-sized buffer each time was
-    /// a tenth of its time.
+    static BUFFERS: std::cell::RefCell<Buffers> = std::cell::RefCell::new(Buffers::default());
+}
+
+/// Runs `f` with the thread's buffers (marks for `n` points), or fresh ones in a nested call.
+fn with_buffers<T>(n: usize, f: impl FnOnce(&mut Buffers) -> T) -> T {
+    /// Clears the marks if `f` unwinds half way, so that the thread's next call starts clean.
+    struct Guard<'a>(&'a mut Buffers);
+    impl Drop for Guard<'_> {
+        fn drop(&mut self) {
+            if std::thread::panicking() {
+                self.0.seen.fill(false);
+            }
+        }
+    }
+    let run = |b: &mut Buffers| {
+        if b.seen.len() < n {
+            b.seen.resize(n, false);
+        }
+        let guard = Guard(b);
+        f(guard.0)
+    };
+    BUFFERS.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut b) => run(&mut b),
+        Err(_) => run(&mut Buffers::default()),
+    })
+}
+
+thread_local! {
+    /// Marks for callers outside the flood fill (scoring regions), all false between calls:
+    /// the region search scores thousands of bases.
     static SEEN: std::cell::RefCell<Vec<bool>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
@@ -550,59 +622,82 @@ pub(crate) fn with_marks<T>(n: usize, f: impl FnOnce(&mut [bool]) -> T) -> T {
     })
 }
 
-/// The facets incident to each of `rows` grasp primitive rows (`row_of` as in [`facet_regions`]).
-fn incident_facets(
-    facets: &[crate::closure::Facet],
-    row_of: &dyn Fn(usize) -> Option<usize>,
-    rows: usize,
-) -> Vec<Vec<usize>> {
-    let mut incident: Vec<Vec<usize>> = vec![Vec::new(); rows];
-    for (v, f) in facets.iter().enumerate() {
-        for &w in &f.wrenches {
-            if let Some(r) = row_of(w) {
-                if r < incident.len() {
-                    incident[r].push(v);
-                }
+/// The facets incident to each grasp primitive row (`row_of` as in [`facet_regions`]), as one
+/// list: row `r`'s facets are `list[start[r]..start[r + 1]]`, in facet order.
+#[derive(Default)]
+struct Incident {
+    start: Vec<usize>,
+    list: Vec<usize>,
+}
+
+impl Incident {
+    fn build(
+        &mut self,
+        facets: &[crate::closure::Facet],
+        row_of: &dyn Fn(usize) -> Option<usize>,
+        rows: usize,
+    ) {
+        let row = |w: usize| row_of(w).filter(|&r| r < rows);
+        self.start.clear();
+        self.start.resize(rows + 1, 0);
+        for f in facets {
+            for r in f.wrenches.iter().filter_map(|&w| row(w)) {
+                self.start[r + 1] += 1;
+            }
+        }
+        for r in 0..rows {
+            self.start[r + 1] += self.start[r];
+        }
+        self.list.clear();
+        self.list.resize(self.start[rows], 0);
+        let mut next = self.start.clone();
+        for (v, f) in facets.iter().enumerate() {
+            for r in f.wrenches.iter().filter_map(|&w| row(w)) {
+                self.list[next[r]] = v;
+                next[r] += 1;
             }
         }
     }
-    incident
+    fn of(&self, r: usize) -> &[usize] {
+        &self.list[self.start[r]..self.start[r + 1]]
+    }
 }
 
-/// The search zone of contact `k`: the facets at its constrained rows, projected into its body's
-/// chart, one constraint set for the paper rule and one per row for the primitive rule.
+/// The search zone of contact `k` (`per` rows a contact) into `zone`: the facets at its
+/// constrained rows, projected into its body's chart, one constraint set for the paper rule and
+/// one per row for the primitive rule.
 fn contact_zone(
+    zone: &mut Zone,
     facets: &[crate::closure::Facet],
-    incident: &[Vec<usize>],
+    incident: &Incident,
     is_vertex: &[bool],
     chart: &crate::wrench::BodyChart,
-    k: usize,
-    per: usize,
+    (k, per): (usize, usize),
     rule: RegionRule,
-) -> Zone {
-    let rows: Vec<usize> = (0..per)
-        .map(|c| k * per + c)
-        .filter(|&r| is_vertex[r])
-        .collect();
-    let project = |set: &mut dyn Iterator<Item = usize>| -> Vec<[Real; 3]> {
-        set.map(|v| chart.project(&facets[v].normal)).collect()
-    };
-    let sets: Vec<Vec<[Real; 3]>> = match rule {
+) {
+    zone.clear();
+    let rows = (0..per).map(|c| k * per + c).filter(|&r| is_vertex[r]);
+    match rule {
         RegionRule::Paper => {
-            let mut all: Vec<usize> = rows
-                .iter()
-                .flat_map(|&r| incident[r].iter().copied())
-                .collect();
+            let mut all: Vec<usize> = rows.flat_map(|r| incident.of(r).iter().copied()).collect();
             all.sort_unstable();
             all.dedup();
-            vec![project(&mut all.into_iter())]
+            zone.normals
+                .extend(all.iter().map(|&v| chart.project(&facets[v].normal)));
+            zone.end_set();
         }
-        RegionRule::Primitive => rows
-            .iter()
-            .map(|&r| project(&mut incident[r].iter().copied()))
-            .collect(),
-    };
-    Zone { sets }
+        RegionRule::Primitive => {
+            for r in rows {
+                zone.normals.extend(
+                    incident
+                        .of(r)
+                        .iter()
+                        .map(|&v| chart.project(&facets[v].normal)),
+                );
+                zone.end_set();
+            }
+        }
+    }
 }
 
 /// The flood fill of Algorithm 2 (steps 9–15): from `start`, every neighbour not yet seen is
@@ -610,11 +705,12 @@ fn contact_zone(
 fn flood_fill(
     pts: &[BoundaryPoint],
     start: usize,
-    seen: &mut [bool],
+    (seen, touched): (&mut [bool], &mut Vec<usize>),
     mut admits: impl FnMut(usize) -> bool,
 ) -> Vec<usize> {
     seen[start] = true;
-    let mut touched = vec![start];
+    touched.clear();
+    touched.push(start);
     let mut indices = vec![start];
     let mut open = 0;
     while open < indices.len() {
@@ -630,7 +726,7 @@ fn flood_fill(
             }
         }
     }
-    for t in touched {
+    for &t in touched.iter() {
         seen[t] = false;
     }
     indices
@@ -657,7 +753,7 @@ pub(crate) fn ball_regions(
     let eps = (quality_bound - min_quality) * (1.0 - 1e-9);
     let eps2 = if eps > 0.0 { eps * eps } else { -1.0 };
     let pts = boundary.points();
-    let mut seen = vec![false; boundary.len()];
+    let (mut seen, mut touched) = (vec![false; boundary.len()], Vec::new());
     grasp
         .iter()
         .enumerate()
@@ -673,7 +769,7 @@ pub(crate) fn ball_regions(
                             < eps2
                     })
             };
-            let indices = flood_fill(pts, start, &mut seen, admits);
+            let indices = flood_fill(pts, start, (&mut seen, &mut touched), admits);
             ContactRegion {
                 contact: k,
                 body: pts[start].body,
@@ -903,7 +999,8 @@ mod tests {
         let (boundary, table, grasp, hull) = fixture();
         let q = hull.quality.unwrap() * (1.0 - 1e-9);
         let per = table.primitives_per_point();
-        let incident = incident_facets(&hull.facets, &|r| Some(r), grasp.len() * per);
+        let mut incident = Incident::default();
+        incident.build(&hull.facets, &|r| Some(r), grasp.len() * per);
         // Only the primitive rule promises it: the paper rule asks one primitive to clear the
         // facets of both, which the contact's own primitives need not do (on this grasp none
         // does). The flood fill puts the contact in its region either way, which is sound: a
@@ -912,13 +1009,14 @@ mod tests {
         for (k, &start) in grasp.iter().enumerate() {
             let point = &boundary.points()[start];
             let chart = table.chart(point.body);
-            let zone = contact_zone(
+            let mut zone = Zone::default();
+            contact_zone(
+                &mut zone,
                 &hull.facets,
                 &incident,
                 &hull.is_vertex,
                 chart,
-                k,
-                per,
+                (k, per),
                 rule,
             );
             let mut test = Admission::new(&zone, chart, table.contact_model(), per, q);
@@ -951,7 +1049,8 @@ mod tests {
             let mut seen = vec![false; pts.len()];
             // Admit everything but points 2 and 9: the fill stops at them from both sides.
             let mut tested = vec![0; pts.len()];
-            let indices = flood_fill(&pts, 5, &mut seen, |s| {
+            let mut touched = Vec::new();
+            let indices = flood_fill(&pts, 5, (&mut seen, &mut touched), |s| {
                 tested[s] += 1;
                 s != 2 && s != 9
             });
@@ -969,7 +1068,7 @@ mod tests {
             };
             assert_eq!(got, want, "cut {cut:?}");
             // Run again with the same `seen`: the same answer, so nothing was left marked.
-            let again = flood_fill(&pts, 5, &mut seen, |s| s != 2 && s != 9);
+            let again = flood_fill(&pts, 5, (&mut seen, &mut touched), |s| s != 2 && s != 9);
             assert_eq!(again, indices);
             assert!(seen.iter().all(|s| !s));
         }

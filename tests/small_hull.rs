@@ -4,7 +4,8 @@
 //! 10^5 grasps per model, is `cargo run --release --example small_hull` (BENCHMARKS.md).
 use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
 use chaingrasp::stages::closure::{
-    hull_analysis, small_hull_analysis, try_small_hull, ClosureSettings, HullAnalysis,
+    clearly_not_force_closure, hull_analysis, small_hull_analysis, try_small_hull, ClosureSettings,
+    HullAnalysis,
 };
 use chaingrasp::stages::model::{load_urdf, LoadOptions};
 use chaingrasp::stages::synthesis::ContactPlan;
@@ -54,6 +55,7 @@ fn random_grasps_of_the_shipped_models_get_qhulls_facets() {
         let slots = ContactPlan::auto(&model).slots();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(20);
         let (mut served, n) = (0, 150);
+        let (mut refused, mut kept) = (0, 0);
         for k in 0..n {
             let g: Vec<usize> = slots
                 .iter()
@@ -68,7 +70,20 @@ fn random_grasps_of_the_shipped_models_get_qhulls_facets() {
             }
             // What the small hull leaves, Qhull answers: the same analysis.
             assert_same(&small_hull_analysis(&w, d, &closure), &qhull, &what);
+            // A grasp shown not FC without Qhull is not FC by Qhull's hull either.
+            if clearly_not_force_closure(&w, d, &closure) {
+                refused += 1;
+                assert!(!qhull.verdict.is_force_closure(), "{what}: refused but FC");
+            } else if !qhull.verdict.is_force_closure() {
+                kept += 1;
+            }
         }
+        // Nearly every grasp that is not FC is shown so without Qhull.
+        assert!(
+            kept * 10 <= refused,
+            "{}: {kept} left to Qhull, {refused} refused",
+            path.display()
+        );
         // Coplanar facets are merged, so grasps off the boundary of closure are served; those
         // with the origin on a facet's hyperplane go to Qhull (BENCHMARKS.md: 12–58 % served).
         assert!(served * 20 >= n, "{}: {served} of {n}", path.display());

@@ -128,6 +128,26 @@ pub(crate) fn small_hull_refusal(
         .unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
 }
 
+/// Whether the wrenches (rows of `w`, dimension `dim`) are shown not force-closure without
+/// Qhull, so that [`hull_analysis`] would say "not FC" too: a hyperplane through the origin
+/// separates them ([`super::strictly_separated`]), or this module's hull puts the closest facet
+/// below the hull test's threshold `tolerance·scale` by more than round-off (`1e-12·scale`,
+/// `scale` the largest coordinate). Also when the origin lies on a facet's hyperplane, where
+/// Qhull may answer from a perturbation: its quality is then lowered to stay at or below the
+/// true one ([`HullAnalysis::joggle`]), so it is below the threshold too. `false` means "not
+/// shown", never "FC": the hull decides those. For scoring many grasps (Python's `check_many`).
+pub fn clearly_not_force_closure(w: &[Real], dim: usize, settings: &ClosureSettings) -> bool {
+    if super::strictly_separated(w, dim) {
+        return true;
+    }
+    let Some(h) = build_small(w, dim, settings, false) else {
+        return false;
+    };
+    let scale = wrench_scale(w);
+    h.quality
+        .is_some_and(|q| q < (settings.tolerance() - 1e-12) * scale)
+}
+
 fn build_small(
     wrenches: &[Real],
     dim: usize,

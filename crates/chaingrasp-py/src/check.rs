@@ -6,7 +6,7 @@ use crate::model::{Model, PreparedCell, Stage, TableKey};
 use crate::{options, work, Failure};
 use chaingrasp::stages::analysis::parse_contact;
 use chaingrasp::stages::analysis::AnalysisSettingsBuilder;
-use chaingrasp::stages::closure::strictly_separated;
+use chaingrasp::stages::closure::clearly_not_force_closure;
 use chaingrasp::stages::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis};
 use chaingrasp::stages::report::{self, Report};
 use numpy::ndarray::Array2;
@@ -18,17 +18,19 @@ use std::sync::{Arc, OnceLock};
 
 /// The verdicts on one given grasp: the hull test and the LP test side by side. The fields carry
 /// the names of `chaingrasp check --json`'s report (`to_json()`). Force closure and `Q` are
-/// decided at once: a grasp whose wrenches a hyperplane through the origin separates is not
-/// force-closure without a hull (the hull, when asked for, says so too), every other grasp gets
-/// its hull. The rest (that hull, the LP, the report) is computed the first time it is read.
+/// decided at once: a grasp shown not force-closure without Qhull (a hyperplane through the
+/// origin separates its wrenches, or the small hull puts the origin clearly outside:
+/// `closure::clearly_not_force_closure`) gets no hull yet (Qhull's, when asked for, says so too);
+/// every other grasp gets Qhull's hull. The rest (that hull, the LP, the report) is computed the
+/// first time it is read.
 #[pyclass(frozen, module = "chaingrasp", name = "Check")]
 pub struct Check {
     stage: Arc<Stage>,
     grasp: Vec<usize>,
     mu: f64,
     closure: ClosureSettings,
-    /// A separating hyperplane was found: not force-closure, and the hull waits until asked for.
-    separated: bool,
+    /// Shown not force-closure without Qhull: the hull waits until asked for.
+    not_closure: bool,
     hull: OnceLock<HullAnalysis>,
     report: OnceLock<Report>,
     /// The model and the arguments, for pickling.
@@ -75,7 +77,7 @@ impl Check {
     /// Whether the hull test finds the grasp force-closure.
     #[getter]
     fn hull_force_closure(&self) -> bool {
-        !self.separated && self.hull().verdict.is_force_closure()
+        !self.not_closure && self.hull().verdict.is_force_closure()
     }
     /// Whether the LP test finds it force-closure.
     #[getter]
@@ -85,7 +87,7 @@ impl Check {
     /// Q when force-closure, else None.
     #[getter]
     fn quality(&self) -> Option<f64> {
-        if self.separated {
+        if self.not_closure {
             return None;
         }
         let hull = self.hull();
@@ -316,25 +318,25 @@ pub fn check(
     let m = model.get();
     let texts = grasp_texts(contacts, "contacts")?;
     let (key, adjust) = table_options(mu.as_ref(), torque_scale.as_ref())?;
-    let (stage, grasp, separated, hull) = work(py, || {
+    let (stage, grasp, not_closure, hull) = work(py, || {
         let stage = m.stage(key, adjust)?;
         let grasp = parse_grasp(&stage.cell, &texts)?;
         let table = &stage.cell.borrow_dependent().table;
         let closure = stage.settings.search().closure();
         let w = table.grasp_primitives(&grasp);
-        let separated = strictly_separated(&w, table.dim());
+        let not_closure = clearly_not_force_closure(&w, table.dim(), closure);
         let hull = OnceLock::new();
-        if !separated {
+        if !not_closure {
             let _ = hull.set(hull_analysis(&w, table.dim(), closure));
         }
-        Ok((stage, grasp, separated, hull))
+        Ok((stage, grasp, not_closure, hull))
     })?;
     Ok(Check {
         mu: stage.settings.mu(),
         closure: stage.settings.search().closure().clone(),
         stage,
         grasp,
-        separated,
+        not_closure,
         hull,
         report: OnceLock::new(),
         model: model.clone().unbind(),
@@ -350,8 +352,8 @@ pub fn check(
 /// `(body, index)` or `Contact`). Returns a dict of two numpy arrays, one entry per grasp:
 /// `force_closure` (bool) and `quality` (float64, Q when force-closure, NaN otherwise), what
 /// `check(model, grasps[i])` gives as `hull_force_closure` and `quality` (`check` has the rest:
-/// the hull's facets and rank, and the LP side). A grasp whose wrenches a hyperplane through the
-/// origin separates gets no hull: it cannot be force-closure.
+/// the hull's facets and rank, and the LP side). A grasp shown not force-closure without Qhull
+/// (as `check` shows it) gets no hull.
 /// `mu` and `torque_scale` as for `check` (one wrench table serves every grasp). `jobs`: worker
 /// threads (default: all cores).
 #[pyfunction]
@@ -420,14 +422,14 @@ pub fn check_many<'py>(
 }
 
 /// `Q` of every force-closure grasp (None for the others), split over `jobs` threads in
-/// contiguous chunks. A grasp whose wrenches a hyperplane through the origin separates is not
-/// force-closure, as its hull would say, so it needs no hull.
+/// contiguous chunks. A grasp shown not force-closure without Qhull
+/// (`closure::clearly_not_force_closure`) is not, as its hull would say, so it needs no hull.
 fn decide_all(stage: &Stage, grasps: &[Vec<usize>], jobs: usize) -> Vec<Option<f64>> {
     let table = &stage.cell.borrow_dependent().table;
     let closure = stage.settings.search().closure();
     let one = |g: &Vec<usize>| {
         let w = table.grasp_primitives(g);
-        if strictly_separated(&w, table.dim()) {
+        if clearly_not_force_closure(&w, table.dim(), closure) {
             return None;
         }
         let h = hull_analysis(&w, table.dim(), closure);
