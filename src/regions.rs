@@ -711,17 +711,21 @@ fn flood_fill(
     seen[start] = true;
     touched.clear();
     touched.push(start);
-    let mut indices = vec![start];
+    // The admitted points are the first `open` of the points marked in that order: `touched`
+    // keeps both, the admitted ones moved to its front, so no list grows twice.
+    let mut admitted = 1;
     let mut open = 0;
-    while open < indices.len() {
-        let u = indices[open];
+    while open < admitted {
+        let u = touched[open];
         open += 1;
         for s in pts[u].neighbors.into_iter().flatten() {
             if !seen[s] {
                 seen[s] = true;
                 touched.push(s);
                 if admits(s) {
-                    indices.push(s);
+                    let last = touched.len() - 1;
+                    touched.swap(admitted, last);
+                    admitted += 1;
                 }
             }
         }
@@ -729,7 +733,7 @@ fn flood_fill(
     for &t in touched.iter() {
         seen[t] = false;
     }
-    indices
+    touched[..admitted].to_vec()
 }
 
 /// The regions of a grasp whose hull was not built ([`crate::closure::HullMethod::LpBound`]):
