@@ -13,4 +13,4 @@ pub use record::{
     load_models, rows_csv, rows_jsonl, run_one, run_one_cached, summarize, PreparedCache,
     RunOutcome, RunOutputs, RunRow, RunStatus, Summary, SummaryBuilder, SummaryLine,
 };
-pub use spec::{Experiment, ExperimentError, RunSpec, DEFAULT_MAX_RUNS};
+pub use spec::{Experiment, ExperimentError, ExperimentPlan, RunGrid, RunSpec, DEFAULT_MAX_RUNS};

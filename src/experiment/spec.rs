@@ -164,8 +164,9 @@ struct ExperimentFile {
 }
 
 /// The most runs an experiment may expand to unless its file raises the bound with `max_runs:`.
-/// Each run is a few hundred bytes before it runs, so this refuses a grid written by mistake
-/// (a million steps times a million seeds) before it takes the machine's memory.
+/// An expanded run list ([`Experiment`]) takes a few hundred bytes a run and even a
+/// [`RunGrid`], which builds them one at a time, takes their time, so this refuses a grid written
+/// by mistake (a million steps times a million seeds) before it starts.
 pub const DEFAULT_MAX_RUNS: usize = 100_000;
 
 /// One run of an experiment: a point of the cartesian product, fully resolved.
@@ -362,6 +363,7 @@ impl Ctx<'_> {
 }
 
 /// The swept settings, each a validated list; every combination is one run.
+#[derive(Clone, Debug)]
 struct Axes {
     mus: Vec<Real>,
     contacts: Vec<ContactSpec>,
@@ -377,6 +379,7 @@ struct Axes {
 }
 
 /// The settings every run shares.
+#[derive(Clone, Debug)]
 struct FixedSettings {
     max_iterations: usize,
     spacing: Option<Real>,
@@ -386,20 +389,9 @@ struct FixedSettings {
 }
 
 impl Axes {
-    /// Appends the runs of one model: every joint setting × every combination of the axes, in
-    /// the order joints, mu, contacts, rule, ratio, search, torque scale, improve, objective,
-    /// floor, seed (the
-    /// last varying fastest), which is the run order shards and resumes rely on.
-    fn expand(
-        &self,
-        model: &str,
-        model_path: &Path,
-        grid: &[BTreeMap<String, Real>],
-        fixed: &FixedSettings,
-        runs: &mut Vec<RunSpec>,
-    ) {
-        let lens = [
-            grid.len(),
+    /// The axes' lengths after the joint grid, in run order (the last varying fastest).
+    fn lens(&self) -> [usize; 10] {
+        [
             self.mus.len(),
             self.contacts.len(),
             self.rules.len(),
@@ -410,38 +402,109 @@ impl Axes {
             self.objectives.len(),
             self.floors.len(),
             self.seeds.len(),
-        ];
-        let total: usize = lens.iter().product();
-        for flat in 0..total {
-            // Mixed-radix digits of `flat`, the last axis fastest.
-            let mut digit = [0usize; 11];
-            let mut rest = flat;
-            for (d, len) in digit.iter_mut().zip(lens).rev() {
-                *d = rest % len;
-                rest /= len;
-            }
-            runs.push(RunSpec {
-                run: runs.len(),
-                model_path: model_path.to_path_buf(),
-                model: model.to_string(),
-                joints: grid[digit[0]].clone(),
-                mu: self.mus[digit[1]],
-                contacts: self.contacts[digit[2]].clone(),
-                rule: self.rules[digit[3]],
-                min_quality_ratio: self.ratios[digit[4]],
-                search: self.searches[digit[5]],
-                torque_scale: self.scales[digit[6]],
-                improve: self.improves[digit[7]],
-                objective: self.objectives[digit[8]],
-                min_quality: self.floors[digit[9]],
-                seed: self.seeds[digit[10]],
-                candidates: fixed.candidates,
-                covered: fixed.covered,
-                max_iterations: fixed.max_iterations,
-                spacing: fixed.spacing,
-                verify: fixed.verify,
-            });
+        ]
+    }
+
+    /// Runs per joint setting: every combination of the axes.
+    fn per_joint_setting(&self) -> usize {
+        self.lens().iter().product()
+    }
+
+    /// The `flat`-th run of one model: every joint setting × every combination of the axes, in
+    /// the order joints, mu, contacts, rule, ratio, search, torque scale, improve, objective,
+    /// floor, seed (the last varying fastest), which is the run order shards and resumes rely on.
+    fn run(&self, m: &ModelRuns, fixed: &FixedSettings, flat: usize) -> RunSpec {
+        // Mixed-radix digits of `flat`, the last axis fastest; what is left is the joint setting.
+        let mut digit = [0usize; 10];
+        let mut rest = flat;
+        for (d, len) in digit.iter_mut().zip(self.lens()).rev() {
+            *d = rest % len;
+            rest /= len;
         }
+        RunSpec {
+            run: m.first + flat,
+            model_path: m.path.clone(),
+            model: m.model.clone(),
+            joints: m.grid[rest].clone(),
+            mu: self.mus[digit[0]],
+            contacts: self.contacts[digit[1]].clone(),
+            rule: self.rules[digit[2]],
+            min_quality_ratio: self.ratios[digit[3]],
+            search: self.searches[digit[4]],
+            torque_scale: self.scales[digit[5]],
+            improve: self.improves[digit[6]],
+            objective: self.objectives[digit[7]],
+            min_quality: self.floors[digit[8]],
+            seed: self.seeds[digit[9]],
+            candidates: fixed.candidates,
+            covered: fixed.covered,
+            max_iterations: fixed.max_iterations,
+            spacing: fixed.spacing,
+            verify: fixed.verify,
+        }
+    }
+}
+
+/// The runs of one model entry: a contiguous slice of the run list.
+#[derive(Clone, Debug)]
+struct ModelRuns {
+    /// The model as written in the experiment file.
+    model: String,
+    /// The model file, resolved.
+    path: PathBuf,
+    /// Its joint settings.
+    grid: Vec<BTreeMap<String, Real>>,
+    /// The index of its first run.
+    first: usize,
+    /// How many runs it has.
+    len: usize,
+}
+
+/// The run list of an experiment without the runs themselves: the grid they are the points of,
+/// each run built when asked for by its index. A grid of any size takes the memory of its axes,
+/// not of its runs; [`Experiment`] holds the same runs built.
+#[derive(Clone, Debug)]
+pub struct RunGrid {
+    axes: Axes,
+    fixed: FixedSettings,
+    models: Vec<ModelRuns>,
+    len: usize,
+}
+
+impl RunGrid {
+    /// How many runs the experiment has.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether it has none (never, for a grid an experiment file expanded to).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The run of index `run` (its [`RunSpec::run`]), or `None` past the end.
+    pub fn get(&self, run: usize) -> Option<RunSpec> {
+        // Model entries are few: a scan finds the one holding the run.
+        let m = self
+            .models
+            .iter()
+            .find(|m| (m.first..m.first + m.len).contains(&run))?;
+        Some(self.axes.run(m, &self.fixed, run - m.first))
+    }
+
+    /// The runs in order, each built as it is reached.
+    pub fn iter(&self) -> impl Iterator<Item = RunSpec> + '_ {
+        self.models
+            .iter()
+            .flat_map(move |m| (0..m.len).map(move |flat| self.axes.run(m, &self.fixed, flat)))
+    }
+
+    /// Each model entry's file and the indices of its runs, in run order (a file named twice is
+    /// listed twice).
+    pub fn model_files(&self) -> impl Iterator<Item = (&Path, std::ops::Range<usize>)> + '_ {
+        self.models
+            .iter()
+            .map(|m| (m.path.as_path(), m.first..m.first + m.len))
     }
 }
 
@@ -737,17 +800,57 @@ fn angle(v: &NumOrText) -> Option<Real> {
 impl Experiment {
     /// Reads and expands an experiment file.
     pub fn load(path: &Path) -> Result<Experiment, ExperimentError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ExperimentError::Read {
-            file: path.to_path_buf(),
-            reason: e.to_string(),
-        })?;
-        let base = path.parent().unwrap_or(Path::new("."));
-        Experiment::from_yaml(&text, path, base)
+        ExperimentPlan::load(path).map(ExperimentPlan::expand)
     }
 
     /// Parses experiment YAML; `file` names it in messages and `base` anchors relative paths.
     /// Every value is validated here, once: a run list holds only settings that parse.
     pub fn from_yaml(text: &str, file: &Path, base: &Path) -> Result<Experiment, ExperimentError> {
+        ExperimentPlan::from_yaml(text, file, base).map(ExperimentPlan::expand)
+    }
+
+    /// A fingerprint of the run list (FNV-1a over its JSON, excluding folders): shards and resumed
+    /// runs must come from the same experiment.
+    pub fn fingerprint(&self) -> String {
+        fingerprint(&self.name, self.runs.iter().cloned())
+    }
+}
+
+/// A parsed experiment whose runs are not built: [`Experiment`] with a [`RunGrid`] for its run
+/// list, for running experiments of any size in the memory of one run at a time.
+#[derive(Clone, Debug)]
+pub struct ExperimentPlan {
+    /// The experiment's name.
+    pub name: String,
+    /// The output folder (resolved against the experiment file's folder), if the file names one.
+    pub output: Option<PathBuf>,
+    /// Whether the final grasps' hull–LP comparison counts in the summary.
+    pub crosscheck: bool,
+    /// Write each run's JSON report.
+    pub save_json: bool,
+    /// Write each run's SVG picture.
+    pub save_svg: bool,
+    /// The runs, in order, built on demand.
+    pub runs: RunGrid,
+}
+
+impl ExperimentPlan {
+    /// Reads an experiment file, validated as [`Experiment::load`] does.
+    pub fn load(path: &Path) -> Result<ExperimentPlan, ExperimentError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ExperimentError::Read {
+            file: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        ExperimentPlan::from_yaml(&text, path, base)
+    }
+
+    /// Parses experiment YAML as [`Experiment::from_yaml`] does, without building the runs.
+    pub fn from_yaml(
+        text: &str,
+        file: &Path,
+        base: &Path,
+    ) -> Result<ExperimentPlan, ExperimentError> {
         let f: ExperimentFile = serde_saphyr::from_str(text)
             .map_err(|e| super::yaml_error::yaml_error(text, file, &e))?;
         let cx = Ctx { file };
@@ -778,44 +881,120 @@ impl Experiment {
                     .or_else(|e: crate::LabelError| cx.err(&sp.referenced, e.to_string()))?,
             },
         };
-        let models = cx.nonempty(f.models.value.clone(), "models", &f.models.referenced)?;
-        let mut runs = Vec::new();
-        for entry in &models {
-            let model_path = cx.model_path(entry, base)?;
+        let entries = cx.nonempty(f.models.value.clone(), "models", &f.models.referenced)?;
+        let mut models = Vec::with_capacity(entries.len());
+        let mut len = 0;
+        for entry in &entries {
+            let path = cx.model_path(entry, base)?;
             let grid = cx.joint_grid(entry)?;
-            axes.expand(&entry.path.value, &model_path, &grid, &fixed, &mut runs);
+            // The run count was checked against the limit above, so this does not overflow.
+            let runs = grid.len() * axes.per_joint_setting();
+            models.push(ModelRuns {
+                model: entry.path.value.clone(),
+                path,
+                grid,
+                first: len,
+                len: runs,
+            });
+            len += runs;
         }
-        Ok(Experiment {
+        Ok(ExperimentPlan {
             name: f.name,
             output: f.output.map(|o| base.join(o)),
             crosscheck: f.crosscheck,
             save_json: f.save.json,
             save_svg: f.save.svg,
-            runs,
+            runs: RunGrid {
+                axes,
+                fixed,
+                models,
+                len,
+            },
         })
     }
 
-    /// A fingerprint of the run list (FNV-1a over its JSON, excluding folders): shards and resumed
-    /// runs must come from the same experiment.
+    /// The experiment's fingerprint, the same as [`Experiment::fingerprint`] of its expansion.
     pub fn fingerprint(&self) -> String {
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        let mut feed = |bytes: &[u8]| {
-            for b in bytes {
-                h ^= u64::from(*b);
-                h = h.wrapping_mul(0x0100_0000_01b3);
-            }
-        };
-        feed(self.name.as_bytes());
-        for r in &self.runs {
-            let mut r = r.clone();
-            // The folder the experiment was run from is not part of its identity.
-            r.model_path = PathBuf::new();
-            feed(
-                serde_json::to_string(&r)
-                    .expect("run specs serialize")
-                    .as_bytes(),
-            );
+        fingerprint(&self.name, self.runs.iter())
+    }
+
+    /// The experiment with its runs built.
+    pub fn expand(self) -> Experiment {
+        Experiment {
+            runs: self.runs.iter().collect(),
+            name: self.name,
+            output: self.output,
+            crosscheck: self.crosscheck,
+            save_json: self.save_json,
+            save_svg: self.save_svg,
         }
-        format!("{h:016x}")
+    }
+}
+
+/// FNV-1a over the name and the runs' JSON, each without its model's folder (the folder the
+/// experiment was run from is not part of its identity).
+fn fingerprint(name: &str, runs: impl Iterator<Item = RunSpec>) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut feed = |bytes: &[u8]| {
+        for b in bytes {
+            h ^= u64::from(*b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    feed(name.as_bytes());
+    for mut r in runs {
+        r.model_path = PathBuf::new();
+        feed(
+            serde_json::to_string(&r)
+                .expect("run specs serialize")
+                .as_bytes(),
+        );
+    }
+    format!("{h:016x}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two models, a joint range, swept settings and listed seeds: every axis of the grid.
+    const GRID: &str = "name: grid
+models:
+  - path: scissors.urdf
+    joints:
+      pivot: {from: -0.3, to: 0.5, steps: 3}
+  - path: stapler.urdf
+mu: [0.3, 0.5]
+seeds: [4, 9, 2]
+rule: [primitive, paper]
+min_quality_ratio: [1.0, 0.5]
+";
+
+    fn models() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("models")
+    }
+
+    #[test]
+    fn the_grid_builds_the_runs_the_expansion_holds() {
+        let (file, base) = (Path::new("grid.yaml"), models());
+        let plan = ExperimentPlan::from_yaml(GRID, file, &base).unwrap();
+        let exp = Experiment::from_yaml(GRID, file, &base).unwrap();
+        assert_eq!(plan.runs.len(), (3 + 1) * 2 * 3 * 2 * 2);
+        assert_eq!(plan.runs.len(), exp.runs.len());
+        let built: Vec<RunSpec> = (0..plan.runs.len())
+            .map(|k| plan.runs.get(k).unwrap())
+            .collect();
+        assert_eq!(built, exp.runs);
+        assert_eq!(plan.runs.iter().collect::<Vec<_>>(), exp.runs);
+        assert!(plan.runs.get(plan.runs.len()).is_none());
+        assert_eq!(plan.fingerprint(), exp.fingerprint());
+        let files: Vec<(&Path, std::ops::Range<usize>)> = plan.runs.model_files().collect();
+        assert_eq!(files.len(), 2);
+        assert_eq!(files[0].1, 0..72);
+        assert_eq!(files[1].1, 72..96);
+        assert!(exp.runs[..72]
+            .iter()
+            .all(|r| r.model_path == files[0].0 && r.model == "scissors.urdf"));
+        assert_eq!(plan.clone().expand().runs, exp.runs);
     }
 }

@@ -4,7 +4,10 @@ use super::figure::{short, x_axis, y_axis, Axis, Figure, Panel, Ticked};
 use super::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+// The style traits by path only: in scope, their methods would clash with plotters' `Color`.
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
+use std::io::Write;
 
 /// Okabe–Ito colours (safe for colour-blind readers) without black, which the axes use.
 const PALETTE: [RGBColor; 7] = [
@@ -152,8 +155,8 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Draws the figure: title, panels in a grid, a legend on the right, the caption below.
-pub(super) fn render(fig: &Figure) -> Result<String, PlotError> {
+/// The figure's size in pixels.
+fn size(fig: &Figure) -> (u32, u32) {
     let columns = fig.columns.max(1);
     let rows = fig.panels.len().div_ceil(columns).max(1);
     let longest = fig
@@ -174,9 +177,30 @@ pub(super) fn render(fig: &Figure) -> Result<String, PlotError> {
         .unwrap_or(0);
     let width = (columns as u32 * PANEL_W + legend_w).max(caption_w);
     let height = TITLE_H + rows as u32 * PANEL_H + caption_h;
+    (width, height)
+}
+
+/// Draws the figure as SVG text.
+pub(super) fn render(fig: &Figure) -> Result<String, PlotError> {
     let mut svg = String::new();
+    draw_figure(SVGBackend::with_string(&mut svg, size(fig)), fig)?;
+    Ok(svg)
+}
+
+/// Draws the figure as SVG text written to `out` element by element: the text of [`render`],
+/// without holding it.
+pub(super) fn render_to(fig: &Figure, out: &mut dyn Write) -> Result<(), PlotError> {
+    let backend = StreamSvg::new(out, size(fig)).map_err(draw_err)?;
+    draw_figure(backend, fig)
+}
+
+/// Draws the figure: title, panels in a grid, a legend on the right, the caption below.
+fn draw_figure<DB: DrawingBackend>(backend: DB, fig: &Figure) -> Result<(), PlotError> {
+    let columns = fig.columns.max(1);
+    let rows = fig.panels.len().div_ceil(columns).max(1);
+    let (width, _) = backend.get_size();
     {
-        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        let root = backend.into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
         let (top, rest) = root.split_vertically(TITLE_H);
         let (middle, bottom) = rest.split_vertically(rows as u32 * PANEL_H);
@@ -235,5 +259,147 @@ pub(super) fn render(fig: &Figure) -> Result<String, PlotError> {
         }
         root.present().map_err(draw_err)?;
     }
-    Ok(svg)
+    Ok(())
+}
+
+/// The closing tag [`SVGBackend`] ends its document with.
+const SVG_END: &str = "</svg>\n";
+
+/// plotters' SVG backend writing each element to `out` as it is drawn rather than keeping the
+/// document in memory (the summary of 10^5 runs holds as many points): each element is drawn
+/// by a fresh [`SVGBackend`] into a scratch buffer and its text, without the document's opening
+/// and closing tags, copied out, so the document is the one [`SVGBackend`] writes.
+struct StreamSvg<'w> {
+    out: &'w mut dyn Write,
+    size: (u32, u32),
+    scratch: String,
+    /// The length of the opening tag in `scratch` (it depends on the size alone).
+    header: usize,
+    presented: bool,
+}
+
+impl<'w> StreamSvg<'w> {
+    fn new(out: &'w mut dyn Write, size: (u32, u32)) -> std::io::Result<StreamSvg<'w>> {
+        let mut scratch = String::new();
+        // Made and dropped at once, the backend writes the opening tag and the closing one.
+        drop(SVGBackend::with_string(&mut scratch, size));
+        let header = scratch.len() - SVG_END.len();
+        out.write_all(&scratch.as_bytes()[..header])?;
+        Ok(StreamSvg {
+            out,
+            size,
+            scratch,
+            header,
+            presented: false,
+        })
+    }
+
+    /// Draws with a fresh backend and writes out what it drew.
+    fn element(
+        &mut self,
+        draw: impl FnOnce(&mut SVGBackend<'_>) -> Result<(), DrawingErrorKind<std::io::Error>>,
+    ) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        self.scratch.clear();
+        {
+            let mut backend = SVGBackend::with_string(&mut self.scratch, self.size);
+            draw(&mut backend)?;
+        }
+        let text = self
+            .scratch
+            .get(self.header..)
+            .and_then(|t| t.strip_suffix(SVG_END))
+            .ok_or_else(|| {
+                DrawingErrorKind::DrawingError(std::io::Error::other(
+                    "the SVG backend wrote an unexpected document",
+                ))
+            })?;
+        self.out
+            .write_all(text.as_bytes())
+            .map_err(DrawingErrorKind::DrawingError)
+    }
+}
+
+impl DrawingBackend for StreamSvg<'_> {
+    type ErrorType = std::io::Error;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        Ok(())
+    }
+
+    fn present(&mut self) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        if !self.presented {
+            self.out
+                .write_all(SVG_END.as_bytes())
+                .and_then(|()| self.out.flush())
+                .map_err(DrawingErrorKind::DrawingError)?;
+            self.presented = true;
+        }
+        Ok(())
+    }
+
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        self.element(|b| b.draw_pixel(point, color))
+    }
+
+    fn draw_line<S: plotters_backend::BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        self.element(|b| b.draw_line(from, to, style))
+    }
+
+    fn draw_rect<S: plotters_backend::BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        self.element(|b| b.draw_rect(upper_left, bottom_right, style, fill))
+    }
+
+    fn draw_path<S: plotters_backend::BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        self.element(|b| b.draw_path(path, style))
+    }
+
+    fn draw_circle<S: plotters_backend::BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        self.element(|b| b.draw_circle(center, radius, style, fill))
+    }
+
+    fn fill_polygon<S: plotters_backend::BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        self.element(|b| b.fill_polygon(vert, style))
+    }
+
+    fn draw_text<S: plotters_backend::BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<std::io::Error>> {
+        self.element(|b| b.draw_text(text, style, pos))
+    }
 }

@@ -1,9 +1,10 @@
 //! The figure model: panels of medians with min–max bands, their axes, the legend and caption.
 
-use super::table::{scale, Column, ResultsTable};
+use super::scan::{Cells, Rows};
+use super::table::{column, joint_values, scale, Column, ResultsTable};
 use super::PlotError;
 use crate::summary::count;
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
 
 /// The axis label of a column, with its unit.
@@ -125,14 +126,7 @@ pub(super) fn panel(
     groups: usize,
 ) -> Panel {
     let values = t.distinct(rows, x);
-    let numeric = values
-        .iter()
-        .all(|v| v.parse::<f64>().is_ok_and(f64::is_finite));
-    let axis = if numeric {
-        Axis::Numbers
-    } else {
-        Axis::Categories(values.clone())
-    };
+    let axis = axis_of(&values);
     let x_of = |r: &[String]| -> Option<f64> {
         match &axis {
             Axis::Numbers => t.number(r, x),
@@ -142,10 +136,36 @@ pub(super) fn panel(
             }
         }
     };
-    let mut triples: Vec<(usize, f64, f64)> = rows
+    let triples: Vec<(usize, f64, f64)> = rows
         .iter()
         .filter_map(|r| Some((group_of(r)?, x_of(r)?, t.number(r, y)?)))
         .collect();
+    finish_panel(axis, &values, x, y, triples, groups)
+}
+
+/// Numbers when every value of `values` (the distinct x values) is a finite number, categories
+/// in their order otherwise.
+pub(super) fn axis_of(values: &[String]) -> Axis {
+    let numeric = values
+        .iter()
+        .all(|v| v.parse::<f64>().is_ok_and(f64::is_finite));
+    if numeric {
+        Axis::Numbers
+    } else {
+        Axis::Categories(values.to_vec())
+    }
+}
+
+/// The panel of the `(group, x, y)` triples of the rows: medians and extremes per group and x;
+/// `values` are the distinct x values, from which `axis` was chosen.
+pub(super) fn finish_panel(
+    axis: Axis,
+    values: &[String],
+    x: &Column,
+    y: &Column,
+    mut triples: Vec<(usize, f64, f64)>,
+    groups: usize,
+) -> Panel {
     triples.sort_by(|a, b| {
         a.0.cmp(&b.0)
             .then(a.1.total_cmp(&b.1))
@@ -325,36 +345,197 @@ pub(super) struct Ticked {
     pub(super) log: bool,
 }
 
-/// The settings an experiment swept, as columns: each joint of `joints`, then the setting
-/// columns (those before `status`, as a results file orders them) that take more than one value.
-/// Seeds are what the medians run over; when nothing else varies, the seed is the x axis.
-fn swept(t: &ResultsTable, rows: &[&[String]]) -> Vec<Column> {
-    let end = t.index("status").unwrap_or(t.headers.len());
-    let mut candidates: Vec<Column> = t.joints.iter().cloned().map(Column::Joint).collect();
+/// The distinct non-empty values of a column in first-appearance order, each with its index.
+#[derive(Default)]
+struct FirstSeen {
+    index: HashMap<String, u32>,
+    values: Vec<String>,
+}
+
+impl FirstSeen {
+    fn id(&mut self, v: &str) -> u32 {
+        if let Some(&k) = self.index.get(v) {
+            return k;
+        }
+        let k = self.values.len() as u32;
+        self.index.insert(v.to_string(), k);
+        self.values.push(v.to_string());
+        k
+    }
+}
+
+/// Whether a column takes more than one non-empty value.
+#[derive(Default)]
+struct Varies {
+    first: Option<String>,
+    varies: bool,
+}
+
+impl Varies {
+    fn see(&mut self, v: Option<&str>) {
+        match (&self.first, v) {
+            (_, None) => {}
+            (None, Some(v)) => self.first = Some(v.to_string()),
+            (Some(f), Some(v)) => self.varies |= f != v,
+        }
+    }
+}
+
+/// Whether a row is not a failed run (`status` `error`).
+fn usable(status: Option<usize>, r: &[&str]) -> bool {
+    status.is_none_or(|s| r[s] != "error")
+}
+
+/// Whether a usable row is plotted: force-closure runs only (a run without a grasp has neither
+/// Q nor regions).
+fn plotted(status: Option<usize>, r: &[&str]) -> bool {
+    status.is_none_or(|s| r[s] == "fc")
+}
+
+/// What the first reading of the rows finds: the joint names in order of first appearance, and
+/// the rows, usable rows and force-closure rows counted.
+struct Counts {
+    joints: Vec<String>,
+    all: usize,
+    usable: usize,
+    fc: usize,
+}
+
+fn count_rows(t: &mut dyn Rows, cells: Cells, status: Option<usize>) -> Result<Counts, PlotError> {
+    let mut c = Counts {
+        joints: Vec::new(),
+        all: 0,
+        usable: 0,
+        fc: 0,
+    };
+    let mut seen = BTreeSet::new();
+    t.scan(&mut |r| {
+        if let Some(j) = cells.joints {
+            for (name, _) in joint_values(r[j]) {
+                if seen.insert(name.to_string()) {
+                    c.joints.push(name.to_string());
+                }
+            }
+        }
+        c.all += 1;
+        if usable(status, r) {
+            c.usable += 1;
+            c.fc += usize::from(plotted(status, r));
+        }
+    })?;
+    Ok(c)
+}
+
+/// The second reading: the models, and the settings an experiment swept, as columns: each joint
+/// of `joints`, then the setting columns (those before `status`, as a results file orders them)
+/// that take more than one value, over the usable rows. Seeds are what the medians run over;
+/// when nothing else varies, the seed is the x axis.
+fn swept(
+    t: &mut dyn Rows,
+    cells: Cells,
+    status: Option<usize>,
+    joints: &[String],
+    model: &Column,
+) -> Result<(FirstSeen, Vec<Column>), PlotError> {
+    let headers = t.headers().to_vec();
+    let end = status.unwrap_or(headers.len());
+    let mut candidates: Vec<Column> = joints.iter().cloned().map(Column::Joint).collect();
     candidates.extend(
-        t.headers[..end]
+        headers[..end]
             .iter()
             .enumerate()
             .filter(|(_, h)| !matches!(h.as_str(), "run" | "model" | "joints" | "seed"))
             .map(|(i, h)| Column::Plain(i, h.clone())),
     );
-    let varying: Vec<Column> = candidates
+    let mut models = FirstSeen::default();
+    let mut varies: Vec<Varies> = candidates.iter().map(|_| Varies::default()).collect();
+    t.scan(&mut |r| {
+        if usable(status, r) {
+            if let Some(m) = cells.cell(r, model) {
+                models.id(m);
+            }
+            for (c, v) in candidates.iter().zip(&mut varies) {
+                v.see(cells.cell(r, c));
+            }
+        }
+    })?;
+    let mut variables: Vec<Column> = candidates
         .into_iter()
-        .filter(|c| t.distinct(rows, c).len() > 1)
+        .zip(&varies)
+        .filter(|(_, v)| v.varies)
+        .map(|(c, _)| c)
         .collect();
-    if varying.is_empty() {
-        t.index("seed")
-            .map(|i| vec![Column::Plain(i, "seed".into())])
-            .unwrap_or_default()
-    } else {
-        varying
+    if variables.is_empty() {
+        let seed = headers.iter().position(|h| h == "seed");
+        variables.extend(seed.map(|i| Column::Plain(i, "seed".into())));
     }
+    Ok((models, variables))
+}
+
+/// The third reading: a panel per `(x, y)` of `plots` over the force-closure rows, one series per
+/// model of `models`. Each panel keeps its x values in order of first appearance and
+/// `(model, x value, y)` of the rows with all three, not the rows.
+fn summary_panels(
+    t: &mut dyn Rows,
+    cells: Cells,
+    status: Option<usize>,
+    model: &Column,
+    models: &FirstSeen,
+    plots: &[(&Column, &Column)],
+) -> Result<Vec<Panel>, PlotError> {
+    let mut xs: Vec<FirstSeen> = plots.iter().map(|_| FirstSeen::default()).collect();
+    let mut points: Vec<Vec<(u32, u32, f64)>> = plots.iter().map(|_| Vec::new()).collect();
+    t.scan(&mut |r| {
+        if !(usable(status, r) && plotted(status, r)) {
+            return;
+        }
+        let group = cells
+            .cell(r, model)
+            .and_then(|m| models.index.get(m).copied());
+        for (((x, y), seen), out) in plots.iter().zip(&mut xs).zip(&mut points) {
+            let Some(xv) = cells.cell(r, x) else {
+                continue;
+            };
+            let xk = seen.id(xv);
+            if let (Some(g), Some(yv)) = (group, cells.number(r, y)) {
+                out.push((g, xk, yv));
+            }
+        }
+    })?;
+    let mut panels = Vec::new();
+    for (((x, y), seen), triples) in plots.iter().zip(xs).zip(points) {
+        let axis = axis_of(&seen.values);
+        // On a numeric axis each x is its value; on categories, its index, which is its position
+        // among the values in order of first appearance.
+        let at: Vec<f64> = match &axis {
+            Axis::Numbers => seen
+                .values
+                .iter()
+                .map(|v| v.parse::<f64>().map_or(f64::NAN, |v| v * scale(x.name())))
+                .collect(),
+            Axis::Categories(_) => (0..seen.values.len()).map(|i| i as f64).collect(),
+        };
+        let triples = triples
+            .into_iter()
+            .map(|(g, k, yv)| (g as usize, at[k as usize], yv))
+            .collect();
+        panels.push(finish_panel(
+            axis,
+            &seen.values,
+            x,
+            y,
+            triples,
+            models.values.len(),
+        ));
+    }
+    Ok(panels)
 }
 
 /// The figure of `summary.svg`: for each swept setting, Q above the weakest region's size, one
-/// series per model.
-pub(super) fn summary_figure(t: &ResultsTable, title: &str) -> Result<Figure, PlotError> {
-    if t.headers.is_empty() {
+/// series per model. Reads the rows three times (the columns, the settings that vary, the
+/// plotted values) and keeps none of them.
+pub(super) fn summary_figure(t: &mut dyn Rows, title: &str) -> Result<Figure, PlotError> {
+    if t.headers().is_empty() {
         let empty = |y: &str| Panel {
             x_label: String::new(),
             y_label: y.into(),
@@ -371,32 +552,26 @@ pub(super) fn summary_figure(t: &ResultsTable, title: &str) -> Result<Figure, Pl
             caption: vec![],
         });
     }
-    let rows = t.usable();
-    let model = t.column("model")?;
-    let models = t.distinct(&rows, &model);
-    let group_of = |r: &[String]| -> Option<usize> {
-        let m = t.cell(r, &model)?;
-        models.iter().position(|x| x == m)
-    };
-    // Force-closure runs only: a run without a grasp has neither Q nor regions.
-    let status = t.index("status");
-    let fc: Vec<&[String]> = rows
-        .iter()
-        .copied()
-        .filter(|r| status.is_none_or(|s| r[s] == "fc"))
+    let (source, headers) = (t.source().to_string(), t.headers().to_vec());
+    let index = |name: &str| headers.iter().position(|h| h == name);
+    let (status, cells) = (
+        index("status"),
+        Cells {
+            joints: index("joints"),
+        },
+    );
+    let counts = count_rows(t, cells, status)?;
+    let column = |name: &str| column(&source, &headers, &counts.joints, name);
+    let model = column("model")?;
+    let quality = column("quality")?;
+    let region = column("icr_min_fraction").or_else(|_| column("icr_min_points"))?;
+    let (models, variables) = swept(t, cells, status, &counts.joints, &model)?;
+    let plots: Vec<(&Column, &Column)> = [&quality, &region]
+        .into_iter()
+        .flat_map(|y| variables.iter().map(move |x| (x, y)))
         .collect();
-    let quality = t.column("quality")?;
-    let region = t
-        .column("icr_min_fraction")
-        .or_else(|_| t.column("icr_min_points"))?;
-    let variables = swept(t, &rows);
-    let mut panels = Vec::new();
-    for y in [&quality, &region] {
-        for x in &variables {
-            panels.push(panel(t, &fc, x, y, &group_of, models.len()));
-        }
-    }
-    let errors = t.rows.len() - rows.len();
+    let panels = summary_panels(t, cells, status, &model, &models, &plots)?;
+    let errors = counts.all - counts.usable;
     let region_note = if region.name() == "icr_min_fraction" {
         "weakest region: the smallest region's share of its body's boundary"
     } else {
@@ -405,12 +580,12 @@ pub(super) fn summary_figure(t: &ResultsTable, title: &str) -> Result<Figure, Pl
     Ok(Figure {
         title: format!(
             "{title}: {}, {} force-closure, {}",
-            count(t.rows.len(), "run", "runs"),
-            fc.len(),
+            count(counts.all, "run", "runs"),
+            counts.fc,
             count(errors, "error", "errors")
         ),
         columns: variables.len().max(1),
-        legend: legend(display_names(&models), &panels, "no force-closure run"),
+        legend: legend(display_names(&models.values), &panels, "no force-closure run"),
         panels,
         legend_title: "model".into(),
         caption: vec![

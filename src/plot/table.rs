@@ -86,22 +86,7 @@ impl ResultsTable {
 
     /// The column called `name`: a header, else a joint name.
     pub(super) fn column(&self, name: &str) -> Result<Column, PlotError> {
-        if let Some(i) = self.index(name) {
-            return Ok(Column::Plain(i, name.to_string()));
-        }
-        if self.joints.iter().any(|j| j == name) {
-            return Ok(Column::Joint(name.to_string()));
-        }
-        let joints = if self.joints.is_empty() {
-            String::new()
-        } else {
-            format!("; joints: {}", self.joints.join(", "))
-        };
-        Err(PlotError::new(format!(
-            "{}: no column '{name}' (columns: {}{joints})",
-            self.source,
-            self.headers.join(", ")
-        )))
+        column(&self.source, &self.headers, &self.joints, name)
     }
 
     /// The cell of `row` in `col`; `None` when empty.
@@ -143,8 +128,33 @@ impl ResultsTable {
     }
 }
 
+/// The column called `name` of a results file from `source` with these headers and joint names:
+/// a header, else a joint name.
+pub(super) fn column(
+    source: &str,
+    headers: &[String],
+    joints: &[String],
+    name: &str,
+) -> Result<Column, PlotError> {
+    if let Some(i) = headers.iter().position(|h| h == name) {
+        return Ok(Column::Plain(i, name.to_string()));
+    }
+    if joints.iter().any(|j| j == name) {
+        return Ok(Column::Joint(name.to_string()));
+    }
+    let joints = if joints.is_empty() {
+        String::new()
+    } else {
+        format!("; joints: {}", joints.join(", "))
+    };
+    Err(PlotError::new(format!(
+        "{source}: no column '{name}' (columns: {}{joints})",
+        headers.join(", ")
+    )))
+}
+
 /// `name=value` pairs of a `joints` cell (`;`-separated).
-fn joint_values(cell: &str) -> impl Iterator<Item = (&str, &str)> {
+pub(super) fn joint_values(cell: &str) -> impl Iterator<Item = (&str, &str)> {
     cell.split(';')
         .filter_map(|p| p.split_once('='))
         .map(|(n, v)| (n.trim(), v.trim()))

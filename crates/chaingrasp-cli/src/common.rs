@@ -174,6 +174,37 @@ pub(crate) fn write_output(path: &Path, contents: &str) -> Result<()> {
     })
 }
 
+/// Writes `path` as [`write_output`] does (a temporary file beside it, renamed into place, so a
+/// failure never leaves it half-written), with the text written by `write` as it is made.
+pub(crate) fn write_output_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> Result<()>,
+) -> Result<()> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| anyhow!("{}: not a file path", path.display()))?;
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let written = std::fs::File::create(&tmp)
+        .with_context(|| format!("{}: cannot write", path.display()))
+        .and_then(|f| {
+            let mut w = std::io::BufWriter::new(f);
+            write(&mut w)?;
+            w.flush()
+                .with_context(|| format!("{}: cannot write", path.display()))
+        });
+    let renamed = written.and_then(|()| {
+        std::fs::rename(&tmp, path).map_err(|e| anyhow!("{}: cannot write: {e}", path.display()))
+    });
+    if renamed.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    renamed
+}
+
 pub(crate) use chaingrasp::stages::report::to_json as json;
 
 /// `1 body`, `2 bodies`.

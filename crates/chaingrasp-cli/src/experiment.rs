@@ -4,7 +4,7 @@
 use crate::common::write_output;
 use anyhow::{anyhow, bail, Context, Result};
 use chaingrasp::stages::experiment::{
-    run_one_cached, Experiment, PreparedCache, RunOutcome, RunOutputs, RunRow, RunSpec, Summary,
+    run_one_cached, ExperimentPlan, PreparedCache, RunOutcome, RunOutputs, RunRow, Summary,
     SummaryBuilder,
 };
 use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
@@ -289,17 +289,15 @@ fn finish(dir: &Path, name: &str, s: Summary) -> Result<Summary> {
 }
 
 pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
-    let exp = Experiment::load(&a.experiment)?;
+    let exp = ExperimentPlan::load(&a.experiment)?;
     if a.jobs == Some(0) {
         bail!("--jobs 0: expected at least 1");
     }
     let (out, (k, n), done) = open_output(&a, &exp)?;
-    let pending: Vec<&RunSpec> = exp
-        .runs
-        .iter()
-        .filter(|r| r.run % n == k - 1 && !done.contains(&r.run))
-        .collect();
-    let models = load_models(&pending, a.quiet);
+    // The runs of this shard not yet recorded, by index: each run is built by the worker that
+    // runs it, so that the run list is never held in memory.
+    let pending = |run: &usize| run % n == k - 1 && !done.contains(run);
+    let models = load_models(&exp, &pending, a.quiet);
     if exp.save_json || exp.save_svg {
         std::fs::create_dir_all(out.join("runs"))?;
     }
@@ -321,7 +319,7 @@ pub(crate) fn run(a: ExperimentArgs) -> Result<ExitCode> {
 /// files rewritten so that a torn last line is gone before appending.
 fn open_output(
     a: &ExperimentArgs,
-    exp: &Experiment,
+    exp: &ExperimentPlan,
 ) -> Result<(PathBuf, (usize, usize), BTreeSet<usize>)> {
     let out = a
         .out
@@ -370,17 +368,19 @@ fn open_output(
     Ok((out, (k, n), done))
 }
 
-/// Each model file once; a model that fails to load makes error rows, not an exit. Its warnings
-/// are kept for stderr unless `quiet`.
+/// Each model file with pending runs once; a model that fails to load makes error rows, not an
+/// exit. Its warnings are kept for stderr unless `quiet`.
 fn load_models(
-    pending: &[&RunSpec],
+    exp: &ExperimentPlan,
+    pending: &(dyn Fn(&usize) -> bool + Sync),
     quiet: bool,
 ) -> BTreeMap<PathBuf, Result<PlanarModel, String>> {
     let mut models: BTreeMap<PathBuf, Result<PlanarModel, String>> = BTreeMap::new();
-    for r in pending {
-        models.entry(r.model_path.clone()).or_insert_with(|| {
-            load_urdf(&r.model_path, &LoadOptions::default()).map_err(|e| e.to_string())
-        });
+    for (path, mut runs) in exp.runs.model_files() {
+        if !models.contains_key(path) && runs.any(|r| pending(&r)) {
+            let model = load_urdf(path, &LoadOptions::default()).map_err(|e| e.to_string());
+            models.insert(path.to_path_buf(), model);
+        }
     }
     if !quiet {
         for (path, model) in &models {
@@ -396,14 +396,14 @@ fn load_models(
 /// Runs the pending runs in parallel, appending and flushing each row (and its report and
 /// picture, when asked) as it finishes, so an interrupted experiment keeps what it finished.
 fn run_pending(
-    exp: &Experiment,
-    pending: &[&RunSpec],
+    exp: &ExperimentPlan,
+    pending: &(dyn Fn(&usize) -> bool + Sync),
     models: &BTreeMap<PathBuf, Result<PlanarModel, String>>,
     out: &Path,
     header_written: bool,
     jobs: Option<usize>,
 ) -> Result<()> {
-    let bar = ProgressBar::new(pending.len() as u64);
+    let bar = ProgressBar::new((0..exp.runs.len()).filter(pending).count() as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed} elapsed, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
@@ -421,13 +421,20 @@ fn run_pending(
     std::thread::scope(|scope| {
         scope.spawn(move || {
             pool.install(|| {
-                pending.par_iter().for_each_with(tx, |tx, spec| {
-                    let model = models[&spec.model_path].as_ref().map_err(|e| e.as_str());
+                let runs = (0..exp.runs.len()).into_par_iter().filter(pending);
+                runs.for_each_with(tx, |tx, run| {
+                    let Some(spec) = exp.runs.get(run) else {
+                        return;
+                    };
+                    let Some(model) = models.get(&spec.model_path) else {
+                        return;
+                    };
+                    let model = model.as_ref().map_err(|e| e.as_str());
                     let outputs = RunOutputs {
                         report: exp.save_json,
                         svg: exp.save_svg,
                     };
-                    let outcome = run_one_cached(spec, model, &cache, outputs);
+                    let outcome = run_one_cached(&spec, model, &cache, outputs);
                     let _ = tx.send(outcome);
                 });
             });

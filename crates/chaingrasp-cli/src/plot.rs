@@ -1,9 +1,9 @@
 //! `chaingrasp plot` and the `summary.svg` of every experiment folder: the library's plots
 //! ([`chaingrasp::stages::plot`]) of a results file read here, written where asked.
 
-use crate::common::write_output;
+use crate::common::{write_output, write_output_with};
 use anyhow::{anyhow, Result};
-use chaingrasp::stages::plot::{columns_svg, summary_svg, ResultsTable};
+use chaingrasp::stages::plot::{columns_svg, write_summary_svg, ResultsTable};
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -32,10 +32,21 @@ fn read_table(path: &Path) -> Result<ResultsTable> {
     Ok(ResultsTable::parse(&text, &path.display().to_string())?)
 }
 
-/// Writes `summary.svg` beside `results.csv` in an experiment output folder.
+/// Writes `summary.svg` beside `results.csv` in an experiment output folder, reading the rows
+/// from the file and writing the picture as it is drawn: neither is held in memory.
 pub(crate) fn write_summary(dir: &Path, title: &str) -> Result<()> {
-    let t = read_table(&dir.join("results.csv"))?;
-    write_output(&dir.join("summary.svg"), &summary_svg(&t, title)?)
+    let csv = dir.join("results.csv");
+    let f =
+        std::fs::File::open(&csv).map_err(|e| anyhow!("{}: cannot read: {e}", csv.display()))?;
+    let source = csv.display().to_string();
+    write_output_with(&dir.join("summary.svg"), |out| {
+        Ok(write_summary_svg(
+            std::io::BufReader::new(f),
+            &source,
+            title,
+            out,
+        )?)
+    })
 }
 
 /// A file-name-safe version of a column name.
