@@ -12,6 +12,7 @@ pub use pipeline::{
     analyze, analyze_observed, analyze_prepared, prepare, Analysis, Prepared, Progress,
     RegionBasisInfo, RegionSearchReport, Timings,
 };
+pub(crate) use pipeline::{analyze_shared, Outcome};
 pub use settings::{
     AnalysisError, AnalysisSettings, AnalysisSettingsBuilder, ContactSpec, Objective, QualityFloor,
     DEFAULT_QUALITY_CANDIDATES, DEFAULT_REGION_CANDIDATES,

@@ -429,6 +429,77 @@ fn analyze_from<'m>(
     observe: &mut dyn FnMut(Progress),
     t0: Instant,
 ) -> Result<Analysis<'m>, AnalysisError> {
+    Ok(stages(model, &p, settings, observe, t0)?.into_analysis(p))
+}
+
+/// What the stages after [`prepare`] found: an [`Analysis`] without the prepared model, so that
+/// runs sharing one prepared model (an experiment's rows) borrow it rather than each take a
+/// copy of its boundary and wrench table.
+pub(crate) struct Outcome {
+    pub(crate) plan: ContactPlan,
+    pub(crate) search: SearchOutcome,
+    pub(crate) improvement: Option<Improvement>,
+    pub(crate) initial_hull: HullAnalysis,
+    pub(crate) lp: LpAnalysis,
+    pub(crate) min_quality: Option<Real>,
+    pub(crate) algorithm1_quality: Option<Real>,
+    pub(crate) floor: QualityFloor,
+    pub(crate) regions: Vec<ContactRegion>,
+    pub(crate) region_basis: RegionBasisInfo,
+    pub(crate) region_search: Option<RegionSearchReport>,
+    pub(crate) verification: Option<Verification>,
+    pub(crate) timings: Timings,
+}
+
+impl Outcome {
+    /// The analysis of the model this outcome was computed on.
+    pub(crate) fn into_analysis(self, p: Prepared<'_>) -> Analysis<'_> {
+        let Prepared {
+            posed,
+            boundary,
+            space,
+            table,
+        } = p;
+        Analysis {
+            posed,
+            boundary,
+            space,
+            table,
+            plan: self.plan,
+            search: self.search,
+            improvement: self.improvement,
+            initial_hull: self.initial_hull,
+            lp: self.lp,
+            min_quality: self.min_quality,
+            algorithm1_quality: self.algorithm1_quality,
+            floor: self.floor,
+            regions: self.regions,
+            region_basis: self.region_basis,
+            region_search: self.region_search,
+            verification: self.verification,
+            timings: self.timings,
+        }
+    }
+}
+
+/// [`analyze_prepared`] on a prepared model that stays with the caller: the same outcome, timed
+/// the same way.
+pub(crate) fn analyze_shared(
+    model: &PlanarModel,
+    prepared: &Prepared<'_>,
+    settings: &AnalysisSettings,
+) -> Result<Outcome, AnalysisError> {
+    stages(model, prepared, settings, &mut |_| {}, Instant::now())
+}
+
+/// The stages after [`prepare`] on `p`, timed from `t0`.
+fn stages(
+    model: &PlanarModel,
+    p: &Prepared<'_>,
+    settings: &AnalysisSettings,
+    observe: &mut dyn FnMut(Progress),
+    t0: Instant,
+) -> Result<Outcome, AnalysisError> {
     let plan = settings.contacts.plan(model)?;
     plan.validate(model, &p.boundary, p.table.primitives_per_point())?;
     let t1 = Instant::now();
@@ -441,7 +512,7 @@ fn analyze_from<'m>(
     };
     let algorithm1_quality = search.hull.quality.filter(|_| search.found);
     let objective = match (search.found, floor) {
-        (true, Some(floor)) => apply_objective(&p, &mut search, settings, floor, observe),
+        (true, Some(floor)) => apply_objective(p, &mut search, settings, floor, observe),
         _ => ObjectiveOutcome::default(),
     };
     let t2 = Instant::now();
@@ -454,7 +525,7 @@ fn analyze_from<'m>(
         )
     });
     let (min_quality, regions, region_basis) =
-        final_regions(&p, &search, settings, floor, objective.regions);
+        final_regions(p, &search, settings, floor, objective.regions);
     let t3 = Instant::now();
     let lp = lp_beside_hull(&p.table, &search.grasp, &search.hull, closure);
     let t4 = Instant::now();
@@ -471,17 +542,7 @@ fn analyze_from<'m>(
         _ => None,
     };
     let t5 = Instant::now();
-    let Prepared {
-        posed,
-        boundary,
-        space,
-        table,
-    } = p;
-    Ok(Analysis {
-        posed,
-        boundary,
-        space,
-        table,
+    Ok(Outcome {
         plan,
         search,
         improvement: objective.improvement,

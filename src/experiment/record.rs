@@ -2,10 +2,12 @@
 
 use super::RunSpec;
 use crate::analysis::{
-    analyze_prepared, prepare, Analysis, AnalysisError, AnalysisSettings, Prepared,
+    analyze_shared, prepare, AnalysisError, AnalysisSettings, Outcome, Prepared,
 };
+use crate::boundary::Boundary;
 use crate::math::Real;
 use crate::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
+use crate::regions::boundary_fraction;
 use crate::report::analysis_report;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
@@ -258,15 +260,26 @@ pub fn run_one_cached<'m>(
         Ok(s) => s,
         Err(e) => return fail(row, e.to_string()),
     };
-    let prepared = match cache.get(spec, model, &settings).as_ref() {
-        Ok(p) => p.clone(),
+    let shared = cache.get(spec, model, &settings);
+    let prepared = match shared.as_ref() {
+        Ok(p) => p,
         Err(e) => return fail(row, e.clone()),
     };
-    let a = match analyze_prepared(model, prepared, &settings) {
-        Ok(a) => a,
+    // The prepared model is borrowed by the run; only a report or a picture, which take a whole
+    // analysis, copy it.
+    let o = match analyze_shared(model, prepared, &settings) {
+        Ok(o) => o,
         Err(e) => return fail(row, e.to_string()),
     };
-    record_analysis(&mut row, &a);
+    record_analysis(&mut row, &o, &prepared.boundary);
+    if !(outputs.report || outputs.svg) {
+        return RunOutcome {
+            row,
+            report: None,
+            svg: None,
+        };
+    }
+    let a = o.into_analysis(prepared.clone());
     let report = outputs
         .report
         .then(|| crate::report::to_json(&analysis_report(&a, &settings, true)));
@@ -340,8 +353,8 @@ fn run_settings(spec: &RunSpec) -> Result<AnalysisSettings, AnalysisError> {
     .build()
 }
 
-/// Fills the outcome columns of a row from its analysis.
-fn record_analysis(row: &mut RunRow, a: &Analysis<'_>) {
+/// Fills the outcome columns of a row from its analysis, whose boundary is `boundary`.
+fn record_analysis(row: &mut RunRow, a: &Outcome, boundary: &Boundary) {
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     row.status = if a.search.found {
         RunStatus::ForceClosure
@@ -355,7 +368,11 @@ fn record_analysis(row: &mut RunRow, a: &Analysis<'_>) {
     if a.search.found {
         row.icr_points = Some(a.regions.iter().map(|r| r.indices.len()).sum());
         row.icr_min_points = a.regions.iter().map(|r| r.indices.len()).min();
-        row.icr_min_fraction = a.region_fractions().into_iter().reduce(Real::min);
+        row.icr_min_fraction = a
+            .regions
+            .iter()
+            .map(|r| boundary_fraction(boundary, r))
+            .reduce(Real::min);
     }
     row.q_min = a.min_quality;
     if let Some(v) = &a.verification {
