@@ -283,7 +283,10 @@ impl<'w> StreamSvg<'w> {
         let mut scratch = String::new();
         // Made and dropped at once, the backend writes the opening tag and the closing one.
         drop(SVGBackend::with_string(&mut scratch, size));
-        let header = scratch.len() - SVG_END.len();
+        let header = scratch
+            .strip_suffix(SVG_END)
+            .ok_or_else(|| std::io::Error::other("the SVG backend wrote an unexpected document"))?
+            .len();
         out.write_all(&scratch.as_bytes()[..header])?;
         Ok(StreamSvg {
             out,
