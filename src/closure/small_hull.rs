@@ -779,16 +779,7 @@ impl Builder<'_> {
     fn check_vertices(&self) -> Option<()> {
         let d = self.d;
         let all = self.s.groups.iter().fold(0u32, |a, g| a | g.1);
-        // A vertex of an unmerged facet (exactly `d` vertices, no other row on its hyperplane)
-        // is a vertex of that simplex, so of the hull: only the others need the test.
-        let sure = self
-            .s
-            .groups
-            .iter()
-            .filter(|g| g.1.count_ones() as usize == d)
-            .fold(0u32, |a, g| a | g.1);
-        let unsure = all & !sure;
-        for v in (0..32).filter(|v| unsure & (1 << v) != 0) {
+        for v in (0..32).filter(|v| all & (1 << v) != 0) {
             let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
             let mut rank = 0;
             for &(rep, mask) in &self.s.groups {
