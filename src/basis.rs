@@ -21,7 +21,7 @@
 use crate::boundary::Boundary;
 use crate::closure::{
     hull_analysis, hull_analysis_within, hull_free_analysis, small_hull_analysis, ClosureSettings,
-    GrowingHull, HullAnalysis, HullMethod,
+    HullAnalysis, HullMethod,
 };
 use crate::math::Real;
 use crate::regions::{
@@ -325,24 +325,21 @@ pub fn grow_basis(
         q_target,
         forbidden,
         limits,
-        (hull_analysis, None),
+        hull_analysis,
         hulls,
     )
-    .map(|(b, _)| b)
 }
 
-/// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull),
-/// and, given the grasp's rows `rows_w`, grown row by row ([`GrowingHull`]) where the small hull
-/// serves them; also returns that growing hull, for rows added later.
-fn grow_basis_by<'w>(
+/// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull).
+fn grow_basis_by(
     table: &WrenchTable,
     grasp: &[usize],
     q_target: Real,
     forbidden: &[bool],
     (max_facets, closure): (usize, &ClosureSettings),
-    (hull, rows_w): (HullFn, Option<&'w [Real]>),
+    hull: HullFn,
     hulls: &mut usize,
-) -> Option<(RegionBasis, Option<GrowingHull<'w>>)> {
+) -> Option<RegionBasis> {
     let d = table.dim();
     let per = table.primitives_per_point();
     let total = grasp.len() * per;
@@ -354,40 +351,19 @@ fn grow_basis_by<'w>(
         return None;
     }
     let mut s = initial_simplex(&allowed, d, &row)?;
-    let mut growing = rows_w.and_then(|w| GrowingHull::new(w, d, &s));
     loop {
         s.sort_unstable();
-        let b = grown_hull(&mut growing, table, grasp, &s, closure, hull);
+        let b = basis_hull_by(table, grasp, &s, closure, hull);
         *hulls += 1;
         if b.hull.facets.is_empty() || b.hull.facets.len() > max_facets {
             return None;
         }
         let (fi, off) = closest_facet(&b.hull)?;
         if off >= q_target && b.hull.verdict.is_force_closure() {
-            return Some((b, growing));
+            return Some(b);
         }
         let next = farthest_beyond(&b.hull.facets[fi].normal, off, &allowed, &s, &row)?;
         s.push(next);
-        growing = growing.and_then(|g| g.add(next));
-    }
-}
-
-/// The basis of the rows `rows` (sorted): from the growing hull when it has them and answers,
-/// else built by `hull` ([`basis_hull_by`]).
-fn grown_hull(
-    growing: &mut Option<GrowingHull<'_>>,
-    table: &WrenchTable,
-    grasp: &[usize],
-    rows: &[usize],
-    closure: &ClosureSettings,
-    hull: HullFn,
-) -> RegionBasis {
-    match growing.as_mut().and_then(|g| g.analysis(rows, closure)) {
-        Some(h) => RegionBasis {
-            rows: rows.to_vec(),
-            hull: h,
-        },
-        None => basis_hull_by(table, grasp, rows, closure, hull),
     }
 }
 
@@ -503,9 +479,7 @@ pub(crate) fn choose_basis(
     closure: &ClosureSettings,
 ) -> Option<BasisChoice> {
     let per = table.primitives_per_point();
-    let rows_w = settings.small_hulls.then(|| table.grasp_primitives(grasp));
     let mut chooser = Chooser {
-        rows_w: rows_w.as_deref(),
         table,
         boundary,
         perimeters,
@@ -534,8 +508,6 @@ pub(crate) fn choose_basis(
 /// Each step may replace `best`; the order of the steps and of the candidates within a step
 /// decides ties, so it is the order of the module docs.
 struct Chooser<'a> {
-    /// The grasp's primitive rows, when sub-polytope hulls are grown row by row.
-    rows_w: Option<&'a [Real]>,
     table: &'a WrenchTable,
     boundary: &'a Boundary,
     perimeters: &'a Perimeters,
@@ -552,7 +524,7 @@ struct Chooser<'a> {
     best: Option<BasisChoice>,
 }
 
-impl<'a> Chooser<'a> {
+impl Chooser<'_> {
     /// Keeps `b` when its regions score better than the best so far; a basis the region rule
     /// refuses is skipped.
     fn consider(&mut self, (rows, hull): (&[usize], &HullAnalysis), is_full: bool) {
@@ -617,15 +589,15 @@ impl<'a> Chooser<'a> {
         }
     }
 
-    /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted, with its growing hull.
-    fn grow(&mut self, forbidden: &[bool]) -> Option<(RegionBasis, Option<GrowingHull<'a>>)> {
+    /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted.
+    fn grow(&mut self, forbidden: &[bool]) -> Option<RegionBasis> {
         grow_basis_by(
             self.table,
             self.grasp,
             self.min_quality,
             forbidden,
             (self.settings.max_facets, self.closure),
-            (self.hull_fn(), self.rows_w),
+            self.hull_fn(),
             &mut self.hulls,
         )
     }
@@ -664,7 +636,7 @@ impl<'a> Chooser<'a> {
     /// contact's closest facets, each new basis considered.
     fn grown(&mut self) {
         let none = vec![false; self.total];
-        let Some((mut current, mut growing)) = self.grow(&none) else {
+        let Some(mut current) = self.grow(&none) else {
             return;
         };
         self.consider((&current.rows, &current.hull), false);
@@ -675,16 +647,7 @@ impl<'a> Chooser<'a> {
             let mut rows = current.rows.clone();
             rows.push(next);
             rows.sort_unstable();
-            growing = growing.and_then(|g| g.add(next));
-            self.hulls += 1;
-            let b = grown_hull(
-                &mut growing,
-                self.table,
-                self.grasp,
-                &rows,
-                self.closure,
-                self.hull_fn(),
-            );
+            let b = self.hull_of(&rows);
             if b.hull.facets.is_empty() || b.hull.facets.len() > self.settings.max_facets {
                 break;
             }
@@ -732,7 +695,7 @@ impl<'a> Chooser<'a> {
                     self.consider((&b.rows, &b.hull), false);
                 }
             }
-            if let Some((g, _)) = self.grow(&forbidden) {
+            if let Some(g) = self.grow(&forbidden) {
                 self.consider((&g.rows, &g.hull), false);
             }
         }

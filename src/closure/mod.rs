@@ -21,8 +21,8 @@ pub use lp::{
     LpStatus, LpVerdict,
 };
 pub(crate) use separation::{clearly_outside, dot, separating_facet};
+pub(crate) use small_hull::small_hull_refusal;
 pub use small_hull::{clearly_not_force_closure, small_hull_analysis, try_small_hull};
-pub(crate) use small_hull::{small_hull_refusal, GrowingHull};
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
 pub(crate) use witness::Witnesses;
