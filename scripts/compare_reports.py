@@ -111,8 +111,12 @@ def main():
     ap.add_argument("--svg", action="store_true", help="also compare the analyze pictures")
     ap.add_argument("--experiments", nargs="*", default=[],
                     help="experiment files to run with both binaries and compare")
-    ap.add_argument("extra", nargs="*", help="further analyze arguments (after --)")
-    a = ap.parse_args()
+    # argparse gives a trailing positional nothing once the first positionals are read, so the
+    # analyze arguments after `--` are split off by hand.
+    argv = sys.argv[1:]
+    extra = argv[argv.index("--") + 1:] if "--" in argv else []
+    a = ap.parse_args(argv[:argv.index("--")] if "--" in argv else argv)
+    a.extra = extra
     differing = 0
     total = 0
     for model in a.models:

@@ -1,7 +1,7 @@
 //! Results read row by row, as many times as a figure needs, without keeping them: a results
 //! file of any length is summarized in the memory of its distinct values and plotted numbers.
 
-use super::table::{joint_values, scale, Column, ResultsTable};
+use super::table::{header_names, joint_values, scale, Column, ResultsTable};
 use super::PlotError;
 use std::io::{Read, Seek, SeekFrom};
 
@@ -50,17 +50,7 @@ fn bad(source: &str) -> impl Fn(csv::Error) -> PlotError + '_ {
 impl<R: Read + Seek> CsvRows<R> {
     /// Reads the header line of `reader`; `source` names it in messages.
     pub(super) fn new(mut reader: R, source: &str) -> Result<CsvRows<R>, PlotError> {
-        let headers: Vec<String> = csv_reader(&mut reader)
-            .headers()
-            .map_err(bad(source))?
-            .iter()
-            .map(str::to_string)
-            .collect();
-        let headers = if headers.iter().all(String::is_empty) {
-            vec![]
-        } else {
-            headers
-        };
+        let headers = header_names(csv_reader(&mut reader).headers().map_err(bad(source))?);
         Ok(CsvRows {
             source: source.to_string(),
             headers,

@@ -38,17 +38,7 @@ impl ResultsTable {
         let mut reader = csv::ReaderBuilder::new()
             .flexible(true)
             .from_reader(csv_text);
-        let headers: Vec<String> = reader
-            .headers()
-            .map_err(bad)?
-            .iter()
-            .map(str::to_string)
-            .collect();
-        let headers = if headers.iter().all(String::is_empty) {
-            vec![]
-        } else {
-            headers
-        };
+        let headers = header_names(reader.headers().map_err(bad)?);
         let mut rows = Vec::new();
         for record in reader.records() {
             let record = record.map_err(bad)?;
@@ -154,6 +144,16 @@ pub(super) fn column(
 }
 
 /// `name=value` pairs of a `joints` cell (`;`-separated).
+/// A CSV header line's column names; none for an empty line (csv reads it as one empty name).
+pub(super) fn header_names(record: &csv::StringRecord) -> Vec<String> {
+    let names: Vec<String> = record.iter().map(str::to_string).collect();
+    if names.iter().all(String::is_empty) {
+        vec![]
+    } else {
+        names
+    }
+}
+
 pub(super) fn joint_values(cell: &str) -> impl Iterator<Item = (&str, &str)> {
     cell.split(';')
         .filter_map(|p| p.split_once('='))

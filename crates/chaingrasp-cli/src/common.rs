@@ -159,18 +159,9 @@ pub(crate) fn write_output(path: &Path, contents: &str) -> Result<()> {
         std::io::stdout().write_all(contents.as_bytes())?;
         return Ok(());
     }
-    let name = path
-        .file_name()
-        .ok_or_else(|| anyhow!("{}: not a file path", path.display()))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, contents).with_context(|| format!("{}: cannot write", path.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        anyhow!("{}: cannot write: {e}", path.display())
+    write_output_with(path, |w| {
+        w.write_all(contents.as_bytes())
+            .with_context(|| format!("{}: cannot write", path.display()))
     })
 }
 
