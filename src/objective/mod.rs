@@ -374,7 +374,7 @@ const POOL: usize = 6;
 ///    region of every ICR set ([`LatticeEvidence::bound`]), and the lattice grasps are scored at
 ///    full resolution, highest potential first, until the best reaches the potential of every
 ///    unscored one (at most a tenth of the count scorings).
-/// 2. **Random grasps**: a plan too large for a lattice, or a lattice with fewer than [`POOL`]
+/// 2. **Random grasps**: a plan too large for a lattice, or a lattice with fewer than six
 ///    grasps above the floor, gets what the lattice left of three (up to four) tenths of the
 ///    count as random grasps of the plan.
 /// 3. **Climbs by successive halving**: the best six grasps
