@@ -478,6 +478,20 @@ pub(crate) fn choose_basis(
     settings: &BasisSettings,
     closure: &ClosureSettings,
 ) -> Option<BasisChoice> {
+    let task = (table, boundary, perimeters, grasp);
+    choose_basis_with(task, full, rule, min_quality, (settings, closure), true).0
+}
+
+/// [`choose_basis`], with the early stop of a losing basis's floods (`early_stop`) on or off, and
+/// how many bases it stopped: the choice is the same either way, which the tests check.
+fn choose_basis_with(
+    (table, boundary, perimeters, grasp): (&WrenchTable, &Boundary, &Perimeters, &[usize]),
+    full: Option<&HullAnalysis>,
+    rule: RegionRule,
+    min_quality: Real,
+    (settings, closure): (&BasisSettings, &ClosureSettings),
+    early_stop: bool,
+) -> (Option<BasisChoice>, usize) {
     let per = table.primitives_per_point();
     let mut chooser = Chooser {
         table,
@@ -492,16 +506,19 @@ pub(crate) fn choose_basis(
         total: grasp.len() * per,
         hulls: 0,
         best: None,
+        early_stop,
+        stops: 0,
     };
     // The steps of the module docs, in order: later steps start from the best of earlier ones.
     chooser.whole_grasp(full);
     chooser.grown();
     chooser.free_weakest();
-    let hulls = chooser.hulls;
-    chooser.best.map(|mut c| {
+    let (hulls, stops) = (chooser.hulls, chooser.stops);
+    let choice = chooser.best.map(|mut c| {
         c.hulls = hulls;
         c
-    })
+    });
+    (choice, stops)
 }
 
 /// One `choose_basis` call: its arguments, the hulls built so far and the best choice so far.
@@ -522,6 +539,10 @@ struct Chooser<'a> {
     total: usize,
     hulls: usize,
     best: Option<BasisChoice>,
+    /// Whether a basis's floods stop once it cannot beat `best` ([`Chooser::consider`]).
+    early_stop: bool,
+    /// Bases whose floods stopped early.
+    stops: usize,
 }
 
 impl Chooser<'_> {
@@ -532,7 +553,11 @@ impl Chooser<'_> {
         // not better (`RegionScore::better_than` ranks the weakest first), so the best's weakest
         // contact, likely the weakest again, is flooded first and the rest only when needed.
         let (boundary, perimeters) = (self.boundary, self.perimeters);
-        let bar = self.best.as_ref().map(|c| c.score);
+        let bar = self
+            .best
+            .as_ref()
+            .filter(|_| self.early_stop)
+            .map(|c| c.score);
         let mut stop = |r: &ContactRegion, mark: &mut [bool]| {
             bar.is_some_and(|b| {
                 let f = region_share(boundary, perimeters, r, mark);
@@ -553,6 +578,9 @@ impl Chooser<'_> {
             self.min_quality,
             early,
         );
+        if matches!(regions, Ok(None)) {
+            self.stops += 1;
+        }
         if let Ok(Some(regions)) = regions {
             let score = score_regions(self.boundary, self.perimeters, &regions);
             if self
@@ -740,5 +768,66 @@ pub(crate) fn final_hull(
     match hull_analysis_within(&w, table.dim(), closure, whole_hull_facets) {
         Ok(h) if !h.facets.is_empty() => h,
         _ => hull_free_analysis(&w, table.dim(), closure),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::sample_boundary;
+    use crate::kinematics::PosedModel;
+    use crate::model::{bar_chain, Configuration};
+    use crate::synthesis::ContactPlan;
+    use crate::wrench::{ContactModel, TorqueScale, WrenchSpace};
+    use rand::{Rng, SeedableRng};
+
+    /// Stopping a basis's floods once it cannot win changes nothing: on random force-closure
+    /// grasps of a bent three-bar chain, at three floors, with the quick and the thorough
+    /// settings and both rules, the choice (basis, regions, score, hull count) is the one made
+    /// with every basis flooded in full.
+    #[test]
+    fn the_early_stop_makes_the_same_choice() {
+        let model = bar_chain(&[0.6, -0.9]).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+        let boundary = sample_boundary(&posed, 0.02).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        let contact = ContactModel::PointWithFriction { mu: 0.5 };
+        let table = WrenchTable::new(&space, &boundary, &contact).unwrap();
+        let perimeters = Perimeters::new(&boundary);
+        let slots = ContactPlan::auto(&model).slots();
+        let closure = ClosureSettings::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (mut compared, mut stops) = (0, 0);
+        for _ in 0..400 {
+            let g: Vec<usize> = slots
+                .iter()
+                .map(|&b| rng.random_range(boundary.body_range(b)))
+                .collect();
+            let hull = hull_analysis(&table.grasp_primitives(&g), table.dim(), &closure);
+            let Some(q) = hull.quality.filter(|_| hull.verdict.is_force_closure()) else {
+                continue;
+            };
+            for ratio in [1.0, 0.6, 0.3] {
+                for settings in [BasisSettings::quick(), BasisSettings::default()] {
+                    for rule in [RegionRule::Primitive, RegionRule::Paper] {
+                        let task = (&table, &boundary, &perimeters, g.as_slice());
+                        let limits = (&settings, &closure);
+                        let (a, n) =
+                            choose_basis_with(task, Some(&hull), rule, ratio * q, limits, true);
+                        let (b, none) =
+                            choose_basis_with(task, Some(&hull), rule, ratio * q, limits, false);
+                        assert_eq!(a, b, "grasp {g:?} at {ratio}·Q, {rule:?}");
+                        assert_eq!(none, 0);
+                        compared += 1;
+                        stops += n;
+                    }
+                }
+            }
+        }
+        // The stop did happen, often: the comparison is not vacuous.
+        assert!(
+            compared >= 120 && stops >= compared / 4,
+            "{compared} compared, {stops} stops"
+        );
     }
 }
