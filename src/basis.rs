@@ -56,7 +56,6 @@ impl RegionScore {
     }
     /// Lexicographic: the weakest share first, then the total (relative ties within `1e-12`).
     pub fn better_than(&self, other: &RegionScore) -> bool {
-        let tie = |a: Real, b: Real| (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()));
         if !tie(self.weakest, other.weakest) {
             return self.weakest > other.weakest;
         }
@@ -65,6 +64,12 @@ impl RegionScore {
         }
         false
     }
+}
+
+/// Whether two shares (or totals) tie for [`RegionScore::better_than`]: within `1e-12`,
+/// relative.
+fn tie(a: Real, b: Real) -> bool {
+    (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()))
 }
 
 /// Per-body boundary lengths, computed once per boundary so that scoring a grasp costs one pass
@@ -561,8 +566,7 @@ impl Chooser<'_> {
         let mut stop = |r: &ContactRegion, mark: &mut [bool]| {
             bar.is_some_and(|b| {
                 let f = region_share(boundary, perimeters, r, mark);
-                let clear = (f - b.weakest).abs() > 1e-12 * (1.0 + f.abs().max(b.weakest.abs()));
-                clear && f < b.weakest
+                f < b.weakest && !tie(f, b.weakest)
             })
         };
         let early = bar.map(|b| EarlyStop {

@@ -592,34 +592,11 @@ fn with_buffers<T>(n: usize, f: impl FnOnce(&mut Buffers) -> T) -> T {
     })
 }
 
-thread_local! {
-    /// Marks for callers outside the flood fill (scoring regions), all false between calls:
-    /// the region search scores thousands of bases.
-    static SEEN: std::cell::RefCell<Vec<bool>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
 /// Runs `f` with `n` cleared marks (one per boundary point), the thread's own when they are free
-/// (a nested call gets fresh ones); `f` must leave them cleared.
+/// (a nested call gets fresh ones); `f` must leave them cleared. For callers outside the flood
+/// fill (scoring regions): the region search scores thousands of bases.
 pub(crate) fn with_marks<T>(n: usize, f: impl FnOnce(&mut [bool]) -> T) -> T {
-    /// Clears the marks if `f` unwinds half way, so that the thread's next call starts clean.
-    struct Guard<'a>(&'a mut [bool]);
-    impl Drop for Guard<'_> {
-        fn drop(&mut self) {
-            if std::thread::panicking() {
-                self.0.fill(false);
-            }
-        }
-    }
-    SEEN.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut seen) => {
-            if seen.len() < n {
-                seen.resize(n, false);
-            }
-            let guard = Guard(&mut seen[..n]);
-            f(guard.0)
-        }
-        Err(_) => f(&mut vec![false; n]),
-    })
+    with_buffers(n, |b| f(&mut b.seen[..n]))
 }
 
 /// The facets incident to each grasp primitive row (`row_of` as in [`facet_regions`]), as one
@@ -711,8 +688,9 @@ fn flood_fill(
     seen[start] = true;
     touched.clear();
     touched.push(start);
-    // The admitted points are the first `open` of the points marked in that order: `touched`
-    // keeps both, the admitted ones moved to its front, so no list grows twice.
+    // The admitted points are the first `admitted` of the points marked, in the order they were
+    // admitted: `touched` keeps both, the admitted ones moved to its front, so no list grows
+    // twice.
     let mut admitted = 1;
     let mut open = 0;
     while open < admitted {
