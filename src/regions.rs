@@ -653,6 +653,7 @@ fn contact_zone(
     rule: RegionRule,
 ) {
     zone.clear();
+    let chart = chart.sparse();
     let rows = (0..per).map(|c| k * per + c).filter(|&r| is_vertex[r]);
     match rule {
         RegionRule::Paper => {

@@ -325,9 +325,38 @@ impl BodyChart {
         }
         g
     }
+    /// The chart's non-zero rows, for projecting many normals ([`SparseChart::project`]).
+    pub(crate) fn sparse(&self) -> SparseChart {
+        let rows = (0..self.fx.len())
+            .map(|k| (k, [self.fx[k], self.fy[k], self.tau[k]]))
+            .filter(|(_, e)| e.iter().any(|&x| x != 0.0))
+            .collect();
+        SparseChart { rows }
+    }
     /// `(f_x, f_y, τ)` of force `f` at `point`.
     pub fn coordinates(&self, point: &Point2, f: &Vector2) -> [Real; 3] {
         [f.x, f.y, cross(&(point - self.reference), f)]
+    }
+}
+
+/// A [`BodyChart`]'s non-zero rows `(k, [fx_k, fy_k, tau_k])`, in order: the region tests project
+/// every facet normal of a contact's zone through one chart, and a body's columns are zero
+/// outside its ancestors' joints.
+pub(crate) struct SparseChart {
+    rows: Vec<(usize, [Real; 3])>,
+}
+
+impl SparseChart {
+    /// [`BodyChart::project`], term for term in the same order, so the same numbers.
+    pub(crate) fn project(&self, u: &[Real]) -> [Real; 3] {
+        let mut g = [0.0; 3];
+        for &(k, [a, b, c]) in &self.rows {
+            let uk = u[k];
+            g[0] += a * uk;
+            g[1] += b * uk;
+            g[2] += c * uk;
+        }
+        g
     }
 }
 

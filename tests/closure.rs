@@ -245,3 +245,29 @@ fn a_hull_qhull_cannot_build_as_given_is_built_on_a_seeded_perturbation() {
     // The same hull every time: the perturbation is seeded.
     assert_eq!(hull_analysis(&w, d, &all), h);
 }
+
+/// The library prints nothing: Qhull's message for the failed build above (QH6271) goes to the
+/// thread's message file, not to the process's standard error, which a test harness does not
+/// capture for C code. Checked by running the hull in a child process of this test binary.
+#[test]
+fn qhull_messages_stay_off_standard_error() {
+    const CHILD: &str = "CHAINGRASP_QHULL_MESSAGE_CHILD";
+    let w = degenerate_23d();
+    let all = ClosureSettings::builder().max_hull_dim(23).build().unwrap();
+    if std::env::var_os(CHILD).is_some() {
+        assert!(hull_analysis(&w, 23, &all).joggle > 0.0);
+        return;
+    }
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "qhull_messages_stay_off_standard_error",
+            "--exact",
+            "--nocapture",
+        ])
+        .env(CHILD, "1")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("QH"), "Qhull printed: {err}");
+}

@@ -337,7 +337,7 @@ fn qhull_build(
 ) -> Option<(qhull::Qh<'static>, Real)> {
     (0..=JOGGLES.len()).find_map(|level| {
         let (w, size) = joggled(wrenches, level);
-        let mut builder = qhull::Qh::builder().compute(true);
+        let mut builder = quiet(qhull::Qh::builder().compute(true));
         if let Some(n) = stop_after {
             builder = builder
                 .qhull_args([format!("TA{n}")])
@@ -346,6 +346,57 @@ fn qhull_build(
         let qh = builder.build_managed(dim, w).ok()?;
         Some((qh, size))
     })
+}
+
+/// A file that takes Qhull's messages on this thread, opened once and rewound for each hull;
+/// null when it could not be opened.
+struct MessageFile(*mut qhull::sys::FILE);
+
+impl Drop for MessageFile {
+    #[allow(unsafe_code)]
+    fn drop(&mut self) {
+        if !self.0.is_null() {
+            // SAFETY: the file was opened by `tmpfile` and is closed once, at thread exit, when
+            // no hull of this thread is alive (a `Qh` cannot leave the thread that built it).
+            unsafe {
+                qhull::sys::fclose(self.0);
+            }
+        }
+    }
+}
+
+thread_local! {
+    #[allow(unsafe_code)]
+    // SAFETY: `tmpfile` has no precondition; a null answer is kept and means "not opened".
+    static MESSAGES: MessageFile = MessageFile(unsafe { qhull::sys::tmpfile() });
+}
+
+/// `builder` with Qhull's messages going to this thread's [`MessageFile`] instead of a temporary
+/// file of their own: the `qhull` crate opens and closes one for every hull it builds, system
+/// calls that cost an experiment of Algorithm 1's grasps about a sixth of its CPU time
+/// (BENCHMARKS.md, "Qhull's messages"). The messages are never read (a failed build is retried
+/// on a perturbation, and its message is not shown), so one file, rewound for each hull, does;
+/// the library still prints nothing (`tests/closure.rs` checks standard error). When the file
+/// could not be opened, the crate's own capture stays.
+///
+/// The second `unsafe` block of the library: it points Qhull's error stream `qh->ferr` at a
+/// file that stays open for as long as the thread runs, after option parsing (which writes to
+/// the stream only for options this module never passes) and before any point is read.
+#[allow(unsafe_code)]
+fn quiet(builder: qhull::QhBuilder) -> qhull::QhBuilder {
+    let file = MESSAGES.try_with(|m| m.0).unwrap_or(std::ptr::null_mut());
+    if file.is_null() {
+        return builder;
+    }
+    // SAFETY: see the doc comment. The closure runs on the thread that builds the hull, the one
+    // that opened `file`.
+    unsafe {
+        builder.capture_stderr(false).with_configure(move |qh| {
+            qhull::sys::rewind(file);
+            (*qhull::Qh::raw_ptr(qh)).ferr = file;
+            Ok(())
+        })
+    }
 }
 
 /// The checks before any hull: their answer, or the linear and affine ranks the hull needs.
@@ -491,7 +542,7 @@ fn joggled(wrenches: &[Real], level: usize) -> (Vec<Real>, Real) {
 /// Qhull's documentation pairs with it): about 13 kB a hull, so a region search of thousands of
 /// hulls, or a long experiment in one process, would otherwise grow by gigabytes.
 ///
-/// This is the one `unsafe` block of the library. It is sound because it runs Qhull's own
+/// One of the library's two `unsafe` blocks (the other is [`quiet`]). It is sound because it runs Qhull's own
 /// documented shutdown sequence on a live `qhT` whose facets the caller has finished reading;
 /// the crate's drop then calls `qh_freeqhull` again on the cleared structure, where every list
 /// is empty and every buffer pointer is null, which Qhull's free routines accept.

@@ -172,26 +172,46 @@ fn build_small(
     }
     SCRATCH.with(|s| {
         let mut s = s.borrow_mut();
-        Builder {
-            w: wrenches,
-            d: dim,
-            eps: DEGENERATE * scale,
-            cop: COPLANAR * scale,
-            pivot: PIVOT * scale,
-            strict,
-            s: &mut s,
-        }
-        .build()?;
+        let tolerances = (DEGENERATE * scale, COPLANAR * scale, PIVOT * scale);
+        // One build per dimension, so that every loop over coordinates has a known length.
+        let built = match dim {
+            2 => build_in::<2>(wrenches, tolerances, strict, &mut s),
+            3 => build_in::<3>(wrenches, tolerances, strict, &mut s),
+            4 => build_in::<4>(wrenches, tolerances, strict, &mut s),
+            5 => build_in::<5>(wrenches, tolerances, strict, &mut s),
+            6 => build_in::<6>(wrenches, tolerances, strict, &mut s),
+            7 => build_in::<7>(wrenches, tolerances, strict, &mut s),
+            8 => build_in::<8>(wrenches, tolerances, strict, &mut s),
+            _ => None,
+        };
+        built?;
         Some(analysis(
             &s.faces, &s.groups, wrenches, dim, scale, settings,
         ))
     })
 }
 
+/// [`Builder::build`] in dimension `D`, with the tolerances `(eps, cop, pivot)`.
+fn build_in<const D: usize>(
+    w: &[Real],
+    (eps, cop, pivot): (Real, Real, Real),
+    strict: bool,
+    s: &mut Scratch,
+) -> Option<()> {
+    Builder::<D> {
+        w,
+        eps,
+        cop,
+        pivot,
+        strict,
+        s,
+    }
+    .build()
+}
+
 /// One build: the rows, the tolerances and the buffers.
-struct Builder<'a> {
+struct Builder<'a, const D: usize> {
     w: &'a [Real],
-    d: usize,
     eps: Real,
     cop: Real,
     pivot: Real,
@@ -201,19 +221,21 @@ struct Builder<'a> {
     s: &'a mut Scratch,
 }
 
-impl Builder<'_> {
-    fn row(&self, i: usize) -> &[Real] {
-        &self.w[i * self.d..(i + 1) * self.d]
+impl<const D: usize> Builder<'_, D> {
+    fn row(&self, i: usize) -> &[Real; D] {
+        self.w[i * D..(i + 1) * D]
+            .try_into()
+            .expect("a row has D coordinates")
     }
 
     /// The whole hull, or `None` on input this module leaves to Qhull.
     fn build(mut self) -> Option<()> {
-        let m = self.w.len() / self.d;
+        let m = self.w.len() / D;
         let simplex = self.initial_simplex()?;
         let mut centre = [0.0; MAX_DIM];
         for &i in &simplex {
             for (c, x) in centre.iter_mut().zip(self.row(i)) {
-                *c += x / (self.d + 1) as Real;
+                *c += x / (D + 1) as Real;
             }
         }
         let mut order: Vec<usize> = simplex.clone();
@@ -221,8 +243,8 @@ impl Builder<'_> {
         self.s.faces.clear();
         self.simplex_faces(&simplex, &centre)?;
         self.s.live.clear();
-        self.s.live.extend(0..=self.d as u32);
-        for (step, &p) in order.iter().enumerate().skip(self.d + 1) {
+        self.s.live.extend(0..=D as u32);
+        for (step, &p) in order.iter().enumerate().skip(D + 1) {
             self.insert(p, step + 1, &centre)?;
         }
         self.check_final(&order)?;
@@ -243,7 +265,7 @@ impl Builder<'_> {
     /// farthest from the affine span of those chosen; `None` when a height is below the pivot
     /// tolerance (flat or nearly flat input: Qhull and the rank check decide it).
     fn initial_simplex(&self) -> Option<Vec<usize>> {
-        let (d, m) = (self.d, self.w.len() / self.d);
+        let (d, m) = (D, self.w.len() / D);
         let mut mean = [0.0; MAX_DIM];
         for i in 0..m {
             for (c, x) in mean.iter_mut().zip(self.row(i)) {
@@ -287,7 +309,7 @@ impl Builder<'_> {
 
     /// The `d + 1` facets of the first simplex, each opposite one of its vertices.
     fn simplex_faces(&mut self, simplex: &[usize], centre: &[Real; MAX_DIM]) -> Option<()> {
-        let d = self.d;
+        let d = D;
         for skip in 0..=d {
             let mut verts = [0u8; MAX_DIM];
             let mut neigh = [0u32; MAX_DIM];
@@ -314,8 +336,8 @@ impl Builder<'_> {
         centre: &[Real; MAX_DIM],
         born: usize,
     ) -> Option<Face> {
-        let d = self.d;
-        let mut normal = hyperplane_normal(self.w, d, &verts[..d], self.pivot)?;
+        let d = D;
+        let mut normal = hyperplane_normal::<D>(self.w, &verts[..d], self.pivot)?;
         let v0 = self.row(verts[0] as usize);
         let mut offset: Real = (0..d).map(|c| normal[c] * v0[c]).sum();
         let inside: Real = (0..d).map(|c| normal[c] * centre[c]).sum::<Real>() - offset;
@@ -342,13 +364,13 @@ impl Builder<'_> {
 
     fn distance(&self, f: &Face, p: usize) -> Real {
         let r = self.row(p);
-        (0..self.d).map(|c| f.normal[c] * r[c]).sum::<Real>() - f.offset
+        (0..D).map(|c| f.normal[c] * r[c]).sum::<Real>() - f.offset
     }
 
     /// Takes row `p` in (the `born`-th row of the insertion order): the facets it sees are
     /// replaced by the cones from their horizon ridges to `p`.
     fn insert(&mut self, p: usize, born: usize, centre: &[Real; MAX_DIM]) -> Option<()> {
-        let d = self.d;
+        let d = D;
         let n = self.s.faces.len();
         self.s.visible.clear();
         self.s.is_visible.clear();
@@ -406,7 +428,7 @@ impl Builder<'_> {
         born: usize,
         centre: &[Real; MAX_DIM],
     ) -> Option<()> {
-        let d = self.d;
+        let d = D;
         let old = self.s.faces[k];
         let mut verts = old.verts;
         verts[i] = p as u8;
@@ -452,7 +474,7 @@ impl Builder<'_> {
         born: usize,
         centre: &[Real; MAX_DIM],
     ) -> Option<Face> {
-        let d = self.d;
+        let d = D;
         let (a, b) = (&self.s.faces[k], &self.s.faces[g]);
         let (da, db) = (self.s.dist[k], self.s.dist[g]);
         if da < self.pivot {
@@ -561,7 +583,7 @@ impl Builder<'_> {
         }
         for k in (0..n).filter(|&k| self.s.faces[k].alive) {
             let f = self.s.faces[k];
-            for &g in &f.neigh[..self.d] {
+            for &g in &f.neigh[..D] {
                 let other = self.s.faces[g as usize].mask & !f.mask;
                 let h = self.distance(&f, other.trailing_zeros() as usize);
                 if h.abs() <= self.cop {
@@ -592,7 +614,7 @@ impl Builder<'_> {
     /// before rows beyond it on the same face) is not, and Qhull would not list it; such input is
     /// left to Qhull.
     fn check_vertices(&self) -> Option<()> {
-        let d = self.d;
+        let d = D;
         let all = self.s.groups.iter().fold(0u32, |a, g| a | g.1);
         for v in (0..32).filter(|v| all & (1 << v) != 0) {
             let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
@@ -629,7 +651,12 @@ impl Builder<'_> {
 
 /// The unit normal of the hyperplane through rows `verts` of `w` (`d` of them), by Gaussian
 /// elimination with full pivoting on their differences; `None` when a pivot is below `pivot`.
-fn hyperplane_normal(w: &[Real], d: usize, verts: &[u8], pivot: Real) -> Option<[Real; MAX_DIM]> {
+fn hyperplane_normal<const D: usize>(
+    w: &[Real],
+    verts: &[u8],
+    pivot: Real,
+) -> Option<[Real; MAX_DIM]> {
+    let d = D;
     let row = |i: u8| &w[i as usize * d..(i as usize + 1) * d];
     let v0 = row(verts[0]);
     let mut a = [[0.0; MAX_DIM]; MAX_DIM];
@@ -695,9 +722,15 @@ fn analysis(
         .iter()
         .map(|&(rep, mask)| {
             let f = &faces[rep as usize];
-            let ws: Vec<usize> = (0..m).filter(|&v| mask & (1 << v) != 0).collect();
-            for &v in &ws {
+            // Sized once: a facet of a `d`-dimensional hull has at least `d` vertices, more than
+            // a growing vector's first allocation holds.
+            let mut ws = Vec::with_capacity(mask.count_ones() as usize);
+            let mut bits = mask;
+            while bits != 0 {
+                let v = bits.trailing_zeros() as usize;
+                ws.push(v);
                 is_vertex[v] = true;
+                bits &= bits - 1;
             }
             Facet {
                 normal: f.normal[..d].to_vec(),
