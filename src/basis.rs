@@ -20,13 +20,13 @@
 
 use crate::boundary::Boundary;
 use crate::closure::{
-    hull_analysis, hull_analysis_within, hull_free_analysis, small_hull_analysis, ClosureSettings,
-    HullAnalysis, HullMethod,
+    hull_analysis, hull_analysis_within, hull_free_analysis, small_hull_flat, ClosureSettings,
+    FlatHull, HullAnalysis, HullMethod,
 };
 use crate::math::Real;
 use crate::regions::{
-    basis_hull_by, body_perimeter, subpolytope_regions_of, with_marks, ContactRegion, EarlyStop,
-    HullFn, RegionBasis, RegionRule,
+    basis_hull_by, body_perimeter, qhull_flat, subpolytope_regions_of, with_marks, ContactRegion,
+    EarlyStop, FlatBasis, HullFn, RegionBasis, RegionRule,
 };
 use crate::wrench::WrenchTable;
 
@@ -324,15 +324,8 @@ pub fn grow_basis(
     hulls: &mut usize,
 ) -> Option<RegionBasis> {
     let limits = (max_facets, closure);
-    grow_basis_by(
-        table,
-        grasp,
-        q_target,
-        forbidden,
-        limits,
-        hull_analysis,
-        hulls,
-    )
+    grow_basis_by(table, grasp, q_target, forbidden, limits, qhull_flat, hulls)
+        .map(FlatBasis::into_basis)
 }
 
 /// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull).
@@ -344,7 +337,7 @@ fn grow_basis_by(
     (max_facets, closure): (usize, &ClosureSettings),
     hull: HullFn,
     hulls: &mut usize,
-) -> Option<RegionBasis> {
+) -> Option<FlatBasis> {
     let d = table.dim();
     let per = table.primitives_per_point();
     let total = grasp.len() * per;
@@ -360,14 +353,15 @@ fn grow_basis_by(
         s.sort_unstable();
         let b = basis_hull_by(table, grasp, &s, closure, hull);
         *hulls += 1;
-        if b.hull.facets.is_empty() || b.hull.facets.len() > max_facets {
+        let facets = b.hull.facet_count();
+        if facets == 0 || facets > max_facets {
             return None;
         }
         let (fi, off) = closest_facet(&b.hull)?;
         if off >= q_target && b.hull.verdict.is_force_closure() {
             return Some(b);
         }
-        let next = farthest_beyond(&b.hull.facets[fi].normal, off, &allowed, &s, &row)?;
+        let next = farthest_beyond(b.hull.normal(fi), off, &allowed, &s, &row)?;
         s.push(next);
     }
 }
@@ -415,11 +409,11 @@ fn initial_simplex<'a>(
     Some(chosen)
 }
 
-fn closest_facet(h: &HullAnalysis) -> Option<(usize, Real)> {
-    h.facets
+fn closest_facet(h: &FlatHull) -> Option<(usize, Real)> {
+    h.offsets()
         .iter()
+        .copied()
         .enumerate()
-        .map(|(k, f)| (k, f.offset))
         .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
@@ -447,20 +441,12 @@ fn farthest_beyond<'a>(
 }
 
 /// The facets of `basis` at the vertices of contact `k`, closest first.
-fn facets_at_contact(basis: &RegionBasis, k: usize, per: usize) -> Vec<usize> {
-    let mut v: Vec<usize> = basis
-        .hull
-        .facets
-        .iter()
-        .enumerate()
-        .filter(|(_, f)| f.wrenches.iter().any(|&j| basis.rows[j] / per == k))
-        .map(|(i, _)| i)
+fn facets_at_contact(basis: &FlatBasis, k: usize, per: usize) -> Vec<usize> {
+    let h = &basis.hull;
+    let mut v: Vec<usize> = (0..h.facet_count())
+        .filter(|&i| h.vertices(i).iter().any(|&j| basis.rows[j] / per == k))
         .collect();
-    v.sort_by(|&a, &b| {
-        basis.hull.facets[a]
-            .offset
-            .total_cmp(&basis.hull.facets[b].offset)
-    });
+    v.sort_by(|&a, &b| h.offset(a).total_cmp(&h.offset(b)));
     v
 }
 
@@ -470,14 +456,14 @@ fn facets_at_contact(basis: &RegionBasis, k: usize, per: usize) -> Vec<usize> {
 /// or, above the facet budget, the grown bases did not get there).
 ///
 /// `full` may pass the grasp's own hull when already built (it must be the hull of every row,
-/// in order: `hull_analysis(&table.grasp_primitives(grasp), ..)`); it is then not rebuilt.
+/// in order: `hull_analysis(&table.grasp_primitives(grasp), ..)`, flat); it is then not rebuilt.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn choose_basis(
     table: &WrenchTable,
     boundary: &Boundary,
     perimeters: &Perimeters,
     grasp: &[usize],
-    full: Option<&HullAnalysis>,
+    full: Option<&FlatHull>,
     rule: RegionRule,
     min_quality: Real,
     settings: &BasisSettings,
@@ -491,7 +477,7 @@ pub(crate) fn choose_basis(
 /// how many bases it stopped: the choice is the same either way, which the tests check.
 fn choose_basis_with(
     (table, boundary, perimeters, grasp): (&WrenchTable, &Boundary, &Perimeters, &[usize]),
-    full: Option<&HullAnalysis>,
+    full: Option<&FlatHull>,
     rule: RegionRule,
     min_quality: Real,
     (settings, closure): (&BasisSettings, &ClosureSettings),
@@ -553,7 +539,7 @@ struct Chooser<'a> {
 impl Chooser<'_> {
     /// Keeps `b` when its regions score better than the best so far; a basis the region rule
     /// refuses is skipped.
-    fn consider(&mut self, (rows, hull): (&[usize], &HullAnalysis), is_full: bool) {
+    fn consider(&mut self, (rows, hull): (&[usize], &FlatHull), is_full: bool) {
         // A region clearly smaller than the best choice's weakest settles that this basis is
         // not better (`RegionScore::better_than` ranks the weakest first), so the best's weakest
         // contact, likely the weakest again, is flooded first and the rest only when needed.
@@ -595,7 +581,7 @@ impl Chooser<'_> {
                 self.best = Some(BasisChoice {
                     basis: RegionBasis {
                         rows: rows.to_vec(),
-                        hull: hull.clone(),
+                        hull: hull.to_analysis(),
                     },
                     regions,
                     score,
@@ -607,7 +593,7 @@ impl Chooser<'_> {
     }
 
     /// The hull of the rows `rows` (sorted), counted.
-    fn hull_of(&mut self, rows: &[usize]) -> RegionBasis {
+    fn hull_of(&mut self, rows: &[usize]) -> FlatBasis {
         self.hulls += 1;
         basis_hull_by(self.table, self.grasp, rows, self.closure, self.hull_fn())
     }
@@ -615,14 +601,14 @@ impl Chooser<'_> {
     /// How sub-polytope hulls are built ([`BasisSettings::small_hulls`]).
     fn hull_fn(&self) -> HullFn {
         if self.settings.small_hulls {
-            small_hull_analysis
+            small_hull_flat
         } else {
-            hull_analysis
+            qhull_flat
         }
     }
 
     /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted.
-    fn grow(&mut self, forbidden: &[bool]) -> Option<RegionBasis> {
+    fn grow(&mut self, forbidden: &[bool]) -> Option<FlatBasis> {
         grow_basis_by(
             self.table,
             self.grasp,
@@ -638,10 +624,10 @@ impl Chooser<'_> {
     /// `whole_hull_facets`. A given hull without facets is not rebuilt: the caller's decision
     /// (`final_hull`'s budget, the hull test's dimension) stands, so a hull over the budget is
     /// never paid for twice.
-    fn whole_grasp(&mut self, full: Option<&HullAnalysis>) {
+    fn whole_grasp(&mut self, full: Option<&FlatHull>) {
         let all: Vec<usize> = (0..self.total).collect();
         let hull = match full {
-            Some(h) if h.method == HullMethod::Qhull && !h.facets.is_empty() => {
+            Some(h) if h.method == HullMethod::Qhull && h.facet_count() > 0 => {
                 self.consider((&all, h), true);
                 return;
             }
@@ -656,7 +642,7 @@ impl Chooser<'_> {
                     self.settings.whole_hull_facets,
                 );
                 match within {
-                    Ok(h) => h,
+                    Ok(h) => FlatHull::from_analysis(&h),
                     Err(_) => return,
                 }
             }
@@ -680,7 +666,8 @@ impl Chooser<'_> {
             rows.push(next);
             rows.sort_unstable();
             let b = self.hull_of(&rows);
-            if b.hull.facets.is_empty() || b.hull.facets.len() > self.settings.max_facets {
+            let facets = b.hull.facet_count();
+            if facets == 0 || facets > self.settings.max_facets {
                 break;
             }
             self.consider((&b.rows, &b.hull), rows.len() == self.total);
@@ -691,7 +678,7 @@ impl Chooser<'_> {
     /// The row to add to `current` next: the farthest beyond the closest facet at the best
     /// choice's weakest contact that has a row beyond it (any closest facet when that contact has
     /// no vertex in `current`).
-    fn extra_row(&self, current: &RegionBasis) -> Option<usize> {
+    fn extra_row(&self, current: &FlatBasis) -> Option<usize> {
         let (table, grasp, per) = (self.table, self.grasp, self.per);
         let row = |r: usize| table.primitive(grasp[r / per], r % per);
         let all: Vec<usize> = (0..self.total).collect();
@@ -703,10 +690,10 @@ impl Chooser<'_> {
                 .into_iter()
                 .collect();
         }
-        candidates.iter().find_map(|&fi| {
-            let f = &current.hull.facets[fi];
-            farthest_beyond(&f.normal, f.offset, &all, &current.rows, &row)
-        })
+        let h = &current.hull;
+        candidates
+            .iter()
+            .find_map(|&fi| farthest_beyond(h.normal(fi), h.offset(fi), &all, &current.rows, &row))
     }
 
     /// Step 3: up to `free_rounds` times, free the best choice's weakest contact (once each):
@@ -723,7 +710,7 @@ impl Chooser<'_> {
             let (forbidden, without) = freeing(c, k, self.grasp.len(), self.per);
             if without.len() > self.table.dim() {
                 let b = self.hull_of(&without);
-                if b.hull.facets.len() <= self.settings.max_facets {
+                if b.hull.facet_count() <= self.settings.max_facets {
                     self.consider((&b.rows, &b.hull), false);
                 }
             }
@@ -811,6 +798,7 @@ mod tests {
             let Some(q) = hull.quality.filter(|_| hull.verdict.is_force_closure()) else {
                 continue;
             };
+            let hull = FlatHull::from_analysis(&hull);
             for ratio in [1.0, 0.6, 0.3] {
                 for settings in [BasisSettings::quick(), BasisSettings::default()] {
                     for rule in [RegionRule::Primitive, RegionRule::Paper] {

@@ -2,7 +2,7 @@
 //! the sampling check of their guarantee (conventions §5).
 
 use crate::boundary::{Boundary, BoundaryPoint};
-use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis};
+use crate::closure::{hull_analysis, ClosureSettings, ClosureVerdict, FlatHull, HullAnalysis};
 use crate::math::Real;
 use crate::math::Vector2;
 use crate::wrench::{ContactModel, WrenchTable};
@@ -288,7 +288,7 @@ pub fn contact_regions(
         table,
         boundary,
         grasp,
-        &hull.facets,
+        &FlatHull::from_analysis(hull),
         &|r| Some(r),
         &hull.is_vertex,
         rule,
@@ -314,7 +314,8 @@ impl RegionBasis {
     /// `Q(P)`: the distance from the origin to the closest facet of `conv(S)` (`None` without
     /// a hull). The regions of [`subpolytope_regions`] guarantee `q_min` only when this is `≥ q_min`.
     pub fn quality(&self) -> Option<Real> {
-        basis_quality(&self.hull)
+        let h = &self.hull;
+        basis_quality(&h.verdict, h.facets.len(), h.quality)
     }
     /// The facet count of `conv(S)`.
     pub fn facet_count(&self) -> usize {
@@ -323,7 +324,26 @@ impl RegionBasis {
     /// Per grasp row (of a grasp with `rows_total` primitive rows): whether it is a vertex of
     /// `conv(S)`, i.e. whether it constrains its contact's region.
     pub fn constrained_rows(&self, rows_total: usize) -> Vec<bool> {
-        constrained_rows(&self.rows, &self.hull, rows_total)
+        constrained_rows(&self.rows, &self.hull.is_vertex, rows_total)
+    }
+}
+
+/// A [`RegionBasis`] with its hull flat: the region search's many bases, of which it keeps one.
+#[derive(Clone, Debug)]
+pub(crate) struct FlatBasis {
+    /// [`RegionBasis::rows`].
+    pub(crate) rows: Vec<usize>,
+    /// [`RegionBasis::hull`], flat.
+    pub(crate) hull: FlatHull,
+}
+
+impl FlatBasis {
+    /// The same basis with its hull as a [`HullAnalysis`].
+    pub(crate) fn into_basis(self) -> RegionBasis {
+        RegionBasis {
+            hull: self.hull.to_analysis(),
+            rows: self.rows,
+        }
     }
 }
 
@@ -336,12 +356,17 @@ pub fn basis_hull(
     rows: &[usize],
     settings: &ClosureSettings,
 ) -> RegionBasis {
-    basis_hull_by(table, grasp, rows, settings, hull_analysis)
+    basis_hull_by(table, grasp, rows, settings, qhull_flat).into_basis()
 }
 
-/// A hull test with [`hull_analysis`]'s signature: Qhull's, or the small hull's
-/// ([`crate::closure::small_hull_analysis`]).
-pub(crate) type HullFn = fn(&[Real], usize, &ClosureSettings) -> HullAnalysis;
+/// A hull test with [`hull_analysis`]'s arguments and a flat answer: Qhull's ([`qhull_flat`]), or
+/// the small hull's ([`crate::closure::small_hull_flat`]).
+pub(crate) type HullFn = fn(&[Real], usize, &ClosureSettings) -> FlatHull;
+
+/// [`hull_analysis`] (Qhull), flat.
+pub(crate) fn qhull_flat(w: &[Real], dim: usize, settings: &ClosureSettings) -> FlatHull {
+    FlatHull::from_analysis(&hull_analysis(w, dim, settings))
+}
 
 /// [`basis_hull`] with the hull built by `hull`.
 pub(crate) fn basis_hull_by(
@@ -350,7 +375,7 @@ pub(crate) fn basis_hull_by(
     rows: &[usize],
     settings: &ClosureSettings,
     hull: HullFn,
-) -> RegionBasis {
+) -> FlatBasis {
     let d = table.dim();
     let per = table.primitives_per_point();
     let mut w = Vec::with_capacity(rows.len() * d);
@@ -364,7 +389,7 @@ pub(crate) fn basis_hull_by(
         .max_hull_dim(usize::MAX)
         .build()
         .expect("the tolerance comes from valid settings");
-    RegionBasis {
+    FlatBasis {
         rows: rows.to_vec(),
         hull: hull(&w, d, &always),
     }
@@ -415,7 +440,7 @@ pub fn subpolytope_regions(
         table,
         boundary,
         grasp,
-        (&basis.rows, &basis.hull),
+        (&basis.rows, &FlatHull::from_analysis(&basis.hull)),
         rule,
         min_quality,
         None,
@@ -439,7 +464,7 @@ pub(crate) fn subpolytope_regions_of(
     table: &WrenchTable,
     boundary: &Boundary,
     grasp: &[usize],
-    (rows, hull): (&[usize], &HullAnalysis),
+    (rows, hull): (&[usize], &FlatHull),
     rule: RegionRule,
     min_quality: Real,
     early: Option<EarlyStop<'_>>,
@@ -450,7 +475,8 @@ pub(crate) fn subpolytope_regions_of(
             return Err(BasisError::BadRow { row: r });
         }
     }
-    let quality = basis_quality(hull).ok_or(BasisError::NotClosure)?;
+    let quality = basis_quality(&hull.verdict, hull.facet_count(), hull.quality)
+        .ok_or(BasisError::NotClosure)?;
     // A NaN `q_min` is refused too.
     if quality.partial_cmp(&min_quality).is_none_or(|o| o.is_lt()) {
         return Err(BasisError::TooSmall {
@@ -462,27 +488,33 @@ pub(crate) fn subpolytope_regions_of(
         table,
         boundary,
         grasp,
-        &hull.facets,
+        hull,
         &|j| rows.get(j).copied(),
-        &constrained_rows(rows, hull, total),
+        &constrained_rows(rows, &hull.is_vertex, total),
         rule,
         min_quality,
         early,
     ))
 }
 
-/// [`RegionBasis::quality`] of the hull of a basis.
-fn basis_quality(hull: &HullAnalysis) -> Option<Real> {
-    (hull.verdict.is_force_closure() && !hull.facets.is_empty())
-        .then_some(hull.quality)
+/// [`RegionBasis::quality`] of a basis whose hull has the verdict `verdict`, `facets` facets and
+/// the quality `quality`.
+pub(crate) fn basis_quality(
+    verdict: &ClosureVerdict,
+    facets: usize,
+    quality: Option<Real>,
+) -> Option<Real> {
+    (verdict.is_force_closure() && facets > 0)
+        .then_some(quality)
         .flatten()
 }
 
-/// [`RegionBasis::constrained_rows`] of the basis `(rows, hull)`.
-fn constrained_rows(rows: &[usize], hull: &HullAnalysis, rows_total: usize) -> Vec<bool> {
+/// [`RegionBasis::constrained_rows`] of the basis `rows` whose hull has the vertices
+/// `is_vertex`.
+pub(crate) fn constrained_rows(rows: &[usize], is_vertex: &[bool], rows_total: usize) -> Vec<bool> {
     let mut v = vec![false; rows_total];
     for (j, &r) in rows.iter().enumerate() {
-        if r < rows_total && hull.is_vertex.get(j).copied().unwrap_or(false) {
+        if r < rows_total && is_vertex.get(j).copied().unwrap_or(false) {
             v[r] = true;
         }
     }
@@ -500,7 +532,7 @@ fn facet_regions(
     table: &WrenchTable,
     boundary: &Boundary,
     grasp: &[usize],
-    facets: &[crate::closure::Facet],
+    facets: &FlatHull,
     row_of: &dyn Fn(usize) -> Option<usize>,
     is_vertex: &[bool],
     rule: RegionRule,
@@ -608,17 +640,12 @@ struct Incident {
 }
 
 impl Incident {
-    fn build(
-        &mut self,
-        facets: &[crate::closure::Facet],
-        row_of: &dyn Fn(usize) -> Option<usize>,
-        rows: usize,
-    ) {
+    fn build(&mut self, facets: &FlatHull, row_of: &dyn Fn(usize) -> Option<usize>, rows: usize) {
         let row = |w: usize| row_of(w).filter(|&r| r < rows);
         self.start.clear();
         self.start.resize(rows + 1, 0);
-        for f in facets {
-            for r in f.wrenches.iter().filter_map(|&w| row(w)) {
+        for f in 0..facets.facet_count() {
+            for r in facets.vertices(f).iter().filter_map(|&w| row(w)) {
                 self.start[r + 1] += 1;
             }
         }
@@ -628,8 +655,8 @@ impl Incident {
         self.list.clear();
         self.list.resize(self.start[rows], 0);
         let mut next = self.start.clone();
-        for (v, f) in facets.iter().enumerate() {
-            for r in f.wrenches.iter().filter_map(|&w| row(w)) {
+        for v in 0..facets.facet_count() {
+            for r in facets.vertices(v).iter().filter_map(|&w| row(w)) {
                 self.list[next[r]] = v;
                 next[r] += 1;
             }
@@ -645,7 +672,7 @@ impl Incident {
 /// one per row for the primitive rule.
 fn contact_zone(
     zone: &mut Zone,
-    facets: &[crate::closure::Facet],
+    facets: &FlatHull,
     incident: &Incident,
     is_vertex: &[bool],
     chart: &crate::wrench::BodyChart,
@@ -661,7 +688,7 @@ fn contact_zone(
             all.sort_unstable();
             all.dedup();
             zone.normals
-                .extend(all.iter().map(|&v| chart.project(&facets[v].normal)));
+                .extend(all.iter().map(|&v| chart.project(facets.normal(v))));
             zone.end_set();
         }
         RegionRule::Primitive => {
@@ -670,7 +697,7 @@ fn contact_zone(
                     incident
                         .of(r)
                         .iter()
-                        .map(|&v| chart.project(&facets[v].normal)),
+                        .map(|&v| chart.project(facets.normal(v))),
                 );
                 zone.end_set();
             }
@@ -983,7 +1010,8 @@ mod tests {
         let q = hull.quality.unwrap() * (1.0 - 1e-9);
         let per = table.primitives_per_point();
         let mut incident = Incident::default();
-        incident.build(&hull.facets, &|r| Some(r), grasp.len() * per);
+        let flat = FlatHull::from_analysis(&hull);
+        incident.build(&flat, &|r| Some(r), grasp.len() * per);
         // Only the primitive rule promises it: the paper rule asks one primitive to clear the
         // facets of both, which the contact's own primitives need not do (on this grasp none
         // does). The flood fill puts the contact in its region either way, which is sound: a
@@ -995,7 +1023,7 @@ mod tests {
             let mut zone = Zone::default();
             contact_zone(
                 &mut zone,
-                &hull.facets,
+                &flat,
                 &incident,
                 &hull.is_vertex,
                 chart,

@@ -6,12 +6,14 @@
 //! [`lp_analysis`] decides it by linear programming with Clarabel, with no hull at all. Each checks
 //! the other. Outcomes are values ([`ClosureVerdict`]); only bad settings are errors.
 
+mod flat;
 mod hull;
 mod lp;
 mod separation;
 mod small_hull;
 mod witness;
 
+pub(crate) use flat::FlatHull;
 pub use hull::{
     hull_analysis, hull_analysis_within, hull_free_analysis, Facet, HullAnalysis, HullMethod,
     HullOverBudget,
@@ -21,8 +23,8 @@ pub use lp::{
     LpStatus, LpVerdict,
 };
 pub(crate) use separation::{clearly_outside, dot, separating_facet};
-pub(crate) use small_hull::small_hull_refusal;
 pub use small_hull::{clearly_not_force_closure, small_hull_analysis, try_small_hull};
+pub(crate) use small_hull::{small_hull_flat, small_hull_refusal, small_hull_refusal_flat};
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
 pub(crate) use witness::Witnesses;

@@ -19,7 +19,8 @@
 //! answer is the one [`hull_analysis`] gives, facet for facet (normals and offsets to rounding),
 //! in another facet order; the unit tests and `examples/small_hull.rs` compare the two.
 
-use super::hull::{hull_analysis, Facet, HullAnalysis, HullMethod};
+use super::flat::FlatHull;
+use super::hull::{hull_analysis, HullAnalysis};
 use super::{wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
 use crate::math::Real;
 use std::cell::RefCell;
@@ -101,8 +102,20 @@ pub fn small_hull_analysis(
     dim: usize,
     settings: &ClosureSettings,
 ) -> HullAnalysis {
-    try_small_hull(wrenches, dim, settings)
+    build_small(wrenches, dim, settings, true)
+        .map(|h| h.to_analysis())
         .unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
+}
+
+/// [`small_hull_analysis`], flat: for the region search's bases, which read the facets many
+/// times and keep few of them.
+pub(crate) fn small_hull_flat(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+) -> FlatHull {
+    build_small(wrenches, dim, settings, true)
+        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(wrenches, dim, settings)))
 }
 
 /// The hull of this module alone: `Some` exactly when [`small_hull_analysis`] answers without
@@ -112,7 +125,7 @@ pub fn try_small_hull(
     dim: usize,
     settings: &ClosureSettings,
 ) -> Option<HullAnalysis> {
-    build_small(wrenches, dim, settings, true)
+    build_small(wrenches, dim, settings, true).map(|h| h.to_analysis())
 }
 
 /// The hull for refusing a candidate whose `Q` is below a bar by far more than round-off: this
@@ -125,7 +138,18 @@ pub(crate) fn small_hull_refusal(
     settings: &ClosureSettings,
 ) -> HullAnalysis {
     build_small(wrenches, dim, settings, false)
+        .map(|h| h.to_analysis())
         .unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
+}
+
+/// [`small_hull_refusal`], flat (the region search's floor test).
+pub(crate) fn small_hull_refusal_flat(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+) -> FlatHull {
+    build_small(wrenches, dim, settings, false)
+        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(wrenches, dim, settings)))
 }
 
 /// Whether the wrenches (rows of `w`, dimension `dim`) are shown not force-closure without
@@ -153,7 +177,7 @@ fn build_small(
     dim: usize,
     settings: &ClosureSettings,
     strict: bool,
-) -> Option<HullAnalysis> {
+) -> Option<FlatHull> {
     if !(2..=MAX_DIM.min(settings.max_hull_dim())).contains(&dim)
         || !wrenches.len().is_multiple_of(dim)
     {
@@ -707,7 +731,7 @@ fn hyperplane_normal<const D: usize>(
     Some(n)
 }
 
-/// The [`HullAnalysis`] of the merged facets, as [`hull_analysis`] would state it.
+/// The [`HullAnalysis`] of the merged facets, as [`hull_analysis`] would state it (flat).
 fn analysis(
     faces: &[Face],
     groups: &[(u32, u32)],
@@ -715,55 +739,46 @@ fn analysis(
     d: usize,
     scale: Real,
     settings: &ClosureSettings,
-) -> HullAnalysis {
+) -> FlatHull {
     let m = w.len() / d;
-    let mut is_vertex = vec![false; m];
-    let facets: Vec<Facet> = groups
-        .iter()
-        .map(|&(rep, mask)| {
-            let f = &faces[rep as usize];
-            // Sized once: a facet of a `d`-dimensional hull has at least `d` vertices, more than
-            // a growing vector's first allocation holds.
-            let mut ws = Vec::with_capacity(mask.count_ones() as usize);
-            let mut bits = mask;
-            while bits != 0 {
+    let mut hull = FlatHull::new(d, groups.len(), vec![false; m]);
+    for &(rep, mask) in groups {
+        let f = &faces[rep as usize];
+        let mut bits = mask;
+        let vertices = std::iter::from_fn(|| {
+            (bits != 0).then(|| {
                 let v = bits.trailing_zeros() as usize;
-                ws.push(v);
-                is_vertex[v] = true;
                 bits &= bits - 1;
-            }
-            Facet {
-                normal: f.normal[..d].to_vec(),
-                offset: f.offset,
-                wrenches: ws,
-            }
-        })
-        .collect();
-    let (closest, q) = facets
+                v
+            })
+        });
+        hull.push(&f.normal, f.offset, vertices);
+        let mut bits = mask;
+        while bits != 0 {
+            hull.is_vertex[bits.trailing_zeros() as usize] = true;
+            bits &= bits - 1;
+        }
+    }
+    let (closest, q) = hull
+        .offsets()
         .iter()
+        .copied()
         .enumerate()
-        .map(|(k, f)| (k, f.offset))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .expect("a simplex has facets");
-    let verdict = if q > settings.tolerance() * scale {
+    hull.verdict = if q > settings.tolerance() * scale {
         ClosureVerdict::ForceClosure
     } else {
         ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior)
     };
-    HullAnalysis {
-        verdict,
-        rank: d,
-        quality: Some(q),
-        facets,
-        closest: Some(closest),
-        is_vertex,
-        method: HullMethod::Qhull,
-        joggle: 0.0,
-    }
+    hull.quality = Some(q);
+    hull.closest = Some(closest);
+    hull
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::hull::Facet;
     use super::super::test_sets::{flat, octahedron, shifted, square};
     use super::*;
     use rand::{Rng, SeedableRng};

@@ -6,6 +6,7 @@
 //! cannot pass; the directions worth trying are the closest facets of grasps already refused,
 //! since nearby grasps tend to fail the same way.
 
+use super::flat::FlatHull;
 use super::hull::HullAnalysis;
 use crate::math::Real;
 
@@ -47,6 +48,15 @@ impl Witnesses {
         if let Some(f) = hull.closest.and_then(|k| hull.facets.get(k)) {
             if f.offset < limit {
                 self.push(&f.normal);
+            }
+        }
+    }
+
+    /// [`Witnesses::learn`] of a flat hull.
+    pub(crate) fn learn_flat(&mut self, hull: &FlatHull, limit: Real) {
+        if let Some(k) = hull.closest.filter(|&k| k < hull.facet_count()) {
+            if hull.offset(k) < limit {
+                self.push(hull.normal(k));
             }
         }
     }

@@ -31,7 +31,7 @@ pub use search::SearchCounts;
 
 use crate::basis::{choose_basis, final_hull, BasisSettings, Perimeters, RegionScore};
 use crate::boundary::Boundary;
-use crate::closure::{ClosureSettings, HullAnalysis};
+use crate::closure::{ClosureSettings, FlatHull, HullAnalysis};
 use crate::math::Real;
 use crate::regions::{ContactRegion, RegionBasis, RegionRule};
 use crate::synthesis::improve_grasp;
@@ -242,7 +242,7 @@ pub fn region_outcome(
         boundary,
         &per,
         grasp,
-        Some(&hull),
+        Some(&FlatHull::from_analysis(&hull)),
         rule,
         min_quality,
         basis,

@@ -4,7 +4,7 @@
 use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::boundary::Boundary;
-use crate::closure::{hull_analysis, small_hull_refusal, ClosureVerdict, HullAnalysis, Witnesses};
+use crate::closure::{hull_analysis, small_hull_refusal_flat, ClosureVerdict, FlatHull, Witnesses};
 use crate::math::Real;
 use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};
@@ -50,13 +50,17 @@ impl SearchCounts {
 }
 
 /// The floor test of one grasp.
+// Returned once a candidate and matched at once: the hull is moved, never copied, so boxing it
+// would only add an allocation.
+#[allow(clippy::large_enum_variant)]
 pub(super) enum FloorTest {
     /// Shown below the floor (by a witness direction or the hull), or not FC.
     Below,
     /// The hull could not decide; refutes nothing.
     Undecided,
-    /// FC with `Q` at the floor up to round-off (`Q ≥ floor·(1 − 1e-9)`): the hull and `Q`.
-    Above(HullAnalysis, Real),
+    /// FC with `Q` at the floor up to round-off (`Q ≥ floor·(1 − 1e-9)`): the hull (flat) and
+    /// `Q`.
+    Above(FlatHull, Real),
 }
 
 /// Scores candidate grasps against the floor: what a thread of the search needs.
@@ -101,11 +105,11 @@ impl<'a> Scorer<'a> {
         self.counts.hulls += 1;
         // The small hull refuses what is clearly below the floor (by more than round-off, so
         // Qhull's hull would too); Qhull's hull decides the rest.
-        let small = small_hull_refusal(&self.rows, table.dim(), &self.settings.closure);
+        let small = small_hull_refusal_flat(&self.rows, table.dim(), &self.settings.closure);
         let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
         let q_small = small.quality.filter(|_| small.verdict.is_force_closure());
         if !undecided && q_small.is_none_or(|q| q < floor * (1.0 - 1e-9)) {
-            self.witnesses.learn(&small, floor);
+            self.witnesses.learn_flat(&small, floor);
             return FloorTest::Below;
         }
         // Clearly above the floor, the small hull's answer is Qhull's to round-off (the origin is
@@ -119,7 +123,9 @@ impl<'a> Scorer<'a> {
             return FloorTest::Undecided;
         }
         match hull.quality.filter(|_| hull.verdict.is_force_closure()) {
-            Some(q) if q >= floor * (1.0 - 1e-9) => FloorTest::Above(hull, q),
+            Some(q) if q >= floor * (1.0 - 1e-9) => {
+                FloorTest::Above(FlatHull::from_analysis(&hull), q)
+            }
             _ => {
                 self.witnesses.learn(&hull, floor);
                 FloorTest::Below
@@ -132,7 +138,7 @@ impl<'a> Scorer<'a> {
     pub(super) fn regions(
         &mut self,
         grasp: &[usize],
-        hull: &HullAnalysis,
+        hull: &FlatHull,
         q: Real,
     ) -> Option<BasisChoice> {
         let settings = self.settings;
