@@ -17,11 +17,6 @@ mod view;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
-// The searches build and drop many small vectors (hull facets, region lists); mimalloc serves
-// them at a fraction of the system allocator's cost (BENCHMARKS.md, "The allocator").
-#[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 #[derive(Parser)]
 #[command(
     name = "chaingrasp",
