@@ -222,8 +222,10 @@ fn build_in<const D: usize>(
     strict: bool,
     s: &mut Scratch,
 ) -> Option<()> {
+    // The caller checked that `w` is whole rows.
+    let (rows, _) = w.as_chunks::<D>();
     Builder::<D> {
-        w,
+        w: rows,
         eps,
         cop,
         pivot,
@@ -235,7 +237,8 @@ fn build_in<const D: usize>(
 
 /// One build: the rows, the tolerances and the buffers.
 struct Builder<'a, const D: usize> {
-    w: &'a [Real],
+    /// The rows.
+    w: &'a [[Real; D]],
     eps: Real,
     cop: Real,
     pivot: Real,
@@ -247,14 +250,12 @@ struct Builder<'a, const D: usize> {
 
 impl<const D: usize> Builder<'_, D> {
     fn row(&self, i: usize) -> &[Real; D] {
-        self.w[i * D..(i + 1) * D]
-            .try_into()
-            .expect("a row has D coordinates")
+        &self.w[i]
     }
 
     /// The whole hull, or `None` on input this module leaves to Qhull.
     fn build(mut self) -> Option<()> {
-        let m = self.w.len() / D;
+        let m = self.w.len();
         let simplex = self.initial_simplex()?;
         let mut centre = [0.0; MAX_DIM];
         for &i in &simplex {
@@ -289,7 +290,7 @@ impl<const D: usize> Builder<'_, D> {
     /// farthest from the affine span of those chosen; `None` when a height is below the pivot
     /// tolerance (flat or nearly flat input: Qhull and the rank check decide it).
     fn initial_simplex(&self) -> Option<Vec<usize>> {
-        let (d, m) = (D, self.w.len() / D);
+        let (d, m) = (D, self.w.len());
         let mut mean = [0.0; MAX_DIM];
         for i in 0..m {
             for (c, x) in mean.iter_mut().zip(self.row(i)) {
@@ -676,12 +677,12 @@ impl<const D: usize> Builder<'_, D> {
 /// The unit normal of the hyperplane through rows `verts` of `w` (`d` of them), by Gaussian
 /// elimination with full pivoting on their differences; `None` when a pivot is below `pivot`.
 fn hyperplane_normal<const D: usize>(
-    w: &[Real],
+    w: &[[Real; D]],
     verts: &[u8],
     pivot: Real,
 ) -> Option<[Real; MAX_DIM]> {
     let d = D;
-    let row = |i: u8| &w[i as usize * d..(i as usize + 1) * d];
+    let row = |i: u8| &w[i as usize];
     let v0 = row(verts[0]);
     let mut a = [[0.0; MAX_DIM]; MAX_DIM];
     for (r, &v) in verts[1..d].iter().enumerate() {
