@@ -322,7 +322,7 @@ fn partial_build(wrenches: &[Real], dim: usize, added: usize) -> Option<Partial>
 }
 
 /// The plain Qhull build of [`hull_analysis`] ([`qhull_build`] to the end).
-fn plain_build(wrenches: &[Real], dim: usize) -> Option<(qhull::Qh<'static>, Real)> {
+fn plain_build(wrenches: &[Real], dim: usize) -> Option<(Box<qhull::Qh<'static>>, Real)> {
     qhull_build(wrenches, dim, None)
 }
 
@@ -334,7 +334,7 @@ fn qhull_build(
     wrenches: &[Real],
     dim: usize,
     stop_after: Option<usize>,
-) -> Option<(qhull::Qh<'static>, Real)> {
+) -> Option<(Box<qhull::Qh<'static>>, Real)> {
     (0..=JOGGLES.len()).find_map(|level| {
         let (w, size) = joggled(wrenches, level);
         let mut builder = quiet(qhull::Qh::builder().compute(true));
@@ -343,7 +343,9 @@ fn qhull_build(
                 .qhull_args([format!("TA{n}")])
                 .expect("a decimal option has no NUL byte");
         }
-        let qh = builder.build_managed(dim, w).ok()?;
+        // Boxed at once: Qhull's state is tens of kilobytes, and each move of it on the way to
+        // the caller was a copy (a tenth of an experiment's instructions).
+        let qh = Box::new(builder.build_managed(dim, w).ok()?);
         Some((qh, size))
     })
 }
@@ -448,7 +450,7 @@ fn qhull_failed((rank, _): (usize, usize), m: usize) -> HullAnalysis {
 /// Reads the facets of a finished Qhull build and the joggle it needed (or takes its failure),
 /// then frees its memory.
 fn from_qhull(
-    built: Option<(qhull::Qh<'_>, Real)>,
+    built: Option<(Box<qhull::Qh<'_>>, Real)>,
     wrenches: &[Real],
     dim: usize,
     settings: &ClosureSettings,
