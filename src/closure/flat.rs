@@ -3,7 +3,8 @@
 //! [`HullAnalysis`] keeps each facet's normal and vertex list in vectors of their own: two
 //! allocations a facet, so that building, copying and dropping the hulls of the search's
 //! sub-polytope bases (about ninety facets in 6-D) was a sixth of its time (BENCHMARKS.md, "The
-//! region search, profiled again"). [`FlatHull`] holds the same numbers in four vectors. It is
+//! region search and Qhull's fixed costs, profiled a third time"). [`FlatHull`] holds the same
+//! numbers in four vectors. It is
 //! crate-internal: what a caller reads is always a [`HullAnalysis`], converted from it facet for
 //! facet, so the two say exactly the same thing.
 

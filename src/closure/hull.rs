@@ -376,14 +376,16 @@ thread_local! {
 /// `builder` with Qhull's messages going to this thread's [`MessageFile`] instead of a temporary
 /// file of their own: the `qhull` crate opens and closes one for every hull it builds, system
 /// calls that cost an experiment of Algorithm 1's grasps about a sixth of its CPU time
-/// (BENCHMARKS.md, "Qhull's messages"). The messages are never read (a failed build is retried
-/// on a perturbation, and its message is not shown), so one file, rewound for each hull, does;
-/// the library still prints nothing (`tests/closure.rs` checks standard error). When the file
-/// could not be opened, the crate's own capture stays.
+/// (BENCHMARKS.md, "Experiments that stream"). The messages are never read (a failed build is
+/// retried on a perturbation, and its message is not shown), so one file, rewound for each hull,
+/// does; the library still prints nothing (`tests/closure.rs` checks standard error). When the
+/// file could not be opened, the crate's own capture stays.
 ///
-/// The second `unsafe` block of the library: it points Qhull's error stream `qh->ferr` at a
-/// file that stays open for as long as the thread runs, after option parsing (which writes to
-/// the stream only for options this module never passes) and before any point is read.
+/// With [`MessageFile`]'s opening and closing, this is the library's `unsafe` besides
+/// [`release_short_memory`], all of it in this module: it points Qhull's error stream
+/// `qh->ferr` at a file that stays open for as long as the thread runs, after option parsing
+/// (which writes to the stream only for options this module never passes) and before any point
+/// is read.
 #[allow(unsafe_code)]
 fn quiet(builder: qhull::QhBuilder) -> qhull::QhBuilder {
     let file = MESSAGES.try_with(|m| m.0).unwrap_or(std::ptr::null_mut());
@@ -544,10 +546,11 @@ fn joggled(wrenches: &[Real], level: usize) -> (Vec<Real>, Real) {
 /// Qhull's documentation pairs with it): about 13 kB a hull, so a region search of thousands of
 /// hulls, or a long experiment in one process, would otherwise grow by gigabytes.
 ///
-/// One of the library's two `unsafe` blocks (the other is [`quiet`]). It is sound because it runs Qhull's own
-/// documented shutdown sequence on a live `qhT` whose facets the caller has finished reading;
-/// the crate's drop then calls `qh_freeqhull` again on the cleared structure, where every list
-/// is empty and every buffer pointer is null, which Qhull's free routines accept.
+/// The library's first `unsafe` block (the others are Qhull's message file, [`quiet`]). It is
+/// sound because it runs Qhull's own documented shutdown sequence on a live `qhT` whose facets
+/// the caller has finished reading; the crate's drop then calls `qh_freeqhull` again on the
+/// cleared structure, where every list is empty and every buffer pointer is null, which Qhull's
+/// free routines accept.
 #[allow(unsafe_code)]
 fn release_short_memory(qh: &qhull::Qh<'_>) {
     use qhull::sys;
