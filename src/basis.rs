@@ -409,12 +409,9 @@ fn initial_simplex<'a>(
     Some(chosen)
 }
 
+/// The closest facet of `h` and its offset (`None` without facets).
 fn closest_facet(h: &FlatHull) -> Option<(usize, Real)> {
-    h.offsets()
-        .iter()
-        .copied()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(&b.1))
+    h.closest.map(|k| (k, h.offset(k)))
 }
 
 /// The allowed row not in `s` farthest beyond the hyperplane `u · w = offset`, if any lies beyond

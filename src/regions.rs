@@ -499,11 +499,7 @@ pub(crate) fn subpolytope_regions_of(
 
 /// [`RegionBasis::quality`] of a basis whose hull has the verdict `verdict`, `facets` facets and
 /// the quality `quality`.
-pub(crate) fn basis_quality(
-    verdict: &ClosureVerdict,
-    facets: usize,
-    quality: Option<Real>,
-) -> Option<Real> {
+fn basis_quality(verdict: &ClosureVerdict, facets: usize, quality: Option<Real>) -> Option<Real> {
     (verdict.is_force_closure() && facets > 0)
         .then_some(quality)
         .flatten()
@@ -511,7 +507,7 @@ pub(crate) fn basis_quality(
 
 /// [`RegionBasis::constrained_rows`] of the basis `rows` whose hull has the vertices
 /// `is_vertex`.
-pub(crate) fn constrained_rows(rows: &[usize], is_vertex: &[bool], rows_total: usize) -> Vec<bool> {
+fn constrained_rows(rows: &[usize], is_vertex: &[bool], rows_total: usize) -> Vec<bool> {
     let mut v = vec![false; rows_total];
     for (j, &r) in rows.iter().enumerate() {
         if r < rows_total && is_vertex.get(j).copied().unwrap_or(false) {

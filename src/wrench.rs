@@ -313,17 +313,8 @@ pub struct BodyChart {
 impl BodyChart {
     /// `(u·fx, u·fy, u·tau)`: the three numbers through which `u` acts on this body's wrenches.
     pub fn project(&self, u: &[Real]) -> [Real; 3] {
-        // The columns are sparse (the body's ancestors only): skip the zeros.
-        let mut g = [0.0; 3];
-        for (k, &uk) in u.iter().enumerate() {
-            let (a, b, c) = (self.fx[k], self.fy[k], self.tau[k]);
-            if a != 0.0 || b != 0.0 || c != 0.0 {
-                g[0] += a * uk;
-                g[1] += b * uk;
-                g[2] += c * uk;
-            }
-        }
-        g
+        // The columns are sparse (the body's ancestors only): only the non-zero rows count.
+        self.sparse().project(u)
     }
     /// The chart's non-zero rows, for projecting many normals ([`SparseChart::project`]).
     pub(crate) fn sparse(&self) -> SparseChart {
@@ -347,7 +338,7 @@ pub(crate) struct SparseChart {
 }
 
 impl SparseChart {
-    /// [`BodyChart::project`], term for term in the same order, so the same numbers.
+    /// [`BodyChart::project`] of `u`, without gathering the rows again.
     pub(crate) fn project(&self, u: &[Real]) -> [Real; 3] {
         let mut g = [0.0; 3];
         for &(k, [a, b, c]) in &self.rows {

@@ -641,7 +641,7 @@ impl<const D: usize> Builder<'_, D> {
     fn check_vertices(&self) -> Option<()> {
         let d = D;
         let all = self.s.groups.iter().fold(0u32, |a, g| a | g.1);
-        for v in (0..32).filter(|v| all & (1 << v) != 0) {
+        for v in bits(all) {
             let mut basis = [[0.0; MAX_DIM]; MAX_DIM];
             let mut rank = 0;
             for &(rep, mask) in &self.s.groups {
@@ -672,6 +672,17 @@ impl<const D: usize> Builder<'_, D> {
         }
         Some(())
     }
+}
+
+/// The set bits of `mask` (row indices of a vertex set), lowest first.
+fn bits(mut mask: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let v = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            v
+        })
+    })
 }
 
 /// The unit normal of the hyperplane through rows `verts` of `w` (`d` of them), by Gaussian
@@ -745,20 +756,10 @@ fn analysis(
     let mut hull = FlatHull::new(d, groups.len(), vec![false; m]);
     for &(rep, mask) in groups {
         let f = &faces[rep as usize];
-        let mut bits = mask;
-        let vertices = std::iter::from_fn(|| {
-            (bits != 0).then(|| {
-                let v = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                v
-            })
-        });
-        hull.push(&f.normal, f.offset, vertices);
-        let mut bits = mask;
-        while bits != 0 {
-            hull.is_vertex[bits.trailing_zeros() as usize] = true;
-            bits &= bits - 1;
-        }
+        hull.push(&f.normal, f.offset, bits(mask));
+    }
+    for v in bits(groups.iter().fold(0, |a, g| a | g.1)) {
+        hull.is_vertex[v] = true;
     }
     let (closest, q) = hull
         .offsets()
