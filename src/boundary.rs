@@ -38,6 +38,9 @@ pub struct Boundary {
     covered: Vec<bool>,
     /// Whether covered points are kept reachable all the same ([`CoveredPoints::Allow`]).
     allow_covered: bool,
+    /// The smallest distance two fingers' contacts may stand apart (`docs/conventions.md` §9);
+    /// 0: no limit, the paper's behaviour.
+    finger_width: Real,
 }
 
 /// What to do with boundary points that lie inside another body's outline at the analysed
@@ -97,6 +100,36 @@ impl Boundary {
         self.allow_covered = rule == CoveredPoints::Allow;
         self
     }
+    /// The boundary whose fingers have width `width` (`docs/conventions.md` §9): contacts of one
+    /// grasp stand at least `width` apart, and so do the points of different regions. 0 (the
+    /// default) sets no limit, as the paper.
+    pub fn with_finger_width(mut self, width: Real) -> Boundary {
+        self.finger_width = width;
+        self
+    }
+    /// The finger width (0: no limit).
+    pub fn finger_width(&self) -> Real {
+        self.finger_width
+    }
+    /// Whether two fingers fit on points `i` and `j`: they are at least the finger width apart
+    /// (always, for a width of 0).
+    pub fn apart(&self, i: usize, j: usize) -> bool {
+        self.finger_width <= 0.0
+            || (self.points[i].position - self.points[j].position).norm() >= self.finger_width
+    }
+    /// Whether the contacts of `grasp` all fit together: every two stand at least the finger
+    /// width apart (always, for a width of 0, so the paper's searches run as printed).
+    pub fn fits(&self, grasp: &[usize]) -> bool {
+        self.finger_width <= 0.0
+            || grasp
+                .iter()
+                .enumerate()
+                .all(|(k, &i)| grasp[..k].iter().all(|&j| self.apart(i, j)))
+    }
+    /// Whether point `i` fits beside the contacts `others`.
+    pub fn fits_beside(&self, i: usize, others: &[usize]) -> bool {
+        self.finger_width <= 0.0 || others.iter().all(|&j| self.apart(i, j))
+    }
     /// A point of `body` drawn uniformly among its reachable points: redrawn while covered (so
     /// the draws are today's when nothing is covered), a few times, then the next reachable one
     /// after the last draw; any point when none is reachable.
@@ -131,6 +164,13 @@ pub const MAX_POINTS_PER_BODY: usize = 1_000_000;
 /// hundred points whatever the model's units.
 pub fn default_spacing(model: &PlanarModel) -> Real {
     model.characteristic_length() * 2.0 * std::f64::consts::PI / 300.0
+}
+
+/// The default finger width (`docs/conventions.md` §9): an eighth of the model's characteristic
+/// length (the median body perimeter over `2π`), about a fiftieth of a typical body's perimeter,
+/// so that it scales with the model as the spacing does: 7.7 mm on the stapler.
+pub fn default_finger_width(model: &PlanarModel) -> Real {
+    model.characteristic_length() / 8.0
 }
 
 /// Samples the boundary of every body of a posed model at about `spacing` apart.
@@ -192,6 +232,7 @@ pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary
         spacing,
         covered,
         allow_covered: false,
+        finger_width: 0.0,
     })
 }
 

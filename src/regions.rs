@@ -576,7 +576,9 @@ fn facet_regions(
             }
             out[k] = Some(region);
         }
-        out.into_iter().collect()
+        let mut regions: Vec<ContactRegion> = out.into_iter().collect::<Option<_>>()?;
+        keep_apart(boundary, &mut regions);
+        Some(regions)
     })
 }
 
@@ -738,6 +740,105 @@ fn flood_fill(
     touched[..admitted].to_vec()
 }
 
+/// Makes the regions of different fingers stand at least the finger width apart
+/// (`docs/conventions.md` §9): wherever a point of one region lies closer than the width to a
+/// point of another, the one of the two that its flood fill reached later gives way (for equal
+/// steps, the later contact's), and each region then keeps only the part still joined to its
+/// contact. Points are considered from the last flooded to the first, so a point gives way only to
+/// one that stays. The contacts themselves stand apart already ([`Boundary::fits`]), so none gives
+/// way. Only removing points, it keeps the guarantee of every region rule: any choice from the
+/// smaller regions is a choice from the larger ones. Nothing changes with no finger width.
+pub(crate) fn keep_apart(boundary: &Boundary, regions: &mut [ContactRegion]) {
+    let w = boundary.finger_width();
+    if w <= 0.0 || regions.len() < 2 {
+        return;
+    }
+    let pts = boundary.points();
+    let w2 = w * w;
+    // Every point of every region, as (flood step, region, position in the region).
+    let mut order: Vec<(usize, usize, usize)> = regions
+        .iter()
+        .enumerate()
+        .flat_map(|(r, region)| (0..region.indices.len()).map(move |k| (k, r, k)))
+        .collect();
+    // Boxes around each region, widened by the width: only regions whose boxes meet can clash.
+    let boxes: Vec<_> = regions
+        .iter()
+        .map(|region| {
+            region.indices.iter().fold(
+                (
+                    crate::math::Point2::new(Real::MAX, Real::MAX),
+                    crate::math::Point2::new(Real::MIN, Real::MIN),
+                ),
+                |(lo, hi), &i| (lo.inf(&pts[i].position), hi.sup(&pts[i].position)),
+            )
+        })
+        .collect();
+    let near = |a: usize, b: usize| {
+        let ((la, ha), (lb, hb)) = (boxes[a], boxes[b]);
+        la.x <= hb.x + w && lb.x <= ha.x + w && la.y <= hb.y + w && lb.y <= ha.y + w
+    };
+    if !(0..regions.len()).any(|a| (a + 1..regions.len()).any(|b| near(a, b))) {
+        return;
+    }
+    order.sort_unstable_by(|x, y| (y.0, y.1).cmp(&(x.0, x.1)));
+    let mut kept: Vec<Vec<bool>> = regions.iter().map(|r| vec![true; r.indices.len()]).collect();
+    for &(_, r, k) in &order {
+        let p = pts[regions[r].indices[k]].position;
+        let clash = (0..regions.len()).filter(|&o| o != r && near(r, o)).any(|o| {
+            regions[o]
+                .indices
+                .iter()
+                .zip(&kept[o])
+                .any(|(&j, &keep)| keep && (pts[j].position - p).norm_squared() < w2)
+        });
+        if clash {
+            kept[r][k] = false;
+        }
+    }
+    for (region, keep) in regions.iter_mut().zip(&kept) {
+        if keep.iter().all(|&k| k) {
+            continue;
+        }
+        let allowed: std::collections::HashSet<usize> = region
+            .indices
+            .iter()
+            .zip(keep)
+            .filter_map(|(&i, &k)| k.then_some(i))
+            .collect();
+        // The part still joined to the contact, in the flood fill's order from it.
+        let mut seen = vec![false; boundary.len()];
+        let mut touched = Vec::new();
+        region.indices = flood_fill(pts, region.indices[0], (&mut seen, &mut touched), |s| {
+            allowed.contains(&s)
+        });
+    }
+}
+
+/// The closest two points of different regions: their distance and the two regions' contacts,
+/// `None` with fewer than two regions. With a finger width, the regions [`keep_apart`] returns
+/// are at least that far apart; the report states it so that a reader need not trust it.
+pub fn closest_between_regions(
+    boundary: &Boundary,
+    regions: &[ContactRegion],
+) -> Option<(Real, usize, usize)> {
+    let pts = boundary.points();
+    let mut best: Option<(Real, usize, usize)> = None;
+    for (a, ra) in regions.iter().enumerate() {
+        for rb in &regions[a + 1..] {
+            for &i in &ra.indices {
+                for &j in &rb.indices {
+                    let d = (pts[i].position - pts[j].position).norm();
+                    if best.is_none_or(|(b, _, _)| d < b) {
+                        best = Some((d, ra.contact, rb.contact));
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
 /// The regions of a grasp whose hull was not built ([`crate::closure::HullMethod::LpBound`]):
 /// a point joins contact `k`'s region when each of its primitive wrenches lies within
 /// `ε = q_lb − q_min` of the same primitive of the contact (`q_lb ≤ Q` the certified quality
@@ -760,7 +861,7 @@ pub(crate) fn ball_regions(
     let eps2 = if eps > 0.0 { eps * eps } else { -1.0 };
     let pts = boundary.points();
     let (mut seen, mut touched) = (vec![false; boundary.len()], Vec::new());
-    grasp
+    let mut regions = grasp
         .iter()
         .enumerate()
         .map(|(k, &start)| {
@@ -782,7 +883,9 @@ pub(crate) fn ball_regions(
                 indices,
             }
         })
-        .collect()
+        .collect::<Vec<_>>();
+    keep_apart(boundary, &mut regions);
+    regions
 }
 
 /// The outcome of [`verify_regions`].

@@ -270,6 +270,8 @@ pub struct SearchEvidenceReport {
     pub hulls: usize,
     /// Candidates whose regions were computed.
     pub scored: usize,
+    /// Candidates refused because two contacts stood closer than the finger width.
+    pub too_close: usize,
     /// The weakest region's share for the best start grasp.
     pub start_weakest_fraction: Real,
     /// The final grasp's weakest region's share.
@@ -339,6 +341,7 @@ fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveR
                 refused_without_hull: r.counts.refused_without_hull,
                 hulls: r.counts.hulls,
                 scored: r.counts.scored,
+                too_close: r.counts.too_close,
                 start_weakest_fraction: r.start_weakest,
                 weakest_fraction: weakest,
                 lattice: r.lattice.as_ref().map(|l| LatticeReport {
@@ -447,6 +450,9 @@ pub struct SettingsReport {
     /// Covered boundary points: `exclude` or `allow` (`docs/conventions.md` §7).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub covered: Option<&'static str>,
+    /// The finger width in model units (0: no limit), `docs/conventions.md` §9.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub finger_width: Option<Real>,
     /// Relative closure tolerance.
     pub closure_tolerance: Real,
 }
@@ -484,6 +490,10 @@ pub struct Report {
     /// The ICRs (analyze only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub icrs: Option<Vec<RegionReport>>,
+    /// The smallest distance between points of two different regions (analyze only, with two
+    /// regions or more): at least `settings.finger_width`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub icr_separation: Option<Real>,
     /// The sampling check (when asked).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub verification: Option<VerificationReport>,
@@ -729,6 +739,7 @@ pub fn analysis_report(
             }),
             max_iterations: Some(settings.search().max_iterations()),
             covered: Some(settings.covered().label()),
+            finger_width: Some(a.boundary.finger_width()),
             closure_tolerance: settings.search().closure().tolerance(),
         },
         wrench_space: wrench_space_report(&a.posed, &a.space),
@@ -770,6 +781,8 @@ pub fn analysis_report(
             }
             icrs
         }),
+        icr_separation: crate::regions::closest_between_regions(&a.boundary, &a.regions)
+            .map(|(d, _, _)| d),
         verification: a.verification.as_ref().map(verification_report),
         timings_ms: timings,
     }
@@ -818,6 +831,7 @@ pub fn check_report(
             search: None,
             max_iterations: None,
             covered: None,
+            finger_width: None,
             closure_tolerance,
         },
         wrench_space: wrench_space_report(posed, space),
@@ -839,6 +853,7 @@ pub fn check_report(
         },
         objective: None,
         icrs: None,
+        icr_separation: None,
         verification: None,
         timings_ms: None,
     }

@@ -67,6 +67,17 @@ pub fn analysis_summary(a: &Analysis<'_>, settings: &AnalysisSettings, report: &
         settings.search().seed(),
         a.plan.total_contacts()
     );
+    let width = a.boundary.finger_width();
+    if width > 0.0 {
+        let apart = crate::regions::closest_between_regions(&a.boundary, &a.regions)
+            .map(|(d, _, _)| format!("; the regions stand at least {d:.4} apart"))
+            .unwrap_or_default();
+        line!(
+            out,
+            "fingers: {width:.4} wide{}: contacts and the points of different regions at least that far apart{apart}",
+            if settings.finger_width().is_none() { " (the default, the characteristic length / 8; set it with --finger-width, 0 for no limit)" } else { "" }
+        );
+    }
     let q0 = a.posed.reference(0);
     line!(
         out,

@@ -365,11 +365,22 @@ impl SearchOutcome {
     }
 }
 
+/// A random grasp of the plan: each contact on a reachable point of its slot's body, drawn
+/// again (a bounded number of times) while it stands closer than a finger's width to one already
+/// placed. With no finger width nothing is drawn again, so the draws are the paper's.
 fn random_grasp(rng: &mut ChaCha8Rng, slots: &[usize], boundary: &Boundary) -> Vec<usize> {
-    slots
-        .iter()
-        .map(|&b| boundary.draw_reachable(rng, b))
-        .collect()
+    let mut g: Vec<usize> = Vec::with_capacity(slots.len());
+    for &b in slots {
+        let mut i = boundary.draw_reachable(rng, b);
+        for _ in 0..64 {
+            if boundary.fits_beside(i, &g) {
+                break;
+            }
+            i = boundary.draw_reachable(rng, b);
+        }
+        g.push(i);
+    }
+    g
 }
 
 fn centroid_distance(table: &WrenchTable, grasp: &[usize]) -> Real {
@@ -430,8 +441,10 @@ pub fn find_grasp(
             first = false;
             initial_hull = Some(hull.clone());
         }
-        if hull.verdict.is_force_closure() || is_last {
-            let found = hull.verdict.is_force_closure();
+        // A force-closure grasp whose fingers do not fit is no answer (conventions §9).
+        let fc = hull.verdict.is_force_closure() && boundary.fits(&grasp);
+        if fc || is_last {
+            let found = fc;
             return SearchOutcome {
                 grasp,
                 initial,
@@ -471,7 +484,7 @@ pub fn find_grasp(
                 for _ in 0..64 {
                     let k = rng.random_range(0..slots.len());
                     g[k] = boundary.draw_reachable(&mut rng, slots[k]);
-                    if !visited.contains(&g) {
+                    if !visited.contains(&g) && boundary.fits(&g) {
                         break;
                     }
                 }
@@ -540,7 +553,7 @@ fn paper_step(
         for (_, k) in order {
             let mut aux = grasp.to_vec();
             aux[k] = star;
-            if visited.contains(&aux) {
+            if visited.contains(&aux) || !boundary.fits(&aux) {
                 continue;
             }
             let dd = centroid_distance(table, &aux);
@@ -619,6 +632,9 @@ pub(crate) fn improve_grasp(
             }
             let mut g = best.0.clone();
             g[k] = candidate;
+            if !boundary.fits(&g) {
+                continue;
+            }
             table.grasp_primitives_into(&g, &mut rows);
             let Some(b) = best.1.quality else { break };
             if witnesses.refute(&rows, table.dim(), b) {

@@ -4,7 +4,7 @@
 use super::check::lp_beside_hull;
 use super::settings::{AnalysisError, AnalysisSettings, Objective, QualityFloor};
 use crate::basis::BasisSettings;
-use crate::boundary::{default_spacing, sample_boundary, Boundary};
+use crate::boundary::{default_finger_width, default_spacing, sample_boundary, Boundary};
 use crate::closure::HullMethod;
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
@@ -240,7 +240,12 @@ pub fn prepare<'m>(
 ) -> Result<Prepared<'m>, AnalysisError> {
     let posed = PosedModel::new(model, &settings.configuration)?;
     let spacing = settings.spacing.unwrap_or_else(|| default_spacing(model));
-    let boundary = sample_boundary(&posed, spacing)?.with_covered(settings.covered);
+    let finger_width = settings
+        .finger_width
+        .unwrap_or_else(|| default_finger_width(model));
+    let boundary = sample_boundary(&posed, spacing)?
+        .with_covered(settings.covered)
+        .with_finger_width(finger_width);
     let space = WrenchSpace::new(&posed, settings.torque_scale)?;
     let table = WrenchTable::new(&space, &boundary, &settings.contact)?;
     Ok(Prepared {

@@ -156,6 +156,8 @@ pub struct AnalysisSettings {
     pub(crate) candidates: Option<usize>,
     pub(crate) budget: Option<Duration>,
     pub(crate) covered: CoveredPoints,
+    /// The finger width (`None`: [`default_finger_width`](crate::boundary::default_finger_width)).
+    pub(crate) finger_width: Option<Real>,
     /// The sub-polytope choice of the regions of a grasp the objective did not choose for its
     /// regions (long chains without a hull).
     pub(crate) basis: BasisSettings,
@@ -191,6 +193,7 @@ impl AnalysisSettings {
                 candidates: None,
                 budget: None,
                 covered: CoveredPoints::Exclude,
+                finger_width: None,
                 basis: BasisSettings::default(),
                 region_search: RegionSearchSettings::builder(1.0)
                     .build()
@@ -204,6 +207,11 @@ impl AnalysisSettings {
     /// (`docs/conventions.md` §7).
     pub fn covered(&self) -> CoveredPoints {
         self.covered
+    }
+    /// The finger width given (`None`: the model's default,
+    /// [`default_finger_width`](crate::boundary::default_finger_width)).
+    pub fn finger_width(&self) -> Option<Real> {
+        self.finger_width
     }
     /// The friction coefficient.
     pub fn mu(&self) -> Real {
@@ -307,6 +315,13 @@ impl AnalysisSettingsBuilder {
         self.s.spacing = s;
         self
     }
+    /// The finger width: contacts of a grasp stand at least this far apart, and so do the points
+    /// of different regions (`docs/conventions.md` §9). `Some(0.0)` sets no limit (the paper's
+    /// behaviour); `None` takes [`default_finger_width`](crate::boundary::default_finger_width).
+    pub fn finger_width(mut self, w: Option<Real>) -> Self {
+        self.s.finger_width = w;
+        self
+    }
     /// The contact allotment.
     pub fn contacts(mut self, c: ContactSpec) -> Self {
         self.s.contacts = c;
@@ -396,6 +411,11 @@ impl AnalysisSettingsBuilder {
         if let Some(sp) = s.spacing {
             if !(sp.is_finite() && sp > 0.0) {
                 return bad("spacing", sp.to_string(), "must be positive and finite");
+            }
+        }
+        if let Some(w) = s.finger_width {
+            if !(w.is_finite() && w >= 0.0) {
+                return bad("finger width", w.to_string(), "must be finite and ≥ 0");
             }
         }
         if self.ratio_set && self.absolute_set {

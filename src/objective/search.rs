@@ -39,6 +39,8 @@ pub struct SearchCounts {
     pub hulls: usize,
     /// Candidates whose regions were computed (the basis choice), those above the floor.
     pub scored: usize,
+    /// Candidates refused because two of their contacts stand closer than the finger width.
+    pub too_close: usize,
 }
 
 impl SearchCounts {
@@ -46,6 +48,7 @@ impl SearchCounts {
         self.refused_without_hull += o.refused_without_hull;
         self.hulls += o.hulls;
         self.scored += o.scored;
+        self.too_close += o.too_close;
     }
 }
 
@@ -97,6 +100,12 @@ impl<'a> Scorer<'a> {
     /// facet as the next witness.
     pub(super) fn floor_test(&mut self, grasp: &[usize]) -> FloorTest {
         let (table, floor) = (self.table, self.settings.floor);
+        // Fingers that do not fit side by side are no grasp (conventions §9); no ICR set holds
+        // both points either, so the lattice's bound may count such a grasp as refuted.
+        if !self.boundary.fits(grasp) {
+            self.counts.too_close += 1;
+            return FloorTest::Below;
+        }
         table.grasp_primitives_into(grasp, &mut self.rows);
         if self.witnesses.refute(&self.rows, table.dim(), floor) {
             self.counts.refused_without_hull += 1;

@@ -54,6 +54,11 @@ pub(crate) struct WrenchArgs {
     /// reaches them: neither contacts nor region points) or `allow` (kept, the paper as printed).
     #[arg(long, default_value = "exclude", value_parser = covered_label)]
     pub(crate) covered: chaingrasp::CoveredPoints,
+    /// Finger width in model units: contacts stand at least this far apart, and so do the points
+    /// of different regions; 0: no limit (the paper) [default: the model's characteristic
+    /// length / 8, printed in the settings line].
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub(crate) finger_width: Option<f64>,
 }
 
 fn covered_label(text: &str) -> Result<chaingrasp::CoveredPoints, String> {
@@ -244,6 +249,7 @@ impl WrenchArgs {
             .configuration(config)
             .spacing(spacing)
             .covered(self.covered)
+            .finger_width(self.finger_width)
             .mu(self.mu)
             .torque_scale(torque_scale(&self.torque_scale)?))
     }
