@@ -345,6 +345,7 @@ fn run_settings(spec: &RunSpec) -> Result<AnalysisSettings, AnalysisError> {
         .torque_scale(spec.torque_scale)
         .max_iterations(spec.max_iterations)
         .spacing(spec.spacing)
+        .finger_width(spec.finger_width)
         .verify(spec.verify);
     match spec.min_quality {
         Some(_) => settings,

@@ -161,6 +161,8 @@ struct ExperimentFile {
     candidates: Option<Spanned<usize>>,
     #[serde(default)]
     covered: Option<Spanned<String>>,
+    #[serde(default)]
+    finger_width: Option<Spanned<Real>>,
 }
 
 /// The most runs an experiment may expand to unless its file raises the bound with `max_runs:`.
@@ -217,6 +219,10 @@ pub struct RunSpec {
     /// `exclude`, the default.
     #[serde(default, skip_serializing_if = "is_exclude")]
     pub covered: CoveredPoints,
+    /// The finger width (`finger_width: W`; `None`: the model's default). Left out of the
+    /// fingerprint when not set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub finger_width: Option<Real>,
 }
 
 impl RunSpec {
@@ -386,6 +392,7 @@ struct FixedSettings {
     verify: usize,
     candidates: Option<usize>,
     covered: CoveredPoints,
+    finger_width: Option<Real>,
 }
 
 impl Axes {
@@ -438,6 +445,7 @@ impl Axes {
             seed: self.seeds[digit[9]],
             candidates: fixed.candidates,
             covered: fixed.covered,
+            finger_width: fixed.finger_width,
             max_iterations: fixed.max_iterations,
             spacing: fixed.spacing,
             verify: fixed.verify,
@@ -713,6 +721,17 @@ impl Ctx<'_> {
         }
     }
 
+    fn finger_width(&self, s: &Option<Spanned<Real>>) -> Result<Option<Real>, ExperimentError> {
+        match s {
+            None => Ok(None),
+            Some(sp) => self
+                .checked(vec![Some(sp.value)], &sp.referenced, "finger_width", |b, v| {
+                    b.finger_width(v)
+                })
+                .map(|_| Some(sp.value)),
+        }
+    }
+
     fn model_path(&self, entry: &ModelEntry, base: &Path) -> Result<PathBuf, ExperimentError> {
         let model_path = base.join(&entry.path.value);
         if model_path.is_file() {
@@ -871,6 +890,7 @@ impl ExperimentPlan {
         let fixed = FixedSettings {
             max_iterations: cx.max_iterations(&f.max_iterations)?,
             spacing: cx.spacing(&f.spacing)?,
+            finger_width: cx.finger_width(&f.finger_width)?,
             verify: f.verify,
             candidates: cx.candidates(&f.candidates)?,
             covered: match &f.covered {

@@ -1,5 +1,5 @@
 //! The default objective and the paper's pipeline: `analyze MODEL` searches for regions, and
-//! `--objective first --covered allow` (the paper's pipeline as printed) gives the reports of
+//! `--objective first --covered allow --finger-width 0` (the paper's pipeline as printed) gives the reports of
 //! `tests/data/paper-pipeline/` (timings removed) on every shipped model.
 mod bin;
 #[path = "../../../tests/common/mod.rs"]
@@ -64,6 +64,8 @@ fn objective_first_gives_the_paper_pipeline_s_reports_on_every_shipped_model() {
             "first",
             "--covered",
             "allow",
+            "--finger-width",
+            "0",
             "--quiet",
             "--json",
             "-",
