@@ -2,6 +2,7 @@
 
 use crate::boundary::Boundary;
 use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
+use crate::math::Real;
 use crate::model::PlanarModel;
 use crate::wrench::WrenchTable;
 
@@ -46,6 +47,16 @@ pub enum ContactError {
         /// Its number of boundary points.
         count: usize,
     },
+    /// The same boundary point as an earlier contact: that is one finger, not two.
+    #[error("'{text}': the same point as contact {first} ('{earlier}'); a grasp takes each point once")]
+    Repeated {
+        /// The text.
+        text: String,
+        /// The earlier contact's text.
+        earlier: String,
+        /// The earlier contact's place in the grasp, from 1.
+        first: usize,
+    },
 }
 
 /// The global index into `Ω` of a contact written `BODY:INDEX`: a body name (or number) and an
@@ -81,6 +92,46 @@ pub fn parse_contact(
             body: model.bodies()[b].name.clone(),
             count: boundary.body_range(b).len(),
         })
+}
+
+/// The grasp written as contacts `BODY:INDEX` ([`parse_contact`] each), refusing a point given
+/// twice ([`ContactError::Repeated`]): two fingers cannot stand on one point.
+pub fn parse_grasp<S: AsRef<str>>(
+    model: &PlanarModel,
+    boundary: &Boundary,
+    texts: &[S],
+) -> Result<Vec<usize>, ContactError> {
+    let mut grasp: Vec<usize> = Vec::with_capacity(texts.len());
+    for text in texts {
+        let text = text.as_ref();
+        let i = parse_contact(model, boundary, text)?;
+        if let Some(k) = grasp.iter().position(|&j| j == i) {
+            return Err(ContactError::Repeated {
+                text: text.to_string(),
+                earlier: texts[k].as_ref().to_string(),
+                first: k + 1,
+            });
+        }
+        grasp.push(i);
+    }
+    Ok(grasp)
+}
+
+/// The pairs of contacts of `grasp` (places in the grasp) closer than the boundary's finger
+/// width, with their distance: a grasp that two fingers of that width cannot take
+/// (`docs/conventions.md` §9). Empty with no finger width.
+pub fn contacts_too_close(boundary: &Boundary, grasp: &[usize]) -> Vec<(usize, usize, Real)> {
+    let pts = boundary.points();
+    let mut out = Vec::new();
+    for k in 0..grasp.len() {
+        for l in 0..k {
+            if !boundary.apart(grasp[l], grasp[k]) {
+                let d = (pts[grasp[l]].position - pts[grasp[k]].position).norm();
+                out.push((l, k, d));
+            }
+        }
+    }
+    out
 }
 
 /// A given grasp decided two ways, side by side: what `chaingrasp check` reports (with

@@ -7,7 +7,9 @@ mod check;
 mod pipeline;
 mod settings;
 
-pub use check::{check_grasp, parse_contact, ContactError, GraspCheck};
+pub use check::{
+    check_grasp, contacts_too_close, parse_contact, parse_grasp, ContactError, GraspCheck,
+};
 pub use pipeline::{
     analyze, analyze_observed, analyze_prepared, prepare, Analysis, Prepared, Progress,
     RegionBasisInfo, RegionSearchReport, Timings,

@@ -2,7 +2,9 @@
 
 use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::{anyhow, Result};
-use chaingrasp::stages::analysis::{check_grasp, parse_contact, prepare, GraspCheck};
+use chaingrasp::stages::analysis::{
+    check_grasp, contacts_too_close, parse_grasp, prepare, GraspCheck,
+};
 use chaingrasp::stages::closure::ClosureSettings;
 use chaingrasp::stages::model::{Configuration, PlanarModel};
 use chaingrasp::stages::report;
@@ -38,12 +40,17 @@ pub(crate) fn check_report(
         space,
         table,
     } = prepare(model, &settings)?;
-    let grasp = a
-        .contacts
-        .iter()
-        .map(|c| parse_contact(model, &boundary, c).map_err(|e| anyhow!("--contact {e}")))
-        .collect::<Result<Vec<_>>>()?;
+    let grasp =
+        parse_grasp(model, &boundary, &a.contacts).map_err(|e| anyhow!("--contact {e}"))?;
     warn_covered(model, &boundary, &grasp);
+    for (k, l, d) in contacts_too_close(&boundary, &grasp) {
+        eprintln!(
+            "chaingrasp: warning: contacts {} and {} stand {d:.4} apart, closer than the finger width {:.4}, so two fingers cannot take this grasp (docs/conventions.md §9); its verdict is given all the same (--finger-width 0: no warning)",
+            a.contacts[k],
+            a.contacts[l],
+            boundary.finger_width()
+        );
+    }
     let closure = ClosureSettings::default();
     let GraspCheck { hull, lp } = check_grasp(&table, &grasp, &closure);
     Ok(report::check_report(
