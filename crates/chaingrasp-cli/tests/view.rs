@@ -1,5 +1,6 @@
 //! `chaingrasp view` over real sockets, on the loopback address only: the API answers what the
-//! command line writes, bad requests get a 4xx in the command line's words, and 200 requests
+//! command line writes, bad requests get a 4xx with the command line's reason in the page's words
+//! (query keys, not options), and 200 requests
 //! from 8 threads (20 of them malformed) leave it serving. Every request has a time-out and the
 //! server is stopped when its test ends.
 
@@ -39,8 +40,14 @@ impl Server {
     }
 
     fn get(&self, target: &str) -> (u16, String) {
+        let (status, _, body) = self.get_with_head(target);
+        (status, body)
+    }
+
+    /// The status, the head (status line and headers) and the body of a GET of `target`.
+    fn get_with_head(&self, target: &str) -> (u16, String, String) {
         let port = self.addr.port();
-        self.raw(
+        self.raw_with_head(
             format!("GET {target} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nConnection: close\r\n\r\n")
                 .as_bytes(),
         )
@@ -48,6 +55,11 @@ impl Server {
 
     /// Sends bytes as they are; the status and the body of the answer.
     fn raw(&self, request: &[u8]) -> (u16, String) {
+        let (status, _, body) = self.raw_with_head(request);
+        (status, body)
+    }
+
+    fn raw_with_head(&self, request: &[u8]) -> (u16, String, String) {
         let mut s =
             TcpStream::connect_timeout(&self.addr, Duration::from_secs(5)).expect("connect");
         s.set_read_timeout(Some(Duration::from_secs(60)))
@@ -64,7 +76,7 @@ impl Server {
             .nth(1)
             .and_then(|c| c.parse().ok())
             .unwrap_or_else(|| panic!("no status line in {head:?}"));
-        (status, body.to_string())
+        (status, head.to_string(), body.to_string())
     }
 
     fn still_up(&mut self) -> bool {
@@ -130,6 +142,11 @@ fn the_api_answers_what_the_command_line_writes() {
             "objective=quality&candidates=40&verify=50",
             vec!["--objective=quality", "--candidates=40", "--verify=50"],
         ),
+        // The paper's pipeline as printed.
+        (
+            "objective=first&covered=allow",
+            vec!["--objective=first", "--covered=allow"],
+        ),
     ] {
         let (report, svg) = cli_analysis(&options);
         let (status, body) = server.get(&format!("/api/analyze?{query}"));
@@ -154,6 +171,13 @@ fn the_api_answers_what_the_command_line_writes() {
     let text = String::from_utf8(out.stdout).expect("UTF-8");
     let json_start = text.find("{\n").expect("the JSON after the text");
     assert_eq!(body, text[json_start..]);
+    let (status, body) = server.get(&format!("/api/check?{CONTACTS}&covered=allow"));
+    assert_eq!(status, 200, "{body}");
+    let mut args = vec!["check", STAPLER, "--quiet", "--covered=allow"];
+    args.extend_from_slice(&CLI_CONTACTS);
+    args.extend_from_slice(&["--json", "-"]);
+    let text = String::from_utf8(cli(&args).stdout).expect("UTF-8");
+    assert_eq!(body, text[text.find("{\n").expect("JSON")..]);
     let (status, body) = server.get("/api/model?joint=hinge%3D0.3");
     assert_eq!(status, 200, "{body}");
     let out = cli(&[
@@ -169,19 +193,14 @@ fn the_api_answers_what_the_command_line_writes() {
 }
 
 #[test]
-fn bad_values_get_400_in_the_command_lines_words() {
+fn bad_values_get_400_with_the_command_lines_reason() {
     let server = Server::start(STAPLER);
+    // Reasons that name no option: the page gets the command line's line as it is.
     for (query, option) in [
         ("mu=-1", "--mu=-1"),
-        ("mu=abc", "--mu=abc"),
-        ("joint=hinge%3Dfast", "--joint=hinge=fast"),
         ("joint=nope%3D1", "--joint=nope=1"),
         ("contacts=elbow%3D2", "--contacts=elbow=2"),
-        (
-            "min_quality=0.1&min_quality_ratio=0.5",
-            "--min-quality=0.1 --min-quality-ratio=0.5",
-        ),
-        ("objective=best", "--objective=best"),
+        ("min_quality_ratio=2", "--min-quality-ratio=2"),
     ] {
         let mut args = vec!["analyze", STAPLER, "--quiet"];
         args.extend(option.split(' '));
@@ -197,6 +216,149 @@ fn bad_values_get_400_in_the_command_lines_words() {
         assert_eq!(status, 400, "{query}: {body}");
         let v: serde_json::Value = serde_json::from_str(&body).expect("JSON error");
         assert_eq!(v["error"], line, "{query}");
+    }
+}
+
+#[test]
+fn errors_name_the_query_keys_not_the_command_lines_options() {
+    let server = Server::start(STAPLER);
+    for (target, error) in [
+        (
+            "/api/analyze?mu=",
+            "invalid value '' for 'mu': cannot parse float from empty string",
+        ),
+        (
+            "/api/analyze?mu=abc",
+            "invalid value 'abc' for 'mu': invalid float literal",
+        ),
+        (
+            "/api/analyze?mu=1&mu=2",
+            "the query key 'mu' cannot be used multiple times",
+        ),
+        (
+            "/api/analyze?min_quality=0.1&min_quality_ratio=0.5",
+            "the query key 'min_quality' cannot be used with 'min_quality_ratio'",
+        ),
+        (
+            "/api/analyze?objective=best",
+            "invalid value 'best' for 'objective': objective 'best': expected one of first, quality, regions",
+        ),
+        (
+            "/api/svg?covered=some",
+            "invalid value 'some' for 'covered': covered 'some': expected one of exclude, allow",
+        ),
+        (
+            "/api/analyze?joint=hinge%3Dfast",
+            "joint 'hinge=fast': 'fast' is not a finite angle (radians, or degrees with 'deg')",
+        ),
+        (
+            "/api/analyze?torque_scale=x",
+            "torque_scale 'x': expected 'auto' or a positive number",
+        ),
+        // Issue 30, item 2: the missing parameter is named.
+        (
+            "/api/check",
+            "the query needs the key 'contact' (contact=BODY:INDEX)",
+        ),
+        (
+            "/api/check?mu=0.3",
+            "the query needs the key 'contact' (contact=BODY:INDEX)",
+        ),
+        (
+            "/api/check?contact=base:x",
+            "contact 'base:x': index 'x' is not a number",
+        ),
+    ] {
+        let (status, body) = server.get(target);
+        assert_eq!(status, 400, "{target}: {body}");
+        let v: serde_json::Value = serde_json::from_str(&body).expect("JSON error");
+        assert_eq!(v["error"], error, "{target}");
+    }
+}
+
+#[test]
+fn the_favicon_is_served() {
+    let server = Server::start(STAPLER);
+    for target in ["/favicon.ico", "/favicon.svg"] {
+        let (status, head, body) = server.get_with_head(target);
+        assert_eq!(status, 200, "{target}");
+        assert!(
+            head.to_ascii_lowercase()
+                .contains("content-type: image/svg+xml"),
+            "{head}"
+        );
+        assert!(
+            body.starts_with("<svg ") && body.ends_with("</svg>"),
+            "{body}"
+        );
+    }
+    let (_, page) = server.get("/");
+    assert!(page.contains(r#"<link rel="icon" href="/favicon.svg""#));
+}
+
+#[test]
+fn the_boundary_gives_each_points_loop_and_arc_length() {
+    let server = Server::start(STAPLER);
+    let (status, body) = server.get("/api/boundary?joint=hinge%3D0.2");
+    assert_eq!(status, 200, "{body}");
+    let v: serde_json::Value = serde_json::from_str(&body).expect("JSON");
+    let model: serde_json::Value = {
+        let out = cli(&["inspect", STAPLER, "--quiet", "--json", "-"]);
+        let text = String::from_utf8(out.stdout).expect("UTF-8");
+        serde_json::from_str(&text[text.find("{\n").expect("JSON")..]).expect("JSON")
+    };
+    let bodies = v["bodies"].as_array().expect("bodies");
+    assert_eq!(
+        bodies.len(),
+        model["bodies"].as_array().expect("bodies").len()
+    );
+    for b in bodies {
+        let f = |key: &str| -> Vec<f64> {
+            b[key]
+                .as_array()
+                .unwrap_or_else(|| panic!("{key}"))
+                .iter()
+                .map(|x| x.as_f64().expect("a number"))
+                .collect()
+        };
+        let points: Vec<[f64; 2]> = b["points"]
+            .as_array()
+            .expect("points")
+            .iter()
+            .map(|p| [p[0].as_f64().expect("x"), p[1].as_f64().expect("y")])
+            .collect();
+        let (loops, arc, lengths) = (f("loop"), f("arc"), f("loop_lengths"));
+        assert_eq!((loops.len(), arc.len()), (points.len(), points.len()));
+        // Walking each loop in the order of its arc lengths goes round its points, step by
+        // step, and back to the start: the sum of the steps is the loop's length.
+        for (k, length) in lengths.iter().enumerate() {
+            let mut on: Vec<usize> = (0..points.len())
+                .filter(|&i| loops[i] == k as f64)
+                .collect();
+            assert!(!on.is_empty(), "{}: loop {k} has no point", b["name"]);
+            on.sort_by(|&i, &j| arc[i].total_cmp(&arc[j]));
+            assert_eq!(arc[on[0]], 0.0);
+            let walked: f64 = (0..on.len())
+                .map(|t| {
+                    let (p, q) = (points[on[t]], points[on[(t + 1) % on.len()]]);
+                    (p[0] - q[0]).hypot(p[1] - q[1])
+                })
+                .sum();
+            assert!(
+                (walked - length).abs() < 1e-9,
+                "{}: {walked} vs {length}",
+                b["name"]
+            );
+            let spacing = model["spacing"].as_f64().expect("spacing");
+            for t in 1..on.len() {
+                let step = arc[on[t]] - arc[on[t - 1]];
+                assert!(
+                    step > 0.0 && step < 3.0 * spacing,
+                    "{}: step {step}",
+                    b["name"]
+                );
+            }
+        }
     }
 }
 

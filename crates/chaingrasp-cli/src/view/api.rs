@@ -2,12 +2,14 @@
 //!
 //! A query is turned into the argument list of the command it stands for (`mu=0.3` becomes
 //! `--mu=0.3`, `joint=hinge=0.2` becomes `--joint=hinge=0.2`; the `=` form keeps a value that
-//! starts with `-` a value) and parsed by that command's own clap arguments, so a bad value gets
-//! the command line's words and a good one the command line's report.
+//! starts with `-` a value) and parsed by that command's own clap arguments, so a good query gets
+//! the command line's report. A bad one gets the command line's reason in the page's words: the
+//! query key (`mu`) where the command line names its option (`--mu <MU>`), and no pointer to
+//! `--help`, which a page user has no use for.
 
 use crate::analyze::AnalyzeArgs;
 use crate::check::CheckArgs;
-use crate::common::{configuration, json, one_line, usage_line, ModelArgs};
+use crate::common::{configuration, json, one_line, ModelArgs};
 use anyhow::{anyhow, Result};
 use chaingrasp::stages::analysis::{prepare, AnalysisSettings, ContactSpec};
 use chaingrasp::stages::model::PlanarModel;
@@ -53,9 +55,10 @@ const ANALYZE_KEYS: &[&str] = &[
     "budget_ms",
     "improve",
     "max_iterations",
+    "covered",
 ];
 /// Query keys of `/api/check`.
-const CHECK_KEYS: &[&str] = &["contact", "mu", "torque_scale", "joint"];
+const CHECK_KEYS: &[&str] = &["contact", "mu", "torque_scale", "joint", "covered"];
 /// Query keys of `/api/model` and `/api/boundary`.
 const MODEL_KEYS: &[&str] = &["joint"];
 
@@ -63,6 +66,9 @@ const INDEX_HTML: &str = include_str!("assets/index.html");
 const VIEW_CSS: &str = include_str!("assets/view.css");
 const VIEW_JS: &str = include_str!("assets/view.js");
 pub(super) const PICTURE_JS: &str = include_str!("assets/picture.js");
+/// The tab's icon: a grasped link in the picture's colours, small enough to inline. Browsers ask
+/// for `/favicon.ico` on their own; an answer keeps a 404 out of their console.
+const FAVICON_SVG: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 16 16"><rect x="2" y="6" width="12" height="4" rx="1" fill="#9db4d4" stroke="#333"/><circle cx="4" cy="6" r="1.6" fill="#1f77b4"/><circle cx="12" cy="10" r="1.6" fill="#ff7f0e"/></svg>"##;
 
 /// What every request shares: the model, loaded once, and the analyses lately answered.
 pub(super) struct State {
@@ -159,6 +165,7 @@ pub(super) fn route(state: &Arc<State>, url: &str) -> Reply {
         "/view.css" => Ok(Reply::ok("text/css; charset=utf-8", VIEW_CSS)),
         "/view.js" => Ok(Reply::ok("text/javascript; charset=utf-8", VIEW_JS)),
         "/picture.js" => Ok(Reply::ok("text/javascript; charset=utf-8", PICTURE_JS)),
+        "/favicon.ico" | "/favicon.svg" => Ok(Reply::ok("image/svg+xml", FAVICON_SVG)),
         "/api/analyze" | "/api/svg" => analysis_reply(state, query, path == "/api/svg"),
         "/api/check" => check_reply(state, query),
         "/api/model" => model_reply(state, query),
@@ -195,7 +202,64 @@ fn arguments(
 
 /// Parses an argument list with a command's clap arguments, as the command line does.
 fn parse<T: Parser>(args: &[String]) -> Result<T, Reply> {
-    T::try_parse_from(args).map_err(|e| Reply::error(400, &usage_line(&e)))
+    T::try_parse_from(args).map_err(|e| Reply::error(400, &page_words(&e)))
+}
+
+/// The query key of a command line option as clap names it (`--min-quality <MIN_QUALITY>`:
+/// `min_quality`); `None` for a positional argument, which no query sets.
+fn query_key(arg: &str) -> Option<String> {
+    let name = arg.strip_prefix("--")?;
+    let name = name.split([' ', '=']).next().unwrap_or(name);
+    Some(name.replace('-', "_"))
+}
+
+/// A parser error in the page's words: clap's first line with each option it names (`'--mu
+/// <MU>'`) turned into its query key (`'mu'`), and a missing argument named with the form its
+/// key takes, since clap's first line leaves the name to the lines after it.
+fn page_words(e: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    let named = |kind: ContextKind| -> Vec<String> {
+        match e.get(kind) {
+            Some(ContextValue::String(s)) => vec![s.clone()],
+            Some(ContextValue::Strings(v)) => v.clone(),
+            _ => Vec::new(),
+        }
+    };
+    if e.kind() == ErrorKind::MissingRequiredArgument {
+        let missing: Vec<String> = named(ContextKind::InvalidArg)
+            .iter()
+            .filter_map(|arg| {
+                let key = query_key(arg)?;
+                let value = arg.split_once(' ').map_or("VALUE", |(_, v)| v);
+                let value = value.trim_start_matches('<').trim_end_matches('>');
+                Some(format!("'{key}' ({key}={value})"))
+            })
+            .collect();
+        if !missing.is_empty() {
+            return format!("the query needs the key {}", missing.join(" and "));
+        }
+    }
+    let text = e.to_string();
+    let mut line = text
+        .lines()
+        .next()
+        .unwrap_or("bad query")
+        .trim_start_matches("error: ")
+        .to_string();
+    for arg in named(ContextKind::InvalidArg)
+        .into_iter()
+        .chain(named(ContextKind::PriorArg))
+    {
+        if let Some(key) = query_key(&arg) {
+            line = line
+                .replace(
+                    &format!("the argument '{arg}'"),
+                    &format!("the query key '{key}'"),
+                )
+                .replace(&format!("'{arg}'"), &format!("'{key}'"));
+        }
+    }
+    one_line(&line)
 }
 
 #[derive(Parser)]
@@ -219,9 +283,22 @@ struct Model {
     args: ModelArgs,
 }
 
-/// An error of the library or of the arguments, in the command line's one line.
+/// An error of the library or of the arguments, in the command line's one line, save that a
+/// reason the command line gives under its option's name (`--joint 'hinge=fast': ...`) is given
+/// under the query key (`joint 'hinge=fast': ...`).
 fn bad_input(e: &anyhow::Error) -> Reply {
-    Reply::error(400, &one_line(&format!("{e:#}")))
+    let line = one_line(&format!("{e:#}"));
+    let line = match line.strip_prefix("--") {
+        Some(rest) => {
+            let (option, tail) = rest.split_at(
+                rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
+                    .unwrap_or(rest.len()),
+            );
+            format!("{}{tail}", option.replace('-', "_"))
+        }
+        None => line,
+    };
+    Reply::error(400, &line)
 }
 
 /// The first setting over this server's cap, in words (`None` when all are within).
@@ -328,7 +405,10 @@ fn model_reply(state: &Arc<State>, query: &str) -> Result<Reply, Reply> {
 }
 
 /// `/api/boundary`: every point of `Ω` at the configuration, by body, for the page to find the
-/// point nearest a click: `{"bodies": [{"name": ..., "points": [[x, y], ...]}, ...]}`.
+/// point nearest a click and the contact nearest it along the outline: `{"bodies": [{"name":
+/// ..., "points": [[x, y], ...], "loop": [k, ...], "arc": [s, ...], "loop_lengths": [L, ...]},
+/// ...]}`, where point `i` lies on the body's closed loop `loop[i]`, at arc length `arc[i]`
+/// from that loop's first point.
 fn boundary_reply(state: &Arc<State>, query: &str) -> Result<Reply, Reply> {
     let args = arguments(state, "inspect", query, MODEL_KEYS)?;
     let a = parse::<Model>(&args)?.args;
@@ -344,11 +424,20 @@ fn boundary_reply(state: &Arc<State>, query: &str) -> Result<Reply, Reply> {
             .iter()
             .enumerate()
             .map(|(b, body)| {
-                let points: Vec<[f64; 2]> = p.boundary.points()[p.boundary.body_range(b)]
+                let range = p.boundary.body_range(b);
+                let all = p.boundary.points();
+                let points: Vec<[f64; 2]> = all[range.clone()]
                     .iter()
                     .map(|q| [q.position.x, q.position.y])
                     .collect();
-                serde_json::json!({ "name": body.name, "points": points })
+                let (loops, arc, lengths) = outline_arcs(all, range);
+                serde_json::json!({
+                    "name": body.name,
+                    "points": points,
+                    "loop": loops,
+                    "arc": arc,
+                    "loop_lengths": lengths,
+                })
             })
             .collect();
         Ok(serde_json::to_string(
@@ -356,6 +445,44 @@ fn boundary_reply(state: &Arc<State>, query: &str) -> Result<Reply, Reply> {
         )?)
     })?;
     Ok(Reply::ok("application/json", body))
+}
+
+/// For the points of one body (global indices `range`): the loop each lies on, its arc length
+/// from its loop's first point, walking the boundary's `next` neighbours, and each loop's length.
+fn outline_arcs(
+    all: &[chaingrasp::stages::boundary::BoundaryPoint],
+    range: std::ops::Range<usize>,
+) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
+    let n = range.len();
+    let mut loops = vec![usize::MAX; n];
+    let mut arc = vec![0.0; n];
+    let mut lengths = Vec::new();
+    for start in 0..n {
+        if loops[start] != usize::MAX {
+            continue;
+        }
+        let k = lengths.len();
+        let (mut i, mut s) = (start, 0.0);
+        loops[i] = k;
+        let length = loop {
+            let here = all[range.start + i].position;
+            match all[range.start + i].neighbors[1] {
+                Some(next) if range.contains(&next) => {
+                    s += (all[next].position - here).norm();
+                    let j = next - range.start;
+                    if loops[j] != usize::MAX {
+                        break s;
+                    }
+                    loops[j] = k;
+                    arc[j] = s;
+                    i = j;
+                }
+                _ => break s,
+            }
+        };
+        lengths.push(length);
+    }
+    (loops, arc, lengths)
 }
 
 /// Runs `work` on a thread of its own and waits for it at most [`TIME_CAP`], so that a slow
@@ -443,7 +570,7 @@ mod tests {
         let (status, message) = error_of(analyze_args("seed=--json").err().expect("bad seed"));
         assert_eq!(status, 400);
         assert!(
-            message.contains("invalid value '--json' for '--seed"),
+            message.contains("invalid value '--json' for 'seed'"),
             "{message}"
         );
     }
