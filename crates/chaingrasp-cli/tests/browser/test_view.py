@@ -5,6 +5,7 @@ Run by scripts/browser-tests.sh, which sets CHAINGRASP_CLI (the release binary) 
 """
 
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -17,20 +18,22 @@ from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
-from selenium.webdriver.support.ui import WebDriverWait
+from selenium.webdriver.support.ui import Select, WebDriverWait
 
 ROOT = pathlib.Path(__file__).resolve().parents[4]
 CLI = os.environ.get("CHAINGRASP_CLI", str(ROOT / "target" / "release" / "chaingrasp"))
 SCREENSHOTS = pathlib.Path(os.environ.get("SCREENSHOTS", ROOT / "target" / "browser-screenshots"))
 MODEL = "models/stapler.urdf"
+# A closed chain of DOF 1 whose three joints are all on its loop.
+CLAMP = "models/toggle-clamp.urdf"
 
 
 def run_cli(*args):
     return subprocess.run([CLI, *args], cwd=ROOT, capture_output=True, text=True, timeout=120)
 
 
-def cli_report(*options):
-    out = run_cli("analyze", MODEL, "--quiet", *options, "--json", "-")
+def cli_report(*options, model=MODEL):
+    out = run_cli("analyze", model, "--quiet", *options, "--json", "-")
     assert out.returncode in (0, 1), out.stderr
     report = json.loads(out.stdout)
     report.pop("timings_ms", None)
@@ -54,10 +57,9 @@ def untimed(text):
     return report
 
 
-@pytest.fixture
-def server():
+def serve(model):
     proc = subprocess.Popen(
-        [CLI, "view", MODEL, "--port", "0"],
+        [CLI, "view", model, "--port", "0"],
         cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL,
@@ -70,6 +72,16 @@ def server():
     finally:
         proc.terminate()
         proc.wait(timeout=10)
+
+
+@pytest.fixture
+def server():
+    yield from serve(MODEL)
+
+
+@pytest.fixture
+def clamp_server():
+    yield from serve(CLAMP)
 
 
 @pytest.fixture
@@ -123,6 +135,12 @@ def shot(d, name):
 
 def view(d, key):
     return d.execute_script("return window.chaingraspView[arguments[0]];", key)
+
+
+def opacity(d, selector):
+    return d.execute_script(
+        "return getComputedStyle(document.querySelector(arguments[0])).opacity;", selector
+    )
 
 
 def quality_text(report):
@@ -219,12 +237,26 @@ def test_a_bad_mu_shows_the_error_and_the_page_still_works(server, driver):
     cli = run_cli("analyze", MODEL, "--quiet", "--mu=-1")
     assert cli.returncode == 2
     assert error.text == cli.stderr.strip().splitlines()[-1].removeprefix("chaingrasp: ")
+    # The last good picture stays, dimmed and marked as not the controls' answer.
     assert driver.find_element(By.CSS_SELECTOR, "#picture svg").is_displayed()
+    assert "stale" in driver.find_element(By.ID, "picture").get_attribute("class")
+    assert float(opacity(driver, "#picture svg")) < 0.5
+    assert float(opacity(driver, "#contacts")) < 0.5
+    assert driver.find_element(By.CSS_SELECTOR, "[data-role=stale]").is_displayed()
     shot(driver, "3-bad-mu")
+    # An empty field: the page's key, not the command line's option or its --help.
     mu.send_keys(Keys.CONTROL, "a")
+    mu.send_keys(Keys.BACK_SPACE)
+    settle(driver, "error")
+    assert view(driver, "pendingQuery") == "mu="
+    assert error.text == "invalid value '' for 'mu': cannot parse float from empty string"
+    shot(driver, "3b-empty-mu")
     mu.send_keys("0.4")
     settle(driver)
     assert not error.is_displayed()
+    assert "stale" not in driver.find_element(By.ID, "picture").get_attribute("class")
+    assert float(opacity(driver, "#picture svg")) == 1
+    assert not driver.find_element(By.CSS_SELECTOR, "[data-role=stale]").is_displayed()
     report = cli_report("--mu=0.4")
     assert untimed(view(driver, "reportText")) == report
     assert driver.find_element(By.CSS_SELECTOR, "[data-role=quality]").text == quality_text(report)
@@ -361,3 +393,164 @@ def test_the_html_file_shows_a_region_under_the_pointer(driver, tmp_path):
     row = driver.find_element(By.CSS_SELECTOR, f"#contacts tr[data-contact='{region['contact']}']")
     assert "hovered" in row.get_attribute("class")
     shot(driver, "7-html-file-hover")
+
+
+def test_covered_allow_reaches_the_papers_pipeline(server, driver):
+    driver.get(server)
+    settle(driver)
+    Select(driver.find_element(By.ID, "objective")).select_by_value("first")
+    Select(driver.find_element(By.ID, "covered")).select_by_value("allow")
+    settle(driver)
+    assert view(driver, "appliedQuery") == "objective=first&covered=allow"
+    report = cli_report("--objective=first", "--covered=allow")
+    assert untimed(view(driver, "reportText")) == report
+    assert view(driver, "svgText") == cli_svg("--objective=first", "--covered=allow")
+    command = driver.find_element(By.CSS_SELECTOR, "[data-role=command]").text
+    assert "--objective first --covered allow" in command
+    shot(driver, "13-covered-allow")
+
+
+def along(body, i, j):
+    """How far apart points i and j of a body of /api/boundary are along its outline."""
+    if body["loop"][i] != body["loop"][j]:
+        return float("inf")
+    d = abs(body["arc"][i] - body["arc"][j])
+    return min(d, body["loop_lengths"][body["loop"][i]] - d)
+
+
+def test_a_click_moves_the_contact_nearest_along_the_outline(server, driver):
+    driver.get(server)
+    settle(driver)
+    contacts = untimed(view(driver, "reportText"))["grasp"]["contacts"]
+    bodies = {b["name"]: b for b in view(driver, "boundary")["bodies"]}
+    others = [q for b in bodies.values() for q in b["points"]]
+    # A point of a body that lies close, in the plane, to one of the body's contacts (across
+    # the body) but nearer along the outline to another, and clear of every other body.
+    best = None
+    for name, b in bodies.items():
+        mine = [k for k, c in enumerate(contacts) if c["body"] == name]
+        if len(mine) < 2:
+            continue
+        clear = [q for q in others if q not in b["points"]]
+        for i, q in enumerate(b["points"]):
+            straight = min(mine, key=lambda k: math.dist(q, contacts[k]["point"]))
+            outline = min(mine, key=lambda k: along(b, i, contacts[k]["index"]))
+            if straight == outline or min(math.dist(q, o) for o in clear) < 0.01:
+                continue
+            ratio = along(b, i, contacts[straight]["index"]) / math.dist(
+                q, contacts[straight]["point"]
+            )
+            if not best or ratio > best[0]:
+                best = (ratio, name, i, straight, outline)
+    assert best, "the stapler's grasp has a point nearer one contact across its body"
+    _, name, target, straight, outline = best
+    assert best[0] > 2
+    x, y = client_point(driver, name, target)
+    click_at(driver, driver.find_element(By.CSS_SELECTOR, "#picture svg"), x, y)
+    WebDriverWait(driver, 30).until(
+        lambda d: d.find_element(By.CSS_SELECTOR, "[data-role=check]").get_attribute("data-lp")
+    )
+    moved = driver.find_elements(By.CSS_SELECTOR, "#contacts tbody tr.moved")
+    assert [int(r.get_attribute("data-contact")) for r in moved] == [outline]
+    assert moved[0].get_attribute("data-body") == name
+    assert abs(int(moved[0].get_attribute("data-index")) - target) <= 2
+    rows = driver.find_elements(By.CSS_SELECTOR, "#contacts tbody tr")
+    kept = rows[straight]
+    assert int(kept.get_attribute("data-index")) == contacts[straight]["index"]
+    shot(driver, "12-click-along-the-outline")
+
+
+def joint_state(d):
+    """Each slider's joint: its value as shown, whether it drives (None: not on a loop) and
+    whether the slider moves."""
+    return d.execute_script(
+        """
+        const out = {};
+        for (const s of document.querySelectorAll('input[type=range][data-joint]')) {
+          const box = document.querySelector('input[data-drive="' + s.dataset.joint + '"]');
+          out[s.dataset.joint] = {
+            value: +s.dataset.value, slider: +s.value, enabled: !s.disabled,
+            drives: box ? box.checked : null,
+            shown: s.closest('label').querySelector('.joint-value').textContent,
+          };
+        }
+        return out;
+        """
+    )
+
+
+def shown(v):
+    return f"{v:.3f} rad ({math.degrees(v):.1f}°)"
+
+
+def test_a_closed_chain_drives_by_its_dof_and_shows_the_solved_joints(clamp_server, driver):
+    driver.get(clamp_server)
+    settle(driver)
+    model = json_after_text(run_cli("inspect", CLAMP, "--quiet", "--json", "-").stdout)
+    dof = model["loop_closure"]["dof"]
+    loop = model["loop_closure"]["solved"]
+    assert dof == 1 and len(loop) == 3
+    state = joint_state(driver)
+    assert [n for n in loop if state[n]["drives"]] == loop[:dof]
+    assert all(state[n]["enabled"] == state[n]["drives"] for n in loop)
+    assert driver.find_element(By.CSS_SELECTOR, "[data-role=dof]").text.startswith(
+        "Closed chain, DOF 1"
+    )
+    shot(driver, "9-clamp-loaded")
+
+    # Moving the driver: the solved joints' sliders show what the report solved them to.
+    first = loop[0]
+    slider = driver.find_element(By.CSS_SELECTOR, f"input[type=range][data-joint='{first}']")
+    slider.send_keys(*([Keys.ARROW_LEFT] * 40))
+    settle(driver)
+    value = slider.get_attribute("value")
+    assert float(value) < 0
+    assert view(driver, "appliedQuery") == f"joint={first}%3D{value}"
+    report = cli_report(f"--joint={first}={value}", model=CLAMP)
+    assert untimed(view(driver, "reportText")) == report
+    solved = report["model"]["configuration"]
+    state = joint_state(driver)
+    for n in loop[1:]:
+        assert abs(solved[n]) > 0.005, (n, solved[n])  # 0.000 on the slider would not do
+        assert state[n]["value"] == solved[n]
+        assert state[n]["slider"] == pytest.approx(solved[n], abs=0.001)
+        assert state[n]["shown"].startswith(shown(solved[n])), state[n]["shown"]
+        assert not state[n]["enabled"]
+    shot(driver, "10-clamp-driver-moved")
+
+    # Choosing another joint to drive lets go of the first: never two set, no DOF error, and
+    # the pose stays where it was.
+    second = loop[1]
+    driver.find_element(By.CSS_SELECTOR, f"input[data-drive='{second}']").click()
+    settle(driver)
+    state = joint_state(driver)
+    assert [n for n in loop if state[n]["drives"]] == [second]
+    assert [n for n in loop if state[n]["enabled"]] == [second]
+    assert view(driver, "appliedQuery") == f"joint={second}%3D{solved[second]!r}".replace(
+        "=", "%3D"
+    ).replace("joint%3D", "joint=")
+    after = untimed(view(driver, "reportText"))["model"]["configuration"]
+    for n in loop:
+        assert after[n] == pytest.approx(solved[n], abs=1e-6), n
+    other = driver.find_element(By.CSS_SELECTOR, f"input[type=range][data-joint='{second}']")
+    other.send_keys(*([Keys.ARROW_RIGHT] * 60))
+    settle(driver)
+    assert not driver.find_element(By.CSS_SELECTOR, "[data-role=error]").is_displayed()
+    value = other.get_attribute("value")
+    assert view(driver, "appliedQuery") == f"joint={second}%3D{value}"
+    report = cli_report(f"--joint={second}={value}", model=CLAMP)
+    assert untimed(view(driver, "reportText")) == report
+    solved = report["model"]["configuration"]
+    state = joint_state(driver)
+    for n in [loop[0], loop[2]]:
+        assert state[n]["value"] == solved[n]
+        assert state[n]["shown"].startswith(shown(solved[n]))
+        assert not state[n]["enabled"]
+    shot(driver, "11-clamp-second-driver")
+
+    # Unticking the driver leaves every loop joint solved.
+    driver.find_element(By.CSS_SELECTOR, f"input[data-drive='{second}']").click()
+    settle(driver)
+    assert view(driver, "appliedQuery") == ""
+    state = joint_state(driver)
+    assert not any(state[n]["drives"] or state[n]["enabled"] for n in loop)

@@ -7,7 +7,9 @@
   const $ = (selector) => document.querySelector(selector);
   const PALETTE = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2',
     '#7f7f7f', '#bcbd22', '#17becf'];
-  const DEFAULTS = { mu: '0.5', seed: '1', objective: 'regions', rule: 'primitive' };
+  const DEFAULTS = {
+    mu: '0.5', seed: '1', objective: 'regions', rule: 'primitive', covered: 'exclude',
+  };
   const DEBOUNCE_MS = 150;
 
   // What the page shows, and what the tests read.
@@ -26,7 +28,14 @@
     checkSeq: 0,
     timer: 0,
     inFlight: 0,
-    touched: new Set(),
+    touched: new Set(), // the joints the query sets: moved by hand, or chosen to drive
+    setValues: {}, // the value the query gives each of them
+    // On a closed chain, the loop's joints: as many of them drive as the mechanism has degrees
+    // of freedom (`drivers`, oldest first); the others are solved, and their sliders follow the
+    // report. So the page never sets more loop joints than the DOF.
+    loopJoints: new Set(),
+    dof: 0,
+    drivers: [],
     idle: () => view.timer === 0 && view.inFlight === 0,
   };
   window.chaingraspView = view;
@@ -39,6 +48,15 @@
     const e = $('[data-role=error]');
     e.textContent = message;
     e.hidden = !message;
+  }
+
+  // Under an error the picture and the table are of the last settings that worked, not of the
+  // controls: they are dimmed and say so.
+  function markStale(stale) {
+    for (const el of [$('#picture'), $('#contacts'), $('[data-role=summary]')]) {
+      el.classList.toggle('stale', stale);
+    }
+    $('[data-role=stale]').hidden = !stale;
   }
 
   function sliders() {
@@ -61,7 +79,8 @@
 
   function appendJoints(q) {
     for (const s of sliders()) {
-      if (view.touched.has(s.dataset.joint)) q.append('joint', s.dataset.joint + '=' + s.value);
+      const name = s.dataset.joint;
+      if (view.touched.has(name)) q.append('joint', name + '=' + view.setValues[name]);
     }
     return q;
   }
@@ -118,10 +137,12 @@
       if (my !== view.seq) return;
       apply(q, reportText, svgText, JSON.parse(boundary));
       showError('');
+      markStale(false);
       setState('ready');
     } catch (e) {
       if (my !== view.seq || e.name === 'AbortError') return;
       showError(e.message);
+      markStale(!!view.report);
       setState('error');
     } finally {
       view.inFlight--;
@@ -155,12 +176,24 @@
     $('[data-role=weakest]').textContent = weakest ? P.weakestText(weakest)
       : report.grasp.force_closure ? 'no regions at this floor' : '';
     $('[data-role=check]').textContent =
-      'Click the outline of a body to move the nearest contact there: the moved grasp is ' +
-      'decided by hull and by LP.';
+      'Click the outline of a body to move its contact nearest along the outline there: the ' +
+      'moved grasp is decided by hull and by LP.';
     $('[data-role=check]').removeAttribute('data-hull');
     $('[data-role=check]').removeAttribute('data-lp');
     $('[data-role=command]').textContent = commandLine(q);
+    followSolved(report.model.configuration);
     drawTable();
+  }
+
+  // Every slider the query does not set shows the value the analysis solved it to.
+  function followSolved(configuration) {
+    for (const s of sliders()) {
+      const name = s.dataset.joint;
+      if (view.touched.has(name) || !(name in configuration)) continue;
+      s.value = String(configuration[name]);
+      s.dataset.value = String(configuration[name]);
+      s.showValue(configuration[name]);
+    }
   }
 
   function cell(row, text) {
@@ -205,7 +238,7 @@
     return contacts ? P.panelFit(panels[k], contacts.map((c) => c.point)) : null;
   }
 
-  // A click on the outline moves the nearest contact (of that body, if it has one) there.
+  // A click on the outline moves a contact there (see contactToMove).
   function onClick(ev) {
     const svg = $('#picture svg');
     if (!svg || !view.report || !view.boundary) return;
@@ -228,21 +261,37 @@
     moveNearest(best);
   }
 
+  // How far apart points i and j of a body are along its outline (the shorter way round their
+  // loop); Infinity when they lie on different loops.
+  function alongOutline(body, i, j) {
+    if (!body || !body.loop || body.loop[i] !== body.loop[j]) return Infinity;
+    const d = Math.abs(body.arc[i] - body.arc[j]);
+    return Math.min(d, body.loop_lengths[body.loop[i]] - d);
+  }
+
+  // The contact a click at `target` moves: of the contacts on the clicked body, the nearest
+  // along its outline, so that a click on one face of a thin body never pulls a contact across
+  // from the opposite face; a contact on another loop of the body only when none shares the
+  // clicked loop; the nearest in the plane only when the body has no contact.
+  function contactToMove(target) {
+    const body = view.boundary.bodies.find((b) => b.name === target.body);
+    const straight = (c) => Math.hypot(c.point[0] - target.point[0], c.point[1] - target.point[1]);
+    let best = -1, key = null;
+    view.grasp.forEach((c, i) => {
+      const same = c.body === target.body;
+      const along = same ? alongOutline(body, c.index, target.index) : Infinity;
+      const k = [same ? 0 : 1, along, straight(c)];
+      if (!key || k[0] < key[0] || (k[0] === key[0] && (k[1] < key[1] ||
+        (k[1] === key[1] && k[2] < key[2])))) {
+        key = k;
+        best = i;
+      }
+    });
+    return best;
+  }
+
   function moveNearest(target) {
-    const nearest = (sameBody) => {
-      let k = -1, kd = Infinity;
-      view.grasp.forEach((c, i) => {
-        if (sameBody && c.body !== target.body) return;
-        const d = Math.hypot(c.point[0] - target.point[0], c.point[1] - target.point[1]);
-        if (d < kd) {
-          kd = d;
-          k = i;
-        }
-      });
-      return k;
-    };
-    let k = nearest(true);
-    if (k < 0) k = nearest(false);
+    const k = contactToMove(target);
     if (k < 0) return;
     view.grasp[k] = { body: target.body, index: target.index, point: target.point };
     view.moved.add(k);
@@ -299,8 +348,10 @@
     const seq = view.seq;
     const q = new URLSearchParams();
     for (const c of view.grasp) q.append('contact', c.body + ':' + c.index);
-    const mu = $('#mu').value.trim();
-    if (mu !== DEFAULTS.mu) q.append('mu', mu);
+    for (const key of ['mu', 'covered']) {
+      const v = $('#' + key).value.trim();
+      if (v !== DEFAULTS[key]) q.append(key, v);
+    }
     appendJoints(q);
     const out = $('[data-role=check]');
     out.textContent = 'deciding the moved grasp…';
@@ -380,11 +431,59 @@
     }, 1000);
   }
 
+  // Makes joint `name` one that drives its loop, at `value` (the value it was last solved to,
+  // so that the pose does not jump), and lets go of the longest-driving one past the DOF.
+  function drive(name, value) {
+    view.drivers = view.drivers.filter((d) => d !== name);
+    view.drivers.push(name);
+    view.touched.add(name);
+    view.setValues[name] = String(value);
+    while (view.drivers.length > view.dof) release(view.drivers[0]);
+    showDrivers();
+  }
+
+  // Leaves joint `name` to be solved.
+  function release(name) {
+    view.drivers = view.drivers.filter((d) => d !== name);
+    view.touched.delete(name);
+    delete view.setValues[name];
+    showDrivers();
+  }
+
+  // A loop joint's slider moves only while the joint drives; a solved one is read-only and
+  // follows the report.
+  function showDrivers() {
+    for (const s of sliders()) {
+      const name = s.dataset.joint;
+      if (!view.loopJoints.has(name)) continue;
+      const driving = view.drivers.includes(name);
+      s.disabled = !driving;
+      const box = document.querySelector('input[data-drive="' + name + '"]');
+      box.checked = driving;
+      box.closest('label').classList.toggle('solved', !driving);
+    }
+  }
+
   // A slider for every moving joint, within its limits (a full turn, or the model's size for
-  // a slider, when it has none).
+  // a slider, when it has none). On a closed chain each loop joint gets a "drive" box: the
+  // first DOF of them drive at first.
   function buildSliders(model) {
     const box = $('#joints');
     const size = Math.max(...model.bodies.map((b) => b.outline_length), 1e-3);
+    const closure = model.loop_closure;
+    view.loopJoints = new Set(closure ? closure.solved : []);
+    view.dof = closure ? closure.dof : 0;
+    view.drivers = model.joints.map((j) => j.name).filter((n) => view.loopJoints.has(n))
+      .slice(0, view.dof);
+    if (closure) {
+      const note = document.createElement('p');
+      note.className = 'dof';
+      note.dataset.role = 'dof';
+      note.textContent = 'Closed chain, DOF ' + view.dof + ': tick ' +
+        (view.dof === 1 ? 'the joint that drives' : 'the ' + view.dof + ' joints that drive') +
+        ' it; the others are solved.';
+      box.append(note);
+    }
     for (const j of model.joints) {
       const [lo, hi] = j.limits || (j.kind === 'revolute' ? [-Math.PI, Math.PI] : [-size / 2,
         size / 2]);
@@ -399,21 +498,42 @@
       input.max = String(hi);
       input.step = String(step);
       input.value = String(j.value);
-      const show = () => {
-        const v = +input.value;
+      input.dataset.value = String(j.value);
+      // The value as given (a solved value unrounded by the slider's step).
+      input.showValue = (v) => {
         value.textContent = j.kind === 'revolute'
           ? v.toFixed(3) + ' rad (' + (v * 180 / Math.PI).toFixed(1) + '°)' : v.toFixed(4);
       };
-      show();
+      input.showValue(j.value);
       input.addEventListener('input', () => {
+        if (view.loopJoints.has(j.name) && !view.drivers.includes(j.name)) return;
         view.touched.add(j.name);
-        show();
+        view.setValues[j.name] = input.value;
+        input.dataset.value = input.value;
+        input.showValue(+input.value);
         schedule();
       });
-      label.append(j.name + ' ', value, input);
+      label.append(j.name + ' ');
+      if (view.loopJoints.has(j.name)) {
+        const drives = document.createElement('input');
+        drives.type = 'checkbox';
+        drives.dataset.drive = j.name;
+        drives.title = 'this joint drives the loop (unticked: solved from the others)';
+        drives.addEventListener('change', () => {
+          if (drives.checked) drive(j.name, +input.dataset.value);
+          else release(j.name);
+          schedule();
+        });
+        const tag = document.createElement('span');
+        tag.className = 'drive';
+        tag.append(drives, ' drives');
+        label.append(tag);
+      }
+      label.append(value, input);
       box.append(label);
     }
     if (!model.joints.length) box.append('(no moving joints)');
+    showDrivers();
   }
 
   async function start() {
@@ -429,7 +549,9 @@
       return;
     }
     for (const id of ['mu', 'seed', 'floor']) $('#' + id).addEventListener('input', schedule);
-    for (const id of ['objective', 'rule']) $('#' + id).addEventListener('change', schedule);
+    for (const id of ['objective', 'rule', 'covered']) {
+      $('#' + id).addEventListener('change', schedule);
+    }
     $('#floor-kind').addEventListener('change', () => {
       $('#floor').value = $('#floor-kind').value === 'absolute' ? '0.01' : '1';
       schedule();
