@@ -109,7 +109,11 @@ pub(crate) fn settings(a: &AnalyzeArgs, config: Configuration) -> Result<Analysi
 }
 
 pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
-    crate::common::json_on_stdout(a.json.as_deref());
+    crate::common::claim_stdout(&[
+        ("--json", a.json.as_deref()),
+        ("--svg", a.svg.as_deref()),
+        ("--html", a.html.as_deref()),
+    ])?;
     let (model, config) = load(&a.model)?;
     let settings = settings(&a, config)?;
     let mut verify_bar = crate::common::LazyBar::new("grasps verified");

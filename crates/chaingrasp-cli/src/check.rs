@@ -59,7 +59,7 @@ pub(crate) fn check_report(
 }
 
 pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
-    crate::common::json_on_stdout(a.json.as_deref());
+    crate::common::claim_stdout(&[("--json", a.json.as_deref())])?;
     let (model, config) = load(&a.model)?;
     let r = check_report(&model, config, &a)?;
     let q0 = r.model.bodies[0].reference;

@@ -62,13 +62,23 @@ fn covered_label(text: &str) -> Result<chaingrasp::CoveredPoints, String> {
 }
 
 /// A usage error of clap as the one line the command line prints after `chaingrasp: `.
+///
+/// Clap's message is a paragraph whose first line can end in a colon and leave what it names
+/// to the indented lines below (`the following required arguments were not provided:` then
+/// `--contact <BODY:INDEX>`), so the whole first paragraph is kept, not its first line.
 pub(crate) fn usage_line(e: &clap::Error) -> String {
     let text = e.to_string();
-    let first = text
+    let paragraph: Vec<&str> = text
         .lines()
-        .next()
-        .unwrap_or("usage error")
-        .trim_start_matches("error: ");
+        .take_while(|l| !l.trim().is_empty() && !l.starts_with("Usage:"))
+        .collect();
+    let first = one_line(&paragraph.join(" "));
+    let first = first.trim_start_matches("error: ");
+    let first = if first.is_empty() {
+        "usage error"
+    } else {
+        first
+    };
     format!("{first} (see chaingrasp --help)")
 }
 
@@ -203,17 +213,33 @@ pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
-/// Set when stdout carries JSON (`--json -`): the text summary then goes to stderr.
+/// Set when stdout carries a document (`--json -`, `--svg -`, `--html -`): the text summary then
+/// goes to stderr.
 static TEXT_TO_STDERR: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-/// Sends the text summary to stderr when `json` is `-` (stdout), so that stdout is JSON alone.
-pub(crate) fn json_on_stdout(json: Option<&Path>) {
-    if json == Some(Path::new("-")) {
-        TEXT_TO_STDERR.store(true, std::sync::atomic::Ordering::Relaxed);
+/// Gives stdout to the one output written to `-` (the text summary then goes to stderr), so that
+/// stdout is that document alone; `outputs` are each output option's name and path. Two
+/// documents on stdout could not be told apart, so that is refused before any work is done.
+pub(crate) fn claim_stdout(outputs: &[(&str, Option<&Path>)]) -> Result<()> {
+    let on_stdout: Vec<&str> = outputs
+        .iter()
+        .filter(|(_, path)| *path == Some(Path::new("-")))
+        .map(|(name, _)| *name)
+        .collect();
+    match on_stdout.as_slice() {
+        [] => Ok(()),
+        [_] => {
+            TEXT_TO_STDERR.store(true, std::sync::atomic::Ordering::Relaxed);
+            Ok(())
+        }
+        names => Err(anyhow!(
+            "{} -: only one output can be written to stdout ('-'); give the others a file",
+            names.join(" - and ")
+        )),
     }
 }
 
-/// Writes one line of the text summary: to stdout, or to stderr when stdout carries JSON.
+/// Writes one line of the text summary: to stdout, or to stderr when stdout carries a document.
 pub(crate) fn say_line(args: std::fmt::Arguments<'_>) -> std::io::Result<()> {
     if TEXT_TO_STDERR.load(std::sync::atomic::Ordering::Relaxed) {
         let mut err = std::io::stderr().lock();
@@ -295,5 +321,29 @@ impl LazyBar {
                 bar.finish_and_clear();
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+
+    /// `check`'s arguments as `view`'s `/api/check` parses them.
+    #[derive(Parser)]
+    #[command(name = "chaingrasp")]
+    struct Check {
+        #[command(flatten)]
+        args: crate::check::CheckArgs,
+    }
+
+    #[test]
+    fn a_missing_required_argument_keeps_its_name_in_the_one_line() {
+        let e = match Check::try_parse_from(["chaingrasp", "model.urdf"]) {
+            Err(e) => e,
+            Ok(_) => panic!("no --contact was accepted"),
+        };
+        let line = super::usage_line(&e);
+        assert!(line.contains("--contact <BODY:INDEX>"), "{line}");
+        assert!(!line.contains('\n'), "{line}");
     }
 }

@@ -39,7 +39,7 @@ pub(crate) fn model_report(
 }
 
 pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
-    crate::common::json_on_stdout(a.json.as_deref());
+    crate::common::claim_stdout(&[("--json", a.json.as_deref())])?;
     let (model, config) = load(&a.model)?;
     let (r, dim) = model_report(&model, config, a.model.spacing)?;
     let boundary_len: usize = r.bodies.iter().map(|b| b.boundary_points).sum();

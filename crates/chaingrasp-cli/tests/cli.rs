@@ -446,3 +446,37 @@ fn json_on_stdout_is_json_alone_and_a_covered_contact_is_named_in_a_warning() {
     let o = run(&args);
     assert!(!stderr(&o).contains("lies inside"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_document_on_stdout_owns_it_and_the_summary_goes_to_stderr() {
+    let m = model_path("stapler.urdf");
+    for (flag, start, end) in [
+        ("--svg", "<svg", "</svg>"),
+        ("--html", "<!doctype html>", "</html>"),
+        ("--json", "{", "}"),
+    ] {
+        let o = run(&["analyze", m.to_str().unwrap(), flag, "-"]);
+        ok(&o);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            out.starts_with(start),
+            "{flag}: stdout starts {:?}",
+            &out[..80.min(out.len())]
+        );
+        assert!(
+            out.trim_end().ends_with(end),
+            "{flag}: stdout ends otherwise"
+        );
+        if flag != "--json" {
+            assert_eq!(out.matches(start).count(), 1, "{flag}: one document");
+        }
+        assert!(
+            !out.contains("wrench space dimension"),
+            "{flag}: no summary on stdout"
+        );
+        assert!(
+            stderr(&o).contains("synthesis"),
+            "{flag}: the summary went to stderr"
+        );
+    }
+}
