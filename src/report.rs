@@ -703,10 +703,14 @@ pub fn analysis_report(
         BTreeMap::from([
             ("load", ms(t.setup)),
             ("synthesis", ms(t.synthesis)),
+            ("objective", ms(t.objective)),
             ("icr", ms(t.icr)),
             ("lp", ms(t.lp)),
             ("verify", ms(t.verify)),
-            ("total", ms(t.setup + t.synthesis + t.icr + t.lp + t.verify)),
+            (
+                "total",
+                ms(t.setup + t.synthesis + t.objective + t.icr + t.lp + t.verify),
+            ),
         ])
     });
     Report {

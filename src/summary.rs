@@ -25,8 +25,73 @@ macro_rules! line {
 /// [`crate::report::analysis_report`] of the same analysis and settings.
 pub fn analysis_summary(a: &Analysis<'_>, settings: &AnalysisSettings, report: &Report) -> String {
     let mut out = String::new();
-    let model = a.posed.model();
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    header_lines(&mut out, a, settings);
+    let q0 = a.posed.reference(0);
+    line!(
+        out,
+        "torques about each body's proximal joint (root: ({:.4}, {:.4})), divided by the torque scale",
+        q0.x,
+        q0.y
+    );
+    if !a.search.found {
+        line!(
+            out,
+            "synthesis: no force-closure grasp within {} ({:.1} ms)",
+            count(a.search.iterations, "iteration", "iterations"),
+            ms(a.timings.synthesis)
+        );
+        return out;
+    }
+    let q = a.search.hull.quality.unwrap_or(0.0);
+    let lp = format!(
+        "LP {} (margin {:.3e}, ray quality {})",
+        report.grasp.lp.verdict,
+        a.lp.verdict.margin.unwrap_or(f64::NAN),
+        a.lp.ray_quality.map_or("-".into(), |v| format!("{v:.6}"))
+    );
+    let algorithm1 = format!(
+        "synthesis (Algorithm 1): force-closure after {} in {:.2} ms",
+        count(a.search.iterations, "iteration", "iterations"),
+        ms(a.timings.synthesis)
+    );
+    // Under `first` the grasp is Algorithm 1's; otherwise the objective replaced it, and its
+    // grasp gets a line of its own so that neither is read under the other's name.
+    let replaced = objective_name(a);
+    match replaced {
+        None => line!(
+            out,
+            "{algorithm1}; {}; {lp}",
+            quality_text(&a.search.hull, q, a.space.dim())
+        ),
+        Some(_) => line!(out, "{algorithm1}; {}", algorithm1_quality_text(a)),
+    }
+    search_lines(&mut out, a);
+    floor_line(&mut out, a);
+    if let Some(e) = report.objective.as_ref().and_then(|o| o.search.as_ref()) {
+        evidence_lines(&mut out, e);
+    }
+    if let Some(what) = replaced {
+        line!(
+            out,
+            "grasp (from the {what}): {}; {lp}",
+            quality_text(&a.search.hull, q, a.space.dim())
+        );
+    }
+    if let Some(q) = a.below_floor() {
+        below_floor_line(&mut out, a, settings, q);
+        times_line(&mut out, a);
+        return out;
+    }
+    region_lines(&mut out, a, report);
+    verification_lines(&mut out, a);
+    times_line(&mut out, a);
+    out
+}
+
+/// The model, the boundary points no finger reaches, and the settings.
+fn header_lines(out: &mut String, a: &Analysis<'_>, settings: &AnalysisSettings) {
+    let model = a.posed.model();
     line!(
         out,
         "model {}: {}, {}, wrench space dimension {}, {} boundary points (spacing {:.4})",
@@ -67,59 +132,80 @@ pub fn analysis_summary(a: &Analysis<'_>, settings: &AnalysisSettings, report: &
         settings.search().seed(),
         a.plan.total_contacts()
     );
-    let q0 = a.posed.reference(0);
+}
+
+/// What replaced Algorithm 1's grasp, when something did: the climb on `Q` or the region search.
+fn objective_name(a: &Analysis<'_>) -> Option<&'static str> {
+    if a.region_search.is_some() {
+        Some("region search")
+    } else if a.improvement.is_some() {
+        Some("climb on Q")
+    } else if a.algorithm1_quality != a.search.hull.quality {
+        // The region search found no start at the floor and kept its climbed start.
+        Some("climb on Q of the region search's start")
+    } else {
+        None
+    }
+}
+
+/// `Q` of Algorithm 1's grasp, with how it was measured (its hull is not kept once the objective
+/// replaced the grasp: above the largest hull dimension Algorithm 1 measures without a hull).
+fn algorithm1_quality_text(a: &Analysis<'_>) -> String {
+    let q1 = a.algorithm1_quality.unwrap_or(f64::NAN);
+    let max = ClosureSettings::default().max_hull_dim();
+    if a.space.dim() > max {
+        format!("Q >= {q1:.6} (LP bound: Algorithm 1 builds no hull above dimension {max})")
+    } else {
+        format!("Q = {q1:.6}")
+    }
+}
+
+/// No region: the best grasp found is below an absolute floor. Says so, with the best `Q`, and
+/// advises only what differs from the run that failed.
+fn below_floor_line(out: &mut String, a: &Analysis<'_>, settings: &AnalysisSettings, q: f64) {
+    let floor = a.min_quality.unwrap_or(f64::NAN);
+    let further = match settings.objective() {
+        crate::analysis::Objective::First => {
+            "--objective quality or --objective regions (each climbs on Q from Algorithm 1's grasp)"
+                .to_string()
+        }
+        crate::analysis::Objective::Quality => format!(
+            "more --candidates than {} for the climb on Q",
+            settings.candidates()
+        ),
+        _ => format!(
+            "--objective quality with --candidates above {} (the region search climbs on Q only {} moves before it needs a start at the floor)",
+            crate::objective::START_CLIMB_TRIES,
+            crate::objective::START_CLIMB_TRIES
+        ),
+    };
     line!(
         out,
-        "torques about each body's proximal joint (root: ({:.4}, {:.4})), divided by the torque scale",
-        q0.x,
-        q0.y
+        "regions: none: no grasp found reached the floor q_min = {floor:.6}; the best Q found is {q:.6} (the grasp above), so no region can carry the guarantee. Try a floor --min-quality at most {q:.6}, or search further: {further}"
     );
-    if !a.search.found {
-        line!(
-            out,
-            "synthesis: no force-closure grasp within {} ({:.1} ms)",
-            count(a.search.iterations, "iteration", "iterations"),
-            ms(a.timings.synthesis)
-        );
-        return out;
-    }
-    let q = a.search.hull.quality.unwrap_or(0.0);
-    line!(
-        out,
-        "synthesis: force-closure after {} in {:.2} ms; {}; LP {} (margin {:.3e}, ray quality {})",
-        count(a.search.iterations, "iteration", "iterations"),
-        ms(a.timings.synthesis),
-        quality_text(&a.search.hull, q),
-        report.grasp.lp.verdict,
-        a.lp.verdict.margin.unwrap_or(f64::NAN),
-        a.lp.ray_quality.map_or("-".into(), |v| format!("{v:.6}"))
-    );
-    search_lines(&mut out, a);
-    floor_line(&mut out, a);
-    if let Some(e) = report.objective.as_ref().and_then(|o| o.search.as_ref()) {
-        evidence_lines(&mut out, e);
-    }
-    if let Some(q) = a.below_floor() {
-        line!(
-            out,
-            "regions: none: the grasp's Q = {q:.6} is below the floor q_min = {:.6}, so no region can carry the guarantee; try --objective regions or --objective quality",
-            a.min_quality.unwrap_or(f64::NAN)
-        );
-        return out;
-    }
-    region_lines(&mut out, a, report);
-    verification_lines(&mut out, a);
+}
+
+/// The time of each stage, each under its own name.
+fn times_line(out: &mut String, a: &Analysis<'_>) {
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     let t = &a.timings;
+    let objective = match objective_name(a) {
+        Some("region search") => format!(
+            ", region search {:.2} ms (the regions of its grasps included)",
+            ms(t.objective)
+        ),
+        Some(_) => format!(", climb on Q {:.2} ms", ms(t.objective)),
+        None => String::new(),
+    };
     line!(
         out,
-        "times: load {:.2} ms, synthesis {:.2} ms, icr {:.2} ms, lp {:.2} ms, verify {:.2} ms",
+        "times: load {:.2} ms, Algorithm 1 {:.2} ms{objective}, regions (Algorithm 2) {:.2} ms, lp {:.2} ms, verify {:.2} ms",
         ms(t.setup),
         ms(t.synthesis),
         ms(t.icr),
         ms(t.lp),
         ms(t.verify)
     );
-    out
 }
 
 /// What the objective did: the hill climb on `Q` or the region search.
@@ -182,17 +268,24 @@ fn evidence_lines(out: &mut String, e: &SearchEvidenceReport) {
             .collect();
         line!(
             out,
-            "lattice: {} on {} lattice points a body, {} below the floor, {} scored; {} {}",
+            "lattice: {} on {} lattice points a body, {} below the floor, {} scored; {}",
             count(l.grasps, "grasp", "grasps"),
             sizes.join(", "),
             l.refuted,
             l.scored,
-            if l.exhaustive {
-                "lattice optimum"
-            } else {
-                "best lattice grasp (not proven optimal)"
-            },
-            l.optimum_weakest_fraction.map_or("none".into(), pct)
+            match (l.optimum_weakest_fraction, l.exhaustive) {
+                (Some(w), true) => format!("lattice optimum {}", pct(w)),
+                (Some(w), false) => format!("best lattice grasp {} (not proven optimal)", pct(w)),
+                // Every lattice grasp tested fell below the floor: a lattice this coarse holds
+                // no grasp at the floor, so it proves nothing about the optimum.
+                (None, _) => "no lattice grasp reaches the floor, so the lattice gives no optimum; the regions come from random grasps of the plan and the climbs".into(),
+            }
+        );
+    } else {
+        line!(
+            out,
+            "lattice: none: no lattice of the plan's bodies (2 or more points a body) has between 1 and the lattice phase's share of the {}, so the phase did not run: no lattice optimum and no bound; the regions come from random grasps of the plan and the climbs",
+            count(e.budget, "candidate grasp", "candidate grasps")
         );
     }
     if let (Some(b), Some(of)) = (e.bound_fraction, e.of_bound) {
@@ -300,16 +393,47 @@ fn region_lines(out: &mut String, a: &Analysis<'_>, r: &Report) {
 /// A weakest region below this share of its body's boundary is called small.
 pub const SMALL_SHARE: f64 = 0.02;
 
-/// `Q = …` with how it was measured.
-fn quality_text(h: &HullAnalysis, q: f64) -> String {
+/// `Q = …` with how it was measured; `dim` is the wrench space's dimension.
+fn quality_text(h: &HullAnalysis, q: f64, dim: usize) -> String {
+    let max = ClosureSettings::default().max_hull_dim();
     match h.method {
+        // Above `max_hull_dim` only Algorithm 1 goes without a hull: the final grasp's whole
+        // hull is built when Qhull finishes it within the facet budget (`docs/regions.md` §3).
+        HullMethod::Qhull if dim > max => format!(
+            "Q = {q:.6} (whole hull, {}: above dimension {max} it is built within a budget of {} facets)",
+            count(h.facets.len(), "facet", "facets"),
+            crate::basis::BasisSettings::default().whole_hull_facets()
+        ),
         HullMethod::Qhull => format!(
             "Q = {q:.6} (hull, {})",
             count(h.facets.len(), "facet", "facets")
         ),
         _ => format!(
-            "Q >= {q:.6} (no hull above dimension {}: LP verdict and certified lower bound)",
-            ClosureSettings::default().max_hull_dim()
+            "Q >= {q:.6} (no hull above dimension {max}: LP verdict and certified lower bound)"
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::closure::hull_analysis;
+
+    #[test]
+    fn a_whole_hull_above_the_hull_dimension_says_how_it_was_built() {
+        // A square around the origin: its hull has four facets.
+        let w = [1.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, -1.0];
+        let h = hull_analysis(&w, 2, &ClosureSettings::default());
+        assert_eq!(h.method, HullMethod::Qhull);
+        let max = ClosureSettings::default().max_hull_dim();
+        let below = quality_text(&h, 0.5, max);
+        assert_eq!(below, "Q = 0.500000 (hull, 4 facets)");
+        let above = quality_text(&h, 0.5, max + 2);
+        assert!(
+            above.contains(&format!(
+                "above dimension {max} it is built within a budget of"
+            )),
+            "{above}"
+        );
     }
 }

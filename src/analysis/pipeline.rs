@@ -26,7 +26,10 @@ pub struct Timings {
     pub setup: Duration,
     /// Algorithm 1.
     pub synthesis: Duration,
-    /// Algorithm 2.
+    /// The objective after Algorithm 1: the hill climb on `Q` or the region search (which
+    /// computes the regions of the grasp it settles on, so that `icr` is then near zero).
+    pub objective: Duration,
+    /// Algorithm 2 on the final grasp, when the objective did not already compute its regions.
     pub icr: Duration,
     /// The LP cross-check of the final grasp.
     pub lp: Duration,
@@ -307,6 +310,20 @@ fn apply_objective(
                     best_weakest: p.best_weakest,
                 })
             });
+            if found.is_none() {
+                // No start reached the floor, so the search did not run: the answer is still the
+                // best grasp it was given, the climbed start when it beats Algorithm 1's, as
+                // `--objective quality` would answer.
+                let climbed =
+                    hull_analysis(&table.grasp_primitives(&starts[1]), table.dim(), closure);
+                let q = |h: &HullAnalysis| h.quality.filter(|_| h.verdict.is_force_closure());
+                if q(&climbed).unwrap_or(Real::NEG_INFINITY)
+                    > q(&search.hull).unwrap_or(Real::NEG_INFINITY)
+                {
+                    search.grasp = starts[1].clone();
+                    search.hull = climbed;
+                }
+            }
             if let Some(found) = found {
                 search.grasp = found.grasp.clone();
                 search.hull = found.outcome.hull.clone();
@@ -504,6 +521,7 @@ fn stages(
     plan.validate(model, &p.boundary, p.table.primitives_per_point())?;
     let t1 = Instant::now();
     let mut search = find_grasp(&p.table, &p.boundary, &plan, &settings.search);
+    let t_algorithm1 = Instant::now();
     let closure = &settings.search.closure;
     let floor = match (settings.floor, search.found, search.hull.quality) {
         (QualityFloor::Absolute(q), _, _) => Some(q),
@@ -557,7 +575,8 @@ fn stages(
         verification,
         timings: Timings {
             setup: t1 - t0,
-            synthesis: t2 - t1,
+            synthesis: t_algorithm1 - t1,
+            objective: t2 - t_algorithm1,
             icr: t3 - t2,
             lp: t4 - t3,
             verify: t5 - t4,

@@ -363,7 +363,8 @@ fn record_analysis(row: &mut RunRow, a: &Outcome, boundary: &Boundary) {
     };
     row.iterations = Some(a.search.iterations);
     row.quality = a.search.found.then_some(a.search.hull.quality).flatten();
-    row.synthesis_ms = Some(ms(a.timings.synthesis));
+    // The column has always counted Algorithm 1 and the objective together.
+    row.synthesis_ms = Some(ms(a.timings.synthesis + a.timings.objective));
     row.icr_ms = Some(ms(a.timings.icr));
     if a.search.found {
         row.icr_points = Some(a.regions.iter().map(|r| r.indices.len()).sum());

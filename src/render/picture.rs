@@ -143,12 +143,19 @@ fn grasp_contacts(
 fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
     let search = &analysis.search;
     let letter = if second { "b) " } else { "" };
+    if let (Some(q), Some(floor)) = (analysis.below_floor(), analysis.min_quality) {
+        // No region exists: the caption says what is drawn, the grasp alone.
+        return format!("{letter}FC grasp, Q = {q:.4} below q_min = {floor:.4}: no ICRs");
+    }
     if analysis.region_search.is_some() {
         let floor = match analysis.floor {
             crate::analysis::QualityFloor::Ratio(r) => format!("q_min = {r}·Q of Algorithm 1"),
             crate::analysis::QualityFloor::Absolute(_) => "q_min given".to_string(),
         };
         return format!("{letter}chosen for its regions ({floor}) and its ICRs");
+    }
+    if analysis.improvement.is_some() {
+        return format!("{letter}FC grasp after the climb on Q and its ICRs");
     }
     if search.found {
         format!(

@@ -480,3 +480,86 @@ fn a_document_on_stdout_owns_it_and_the_summary_goes_to_stderr() {
         );
     }
 }
+
+#[test]
+fn a_floor_nothing_reaches_says_so_with_the_best_q_and_advice_that_differs() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = model_path("stapler.urdf");
+    for objective in ["regions", "quality", "first"] {
+        let json = dir.path().join(format!("{objective}.json"));
+        let svg = dir.path().join(format!("{objective}.svg"));
+        let o = run(&[
+            "analyze",
+            m.to_str().unwrap(),
+            "--min-quality",
+            "0.9",
+            "--joint",
+            "hinge=0.5",
+            "--objective",
+            objective,
+            "--json",
+            json.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        let line = out
+            .lines()
+            .find(|l| l.starts_with("regions: none"))
+            .unwrap_or_else(|| panic!("{objective}: no regions line in {out}"));
+        assert!(
+            line.contains("no grasp found reached the floor q_min = 0.900000"),
+            "{line}"
+        );
+        let r: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let q = r["grasp"]["quality"].as_f64().unwrap();
+        assert!(
+            line.contains(&format!("the best Q found is {q:.6}")),
+            "{line}"
+        );
+        assert!(
+            !line.contains(&format!("--objective {objective}")),
+            "{objective}: advises the objective in use: {line}"
+        );
+        // Panel b draws the grasp alone and says so.
+        let picture = std::fs::read_to_string(&svg).unwrap();
+        assert!(picture.contains("no ICRs"), "{objective}");
+        assert!(!picture.contains("its ICRs"), "{objective}");
+    }
+}
+
+#[test]
+fn each_phase_has_its_own_grasp_and_time_and_a_missing_lattice_is_explained() {
+    let m = model_path("pantograph.urdf");
+    let o = run(&[
+        "analyze",
+        m.to_str().unwrap(),
+        "--candidates",
+        "600",
+        "--json",
+        "-",
+    ]);
+    ok(&o);
+    let text = stderr(&o);
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let q1 = r["objective"]["algorithm1_quality"].as_f64().unwrap();
+    let q = r["grasp"]["quality"].as_f64().unwrap();
+    assert!(
+        text.contains("synthesis (Algorithm 1): force-closure after"),
+        "{text}"
+    );
+    assert!(text.contains(&format!("Q = {q1:.6}\n")), "{text}");
+    assert!(
+        text.contains(&format!("grasp (from the region search): Q = {q:.6}")),
+        "{text}"
+    );
+    let times = text.lines().find(|l| l.starts_with("times:")).unwrap();
+    assert!(
+        times.contains("Algorithm 1 ") && times.contains("region search "),
+        "{times}"
+    );
+    assert!(r["timings_ms"]["objective"].as_f64().unwrap() > 0.0);
+    assert!(text.contains("lattice: none: "), "{text}");
+}
