@@ -1,6 +1,6 @@
 //! The drawing: a figure as SVG text, with plotters' SVG backend.
 
-use super::figure::{short, x_axis, y_axis, Axis, Figure, Panel, Ticked};
+use super::figure::{short, x_axis, x_tick, y_axis, Axis, Figure, Panel, Ticked};
 use super::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -90,7 +90,7 @@ fn draw_panel<DB: DrawingBackend>(
             .get(v.round().max(0.0) as usize)
             .cloned()
             .unwrap_or_default(),
-        None => short(*v),
+        None => x_tick(*v, p.x_joint),
     };
     chart
         .configure_mesh()

@@ -94,6 +94,8 @@ pub(super) struct Panel {
     pub(super) axis: Axis,
     /// The x values that occur, sorted (the ticks when they are few).
     pub(super) xs: Vec<f64>,
+    /// Whether x is a joint's value, which an experiment file may have written in degrees.
+    pub(super) x_joint: bool,
     pub(super) series: Vec<Series>,
 }
 
@@ -221,6 +223,7 @@ pub(super) fn finish_panel(
         axis,
         xs,
         series,
+        x_joint: matches!(x, Column::Joint(_)),
     }
 }
 
@@ -257,8 +260,28 @@ pub(super) fn short(v: f64) -> String {
     }
 }
 
+/// The text of an x tick at `v`: for a joint, a value that is a whole (or tenth of a) number of
+/// degrees to the last bits of a double reads as the `deg` the experiment file wrote it in
+/// (`10deg`, not `0.174533`); a value written in radians is that close to such a number only
+/// when written with all its digits.
+pub(super) fn x_tick(v: f64, joint: bool) -> String {
+    let deg = v.to_degrees();
+    let tenths = (deg * 10.0).round() / 10.0;
+    let exact = (tenths.to_radians() - v).abs() <= 4.0 * f64::EPSILON * v.abs();
+    if joint && v != 0.0 && exact && short(v).len() > 4 {
+        format!("{}deg", short(tenths))
+    } else {
+        short(v)
+    }
+}
+
+/// Width of a panel's plotting area in pixels, and of one character of a tick label (15 px type):
+/// enough to tell when two tick labels would overlap.
+const PLOT_WIDTH_PX: f64 = 310.0;
+const TICK_CHAR_PX: f64 = 9.0;
+
 /// The x axis: categories at their indices; numbers padded, with the values themselves as ticks
-/// when they are few and not crowded.
+/// when they are few and their labels do not overlap.
 pub(super) fn x_axis(p: &Panel) -> Ticked {
     let linear = |lo: f64, hi: f64, ticks: Vec<f64>| Ticked {
         lo,
@@ -279,7 +302,12 @@ pub(super) fn x_axis(p: &Panel) -> Ticked {
             } else {
                 (0.1 * lo.abs()).max(0.5)
             };
-            let crowded = p.xs.windows(2).any(|w| w[1] - w[0] < span / 12.0);
+            // Ticks at the values are crowded when two neighbouring labels would touch.
+            let px = PLOT_WIDTH_PX / (span + 2.0 * pad);
+            let crowded = p.xs.windows(2).any(|w| {
+                let chars = x_tick(w[0], p.x_joint).len() + x_tick(w[1], p.x_joint).len();
+                (w[1] - w[0]) * px < 0.5 * chars as f64 * TICK_CHAR_PX + 10.0
+            });
             let ticks = if !p.xs.is_empty() && p.xs.len() <= 8 && !crowded {
                 p.xs.clone()
             } else {
@@ -542,6 +570,7 @@ pub(super) fn summary_figure(t: &mut dyn Rows, title: &str) -> Result<Figure, Pl
             axis: Axis::Numbers,
             xs: vec![],
             series: vec![],
+            x_joint: false,
         };
         return Ok(Figure {
             title: format!("{title}: no runs"),

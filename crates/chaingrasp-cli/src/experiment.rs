@@ -234,6 +234,36 @@ fn fmt(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |x| format!("{x:.digits$}"))
 }
 
+/// Each model path as the fewest trailing components that tell it from the other paths (the file
+/// name, unless two models share it), so that the table's model column stays narrow whatever
+/// folder the experiment file named its models from.
+fn short_names<'a>(paths: &[&'a str]) -> Vec<String> {
+    let parts = |p: &'a str| -> Vec<&'a str> {
+        Path::new(p)
+            .components()
+            .map(|c| c.as_os_str().to_str().unwrap_or(""))
+            .collect()
+    };
+    let suffix = |p: &'a str, k: usize| -> String {
+        let c = parts(p);
+        c[c.len().saturating_sub(k)..].join("/")
+    };
+    paths
+        .iter()
+        .map(|&p| {
+            let most = parts(p).len().max(1);
+            (1..=most)
+                .map(|k| suffix(p, k))
+                .find(|name| {
+                    paths
+                        .iter()
+                        .all(|&q| q == p || suffix(q, name.matches('/').count() + 1) != *name)
+                })
+                .unwrap_or_else(|| p.to_string())
+        })
+        .collect()
+}
+
 fn print_summary(s: &Summary) -> Result<()> {
     let rate = if s.runs > 0 {
         100.0 * s.fc as f64 / s.runs as f64
@@ -244,8 +274,11 @@ fn print_summary(s: &Summary) -> Result<()> {
         "runs {}, force-closure {} ({rate:.1}%), errors {}, hull/LP disagreements {}, guarantee violations {}",
         s.runs, s.fc, s.errors, s.disagreements, s.violations
     );
+    let paths: Vec<&str> = s.lines.iter().map(|l| l.model.as_str()).collect();
+    let names = short_names(&paths);
+    let w = names.iter().map(|n| n.chars().count()).fold(5, usize::max);
     say!(
-        "{:<28} {:<10} {:>5} {:>5} {:>6} {:>10} {:>12} {:>9} {:>10} {:>11}",
+        "{:<w$} {:<10} {:>5} {:>5} {:>6} {:>10} {:>12} {:>9} {:>10} {:>11}",
         "model",
         "rule",
         "runs",
@@ -257,10 +290,10 @@ fn print_summary(s: &Summary) -> Result<()> {
         "quality",
         "icr points"
     );
-    for l in &s.lines {
+    for (l, name) in s.lines.iter().zip(&names) {
         say!(
-            "{:<28} {:<10} {:>5} {:>5} {:>6} {:>10} {:>12} {:>9} {:>10} {:>11}",
-            l.model,
+            "{:<w$} {:<10} {:>5} {:>5} {:>6} {:>10} {:>12} {:>9} {:>10} {:>11}",
+            name,
             l.rule,
             l.runs,
             l.fc,

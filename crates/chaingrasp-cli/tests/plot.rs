@@ -285,3 +285,73 @@ fn unknown_and_non_numeric_columns_are_one_line_errors() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("none.csv"));
 }
+
+/// The x tick labels of a plot (centred texts), each with its row, centre and estimated width.
+fn x_ticks(svg: &str) -> Vec<(String, f64, f64, f64)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text") && n.attribute("text-anchor") == Some("middle"))
+        .filter_map(|n| {
+            let num = |a: &str| n.attribute(a)?.parse::<f64>().ok();
+            let text = n.text()?.trim().to_string();
+            let width = 0.55 * num("font-size")? * text.chars().count() as f64;
+            Some((text, num("y")?, num("x")?, width))
+        })
+        .collect()
+}
+
+#[test]
+fn joint_ticks_read_as_the_experiment_file_wrote_them_and_never_overlap() {
+    let dir = tempfile::tempdir().unwrap();
+    for (k, joints) in ["[0.0, 10deg, 30deg]", "[0.0, 10deg, 0.2, 0.4]"]
+        .iter()
+        .enumerate()
+    {
+        let exp = dir.path().join(format!("e{k}.yaml"));
+        let m = repo("models/paper-2link.urdf");
+        std::fs::write(
+            &exp,
+            format!(
+                "name: ticks\nmodels:\n  - path: {}\n    joints:\n      joint1: {joints}\nmu: [0.5]\nseeds: [1]\nverify: 0\n",
+                m.display()
+            ),
+        )
+        .unwrap();
+        let out = dir.path().join(format!("out{k}"));
+        let o = run(&[
+            "experiment",
+            exp.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        ok(&o);
+        // The table names the model by its file, not by the path the file gave.
+        let table = String::from_utf8_lossy(&o.stdout);
+        assert!(table.contains("\npaper-2link.urdf "), "{table}");
+        assert!(!table.contains(&m.display().to_string()), "{table}");
+        let svg = std::fs::read_to_string(out.join("summary.svg")).unwrap();
+        let ticks = x_ticks(&svg);
+        let texts: Vec<&str> = ticks.iter().map(|t| t.0.as_str()).collect();
+        assert!(
+            !texts.contains(&"0.174533"),
+            "radians shown for 10deg: {texts:?}"
+        );
+        if k == 0 {
+            assert!(
+                texts.contains(&"10deg") && texts.contains(&"30deg"),
+                "{texts:?}"
+            );
+        }
+        for a in &ticks {
+            for b in &ticks {
+                let apart = (a.2 - b.2).abs() >= 0.5 * (a.3 + b.3);
+                assert!(
+                    std::ptr::eq(a, b) || a.1 != b.1 || apart,
+                    "tick labels '{}' and '{}' overlap",
+                    a.0,
+                    b.0
+                );
+            }
+        }
+    }
+}
