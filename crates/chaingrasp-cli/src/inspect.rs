@@ -25,6 +25,18 @@ pub(crate) fn model_report(
     config: Configuration,
     spacing: Option<f64>,
 ) -> Result<(report::ModelReport, usize)> {
+    let (r, dim, _) = model_report_with_lengths(model, config, spacing)?;
+    Ok((r, dim))
+}
+
+/// [`model_report`] with each body's sampled boundary length: the chords through its boundary
+/// points, a little shorter than the outline's perimeter where they cut corners, and what
+/// regions' shares divide by.
+fn model_report_with_lengths(
+    model: &PlanarModel,
+    config: Configuration,
+    spacing: Option<f64>,
+) -> Result<(report::ModelReport, usize, Vec<f64>)> {
     let settings = AnalysisSettings::builder()
         .configuration(config)
         .spacing(spacing)
@@ -35,13 +47,20 @@ pub(crate) fn model_report(
         space,
         ..
     } = prepare(model, &settings)?;
-    Ok((report::model_report(&posed, &boundary), space.dim()))
+    let sampled = (0..model.body_count())
+        .map(|b| chaingrasp::stages::regions::body_perimeter(&boundary, b))
+        .collect();
+    Ok((
+        report::model_report(&posed, &boundary),
+        space.dim(),
+        sampled,
+    ))
 }
 
 pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
     crate::common::claim_stdout(&[("--json", a.json.as_deref())])?;
     let (model, config) = load(&a.model)?;
-    let (r, dim) = model_report(&model, config, a.model.spacing)?;
+    let (r, dim, sampled) = model_report_with_lengths(&model, config, a.model.spacing)?;
     let boundary_len: usize = r.bodies.iter().map(|b| b.boundary_points).sum();
     let n = r.plane_normal;
     say!(
@@ -65,23 +84,24 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         say!("outlines: {f} (replaces the URDF geometry of the links it names)");
     }
     say!(
-        "boundary: {} points at spacing {:.4}; outline: the union of each body's pieces, its perimeter; covered: points inside another body's outline, which no finger reaches",
+        "boundary: {} points at spacing {:.4}; outline: the perimeter of the union of each body's pieces; sampled: the length of the chords through its boundary points, shorter where they cut corners, which regions' shares divide by; covered: points inside another body's outline, which no finger reaches",
         boundary_len,
         r.spacing
     );
     say!(
-        "{:<16} {:<16} {:<16} {:>7} {:>7} {:>8} {:>10}  reference",
+        "{:<16} {:<16} {:<16} {:>7} {:>7} {:>8} {:>10} {:>10}  reference",
         "body",
         "parent",
         "joint",
         "pieces",
         "points",
         "covered",
-        "outline"
+        "outline",
+        "sampled"
     );
-    for b in &r.bodies {
+    for (b, sampled) in r.bodies.iter().zip(&sampled) {
         say!(
-            "{:<16} {:<16} {:<16} {:>7} {:>7} {:>8} {:>10.4}  ({:.4}, {:.4})",
+            "{:<16} {:<16} {:<16} {:>7} {:>7} {:>8} {:>10.4} {:>10.4}  ({:.4}, {:.4})",
             b.name,
             b.parent.as_deref().unwrap_or("-"),
             b.joint.as_deref().unwrap_or("-"),
@@ -89,6 +109,7 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
             b.boundary_points,
             b.covered_points,
             b.outline_length,
+            sampled,
             b.reference[0],
             b.reference[1]
         );

@@ -563,3 +563,43 @@ fn each_phase_has_its_own_grasp_and_time_and_a_missing_lattice_is_explained() {
     assert!(r["timings_ms"]["objective"].as_f64().unwrap() > 0.0);
     assert!(text.contains("lattice: none: "), "{text}");
 }
+
+#[test]
+fn inspect_names_both_lengths_and_the_sampled_one_is_what_shares_divide_by() {
+    let m = model_path("stapler.urdf");
+    let o = run(&["inspect", m.to_str().unwrap()]);
+    ok(&o);
+    let out = String::from_utf8_lossy(&o.stdout);
+    let header: Vec<&str> = out
+        .lines()
+        .find(|l| l.starts_with("body "))
+        .unwrap()
+        .split_whitespace()
+        .collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (outline, sampled) = (col("outline"), col("sampled"));
+    let model = chaingrasp::load_urdf(&m, &Default::default()).unwrap();
+    let settings = chaingrasp::AnalysisSettings::builder().build().unwrap();
+    let p = chaingrasp::stages::analysis::prepare(&model, &settings).unwrap();
+    for (b, body) in model.bodies().iter().enumerate() {
+        let row: Vec<&str> = out
+            .lines()
+            .find(|l| l.starts_with(&format!("{} ", body.name)))
+            .unwrap()
+            .split_whitespace()
+            .collect();
+        let shares_divide_by = chaingrasp::stages::regions::body_perimeter(&p.boundary, b);
+        assert_eq!(
+            row[sampled],
+            format!("{shares_divide_by:.4}"),
+            "{}",
+            body.name
+        );
+        assert_eq!(
+            row[outline],
+            format!("{:.4}", model.perimeter(b)),
+            "{}",
+            body.name
+        );
+    }
+}
