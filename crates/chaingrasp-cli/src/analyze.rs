@@ -116,8 +116,8 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     ])?;
     let (model, config) = load(&a.model)?;
     let settings = settings(&a, config)?;
-    let mut verify_bar = crate::common::LazyBar::new("grasps verified");
-    let mut search_bar = crate::common::LazyBar::new("candidate grasps");
+    let mut verify_bar = crate::common::LazyBar::new("grasps verified", a.model.quiet);
+    let mut search_bar = crate::common::LazyBar::new("candidate grasps", a.model.quiet);
     let analysis = analyze_observed(&model, &settings, &mut |p| match p {
         Progress::Verify { done, total } => verify_bar.update(done, total),
         Progress::RegionSearch {

@@ -276,25 +276,66 @@ impl WrenchArgs {
 }
 
 /// A progress bar on stderr that appears only once a stage has run for a second, so quick runs
-/// print nothing extra; indicatif hides it when stderr is not a terminal.
+/// print nothing extra. When stderr is not a terminal (a log file, a pipe), where indicatif
+/// would draw nothing, it writes a plain line instead, at most once a second, so that a long
+/// run is not silent; `--quiet` silences both.
 pub(crate) struct LazyBar {
-    started: std::time::Instant,
+    /// When the stage reported first (bars are made before the stages run).
+    started: Option<std::time::Instant>,
     bar: Option<indicatif::ProgressBar>,
     what: &'static str,
+    /// Plain lines rather than a bar, and when the last one was written.
+    plain: bool,
+    last_line: Option<std::time::Instant>,
+    quiet: bool,
 }
 
+/// The shortest time between two progress reports, and before the first.
+const PROGRESS_EVERY: std::time::Duration = std::time::Duration::from_secs(1);
+
 impl LazyBar {
-    /// A bar counting `what` (for instance "grasps verified").
-    pub(crate) fn new(what: &'static str) -> LazyBar {
+    /// A bar counting `what` (for instance "grasps verified"); nothing at all when `quiet`.
+    pub(crate) fn new(what: &'static str, quiet: bool) -> LazyBar {
+        use std::io::IsTerminal;
         LazyBar {
-            started: std::time::Instant::now(),
+            started: None,
             bar: None,
             what,
+            plain: !std::io::stderr().is_terminal(),
+            last_line: None,
+            quiet,
         }
+    }
+
+    /// Whether a plain progress line is due: a second after the start and after the last line,
+    /// and not for the last item (the stage's own summary follows).
+    fn line_due(&mut self, done: usize, total: usize) -> bool {
+        done < total
+            && self.running() >= PROGRESS_EVERY
+            && self.last_line.is_none_or(|t| t.elapsed() >= PROGRESS_EVERY)
+    }
+
+    /// How long the stage has run, from its first report.
+    fn running(&mut self) -> std::time::Duration {
+        self.started
+            .get_or_insert_with(std::time::Instant::now)
+            .elapsed()
     }
 
     /// `done` of `total` finished, with a note beside the count (the best result so far).
     pub(crate) fn update_with(&mut self, done: usize, total: usize, note: impl FnOnce() -> String) {
+        if self.quiet {
+            return;
+        }
+        if self.plain {
+            if self.line_due(done, total) {
+                let note = note();
+                let sep = if note.is_empty() { "" } else { ", " };
+                eprintln!("chaingrasp: {done}/{total} {}{sep}{note}", self.what);
+                self.last_line = Some(std::time::Instant::now());
+            }
+            return;
+        }
         self.update(done, total);
         if let Some(bar) = &self.bar {
             bar.set_message(note());
@@ -303,7 +344,13 @@ impl LazyBar {
 
     /// `done` of `total` finished.
     pub(crate) fn update(&mut self, done: usize, total: usize) {
-        if self.bar.is_none() && self.started.elapsed() >= std::time::Duration::from_secs(1) {
+        if self.quiet {
+            return;
+        }
+        if self.plain {
+            return self.update_with(done, total, String::new);
+        }
+        if self.bar.is_none() && self.running() >= PROGRESS_EVERY {
             let bar = indicatif::ProgressBar::new(total as u64);
             let template = format!(
                 "{{bar:40}} {{pos}}/{{len}} {}  {{msg}}  {{eta}} left",
