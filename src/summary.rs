@@ -359,14 +359,25 @@ fn region_lines(out: &mut String, a: &Analysis<'_>, r: &Report) {
         return;
     };
     let reg = &a.regions[w];
+    // Regions whose share prints the same are a tie: naming one alone would hide the others.
+    let shown = |k: usize| format!("{:.2}", 100.0 * shares[k]);
+    let tied: Vec<String> = (0..shares.len())
+        .filter(|&k| k != w && shown(k) == shown(w))
+        .map(|k| format!("c{}", k + 1))
+        .collect();
     line!(
         out,
-        "weakest region: c{} on {}, {}, arc length {:.5} ({:.2}% of its body's boundary)",
+        "weakest region: c{} on {}, {}, arc length {:.5} ({:.2}% of its body's boundary){}",
         w + 1,
         r.grasp.contacts[w].body,
         count(reg.indices.len(), "point", "points"),
         region_arc_length(&a.boundary, reg),
-        100.0 * shares[w]
+        100.0 * shares[w],
+        if tied.is_empty() {
+            String::new()
+        } else {
+            format!("; tied with {} at the same share", tied.join(", "))
+        }
     );
     let more = if a.region_search.is_none() {
         "--objective regions, "

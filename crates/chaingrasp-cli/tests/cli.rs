@@ -632,3 +632,38 @@ fn a_long_run_reports_progress_on_stderr_at_most_once_a_second_unless_quiet() {
     ok(&o);
     assert_eq!(stderr(&o), "", "--quiet prints nothing on stderr");
 }
+
+#[test]
+fn a_tie_for_the_weakest_region_is_named() {
+    // The stapler's c1 and c2 have regions of the same share at seed 1.
+    let m = model_path("stapler.urdf");
+    let o = run(&["analyze", m.to_str().unwrap(), "--json", "-"]);
+    ok(&o);
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let shares: Vec<String> = r["icrs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| format!("{:.2}", 100.0 * g["boundary_fraction"].as_f64().unwrap()))
+        .collect();
+    let text = stderr(&o);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("weakest region: c"))
+        .unwrap();
+    let w: usize = line["weakest region: c".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let tied: Vec<String> = (0..shares.len())
+        .filter(|&k| k + 1 != w && shares[k] == shares[w - 1])
+        .map(|k| format!("c{}", k + 1))
+        .collect();
+    assert!(!tied.is_empty(), "the stapler has a tie: {shares:?}");
+    assert!(
+        line.contains(&format!("tied with {} at the same share", tied.join(", "))),
+        "{line}"
+    );
+}
