@@ -33,7 +33,7 @@ pub fn analysis_picture(analysis: &Analysis<'_>) -> Picture {
             ),
             bodies: bodies.clone(),
             joints: joints.clone(),
-            contacts: grasp_contacts(analysis, &search.initial, mu, true),
+            contacts: grasp_contacts(analysis, &search.initial, mu, Tags::Initial),
             regions: vec![],
             covered: covered.clone(),
         });
@@ -43,7 +43,7 @@ pub fn analysis_picture(analysis: &Analysis<'_>) -> Picture {
         caption,
         bodies,
         joints,
-        contacts: grasp_contacts(analysis, &search.grasp, mu, true),
+        contacts: grasp_contacts(analysis, &search.grasp, mu, Tags::Final),
         regions: analysis
             .regions
             .iter()
@@ -106,24 +106,38 @@ fn joint_points(posed: &PosedModel<'_>) -> Vec<Point2> {
     .collect()
 }
 
-/// The contacts of a grasp (boundary point indices), labelled `cK (BODY)`; with `sizes`, each
-/// label also gives the share of the body's boundary that contact `k`'s region covers and names
-/// the weakest region, the one that sets how far a finger may land off target. Both panels carry
-/// the same labels, so the shared legend lists each contact once.
+/// Which grasp a panel draws: Algorithm 1's initial grasp, whose contacts are other points than
+/// the final grasp's and so get other names, or the final grasp with its regions.
+#[derive(Clone, Copy, PartialEq)]
+enum Tags {
+    Initial,
+    Final,
+}
+
+/// The contacts of a grasp (boundary point indices), labelled `aK (BODY)` on the initial grasp
+/// and `cK (BODY)` on the final one; the final grasp's labels also give the share of the body's
+/// boundary that contact `k`'s region covers and name the weakest region, the one that sets how
+/// far a finger may land off target (every one of a tie, as the text summary does).
 fn grasp_contacts(
     analysis: &Analysis<'_>,
     grasp: &[usize],
     mu: Real,
-    sizes: bool,
+    tags: Tags,
 ) -> Vec<PictureContact> {
     let model = analysis.posed.model();
     let shares = analysis.region_fractions();
+    let shown = |k: usize| shares.get(k).map(|f| format!("{:.2}", 100.0 * f));
     let weakest = analysis.weakest_region();
-    let size = |k: usize| match shares.get(k).filter(|_| sizes) {
+    let tie = (0..shares.len()).any(|k| Some(k) != weakest && shown(k) == weakest.and_then(shown));
+    let size = |k: usize| match shares.get(k).filter(|_| tags == Tags::Final) {
+        Some(f) if weakest.and_then(shown) == shown(k) && tie => {
+            format!(": {:.1}% of its body, weakest (tied)", 100.0 * f)
+        }
         Some(f) if weakest == Some(k) => format!(": {:.1}% of its body, weakest", 100.0 * f),
         Some(f) => format!(": {:.1}%", 100.0 * f),
         None => String::new(),
     };
+    let letter = if tags == Tags::Initial { 'a' } else { 'c' };
     grasp
         .iter()
         .enumerate()
@@ -133,7 +147,12 @@ fn grasp_contacts(
                 point: p.position,
                 normal: p.normal,
                 mu,
-                label: format!("c{} ({}){}", k + 1, model.bodies()[p.body].name, size(k)),
+                label: format!(
+                    "{letter}{} ({}){}",
+                    k + 1,
+                    model.bodies()[p.body].name,
+                    size(k)
+                ),
             }
         })
         .collect()

@@ -667,3 +667,40 @@ fn a_tie_for_the_weakest_region_is_named() {
         "{line}"
     );
 }
+
+#[test]
+fn the_initial_grasp_has_its_own_contact_names_and_a_tie_is_flagged_in_the_legend() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("s.svg");
+    let m = model_path("stapler.urdf");
+    ok(&run(&[
+        "analyze",
+        m.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--quiet",
+    ]));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| Some(n.text()?.trim().to_string()))
+        .collect();
+    assert!(
+        texts.iter().any(|t| t.starts_with("a) ")),
+        "panel a is drawn"
+    );
+    // Panel a's contacts are other points: a1.., never the final grasp's c1.. with its shares.
+    assert!(texts.iter().any(|t| t.starts_with("a1 (")), "{texts:?}");
+    assert!(
+        !texts.iter().any(|t| t.starts_with('a') && t.contains('%')),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t.starts_with("c1 (")), "{texts:?}");
+    let tied = texts
+        .iter()
+        .filter(|t| t.ends_with("weakest (tied)"))
+        .count();
+    assert_eq!(tied, 2, "c1 and c2 tie: {texts:?}");
+}
