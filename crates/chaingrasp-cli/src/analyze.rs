@@ -109,11 +109,15 @@ pub(crate) fn settings(a: &AnalyzeArgs, config: Configuration) -> Result<Analysi
 }
 
 pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
-    crate::common::json_on_stdout(a.json.as_deref());
+    crate::common::claim_stdout(&[
+        ("--json", a.json.as_deref()),
+        ("--svg", a.svg.as_deref()),
+        ("--html", a.html.as_deref()),
+    ])?;
     let (model, config) = load(&a.model)?;
     let settings = settings(&a, config)?;
-    let mut verify_bar = crate::common::LazyBar::new("grasps verified");
-    let mut search_bar = crate::common::LazyBar::new("candidate grasps");
+    let mut verify_bar = crate::common::LazyBar::new("grasps verified", a.model.quiet);
+    let mut search_bar = crate::common::LazyBar::new("candidate grasps", a.model.quiet);
     let analysis = analyze_observed(&model, &settings, &mut |p| match p {
         Progress::Verify { done, total } => verify_bar.update(done, total),
         Progress::RegionSearch {

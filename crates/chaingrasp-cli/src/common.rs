@@ -67,13 +67,23 @@ fn covered_label(text: &str) -> Result<chaingrasp::CoveredPoints, String> {
 }
 
 /// A usage error of clap as the one line the command line prints after `chaingrasp: `.
+///
+/// Clap's message is a paragraph whose first line can end in a colon and leave what it names
+/// to the indented lines below (`the following required arguments were not provided:` then
+/// `--contact <BODY:INDEX>`), so the whole first paragraph is kept, not its first line.
 pub(crate) fn usage_line(e: &clap::Error) -> String {
     let text = e.to_string();
-    let first = text
+    let paragraph: Vec<&str> = text
         .lines()
-        .next()
-        .unwrap_or("usage error")
-        .trim_start_matches("error: ");
+        .take_while(|l| !l.trim().is_empty() && !l.starts_with("Usage:"))
+        .collect();
+    let first = one_line(&paragraph.join(" "));
+    let first = first.trim_start_matches("error: ");
+    let first = if first.is_empty() {
+        "usage error"
+    } else {
+        first
+    };
     format!("{first} (see chaingrasp --help)")
 }
 
@@ -208,17 +218,33 @@ pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
-/// Set when stdout carries JSON (`--json -`): the text summary then goes to stderr.
+/// Set when stdout carries a document (`--json -`, `--svg -`, `--html -`): the text summary then
+/// goes to stderr.
 static TEXT_TO_STDERR: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-/// Sends the text summary to stderr when `json` is `-` (stdout), so that stdout is JSON alone.
-pub(crate) fn json_on_stdout(json: Option<&Path>) {
-    if json == Some(Path::new("-")) {
-        TEXT_TO_STDERR.store(true, std::sync::atomic::Ordering::Relaxed);
+/// Gives stdout to the one output written to `-` (the text summary then goes to stderr), so that
+/// stdout is that document alone; `outputs` are each output option's name and path. Two
+/// documents on stdout could not be told apart, so that is refused before any work is done.
+pub(crate) fn claim_stdout(outputs: &[(&str, Option<&Path>)]) -> Result<()> {
+    let on_stdout: Vec<&str> = outputs
+        .iter()
+        .filter(|(_, path)| *path == Some(Path::new("-")))
+        .map(|(name, _)| *name)
+        .collect();
+    match on_stdout.as_slice() {
+        [] => Ok(()),
+        [_] => {
+            TEXT_TO_STDERR.store(true, std::sync::atomic::Ordering::Relaxed);
+            Ok(())
+        }
+        names => Err(anyhow!(
+            "{} -: only one output can be written to stdout ('-'); give the others a file",
+            names.join(" - and ")
+        )),
     }
 }
 
-/// Writes one line of the text summary: to stdout, or to stderr when stdout carries JSON.
+/// Writes one line of the text summary: to stdout, or to stderr when stdout carries a document.
 pub(crate) fn say_line(args: std::fmt::Arguments<'_>) -> std::io::Result<()> {
     if TEXT_TO_STDERR.load(std::sync::atomic::Ordering::Relaxed) {
         let mut err = std::io::stderr().lock();
@@ -256,25 +282,66 @@ impl WrenchArgs {
 }
 
 /// A progress bar on stderr that appears only once a stage has run for a second, so quick runs
-/// print nothing extra; indicatif hides it when stderr is not a terminal.
+/// print nothing extra. When stderr is not a terminal (a log file, a pipe), where indicatif
+/// would draw nothing, it writes a plain line instead, at most once a second, so that a long
+/// run is not silent; `--quiet` silences both.
 pub(crate) struct LazyBar {
-    started: std::time::Instant,
+    /// When the stage reported first (bars are made before the stages run).
+    started: Option<std::time::Instant>,
     bar: Option<indicatif::ProgressBar>,
     what: &'static str,
+    /// Plain lines rather than a bar, and when the last one was written.
+    plain: bool,
+    last_line: Option<std::time::Instant>,
+    quiet: bool,
 }
 
+/// The shortest time between two progress reports, and before the first.
+const PROGRESS_EVERY: std::time::Duration = std::time::Duration::from_secs(1);
+
 impl LazyBar {
-    /// A bar counting `what` (for instance "grasps verified").
-    pub(crate) fn new(what: &'static str) -> LazyBar {
+    /// A bar counting `what` (for instance "grasps verified"); nothing at all when `quiet`.
+    pub(crate) fn new(what: &'static str, quiet: bool) -> LazyBar {
+        use std::io::IsTerminal;
         LazyBar {
-            started: std::time::Instant::now(),
+            started: None,
             bar: None,
             what,
+            plain: !std::io::stderr().is_terminal(),
+            last_line: None,
+            quiet,
         }
+    }
+
+    /// Whether a plain progress line is due: a second after the start and after the last line,
+    /// and not for the last item (the stage's own summary follows).
+    fn line_due(&mut self, done: usize, total: usize) -> bool {
+        done < total
+            && self.running() >= PROGRESS_EVERY
+            && self.last_line.is_none_or(|t| t.elapsed() >= PROGRESS_EVERY)
+    }
+
+    /// How long the stage has run, from its first report.
+    fn running(&mut self) -> std::time::Duration {
+        self.started
+            .get_or_insert_with(std::time::Instant::now)
+            .elapsed()
     }
 
     /// `done` of `total` finished, with a note beside the count (the best result so far).
     pub(crate) fn update_with(&mut self, done: usize, total: usize, note: impl FnOnce() -> String) {
+        if self.quiet {
+            return;
+        }
+        if self.plain {
+            if self.line_due(done, total) {
+                let note = note();
+                let sep = if note.is_empty() { "" } else { ", " };
+                eprintln!("chaingrasp: {done}/{total} {}{sep}{note}", self.what);
+                self.last_line = Some(std::time::Instant::now());
+            }
+            return;
+        }
         self.update(done, total);
         if let Some(bar) = &self.bar {
             bar.set_message(note());
@@ -283,7 +350,13 @@ impl LazyBar {
 
     /// `done` of `total` finished.
     pub(crate) fn update(&mut self, done: usize, total: usize) {
-        if self.bar.is_none() && self.started.elapsed() >= std::time::Duration::from_secs(1) {
+        if self.quiet {
+            return;
+        }
+        if self.plain {
+            return self.update_with(done, total, String::new);
+        }
+        if self.bar.is_none() && self.running() >= PROGRESS_EVERY {
             let bar = indicatif::ProgressBar::new(total as u64);
             let template = format!(
                 "{{bar:40}} {{pos}}/{{len}} {}  {{msg}}  {{eta}} left",
@@ -301,5 +374,29 @@ impl LazyBar {
                 bar.finish_and_clear();
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+
+    /// `check`'s arguments as `view`'s `/api/check` parses them.
+    #[derive(Parser)]
+    #[command(name = "chaingrasp")]
+    struct Check {
+        #[command(flatten)]
+        args: crate::check::CheckArgs,
+    }
+
+    #[test]
+    fn a_missing_required_argument_keeps_its_name_in_the_one_line() {
+        let e = match Check::try_parse_from(["chaingrasp", "model.urdf"]) {
+            Err(e) => e,
+            Ok(_) => panic!("no --contact was accepted"),
+        };
+        let line = super::usage_line(&e);
+        assert!(line.contains("--contact <BODY:INDEX>"), "{line}");
+        assert!(!line.contains('\n'), "{line}");
     }
 }

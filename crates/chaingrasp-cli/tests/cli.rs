@@ -446,3 +446,261 @@ fn json_on_stdout_is_json_alone_and_a_covered_contact_is_named_in_a_warning() {
     let o = run(&args);
     assert!(!stderr(&o).contains("lies inside"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_document_on_stdout_owns_it_and_the_summary_goes_to_stderr() {
+    let m = model_path("stapler.urdf");
+    for (flag, start, end) in [
+        ("--svg", "<svg", "</svg>"),
+        ("--html", "<!doctype html>", "</html>"),
+        ("--json", "{", "}"),
+    ] {
+        let o = run(&["analyze", m.to_str().unwrap(), flag, "-"]);
+        ok(&o);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            out.starts_with(start),
+            "{flag}: stdout starts {:?}",
+            &out[..80.min(out.len())]
+        );
+        assert!(
+            out.trim_end().ends_with(end),
+            "{flag}: stdout ends otherwise"
+        );
+        if flag != "--json" {
+            assert_eq!(out.matches(start).count(), 1, "{flag}: one document");
+        }
+        assert!(
+            !out.contains("wrench space dimension"),
+            "{flag}: no summary on stdout"
+        );
+        assert!(
+            stderr(&o).contains("synthesis"),
+            "{flag}: the summary went to stderr"
+        );
+    }
+}
+
+#[test]
+fn a_floor_nothing_reaches_says_so_with_the_best_q_and_advice_that_differs() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = model_path("stapler.urdf");
+    for objective in ["regions", "quality", "first"] {
+        let json = dir.path().join(format!("{objective}.json"));
+        let svg = dir.path().join(format!("{objective}.svg"));
+        let o = run(&[
+            "analyze",
+            m.to_str().unwrap(),
+            "--min-quality",
+            "0.9",
+            "--joint",
+            "hinge=0.5",
+            "--objective",
+            objective,
+            "--json",
+            json.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        let line = out
+            .lines()
+            .find(|l| l.starts_with("regions: none"))
+            .unwrap_or_else(|| panic!("{objective}: no regions line in {out}"));
+        assert!(
+            line.contains("no grasp found reached the floor q_min = 0.900000"),
+            "{line}"
+        );
+        let r: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let q = r["grasp"]["quality"].as_f64().unwrap();
+        assert!(
+            line.contains(&format!("the best Q found is {q:.6}")),
+            "{line}"
+        );
+        assert!(
+            !line.contains(&format!("--objective {objective}")),
+            "{objective}: advises the objective in use: {line}"
+        );
+        // Panel b draws the grasp alone and says so.
+        let picture = std::fs::read_to_string(&svg).unwrap();
+        assert!(picture.contains("no ICRs"), "{objective}");
+        assert!(!picture.contains("its ICRs"), "{objective}");
+    }
+}
+
+#[test]
+fn each_phase_has_its_own_grasp_and_time_and_a_missing_lattice_is_explained() {
+    let m = model_path("pantograph.urdf");
+    let o = run(&[
+        "analyze",
+        m.to_str().unwrap(),
+        "--candidates",
+        "600",
+        "--json",
+        "-",
+    ]);
+    ok(&o);
+    let text = stderr(&o);
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let q1 = r["objective"]["algorithm1_quality"].as_f64().unwrap();
+    let q = r["grasp"]["quality"].as_f64().unwrap();
+    assert!(
+        text.contains("synthesis (Algorithm 1): force-closure after"),
+        "{text}"
+    );
+    assert!(text.contains(&format!("Q = {q1:.6}\n")), "{text}");
+    assert!(
+        text.contains(&format!("grasp (from the region search): Q = {q:.6}")),
+        "{text}"
+    );
+    let times = text.lines().find(|l| l.starts_with("times:")).unwrap();
+    assert!(
+        times.contains("Algorithm 1 ") && times.contains("region search "),
+        "{times}"
+    );
+    assert!(r["timings_ms"]["objective"].as_f64().unwrap() > 0.0);
+    assert!(text.contains("lattice: none: "), "{text}");
+}
+
+#[test]
+fn inspect_names_both_lengths_and_the_sampled_one_is_what_shares_divide_by() {
+    let m = model_path("stapler.urdf");
+    let o = run(&["inspect", m.to_str().unwrap()]);
+    ok(&o);
+    let out = String::from_utf8_lossy(&o.stdout);
+    let header: Vec<&str> = out
+        .lines()
+        .find(|l| l.starts_with("body "))
+        .unwrap()
+        .split_whitespace()
+        .collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (outline, sampled) = (col("outline"), col("sampled"));
+    let model = chaingrasp::load_urdf(&m, &Default::default()).unwrap();
+    let settings = chaingrasp::AnalysisSettings::builder().build().unwrap();
+    let p = chaingrasp::stages::analysis::prepare(&model, &settings).unwrap();
+    for (b, body) in model.bodies().iter().enumerate() {
+        let row: Vec<&str> = out
+            .lines()
+            .find(|l| l.starts_with(&format!("{} ", body.name)))
+            .unwrap()
+            .split_whitespace()
+            .collect();
+        let shares_divide_by = chaingrasp::stages::regions::body_perimeter(&p.boundary, b);
+        assert_eq!(
+            row[sampled],
+            format!("{shares_divide_by:.4}"),
+            "{}",
+            body.name
+        );
+        assert_eq!(
+            row[outline],
+            format!("{:.4}", model.perimeter(b)),
+            "{}",
+            body.name
+        );
+    }
+}
+
+#[test]
+fn a_long_run_reports_progress_on_stderr_at_most_once_a_second_unless_quiet() {
+    let m = model_path("stapler.urdf");
+    let args = [m.to_str().unwrap(), "--verify", "20000", "--json", "-"];
+    let started = std::time::Instant::now();
+    let o = run(&[&["analyze"][..], &args].concat());
+    let seconds = started.elapsed().as_secs_f64();
+    ok(&o);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON alone");
+    assert!(v.is_object());
+    let err = stderr(&o);
+    let progress: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("chaingrasp: ") && l.contains("grasps verified"))
+        .collect();
+    assert!(
+        !progress.is_empty(),
+        "no progress line in {seconds:.1} s: {err}"
+    );
+    assert!(
+        (progress.len() as f64) <= seconds + 1.0,
+        "{} lines in {seconds:.1} s",
+        progress.len()
+    );
+    let o = run(&[&["analyze"][..], &args, &["--quiet"]].concat());
+    ok(&o);
+    assert_eq!(stderr(&o), "", "--quiet prints nothing on stderr");
+}
+
+#[test]
+fn a_tie_for_the_weakest_region_is_named() {
+    // The stapler's c1 and c2 have regions of the same share at seed 1.
+    let m = model_path("stapler.urdf");
+    let o = run(&["analyze", m.to_str().unwrap(), "--json", "-"]);
+    ok(&o);
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let shares: Vec<String> = r["icrs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| format!("{:.2}", 100.0 * g["boundary_fraction"].as_f64().unwrap()))
+        .collect();
+    let text = stderr(&o);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("weakest region: c"))
+        .unwrap();
+    let w: usize = line["weakest region: c".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let tied: Vec<String> = (0..shares.len())
+        .filter(|&k| k + 1 != w && shares[k] == shares[w - 1])
+        .map(|k| format!("c{}", k + 1))
+        .collect();
+    assert!(!tied.is_empty(), "the stapler has a tie: {shares:?}");
+    assert!(
+        line.contains(&format!("tied with {} at the same share", tied.join(", "))),
+        "{line}"
+    );
+}
+
+#[test]
+fn the_initial_grasp_has_its_own_contact_names_and_a_tie_is_flagged_in_the_legend() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("s.svg");
+    let m = model_path("stapler.urdf");
+    ok(&run(&[
+        "analyze",
+        m.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--quiet",
+    ]));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| Some(n.text()?.trim().to_string()))
+        .collect();
+    assert!(
+        texts.iter().any(|t| t.starts_with("a) ")),
+        "panel a is drawn"
+    );
+    // Panel a's contacts are other points: a1.., never the final grasp's c1.. with its shares.
+    assert!(texts.iter().any(|t| t.starts_with("a1 (")), "{texts:?}");
+    assert!(
+        !texts.iter().any(|t| t.starts_with('a') && t.contains('%')),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t.starts_with("c1 (")), "{texts:?}");
+    let tied = texts
+        .iter()
+        .filter(|t| t.ends_with("weakest (tied)"))
+        .count();
+    assert_eq!(tied, 2, "c1 and c2 tie: {texts:?}");
+}
