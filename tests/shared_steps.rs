@@ -36,7 +36,22 @@ fn contacts_by_name_or_number_and_their_errors() {
     let cases = [
         ("arm5", "'arm5': expected BODY:INDEX".to_string()),
         ("lid:1", "'lid:1': no body 'lid'".to_string()),
-        ("arm:x", "'arm:x': index 'x' is not a number".to_string()),
+        (
+            "arm:x",
+            format!(
+                "'arm:x': index 'x' is not a boundary point of body 'arm', which has {n} \
+                 boundary points (indices 0 to {})",
+                n - 1
+            ),
+        ),
+        (
+            "arm:-1",
+            format!(
+                "'arm:-1': index '-1' is not a boundary point of body 'arm', which has {n} \
+                 boundary points (indices 0 to {})",
+                n - 1
+            ),
+        ),
         (
             &*format!("arm:{n}"),
             format!(

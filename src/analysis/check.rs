@@ -24,13 +24,23 @@ pub enum ContactError {
         /// The body part.
         body: String,
     },
-    /// The index is not a number.
-    #[error("'{text}': index '{index}' is not a number")]
+    /// The index is not a whole number from 0 (a negative index or a word): the message names
+    /// the body's valid range, which is what the user needs to correct it.
+    #[error(
+        "'{text}': index '{index}' is not a boundary point of body '{body}', which has {} \
+         (indices 0 to {})",
+        crate::summary::count(*.count, "boundary point", "boundary points"),
+        .count.saturating_sub(1)
+    )]
     BadIndex {
         /// The text.
         text: String,
         /// The index part.
         index: String,
+        /// The body's name.
+        body: String,
+        /// Its number of boundary points.
+        count: usize,
     },
     /// The index is past the body's boundary points.
     #[error(
@@ -73,6 +83,8 @@ pub fn parse_contact(
     let k: usize = index.parse().map_err(|_| ContactError::BadIndex {
         text: text.to_string(),
         index: index.to_string(),
+        body: model.bodies()[b].name.clone(),
+        count: boundary.body_range(b).len(),
     })?;
     boundary
         .global_index(b, k)
