@@ -238,6 +238,14 @@ impl PlanarModel {
             + usize::from(body.parent.is_some())
             + self.loops.iter().filter(|l| l.bodies.contains(&b)).count()
     }
+    /// The same model naming `source` and `outline_file` as the files it came from: for a model
+    /// rebuilt with [`load_urdf_str`] from a file's text (the Python package's pickles), so its
+    /// reports name the files as the first load did.
+    pub fn with_files(mut self, source: Option<PathBuf>, outline_file: Option<PathBuf>) -> Self {
+        self.source = source;
+        self.outline_file = outline_file;
+        self
+    }
     /// A characteristic length of the model: the median body perimeter (of the union of the
     /// body's shapes, [`PlanarModel::perimeter`]) divided by `2π` (for a disc, its radius).
     pub fn characteristic_length(&self) -> Real {

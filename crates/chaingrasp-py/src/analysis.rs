@@ -4,14 +4,16 @@ use crate::model::Model;
 use crate::options::count_noun;
 use crate::{options, work, Failure};
 use chaingrasp::stages::analysis::{AnalysisSettings, QualityFloor};
+use chaingrasp::stages::boundary::Boundary;
 use chaingrasp::stages::model::PlanarModel;
-use chaingrasp::stages::report::{self, ContactReport, RegionReport, Report};
+use chaingrasp::stages::report::{self, ContactReport, Report};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use serde::{Deserialize, Serialize};
 use std::collections::hash_map::DefaultHasher;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::hash::{Hash, Hasher};
 use std::sync::{Arc, OnceLock};
 
@@ -28,6 +30,7 @@ type LibAnalysis<'m> = chaingrasp::stages::analysis::Analysis<'m>;
 
 /// One contact of a grasp.
 #[pyclass(frozen, module = "chaingrasp", name = "Contact")]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 pub struct Contact {
     body: String,
     index: usize,
@@ -128,7 +131,73 @@ impl Contact {
 /// with quality at least `min_quality`.
 #[pyclass(frozen, module = "chaingrasp", name = "Region")]
 pub struct Region {
-    r: RegionReport,
+    r: RegionData,
+}
+
+/// A region as the report writes it (`icrs[k]`), its points put in boundary order.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+struct RegionData {
+    contact: usize,
+    body: String,
+    indices: Vec<usize>,
+    points: Vec<[f64; 2]>,
+    normals: Vec<[f64; 2]>,
+    arc_length: f64,
+    boundary_fraction: f64,
+    weakest: bool,
+    /// The row of the contact's own point (the report's first, outward order).
+    #[serde(default)]
+    contact_row: usize,
+}
+
+impl RegionData {
+    /// Puts the points in boundary order (the report lists them outward from the contact, which
+    /// zigzags when drawn as a line): from one end of the stretch to the other along the body's
+    /// outline, found by walking the boundary's neighbours from the contact. A region that is not
+    /// one stretch (never made by the library) falls back to index order.
+    fn in_boundary_order(mut self, boundary: &Boundary, body: usize) -> RegionData {
+        let Some(&contact) = self.indices.first() else {
+            return self;
+        };
+        let start = boundary.body_range(body).start;
+        let set: BTreeSet<usize> = self.indices.iter().copied().collect();
+        let local = |g: usize| g.checked_sub(start).filter(|l| set.contains(l));
+        let step = |g: usize, side: usize| boundary.points()[g].neighbors[side];
+        // Back to the stretch's first point, then forward over it.
+        let mut first = start + contact;
+        for _ in 0..set.len() {
+            match step(first, 0).filter(|&p| local(p).is_some() && p != start + contact) {
+                Some(p) => first = p,
+                None => break,
+            }
+        }
+        let mut order = vec![first - start];
+        let mut at = first;
+        while order.len() < set.len() {
+            match step(at, 1).and_then(|n| local(n).map(|l| (n, l))) {
+                Some((n, l)) if n != first => {
+                    order.push(l);
+                    at = n;
+                }
+                _ => break,
+            }
+        }
+        if order.len() != set.len() {
+            order = set.iter().copied().collect();
+        }
+        let row_of: BTreeMap<usize, usize> = self
+            .indices
+            .iter()
+            .enumerate()
+            .map(|(row, &i)| (i, row))
+            .collect();
+        let rows: Vec<usize> = order.iter().map(|i| row_of[i]).collect();
+        self.points = rows.iter().map(|&r| self.points[r]).collect();
+        self.normals = rows.iter().map(|&r| self.normals[r]).collect();
+        self.contact_row = order.iter().position(|&i| i == contact).unwrap_or(0);
+        self.indices = order;
+        self
+    }
 }
 
 fn hash_of(value: &impl Hash) -> u64 {
@@ -155,18 +224,26 @@ impl Region {
     fn body(&self) -> &str {
         &self.r.body
     }
-    /// Indices among the body's boundary points (int64 array), the contact's own first.
+    /// Indices among the body's boundary points (int64 array) in boundary order: from one end
+    /// of the stretch to the other along the outline, so `points` draws as a line. The contact's
+    /// own point is row `contact_row` (the JSON report lists it first and the rest outward).
     #[getter]
     fn indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
         let v: Vec<i64> = self.r.indices.iter().map(|&i| i as i64).collect();
         v.into_pyarray(py)
     }
-    /// Positions, float64 array of shape (k, 2).
+    /// The row of `indices`, `points` and `normals` that is the contact's own point:
+    /// `points[contact_row]` is `Analysis.contacts[contact].point`.
+    #[getter]
+    fn contact_row(&self) -> usize {
+        self.r.contact_row
+    }
+    /// Positions in boundary order (rows as `indices`), float64 array of shape (k, 2).
     #[getter]
     fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         rows(py, &self.r.points)
     }
-    /// Inward unit normals, float64 array of shape (k, 2).
+    /// Inward unit normals (rows as `indices`), float64 array of shape (k, 2).
     #[getter]
     fn normals<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         rows(py, &self.r.normals)
@@ -223,7 +300,16 @@ impl Region {
 /// The sampling check of the regions (`verify=N`).
 #[pyclass(frozen, module = "chaingrasp", name = "Verification")]
 pub struct Verification {
-    v: report::VerificationReport,
+    v: VerificationData,
+}
+
+/// The report's `verification`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+struct VerificationData {
+    samples: usize,
+    violations: usize,
+    undecided: usize,
+    min_sampled_quality: f64,
 }
 
 #[pymethods]
@@ -261,17 +347,37 @@ impl Verification {
 /// `str(analysis)` is the command line's text summary.
 #[pyclass(frozen, module = "chaingrasp", name = "Analysis")]
 pub struct Analysis {
+    run: Run,
+    /// What the getters read beyond the report.
+    extra: Extra,
+    model: Py<Model>,
+}
+
+/// Where an analysis's results come from.
+enum Run {
+    /// Computed in this process: the library's analysis, which draws the picture and writes the
+    /// summary, and its report, made when first asked for.
+    Live(Box<Live>),
+    /// Unpickled: what the live analysis gave, so nothing is computed again.
+    Stored {
+        json: String,
+        summary: String,
+        svg: String,
+        facts: Box<Facts>,
+    },
+}
+
+/// An analysis computed in this process.
+struct Live {
     held: Held,
     settings: AnalysisSettings,
     report: OnceLock<Report>,
-    /// The model and the keyword arguments `analyze` was given: what pickling runs again.
-    model: Py<Model>,
-    kwargs: Py<PyDict>,
-    /// `min_quality_ratio`, `min_quality` or `default`: where the floor came from.
-    floor_source: &'static str,
+    /// What the getters read: the report's fields, regions in boundary order.
+    facts: OnceLock<Facts>,
 }
 
-impl Analysis {
+impl Live {
+    /// The report, made once.
     fn report(&self) -> &Report {
         self.report.get_or_init(|| {
             report::analysis_report(self.held.borrow_dependent(), &self.settings, true)
@@ -279,47 +385,205 @@ impl Analysis {
     }
 }
 
+/// The report's fields the getters read (names as in the JSON report).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+struct Facts {
+    model: ModelName,
+    settings: serde_json::Value,
+    grasp: GraspData,
+    #[serde(default)]
+    icrs: Option<Vec<RegionData>>,
+    #[serde(default)]
+    verification: Option<VerificationData>,
+    #[serde(default)]
+    timings_ms: Option<BTreeMap<String, f64>>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+struct ModelName {
+    name: String,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+struct GraspData {
+    force_closure: bool,
+    quality: Option<f64>,
+    #[serde(default)]
+    iterations: Option<usize>,
+    contacts: Vec<Contact>,
+    #[serde(default)]
+    initial_contacts: Option<Vec<Contact>>,
+    #[serde(default)]
+    improvement: Option<BTreeMap<String, f64>>,
+    #[serde(default)]
+    region_basis: Option<serde_json::Value>,
+    #[serde(default)]
+    region_search: Option<serde_json::Value>,
+    lp: LpData,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+struct LpData {
+    verdict: String,
+    margin: Option<f64>,
+    ray_quality: Option<f64>,
+}
+
+/// What the getters read from the settings and the library's analysis beyond the report.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+struct Extra {
+    /// The region search's candidates per second.
+    rate: Option<f64>,
+    floor_kind: String,
+    floor_value: f64,
+    /// `min_quality_ratio`, `min_quality` or `default`: where the floor came from.
+    floor_source: String,
+    verify: usize,
+}
+
+/// What an `Analysis` pickles as (besides its model), tagged so a pickle of another version is
+/// refused in one line rather than misread.
+const PICKLE_FORMAT: &str = "chaingrasp.Analysis/1";
+
+impl Analysis {
+    fn facts(&self) -> &Facts {
+        match &self.run {
+            Run::Live(live) => live.facts.get_or_init(|| {
+                let a = live.held.borrow_dependent();
+                let mut facts: Facts = serde_json::to_value(live.report())
+                    .and_then(serde_json::from_value)
+                    .expect("a report reads back as its own fields");
+                for region in facts.icrs.iter_mut().flatten() {
+                    let body = a.posed.model().body_index(&region.body).unwrap_or(0);
+                    *region = region.clone().in_boundary_order(&a.boundary, body);
+                }
+                facts
+            }),
+            Run::Stored { facts, .. } => facts,
+        }
+    }
+
+    fn json(&self) -> String {
+        match &self.run {
+            Run::Live(live) => report::to_json(live.report()),
+            Run::Stored { json, .. } => json.clone(),
+        }
+    }
+
+    fn summary(&self) -> String {
+        match &self.run {
+            Run::Live(live) => python_terms(&chaingrasp::stages::summary::analysis_summary(
+                live.held.borrow_dependent(),
+                &live.settings,
+                live.report(),
+            )),
+            Run::Stored { summary, .. } => summary.clone(),
+        }
+    }
+
+    fn regions_data(&self) -> impl Iterator<Item = &RegionData> {
+        self.facts().icrs.iter().flatten()
+    }
+}
+
+/// The summary's advice in Python's terms: a command-line option (`--candidates 600`,
+/// `--objective regions`, `--min-quality`) becomes the keyword argument of `analyze` or `load`
+/// (`candidates=600`, `objective='regions'`, `min_quality=`).
+pub(crate) fn python_terms(text: &str) -> String {
+    const LABELS: [&str; 10] = [
+        "first",
+        "quality",
+        "regions",
+        "exclude",
+        "allow",
+        "primitive",
+        "paper",
+        "random",
+        "auto",
+        "none",
+    ];
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find("--") {
+        let after = &rest[at + 2..];
+        let name_len = after
+            .find(|c: char| !(c.is_ascii_lowercase() || c == '-'))
+            .unwrap_or(after.len());
+        let name = after[..name_len].trim_end_matches('-');
+        let starts_word = rest[..at]
+            .chars()
+            .next_back()
+            .is_none_or(|c| c.is_whitespace() || c == '(');
+        if name.is_empty() || !starts_word {
+            out.push_str(&rest[..at + 2]);
+            rest = after;
+            continue;
+        }
+        out.push_str(&rest[..at]);
+        let keyword = name.replace('-', "_");
+        let tail = &after[name.len()..];
+        let value = tail.strip_prefix(' ').map(|t| {
+            let end = t
+                .find(|c: char| c.is_whitespace() || matches!(c, ',' | ')' | ';' | ':'))
+                .unwrap_or(t.len());
+            &t[..end]
+        });
+        match value {
+            Some(v) if v.starts_with(|c: char| c.is_ascii_digit()) && v.parse::<f64>().is_ok() => {
+                out.push_str(&format!("{keyword}={v}"));
+                rest = &tail[1 + v.len()..];
+            }
+            Some(v) if LABELS.contains(&v) => {
+                out.push_str(&format!("{keyword}='{v}'"));
+                rest = &tail[1 + v.len()..];
+            }
+            _ => {
+                out.push_str(&format!("{keyword}="));
+                rest = tail;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 #[pymethods]
 impl Analysis {
     /// Whether the final grasp is force-closure (hull test).
     #[getter]
     fn force_closure(&self) -> bool {
-        self.report().grasp.force_closure
+        self.facts().grasp.force_closure
     }
     /// Q of the final grasp (distance from the origin to the closest facet of its wrench hull),
     /// or None without a force-closure grasp. Above dimension 10 a certified lower bound.
     #[getter]
     fn quality(&self) -> Option<f64> {
-        self.report().grasp.quality
+        self.facts().grasp.quality
     }
     /// Grasps tried by the search.
     #[getter]
     fn iterations(&self) -> Option<usize> {
-        self.report().grasp.iterations
+        self.facts().grasp.iterations
     }
     /// The final grasp's contacts (a list of `Contact`).
     #[getter]
     fn contacts(&self) -> Vec<Contact> {
-        contacts(&self.report().grasp.contacts)
+        self.facts().grasp.contacts.clone()
     }
     /// The search's first grasp.
     #[getter]
     fn initial_contacts(&self) -> Vec<Contact> {
-        contacts(
-            self.report()
-                .grasp
-                .initial_contacts
-                .as_deref()
-                .unwrap_or(&[]),
-        )
+        self.facts()
+            .grasp
+            .initial_contacts
+            .clone()
+            .unwrap_or_default()
     }
-    /// The independent contact regions, one `Region` per contact (empty without a grasp).
+    /// The independent contact regions, one `Region` per contact (empty without a grasp), each
+    /// in boundary order.
     #[getter]
     fn regions(&self) -> Vec<Region> {
-        self.report()
-            .icrs
-            .iter()
-            .flatten()
+        self.regions_data()
             .map(|r| Region { r: r.clone() })
             .collect()
     }
@@ -327,22 +591,22 @@ impl Analysis {
     /// the summary's "weakest region" line.
     #[getter]
     fn weakest(&self) -> Option<Region> {
-        self.report()
-            .icrs
-            .iter()
-            .flatten()
+        self.regions_data()
             .find(|r| r.weakest)
             .map(|r| Region { r: r.clone() })
     }
     /// q_min, the quality every choice of one point per region keeps (None without a grasp).
     #[getter]
     fn min_quality(&self) -> Option<f64> {
-        self.report().settings.min_quality
+        self.facts()
+            .settings
+            .get("min_quality")
+            .and_then(|v| v.as_f64())
     }
     /// The sampling check (`verify=N`), or None.
     #[getter]
     fn verification(&self) -> Option<Verification> {
-        self.report()
+        self.facts()
             .verification
             .clone()
             .map(|v| Verification { v })
@@ -350,8 +614,8 @@ impl Analysis {
     /// The quality improvement (`objective="quality"`): tries, accepted, quality_before,
     /// quality_after; or None.
     #[getter]
-    fn improvement(&self) -> Option<BTreeMap<&'static str, f64>> {
-        self.report().grasp.improvement.clone()
+    fn improvement(&self) -> Option<BTreeMap<String, f64>> {
+        self.facts().grasp.improvement.clone()
     }
     /// What the grasp search did, as a dict: `iterations` (Algorithm 1's grasps tried),
     /// `region_basis` (which facets the regions came from: full_hull, sub_polytope, balls or
@@ -361,27 +625,32 @@ impl Analysis {
     /// `weakest_fraction` (the final grasp's) and `candidates_per_second`.
     #[getter]
     fn search<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let r = self.report();
-        let a = self.held.borrow_dependent();
+        let f = self.facts();
         let d = PyDict::new(py);
-        d.set_item("iterations", r.grasp.iterations)?;
-        d.set_item(
-            "region_basis",
-            r.grasp.region_basis.as_ref().map(|b| b.kind),
-        )?;
-        if let (Some(rs), Some(lib)) = (&r.grasp.region_search, &a.region_search) {
-            d.set_item("candidates", rs.candidates)?;
-            d.set_item("accepted", rs.accepted)?;
-            d.set_item("stopped_by_time", rs.stopped_by_time)?;
-            d.set_item("start_weakest_fraction", rs.start_weakest_fraction)?;
-            let weakest = r
-                .icrs
-                .iter()
-                .flatten()
+        d.set_item("iterations", f.grasp.iterations)?;
+        let kind = f
+            .grasp
+            .region_basis
+            .as_ref()
+            .and_then(|b| b.get("kind"))
+            .and_then(|k| k.as_str());
+        d.set_item("region_basis", kind)?;
+        if let (Some(rs), Some(rate)) = (&f.grasp.region_search, self.extra.rate) {
+            for key in [
+                "candidates",
+                "accepted",
+                "stopped_by_time",
+                "start_weakest_fraction",
+            ] {
+                let v = rs.get(key).unwrap_or(&serde_json::Value::Null);
+                d.set_item(key, pythonize::pythonize(py, v)?)?;
+            }
+            let weakest = self
+                .regions_data()
                 .find(|i| i.weakest)
                 .map(|i| i.boundary_fraction);
             d.set_item("weakest_fraction", weakest)?;
-            d.set_item("candidates_per_second", lib.rate)?;
+            d.set_item("candidates_per_second", rate)?;
         }
         Ok(d)
     }
@@ -391,39 +660,35 @@ impl Analysis {
     /// "value": R or q_min, "source": "min_quality_ratio", "min_quality" or "default"}`.
     #[getter]
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let d = pythonize::pythonize(py, &self.report().settings)?;
+        let d = pythonize::pythonize(py, &self.facts().settings)?;
         let floor = PyDict::new(py);
-        let (kind, value) = match self.settings.floor() {
-            QualityFloor::Ratio(r) => ("ratio", r),
-            QualityFloor::Absolute(q) => ("absolute", q),
-        };
-        floor.set_item("kind", kind)?;
-        floor.set_item("value", value)?;
-        floor.set_item("source", self.floor_source)?;
+        floor.set_item("kind", &self.extra.floor_kind)?;
+        floor.set_item("value", self.extra.floor_value)?;
+        floor.set_item("source", &self.extra.floor_source)?;
         d.set_item("floor", floor)?;
-        d.set_item("verify", self.settings.verify())?;
+        d.set_item("verify", self.extra.verify)?;
         Ok(d)
     }
     /// Whether the LP test also finds the final grasp force-closure.
     #[getter]
     fn lp_force_closure(&self) -> bool {
-        self.report().grasp.lp.verdict == "fc"
+        self.facts().grasp.lp.verdict == "fc"
     }
     /// t* of the LP verdict.
     #[getter]
     fn lp_margin(&self) -> Option<f64> {
-        self.report().grasp.lp.margin
+        self.facts().grasp.lp.margin
     }
     /// The LP ray quality along the closest facet's normal (equals Q when force-closure).
     #[getter]
     fn lp_ray_quality(&self) -> Option<f64> {
-        self.report().grasp.lp.ray_quality
+        self.facts().grasp.lp.ray_quality
     }
     /// Stage times in milliseconds: load (pose, sample, tabulate), synthesis, icr, lp, verify,
-    /// total (the report's `timings_ms`).
+    /// total (the report's `timings_ms`; an unpickled analysis keeps the original's).
     #[getter]
-    fn timings(&self) -> BTreeMap<&'static str, f64> {
-        self.report().timings_ms.clone().unwrap_or_default()
+    fn timings(&self) -> BTreeMap<String, f64> {
+        self.facts().timings_ms.clone().unwrap_or_default()
     }
     /// The model it analysed.
     #[getter]
@@ -433,17 +698,19 @@ impl Analysis {
     /// The JSON report, schema `chaingrasp/report-v1`: the text `chaingrasp analyze --json`
     /// writes for the same model and options (timings apart).
     fn to_json(&self) -> String {
-        report::to_json(self.report())
+        self.json()
     }
     /// The SVG picture `chaingrasp analyze --svg` draws: the initial grasp beside the final
     /// grasp and its regions.
     fn to_svg(&self, py: Python<'_>) -> PyResult<String> {
-        let held = &self.held;
-        work(py, || {
-            Ok(chaingrasp::stages::render::render_svg(
-                &chaingrasp::stages::render::analysis_picture(held.borrow_dependent()),
-            ))
-        })
+        match &self.run {
+            Run::Live(live) => work(py, || {
+                Ok(chaingrasp::stages::render::render_svg(
+                    &chaingrasp::stages::render::analysis_picture(live.held.borrow_dependent()),
+                ))
+            }),
+            Run::Stored { svg, .. } => Ok(svg.clone()),
+        }
     }
     /// The picture (Jupyter shows it inline).
     fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
@@ -453,11 +720,11 @@ impl Analysis {
     /// weakest marked (Jupyter's rich display).
     fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
         let svg = self.to_svg(py)?;
-        let r = self.report();
-        let headline = match r.grasp.quality {
-            Some(q) if r.grasp.force_closure => format!(
+        let f = self.facts();
+        let headline = match f.grasp.quality {
+            Some(q) if f.grasp.force_closure => format!(
                 "force-closure, Q = {q:.6}, q_min = {:.6}",
-                r.settings.min_quality.unwrap_or(f64::NAN)
+                self.min_quality().unwrap_or(f64::NAN)
             ),
             _ => "no force-closure grasp".to_string(),
         };
@@ -465,10 +732,10 @@ impl Analysis {
             "<div><p><b>{}</b>: {headline}</p>{svg}<table><tr><th>contact</th><th>body</th>\
              <th>index</th><th>point</th><th>region points</th><th>arc length</th>\
              <th>share</th></tr>",
-            crate::model::escape(&r.model.name)
+            crate::model::escape(&f.model.name)
         );
-        for (k, reg) in r.icrs.iter().flatten().enumerate() {
-            let c = &r.grasp.contacts[reg.contact];
+        for (k, reg) in self.regions_data().enumerate() {
+            let c = &f.grasp.contacts[reg.contact];
             let cell = |s: String| {
                 if reg.weakest {
                     format!("<b>{s}</b>")
@@ -492,16 +759,14 @@ impl Analysis {
         html.push_str("</table></div>");
         Ok(html)
     }
-    /// The text summary `chaingrasp analyze` prints (without `--quiet`).
+    /// The text summary `chaingrasp analyze` prints (without `--quiet`), its advice in Python's
+    /// terms (`candidates=600` where the command line says `--candidates 600`).
     fn __str__(&self) -> String {
-        chaingrasp::stages::summary::analysis_summary(
-            self.held.borrow_dependent(),
-            &self.settings,
-            self.report(),
-        )
+        self.summary()
     }
-    /// Pickles as the same `analyze` call on the (pickled) model: the same seed gives the same
-    /// grasp and regions (timings apart; `budget_ms` makes a search depend on the machine).
+    /// Pickles with its model (the model's file contents, see `Model`) and its results: the
+    /// report, the summary and the picture, so unpickling, anywhere, computes nothing and gives
+    /// the same `to_json()`, `str()` and `to_svg()`, timings included.
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,
@@ -509,37 +774,64 @@ impl Analysis {
         let f = py
             .import("chaingrasp._chaingrasp")?
             .getattr("_analysis_from")?;
-        let args = (self.model.clone_ref(py), self.kwargs.clone_ref(py)).into_pyobject(py)?;
+        let state = PyDict::new(py);
+        state.set_item("format", PICKLE_FORMAT)?;
+        state.set_item("json", self.json())?;
+        state.set_item("summary", self.summary())?;
+        state.set_item("svg", self.to_svg(py)?)?;
+        state.set_item("facts", pythonize::pythonize(py, self.facts())?)?;
+        state.set_item("extra", pythonize::pythonize(py, &self.extra)?)?;
+        let args = (self.model.clone_ref(py), state).into_pyobject(py)?;
         Ok((f, args))
     }
     fn __repr__(&self) -> String {
-        let r = self.report();
-        let points: usize = r.icrs.iter().flatten().map(|i| i.indices.len()).sum();
-        match r.grasp.quality {
-            Some(q) if r.grasp.force_closure => format!(
+        let f = self.facts();
+        let points: usize = self.regions_data().map(|i| i.indices.len()).sum();
+        match f.grasp.quality {
+            Some(q) if f.grasp.force_closure => format!(
                 "<chaingrasp.Analysis {}: force-closure, Q = {q:.6}, {}, {}>",
-                r.model.name,
-                count_noun(r.grasp.contacts.len(), "contact", "contacts"),
+                f.model.name,
+                count_noun(f.grasp.contacts.len(), "contact", "contacts"),
                 count_noun(points, "region point", "region points")
             ),
             _ => format!(
                 "<chaingrasp.Analysis {}: no force-closure grasp in {}>",
-                r.model.name,
-                count_noun(r.grasp.iterations.unwrap_or(0), "iteration", "iterations")
+                f.model.name,
+                count_noun(f.grasp.iterations.unwrap_or(0), "iteration", "iterations")
             ),
         }
     }
 }
 
-/// `analyze(model, **kwargs)`: what an unpickled `Analysis` runs.
+/// An unpickled `Analysis`: the model and the results its pickle carries.
 #[pyfunction]
-pub fn _analysis_from(
-    py: Python<'_>,
-    model: &Bound<'_, Model>,
-    kwargs: &Bound<'_, PyDict>,
-) -> PyResult<Analysis> {
-    let get = |k: &str| kwargs.get_item(k).ok().flatten().filter(|v| !v.is_none());
-    run(py, model, |k| get(k), kwargs.copy()?)
+pub fn _analysis_from(model: &Bound<'_, Model>, state: &Bound<'_, PyDict>) -> PyResult<Analysis> {
+    let item = |k: &str| -> PyResult<Bound<'_, PyAny>> {
+        state.get_item(k)?.ok_or_else(|| {
+            pyo3::exceptions::PyValueError::new_err(format!(
+                "not a pickle of this chaingrasp's Analysis (no '{k}'); pickle it again with \
+                 this version"
+            ))
+        })
+    };
+    let format: String = item("format")?.extract()?;
+    if format != PICKLE_FORMAT {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "a pickle of format '{format}', this chaingrasp reads '{PICKLE_FORMAT}'"
+        )));
+    }
+    let facts: Facts = pythonize::depythonize(&item("facts")?)?;
+    let extra: Extra = pythonize::depythonize(&item("extra")?)?;
+    Ok(Analysis {
+        run: Run::Stored {
+            json: item("json")?.extract()?,
+            summary: item("summary")?.extract()?,
+            svg: item("svg")?.extract()?,
+            facts: Box::new(facts),
+        },
+        extra,
+        model: model.clone().unbind(),
+    })
 }
 
 /// The keyword arguments of `analyze`, in its order.
@@ -644,7 +936,6 @@ fn run<'py>(
     py: Python<'py>,
     model: &Bound<'py, Model>,
     get: impl Fn(&str) -> Option<Bound<'py, PyAny>>,
-    kwargs: Bound<'py, PyDict>,
 ) -> PyResult<Analysis> {
     let m = model.get();
     let (b, floor_source) = analysis_settings(m, get)?;
@@ -656,13 +947,30 @@ fn run<'py>(
         })?;
         Ok((held, settings))
     })?;
+    let (floor_kind, floor_value) = match settings.floor() {
+        QualityFloor::Ratio(r) => ("ratio", r),
+        QualityFloor::Absolute(q) => ("absolute", q),
+    };
+    let extra = Extra {
+        rate: held
+            .borrow_dependent()
+            .region_search
+            .as_ref()
+            .map(|r| r.rate),
+        floor_kind: floor_kind.into(),
+        floor_value,
+        floor_source: floor_source.into(),
+        verify: settings.verify(),
+    };
     Ok(Analysis {
-        held,
-        settings,
-        report: OnceLock::new(),
+        run: Run::Live(Box::new(Live {
+            held,
+            settings,
+            report: OnceLock::new(),
+            facts: OnceLock::new(),
+        })),
+        extra,
         model: model.clone().unbind(),
-        kwargs: kwargs.unbind(),
-        floor_source,
     })
 }
 
@@ -683,7 +991,8 @@ fn run<'py>(
 /// or region point inside another body's outline) or "allow".
 ///
 /// No grasp within `max_iterations` is an answer (`force_closure` False), not an error. Bad
-/// options raise `SettingsError` naming the option. The interpreter is released while it runs.
+/// options raise `SettingsError` naming the option (`SettingsTypeError`, also a `TypeError`, for a
+/// value of the wrong type). The interpreter is released while it runs.
 #[pyfunction]
 #[pyo3(signature = (
     model, mu=None, seed=None, contacts=None, rule=None, min_quality_ratio=None,
@@ -727,17 +1036,11 @@ pub fn analyze<'py>(
         improve,
         covered,
     ];
-    let kwargs = PyDict::new(py);
-    for (name, v) in ANALYZE_OPTIONS.iter().zip(&values) {
-        if let Some(v) = v {
-            kwargs.set_item(name, v)?;
-        }
-    }
     let get = |k: &str| {
         ANALYZE_OPTIONS
             .iter()
             .position(|n| *n == k)
             .and_then(|i| values[i].clone())
     };
-    run(py, model, get, kwargs)
+    run(py, model, get)
 }

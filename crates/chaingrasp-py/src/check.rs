@@ -223,7 +223,7 @@ fn contact_text(item: &Bound<'_, PyAny>, name: &str) -> Result<String, Failure> 
             return Ok(format!("{body}:{index}"));
         }
     }
-    Err(Failure::settings(format!(
+    Err(Failure::settings_type(format!(
         "{name}: expected 'BODY:INDEX', (body, index) or a Contact, got {}",
         options::described(item)
     )))
@@ -233,7 +233,7 @@ fn contact_text(item: &Bound<'_, PyAny>, name: &str) -> Result<String, Failure> 
 fn grasp_texts(value: &Bound<'_, PyAny>, name: &str) -> Result<Vec<String>, Failure> {
     let what = "a list of contacts ('BODY:INDEX', (body, index) or Contact)";
     if value.is_instance_of::<PyString>() {
-        return Err(Failure::settings(format!(
+        return Err(Failure::settings_type(format!(
             "{name}: expected {what}, got {}; wrap one contact in a list",
             options::described(value)
         )));
@@ -241,7 +241,7 @@ fn grasp_texts(value: &Bound<'_, PyAny>, name: &str) -> Result<Vec<String>, Fail
     let items: Vec<Bound<'_, PyAny>> = match value.try_iter() {
         Ok(it) => it.collect::<PyResult<_>>()?,
         Err(_) => {
-            return Err(Failure::settings(format!(
+            return Err(Failure::settings_type(format!(
                 "{name}: expected {what}, got {}",
                 options::described(value)
             )))

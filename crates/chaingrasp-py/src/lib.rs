@@ -14,7 +14,7 @@ mod model;
 mod options;
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
@@ -31,7 +31,8 @@ create_exception!(
     chaingrasp,
     SettingsError,
     PyValueError,
-    "An option out of range or of the wrong form (what the command line refuses)."
+    "An option out of range or of the wrong form (what the command line refuses); a value of \
+     the wrong type raises SettingsTypeError, a SettingsError that is also a TypeError."
 );
 create_exception!(
     chaingrasp,
@@ -53,28 +54,59 @@ static MODEL_FILE_NOT_FOUND: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 fn model_file_not_found(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
     MODEL_FILE_NOT_FOUND
         .get_or_try_init(py, || {
-            let bases = PyTuple::new(
+            two_based_class(
                 py,
+                "ModelFileNotFoundError",
                 [
                     py.get_type::<ModelError>().into_any(),
                     py.get_type::<PyFileNotFoundError>().into_any(),
                 ],
-            )?;
-            let namespace = PyDict::new(py);
-            namespace.set_item("__module__", "chaingrasp")?;
-            namespace.set_item(
-                "__doc__",
                 "A model file that does not exist: a ModelError and a FileNotFoundError, with the \
                  command line's one line.",
-            )?;
-            let class = py.import("builtins")?.getattr("type")?.call1((
-                "ModelFileNotFoundError",
-                bases,
-                namespace,
-            ))?;
-            Ok(class.cast_into::<PyType>()?.unbind())
+            )
         })
         .map(|t| t.bind(py))
+}
+
+/// `SettingsTypeError`: a subclass of both `SettingsError` and `TypeError`, so a value of the
+/// wrong type is caught as Python's own functions make users expect, and by `except
+/// SettingsError` as before.
+static SETTINGS_TYPE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+fn settings_type_error(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    SETTINGS_TYPE_ERROR
+        .get_or_try_init(py, || {
+            two_based_class(
+                py,
+                "SettingsTypeError",
+                [
+                    py.get_type::<SettingsError>().into_any(),
+                    py.get_type::<PyTypeError>().into_any(),
+                ],
+                "An option of the wrong type (a str where a number belongs, ...): a SettingsError \
+                 and a TypeError, its message naming the parameter.",
+            )
+        })
+        .map(|t| t.bind(py))
+}
+
+/// A class named `name` in module `chaingrasp` with two bases (which `create_exception!` cannot
+/// declare).
+fn two_based_class<'py>(
+    py: Python<'py>,
+    name: &str,
+    bases: [Bound<'py, PyAny>; 2],
+    doc: &str,
+) -> PyResult<Py<PyType>> {
+    let bases = PyTuple::new(py, bases)?;
+    let namespace = PyDict::new(py);
+    namespace.set_item("__module__", "chaingrasp")?;
+    namespace.set_item("__doc__", doc)?;
+    let class = py
+        .import("builtins")?
+        .getattr("type")?
+        .call1((name, bases, namespace))?;
+    Ok(class.cast_into::<PyType>()?.unbind())
 }
 
 /// Why a call failed, before it becomes a Python exception.
@@ -86,6 +118,8 @@ pub(crate) enum Failure {
     ModelNotFound(String),
     /// `SettingsError`.
     Settings(String),
+    /// `SettingsTypeError` (a `SettingsError` and a `TypeError`): a value of the wrong type.
+    SettingsType(String),
     /// `ExperimentError`.
     Experiment(String),
     /// `OSError` (writing results).
@@ -110,6 +144,9 @@ pub(crate) fn one_line(s: &str) -> String {
 impl Failure {
     pub(crate) fn settings(message: impl Into<String>) -> Failure {
         Failure::Settings(message.into())
+    }
+    pub(crate) fn settings_type(message: impl Into<String>) -> Failure {
+        Failure::SettingsType(message.into())
     }
 }
 
@@ -154,6 +191,10 @@ impl From<Failure> for PyErr {
                 Err(e) => e,
             }),
             Failure::Settings(m) => SettingsError::new_err(m),
+            Failure::SettingsType(m) => Python::attach(|py| match settings_type_error(py) {
+                Ok(class) => PyErr::from_type(class.clone(), m),
+                Err(e) => e,
+            }),
             Failure::Experiment(m) => ExperimentError::new_err(m),
             Failure::Io(m) => PyOSError::new_err(m),
             Failure::Internal(m) => InternalError::new_err(m),
@@ -197,6 +238,7 @@ fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ExperimentError", py.get_type::<ExperimentError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
     m.add("ModelFileNotFoundError", model_file_not_found(py)?)?;
+    m.add("SettingsTypeError", settings_type_error(py)?)?;
     m.add_class::<model::Model>()?;
     m.add_class::<analysis::Analysis>()?;
     m.add_class::<analysis::Contact>()?;
@@ -208,6 +250,7 @@ fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check::check, m)?)?;
     m.add_function(wrap_pyfunction!(check::check_many, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::_analysis_from, m)?)?;
+    m.add_function(wrap_pyfunction!(model::_model_from, m)?)?;
     m.add_class::<experiment::ExperimentResult>()?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;

@@ -5,7 +5,9 @@ use crate::options;
 use crate::{work, Failure};
 use chaingrasp::stages::analysis::{prepare, AnalysisSettings, AnalysisSettingsBuilder, Prepared};
 use chaingrasp::stages::boundary::Boundary;
-use chaingrasp::stages::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::stages::model::{
+    load_urdf, load_urdf_str, Configuration, LoadOptions, PlanarModel,
+};
 use chaingrasp::stages::wrench::TorqueScale;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
@@ -54,17 +56,34 @@ pub(crate) struct Stage {
 /// Tables kept per model beyond the default one: enough for a sweep over a few μ values.
 const TABLES_KEPT: usize = 8;
 
-/// How the model was loaded: what pickling needs to load it again.
+/// How the model was loaded: what pickling needs to load it again without the file.
 #[derive(Clone, Debug)]
 pub(crate) struct Source {
+    /// The URDF text as loaded, so a pickle needs no file.
+    urdf: Arc<str>,
+    /// The file's path as given (what reports name) and made absolute at load (where mesh file
+    /// names and the outline file are found again, whatever the folder of the unpickling).
     path: PathBuf,
+    absolute: PathBuf,
+    /// Package folders, made absolute at load.
     package_paths: Vec<(String, PathBuf)>,
-    outlines: Option<PathBuf>,
+    /// The outline file as the model names it, and made absolute at load.
+    outlines: Option<(PathBuf, PathBuf)>,
+}
+
+/// What a `Model` pickles as, tagged so a pickle of another version is refused in one line.
+const PICKLE_FORMAT: &str = "chaingrasp.Model/1";
+
+/// A path made absolute against the current folder (kept as it is when that fails).
+fn absolute(path: &std::path::Path) -> PathBuf {
+    std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
 /// A planar articulated object loaded from URDF, posed at its joint values, with its sampled
 /// boundary Ω. Made by `chaingrasp.load`; pass it to `analyze` and `check`. Immutable:
-/// `with_joints` and `posed` return the model at other joint values.
+/// `with_joints` and `posed` return the model at other joint values. Pickles with its URDF
+/// text, so it unpickles in any folder without the file (mesh and outline files are read again
+/// where the first load found them).
 #[pyclass(frozen, module = "chaingrasp", name = "Model")]
 pub struct Model {
     pub(crate) model: Arc<PlanarModel>,
@@ -363,25 +382,32 @@ impl Model {
         self.reposed(py, changes)
     }
 
-    /// Pickles as `load` of the same file with the same options and joint values.
+    /// Pickles with the URDF text it was loaded from (so unpickling, in any folder, needs no
+    /// URDF file and gives the same model), its joint values and spacing. Mesh files and an
+    /// outline file are not carried: unpickling reads them again where the first load found
+    /// them (their absolute paths), and a missing one raises `ModelError` naming it.
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let load = py.import("chaingrasp._chaingrasp")?.getattr("load")?;
+        let from = py
+            .import("chaingrasp._chaingrasp")?
+            .getattr("_model_from")?;
+        let s = &self.source;
+        let state = PyDict::new(py);
+        state.set_item("format", PICKLE_FORMAT)?;
+        state.set_item("urdf", &*s.urdf)?;
+        state.set_item("path", &s.path)?;
+        state.set_item("absolute", &s.absolute)?;
         let paths = PyDict::new(py);
-        for (name, dir) in &self.source.package_paths {
+        for (name, dir) in &s.package_paths {
             paths.set_item(name, dir)?;
         }
-        let args = (
-            self.source.path.clone(),
-            self.joint_values(),
-            paths,
-            self.source.outlines.clone(),
-            self.spacing,
-        )
-            .into_pyobject(py)?;
-        Ok((load, args))
+        state.set_item("package_paths", paths)?;
+        state.set_item("outlines", s.outlines.clone())?;
+        state.set_item("joints", self.joint_values())?;
+        state.set_item("spacing", self.spacing)?;
+        Ok((from, (state,).into_pyobject(py)?))
     }
 
     /// The model drawn as SVG (Jupyter shows it inline): its bodies and joints at the model's
@@ -482,13 +508,79 @@ pub fn load(
         Some(j) => options::joints(j, "joints")?,
         None => Configuration::new(),
     };
-    let source = Source {
-        path: path.clone(),
-        package_paths: package_list,
-        outlines,
-    };
     work(py, move || {
         let model = load_urdf(&path, &options).map_err(Failure::load)?;
+        // Read once more for pickles: the text the model came from (the load just read it).
+        let urdf = std::fs::read_to_string(&path)
+            .map_err(|e| Failure::Model(format!("{}: cannot read: {e}", path.display())))?;
+        let source = Source {
+            urdf: urdf.into(),
+            absolute: absolute(&path),
+            path,
+            package_paths: package_list
+                .into_iter()
+                .map(|(name, dir)| (name, absolute(&dir)))
+                .collect(),
+            outlines: model.outline_file().map(|o| (o.to_path_buf(), absolute(o))),
+        };
+        prepared_model(Arc::new(model), configuration, spacing, source)
+    })
+}
+
+/// An unpickled `Model`: loaded from the URDF text its pickle carries, named as the first load
+/// named it, at its joint values and spacing.
+#[pyfunction]
+pub fn _model_from(py: Python<'_>, state: &Bound<'_, PyDict>) -> PyResult<Model> {
+    let item = |k: &str| -> PyResult<Bound<'_, PyAny>> {
+        state.get_item(k)?.ok_or_else(|| {
+            pyo3::exceptions::PyValueError::new_err(format!(
+                "not a pickle of this chaingrasp's Model (no '{k}'); pickle it again with this \
+                 version"
+            ))
+        })
+    };
+    let format: String = item("format")?.extract()?;
+    if format != PICKLE_FORMAT {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "a pickle of format '{format}', this chaingrasp reads '{PICKLE_FORMAT}'"
+        )));
+    }
+    let urdf: String = item("urdf")?.extract()?;
+    let path: PathBuf = item("path")?.extract()?;
+    let absolute: PathBuf = item("absolute")?.extract()?;
+    let package_paths: Vec<(String, PathBuf)> = item("package_paths")?
+        .cast::<PyDict>()?
+        .iter()
+        .map(|(k, v)| Ok((k.extract()?, v.extract()?)))
+        .collect::<PyResult<_>>()?;
+    let outlines: Option<(PathBuf, PathBuf)> = item("outlines")?.extract()?;
+    let configuration = options::joints(&item("joints")?, "joints")?;
+    let spacing: Option<f64> = item("spacing")?.extract()?;
+    let mut load = LoadOptions::default();
+    for (name, dir) in &package_paths {
+        load.package_paths.insert(name.clone(), dir.clone());
+    }
+    load.outlines = outlines.as_ref().map(|(_, abs)| abs.clone());
+    work(py, move || {
+        // Mesh file names are relative to the URDF's folder: the absolute path finds them
+        // whatever the current folder. Without meshes the path as given keeps the model's
+        // messages (its warnings) word for word.
+        let anchor = if urdf.contains("<mesh") {
+            &absolute
+        } else {
+            &path
+        };
+        let model = load_urdf_str(&urdf, Some(anchor), &load)?.with_files(
+            Some(path.clone()),
+            outlines.as_ref().map(|(o, _)| o.clone()),
+        );
+        let source = Source {
+            urdf: urdf.into(),
+            path,
+            absolute,
+            package_paths,
+            outlines,
+        };
         prepared_model(Arc::new(model), configuration, spacing, source)
     })
 }

@@ -1,6 +1,7 @@
 //! Python values of the options, checked and turned into the library's settings. Names and
-//! accepted values are the command line's; a value of the wrong type or form raises
-//! `SettingsError` naming the parameter ("mu: expected a number, got str '0.5'").
+//! accepted values are the command line's; a value of the wrong form raises `SettingsError` and
+//! one of the wrong type `SettingsTypeError` (also a `TypeError`, as Python's own functions
+//! raise), naming the parameter ("mu: expected a number, got str '0.5'").
 
 use crate::Failure;
 use chaingrasp::stages::analysis::{AnalysisSettingsBuilder, ContactSpec};
@@ -27,8 +28,9 @@ pub(crate) fn described(value: &Bound<'_, PyAny>) -> String {
     format!("{kind} {}", repr(value))
 }
 
+/// A value of the wrong type: `SettingsTypeError`.
 fn expected(name: &str, what: &str, value: &Bound<'_, PyAny>) -> Failure {
-    Failure::settings(format!("{name}: expected {what}, got {}", described(value)))
+    Failure::settings_type(format!("{name}: expected {what}, got {}", described(value)))
 }
 
 /// A real number (an int or a float, not a bool or text).
@@ -144,7 +146,7 @@ pub(crate) fn torque_scale(value: &Bound<'_, PyAny>) -> Result<TorqueScale, Fail
     number(value, "torque_scale")
         .map(TorqueScale::Fixed)
         .map_err(|_| {
-            Failure::settings(format!(
+            Failure::settings_type(format!(
                 "torque_scale {}: expected 'auto' or a positive number",
                 repr(value)
             ))
@@ -171,8 +173,9 @@ pub(crate) fn contacts(value: &Bound<'_, PyAny>) -> Result<ContactSpec, Failure>
     Err(bad_contacts(value))
 }
 
+/// `contacts` of a type it never takes (a float, a list, ...).
 fn bad_contacts(value: &Bound<'_, PyAny>) -> Failure {
-    Failure::settings(format!(
+    Failure::settings_type(format!(
         "contacts {}: expected 'auto', a total N, 'BODY=K,...' or a dict body -> count",
         repr(value)
     ))
@@ -180,19 +183,22 @@ fn bad_contacts(value: &Bound<'_, PyAny>) -> Failure {
 
 /// `seed`: an integer in 0..2^64.
 pub(crate) fn seed(value: &Bound<'_, PyAny>) -> Result<u64, Failure> {
-    let bad = || {
-        Failure::settings(format!(
+    let message = || {
+        format!(
             "seed: expected an integer from 0 to 2**64 - 1, got {}",
             described(value)
-        ))
+        )
     };
     if value.is_instance_of::<PyBool>()
         || value.is_instance_of::<PyFloat>()
         || value.is_instance_of::<PyString>()
+        || value.extract::<i128>().is_err()
     {
-        return Err(bad());
+        return Err(Failure::settings_type(message()));
     }
-    value.extract::<u64>().map_err(|_| bad())
+    value
+        .extract::<u64>()
+        .map_err(|_| Failure::settings(message()))
 }
 
 /// A setting enum from its label, with the library's (and so the command line's) words.

@@ -19,6 +19,23 @@ def masked(text):
     return text
 
 
+LABELS = "first|quality|regions|exclude|allow|primitive|paper|random|auto|none"
+
+
+def in_python_terms(text):
+    """The command line's summary with its advice as `analyze`'s keywords: `--candidates 600`
+    is `candidates=600`, `--objective regions` is `objective='regions'`, `--min-quality` is
+    `min_quality=`."""
+
+    def keyword(m):
+        name, value = m.group(1).replace("-", "_"), m.group(2)
+        if value is None:
+            return f"{name}="
+        return f"{name}={value}" if value[0].isdigit() else f"{name}='{value}'"
+
+    return re.sub(rf"(?<![^\s(])--([a-z][a-z-]*[a-z])(?: (\d[\d.]*|{LABELS})(?![\w.-]))?", keyword, text)
+
+
 @pytest.mark.parametrize(
     "path, kwargs, args",
     [
@@ -35,7 +52,8 @@ def masked(text):
 def test_str_is_the_cli_summary(path, kwargs, args):
     printed = run_cli("analyze", path, *args, expect=(0, 1)).stdout
     a = chaingrasp.analyze(chaingrasp.load(path), **kwargs)
-    assert masked(str(a)) == masked(printed)
+    assert masked(str(a)) == masked(in_python_terms(printed))
+    assert "--" not in str(a)
     assert str(a) != repr(a)
 
 

@@ -47,7 +47,7 @@ def test_result_arrays():
         assert r.indices.dtype == np.int64 and r.indices.ndim == 1
         assert r.points.dtype == np.float64 and r.points.shape == (len(r.indices), 2)
         assert r.normals.dtype == np.float64 and r.normals.shape == (len(r.indices), 2)
-        assert r.indices[0] == a.contacts[k].index  # the contact's own point first
+        assert r.indices[r.contact_row] == a.contacts[k].index  # the contact's own point
         assert len(set(r.indices.tolist())) == len(r)
     # Arrays are copies: changing one changes nothing inside.
     r = a.regions[0]

@@ -21,8 +21,10 @@ The Rust core of the ``chaingrasp`` command line, for Python::
 
 Options and results carry the command line's and the report's names. Bad models raise
 ``ModelError`` (``ModelFileNotFoundError`` for a missing file), bad options ``SettingsError``
-(both ``ValueError``). The work runs with the interpreter released, so threads analyse in
-parallel. Models, analyses and checks pickle.
+(both ``ValueError``); an option of the wrong type raises ``SettingsTypeError``, a
+``SettingsError`` that is also a ``TypeError``. The work runs with the interpreter released, so
+threads analyse in parallel. Models, analyses and checks pickle; a pickle carries the model's
+URDF text and an analysis's results, so it unpickles in any folder without computing again.
 """
 
 from ._chaingrasp import (
@@ -37,6 +39,7 @@ from ._chaingrasp import (
     ModelFileNotFoundError,
     Region,
     SettingsError,
+    SettingsTypeError,
     Verification,
     __version__,
     analyze,
@@ -58,6 +61,7 @@ __all__ = [
     "ModelFileNotFoundError",
     "Region",
     "SettingsError",
+    "SettingsTypeError",
     "Verification",
     "__version__",
     "analyze",

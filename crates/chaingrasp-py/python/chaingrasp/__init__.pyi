@@ -32,6 +32,7 @@ __all__ = [
     "ModelFileNotFoundError",
     "Region",
     "SettingsError",
+    "SettingsTypeError",
     "Verification",
     "__version__",
     "analyze",
@@ -56,7 +57,12 @@ class ModelFileNotFoundError(ModelError, FileNotFoundError):
     """A model file that does not exist: a ModelError and a FileNotFoundError."""
 
 class SettingsError(ValueError):
-    """An option out of range or of the wrong form (what the command line refuses)."""
+    """An option out of range or of the wrong form (what the command line refuses); one of the
+    wrong type raises SettingsTypeError."""
+
+class SettingsTypeError(SettingsError, TypeError):
+    """An option of the wrong type (a str where a number belongs, ...): a SettingsError and a
+    TypeError, its message naming the parameter."""
 
 class ExperimentError(ValueError):
     """An experiment file that cannot be read: FILE:LINE:COLUMN: what is wrong."""
@@ -67,7 +73,9 @@ class InternalError(RuntimeError):
 @final
 class Model:
     """A planar articulated object loaded from URDF, posed at its joint values, with its
-    sampled boundary Ω. Made by `load`; pass it to `analyze` and `check`."""
+    sampled boundary Ω. Made by `load`; pass it to `analyze` and `check`. Pickles with its
+    URDF text, so it unpickles in any folder without the file; mesh and outline files are read
+    again where the first load found them."""
 
     @property
     def name(self) -> str:
@@ -160,13 +168,18 @@ class Region:
         """The body's name."""
     @property
     def indices(self) -> _Ints:
-        """Indices among the body's boundary points (int64), the contact's own first."""
+        """Indices among the body's boundary points (int64) in boundary order, from one end of
+        the stretch to the other, so `points` draws as a line; the contact is row `contact_row`
+        (the JSON report lists it first and the rest outward)."""
+    @property
+    def contact_row(self) -> int:
+        """The row of `indices`, `points` and `normals` that is the contact's own point."""
     @property
     def points(self) -> _Floats:
-        """Positions, float64 array of shape (k, 2)."""
+        """Positions in boundary order (rows as `indices`), float64 array of shape (k, 2)."""
     @property
     def normals(self) -> _Floats:
-        """Inward unit normals, float64 array of shape (k, 2)."""
+        """Inward unit normals (rows as `indices`), float64 array of shape (k, 2)."""
     @property
     def arc_length(self) -> float:
         """Arc length along the boundary, model units."""
@@ -198,7 +211,9 @@ class Verification:
 @final
 class Analysis:
     """What `analyze` found; the fields carry the names of the JSON report (`to_json()`);
-    `str(analysis)` is the command line's text summary. Pickles by running the same analysis."""
+    `str(analysis)` is the command line's text summary, its advice in Python's terms
+    (`candidates=600`). Pickles with its model and its results: unpickling, in any folder,
+    computes nothing and gives the same report, summary and picture."""
 
     @property
     def force_closure(self) -> bool:
@@ -375,7 +390,8 @@ def analyze(
 ) -> Analysis:
     """Finds a force-closure grasp (Algorithm 1) and its independent contact regions
     (Algorithm 2), with the command line's options; None takes the library's default (the
-    command line's). Raises SettingsError naming the option for a bad value."""
+    command line's). Raises SettingsError naming the option for a bad value, SettingsTypeError
+    (also a TypeError) for a value of the wrong type."""
 
 def check(
     model: Model,
