@@ -170,3 +170,30 @@ def test_the_notebook_uses_the_defaults_and_plots_no_contact_across_angles():
     source = "".join("".join(c["source"]) for c in json.loads(NOTEBOOK.read_text())["cells"])
     assert "candidates=" not in source
     assert 'label=f"c{k + 1}")' not in source
+
+
+MESH_URDF = """<robot name="meshy">
+  <link name="a"><collision><geometry><mesh filename="meshes/tetra.obj" scale="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="b"><collision><origin xyz="0.15 0 0"/><geometry><box size="0.1 0.04 0.01"/></geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.1 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1"/></joint>
+</robot>
+"""
+TETRA = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n"
+
+
+def test_a_mesh_model_unpickles_in_another_folder_with_its_meshes_where_they_were(tmp_path, monkeypatch):
+    (tmp_path / "robot" / "meshes").mkdir(parents=True)
+    (tmp_path / "robot" / "meshy.urdf").write_text(MESH_URDF)
+    (tmp_path / "robot" / "meshes" / "tetra.obj").write_text(TETRA)
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "robot")
+    m = chaingrasp.load("meshy.urdf")
+    data = pickle.dumps(m)
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    back = pickle.loads(data)
+    assert back.inspect() == m.inspect() and back.source == Path("meshy.urdf")
+    # The mesh is read again where the first load found it: gone, the one-line error names it.
+    (tmp_path / "robot" / "meshes" / "tetra.obj").unlink()
+    with pytest.raises(chaingrasp.ModelError, match="tetra.obj"):
+        pickle.loads(data)
