@@ -69,9 +69,14 @@ def test_fields_are_the_report_values(tmp_path, model_path):
     assert len(a.regions) == len(r["icrs"])
     for reg, rr in zip(a.regions, r["icrs"]):
         assert (reg.contact, reg.body) == (rr["contact"], rr["body"])
-        assert reg.indices.tolist() == rr["indices"]
-        assert reg.points.tolist() == rr["points"]
-        assert reg.normals.tolist() == rr["normals"]
+        # The report's points, in boundary order (the report lists them outward from the
+        # contact, whose row is contact_row).
+        assert sorted(reg.indices.tolist()) == sorted(rr["indices"])
+        written = {i: (p, n) for i, p, n in zip(rr["indices"], rr["points"], rr["normals"])}
+        assert [written[i] for i in reg.indices.tolist()] == list(
+            zip(reg.points.tolist(), reg.normals.tolist())
+        )
+        assert reg.indices[reg.contact_row] == rr["indices"][0]
         assert reg.arc_length == rr["arc_length"]
         assert len(reg) == len(rr["indices"])
     v, rv = a.verification, r["verification"]
