@@ -782,16 +782,21 @@ pub(crate) fn keep_apart(boundary: &Boundary, regions: &mut [ContactRegion]) {
         return;
     }
     order.sort_unstable_by(|x, y| (y.0, y.1).cmp(&(x.0, x.1)));
-    let mut kept: Vec<Vec<bool>> = regions.iter().map(|r| vec![true; r.indices.len()]).collect();
+    let mut kept: Vec<Vec<bool>> = regions
+        .iter()
+        .map(|r| vec![true; r.indices.len()])
+        .collect();
     for &(_, r, k) in &order {
         let p = pts[regions[r].indices[k]].position;
-        let clash = (0..regions.len()).filter(|&o| o != r && near(r, o)).any(|o| {
-            regions[o]
-                .indices
-                .iter()
-                .zip(&kept[o])
-                .any(|(&j, &keep)| keep && (pts[j].position - p).norm_squared() < w2)
-        });
+        let clash = (0..regions.len())
+            .filter(|&o| o != r && near(r, o))
+            .any(|o| {
+                regions[o]
+                    .indices
+                    .iter()
+                    .zip(&kept[o])
+                    .any(|(&j, &keep)| keep && (pts[j].position - p).norm_squared() < w2)
+            });
         if clash {
             kept[r][k] = false;
         }

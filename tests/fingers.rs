@@ -69,7 +69,10 @@ fn contacts_and_regions_of_every_shipped_model_stand_a_finger_apart() {
             for k in 0..g.len() {
                 for l in 0..k {
                     let d = distance(&a, g[k], g[l]);
-                    assert!(d >= w, "{name} {objective}: contacts {l} and {k} are {d} apart, under {w}");
+                    assert!(
+                        d >= w,
+                        "{name} {objective}: contacts {l} and {k} are {d} apart, under {w}"
+                    );
                 }
             }
             let (closest, shared) = closest_between_regions(&a);

@@ -58,7 +58,9 @@ pub enum ContactError {
         count: usize,
     },
     /// The same boundary point as an earlier contact: that is one finger, not two.
-    #[error("'{text}': the same point as contact {first} ('{earlier}'); a grasp takes each point once")]
+    #[error(
+        "'{text}': the same point as contact {first} ('{earlier}'); a grasp takes each point once"
+    )]
     Repeated {
         /// The text.
         text: String,

@@ -725,9 +725,12 @@ impl Ctx<'_> {
         match s {
             None => Ok(None),
             Some(sp) => self
-                .checked(vec![Some(sp.value)], &sp.referenced, "finger_width", |b, v| {
-                    b.finger_width(v)
-                })
+                .checked(
+                    vec![Some(sp.value)],
+                    &sp.referenced,
+                    "finger_width",
+                    |b, v| b.finger_width(v),
+                )
                 .map(|_| Some(sp.value)),
         }
     }

@@ -40,8 +40,7 @@ pub(crate) fn check_report(
         space,
         table,
     } = prepare(model, &settings)?;
-    let grasp =
-        parse_grasp(model, &boundary, &a.contacts).map_err(|e| anyhow!("--contact {e}"))?;
+    let grasp = parse_grasp(model, &boundary, &a.contacts).map_err(|e| anyhow!("--contact {e}"))?;
     warn_covered(model, &boundary, &grasp);
     for (k, l, d) in contacts_too_close(&boundary, &grasp) {
         eprintln!(

@@ -835,7 +835,7 @@ pub fn _analysis_from(model: &Bound<'_, Model>, state: &Bound<'_, PyDict>) -> Py
 }
 
 /// The keyword arguments of `analyze`, in its order.
-pub(crate) const ANALYZE_OPTIONS: [&str; 15] = [
+pub(crate) const ANALYZE_OPTIONS: [&str; 16] = [
     "mu",
     "seed",
     "contacts",
@@ -851,6 +851,7 @@ pub(crate) const ANALYZE_OPTIONS: [&str; 15] = [
     "budget_ms",
     "improve",
     "covered",
+    "finger_width",
 ];
 
 /// The settings of `analyze` from its keyword values (`get(name)`: the value given, None for the
@@ -883,6 +884,9 @@ fn analysis_settings<'py>(
     }
     if let Some(v) = get("covered") {
         b = b.covered(options::covered(&v)?);
+    }
+    if let Some(v) = get("finger_width") {
+        b = b.finger_width(Some(options::number(&v, "finger_width")?));
     }
     if let Some(v) = get("verify") {
         b = b.verify(options::count(&v, "verify")?);
@@ -988,7 +992,9 @@ fn run<'py>(
 /// `max_iterations`: the bound on Algorithm 1's grasps. `candidates`: the objective's candidate
 /// count. `budget_ms`: a wall-time cap on the objective's search. `improve`: the command line's
 /// `--improve N`, the same as objective="quality", candidates=N. `covered`: "exclude" (no contact
-/// or region point inside another body's outline) or "allow".
+/// or region point inside another body's outline) or "allow". `finger_width`: contacts, and the
+/// points of different regions, stand at least this far apart (model units; 0: no limit, the
+/// paper's behaviour; default: the model's characteristic length / 8, docs/conventions.md §9).
 ///
 /// No grasp within `max_iterations` is an answer (`force_closure` False), not an error. Bad
 /// options raise `SettingsError` naming the option (`SettingsTypeError`, also a `TypeError`, for a
@@ -997,7 +1003,8 @@ fn run<'py>(
 #[pyo3(signature = (
     model, mu=None, seed=None, contacts=None, rule=None, min_quality_ratio=None,
     min_quality=None, objective=None, search=None, verify=None, torque_scale=None,
-    max_iterations=None, candidates=None, budget_ms=None, improve=None, covered=None
+    max_iterations=None, candidates=None, budget_ms=None, improve=None, covered=None,
+    finger_width=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn analyze<'py>(
@@ -1018,6 +1025,7 @@ pub fn analyze<'py>(
     budget_ms: Option<Bound<'py, PyAny>>,
     improve: Option<Bound<'py, PyAny>>,
     covered: Option<Bound<'py, PyAny>>,
+    finger_width: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Analysis> {
     let values = [
         mu,
@@ -1035,6 +1043,7 @@ pub fn analyze<'py>(
         budget_ms,
         improve,
         covered,
+        finger_width,
     ];
     let get = |k: &str| {
         ANALYZE_OPTIONS

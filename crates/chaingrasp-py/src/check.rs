@@ -4,7 +4,6 @@
 use crate::analysis::{contacts as contact_list, Contact};
 use crate::model::{Model, PreparedCell, Stage, TableKey};
 use crate::{options, work, Failure};
-use chaingrasp::stages::analysis::parse_contact;
 use chaingrasp::stages::analysis::AnalysisSettingsBuilder;
 use chaingrasp::stages::closure::clearly_not_force_closure;
 use chaingrasp::stages::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis};
@@ -262,13 +261,8 @@ fn grasp_texts(value: &Bound<'_, PyAny>, name: &str) -> Result<Vec<String>, Fail
 /// The global indices of a grasp written as text, with the command line's messages.
 fn parse_grasp(cell: &PreparedCell, texts: &[String]) -> Result<Vec<usize>, Failure> {
     let p = cell.borrow_dependent();
-    texts
-        .iter()
-        .map(|t| {
-            parse_contact(p.posed.model(), &p.boundary, t)
-                .map_err(|e| Failure::settings(format!("contact {e}")))
-        })
-        .collect()
+    chaingrasp::stages::analysis::parse_grasp(p.posed.model(), &p.boundary, texts)
+        .map_err(|e| Failure::settings(format!("contact {e}")))
 }
 
 /// The key and settings change of `mu` and `torque_scale` (None: the library's defaults).

@@ -387,6 +387,7 @@ def analyze(
     budget_ms: Optional[int] = None,
     improve: Optional[int] = None,
     covered: Optional[Literal["exclude", "allow"]] = None,
+    finger_width: Optional[float] = None,
 ) -> Analysis:
     """Finds a force-closure grasp (Algorithm 1) and its independent contact regions
     (Algorithm 2), with the command line's options; None takes the library's default (the
