@@ -267,7 +267,8 @@ class Analysis:
         """The LP ray quality along the closest facet's normal (equals Q when FC)."""
     @property
     def timings(self) -> Dict[str, float]:
-        """Stage times in milliseconds: load, synthesis, icr, lp, verify, total."""
+        """Stage times in milliseconds: load, synthesis (Algorithm 1), objective (the climb on Q
+        or the region search), icr (Algorithm 2), lp, verify, total."""
     def to_json(self) -> str:
         """The JSON report (schema chaingrasp/report-v1) that `chaingrasp analyze --json`
         writes for the same model and options, timings apart."""
