@@ -684,8 +684,8 @@ impl Analysis {
     fn lp_ray_quality(&self) -> Option<f64> {
         self.facts().grasp.lp.ray_quality
     }
-    /// Stage times in milliseconds: load (pose, sample, tabulate), synthesis, icr, lp, verify,
-    /// total (the report's `timings_ms`; an unpickled analysis keeps the original's).
+    /// Stage times in milliseconds: load (pose, sample, tabulate), synthesis (Algorithm 1),
+    /// objective (the climb on Q or the region search), icr (Algorithm 2), lp, verify, total (the report's `timings_ms`; an unpickled analysis keeps the original's).
     #[getter]
     fn timings(&self) -> BTreeMap<String, f64> {
         self.facts().timings_ms.clone().unwrap_or_default()

@@ -210,7 +210,8 @@ def test_checks_shortcut_is_the_hulls_verdict():
     rng = np.random.default_rng(3)
     seen = set()
     for _ in range(150):
-        grasp = [(b, int(rng.integers(sizes[b]))) for b in m.bodies for _ in range(2)]
+        # Two different points a body: a point given twice is refused, not decided.
+        grasp = [(b, int(i)) for b in m.bodies for i in rng.choice(sizes[b], 2, replace=False)]
         fast = chaingrasp.check(m, grasp)
         fc, q = fast.hull_force_closure, fast.quality
         assert fc == (fast.hull_verdict == "fc")

@@ -101,7 +101,7 @@ def test_fields_are_the_report_values(tmp_path, model_path):
         assert np.array_equal(points[reg.indices], reg.points)
         assert np.array_equal(normals[reg.indices], reg.normals)
     # Timings: the report's stages, in milliseconds.
-    assert set(a.timings) == {"load", "synthesis", "icr", "lp", "verify", "total"}
+    assert set(a.timings) == {"load", "synthesis", "objective", "icr", "lp", "verify", "total"}
     assert all(t >= 0 for t in a.timings.values())
     assert math.isclose(
         a.timings["total"],

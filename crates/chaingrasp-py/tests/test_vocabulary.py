@@ -38,6 +38,9 @@ CLI_ONLY_OPTIONS = {
     # check's --covered only decides whether a covered contact is warned about on stderr;
     # Python's check warns of nothing. For analyze it is the setting `covered=`.
     "covered",
+    # Likewise check's --finger-width only decides which contacts are warned of as closer than a
+    # finger's width; for analyze it is the setting `finger_width=`.
+    "finger-width",
     "help",
     "version",
 }
