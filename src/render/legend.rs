@@ -24,6 +24,8 @@ pub(super) struct Legend {
     entries: Vec<Entry>,
     /// Height of the legend band, in pixels (0 without entries).
     pub(super) height: Real,
+    /// The middle of the key's row, under the contacts' entries.
+    key_y: Real,
 }
 
 impl Legend {
@@ -49,9 +51,15 @@ impl Legend {
         let height = if entries.is_empty() {
             0.0
         } else {
-            (row + 1) as Real * ROW_STEP + 8.0
+            // One more row: the key to the joints, the cones and the scale bar.
+            (row + 2) as Real * ROW_STEP + 8.0
         };
-        Legend { entries, height }
+        let key_y = top + (row as Real + 1.5) * ROW_STEP;
+        Legend {
+            entries,
+            height,
+            key_y,
+        }
     }
 
     /// Draws each entry as the region stroke with the contact dot on it, then the label.
@@ -97,7 +105,55 @@ impl Legend {
                     .set("fill", "#222222"),
                 );
         }
-        legend
+        if self.entries.is_empty() {
+            return legend;
+        }
+        legend.add(self.key())
+    }
+
+    /// The key: what the white circles, the wedges and the bar in each panel's corner mean.
+    fn key(&self) -> Group {
+        let y = self.key_y;
+        let x = PAD;
+        let cone = format!(
+            "M{},{} L{},{} A10,10 0 0,1 {},{} Z",
+            px(x + 112.0),
+            px(y + 5.0),
+            px(x + 106.0),
+            px(y - 5.0),
+            px(x + 118.0),
+            px(y - 5.0)
+        );
+        Group::new()
+            .set("class", "key")
+            .add(
+                Circle::new()
+                    .set("cx", px(x + 6.0))
+                    .set("cy", px(y))
+                    .set("r", 4.5)
+                    .set("fill", "#ffffff")
+                    .set("stroke", "#000000")
+                    .set("stroke-width", 1),
+            )
+            .add(text("joint", x + 16.0, y + LEGEND_FONT * 0.35, LEGEND_FONT, "start").set("fill", "#222222"))
+            .add(
+                svg::node::element::Path::new()
+                    .set("d", cone)
+                    .set("fill", "#888888")
+                    .set("fill-opacity", 0.35)
+                    .set("stroke", "#555555")
+                    .set("stroke-width", 1),
+            )
+            .add(
+                text(
+                    "friction cone at a contact (its edges: the primitive forces); bar: scale in the URDF's metres",
+                    x + 126.0,
+                    y + LEGEND_FONT * 0.35,
+                    LEGEND_FONT,
+                    "start",
+                )
+                .set("fill", "#222222"),
+            )
     }
 }
 

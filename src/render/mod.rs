@@ -305,8 +305,9 @@ mod tests {
         let svg = render_svg(&hinged_picture(1.0));
         parses(&svg);
         // Per panel: the blade's disc twice (outline and fill passes), 1 joint, 4 dots;
-        // panel b adds one single-point region; legend: 4 distinct contact labels.
-        let expected = 2 * (2 + 1 + 4) + 1 + 4;
+        // panel b adds one single-point region; legend: 4 distinct contact labels and the key's
+        // joint.
+        let expected = 2 * (2 + 1 + 4) + 1 + 4 + 1;
         assert_eq!(svg.matches("<circle").count(), expected);
         assert_eq!(svg.matches("<polyline").count(), 4);
         let texts = texts(&svg);
@@ -315,12 +316,47 @@ mod tests {
         assert!(texts.iter().any(|t| t == "two hinged links, Q = 0.123"));
     }
 
+    /// The picture without its scale bars, the one part that says how large the object is.
+    fn without_scale_bars(svg: &str) -> String {
+        let mut out = svg.to_string();
+        while let Some(a) = out.find("<g class=\"scale\">") {
+            let b = a + out[a..].find("</g>").expect("a closed group") + "</g>".len();
+            out.replace_range(a..b, "");
+        }
+        out
+    }
+
     #[test]
     fn scale_invariant() {
-        // A 2 cm object and the same object 1024 times larger draw identically.
+        // A 2 cm object and the same object 1024 times larger draw identically but for the scale
+        // bars, which say so.
         let small = render_svg(&hinged_picture(0.04));
         let large = render_svg(&hinged_picture(0.04 * 1024.0));
-        assert_eq!(small, large);
+        assert_ne!(small, large);
+        assert_eq!(without_scale_bars(&small), without_scale_bars(&large));
+    }
+
+    #[test]
+    fn each_panel_has_a_scale_bar_and_the_legend_a_key() {
+        let svg = render_svg(&hinged_picture(0.04));
+        parses(&svg);
+        assert_eq!(svg.matches("<g class=\"scale\">").count(), 2);
+        let texts = texts(&svg);
+        // The model is 0.04 · (its unit extent): a bar of a round length in mm or cm.
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.ends_with(" mm") || t.ends_with(" cm")),
+            "{texts:?}"
+        );
+        assert!(texts.iter().any(|t| t == "joint"));
+        assert!(texts.iter().any(|t| t.starts_with("friction cone")));
+        let large = texts_of_large();
+        assert!(large.iter().any(|t| t.ends_with(" m")), "{large:?}");
+    }
+
+    fn texts_of_large() -> Vec<String> {
+        texts(&render_svg(&hinged_picture(0.04 * 1024.0)))
     }
 
     #[test]

@@ -30,6 +30,11 @@ pub(super) fn draw_panel(panel: &Panel, view: &View, left: Real, top: Real) -> G
         .add(joints(panel, &frame))
         .add(contact_dots(panel, &frame))
         .add(contact_tags(panel, &frame));
+    if !view.empty {
+        if let Some(bar) = scale_bar(&frame) {
+            g = g.add(bar);
+        }
+    }
     if view.empty {
         g = g.add(
             text(
@@ -111,6 +116,59 @@ fn body_group(body: &PictureBody, frame: &Frame, outline: f32) -> Option<Group> 
         }
     }
     Some(bg)
+}
+
+/// A scale bar in the panel's lower left corner: a round length (1, 2 or 5 times a power of ten
+/// metres, URDF's unit) about a fifth of the panel wide, labelled in mm, cm or m.
+fn scale_bar(frame: &Frame) -> Option<Group> {
+    let per_px = 1.0 / frame.len(1.0).filter(|&p| p > 0.0)? as Real;
+    let target = 0.2 * PANEL_WIDTH * per_px;
+    let step = 10f64.powf(target.log10().floor());
+    let length = [5.0, 2.0, 1.0]
+        .iter()
+        .map(|m| m * step)
+        .find(|&l| l <= target)
+        .unwrap_or(step);
+    let w = frame.len(length)?;
+    let label = if length < 0.01 {
+        format!("{} mm", round_label(length * 1e3))
+    } else if length < 1.0 {
+        format!("{} cm", round_label(length * 1e2))
+    } else {
+        format!("{} m", round_label(length))
+    };
+    let (x0, y) = (frame.left + 10.0, frame.top + frame.view.height - 10.0);
+    let x1 = x0 + w as Real;
+    let line = |x1: Real, y1: Real, x2: Real, y2: Real| {
+        Line::new()
+            .set("x1", px(x1))
+            .set("y1", px(y1))
+            .set("x2", px(x2))
+            .set("y2", px(y2))
+            .set("stroke", "#444444")
+            .set("stroke-width", 1.5)
+    };
+    Some(
+        Group::new()
+            .set("class", "scale")
+            .add(line(x0, y, x1, y))
+            .add(line(x0, y - 4.0, x0, y + 1.0))
+            .add(line(x1, y - 4.0, x1, y + 1.0))
+            .add(
+                text(&label, (x0 + x1) / 2.0, y - 5.0, TAG_FONT * 0.85, "middle")
+                    .set("fill", "#444444"),
+            ),
+    )
+}
+
+/// A scale bar's number: whole where it is whole, else with the digits it needs.
+fn round_label(x: Real) -> String {
+    let r = (x * 1e6).round() / 1e6;
+    if (r - r.round()).abs() < 1e-9 {
+        format!("{}", r.round())
+    } else {
+        format!("{r}")
+    }
 }
 
 /// The joints: small white circles.
