@@ -63,6 +63,8 @@ pub mod regions;
 pub mod render;
 #[path = "report.rs"]
 pub mod report;
+#[path = "spatial/mod.rs"]
+pub mod spatial;
 #[path = "summary.rs"]
 pub mod summary;
 #[path = "synthesis.rs"]

@@ -30,7 +30,7 @@ pub(super) struct LoopSpec {
 }
 
 impl LoopSpec {
-    fn element(&self) -> String {
+    pub(super) fn element(&self) -> String {
         format!("loop_joint '{}' (line {})", self.name, self.line)
     }
 }

@@ -195,6 +195,43 @@ pub fn load_urdf_str(
     Ok(model)
 }
 
+/// The planar loader's pass over a URDF text without its planar steps, for the spatial loader
+/// (docs/spatial.md §11): the text normalized, the prescan (elements the analysis never reads
+/// dropped, zero-size geometry dropped with a warning, errors with their lines) and urdf-rs's
+/// parse of what is left.
+pub(crate) struct ParsedUrdf {
+    /// The parsed robot: each link keeps its collision geometry, or its visual geometry when it
+    /// has no collision geometry.
+    pub(crate) robot: urdf_rs::Robot,
+    /// The prescan's warnings, one line each.
+    pub(crate) warnings: Vec<String>,
+    /// Joints whose inverted `<limit>` means "no limit".
+    pub(crate) unlimited: HashSet<String>,
+    /// The `<loop_joint>` elements, named with their lines, e.g. `loop_joint 'l' (line 9)`.
+    pub(crate) loop_joints: Vec<String>,
+}
+
+/// Runs [`ParsedUrdf`]'s pass on `text`; `file` names it in messages.
+pub(crate) fn parse_urdf(text: &str, file: &Path) -> Result<ParsedUrdf, ModelError> {
+    let text = prescan::normalize(text);
+    if text.trim().is_empty() {
+        return Err(ModelError::Xml {
+            file: file.to_path_buf(),
+            reason: "empty file".into(),
+        });
+    }
+    let pre = prescan::prescan(&text, file, &HashSet::new())?;
+    let robot = urdf_rs::read_from_string(&pre.text).map_err(|e| {
+        prescan::locate_urdf_error(&pre.text, file, &prescan::one_line(&e.to_string()))
+    })?;
+    Ok(ParsedUrdf {
+        robot,
+        warnings: pre.warnings,
+        unlimited: pre.unlimited,
+        loop_joints: pre.loops.iter().map(loops::LoopSpec::element).collect(),
+    })
+}
+
 /// What the steps after the prescan work from: the parsed file, with what the prescan and the
 /// options add.
 struct Builder {

@@ -1,0 +1,129 @@
+//! A given spatial grasp decided by the hull and by the LP, with its quality (docs/spatial.md §4),
+//! and the automatic contact count (§5). The verdicts are the `closure` module's.
+
+use super::error::SpatialError;
+use super::model::SpatialModel;
+use super::surface::SurfaceSamples;
+use super::wrench::PrimitiveTable;
+use crate::closure::{
+    hull_analysis_within, hull_free_analysis, lp_verdict, ClosureSettings, HullAnalysis,
+    HullMethod, HullOverBudget, LpVerdict,
+};
+use crate::math::Real;
+
+/// The facet budget above which the hull is not enumerated (the planar region search's
+/// `whole_hull_facets`).
+pub const DEFAULT_MAX_FACETS: usize = 10_000;
+
+/// A grasp's verdicts: the hull's (or, past the facet budget, the LP-bound analysis's) and the
+/// verdict LP's, on the same rows.
+#[derive(Clone, Debug)]
+pub struct GraspDecision {
+    /// The hull test; `method` is [`HullMethod::LpBound`] when the hull was over the budget.
+    pub hull: HullAnalysis,
+    /// Why the hull was not enumerated, when it was over the budget.
+    pub over_budget: Option<HullOverBudget>,
+    /// The verdict LP.
+    pub lp: LpVerdict,
+    /// The wrench space's dimension.
+    pub dim: usize,
+}
+
+impl GraspDecision {
+    /// Whether the grasp is force-closure, by the method that decided ([`Self::method`]).
+    pub fn is_force_closure(&self) -> bool {
+        self.hull.verdict.is_force_closure()
+    }
+
+    /// `Q` when force-closure: exact with the hull, a certified lower bound with the LP.
+    pub fn quality(&self) -> Option<Real> {
+        self.is_force_closure()
+            .then_some(self.hull.quality)
+            .flatten()
+    }
+
+    /// Which method gave the verdict and `Q`.
+    pub fn method(&self) -> HullMethod {
+        self.hull.method
+    }
+
+    /// Whether the hull (or LP-bound) verdict and the verdict LP agree.
+    pub fn methods_agree(&self) -> bool {
+        self.hull.verdict.is_force_closure() == self.lp.verdict.is_force_closure()
+    }
+}
+
+/// Decides the grasp of samples `contacts` (global sample indices) of `table` by the hull within
+/// `max_facets` facets and by the LP (docs/spatial.md §4).
+pub fn decide_grasp(
+    table: &PrimitiveTable,
+    contacts: &[usize],
+    settings: &ClosureSettings,
+    max_facets: usize,
+) -> Result<GraspDecision, SpatialError> {
+    let n = table.points.len();
+    if let Some(bad) = contacts.iter().find(|&&i| i >= n) {
+        return Err(SpatialError::setting(
+            "contact",
+            bad,
+            &format!("there are {n} samples"),
+        ));
+    }
+    if contacts.is_empty() {
+        return Err(SpatialError::setting(
+            "contacts",
+            0,
+            "a grasp needs at least one contact",
+        ));
+    }
+    let rows = table.grasp_rows(contacts);
+    let (hull, over_budget) = match hull_analysis_within(&rows, table.dim, settings, max_facets) {
+        Ok(h) => (h, None),
+        Err(over) => (hull_free_analysis(&rows, table.dim, settings), Some(over)),
+    };
+    Ok(GraspDecision {
+        hull,
+        over_budget,
+        lp: lp_verdict(&rows, table.dim, settings),
+        dim: table.dim,
+    })
+}
+
+/// The global indices of `(body, index)` contacts; an unknown body or index is an error naming it.
+pub fn contact_indices(
+    samples: &SurfaceSamples,
+    contacts: &[(usize, usize)],
+) -> Result<Vec<usize>, SpatialError> {
+    contacts
+        .iter()
+        .map(|&(b, i)| {
+            samples.global(b, i).ok_or_else(|| {
+                SpatialError::setting(
+                    "contact",
+                    format!("{b}:{i}"),
+                    "no such body or sample index on that body",
+                )
+            })
+        })
+        .collect()
+}
+
+/// `--contacts auto` for a spatial model (docs/spatial.md §5): contacts per body. Two on every
+/// end body (a leaf, or a root with one child), one on every other body, then one more on each
+/// body in order, root first, until there are at least `⌈(d + 1)/3⌉ + 1`.
+pub fn auto_contacts(model: &SpatialModel) -> Vec<usize> {
+    let n = model.bodies.len();
+    let mut degree = vec![0usize; n];
+    for j in &model.joints {
+        degree[j.parent] += 1;
+        degree[j.child] += 1;
+    }
+    let mut counts: Vec<usize> = degree.iter().map(|&d| if d <= 1 { 2 } else { 1 }).collect();
+    let need = (model.wrench_dim() + 1).div_ceil(3) + 1;
+    let mut b = 0;
+    while counts.iter().sum::<usize>() < need {
+        counts[b] += 1;
+        b = (b + 1) % n;
+    }
+    counts
+}

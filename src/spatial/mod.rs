@@ -1,0 +1,38 @@
+//! Spatial articulated objects (docs/spatial.md): a URDF as is in 3D, its surface sample set,
+//! the generalized wrench map of dimension `6 + DOF` with inscribed friction pyramids, and a
+//! given grasp decided by the hull and the LP of [`crate::closure`].
+//!
+//! The stages, each a submodule:
+//!
+//! 1. load: [`load_spatial_urdf`] gives a [`SpatialModel`] (bodies with triangles in their own
+//!    frames, moving joints with any axes);
+//! 2. pose: [`SpatialModel::pose`] at a [`SpatialConfiguration`] gives a [`PosedSpatial`];
+//! 3. sample: [`sample_surface`] gives the [`SurfaceSamples`] `Ω`, and [`reachability`] which of
+//!    them a finger reaches at a pose;
+//! 4. wrenches: a [`WrenchMap`] and a [`FrictionPyramid`] give the [`PrimitiveTable`], flat rows
+//!    `dim` wide;
+//! 5. decide: [`decide_grasp`] gives a [`GraspDecision`].
+
+mod error;
+mod grasp;
+mod kinematics;
+mod model;
+mod reach;
+mod shapes;
+mod surface;
+mod wrench;
+
+pub use error::SpatialError;
+pub use grasp::{auto_contacts, contact_indices, decide_grasp, GraspDecision, DEFAULT_MAX_FACETS};
+pub use kinematics::{PosedSpatial, SpatialConfiguration};
+pub use model::{
+    load_spatial_urdf, load_spatial_urdf_str, SpatialBody, SpatialJoint, SpatialJointKind,
+    SpatialModel,
+};
+pub use reach::{reachability, BodyMeshes};
+pub use shapes::Triangle;
+pub use surface::{default_spacing, sample_surface, SurfaceSamples, DEFAULT_SAMPLES_PER_BODY};
+pub use wrench::{
+    default_torque_scale, tangent_rule, FrictionPyramid, PrimitiveTable, WrenchMap,
+    DEFAULT_CONE_EDGES,
+};

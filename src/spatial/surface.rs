@@ -1,0 +1,228 @@
+//! The surface sample set `Ω` (docs/spatial.md §6): samples spread evenly by area on each body's
+//! triangles, each with its inward normal, the area it stands for and its neighbours.
+
+use super::error::SpatialError;
+use super::model::SpatialModel;
+use super::shapes::{normal_of, Triangle};
+use crate::math::{Point3, Real, Vector3};
+use std::collections::HashMap;
+use std::ops::Range;
+
+/// Samples the median body gets at the default spacing.
+pub const DEFAULT_SAMPLES_PER_BODY: Real = 1500.0;
+/// The largest angle between a cell's group's first normal and a member's (30°, as its cosine).
+const GROUP_COS: Real = 0.866_025_403_784_438_6;
+/// Neighbours are at most this many spacings apart.
+const NEIGHBOR_SPACINGS: Real = 2.0;
+/// Neighbours' inward normals make an angle below 120° (cosine above −1/2).
+const NEIGHBOR_COS: Real = -0.5;
+
+/// `Ω` in the bodies' own frames, so that a sample's `(body, index)` names the same material
+/// point at every configuration. Samples are stored body after body.
+#[derive(Clone, Debug)]
+pub struct SurfaceSamples {
+    /// The spacing `h`.
+    pub spacing: Real,
+    /// Each sample's position in its body's frame.
+    pub points: Vec<Point3>,
+    /// Each sample's inward unit normal in its body's frame.
+    pub normals: Vec<Vector3>,
+    /// The surface area each sample stands for; a body's areas sum to its surface area.
+    pub area: Vec<Real>,
+    /// Each sample's body.
+    pub body: Vec<usize>,
+    /// Each body's samples, as a range of indices.
+    pub ranges: Vec<Range<usize>>,
+    neighbor_start: Vec<usize>,
+    neighbor_list: Vec<usize>,
+}
+
+impl SurfaceSamples {
+    /// The number of samples.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Whether there are none (never, for a loaded model).
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// The neighbours of sample `i` on the surface graph, sorted.
+    pub fn neighbors(&self, i: usize) -> &[usize] {
+        &self.neighbor_list[self.neighbor_start[i]..self.neighbor_start[i + 1]]
+    }
+
+    /// The global index of body `body`'s sample `index`, if there is one.
+    pub fn global(&self, body: usize, index: usize) -> Option<usize> {
+        let r = self.ranges.get(body)?;
+        (index < r.len()).then(|| r.start + index)
+    }
+}
+
+/// The default spacing: `√(A_med / 1500)`, `A_med` the median body's surface area.
+pub fn default_spacing(model: &SpatialModel) -> Real {
+    let mut areas: Vec<Real> = model.bodies.iter().map(|b| b.area()).collect();
+    areas.sort_by(Real::total_cmp);
+    (areas[areas.len() / 2] / DEFAULT_SAMPLES_PER_BODY).sqrt()
+}
+
+/// A piece of a triangle small enough to be one candidate: its centroid and area.
+struct Candidate {
+    point: Point3,
+    area: Real,
+    normal: Vector3,
+}
+
+/// Splits `t` by longest-edge bisection until no edge exceeds `max_edge`, giving each piece's
+/// centroid and area to `out`.
+fn candidates(t: &Triangle, max_edge: Real, normal: &Vector3, out: &mut Vec<Candidate>) {
+    let mut stack = vec![*t];
+    while let Some(t) = stack.pop() {
+        let e = [
+            (t[1] - t[0]).norm(),
+            (t[2] - t[1]).norm(),
+            (t[0] - t[2]).norm(),
+        ];
+        let k = (0..3)
+            .max_by(|&a, &b| e[a].total_cmp(&e[b]))
+            .expect("three edges");
+        if e[k] <= max_edge {
+            out.push(Candidate {
+                point: Point3::from((t[0].coords + t[1].coords + t[2].coords) / 3.0),
+                area: normal_of(&t).norm() / 2.0,
+                normal: *normal,
+            });
+            continue;
+        }
+        // Edge k joins corners k and k + 1; the opposite corner is k + 2.
+        let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+        let m = nalgebra::center(&a, &b);
+        stack.push([m, b, c]);
+        stack.push([a, m, c]);
+    }
+}
+
+/// One cell's group of candidates with near-parallel normals.
+struct Group {
+    normal: Vector3,
+    members: Vec<usize>,
+}
+
+/// Samples every body of `model` at spacing `spacing` (the default of [`default_spacing`] when
+/// `None`), as docs/spatial.md §6 describes.
+pub fn sample_surface(
+    model: &SpatialModel,
+    spacing: Option<Real>,
+) -> Result<SurfaceSamples, SpatialError> {
+    let h = spacing.unwrap_or_else(|| default_spacing(model));
+    if !(h.is_finite() && h > 0.0) {
+        return Err(SpatialError::setting(
+            "spacing",
+            h,
+            "the spacing must be positive and finite",
+        ));
+    }
+    let mut out = SurfaceSamples {
+        spacing: h,
+        points: vec![],
+        normals: vec![],
+        area: vec![],
+        body: vec![],
+        ranges: vec![],
+        neighbor_start: vec![0],
+        neighbor_list: vec![],
+    };
+    for (b, body) in model.bodies.iter().enumerate() {
+        let start = out.points.len();
+        let mut cands = Vec::new();
+        for t in &body.triangles {
+            let n = normal_of(t);
+            // Inward: the files wind outward.
+            candidates(t, h / 2.0, &(-n / n.norm()), &mut cands);
+        }
+        let (lo, _) = body.bounds();
+        let corner = lo.coords - Vector3::repeat(h / 2.0);
+        let cell = |p: &Point3| {
+            let c = (p.coords - corner) / h;
+            (c.x.floor() as i64, c.y.floor() as i64, c.z.floor() as i64)
+        };
+        let mut cells: HashMap<(i64, i64, i64), Vec<Group>> = HashMap::new();
+        for (i, c) in cands.iter().enumerate() {
+            let groups = cells.entry(cell(&c.point)).or_default();
+            match groups
+                .iter_mut()
+                .find(|g| g.normal.dot(&c.normal) >= GROUP_COS)
+            {
+                Some(g) => g.members.push(i),
+                None => groups.push(Group {
+                    normal: c.normal,
+                    members: vec![i],
+                }),
+            }
+        }
+        let mut keys: Vec<_> = cells.keys().copied().collect();
+        keys.sort_unstable();
+        for key in keys {
+            for g in &cells[&key] {
+                let area: Real = g.members.iter().map(|&i| cands[i].area).sum();
+                let mean = g
+                    .members
+                    .iter()
+                    .map(|&i| cands[i].point.coords * cands[i].area)
+                    .sum::<Vector3>()
+                    / area;
+                let pick = *g
+                    .members
+                    .iter()
+                    .min_by(|&&i, &&j| {
+                        (cands[i].point.coords - mean)
+                            .norm_squared()
+                            .total_cmp(&(cands[j].point.coords - mean).norm_squared())
+                    })
+                    .expect("a group has members");
+                out.points.push(cands[pick].point);
+                out.normals.push(cands[pick].normal);
+                out.area.push(area);
+                out.body.push(b);
+            }
+        }
+        out.ranges.push(start..out.points.len());
+        add_neighbors(&mut out, start, h);
+    }
+    Ok(out)
+}
+
+/// The surface graph's edges among the samples from `start` on (one body's).
+fn add_neighbors(out: &mut SurfaceSamples, start: usize, h: Real) {
+    let r = NEIGHBOR_SPACINGS * h;
+    let key = |p: &Point3| {
+        let c = p.coords / r;
+        (c.x.floor() as i64, c.y.floor() as i64, c.z.floor() as i64)
+    };
+    let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
+    for i in start..out.points.len() {
+        grid.entry(key(&out.points[i])).or_default().push(i);
+    }
+    for i in start..out.points.len() {
+        let (x, y, z) = key(&out.points[i]);
+        let mut near = vec![];
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    for &j in grid.get(&(x + dx, y + dy, z + dz)).into_iter().flatten() {
+                        if j != i
+                            && (out.points[j] - out.points[i]).norm() <= r
+                            && out.normals[i].dot(&out.normals[j]) > NEIGHBOR_COS
+                        {
+                            near.push(j);
+                        }
+                    }
+                }
+            }
+        }
+        near.sort_unstable();
+        out.neighbor_list.extend(near);
+        out.neighbor_start.push(out.neighbor_list.len());
+    }
+}
