@@ -9,7 +9,7 @@ use chaingrasp::stages::spatial::{
     auto_contacts, decide_grasp, load_spatial_urdf, load_spatial_urdf_str, reachability,
     sample_surface, tangent_rule, BodyMeshes, FrictionPyramid, GraspDecision, PrimitiveTable,
     SpatialConfiguration, SpatialError, SpatialJointKind, SpatialModel, SurfaceSamples, WrenchMap,
-    DEFAULT_MAX_FACETS,
+    DEFAULT_MAX_FACETS, DEFAULT_SAMPLES_TOTAL,
 };
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
@@ -533,5 +533,12 @@ fn every_partnet_fixture_loads_and_samples() {
         assert!(s.samples.ranges.iter().all(|r| !r.is_empty()), "{shown}");
         assert!(s.reachable.iter().any(|&r| r), "{shown}");
         assert_eq!(s.table.dim, 6 + model.joints.len(), "{shown}");
+        // The default spacing keeps objects of many small parts (the camera's buttons) from
+        // being sampled at their parts' scale (docs/spatial.md §6).
+        assert!(
+            s.samples.len() as f64 <= 2.0 * DEFAULT_SAMPLES_TOTAL,
+            "{shown}: {}",
+            s.samples.len()
+        );
     }
 }

@@ -21,7 +21,8 @@ pub const DEFAULT_MAX_FACETS: usize = 10_000;
 pub struct GraspDecision {
     /// The hull test; `method` is [`HullMethod::LpBound`] when the hull was over the budget.
     pub hull: HullAnalysis,
-    /// Why the hull was not enumerated, when it was over the budget.
+    /// Why the hull was not enumerated, when it was over the budget (`None` when it was built,
+    /// or not tried because the dimension is above [`ClosureSettings::max_hull_dim`]).
     pub over_budget: Option<HullOverBudget>,
     /// The verdict LP.
     pub lp: LpVerdict,
@@ -54,7 +55,9 @@ impl GraspDecision {
 }
 
 /// Decides the grasp of samples `contacts` (global sample indices) of `table` by the hull within
-/// `max_facets` facets and by the LP (docs/spatial.md §4).
+/// `max_facets` facets and by the LP (docs/spatial.md §4). Above
+/// [`ClosureSettings::max_hull_dim`], or past the budget, the hull-free analysis
+/// ([`hull_free_analysis`]) gives the verdict and a certified lower bound on `Q`.
 pub fn decide_grasp(
     table: &PrimitiveTable,
     contacts: &[usize],
@@ -77,9 +80,16 @@ pub fn decide_grasp(
         ));
     }
     let rows = table.grasp_rows(contacts);
-    let (hull, over_budget) = match hull_analysis_within(&rows, table.dim, settings, max_facets) {
-        Ok(h) => (h, None),
-        Err(over) => (hull_free_analysis(&rows, table.dim, settings), Some(over)),
+    // Above `max_hull_dim` even finding out that a hull is over the budget costs seconds of
+    // partial builds (17 s for 25 contacts in 18-D), so the LP decides there at once, as the
+    // planar hull test does.
+    let (hull, over_budget) = if table.dim > settings.max_hull_dim() {
+        (hull_free_analysis(&rows, table.dim, settings), None)
+    } else {
+        match hull_analysis_within(&rows, table.dim, settings, max_facets) {
+            Ok(h) => (h, None),
+            Err(over) => (hull_free_analysis(&rows, table.dim, settings), Some(over)),
+        }
     };
     Ok(GraspDecision {
         hull,

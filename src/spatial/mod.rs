@@ -31,7 +31,10 @@ pub use model::{
 };
 pub use reach::{reachability, BodyMeshes};
 pub use shapes::Triangle;
-pub use surface::{default_spacing, sample_surface, SurfaceSamples, DEFAULT_SAMPLES_PER_BODY};
+pub use surface::{
+    default_spacing, sample_surface, SurfaceSamples, DEFAULT_SAMPLES_PER_BODY,
+    DEFAULT_SAMPLES_TOTAL,
+};
 pub use wrench::{
     default_torque_scale, tangent_rule, FrictionPyramid, PrimitiveTable, WrenchMap,
     DEFAULT_CONE_EDGES,

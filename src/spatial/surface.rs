@@ -10,6 +10,10 @@ use std::ops::Range;
 
 /// Samples the median body gets at the default spacing.
 pub const DEFAULT_SAMPLES_PER_BODY: Real = 1500.0;
+/// About the most samples the whole object gets at the default spacing: an object of many small
+/// parts (a camera's twelve buttons) would otherwise be sampled at its buttons' scale, with
+/// hundreds of thousands of samples on its body.
+pub const DEFAULT_SAMPLES_TOTAL: Real = 30_000.0;
 /// The largest angle between a cell's group's first normal and a member's (30°, as its cosine).
 const GROUP_COS: Real = 0.866_025_403_784_438_6;
 /// Neighbours are at most this many spacings apart.
@@ -60,11 +64,14 @@ impl SurfaceSamples {
     }
 }
 
-/// The default spacing: `√(A_med / 1500)`, `A_med` the median body's surface area.
+/// The default spacing: `max(√(A_med / 1500), √(A / 30000))`, `A_med` the median body's surface
+/// area and `A` the whole object's (docs/spatial.md §6).
 pub fn default_spacing(model: &SpatialModel) -> Real {
     let mut areas: Vec<Real> = model.bodies.iter().map(|b| b.area()).collect();
+    let total: Real = areas.iter().sum();
     areas.sort_by(Real::total_cmp);
-    (areas[areas.len() / 2] / DEFAULT_SAMPLES_PER_BODY).sqrt()
+    let median = (areas[areas.len() / 2] / DEFAULT_SAMPLES_PER_BODY).sqrt();
+    median.max((total / DEFAULT_SAMPLES_TOTAL).sqrt())
 }
 
 /// A piece of a triangle small enough to be one candidate: its centroid and area.
