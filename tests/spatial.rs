@@ -542,3 +542,50 @@ fn every_partnet_fixture_loads_and_samples() {
         );
     }
 }
+
+/// docs/spatial.md §3, Claim 2: the inscribed pyramid's `Q` is below the finer pyramid's (whose
+/// edges include its own), which is below the circumscribed pyramid's (`μ sec(π/m)`), and the
+/// true cone's `Q` lies between the last two.
+#[test]
+fn the_inscribed_pyramid_bounds_the_cone_quality_from_below() {
+    let model = load_str(
+        r#"<robot name="brick"><link name="brick"><collision><geometry><box size="0.3 0.2 0.1"/></geometry></collision></link></robot>"#,
+    );
+    let samples = sample_surface(&model, None).unwrap();
+    let posed = model.pose(&SpatialConfiguration::zero(&model)).unwrap();
+    let map = WrenchMap::new(&posed, None).unwrap();
+    let mu = 0.5;
+    let circumscribed = mu / (std::f64::consts::PI / 6.0).cos();
+    let table = |mu: f64, edges: usize| {
+        PrimitiveTable::new(&map, &samples, &FrictionPyramid::new(mu, edges).unwrap())
+    };
+    let (inscribed, fine, outer) = (table(mu, 6), table(mu, 12), table(circumscribed, 6));
+    let settings = ClosureSettings::default();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let mut compared = 0;
+    for _ in 0..300 {
+        let grasp: Vec<usize> = (0..3).map(|_| rng.random_range(0..samples.len())).collect();
+        let q = |t: &PrimitiveTable| {
+            decide(
+                &Setup {
+                    samples: samples.clone(),
+                    table: t.clone(),
+                    reachable: vec![],
+                },
+                &grasp,
+            )
+        };
+        let a = q(&inscribed);
+        let Some(qa) = a.quality() else { continue };
+        let (b, c) = (q(&fine), q(&outer));
+        assert_eq!(b.method(), HullMethod::Qhull);
+        let (qb, qc) = (b.quality().unwrap(), c.quality().unwrap());
+        assert!(qa <= qb + 1e-12 && qb <= qc + 1e-12, "{qa} {qb} {qc}");
+        assert!(qa < qc, "the circumscribed pyramid is strictly larger");
+        compared += 1;
+        if compared == 5 {
+            break;
+        }
+    }
+    assert!(compared > 0, "no force-closure grasp to compare");
+}
