@@ -565,16 +565,8 @@ fn the_inscribed_pyramid_bounds_the_cone_quality_from_below() {
     let mut compared = 0;
     for _ in 0..300 {
         let grasp: Vec<usize> = (0..3).map(|_| rng.random_range(0..samples.len())).collect();
-        let q = |t: &PrimitiveTable| {
-            decide(
-                &Setup {
-                    samples: samples.clone(),
-                    table: t.clone(),
-                    reachable: vec![],
-                },
-                &grasp,
-            )
-        };
+        let q =
+            |t: &PrimitiveTable| decide_grasp(t, &grasp, &settings, DEFAULT_MAX_FACETS).unwrap();
         let a = q(&inscribed);
         let Some(qa) = a.quality() else { continue };
         let (b, c) = (q(&fine), q(&outer));
