@@ -581,3 +581,33 @@ fn the_inscribed_pyramid_bounds_the_cone_quality_from_below() {
     }
     assert!(compared > 0, "no force-closure grasp to compare");
 }
+
+/// docs/spatial.md §1: a geometry-less root carried by one moving joint is a floating base (the
+/// object's own freedom), so the joint is dropped; with two moving children it is a body without
+/// a surface, refused.
+#[test]
+fn a_geometry_less_root_on_one_moving_joint_is_a_floating_base() {
+    let slide = |extra: &str| {
+        format!(
+            r#"<robot name="f"><link name="world"/>
+        <link name="a"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+        <joint name="x" type="prismatic"><parent link="world"/><child link="a"/><axis xyz="1 0 0"/><limit lower="-1" upper="1"/></joint>
+        {extra}</robot>"#
+        )
+    };
+    let m = load_str(&slide(""));
+    assert_eq!((m.bodies.len(), m.joints.len()), (1, 0));
+    assert_eq!(m.floating_base, ["x"]);
+    assert_eq!(m.bodies[0].name, "a");
+    let two = load_spatial_urdf_str(
+        &slide(
+            r#"<link name="b"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+        <joint name="y" type="prismatic"><parent link="world"/><child link="b"/><axis xyz="0 1 0"/><limit lower="-1" upper="1"/></joint>"#,
+        ),
+        None,
+        &LoadOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(two, SpatialError::NoSurface { .. }), "{two}");
+    assert!(two.to_string().contains("body 'world'"), "{two}");
+}
