@@ -56,9 +56,10 @@ const ANALYZE_KEYS: &[&str] = &[
     "improve",
     "max_iterations",
     "covered",
+    "finger_width",
 ];
 /// Query keys of `/api/check`.
-const CHECK_KEYS: &[&str] = &["contact", "mu", "torque_scale", "joint", "covered"];
+const CHECK_KEYS: &[&str] = &["contact", "mu", "torque_scale", "joint", "covered", "finger_width"];
 /// Query keys of `/api/model` and `/api/boundary`.
 const MODEL_KEYS: &[&str] = &["joint"];
 
