@@ -144,8 +144,8 @@ fn the_api_answers_what_the_command_line_writes() {
         ),
         // The paper's pipeline as printed.
         (
-            "objective=first&covered=allow",
-            vec!["--objective=first", "--covered=allow"],
+            "objective=first&covered=allow&finger_width=0",
+            vec!["--objective=first", "--covered=allow", "--finger-width=0"],
         ),
     ] {
         let (report, svg) = cli_analysis(&options);
