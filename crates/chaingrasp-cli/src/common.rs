@@ -296,8 +296,21 @@ pub(crate) struct LazyBar {
     quiet: bool,
 }
 
-/// The shortest time between two progress reports, and before the first.
-const PROGRESS_EVERY: std::time::Duration = std::time::Duration::from_secs(1);
+/// The shortest time between two progress reports, and before the first: a second, or
+/// `CHAINGRASP_PROGRESS_MS` milliseconds when that variable is set (a log that wants more or fewer
+/// lines; the tests set 0 so that the lines do not depend on the machine's speed).
+fn progress_every() -> std::time::Duration {
+    static EVERY: std::sync::OnceLock<std::time::Duration> = std::sync::OnceLock::new();
+    *EVERY.get_or_init(|| {
+        std::env::var("CHAINGRASP_PROGRESS_MS")
+            .ok()
+            .and_then(|v| v.trim().parse::<u64>().ok())
+            .map_or(
+                std::time::Duration::from_secs(1),
+                std::time::Duration::from_millis,
+            )
+    })
+}
 
 impl LazyBar {
     /// A bar counting `what` (for instance "grasps verified"); nothing at all when `quiet`.
@@ -317,8 +330,10 @@ impl LazyBar {
     /// and not for the last item (the stage's own summary follows).
     fn line_due(&mut self, done: usize, total: usize) -> bool {
         done < total
-            && self.running() >= PROGRESS_EVERY
-            && self.last_line.is_none_or(|t| t.elapsed() >= PROGRESS_EVERY)
+            && self.running() >= progress_every()
+            && self
+                .last_line
+                .is_none_or(|t| t.elapsed() >= progress_every())
     }
 
     /// How long the stage has run, from its first report.
@@ -356,7 +371,7 @@ impl LazyBar {
         if self.plain {
             return self.update_with(done, total, String::new);
         }
-        if self.bar.is_none() && self.running() >= PROGRESS_EVERY {
+        if self.bar.is_none() && self.running() >= progress_every() {
             let bar = indicatif::ProgressBar::new(total as u64);
             let template = format!(
                 "{{bar:40}} {{pos}}/{{len}} {}  {{msg}}  {{eta}} left",

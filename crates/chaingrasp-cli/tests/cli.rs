@@ -607,26 +607,35 @@ fn inspect_names_both_lengths_and_the_sampled_one_is_what_shares_divide_by() {
 #[test]
 fn a_long_run_reports_progress_on_stderr_at_most_once_a_second_unless_quiet() {
     let m = model_path("stapler.urdf");
-    let args = [m.to_str().unwrap(), "--verify", "20000", "--json", "-"];
+    let args = [m.to_str().unwrap(), "--verify", "2000", "--json", "-"];
+    let progress = |err: &str| -> usize {
+        err.lines()
+            .filter(|l| l.starts_with("chaingrasp: ") && l.contains("grasps verified"))
+            .count()
+    };
+    // With no interval (CHAINGRASP_PROGRESS_MS=0) every report but the last is a line, whatever
+    // the machine's speed, so that lines are seen without a timed test.
+    let o = run_with_env(
+        &[&["analyze"][..], &args].concat(),
+        &[("CHAINGRASP_PROGRESS_MS", "0")],
+    );
+    ok(&o);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON alone");
+    assert!(v.is_object());
+    assert!(
+        progress(&stderr(&o)) > 0,
+        "no progress line: {}",
+        stderr(&o)
+    );
+    // At the default interval, never more lines than seconds run, plus one.
     let started = std::time::Instant::now();
     let o = run(&[&["analyze"][..], &args].concat());
     let seconds = started.elapsed().as_secs_f64();
     ok(&o);
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON alone");
-    assert!(v.is_object());
-    let err = stderr(&o);
-    let progress: Vec<&str> = err
-        .lines()
-        .filter(|l| l.starts_with("chaingrasp: ") && l.contains("grasps verified"))
-        .collect();
+    let lines = progress(&stderr(&o));
     assert!(
-        !progress.is_empty(),
-        "no progress line in {seconds:.1} s: {err}"
-    );
-    assert!(
-        (progress.len() as f64) <= seconds + 1.0,
-        "{} lines in {seconds:.1} s",
-        progress.len()
+        (lines as f64) <= seconds + 1.0,
+        "{lines} lines in {seconds:.1} s"
     );
     let o = run(&[&["analyze"][..], &args, &["--quiet"]].concat());
     ok(&o);

@@ -59,7 +59,14 @@ const ANALYZE_KEYS: &[&str] = &[
     "finger_width",
 ];
 /// Query keys of `/api/check`.
-const CHECK_KEYS: &[&str] = &["contact", "mu", "torque_scale", "joint", "covered", "finger_width"];
+const CHECK_KEYS: &[&str] = &[
+    "contact",
+    "mu",
+    "torque_scale",
+    "joint",
+    "covered",
+    "finger_width",
+];
 /// Query keys of `/api/model` and `/api/boundary`.
 const MODEL_KEYS: &[&str] = &["joint"];
 

@@ -11,6 +11,15 @@ pub fn run(args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
+/// Runs the binary with `args` and the environment variables `vars` set, capturing its output.
+pub fn run_with_env(args: &[&str], vars: &[(&str, &str)]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_chaingrasp"))
+        .args(args)
+        .envs(vars.iter().copied())
+        .output()
+        .expect("binary runs")
+}
+
 /// What it printed on stderr.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).to_string()
