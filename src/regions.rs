@@ -781,7 +781,7 @@ pub(crate) fn keep_apart(boundary: &Boundary, regions: &mut [ContactRegion]) {
     if !(0..regions.len()).any(|a| (a + 1..regions.len()).any(|b| near(a, b))) {
         return;
     }
-    order.sort_unstable_by(|x, y| (y.0, y.1).cmp(&(x.0, x.1)));
+    order.sort_unstable_by_key(|x| std::cmp::Reverse((x.0, x.1)));
     let mut kept: Vec<Vec<bool>> = regions
         .iter()
         .map(|r| vec![true; r.indices.len()])
