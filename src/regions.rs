@@ -821,7 +821,7 @@ pub(crate) fn keep_apart(boundary: &Boundary, regions: &mut [ContactRegion]) {
 }
 
 /// The closest two points of different regions: their distance and the two regions' contacts,
-/// `None` with fewer than two regions. With a finger width, the regions [`keep_apart`] returns
+/// `None` with fewer than two regions. With a finger width, the regions of an analysis
 /// are at least that far apart; the report states it so that a reader need not trust it.
 pub fn closest_between_regions(
     boundary: &Boundary,
