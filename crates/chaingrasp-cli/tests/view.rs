@@ -266,7 +266,7 @@ fn errors_name_the_query_keys_not_the_command_lines_options() {
         ),
         (
             "/api/check?contact=base:x",
-            "contact 'base:x': index 'x' is not a number",
+            "contact 'base:x': index 'x' is not a boundary point of body 'base', which has 300 boundary points (indices 0 to 299)",
         ),
     ] {
         let (status, body) = server.get(target);
