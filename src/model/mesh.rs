@@ -87,9 +87,10 @@ fn percent_decode(s: &str) -> Result<String, String> {
     String::from_utf8(out).map_err(|_| "percent escapes do not decode to UTF-8".into())
 }
 
-/// The vertices used by the faces of the mesh file at `path` (STL, ASCII or binary, and OBJ), in
-/// the mesh's frame; every mesh of the file together.
-pub(crate) fn load_vertices(path: &Path) -> Result<Vec<Point3>, String> {
+/// The meshes of the file at `path` (STL, ASCII or binary, and OBJ; `mtllib` files are not
+/// read): what both the planar outline and the spatial surface are made from. Errors are one line
+/// naming the path.
+pub(crate) fn load_scene(path: &Path) -> Result<mesh_loader::Scene, String> {
     let shown = path.display();
     let ext = path
         .extension()
@@ -110,10 +111,10 @@ pub(crate) fn load_vertices(path: &Path) -> Result<Vec<Point3>, String> {
     }
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read {shown}: {e}"))?;
     let loader = mesh_loader::Loader::default();
-    let scene = if ext == "stl" {
+    if ext == "stl" {
         loader.load_stl_from_slice(&bytes, path)
     } else {
-        // Materials play no part in an outline: `mtllib` files are not read.
+        // Materials play no part in a shape: `mtllib` files are not read.
         loader.load_obj_from_slice_with_reader(&bytes, path, |_: &Path| {
             Err(std::io::Error::other("materials are not read"))
         })
@@ -124,7 +125,14 @@ pub(crate) fn load_vertices(path: &Path) -> Result<Vec<Point3>, String> {
             ext.to_uppercase(),
             one_line(&e.to_string())
         )
-    })?;
+    })
+}
+
+/// The vertices used by the faces of the mesh file at `path` (STL, ASCII or binary, and OBJ), in
+/// the mesh's frame; every mesh of the file together.
+pub(crate) fn load_vertices(path: &Path) -> Result<Vec<Point3>, String> {
+    let shown = path.display();
+    let scene = load_scene(path)?;
     let mut out = Vec::new();
     let mut faces = 0usize;
     for mesh in &scene.meshes {

@@ -130,36 +130,7 @@ pub(crate) fn cylinder_triangles(r: Real, length: Real) -> Vec<Triangle> {
 /// mesh's frame. Errors are one line naming the path.
 pub(crate) fn mesh_triangles(path: &Path, scale: [Real; 3]) -> Result<Vec<Triangle>, String> {
     let shown = path.display();
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
-    if ext != "stl" && ext != "obj" {
-        return Err(format!(
-            "{shown}: unsupported mesh format (STL and OBJ are read)"
-        ));
-    }
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {shown}: {e}"))?;
-    let loader = mesh_loader::Loader::default();
-    let scene = if ext == "stl" {
-        loader.load_stl_from_slice(&bytes, path)
-    } else {
-        // Materials play no part in a surface: `mtllib` files are not read.
-        loader.load_obj_from_slice_with_reader(&bytes, path, |_: &Path| {
-            Err(std::io::Error::other("materials are not read"))
-        })
-    }
-    .map_err(|e| {
-        let reason = e
-            .to_string()
-            .split_whitespace()
-            .collect::<Vec<_>>()
-            .join(" ");
-        format!(
-            "{shown}: not a readable {} mesh: {reason}",
-            ext.to_uppercase()
-        )
-    })?;
+    let scene = crate::model::load_mesh_scene(path)?;
     let mut out = Vec::new();
     for mesh in &scene.meshes {
         let vertex = |i: u32| -> Result<Point3, String> {
