@@ -86,11 +86,18 @@
 
   // "weakest region: c2 on base, 3 points, arc length 0.00360 (0.94% of its body's
   // boundary)", the command line's words.
-  function weakestText(r) {
+  // The summary's line for the weakest region `r` among the regions `all`; regions whose share
+  // prints the same are named as a tie, as the command line does.
+  function weakestText(r, all) {
     const n = r.indices ? r.indices.length : r.points.length;
+    const share = (x) => (100 * x.boundary_fraction).toFixed(2);
+    const tied = (all || [])
+      .filter((o) => o.contact !== r.contact && share(o) === share(r))
+      .map((o) => 'c' + (o.contact + 1));
     return 'weakest region: c' + (r.contact + 1) + ' on ' + r.body + ', ' + n +
       (n === 1 ? ' point' : ' points') + ', arc length ' + r.arc_length.toFixed(5) + ' (' +
-      (100 * r.boundary_fraction).toFixed(2) + "% of its body's boundary)";
+      share(r) + "% of its body's boundary)" +
+      (tied.length ? '; tied with ' + tied.join(', ') + ' at the same share' : '');
   }
 
   // Puts the tooltip `tip` beside the pointer inside `container`, on the side with room.

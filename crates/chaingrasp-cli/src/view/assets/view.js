@@ -173,7 +173,7 @@
       quality.dataset.value = '';
     }
     const weakest = (report.icrs || []).find((r) => r.weakest);
-    $('[data-role=weakest]').textContent = weakest ? P.weakestText(weakest)
+    $('[data-role=weakest]').textContent = weakest ? P.weakestText(weakest, report.icrs)
       : report.grasp.force_closure ? 'no regions at this floor' : '';
     $('[data-role=check]').textContent =
       'Click the outline of a body to move its contact nearest along the outline there: the ' +
