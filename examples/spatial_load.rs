@@ -75,7 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let decide = ms(t);
 
         println!(
-            "{file}: {} bodies, {} moving joints (dimension {}), {triangles} triangles, {} samples (spacing {:.4}), {} covered",
+            "{file}: {} bodies, {} moving joint(s) (dimension {}), {triangles} triangles, {} samples (spacing {:.4}), {} covered",
             model.bodies.len(),
             model.joints.len(),
             table.dim,
@@ -87,11 +87,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "  ms: load {load:.1}, sample {sample:.1}, reach {reach:.1}, wrenches {wrenches:.1}, random search {search:.1} ({tries} grasps), decide {decide:.1}"
         );
         println!(
-            "  {} contacts: {} by {:?}, Q {:?}; LP {}",
+            "  {} contacts: {} by {:?}, {}; LP {}",
             grasp.len(),
             d.hull.verdict,
             d.method(),
-            d.quality(),
+            d.quality()
+                .map_or("no quality".to_string(), |q| format!("Q = {q:.6}")),
             d.lp.verdict,
         );
     }
