@@ -4,18 +4,8 @@
 //! sampled grasps keep the guarantee. Distances are measured here from the reported points alone.
 use chaingrasp::stages::model::{load_urdf, LoadOptions};
 use chaingrasp::{analyze, Analysis, AnalysisSettings, Objective};
-use std::path::PathBuf;
-
-fn shipped() -> Vec<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/models"));
-    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
-        .collect();
-    v.sort();
-    v
-}
+mod common;
+use common::shipped_models;
 
 fn settings(objective: Objective, width: Option<f64>) -> AnalysisSettings {
     AnalysisSettings::builder()
@@ -51,7 +41,7 @@ fn closest_between_regions(a: &Analysis<'_>) -> (f64, bool) {
 
 #[test]
 fn contacts_and_regions_of_every_shipped_model_stand_a_finger_apart() {
-    for path in shipped() {
+    for path in shipped_models() {
         let model = load_urdf(&path, &LoadOptions::default()).unwrap();
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         for objective in [Objective::First, Objective::Quality, Objective::Regions] {
