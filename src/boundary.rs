@@ -120,11 +120,10 @@ impl Boundary {
     /// Whether the contacts of `grasp` all fit together: every two stand at least the finger
     /// width apart (always, for a width of 0, so the paper's searches run as printed).
     pub fn fits(&self, grasp: &[usize]) -> bool {
-        self.finger_width <= 0.0
-            || grasp
-                .iter()
-                .enumerate()
-                .all(|(k, &i)| grasp[..k].iter().all(|&j| self.apart(i, j)))
+        grasp
+            .iter()
+            .enumerate()
+            .all(|(k, &i)| self.fits_beside(i, &grasp[..k]))
     }
     /// Whether point `i` fits beside the contacts `others`.
     pub fn fits_beside(&self, i: usize, others: &[usize]) -> bool {

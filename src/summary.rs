@@ -27,21 +27,7 @@ pub fn analysis_summary(a: &Analysis<'_>, settings: &AnalysisSettings, report: &
     let mut out = String::new();
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     header_lines(&mut out, a, settings);
-    let width = a.boundary.finger_width();
-    if width > 0.0 {
-        let apart = crate::regions::closest_between_regions(&a.boundary, &a.regions)
-            .map(|(d, _, _)| format!("; the regions stand at least {d:.4} apart"))
-            .unwrap_or_default();
-        let source = if settings.finger_width().is_none() {
-            " (the default, the characteristic length / 8; set it with --finger-width, 0 for no limit)"
-        } else {
-            ""
-        };
-        line!(
-            out,
-            "fingers: {width:.4} wide{source}: contacts and the points of different regions at least that far apart{apart}"
-        );
-    }
+    fingers_line(&mut out, a, settings, report);
     let q0 = a.posed.reference(0);
     line!(
         out,
@@ -146,6 +132,28 @@ fn header_lines(out: &mut String, a: &Analysis<'_>, settings: &AnalysisSettings)
         settings.objective(),
         settings.search().seed(),
         a.plan.total_contacts()
+    );
+}
+
+/// The finger width, where it came from, and how far apart the regions stand (the report's
+/// `icr_separation`); nothing with no width.
+fn fingers_line(out: &mut String, a: &Analysis<'_>, settings: &AnalysisSettings, report: &Report) {
+    let width = a.boundary.finger_width();
+    if width <= 0.0 {
+        return;
+    }
+    let apart = report
+        .icr_separation
+        .map(|d| format!("; the regions stand at least {d:.4} apart"))
+        .unwrap_or_default();
+    let source = if settings.finger_width().is_none() {
+        " (the default, the characteristic length / 8; set it with --finger-width, 0 for no limit)"
+    } else {
+        ""
+    };
+    line!(
+        out,
+        "fingers: {width:.4} wide{source}: contacts and the points of different regions at least that far apart{apart}"
     );
 }
 
