@@ -7,18 +7,16 @@
 
 mod common;
 
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::boundary::{default_spacing, sample_boundary};
-use chaingrasp::stages::closure::{
-    hull_analysis, lp_verdict, small_hull_analysis, ClosureSettings,
+use chaingrasp::boundary::{default_spacing, sample_boundary};
+use chaingrasp::closure::{hull_analysis, lp_verdict, small_hull_analysis, ClosureSettings};
+use chaingrasp::objective::{search_regions, search_starts, RegionSearchSettings};
+use chaingrasp::regions::contact_regions;
+use chaingrasp::synthesis::find_grasp;
+use chaingrasp::wrench::{WrenchSpace, WrenchTable};
+use chaingrasp::{
+    analyze, load_urdf, AnalysisSettings, Configuration, ContactModel, LoadOptions, PlanarModel,
+    PosedModel, RegionRule, SearchMethod, TorqueScale,
 };
-use chaingrasp::stages::kinematics::PosedModel;
-use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
-use chaingrasp::stages::objective::{search_regions, search_starts, RegionSearchSettings};
-use chaingrasp::stages::regions::{contact_regions, RegionRule};
-use chaingrasp::stages::synthesis::{find_grasp, SearchMethod};
-use chaingrasp::stages::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
-use chaingrasp::Configuration;
 use common::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;

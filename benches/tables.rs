@@ -8,11 +8,10 @@
 
 mod common;
 
-use chaingrasp::stages::analysis::analyze;
-use chaingrasp::stages::boundary::Boundary;
-use chaingrasp::stages::closure::{hull_analysis, lp_verdict, strictly_separated, ClosureSettings};
-use chaingrasp::stages::regions::{contact_regions, ContactRegion, RegionRule};
-use chaingrasp::stages::synthesis::{find_grasp, SearchMethod};
+use chaingrasp::closure::{hull_analysis, lp_verdict, strictly_separated, ClosureSettings};
+use chaingrasp::regions::contact_regions;
+use chaingrasp::synthesis::find_grasp;
+use chaingrasp::{analyze, Boundary, ContactRegion, RegionRule, SearchMethod};
 use common::*;
 use rand::{Rng, SeedableRng};
 use std::time::{Duration, Instant};
@@ -324,7 +323,7 @@ fn scaling_points() {
             let (boundary, table, plan) = setup(&model, &s);
             let setup_ms = ms(t0.elapsed());
             let mb = (boundary.len()
-                * (std::mem::size_of::<chaingrasp::stages::boundary::BoundaryPoint>()
+                * (std::mem::size_of::<chaingrasp::boundary::BoundaryPoint>()
                     + (1 + table.primitives_per_point()) * table.dim() * 8))
                 as f64
                 / 1e6;

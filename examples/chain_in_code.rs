@@ -1,9 +1,9 @@
 //! Build a three-link chain in code, without any file, and analyse it.
 //!
 //! Run: `cargo run --example chain_in_code`
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::math::Point2;
-use chaingrasp::stages::model::{ModelBuilder, Shape};
+use chaingrasp::math::Point2;
+use chaingrasp::model::{ModelBuilder, Shape};
+use chaingrasp::{analyze, AnalysisSettings};
 
 /// A 10 cm × 2 cm bar from `x0` along x.
 fn bar(x0: f64) -> Shape {

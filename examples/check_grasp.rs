@@ -1,11 +1,10 @@
 //! Load a model and check one grasp by hull and by LP.
 //!
 //! Run: `cargo run --example check_grasp`
-use chaingrasp::stages::boundary::{default_spacing, sample_boundary};
-use chaingrasp::stages::closure::{hull_analysis, lp_verdict, ClosureSettings};
-use chaingrasp::stages::kinematics::PosedModel;
-use chaingrasp::stages::model::{load_urdf, Configuration, LoadOptions};
-use chaingrasp::stages::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::boundary::{default_spacing, sample_boundary};
+use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
+use chaingrasp::wrench::{WrenchSpace, WrenchTable};
+use chaingrasp::{load_urdf, Configuration, ContactModel, LoadOptions, PosedModel, TorqueScale};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = load_urdf("models/stapler.urdf".as_ref(), &LoadOptions::default())?;

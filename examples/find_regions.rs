@@ -2,8 +2,7 @@
 //! then check the guarantee by sampling.
 //!
 //! Run: `cargo run --example find_regions`
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
+use chaingrasp::{analyze, load_urdf, AnalysisSettings, LoadOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = load_urdf("models/pliers.urdf".as_ref(), &LoadOptions::default())?;

@@ -13,14 +13,13 @@
 //! `TORQUE_SCALE` (a number) change the analysis settings as the command line's options do.
 //!
 //! Run: `cargo run --release --example hull_budget -- chain10.urdf chain12.urdf ...`
-use chaingrasp::stages::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
-use chaingrasp::stages::basis::BasisSettings;
-use chaingrasp::stages::closure::{hull_analysis_within, ClosureSettings};
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::stages::objective::region_outcome;
-use chaingrasp::stages::regions::RegionRule;
-use chaingrasp::stages::wrench::TorqueScale;
-use chaingrasp::Objective;
+use chaingrasp::basis::BasisSettings;
+use chaingrasp::closure::{hull_analysis_within, ClosureSettings};
+use chaingrasp::objective::region_outcome;
+use chaingrasp::{
+    analyze, load_urdf, Analysis, AnalysisSettings, ContactSpec, LoadOptions, Objective,
+    RegionRule, TorqueScale,
+};
 use std::time::Instant;
 
 fn env_or(name: &str, default: f64) -> f64 {

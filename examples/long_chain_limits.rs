@@ -11,12 +11,12 @@
 //! Run: `cargo run --release --example long_chain_limits [LINKS] [MAX_FACETS]`
 //! (defaults 21 and 100000; each added row multiplies the facets by up to 18, so a larger cap
 //! costs minutes and gigabytes).
-use chaingrasp::stages::analysis::{analyze, prepare, AnalysisSettings};
-use chaingrasp::stages::closure::ClosureSettings;
-use chaingrasp::stages::generate::{chain_model, ChainSpec};
-use chaingrasp::stages::regions::basis_hull;
-use chaingrasp::stages::wrench::WrenchTable;
-use chaingrasp::Objective;
+use chaingrasp::analysis::prepare;
+use chaingrasp::closure::ClosureSettings;
+use chaingrasp::generate::{chain_model, ChainSpec};
+use chaingrasp::regions::basis_hull;
+use chaingrasp::wrench::WrenchTable;
+use chaingrasp::{analyze, AnalysisSettings, Objective};
 use std::time::Instant;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

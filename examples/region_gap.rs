@@ -11,17 +11,16 @@
 //! Run: `cargo run --release --example region_gap [MODEL.urdf] [POINTS_PER_BODY] [SEEDS]
 //! [CANDIDATES]` (`SEEDS`: also the search's weakest region for seeds 1..=SEEDS, default 1;
 //! `CANDIDATES`: the search's budget, default the library's).
-use chaingrasp::stages::analysis::{analyze, prepare, AnalysisSettings, Prepared};
-use chaingrasp::stages::boundary::Boundary;
-use chaingrasp::stages::closure::ClosureSettings;
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::stages::objective::{
+use chaingrasp::analysis::{prepare, Prepared};
+use chaingrasp::closure::ClosureSettings;
+use chaingrasp::objective::{
     search_regions, search_starts, RegionSearchOutcome, RegionSearchSettings,
 };
-use chaingrasp::stages::regions::RegionRule;
-use chaingrasp::stages::synthesis::ContactPlan;
-use chaingrasp::stages::wrench::WrenchTable;
-use chaingrasp::Objective;
+use chaingrasp::synthesis::ContactPlan;
+use chaingrasp::wrench::WrenchTable;
+use chaingrasp::{
+    analyze, load_urdf, AnalysisSettings, Boundary, LoadOptions, Objective, RegionRule,
+};
 use std::time::Instant;
 
 #[path = "../tests/common/enumerate.rs"]
@@ -87,9 +86,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seeds: u64 = args.get(3).map_or(Ok(1), |s| s.parse())?;
     let candidates: usize = args
         .get(4)
-        .map_or(Ok(chaingrasp::stages::objective::DEFAULT_CANDIDATES), |s| {
-            s.parse()
-        })?;
+        .map_or(Ok(chaingrasp::objective::DEFAULT_CANDIDATES), |s| s.parse())?;
     let model = load_urdf(path.as_ref(), &LoadOptions::default())?;
     // A spacing that gives the largest body about `points` boundary points, measured on the
     // default sampling (outlines of many pieces get more points than their perimeter suggests).

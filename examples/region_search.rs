@@ -8,16 +8,14 @@
 //! (`seeds`: the search's weakest region on every shipped model for search seeds 1..=N, default
 //! 10, with the mean and the smallest per model; Algorithm 1 and its starts stay at seed 1; the
 //! hull-free models above dimension 10 are skipped).
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::basis::{score_regions, BasisSettings, Perimeters};
-use chaingrasp::stages::closure::ClosureSettings;
-use chaingrasp::stages::generate::{chain_model, ChainSpec};
-use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
-use chaingrasp::stages::objective::{
-    region_outcome, search_regions, search_starts, RegionSearchSettings,
+use chaingrasp::basis::{score_regions, BasisSettings, Perimeters};
+use chaingrasp::closure::ClosureSettings;
+use chaingrasp::generate::{chain_model, ChainSpec};
+use chaingrasp::objective::{region_outcome, search_regions, search_starts, RegionSearchSettings};
+use chaingrasp::regions::verify_regions;
+use chaingrasp::{
+    analyze, load_urdf, AnalysisSettings, LoadOptions, Objective, PlanarModel, RegionRule,
 };
-use chaingrasp::stages::regions::{verify_regions, RegionRule};
-use chaingrasp::Objective;
 use std::time::Instant;
 
 fn shipped() -> Vec<PlanarModel> {

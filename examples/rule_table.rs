@@ -2,10 +2,8 @@
 //! (same seed) analysed with `--rule paper` and `--rule primitive`, for R = 1 and R = 0.5.
 //!
 //! Run: `cargo run --example rule_table`
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::stages::regions::{region_arc_length, RegionRule};
-use chaingrasp::Objective;
+use chaingrasp::regions::region_arc_length;
+use chaingrasp::{analyze, load_urdf, AnalysisSettings, LoadOptions, Objective, RegionRule};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut paths: Vec<_> = std::fs::read_dir("models")?

@@ -5,10 +5,10 @@
 //! left to Qhull; and the time per hull of each.
 //!
 //! Run: `cargo run --release --example small_hull [N]`. Exits non-zero on any disagreement.
-use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
-use chaingrasp::stages::closure::{hull_analysis, try_small_hull, ClosureSettings, HullAnalysis};
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::stages::synthesis::ContactPlan;
+use chaingrasp::analysis::prepare;
+use chaingrasp::closure::{hull_analysis, try_small_hull, ClosureSettings};
+use chaingrasp::synthesis::ContactPlan;
+use chaingrasp::{load_urdf, AnalysisSettings, HullAnalysis, LoadOptions};
 use rand::{Rng, SeedableRng};
 use std::time::{Duration, Instant};
 

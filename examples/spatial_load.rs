@@ -3,13 +3,13 @@
 //! plan (docs/spatial.md §5) for a force-closure one and decide it by hull and LP.
 //!
 //! Run: `cargo run --release --example spatial_load -- models/spatial/*.urdf`
-use chaingrasp::stages::closure::{lp_verdict, ClosureSettings};
-use chaingrasp::stages::model::LoadOptions;
-use chaingrasp::stages::spatial::{
+use chaingrasp::closure::{lp_verdict, ClosureSettings};
+use chaingrasp::spatial::{
     auto_contacts, decide_grasp, load_spatial_urdf, reachability, sample_surface, BodyMeshes,
     FrictionPyramid, PrimitiveTable, SpatialConfiguration, WrenchMap, DEFAULT_CONE_EDGES,
     DEFAULT_MAX_FACETS,
 };
+use chaingrasp::LoadOptions;
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
 

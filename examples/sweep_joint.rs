@@ -1,8 +1,7 @@
 //! Sweep a joint angle and print the grasp quality and region sizes at each value.
 //!
 //! Run: `cargo run --example sweep_joint`
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::model::{load_urdf, Configuration, LoadOptions};
+use chaingrasp::{analyze, load_urdf, AnalysisSettings, Configuration, LoadOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = load_urdf("models/scissors.urdf".as_ref(), &LoadOptions::default())?;

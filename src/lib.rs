@@ -39,7 +39,38 @@
 //! - sweep: [`Experiment`] and [`run_one`] give [`RunRow`]s, [`summarize`] their [`Summary`], and
 //!   [`summary_svg`] its plot.
 //!
-//! The lower level, one module per pipeline stage, is [`stages`].
+//! ## The stage order
+//!
+//! Beneath the root, the lower level is one public module per pipeline stage, for the front ends,
+//! examples, benchmarks and tests that drive a stage on its own. Each stage depends only on the
+//! ones before it in this order (`tests/architecture.rs` reads this list and checks every import
+//! of the library against it, and that no files import each other in a loop):
+//!
+//! 1. [`math`] and `labels`: the numeric types, the text form of setting enums and the counted
+//!    nouns every stage shares.
+//! 2. [`model`]: load a URDF into a [`PlanarModel`] (and outline files, meshes); a
+//!    [`Configuration`] names joint values.
+//! 3. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
+//!    ([`PosedModel::new`]), the loops of a closed chain closed at that pose.
+//! 4. [`boundary`]: the boundary sample set `Ω` of a posed model
+//!    ([`sample_boundary`](boundary::sample_boundary)).
+//! 5. [`wrench`]: the generalized wrench space of dimension `n + 2`, `3 + DOF` for a closed chain
+//!    (paper eqs. 1–4, conventions §8) with the motions that keep the loops closed, and the
+//!    primitive wrenches of a [`ContactModel`].
+//! 6. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
+//!    linear programming (Clarabel), as values ([`ClosureVerdict`]).
+//! 7. [`spatial`]: spatial articulated objects (`docs/spatial.md`), which reuse the model's URDF
+//!    pass and the closure stage and nothing later.
+//! 8. [`synthesis`]: Algorithm 1 (an initial force-closure grasp), a random-restart baseline and
+//!    the hill climb on `Q`.
+//! 9. [`regions`], [`basis`], [`objective`]: Algorithm 2 (the ICRs), regions from sub-polytopes
+//!    of the grasp's wrenches (`docs/regions.md`), and the search for the grasp with the largest
+//!    weakest region.
+//! 10. [`analysis`], [`crosscheck`]: the whole pipeline with validated settings ([`analyze`]), and
+//!     the hull and LP verdicts compared on random grasps.
+//! 11. [`report`], [`summary`], [`render`], [`experiment`], [`plot`], [`generate`]: the JSON
+//!     report, its text summary and the SVG picture; YAML sweeps and their rows; the plots of
+//!     experiment results (`summary.svg`); generated models.
 //!
 //! The library never prints and never touches the file system except to read the model and
 //! experiment files it is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`)
@@ -47,14 +78,27 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod analysis;
+pub mod basis;
+pub mod boundary;
+pub mod closure;
+pub mod crosscheck;
+pub mod experiment;
+pub mod generate;
+pub mod kinematics;
 mod labels;
-pub mod stages;
-
-// The stages by their short paths inside the crate (`crate::closure::...`).
-pub(crate) use stages::{
-    analysis, basis, boundary, closure, experiment, kinematics, loops, math, model, objective,
-    regions, render, report, summary, synthesis, wrench,
-};
+pub mod loops;
+pub mod math;
+pub mod model;
+pub mod objective;
+pub mod plot;
+pub mod regions;
+pub mod render;
+pub mod report;
+pub mod spatial;
+pub mod summary;
+pub mod synthesis;
+pub mod wrench;
 
 pub use analysis::{
     analyze, check_grasp, parse_contact, Analysis, AnalysisError, AnalysisSettings,
@@ -69,10 +113,10 @@ pub use experiment::{
 pub use kinematics::PosedModel;
 pub use labels::LabelError;
 pub use model::{load_urdf, load_urdf_str, Configuration, LoadOptions, ModelError, PlanarModel};
+pub use plot::{summary_svg, PlotError, ResultsTable};
 pub use regions::{ContactRegion, RegionRule, Verification};
 pub use render::{analysis_picture, model_picture, render_svg, Picture};
 pub use report::{analysis_report, to_json, Report};
-pub use stages::plot::{summary_svg, PlotError, ResultsTable};
-pub use stages::summary::analysis_summary;
+pub use summary::analysis_summary;
 pub use synthesis::SearchMethod;
 pub use wrench::{ContactModel, TorqueScale};

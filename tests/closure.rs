@@ -1,14 +1,14 @@
 //! Force closure by hull and by LP: hand-worked cases and property tests (conventions §3).
 mod common;
 use approx::assert_relative_eq;
-use chaingrasp::stages::boundary::{sample_boundary, Boundary};
-use chaingrasp::stages::closure::{
+use chaingrasp::boundary::sample_boundary;
+use chaingrasp::closure::{
     hull_analysis, lp_analysis, lp_ray_quality, lp_verdict, ClosureSettings,
 };
-use chaingrasp::stages::kinematics::PosedModel;
-use chaingrasp::stages::math::{Isometry2, Point2, Vector2};
-use chaingrasp::stages::model::{Configuration, ModelBuilder, PlanarModel};
-use chaingrasp::stages::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::math::{Isometry2, Point2, Vector2};
+use chaingrasp::model::ModelBuilder;
+use chaingrasp::wrench::{WrenchSpace, WrenchTable};
+use chaingrasp::{Boundary, Configuration, ContactModel, PlanarModel, PosedModel, TorqueScale};
 use common::{chain, random_tree, rect};
 use proptest::prelude::*;
 

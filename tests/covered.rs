@@ -3,9 +3,10 @@
 //! the analysed configuration (deeper than one spacing), unless `covered: allow`. Inside-ness is
 //! decided here from the reported outlines alone (`PosedModel::outline`), with parry's
 //! point-in-polygon test, not with the library's own mask.
-use chaingrasp::stages::math::{Point2, Real};
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::{analyze, AnalysisSettings, CoveredPoints, Objective, PosedModel};
+use chaingrasp::math::{Point2, Real};
+use chaingrasp::{
+    analyze, load_urdf, AnalysisSettings, CoveredPoints, LoadOptions, Objective, PosedModel,
+};
 use std::path::PathBuf;
 
 fn shipped() -> Vec<PathBuf> {

@@ -3,8 +3,9 @@
 //! some of them flat sheets, some touching only along an edge, meshes named by relative and by
 //! `package://` paths, visual-only links. Nothing from a dataset is committed.
 use approx::assert_relative_eq;
-use chaingrasp::stages::model::{load_urdf, LoadOptions, ModelError, PlanarModel};
-use chaingrasp::{analyze, AnalysisSettings, Objective};
+use chaingrasp::{
+    analyze, load_urdf, AnalysisSettings, LoadOptions, ModelError, Objective, PlanarModel,
+};
 use std::fmt::Write as _;
 use std::path::Path;
 

@@ -2,8 +2,7 @@
 //! the contacts of the grasp stand at least the finger width apart, no point belongs to two
 //! regions, and any two points of different regions are at least the finger width apart; the
 //! sampled grasps keep the guarantee. Distances are measured here from the reported points alone.
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::{analyze, Analysis, AnalysisSettings, Objective};
+use chaingrasp::{analyze, load_urdf, Analysis, AnalysisSettings, LoadOptions, Objective};
 mod common;
 use common::shipped_models;
 

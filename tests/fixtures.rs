@@ -1,9 +1,8 @@
 //! The real public URDF files of `../shared/fixtures/urdf`: each loads, or fails with the clear
 //! error its quirk calls for.
 mod common;
-use chaingrasp::stages::boundary::{default_spacing, sample_boundary};
-use chaingrasp::stages::kinematics::PosedModel;
-use chaingrasp::stages::model::{load_urdf, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::boundary::{default_spacing, sample_boundary};
+use chaingrasp::{load_urdf, Configuration, LoadOptions, PlanarModel, PosedModel};
 use common::fixture;
 
 /// `None` when the fixtures are not beside the checkout (the test is then skipped).
@@ -66,7 +65,7 @@ fn bullet_cartpole_slider_in_the_plane_is_supported() {
     assert_eq!(m.plane().normal.y.abs(), 1.0);
     assert!(matches!(
         m.joints()[0].kind,
-        chaingrasp::stages::model::JointKind::Prismatic { .. }
+        chaingrasp::model::JointKind::Prismatic { .. }
     ));
 }
 
@@ -103,7 +102,7 @@ fn reacher_capsules_and_version_zero_load() {
     assert_eq!(m.body_count(), 3);
     assert!(matches!(
         m.bodies()[1].shapes[0],
-        chaingrasp::stages::model::Shape::Stadium { .. }
+        chaingrasp::model::Shape::Stadium { .. }
     ));
     // The fingertip (fixed joint, zero-length axis) merges into the last arm.
     assert_eq!(m.bodies()[2].links, vec!["body1", "fingertip"]);

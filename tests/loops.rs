@@ -4,15 +4,15 @@
 mod common;
 
 use approx::assert_relative_eq;
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings, Objective};
-use chaingrasp::stages::closure::{hull_analysis, ClosureSettings};
-use chaingrasp::stages::math::{Point2, Real, Vector2};
-use chaingrasp::stages::model::{
-    load_urdf, load_urdf_str, Configuration, LoadOptions, ModelBuilder, PlanarModel, Shape,
+use chaingrasp::closure::{hull_analysis, ClosureSettings};
+use chaingrasp::math::{Point2, Real, Vector2};
+use chaingrasp::model::{ModelBuilder, Shape};
+use chaingrasp::regions::contact_regions;
+use chaingrasp::wrench::{WrenchSpace, WrenchTable};
+use chaingrasp::{
+    analyze, load_urdf, load_urdf_str, AnalysisSettings, Configuration, LoadOptions, Objective,
+    PlanarModel, PosedModel, RegionRule, TorqueScale,
 };
-use chaingrasp::stages::regions::{contact_regions, RegionRule};
-use chaingrasp::stages::wrench::{TorqueScale, WrenchSpace, WrenchTable};
-use chaingrasp::PosedModel;
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 

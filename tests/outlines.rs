@@ -1,15 +1,13 @@
 //! Outline files (polygons, circles, SVG paths) and mesh geometry (STL, OBJ): loading, every
 //! refusal as one line naming the file and the link, sampling on the boundary, analysis.
 mod common;
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::boundary::{default_spacing, sample_boundary};
-use chaingrasp::stages::kinematics::PosedModel;
-use chaingrasp::stages::math::Point2;
-use chaingrasp::stages::model::{
-    load_urdf, load_urdf_str, sidecar_path, Configuration, LoadOptions, OutlineFile, PlanarModel,
-    Shape,
+use chaingrasp::boundary::{default_spacing, sample_boundary};
+use chaingrasp::math::Point2;
+use chaingrasp::model::{sidecar_path, OutlineFile, Shape};
+use chaingrasp::{
+    analyze, load_urdf, load_urdf_str, AnalysisSettings, Configuration, LoadOptions, Objective,
+    PlanarModel, PosedModel,
 };
-use chaingrasp::Objective;
 use common::mesh_urdf;
 use std::path::{Path, PathBuf};
 
@@ -162,7 +160,7 @@ fn outlines_follow_the_link_frame_when_the_plane_is_not_x_y() {
     .unwrap();
     let m = load_urdf_str(urdf, None, &with_outlines(&o)).unwrap();
     let p = m.plane();
-    assert!((p.u - chaingrasp::stages::math::Vector3::y()).norm() < 1e-12);
+    assert!((p.u - chaingrasp::math::Vector3::y()).norm() < 1e-12);
     let a = polygon(&m.bodies()[0].shapes[0]);
     assert!(
         a.iter()

@@ -5,13 +5,12 @@
 
 mod common;
 
-use chaingrasp::stages::analysis::{analyze, prepare, AnalysisSettings, Prepared};
-use chaingrasp::stages::closure::ClosureSettings;
-use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
-use chaingrasp::stages::objective::{search_regions, search_starts, RegionSearchSettings};
-use chaingrasp::stages::regions::verify_regions;
-use chaingrasp::stages::synthesis::ContactPlan;
-use chaingrasp::Objective;
+use chaingrasp::analysis::{prepare, Prepared};
+use chaingrasp::closure::ClosureSettings;
+use chaingrasp::objective::{search_regions, search_starts, RegionSearchSettings};
+use chaingrasp::regions::verify_regions;
+use chaingrasp::synthesis::ContactPlan;
+use chaingrasp::{analyze, load_urdf, AnalysisSettings, LoadOptions, Objective, PlanarModel};
 use common::enumerate;
 
 /// A model on a boundary whose largest body has about `points` points, with Algorithm 1's

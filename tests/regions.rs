@@ -1,10 +1,7 @@
 //! The ICR guarantee (conventions §5), tested rather than assumed: on every shipped model, for both
 //! rules and two quality ratios, grasps sampled from the regions are all FC with quality ≥ q_min.
 mod common;
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::stages::regions::RegionRule;
-use chaingrasp::Objective;
+use chaingrasp::{analyze, load_urdf, AnalysisSettings, LoadOptions, Objective, RegionRule};
 use common::shipped_models;
 use proptest::prelude::*;
 
@@ -132,7 +129,7 @@ fn improving_the_grasp_raises_quality_and_keeps_the_guarantee() {
 /// the absolute floor, and the region search never does worse than the first grasp.
 #[test]
 fn an_absolute_floor_holds_under_every_objective() {
-    use chaingrasp::stages::analysis::Objective;
+    use chaingrasp::Objective;
     for name in ["paper-2link.urdf", "pliers.urdf", "toy-truck.urdf"] {
         let model = load_urdf(&common::model_path(name), &LoadOptions::default()).unwrap();
         let first = common::paper_pipeline(&model);

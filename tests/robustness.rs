@@ -1,14 +1,15 @@
 //! Numerical robustness: unit changes, near-degenerate grasps, merged (non-simplicial) facets,
 //! and an experiment killed mid-run.
 mod common;
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::boundary::sample_boundary;
-use chaingrasp::stages::closure::{hull_analysis, lp_verdict, ClosureSettings};
-use chaingrasp::stages::kinematics::PosedModel;
-use chaingrasp::stages::math::Point2;
-use chaingrasp::stages::model::{Configuration, ModelBuilder, PlanarModel};
-use chaingrasp::stages::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
-use chaingrasp::Objective;
+use chaingrasp::boundary::sample_boundary;
+use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
+use chaingrasp::math::Point2;
+use chaingrasp::model::ModelBuilder;
+use chaingrasp::wrench::{WrenchSpace, WrenchTable};
+use chaingrasp::{
+    analyze, AnalysisSettings, Configuration, ContactModel, Objective, PlanarModel, PosedModel,
+    TorqueScale,
+};
 use common::bar;
 use proptest::prelude::*;
 
@@ -113,7 +114,7 @@ fn a_symmetric_square_grasp_with_merged_facets_keeps_the_guarantee() {
     let settings = AnalysisSettings::builder()
         .objective(Objective::First)
         .spacing(Some(0.05))
-        .contacts(chaingrasp::stages::analysis::ContactSpec::Total(4))
+        .contacts(chaingrasp::ContactSpec::Total(4))
         .verify(300)
         .build()
         .unwrap();

@@ -3,16 +3,17 @@
 //! hull is still affordable), and the whole pipeline answers for a 12-link chain. Nothing here is
 //! timed.
 
-use chaingrasp::stages::analysis::{analyze, prepare, AnalysisSettings, ContactSpec};
-use chaingrasp::stages::closure::{
+use chaingrasp::analysis::prepare;
+use chaingrasp::closure::{
     hull_analysis, hull_free_analysis, lp_quality_lower_bound, ClosureSettings, HullMethod,
 };
-use chaingrasp::stages::generate::{chain_model, ChainSpec};
-use chaingrasp::stages::model::PlanarModel;
-use chaingrasp::stages::regions::{contact_regions, verify_regions, RegionRule};
-use chaingrasp::stages::synthesis::{find_grasp, SearchMethod};
-use chaingrasp::stages::wrench::TorqueScale;
-use chaingrasp::Objective;
+use chaingrasp::generate::{chain_model, ChainSpec};
+use chaingrasp::regions::{contact_regions, verify_regions};
+use chaingrasp::synthesis::find_grasp;
+use chaingrasp::{
+    analyze, AnalysisSettings, ContactSpec, Objective, PlanarModel, RegionRule, SearchMethod,
+    TorqueScale,
+};
 
 fn two_per_body(model: &PlanarModel) -> ContactSpec {
     ContactSpec::PerBody(model.bodies().iter().map(|b| (b.name.clone(), 2)).collect())
@@ -39,7 +40,7 @@ fn the_quality_bound_is_below_the_hulls_quality_and_the_ball_regions_keep_the_gu
         let model = chain_model(&ChainSpec::new(links)).unwrap();
         for seed in 1..=4 {
             let s = settings(&model, SearchMethod::Random, seed, 1.0);
-            let chaingrasp::stages::analysis::Prepared {
+            let chaingrasp::analysis::Prepared {
                 boundary, table, ..
             } = prepare(&model, &s).unwrap();
             let plan = two_per_body(&model).plan(&model).unwrap();

@@ -1,14 +1,14 @@
 //! The steps that the command line and the Python package share through the library: contacts
 //! written `BODY:INDEX`, the check of a given grasp, package folders, the report's text and the
 //! experiment rows' text.
-use chaingrasp::stages::analysis::{
-    analyze, check_grasp, parse_contact, prepare, AnalysisSettings, ContactError,
+use chaingrasp::analysis::prepare;
+use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings};
+use chaingrasp::experiment::{rows_csv, rows_jsonl};
+use chaingrasp::model::PackagePathError;
+use chaingrasp::{
+    analysis_report, analyze, check_grasp, load_urdf, parse_contact, to_json, AnalysisSettings,
+    ContactError, LoadOptions, Objective, RunRow,
 };
-use chaingrasp::stages::closure::{hull_analysis, lp_analysis, ClosureSettings};
-use chaingrasp::stages::experiment::{rows_csv, rows_jsonl, RunRow};
-use chaingrasp::stages::model::{load_urdf, LoadOptions, PackagePathError};
-use chaingrasp::stages::report::{analysis_report, to_json};
-use chaingrasp::Objective;
 use std::path::PathBuf;
 
 fn stapler() -> chaingrasp::PlanarModel {
@@ -23,8 +23,7 @@ fn contacts_by_name_or_number_and_their_errors() {
         .objective(Objective::First)
         .build()
         .unwrap();
-    let chaingrasp::stages::analysis::Prepared { boundary, .. } =
-        prepare(&model, &settings).unwrap();
+    let chaingrasp::analysis::Prepared { boundary, .. } = prepare(&model, &settings).unwrap();
     let arm = model.body_index("arm").unwrap();
     let g = parse_contact(&model, &boundary, "arm:5").unwrap();
     assert_eq!(g, boundary.global_index(arm, 5).unwrap());
@@ -158,10 +157,7 @@ fn rows_as_csv_and_jsonl() {
         error: String::new(),
     };
     let rows = [row(0, "fc"), row(1, "no_fc")];
-    assert_eq!(
-        rows[1].status,
-        chaingrasp::stages::experiment::RunStatus::NoForceClosure
-    );
+    assert_eq!(rows[1].status, chaingrasp::RunStatus::NoForceClosure);
     let csv = rows_csv(&rows, true);
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 3);
@@ -197,9 +193,9 @@ fn experiment_models_load_once_and_keep_their_errors() {
         ),
     )
     .unwrap();
-    let exp = chaingrasp::stages::experiment::Experiment::load(&exp_path).unwrap();
+    let exp = chaingrasp::Experiment::load(&exp_path).unwrap();
     assert_eq!(exp.runs.len(), 4);
-    let models = chaingrasp::stages::experiment::load_models(&exp.runs);
+    let models = chaingrasp::experiment::load_models(&exp.runs);
     assert_eq!(models.len(), 2);
     assert!(models[&stapler].is_ok());
     let bad = models[&dir.path().join("bad.urdf")].as_ref().unwrap_err();

@@ -2,13 +2,12 @@
 //! random grasps of every shipped model up to 8 dimensions: the same verdict, rank, vertices and
 //! facets (by vertex set), normals, offsets and `Q` within 1e-9 (conventions §3). The full count,
 //! 10^5 grasps per model, is `cargo run --release --example small_hull` (BENCHMARKS.md).
-use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
-use chaingrasp::stages::closure::{
+use chaingrasp::analysis::prepare;
+use chaingrasp::closure::{
     clearly_not_force_closure, hull_analysis, small_hull_analysis, try_small_hull, ClosureSettings,
-    HullAnalysis,
 };
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::stages::synthesis::ContactPlan;
+use chaingrasp::synthesis::ContactPlan;
+use chaingrasp::{load_urdf, AnalysisSettings, HullAnalysis, LoadOptions};
 use rand::{Rng, SeedableRng};
 
 fn assert_same(a: &HullAnalysis, b: &HullAnalysis, what: &str) {

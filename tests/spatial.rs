@@ -3,14 +3,14 @@
 //! surface sample set, the shipped primitive models and the PartNet-Mobility fixtures.
 mod common;
 
-use chaingrasp::stages::closure::{ClosureSettings, HullMethod};
-use chaingrasp::stages::model::LoadOptions;
-use chaingrasp::stages::spatial::{
+use chaingrasp::closure::{ClosureSettings, HullMethod};
+use chaingrasp::spatial::{
     auto_contacts, decide_grasp, load_spatial_urdf, load_spatial_urdf_str, reachability,
     sample_surface, tangent_rule, BodyMeshes, FrictionPyramid, GraspDecision, PrimitiveTable,
     SpatialConfiguration, SpatialError, SpatialJointKind, SpatialModel, SurfaceSamples, WrenchMap,
     DEFAULT_MAX_FACETS, DEFAULT_SAMPLES_TOTAL,
 };
+use chaingrasp::LoadOptions;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -167,7 +167,7 @@ fn random_fc_grasp(
             }
         }
         let rows = s.table.grasp_rows(&grasp);
-        if chaingrasp::stages::closure::lp_verdict(&rows, s.table.dim, &settings)
+        if chaingrasp::closure::lp_verdict(&rows, s.table.dim, &settings)
             .verdict
             .is_force_closure()
         {
@@ -221,7 +221,7 @@ fn a_body_without_joints_gives_the_standard_grasp_wrench_space() {
             assert!((x - y).abs() < 1e-12, "{x} {y}");
         }
         let d = decide(&s, &grasp);
-        let h = chaingrasp::stages::closure::hull_analysis(&rows, 6, &ClosureSettings::default());
+        let h = chaingrasp::closure::hull_analysis(&rows, 6, &ClosureSettings::default());
         assert_eq!(d.is_force_closure(), h.verdict.is_force_closure());
         if d.is_force_closure() {
             fc += 1;

@@ -2,19 +2,17 @@
 //! long-chain bases, tested rather than assumed: grasps sampled from the regions are all FC with
 //! quality ≥ q_min, checked with the real hull (Qhull) wherever it can be built.
 mod common;
-use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::basis::{score_regions, BasisSettings, Perimeters};
-use chaingrasp::stages::closure::{hull_analysis, ClosureSettings};
-use chaingrasp::stages::generate::{chain_model, ChainSpec};
-use chaingrasp::stages::model::{load_urdf, LoadOptions};
-use chaingrasp::stages::objective::{
+use chaingrasp::basis::{score_regions, BasisSettings, Perimeters};
+use chaingrasp::closure::{hull_analysis, ClosureSettings};
+use chaingrasp::generate::{chain_model, ChainSpec};
+use chaingrasp::objective::{
     region_outcome, search_regions, search_starts, RegionSearchError, RegionSearchSettings,
 };
-use chaingrasp::stages::regions::{
+use chaingrasp::regions::{
     basis_hull, body_perimeter, boundary_fraction, contact_regions, region_arc_length,
-    subpolytope_regions, verify_regions, BasisError, RegionRule,
+    subpolytope_regions, verify_regions, BasisError,
 };
-use chaingrasp::Objective;
+use chaingrasp::{analyze, load_urdf, AnalysisSettings, LoadOptions, Objective, RegionRule};
 use proptest::prelude::*;
 
 fn real_hull(dim: usize) -> ClosureSettings {

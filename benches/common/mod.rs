@@ -2,13 +2,14 @@
 //! settings.
 #![allow(dead_code)]
 
-use chaingrasp::stages::analysis::{prepare, AnalysisSettings, ContactSpec};
-use chaingrasp::stages::boundary::Boundary;
-use chaingrasp::stages::generate::{chain_model, ChainSpec};
-use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
-use chaingrasp::stages::synthesis::{ContactPlan, SearchMethod};
-use chaingrasp::stages::wrench::{TorqueScale, WrenchTable};
-use chaingrasp::Objective;
+use chaingrasp::analysis::prepare;
+use chaingrasp::generate::{chain_model, ChainSpec};
+use chaingrasp::synthesis::ContactPlan;
+use chaingrasp::wrench::WrenchTable;
+use chaingrasp::{
+    load_urdf, AnalysisSettings, Boundary, ContactSpec, LoadOptions, Objective, PlanarModel,
+    SearchMethod, TorqueScale,
+};
 use std::path::PathBuf;
 
 /// The paper-like models (`models/paper-*.urdf`).
@@ -83,7 +84,7 @@ pub fn plan(model: &PlanarModel) -> ContactPlan {
 
 /// `Ω`, the wrench table and the contact plan of a model under settings.
 pub fn setup(model: &PlanarModel, s: &AnalysisSettings) -> (Boundary, WrenchTable, ContactPlan) {
-    let chaingrasp::stages::analysis::Prepared {
+    let chaingrasp::analysis::Prepared {
         boundary, table, ..
     } = prepare(model, s).expect("prepares");
     (boundary, table, plan(model))

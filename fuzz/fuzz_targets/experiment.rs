@@ -1,6 +1,6 @@
 //! Experiment YAML → run list: any input must give a value or an error, never a panic.
 #![no_main]
-use chaingrasp::stages::experiment::Experiment;
+use chaingrasp::Experiment;
 use libfuzzer_sys::fuzz_target;
 use std::path::Path;
 

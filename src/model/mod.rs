@@ -26,7 +26,7 @@ pub(crate) use shape::segment_distance;
 pub use shape::Shape;
 pub use union::{loops_perimeter, union_loops, ARC_SEGMENTS};
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions, PackagePathError, MAX_XML_DEPTH};
-// The spatial loader (`stages::spatial`) reuses the URDF pass and mesh file names.
+// The spatial loader ([`crate::spatial`]) reuses the URDF pass and mesh file names.
 pub(crate) use mesh::{load_scene as load_mesh_scene, resolve as resolve_mesh};
 pub(crate) use urdf::parse_urdf;
 

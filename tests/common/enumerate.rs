@@ -4,12 +4,11 @@
 //! the whole hull and the sub-polytopes). Shared by the search tests and `examples/region_gap.rs`.
 #![allow(dead_code)]
 
-use chaingrasp::stages::basis::BasisSettings;
-use chaingrasp::stages::boundary::Boundary;
-use chaingrasp::stages::closure::{hull_analysis, ClosureSettings};
-use chaingrasp::stages::objective::region_outcome;
-use chaingrasp::stages::regions::RegionRule;
-use chaingrasp::stages::wrench::WrenchTable;
+use chaingrasp::basis::BasisSettings;
+use chaingrasp::closure::{hull_analysis, ClosureSettings};
+use chaingrasp::objective::region_outcome;
+use chaingrasp::wrench::WrenchTable;
+use chaingrasp::{Boundary, RegionRule};
 use std::ops::Range;
 
 /// Every ascending `k`-subset of `range`.

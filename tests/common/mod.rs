@@ -1,8 +1,9 @@
 //! Shared fixtures and generators for the integration tests.
 #![allow(dead_code)]
 
-use chaingrasp::stages::math::{Point2, Vector2};
-use chaingrasp::stages::model::{JointKind, ModelBuilder, PlanarModel, Shape};
+use chaingrasp::math::{Point2, Vector2};
+use chaingrasp::model::{JointKind, ModelBuilder, Shape};
+use chaingrasp::PlanarModel;
 use std::path::PathBuf;
 
 /// One of the real public URDF files of `../shared/fixtures/urdf/`, which stands beside the

@@ -2,13 +2,10 @@
 
 use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::Result;
-use chaingrasp::stages::analysis::{
-    analyze_observed, AnalysisSettings, ContactSpec, Objective, Progress,
+use chaingrasp::analysis::{analyze_observed, Progress};
+use chaingrasp::{
+    report, AnalysisSettings, Configuration, ContactSpec, Objective, RegionRule, SearchMethod,
 };
-use chaingrasp::stages::model::Configuration;
-use chaingrasp::stages::regions::RegionRule;
-use chaingrasp::stages::report;
-use chaingrasp::stages::synthesis::SearchMethod;
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,7 +29,7 @@ pub(crate) struct AnalyzeArgs {
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,
     /// Bound on the grasps tried by the search.
-    #[arg(long, default_value_t = chaingrasp::stages::synthesis::DEFAULT_MAX_ITERATIONS)]
+    #[arg(long, default_value_t = chaingrasp::synthesis::DEFAULT_MAX_ITERATIONS)]
     pub(crate) max_iterations: usize,
     /// Region rule: `primitive` (per primitive wrench; never smaller regions) or `paper`
     /// (Algorithm 2 as printed).
@@ -132,8 +129,7 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     })?;
     let r = report::analysis_report(&analysis, &settings, true);
     if !a.model.quiet {
-        for line in chaingrasp::stages::summary::analysis_summary(&analysis, &settings, &r).lines()
-        {
+        for line in chaingrasp::analysis_summary(&analysis, &settings, &r).lines() {
             say!("{line}");
         }
     }
@@ -141,8 +137,8 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         write_output(path, &json(&r))?;
     }
     if let Some(path) = &a.svg {
-        let picture = chaingrasp::stages::render::analysis_picture(&analysis);
-        write_output(path, &chaingrasp::stages::render::render_svg(&picture))?;
+        let picture = chaingrasp::analysis_picture(&analysis);
+        write_output(path, &chaingrasp::render_svg(&picture))?;
     }
     if let Some(path) = &a.html {
         write_output(path, &crate::view::html_page(&analysis, &r))?;

@@ -2,12 +2,9 @@
 
 use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
 use anyhow::{anyhow, Result};
-use chaingrasp::stages::analysis::{
-    check_grasp, contacts_too_close, parse_grasp, prepare, GraspCheck,
-};
-use chaingrasp::stages::closure::ClosureSettings;
-use chaingrasp::stages::model::{Configuration, PlanarModel};
-use chaingrasp::stages::report;
+use chaingrasp::analysis::{contacts_too_close, parse_grasp, prepare};
+use chaingrasp::closure::ClosureSettings;
+use chaingrasp::{check_grasp, report, Configuration, GraspCheck, PlanarModel};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -34,7 +31,7 @@ pub(crate) fn check_report(
     a: &CheckArgs,
 ) -> Result<report::Report> {
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
-    let chaingrasp::stages::analysis::Prepared {
+    let chaingrasp::analysis::Prepared {
         posed,
         boundary,
         space,

@@ -9,8 +9,8 @@ macro_rules! say {
 }
 
 use anyhow::{anyhow, Context, Result};
-use chaingrasp::stages::model::{load_urdf, parse_angle, Configuration, LoadOptions, PlanarModel};
-use chaingrasp::stages::wrench::TorqueScale;
+use chaingrasp::model::parse_angle;
+use chaingrasp::{load_urdf, Configuration, LoadOptions, PlanarModel, TorqueScale};
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -159,7 +159,7 @@ pub(crate) fn print_warnings() {
 
 pub(crate) fn torque_scale(text: &str) -> Result<TorqueScale> {
     text.parse()
-        .map_err(|e: chaingrasp::stages::wrench::TorqueScaleError| {
+        .map_err(|e: chaingrasp::wrench::TorqueScaleError| {
             anyhow!(
                 "--torque-scale '{}': expected 'auto' or a positive number",
                 e.text
@@ -211,7 +211,7 @@ pub(crate) fn write_output_with(
     renamed
 }
 
-pub(crate) use chaingrasp::stages::report::to_json as json;
+pub(crate) use chaingrasp::to_json as json;
 
 /// `1 body`, `2 bodies`.
 pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
@@ -270,8 +270,8 @@ impl WrenchArgs {
         &self,
         config: Configuration,
         spacing: Option<f64>,
-    ) -> Result<chaingrasp::stages::analysis::AnalysisSettingsBuilder> {
-        Ok(chaingrasp::stages::analysis::AnalysisSettings::builder()
+    ) -> Result<chaingrasp::AnalysisSettingsBuilder> {
+        Ok(chaingrasp::AnalysisSettings::builder()
             .configuration(config)
             .spacing(spacing)
             .covered(self.covered)

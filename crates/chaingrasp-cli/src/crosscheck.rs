@@ -2,9 +2,10 @@
 
 use crate::common::{load, ModelArgs, WrenchArgs};
 use anyhow::Result;
-use chaingrasp::stages::analysis::{prepare, ContactSpec};
-use chaingrasp::stages::closure::ClosureSettings;
-use chaingrasp::stages::crosscheck::crosscheck;
+use chaingrasp::analysis::prepare;
+use chaingrasp::closure::ClosureSettings;
+use chaingrasp::crosscheck::crosscheck;
+use chaingrasp::ContactSpec;
 use clap::Args;
 use std::process::ExitCode;
 
@@ -28,7 +29,7 @@ pub(crate) struct CrosscheckArgs {
 pub(crate) fn run(a: CrosscheckArgs) -> Result<ExitCode> {
     let (model, config) = load(&a.model)?;
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
-    let chaingrasp::stages::analysis::Prepared {
+    let chaingrasp::analysis::Prepared {
         boundary, table, ..
     } = prepare(&model, &settings)?;
     let plan = ContactSpec::parse(&a.contacts)?.plan(&model)?;

@@ -3,11 +3,8 @@
 
 use crate::common::write_output;
 use anyhow::{anyhow, bail, Context, Result};
-use chaingrasp::stages::experiment::{
-    run_one_cached, ExperimentPlan, PreparedCache, RunOutcome, RunOutputs, RunRow, Summary,
-    SummaryBuilder,
-};
-use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::experiment::{run_one_cached, ExperimentPlan, PreparedCache, SummaryBuilder};
+use chaingrasp::{load_urdf, LoadOptions, PlanarModel, RunOutcome, RunOutputs, RunRow, Summary};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -223,11 +220,11 @@ fn write_ordered(dir: &Path, sources: &[PathBuf]) -> Result<Ordered> {
 }
 
 fn csv_text(rows: &[RunRow], header: bool) -> Result<String> {
-    Ok(chaingrasp::stages::experiment::rows_csv(rows, header))
+    Ok(chaingrasp::experiment::rows_csv(rows, header))
 }
 
 fn jsonl_text(rows: &[RunRow]) -> String {
-    chaingrasp::stages::experiment::rows_jsonl(rows)
+    chaingrasp::experiment::rows_jsonl(rows)
 }
 
 fn fmt(v: Option<f64>, digits: usize) -> String {

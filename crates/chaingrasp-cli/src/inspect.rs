@@ -2,9 +2,8 @@
 
 use crate::common::{count, json, load, write_output, ModelArgs};
 use anyhow::Result;
-use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
-use chaingrasp::stages::model::{Configuration, PlanarModel};
-use chaingrasp::stages::report;
+use chaingrasp::analysis::prepare;
+use chaingrasp::{report, AnalysisSettings, Configuration, PlanarModel};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -41,14 +40,14 @@ fn model_report_with_lengths(
         .configuration(config)
         .spacing(spacing)
         .build()?;
-    let chaingrasp::stages::analysis::Prepared {
+    let chaingrasp::analysis::Prepared {
         posed,
         boundary,
         space,
         ..
     } = prepare(model, &settings)?;
     let sampled = (0..model.body_count())
-        .map(|b| chaingrasp::stages::regions::body_perimeter(&boundary, b))
+        .map(|b| chaingrasp::regions::body_perimeter(&boundary, b))
         .collect();
     Ok((
         report::model_report(&posed, &boundary),

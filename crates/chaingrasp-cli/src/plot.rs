@@ -1,9 +1,10 @@
 //! `chaingrasp plot` and the `summary.svg` of every experiment folder: the library's plots
-//! ([`chaingrasp::stages::plot`]) of a results file read here, written where asked.
+//! ([`chaingrasp::plot`]) of a results file read here, written where asked.
 
 use crate::common::{write_output, write_output_with};
 use anyhow::{anyhow, Result};
-use chaingrasp::stages::plot::{columns_svg, write_summary_svg, ResultsTable};
+use chaingrasp::plot::{columns_svg, write_summary_svg};
+use chaingrasp::ResultsTable;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -423,7 +423,7 @@ fn json_on_stdout_is_json_alone_and_a_covered_contact_is_named_in_a_warning() {
     // A point of the stapler's base under the arm, found with the library's own mask.
     let model = chaingrasp::load_urdf(&m, &Default::default()).unwrap();
     let settings = chaingrasp::AnalysisSettings::builder().build().unwrap();
-    let p = chaingrasp::stages::analysis::prepare(&model, &settings).unwrap();
+    let p = chaingrasp::analysis::prepare(&model, &settings).unwrap();
     let i = (0..p.boundary.len())
         .find(|&i| !p.boundary.reachable(i))
         .expect("a covered point");
@@ -580,7 +580,7 @@ fn inspect_names_both_lengths_and_the_sampled_one_is_what_shares_divide_by() {
     let (outline, sampled) = (col("outline"), col("sampled"));
     let model = chaingrasp::load_urdf(&m, &Default::default()).unwrap();
     let settings = chaingrasp::AnalysisSettings::builder().build().unwrap();
-    let p = chaingrasp::stages::analysis::prepare(&model, &settings).unwrap();
+    let p = chaingrasp::analysis::prepare(&model, &settings).unwrap();
     for (b, body) in model.bodies().iter().enumerate() {
         let row: Vec<&str> = out
             .lines()
@@ -588,7 +588,7 @@ fn inspect_names_both_lengths_and_the_sampled_one_is_what_shares_divide_by() {
             .unwrap()
             .split_whitespace()
             .collect();
-        let shares_divide_by = chaingrasp::stages::regions::body_perimeter(&p.boundary, b);
+        let shares_divide_by = chaingrasp::regions::body_perimeter(&p.boundary, b);
         assert_eq!(
             row[sampled],
             format!("{shares_divide_by:.4}"),

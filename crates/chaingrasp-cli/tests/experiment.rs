@@ -4,7 +4,7 @@ mod bin;
 #[path = "../../../tests/common/mod.rs"]
 mod common;
 use bin::*;
-use chaingrasp::stages::experiment::Experiment;
+use chaingrasp::Experiment;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

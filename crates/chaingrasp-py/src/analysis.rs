@@ -3,10 +3,8 @@
 use crate::model::Model;
 use crate::options::count_noun;
 use crate::{options, work, Failure};
-use chaingrasp::stages::analysis::{AnalysisSettings, QualityFloor};
-use chaingrasp::stages::boundary::Boundary;
-use chaingrasp::stages::model::PlanarModel;
-use chaingrasp::stages::report::{self, ContactReport, Report};
+use chaingrasp::report::{self, ContactReport};
+use chaingrasp::{AnalysisSettings, Boundary, PlanarModel, QualityFloor, Report};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -26,7 +24,7 @@ self_cell::self_cell!(
     }
 );
 
-type LibAnalysis<'m> = chaingrasp::stages::analysis::Analysis<'m>;
+type LibAnalysis<'m> = chaingrasp::Analysis<'m>;
 
 /// One contact of a grasp.
 #[pyclass(frozen, module = "chaingrasp", name = "Contact")]
@@ -472,7 +470,7 @@ impl Analysis {
 
     fn summary(&self) -> String {
         match &self.run {
-            Run::Live(live) => python_terms(&chaingrasp::stages::summary::analysis_summary(
+            Run::Live(live) => python_terms(&chaingrasp::analysis_summary(
                 live.held.borrow_dependent(),
                 &live.settings,
                 live.report(),
@@ -705,9 +703,9 @@ impl Analysis {
     fn to_svg(&self, py: Python<'_>) -> PyResult<String> {
         match &self.run {
             Run::Live(live) => work(py, || {
-                Ok(chaingrasp::stages::render::render_svg(
-                    &chaingrasp::stages::render::analysis_picture(live.held.borrow_dependent()),
-                ))
+                Ok(chaingrasp::render_svg(&chaingrasp::analysis_picture(
+                    live.held.borrow_dependent(),
+                )))
             }),
             Run::Stored { svg, .. } => Ok(svg.clone()),
         }
@@ -859,13 +857,7 @@ pub(crate) const ANALYZE_OPTIONS: [&str; 16] = [
 fn analysis_settings<'py>(
     model: &Model,
     get: impl Fn(&str) -> Option<Bound<'py, PyAny>>,
-) -> Result<
-    (
-        chaingrasp::stages::analysis::AnalysisSettingsBuilder,
-        &'static str,
-    ),
-    Failure,
-> {
+) -> Result<(chaingrasp::AnalysisSettingsBuilder, &'static str), Failure> {
     let mut b = model.settings();
     if let Some(v) = get("mu") {
         b = b.mu(options::number(&v, "mu")?);
@@ -946,9 +938,7 @@ fn run<'py>(
     let owner = m.model.clone();
     let (held, settings) = work(py, move || {
         let settings = b.build()?;
-        let held = Held::try_new(owner, |model| {
-            chaingrasp::stages::analysis::analyze(model, &settings)
-        })?;
+        let held = Held::try_new(owner, |model| chaingrasp::analyze(model, &settings))?;
         Ok((held, settings))
     })?;
     let (floor_kind, floor_value) = match settings.floor() {

@@ -4,10 +4,10 @@
 use crate::analysis::{contacts as contact_list, Contact};
 use crate::model::{Model, PreparedCell, Stage, TableKey};
 use crate::{options, work, Failure};
-use chaingrasp::stages::analysis::AnalysisSettingsBuilder;
-use chaingrasp::stages::closure::clearly_not_force_closure;
-use chaingrasp::stages::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis};
-use chaingrasp::stages::report::{self, Report};
+use chaingrasp::closure::clearly_not_force_closure;
+use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings};
+use chaingrasp::report;
+use chaingrasp::{AnalysisSettingsBuilder, HullAnalysis, Report};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyDeprecationWarning;
@@ -261,7 +261,7 @@ fn grasp_texts(value: &Bound<'_, PyAny>, name: &str) -> Result<Vec<String>, Fail
 /// The global indices of a grasp written as text, with the command line's messages.
 fn parse_grasp(cell: &PreparedCell, texts: &[String]) -> Result<Vec<usize>, Failure> {
     let p = cell.borrow_dependent();
-    chaingrasp::stages::analysis::parse_grasp(p.posed.model(), &p.boundary, texts)
+    chaingrasp::analysis::parse_grasp(p.posed.model(), &p.boundary, texts)
         .map_err(|e| Failure::settings(format!("contact {e}")))
 }
 

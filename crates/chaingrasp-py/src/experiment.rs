@@ -2,12 +2,11 @@
 //! and output files.
 
 use crate::{options, work, Failure};
-use chaingrasp::stages::experiment::{
-    load_models, rows_csv, rows_jsonl, run_one, summarize, Experiment, RunOutputs, RunRow, Summary,
+use chaingrasp::experiment::{load_models, rows_csv, rows_jsonl};
+use chaingrasp::{
+    run_one, summarize, summary_svg, to_json, Experiment, PlanarModel, ResultsTable, RunOutputs,
+    RunRow, Summary,
 };
-use chaingrasp::stages::model::PlanarModel;
-use chaingrasp::stages::plot::{summary_svg, ResultsTable};
-use chaingrasp::stages::report::to_json;
 use pyo3::exceptions::PyRuntimeWarning;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};

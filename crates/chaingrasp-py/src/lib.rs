@@ -152,9 +152,9 @@ impl Failure {
 
 impl Failure {
     /// A model that did not load: `ModelFileNotFoundError` when the file is not there.
-    pub(crate) fn load(e: chaingrasp::stages::model::ModelError) -> Failure {
+    pub(crate) fn load(e: chaingrasp::ModelError) -> Failure {
         match &e {
-            chaingrasp::stages::model::ModelError::Read { file, .. } if !file.exists() => {
+            chaingrasp::ModelError::Read { file, .. } if !file.exists() => {
                 Failure::ModelNotFound(one_line(&e.to_string()))
             }
             _ => Failure::from(e),
@@ -162,15 +162,15 @@ impl Failure {
     }
 }
 
-impl From<chaingrasp::stages::model::ModelError> for Failure {
-    fn from(e: chaingrasp::stages::model::ModelError) -> Failure {
+impl From<chaingrasp::ModelError> for Failure {
+    fn from(e: chaingrasp::ModelError) -> Failure {
         Failure::Model(one_line(&e.to_string()))
     }
 }
 
-impl From<chaingrasp::stages::analysis::AnalysisError> for Failure {
-    fn from(e: chaingrasp::stages::analysis::AnalysisError) -> Failure {
-        use chaingrasp::stages::analysis::AnalysisError;
+impl From<chaingrasp::AnalysisError> for Failure {
+    fn from(e: chaingrasp::AnalysisError) -> Failure {
+        use chaingrasp::AnalysisError;
         let text = one_line(&e.to_string());
         match e {
             AnalysisError::Model(_) => Failure::Model(text),

@@ -3,12 +3,11 @@
 
 use crate::options;
 use crate::{work, Failure};
-use chaingrasp::stages::analysis::{prepare, AnalysisSettings, AnalysisSettingsBuilder, Prepared};
-use chaingrasp::stages::boundary::Boundary;
-use chaingrasp::stages::model::{
-    load_urdf, load_urdf_str, Configuration, LoadOptions, PlanarModel,
+use chaingrasp::analysis::{prepare, Prepared};
+use chaingrasp::{
+    load_urdf, load_urdf_str, AnalysisSettings, AnalysisSettingsBuilder, Boundary, Configuration,
+    LoadOptions, PlanarModel, TorqueScale,
 };
-use chaingrasp::stages::wrench::TorqueScale;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
@@ -346,10 +345,7 @@ impl Model {
     /// `boundary_fraction` is its `arc_length` over this (the summary's "share").
     fn boundary_length(&self, body: &Bound<'_, PyAny>) -> PyResult<f64> {
         let b = self.body(body)?;
-        Ok(chaingrasp::stages::regions::body_perimeter(
-            self.boundary_set(),
-            b,
-        ))
+        Ok(chaingrasp::regions::body_perimeter(self.boundary_set(), b))
     }
 
     /// What `chaingrasp inspect --json` writes for this model at its configuration, as a dict:
@@ -357,10 +353,10 @@ impl Model {
     /// limits, position), the plane, spacing and warnings.
     fn inspect<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let p = self.base.cell.borrow_dependent();
-        let r = chaingrasp::stages::report::model_report(&p.posed, &p.boundary);
+        let r = chaingrasp::report::model_report(&p.posed, &p.boundary);
         // Through the JSON text, so the dict is exactly what the file holds (lists, not tuples).
         py.import("json")?
-            .call_method1("loads", (chaingrasp::stages::report::to_json(&r),))
+            .call_method1("loads", (chaingrasp::to_json(&r),))
     }
 
     /// The same model at other joint values, given as keywords (`model.with_joints(pivot=0.3)`);
@@ -415,9 +411,9 @@ impl Model {
     fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
         let stage = &self.base;
         work(py, || {
-            Ok(chaingrasp::stages::render::render_svg(
-                &chaingrasp::stages::render::model_picture(&stage.cell.borrow_dependent().posed),
-            ))
+            Ok(chaingrasp::render_svg(&chaingrasp::model_picture(
+                &stage.cell.borrow_dependent().posed,
+            )))
         })
     }
 
@@ -425,7 +421,7 @@ impl Model {
     fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
         let svg = self._repr_svg_(py)?;
         let p = self.base.cell.borrow_dependent();
-        let r = chaingrasp::stages::report::model_report(&p.posed, &p.boundary);
+        let r = chaingrasp::report::model_report(&p.posed, &p.boundary);
         let mut html = format!(
             "<div><p><b>{}</b>: {}, {}, wrench space dimension {}</p>{svg}\
              <table><tr><th>body</th><th>parent</th><th>joint</th><th>boundary points</th>\

@@ -4,18 +4,17 @@
 //! raise), naming the parameter ("mu: expected a number, got str '0.5'").
 
 use crate::Failure;
-use chaingrasp::stages::analysis::{AnalysisSettingsBuilder, ContactSpec};
-use chaingrasp::stages::model::{parse_angle, Configuration};
-use chaingrasp::stages::regions::RegionRule;
-use chaingrasp::stages::synthesis::SearchMethod;
-use chaingrasp::stages::wrench::TorqueScale;
+use chaingrasp::model::parse_angle;
+use chaingrasp::{
+    AnalysisSettingsBuilder, Configuration, ContactSpec, RegionRule, SearchMethod, TorqueScale,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use std::path::PathBuf;
 
 /// `1 body`, `2 bodies`: the library's own counting words.
 pub(crate) fn count_noun(n: usize, one: &str, many: &str) -> String {
-    chaingrasp::stages::summary::count(n, one, many)
+    chaingrasp::summary::count(n, one, many)
 }
 
 /// `str '0.5'`: a value's type and repr, for messages.

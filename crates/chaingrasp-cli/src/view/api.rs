@@ -11,10 +11,10 @@ use crate::analyze::AnalyzeArgs;
 use crate::check::CheckArgs;
 use crate::common::{configuration, json, one_line, ModelArgs};
 use anyhow::{anyhow, Result};
-use chaingrasp::stages::analysis::{prepare, AnalysisSettings, ContactSpec};
-use chaingrasp::stages::model::PlanarModel;
-use chaingrasp::stages::render::{analysis_picture, render_svg};
-use chaingrasp::stages::report;
+use chaingrasp::analysis::prepare;
+use chaingrasp::{
+    analysis_picture, render_svg, report, AnalysisSettings, ContactSpec, PlanarModel,
+};
 use clap::Parser;
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -373,7 +373,7 @@ fn analysis_reply(state: &Arc<State>, query: &str, svg: bool) -> Result<Reply, R
 /// What `analyze --json` and `--svg` write for these arguments.
 fn analyzed(state: &State, a: &AnalyzeArgs) -> Result<Analyzed> {
     let settings = crate::analyze::settings(a, configuration(&a.model)?)?;
-    let analysis = chaingrasp::stages::analysis::analyze(&state.model, &settings)?;
+    let analysis = chaingrasp::analyze(&state.model, &settings)?;
     let r = report::analysis_report(&analysis, &settings, true);
     Ok(Analyzed {
         report: json(&r),
@@ -458,7 +458,7 @@ fn boundary_reply(state: &Arc<State>, query: &str) -> Result<Reply, Reply> {
 /// For the points of one body (global indices `range`): the loop each lies on, its arc length
 /// from its loop's first point, walking the boundary's `next` neighbours, and each loop's length.
 fn outline_arcs(
-    all: &[chaingrasp::stages::boundary::BoundaryPoint],
+    all: &[chaingrasp::boundary::BoundaryPoint],
     range: std::ops::Range<usize>,
 ) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
     let n = range.len();
@@ -541,7 +541,7 @@ mod tests {
 
     fn analyze_args(query: &str) -> Result<AnalyzeArgs, Reply> {
         let state = State {
-            model: chaingrasp::stages::model::load_urdf_str(
+            model: chaingrasp::load_urdf_str(
                 r#"<robot name="r"><link name="a"><collision><geometry><box size="0.2 0.05 0.05"/></geometry></collision></link></robot>"#,
                 None,
                 &Default::default(),

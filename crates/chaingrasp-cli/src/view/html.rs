@@ -1,15 +1,13 @@
 //! The self-contained page of `analyze --html`: the picture inline, the contact table, and a
 //! small script that names the region under the pointer; no server, no file beside it.
 
-use chaingrasp::stages::analysis::Analysis;
-use chaingrasp::stages::render::{analysis_picture, render_svg};
-use chaingrasp::stages::report::Report;
+use chaingrasp::{analysis_picture, render_svg, Analysis, Report};
 use std::fmt::Write;
 
 const TEMPLATE: &str = include_str!("assets/report.html");
 const STYLE: &str = include_str!("assets/view.css");
 const REPORT_JS: &str = include_str!("assets/report.js");
-/// The picture's colours (Tableau 10, as `chaingrasp::stages::render` draws them): contact `k` in
+/// The picture's colours (Tableau 10, as `chaingrasp::render` draws them): contact `k` in
 /// colour `k % 10`.
 const PALETTE: [&str; 10] = [
     "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
