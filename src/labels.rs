@@ -1,5 +1,11 @@
-//! One text form per setting enum: the label the command line accepts, the report writes and
-//! experiment files read, generated from one table per enum so the three never drift apart.
+//! The words every stage shares: one text form per setting enum (the label the command line
+//! accepts, the report writes and experiment files read, generated from one table per enum so the
+//! three never drift apart), and counted nouns for messages.
+
+/// `1 body`, `2 bodies`: a count and its noun, for messages and summaries.
+pub fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
 
 /// A label that names no variant.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]

@@ -46,7 +46,7 @@
 //! ones before it in this order (`tests/architecture.rs` reads this list and checks every import
 //! of the library against it, and that no files import each other in a loop):
 //!
-//! 1. [`math`] and `labels`: the numeric types, the text form of setting enums and the counted
+//! 1. [`math`], [`labels`]: the numeric types, the text form of setting enums and the counted
 //!    nouns every stage shares.
 //! 2. [`model`]: load a URDF into a [`PlanarModel`] (and outline files, meshes); a
 //!    [`Configuration`] names joint values.
@@ -86,8 +86,7 @@ pub mod crosscheck;
 pub mod experiment;
 pub mod generate;
 pub mod kinematics;
-mod labels;
-pub mod loops;
+pub mod labels;
 pub mod math;
 pub mod model;
 pub mod objective;

@@ -10,7 +10,7 @@ use crate::boundary::Boundary;
 use crate::closure::{HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
 use crate::math::{Point2, Real, Vector2};
-use crate::model::JointKind;
+use crate::model::{JointKind, LoopKind};
 use crate::regions::{boundary_fraction, region_arc_length, ContactRegion, Verification};
 use crate::synthesis::SearchMethod;
 use crate::wrench::WrenchSpace;
@@ -47,10 +47,10 @@ pub struct ModelReport {
     pub warnings: Vec<String>,
     /// The loop joints of a closed chain at the configuration (absent for a tree).
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub loops: Vec<crate::loops::LoopReport>,
+    pub loops: Vec<LoopReport>,
     /// How the loops were closed (absent for a tree).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub loop_closure: Option<crate::loops::ClosureReport>,
+    pub loop_closure: Option<ClosureReport>,
 }
 
 /// One body.
@@ -102,6 +102,38 @@ pub struct JointReport {
     /// `true` when the value was solved to close the loops (absent for a tree).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub solved: Option<bool>,
+}
+
+/// One entry of the report's `model.loops` (`docs/report-v1.md`).
+#[derive(Clone, Debug, Serialize)]
+pub struct LoopReport {
+    /// The `<loop_joint>` name.
+    pub name: String,
+    /// `revolute` or `prismatic`.
+    pub kind: &'static str,
+    /// The two bodies, `link1`'s first.
+    pub bodies: [String; 2],
+    /// The joint point at the configuration, plane coordinates: a hinge's pin, a slider's frame
+    /// origin on the second body.
+    pub position: [Real; 2],
+    /// A slider's unit direction at the configuration; absent for a hinge.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axis: Option<[Real; 2]>,
+    /// The assembly branch ([`LoopClosure::branches`](crate::kinematics::LoopClosure::branches)).
+    pub branch: i8,
+}
+
+/// The report's `model.loop_closure`: how the loops were closed.
+#[derive(Clone, Debug, Serialize)]
+pub struct ClosureReport {
+    /// The joints solved for, by name.
+    pub solved: Vec<String>,
+    /// The largest residual of the loop equations, in model units.
+    pub residual: Real,
+    /// The degrees of freedom by the constraint rank.
+    pub dof: usize,
+    /// Grübler's count.
+    pub grubler_dof: i64,
 }
 
 /// `wrench_space`.
@@ -588,9 +620,56 @@ pub fn model_report(posed: &PosedModel<'_>, boundary: &Boundary) -> ModelReport 
         spacing: boundary.spacing(),
         floating_base: m.floating_base().to_vec(),
         warnings: m.warnings().to_vec(),
-        loops: crate::loops::loop_reports(posed),
-        loop_closure: crate::loops::closure_report(posed),
+        loops: loop_reports(posed),
+        loop_closure: closure_report(posed),
     }
+}
+
+/// `model.loops` of a posed model (empty for a tree).
+pub fn loop_reports(posed: &PosedModel) -> Vec<LoopReport> {
+    let m = posed.model();
+    let branches = posed.loop_closure().map(|c| c.branches.clone());
+    m.loops()
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let [a, b] = l.bodies;
+            let p = match l.kind {
+                LoopKind::Revolute => posed.pose(a) * l.points[0],
+                _ => posed.pose(b) * l.points[1],
+            };
+            LoopReport {
+                name: l.name.clone(),
+                kind: l.kind_name(),
+                bodies: [m.bodies()[a].name.clone(), m.bodies()[b].name.clone()],
+                position: [p.x, p.y],
+                axis: match &l.kind {
+                    LoopKind::Prismatic { direction, .. } => {
+                        let d = posed.pose(a).rotation * direction;
+                        Some([d.x, d.y])
+                    }
+                    LoopKind::Revolute => None,
+                },
+                branch: branches.as_ref().map_or(0, |v| v[k]),
+            }
+        })
+        .collect()
+}
+
+/// `model.loop_closure` of a posed model (`None` for a tree).
+pub fn closure_report(posed: &PosedModel) -> Option<ClosureReport> {
+    let c = posed.loop_closure()?;
+    let m = posed.model();
+    Some(ClosureReport {
+        solved: c
+            .solved
+            .iter()
+            .map(|&j| m.joints()[j].name.clone())
+            .collect(),
+        residual: c.residual,
+        dof: c.dof,
+        grubler_dof: c.grubler_dof,
+    })
 }
 
 /// The `wrench_space` object.

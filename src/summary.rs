@@ -7,12 +7,8 @@ use crate::analysis::{Analysis, AnalysisSettings, QualityFloor};
 use crate::closure::{ClosureSettings, HullAnalysis, HullMethod};
 use crate::regions::region_arc_length;
 use crate::report::{Report, SearchEvidenceReport};
+use crate::labels::count;
 use std::fmt::Write;
-
-/// `1 body`, `2 bodies`.
-pub fn count(n: usize, one: &str, many: &str) -> String {
-    format!("{n} {}", if n == 1 { one } else { many })
-}
 
 /// Appends one line (the writes go to a `String`, which cannot fail).
 macro_rules! line {

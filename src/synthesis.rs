@@ -35,7 +35,7 @@ pub enum PlanError {
     /// Too few primitive wrenches in total: at least `n + 3` are needed.
     #[error(
         "contacts: {} {} {primitives} primitive wrenches, but a {dim}-dimensional wrench space needs at least {needed}",
-        crate::summary::count(*.contacts, "contact", "contacts"),
+        crate::labels::count(*.contacts, "contact", "contacts"),
         if *.contacts == 1 { "gives" } else { "give" }
     )]
     TooFew {
@@ -57,8 +57,8 @@ pub enum PlanError {
     /// A body has fewer boundary points than contacts.
     #[error(
         "contacts: body '{body}' has {} for {}",
-        crate::summary::count(*.points, "boundary point", "boundary points"),
-        crate::summary::count(*.contacts, "contact", "contacts")
+        crate::labels::count(*.points, "boundary point", "boundary points"),
+        crate::labels::count(*.contacts, "contact", "contacts")
     )]
     TooManyOnBody {
         /// The body.

@@ -30,7 +30,7 @@ pub enum ContactError {
     #[error(
         "'{text}': index '{index}' is not a boundary point of body '{body}', which has {} \
          (indices 0 to {})",
-        crate::summary::count(*.count, "boundary point", "boundary points"),
+        crate::labels::count(*.count, "boundary point", "boundary points"),
         .count.saturating_sub(1)
     )]
     BadIndex {
@@ -46,7 +46,7 @@ pub enum ContactError {
     /// The index is past the body's boundary points.
     #[error(
         "'{text}': body '{body}' has {} (indices 0 to {})",
-        crate::summary::count(*.count, "boundary point", "boundary points"),
+        crate::labels::count(*.count, "boundary point", "boundary points"),
         .count.saturating_sub(1)
     )]
     OutOfRange {

@@ -5,12 +5,13 @@
 //! The library expands the experiment and runs single runs; the binary schedules them in
 //! parallel, writes the rows as they finish and prints the summary.
 
+mod error;
 mod record;
 mod spec;
-mod yaml_error;
 
 pub use record::{
     load_models, rows_csv, rows_jsonl, run_one, run_one_cached, summarize, PreparedCache,
     RunOutcome, RunOutputs, RunRow, RunStatus, Summary, SummaryBuilder, SummaryLine,
 };
-pub use spec::{Experiment, ExperimentError, ExperimentPlan, RunGrid, RunSpec, DEFAULT_MAX_RUNS};
+pub use error::ExperimentError;
+pub use spec::{Experiment, ExperimentPlan, RunGrid, RunSpec, DEFAULT_MAX_RUNS};

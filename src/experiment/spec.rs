@@ -1,5 +1,6 @@
 //! The YAML experiment file and the run list it expands to.
 
+use super::error::{yaml_error, ExperimentError};
 use crate::analysis::{
     AnalysisError, AnalysisSettings, AnalysisSettingsBuilder, ContactSpec, Objective,
 };
@@ -13,33 +14,6 @@ use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-/// Why an experiment file was refused; every message names the file, and line and column where
-/// the value sits.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ExperimentError {
-    /// The file could not be read.
-    #[error("{file}: cannot read: {reason}")]
-    Read {
-        /// The file.
-        file: PathBuf,
-        /// What the operating system said.
-        reason: String,
-    },
-    /// Syntax, unknown keys, wrong types, or a value that parses but cannot be used.
-    #[error("{file}:{line}:{column}: {reason}")]
-    Value {
-        /// The file.
-        file: PathBuf,
-        /// 1-based line.
-        line: u64,
-        /// 1-based column.
-        column: u64,
-        /// What is wrong.
-        reason: String,
-    },
-}
 
 /// One value or a list of values.
 #[derive(Clone, Debug, Deserialize)]
@@ -874,7 +848,7 @@ impl ExperimentPlan {
         base: &Path,
     ) -> Result<ExperimentPlan, ExperimentError> {
         let f: ExperimentFile = serde_saphyr::from_str(text)
-            .map_err(|e| super::yaml_error::yaml_error(text, file, &e))?;
+            .map_err(|e| yaml_error(text, file, &e))?;
         let cx = Ctx { file };
         cx.check_run_count(&f)?;
         let defaults = AnalysisSettings::default();

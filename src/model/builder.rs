@@ -232,3 +232,27 @@ pub(crate) fn bar_chain(angles: &[crate::math::Real]) -> ModelBuilder {
     }
     b
 }
+
+/// A four-bar built in code: a base, a crank hinged to it, a coupler, and a rocker hinged to the
+/// base whose far end closes the loop with the coupler's, `gap` away from it along `x` at the
+/// zero configuration. The closed chain the kinematics' and the wrench map's unit tests share.
+#[cfg(test)]
+pub(crate) fn four_bar(gap: crate::math::Real) -> PlanarModel {
+    let bar = |from: Point2, to: Point2| {
+        let n = crate::math::perp(&(to - from).normalize()) * 0.05;
+        Shape::polygon(vec![from - n, to - n, to + n, from + n])
+    };
+    let (a, b, c, d) = (
+        Point2::origin(),
+        Point2::new(0.3, 0.5),
+        Point2::new(1.1, 0.6),
+        Point2::new(1.2, 0.0),
+    );
+    ModelBuilder::new("four-bar", bar(a, d))
+        .hinge("crank", "base", "l1", a, bar(a, b))
+        .hinge("coupler", "l1", "l2", b, bar(b, c))
+        .hinge("rocker", "base", "l3", d, bar(d, c))
+        .loop_hinge("close", "l2", "l3", c + Vector2::new(gap, 0.0), c)
+        .build()
+        .unwrap()
+}

@@ -16,7 +16,7 @@ mod union;
 mod urdf;
 
 #[cfg(test)]
-pub(crate) use builder::bar_chain;
+pub(crate) use builder::{bar_chain, four_bar};
 pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;

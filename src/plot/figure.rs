@@ -3,7 +3,7 @@
 use super::scan::{Cells, Rows};
 use super::table::{column, joint_values, scale, Column, ResultsTable};
 use super::PlotError;
-use crate::summary::count;
+use crate::labels::count;
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
 

@@ -99,7 +99,7 @@ fn joint_points(posed: &PosedModel<'_>) -> Vec<Point2> {
         .iter()
         .map(|j| posed.pose(j.child) * j.anchor);
     tree.chain(
-        crate::loops::loop_reports(posed)
+        crate::report::loop_reports(posed)
             .into_iter()
             .map(|l| Point2::new(l.position[0], l.position[1])),
     )
@@ -186,7 +186,7 @@ fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
     } else {
         format!(
             "no FC grasp within {}",
-            crate::summary::count(search.iterations, "iteration", "iterations")
+            crate::labels::count(search.iterations, "iteration", "iterations")
         )
     }
 }

@@ -14,6 +14,8 @@
 //! conclusion anticipates ("the appropriate Jacobian matrices"): the map is the transpose of the
 //! contact Jacobian in the coordinates of [`PosedModel::displaced_point`].
 
+pub mod motions;
+
 use crate::boundary::Boundary;
 use crate::kinematics::PosedModel;
 use crate::math::{cross, perp, Point2, Real, Vector2};
@@ -93,13 +95,13 @@ pub struct WrenchSpace {
 
 impl WrenchSpace {
     /// Builds the map for a posed model: the tree's ([`WrenchSpace::tree`]), restricted to the
-    /// feasible motions ([`crate::loops::feasible_motions`]) when the model has loop joints.
+    /// feasible motions ([`motions::feasible_motions`]) when the model has loop joints.
     pub fn new(posed: &PosedModel<'_>, scale: TorqueScale) -> Result<WrenchSpace, ModelError> {
         let tree = WrenchSpace::tree(posed, scale)?;
         if posed.model().loops().is_empty() {
             return Ok(tree);
         }
-        let basis = crate::loops::feasible_motions(posed, &tree);
+        let basis = motions::feasible_motions(posed, &tree);
         tree.restricted(basis)
     }
 

@@ -1,8 +1,7 @@
 //! The links and joints as one kinematic tree: names resolved, one root, every link's pose at
 //! the zero configuration, and the planar floating base a walker hangs from.
 
-use super::axes::Axes;
-use super::{pose, Builder, PARALLEL_TOL};
+use super::{pose, Builder};
 use crate::math::Isometry3;
 use crate::model::ModelError;
 use std::collections::HashMap;
@@ -227,54 +226,5 @@ impl Builder {
         tree.fixed_group(first)
             .iter()
             .any(|&l| tree.links[l].link.is_some_and(|l| self.has_geometry(l)))
-    }
-
-    /// The planar floating base under the geometry-less root group `world`, if there is one: the
-    /// joints, root side first, and the first link with geometry, which becomes the root body.
-    ///
-    /// It is a chain of at least two joints, each the only moving joint out of a geometry-less
-    /// group of links: sliders along the plane and at most one hinge (every hinge is about the
-    /// plane normal by now), as compass-gait walkers model their freedom (world, slider x, slider
-    /// z, hinge, first real body). That freedom is the object's own motion in the plane, already
-    /// the first three coordinates of the wrench space, so the chain is dropped like `world`. A
-    /// single joint from the root is kept: it moves the whole object and adds no dimension.
-    pub(super) fn floating_base(
-        &self,
-        world: &[usize],
-        tree: &Tree,
-        axes: &Axes,
-    ) -> Option<(Vec<usize>, usize)> {
-        let robot = &self.robot;
-        let mut group = world.to_vec();
-        let mut chain = vec![];
-        let mut hinges = 0;
-        loop {
-            let moving: Vec<usize> = group
-                .iter()
-                .flat_map(|&l| tree.links[l].child_joints.iter().copied())
-                .filter(|&j| !is_fixed(&robot.joints[j]))
-                .collect();
-            let &[j] = moving.as_slice() else {
-                return None;
-            };
-            let fits = match robot.joints[j].joint_type {
-                urdf_rs::JointType::Prismatic => {
-                    axes.world[j].is_some_and(|w| w.dot(&axes.plane.normal).abs() <= PARALLEL_TOL)
-                }
-                _ => {
-                    hinges += 1;
-                    hinges == 1
-                }
-            };
-            if !fits {
-                return None;
-            }
-            chain.push(j);
-            let child = tree.child_of(j);
-            if self.group_has_geometry(tree, child) {
-                return (chain.len() >= 2).then_some((chain, child));
-            }
-            group = tree.fixed_group(child);
-        }
     }
 }

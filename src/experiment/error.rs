@@ -1,13 +1,40 @@
-//! One clean line for a YAML experiment file the deserializer refused:
-//! `FILE:LINE:COLUMN: what is wrong; what the key accepts`.
+//! Why an experiment file was refused ([`ExperimentError`]), and one clean line for a YAML
+//! experiment file the deserializer refused: `FILE:LINE:COLUMN: what is wrong; what the key
+//! accepts`.
 //!
 //! serde-saphyr's own messages carry a source snippet and, for the untagged "a value or a list"
 //! keys, only "data did not match any variant of untagged enum ...", which names a type from
 //! inside the code and not what the user may write. So the key is found from the error's position
 //! in the text, and what it accepts comes from one table.
 
-use super::ExperimentError;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Why an experiment file was refused; every message names the file, and line and column where
+/// the value sits.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExperimentError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {reason}")]
+    Read {
+        /// The file.
+        file: PathBuf,
+        /// What the operating system said.
+        reason: String,
+    },
+    /// Syntax, unknown keys, wrong types, or a value that parses but cannot be used.
+    #[error("{file}:{line}:{column}: {reason}")]
+    Value {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line.
+        line: u64,
+        /// 1-based column.
+        column: u64,
+        /// What is wrong.
+        reason: String,
+    },
+}
 
 /// What each key of the experiment file accepts, in the user's words.
 fn accepts(path: &[String]) -> Option<&'static str> {

@@ -3,8 +3,16 @@
 //! Every joint axis is normal to the plane, so each body's motion from the zero configuration is
 //! a planar rigid motion; [`PosedModel`] holds those motions for one configuration together with
 //! the torque reference points `Q_m` of the generalized wrench map.
+//!
+//! A closed chain's loops are closed at the pose ([`PosedModel::new`], conventions §8): the joints
+//! the configuration does not set are solved for, and [`PosedModel::loop_closure`] tells how
+//! ([`LoopClosure`]).
 
-use crate::loops::LoopClosure;
+mod assembly;
+
+pub use assembly::LoopClosure;
+pub(crate) use assembly::RANK_TOL;
+
 use crate::math::{Isometry2, Point2, Real, Vector2};
 use crate::model::{Configuration, JointKind, ModelError, PlanarModel};
 
@@ -37,7 +45,7 @@ fn joint_motion(kind: &JointKind, anchor: &Point2, value: Real) -> Isometry2 {
 impl<'m> PosedModel<'m> {
     /// Poses `model` at a configuration, checking every named joint exists and lies within its
     /// limits. With loop joints, the joints the configuration does not set are solved for so
-    /// that every loop closes (conventions §8, [`crate::loops`]).
+    /// that every loop closes (conventions §8; see [`LoopClosure`]).
     ///
     /// A constructor here rather than a method of [`PlanarModel`]: the model is the first stage
     /// and knows nothing of its kinematics.
@@ -82,7 +90,7 @@ impl<'m> PosedModel<'m> {
         let closure = if model.loops.is_empty() {
             None
         } else {
-            Some(crate::loops::assemble(model, config, &mut values)?)
+            Some(assembly::assemble(model, config, &mut values)?)
         };
         let mut posed = PosedModel::from_values(model, values);
         posed.closure = closure;

@@ -1,16 +1,13 @@
-//! Closed kinematic chains (conventions §8): the loops closed at a configuration, and the motions
-//! of the tree that keep them closed.
+//! Closing the loops of a closed kinematic chain at a pose (conventions §8).
 //!
 //! A [`crate::model::LoopJoint`] adds two equations on the tree's joint values. Posing a model
 //! with loops ([`PosedModel::new`]) keeps the joints the configuration sets and solves the
 //! equations for the others by damped Newton steps from the configuration's values (0 for a joint
-//! it does not name); [`feasible_motions`] is the null space of the equations' Jacobian in the
-//! wrench space's coordinates, to which [`WrenchSpace::new`] restricts the wrench map.
+//! it does not name).
 
-use crate::kinematics::PosedModel;
+use super::PosedModel;
 use crate::math::{cross, perp, Point2, Real};
 use crate::model::{Configuration, JointKind, LoopKind, ModelError, PlanarModel};
-use crate::wrench::WrenchSpace;
 use nalgebra::{DMatrix, DVector};
 
 /// How the loops were closed at one configuration.
@@ -33,8 +30,10 @@ pub struct LoopClosure {
     pub grubler_dof: i64,
 }
 
-/// The relative tolerance below which a singular value counts as zero.
-const RANK_TOL: Real = 1e-9;
+/// The relative tolerance below which a singular value counts as zero: for the rank of the loop
+/// equations here and for the null space of the velocity constraints
+/// ([`crate::wrench::motions`]), so that the two agree on the degrees of freedom.
+pub(crate) const RANK_TOL: Real = 1e-9;
 /// Damped Newton steps per start.
 const MAX_STEPS: usize = 200;
 /// Starts tried after the configuration's own: the unknowns offset by pseudo-random amounts.
@@ -407,199 +406,11 @@ fn closure_failure(
     )
 }
 
-/// The loop equations' Jacobian in the wrench space's coordinates `(x, y, λθ_1 …)` of
-/// conventions §1, two rows per loop joint (conventions §8): for a hinge at `P` the difference of
-/// its bodies' wrench maps for the unit forces along `x` and `y` at `P` (the rows of the two
-/// points' velocity difference); for a slider the same for the unit normal of its direction at
-/// the second body's point, and for a unit couple. `tree` is the tree's own map
-/// ([`WrenchSpace::tree`]).
-pub fn constraint_jacobian(posed: &PosedModel, tree: &WrenchSpace) -> DMatrix<Real> {
-    let model = posed.model();
-    let d = tree.dim();
-    let mut c = DMatrix::zeros(2 * model.loops().len(), d);
-    let mut put = |row: usize, plus: Vec<Real>, minus: Vec<Real>| {
-        for k in 0..d {
-            c[(row, k)] = plus[k] - minus[k];
-        }
-    };
-    for (k, l) in model.loops().iter().enumerate() {
-        let [a, b] = l.bodies;
-        match &l.kind {
-            LoopKind::Revolute => {
-                let p = posed.pose(a) * l.points[0];
-                for (r, f) in [crate::math::Vector2::x(), crate::math::Vector2::y()]
-                    .iter()
-                    .enumerate()
-                {
-                    put(2 * k + r, tree.wrench(a, &p, f), tree.wrench(b, &p, f));
-                }
-            }
-            LoopKind::Prismatic { direction, .. } => {
-                let p = posed.pose(b) * l.points[1];
-                let n = perp(&(posed.pose(a).rotation * direction));
-                put(2 * k, tree.wrench(b, &p, &n), tree.wrench(a, &p, &n));
-                let (ta, tb) = (tree.chart(a).tau, tree.chart(b).tau);
-                put(2 * k + 1, ta, tb);
-            }
-        }
-    }
-    c
-}
-
-/// An orthonormal basis (as columns) of the null space of `c`, from its singular value
-/// decomposition: the feasible motions of conventions §8.
-pub fn null_space(c: &DMatrix<Real>) -> DMatrix<Real> {
-    let d = c.ncols();
-    // Padded to at least d rows, so that the decomposition returns all d right singular vectors.
-    let mut square = DMatrix::zeros(c.nrows().max(d), d);
-    square.view_mut((0, 0), (c.nrows(), d)).copy_from(c);
-    let svd = square.svd(false, true);
-    let v_t = svd.v_t.expect("asked for V");
-    let top = svd.singular_values.max();
-    let null: Vec<usize> = (0..d)
-        .filter(|&i| svd.singular_values[i] <= RANK_TOL * top.max(1e-300))
-        .collect();
-    let mut n = DMatrix::zeros(d, null.len());
-    for (col, &i) in null.iter().enumerate() {
-        n.set_column(col, &v_t.row(i).transpose());
-    }
-    n
-}
-
-/// The feasible motions of a posed model with loops: [`null_space`] of its
-/// [`constraint_jacobian`].
-pub fn feasible_motions(posed: &PosedModel, tree: &WrenchSpace) -> DMatrix<Real> {
-    null_space(&constraint_jacobian(posed, tree))
-}
-
-/// One entry of the report's `model.loops` (`docs/report-v1.md`).
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct LoopReport {
-    /// The `<loop_joint>` name.
-    pub name: String,
-    /// `revolute` or `prismatic`.
-    pub kind: &'static str,
-    /// The two bodies, `link1`'s first.
-    pub bodies: [String; 2],
-    /// The joint point at the configuration, plane coordinates: a hinge's pin, a slider's frame
-    /// origin on the second body.
-    pub position: [Real; 2],
-    /// A slider's unit direction at the configuration; absent for a hinge.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub axis: Option<[Real; 2]>,
-    /// The assembly branch ([`LoopClosure::branches`]).
-    pub branch: i8,
-}
-
-/// The report's `model.loop_closure`: how the loops were closed.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct ClosureReport {
-    /// The joints solved for, by name.
-    pub solved: Vec<String>,
-    /// The largest residual of the loop equations, in model units.
-    pub residual: Real,
-    /// The degrees of freedom by the constraint rank.
-    pub dof: usize,
-    /// Grübler's count.
-    pub grubler_dof: i64,
-}
-
-/// `model.loops` of a posed model (empty for a tree).
-pub fn loop_reports(posed: &PosedModel) -> Vec<LoopReport> {
-    let m = posed.model();
-    let branches = posed.loop_closure().map(|c| c.branches.clone());
-    m.loops()
-        .iter()
-        .enumerate()
-        .map(|(k, l)| {
-            let [a, b] = l.bodies;
-            let p = match l.kind {
-                LoopKind::Revolute => posed.pose(a) * l.points[0],
-                _ => posed.pose(b) * l.points[1],
-            };
-            LoopReport {
-                name: l.name.clone(),
-                kind: l.kind_name(),
-                bodies: [m.bodies()[a].name.clone(), m.bodies()[b].name.clone()],
-                position: [p.x, p.y],
-                axis: match &l.kind {
-                    LoopKind::Prismatic { direction, .. } => {
-                        let d = posed.pose(a).rotation * direction;
-                        Some([d.x, d.y])
-                    }
-                    LoopKind::Revolute => None,
-                },
-                branch: branches.as_ref().map_or(0, |v| v[k]),
-            }
-        })
-        .collect()
-}
-
-/// `model.loop_closure` of a posed model (`None` for a tree).
-pub fn closure_report(posed: &PosedModel) -> Option<ClosureReport> {
-    let c = posed.loop_closure()?;
-    let m = posed.model();
-    Some(ClosureReport {
-        solved: c
-            .solved
-            .iter()
-            .map(|&j| m.joints()[j].name.clone())
-            .collect(),
-        residual: c.residual,
-        dof: c.dof,
-        grubler_dof: c.grubler_dof,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::Vector2;
-    use crate::model::{ModelBuilder, Shape};
-    use crate::wrench::TorqueScale;
+    use crate::model::four_bar;
     use approx::assert_relative_eq;
-
-    fn bar(from: Point2, to: Point2) -> Shape {
-        let n = perp(&(to - from).normalize()) * 0.05;
-        Shape::polygon(vec![from - n, to - n, to + n, from + n])
-    }
-
-    /// A four-bar whose coupler's loop point sits `gap` away from the rocker's at the zero
-    /// configuration.
-    fn four_bar(gap: Real) -> PlanarModel {
-        let (a, b, c, d) = (
-            Point2::origin(),
-            Point2::new(0.3, 0.5),
-            Point2::new(1.1, 0.6),
-            Point2::new(1.2, 0.0),
-        );
-        ModelBuilder::new("four-bar", bar(a, d))
-            .hinge("crank", "base", "l1", a, bar(a, b))
-            .hinge("coupler", "l1", "l2", b, bar(b, c))
-            .hinge("rocker", "base", "l3", d, bar(d, c))
-            .loop_hinge("close", "l2", "l3", c + Vector2::new(gap, 0.0), c)
-            .build()
-            .unwrap()
-    }
-
-    #[test]
-    fn the_null_space_is_orthonormal_and_annihilated() {
-        let c = DMatrix::from_row_slice(2, 5, &[1.0, 2.0, 0.0, -1.0, 0.5, 0.0, 1.0, 1.0, 1.0, 0.0]);
-        let n = null_space(&c);
-        assert_eq!(n.ncols(), 3);
-        assert_relative_eq!((&c * &n).amax(), 0.0, epsilon = 1e-12);
-        let gram = n.transpose() * &n;
-        assert_relative_eq!(
-            (gram - DMatrix::identity(3, 3)).amax(),
-            0.0,
-            epsilon = 1e-12
-        );
-        // A redundant row does not change it.
-        let mut c3 = c.clone().insert_row(2, 0.0);
-        let sum = c.row(0) + c.row(1);
-        c3.set_row(2, &sum);
-        assert_eq!(null_space(&c3).ncols(), 3);
-    }
 
     #[test]
     fn an_open_zero_configuration_is_closed_keeping_the_set_joint() {
@@ -620,24 +431,6 @@ mod tests {
         let gap = posed.pose(l.bodies[0]) * l.points[0] - posed.pose(l.bodies[1]) * l.points[1];
         assert!(gap.norm() < 1e-10);
         assert_ne!(c.branches[0], 0);
-        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
-        assert_eq!(space.dim(), 4);
-        assert_eq!(space.tree_dim(), 6);
-    }
-
-    #[test]
-    fn the_constraint_rows_vanish_along_the_rigid_turn() {
-        let model = four_bar(0.0);
-        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
-        let tree = WrenchSpace::tree(&posed, TorqueScale::Fixed(0.7)).unwrap();
-        let c = constraint_jacobian(&posed, &tree);
-        assert_eq!((c.nrows(), c.ncols()), (2, 6));
-        // Turning the whole object about the root's reference: every absolute angle by the same
-        // amount, times λ in these coordinates; and translating it.
-        let turn = DVector::from_vec(vec![0.0, 0.0, 0.7, 0.7, 0.7, 0.7]);
-        assert_relative_eq!((&c * turn).amax(), 0.0, epsilon = 1e-12);
-        let slide = DVector::from_vec(vec![1.0, -2.0, 0.0, 0.0, 0.0, 0.0]);
-        assert_relative_eq!((&c * slide).amax(), 0.0, epsilon = 1e-12);
     }
 
     #[test]
