@@ -5,9 +5,9 @@
 
 use crate::analysis::{Analysis, AnalysisSettings, QualityFloor};
 use crate::closure::{ClosureSettings, HullAnalysis, HullMethod};
+use crate::labels::count;
 use crate::regions::region_arc_length;
 use crate::report::{Report, SearchEvidenceReport};
-use crate::labels::count;
 use std::fmt::Write;
 
 /// Appends one line (the writes go to a `String`, which cannot fail).

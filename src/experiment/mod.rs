@@ -9,9 +9,9 @@ mod error;
 mod record;
 mod spec;
 
+pub use error::ExperimentError;
 pub use record::{
     load_models, rows_csv, rows_jsonl, run_one, run_one_cached, summarize, PreparedCache,
     RunOutcome, RunOutputs, RunRow, RunStatus, Summary, SummaryBuilder, SummaryLine,
 };
-pub use error::ExperimentError;
 pub use spec::{Experiment, ExperimentPlan, RunGrid, RunSpec, DEFAULT_MAX_RUNS};

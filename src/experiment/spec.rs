@@ -847,8 +847,8 @@ impl ExperimentPlan {
         file: &Path,
         base: &Path,
     ) -> Result<ExperimentPlan, ExperimentError> {
-        let f: ExperimentFile = serde_saphyr::from_str(text)
-            .map_err(|e| yaml_error(text, file, &e))?;
+        let f: ExperimentFile =
+            serde_saphyr::from_str(text).map_err(|e| yaml_error(text, file, &e))?;
         let cx = Ctx { file };
         cx.check_run_count(&f)?;
         let defaults = AnalysisSettings::default();

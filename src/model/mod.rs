@@ -15,9 +15,9 @@ mod shape;
 mod union;
 mod urdf;
 
+pub use builder::ModelBuilder;
 #[cfg(test)]
 pub(crate) use builder::{bar_chain, four_bar};
-pub use builder::ModelBuilder;
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
 pub use loops::{LoopJoint, LoopKind};

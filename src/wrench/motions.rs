@@ -28,10 +28,7 @@ pub fn constraint_jacobian(posed: &PosedModel, tree: &WrenchSpace) -> DMatrix<Re
         match &l.kind {
             LoopKind::Revolute => {
                 let p = posed.pose(a) * l.points[0];
-                for (r, f) in [Vector2::x(), Vector2::y()]
-                    .iter()
-                    .enumerate()
-                {
+                for (r, f) in [Vector2::x(), Vector2::y()].iter().enumerate() {
                     put(2 * k + r, tree.wrench(a, &p, f), tree.wrench(b, &p, f));
                 }
             }

@@ -10,7 +10,10 @@ macro_rules! say {
 
 use anyhow::{anyhow, Context, Result};
 use chaingrasp::model::parse_angle;
-use chaingrasp::{load_urdf, Configuration, LoadOptions, PlanarModel, TorqueScale};
+use chaingrasp::{
+    load_urdf, AnalysisSettings, Configuration, ContactSpec, LoadOptions, Objective, PlanarModel,
+    RegionRule, SearchMethod, TorqueScale,
+};
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -52,7 +55,7 @@ pub(crate) struct WrenchArgs {
     pub(crate) torque_scale: String,
     /// Boundary points inside another body's outline at the configuration: `exclude` (no finger
     /// reaches them: neither contacts nor region points) or `allow` (kept, the paper as printed).
-    #[arg(long, default_value = "exclude", value_parser = covered_label)]
+    #[arg(long, default_value = "exclude", value_parser = label::<chaingrasp::CoveredPoints>)]
     pub(crate) covered: chaingrasp::CoveredPoints,
     /// Finger width in model units: contacts stand at least this far apart, and so do the points
     /// of different regions; 0: no limit (the paper) [default: the model's characteristic
@@ -61,7 +64,91 @@ pub(crate) struct WrenchArgs {
     pub(crate) finger_width: Option<f64>,
 }
 
-fn covered_label(text: &str) -> Result<chaingrasp::CoveredPoints, String> {
+/// The options of one analysis: the model, the wrench options and the settings, without the
+/// files `analyze` writes; `analyze` runs them, and `view` parses its queries into them.
+#[derive(Args)]
+pub(crate) struct AnalysisArgs {
+    #[command(flatten)]
+    pub(crate) model: ModelArgs,
+    #[command(flatten)]
+    pub(crate) wrench: WrenchArgs,
+    /// Contacts: `auto` (2 on each end body, 1 on each middle body), a total N, or BODY=K,...
+    #[arg(long, default_value = "auto")]
+    pub(crate) contacts: String,
+    /// Seed of the (ChaCha8) random stream.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Bound on the grasps tried by the search.
+    #[arg(long, default_value_t = chaingrasp::synthesis::DEFAULT_MAX_ITERATIONS)]
+    pub(crate) max_iterations: usize,
+    /// Region rule: `primitive` (per primitive wrench; never smaller regions) or `paper`
+    /// (Algorithm 2 as printed).
+    #[arg(long, default_value = "primitive", value_parser = label::<RegionRule>)]
+    pub(crate) rule: RegionRule,
+    /// R in q_min = R·Q, 0 < R ≤ 1 [default: 1].
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "min_quality")]
+    pub(crate) min_quality_ratio: Option<f64>,
+    /// An absolute quality floor q_min > 0 (unit-free under the default torque scale): every
+    /// choice of one point per region is force-closure with quality at least this.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) min_quality: Option<f64>,
+    /// Grasp search: `paper` (Algorithm 1) or `random` (random restarts, the baseline).
+    #[arg(long, default_value = "paper", value_parser = label::<SearchMethod>)]
+    pub(crate) search: SearchMethod,
+    /// What the grasp is chosen for: `regions` (a search for the largest weakest region at the
+    /// floor), `first` (the paper: Algorithm 1's first force-closure grasp) or `quality` (then a
+    /// hill climb on Q).
+    #[arg(long, default_value = "regions", value_parser = label::<Objective>)]
+    pub(crate) objective: Objective,
+    /// Candidate grasps the objective evaluates [default: 300 for quality; for regions 6000 up to dimension 6, 2000 at 7–8, 600 above]: a
+    /// count, so one seed gives one result on every machine.
+    #[arg(long)]
+    pub(crate) candidates: Option<usize>,
+    /// Also stop the objective's search after this many milliseconds (the result then depends on
+    /// the machine).
+    #[arg(long)]
+    pub(crate) budget_ms: Option<u64>,
+    /// The same as `--objective quality --candidates N` (0: off).
+    #[arg(long, default_value_t = 0, conflicts_with_all = ["objective", "candidates"])]
+    pub(crate) improve: usize,
+    /// Sample this many grasps from the regions and check each (0: off).
+    #[arg(long, default_value_t = 0)]
+    pub(crate) verify: usize,
+}
+
+impl AnalysisArgs {
+    /// The validated settings of these arguments at the joint values `config` (what `analyze`
+    /// runs; `view` answers with the same).
+    pub(crate) fn settings(&self, config: Configuration) -> Result<AnalysisSettings> {
+        let contacts = ContactSpec::parse(&self.contacts)?;
+        let settings = self
+            .wrench
+            .settings(config, self.model.spacing)?
+            .contacts(contacts)
+            .seed(self.seed)
+            .max_iterations(self.max_iterations)
+            .rule(self.rule)
+            .min_quality(self.min_quality)
+            .search_method(self.search)
+            .objective(self.objective)
+            .candidates(self.candidates)
+            .budget(self.budget_ms.map(std::time::Duration::from_millis))
+            .verify(self.verify);
+        // `--improve N` is `--objective quality --candidates N` (clap refuses it beside either).
+        let settings = match self.improve {
+            0 => settings,
+            n => settings.objective(Objective::Quality).candidates(Some(n)),
+        };
+        Ok(match self.min_quality_ratio {
+            Some(r) => settings.min_quality_ratio(r),
+            None => settings,
+        }
+        .build()?)
+    }
+}
+
+/// A setting enum from its label (one text form per enum, kept by the library).
+fn label<T: std::str::FromStr<Err = chaingrasp::LabelError>>(text: &str) -> Result<T, String> {
     text.parse()
         .map_err(|e: chaingrasp::LabelError| e.to_string())
 }

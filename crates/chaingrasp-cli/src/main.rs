@@ -11,6 +11,7 @@ mod crosscheck;
 mod experiment;
 mod generate;
 mod inspect;
+mod page;
 mod plot;
 mod view;
 

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 /// `1 body`, `2 bodies`: the library's own counting words.
 pub(crate) fn count_noun(n: usize, one: &str, many: &str) -> String {
-    chaingrasp::summary::count(n, one, many)
+    chaingrasp::labels::count(n, one, many)
 }
 
 /// `str '0.5'`: a value's type and repr, for messages.

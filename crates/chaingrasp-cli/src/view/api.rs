@@ -7,9 +7,9 @@
 //! query key (`mu`) where the command line names its option (`--mu <MU>`), and no pointer to
 //! `--help`, which a page user has no use for.
 
-use crate::analyze::AnalyzeArgs;
 use crate::check::CheckArgs;
-use crate::common::{configuration, json, one_line, ModelArgs};
+use crate::common::{configuration, json, one_line, AnalysisArgs, ModelArgs};
+use crate::page::PICTURE_JS;
 use anyhow::{anyhow, Result};
 use chaingrasp::analysis::prepare;
 use chaingrasp::{
@@ -73,7 +73,6 @@ const MODEL_KEYS: &[&str] = &["joint"];
 const INDEX_HTML: &str = include_str!("assets/index.html");
 const VIEW_CSS: &str = include_str!("assets/view.css");
 const VIEW_JS: &str = include_str!("assets/view.js");
-pub(super) const PICTURE_JS: &str = include_str!("assets/picture.js");
 /// The tab's icon: a grasped link in the picture's colours, small enough to inline. Browsers ask
 /// for `/favicon.ico` on their own; an answer keeps a 404 out of their console.
 const FAVICON_SVG: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 16 16"><rect x="2" y="6" width="12" height="4" rx="1" fill="#9db4d4" stroke="#333"/><circle cx="4" cy="6" r="1.6" fill="#1f77b4"/><circle cx="12" cy="10" r="1.6" fill="#ff7f0e"/></svg>"##;
@@ -274,7 +273,7 @@ fn page_words(e: &clap::Error) -> String {
 #[command(name = "chaingrasp")]
 struct Analyze {
     #[command(flatten)]
-    args: AnalyzeArgs,
+    args: AnalysisArgs,
 }
 
 #[derive(Parser)]
@@ -310,7 +309,7 @@ fn bad_input(e: &anyhow::Error) -> Reply {
 }
 
 /// The first setting over this server's cap, in words (`None` when all are within).
-pub(super) fn over_cap(a: &AnalyzeArgs) -> Option<String> {
+pub(super) fn over_cap(a: &AnalysisArgs) -> Option<String> {
     let contacts = match ContactSpec::parse(&a.contacts) {
         Ok(ContactSpec::Total(n)) => n,
         Ok(ContactSpec::PerBody(counts)) => counts.iter().map(|c| c.1).sum(),
@@ -371,8 +370,8 @@ fn analysis_reply(state: &Arc<State>, query: &str, svg: bool) -> Result<Reply, R
 }
 
 /// What `analyze --json` and `--svg` write for these arguments.
-fn analyzed(state: &State, a: &AnalyzeArgs) -> Result<Analyzed> {
-    let settings = crate::analyze::settings(a, configuration(&a.model)?)?;
+fn analyzed(state: &State, a: &AnalysisArgs) -> Result<Analyzed> {
+    let settings = a.settings(configuration(&a.model)?)?;
     let analysis = chaingrasp::analyze(&state.model, &settings)?;
     let r = report::analysis_report(&analysis, &settings, true);
     Ok(Analyzed {
@@ -539,7 +538,7 @@ fn capped<T: Send + 'static>(
 mod tests {
     use super::*;
 
-    fn analyze_args(query: &str) -> Result<AnalyzeArgs, Reply> {
+    fn analyze_args(query: &str) -> Result<AnalysisArgs, Reply> {
         let state = State {
             model: chaingrasp::load_urdf_str(
                 r#"<robot name="r"><link name="a"><collision><geometry><box size="0.2 0.05 0.05"/></geometry></collision></link></robot>"#,

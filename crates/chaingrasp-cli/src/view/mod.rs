@@ -1,5 +1,4 @@
-//! `chaingrasp view`: a small local web server with one page over the library, and the
-//! self-contained page of `analyze --html`.
+//! `chaingrasp view`: a small local web server with one page over the library.
 //!
 //! The server answers with what the command line writes: its query keys are the command line's
 //! options, each turned into the argument list of `analyze`, `check` or `inspect` and parsed by
@@ -9,9 +8,6 @@
 //! its own with a time cap, and requests are capped in size and in work.
 
 mod api;
-mod html;
-
-pub(crate) use html::html_page;
 
 use crate::common::{load_model, ModelArgs};
 use anyhow::{anyhow, Result};

@@ -1,12 +1,16 @@
-//! The self-contained page of `analyze --html`: the picture inline, the contact table, and a
-//! small script that names the region under the pointer; no server, no file beside it.
+//! The self-contained page of `analyze --html`, an output format of `analyze` beside its JSON
+//! and SVG: the picture inline, the contact table, and a small script that names the region
+//! under the pointer; no server, no file beside it. The script that draws the picture is the
+//! one the `view` server serves too ([`PICTURE_JS`]).
 
 use chaingrasp::{analysis_picture, render_svg, Analysis, Report};
 use std::fmt::Write;
 
-const TEMPLATE: &str = include_str!("assets/report.html");
-const STYLE: &str = include_str!("assets/view.css");
-const REPORT_JS: &str = include_str!("assets/report.js");
+const TEMPLATE: &str = include_str!("view/assets/report.html");
+const STYLE: &str = include_str!("view/assets/view.css");
+const REPORT_JS: &str = include_str!("view/assets/report.js");
+/// The script that draws and labels the picture, in this page and in the `view` server's.
+pub(crate) const PICTURE_JS: &str = include_str!("view/assets/picture.js");
 /// The picture's colours (Tableau 10, as `chaingrasp::render` draws them): contact `k` in
 /// colour `k % 10`.
 const PALETTE: [&str; 10] = [
@@ -83,7 +87,7 @@ pub(crate) fn html_page(analysis: &Analysis<'_>, r: &Report) -> String {
             ("rows", rows),
             ("settings", escape(&settings)),
             ("data", script_json(&data)),
-            ("picture_js", super::api::PICTURE_JS.to_string()),
+            ("picture_js", PICTURE_JS.to_string()),
             ("report_js", REPORT_JS.to_string()),
         ],
     )
