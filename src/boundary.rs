@@ -6,8 +6,9 @@
 //! and neither of them needs it.
 
 use crate::kinematics::PosedModel;
+use crate::labels::SettingError;
 use crate::math::{perp, Point2, Real, Vector2};
-use crate::model::{union_loops, ModelError, PlanarModel, Shape};
+use crate::model::{union_loops, PlanarModel, Shape};
 
 /// One point of `Ω`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -181,12 +182,12 @@ pub fn default_finger_width(model: &PlanarModel) -> Real {
 /// (`docs/conventions.md` §7). Sampling is done in the body's zero-configuration coordinates, so
 /// a point's `(body, local)` index is the same at every configuration; the samples are then moved
 /// to the configuration. Neighbours follow each loop.
-pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary, ModelError> {
+pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary, SettingError> {
     let model = posed.model();
     if !(spacing.is_finite() && spacing > 0.0) {
-        return Err(ModelError::Setting {
+        return Err(SettingError {
             name: "spacing",
-            value: spacing,
+            value: spacing.to_string(),
             reason: "must be positive and finite".into(),
         });
     }
@@ -195,9 +196,9 @@ pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary
         let perimeter = model.perimeter(b);
         let estimate = perimeter / spacing;
         if estimate > MAX_POINTS_PER_BODY as Real {
-            return Err(ModelError::Setting {
+            return Err(SettingError {
                 name: "spacing",
-                value: spacing,
+                value: spacing.to_string(),
                 reason: format!(
                     "would give body '{}' about {estimate:.1e} boundary points, over the limit of \
                      {MAX_POINTS_PER_BODY} a body; choose a spacing of at least {:.3e}",

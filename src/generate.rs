@@ -45,6 +45,12 @@ pub enum GenerateError {
         /// What is wrong.
         reason: String,
     },
+    /// The generated URDF did not load: a defect of the generator, not of the chain asked for.
+    #[error("the generated chain did not load: {reason}")]
+    Load {
+        /// The loader's message.
+        reason: String,
+    },
 }
 
 /// The peer's default relative joint angle of joint `k` (1-based): `0.4 sin(1.7 k + 0.5)`.
@@ -156,13 +162,13 @@ pub fn chain_urdf(spec: &ChainSpec) -> Result<String, GenerateError> {
 }
 
 /// The peer's chain as a loaded model (the URDF of [`chain_urdf`] parsed in memory).
-pub fn chain_model(spec: &ChainSpec) -> Result<crate::PlanarModel, crate::model::ModelError> {
-    let text = chain_urdf(spec).map_err(|e| crate::model::ModelError::Setting {
-        name: "chain",
-        value: spec.links as Real,
-        reason: e.to_string(),
-    })?;
-    crate::model::load_urdf_str(&text, None, &crate::model::LoadOptions::default())
+pub fn chain_model(spec: &ChainSpec) -> Result<crate::PlanarModel, GenerateError> {
+    let text = chain_urdf(spec)?;
+    crate::model::load_urdf_str(&text, None, &crate::model::LoadOptions::default()).map_err(|e| {
+        GenerateError::Load {
+            reason: e.to_string(),
+        }
+    })
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
-//! The words every stage shares: one text form per setting enum (the label the command line
-//! accepts, the report writes and experiment files read, generated from one table per enum so the
-//! three never drift apart), and counted nouns for messages.
+//! The words of the settings every stage shares: one text form per setting enum (the label the
+//! command line accepts, the report writes and experiment files read, generated from one table
+//! per enum so the three never drift apart), the error of a setting out of its range, and counted
+//! nouns for messages.
 
 /// `1 body`, `2 bodies`: a count and its noun, for messages and summaries.
 pub fn count(n: usize, one: &str, many: &str) -> String {
@@ -18,6 +19,19 @@ pub struct LabelError {
     pub value: String,
     /// The accepted labels, comma-separated.
     pub expected: String,
+}
+
+/// A setting out of its range, whichever stage refuses it: `mu = -1: must be finite and ≥ 0`.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{name} = {value}: {reason}")]
+#[non_exhaustive]
+pub struct SettingError {
+    /// The setting (for instance `spacing`).
+    pub name: &'static str,
+    /// Its value, as written in the message.
+    pub value: String,
+    /// The range it must lie in, or why the value cannot be used.
+    pub reason: String,
 }
 
 /// Implements `label`, `ALL`, `Display`, `FromStr` and serde (as the label string) for a

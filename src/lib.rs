@@ -110,7 +110,7 @@ pub use experiment::{
     Summary,
 };
 pub use kinematics::PosedModel;
-pub use labels::LabelError;
+pub use labels::{LabelError, SettingError};
 pub use model::{load_urdf, load_urdf_str, Configuration, LoadOptions, ModelError, PlanarModel};
 pub use plot::{summary_svg, PlotError, ResultsTable};
 pub use regions::{ContactRegion, RegionRule, Verification};

@@ -3,6 +3,7 @@
 use crate::basis::BasisSettings;
 use crate::boundary::CoveredPoints;
 use crate::closure::ClosureSettings;
+use crate::labels::SettingError;
 use crate::math::Real;
 use crate::model::{Configuration, ModelError, PlanarModel};
 use crate::objective::RegionSearchSettings;
@@ -15,7 +16,7 @@ use std::time::Duration;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum AnalysisError {
-    /// The model, configuration or a sampling setting.
+    /// The model or the configuration.
     #[error(transparent)]
     Model(#[from] ModelError),
     /// The contact plan.
@@ -24,16 +25,10 @@ pub enum AnalysisError {
     /// A region-search setting (checked by [`AnalysisSettingsBuilder::build`]).
     #[error(transparent)]
     RegionSearch(#[from] crate::objective::RegionSearchError),
-    /// A setting out of range.
-    #[error("{name} = {value}: {reason}")]
-    Setting {
-        /// The setting.
-        name: &'static str,
-        /// Its value.
-        value: String,
-        /// The accepted range.
-        reason: &'static str,
-    },
+    /// A setting out of range: refused by [`AnalysisSettingsBuilder::build`], or by the stage
+    /// that uses it when the range depends on the model (a spacing too fine for a body).
+    #[error(transparent)]
+    Setting(#[from] SettingError),
     /// Both an absolute floor and a ratio floor were given.
     #[error("min quality and min quality ratio: give one of the two floors, not both")]
     TwoFloors,
@@ -392,12 +387,12 @@ impl AnalysisSettingsBuilder {
     /// never fails later for a setting's sake).
     pub fn build(self) -> Result<AnalysisSettings, AnalysisError> {
         let mut s = self.s;
-        let bad = |name, value: String, reason| {
-            Err(AnalysisError::Setting {
+        let bad = |name, value: String, reason: &str| {
+            Err(AnalysisError::Setting(SettingError {
                 name,
                 value,
-                reason,
-            })
+                reason: reason.to_string(),
+            }))
         };
         let mu = s.contact.friction();
         if !(mu.is_finite() && mu >= 0.0) {
@@ -449,5 +444,50 @@ impl AnalysisSettingsBuilder {
             .closure(s.search.closure.clone())
             .build()?;
         Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::bar_chain;
+
+    #[test]
+    fn a_spacing_too_fine_for_a_body_is_a_setting_error_of_the_analysis() {
+        let model = bar_chain(&[0.3]).build().unwrap();
+        let settings = AnalysisSettings::builder()
+            .spacing(Some(1e-9))
+            .build()
+            .unwrap();
+        let err = crate::analysis::analyze(&model, &settings).unwrap_err();
+        let AnalysisError::Setting(e) = &err else {
+            panic!("not a setting error: {err:?}");
+        };
+        assert_eq!((e.name, e.value.as_str()), ("spacing", "0.000000001"));
+        assert!(
+            err.to_string()
+                .starts_with("spacing = 0.000000001: would give body 'base' about"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn the_stages_refuse_settings_with_the_builder_s_words() {
+        let mu = ContactModel::point_with_friction(-1.0).unwrap_err();
+        assert_eq!(mu.to_string(), "mu = -1: must be finite and ≥ 0");
+        let built = AnalysisSettings::builder().mu(-1.0).build().unwrap_err();
+        assert_eq!(built.to_string(), mu.to_string());
+        let model = bar_chain(&[0.3]).build().unwrap();
+        let posed = crate::kinematics::PosedModel::new(&model, &Configuration::new()).unwrap();
+        let lambda = crate::wrench::WrenchSpace::new(&posed, TorqueScale::Fixed(0.0)).unwrap_err();
+        let built = AnalysisSettings::builder()
+            .torque_scale(TorqueScale::Fixed(0.0))
+            .build()
+            .unwrap_err();
+        assert_eq!(
+            lambda.to_string(),
+            "torque scale = 0: must be positive and finite"
+        );
+        assert_eq!(built.to_string(), lambda.to_string());
     }
 }

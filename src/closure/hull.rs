@@ -1,5 +1,8 @@
 use super::lp::{lp_quality_lower_bound, lp_verdict};
-use super::{affine_rank, linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
+use super::{
+    affine_rank, linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure,
+    UndecidedReason,
+};
 use crate::math::Real;
 
 /// One facet of the hull of the primitive wrenches: `{ w : normal · w = offset }`, with the hull
@@ -95,7 +98,7 @@ pub fn hull_free_analysis(
         // FC needs its certified quality too: without it the grasp is undecided, never FC.
         (ClosureVerdict::ForceClosure, Some(q)) if q > 0.0 => ClosureVerdict::ForceClosure,
         (ClosureVerdict::ForceClosure, _) => ClosureVerdict::Undecided {
-            status: "no certified quality bound".into(),
+            reason: UndecidedReason::NoQualityBound,
         },
         (v, _) => v,
     };
@@ -417,7 +420,7 @@ fn before_hull(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> Bef
         // First: the rank's SVD cannot sort NaN singular values (it panics), and no rank means
         // anything here, so it is reported as 0.
         let v = ClosureVerdict::Undecided {
-            status: "non-finite wrench".into(),
+            reason: UndecidedReason::NonFiniteWrench,
         };
         return BeforeHull::Decided(HullAnalysis::without_hull(v, 0, m));
     }
@@ -444,7 +447,7 @@ fn before_hull(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> Bef
 /// [`JOGGLES`]: undecided (the ranks alone do not say whether the origin is interior).
 fn qhull_failed((rank, _): (usize, usize), m: usize) -> HullAnalysis {
     let v = ClosureVerdict::Undecided {
-        status: "Qhull failed on the wrenches and on every perturbation of them".into(),
+        reason: UndecidedReason::QhullFailed,
     };
     HullAnalysis::without_hull(v, rank, m)
 }
@@ -487,7 +490,7 @@ fn from_qhull(
     release_short_memory(&qh);
     if facets.is_empty() {
         let v = ClosureVerdict::Undecided {
-            status: "Qhull returned no facets".into(),
+            reason: UndecidedReason::NoFacets,
         };
         return HullAnalysis::without_hull(v, rank, m);
     }

@@ -1,4 +1,6 @@
-use super::{linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
+use super::{
+    linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure, UndecidedReason,
+};
 use crate::math::Real;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -17,7 +19,8 @@ pub struct LpVerdict {
 }
 
 /// The LP solver's status, as Clarabel reports it; only [`LpStatus::Solved`] (and the
-/// infeasibility certificate, see [`lp_verdict`]) decides a verdict.
+/// infeasibility certificate, see [`lp_verdict`]) decides a verdict. Its label, in reports and
+/// `check`'s table, is the variant's name (`Solved`, `Skipped`, `SetupFailed`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[non_exhaustive]
 pub enum LpStatus {
@@ -61,8 +64,8 @@ crate::labels::labelled_enum!(LpStatus, "LP status", {
     NumericalError => "NumericalError",
     InsufficientProgress => "InsufficientProgress",
     Unsolved => "Unsolved",
-    Skipped => "skipped",
-    SetupFailed => "setup failed",
+    Skipped => "Skipped",
+    SetupFailed => "SetupFailed",
 });
 
 impl From<SolverStatus> for LpStatus {
@@ -184,7 +187,9 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
     let Some((status, t)) = maximize_last(dim, m, rows, cols, vals) else {
         return LpVerdict {
             verdict: ClosureVerdict::Undecided {
-                status: LpStatus::SetupFailed.to_string(),
+                reason: UndecidedReason::Lp {
+                    status: LpStatus::SetupFailed,
+                },
             },
             margin: None,
             status: LpStatus::SetupFailed,
@@ -203,7 +208,9 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
     if status != SolverStatus::Solved {
         return LpVerdict {
             verdict: ClosureVerdict::Undecided {
-                status: LpStatus::from(status).to_string(),
+                reason: UndecidedReason::Lp {
+                    status: status.into(),
+                },
             },
             margin: None,
             status: status.into(),
@@ -361,6 +368,38 @@ mod tests {
     use super::super::test_sets::{flat, octahedron, shifted, square};
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn every_status_is_labelled_by_its_name_in_one_case_style() {
+        for s in LpStatus::ALL {
+            assert_eq!(s.label(), format!("{s:?}"));
+            assert_eq!(s.label().parse::<LpStatus>(), Ok(*s));
+        }
+    }
+
+    #[test]
+    fn an_undecided_lp_verdict_carries_the_typed_status() {
+        let setup = ClosureVerdict::Undecided {
+            reason: UndecidedReason::Lp {
+                status: LpStatus::SetupFailed,
+            },
+        };
+        assert_eq!(setup.to_string(), "undecided (SetupFailed)");
+        let almost = ClosureVerdict::Undecided {
+            reason: UndecidedReason::Lp {
+                status: LpStatus::AlmostSolved,
+            },
+        };
+        assert_eq!(almost.to_string(), "undecided (AlmostSolved)");
+        // The hull's reasons read as they did when they were strings.
+        let qhull = ClosureVerdict::Undecided {
+            reason: UndecidedReason::QhullFailed,
+        };
+        assert_eq!(
+            qhull.to_string(),
+            "undecided (Qhull failed on the wrenches and on every perturbation of them)"
+        );
+    }
 
     #[test]
     fn the_lp_agrees_with_the_hull_on_sets_around_the_origin_and_finds_q_along_its_normal() {

@@ -41,9 +41,42 @@ pub enum ClosureVerdict {
     NotForceClosure(NotClosure),
     /// The method could not decide (a solver status other than solved); never counted as FC.
     Undecided {
-        /// What the method reported.
-        status: String,
+        /// Why.
+        reason: UndecidedReason,
     },
+}
+
+/// Why a closure test could not decide.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum UndecidedReason {
+    /// The LP ended with a status other than solved (or primal infeasible, which decides).
+    Lp {
+        /// The solver's status.
+        status: LpStatus,
+    },
+    /// The hull test found force closure, but no positive quality bound certifies it.
+    NoQualityBound,
+    /// A wrench has a component that is not finite.
+    NonFiniteWrench,
+    /// Qhull failed on the wrenches and on every perturbation of them.
+    QhullFailed,
+    /// Qhull returned no facets.
+    NoFacets,
+}
+
+impl std::fmt::Display for UndecidedReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            UndecidedReason::Lp { status } => status.label(),
+            UndecidedReason::NoQualityBound => "no certified quality bound",
+            UndecidedReason::NonFiniteWrench => "non-finite wrench",
+            UndecidedReason::QhullFailed => {
+                "Qhull failed on the wrenches and on every perturbation of them"
+            }
+            UndecidedReason::NoFacets => "Qhull returned no facets",
+        })
+    }
 }
 
 impl ClosureVerdict {
@@ -105,7 +138,7 @@ impl std::fmt::Display for ClosureVerdict {
                     "not force-closure (the origin is not inside the wrench hull)"
                 )
             }
-            ClosureVerdict::Undecided { status } => write!(f, "undecided ({status})"),
+            ClosureVerdict::Undecided { reason } => write!(f, "undecided ({reason})"),
         }
     }
 }
@@ -175,6 +208,12 @@ pub enum SettingsError {
         /// The value given.
         value: Real,
     },
+    /// The largest dimension for which the hull is built must be at least 1.
+    #[error("max hull dim {value} must be at least 1")]
+    MaxHullDim {
+        /// The value given.
+        value: usize,
+    },
 }
 
 impl ClosureSettingsBuilder {
@@ -183,9 +222,10 @@ impl ClosureSettingsBuilder {
         self.settings.tolerance = value;
         self
     }
-    /// Sets the largest dimension for which the hull is built (at least 1).
+    /// Sets the largest dimension for which the hull is built (at least 1, checked by
+    /// [`ClosureSettingsBuilder::build`]).
     pub fn max_hull_dim(mut self, value: usize) -> Self {
-        self.settings.max_hull_dim = value.max(1);
+        self.settings.max_hull_dim = value;
         self
     }
     /// Validates and returns the settings.
@@ -193,6 +233,9 @@ impl ClosureSettingsBuilder {
         let t = self.settings.tolerance;
         if !(t > 0.0 && t <= 1e-2) {
             return Err(SettingsError::Tolerance { value: t });
+        }
+        if self.settings.max_hull_dim == 0 {
+            return Err(SettingsError::MaxHullDim { value: 0 });
         }
         Ok(self.settings)
     }
@@ -273,5 +316,22 @@ pub(crate) mod test_sets {
             1.0, 1.0, 0.0, -1.0, 1.0, 0.0, -1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 0.5, 0.0, 0.0,
         ];
         (w, 3)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_max_hull_dim_of_zero_is_refused_not_clamped() {
+        let err = ClosureSettings::builder()
+            .max_hull_dim(0)
+            .build()
+            .unwrap_err();
+        assert_eq!(err, SettingsError::MaxHullDim { value: 0 });
+        assert_eq!(err.to_string(), "max hull dim 0 must be at least 1");
+        let one = ClosureSettings::builder().max_hull_dim(1).build().unwrap();
+        assert_eq!(one.max_hull_dim(), 1);
     }
 }

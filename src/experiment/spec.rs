@@ -5,6 +5,7 @@ use crate::analysis::{
     AnalysisError, AnalysisSettings, AnalysisSettingsBuilder, ContactSpec, Objective,
 };
 use crate::boundary::CoveredPoints;
+use crate::labels::SettingError;
 use crate::math::Real;
 use crate::model::parse_angle;
 use crate::regions::RegionRule;
@@ -503,7 +504,7 @@ impl Ctx<'_> {
         for v in &values {
             match set(AnalysisSettings::builder(), v.clone()).build() {
                 Ok(_) => {}
-                Err(AnalysisError::Setting { value, reason, .. }) => {
+                Err(AnalysisError::Setting(SettingError { value, reason, .. })) => {
                     return self.err(at, format!("{key} {value} {reason}"))
                 }
                 Err(e) => return self.err(at, format!("{key}: {e}")),

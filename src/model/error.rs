@@ -118,16 +118,6 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
-    /// A setting passed to sampling or construction is out of range.
-    #[error("{name} = {value}: {reason}")]
-    Setting {
-        /// The setting's name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The range it must lie in.
-        reason: String,
-    },
 }
 
 fn outline_message(

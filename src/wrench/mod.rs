@@ -18,6 +18,7 @@ pub mod motions;
 
 use crate::boundary::Boundary;
 use crate::kinematics::PosedModel;
+use crate::labels::SettingError;
 use crate::math::{cross, perp, Point2, Real, Vector2};
 use crate::model::ModelError;
 
@@ -96,7 +97,7 @@ pub struct WrenchSpace {
 impl WrenchSpace {
     /// Builds the map for a posed model: the tree's ([`WrenchSpace::tree`]), restricted to the
     /// feasible motions ([`motions::feasible_motions`]) when the model has loop joints.
-    pub fn new(posed: &PosedModel<'_>, scale: TorqueScale) -> Result<WrenchSpace, ModelError> {
+    pub fn new(posed: &PosedModel<'_>, scale: TorqueScale) -> Result<WrenchSpace, SettingError> {
         let tree = WrenchSpace::tree(posed, scale)?;
         if posed.model().loops().is_empty() {
             return Ok(tree);
@@ -108,14 +109,17 @@ impl WrenchSpace {
     /// Restricts the map to the motions spanned by the orthonormal columns of `basis`
     /// (`dim × k`, conventions §8): a wrench becomes `basisᵀ W`. Any orthonormal basis of the
     /// same motions gives the same verdicts, qualities and regions.
-    pub fn restricted(mut self, basis: nalgebra::DMatrix<Real>) -> Result<WrenchSpace, ModelError> {
+    pub fn restricted(
+        mut self,
+        basis: nalgebra::DMatrix<Real>,
+    ) -> Result<WrenchSpace, SettingError> {
         let d = self.dim;
         let gram = basis.transpose() * &basis;
         let off = (&gram - nalgebra::DMatrix::identity(gram.nrows(), gram.ncols())).amax();
         if basis.nrows() != d || off.is_nan() || off > 1e-9 {
-            return Err(ModelError::Setting {
+            return Err(SettingError {
                 name: "feasible-motion basis",
-                value: off,
+                value: off.to_string(),
                 reason: format!("needs {d} rows and orthonormal columns"),
             });
         }
@@ -139,16 +143,16 @@ impl WrenchSpace {
     }
 
     /// The tree's own map (conventions §1), loops ignored.
-    pub fn tree(posed: &PosedModel<'_>, scale: TorqueScale) -> Result<WrenchSpace, ModelError> {
+    pub fn tree(posed: &PosedModel<'_>, scale: TorqueScale) -> Result<WrenchSpace, SettingError> {
         let model = posed.model();
         let lambda = match scale {
             TorqueScale::Auto => model.characteristic_length(),
             TorqueScale::Fixed(v) => v,
         };
         if !(lambda.is_finite() && lambda > 0.0) {
-            return Err(ModelError::Setting {
+            return Err(SettingError {
                 name: "torque scale",
-                value: lambda,
+                value: lambda.to_string(),
                 reason: "must be positive and finite".into(),
             });
         }
@@ -370,13 +374,13 @@ pub enum ContactModel {
 
 impl ContactModel {
     /// A point contact with friction coefficient `mu`, which must be finite and `≥ 0`.
-    pub fn point_with_friction(mu: Real) -> Result<ContactModel, ModelError> {
+    pub fn point_with_friction(mu: Real) -> Result<ContactModel, SettingError> {
         if mu.is_finite() && mu >= 0.0 {
             Ok(ContactModel::PointWithFriction { mu })
         } else {
-            Err(ModelError::Setting {
+            Err(SettingError {
                 name: "mu",
-                value: mu,
+                value: mu.to_string(),
                 reason: "must be finite and ≥ 0".into(),
             })
         }

@@ -93,7 +93,7 @@ OPTION_CASES = [
     (dict(joints={"elbow": 0.1}), ["--joint", "elbow=0.1"], chaingrasp.ModelError),
     (dict(spacing=-1.0), ["--spacing", "-1"], chaingrasp.SettingsError),
     (dict(spacing=0.0), ["--spacing", "0"], chaingrasp.SettingsError),
-    (dict(spacing=1e-9), ["--spacing", "1e-9"], chaingrasp.ModelError),
+    (dict(spacing=1e-9), ["--spacing", "1e-9"], chaingrasp.SettingsError),
     (dict(mu=-0.5), ["--mu", "-0.5"], chaingrasp.SettingsError),
     (dict(mu=math.nan), ["--mu", "NaN"], chaingrasp.SettingsError),
     (dict(min_quality_ratio=1.5), ["--min-quality-ratio", "1.5"], chaingrasp.SettingsError),
