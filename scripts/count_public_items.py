@@ -4,8 +4,10 @@
 Run `cargo doc --no-deps -p chaingrasp` first, then `scripts/count_public_items.py [DOC_DIR]`
 (default `target/doc/chaingrasp`). Counts the items of the "all items" page (structs, enums,
 functions, type aliases, constants, traits, macros), the public modules, the root page's
-re-exports, and of these what lies outside `stages` (the lower level): items whose page is not
-under `stages/`, the root's re-exports and the modules outside `stages`.
+re-exports, and of these what lies outside the lower level: the root page's own items (those
+whose page sits beside the root's) and its re-exports. The lower level is the stage modules the
+root declares (`chaingrasp::model`, `chaingrasp::closure`, ...), one per stage of the order the
+root's documentation gives.
 """
 import glob
 import os
@@ -23,13 +25,12 @@ def main():
     modules = [os.path.relpath(os.path.dirname(p), doc)
                for p in glob.glob(os.path.join(doc, "**", "index.html"), recursive=True)]
     modules = [m for m in modules if m != "."]
-    outside_items = [p for p, _ in items if not p.startswith("stages/")]
-    outside_modules = [m for m in modules if not m.startswith("stages/")]
+    own = [p for p, _ in items if "/" not in p]
     print(f"items (all items page): {len(items)}")
-    print(f"public modules: {len(modules)}")
+    print(f"public modules (the lower level): {len(modules)}")
     print(f"root re-exports: {reexports}")
-    print(f"outside stages: {len(outside_items)} items + {reexports} re-exports + "
-          f"{len(outside_modules)} modules = {len(outside_items) + reexports + len(outside_modules)}")
+    print(f"outside the lower level: {len(own)} root items + {reexports} re-exports = "
+          f"{len(own) + reexports}")
 
 
 if __name__ == "__main__":

@@ -43,24 +43,25 @@
 //!
 //! Beneath the root, the lower level is one public module per pipeline stage, for the front ends,
 //! examples, benchmarks and tests that drive a stage on its own. Each stage depends only on the
-//! ones before it in this order (`tests/architecture.rs` reads this list and checks every import
-//! of the library against it, and that no files import each other in a loop):
+//! ones before it in this order, and no files import each other in a loop (`tests/architecture.rs`
+//! reads this list and checks every import of the library against it; a new module gets a line
+//! here, or a place on one):
 //!
-//! 1. [`math`], [`labels`]: the numeric types, the text form of setting enums and the counted
-//!    nouns every stage shares.
-//! 2. [`model`]: load a URDF into a [`PlanarModel`] (and outline files, meshes); a
-//!    [`Configuration`] names joint values.
+//! 1. [`math`], [`labels`]: the numeric types, and the words of the settings every stage shares
+//!    (the labels of setting enums, [`SettingError`], counted nouns).
+//! 2. [`model`], [`generate`]: load a URDF into a [`PlanarModel`] (and outline files, meshes), a
+//!    [`Configuration`] naming joint values; generated models.
 //! 3. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
-//!    ([`PosedModel::new`]), the loops of a closed chain closed at that pose.
+//!    ([`PosedModel::new`]), a closed chain's loops closed at that pose.
 //! 4. [`boundary`]: the boundary sample set `Ω` of a posed model
 //!    ([`sample_boundary`](boundary::sample_boundary)).
 //! 5. [`wrench`]: the generalized wrench space of dimension `n + 2`, `3 + DOF` for a closed chain
-//!    (paper eqs. 1–4, conventions §8) with the motions that keep the loops closed, and the
+//!    (paper eqs. 1–4, conventions §8) through the motions that keep its loops closed, and the
 //!    primitive wrenches of a [`ContactModel`].
 //! 6. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
 //!    linear programming (Clarabel), as values ([`ClosureVerdict`]).
 //! 7. [`spatial`]: spatial articulated objects (`docs/spatial.md`), which reuse the model's URDF
-//!    pass and the closure stage and nothing later.
+//!    pass and the closure stage.
 //! 8. [`synthesis`]: Algorithm 1 (an initial force-closure grasp), a random-restart baseline and
 //!    the hill climb on `Q`.
 //! 9. [`regions`], [`basis`], [`objective`]: Algorithm 2 (the ICRs), regions from sub-polytopes
@@ -68,9 +69,10 @@
 //!    weakest region.
 //! 10. [`analysis`], [`crosscheck`]: the whole pipeline with validated settings ([`analyze`]), and
 //!     the hull and LP verdicts compared on random grasps.
-//! 11. [`report`], [`summary`], [`render`], [`experiment`], [`plot`], [`generate`]: the JSON
-//!     report, its text summary and the SVG picture; YAML sweeps and their rows; the plots of
-//!     experiment results (`summary.svg`); generated models.
+//! 11. [`report`]: the JSON report ([`analysis_report`]).
+//! 12. [`summary`], [`render`]: the report's text summary, and the SVG picture.
+//! 13. [`experiment`]: YAML sweeps, their runs and result rows.
+//! 14. [`plot`]: the plots of experiment results (`summary.svg`).
 //!
 //! The library never prints and never touches the file system except to read the model and
 //! experiment files it is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`)
