@@ -41,168 +41,176 @@ fn is_ident_char(c: char) -> bool {
 /// The tokens of Rust source that matter for paths: identifiers, `::` and punctuation, with
 /// comments, strings, character literals, lifetimes and numbers left out. `$crate` is `crate`.
 fn lex(src: &str) -> Vec<Token> {
-    let c: Vec<char> = src.chars().collect();
-    let mut out = Vec::new();
-    let (mut i, mut line) = (0, 1);
-    let at = |k: usize| c.get(k).copied().unwrap_or('\0');
-    while i < c.len() {
-        let ch = c[i];
-        match ch {
-            '\n' => {
-                line += 1;
-                i += 1;
-            }
-            _ if ch.is_whitespace() => i += 1,
-            '/' if at(i + 1) == '/' => {
-                while i < c.len() && c[i] != '\n' {
-                    i += 1;
-                }
-            }
-            '/' if at(i + 1) == '*' => {
-                let mut depth = 0;
-                while i < c.len() {
-                    if c[i] == '/' && at(i + 1) == '*' {
-                        depth += 1;
-                        i += 2;
-                    } else if c[i] == '*' && at(i + 1) == '/' {
-                        depth -= 1;
-                        i += 2;
-                        if depth == 0 {
-                            break;
-                        }
-                    } else {
-                        line += usize::from(c[i] == '\n');
-                        i += 1;
-                    }
-                }
-            }
-            '"' => i = skip_string(&c, i + 1, &mut line),
-            '\'' => {
-                if at(i + 1) == '\\' {
-                    // An escaped character: up to the closing quote.
-                    i += 2;
-                    while i < c.len() && c[i] != '\'' {
-                        i += 1;
-                    }
-                    i += 1;
-                } else if at(i + 2) == '\'' {
-                    i += 3;
-                } else {
-                    // A lifetime or label.
-                    i += 1;
-                    while i < c.len() && is_ident_char(c[i]) {
-                        i += 1;
-                    }
-                }
-            }
-            _ if ch.is_ascii_digit() => {
-                while i < c.len()
-                    && (is_ident_char(c[i]) || (c[i] == '.' && at(i + 1).is_ascii_digit()))
-                {
-                    i += 1;
-                }
-            }
-            _ if is_ident_start(ch) => {
-                let start = i;
-                while i < c.len() && is_ident_char(c[i]) {
-                    i += 1;
-                }
-                let word: String = c[start..i].iter().collect();
-                let raw_hashes = || {
-                    let mut k = i;
-                    while at(k) == '#' {
-                        k += 1;
-                    }
-                    k
-                };
-                match word.as_str() {
-                    // Raw strings r"…", r#"…"#, br"…"; byte and C strings; byte characters.
-                    "r" | "br" | "cr" if at(raw_hashes()) == '"' => {
-                        let hashes = raw_hashes() - i;
-                        i = raw_hashes() + 1;
-                        loop {
-                            if i >= c.len() {
-                                break;
-                            }
-                            if c[i] == '"' && (1..=hashes).all(|h| at(i + h) == '#') {
-                                i += 1 + hashes;
-                                break;
-                            }
-                            line += usize::from(c[i] == '\n');
-                            i += 1;
-                        }
-                    }
-                    "r" if at(i) == '#' && is_ident_start(at(i + 1)) => {
-                        // A raw identifier.
-                        let s = i + 1;
-                        i = s;
-                        while i < c.len() && is_ident_char(c[i]) {
-                            i += 1;
-                        }
-                        out.push(Token {
-                            tok: Tok::Ident(c[s..i].iter().collect()),
-                            line,
-                        });
-                    }
-                    "b" | "c" if at(i) == '"' => i = skip_string(&c, i + 1, &mut line),
-                    "b" if at(i) == '\'' => {
-                        i += 1;
-                        if at(i) == '\\' {
-                            i += 1;
-                        }
-                        i += 1;
-                        while i < c.len() && c[i] != '\'' {
-                            i += 1;
-                        }
-                        i += 1;
-                    }
-                    _ => out.push(Token {
-                        tok: Tok::Ident(word),
-                        line,
-                    }),
-                }
-            }
-            ':' if at(i + 1) == ':' => {
-                out.push(Token {
-                    tok: Tok::Sep,
-                    line,
-                });
-                i += 2;
-            }
-            '$' if c[i + 1..].starts_with(&['c', 'r', 'a', 't', 'e'])
-                && !is_ident_char(at(i + 6)) =>
-            {
-                out.push(Token {
-                    tok: Tok::Ident("crate".into()),
-                    line,
-                });
-                i += 6;
-            }
-            _ => {
-                out.push(Token {
-                    tok: Tok::Punct(ch),
-                    line,
-                });
-                i += 1;
-            }
-        }
+    let mut l = Lexer {
+        c: src.chars().collect(),
+        i: 0,
+        line: 1,
+        out: Vec::new(),
+    };
+    while l.i < l.c.len() {
+        l.step();
     }
-    out
+    l.out
 }
 
-/// The index after the string literal whose text starts at `i`.
-fn skip_string(c: &[char], mut i: usize, line: &mut usize) -> usize {
-    while i < c.len() {
-        match c[i] {
-            '\\' => i += 2,
-            '"' => return i + 1,
-            ch => {
-                *line += usize::from(ch == '\n');
-                i += 1;
+/// The lexer's state: the characters, the position, its line and the tokens so far.
+struct Lexer {
+    c: Vec<char>,
+    i: usize,
+    line: usize,
+    out: Vec<Token>,
+}
+
+impl Lexer {
+    fn at(&self, k: usize) -> char {
+        self.c.get(k).copied().unwrap_or('\0')
+    }
+
+    fn push(&mut self, tok: Tok) {
+        self.out.push(Token {
+            tok,
+            line: self.line,
+        });
+    }
+
+    /// Moves past one character, counting lines.
+    fn advance(&mut self) {
+        self.line += usize::from(self.at(self.i) == '\n');
+        self.i += 1;
+    }
+
+    /// Reads the token (or the skipped text) at the position.
+    fn step(&mut self) {
+        let (ch, next) = (self.at(self.i), self.at(self.i + 1));
+        match ch {
+            _ if ch.is_whitespace() => self.advance(),
+            '/' if next == '/' => {
+                while self.i < self.c.len() && self.at(self.i) != '\n' {
+                    self.i += 1;
+                }
+            }
+            '/' if next == '*' => self.block_comment(),
+            '"' => {
+                self.i += 1;
+                self.string();
+            }
+            '\'' => self.quote(),
+            _ if ch.is_ascii_digit() => {
+                while is_ident_char(self.at(self.i))
+                    || (self.at(self.i) == '.' && self.at(self.i + 1).is_ascii_digit())
+                {
+                    self.i += 1;
+                }
+            }
+            _ if is_ident_start(ch) => self.word(),
+            ':' if next == ':' => {
+                self.push(Tok::Sep);
+                self.i += 2;
+            }
+            '$' if self.c[self.i + 1..].starts_with(&['c', 'r', 'a', 't', 'e'])
+                && !is_ident_char(self.at(self.i + 6)) =>
+            {
+                self.push(Tok::Ident("crate".into()));
+                self.i += 6;
+            }
+            _ => {
+                self.push(Tok::Punct(ch));
+                self.i += 1;
             }
         }
     }
-    i
+
+    /// A block comment, nested ones included.
+    fn block_comment(&mut self) {
+        let mut depth = 0;
+        while self.i < self.c.len() {
+            if self.at(self.i) == '/' && self.at(self.i + 1) == '*' {
+                depth += 1;
+                self.i += 2;
+            } else if self.at(self.i) == '*' && self.at(self.i + 1) == '/' {
+                depth -= 1;
+                self.i += 2;
+                if depth == 0 {
+                    return;
+                }
+            } else {
+                self.advance();
+            }
+        }
+    }
+
+    /// The rest of a string literal, up to its closing quote.
+    fn string(&mut self) {
+        while self.i < self.c.len() {
+            match self.at(self.i) {
+                '\\' => self.i += 2,
+                '"' => {
+                    self.i += 1;
+                    return;
+                }
+                _ => self.advance(),
+            }
+        }
+    }
+
+    /// A character literal, or a lifetime or label: skipped either way.
+    fn quote(&mut self) {
+        if self.at(self.i + 1) == '\\' {
+            self.i += 2;
+            while self.i < self.c.len() && self.at(self.i) != '\'' {
+                self.i += 1;
+            }
+            self.i += 1;
+        } else if self.at(self.i + 2) == '\'' {
+            self.i += 3;
+        } else {
+            self.i += 1;
+            while is_ident_char(self.at(self.i)) {
+                self.i += 1;
+            }
+        }
+    }
+
+    /// An identifier, or the prefix of a raw string, byte string or byte character.
+    fn word(&mut self) {
+        let start = self.i;
+        while is_ident_char(self.at(self.i)) {
+            self.i += 1;
+        }
+        let word: String = self.c[start..self.i].iter().collect();
+        let mut hashes = 0;
+        while self.at(self.i + hashes) == '#' {
+            hashes += 1;
+        }
+        match word.as_str() {
+            "r" | "br" | "cr" if self.at(self.i + hashes) == '"' => {
+                self.i += hashes + 1;
+                while self.i < self.c.len() {
+                    if self.at(self.i) == '"' && (1..=hashes).all(|h| self.at(self.i + h) == '#') {
+                        self.i += 1 + hashes;
+                        return;
+                    }
+                    self.advance();
+                }
+            }
+            "r" if hashes == 1 && is_ident_start(self.at(self.i + 1)) => {
+                // A raw identifier.
+                self.i += 1;
+                let s = self.i;
+                while is_ident_char(self.at(self.i)) {
+                    self.i += 1;
+                }
+                let raw = self.c[s..self.i].iter().collect();
+                self.push(Tok::Ident(raw));
+            }
+            "b" | "c" if self.at(self.i) == '"' => {
+                self.i += 1;
+                self.string();
+            }
+            "b" if self.at(self.i) == '\'' => self.quote(),
+            _ => self.push(Tok::Ident(word)),
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -898,7 +906,7 @@ fn the_reader_follows_uses_re_exports_and_paths_in_code() {
         ),
         (
             "src/a.rs",
-            "use crate::Shallow; // c/inner.rs, through the root's re-export\nfn f() { let s = \"crate::b::x\"; let c = '\"'; }\n",
+            "use crate::Shallow; // c/inner.rs, through the root's re-export\nfn f() { let s = \"crate::b::x\"; let c = '\"'; let b = b'\"'; }\nconst R: &str = r#\"crate::b::y \"quoted\" \"#; /* crate::b::z /* nested */ crate::b::w */\n",
         ),
         (
             "src/b.rs",
