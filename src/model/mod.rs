@@ -15,9 +15,9 @@ mod shape;
 mod union;
 mod urdf;
 
-#[cfg(test)]
-pub(crate) use builder::bar_chain;
 pub use builder::ModelBuilder;
+#[cfg(test)]
+pub(crate) use builder::{bar_chain, four_bar};
 pub use config::{parse_angle, Configuration};
 pub use error::ModelError;
 pub use loops::{LoopJoint, LoopKind};
@@ -26,7 +26,7 @@ pub(crate) use shape::segment_distance;
 pub use shape::Shape;
 pub use union::{loops_perimeter, union_loops, ARC_SEGMENTS};
 pub use urdf::{load_urdf, load_urdf_str, LoadOptions, PackagePathError, MAX_XML_DEPTH};
-// The spatial loader (`stages::spatial`) reuses the URDF pass and mesh file names.
+// The spatial loader ([`crate::spatial`]) reuses the URDF pass and mesh file names.
 pub(crate) use mesh::{load_scene as load_mesh_scene, resolve as resolve_mesh};
 pub(crate) use urdf::parse_urdf;
 
