@@ -3,6 +3,8 @@
 
     python3 scripts/region_tables.py spread  [MODEL ...]   # seeds 1-10, default run and at seed 1's floor
     python3 scripts/region_tables.py anytime [MODEL ...]   # default vs 30x the candidates, seeds 1-5
+    python3 scripts/region_tables.py floor   [MODEL ...]   # the default floor and weakest region, seeds 1-10
+    python3 scripts/region_tables.py verify  [MODEL ...]   # --verify 1000 at seed 1: violations
 
 Runs the release binary (`cargo build --release -p chaingrasp-cli` first) on models/*.urdf (or
 the models named) and prints Markdown rows. Weakest regions are shares of their body's boundary,
@@ -69,6 +71,40 @@ def spread(names, pool):
         print("| " + " | ".join(row) + " |", flush=True)
 
 
+def floor(names, pool):
+    """The default run at seeds 1-10: its floor (median, smallest and largest), where the floor
+    came from, the weakest region at every seed, their mean and minimum, and the seed spread
+    (smallest / largest weakest region; 1 when every seed gives the same)."""
+    print("| model | floor source | floor, median of seeds 1–10 | smallest–largest | "
+          "weakest, seeds 1–10 | mean | min | spread |")
+    print("|---|---|---:|---|---|---:|---:|---:|")
+    for m in models(names):
+        runs = list(pool.map(lambda s: analyze(m, "--seed", str(s))[0], range(1, 11)))
+        floors = sorted(r["objective"]["floor"] for r in runs)
+        w = [weakest(r) or 0.0 for r in runs]
+        o = runs[0]["objective"]
+        # `floor_base` says what a ratio multiplies; builds before it had only Algorithm 1's Q.
+        source = o["floor_source"] + (f" × {o.get('floor_base', 'algorithm1')}"
+                                      if o["floor_source"] == "ratio" else "")
+        med = (floors[4] + floors[5]) / 2
+        sp = f"{min(w) / max(w):.2f}" if max(w) > 0 else "—"
+        print(f"| {os.path.basename(m)[:-5]} | {source} | {med:.5f} | "
+              f"{floors[0]:.5f}–{floors[-1]:.5f} | {' '.join(fmt(x) for x in w)} | "
+              f"{fmt(sum(w) / len(w))} | {fmt(min(w))} | {sp} |", flush=True)
+
+
+def verify(names, pool):
+    """`--verify 1000` at seed 1: the samples drawn from the regions and how many fell below the
+    floor."""
+    print("| model | floor | samples | violations |")
+    print("|---|---:|---:|---:|")
+    rows = pool.map(lambda m: (m, analyze(m, "--seed", "1", "--verify", "1000")[0]), models(names))
+    for m, r in rows:
+        v = r.get("verification") or {}
+        print(f"| {os.path.basename(m)[:-5]} | {r['objective']['floor']:.5f} | "
+              f"{v.get('samples', '—')} | {v.get('violations', '—')} |", flush=True)
+
+
 def anytime(names, pool):
     print("| model | default (seed 1) | 30× the candidates, seeds 1–5 | best of them | default ÷ best | CPU s (default, 30×) |")
     print("|---|---:|---|---:|---:|---|")
@@ -90,7 +126,7 @@ def anytime(names, pool):
 def main():
     global BIN
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("table", choices=["spread", "anytime"])
+    p.add_argument("table", choices=["spread", "anytime", "floor", "verify"])
     p.add_argument("models", nargs="*")
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--bin", default=BIN, help="the chaingrasp binary (default: the release build)")
@@ -100,7 +136,7 @@ def main():
         sys.exit(f"{BIN}: build it first with cargo build --release -p chaingrasp-cli")
     os.chdir(ROOT)
     with cf.ThreadPoolExecutor(a.jobs) as pool:
-        {"spread": spread, "anytime": anytime}[a.table](a.models, pool)
+        {"spread": spread, "anytime": anytime, "floor": floor, "verify": verify}[a.table](a.models, pool)
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@
 //! ordered, so the same inputs give byte-identical reports apart from `timings_ms`.
 
 use crate::analysis::RegionBasisInfo;
-use crate::analysis::{Analysis, AnalysisSettings, QualityFloor};
+use crate::analysis::{Analysis, AnalysisSettings, FloorBase, QualityFloor};
 use crate::boundary::Boundary;
 use crate::closure::{HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
@@ -244,17 +244,38 @@ pub struct ObjectiveReport {
     pub name: &'static str,
     /// `q_min`, when a grasp was found.
     pub floor: Option<Real>,
-    /// Where the floor came from: `ratio` (`R·Q` of Algorithm 1's grasp) or `absolute`
+    /// Where the floor came from: `ratio` (`R·Q₀`, `Q₀` as `floor_base` says) or `absolute`
     /// (`--min-quality`).
     pub floor_source: &'static str,
     /// `R`, for a ratio floor.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub floor_ratio: Option<Real>,
+    /// What a ratio floor multiplies, when a grasp was found: `algorithm1` (`Q` of Algorithm 1's
+    /// grasp at this seed: objectives `first` and `quality`) or `starts_median` (the median `Q`
+    /// of Algorithm 1's grasps from the seeds of `floor_starts`: objective `regions`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor_base: Option<&'static str>,
+    /// Algorithm 1 from fixed seeds, whatever `--seed` (objective `regions`): the median of their
+    /// `Q` is the ratio floor's base, and their grasps are among the search's starts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor_starts: Option<FloorStartsReport>,
     /// `Q` of Algorithm 1's grasp, before the objective changed it.
     pub algorithm1_quality: Option<Real>,
     /// The region search's evidence, for `regions`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchEvidenceReport>,
+}
+
+/// `objective.floor_starts`: Algorithm 1 from the fixed seeds of the region search's floor.
+#[derive(Clone, Debug, Serialize)]
+pub struct FloorStartsReport {
+    /// The seeds, in order.
+    pub seeds: Vec<u64>,
+    /// `Q` of each seed's grasp (its certified lower bound without a hull), `null` where
+    /// Algorithm 1 found no force-closure grasp within its iteration bound.
+    pub qualities: Vec<Option<Real>>,
+    /// Their median over the seeds that found a grasp.
+    pub median_quality: Option<Real>,
 }
 
 /// `objective.search`: what the region search did and how close to the optimum it got.
@@ -332,6 +353,19 @@ fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveR
         floor: a.min_quality,
         floor_source,
         floor_ratio,
+        floor_base: a.floor_base.map(|b| match b {
+            FloorBase::Algorithm1 => "algorithm1",
+            FloorBase::StartsMedian => "starts_median",
+        }),
+        floor_starts: a.floor_starts.as_ref().map(|f| FloorStartsReport {
+            seeds: f.runs.iter().map(|&(seed, _)| seed).collect(),
+            qualities: f
+                .runs
+                .iter()
+                .map(|(_, r)| r.as_ref().map(|&(_, q)| q))
+                .collect(),
+            median_quality: f.median(),
+        }),
         algorithm1_quality: a.algorithm1_quality,
         search: a.region_search.as_ref().map(|r| {
             let bound = r.lattice.as_ref().map(|l| l.bound);

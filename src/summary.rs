@@ -124,9 +124,12 @@ fn header_lines(out: &mut String, a: &Analysis<'_>, settings: &AnalysisSettings)
         settings.mu(),
         a.space.torque_scale(),
         settings.rule(),
-        match settings.floor() {
-            QualityFloor::Ratio(r) => format!("q_min = {r}·Q"),
-            QualityFloor::Absolute(q) => format!("q_min = {q}"),
+        match (settings.floor(), settings.objective()) {
+            (QualityFloor::Ratio(r), crate::analysis::Objective::Regions) => {
+                format!("q_min = {r}·median Q")
+            }
+            (QualityFloor::Ratio(r), _) => format!("q_min = {r}·Q"),
+            (QualityFloor::Absolute(q), _) => format!("q_min = {q}"),
         },
         settings.search().method(),
         settings.objective(),
@@ -250,12 +253,22 @@ fn floor_line(out: &mut String, a: &Analysis<'_>) {
     let (Some(floor), Some(q1)) = (a.min_quality, a.algorithm1_quality) else {
         return;
     };
-    match a.floor {
-        QualityFloor::Ratio(r) => line!(
+    let median = a.floor_starts.as_ref().and_then(|f| f.median());
+    match (a.floor, a.floor_base, median) {
+        (QualityFloor::Ratio(r), Some(crate::analysis::FloorBase::StartsMedian), Some(m)) => {
+            let seeds = crate::analysis::FLOOR_SEEDS;
+            line!(
+                out,
+                "floor: q_min = {floor:.6} = {r}·the median Q of Algorithm 1's grasps from seeds {}–{} (median Q = {m:.6}, the same at every seed; this seed's grasp has Q = {q1:.6}); set it with --min-quality-ratio or --min-quality",
+                seeds.start(),
+                seeds.end()
+            )
+        }
+        (QualityFloor::Ratio(r), _, _) => line!(
             out,
             "floor: q_min = {floor:.6} = {r}·Q of Algorithm 1's grasp (Q = {q1:.6}); set it with --min-quality-ratio or --min-quality"
         ),
-        QualityFloor::Absolute(_) => line!(
+        (QualityFloor::Absolute(_), _, _) => line!(
             out,
             "floor: q_min = {floor:.6}, from --min-quality (Algorithm 1's grasp has Q = {q1:.6})"
         ),

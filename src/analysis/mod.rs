@@ -11,11 +11,11 @@ pub use check::{
     check_grasp, contacts_too_close, parse_contact, parse_grasp, ContactError, GraspCheck,
 };
 pub use pipeline::{
-    analyze, analyze_observed, analyze_prepared, prepare, Analysis, Prepared, Progress,
-    RegionBasisInfo, RegionSearchReport, Timings,
+    analyze, analyze_observed, analyze_prepared, prepare, Analysis, FloorBase, FloorStarts,
+    Prepared, Progress, RegionBasisInfo, RegionSearchReport, Timings,
 };
 pub(crate) use pipeline::{analyze_shared, Outcome};
 pub use settings::{
     AnalysisError, AnalysisSettings, AnalysisSettingsBuilder, ContactSpec, Objective, QualityFloor,
-    DEFAULT_QUALITY_CANDIDATES, DEFAULT_REGION_CANDIDATES,
+    DEFAULT_QUALITY_CANDIDATES, DEFAULT_REGION_CANDIDATES, FLOOR_SEEDS,
 };

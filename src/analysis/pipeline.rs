@@ -2,7 +2,7 @@
 //! check, timed stage by stage.
 
 use super::check::lp_beside_hull;
-use super::settings::{AnalysisError, AnalysisSettings, Objective, QualityFloor};
+use super::settings::{AnalysisError, AnalysisSettings, Objective, QualityFloor, FLOOR_SEEDS};
 use crate::basis::BasisSettings;
 use crate::boundary::{default_finger_width, default_spacing, sample_boundary, Boundary};
 use crate::closure::HullMethod;
@@ -15,8 +15,12 @@ use crate::regions::{
     ball_regions, boundary_fraction, contact_regions, subpolytope_regions, verify_regions_observed,
     ContactRegion, RegionRule, Verification,
 };
-use crate::synthesis::{find_grasp, improve_grasp, ContactPlan, Improvement, SearchOutcome};
+use crate::synthesis::{
+    find_grasp, improve_grasp, ContactPlan, Improvement, SearchOutcome, SearchSettings,
+};
 use crate::wrench::{WrenchSpace, WrenchTable};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 /// Wall-clock time of each stage.
@@ -27,7 +31,8 @@ pub struct Timings {
     /// Algorithm 1.
     pub synthesis: Duration,
     /// The objective after Algorithm 1: the hill climb on `Q` or the region search (which
-    /// computes the regions of the grasp it settles on, so that `icr` is then near zero).
+    /// computes the regions of the grasp it settles on, so that `icr` is then near zero), with
+    /// the region search's runs of Algorithm 1 from the seeds of its floor ([`FloorStarts`]).
     pub objective: Duration,
     /// Algorithm 2 on the final grasp, when the objective did not already compute its regions.
     pub icr: Duration,
@@ -63,8 +68,13 @@ pub struct Analysis<'m> {
     pub min_quality: Option<Real>,
     /// `Q` of Algorithm 1's grasp (before the objective replaced it), when one was found.
     pub algorithm1_quality: Option<Real>,
-    /// Where `min_quality` came from: a ratio of `algorithm1_quality` or an absolute value.
+    /// Where `min_quality` came from: a ratio (of what: `floor_base`) or an absolute value.
     pub floor: QualityFloor,
+    /// What a ratio floor multiplied, when the floor is a ratio and a grasp was found.
+    pub floor_base: Option<FloorBase>,
+    /// Algorithm 1 from the seeds [`FLOOR_SEEDS`], for the region search (its ratio floor and
+    /// more starts) when the analysis's own Algorithm 1 found a grasp.
+    pub floor_starts: Option<FloorStarts>,
     /// The ICRs: empty when no grasp was found, or when the grasp's `Q` is below an absolute
     /// floor (see [`Analysis::below_floor`]).
     pub regions: Vec<ContactRegion>,
@@ -76,6 +86,105 @@ pub struct Analysis<'m> {
     pub verification: Option<Verification>,
     /// Stage timings.
     pub timings: Timings,
+}
+
+/// What a ratio floor `q_min = R·Q₀` multiplies: where `Q₀` came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FloorBase {
+    /// `Q` of Algorithm 1's grasp at the analysis's seed: the paper's floor, for the objectives
+    /// `first` and `quality` (and for the region search when no seed of [`FLOOR_SEEDS`] found a
+    /// force-closure grasp).
+    Algorithm1,
+    /// The median `Q` of Algorithm 1's grasps from the seeds [`FLOOR_SEEDS`]
+    /// ([`FloorStarts::median`]): the region search's floor, the same whatever the analysis's
+    /// seed (`docs/regions.md` §4.6).
+    StartsMedian,
+}
+
+/// Algorithm 1 run from every seed of [`FLOOR_SEEDS`], with the analysis's other search settings:
+/// the median of their `Q` is the region search's ratio floor and their grasps join its starts,
+/// so that neither moves with the analysis's seed (`docs/regions.md` §4.6).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FloorStarts {
+    /// One run a seed, in seed order: the seed, and the force-closure grasp it found with its `Q`
+    /// (on long chains without a hull, the certified lower bound Algorithm 1 reports), or `None`
+    /// when it found none within the iteration bound.
+    pub runs: Vec<(u64, Option<(Vec<usize>, Real)>)>,
+}
+
+impl FloorStarts {
+    /// Runs Algorithm 1 from every seed of [`FLOOR_SEEDS`] with `settings`' method, iteration
+    /// bound and closure settings, on up to `threads` threads (the runs are independent, so the
+    /// answer does not depend on how many). `known` is a run already made with `settings` (the
+    /// analysis's own seed), taken as it is when its seed is one of them: Algorithm 1 is
+    /// deterministic.
+    pub fn new(
+        table: &WrenchTable,
+        boundary: &Boundary,
+        plan: &ContactPlan,
+        settings: &SearchSettings,
+        known: Option<&SearchOutcome>,
+        threads: usize,
+    ) -> FloorStarts {
+        let seeds: Vec<u64> = FLOOR_SEEDS.collect();
+        let run = |seed: u64| {
+            let found =
+                |o: &SearchOutcome| o.force_closure().map(|f| (f.grasp.to_vec(), f.quality));
+            match known {
+                Some(o) if seed == settings.seed() => found(o),
+                _ => found(&find_grasp(
+                    table,
+                    boundary,
+                    plan,
+                    &settings.with_seed(seed),
+                )),
+            }
+        };
+        let next = AtomicUsize::new(0);
+        let done = Mutex::new(vec![None; seeds.len()]);
+        std::thread::scope(|s| {
+            for _ in 0..threads.clamp(1, seeds.len()) {
+                s.spawn(|| loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&seed) = seeds.get(k) else { break };
+                    let r = run(seed);
+                    done.lock().unwrap_or_else(PoisonError::into_inner)[k] = Some(r);
+                });
+            }
+        });
+        let done = done.into_inner().unwrap_or_else(PoisonError::into_inner);
+        let runs = seeds
+            .into_iter()
+            .zip(done)
+            .map(|(seed, r)| (seed, r.expect("every seed is run")))
+            .collect();
+        FloorStarts { runs }
+    }
+
+    /// The median `Q` of the runs that found a grasp (the mean of the two middle ones for an
+    /// even count), `None` when none did.
+    pub fn median(&self) -> Option<Real> {
+        let mut q: Vec<Real> = self
+            .runs
+            .iter()
+            .filter_map(|(_, r)| r.as_ref().map(|&(_, q)| q))
+            .collect();
+        q.sort_by(Real::total_cmp);
+        let n = q.len();
+        match n {
+            0 => None,
+            _ if n % 2 == 1 => Some(q[n / 2]),
+            _ => Some(0.5 * (q[n / 2 - 1] + q[n / 2])),
+        }
+    }
+
+    /// The grasps found, in seed order.
+    pub fn grasps(&self) -> impl Iterator<Item = &[usize]> + '_ {
+        self.runs
+            .iter()
+            .filter_map(|(_, r)| r.as_ref().map(|(g, _)| g.as_slice()))
+    }
 }
 
 /// The facets the regions of a grasp were computed from (`docs/regions.md`).
@@ -274,7 +383,7 @@ fn apply_objective(
     p: &Prepared<'_>,
     search: &mut SearchOutcome,
     settings: &AnalysisSettings,
-    floor: Real,
+    (floor, floor_starts): (Real, Option<&FloorStarts>),
     observe: &mut dyn FnMut(Progress),
 ) -> ObjectiveOutcome {
     let closure = &settings.search.closure;
@@ -300,14 +409,22 @@ fn apply_objective(
             let rs = settings
                 .region_search
                 .around(floor, settings.candidates_for(table.dim()));
-            let starts = search_starts(
+            let mut starts = search_starts(
                 table,
                 boundary,
                 &search.grasp,
                 &search.hull,
                 settings.search.seed,
                 closure,
-            );
+            )
+            .to_vec();
+            // The fixed seeds' grasps, at least half of which reach a ratio floor of `R ≤ 1`,
+            // so that the search runs from the same grasps whatever the seed.
+            for g in floor_starts.iter().flat_map(|f| f.grasps()) {
+                if !starts.iter().any(|s| s == g) {
+                    starts.push(g.to_vec());
+                }
+            }
             let found = search_regions(table, boundary, &starts, &rs, &mut |p| {
                 observe(Progress::RegionSearch {
                     done: p.done,
@@ -466,6 +583,8 @@ pub(crate) struct Outcome {
     pub(crate) min_quality: Option<Real>,
     pub(crate) algorithm1_quality: Option<Real>,
     pub(crate) floor: QualityFloor,
+    pub(crate) floor_base: Option<FloorBase>,
+    pub(crate) floor_starts: Option<FloorStarts>,
     pub(crate) regions: Vec<ContactRegion>,
     pub(crate) region_basis: RegionBasisInfo,
     pub(crate) region_search: Option<RegionSearchReport>,
@@ -495,6 +614,8 @@ impl Outcome {
             min_quality: self.min_quality,
             algorithm1_quality: self.algorithm1_quality,
             floor: self.floor,
+            floor_base: self.floor_base,
+            floor_starts: self.floor_starts,
             regions: self.regions,
             region_basis: self.region_basis,
             region_search: self.region_search,
@@ -528,14 +649,37 @@ fn stages(
     let mut search = find_grasp(&p.table, &p.boundary, &plan, &settings.search);
     let t_algorithm1 = Instant::now();
     let closure = &settings.search.closure;
-    let floor = match (settings.floor, search.found, search.hull.quality) {
-        (QualityFloor::Absolute(q), _, _) => Some(q),
-        (QualityFloor::Ratio(r), true, Some(q)) => Some(r * q),
-        _ => None,
+    // The region search's floor and starts come from fixed seeds; the other objectives keep the
+    // paper's floor, `R·Q` of the grasp they start from.
+    let floor_starts = (settings.objective == Objective::Regions && search.found).then(|| {
+        FloorStarts::new(
+            &p.table,
+            &p.boundary,
+            &plan,
+            &settings.search,
+            Some(&search),
+            settings.region_search.threads(),
+        )
+    });
+    let (floor, floor_base) = match (settings.floor, search.force_closure()) {
+        (QualityFloor::Absolute(q), _) => (Some(q), None),
+        (QualityFloor::Ratio(r), Some(found)) => {
+            match floor_starts.as_ref().and_then(FloorStarts::median) {
+                Some(m) => (Some(r * m), Some(FloorBase::StartsMedian)),
+                None => (Some(r * found.quality), Some(FloorBase::Algorithm1)),
+            }
+        }
+        (QualityFloor::Ratio(_), None) => (None, None),
     };
     let algorithm1_quality = search.hull.quality.filter(|_| search.found);
     let objective = match (search.found, floor) {
-        (true, Some(floor)) => apply_objective(p, &mut search, settings, floor, observe),
+        (true, Some(floor)) => apply_objective(
+            p,
+            &mut search,
+            settings,
+            (floor, floor_starts.as_ref()),
+            observe,
+        ),
         _ => ObjectiveOutcome::default(),
     };
     let t2 = Instant::now();
@@ -574,6 +718,8 @@ fn stages(
         min_quality,
         algorithm1_quality,
         floor: settings.floor,
+        floor_base,
+        floor_starts,
         regions,
         region_basis,
         region_search: objective.region_search,

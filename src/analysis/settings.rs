@@ -128,11 +128,20 @@ crate::labels::labelled_enum!(Objective, "objective", {
 /// The quality every grasp chosen from the regions keeps: `q_min`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum QualityFloor {
-    /// `q_min = R·Q` of Algorithm 1's grasp, `0 < R ≤ 1` (the paper: `R = 1`).
+    /// `q_min = R·Q₀`, `0 < R ≤ 1` (the paper: `R = 1`). `Q₀` depends on the objective
+    /// ([`FloorBase`](super::FloorBase)): for [`Objective::Regions`], the median `Q` of Algorithm
+    /// 1's grasps from the seeds [`FLOOR_SEEDS`], whatever the analysis's seed
+    /// (`docs/regions.md` §4.6); for [`Objective::First`] and [`Objective::Quality`], `Q` of
+    /// Algorithm 1's grasp at the analysis's seed, as the paper has it.
     Ratio(Real),
     /// An absolute `q_min` (unit-free under the automatic torque scale).
     Absolute(Real),
 }
+
+/// The seeds of Algorithm 1's runs whose median `Q` is the region search's ratio floor, and whose
+/// grasps join its starts, whatever the analysis's own seed (`docs/regions.md` §4.6). Ten: the
+/// median of ten runs is the floor the seed-by-seed default gave half of the first ten seeds.
+pub const FLOOR_SEEDS: std::ops::RangeInclusive<u64> = 1..=10;
 
 /// Candidates the quality hill climb tries when no count is given.
 pub const DEFAULT_QUALITY_CANDIDATES: usize = 300;
@@ -176,7 +185,7 @@ impl Default for AnalysisSettings {
 impl AnalysisSettings {
     /// A builder with the defaults: μ = 0.5 (the paper's), automatic torque scale and spacing,
     /// automatic contacts, Algorithm 1 with seed 1 and at most 20 000 iterations, the `primitive`
-    /// rule, `q_min = Q`, no verification.
+    /// rule, the region search, `q_min = 1·Q₀` ([`QualityFloor::Ratio`]), no verification.
     pub fn builder() -> AnalysisSettingsBuilder {
         AnalysisSettingsBuilder {
             s: AnalysisSettings {
@@ -225,7 +234,8 @@ impl AnalysisSettings {
     pub fn rule(&self) -> RegionRule {
         self.rule
     }
-    /// `R` in `q_min = R·Q`, when the floor is a ratio.
+    /// `R` in `q_min = R·Q₀`, when the floor is a ratio ([`QualityFloor::Ratio`] says what `Q₀`
+    /// is).
     pub fn min_quality_ratio(&self) -> Option<Real> {
         match self.floor {
             QualityFloor::Ratio(r) => Some(r),
@@ -352,7 +362,8 @@ impl AnalysisSettingsBuilder {
         self.s.rule = r;
         self
     }
-    /// `R` in `q_min = R·Q`, `0 < R ≤ 1`; conflicts with [`Self::min_quality`].
+    /// `R` in `q_min = R·Q₀`, `0 < R ≤ 1` (`Q₀`: [`QualityFloor::Ratio`]); conflicts with
+    /// [`Self::min_quality`].
     pub fn min_quality_ratio(mut self, r: Real) -> Self {
         self.s.floor = QualityFloor::Ratio(r);
         self.ratio_set = true;

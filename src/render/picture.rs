@@ -167,9 +167,13 @@ fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
         return format!("{letter}FC grasp, Q = {q:.4} below q_min = {floor:.4}: no ICRs");
     }
     if analysis.region_search.is_some() {
-        let floor = match analysis.floor {
-            crate::analysis::QualityFloor::Ratio(r) => format!("q_min = {r}·Q of Algorithm 1"),
-            crate::analysis::QualityFloor::Absolute(_) => "q_min given".to_string(),
+        let floor = match (analysis.floor, analysis.floor_base) {
+            (
+                crate::analysis::QualityFloor::Ratio(r),
+                Some(crate::analysis::FloorBase::StartsMedian),
+            ) => format!("q_min = {r}·median Q of Algorithm 1"),
+            (crate::analysis::QualityFloor::Ratio(r), _) => format!("q_min = {r}·Q of Algorithm 1"),
+            (crate::analysis::QualityFloor::Absolute(_), _) => "q_min given".to_string(),
         };
         return format!("{letter}chosen for its regions ({floor}) and its ICRs");
     }

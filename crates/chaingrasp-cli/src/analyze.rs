@@ -38,7 +38,9 @@ pub(crate) struct AnalyzeArgs {
     /// (Algorithm 2 as printed).
     #[arg(long, default_value = "primitive", value_parser = label::<RegionRule>)]
     pub(crate) rule: RegionRule,
-    /// R in q_min = R·Q, 0 < R ≤ 1 [default: 1].
+    /// R in q_min = R·Q₀, 0 < R ≤ 1 [default: 1]. Q₀: for `--objective regions`, the median Q
+    /// of Algorithm 1's grasps from seeds 1–10, whatever --seed; for `first` and `quality`, Q of
+    /// Algorithm 1's grasp at --seed (the paper's).
     #[arg(long, allow_negative_numbers = true, conflicts_with = "min_quality")]
     pub(crate) min_quality_ratio: Option<f64>,
     /// An absolute quality floor q_min > 0 (unit-free under the default torque scale): every

@@ -984,7 +984,9 @@ fn run<'py>(
 ///
 /// `mu`: friction coefficient. `seed`: the random stream's seed. `contacts`: "auto", a total N,
 /// "BODY=K,..." or a dict body -> count. `rule`: "primitive" or "paper". `min_quality_ratio`: R
-/// in q_min = R·Q, 0 < R <= 1. `min_quality`: an absolute q_min, whatever grasp is chosen
+/// in q_min = R·Q0, 0 < R <= 1 (Q0: for objective "regions" the median Q of Algorithm 1's grasps
+/// from seeds 1-10, whatever `seed`; otherwise Q of Algorithm 1's grasp at `seed`).
+/// `min_quality`: an absolute q_min, whatever grasp is chosen
 /// (excludes `min_quality_ratio`). `objective`: "first" (the paper's pipeline), "quality" (a
 /// seeded hill climb that raises Q before the regions) or "regions" (a search for the grasp whose
 /// weakest region is largest at the floor). `search`: "paper" or "random". `verify`: grasps to
