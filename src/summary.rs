@@ -217,8 +217,13 @@ fn times_line(out: &mut String, a: &Analysis<'_>) {
     let t = &a.timings;
     let objective = match objective_name(a) {
         Some("region search") => format!(
-            ", region search {:.2} ms (the regions of its grasps included)",
-            ms(t.objective)
+            ", region search {:.2} ms (the regions of its grasps{} included)",
+            ms(t.objective),
+            if a.floor_starts.is_some() {
+                " and Algorithm 1 from the floor's seeds"
+            } else {
+                ""
+            }
         ),
         Some(_) => format!(", climb on Q {:.2} ms", ms(t.objective)),
         None => String::new(),
@@ -259,7 +264,7 @@ fn floor_line(out: &mut String, a: &Analysis<'_>) {
             let seeds = crate::analysis::FLOOR_SEEDS;
             line!(
                 out,
-                "floor: q_min = {floor:.6} = {r}·the median Q of Algorithm 1's grasps from seeds {}–{} (median Q = {m:.6}, the same at every seed; this seed's grasp has Q = {q1:.6}); set it with --min-quality-ratio or --min-quality",
+                "floor: q_min = {floor:.6} = {r}·{m:.6}, the median Q of Algorithm 1's grasps from seeds {}–{}, the same at every seed (this seed's grasp has Q = {q1:.6}); set it with --min-quality-ratio or --min-quality",
                 seeds.start(),
                 seeds.end()
             )

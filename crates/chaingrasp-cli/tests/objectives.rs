@@ -89,8 +89,12 @@ fn analyze_with_no_options_searches_for_regions_and_reports_its_evidence() {
     assert_eq!(o["name"], "regions");
     assert_eq!(o["floor_source"], "ratio");
     assert_eq!(o["floor_ratio"], 1.0);
-    // The default floor is Algorithm 1's own Q (R = 1).
-    assert_eq!(o["floor"], o["algorithm1_quality"]);
+    // The default floor is the median Q of Algorithm 1's grasps from the fixed seeds (R = 1),
+    // whatever --seed.
+    assert_eq!(o["floor_base"], "starts_median");
+    assert_eq!(o["floor"], o["floor_starts"]["median_quality"]);
+    let seeds: Vec<u64> = (1..=10).collect();
+    assert_eq!(o["floor_starts"]["seeds"], serde_json::json!(seeds));
     assert_eq!(o["floor"], r["settings"]["min_quality"]);
     let s = &o["search"];
     let n = s["candidates"].as_u64().unwrap();
@@ -116,7 +120,10 @@ fn analyze_with_no_options_searches_for_regions_and_reports_its_evidence() {
     let o = run(&["analyze", m.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("floor: q_min ="), "{text}");
-    assert!(text.contains("of Algorithm 1's grasp"), "{text}");
+    assert!(
+        text.contains("median Q of Algorithm 1's grasps from seeds 1–10"),
+        "{text}"
+    );
     assert!(text.contains("bound: no ICR set"), "{text}");
 }
 
