@@ -1,7 +1,10 @@
 //! A given grasp: contacts written `BODY:INDEX`, and the grasp decided by the hull and by LP.
 
 use crate::boundary::Boundary;
-use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
+use crate::closure::{
+    hull_analysis, lp_analysis, quick_closure, ClosureSettings, HullAnalysis, LpAnalysis,
+    QuickClosure,
+};
 use crate::math::Real;
 use crate::model::PlanarModel;
 use crate::wrench::WrenchTable;
@@ -163,6 +166,55 @@ pub fn check_grasp(table: &WrenchTable, grasp: &[usize], closure: &ClosureSettin
     let hull = hull_analysis(&table.grasp_primitives(grasp), table.dim(), closure);
     let lp = lp_beside_hull(table, grasp, &hull, closure);
     GraspCheck { hull, lp }
+}
+
+/// Grasps [`check_many`] decides on one thread before it starts others: below this, starting a
+/// thread costs more than the hulls.
+const MANY_PER_THREAD: usize = 64;
+
+/// The hull test of many grasps at once (global indices into `Ω`, each as [`check_grasp`] takes
+/// it), on up to `threads` threads: `Q` of each force-closure grasp, `None` for the others. The
+/// verdict is [`check_grasp`]'s hull verdict; `Q` is its hull's to a relative `1e-9`. One build of
+/// the small hull ([`quick_closure`]) decides what it can: a grasp it shows not force-closure, as
+/// the hull would, and a force-closure grasp it serves (2–8 dimensions, at most 32 rows, in
+/// general position, the origin clear of every facet's hyperplane), whose facets are Qhull's to
+/// round-off; Qhull decides the rest. Each grasp is decided on its own, so the answer does not
+/// depend on `threads`.
+pub fn check_many(
+    table: &WrenchTable,
+    grasps: &[Vec<usize>],
+    closure: &ClosureSettings,
+    threads: usize,
+) -> Vec<Option<Real>> {
+    let one = |g: &Vec<usize>| {
+        let w = table.grasp_primitives(g);
+        match quick_closure(&w, table.dim(), closure) {
+            QuickClosure::NotForceClosure => None,
+            QuickClosure::ForceClosure(q) => Some(q),
+            _ => {
+                let h = hull_analysis(&w, table.dim(), closure);
+                h.quality.filter(|_| h.verdict.is_force_closure())
+            }
+        }
+    };
+    let threads = threads.clamp(1, grasps.len().div_ceil(MANY_PER_THREAD).max(1));
+    if threads == 1 {
+        return grasps.iter().map(one).collect();
+    }
+    let chunk = grasps.len().div_ceil(threads);
+    std::thread::scope(|s| {
+        let handles: Vec<_> = grasps
+            .chunks(chunk)
+            .map(|part| s.spawn(move || part.iter().map(one).collect::<Vec<_>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| match h.join() {
+                Ok(r) => r,
+                Err(panic) => std::panic::resume_unwind(panic),
+            })
+            .collect()
+    })
 }
 
 /// The LP test of a grasp whose hull analysis is `hull`, with the ray quality measured along the

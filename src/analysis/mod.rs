@@ -8,7 +8,8 @@ mod pipeline;
 mod settings;
 
 pub use check::{
-    check_grasp, contacts_too_close, parse_contact, parse_grasp, ContactError, GraspCheck,
+    check_grasp, check_many, contacts_too_close, parse_contact, parse_grasp, ContactError,
+    GraspCheck,
 };
 pub use pipeline::{
     analyze, analyze_observed, analyze_prepared, prepare, Analysis, FloorBase, FloorStarts,

@@ -172,6 +172,49 @@ pub fn clearly_not_force_closure(w: &[Real], dim: usize, settings: &ClosureSetti
         .is_some_and(|q| q < (settings.tolerance() - 1e-12) * scale)
 }
 
+/// What one build of this module's hull tells of a grasp's force closure ([`quick_closure`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum QuickClosure {
+    /// Not force-closure, shown as [`clearly_not_force_closure`] shows it: [`hull_analysis`]
+    /// says so too.
+    NotForceClosure,
+    /// Force-closure with this `Q`, the answer of [`small_hull_analysis`] without Qhull: the
+    /// verdict and `Q` of [`hull_analysis`] to round-off (relative `1e-9` in the tests).
+    ForceClosure(Real),
+    /// Neither shown here: [`hull_analysis`] decides.
+    Undecided,
+}
+
+/// [`clearly_not_force_closure`] and [`small_hull_analysis`]'s verdict and `Q` from one build of
+/// this module's hull, for deciding many grasps (`analysis::check_many`). Force closure is
+/// answered only where [`small_hull_analysis`] would answer without Qhull (no facet's
+/// hyperplane within `1e-9` of the origin) and `Q` clears the hull test's threshold by more than
+/// round-off (`1e-12·scale`, as for refusals), so that Qhull's verdict is the same.
+pub fn quick_closure(w: &[Real], dim: usize, settings: &ClosureSettings) -> QuickClosure {
+    if super::strictly_separated(w, dim) {
+        return QuickClosure::NotForceClosure;
+    }
+    let Some(h) = build_small(w, dim, settings, false) else {
+        return QuickClosure::Undecided;
+    };
+    let scale = wrench_scale(w);
+    let Some(q) = h.quality else {
+        return QuickClosure::Undecided;
+    };
+    let threshold = settings.tolerance() * scale;
+    if q < threshold - 1e-12 * scale {
+        return QuickClosure::NotForceClosure;
+    }
+    // The strict build refuses exactly this: the origin on a facet's hyperplane, where Qhull may
+    // answer from its perturbation.
+    let on_origin = h.offsets().iter().any(|o| o.abs() <= DEGENERATE * scale);
+    if on_origin || q <= threshold + 1e-12 * scale {
+        return QuickClosure::Undecided;
+    }
+    QuickClosure::ForceClosure(q)
+}
+
 fn build_small(
     wrenches: &[Real],
     dim: usize,

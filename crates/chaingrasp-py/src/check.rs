@@ -347,7 +347,9 @@ pub fn check(
 /// `force_closure` (bool) and `quality` (float64, Q when force-closure, NaN otherwise), what
 /// `check(model, grasps[i])` gives as `hull_force_closure` and `quality` (`check` has the rest:
 /// the hull's facets and rank, and the LP side). A grasp shown not force-closure without Qhull
-/// (as `check` shows it) gets no hull.
+/// (as `check` shows it) gets no hull, and a force-closure grasp the small hull serves (up to
+/// 8 dimensions and 32 wrenches, in general position) gets its Q, which is Qhull's to a relative
+/// 1e-9 (`check` keeps Qhull's, bit for bit).
 /// `mu` and `torque_scale` as for `check` (one wrench table serves every grasp). `jobs`: worker
 /// threads (default: all cores).
 #[pyfunction]
@@ -415,32 +417,9 @@ pub fn check_many<'py>(
     Ok(d)
 }
 
-/// `Q` of every force-closure grasp (None for the others), split over `jobs` threads in
-/// contiguous chunks. A grasp shown not force-closure without Qhull
-/// (`closure::clearly_not_force_closure`) is not, as its hull would say, so it needs no hull.
+/// `Q` of every force-closure grasp (None for the others), over `jobs` threads: the library's
+/// `check_many` (the small hull's answer where it serves, Qhull's elsewhere).
 fn decide_all(stage: &Stage, grasps: &[Vec<usize>], jobs: usize) -> Vec<Option<f64>> {
     let table = &stage.cell.borrow_dependent().table;
-    let closure = stage.settings.search().closure();
-    let one = |g: &Vec<usize>| {
-        let w = table.grasp_primitives(g);
-        if clearly_not_force_closure(&w, table.dim(), closure) {
-            return None;
-        }
-        let h = hull_analysis(&w, table.dim(), closure);
-        h.verdict.is_force_closure().then_some(h.quality).flatten()
-    };
-    let chunk = grasps.len().div_ceil(jobs.max(1)).max(1);
-    if jobs <= 1 || grasps.len() < 64 {
-        return grasps.iter().map(one).collect();
-    }
-    std::thread::scope(|s| {
-        let handles: Vec<_> = grasps
-            .chunks(chunk)
-            .map(|part| s.spawn(move || part.iter().map(one).collect::<Vec<_>>()))
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().expect("a hull analysis does not panic"))
-            .collect()
-    })
+    chaingrasp::stages::analysis::check_many(table, grasps, stage.settings.search().closure(), jobs)
 }

@@ -189,7 +189,10 @@ def test_check_reuses_the_models_table_and_check_many_agrees():
         for k, g in enumerate(grasps):
             c = chaingrasp.check(m, g, **kw)
             assert many["force_closure"][k] == c.hull_force_closure
-            assert (np.isnan(many["quality"][k]) and c.quality is None) or many["quality"][k] == c.quality
+            # check_many takes the small hull's Q where it serves: Qhull's to a relative 1e-9.
+            assert (np.isnan(many["quality"][k]) and c.quality is None) or abs(
+                many["quality"][k] - c.quality
+            ) <= 1e-9 * c.quality
         assert many["force_closure"][0]
         # Both answers occur, so the separation shortcut and the hull are both exercised.
         assert 0 < many["force_closure"].sum() < len(grasps)
