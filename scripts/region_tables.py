@@ -73,13 +73,16 @@ def spread(names, pool):
 
 def floor(names, pool):
     """The default run at seeds 1-10: its floor (median, smallest and largest), where the floor
-    came from, the weakest region at every seed, their mean and minimum, and the seed spread
-    (smallest / largest weakest region; 1 when every seed gives the same)."""
+    came from, the weakest region at every seed, their mean and minimum, the seed spread
+    (smallest / largest weakest region; 1 when every seed gives the same) and the mean user CPU
+    seconds of a run."""
     print("| model | floor source | floor, median of seeds 1–10 | smallest–largest | "
-          "weakest, seeds 1–10 | mean | min | spread |")
-    print("|---|---|---:|---|---|---:|---:|---:|")
+          "weakest, seeds 1–10 | mean | min | spread | CPU s |")
+    print("|---|---|---:|---|---|---:|---:|---:|---:|")
     for m in models(names):
-        runs = list(pool.map(lambda s: analyze(m, "--seed", str(s))[0], range(1, 11)))
+        timed = list(pool.map(lambda s: analyze(m, "--seed", str(s)), range(1, 11)))
+        runs = [r for r, _ in timed]
+        cpu = sum(c for _, c in timed) / len(timed)
         floors = sorted(r["objective"]["floor"] for r in runs)
         w = [weakest(r) or 0.0 for r in runs]
         o = runs[0]["objective"]
@@ -90,7 +93,7 @@ def floor(names, pool):
         sp = f"{min(w) / max(w):.2f}" if max(w) > 0 else "—"
         print(f"| {os.path.basename(m)[:-5]} | {source} | {med:.5f} | "
               f"{floors[0]:.5f}–{floors[-1]:.5f} | {' '.join(fmt(x) for x in w)} | "
-              f"{fmt(sum(w) / len(w))} | {fmt(min(w))} | {sp} |", flush=True)
+              f"{fmt(sum(w) / len(w))} | {fmt(min(w))} | {sp} | {cpu:.2f} |", flush=True)
 
 
 def verify(names, pool):
