@@ -58,7 +58,12 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let n = grasps
                     .iter()
-                    .filter(|g| check_grasp(&p.table, g, &closure).hull.verdict.is_force_closure())
+                    .filter(|g| {
+                        check_grasp(&p.table, g, &closure)
+                            .hull
+                            .verdict
+                            .is_force_closure()
+                    })
                     .count();
                 black_box(n)
             })

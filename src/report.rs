@@ -358,11 +358,11 @@ fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveR
             FloorBase::StartsMedian => "starts_median",
         }),
         floor_starts: a.floor_starts.as_ref().map(|f| FloorStartsReport {
-            seeds: f.runs.iter().map(|&(seed, _)| seed).collect(),
+            seeds: f.runs.iter().map(|r| r.seed).collect(),
             qualities: f
                 .runs
                 .iter()
-                .map(|(_, r)| r.as_ref().map(|&(_, q)| q))
+                .map(|r| r.found.as_ref().map(|&(_, q)| q))
                 .collect(),
             median_quality: f.median(),
         }),

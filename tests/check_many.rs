@@ -54,7 +54,11 @@ fn check_many_agrees_with_qhull_to_1e_9() {
         let model = load_urdf(&model_path(name), &LoadOptions::default()).unwrap();
         let p = prepare(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
         let plan = ContactPlan::auto(&model);
-        let n = if name == "folding-ruler.urdf" { 60 } else { 300 };
+        let n = if name == "folding-ruler.urdf" {
+            60
+        } else {
+            300
+        };
         let all = grasps(&p, &plan, n, 11);
         let many = check_many(&p.table, &all, &closure, 1);
         let (mut fc, mut served) = (0, 0);
@@ -65,7 +69,10 @@ fn check_many_agrees_with_qhull_to_1e_9() {
             let what = format!("{name}, grasp {k} {g:?}");
             match (many[k], want) {
                 (Some(q), Some(qq)) => {
-                    assert!((q - qq).abs() <= 1e-9 * qq, "{what}: Q {q} against Qhull's {qq}");
+                    assert!(
+                        (q - qq).abs() <= 1e-9 * qq,
+                        "{what}: Q {q} against Qhull's {qq}"
+                    );
                     fc += 1;
                 }
                 (None, None) => {}
@@ -83,7 +90,10 @@ fn check_many_agrees_with_qhull_to_1e_9() {
         // Both answers occur, and the small hull answers for most force-closure grasps, so the
         // shortcut is what was checked.
         assert!(fc > 0 && fc < all.len(), "{name}: {fc} of {}", all.len());
-        assert!(served * 2 >= fc, "{name}: the small hull served {served} of {fc}");
+        assert!(
+            served * 2 >= fc,
+            "{name}: the small hull served {served} of {fc}"
+        );
         assert_eq!(
             check_many(&p.table, &all, &closure, 3),
             many,

@@ -2,7 +2,7 @@
 //! a ratio floor multiplies the median `Q` of Algorithm 1's grasps from the fixed seeds
 //! `FLOOR_SEEDS`, whatever the analysis's seed; an absolute floor is taken as given; the paper's
 //! pipeline and the climb on `Q` keep `R·Q` of Algorithm 1's grasp at their seed.
-use chaingrasp::stages::analysis::{FloorBase, FloorStarts, FLOOR_SEEDS};
+use chaingrasp::stages::analysis::{FloorBase, FloorRun, FloorStarts, FLOOR_SEEDS};
 use chaingrasp::stages::model::{load_urdf, LoadOptions};
 use chaingrasp::{analyze, AnalysisSettings, CoveredPoints, Objective, PlanarModel};
 mod common;
@@ -14,9 +14,7 @@ fn load(name: &str) -> PlanarModel {
 
 /// The region search at a small count (the floor does not depend on it), at `seed`.
 fn regions(seed: u64) -> chaingrasp::AnalysisSettingsBuilder {
-    AnalysisSettings::builder()
-        .seed(seed)
-        .candidates(Some(120))
+    AnalysisSettings::builder().seed(seed).candidates(Some(120))
 }
 
 /// `Q` of Algorithm 1's grasp at `seed`, from the paper's pipeline: computed apart from the
@@ -56,7 +54,11 @@ fn default_floor_is_the_same_at_every_seed() {
         for seed in [1, 2, 3, 4, 23] {
             let a = analyze(&model, &regions(seed).build().unwrap()).unwrap();
             let floor = a.min_quality.unwrap();
-            assert_eq!(a.floor_base, Some(FloorBase::StartsMedian), "{name} seed {seed}");
+            assert_eq!(
+                a.floor_base,
+                Some(FloorBase::StartsMedian),
+                "{name} seed {seed}"
+            );
             assert!(
                 (floor - expected).abs() <= 1e-12 * expected,
                 "{name} seed {seed}: floor {floor}, the median of seeds 1–10 is {expected}"
@@ -82,7 +84,11 @@ fn default_floor_is_the_same_at_every_seed() {
 fn a_ratio_multiplies_the_median() {
     let model = load("paper-3link.urdf");
     let one = analyze(&model, &regions(2).build().unwrap()).unwrap();
-    let s = regions(2).min_quality_ratio(0.5).verify(300).build().unwrap();
+    let s = regions(2)
+        .min_quality_ratio(0.5)
+        .verify(300)
+        .build()
+        .unwrap();
     let half = analyze(&model, &s).unwrap();
     let m = one.floor_starts.as_ref().unwrap().median().unwrap();
     assert_eq!(half.floor_base, Some(FloorBase::StartsMedian));
@@ -142,7 +148,10 @@ fn the_median_skips_seeds_without_a_grasp() {
         runs: q
             .iter()
             .enumerate()
-            .map(|(k, q)| (k as u64 + 1, q.map(|q| (vec![k], q))))
+            .map(|(k, q)| FloorRun {
+                seed: k as u64 + 1,
+                found: q.map(|q| (vec![k], q)),
+            })
             .collect(),
     };
     assert_eq!(

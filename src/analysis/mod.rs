@@ -12,8 +12,8 @@ pub use check::{
     GraspCheck,
 };
 pub use pipeline::{
-    analyze, analyze_observed, analyze_prepared, prepare, Analysis, FloorBase, FloorStarts,
-    Prepared, Progress, RegionBasisInfo, RegionSearchReport, Timings,
+    analyze, analyze_observed, analyze_prepared, prepare, Analysis, FloorBase, FloorRun,
+    FloorStarts, Prepared, Progress, RegionBasisInfo, RegionSearchReport, Timings,
 };
 pub(crate) use pipeline::{analyze_shared, Outcome};
 pub use settings::{

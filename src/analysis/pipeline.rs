@@ -107,10 +107,19 @@ pub enum FloorBase {
 /// so that neither moves with the analysis's seed (`docs/regions.md` §4.6).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FloorStarts {
-    /// One run a seed, in seed order: the seed, and the force-closure grasp it found with its `Q`
-    /// (on long chains without a hull, the certified lower bound Algorithm 1 reports), or `None`
-    /// when it found none within the iteration bound.
-    pub runs: Vec<(u64, Option<(Vec<usize>, Real)>)>,
+    /// One run a seed, in seed order.
+    pub runs: Vec<FloorRun>,
+}
+
+/// One run of Algorithm 1 of [`FloorStarts`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct FloorRun {
+    /// Its seed.
+    pub seed: u64,
+    /// The force-closure grasp it found and its `Q` (on long chains without a hull, the
+    /// certified lower bound Algorithm 1 reports), or `None` when it found none within the
+    /// iteration bound.
+    pub found: Option<(Vec<usize>, Real)>,
 }
 
 impl FloorStarts {
@@ -157,7 +166,10 @@ impl FloorStarts {
         let runs = seeds
             .into_iter()
             .zip(done)
-            .map(|(seed, r)| (seed, r.expect("every seed is run")))
+            .map(|(seed, found)| FloorRun {
+                seed,
+                found: found.expect("every seed is run"),
+            })
             .collect();
         FloorStarts { runs }
     }
@@ -168,7 +180,7 @@ impl FloorStarts {
         let mut q: Vec<Real> = self
             .runs
             .iter()
-            .filter_map(|(_, r)| r.as_ref().map(|&(_, q)| q))
+            .filter_map(|r| r.found.as_ref().map(|&(_, q)| q))
             .collect();
         q.sort_by(Real::total_cmp);
         let n = q.len();
@@ -183,7 +195,7 @@ impl FloorStarts {
     pub fn grasps(&self) -> impl Iterator<Item = &[usize]> + '_ {
         self.runs
             .iter()
-            .filter_map(|(_, r)| r.as_ref().map(|(g, _)| g.as_slice()))
+            .filter_map(|r| r.found.as_ref().map(|(g, _)| g.as_slice()))
     }
 }
 
