@@ -79,15 +79,14 @@ fn contacts_and_regions_of_every_shipped_model_stand_a_finger_apart() {
 }
 
 /// With points-only fingers (the paper's behaviour, still what a width of 0 gives) the pliers'
-/// regions come within 1.6 mm of each other across the crotch, where no two fingers fit; with the
-/// default width they stand apart.
+/// regions come within 0.7 mm of each other across the crotch at the default count, where no two
+/// fingers fit; with the default width they stand apart.
 #[test]
 fn a_width_of_zero_is_the_papers_behaviour_and_lets_regions_meet() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/pliers.urdf");
     let model = load_urdf(path.as_ref(), &LoadOptions::default()).unwrap();
     let with = |w| {
         AnalysisSettings::builder()
-            .candidates(Some(100))
             .finger_width(w)
             .build()
             .unwrap()
