@@ -143,7 +143,10 @@ fn independent_basis(posed: &PosedModel, joint: &str, value: Real, lambda: Real)
 #[test]
 fn a_four_bars_quality_and_regions_match_a_basis_built_through_its_driving_joint() {
     let model = load("locking-pliers");
+    // Algorithm 2 on the whole hull, which the regions below are computed with in the other
+    // basis (the region search's regions may come from a sub-polytope instead).
     let settings = AnalysisSettings::builder()
+        .objective(Objective::First)
         .min_quality_ratio(0.9)
         .build()
         .unwrap();
