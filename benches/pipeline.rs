@@ -9,6 +9,7 @@ mod common;
 
 use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
 use chaingrasp::stages::boundary::{default_spacing, sample_boundary};
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{
     hull_analysis, lp_verdict, small_hull_analysis, ClosureSettings,
 };
@@ -132,21 +133,27 @@ fn hull_and_lp(c: &mut Criterion) {
     let grasps: Vec<_> = cases.iter().map(fc_wrenches).collect();
     for (case, (w, d)) in cases.iter().zip(&grasps) {
         hull.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
-            b.iter(|| black_box(hull_analysis(w, *d, &closure).facets.len()))
+            b.iter(|| black_box(hull_analysis(Wrenches::new(w, *d), &closure).facets.len()))
         });
     }
     hull.finish();
     let mut small = c.benchmark_group("small_hull_test");
     for (case, (w, d)) in cases.iter().zip(&grasps) {
         small.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
-            b.iter(|| black_box(small_hull_analysis(w, *d, &closure).facets.len()))
+            b.iter(|| {
+                black_box(
+                    small_hull_analysis(Wrenches::new(w, *d), &closure)
+                        .facets
+                        .len(),
+                )
+            })
         });
     }
     small.finish();
     let mut lp = c.benchmark_group("lp_test");
     for (case, (w, d)) in cases.iter().zip(&grasps) {
         lp.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
-            b.iter(|| black_box(lp_verdict(w, *d, &closure).margin))
+            b.iter(|| black_box(lp_verdict(Wrenches::new(w, *d), &closure).margin))
         });
     }
     lp.finish();

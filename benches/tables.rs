@@ -10,6 +10,7 @@ mod common;
 
 use chaingrasp::stages::analysis::analyze;
 use chaingrasp::stages::boundary::Boundary;
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, lp_verdict, strictly_separated, ClosureSettings};
 use chaingrasp::stages::regions::{contact_regions, ContactRegion, RegionRule};
 use chaingrasp::stages::synthesis::{find_grasp, SearchMethod};
@@ -198,9 +199,13 @@ fn chains_and_peer(links: &[usize]) {
             icr.push(ms(t));
             let w = table.grasp_primitives(&out.grasp);
             let closure = ClosureSettings::default();
-            let (t, _) = best_of(1, || hull_analysis(&w, table.dim(), &closure));
+            let (t, _) = best_of(1, || {
+                hull_analysis(Wrenches::new(&w, table.dim()), &closure)
+            });
             hull_ms.push(ms(t));
-            let (t, _) = best_of(reps, || lp_verdict(&w, table.dim(), &closure));
+            let (t, _) = best_of(reps, || {
+                lp_verdict(Wrenches::new(&w, table.dim()), &closure)
+            });
             lp_ms.push(ms(t));
             if n <= 6 {
                 search = search.with_method(SearchMethod::Paper);
@@ -257,11 +262,11 @@ fn scaling_links() {
                 .map(|&b| rng.random_range(boundary.body_range(b)))
                 .collect();
             let w = table.grasp_primitives(&g);
-            if strictly_separated(&w, table.dim()) {
+            if strictly_separated(Wrenches::new(&w, table.dim())) {
                 continue;
             }
             lps += 1;
-            if lp_verdict(&w, table.dim(), &closure)
+            if lp_verdict(Wrenches::new(&w, table.dim()), &closure)
                 .verdict
                 .is_force_closure()
             {
@@ -270,7 +275,7 @@ fn scaling_links() {
         };
         let search_ms = ms(t.elapsed());
         let w = table.grasp_primitives(&grasp);
-        let (lp_t, _) = best_of(3, || lp_verdict(&w, table.dim(), &closure));
+        let (lp_t, _) = best_of(3, || lp_verdict(Wrenches::new(&w, table.dim()), &closure));
         let (hull_t, facets, per_prim, a2) = if n <= 10 {
             // The hull itself, whatever the dimension.
             let always = ClosureSettings::builder()
@@ -278,7 +283,7 @@ fn scaling_links() {
                 .build()
                 .expect("valid");
             let t = Instant::now();
-            let h = hull_analysis(&w, table.dim(), &always);
+            let h = hull_analysis(Wrenches::new(&w, table.dim()), &always);
             let hull_t = t.elapsed();
             let mut counts = vec![0usize; w.len() / table.dim()];
             for f in &h.facets {

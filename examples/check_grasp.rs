@@ -2,6 +2,7 @@
 //!
 //! Run: `cargo run --example check_grasp`
 use chaingrasp::stages::boundary::{default_spacing, sample_boundary};
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, lp_verdict, ClosureSettings};
 use chaingrasp::stages::kinematics::PosedModel;
 use chaingrasp::stages::model::{load_urdf, Configuration, LoadOptions};
@@ -23,8 +24,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let wrenches = table.grasp_primitives(&grasp);
     let settings = ClosureSettings::default();
-    let hull = hull_analysis(&wrenches, table.dim(), &settings);
-    let lp = lp_verdict(&wrenches, table.dim(), &settings);
+    let hull = hull_analysis(Wrenches::new(&wrenches, table.dim()), &settings);
+    let lp = lp_verdict(Wrenches::new(&wrenches, table.dim()), &settings);
     println!(
         "hull: {} (Q = {:?}); LP: {} (margin {:?})",
         hull.verdict, hull.quality, lp.verdict, lp.margin

@@ -15,6 +15,7 @@
 //! Run: `cargo run --release --example hull_budget -- chain10.urdf chain12.urdf ...`
 use chaingrasp::stages::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
 use chaingrasp::stages::basis::BasisSettings;
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis_within, ClosureSettings};
 use chaingrasp::stages::model::{load_urdf, LoadOptions};
 use chaingrasp::stages::objective::region_outcome;
@@ -140,7 +141,7 @@ fn main() {
         growth(&w, d);
         for &b in &budgets {
             let t = Instant::now();
-            let r = hull_analysis_within(&w, d, &ClosureSettings::default(), b);
+            let r = hull_analysis_within(Wrenches::new(&w, d), &ClosureSettings::default(), b);
             let ms = t.elapsed().as_secs_f64() * 1e3;
             match r {
                 Ok(h) => println!(

@@ -6,6 +6,7 @@
 //!
 //! Run: `cargo run --release --example small_hull [N]`. Exits non-zero on any disagreement.
 use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, try_small_hull, ClosureSettings, HullAnalysis};
 use chaingrasp::stages::model::{load_urdf, LoadOptions};
 use chaingrasp::stages::synthesis::ContactPlan;
@@ -74,10 +75,10 @@ fn main() {
                 .collect();
             let w = p.table.grasp_primitives(&g);
             let t = Instant::now();
-            let q = hull_analysis(&w, d, &closure);
+            let q = hull_analysis(Wrenches::new(&w, d), &closure);
             t_q += t.elapsed();
             let t = Instant::now();
-            let s = try_small_hull(&w, d, &closure);
+            let s = try_small_hull(Wrenches::new(&w, d), &closure);
             t_s += t.elapsed();
             fc += usize::from(q.verdict.is_force_closure());
             most = most.max(q.facets.len());

@@ -3,6 +3,7 @@
 //! plan (docs/spatial.md §5) for a force-closure one and decide it by hull and LP.
 //!
 //! Run: `cargo run --release --example spatial_load -- models/spatial/*.urdf`
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{lp_verdict, ClosureSettings};
 use chaingrasp::stages::model::LoadOptions;
 use chaingrasp::stages::spatial::{
@@ -62,7 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 grasp.extend((0..k).map(|_| pools[b][rng.random_range(0..pools[b].len())]));
             }
             let rows = table.grasp_rows(&grasp);
-            if lp_verdict(&rows, table.dim, &settings)
+            if lp_verdict(Wrenches::new(&rows, table.dim), &settings)
                 .verdict
                 .is_force_closure()
             {

@@ -19,6 +19,7 @@
 //! so the cost is bounded on long chains.
 
 use crate::boundary::Boundary;
+use crate::closure::Wrenches;
 use crate::closure::{
     hull_analysis, hull_analysis_within, hull_free_analysis, small_hull_flat, ClosureSettings,
     FlatHull, HullAnalysis, HullMethod,
@@ -633,8 +634,7 @@ impl Chooser<'_> {
                 self.hulls += 1;
                 let w = self.table.grasp_primitives(self.grasp);
                 let within = hull_analysis_within(
-                    &w,
-                    self.table.dim(),
+                    Wrenches::new(&w, self.table.dim()),
                     self.closure,
                     self.settings.whole_hull_facets,
                 );
@@ -751,11 +751,11 @@ pub(crate) fn final_hull(
 ) -> HullAnalysis {
     let w = table.grasp_primitives(grasp);
     if table.dim() <= closure.max_hull_dim() {
-        return hull_analysis(&w, table.dim(), closure);
+        return hull_analysis(Wrenches::new(&w, table.dim()), closure);
     }
-    match hull_analysis_within(&w, table.dim(), closure, whole_hull_facets) {
+    match hull_analysis_within(Wrenches::new(&w, table.dim()), closure, whole_hull_facets) {
         Ok(h) if !h.facets.is_empty() => h,
-        _ => hull_free_analysis(&w, table.dim(), closure),
+        _ => hull_free_analysis(Wrenches::new(&w, table.dim()), closure),
     }
 }
 
@@ -791,7 +791,10 @@ mod tests {
                 .iter()
                 .map(|&b| rng.random_range(boundary.body_range(b)))
                 .collect();
-            let hull = hull_analysis(&table.grasp_primitives(&g), table.dim(), &closure);
+            let hull = hull_analysis(
+                Wrenches::new(&table.grasp_primitives(&g), table.dim()),
+                &closure,
+            );
             let Some(q) = hull.quality.filter(|_| hull.verdict.is_force_closure()) else {
                 continue;
             };

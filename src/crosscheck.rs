@@ -1,6 +1,7 @@
 //! Hull versus LP on random grasps: the two force-closure tests must agree (conventions §3).
 
 use crate::boundary::Boundary;
+use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, lp_ray_quality, lp_verdict, ClosureSettings, ClosureVerdict};
 use crate::math::Real;
 use crate::synthesis::ContactPlan;
@@ -61,8 +62,8 @@ pub fn crosscheck(
             .map(|&b| rng.random_range(boundary.body_range(b)))
             .collect();
         let w = table.grasp_primitives(&g);
-        let h = hull_analysis(&w, d, settings);
-        let lp = lp_verdict(&w, d, settings);
+        let h = hull_analysis(Wrenches::new(&w, d), settings);
+        let lp = lp_verdict(Wrenches::new(&w, d), settings);
         if matches!(lp.verdict, ClosureVerdict::Undecided { .. }) {
             c.lp_undecided += 1;
             let key = format!(
@@ -85,7 +86,7 @@ pub fn crosscheck(
         }
         if hf && lf {
             if let (Some(k), Some(q)) = (h.closest, h.quality) {
-                if let Some(rq) = lp_ray_quality(&w, d, &h.facets[k].normal) {
+                if let Some(rq) = lp_ray_quality(Wrenches::new(&w, d), &h.facets[k].normal) {
                     c.worst_quality_mismatch =
                         c.worst_quality_mismatch.max((rq - q).abs() / q.max(1.0));
                 }

@@ -2,6 +2,7 @@
 //! the sampling check of their guarantee (conventions §5).
 
 use crate::boundary::{Boundary, BoundaryPoint};
+use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, ClosureSettings, ClosureVerdict, FlatHull, HullAnalysis};
 use crate::math::Real;
 use crate::math::Vector2;
@@ -361,11 +362,11 @@ pub fn basis_hull(
 
 /// A hull test with [`hull_analysis`]'s arguments and a flat answer: Qhull's ([`qhull_flat`]), or
 /// the small hull's ([`crate::closure::small_hull_flat`]).
-pub(crate) type HullFn = fn(&[Real], usize, &ClosureSettings) -> FlatHull;
+pub(crate) type HullFn = fn(Wrenches<'_>, &ClosureSettings) -> FlatHull;
 
 /// [`hull_analysis`] (Qhull), flat.
-pub(crate) fn qhull_flat(w: &[Real], dim: usize, settings: &ClosureSettings) -> FlatHull {
-    FlatHull::from_analysis(&hull_analysis(w, dim, settings))
+pub(crate) fn qhull_flat(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
+    FlatHull::from_analysis(&hull_analysis(w, settings))
 }
 
 /// [`basis_hull`] with the hull built by `hull`.
@@ -391,7 +392,7 @@ pub(crate) fn basis_hull_by(
         .expect("the tolerance comes from valid settings");
     FlatBasis {
         rows: rows.to_vec(),
-        hull: hull(&w, d, &always),
+        hull: hull(Wrenches::new(&w, d), &always),
     }
 }
 
@@ -954,11 +955,11 @@ pub(crate) fn verify_regions_observed(
             .map(|r| r.indices[rng.random_range(0..r.indices.len())])
             .collect();
         let w = table.grasp_primitives(&g);
-        let mut h = hull_analysis(&w, table.dim(), settings);
+        let mut h = hull_analysis(Wrenches::new(&w, table.dim()), settings);
         if h.quality.is_none() && h.method == crate::closure::HullMethod::Qhull {
             // Qhull could not build the hull (a precision error on thin bodies, or a flat hull):
             // the LP decides that sample instead, as above the hull dimension.
-            h = crate::closure::hull_free_analysis(&w, table.dim(), settings);
+            h = crate::closure::hull_free_analysis(Wrenches::new(&w, table.dim()), settings);
         }
         let q = h.quality.unwrap_or(Real::NEG_INFINITY);
         worst = worst.min(q);
@@ -1091,7 +1092,7 @@ mod tests {
         }
         // The hull-free regions too, with the certified bound in place of Q.
         let w = table.grasp_primitives(&grasp);
-        let free = hull_free_analysis(&w, table.dim(), &ClosureSettings::default());
+        let free = hull_free_analysis(Wrenches::new(&w, table.dim()), &ClosureSettings::default());
         let bound = free.quality.unwrap();
         for ratio in [1.0, 0.5] {
             check(&ball_regions(

@@ -452,12 +452,13 @@ fn quality_text(h: &HullAnalysis, q: f64, dim: usize) -> String {
 mod tests {
     use super::*;
     use crate::closure::hull_analysis;
+    use crate::closure::Wrenches;
 
     #[test]
     fn a_whole_hull_above_the_hull_dimension_says_how_it_was_built() {
         // A square around the origin: its hull has four facets.
         let w = [1.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, -1.0];
-        let h = hull_analysis(&w, 2, &ClosureSettings::default());
+        let h = hull_analysis(Wrenches::new(&w, 2), &ClosureSettings::default());
         assert_eq!(h.method, HullMethod::Qhull);
         let max = ClosureSettings::default().max_hull_dim();
         let below = quality_text(&h, 0.5, max);

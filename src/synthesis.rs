@@ -5,6 +5,7 @@
 //! contact `k` stays on the body its slot was allotted to ([`ContactPlan`]).
 
 use crate::boundary::Boundary;
+use crate::closure::Wrenches;
 use crate::closure::{
     clearly_outside, dot, hull_analysis, separating_facet, small_hull_refusal, strictly_separated,
     ClosureSettings, HullAnalysis, Witnesses,
@@ -412,7 +413,12 @@ pub fn find_grasp(
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let slots = plan.slots();
     let d = table.dim();
-    let analyse = |g: &[usize]| hull_analysis(&table.grasp_primitives(g), d, &settings.closure);
+    let analyse = |g: &[usize]| {
+        hull_analysis(
+            Wrenches::new(&table.grasp_primitives(g), d),
+            &settings.closure,
+        )
+    };
     let initial = random_grasp(&mut rng, &slots, boundary);
     let mut grasp = initial.clone();
     let mut visited: HashSet<Vec<usize>> = HashSet::new();
@@ -429,7 +435,9 @@ pub fn find_grasp(
             // wrenches a hyperplane through the origin separates is not FC, which the hull test
             // would say too, so it is skipped without building the hull.
             table.grasp_primitives_into(&grasp, &mut scratch);
-            if strictly_separated(&scratch, d) || clearly_outside(&scratch, d, &settings.closure) {
+            if strictly_separated(Wrenches::new(&scratch, d))
+                || clearly_outside(Wrenches::new(&scratch, d), &settings.closure)
+            {
                 iterations += 1;
                 first = false;
                 grasp = random_grasp(&mut rng, &slots, boundary);
@@ -464,7 +472,7 @@ pub fn find_grasp(
         let critical: Vec<&crate::closure::Facet> =
             if hull.method == crate::closure::HullMethod::LpBound {
                 // No hull: steer by the supporting hyperplane nearest the origin.
-                synthetic = separating_facet(&table.grasp_primitives(&grasp), d);
+                synthetic = separating_facet(Wrenches::new(&table.grasp_primitives(&grasp), d));
                 synthetic.iter().filter(|f| f.offset <= tol).collect()
             } else {
                 hull.facets.iter().filter(|f| f.offset <= tol).collect()
@@ -637,18 +645,18 @@ pub(crate) fn improve_grasp(
             }
             table.grasp_primitives_into(&g, &mut rows);
             let Some(b) = best.1.quality else { break };
-            if witnesses.refute(&rows, table.dim(), b) {
+            if witnesses.refute(Wrenches::new(&rows, table.dim()), b) {
                 continue;
             }
             // The small hull refuses what is clearly not better (its `Q` below the best by far
             // more than round-off, so Qhull's is too); Qhull decides the rest, ties included,
             // so that the same moves are kept.
-            let small = small_hull_refusal(&rows, table.dim(), settings);
+            let small = small_hull_refusal(Wrenches::new(&rows, table.dim()), settings);
             if small.quality.is_none_or(|q| q < b - 1e-9 * b.abs()) {
                 witnesses.learn(&small, b);
                 continue;
             }
-            let h = hull_analysis(&rows, table.dim(), settings);
+            let h = hull_analysis(Wrenches::new(&rows, table.dim()), settings);
             let better = h.verdict.is_force_closure() && h.quality.is_some_and(|q| q > b);
             if better {
                 witnesses.push_closest(&h);
@@ -789,7 +797,10 @@ mod tests {
             }
             let mut g = best.0.clone();
             g[k] = candidate;
-            let h = hull_analysis(&table.grasp_primitives(&g), table.dim(), &settings);
+            let h = hull_analysis(
+                Wrenches::new(&table.grasp_primitives(&g), table.dim()),
+                &settings,
+            );
             if h.verdict.is_force_closure()
                 && h.quality.zip(best.1.quality).is_some_and(|(q, b)| q > b)
             {

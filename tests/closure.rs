@@ -2,6 +2,7 @@
 mod common;
 use approx::assert_relative_eq;
 use chaingrasp::stages::boundary::{sample_boundary, Boundary};
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{
     hull_analysis, lp_analysis, lp_ray_quality, lp_verdict, ClosureSettings,
 };
@@ -51,9 +52,13 @@ fn rectangle_squeezed_across_its_width_is_force_closure() {
     ];
     let w = t.grasp_primitives(&g);
     let s = ClosureSettings::default();
-    let h = hull_analysis(&w, 3, &s);
+    let h = hull_analysis(Wrenches::new(&w, 3), &s);
     assert!(h.verdict.is_force_closure(), "{:?}", h.verdict);
-    let lp = lp_analysis(&w, 3, h.closest.map(|k| h.facets[k].normal.as_slice()), &s);
+    let lp = lp_analysis(
+        Wrenches::new(&w, 3),
+        h.closest.map(|k| h.facets[k].normal.as_slice()),
+        &s,
+    );
     assert!(lp.verdict.verdict.is_force_closure());
     assert_relative_eq!(
         lp.ray_quality.unwrap(),
@@ -75,9 +80,9 @@ fn rectangle_pushed_only_from_below_is_not_force_closure() {
     ];
     let w = t.grasp_primitives(&g);
     let s = ClosureSettings::default();
-    let h = hull_analysis(&w, 3, &s);
+    let h = hull_analysis(Wrenches::new(&w, 3), &s);
     assert!(!h.verdict.is_force_closure());
-    let lp = lp_analysis(&w, 3, None, &s);
+    let lp = lp_analysis(Wrenches::new(&w, 3), None, &s);
     assert!(!lp.verdict.verdict.is_force_closure());
     // Every force pushes up, so the wrenches stay a positive distance from the origin.
     assert!(lp.distance.unwrap() > 0.1);
@@ -86,12 +91,16 @@ fn rectangle_pushed_only_from_below_is_not_force_closure() {
 #[test]
 fn too_few_wrenches_and_flat_hulls_are_not_force_closure_and_do_not_panic() {
     let s = ClosureSettings::default();
-    let h = hull_analysis(&[1.0, 0.0, 0.0, -1.0, 0.0, 0.0], 3, &s);
+    let h = hull_analysis(Wrenches::new(&[1.0, 0.0, 0.0, -1.0, 0.0, 0.0], 3), &s);
     assert!(!h.verdict.is_force_closure());
     // Four points in a plane through the origin: rank 2 in a 3-dimensional space.
     let flat = [1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0];
-    assert!(!hull_analysis(&flat, 3, &s).verdict.is_force_closure());
-    assert!(!lp_verdict(&flat, 3, &s).verdict.is_force_closure());
+    assert!(!hull_analysis(Wrenches::new(&flat, 3), &s)
+        .verdict
+        .is_force_closure());
+    assert!(!lp_verdict(Wrenches::new(&flat, 3), &s)
+        .verdict
+        .is_force_closure());
 }
 
 #[test]
@@ -113,8 +122,12 @@ fn last_link_with_one_contact_that_cannot_turn_both_ways_is_never_force_closure(
             tip,
         ];
         let w = t.grasp_primitives(&g);
-        assert!(!hull_analysis(&w, 4, &s).verdict.is_force_closure());
-        assert!(!lp_verdict(&w, 4, &s).verdict.is_force_closure());
+        assert!(!hull_analysis(Wrenches::new(&w, 4), &s)
+            .verdict
+            .is_force_closure());
+        assert!(!lp_verdict(Wrenches::new(&w, 4), &s)
+            .verdict
+            .is_force_closure());
     }
 }
 
@@ -146,15 +159,15 @@ proptest! {
         let w = t.grasp_primitives(&g);
         let d = t.dim();
         let s = ClosureSettings::default();
-        let h = hull_analysis(&w, d, &s);
-        let lp = lp_verdict(&w, d, &s);
+        let h = hull_analysis(Wrenches::new(&w, d), &s);
+        let lp = lp_verdict(Wrenches::new(&w, d), &s);
         let band = h.quality.is_some_and(|q| q.abs() < 1e-6);
         if !band && !matches!(lp.verdict, chaingrasp::ClosureVerdict::Undecided { .. }) {
             prop_assert_eq!(h.verdict.is_force_closure(), lp.verdict.is_force_closure(), "hull {:?} lp {:?} q {:?}", h.verdict, lp.verdict, h.quality);
         }
         if h.verdict.is_force_closure() && !band {
             let u = &h.facets[h.closest.unwrap()].normal;
-            let rq = lp_ray_quality(&w, d, u).unwrap();
+            let rq = lp_ray_quality(Wrenches::new(&w, d), u).unwrap();
             prop_assert!((rq - h.quality.unwrap()).abs() <= 1e-6 * (1.0 + rq.abs()), "ray {} Q {}", rq, h.quality.unwrap());
         }
     }
@@ -178,8 +191,8 @@ proptest! {
         prop_assert_eq!(b1.len(), b2.len());
         let g = random_grasp(&b1, &picks, 2, 3);
         let s = ClosureSettings::default();
-        let h1 = hull_analysis(&t1.grasp_primitives(&g), 5, &s);
-        let h2 = hull_analysis(&t2.grasp_primitives(&g), 5, &s);
+        let h1 = hull_analysis(Wrenches::new(&t1.grasp_primitives(&g), 5), &s);
+        let h2 = hull_analysis(Wrenches::new(&t2.grasp_primitives(&g), 5), &s);
         let band = h1.quality.is_some_and(|q| q.abs() < 1e-7);
         if !band {
             prop_assert_eq!(h1.verdict.is_force_closure(), h2.verdict.is_force_closure());
@@ -217,7 +230,7 @@ fn a_hull_qhull_cannot_build_as_given_is_built_on_a_seeded_perturbation() {
         .build_managed(d, w.clone())
         .is_err());
     let all = ClosureSettings::builder().max_hull_dim(d).build().unwrap();
-    let h = hull_analysis(&w, d, &all);
+    let h = hull_analysis(Wrenches::new(&w, d), &all);
     assert_eq!(h.rank, d);
     assert!(h.joggle > 0.0 && h.joggle <= 1e-7 * 23.0, "{}", h.joggle);
     assert!(!h.facets.is_empty());
@@ -234,7 +247,7 @@ fn a_hull_qhull_cannot_build_as_given_is_built_on_a_seeded_perturbation() {
             );
         }
     }
-    let lp = lp_verdict(&w, d, &all);
+    let lp = lp_verdict(Wrenches::new(&w, d), &all);
     assert_eq!(
         h.verdict.is_force_closure(),
         lp.verdict.is_force_closure(),
@@ -243,7 +256,7 @@ fn a_hull_qhull_cannot_build_as_given_is_built_on_a_seeded_perturbation() {
         lp.verdict
     );
     // The same hull every time: the perturbation is seeded.
-    assert_eq!(hull_analysis(&w, d, &all), h);
+    assert_eq!(hull_analysis(Wrenches::new(&w, d), &all), h);
 }
 
 /// The library prints nothing: Qhull's message for the failed build above (QH6271) goes to the
@@ -255,7 +268,7 @@ fn qhull_messages_stay_off_standard_error() {
     let w = degenerate_23d();
     let all = ClosureSettings::builder().max_hull_dim(23).build().unwrap();
     if std::env::var_os(CHILD).is_some() {
-        assert!(hull_analysis(&w, 23, &all).joggle > 0.0);
+        assert!(hull_analysis(Wrenches::new(&w, 23), &all).joggle > 0.0);
         return;
     }
     let out = std::process::Command::new(std::env::current_exe().unwrap())

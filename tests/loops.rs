@@ -5,6 +5,7 @@ mod common;
 
 use approx::assert_relative_eq;
 use chaingrasp::stages::analysis::{analyze, AnalysisSettings, Objective};
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::stages::math::{Point2, Real, Vector2};
 use chaingrasp::stages::model::{
@@ -159,8 +160,7 @@ fn a_four_bars_quality_and_regions_match_a_basis_built_through_its_driving_joint
     let table = WrenchTable::new(&other, &a.boundary, settings.contact_model()).unwrap();
     let grasp = &a.search.grasp;
     let hull = hull_analysis(
-        &table.grasp_primitives(grasp),
-        4,
+        Wrenches::new(&table.grasp_primitives(grasp), 4),
         &ClosureSettings::default(),
     );
     assert_relative_eq!(hull.quality.unwrap(), q, max_relative = 1e-6);
@@ -210,8 +210,7 @@ fn a_cut_loop_gives_the_trees_results() {
         .unwrap();
     let table = WrenchTable::new(&all, &a.boundary, settings.contact_model()).unwrap();
     let hull = hull_analysis(
-        &table.grasp_primitives(&a.search.grasp),
-        d,
+        Wrenches::new(&table.grasp_primitives(&a.search.grasp), d),
         &ClosureSettings::default(),
     );
     assert_relative_eq!(

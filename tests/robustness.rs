@@ -3,6 +3,7 @@
 mod common;
 use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
 use chaingrasp::stages::boundary::sample_boundary;
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, lp_verdict, ClosureSettings};
 use chaingrasp::stages::kinematics::PosedModel;
 use chaingrasp::stages::math::Point2;
@@ -44,7 +45,7 @@ proptest! {
                 let r = &ranges[usize::from(k >= 2)];
                 r.start + ((p * r.len() as f64) as usize).min(r.len() - 1)
             }).collect();
-            let h = hull_analysis(&t.grasp_primitives(&g), t.dim(), &ClosureSettings::default());
+            let h = hull_analysis(Wrenches::new(&t.grasp_primitives(&g), t.dim()), &ClosureSettings::default());
             results.push((h.verdict.is_force_closure(), h.quality));
         }
         let band = results[1].1.is_some_and(|q| q.abs() < 1e-7);
@@ -98,12 +99,14 @@ fn merged_square_facets_are_kept_whole() {
         }
     }
     let s = ClosureSettings::default();
-    let h = hull_analysis(&w, 3, &s);
+    let h = hull_analysis(Wrenches::new(&w, 3), &s);
     assert!(h.verdict.is_force_closure());
     assert!((h.quality.unwrap() - 1.0).abs() < 1e-12);
     assert_eq!(h.facets.len(), 6, "{:?}", h.facets);
     assert!(h.facets.iter().all(|f| f.wrenches.len() == 4));
-    assert!(lp_verdict(&w, 3, &s).verdict.is_force_closure());
+    assert!(lp_verdict(Wrenches::new(&w, 3), &s)
+        .verdict
+        .is_force_closure());
 }
 
 #[test]
@@ -152,8 +155,8 @@ fn near_coincident_and_collinear_contacts_neither_panic_nor_disagree() {
     ];
     for g in grasps {
         let w = t.grasp_primitives(&g);
-        let h = hull_analysis(&w, t.dim(), &s);
-        let lp = lp_verdict(&w, t.dim(), &s);
+        let h = hull_analysis(Wrenches::new(&w, t.dim()), &s);
+        let lp = lp_verdict(Wrenches::new(&w, t.dim()), &s);
         if h.quality.is_none_or(|q| q.abs() > 1e-6)
             && !matches!(lp.verdict, chaingrasp::ClosureVerdict::Undecided { .. })
         {
@@ -171,14 +174,17 @@ fn near_coincident_and_collinear_contacts_neither_panic_nor_disagree() {
     w.extend_from_slice(&copy);
     // The same wrenches twice span the same hull: the same verdicts as once.
     let (once, twice) = (
-        hull_analysis(&copy, t.dim(), &s),
-        hull_analysis(&w, t.dim(), &s),
+        hull_analysis(Wrenches::new(&copy, t.dim()), &s),
+        hull_analysis(Wrenches::new(&w, t.dim()), &s),
     );
     assert_eq!(
         twice.verdict.is_force_closure(),
         once.verdict.is_force_closure()
     );
-    let (lp_once, lp_twice) = (lp_verdict(&copy, t.dim(), &s), lp_verdict(&w, t.dim(), &s));
+    let (lp_once, lp_twice) = (
+        lp_verdict(Wrenches::new(&copy, t.dim()), &s),
+        lp_verdict(Wrenches::new(&w, t.dim()), &s),
+    );
     assert_eq!(
         lp_twice.verdict.is_force_closure(),
         lp_once.verdict.is_force_closure()

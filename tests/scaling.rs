@@ -4,6 +4,7 @@
 //! timed.
 
 use chaingrasp::stages::analysis::{analyze, prepare, AnalysisSettings, ContactSpec};
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{
     hull_analysis, hull_free_analysis, lp_quality_lower_bound, ClosureSettings, HullMethod,
 };
@@ -48,9 +49,9 @@ fn the_quality_bound_is_below_the_hulls_quality_and_the_ball_regions_keep_the_gu
             assert_eq!(out.hull.method, HullMethod::Qhull);
             let q = out.hull.quality.unwrap();
             let w = table.grasp_primitives(&out.grasp);
-            let bound = lp_quality_lower_bound(&w, table.dim()).unwrap();
+            let bound = lp_quality_lower_bound(Wrenches::new(&w, table.dim())).unwrap();
             assert!(bound > 0.0 && bound <= q, "bound {bound} vs Q {q}");
-            let free = hull_free_analysis(&w, table.dim(), &closure);
+            let free = hull_free_analysis(Wrenches::new(&w, table.dim()), &closure);
             assert_eq!(free.method, HullMethod::LpBound);
             assert!(free.verdict.is_force_closure());
             assert!(free.facets.is_empty());
@@ -106,7 +107,7 @@ fn without_a_hull_the_pipeline_still_finds_grasps_and_regions_that_keep_the_guar
                 assert!(a.search.found, "{links} links {method:?} seed {seed}");
                 assert_eq!(a.search.hull.method, HullMethod::LpBound);
                 let w = a.table.grasp_primitives(&a.search.grasp);
-                let h = hull_analysis(&w, a.table.dim(), &with_hull);
+                let h = hull_analysis(Wrenches::new(&w, a.table.dim()), &with_hull);
                 assert!(h.verdict.is_force_closure());
                 assert!(a.search.hull.quality.unwrap() <= h.quality.unwrap());
                 let q_min = a.min_quality.unwrap();

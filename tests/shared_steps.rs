@@ -4,6 +4,7 @@
 use chaingrasp::stages::analysis::{
     analyze, check_grasp, parse_contact, prepare, AnalysisSettings, ContactError,
 };
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, lp_analysis, ClosureSettings};
 use chaingrasp::stages::experiment::{rows_csv, rows_jsonl, RunRow};
 use chaingrasp::stages::model::{load_urdf, LoadOptions, PackagePathError};
@@ -82,9 +83,13 @@ fn check_grasp_is_the_hull_and_the_lp_along_the_closest_facet() {
     assert_eq!(c.lp.ray_quality, a.lp.ray_quality);
     // The same as calling the two tests by hand.
     let w = a.table.grasp_primitives(&a.search.grasp);
-    let hull = hull_analysis(&w, a.table.dim(), &closure);
+    let hull = hull_analysis(Wrenches::new(&w, a.table.dim()), &closure);
     let normal = hull.closest.map(|k| hull.facets[k].normal.clone());
-    let lp = lp_analysis(&w, a.table.dim(), normal.as_deref(), &closure);
+    let lp = lp_analysis(
+        Wrenches::new(&w, a.table.dim()),
+        normal.as_deref(),
+        &closure,
+    );
     assert_eq!(c.lp.ray_quality, lp.ray_quality);
     assert_eq!(c.hull.facets.len(), hull.facets.len());
 }

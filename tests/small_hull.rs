@@ -3,6 +3,7 @@
 //! facets (by vertex set), normals, offsets and `Q` within 1e-9 (conventions §3). The full count,
 //! 10^5 grasps per model, is `cargo run --release --example small_hull` (BENCHMARKS.md).
 use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{
     clearly_not_force_closure, hull_analysis, small_hull_analysis, try_small_hull, ClosureSettings,
     HullAnalysis,
@@ -62,16 +63,20 @@ fn random_grasps_of_the_shipped_models_get_qhulls_facets() {
                 .map(|&b| rng.random_range(p.boundary.body_range(b)))
                 .collect();
             let w = p.table.grasp_primitives(&g);
-            let qhull = hull_analysis(&w, d, &closure);
+            let qhull = hull_analysis(Wrenches::new(&w, d), &closure);
             let what = format!("{}, grasp {k} {g:?}", path.display());
-            if let Some(small) = try_small_hull(&w, d, &closure) {
+            if let Some(small) = try_small_hull(Wrenches::new(&w, d), &closure) {
                 served += 1;
                 assert_same(&small, &qhull, &what);
             }
             // What the small hull leaves, Qhull answers: the same analysis.
-            assert_same(&small_hull_analysis(&w, d, &closure), &qhull, &what);
+            assert_same(
+                &small_hull_analysis(Wrenches::new(&w, d), &closure),
+                &qhull,
+                &what,
+            );
             // A grasp shown not FC without Qhull is not FC by Qhull's hull either.
-            if clearly_not_force_closure(&w, d, &closure) {
+            if clearly_not_force_closure(Wrenches::new(&w, d), &closure) {
                 refused += 1;
                 assert!(!qhull.verdict.is_force_closure(), "{what}: refused but FC");
             } else if !qhull.verdict.is_force_closure() {
@@ -102,12 +107,12 @@ fn neighbouring_contacts_on_the_folding_ruler_agree_or_go_to_qhull() {
     let closure = ClosureSettings::default();
     let g = [70, 71, 569, 821, 1051, 1439, 1534, 1665];
     let w = p.table.grasp_primitives(&g);
-    let qhull = hull_analysis(&w, p.table.dim(), &closure);
-    if let Some(small) = try_small_hull(&w, p.table.dim(), &closure) {
+    let qhull = hull_analysis(Wrenches::new(&w, p.table.dim()), &closure);
+    if let Some(small) = try_small_hull(Wrenches::new(&w, p.table.dim()), &closure) {
         assert_same(&small, &qhull, "folding-ruler");
     }
     assert_same(
-        &small_hull_analysis(&w, p.table.dim(), &closure),
+        &small_hull_analysis(Wrenches::new(&w, p.table.dim()), &closure),
         &qhull,
         "folding-ruler",
     );

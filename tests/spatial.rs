@@ -3,6 +3,7 @@
 //! surface sample set, the shipped primitive models and the PartNet-Mobility fixtures.
 mod common;
 
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{ClosureSettings, HullMethod};
 use chaingrasp::stages::model::LoadOptions;
 use chaingrasp::stages::spatial::{
@@ -167,7 +168,7 @@ fn random_fc_grasp(
             }
         }
         let rows = s.table.grasp_rows(&grasp);
-        if chaingrasp::stages::closure::lp_verdict(&rows, s.table.dim, &settings)
+        if chaingrasp::stages::closure::lp_verdict(Wrenches::new(&rows, s.table.dim), &settings)
             .verdict
             .is_force_closure()
         {
@@ -221,7 +222,10 @@ fn a_body_without_joints_gives_the_standard_grasp_wrench_space() {
             assert!((x - y).abs() < 1e-12, "{x} {y}");
         }
         let d = decide(&s, &grasp);
-        let h = chaingrasp::stages::closure::hull_analysis(&rows, 6, &ClosureSettings::default());
+        let h = chaingrasp::stages::closure::hull_analysis(
+            Wrenches::new(&rows, 6),
+            &ClosureSettings::default(),
+        );
         assert_eq!(d.is_force_closure(), h.verdict.is_force_closure());
         if d.is_force_closure() {
             fc += 1;

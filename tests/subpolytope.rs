@@ -4,6 +4,7 @@
 mod common;
 use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
 use chaingrasp::stages::basis::{score_regions, BasisSettings, Perimeters};
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::stages::generate::{chain_model, ChainSpec};
 use chaingrasp::stages::model::{load_urdf, LoadOptions};
@@ -138,8 +139,7 @@ fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
         );
         // The grasp reaches the floor; its regions keep it (real hull).
         let h = hull_analysis(
-            &a.table.grasp_primitives(&out.grasp),
-            a.table.dim(),
+            Wrenches::new(&a.table.grasp_primitives(&out.grasp), a.table.dim()),
             &ClosureSettings::default(),
         );
         assert!(h.verdict.is_force_closure() && h.quality.unwrap() >= q0);
@@ -209,8 +209,7 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
         );
         // The grasp reaches the floor, and grasps sampled from its regions keep it (real hull).
         let h = hull_analysis(
-            &a.table.grasp_primitives(&out.grasp),
-            a.table.dim(),
+            Wrenches::new(&a.table.grasp_primitives(&out.grasp), a.table.dim()),
             &closure,
         );
         assert!(h.verdict.is_force_closure() && h.quality.unwrap() >= q0);

@@ -1,6 +1,7 @@
 //! A given grasp: contacts written `BODY:INDEX`, and the grasp decided by the hull and by LP.
 
 use crate::boundary::Boundary;
+use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::math::Real;
 use crate::model::PlanarModel;
@@ -160,7 +161,10 @@ pub struct GraspCheck {
 
 /// Decides the grasp `grasp` (global indices into `Ω`) by the hull and by LP.
 pub fn check_grasp(table: &WrenchTable, grasp: &[usize], closure: &ClosureSettings) -> GraspCheck {
-    let hull = hull_analysis(&table.grasp_primitives(grasp), table.dim(), closure);
+    let hull = hull_analysis(
+        Wrenches::new(&table.grasp_primitives(grasp), table.dim()),
+        closure,
+    );
     let lp = lp_beside_hull(table, grasp, &hull, closure);
     GraspCheck { hull, lp }
 }
@@ -176,8 +180,7 @@ pub(super) fn lp_beside_hull(
 ) -> LpAnalysis {
     let direction = hull.closest.map(|k| hull.facets[k].normal.as_slice());
     lp_analysis(
-        &table.grasp_primitives(grasp),
-        table.dim(),
+        Wrenches::new(&table.grasp_primitives(grasp), table.dim()),
         direction,
         closure,
     )

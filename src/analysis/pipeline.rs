@@ -6,6 +6,7 @@ use super::settings::{AnalysisError, AnalysisSettings, Objective, QualityFloor};
 use crate::basis::BasisSettings;
 use crate::boundary::{default_finger_width, default_spacing, sample_boundary, Boundary};
 use crate::closure::HullMethod;
+use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
 use crate::math::Real;
@@ -319,8 +320,10 @@ fn apply_objective(
                 // No start reached the floor, so the search did not run: the answer is still the
                 // best grasp it was given, the climbed start when it beats Algorithm 1's, as
                 // `--objective quality` would answer.
-                let climbed =
-                    hull_analysis(&table.grasp_primitives(&starts[1]), table.dim(), closure);
+                let climbed = hull_analysis(
+                    Wrenches::new(&table.grasp_primitives(&starts[1]), table.dim()),
+                    closure,
+                );
                 let q = |h: &HullAnalysis| h.quality.filter(|_| h.verdict.is_force_closure());
                 if q(&climbed).unwrap_or(Real::NEG_INFINITY)
                     > q(&search.hull).unwrap_or(Real::NEG_INFINITY)
@@ -542,8 +545,7 @@ fn stages(
     // The search hands on the first grasp's hull when it built it.
     let initial_hull = search.initial_hull.clone().unwrap_or_else(|| {
         hull_analysis(
-            &p.table.grasp_primitives(&search.initial),
-            p.table.dim(),
+            Wrenches::new(&p.table.grasp_primitives(&search.initial), p.table.dim()),
             closure,
         )
     });

@@ -143,7 +143,7 @@ mod tests {
     use super::super::hull_analysis;
     use super::super::test_sets::{flat, octahedron, shifted, square};
     use super::*;
-    use crate::closure::ClosureSettings;
+    use crate::closure::{ClosureSettings, Wrenches};
 
     #[test]
     fn a_flat_hull_says_what_its_analysis_says() {
@@ -154,7 +154,7 @@ mod tests {
             flat(),
         ];
         for (w, d) in sets {
-            let h = hull_analysis(&w, d, &ClosureSettings::default());
+            let h = hull_analysis(Wrenches::new(&w, d), &ClosureSettings::default());
             let f = FlatHull::from_analysis(&h);
             assert_eq!(f.to_analysis(), h);
             assert_eq!(f.facet_count(), h.facets.len());

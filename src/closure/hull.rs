@@ -1,5 +1,7 @@
 use super::lp::{lp_quality_lower_bound, lp_verdict};
-use super::{affine_rank, linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
+use super::{
+    affine_rank, linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure, Wrenches,
+};
 use crate::math::Real;
 
 /// One facet of the hull of the primitive wrenches: `{ w : normal · w = offset }`, with the hull
@@ -77,17 +79,17 @@ impl HullAnalysis {
 /// The closure test without a hull ([`HullMethod::LpBound`]): the rank check and the verdict LP
 /// decide; for FC grasps `quality` is [`lp_quality_lower_bound`] (`≤ Q`, certified), never more;
 /// no facets. [`hull_analysis`] answers this way above [`ClosureSettings::max_hull_dim`].
-pub fn hull_free_analysis(
-    wrenches: &[Real],
-    dim: usize,
-    settings: &ClosureSettings,
-) -> HullAnalysis {
+pub fn hull_free_analysis(w: Wrenches<'_>, settings: &ClosureSettings) -> HullAnalysis {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     let m = wrenches.len() / dim;
     let tol = settings.tolerance();
     let rank = linear_rank(wrenches, dim, tol);
-    let lp = lp_verdict(wrenches, dim, settings);
+    let lp = lp_verdict(w, settings);
     let quality = if lp.verdict.is_force_closure() {
-        lp_quality_lower_bound(wrenches, dim)
+        lp_quality_lower_bound(w)
     } else {
         None
     };
@@ -120,13 +122,17 @@ pub fn hull_free_analysis(
 /// is "undecided" only when every perturbation fails too. Above
 /// [`ClosureSettings::max_hull_dim`] it answers without the hull ([`hull_free_analysis`]); for a
 /// hull bounded by its facet count instead, see [`hull_analysis_within`].
-pub fn hull_analysis(wrenches: &[Real], dim: usize, settings: &ClosureSettings) -> HullAnalysis {
+pub fn hull_analysis(w: Wrenches<'_>, settings: &ClosureSettings) -> HullAnalysis {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     assert!(
         dim > 0 && wrenches.len().is_multiple_of(dim),
         "wrenches must be rows of length dim"
     );
     if dim > settings.max_hull_dim() {
-        return hull_free_analysis(wrenches, dim, settings);
+        return hull_free_analysis(w, settings);
     }
     match before_hull(wrenches, dim, settings) {
         BeforeHull::Decided(h) => h,
@@ -186,11 +192,14 @@ const MAX_STEP: usize = 2;
 /// adds at most two vertices to a hull within it, and a whole attempt costs one to three times
 /// its last build (measured in BENCHMARKS.md, "The whole hull, decided by a facet budget").
 pub fn hull_analysis_within(
-    wrenches: &[Real],
-    dim: usize,
+    w: Wrenches<'_>,
     settings: &ClosureSettings,
     max_facets: usize,
 ) -> Result<HullAnalysis, HullOverBudget> {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     assert!(
         dim > 0 && wrenches.len().is_multiple_of(dim),
         "wrenches must be rows of length dim"
@@ -572,7 +581,7 @@ mod tests {
     #[test]
     fn sets_around_the_origin_are_fc_with_the_known_quality() {
         for (w, d, q) in [square(), octahedron()] {
-            let h = hull_analysis(&w, d, &ClosureSettings::default());
+            let h = hull_analysis(Wrenches::new(&w, d), &ClosureSettings::default());
             assert_eq!(h.verdict, ClosureVerdict::ForceClosure);
             assert_eq!(h.method, HullMethod::Qhull);
             assert_eq!(h.rank, d);
@@ -588,14 +597,14 @@ mod tests {
         }
         // The square's edge midpoint (1, 0) lies on a facet but is no vertex.
         let (w, d, _) = square();
-        let h = hull_analysis(&w, d, &ClosureSettings::default());
+        let h = hull_analysis(Wrenches::new(&w, d), &ClosureSettings::default());
         assert_eq!(h.is_vertex, vec![true, true, true, true, false]);
     }
 
     #[test]
     fn sets_on_one_side_of_the_origin_are_not_fc() {
         for (w, d) in [shifted(square(), 3.0), shifted(octahedron(), 3.0)] {
-            let h = hull_analysis(&w, d, &ClosureSettings::default());
+            let h = hull_analysis(Wrenches::new(&w, d), &ClosureSettings::default());
             assert_eq!(
                 h.verdict,
                 ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior)
@@ -608,7 +617,7 @@ mod tests {
     #[test]
     fn a_flat_set_is_not_fc_by_rank_never_a_panic() {
         let (w, d) = flat();
-        let h = hull_analysis(&w, d, &ClosureSettings::default());
+        let h = hull_analysis(Wrenches::new(&w, d), &ClosureSettings::default());
         assert!(matches!(
             h.verdict,
             ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank: 2, dim: 3 })
@@ -616,7 +625,7 @@ mod tests {
         assert_eq!(h.quality, None);
         assert!(h.facets.is_empty());
         // Too few rows for the dimension: not FC either, before any hull.
-        let h = hull_analysis(&w[..9], d, &ClosureSettings::default());
+        let h = hull_analysis(Wrenches::new(&w[..9], d), &ClosureSettings::default());
         assert!(matches!(
             h.verdict,
             ClosureVerdict::NotForceClosure(NotClosure::TooFewWrenches {
@@ -678,24 +687,27 @@ mod tests {
             sets.push((w, d));
         }
         for (w, d) in sets {
-            let plain = hull_analysis(&w, d, &always);
+            let plain = hull_analysis(Wrenches::new(&w, d), &always);
             let n = plain.facets.len();
-            let within = hull_analysis_within(&w, d, &always, n.max(d + 1)).unwrap();
+            let within = hull_analysis_within(Wrenches::new(&w, d), &always, n.max(d + 1)).unwrap();
             assert_eq!(within, plain, "{d}-D, {n} facets");
             assert_eq!(
-                hull_analysis_within(&w, d, &always, usize::MAX).unwrap(),
+                hull_analysis_within(Wrenches::new(&w, d), &always, usize::MAX).unwrap(),
                 plain
             );
             // One facet short: over the budget, from the last build's count.
-            let e = hull_analysis_within(&w, d, &always, n - 1).unwrap_err();
+            let e = hull_analysis_within(Wrenches::new(&w, d), &always, n - 1).unwrap_err();
             assert!(e.facets > n - 1 && e.builds >= 1, "{e:?}");
         }
         // The hull test in a dimension above `max_hull_dim` answers without the hull; the budget
         // builds it anyway.
         let (w, d, q) = octahedron();
         let low = ClosureSettings::builder().max_hull_dim(2).build().unwrap();
-        assert_eq!(hull_analysis(&w, d, &low).method, HullMethod::LpBound);
-        let h = hull_analysis_within(&w, d, &low, 100).unwrap();
+        assert_eq!(
+            hull_analysis(Wrenches::new(&w, d), &low).method,
+            HullMethod::LpBound
+        );
+        let h = hull_analysis_within(Wrenches::new(&w, d), &low, 100).unwrap();
         assert_eq!(h.method, HullMethod::Qhull);
         assert_relative_eq!(h.quality.unwrap(), q, epsilon = 1e-12);
     }
@@ -708,7 +720,7 @@ mod tests {
         let w = random_points(m, d, 7);
         let settings = ClosureSettings::default();
         let t = std::time::Instant::now();
-        let e = hull_analysis_within(&w, d, &settings, 2000).unwrap_err();
+        let e = hull_analysis_within(Wrenches::new(&w, d), &settings, 2000).unwrap_err();
         let elapsed = t.elapsed();
         assert_eq!(e.max_facets, 2000);
         assert_eq!(e.points, m);
@@ -720,7 +732,10 @@ mod tests {
         assert!(e.builds <= e.vertices_added, "{e:?}");
         assert!(elapsed.as_secs() < 30, "{elapsed:?}");
         // The same answer every time: facet counts, not the clock.
-        assert_eq!(hull_analysis_within(&w, d, &settings, 2000), Err(e.clone()));
+        assert_eq!(
+            hull_analysis_within(Wrenches::new(&w, d), &settings, 2000),
+            Err(e.clone())
+        );
         assert!(e.to_string().contains("2000 facets"), "{e}");
     }
 
@@ -745,14 +760,21 @@ mod tests {
         ];
         for (w, d) in cases {
             for budget in [0, 1, d + 1, 50, usize::MAX] {
-                if let Ok(h) = hull_analysis_within(w, d, &ClosureSettings::default(), budget) {
+                if let Ok(h) =
+                    hull_analysis_within(Wrenches::new(w, d), &ClosureSettings::default(), budget)
+                {
                     assert!(h.facets.len() <= budget);
                     assert!(!h.verdict.is_force_closure() || d == 5);
                 }
             }
         }
         // The flat set is decided before any hull, so even a zero budget answers.
-        let h = hull_analysis_within(&flat_w, flat_d, &ClosureSettings::default(), 0).unwrap();
+        let h = hull_analysis_within(
+            Wrenches::new(&flat_w, flat_d),
+            &ClosureSettings::default(),
+            0,
+        )
+        .unwrap();
         assert!(matches!(
             h.verdict,
             ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { .. })

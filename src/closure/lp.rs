@@ -1,3 +1,4 @@
+use super::Wrenches;
 use super::{linear_rank, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
 use crate::math::Real;
 use clarabel::algebra::CscMatrix;
@@ -153,7 +154,11 @@ fn maximize_last(
 ///
 /// FC iff `rank W = n + 2` and `t* > tolerance · scale`. Statuses other than solved give
 /// [`ClosureVerdict::Undecided`].
-pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) -> LpVerdict {
+pub fn lp_verdict(w: Wrenches<'_>, settings_: &ClosureSettings) -> LpVerdict {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     let m = wrenches.len() / dim;
     let tol = settings_.tolerance();
     if m < dim + 1 {
@@ -229,7 +234,11 @@ pub fn lp_verdict(wrenches: &[Real], dim: usize, settings_: &ClosureSettings) ->
 /// The ray quality along a unit direction `u` (conventions §3): maximize `s` s.t. `s·u = W λ`,
 /// `1ᵀλ = 1`, `λ ≥ 0`. Along the normal of `F_Q` it equals `Q`; along any direction it is `≥ Q`.
 /// `None` when the solver does not report "solved".
-pub fn lp_ray_quality(wrenches: &[Real], dim: usize, u: &[Real]) -> Option<Real> {
+pub fn lp_ray_quality(w: Wrenches<'_>, u: &[Real]) -> Option<Real> {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     let m = wrenches.len() / dim;
     let (mut rows, mut cols, mut vals) = (vec![], vec![], vec![]);
     push_wrench_columns(wrenches, dim, &mut rows, &mut cols, &mut vals);
@@ -258,8 +267,9 @@ pub fn lp_ray_quality(wrenches: &[Real], dim: usize, u: &[Real]) -> Option<Real>
 /// `(Σ_k a_k^-2)^(-1/2)`; so `Q` is at least that. Each ray quality is first shrunk by a relative
 /// `1e-6` and an absolute `1e-7 ·` (largest wrench component) against the solver's accuracy.
 /// `None` when a solve fails or a ray quality is not positive (then the grasp is not shown FC).
-pub fn lp_quality_lower_bound(wrenches: &[Real], dim: usize) -> Option<Real> {
-    let scale = wrench_scale(wrenches);
+pub fn lp_quality_lower_bound(w: Wrenches<'_>) -> Option<Real> {
+    let scale = wrench_scale(w.rows);
+    let dim = w.dim;
     let mut inv2 = 0.0;
     let mut u = vec![0.0; dim];
     for k in 0..dim {
@@ -267,7 +277,7 @@ pub fn lp_quality_lower_bound(wrenches: &[Real], dim: usize) -> Option<Real> {
         for sign in [1.0, -1.0] {
             u.fill(0.0);
             u[k] = sign;
-            a = a.min(lp_ray_quality(wrenches, dim, &u)?);
+            a = a.min(lp_ray_quality(w, &u)?);
         }
         let a = a * (1.0 - 1e-6) - 1e-7 * scale;
         if !(a > 0.0 && a.is_finite()) {
@@ -280,7 +290,11 @@ pub fn lp_quality_lower_bound(wrenches: &[Real], dim: usize) -> Option<Real> {
 
 /// The distance of a grasp from closure (conventions §3): `min ‖W λ‖` s.t. `1ᵀλ = 1`, `λ ≥ 0`, a QP;
 /// zero for FC grasps. `None` when the solver does not report "solved".
-pub fn lp_distance(wrenches: &[Real], dim: usize) -> Option<Real> {
+pub fn lp_distance(w: Wrenches<'_>) -> Option<Real> {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     let m = wrenches.len() / dim;
     // ½ λᵀ (WᵀW) λ, upper triangle.
     let (mut pr, mut pc, mut pv) = (vec![], vec![], vec![]);
@@ -332,21 +346,20 @@ pub fn lp_distance(wrenches: &[Real], dim: usize) -> Option<Real> {
 /// The verdict LP, and the ray quality along `direction` (for FC grasps, when given) or the QP
 /// distance from closure (for grasps that are not FC).
 pub fn lp_analysis(
-    wrenches: &[Real],
-    dim: usize,
+    w: Wrenches<'_>,
     direction: Option<&[Real]>,
     settings: &ClosureSettings,
 ) -> LpAnalysis {
-    let verdict = lp_verdict(wrenches, dim, settings);
+    let verdict = lp_verdict(w, settings);
     let fc = verdict.verdict.is_force_closure();
     let ray_quality = match (fc, direction) {
-        (true, Some(u)) => lp_ray_quality(wrenches, dim, u),
+        (true, Some(u)) => lp_ray_quality(w, u),
         _ => None,
     };
-    let distance = if fc || wrenches.is_empty() {
+    let distance = if fc || w.rows.is_empty() {
         None
     } else {
-        lp_distance(wrenches, dim)
+        lp_distance(w)
     };
     LpAnalysis {
         verdict,
@@ -366,18 +379,22 @@ mod tests {
     fn the_lp_agrees_with_the_hull_on_sets_around_the_origin_and_finds_q_along_its_normal() {
         let settings = ClosureSettings::default();
         for (w, d, q) in [square(), octahedron()] {
-            let v = lp_verdict(&w, d, &settings);
+            let v = lp_verdict(Wrenches::new(&w, d), &settings);
             assert_eq!(v.status, LpStatus::Solved);
             assert_eq!(v.verdict, ClosureVerdict::ForceClosure);
             assert!(v.margin.unwrap() > 0.0);
-            let h = hull_analysis(&w, d, &settings);
+            let h = hull_analysis(Wrenches::new(&w, d), &settings);
             assert_eq!(v.verdict, h.verdict);
             // Along the closest facet's normal the ray quality is Q (conventions §3), to the
             // solver's accuracy.
             let u = &h.facets[h.closest.unwrap()].normal;
-            assert_relative_eq!(lp_ray_quality(&w, d, u).unwrap(), q, epsilon = 1e-6);
+            assert_relative_eq!(
+                lp_ray_quality(Wrenches::new(&w, d), u).unwrap(),
+                q,
+                epsilon = 1e-6
+            );
             // The certified bound never exceeds Q.
-            assert!(lp_quality_lower_bound(&w, d).unwrap() <= q);
+            assert!(lp_quality_lower_bound(Wrenches::new(&w, d)).unwrap() <= q);
         }
     }
 
@@ -385,15 +402,17 @@ mod tests {
     fn the_lp_agrees_with_the_hull_on_sets_on_one_side() {
         let settings = ClosureSettings::default();
         for (w, d) in [shifted(square(), 3.0), shifted(octahedron(), 3.0)] {
-            let v = lp_verdict(&w, d, &settings);
+            let v = lp_verdict(Wrenches::new(&w, d), &settings);
             assert!(matches!(v.verdict, ClosureVerdict::NotForceClosure(_)));
             assert_eq!(
                 v.verdict.is_force_closure(),
-                hull_analysis(&w, d, &settings).verdict.is_force_closure()
+                hull_analysis(Wrenches::new(&w, d), &settings)
+                    .verdict
+                    .is_force_closure()
             );
             // Their distance from closure: the square's nearest point (2, 0) is 2 away, the
             // octahedron's (1, 0, 0) is 1 away.
-            let dist = lp_distance(&w, d).unwrap();
+            let dist = lp_distance(Wrenches::new(&w, d)).unwrap();
             assert_relative_eq!(dist, if d == 2 { 2.0 } else { 1.0 }, epsilon = 1e-6);
         }
     }
@@ -401,7 +420,7 @@ mod tests {
     #[test]
     fn a_flat_set_is_not_fc_by_rank_never_a_panic() {
         let (w, d) = flat();
-        let v = lp_verdict(&w, d, &ClosureSettings::default());
+        let v = lp_verdict(Wrenches::new(&w, d), &ClosureSettings::default());
         assert!(matches!(
             v.verdict,
             ClosureVerdict::NotForceClosure(NotClosure::RankDeficient { rank: 2, dim: 3 })

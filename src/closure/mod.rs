@@ -12,6 +12,7 @@ mod lp;
 mod separation;
 mod small_hull;
 mod witness;
+mod wrenches;
 
 pub(crate) use flat::FlatHull;
 pub use hull::{
@@ -28,6 +29,7 @@ pub(crate) use small_hull::{small_hull_flat, small_hull_refusal, small_hull_refu
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
 pub(crate) use witness::Witnesses;
+pub use wrenches::Wrenches;
 
 use crate::math::Real;
 

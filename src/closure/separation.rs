@@ -5,7 +5,7 @@
 
 use super::hull::Facet;
 use super::lp::{lp_verdict, LpStatus};
-use super::{wrench_scale, ClosureSettings};
+use super::{wrench_scale, ClosureSettings, Wrenches};
 use crate::math::Real;
 
 /// Whether a hyperplane through the origin strictly separates the wrenches (rows of `w`) from it:
@@ -16,7 +16,8 @@ use crate::math::Real;
 /// not FC either. Otherwise a few steps of Gilbert's algorithm towards the point of the hull
 /// closest to the origin look for a certificate `p` with `p · w_i > 0` for all `i`, checked
 /// directly. `false` means "not shown", never "FC".
-pub fn strictly_separated(w: &[Real], d: usize) -> bool {
+pub fn strictly_separated(wrenches: Wrenches<'_>) -> bool {
+    let Wrenches { rows: w, dim: d } = wrenches;
     let m = w.len() / d;
     if m == 0 {
         return false;
@@ -38,14 +39,14 @@ pub fn strictly_separated(w: &[Real], d: usize) -> bool {
 /// The verdict LP's margin is clearly negative: no convex combination of the wrenches is the
 /// origin, so the hull test says "not FC" too. Cheaper than the hull from six bodies on; a margin
 /// near zero (or any solver trouble) says nothing, and the hull decides.
-pub(crate) fn clearly_outside(w: &[Real], d: usize, closure: &ClosureSettings) -> bool {
-    if d < 7 {
+pub(crate) fn clearly_outside(w: Wrenches<'_>, closure: &ClosureSettings) -> bool {
+    if w.dim < 7 {
         return false;
     }
-    let v = lp_verdict(w, d, closure);
+    let v = lp_verdict(w, closure);
     v.status == LpStatus::Solved
         && v.margin
-            .is_some_and(|t| t < -1e-6 * wrench_scale(w).max(1.0))
+            .is_some_and(|t| t < -1e-6 * wrench_scale(w.rows).max(1.0))
 }
 
 /// Gilbert's algorithm towards the point `p` of the hull of the rows of `w` closest to the
@@ -102,7 +103,8 @@ fn gilbert(w: &[Real], d: usize, steps: usize, stop: bool) -> (Vec<Real>, bool) 
 /// "facet" is the supporting hyperplane at the point `p` of the hull closest to the origin (by
 /// Gilbert's algorithm), outer normal `−p/|p|`, through the rows on it. `None` when the origin
 /// is not shown outside.
-pub(crate) fn separating_facet(w: &[Real], d: usize) -> Option<Facet> {
+pub(crate) fn separating_facet(wrenches: Wrenches<'_>) -> Option<Facet> {
+    let Wrenches { rows: w, dim: d } = wrenches;
     let m = w.len() / d;
     if m == 0 {
         return None;
@@ -140,19 +142,19 @@ mod tests {
     #[test]
     fn sets_on_one_side_are_shown_separated_and_sets_around_the_origin_are_not() {
         for (w, d) in [shifted(square(), 3.0), shifted(octahedron(), 3.0)] {
-            assert!(strictly_separated(&w, d));
+            assert!(strictly_separated(Wrenches::new(&w, d)));
         }
         // Every coordinate has both signs here, so the certificate comes from Gilbert's steps:
         // all three rows have x + y ≥ 2.
         let w = [3.0, -1.0, -1.0, 3.0, 2.0, 2.0];
-        assert!(strictly_separated(&w, 2));
+        assert!(strictly_separated(Wrenches::new(&w, 2)));
         for (w, d, _) in [square(), octahedron()] {
-            assert!(!strictly_separated(&w, d));
+            assert!(!strictly_separated(Wrenches::new(&w, d)));
         }
         // Flat: a coordinate that is zero on every row proves "not FC" at once.
         let (w, d) = flat();
-        assert!(strictly_separated(&w, d));
-        assert!(!strictly_separated(&[], 3));
+        assert!(strictly_separated(Wrenches::new(&w, d)));
+        assert!(!strictly_separated(Wrenches::new(&[], 3)));
     }
 
     #[test]
@@ -160,13 +162,13 @@ mod tests {
         // The square moved to x ∈ [2, 4]: its point nearest the origin is (2, 0), so the facet
         // has outer normal (−1, 0), offset −2, and holds the two corners with x = 2.
         let (w, d) = shifted(square(), 3.0);
-        let f = separating_facet(&w, d).unwrap();
+        let f = separating_facet(Wrenches::new(&w, d)).unwrap();
         assert_relative_eq!(f.normal[0], -1.0, epsilon = 1e-9);
         assert_relative_eq!(f.normal[1], 0.0, epsilon = 1e-9);
         assert_relative_eq!(f.offset, -2.0, epsilon = 1e-9);
         assert_eq!(f.wrenches, vec![1, 2]);
         // Around the origin there is nothing to separate.
         let (w, d, _) = square();
-        assert!(separating_facet(&w, d).is_none());
+        assert!(separating_facet(Wrenches::new(&w, d)).is_none());
     }
 }

@@ -21,7 +21,7 @@
 
 use super::flat::FlatHull;
 use super::hull::{hull_analysis, HullAnalysis};
-use super::{wrench_scale, ClosureSettings, ClosureVerdict, NotClosure};
+use super::{wrench_scale, ClosureSettings, ClosureVerdict, NotClosure, Wrenches};
 use crate::math::Real;
 use std::cell::RefCell;
 
@@ -97,34 +97,34 @@ thread_local! {
 /// rank, facets, `Q`, closest facet and vertices, with the facets in another order. For the
 /// searches' candidate scoring ([`crate::objective::search_regions`], [`crate::synthesis::find_grasp`],
 /// `improve_grasp`); the hull a report shows stays Qhull's.
-pub fn small_hull_analysis(
-    wrenches: &[Real],
-    dim: usize,
-    settings: &ClosureSettings,
-) -> HullAnalysis {
+pub fn small_hull_analysis(w: Wrenches<'_>, settings: &ClosureSettings) -> HullAnalysis {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     build_small(wrenches, dim, settings, true)
         .map(|h| h.to_analysis())
-        .unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
+        .unwrap_or_else(|| hull_analysis(w, settings))
 }
 
 /// [`small_hull_analysis`], flat: for the region search's bases, which read the facets many
 /// times and keep few of them.
-pub(crate) fn small_hull_flat(
-    wrenches: &[Real],
-    dim: usize,
-    settings: &ClosureSettings,
-) -> FlatHull {
+pub(crate) fn small_hull_flat(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     build_small(wrenches, dim, settings, true)
-        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(wrenches, dim, settings)))
+        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(w, settings)))
 }
 
 /// The hull of this module alone: `Some` exactly when [`small_hull_analysis`] answers without
 /// Qhull, `None` when it leaves the input to Qhull (module docs). For counting how often that is.
-pub fn try_small_hull(
-    wrenches: &[Real],
-    dim: usize,
-    settings: &ClosureSettings,
-) -> Option<HullAnalysis> {
+pub fn try_small_hull(w: Wrenches<'_>, settings: &ClosureSettings) -> Option<HullAnalysis> {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     build_small(wrenches, dim, settings, true).map(|h| h.to_analysis())
 }
 
@@ -132,24 +132,24 @@ pub fn try_small_hull(
 /// module's hull also when the origin lies on a facet's hyperplane, where Qhull may answer from
 /// a perturbation ([`HullAnalysis::joggle`]) whose quality is lowered to stay `≤ Q`, so a `Q`
 /// below the bar here is below it there too; Qhull's hull otherwise.
-pub(crate) fn small_hull_refusal(
-    wrenches: &[Real],
-    dim: usize,
-    settings: &ClosureSettings,
-) -> HullAnalysis {
+pub(crate) fn small_hull_refusal(w: Wrenches<'_>, settings: &ClosureSettings) -> HullAnalysis {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     build_small(wrenches, dim, settings, false)
         .map(|h| h.to_analysis())
-        .unwrap_or_else(|| hull_analysis(wrenches, dim, settings))
+        .unwrap_or_else(|| hull_analysis(w, settings))
 }
 
 /// [`small_hull_refusal`], flat (the region search's floor test).
-pub(crate) fn small_hull_refusal_flat(
-    wrenches: &[Real],
-    dim: usize,
-    settings: &ClosureSettings,
-) -> FlatHull {
+pub(crate) fn small_hull_refusal_flat(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
     build_small(wrenches, dim, settings, false)
-        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(wrenches, dim, settings)))
+        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(w, settings)))
 }
 
 /// Whether the wrenches (rows of `w`, dimension `dim`) are shown not force-closure without
@@ -160,8 +160,9 @@ pub(crate) fn small_hull_refusal_flat(
 /// Qhull may answer from a perturbation: its quality is then lowered to stay at or below the
 /// true one ([`HullAnalysis::joggle`]), so it is below the threshold too. `false` means "not
 /// shown", never "FC": the hull decides those. For scoring many grasps (Python's `check_many`).
-pub fn clearly_not_force_closure(w: &[Real], dim: usize, settings: &ClosureSettings) -> bool {
-    if super::strictly_separated(w, dim) {
+pub fn clearly_not_force_closure(wrenches: Wrenches<'_>, settings: &ClosureSettings) -> bool {
+    let Wrenches { rows: w, dim } = wrenches;
+    if super::strictly_separated(wrenches) {
         return true;
     }
     let Some(h) = build_small(w, dim, settings, false) else {
@@ -819,22 +820,22 @@ mod tests {
         let tetra = vec![
             1.0, 1.0, 1.0, 1.0, -1.0, -1.0, -1.0, 1.0, -1.0, -1.0, -1.0, 1.0,
         ];
-        let h = try_small_hull(&tetra, 3, &s).expect("in general position");
+        let h = try_small_hull(Wrenches::new(&tetra, 3), &s).expect("in general position");
         assert!((h.quality.unwrap() - 1.0 / Real::sqrt(3.0)).abs() < 1e-12);
         assert_eq!(h.facets.len(), 4);
-        same_hull(&h, &hull_analysis(&tetra, 3, &s), 1e-12).unwrap();
+        same_hull(&h, &hull_analysis(Wrenches::new(&tetra, 3), &s), 1e-12).unwrap();
         // The square's edge midpoint lies on a facet, and the octahedron's equator is a square
         // on the way (four vertices in one plane): rows on facets, which are merged or skipped
         // as Qhull does.
         for (w, d, q) in [square(), octahedron()] {
-            let h = small_hull_analysis(&w, d, &s);
+            let h = small_hull_analysis(Wrenches::new(&w, d), &s);
             assert!((h.quality.unwrap() - q).abs() < 1e-12);
-            same_hull(&h, &hull_analysis(&w, d, &s), 1e-12).unwrap();
+            same_hull(&h, &hull_analysis(Wrenches::new(&w, d), &s), 1e-12).unwrap();
         }
         let (w, d) = shifted((tetra, 3, 0.0), 3.0);
-        let h = try_small_hull(&w, d, &s).unwrap();
+        let h = try_small_hull(Wrenches::new(&w, d), &s).unwrap();
         assert!(!h.verdict.is_force_closure());
-        same_hull(&h, &hull_analysis(&w, d, &s), 1e-12).unwrap();
+        same_hull(&h, &hull_analysis(Wrenches::new(&w, d), &s), 1e-12).unwrap();
     }
 
     #[test]
@@ -849,12 +850,15 @@ mod tests {
             let w: Vec<Real> = (0..m * d)
                 .map(|_| rng.random_range(-1.0..1.0) + shift)
                 .collect();
-            let q = hull_analysis(&w, d, &s);
-            if let Some(h) = try_small_hull(&w, d, &s) {
+            let q = hull_analysis(Wrenches::new(&w, d), &s);
+            if let Some(h) = try_small_hull(Wrenches::new(&w, d), &s) {
                 served += 1;
                 same_hull(&h, &q, 1e-9).unwrap_or_else(|e| panic!("{d}-D, {m} rows: {e}"));
             }
-            assert_eq!(small_hull_analysis(&w, d, &s).verdict, q.verdict);
+            assert_eq!(
+                small_hull_analysis(Wrenches::new(&w, d), &s).verdict,
+                q.verdict
+            );
         }
         assert!(served > 590, "{served} of 600 in general position");
     }
@@ -871,18 +875,27 @@ mod tests {
         let cases: Vec<(&[Real], usize)> =
             vec![(&fw, fd), (&fw[..9], fd), (&sq, 2), (&nan, 2), (&many, 3)];
         for (w, d) in cases {
-            assert!(try_small_hull(w, d, &s).is_none(), "{d}-D {w:?}");
-            assert_eq!(small_hull_analysis(w, d, &s), hull_analysis(w, d, &s));
+            assert!(
+                try_small_hull(Wrenches::new(w, d), &s).is_none(),
+                "{d}-D {w:?}"
+            );
+            assert_eq!(
+                small_hull_analysis(Wrenches::new(w, d), &s),
+                hull_analysis(Wrenches::new(w, d), &s)
+            );
         }
         // A row in the middle of an octahedron's edge lies on two facets: served, no vertex.
         let (mut oct, _, _) = octahedron();
         oct.extend([1.0, 1.0, 0.0]);
-        let h = small_hull_analysis(&oct, 3, &s);
+        let h = small_hull_analysis(Wrenches::new(&oct, 3), &s);
         assert!(!h.is_vertex[6]);
-        same_hull(&h, &hull_analysis(&oct, 3, &s), 1e-12).unwrap();
+        same_hull(&h, &hull_analysis(Wrenches::new(&oct, 3), &s), 1e-12).unwrap();
         // Above the hull test's dimension limit, the hull-free answer, as hull_analysis gives.
         let low = ClosureSettings::builder().max_hull_dim(2).build().unwrap();
         let (w, d, _) = octahedron();
-        assert_eq!(small_hull_analysis(&w, d, &low), hull_analysis(&w, d, &low));
+        assert_eq!(
+            small_hull_analysis(Wrenches::new(&w, d), &low),
+            hull_analysis(Wrenches::new(&w, d), &low)
+        );
     }
 }

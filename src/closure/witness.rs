@@ -8,6 +8,7 @@
 
 use super::flat::FlatHull;
 use super::hull::HullAnalysis;
+use super::Wrenches;
 use crate::math::Real;
 
 /// A bounded list of unit directions, most recently useful first.
@@ -30,7 +31,8 @@ impl Witnesses {
     /// `1e-9` (far above the round-off of the hull's own offsets, so a grasp the hull would keep is
     /// never refused): then the wrenches (rows of `w`, length `d`) are not FC with `Q ≥ limit`.
     /// The direction that refutes moves to the front.
-    pub(crate) fn refute(&mut self, w: &[Real], d: usize, limit: Real) -> bool {
+    pub(crate) fn refute(&mut self, wrenches: Wrenches<'_>, limit: Real) -> bool {
+        let Wrenches { rows: w, dim: d } = wrenches;
         let below = limit - 1e-9 * limit.abs();
         let hit = self.dirs.iter().position(|u| {
             w.chunks_exact(d)
@@ -89,17 +91,17 @@ mod tests {
     fn a_refuted_grasp_is_below_the_limit_by_its_hull_too() {
         // A square around the origin, shifted: Q = 0.5 (distance to the nearest side).
         let w = [-0.5, -1.0, -0.5, 1.0, 1.5, -1.0, 1.5, 1.0];
-        let h = hull_analysis(&w, 2, &ClosureSettings::default());
+        let h = hull_analysis(Wrenches::new(&w, 2), &ClosureSettings::default());
         let q = h.quality.unwrap();
         assert!((q - 0.5).abs() < 1e-12);
         let mut ws = Witnesses::new(4);
         ws.learn(&h, 0.6);
-        assert!(ws.refute(&w, 2, 0.6));
+        assert!(ws.refute(Wrenches::new(&w, 2), 0.6));
         // At the limit Q itself, nothing is refuted: the margin keeps ties for the hull.
-        assert!(!ws.refute(&w, 2, q));
+        assert!(!ws.refute(Wrenches::new(&w, 2), q));
         // A direction below its limit is not learnt.
         let mut none = Witnesses::new(4);
         none.learn(&h, 0.4);
-        assert!(!none.refute(&w, 2, 0.6));
+        assert!(!none.refute(Wrenches::new(&w, 2), 0.6));
     }
 }

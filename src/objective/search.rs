@@ -4,6 +4,7 @@
 use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::boundary::Boundary;
+use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, small_hull_refusal_flat, ClosureVerdict, FlatHull, Witnesses};
 use crate::math::Real;
 use crate::wrench::WrenchTable;
@@ -107,14 +108,20 @@ impl<'a> Scorer<'a> {
             return FloorTest::Below;
         }
         table.grasp_primitives_into(grasp, &mut self.rows);
-        if self.witnesses.refute(&self.rows, table.dim(), floor) {
+        if self
+            .witnesses
+            .refute(Wrenches::new(&self.rows, table.dim()), floor)
+        {
             self.counts.refused_without_hull += 1;
             return FloorTest::Below;
         }
         self.counts.hulls += 1;
         // The small hull refuses what is clearly below the floor (by more than round-off, so
         // Qhull's hull would too); Qhull's hull decides the rest.
-        let small = small_hull_refusal_flat(&self.rows, table.dim(), &self.settings.closure);
+        let small = small_hull_refusal_flat(
+            Wrenches::new(&self.rows, table.dim()),
+            &self.settings.closure,
+        );
         let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
         let q_small = small.quality.filter(|_| small.verdict.is_force_closure());
         if !undecided && q_small.is_none_or(|q| q < floor * (1.0 - 1e-9)) {
@@ -127,7 +134,10 @@ impl<'a> Scorer<'a> {
         if let Some(q) = q_small.filter(|&q| !undecided && q > floor * (1.0 + 1e-9)) {
             return FloorTest::Above(small, q);
         }
-        let hull = hull_analysis(&self.rows, table.dim(), &self.settings.closure);
+        let hull = hull_analysis(
+            Wrenches::new(&self.rows, table.dim()),
+            &self.settings.closure,
+        );
         if matches!(hull.verdict, ClosureVerdict::Undecided { .. }) {
             return FloorTest::Undecided;
         }
@@ -460,8 +470,7 @@ impl<'a, 'p> Search<'a, 'p> {
         );
         let quick = self.scorer.evaluate(grasp).map(|(c, _)| RegionOutcome {
             hull: hull_analysis(
-                &table.grasp_primitives(grasp),
-                table.dim(),
+                Wrenches::new(&table.grasp_primitives(grasp), table.dim()),
                 &settings.closure,
             ),
             basis: c.basis,

@@ -5,6 +5,7 @@ use super::error::SpatialError;
 use super::model::SpatialModel;
 use super::surface::SurfaceSamples;
 use super::wrench::PrimitiveTable;
+use crate::closure::Wrenches;
 use crate::closure::{
     hull_analysis_within, hull_free_analysis, lp_verdict, ClosureSettings, HullAnalysis,
     HullMethod, HullOverBudget, LpVerdict,
@@ -84,17 +85,23 @@ pub fn decide_grasp(
     // partial builds (17 s for 25 contacts in 18-D), so the LP decides there at once, as the
     // planar hull test does.
     let (hull, over_budget) = if table.dim > settings.max_hull_dim() {
-        (hull_free_analysis(&rows, table.dim, settings), None)
+        (
+            hull_free_analysis(Wrenches::new(&rows, table.dim), settings),
+            None,
+        )
     } else {
-        match hull_analysis_within(&rows, table.dim, settings, max_facets) {
+        match hull_analysis_within(Wrenches::new(&rows, table.dim), settings, max_facets) {
             Ok(h) => (h, None),
-            Err(over) => (hull_free_analysis(&rows, table.dim, settings), Some(over)),
+            Err(over) => (
+                hull_free_analysis(Wrenches::new(&rows, table.dim), settings),
+                Some(over),
+            ),
         }
     };
     Ok(GraspDecision {
         hull,
         over_budget,
-        lp: lp_verdict(&rows, table.dim, settings),
+        lp: lp_verdict(Wrenches::new(&rows, table.dim), settings),
         dim: table.dim,
     })
 }

@@ -6,6 +6,7 @@
 
 use chaingrasp::stages::basis::BasisSettings;
 use chaingrasp::stages::boundary::Boundary;
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::stages::objective::region_outcome;
 use chaingrasp::stages::regions::RegionRule;
@@ -74,7 +75,10 @@ pub fn optimum(
         wider: 0,
     };
     for g in all {
-        let h = hull_analysis(&table.grasp_primitives(g), table.dim(), &closure);
+        let h = hull_analysis(
+            Wrenches::new(&table.grasp_primitives(g), table.dim()),
+            &closure,
+        );
         if !h.verdict.is_force_closure() || h.quality.is_none_or(|q| q < floor) {
             continue;
         }

@@ -6,6 +6,7 @@ use crate::model::{Model, PreparedCell, Stage, TableKey};
 use crate::{options, work, Failure};
 use chaingrasp::stages::analysis::AnalysisSettingsBuilder;
 use chaingrasp::stages::closure::clearly_not_force_closure;
+use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis};
 use chaingrasp::stages::report::{self, Report};
 use numpy::ndarray::Array2;
@@ -43,8 +44,7 @@ impl Check {
         self.hull.get_or_init(|| {
             let table = &self.stage.cell.borrow_dependent().table;
             hull_analysis(
-                &table.grasp_primitives(&self.grasp),
-                table.dim(),
+                Wrenches::new(&table.grasp_primitives(&self.grasp), table.dim()),
                 &self.closure,
             )
         })
@@ -56,7 +56,7 @@ impl Check {
             let hull = self.hull();
             let direction = hull.closest.map(|k| hull.facets[k].normal.as_slice());
             let w = p.table.grasp_primitives(&self.grasp);
-            let lp = lp_analysis(&w, p.table.dim(), direction, &self.closure);
+            let lp = lp_analysis(Wrenches::new(&w, p.table.dim()), direction, &self.closure);
             report::check_report(
                 &p.posed,
                 &p.boundary,
@@ -318,10 +318,10 @@ pub fn check(
         let table = &stage.cell.borrow_dependent().table;
         let closure = stage.settings.search().closure();
         let w = table.grasp_primitives(&grasp);
-        let not_closure = clearly_not_force_closure(&w, table.dim(), closure);
+        let not_closure = clearly_not_force_closure(Wrenches::new(&w, table.dim()), closure);
         let hull = OnceLock::new();
         if !not_closure {
-            let _ = hull.set(hull_analysis(&w, table.dim(), closure));
+            let _ = hull.set(hull_analysis(Wrenches::new(&w, table.dim()), closure));
         }
         Ok((stage, grasp, not_closure, hull))
     })?;
@@ -423,10 +423,10 @@ fn decide_all(stage: &Stage, grasps: &[Vec<usize>], jobs: usize) -> Vec<Option<f
     let closure = stage.settings.search().closure();
     let one = |g: &Vec<usize>| {
         let w = table.grasp_primitives(g);
-        if clearly_not_force_closure(&w, table.dim(), closure) {
+        if clearly_not_force_closure(Wrenches::new(&w, table.dim()), closure) {
             return None;
         }
-        let h = hull_analysis(&w, table.dim(), closure);
+        let h = hull_analysis(Wrenches::new(&w, table.dim()), closure);
         h.verdict.is_force_closure().then_some(h.quality).flatten()
     };
     let chunk = grasps.len().div_ceil(jobs.max(1)).max(1);
