@@ -12,9 +12,9 @@
 //! (defaults 21 and 100000; each added row multiplies the facets by up to 18, so a larger cap
 //! costs minutes and gigabytes).
 use chaingrasp::stages::analysis::{analyze, prepare, AnalysisSettings};
+use chaingrasp::stages::basis::basis_hull;
 use chaingrasp::stages::closure::ClosureSettings;
 use chaingrasp::stages::generate::{chain_model, ChainSpec};
-use chaingrasp::stages::regions::basis_hull;
 use chaingrasp::stages::wrench::WrenchTable;
 use chaingrasp::Objective;
 use std::time::Instant;

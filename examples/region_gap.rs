@@ -19,6 +19,7 @@ use chaingrasp::stages::objective::{
     search_regions, search_starts, RegionSearchOutcome, RegionSearchSettings,
 };
 use chaingrasp::stages::regions::RegionRule;
+use chaingrasp::stages::surface::BodyGraph;
 use chaingrasp::stages::synthesis::ContactPlan;
 use chaingrasp::stages::wrench::WrenchTable;
 use chaingrasp::Objective;
@@ -118,7 +119,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         boundary, table, ..
     } = prepare(&model, &settings)?;
     let closure = ClosureSettings::default();
-    let plan = ContactPlan::auto(&model);
+    let plan = ContactPlan::auto(&BodyGraph::planar(&model));
     let ranges: Vec<_> = (0..model.body_count())
         .map(|b| boundary.body_range(b))
         .collect();

@@ -9,6 +9,7 @@ use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
 use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, try_small_hull, ClosureSettings, HullAnalysis};
 use chaingrasp::stages::model::{load_urdf, LoadOptions};
+use chaingrasp::stages::surface::BodyGraph;
 use chaingrasp::stages::synthesis::ContactPlan;
 use rand::{Rng, SeedableRng};
 use std::time::{Duration, Instant};
@@ -57,7 +58,7 @@ fn main() {
         let model = load_urdf(&path, &LoadOptions::default()).expect("shipped models load");
         let settings = AnalysisSettings::builder().build().expect("defaults");
         let p = prepare(&model, &settings).expect("prepares");
-        let slots = ContactPlan::auto(&model).slots();
+        let slots = ContactPlan::auto(&BodyGraph::planar(&model)).slots();
         let d = p.table.dim();
         let rows = slots.len() * p.table.primitives_per_point();
         let name = path.file_stem().unwrap().to_string_lossy().to_string();

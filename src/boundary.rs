@@ -8,6 +8,7 @@
 use crate::kinematics::PosedModel;
 use crate::math::{perp, Point2, Real, Vector2};
 use crate::model::{union_loops, ModelError, PlanarModel, Shape};
+use crate::surface::{ContactSurface, Curves};
 
 /// One point of `Ω`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,12 +26,35 @@ pub struct BoundaryPoint {
     pub neighbors: [Option<usize>; 2],
 }
 
+/// The neighbours of every point as one list: point `i`'s are `list[start[i]..start[i + 1]]`,
+/// its previous then its next ([`BoundaryPoint::neighbors`] without the `None`s), the slice
+/// [`ContactSurface::neighbors`] hands out.
+#[derive(Clone, Debug, PartialEq, Default)]
+struct NeighborList {
+    start: Vec<usize>,
+    list: Vec<usize>,
+}
+
+impl NeighborList {
+    fn new(points: &[BoundaryPoint]) -> NeighborList {
+        let mut start = Vec::with_capacity(points.len() + 1);
+        let mut list = Vec::with_capacity(2 * points.len());
+        start.push(0);
+        for p in points {
+            list.extend(p.neighbors.into_iter().flatten());
+            start.push(list.len());
+        }
+        NeighborList { start, list }
+    }
+}
+
 /// The sample set `Ω` of a posed model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Boundary {
     points: Vec<BoundaryPoint>,
     /// Body `b` owns global indices `offsets[b]..offsets[b + 1]`.
     offsets: Vec<usize>,
+    neighbors: NeighborList,
     spacing: Real,
     /// `covered[i]`: point `i` lies inside another body's outline at this configuration, so no
     /// in-plane finger reaches it (`docs/conventions.md`). Not a candidate contact, not a region
@@ -111,46 +135,85 @@ impl Boundary {
     pub fn finger_width(&self) -> Real {
         self.finger_width
     }
-    /// Whether two fingers fit on points `i` and `j`: they are at least the finger width apart
-    /// (always, for a width of 0).
-    pub fn apart(&self, i: usize, j: usize) -> bool {
-        self.finger_width <= 0.0
-            || (self.points[i].position - self.points[j].position).norm() >= self.finger_width
-    }
-    /// Whether the contacts of `grasp` all fit together: every two stand at least the finger
-    /// width apart (always, for a width of 0, so the paper's searches run as printed).
-    pub fn fits(&self, grasp: &[usize]) -> bool {
-        grasp
-            .iter()
-            .enumerate()
-            .all(|(k, &i)| self.fits_beside(i, &grasp[..k]))
-    }
-    /// Whether point `i` fits beside the contacts `others`.
-    pub fn fits_beside(&self, i: usize, others: &[usize]) -> bool {
-        self.finger_width <= 0.0 || others.iter().all(|&j| self.apart(i, j))
-    }
-    /// A point of `body` drawn uniformly among its reachable points: redrawn while covered (so
-    /// the draws are today's when nothing is covered), a few times, then the next reachable one
-    /// after the last draw; any point when none is reachable.
-    pub fn draw_reachable<R: rand::Rng + ?Sized>(&self, rng: &mut R, body: usize) -> usize {
-        let r = self.body_range(body);
-        let mut i = rng.random_range(r.clone());
-        for _ in 0..16 {
-            if self.reachable(i) {
-                return i;
-            }
-            i = rng.random_range(r.clone());
-        }
-        let n = r.len();
-        (0..n)
-            .map(|k| r.start + (i - r.start + k) % n)
-            .find(|&j| self.reachable(j))
-            .unwrap_or(i)
-    }
     /// The global index of a body's `local`-th point, if it exists.
     pub fn global_index(&self, body: usize, local: usize) -> Option<usize> {
         let r = self.body_range(body);
         (local < r.len()).then_some(r.start + local)
+    }
+}
+
+/// The planar geometry through the seam: points on the bodies' outlines, each joined to the one
+/// before and the one after it along its loop, measured by arc length.
+impl ContactSurface for Boundary {
+    fn len(&self) -> usize {
+        self.points.len()
+    }
+    fn body_count(&self) -> usize {
+        self.offsets.len() - 1
+    }
+    fn body(&self, i: usize) -> usize {
+        self.points[i].body
+    }
+    fn body_range(&self, body: usize) -> std::ops::Range<usize> {
+        Boundary::body_range(self, body)
+    }
+    fn reachable(&self, i: usize) -> bool {
+        Boundary::reachable(self, i)
+    }
+    fn neighbors(&self, i: usize) -> &[usize] {
+        let n = &self.neighbors;
+        &n.list[n.start[i]..n.start[i + 1]]
+    }
+    fn distance_squared(&self, i: usize, j: usize) -> Real {
+        (self.points[i].position - self.points[j].position).norm_squared()
+    }
+    fn finger_width(&self) -> Real {
+        self.finger_width
+    }
+    /// The boundary length of `body`: the sum of the distances from each of its points to the
+    /// next one on the body (every loop of its outline, holes included), in model units.
+    fn body_measure(&self, body: usize) -> Real {
+        let pts = &self.points;
+        Boundary::body_range(self, body)
+            .filter_map(|i| {
+                let next = pts[i].neighbors[1]?;
+                (pts[next].body == body).then(|| (pts[next].position - pts[i].position).norm())
+            })
+            .sum::<Real>()
+            // An empty f64 sum is -0.0; a body without length measures +0.
+            + 0.0
+    }
+    /// The arc length of a region: the sum of the distances from each of its points to the next
+    /// one along the boundary, where that one is in the region too.
+    fn region_measure(&self, indices: &[usize], marks: &mut [bool]) -> Real {
+        let pts = &self.points;
+        for &i in indices {
+            marks[i] = true;
+        }
+        let arc: Real = indices
+            .iter()
+            .filter_map(|&i| {
+                let next = pts[i].neighbors[1]?;
+                marks[next].then(|| (pts[next].position - pts[i].position).norm())
+            })
+            .sum();
+        for &i in indices {
+            marks[i] = false;
+        }
+        // An empty f64 sum is -0.0; a one-point region has length +0.
+        arc + 0.0
+    }
+    fn curves(&self) -> Option<&dyn Curves> {
+        Some(self)
+    }
+}
+
+impl Curves for Boundary {
+    fn previous(&self, i: usize) -> Option<usize> {
+        self.points[i].neighbors[0]
+    }
+    fn next(&self, i: usize) -> Option<usize> {
+        self.points[i].neighbors[1]
     }
 }
 
@@ -226,6 +289,7 @@ pub fn sample_boundary(posed: &PosedModel<'_>, spacing: Real) -> Result<Boundary
     }
     let covered = covered_mask(posed, &points, spacing);
     Ok(Boundary {
+        neighbors: NeighborList::new(&points),
         points,
         offsets,
         spacing,

@@ -1,11 +1,10 @@
 //! Hull versus LP on random grasps: the two force-closure tests must agree (conventions §3).
 
-use crate::boundary::Boundary;
 use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, lp_ray_quality, lp_verdict, ClosureSettings, ClosureVerdict};
 use crate::math::Real;
+use crate::surface::{ContactSurface, ContactWrenches};
 use crate::synthesis::ContactPlan;
-use crate::wrench::WrenchTable;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -40,14 +39,18 @@ pub struct CrosscheckCounts {
 
 /// Draws `samples` grasps uniformly from `Ω` following a contact plan and decides each by hull and by
 /// LP; for FC grasps also compares the LP ray quality along the closest facet's normal with `Q`.
-pub fn crosscheck(
-    table: &WrenchTable,
-    boundary: &Boundary,
+pub fn crosscheck<S, W>(
+    table: &W,
+    boundary: &S,
     plan: &ContactPlan,
     samples: usize,
     seed: u64,
     settings: &ClosureSettings,
-) -> CrosscheckCounts {
+) -> CrosscheckCounts
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches + ?Sized,
+{
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let slots = plan.slots();
     let d = table.dim();

@@ -53,7 +53,7 @@ pub mod stages;
 // The stages by their short paths inside the crate (`crate::closure::...`).
 pub(crate) use stages::{
     analysis, basis, boundary, closure, experiment, kinematics, loops, math, model, objective,
-    regions, render, report, summary, synthesis, wrench,
+    regions, render, report, summary, surface, synthesis, wrench,
 };
 
 pub use analysis::{

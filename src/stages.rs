@@ -10,7 +10,10 @@
 //! 2. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
 //!    ([`PosedModel::new`](kinematics::PosedModel::new)); [`loops`] closes the loops of a closed
 //!    chain and gives the motions that keep them closed.
-//! 3. [`boundary`]: the boundary sample set `Ω` of a posed model
+//! 3. [`surface`]: the geometry seam, the traits through which the dimension-free stages read
+//!    a sample set and its wrenches ([`ContactSurface`](surface::ContactSurface),
+//!    [`ContactWrenches`](surface::ContactWrenches)) and a contact plan its bodies;
+//!    [`boundary`]: the boundary sample set `Ω` of a posed model
 //!    ([`sample_boundary`](boundary::sample_boundary)).
 //! 4. [`wrench`]: the generalized wrench space of dimension `n + 2`, `3 + DOF` for a closed chain
 //!    (paper eqs. 1–4, conventions §8), and the primitive wrenches of a
@@ -33,7 +36,7 @@
 
 #[path = "analysis/mod.rs"]
 pub mod analysis;
-#[path = "basis.rs"]
+#[path = "basis/mod.rs"]
 pub mod basis;
 #[path = "boundary.rs"]
 pub mod boundary;
@@ -57,7 +60,7 @@ pub mod model;
 pub mod objective;
 #[path = "plot/mod.rs"]
 pub mod plot;
-#[path = "regions.rs"]
+#[path = "regions/mod.rs"]
 pub mod regions;
 #[path = "render/mod.rs"]
 pub mod render;
@@ -67,7 +70,9 @@ pub mod report;
 pub mod spatial;
 #[path = "summary.rs"]
 pub mod summary;
-#[path = "synthesis.rs"]
+#[path = "surface.rs"]
+pub mod surface;
+#[path = "synthesis/mod.rs"]
 pub mod synthesis;
 #[path = "wrench.rs"]
 pub mod wrench;

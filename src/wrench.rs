@@ -17,7 +17,9 @@
 use crate::boundary::Boundary;
 use crate::kinematics::PosedModel;
 use crate::math::{cross, perp, Point2, Real, Vector2};
-use crate::model::ModelError;
+use crate::model::{ModelError, PlanarModel};
+use crate::surface::{Admission, BodyGraph, ContactWrenches, Zone};
+use std::borrow::Cow;
 
 /// The torque scale `λ`: torque components are divided by it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -416,7 +418,9 @@ impl ContactModel {
 }
 
 /// The wrenches of every point of `Ω`, computed once: per point its normal-force wrench `W`
-/// (used by Algorithm 1) and its primitive wrenches `W^l, W^r` (paper eq. 4).
+/// (used by Algorithm 1) and its primitive wrenches `W^l, W^r` (paper eq. 4). With each body's
+/// [`BodyChart`] and each point's position and normal, for Algorithm 2's test in the charts
+/// ([`ContactWrenches::fast_test`]).
 #[derive(Clone, Debug)]
 pub struct WrenchTable {
     dim: usize,
@@ -425,6 +429,8 @@ pub struct WrenchTable {
     primitive: Vec<Real>,
     contact: ContactModel,
     charts: Vec<BodyChart>,
+    /// Each point's position and inward normal at the configuration.
+    points: Vec<(Point2, Vector2)>,
 }
 
 impl WrenchTable {
@@ -457,6 +463,11 @@ impl WrenchTable {
             primitive,
             contact: *contact,
             charts: (0..space.paths.len()).map(|b| space.chart(b)).collect(),
+            points: boundary
+                .points()
+                .iter()
+                .map(|p| (p.position, p.normal))
+                .collect(),
         })
     }
     /// The dimension of the wrench space.
@@ -498,6 +509,269 @@ impl WrenchTable {
             let at = i * self.primitives_per_point * self.dim;
             out.extend_from_slice(&self.primitive[at..at + self.primitives_per_point * self.dim]);
         }
+    }
+}
+
+/// The planar table through the seam: two primitive wrenches a point with friction (one
+/// without), and Algorithm 2's test in each body's three-number chart.
+impl ContactWrenches for WrenchTable {
+    type FastTest<'a> = ChartTest<'a>;
+
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn primitives_per_point(&self) -> usize {
+        self.primitives_per_point
+    }
+    fn point_primitives(&self, i: usize) -> &[Real] {
+        let n = self.primitives_per_point * self.dim;
+        &self.primitive[i * n..(i + 1) * n]
+    }
+    fn normal_wrench(&self, i: usize) -> Cow<'_, [Real]> {
+        Cow::Borrowed(WrenchTable::normal_wrench(self, i))
+    }
+    fn fast_test<'a>(&'a self, zone: &Zone<'_>, body: usize, q: Real) -> Option<ChartTest<'a>> {
+        Some(ChartTest::new(self, zone, body, q))
+    }
+}
+
+impl BodyGraph {
+    /// The bodies of a planar model, joined by its tree joints and its loop joints, with the
+    /// wrench space's dimension by the counts: `n + 2` for a tree, `3 +` Grübler's count for a
+    /// closed chain (which the constraint rank exceeds only at singular poses).
+    pub fn planar(model: &PlanarModel) -> BodyGraph {
+        let bodies = model
+            .bodies()
+            .iter()
+            .map(|b| (b.name.clone(), b.links.clone()))
+            .collect();
+        let joints: Vec<(usize, usize)> = (0..model.body_count())
+            .filter_map(|b| model.bodies()[b].parent.map(|p| (p, b)))
+            .chain(model.loops().iter().map(|l| (l.bodies[0], l.bodies[1])))
+            .collect();
+        BodyGraph::new(bodies, &joints, (3 + model.grubler_dof()).max(3) as usize)
+    }
+}
+
+/// The search zone `S` of one contact in its body's chart (see [`BodyChart`]): a list of
+/// constraint sets, each a list of projected facet normals `g_v = M_bᵀ u_v`; a point is
+/// admitted when, for every set, one of its primitives `x = (f_x, f_y, τ)` satisfies
+/// `g_v · x ≥ q_min` for all facets of the set. (`u_v · W = g_v · x` exactly: three numbers per
+/// facet instead of `n + 2`.)
+struct ChartZone {
+    /// The sets' projected normals, one set after another.
+    normals: Vec<[Real; 3]>,
+    /// Where each set ends in `normals`.
+    ends: Vec<usize>,
+}
+
+impl ChartZone {
+    /// `zone`'s facet normals projected into `chart`, set by set, in order.
+    fn new(zone: &Zone<'_>, chart: &BodyChart) -> ChartZone {
+        let chart = chart.sparse();
+        let mut normals = Vec::new();
+        let mut ends = Vec::with_capacity(zone.set_count());
+        for set in zone.sets() {
+            normals.extend(set.iter().map(|&f| chart.project(zone.normal(f))));
+            ends.push(normals.len());
+        }
+        ChartZone { normals, ends }
+    }
+    /// The constraint sets, in order.
+    fn sets(&self) -> impl Iterator<Item = &[[Real; 3]]> + '_ {
+        let starts = std::iter::once(0).chain(self.ends.iter().copied());
+        starts
+            .zip(self.ends.iter().copied())
+            .map(|(a, b)| &self.normals[a..b])
+    }
+}
+
+/// Relative size of the margins that separate "surely in" and "surely out" from "decide by the
+/// direct test": far above round-off, so the interval shortcut never changes a decision.
+const MARGIN: Real = 1e-9;
+
+/// For one normal direction (so fixed primitive forces `f_c`), the admission test of a constraint
+/// set and primitive `c` is an interval of the torque `τ`: `g_v·x ≥ q ⇔ g_v[2]·τ ≥ q − g_v[0..2]·f`.
+#[derive(Clone, Debug)]
+struct TauInterval {
+    /// Below `lo_out` some constraint surely fails; above `lo_in` every lower bound surely holds.
+    lo_out: Real,
+    lo_in: Real,
+    /// Above `hi_out` some constraint surely fails; below `hi_in` every upper bound surely holds.
+    hi_out: Real,
+    hi_in: Real,
+    /// A constraint independent of `τ` surely fails.
+    dead: bool,
+    /// A constraint independent of `τ` is too close to call: use the direct test.
+    unsure: bool,
+}
+impl TauInterval {
+    fn new(set: &[[Real; 3]], f: &Vector2, q: Real) -> TauInterval {
+        let mut t = TauInterval {
+            lo_out: Real::NEG_INFINITY,
+            lo_in: Real::NEG_INFINITY,
+            hi_out: Real::INFINITY,
+            hi_in: Real::INFINITY,
+            dead: false,
+            unsure: false,
+        };
+        for g in set {
+            let (gx, gy) = (g[0] * f.x, g[1] * f.y);
+            let b = q - (gx + gy);
+            let err = MARGIN * (q.abs() + gx.abs() + gy.abs());
+            let a = g[2];
+            if a == 0.0 {
+                if b > err {
+                    t.dead = true;
+                } else if b >= -err {
+                    t.unsure = true;
+                }
+                continue;
+            }
+            let bound = b / a;
+            let m = err / a.abs() + MARGIN * bound.abs();
+            if a > 0.0 {
+                t.lo_out = t.lo_out.max(bound - m);
+                t.lo_in = t.lo_in.max(bound + m);
+            } else {
+                t.hi_out = t.hi_out.min(bound + m);
+                t.hi_in = t.hi_in.min(bound - m);
+            }
+        }
+        t
+    }
+
+    /// `Some(verdict)` when `τ` (known to within `err`) is surely inside or outside, `None` when
+    /// the direct test must decide.
+    fn decide(&self, tau: Real, err: Real) -> Option<bool> {
+        if self.dead || tau + err < self.lo_out || tau - err > self.hi_out {
+            return Some(false);
+        }
+        if !self.unsure && tau - err > self.lo_in && tau + err < self.hi_in {
+            return Some(true);
+        }
+        None
+    }
+}
+
+/// The intervals of every (set, primitive) pair for one normal.
+struct NormalEntry {
+    key: (u64, u64),
+    forces: Vec<Vector2>,
+    intervals: Vec<TauInterval>,
+}
+
+/// The planar table's test of one contact's zone ([`ContactWrenches::fast_test`]): each facet
+/// normal projected once into the body's chart, and a small cache of intervals per normal
+/// (consecutive points of a polygon edge share their normal, so the test costs two cross products
+/// and a few comparisons there).
+pub struct ChartTest<'a> {
+    zone: ChartZone,
+    chart: &'a BodyChart,
+    contact: &'a ContactModel,
+    points: &'a [(Point2, Vector2)],
+    per: usize,
+    q: Real,
+    cache: Vec<NormalEntry>,
+    next_slot: usize,
+    last_miss: Option<((u64, u64), usize)>,
+}
+
+impl<'a> ChartTest<'a> {
+    const CACHE: usize = 4;
+    const DIRECT_FIRST: usize = 8;
+
+    /// The test of `zone` at `q_min = q` on `body` of `table`; the interval cache starts empty.
+    fn new(table: &'a WrenchTable, zone: &Zone<'_>, body: usize, q: Real) -> ChartTest<'a> {
+        let chart = &table.charts[body];
+        ChartTest {
+            zone: ChartZone::new(zone, chart),
+            chart,
+            contact: &table.contact,
+            points: &table.points,
+            per: table.primitives_per_point,
+            q,
+            cache: Vec::new(),
+            next_slot: 0,
+            last_miss: None,
+        }
+    }
+
+    /// The cached intervals of this normal, built once it has come more than a few times in a row
+    /// (a polygon edge), so that curved outlines and short edges pay no interval set-up.
+    fn entry(&mut self, normal: &Vector2) -> Option<usize> {
+        let key = (normal.x.to_bits(), normal.y.to_bits());
+        if let Some(k) = self.cache.iter().position(|e| e.key == key) {
+            return Some(k);
+        }
+        // Direct tests for the first few points of a normal: the intervals pay off on long edges.
+        match &mut self.last_miss {
+            Some((k, count)) if *k == key && *count >= Self::DIRECT_FIRST => {}
+            Some((k, count)) if *k == key => {
+                *count += 1;
+                return None;
+            }
+            _ => {
+                self.last_miss = Some((key, 1));
+                return None;
+            }
+        }
+        let forces = self.contact.primitive_forces(normal);
+        let mut intervals = Vec::with_capacity(self.zone.ends.len() * self.per);
+        for set in self.zone.sets() {
+            for f in &forces {
+                intervals.push(TauInterval::new(set, f, self.q));
+            }
+        }
+        let e = NormalEntry {
+            key,
+            forces,
+            intervals,
+        };
+        if self.cache.len() < Self::CACHE {
+            self.cache.push(e);
+            Some(self.cache.len() - 1)
+        } else {
+            let k = self.next_slot;
+            self.next_slot = (k + 1) % Self::CACHE;
+            self.cache[k] = e;
+            Some(k)
+        }
+    }
+}
+
+impl Admission for ChartTest<'_> {
+    fn admits(&mut self, i: usize) -> bool {
+        let (position, normal) = self.points[i];
+        let r = position - self.chart.reference;
+        let q = self.q;
+        let direct = |set: &[[Real; 3]], f: &Vector2, tau: Real| {
+            set.iter()
+                .all(|g| g[0] * f.x + g[1] * f.y + g[2] * tau >= q)
+        };
+        let Some(k) = self.entry(&normal) else {
+            // A normal met once: the direct test.
+            let forces = self.contact.primitive_array(&normal);
+            let forces = &forces[..self.per];
+            return self.zone.sets().all(|set| {
+                forces.iter().any(|f| {
+                    let tau = r.x * f.y - r.y * f.x;
+                    direct(set, f, tau)
+                })
+            });
+        };
+        let e = &self.cache[k];
+        self.zone.sets().enumerate().all(|(s, set)| {
+            e.forces.iter().enumerate().any(|(c, f)| {
+                let (a, b) = (r.x * f.y, r.y * f.x);
+                let tau = a - b;
+                let err = MARGIN * (a.abs() + b.abs());
+                match e.intervals[s * self.per + c].decide(tau, err) {
+                    Some(v) => v,
+                    None => direct(set, f, tau),
+                }
+            })
+        })
     }
 }
 

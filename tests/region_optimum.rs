@@ -10,6 +10,7 @@ use chaingrasp::stages::closure::ClosureSettings;
 use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
 use chaingrasp::stages::objective::{search_regions, search_starts, RegionSearchSettings};
 use chaingrasp::stages::regions::verify_regions;
+use chaingrasp::stages::surface::BodyGraph;
 use chaingrasp::stages::synthesis::ContactPlan;
 use chaingrasp::Objective;
 use common::enumerate;
@@ -54,7 +55,7 @@ fn coarse(name: &str, points: f64) -> Coarse {
 
 /// Every grasp of the model's automatic contact plan.
 fn every_grasp(c: &Coarse, p: &Prepared<'_>) -> Vec<Vec<usize>> {
-    let plan = ContactPlan::auto(&c.model);
+    let plan = ContactPlan::auto(&BodyGraph::planar(&c.model));
     let ranges: Vec<_> = (0..c.model.body_count())
         .map(|b| p.boundary.body_range(b))
         .collect();

@@ -9,6 +9,7 @@ use chaingrasp::stages::closure::{
     HullAnalysis,
 };
 use chaingrasp::stages::model::{load_urdf, LoadOptions};
+use chaingrasp::stages::surface::BodyGraph;
 use chaingrasp::stages::synthesis::ContactPlan;
 use rand::{Rng, SeedableRng};
 
@@ -53,7 +54,7 @@ fn random_grasps_of_the_shipped_models_get_qhulls_facets() {
         if d > 8 {
             continue;
         }
-        let slots = ContactPlan::auto(&model).slots();
+        let slots = ContactPlan::auto(&BodyGraph::planar(&model)).slots();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(20);
         let (mut served, n) = (0, 150);
         let (mut refused, mut kept) = (0, 0);

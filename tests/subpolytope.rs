@@ -3,7 +3,9 @@
 //! quality ≥ q_min, checked with the real hull (Qhull) wherever it can be built.
 mod common;
 use chaingrasp::stages::analysis::{analyze, AnalysisSettings};
-use chaingrasp::stages::basis::{score_regions, BasisSettings, Perimeters};
+use chaingrasp::stages::basis::{
+    basis_hull, score_regions, subpolytope_regions, BasisError, BasisSettings, Perimeters,
+};
 use chaingrasp::stages::closure::Wrenches;
 use chaingrasp::stages::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::stages::generate::{chain_model, ChainSpec};
@@ -12,8 +14,8 @@ use chaingrasp::stages::objective::{
     region_outcome, search_regions, search_starts, RegionSearchError, RegionSearchSettings,
 };
 use chaingrasp::stages::regions::{
-    basis_hull, body_perimeter, boundary_fraction, contact_regions, region_arc_length,
-    subpolytope_regions, verify_regions, BasisError, RegionRule,
+    body_perimeter, boundary_fraction, contact_regions, region_arc_length, verify_regions,
+    RegionRule,
 };
 use chaingrasp::Objective;
 use proptest::prelude::*;

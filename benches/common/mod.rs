@@ -6,6 +6,7 @@ use chaingrasp::stages::analysis::{prepare, AnalysisSettings, ContactSpec};
 use chaingrasp::stages::boundary::Boundary;
 use chaingrasp::stages::generate::{chain_model, ChainSpec};
 use chaingrasp::stages::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::stages::surface::BodyGraph;
 use chaingrasp::stages::synthesis::{ContactPlan, SearchMethod};
 use chaingrasp::stages::wrench::{TorqueScale, WrenchTable};
 use chaingrasp::Objective;
@@ -77,7 +78,7 @@ pub fn plan(model: &PlanarModel) -> ContactPlan {
     if model.name().starts_with("chain-") {
         two_per_body(model).plan(model).expect("plan")
     } else {
-        ContactPlan::auto(model)
+        ContactPlan::auto(&BodyGraph::planar(model))
     }
 }
 

@@ -5,6 +5,7 @@ use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, lp_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::math::Real;
 use crate::model::PlanarModel;
+use crate::surface::ContactSurface;
 use crate::wrench::WrenchTable;
 
 /// Why a contact written `BODY:INDEX` names no boundary point. The message starts with the text

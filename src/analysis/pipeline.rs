@@ -3,7 +3,7 @@
 
 use super::check::lp_beside_hull;
 use super::settings::{AnalysisError, AnalysisSettings, Objective, QualityFloor};
-use crate::basis::BasisSettings;
+use crate::basis::{subpolytope_regions, BasisSettings, RegionBasis};
 use crate::boundary::{default_finger_width, default_spacing, sample_boundary, Boundary};
 use crate::closure::HullMethod;
 use crate::closure::Wrenches;
@@ -13,9 +13,10 @@ use crate::math::Real;
 use crate::model::PlanarModel;
 use crate::objective::{region_outcome, search_regions, search_starts};
 use crate::regions::{
-    ball_regions, boundary_fraction, contact_regions, subpolytope_regions, verify_regions_observed,
-    ContactRegion, RegionRule, Verification,
+    ball_regions, boundary_fraction, contact_regions, verify_regions_observed, ContactRegion,
+    RegionRule, Verification,
 };
+use crate::surface::BodyGraph;
 use crate::synthesis::{find_grasp, improve_grasp, ContactPlan, Improvement, SearchOutcome};
 use crate::wrench::{WrenchSpace, WrenchTable};
 use std::time::{Duration, Instant};
@@ -127,7 +128,7 @@ pub struct RegionSearchReport {
 }
 
 fn basis_info(
-    basis: &crate::regions::RegionBasis,
+    basis: &RegionBasis,
     full: bool,
     table: &WrenchTable,
     grasp: &[usize],
@@ -526,7 +527,11 @@ fn stages(
     t0: Instant,
 ) -> Result<Outcome, AnalysisError> {
     let plan = settings.contacts.plan(model)?;
-    plan.validate(model, &p.boundary, p.table.primitives_per_point())?;
+    plan.validate(
+        &BodyGraph::planar(model),
+        &p.boundary,
+        p.table.primitives_per_point(),
+    )?;
     let t1 = Instant::now();
     let mut search = find_grasp(&p.table, &p.boundary, &plan, &settings.search);
     let t_algorithm1 = Instant::now();

@@ -74,10 +74,11 @@ impl ContactSpec {
 
     /// The plan for a model.
     pub fn plan(&self, model: &PlanarModel) -> Result<ContactPlan, PlanError> {
+        let graph = crate::surface::BodyGraph::planar(model);
         Ok(match self {
-            ContactSpec::Auto => ContactPlan::auto(model),
-            ContactSpec::Total(n) => ContactPlan::total(model, *n),
-            ContactSpec::PerBody(c) => ContactPlan::explicit(model, c)?,
+            ContactSpec::Auto => ContactPlan::auto(&graph),
+            ContactSpec::Total(n) => ContactPlan::total(&graph, *n),
+            ContactSpec::PerBody(c) => ContactPlan::explicit(&graph, c)?,
         })
     }
 }

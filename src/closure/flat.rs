@@ -9,7 +9,7 @@
 //! facet, so the two say exactly the same thing.
 
 use super::hull::{Facet, HullAnalysis, HullMethod};
-use super::ClosureVerdict;
+use super::{ClosureVerdict, Wrenches};
 use crate::math::Real;
 
 /// [`HullAnalysis`] with the facets in flat vectors: facet `f` has the unit normal
@@ -119,6 +119,11 @@ impl FlatHull {
     /// Facet `f`'s unit outer normal.
     pub(crate) fn normal(&self, f: usize) -> &[Real] {
         &self.normals[f * self.dim..(f + 1) * self.dim]
+    }
+
+    /// Every facet's unit outer normal, in facet order (facet `f`'s is [`FlatHull::normal`]).
+    pub(crate) fn normals(&self) -> Wrenches<'_> {
+        Wrenches::new(&self.normals, self.dim)
     }
 
     /// Facet `f`'s offset ([`Facet::offset`]).

@@ -7,6 +7,7 @@ use super::lattice::{BodyLattice, BoxTable, Enumeration};
 use super::search::{insert, Entry, FloorTest, Scorer, Search, SearchCounts};
 use crate::basis::RegionScore;
 use crate::math::Real;
+use crate::surface::{ContactSurface, ContactWrenches};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
@@ -106,8 +107,8 @@ fn wave(threads: usize) -> usize {
 /// The lattice phase: tests every lattice grasp of `bodies` (counted as candidates), bounds the
 /// weakest region, scores lattice grasps best potential first within `score_budget`, and puts
 /// the best `keep` into `pool`.
-pub(super) fn lattice_phase(
-    search: &mut Search<'_, '_>,
+pub(super) fn lattice_phase<S: ContactSurface + ?Sized, W: ContactWrenches>(
+    search: &mut Search<'_, '_, S, W>,
     lattices: &[BodyLattice],
     bodies: &[usize],
     pool: &mut Vec<Entry>,
@@ -173,7 +174,11 @@ pub(super) fn lattice_phase(
 }
 
 /// The floor test of every grasp, wave by wave on all threads; each tested grasp is a candidate.
-fn test_all(search: &mut Search<'_, '_>, grasps: &[Vec<usize>], threads: usize) -> Vec<Tested> {
+fn test_all<S: ContactSurface + ?Sized, W: ContactWrenches>(
+    search: &mut Search<'_, '_, S, W>,
+    grasps: &[Vec<usize>],
+    threads: usize,
+) -> Vec<Tested> {
     let s = &search.scorer;
     let (table, boundary, perimeters, settings) = (s.table, s.boundary, s.perimeters, s.settings);
     let mut tested = vec![Tested::Untested; grasps.len()];
@@ -210,8 +215,8 @@ fn test_all(search: &mut Search<'_, '_>, grasps: &[Vec<usize>], threads: usize) 
 /// the budget is spent. Returns the grasps scored, whether the best is proven the lattice
 /// optimum, and the best score.
 #[allow(clippy::too_many_arguments)]
-fn branch_and_bound(
-    search: &mut Search<'_, '_>,
+fn branch_and_bound<S: ContactSurface + ?Sized, W: ContactWrenches>(
+    search: &mut Search<'_, '_, S, W>,
     table: &BoxTable<'_>,
     positions: &[Vec<usize>],
     grasps: &[Vec<usize>],

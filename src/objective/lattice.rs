@@ -21,8 +21,8 @@
 //! gives its *potential*: the largest `s` for which such a box contains `g`. No rule can give `g`
 //! a weakest region beyond its potential, which makes pruning exact.
 
-use crate::boundary::Boundary;
 use crate::math::Real;
+use crate::surface::Curves;
 
 /// One run of a body's reachable points along its boundary, in lattice positions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,8 +53,7 @@ pub(crate) struct BodyLattice {
 }
 
 /// Fine boundary runs of one body: global indices in boundary order and whether the run closes.
-fn runs(boundary: &Boundary, body: usize) -> Vec<(Vec<usize>, bool)> {
-    let pts = boundary.points();
+fn runs(boundary: &dyn Curves, body: usize) -> Vec<(Vec<usize>, bool)> {
     let range = boundary.body_range(body);
     let ok = |i: usize| range.contains(&i) && boundary.reachable(i);
     let mut seen = vec![false; range.len()];
@@ -63,7 +62,7 @@ fn runs(boundary: &Boundary, body: usize) -> Vec<(Vec<usize>, bool)> {
     // what is left, which lies on closed loops.
     let heads: Vec<usize> = range
         .clone()
-        .filter(|&i| ok(i) && pts[i].neighbors[0].is_none_or(|p| !ok(p)))
+        .filter(|&i| ok(i) && boundary.previous(i).is_none_or(|p| !ok(p)))
         .chain(range.clone())
         .collect();
     for head in heads {
@@ -74,7 +73,7 @@ fn runs(boundary: &Boundary, body: usize) -> Vec<(Vec<usize>, bool)> {
         seen[head - range.start] = true;
         let mut at = head;
         let mut closed = false;
-        while let Some(n) = pts[at].neighbors[1].filter(|&n| ok(n)) {
+        while let Some(n) = boundary.next(at).filter(|&n| ok(n)) {
             if n == head {
                 closed = true;
                 break;
@@ -93,12 +92,11 @@ fn runs(boundary: &Boundary, body: usize) -> Vec<(Vec<usize>, bool)> {
 
 /// The gaps between consecutive points of one run (a closed run's last gap closes it; an open
 /// run has one gap fewer than points).
-fn run_gaps(boundary: &Boundary, run: &[usize], closed: bool) -> Vec<Real> {
-    let pts = boundary.points();
+fn run_gaps(boundary: &dyn Curves, run: &[usize], closed: bool) -> Vec<Real> {
     let len = run.len();
     let n_gaps = if closed { len } else { len.saturating_sub(1) };
     (0..n_gaps)
-        .map(|j| (pts[run[(j + 1) % len]].position - pts[run[j]].position).norm())
+        .map(|j| boundary.distance(run[(j + 1) % len], run[j]))
         .collect()
 }
 
@@ -129,7 +127,7 @@ fn longest_arc(gaps: &[Real], len: usize, closed: bool, n: usize) -> Option<Real
 impl BodyLattice {
     /// The lattice of `body` with about `target` points (at least one a run), spread evenly
     /// over its runs by their lengths, and the thresholds of the box bound over `perimeter`.
-    pub(crate) fn new(boundary: &Boundary, body: usize, target: usize, perimeter: Real) -> Self {
+    pub(crate) fn new(boundary: &dyn Curves, body: usize, target: usize, perimeter: Real) -> Self {
         let total = boundary.body_range(body).len().max(1);
         let mut points = vec![];
         let mut comp_of = vec![];
@@ -512,7 +510,7 @@ fn combinations(n: usize, k: usize) -> Vec<Vec<usize>> {
 /// The lattice of every body with about `points` lattice points each (fewer on a body with fewer
 /// boundary points), and the count of grasps of `bodies` on it.
 pub(crate) fn lattices_with(
-    boundary: &Boundary,
+    boundary: &dyn Curves,
     perimeters: &crate::basis::Perimeters,
     bodies: &[usize],
     points: usize,
@@ -528,7 +526,7 @@ pub(crate) fn lattices_with(
 /// The largest lattice (points per body) whose grasp count stays within `budget`, or `None` when
 /// even two points per body exceed it.
 pub(crate) fn choose_lattice(
-    boundary: &Boundary,
+    boundary: &dyn Curves,
     perimeters: &crate::basis::Perimeters,
     bodies: &[usize],
     budget: usize,

@@ -29,13 +29,12 @@ mod search;
 pub use global::{LatticeBody, LatticeEvidence};
 pub use search::SearchCounts;
 
-use crate::basis::{choose_basis, final_hull, BasisSettings, Perimeters, RegionScore};
-use crate::boundary::Boundary;
+use crate::basis::{choose_basis, final_hull, BasisSettings, Perimeters, RegionBasis, RegionScore};
 use crate::closure::{ClosureSettings, FlatHull, HullAnalysis};
 use crate::math::Real;
-use crate::regions::{ContactRegion, RegionBasis, RegionRule};
+use crate::regions::{ContactRegion, RegionRule};
+use crate::surface::{ContactSurface, ContactWrenches};
 use crate::synthesis::improve_grasp;
-use crate::wrench::WrenchTable;
 use search::{Scorer, Search};
 use std::time::{Duration, Instant};
 
@@ -226,15 +225,19 @@ pub struct RegionOutcome {
 
 /// The best regions of a fixed grasp (`--objective first`, or any grasp): the whole hull when the
 /// budget allows it and the sub-polytopes of `choose_basis`. `None` when no basis reaches `q_min`.
-pub fn region_outcome(
-    table: &WrenchTable,
-    boundary: &Boundary,
+pub fn region_outcome<S, W>(
+    table: &W,
+    boundary: &S,
     grasp: &[usize],
     min_quality: Real,
     rule: RegionRule,
     basis: &BasisSettings,
     closure: &ClosureSettings,
-) -> Option<RegionOutcome> {
+) -> Option<RegionOutcome>
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
     let hull = final_hull(table, grasp, basis.whole_hull_facets(), closure);
     let per = Perimeters::new(boundary);
     let c = choose_basis(
@@ -323,14 +326,18 @@ pub const START_CLIMB_TRIES: usize = 300;
 /// (measured in BENCHMARKS.md): `grasp` (Algorithm 1's, with its hull analysis `hull`), and the
 /// same grasp after [`START_CLIMB_TRIES`] tries of the seeded hill climb on `Q`
 /// (`improve_grasp`), whose slack above the floor leaves room for regions.
-pub fn search_starts(
-    table: &WrenchTable,
-    boundary: &Boundary,
+pub fn search_starts<S, W>(
+    table: &W,
+    boundary: &S,
     grasp: &[usize],
     hull: &HullAnalysis,
     seed: u64,
     closure: &ClosureSettings,
-) -> [Vec<usize>; 2] {
+) -> [Vec<usize>; 2]
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
     let (improved, _, _) = improve_grasp(
         table,
         boundary,
@@ -388,13 +395,17 @@ const POOL: usize = 6;
 /// refusals shows below the floor is refused without its hull; both only save time. The final
 /// grasp's regions are recomputed with the thorough basis settings and kept if better. `None`
 /// when no start grasp is FC with `Q ≥ floor`.
-pub fn search_regions(
-    table: &WrenchTable,
-    boundary: &Boundary,
+pub fn search_regions<S, W>(
+    table: &W,
+    boundary: &S,
     starts: &[Vec<usize>],
     settings: &RegionSearchSettings,
     progress: &mut dyn FnMut(SearchProgress),
-) -> Option<RegionSearchOutcome> {
+) -> Option<RegionSearchOutcome>
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
     let t0 = Instant::now();
     let perimeters = Perimeters::new(boundary);
     let scorer = Scorer::new(table, boundary, &perimeters, settings);
@@ -402,15 +413,22 @@ pub fn search_regions(
     let mut pool = search.starts(starts, POOL);
     let first = pool.first()?;
     let start_score = first.key.0;
-    let pts = boundary.points();
-    let bodies: Vec<usize> = first.grasp.iter().map(|&i| pts[i].body).collect();
+    let bodies: Vec<usize> = first.grasp.iter().map(|&i| boundary.body(i)).collect();
     let n = settings.candidates;
     let room = n.saturating_sub(search.done);
     let most = bodies.iter().map(|&b| boundary.body_range(b).len()).max();
-    let whole = most.map(|p| lattice::lattices_with(boundary, &perimeters, &bodies, p));
+    // The lattice needs the surface's curves: a surface without them (spatial samples) takes the
+    // random grasps of a plan too large for a lattice.
+    let curves = boundary.curves();
+    let whole = curves
+        .zip(most)
+        .map(|(c, p)| lattice::lattices_with(c, &perimeters, &bodies, p));
     let lattices = match whole {
         Some((l, count)) if count <= room * WHOLE_TENTHS / 10 => Some(l),
-        _ => lattice::choose_lattice(boundary, &perimeters, &bodies, room * LATTICE_TENTHS / 10)
+        _ => curves
+            .and_then(|c| {
+                lattice::choose_lattice(c, &perimeters, &bodies, room * LATTICE_TENTHS / 10)
+            })
             .map(|(l, _)| l),
     };
     let lattice = lattices.map(|lattices| {

@@ -3,11 +3,10 @@
 
 use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
-use crate::boundary::Boundary;
 use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, small_hull_refusal_flat, ClosureVerdict, FlatHull, Witnesses};
 use crate::math::Real;
-use crate::wrench::WrenchTable;
+use crate::surface::{ContactSurface, ContactWrenches};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
@@ -68,9 +67,9 @@ pub(super) enum FloorTest {
 }
 
 /// Scores candidate grasps against the floor: what a thread of the search needs.
-pub(super) struct Scorer<'a> {
-    pub(super) table: &'a WrenchTable,
-    pub(super) boundary: &'a Boundary,
+pub(super) struct Scorer<'a, S: ?Sized, W> {
+    pub(super) table: &'a W,
+    pub(super) boundary: &'a S,
     pub(super) perimeters: &'a Perimeters,
     pub(super) settings: &'a RegionSearchSettings,
     witnesses: Witnesses,
@@ -78,10 +77,10 @@ pub(super) struct Scorer<'a> {
     pub(super) counts: SearchCounts,
 }
 
-impl<'a> Scorer<'a> {
+impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
     pub(super) fn new(
-        table: &'a WrenchTable,
-        boundary: &'a Boundary,
+        table: &'a W,
+        boundary: &'a S,
         perimeters: &'a Perimeters,
         settings: &'a RegionSearchSettings,
     ) -> Self {
@@ -218,8 +217,8 @@ pub(super) fn insert(pool: &mut Vec<Entry>, e: Entry, keep: usize) {
 
 /// One [`super::search_regions`] call: the sequential scorer, the candidates counted so far
 /// (starts, lattice grasps, random grasps and moves share the one budget) and the best so far.
-pub(super) struct Search<'a, 'p> {
-    pub(super) scorer: Scorer<'a>,
+pub(super) struct Search<'a, 'p, S: ?Sized, W> {
+    pub(super) scorer: Scorer<'a, S, W>,
     pub(super) done: usize,
     pub(super) t0: Instant,
     pub(super) stopped_by_time: bool,
@@ -235,8 +234,11 @@ pub(super) struct Search<'a, 'p> {
     progress: &'p mut dyn FnMut(SearchProgress),
 }
 
-impl<'a, 'p> Search<'a, 'p> {
-    pub(super) fn new(scorer: Scorer<'a>, progress: &'p mut dyn FnMut(SearchProgress)) -> Self {
+impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W> {
+    pub(super) fn new(
+        scorer: Scorer<'a, S, W>,
+        progress: &'p mut dyn FnMut(SearchProgress),
+    ) -> Self {
         Search {
             scorer,
             done: 0,
@@ -495,9 +497,9 @@ impl<'a, 'p> Search<'a, 'p> {
 /// random one) and the point of its body it moves to (a random one, or one within a tenth of the
 /// body's points of where it is, wrapping around). The draws are in a fixed order, so a seed
 /// gives one sequence of moves.
-fn random_move(
+fn random_move<S: ContactSurface + ?Sized>(
     rng: &mut ChaCha8Rng,
-    boundary: &Boundary,
+    boundary: &S,
     grasp: &[usize],
     weakest: usize,
 ) -> (usize, usize) {
@@ -506,7 +508,7 @@ fn random_move(
     } else {
         rng.random_range(0..grasp.len())
     };
-    let body = boundary.points()[grasp[k]].body;
+    let body = boundary.body(grasp[k]);
     let range = boundary.body_range(body);
     let candidate = if rng.random_bool(0.5) {
         rng.random_range(range.clone())

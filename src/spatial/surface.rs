@@ -233,3 +233,71 @@ fn add_neighbors(out: &mut SurfaceSamples, start: usize, h: Real) {
         out.neighbor_start.push(out.neighbor_list.len());
     }
 }
+
+/// The spatial samples through the geometry seam ([`crate::surface`]), so that the dimension-free
+/// stages (Algorithm 1, the climbs, the regions) run on them: the surface graph of §6, regions
+/// measured by the area their samples stand for. The samples know no configuration, so every
+/// sample is reachable here (wrap them in [`crate::surface::Covered`] with
+/// [`super::reachability`] at a pose), there is no finger width, and distances are taken in the
+/// bodies' own frames: the true distance between two samples of one body, none (infinite)
+/// between bodies.
+impl crate::surface::ContactSurface for SurfaceSamples {
+    fn len(&self) -> usize {
+        self.points.len()
+    }
+    fn body_count(&self) -> usize {
+        self.ranges.len()
+    }
+    fn body(&self, i: usize) -> usize {
+        self.body[i]
+    }
+    fn body_range(&self, body: usize) -> Range<usize> {
+        self.ranges[body].clone()
+    }
+    fn reachable(&self, _: usize) -> bool {
+        true
+    }
+    fn neighbors(&self, i: usize) -> &[usize] {
+        SurfaceSamples::neighbors(self, i)
+    }
+    fn distance_squared(&self, i: usize, j: usize) -> Real {
+        if self.body[i] == self.body[j] {
+            (self.points[i] - self.points[j]).norm_squared()
+        } else {
+            Real::INFINITY
+        }
+    }
+    fn finger_width(&self) -> Real {
+        0.0
+    }
+    fn body_measure(&self, body: usize) -> Real {
+        self.area[self.ranges[body].clone()].iter().sum()
+    }
+    fn region_measure(&self, indices: &[usize], _: &mut [bool]) -> Real {
+        indices.iter().map(|&i| self.area[i]).sum()
+    }
+}
+
+/// The pyramid's rows through the geometry seam: `per_point` primitive wrenches a sample, tested
+/// on the rows themselves by Algorithm 2 (no chart of its own).
+impl crate::surface::ContactWrenches for super::wrench::PrimitiveTable {
+    type FastTest<'a> = crate::surface::NoFastTest;
+
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn primitives_per_point(&self) -> usize {
+        self.per_point
+    }
+    fn point_primitives(&self, i: usize) -> &[Real] {
+        self.rows_of(i)
+    }
+    fn fast_test<'a>(
+        &'a self,
+        _: &crate::surface::Zone<'_>,
+        _: usize,
+        _: Real,
+    ) -> Option<crate::surface::NoFastTest> {
+        None
+    }
+}

@@ -32,7 +32,11 @@ pub(crate) fn run(a: CrosscheckArgs) -> Result<ExitCode> {
         boundary, table, ..
     } = prepare(&model, &settings)?;
     let plan = ContactSpec::parse(&a.contacts)?.plan(&model)?;
-    plan.validate(&model, &boundary, table.primitives_per_point())?;
+    plan.validate(
+        &chaingrasp::stages::surface::BodyGraph::planar(&model),
+        &boundary,
+        table.primitives_per_point(),
+    )?;
     let c = crosscheck(
         &table,
         &boundary,

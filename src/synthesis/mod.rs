@@ -1,201 +1,24 @@
-//! Algorithm 1 (paper Section IV): an initial force-closure grasp, and a random-restart
-//! baseline to compare it with.
+//! Algorithm 1 (paper Section IV): an initial force-closure grasp, a random-restart baseline to
+//! compare it with, and the hill climb on `Q`, on any geometry: the sample set is a
+//! [`ContactSurface`] and its wrenches are [`ContactWrenches`] (`crate::surface`).
 //!
-//! A grasp is a list of contacts, each a global index into `Ω` ([`crate::boundary::Boundary`]);
-//! contact `k` stays on the body its slot was allotted to ([`ContactPlan`]).
+//! A grasp is a list of contacts, each a global index into `Ω`; contact `k` stays on the body its
+//! slot was allotted to ([`ContactPlan`], in [`plan`]).
 
-use crate::boundary::Boundary;
+mod plan;
+
+pub use plan::{ContactPlan, PlanError};
+
 use crate::closure::Wrenches;
 use crate::closure::{
     clearly_outside, dot, hull_analysis, separating_facet, small_hull_refusal, strictly_separated,
     ClosureSettings, HullAnalysis, Witnesses,
 };
 use crate::math::Real;
-use crate::model::PlanarModel;
-use crate::wrench::WrenchTable;
+use crate::surface::{ContactSurface, ContactWrenches};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashSet;
-
-/// How many contacts go on each body.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ContactPlan {
-    per_body: Vec<usize>,
-}
-
-/// A contact plan that cannot work.
-#[derive(Debug, thiserror::Error, PartialEq)]
-#[non_exhaustive]
-pub enum PlanError {
-    /// A body named in the plan does not exist.
-    #[error("contacts: no body named '{name}'")]
-    UnknownBody {
-        /// The name given.
-        name: String,
-    },
-    /// Too few primitive wrenches in total: at least `n + 3` are needed.
-    #[error(
-        "contacts: {} {} {primitives} primitive wrenches, but a {dim}-dimensional wrench space needs at least {needed}",
-        crate::summary::count(*.contacts, "contact", "contacts"),
-        if *.contacts == 1 { "gives" } else { "give" }
-    )]
-    TooFew {
-        /// Contacts requested.
-        contacts: usize,
-        /// Primitive wrenches they give.
-        primitives: usize,
-        /// The dimension.
-        dim: usize,
-        /// The minimum.
-        needed: usize,
-    },
-    /// A leaf body has no contact, so its own torque component cannot be balanced (conventions §6).
-    #[error("contacts: leaf body '{body}' has no contact, so its joint cannot be held")]
-    EmptyLeaf {
-        /// The leaf body.
-        body: String,
-    },
-    /// A body has fewer boundary points than contacts.
-    #[error(
-        "contacts: body '{body}' has {} for {}",
-        crate::summary::count(*.points, "boundary point", "boundary points"),
-        crate::summary::count(*.contacts, "contact", "contacts")
-    )]
-    TooManyOnBody {
-        /// The body.
-        body: String,
-        /// Its points.
-        points: usize,
-        /// The contacts asked for.
-        contacts: usize,
-    },
-    /// Unparsable text.
-    #[error("contacts: cannot read '{text}' (expected auto, a number, or body=k,...)")]
-    Syntax {
-        /// The text given.
-        text: String,
-    },
-}
-
-/// The wrench space's dimension by the counts: `n + 2` for a tree, `3 +` Grübler's count for a
-/// closed chain (which the constraint rank exceeds only at singular poses).
-fn wrench_dim(model: &PlanarModel) -> usize {
-    (3 + model.grubler_dof()).max(3) as usize
-}
-
-impl ContactPlan {
-    /// The default: two contacts on every body at an end of the mechanism (a leaf, or a root with
-    /// one child, without loop joints), one on every other body. Ends need torques of both signs
-    /// about their joint (conventions §6); middle bodies are also held through their children's
-    /// joints. A closed chain gets at least `dim + 1` contacts (conventions §8).
-    pub fn auto(model: &PlanarModel) -> ContactPlan {
-        let mut per_body: Vec<usize> = (0..model.body_count())
-            .map(|b| if model.degree(b) <= 1 { 2 } else { 1 })
-            .collect();
-        // A closed chain's bodies are held through its loops as well, so one contact each is the
-        // rule; a single loop leaves that one short of `dim + 1` frictionless primitives
-        // (conventions §8), and the extra contacts go to the bodies in order.
-        if !model.loops().is_empty() {
-            let needed = wrench_dim(model) + 1;
-            let mut b = 0;
-            while per_body.iter().sum::<usize>() < needed {
-                let n = per_body.len();
-                per_body[b % n] += 1;
-                b += 1;
-            }
-        }
-        ContactPlan { per_body }
-    }
-
-    /// `total` contacts spread over the bodies: first one per end body and per body, then the
-    /// rest to the ends, round-robin.
-    pub fn total(model: &PlanarModel, total: usize) -> ContactPlan {
-        let n = model.body_count();
-        let mut per_body = vec![0; n];
-        let ends: Vec<usize> = (0..n).filter(|&b| model.degree(b) <= 1).collect();
-        // One per end, one per middle body, then the ends again, round-robin.
-        let middles = (0..n).filter(|b| !ends.contains(b));
-        for b in ends
-            .iter()
-            .copied()
-            .chain(middles)
-            .chain(ends.iter().copied().cycle())
-            .take(total)
-        {
-            per_body[b] += 1;
-        }
-        ContactPlan { per_body }
-    }
-
-    /// Explicit counts by body name; bodies not named get none.
-    pub fn explicit(
-        model: &PlanarModel,
-        counts: &[(String, usize)],
-    ) -> Result<ContactPlan, PlanError> {
-        let mut per_body = vec![0; model.body_count()];
-        for (name, k) in counts {
-            let b = model
-                .body_index(name)
-                .ok_or_else(|| PlanError::UnknownBody { name: name.clone() })?;
-            per_body[b] = *k;
-        }
-        Ok(ContactPlan { per_body })
-    }
-
-    /// Contacts per body.
-    pub fn per_body(&self) -> &[usize] {
-        &self.per_body
-    }
-    /// The total number of contacts.
-    pub fn total_contacts(&self) -> usize {
-        self.per_body.iter().sum()
-    }
-    /// The body of each contact slot, in order.
-    pub fn slots(&self) -> Vec<usize> {
-        self.per_body
-            .iter()
-            .enumerate()
-            .flat_map(|(b, &k)| std::iter::repeat_n(b, k))
-            .collect()
-    }
-
-    /// Checks the plan against the model and `Ω`.
-    pub fn validate(
-        &self,
-        model: &PlanarModel,
-        boundary: &Boundary,
-        primitives_per_point: usize,
-    ) -> Result<(), PlanError> {
-        let dim = wrench_dim(model);
-        let primitives = self.total_contacts() * primitives_per_point;
-        if primitives < dim + 1 {
-            return Err(PlanError::TooFew {
-                contacts: self.total_contacts(),
-                primitives,
-                dim,
-                needed: dim + 1,
-            });
-        }
-        for b in model.leaves() {
-            if self.per_body[b] == 0 {
-                return Err(PlanError::EmptyLeaf {
-                    body: model.bodies()[b].name.clone(),
-                });
-            }
-        }
-        for (b, &k) in self.per_body.iter().enumerate() {
-            let points = boundary.body_range(b).len();
-            if k > points {
-                return Err(PlanError::TooManyOnBody {
-                    body: model.bodies()[b].name.clone(),
-                    points,
-                    contacts: k,
-                });
-            }
-        }
-        Ok(())
-    }
-}
 
 /// Which search to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -369,7 +192,11 @@ impl SearchOutcome {
 /// A random grasp of the plan: each contact on a reachable point of its slot's body, drawn
 /// again (a bounded number of times) while it stands closer than a finger's width to one already
 /// placed. With no finger width nothing is drawn again, so the draws are the paper's.
-fn random_grasp(rng: &mut ChaCha8Rng, slots: &[usize], boundary: &Boundary) -> Vec<usize> {
+fn random_grasp<S: ContactSurface + ?Sized>(
+    rng: &mut ChaCha8Rng,
+    slots: &[usize],
+    boundary: &S,
+) -> Vec<usize> {
     let mut g: Vec<usize> = Vec::with_capacity(slots.len());
     for &b in slots {
         let mut i = boundary.draw_reachable(rng, b);
@@ -384,7 +211,7 @@ fn random_grasp(rng: &mut ChaCha8Rng, slots: &[usize], boundary: &Boundary) -> V
     g
 }
 
-fn centroid_distance(table: &WrenchTable, grasp: &[usize]) -> Real {
+fn centroid_distance<W: ContactWrenches + ?Sized>(table: &W, grasp: &[usize]) -> Real {
     let d = table.dim();
     let w = table.grasp_primitives(grasp);
     let m = (w.len() / d) as Real;
@@ -404,12 +231,16 @@ fn centroid_distance(table: &WrenchTable, grasp: &[usize]) -> Real {
 /// (when none has, those on **any** critical facet), and a replacement stays on its slot's body so
 /// the per-body contact counts hold. A grasp whose wrenches have no full-dimensional hull has no
 /// facets to steer by; one random contact is then redrawn. Visited grasps are never accepted again.
-pub fn find_grasp(
-    table: &WrenchTable,
-    boundary: &Boundary,
+pub fn find_grasp<S, W>(
+    table: &W,
+    boundary: &S,
     plan: &ContactPlan,
     settings: &SearchSettings,
-) -> SearchOutcome {
+) -> SearchOutcome
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches + ?Sized,
+{
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let slots = plan.slots();
     let d = table.dim();
@@ -504,16 +335,20 @@ pub fn find_grasp(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn paper_step(
-    table: &WrenchTable,
-    boundary: &Boundary,
+fn paper_step<S, W>(
+    table: &W,
+    boundary: &S,
     slots: &[usize],
     grasp: &[usize],
     critical: &[&crate::closure::Facet],
     per: usize,
     rng: &mut ChaCha8Rng,
     visited: &HashSet<Vec<usize>>,
-) -> Option<Vec<usize>> {
+) -> Option<Vec<usize>>
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches + ?Sized,
+{
     // G_R: contacts with a primitive on every critical facet, else on any.
     let on = |k: usize, f: &crate::closure::Facet| {
         (0..per).any(|c| f.wrenches.binary_search(&(k * per + c)).is_ok())
@@ -536,7 +371,7 @@ fn paper_step(
     for &b in &bodies {
         for i in boundary.body_range(b).filter(|&i| boundary.reachable(i)) {
             let w = table.normal_wrench(i);
-            if critical.iter().all(|f| dot(&f.normal, w) > 0.0) {
+            if critical.iter().all(|f| dot(&f.normal, &w) > 0.0) {
                 candidates.push(i);
             }
         }
@@ -549,12 +384,12 @@ fn paper_step(
     for _ in 0..8 {
         let star = candidates[rng.random_range(0..candidates.len())];
         let ws = table.normal_wrench(star);
-        let body = boundary.points()[star].body;
+        let body = boundary.body(star);
         // Contacts of G_R on the candidate's body, closest in the wrench space first.
         let mut order: Vec<(Real, usize)> = g_r
             .iter()
             .filter(|&&k| slots[k] == body)
-            .map(|&k| (dist(table.normal_wrench(grasp[k]), ws), k))
+            .map(|&k| (dist(&table.normal_wrench(grasp[k]), &ws), k))
             .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut best: Option<(Real, Vec<usize>)> = None;
@@ -608,22 +443,25 @@ pub struct Improvement {
 /// (conventions §5) holds for whatever grasp is handed to Algorithm 2.
 ///
 /// Returns the grasp and its hull analysis unchanged when the grasp is not FC or `tries` is 0.
-pub(crate) fn improve_grasp(
-    table: &WrenchTable,
-    boundary: &Boundary,
+pub(crate) fn improve_grasp<S, W>(
+    table: &W,
+    boundary: &S,
     grasp: &[usize],
     hull: &HullAnalysis,
     tries: usize,
     seed: u64,
     settings: &ClosureSettings,
-) -> (Vec<usize>, HullAnalysis, Improvement) {
+) -> (Vec<usize>, HullAnalysis, Improvement)
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches + ?Sized,
+{
     let before = hull.quality.unwrap_or(Real::NEG_INFINITY);
     let mut best = (grasp.to_vec(), hull.clone());
     let mut accepted = 0;
     if hull.verdict.is_force_closure() && !grasp.is_empty() {
         // A stream of its own, so improving does not change the search's draws.
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5851_f42d_4c95_7f2d);
-        let pts = boundary.points();
         // Directions that show a candidate's `Q` below the best so far without its hull: the
         // best grasp's closest facet, and those of candidates refused. The best only rises, so
         // a direction once below it stays below; the hull decides everything they leave open,
@@ -633,7 +471,7 @@ pub(crate) fn improve_grasp(
         let mut rows = Vec::new();
         for _ in 0..tries {
             let k = rng.random_range(0..grasp.len());
-            let body = pts[best.0[k]].body;
+            let body = boundary.body(best.0[k]);
             let candidate = boundary.draw_reachable(&mut rng, body);
             if best.0.contains(&candidate) {
                 continue;
@@ -684,11 +522,11 @@ pub(crate) fn improve_grasp(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::boundary::sample_boundary;
+    use crate::boundary::{sample_boundary, Boundary};
     use crate::kinematics::PosedModel;
-    use crate::math::Point2;
-    use crate::model::{bar_chain, Configuration, Shape};
-    use crate::wrench::{TorqueScale, WrenchSpace};
+    use crate::model::{bar_chain, Configuration};
+    use crate::surface::BodyGraph;
+    use crate::wrench::{TorqueScale, WrenchSpace, WrenchTable};
 
     /// The boundary, wrench table (μ = 0.5) and automatic plan of a bar chain with these joint
     /// angles, sampled at `spacing`.
@@ -703,75 +541,11 @@ mod tests {
             &crate::wrench::ContactModel::PointWithFriction { mu: 0.5 },
         )
         .unwrap();
-        (boundary, table, ContactPlan::auto(&model))
-    }
-
-    fn square(at: Point2) -> Shape {
-        let (x, y) = (at.x, at.y);
-        Shape::polygon(vec![
-            Point2::new(x - 0.1, y - 0.1),
-            Point2::new(x + 0.1, y - 0.1),
-            Point2::new(x + 0.1, y + 0.1),
-            Point2::new(x - 0.1, y + 0.1),
-        ])
-    }
-
-    #[test]
-    fn the_auto_plan_puts_two_contacts_on_each_end_body_and_one_on_middle_bodies() {
-        let chain = bar_chain(&[0.3, -0.3, 0.2]).build().unwrap();
-        assert_eq!(ContactPlan::auto(&chain).per_body(), &[2, 1, 1, 2]);
-        // A root with one child is an end, and so is a body alone.
-        let two = bar_chain(&[0.3]).build().unwrap();
-        assert_eq!(ContactPlan::auto(&two).per_body(), &[2, 2]);
-        let one = bar_chain(&[]).build().unwrap();
-        assert_eq!(ContactPlan::auto(&one).per_body(), &[2]);
-        // A root with three children is a middle body; the children are ends.
-        let star = bar_chain(&[])
-            .hinge(
-                "a",
-                "base",
-                "arm_a",
-                Point2::new(1.0, 0.0),
-                square(Point2::new(1.1, 0.0)),
-            )
-            .hinge(
-                "b",
-                "base",
-                "arm_b",
-                Point2::new(0.5, 0.1),
-                square(Point2::new(0.5, 0.2)),
-            )
-            .hinge(
-                "c",
-                "arm_a",
-                "tip",
-                Point2::new(1.2, 0.0),
-                square(Point2::new(1.3, 0.0)),
-            )
-            .hinge(
-                "d",
-                "base",
-                "arm_d",
-                Point2::new(0.0, 0.0),
-                square(Point2::new(-0.1, 0.0)),
-            )
-            .build()
-            .unwrap();
-        // base: 3 children; arm_a: parent and child; arm_b, tip, arm_d: leaves.
-        let names: Vec<&str> = star.bodies().iter().map(|b| b.name.as_str()).collect();
-        let plan = ContactPlan::auto(&star);
-        for (name, want) in [
-            ("base", 1),
-            ("arm_a", 1),
-            ("arm_b", 2),
-            ("tip", 2),
-            ("arm_d", 2),
-        ] {
-            let b = names.iter().position(|n| *n == name).unwrap();
-            assert_eq!(plan.per_body()[b], want, "{name}");
-        }
-        assert_eq!(plan.total_contacts(), 8);
-        assert_eq!(plan.slots().len(), 8);
+        (
+            boundary,
+            table,
+            ContactPlan::auto(&BodyGraph::planar(&model)),
+        )
     }
 
     /// `improve_grasp` without the witness directions, the reference it must agree with: one
@@ -788,10 +562,9 @@ mod tests {
         let mut best = (grasp.to_vec(), hull.clone());
         let mut accepted = 0;
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5851_f42d_4c95_7f2d);
-        let pts = boundary.points();
         for _ in 0..tries {
             let k = rng.random_range(0..grasp.len());
-            let candidate = boundary.draw_reachable(&mut rng, pts[best.0[k]].body);
+            let candidate = boundary.draw_reachable(&mut rng, boundary.body(best.0[k]));
             if best.0.contains(&candidate) {
                 continue;
             }

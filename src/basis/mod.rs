@@ -1,7 +1,7 @@
 //! Choosing the sub-polytope `P = conv(S)` whose facets define the regions
 //! (`docs/regions.md` §2–3), beyond the paper.
 //!
-//! [`crate::regions::subpolytope_regions`] is sound for any subset `S` of the grasp's primitive
+//! [`subpolytope_regions`] is sound for any subset `S` of the grasp's primitive
 //! wrenches with `Q(conv(S)) ≥ q_min`; which `S` gives the largest weakest region is an
 //! optimization of its own. `choose_basis` tries, and keeps the best by [`RegionScore`]:
 //!
@@ -18,21 +18,23 @@
 //! Every hull is counted, and [`BasisSettings::max_facets`] bounds the facets of any hull built,
 //! so the cost is bounded on long chains.
 
-use crate::boundary::Boundary;
+mod hull;
+
+pub use hull::{basis_hull, subpolytope_regions, BasisError, RegionBasis};
+pub(crate) use hull::{basis_hull_by, qhull_flat, subpolytope_regions_of, FlatBasis, HullFn};
+
 use crate::closure::Wrenches;
 use crate::closure::{
     hull_analysis, hull_analysis_within, hull_free_analysis, small_hull_flat, ClosureSettings,
     FlatHull, HullAnalysis, HullMethod,
 };
 use crate::math::Real;
-use crate::regions::{
-    basis_hull_by, body_perimeter, qhull_flat, subpolytope_regions_of, with_marks, ContactRegion,
-    EarlyStop, FlatBasis, HullFn, RegionBasis, RegionRule,
-};
-use crate::wrench::WrenchTable;
+use crate::regions::{share, with_marks, ContactRegion, EarlyStop, RegionRule};
+use crate::surface::{ContactSurface, ContactWrenches};
 
 /// How large a grasp's regions are, as the objective of `--objective regions` ranks them: the
-/// weakest region measured as the fraction of its body's boundary, ties broken by the total.
+/// weakest region measured as the fraction of its body's boundary (of its surface, in space),
+/// ties broken by the total.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RegionScore {
     /// The smallest share of a body's boundary covered by one region.
@@ -73,42 +75,38 @@ fn tie(a: Real, b: Real) -> bool {
     (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()))
 }
 
-/// Per-body boundary lengths, computed once per boundary so that scoring a grasp costs one pass
-/// over its regions.
+/// Each body's measure ([`ContactSurface::body_measure`]: its perimeter on the plane, its area
+/// in space), computed once per surface so that scoring a grasp costs one pass over its regions.
 #[derive(Clone, Debug)]
 pub struct Perimeters {
     lengths: Vec<Real>,
 }
 
 impl Perimeters {
-    /// The perimeter of every body of `boundary` ([`body_perimeter`]).
-    pub fn new(boundary: &Boundary) -> Perimeters {
-        let bodies = boundary
-            .points()
-            .iter()
-            .map(|p| p.body + 1)
-            .max()
-            .unwrap_or(0);
+    /// The measure of every body of `surface`.
+    pub fn new<S: ContactSurface + ?Sized>(surface: &S) -> Perimeters {
         Perimeters {
-            lengths: (0..bodies).map(|b| body_perimeter(boundary, b)).collect(),
+            lengths: (0..surface.body_count())
+                .map(|b| surface.body_measure(b))
+                .collect(),
         }
     }
-    /// The perimeter of `body`.
+    /// The measure of `body`.
     pub fn of(&self, body: usize) -> Real {
         self.lengths.get(body).copied().unwrap_or(0.0)
     }
 }
 
-/// Scores regions: each region's arc length ÷ its body's perimeter (the `boundary_fraction`).
-pub fn score_regions(
-    boundary: &Boundary,
+/// Scores regions: each region's measure ÷ its body's (the `boundary_fraction`).
+pub fn score_regions<S: ContactSurface + ?Sized>(
+    surface: &S,
     perimeters: &Perimeters,
     regions: &[ContactRegion],
 ) -> RegionScore {
     if regions.is_empty() {
         return RegionScore::none();
     }
-    with_marks(boundary.len(), |mark| {
+    with_marks(surface.len(), |mark| {
         let mut s = RegionScore {
             weakest: Real::INFINITY,
             total: 0.0,
@@ -116,7 +114,7 @@ pub fn score_regions(
             weakest_points: 0,
         };
         for r in regions {
-            let f = region_share(boundary, perimeters, r, mark);
+            let f = region_share(surface, perimeters, r, mark);
             s.total += f;
             if f < s.weakest {
                 s.weakest = f;
@@ -128,36 +126,18 @@ pub fn score_regions(
     })
 }
 
-/// One region's share of its body's boundary, as [`score_regions`] counts it; `mark` is all
-/// false on entry and on return.
-fn region_share(
-    boundary: &Boundary,
+/// One region's share of its body, as [`score_regions`] counts it (the measure of
+/// [`crate::regions::boundary_fraction`]); `mark` is all false on entry and on return.
+fn region_share<S: ContactSurface + ?Sized>(
+    surface: &S,
     perimeters: &Perimeters,
     r: &ContactRegion,
     mark: &mut [bool],
 ) -> Real {
-    let pts = boundary.points();
-    for &i in &r.indices {
-        mark[i] = true;
-    }
-    let arc: Real = r
-        .indices
-        .iter()
-        .filter_map(|&i| {
-            let n = pts[i].neighbors[1]?;
-            mark[n].then(|| (pts[n].position - pts[i].position).norm())
-        })
-        .sum();
-    for &i in &r.indices {
-        mark[i] = false;
-    }
-    let p = perimeters.of(r.body);
-    // + 0.0: an empty sum is -0.0, and a one-point region has share +0.
-    if p > 0.0 {
-        (arc / p).min(1.0) + 0.0
-    } else {
-        0.0
-    }
+    share(
+        surface.region_measure(&r.indices, mark),
+        perimeters.of(r.body),
+    )
 }
 
 /// Validated settings of `choose_basis`; [`BasisSettings::default`] or the builder.
@@ -297,7 +277,7 @@ impl BasisSettingsBuilder {
 pub struct BasisChoice {
     /// The sub-polytope; `Q(conv(S)) ≥ q_min`.
     pub basis: RegionBasis,
-    /// Its regions ([`crate::regions::subpolytope_regions`]).
+    /// Its regions ([`subpolytope_regions`]).
     pub regions: Vec<ContactRegion>,
     /// Their score.
     pub score: RegionScore,
@@ -315,8 +295,8 @@ pub struct BasisChoice {
 /// rank deficient, or a hull has more than `max_facets` facets. `forbidden[r]` keeps row `r` out.
 /// `hulls` counts the hulls built.
 #[allow(clippy::too_many_arguments)]
-pub fn grow_basis(
-    table: &WrenchTable,
+pub fn grow_basis<W: ContactWrenches + ?Sized>(
+    table: &W,
     grasp: &[usize],
     q_target: Real,
     forbidden: &[bool],
@@ -330,8 +310,8 @@ pub fn grow_basis(
 }
 
 /// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull).
-fn grow_basis_by(
-    table: &WrenchTable,
+fn grow_basis_by<W: ContactWrenches + ?Sized>(
+    table: &W,
     grasp: &[usize],
     q_target: Real,
     forbidden: &[bool],
@@ -456,9 +436,9 @@ fn facets_at_contact(basis: &FlatBasis, k: usize, per: usize) -> Vec<usize> {
 /// `full` may pass the grasp's own hull when already built (it must be the hull of every row,
 /// in order: `hull_analysis(&table.grasp_primitives(grasp), ..)`, flat); it is then not rebuilt.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn choose_basis(
-    table: &WrenchTable,
-    boundary: &Boundary,
+pub(crate) fn choose_basis<S, W>(
+    table: &W,
+    surface: &S,
     perimeters: &Perimeters,
     grasp: &[usize],
     full: Option<&FlatHull>,
@@ -466,25 +446,33 @@ pub(crate) fn choose_basis(
     min_quality: Real,
     settings: &BasisSettings,
     closure: &ClosureSettings,
-) -> Option<BasisChoice> {
-    let task = (table, boundary, perimeters, grasp);
+) -> Option<BasisChoice>
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
+    let task = (table, surface, perimeters, grasp);
     choose_basis_with(task, full, rule, min_quality, (settings, closure), true).0
 }
 
 /// [`choose_basis`], with the early stop of a losing basis's floods (`early_stop`) on or off, and
 /// how many bases it stopped: the choice is the same either way, which the tests check.
-fn choose_basis_with(
-    (table, boundary, perimeters, grasp): (&WrenchTable, &Boundary, &Perimeters, &[usize]),
+fn choose_basis_with<S, W>(
+    (table, surface, perimeters, grasp): (&W, &S, &Perimeters, &[usize]),
     full: Option<&FlatHull>,
     rule: RegionRule,
     min_quality: Real,
     (settings, closure): (&BasisSettings, &ClosureSettings),
     early_stop: bool,
-) -> (Option<BasisChoice>, usize) {
+) -> (Option<BasisChoice>, usize)
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
     let per = table.primitives_per_point();
     let mut chooser = Chooser {
         table,
-        boundary,
+        surface,
         perimeters,
         grasp,
         rule,
@@ -513,9 +501,9 @@ fn choose_basis_with(
 /// One `choose_basis` call: its arguments, the hulls built so far and the best choice so far.
 /// Each step may replace `best`; the order of the steps and of the candidates within a step
 /// decides ties, so it is the order of the module docs.
-struct Chooser<'a> {
-    table: &'a WrenchTable,
-    boundary: &'a Boundary,
+struct Chooser<'a, S: ?Sized, W> {
+    table: &'a W,
+    surface: &'a S,
     perimeters: &'a Perimeters,
     grasp: &'a [usize],
     rule: RegionRule,
@@ -534,14 +522,14 @@ struct Chooser<'a> {
     stops: usize,
 }
 
-impl Chooser<'_> {
+impl<S: ContactSurface + ?Sized, W: ContactWrenches> Chooser<'_, S, W> {
     /// Keeps `b` when its regions score better than the best so far; a basis the region rule
     /// refuses is skipped.
     fn consider(&mut self, (rows, hull): (&[usize], &FlatHull), is_full: bool) {
         // A region clearly smaller than the best choice's weakest settles that this basis is
         // not better (`RegionScore::better_than` ranks the weakest first), so the best's weakest
         // contact, likely the weakest again, is flooded first and the rest only when needed.
-        let (boundary, perimeters) = (self.boundary, self.perimeters);
+        let (surface, perimeters) = (self.surface, self.perimeters);
         let bar = self
             .best
             .as_ref()
@@ -549,7 +537,7 @@ impl Chooser<'_> {
             .map(|c| c.score);
         let mut stop = |r: &ContactRegion, mark: &mut [bool]| {
             bar.is_some_and(|b| {
-                let f = region_share(boundary, perimeters, r, mark);
+                let f = region_share(surface, perimeters, r, mark);
                 f < b.weakest && !tie(f, b.weakest)
             })
         };
@@ -559,7 +547,7 @@ impl Chooser<'_> {
         });
         let regions = subpolytope_regions_of(
             self.table,
-            self.boundary,
+            self.surface,
             self.grasp,
             (rows, hull),
             self.rule,
@@ -570,7 +558,7 @@ impl Chooser<'_> {
             self.stops += 1;
         }
         if let Ok(Some(regions)) = regions {
-            let score = score_regions(self.boundary, self.perimeters, &regions);
+            let score = score_regions(self.surface, self.perimeters, &regions);
             if self
                 .best
                 .as_ref()
@@ -743,8 +731,8 @@ fn freeing(choice: &BasisChoice, k: usize, contacts: usize, per: usize) -> (Vec<
 /// on the grasp even after the perturbation fallback of [`hull_analysis`], the hull-free
 /// analysis ([`HullMethod::LpBound`]: certified quality bound, no facets). The region
 /// rule then falls back on `choose_basis`'s grown bases (`docs/regions.md` §3).
-pub(crate) fn final_hull(
-    table: &WrenchTable,
+pub(crate) fn final_hull<W: ContactWrenches + ?Sized>(
+    table: &W,
     grasp: &[usize],
     whole_hull_facets: usize,
     closure: &ClosureSettings,
@@ -765,8 +753,9 @@ mod tests {
     use crate::boundary::sample_boundary;
     use crate::kinematics::PosedModel;
     use crate::model::{bar_chain, Configuration};
+    use crate::surface::BodyGraph;
     use crate::synthesis::ContactPlan;
-    use crate::wrench::{ContactModel, TorqueScale, WrenchSpace};
+    use crate::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
     use rand::{Rng, SeedableRng};
 
     /// Stopping a basis's floods once it cannot win changes nothing: on random force-closure
@@ -782,7 +771,7 @@ mod tests {
         let contact = ContactModel::PointWithFriction { mu: 0.5 };
         let table = WrenchTable::new(&space, &boundary, &contact).unwrap();
         let perimeters = Perimeters::new(&boundary);
-        let slots = ContactPlan::auto(&model).slots();
+        let slots = ContactPlan::auto(&BodyGraph::planar(&model)).slots();
         let closure = ClosureSettings::default();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let (mut compared, mut stops) = (0, 0);
