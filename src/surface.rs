@@ -8,13 +8,14 @@
 //! body) and the primitive wrenches of its points as [`ContactWrenches`] (flat rows of the wrench
 //! space's dimension, any number a point), and the contact plan reads the bodies as a
 //! [`BodyGraph`]. The planar [`crate::boundary::Boundary`] and [`crate::wrench::WrenchTable`] and
-//! the spatial [`crate::spatial::SurfaceSamples`] and [`crate::spatial::PrimitiveTable`] implement
-//! them, each beside its own type.
+//! the spatial `spatial::SurfaceSamples` and `spatial::PrimitiveTable` implement them, each
+//! beside its own type.
 //!
-//! Traits rather than one compiled copy per dimension (parry's `dim2`/`dim3` features): one binary
-//! and one Python wheel take planar and spatial models in the same run, and the wrench space's
-//! dimension is a run-time number anyway (`n + 2`, `3 + DOF`, `6 + DOF`). The stages are generic
-//! over the traits, so the planar code they run is compiled as it was, without a dynamic call.
+//! Traits rather than a crate compiled once per dimension (parry's `dim2`/`dim3` features, one
+//! dimension a program): one binary and one Python wheel take planar and spatial models in the
+//! same run, and the wrench space's dimension is a run-time number anyway (`n + 2`, `3 + DOF`,
+//! `6 + DOF`). The stages are generic over the traits, so each geometry gets its own copy of them
+//! with static calls, and the planar one runs as it did before the seam.
 //!
 //! What only one geometry has is offered as a capability that the generic code asks for and does
 //! without: the planar boundary's curves ([`ContactSurface::curves`]), on which the region search

@@ -152,7 +152,7 @@ fn maximize_last(
 
 /// The verdict LP of conventions §3: maximize `t` s.t. `W λ = 0`, `1ᵀλ = 1`, `λ_i ≥ t`.
 ///
-/// FC iff `rank W = n + 2` and `t* > tolerance · scale`. Statuses other than solved give
+/// FC iff `rank W = d` (the wrench space's dimension) and `t* > tolerance · scale`. Statuses other than solved give
 /// [`ClosureVerdict::Undecided`].
 pub fn lp_verdict(w: Wrenches<'_>, settings_: &ClosureSettings) -> LpVerdict {
     let Wrenches {
@@ -262,7 +262,7 @@ pub fn lp_ray_quality(w: Wrenches<'_>, u: &[Real]) -> Option<Real> {
 }
 
 /// A certified lower bound on the quality `Q`, with no hull: the ray qualities `a_k^±` along the
-/// `2(n + 2)` coordinate directions `±e_k` put the cross-polytope `conv{±a_k e_k}`,
+/// `2d` coordinate directions `±e_k` put the cross-polytope `conv{±a_k e_k}`,
 /// `a_k = min(a_k^+, a_k^-)`, inside the hull, and that contains the ball of radius
 /// `(Σ_k a_k^-2)^(-1/2)`; so `Q` is at least that. Each ray quality is first shrunk by a relative
 /// `1e-6` and an absolute `1e-7 ·` (largest wrench component) against the solver's accuracy.

@@ -1,7 +1,8 @@
 //! Force closure, decided two independent ways (paper Section III-B, conventions §3).
 //!
 //! A grasp is force-closure (FC) iff the origin lies in the **interior** of the convex hull of
-//! its primitive wrenches `W_p`; that needs `rank W_p = n + 2` first. [`hull_analysis`] decides it
+//! its primitive wrenches `W_p`; that needs `rank W_p = d` first, `d` the wrench space's dimension
+//! (`n + 2` for a planar tree, `6 + DOF` in space). [`hull_analysis`] decides it
 //! with Qhull and measures the quality `Q` (distance from the origin to the closest facet `F_Q`);
 //! [`lp_analysis`] decides it by linear programming with Clarabel, with no hull at all. Each checks
 //! the other. Outcomes are values ([`ClosureVerdict`]); only bad settings are errors.
@@ -67,7 +68,7 @@ impl ClosureVerdict {
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum NotClosure {
-    /// Fewer than `n + 3` primitive wrenches: they cannot positively span the space.
+    /// Fewer than `d + 1` primitive wrenches: they cannot positively span the space.
     TooFewWrenches {
         /// How many there are.
         count: usize,

@@ -2,7 +2,7 @@
 //! grouped by the region rule) and the test of a point against it, the geometry's own
 //! ([`ContactWrenches::fast_test`], the planar charts) or on the point's primitive wrenches.
 
-use super::RegionRule;
+use super::region::RegionRule;
 use crate::closure::{dot, FlatHull};
 use crate::math::Real;
 use crate::surface::{Admission, ContactWrenches, Zone};

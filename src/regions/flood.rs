@@ -1,7 +1,7 @@
 //! Algorithm 2's flood fill along the surface graph, and the finger width's separation of the
 //! regions it grows.
 
-use super::ContactRegion;
+use super::region::ContactRegion;
 use crate::math::Real;
 use crate::surface::ContactSurface;
 

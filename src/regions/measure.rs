@@ -2,7 +2,7 @@
 //! boundary length on the plane, area in space ([`ContactSurface::region_measure`],
 //! [`ContactSurface::body_measure`]).
 
-use super::{with_marks, ContactRegion};
+use super::region::ContactRegion;
 use crate::math::Real;
 use crate::surface::ContactSurface;
 
@@ -20,9 +20,7 @@ pub(crate) fn share(region: Real, body: Real) -> Real {
 /// sum of the distances between neighbouring points both in it; in space the area its samples
 /// stand for.
 pub fn region_arc_length<S: ContactSurface + ?Sized>(surface: &S, region: &ContactRegion) -> Real {
-    with_marks(surface.len(), |marks| {
-        surface.region_measure(&region.indices, marks)
-    })
+    surface.region_measure(&region.indices, &mut vec![false; surface.len()])
 }
 
 /// The measure of `body` ([`ContactSurface::body_measure`]): on the plane its boundary length,

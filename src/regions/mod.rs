@@ -2,19 +2,21 @@
 //! the sampling check of their guarantee (conventions §5), on any geometry: the sample set is a
 //! [`ContactSurface`] and its wrenches are [`ContactWrenches`] (`crate::surface`).
 //!
-//! One idea a file: [`admission`] (the zones of a set of facets and the test that admits a
-//! point), [`flood`] (the flood fill along the surface graph and the finger width's separation),
-//! [`verify`] (sampling grasps from the regions) and [`measure`] (the one measure of a region and
-//! of its body). The sub-polytope bases the regions may follow are the basis module's
+//! One idea a file: `region` (what a region is, and the rules), `admission` (the zones of a set
+//! of facets and the test that admits a point), `flood` (the flood fill along the surface graph
+//! and the finger width's separation), `verify` (sampling grasps from the regions) and `measure`
+//! (the one measure of a region and of its body); this file runs Algorithm 2 with them. The sub-polytope bases the regions may follow are the basis module's
 //! ([`crate::basis::subpolytope_regions`]).
 
 mod admission;
 mod flood;
 mod measure;
+mod region;
 mod verify;
 
 pub(crate) use measure::share;
 pub use measure::{body_perimeter, boundary_fraction, closest_between_regions, region_arc_length};
+pub use region::{ContactRegion, RegionRule};
 pub(crate) use verify::verify_regions_observed;
 pub use verify::{verify_regions, Verification};
 
@@ -23,33 +25,6 @@ use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches, Zone};
 use admission::{Incident, Test, ZoneSets};
 use flood::{flood_fill, keep_apart};
-
-/// Which test admits a neighbouring point into a region (conventions §5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RegionRule {
-    /// Algorithm 2 as printed: one of the point's primitive wrenches lies beyond every `H'_v`
-    /// over the facets of **both** old primitives.
-    Paper,
-    /// Per primitive (Roa & Suárez): for each old primitive that is a hull vertex, one new
-    /// primitive lies beyond the `H'_v` of that primitive's facets. Never smaller regions.
-    Primitive,
-}
-
-crate::labels::labelled_enum!(RegionRule, "rule", {
-    Paper => "paper",
-    Primitive => "primitive",
-});
-
-/// One region per contact: global indices into `Ω`, the contact's own point first.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ContactRegion {
-    /// The contact (index into the grasp).
-    pub contact: usize,
-    /// The body the region lies on.
-    pub body: usize,
-    /// Global indices into `Ω`, in flood-fill order, starting with the contact's own point.
-    pub indices: Vec<usize>,
-}
 
 /// Computes the ICRs of an FC grasp (Algorithm 2).
 ///
@@ -393,12 +368,7 @@ mod tests {
         fn point_primitives(&self, i: usize) -> &[Real] {
             ContactWrenches::point_primitives(self.0, i)
         }
-        fn fast_test<'a>(
-            &'a self,
-            _: &Zone<'_>,
-            _: usize,
-            _: Real,
-        ) -> Option<crate::surface::NoFastTest> {
+        fn fast_test(&self, _: &Zone<'_>, _: usize, _: Real) -> Option<crate::surface::NoFastTest> {
             None
         }
     }

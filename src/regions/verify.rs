@@ -1,7 +1,7 @@
 //! The sampling check of the regions' guarantee (conventions §5): grasps drawn from the regions,
 //! each decided by the hull test.
 
-use super::ContactRegion;
+use super::region::ContactRegion;
 use crate::closure::{hull_analysis, ClosureSettings, Wrenches};
 use crate::math::Real;
 use crate::surface::ContactWrenches;

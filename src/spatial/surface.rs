@@ -292,8 +292,8 @@ impl crate::surface::ContactWrenches for super::wrench::PrimitiveTable {
     fn point_primitives(&self, i: usize) -> &[Real] {
         self.rows_of(i)
     }
-    fn fast_test<'a>(
-        &'a self,
+    fn fast_test(
+        &self,
         _: &crate::surface::Zone<'_>,
         _: usize,
         _: Real,

@@ -3,7 +3,7 @@
 //! [`ContactSurface`] and its wrenches are [`ContactWrenches`] (`crate::surface`).
 //!
 //! A grasp is a list of contacts, each a global index into `Ω`; contact `k` stays on the body its
-//! slot was allotted to ([`ContactPlan`], in [`plan`]).
+//! slot was allotted to ([`ContactPlan`], in `plan.rs`).
 
 mod plan;
 

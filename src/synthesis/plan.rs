@@ -19,7 +19,7 @@ pub enum PlanError {
         /// The name given.
         name: String,
     },
-    /// Too few primitive wrenches in total: at least `n + 3` are needed.
+    /// Too few primitive wrenches in total: at least `dim + 1` are needed.
     #[error(
         "contacts: {} {} {primitives} primitive wrenches, but a {dim}-dimensional wrench space needs at least {needed}",
         crate::summary::count(*.contacts, "contact", "contacts"),
