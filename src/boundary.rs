@@ -458,6 +458,63 @@ fn on_round_part(shapes: &[Shape], p: &Point2) -> Option<(Point2, Vector2)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::{bar_chain, Configuration};
+    use crate::surface::Covered;
+
+    /// The boundary through the seam is the boundary: each point's neighbours are its previous
+    /// and next points, the curves follow them, the measures are arc lengths along them, and
+    /// a mask of covered points takes those points out of reach and nothing else.
+    #[test]
+    fn the_boundary_through_the_seam_and_behind_a_mask() {
+        let model = bar_chain(&[0.4, -0.7]).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+        let boundary = sample_boundary(&posed, 0.04).unwrap();
+        let surface: &dyn ContactSurface = &boundary;
+        assert_eq!(surface.body_count(), 3);
+        let mut marks = vec![false; boundary.len()];
+        for b in 0..3 {
+            let range = surface.body_range(b);
+            let mut perimeter = 0.0;
+            for i in range.clone() {
+                let p = &boundary.points()[i];
+                assert_eq!(surface.body(i), b);
+                let want: Vec<usize> = p.neighbors.into_iter().flatten().collect();
+                assert_eq!(surface.neighbors(i), want.as_slice());
+                let curves = surface.curves().unwrap();
+                assert_eq!(
+                    (curves.previous(i), curves.next(i)),
+                    (p.neighbors[0], p.neighbors[1])
+                );
+                let next = p.neighbors[1].unwrap();
+                perimeter += surface.distance(i, next);
+            }
+            assert!((surface.body_measure(b) - perimeter).abs() < 1e-12);
+            // The whole body as one region measures the body, and the marks come back cleared.
+            let all: Vec<usize> = range.collect();
+            assert_eq!(
+                surface.region_measure(&all, &mut marks),
+                surface.body_measure(b)
+            );
+            assert!(marks.iter().all(|m| !m));
+            // A point alone measures nothing.
+            assert_eq!(surface.region_measure(&all[..1], &mut marks).to_bits(), 0);
+        }
+        let mask: Vec<bool> = (0..boundary.len()).map(|i| i % 3 != 0).collect();
+        let covered = Covered::new(&boundary, &mask);
+        let curves = covered.curves().unwrap();
+        for i in 0..boundary.len() {
+            assert_eq!(covered.reachable(i), mask[i]);
+            assert_eq!(curves.reachable(i), mask[i]);
+            assert_eq!(curves.next(i), boundary.points()[i].neighbors[1]);
+            assert_eq!(covered.neighbors(i), surface.neighbors(i));
+        }
+        // Only reachable points are drawn.
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+        for _ in 0..200 {
+            let i = covered.draw_reachable(&mut rng, 1);
+            assert!(mask[i] && boundary.points()[i].body == 1);
+        }
+    }
 
     #[test]
     fn union_of_two_boxes_keeps_only_the_outer_boundary_and_closes_the_loop() {

@@ -827,6 +827,83 @@ mod tests {
         }
     }
 
+    /// The body graph of every shipped model says what the model says: each body's joints,
+    /// the leaves, the names (and links) that name a body, loops, and the dimension by the counts
+    /// the contact plan checked before it read the graph.
+    #[test]
+    fn the_planar_body_graph_is_the_models() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+        let mut models = 0;
+        let mut closed = 0;
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_none_or(|e| e != "urdf") {
+                continue;
+            }
+            let model = crate::model::load_urdf(&path, &Default::default()).unwrap();
+            let g = BodyGraph::planar(&model);
+            assert_eq!(g.body_count(), model.body_count());
+            for (b, body) in model.bodies().iter().enumerate() {
+                assert_eq!(g.degree(b), model.degree(b), "{path:?} {}", body.name);
+                assert_eq!(g.name(b), body.name);
+                for name in std::iter::once(&body.name).chain(&body.links) {
+                    assert_eq!(g.body_index(name), model.body_index(name));
+                }
+            }
+            assert_eq!(g.body_index("no such body"), None);
+            assert!(g.leaves().eq(model.leaves()), "{path:?}");
+            assert_eq!(g.is_closed(), !model.loops().is_empty(), "{path:?}");
+            assert_eq!(g.dim(), (3 + model.grubler_dof()).max(3) as usize);
+            models += 1;
+            closed += usize::from(g.is_closed());
+        }
+        assert!(
+            models >= 10 && closed >= 2,
+            "{models} models, {closed} closed"
+        );
+    }
+
+    /// The seam's default normal-force wrench, the mean of a point's primitive wrenches, is the
+    /// planar table's own one to round-off: the two friction edges average to the normal force.
+    #[test]
+    fn the_mean_of_the_primitives_is_the_normal_force_wrench() {
+        struct MeanOnly<'a>(&'a WrenchTable);
+        impl ContactWrenches for MeanOnly<'_> {
+            type FastTest<'a>
+                = crate::surface::NoFastTest
+            where
+                Self: 'a;
+            fn dim(&self) -> usize {
+                self.0.dim()
+            }
+            fn primitives_per_point(&self) -> usize {
+                self.0.primitives_per_point()
+            }
+            fn point_primitives(&self, i: usize) -> &[Real] {
+                ContactWrenches::point_primitives(self.0, i)
+            }
+            fn fast_test(&self, _: &Zone<'_>, _: usize, _: Real) -> Option<Self::FastTest<'_>> {
+                None
+            }
+        }
+        let model = bar_chain(&[0.5, -0.8]).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new().with("j1", 0.3)).unwrap();
+        let boundary = sample_boundary(&posed, 0.05).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        for mu in [0.0, 0.4] {
+            let table =
+                WrenchTable::new(&space, &boundary, &ContactModel::PointWithFriction { mu })
+                    .unwrap();
+            let mean_only = MeanOnly(&table);
+            for i in 0..boundary.len() {
+                let mean = mean_only.normal_wrench(i);
+                for (a, b) in mean.iter().zip(table.normal_wrench(i)) {
+                    assert_relative_eq!(*a, *b, epsilon = 1e-12);
+                }
+            }
+        }
+    }
+
     #[test]
     fn a_frictionless_contact_gives_one_primitive_the_normal_force() {
         let n = Vector2::new(0.6, 0.8);

@@ -239,3 +239,21 @@ fn the_region_search_runs_on_a_spatial_model_without_a_lattice() {
     assert!(found.outcome.score.better_than(&found.start_score));
     sampled_quality(&s, found.regions(), floor, 100);
 }
+
+/// Algorithm 1 steers by each sample's normal-force wrench, which the seam takes as the mean of
+/// its primitive wrenches: on the pyramid that is the wrench of the normal force itself (the
+/// edges' tangential parts cancel), computed here by the spatial wrench map.
+#[test]
+fn the_mean_of_a_samples_pyramid_is_its_normal_force_wrench() {
+    let s = box_lid();
+    let posed = s.model.pose(&SpatialConfiguration::zero(&s.model)).unwrap();
+    let map = WrenchMap::new(&posed, None).unwrap();
+    for i in (0..s.samples.len()).step_by(37) {
+        let want = map.wrench(s.samples.body[i], &s.table.points[i], &s.table.normals[i]);
+        let got = s.table.normal_wrench(i);
+        let scale = want.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
+        for (a, b) in got.iter().zip(&want) {
+            assert!((a - b).abs() <= 1e-12 * scale, "sample {i}: {got:?} vs {want:?}");
+        }
+    }
+}
