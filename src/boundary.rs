@@ -164,6 +164,9 @@ impl ContactSurface for Boundary {
         let n = &self.neighbors;
         &n.list[n.start[i]..n.start[i + 1]]
     }
+    fn coordinates(&self, i: usize) -> &[Real] {
+        self.points[i].position.coords.as_slice()
+    }
     fn distance_squared(&self, i: usize, j: usize) -> Real {
         (self.points[i].position - self.points[j].position).norm_squared()
     }

@@ -52,6 +52,11 @@ pub trait ContactSurface: Sync {
     /// The square of the distance between points `i` and `j` at the configuration (the finger
     /// width compares it).
     fn distance_squared(&self, i: usize, j: usize) -> Real;
+    /// Point `i`'s coordinates (2 on the plane, 3 in space) in a frame in which
+    /// [`ContactSurface::distance_squared`] is the sum of the squares of the coordinates'
+    /// differences wherever it is finite: the finger width's separation of regions boxes them in
+    /// these coordinates to compare only regions that come near.
+    fn coordinates(&self, i: usize) -> &[Real];
     /// The distance between points `i` and `j`: the square root of
     /// [`ContactSurface::distance_squared`].
     fn distance(&self, i: usize, j: usize) -> Real {
@@ -360,6 +365,9 @@ impl<S: ContactSurface + ?Sized> ContactSurface for Covered<'_, S> {
     }
     fn neighbors(&self, i: usize) -> &[usize] {
         self.surface.neighbors(i)
+    }
+    fn coordinates(&self, i: usize) -> &[Real] {
+        self.surface.coordinates(i)
     }
     fn distance_squared(&self, i: usize, j: usize) -> Real {
         self.surface.distance_squared(i, j)

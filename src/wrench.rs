@@ -335,6 +335,7 @@ impl BodyChart {
 /// A [`BodyChart`]'s non-zero rows `(k, [fx_k, fy_k, tau_k])`, in order: the region tests project
 /// every facet normal of a contact's zone through one chart, and a body's columns are zero
 /// outside its ancestors' joints.
+#[derive(Clone, Debug)]
 pub(crate) struct SparseChart {
     rows: Vec<(usize, [Real; 3])>,
 }
@@ -429,6 +430,8 @@ pub struct WrenchTable {
     primitive: Vec<Real>,
     contact: ContactModel,
     charts: Vec<BodyChart>,
+    /// Each chart's non-zero rows, which the charts' region test projects facet normals with.
+    sparse: Vec<SparseChart>,
     /// Each point's position and inward normal at the configuration.
     points: Vec<(Point2, Vector2)>,
 }
@@ -456,13 +459,15 @@ impl WrenchTable {
                 space.wrench_into(p.body, &p.position, f, &mut primitive[at..at + d]);
             }
         }
+        let charts: Vec<BodyChart> = (0..space.paths.len()).map(|b| space.chart(b)).collect();
         Ok(WrenchTable {
             dim: d,
             primitives_per_point: k,
             normal,
             primitive,
             contact: *contact,
-            charts: (0..space.paths.len()).map(|b| space.chart(b)).collect(),
+            sparse: charts.iter().map(BodyChart::sparse).collect(),
+            charts,
             points: boundary
                 .points()
                 .iter()
@@ -558,6 +563,7 @@ impl BodyGraph {
 /// admitted when, for every set, one of its primitives `x = (f_x, f_y, τ)` satisfies
 /// `g_v · x ≥ q_min` for all facets of the set. (`u_v · W = g_v · x` exactly: three numbers per
 /// facet instead of `n + 2`.)
+#[derive(Default)]
 struct ChartZone {
     /// The sets' projected normals, one set after another.
     normals: Vec<[Real; 3]>,
@@ -565,17 +571,30 @@ struct ChartZone {
     ends: Vec<usize>,
 }
 
+thread_local! {
+    /// Zones of tests dropped on this thread, for the next tests to fill: the region search
+    /// floods thousands of bases, a contact each.
+    static SPARE_ZONES: std::cell::RefCell<Vec<ChartZone>> = const {
+        std::cell::RefCell::new(Vec::new())
+    };
+}
+
 impl ChartZone {
     /// `zone`'s facet normals projected into `chart`, set by set, in order.
-    fn new(zone: &Zone<'_>, chart: &BodyChart) -> ChartZone {
-        let chart = chart.sparse();
-        let mut normals = Vec::new();
-        let mut ends = Vec::with_capacity(zone.set_count());
+    fn new(zone: &Zone<'_>, chart: &SparseChart) -> ChartZone {
+        let mut z = SPARE_ZONES
+            .try_with(|spare| spare.borrow_mut().pop())
+            .ok()
+            .flatten()
+            .unwrap_or_default();
+        z.normals.clear();
+        z.ends.clear();
         for set in zone.sets() {
-            normals.extend(set.iter().map(|&f| chart.project(zone.normal(f))));
-            ends.push(normals.len());
+            z.normals
+                .extend(set.iter().map(|&f| chart.project(zone.normal(f))));
+            z.ends.push(z.normals.len());
         }
-        ChartZone { normals, ends }
+        z
     }
     /// The constraint sets, in order.
     fn sets(&self) -> impl Iterator<Item = &[[Real; 3]]> + '_ {
@@ -685,7 +704,7 @@ impl<'a> ChartTest<'a> {
     fn new(table: &'a WrenchTable, zone: &Zone<'_>, body: usize, q: Real) -> ChartTest<'a> {
         let chart = &table.charts[body];
         ChartTest {
-            zone: ChartZone::new(zone, chart),
+            zone: ChartZone::new(zone, &table.sparse[body]),
             chart,
             contact: &table.contact,
             points: &table.points,
@@ -740,7 +759,21 @@ impl<'a> ChartTest<'a> {
     }
 }
 
+impl Drop for ChartTest<'_> {
+    fn drop(&mut self) {
+        let zone = std::mem::take(&mut self.zone);
+        // A thread being torn down keeps no spares.
+        let _ = SPARE_ZONES.try_with(|spare| {
+            let mut spare = spare.borrow_mut();
+            if spare.len() < 8 {
+                spare.push(zone);
+            }
+        });
+    }
+}
+
 impl Admission for ChartTest<'_> {
+    #[inline]
     fn admits(&mut self, i: usize) -> bool {
         let (position, normal) = self.points[i];
         let r = position - self.chart.reference;

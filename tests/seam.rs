@@ -253,7 +253,10 @@ fn the_mean_of_a_samples_pyramid_is_its_normal_force_wrench() {
         let got = s.table.normal_wrench(i);
         let scale = want.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
         for (a, b) in got.iter().zip(&want) {
-            assert!((a - b).abs() <= 1e-12 * scale, "sample {i}: {got:?} vs {want:?}");
+            assert!(
+                (a - b).abs() <= 1e-12 * scale,
+                "sample {i}: {got:?} vs {want:?}"
+            );
         }
     }
 }

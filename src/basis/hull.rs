@@ -136,7 +136,8 @@ pub enum BasisError {
 /// fill reaches from it.
 ///
 /// Sound for any choice of one point per region **only** when `Q(P) ≥ q_min`, which is checked
-/// here: the error says why not. With `S` = every row it gives exactly [`crate::regions::contact_regions`].
+/// here: the error says why not. With `S` = every row it gives exactly
+/// [`crate::regions::contact_regions`].
 pub fn subpolytope_regions<S, W>(
     table: &W,
     surface: &S,

@@ -131,6 +131,7 @@ impl<'a, W: ContactWrenches> Test<'a, W> {
         }
     }
     /// Whether point `i` is admitted.
+    #[inline]
     pub(super) fn admits(&mut self, i: usize) -> bool {
         match self {
             Test::Fast(t) => t.admits(i),

@@ -64,26 +64,37 @@ pub(crate) fn keep_apart<S: ContactSurface + ?Sized>(surface: &S, regions: &mut 
         .enumerate()
         .flat_map(|(r, region)| (0..region.indices.len()).map(move |k| (k, r, k)))
         .collect();
-    // A ball around each region's contact holding the region: two regions can clash only when
-    // their contacts stand closer than their radii and the width (by the triangle inequality;
-    // the relative margin covers the round-off of the distances, so no clash is missed).
-    let radius: Vec<Real> = regions
-        .iter()
-        .map(|region| {
-            let c = region.indices[0];
-            region
-                .indices
-                .iter()
-                .map(|&i| surface.distance(c, i))
-                .fold(0.0, Real::max)
-        })
-        .collect();
+    // Boxes around each region, widened by the width: only regions whose boxes meet can clash
+    // (a pair closer than the width is closer than it in every coordinate). Region `r`'s box is
+    // `boxes[r·2k..(r + 1)·2k]`: its `k` lowest coordinates, then its `k` highest.
+    let k = surface.coordinates(regions[0].indices[0]).len();
+    let mut boxes: Vec<Real> = Vec::with_capacity(regions.len() * 2 * k);
+    for region in regions.iter() {
+        let at = boxes.len();
+        boxes.extend(std::iter::repeat_n(Real::MAX, k));
+        boxes.extend(std::iter::repeat_n(Real::MIN, k));
+        let (lo, hi) = boxes[at..].split_at_mut(k);
+        for &i in &region.indices {
+            let x = surface.coordinates(i);
+            // Comparisons rather than `min`/`max`, which also look for NaNs: the box is a prefilter
+            // of finite points, run on every region set the search floods.
+            for ((l, h), &v) in lo.iter_mut().zip(hi.iter_mut()).zip(x) {
+                if v < *l {
+                    *l = v;
+                }
+                if v > *h {
+                    *h = v;
+                }
+            }
+        }
+    }
     let n = regions.len();
     let near: Vec<bool> = (0..n * n)
         .map(|ab| {
             let (a, b) = (ab / n, ab % n);
-            let d = surface.distance(regions[a].indices[0], regions[b].indices[0]);
-            a != b && d <= (radius[a] + radius[b] + w) * (1.0 + 1e-9)
+            let (la, ha) = boxes[a * 2 * k..(a + 1) * 2 * k].split_at(k);
+            let (lb, hb) = boxes[b * 2 * k..(b + 1) * 2 * k].split_at(k);
+            a != b && (0..k).all(|c| la[c] <= hb[c] + w && lb[c] <= ha[c] + w)
         })
         .collect();
     if !near.contains(&true) {

@@ -5,7 +5,8 @@
 //! One idea a file: `region` (what a region is, and the rules), `admission` (the zones of a set
 //! of facets and the test that admits a point), `flood` (the flood fill along the surface graph
 //! and the finger width's separation), `verify` (sampling grasps from the regions) and `measure`
-//! (the one measure of a region and of its body); this file runs Algorithm 2 with them. The sub-polytope bases the regions may follow are the basis module's
+//! (the one measure of a region and of its body); this file runs Algorithm 2 with them. The
+//! sub-polytope bases the regions may follow are the basis module's
 //! ([`crate::basis::subpolytope_regions`]).
 
 mod admission;
@@ -432,6 +433,9 @@ mod tests {
         }
         fn neighbors(&self, i: usize) -> &[usize] {
             &self.neighbors[i]
+        }
+        fn coordinates(&self, _: usize) -> &[Real] {
+            &[]
         }
         fn distance_squared(&self, i: usize, j: usize) -> Real {
             let n = self.len();

@@ -260,6 +260,9 @@ impl crate::surface::ContactSurface for SurfaceSamples {
     fn neighbors(&self, i: usize) -> &[usize] {
         SurfaceSamples::neighbors(self, i)
     }
+    fn coordinates(&self, i: usize) -> &[Real] {
+        self.points[i].coords.as_slice()
+    }
     fn distance_squared(&self, i: usize, j: usize) -> Real {
         if self.body[i] == self.body[j] {
             (self.points[i] - self.points[j]).norm_squared()
