@@ -12,7 +12,8 @@
 mod common;
 
 use chaingrasp::analysis::{check_grasp, check_many, prepare};
-use chaingrasp::closure::{clearly_not_force_closure, hull_analysis};
+use chaingrasp::closure::{clearly_not_force_closure, hull_analysis, Wrenches};
+use chaingrasp::surface::BodyGraph;
 use chaingrasp::synthesis::{ContactPlan, SearchMethod};
 use common::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -29,7 +30,7 @@ fn bench(c: &mut Criterion) {
         let settings = default_settings(SearchMethod::Paper, 1);
         let p = prepare(&model, &settings).expect("shipped model prepares");
         let closure = settings.search().closure().clone();
-        let slots = ContactPlan::auto(&model).slots();
+        let slots = ContactPlan::auto(&BodyGraph::planar(&model)).slots();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let grasps: Vec<Vec<usize>> = (0..GRASPS)
             .map(|_| {
@@ -47,8 +48,10 @@ fn bench(c: &mut Criterion) {
                     .iter()
                     .filter(|g| {
                         let w = p.table.grasp_primitives(g);
-                        !clearly_not_force_closure(&w, d, &closure)
-                            && hull_analysis(&w, d, &closure).verdict.is_force_closure()
+                        !clearly_not_force_closure(Wrenches::new(&w, d), &closure)
+                            && hull_analysis(Wrenches::new(&w, d), &closure)
+                                .verdict
+                                .is_force_closure()
                     })
                     .count();
                 black_box(n)

@@ -7,16 +7,17 @@
 
 mod common;
 
+use chaingrasp::analysis::{analyze, AnalysisSettings};
 use chaingrasp::boundary::{default_spacing, sample_boundary};
+use chaingrasp::closure::Wrenches;
 use chaingrasp::closure::{hull_analysis, lp_verdict, small_hull_analysis, ClosureSettings};
+use chaingrasp::kinematics::PosedModel;
+use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use chaingrasp::objective::{search_regions, search_starts, RegionSearchSettings};
-use chaingrasp::regions::contact_regions;
-use chaingrasp::synthesis::find_grasp;
-use chaingrasp::wrench::{WrenchSpace, WrenchTable};
-use chaingrasp::{
-    analyze, load_urdf, AnalysisSettings, Configuration, ContactModel, LoadOptions, PlanarModel,
-    PosedModel, RegionRule, SearchMethod, TorqueScale,
-};
+use chaingrasp::regions::{contact_regions, RegionRule};
+use chaingrasp::synthesis::{find_grasp, SearchMethod};
+use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
+use chaingrasp::Configuration;
 use common::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
@@ -130,21 +131,27 @@ fn hull_and_lp(c: &mut Criterion) {
     let grasps: Vec<_> = cases.iter().map(fc_wrenches).collect();
     for (case, (w, d)) in cases.iter().zip(&grasps) {
         hull.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
-            b.iter(|| black_box(hull_analysis(w, *d, &closure).facets.len()))
+            b.iter(|| black_box(hull_analysis(Wrenches::new(w, *d), &closure).facets.len()))
         });
     }
     hull.finish();
     let mut small = c.benchmark_group("small_hull_test");
     for (case, (w, d)) in cases.iter().zip(&grasps) {
         small.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
-            b.iter(|| black_box(small_hull_analysis(w, *d, &closure).facets.len()))
+            b.iter(|| {
+                black_box(
+                    small_hull_analysis(Wrenches::new(w, *d), &closure)
+                        .facets
+                        .len(),
+                )
+            })
         });
     }
     small.finish();
     let mut lp = c.benchmark_group("lp_test");
     for (case, (w, d)) in cases.iter().zip(&grasps) {
         lp.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
-            b.iter(|| black_box(lp_verdict(w, *d, &closure).margin))
+            b.iter(|| black_box(lp_verdict(Wrenches::new(w, *d), &closure).margin))
         });
     }
     lp.finish();

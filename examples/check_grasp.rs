@@ -2,9 +2,11 @@
 //!
 //! Run: `cargo run --example check_grasp`
 use chaingrasp::boundary::{default_spacing, sample_boundary};
+use chaingrasp::closure::Wrenches;
 use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings};
-use chaingrasp::wrench::{WrenchSpace, WrenchTable};
-use chaingrasp::{load_urdf, Configuration, ContactModel, LoadOptions, PosedModel, TorqueScale};
+use chaingrasp::kinematics::PosedModel;
+use chaingrasp::model::{load_urdf, Configuration, LoadOptions};
+use chaingrasp::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = load_urdf("models/stapler.urdf".as_ref(), &LoadOptions::default())?;
@@ -22,8 +24,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let wrenches = table.grasp_primitives(&grasp);
     let settings = ClosureSettings::default();
-    let hull = hull_analysis(&wrenches, table.dim(), &settings);
-    let lp = lp_verdict(&wrenches, table.dim(), &settings);
+    let hull = hull_analysis(Wrenches::new(&wrenches, table.dim()), &settings);
+    let lp = lp_verdict(Wrenches::new(&wrenches, table.dim()), &settings);
     println!(
         "hull: {} (Q = {:?}); LP: {} (margin {:?})",
         hull.verdict, hull.quality, lp.verdict, lp.margin

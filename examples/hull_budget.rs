@@ -13,13 +13,15 @@
 //! `TORQUE_SCALE` (a number) change the analysis settings as the command line's options do.
 //!
 //! Run: `cargo run --release --example hull_budget -- chain10.urdf chain12.urdf ...`
+use chaingrasp::analysis::{analyze, Analysis, AnalysisSettings, ContactSpec};
 use chaingrasp::basis::BasisSettings;
+use chaingrasp::closure::Wrenches;
 use chaingrasp::closure::{hull_analysis_within, ClosureSettings};
+use chaingrasp::model::{load_urdf, LoadOptions};
 use chaingrasp::objective::region_outcome;
-use chaingrasp::{
-    analyze, load_urdf, Analysis, AnalysisSettings, ContactSpec, LoadOptions, Objective,
-    RegionRule, TorqueScale,
-};
+use chaingrasp::regions::RegionRule;
+use chaingrasp::wrench::TorqueScale;
+use chaingrasp::Objective;
 use std::time::Instant;
 
 fn env_or(name: &str, default: f64) -> f64 {
@@ -139,7 +141,7 @@ fn main() {
         growth(&w, d);
         for &b in &budgets {
             let t = Instant::now();
-            let r = hull_analysis_within(&w, d, &ClosureSettings::default(), b);
+            let r = hull_analysis_within(Wrenches::new(&w, d), &ClosureSettings::default(), b);
             let ms = t.elapsed().as_secs_f64() * 1e3;
             match r {
                 Ok(h) => println!(

@@ -11,12 +11,12 @@
 //! Run: `cargo run --release --example long_chain_limits [LINKS] [MAX_FACETS]`
 //! (defaults 21 and 100000; each added row multiplies the facets by up to 18, so a larger cap
 //! costs minutes and gigabytes).
-use chaingrasp::analysis::prepare;
+use chaingrasp::analysis::{analyze, prepare, AnalysisSettings};
+use chaingrasp::basis::basis_hull;
 use chaingrasp::closure::ClosureSettings;
 use chaingrasp::generate::{chain_model, ChainSpec};
-use chaingrasp::regions::basis_hull;
 use chaingrasp::wrench::WrenchTable;
-use chaingrasp::{analyze, AnalysisSettings, Objective};
+use chaingrasp::Objective;
 use std::time::Instant;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

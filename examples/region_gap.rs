@@ -16,11 +16,11 @@ use chaingrasp::closure::ClosureSettings;
 use chaingrasp::objective::{
     search_regions, search_starts, RegionSearchOutcome, RegionSearchSettings,
 };
+use chaingrasp::regions::RegionRule;
+use chaingrasp::surface::BodyGraph;
 use chaingrasp::synthesis::ContactPlan;
 use chaingrasp::wrench::WrenchTable;
-use chaingrasp::{
-    analyze, load_urdf, AnalysisSettings, Boundary, LoadOptions, Objective, RegionRule,
-};
+use chaingrasp::{analyze, load_urdf, AnalysisSettings, Boundary, LoadOptions, Objective};
 use std::time::Instant;
 
 #[path = "../tests/common/enumerate.rs"]
@@ -115,7 +115,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         boundary, table, ..
     } = prepare(&model, &settings)?;
     let closure = ClosureSettings::default();
-    let plan = ContactPlan::auto(&model);
+    let plan = ContactPlan::auto(&BodyGraph::planar(&model));
     let ranges: Vec<_> = (0..model.body_count())
         .map(|b| boundary.body_range(b))
         .collect();

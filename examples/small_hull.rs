@@ -5,10 +5,12 @@
 //! left to Qhull; and the time per hull of each.
 //!
 //! Run: `cargo run --release --example small_hull [N]`. Exits non-zero on any disagreement.
-use chaingrasp::analysis::prepare;
-use chaingrasp::closure::{hull_analysis, try_small_hull, ClosureSettings};
+use chaingrasp::analysis::{prepare, AnalysisSettings};
+use chaingrasp::closure::Wrenches;
+use chaingrasp::closure::{hull_analysis, try_small_hull, ClosureSettings, HullAnalysis};
+use chaingrasp::model::{load_urdf, LoadOptions};
+use chaingrasp::surface::BodyGraph;
 use chaingrasp::synthesis::ContactPlan;
-use chaingrasp::{load_urdf, AnalysisSettings, HullAnalysis, LoadOptions};
 use rand::{Rng, SeedableRng};
 use std::time::{Duration, Instant};
 
@@ -56,7 +58,7 @@ fn main() {
         let model = load_urdf(&path, &LoadOptions::default()).expect("shipped models load");
         let settings = AnalysisSettings::builder().build().expect("defaults");
         let p = prepare(&model, &settings).expect("prepares");
-        let slots = ContactPlan::auto(&model).slots();
+        let slots = ContactPlan::auto(&BodyGraph::planar(&model)).slots();
         let d = p.table.dim();
         let rows = slots.len() * p.table.primitives_per_point();
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
@@ -74,10 +76,10 @@ fn main() {
                 .collect();
             let w = p.table.grasp_primitives(&g);
             let t = Instant::now();
-            let q = hull_analysis(&w, d, &closure);
+            let q = hull_analysis(Wrenches::new(&w, d), &closure);
             t_q += t.elapsed();
             let t = Instant::now();
-            let s = try_small_hull(&w, d, &closure);
+            let s = try_small_hull(Wrenches::new(&w, d), &closure);
             t_s += t.elapsed();
             fc += usize::from(q.verdict.is_force_closure());
             most = most.max(q.facets.len());

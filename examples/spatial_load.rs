@@ -3,13 +3,14 @@
 //! plan (docs/spatial.md §5) for a force-closure one and decide it by hull and LP.
 //!
 //! Run: `cargo run --release --example spatial_load -- models/spatial/*.urdf`
+use chaingrasp::closure::Wrenches;
 use chaingrasp::closure::{lp_verdict, ClosureSettings};
+use chaingrasp::model::LoadOptions;
 use chaingrasp::spatial::{
     auto_contacts, decide_grasp, load_spatial_urdf, reachability, sample_surface, BodyMeshes,
     FrictionPyramid, PrimitiveTable, SpatialConfiguration, WrenchMap, DEFAULT_CONE_EDGES,
     DEFAULT_MAX_FACETS,
 };
-use chaingrasp::LoadOptions;
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
 
@@ -62,7 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 grasp.extend((0..k).map(|_| pools[b][rng.random_range(0..pools[b].len())]));
             }
             let rows = table.grasp_rows(&grasp);
-            if lp_verdict(&rows, table.dim, &settings)
+            if lp_verdict(Wrenches::new(&rows, table.dim), &settings)
                 .verdict
                 .is_force_closure()
             {

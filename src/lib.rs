@@ -49,30 +49,35 @@
 //!
 //! 1. [`math`], [`labels`]: the numeric types, and the words of the settings every stage shares
 //!    (the labels of setting enums, [`SettingError`], counted nouns).
-//! 2. [`model`], [`generate`]: load a URDF into a [`PlanarModel`] (and outline files, meshes), a
+//! 2. [`surface`]: the geometry seam, the traits through which the dimension-free stages read
+//!    a sample set and its wrenches ([`ContactSurface`](surface::ContactSurface),
+//!    [`ContactWrenches`](surface::ContactWrenches)) and a contact plan its bodies
+//!    ([`BodyGraph`](surface::BodyGraph)); `ARCHITECTURE.md` maps what is planar, spatial and free
+//!    of the dimension.
+//! 3. [`model`], [`generate`]: load a URDF into a [`PlanarModel`] (and outline files, meshes), a
 //!    [`Configuration`] naming joint values; generated models.
-//! 3. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
+//! 4. [`kinematics`]: planar forward kinematics of the tree, the model posed at a configuration
 //!    ([`PosedModel::new`]), a closed chain's loops closed at that pose.
-//! 4. [`boundary`]: the boundary sample set `Ω` of a posed model
+//! 5. [`boundary`]: the boundary sample set `Ω` of a posed model
 //!    ([`sample_boundary`](boundary::sample_boundary)).
-//! 5. [`wrench`]: the generalized wrench space of dimension `n + 2`, `3 + DOF` for a closed chain
+//! 6. [`wrench`]: the generalized wrench space of dimension `n + 2`, `3 + DOF` for a closed chain
 //!    (paper eqs. 1–4, conventions §8) through the motions that keep its loops closed, and the
 //!    primitive wrenches of a [`ContactModel`].
-//! 6. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
+//! 7. [`closure`]: force closure decided two independent ways, by the convex hull (Qhull) and by
 //!    linear programming (Clarabel), as values ([`ClosureVerdict`]).
-//! 7. [`spatial`]: spatial articulated objects (`docs/spatial.md`), which reuse the model's URDF
+//! 8. [`spatial`]: spatial articulated objects (`docs/spatial.md`), which reuse the model's URDF
 //!    pass and the closure stage.
-//! 8. [`synthesis`]: Algorithm 1 (an initial force-closure grasp), a random-restart baseline and
+//! 9. [`synthesis`]: Algorithm 1 (an initial force-closure grasp), a random-restart baseline and
 //!    the hill climb on `Q`.
-//! 9. [`regions`], [`basis`], [`objective`]: Algorithm 2 (the ICRs), regions from sub-polytopes
-//!    of the grasp's wrenches (`docs/regions.md`), and the search for the grasp with the largest
-//!    weakest region.
-//! 10. [`analysis`], [`crosscheck`]: the whole pipeline with validated settings ([`analyze`]), and
+//! 10. [`regions`], [`basis`], [`objective`]: Algorithm 2 (the ICRs), regions from sub-polytopes
+//!     of the grasp's wrenches (`docs/regions.md`), and the search for the grasp with the largest
+//!     weakest region.
+//! 11. [`analysis`], [`crosscheck`]: the whole pipeline with validated settings ([`analyze`]), and
 //!     the hull and LP verdicts compared on random grasps.
-//! 11. [`report`]: the JSON report ([`analysis_report`]).
-//! 12. [`summary`], [`render`]: the report's text summary, and the SVG picture.
-//! 13. [`experiment`]: YAML sweeps, their runs and result rows.
-//! 14. [`plot`]: the plots of experiment results (`summary.svg`).
+//! 12. [`report`]: the JSON report ([`analysis_report`]).
+//! 13. [`summary`], [`render`]: the report's text summary, and the SVG picture.
+//! 14. [`experiment`]: YAML sweeps, their runs and result rows.
+//! 15. [`plot`]: the plots of experiment results (`summary.svg`).
 //!
 //! The library never prints and never touches the file system except to read the model and
 //! experiment files it is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`)
@@ -98,6 +103,7 @@ pub mod render;
 pub mod report;
 pub mod spatial;
 pub mod summary;
+pub mod surface;
 pub mod synthesis;
 pub mod wrench;
 

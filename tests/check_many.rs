@@ -2,8 +2,9 @@
 //! shipped models, and on grasps near a force-closure one (where the small hull answers most),
 //! its verdict is Qhull's and its `Q` Qhull's to a relative 1e-9, whatever the thread count.
 use chaingrasp::analysis::{check_many, prepare, AnalysisSettings, Prepared};
-use chaingrasp::closure::{hull_analysis, quick_closure, ClosureSettings, QuickClosure};
+use chaingrasp::closure::{hull_analysis, quick_closure, ClosureSettings, QuickClosure, Wrenches};
 use chaingrasp::model::{load_urdf, LoadOptions};
+use chaingrasp::surface::BodyGraph;
 use chaingrasp::synthesis::{find_grasp, ContactPlan, SearchSettings};
 use rand::{Rng, SeedableRng};
 mod common;
@@ -53,7 +54,7 @@ fn check_many_agrees_with_qhull_to_1e_9() {
     ] {
         let model = load_urdf(&model_path(name), &LoadOptions::default()).unwrap();
         let p = prepare(&model, &AnalysisSettings::builder().build().unwrap()).unwrap();
-        let plan = ContactPlan::auto(&model);
+        let plan = ContactPlan::auto(&BodyGraph::planar(&model));
         let n = if name == "folding-ruler.urdf" {
             60
         } else {
@@ -64,7 +65,7 @@ fn check_many_agrees_with_qhull_to_1e_9() {
         let (mut fc, mut served) = (0, 0);
         for (k, g) in all.iter().enumerate() {
             let w = p.table.grasp_primitives(g);
-            let qhull = hull_analysis(&w, p.table.dim(), &closure);
+            let qhull = hull_analysis(Wrenches::new(&w, p.table.dim()), &closure);
             let want = qhull.quality.filter(|_| qhull.verdict.is_force_closure());
             let what = format!("{name}, grasp {k} {g:?}");
             match (many[k], want) {
@@ -78,7 +79,7 @@ fn check_many_agrees_with_qhull_to_1e_9() {
                 (None, None) => {}
                 (got, want) => panic!("{what}: {got:?} against Qhull's {want:?}"),
             }
-            match quick_closure(&w, p.table.dim(), &closure) {
+            match quick_closure(Wrenches::new(&w, p.table.dim()), &closure) {
                 QuickClosure::ForceClosure(q) => {
                     assert_eq!(Some(q), many[k], "{what}");
                     served += 1;

@@ -84,12 +84,7 @@ fn contacts_and_regions_of_every_shipped_model_stand_a_finger_apart() {
 fn a_width_of_zero_is_the_papers_behaviour_and_lets_regions_meet() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/pliers.urdf");
     let model = load_urdf(path.as_ref(), &LoadOptions::default()).unwrap();
-    let with = |w| {
-        AnalysisSettings::builder()
-            .finger_width(w)
-            .build()
-            .unwrap()
-    };
+    let with = |w| AnalysisSettings::builder().finger_width(w).build().unwrap();
     let default_width = model.characteristic_length() / 8.0;
     let paper = analyze(&model, &with(Some(0.0))).unwrap();
     assert_eq!(paper.boundary.finger_width(), 0.0);

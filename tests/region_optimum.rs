@@ -5,12 +5,14 @@
 
 mod common;
 
-use chaingrasp::analysis::{prepare, Prepared};
+use chaingrasp::analysis::{analyze, prepare, AnalysisSettings, Prepared};
 use chaingrasp::closure::ClosureSettings;
+use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
 use chaingrasp::objective::{search_regions, search_starts, RegionSearchSettings};
 use chaingrasp::regions::verify_regions;
+use chaingrasp::surface::BodyGraph;
 use chaingrasp::synthesis::ContactPlan;
-use chaingrasp::{analyze, load_urdf, AnalysisSettings, LoadOptions, Objective, PlanarModel};
+use chaingrasp::Objective;
 use common::enumerate;
 
 /// A model on a boundary whose largest body has about `points` points, with Algorithm 1's
@@ -53,7 +55,7 @@ fn coarse(name: &str, points: f64) -> Coarse {
 
 /// Every grasp of the model's automatic contact plan.
 fn every_grasp(c: &Coarse, p: &Prepared<'_>) -> Vec<Vec<usize>> {
-    let plan = ContactPlan::auto(&c.model);
+    let plan = ContactPlan::auto(&BodyGraph::planar(&c.model));
     let ranges: Vec<_> = (0..c.model.body_count())
         .map(|b| p.boundary.body_range(b))
         .collect();

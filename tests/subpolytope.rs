@@ -2,17 +2,22 @@
 //! long-chain bases, tested rather than assumed: grasps sampled from the regions are all FC with
 //! quality ≥ q_min, checked with the real hull (Qhull) wherever it can be built.
 mod common;
-use chaingrasp::basis::{score_regions, BasisSettings, Perimeters};
+use chaingrasp::analysis::{analyze, AnalysisSettings};
+use chaingrasp::basis::{
+    basis_hull, score_regions, subpolytope_regions, BasisError, BasisSettings, Perimeters,
+};
+use chaingrasp::closure::Wrenches;
 use chaingrasp::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::generate::{chain_model, ChainSpec};
+use chaingrasp::model::{load_urdf, LoadOptions};
 use chaingrasp::objective::{
     region_outcome, search_regions, search_starts, RegionSearchError, RegionSearchSettings,
 };
 use chaingrasp::regions::{
-    basis_hull, body_perimeter, boundary_fraction, contact_regions, region_arc_length,
-    subpolytope_regions, verify_regions, BasisError,
+    body_perimeter, boundary_fraction, contact_regions, region_arc_length, verify_regions,
+    RegionRule,
 };
-use chaingrasp::{analyze, load_urdf, AnalysisSettings, LoadOptions, Objective, RegionRule};
+use chaingrasp::Objective;
 use proptest::prelude::*;
 
 fn real_hull(dim: usize) -> ClosureSettings {
@@ -136,8 +141,7 @@ fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
         );
         // The grasp reaches the floor; its regions keep it (real hull).
         let h = hull_analysis(
-            &a.table.grasp_primitives(&out.grasp),
-            a.table.dim(),
+            Wrenches::new(&a.table.grasp_primitives(&out.grasp), a.table.dim()),
             &ClosureSettings::default(),
         );
         assert!(h.verdict.is_force_closure() && h.quality.unwrap() >= q0);
@@ -207,8 +211,7 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
         );
         // The grasp reaches the floor, and grasps sampled from its regions keep it (real hull).
         let h = hull_analysis(
-            &a.table.grasp_primitives(&out.grasp),
-            a.table.dim(),
+            Wrenches::new(&a.table.grasp_primitives(&out.grasp), a.table.dim()),
             &closure,
         );
         assert!(h.verdict.is_force_closure() && h.quality.unwrap() >= q0);

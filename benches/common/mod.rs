@@ -2,14 +2,14 @@
 //! settings.
 #![allow(dead_code)]
 
-use chaingrasp::analysis::prepare;
+use chaingrasp::analysis::{prepare, AnalysisSettings, ContactSpec};
+use chaingrasp::boundary::Boundary;
 use chaingrasp::generate::{chain_model, ChainSpec};
-use chaingrasp::synthesis::ContactPlan;
-use chaingrasp::wrench::WrenchTable;
-use chaingrasp::{
-    load_urdf, AnalysisSettings, Boundary, ContactSpec, LoadOptions, Objective, PlanarModel,
-    SearchMethod, TorqueScale,
-};
+use chaingrasp::model::{load_urdf, LoadOptions, PlanarModel};
+use chaingrasp::surface::BodyGraph;
+use chaingrasp::synthesis::{ContactPlan, SearchMethod};
+use chaingrasp::wrench::{TorqueScale, WrenchTable};
+use chaingrasp::Objective;
 use std::path::PathBuf;
 
 /// The paper-like models (`models/paper-*.urdf`).
@@ -78,7 +78,7 @@ pub fn plan(model: &PlanarModel) -> ContactPlan {
     if model.name().starts_with("chain-") {
         two_per_body(model).plan(model).expect("plan")
     } else {
-        ContactPlan::auto(model)
+        ContactPlan::auto(&BodyGraph::planar(model))
     }
 }
 

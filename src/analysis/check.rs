@@ -3,10 +3,11 @@
 use crate::boundary::Boundary;
 use crate::closure::{
     hull_analysis, lp_analysis, quick_closure, ClosureSettings, HullAnalysis, LpAnalysis,
-    QuickClosure,
+    QuickClosure, Wrenches,
 };
 use crate::math::Real;
 use crate::model::PlanarModel;
+use crate::surface::ContactSurface;
 use crate::wrench::WrenchTable;
 
 /// Why a contact written `BODY:INDEX` names no boundary point. The message starts with the text
@@ -163,7 +164,10 @@ pub struct GraspCheck {
 
 /// Decides the grasp `grasp` (global indices into `Ω`) by the hull and by LP.
 pub fn check_grasp(table: &WrenchTable, grasp: &[usize], closure: &ClosureSettings) -> GraspCheck {
-    let hull = hull_analysis(&table.grasp_primitives(grasp), table.dim(), closure);
+    let hull = hull_analysis(
+        Wrenches::new(&table.grasp_primitives(grasp), table.dim()),
+        closure,
+    );
     let lp = lp_beside_hull(table, grasp, &hull, closure);
     GraspCheck { hull, lp }
 }
@@ -188,11 +192,11 @@ pub fn check_many(
 ) -> Vec<Option<Real>> {
     let one = |g: &Vec<usize>| {
         let w = table.grasp_primitives(g);
-        match quick_closure(&w, table.dim(), closure) {
+        match quick_closure(Wrenches::new(&w, table.dim()), closure) {
             QuickClosure::NotForceClosure => None,
             QuickClosure::ForceClosure(q) => Some(q),
             _ => {
-                let h = hull_analysis(&w, table.dim(), closure);
+                let h = hull_analysis(Wrenches::new(&w, table.dim()), closure);
                 h.quality.filter(|_| h.verdict.is_force_closure())
             }
         }
@@ -228,8 +232,7 @@ pub(super) fn lp_beside_hull(
 ) -> LpAnalysis {
     let direction = hull.closest.map(|k| hull.facets[k].normal.as_slice());
     lp_analysis(
-        &table.grasp_primitives(grasp),
-        table.dim(),
+        Wrenches::new(&table.grasp_primitives(grasp), table.dim()),
         direction,
         closure,
     )

@@ -3,18 +3,20 @@
 
 use super::check::lp_beside_hull;
 use super::settings::{AnalysisError, AnalysisSettings, Objective, QualityFloor, FLOOR_SEEDS};
-use crate::basis::BasisSettings;
+use crate::basis::{subpolytope_regions, BasisSettings, RegionBasis};
 use crate::boundary::{default_finger_width, default_spacing, sample_boundary, Boundary};
 use crate::closure::HullMethod;
+use crate::closure::Wrenches;
 use crate::closure::{hull_analysis, ClosureSettings, HullAnalysis, LpAnalysis};
 use crate::kinematics::PosedModel;
 use crate::math::Real;
 use crate::model::PlanarModel;
 use crate::objective::{region_outcome, search_regions, search_starts};
 use crate::regions::{
-    ball_regions, boundary_fraction, contact_regions, subpolytope_regions, verify_regions_observed,
-    ContactRegion, RegionRule, Verification,
+    ball_regions, boundary_fraction, contact_regions, verify_regions_observed, ContactRegion,
+    RegionRule, Verification,
 };
+use crate::surface::BodyGraph;
 use crate::synthesis::{
     find_grasp, improve_grasp, ContactPlan, Improvement, SearchOutcome, SearchSettings,
 };
@@ -247,7 +249,7 @@ pub struct RegionSearchReport {
 }
 
 fn basis_info(
-    basis: &crate::regions::RegionBasis,
+    basis: &RegionBasis,
     full: bool,
     table: &WrenchTable,
     grasp: &[usize],
@@ -448,8 +450,10 @@ fn apply_objective(
                 // No start reached the floor, so the search did not run: the answer is still the
                 // best grasp it was given, the climbed start when it beats Algorithm 1's, as
                 // `--objective quality` would answer.
-                let climbed =
-                    hull_analysis(&table.grasp_primitives(&starts[1]), table.dim(), closure);
+                let climbed = hull_analysis(
+                    Wrenches::new(&table.grasp_primitives(&starts[1]), table.dim()),
+                    closure,
+                );
                 let q = |h: &HullAnalysis| h.quality.filter(|_| h.verdict.is_force_closure());
                 if q(&climbed).unwrap_or(Real::NEG_INFINITY)
                     > q(&search.hull).unwrap_or(Real::NEG_INFINITY)
@@ -656,7 +660,11 @@ fn stages(
     t0: Instant,
 ) -> Result<Outcome, AnalysisError> {
     let plan = settings.contacts.plan(model)?;
-    plan.validate(model, &p.boundary, p.table.primitives_per_point())?;
+    plan.validate(
+        &BodyGraph::planar(model),
+        &p.boundary,
+        p.table.primitives_per_point(),
+    )?;
     let t1 = Instant::now();
     let mut search = find_grasp(&p.table, &p.boundary, &plan, &settings.search);
     let t_algorithm1 = Instant::now();
@@ -698,8 +706,7 @@ fn stages(
     // The search hands on the first grasp's hull when it built it.
     let initial_hull = search.initial_hull.clone().unwrap_or_else(|| {
         hull_analysis(
-            &p.table.grasp_primitives(&search.initial),
-            p.table.dim(),
+            Wrenches::new(&p.table.grasp_primitives(&search.initial), p.table.dim()),
             closure,
         )
     });

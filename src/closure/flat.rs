@@ -9,7 +9,7 @@
 //! facet, so the two say exactly the same thing.
 
 use super::hull::{Facet, HullAnalysis, HullMethod};
-use super::ClosureVerdict;
+use super::{ClosureVerdict, Wrenches};
 use crate::math::Real;
 
 /// [`HullAnalysis`] with the facets in flat vectors: facet `f` has the unit normal
@@ -121,6 +121,11 @@ impl FlatHull {
         &self.normals[f * self.dim..(f + 1) * self.dim]
     }
 
+    /// Every facet's unit outer normal, in facet order (facet `f`'s is [`FlatHull::normal`]).
+    pub(crate) fn normals(&self) -> Wrenches<'_> {
+        Wrenches::new(&self.normals, self.dim)
+    }
+
     /// Facet `f`'s offset ([`Facet::offset`]).
     pub(crate) fn offset(&self, f: usize) -> Real {
         self.offsets[f]
@@ -143,7 +148,7 @@ mod tests {
     use super::super::hull_analysis;
     use super::super::test_sets::{flat, octahedron, shifted, square};
     use super::*;
-    use crate::closure::ClosureSettings;
+    use crate::closure::{ClosureSettings, Wrenches};
 
     #[test]
     fn a_flat_hull_says_what_its_analysis_says() {
@@ -154,7 +159,7 @@ mod tests {
             flat(),
         ];
         for (w, d) in sets {
-            let h = hull_analysis(&w, d, &ClosureSettings::default());
+            let h = hull_analysis(Wrenches::new(&w, d), &ClosureSettings::default());
             let f = FlatHull::from_analysis(&h);
             assert_eq!(f.to_analysis(), h);
             assert_eq!(f.facet_count(), h.facets.len());

@@ -1,7 +1,8 @@
 //! Force closure, decided two independent ways (paper Section III-B, conventions §3).
 //!
 //! A grasp is force-closure (FC) iff the origin lies in the **interior** of the convex hull of
-//! its primitive wrenches `W_p`; that needs `rank W_p = n + 2` first. [`hull_analysis`] decides it
+//! its primitive wrenches `W_p`; that needs `rank W_p = d` first, `d` the wrench space's dimension
+//! (`n + 2` for a planar tree, `6 + DOF` in space). [`hull_analysis`] decides it
 //! with Qhull and measures the quality `Q` (distance from the origin to the closest facet `F_Q`);
 //! [`lp_analysis`] decides it by linear programming with Clarabel, with no hull at all. Each checks
 //! the other. Outcomes are values ([`ClosureVerdict`]); only bad settings are errors.
@@ -12,6 +13,7 @@ mod lp;
 mod separation;
 mod small_hull;
 mod witness;
+mod wrenches;
 
 pub(crate) use flat::FlatHull;
 pub use hull::{
@@ -30,6 +32,7 @@ pub(crate) use small_hull::{small_hull_flat, small_hull_refusal, small_hull_refu
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
 pub(crate) use witness::Witnesses;
+pub use wrenches::Wrenches;
 
 use crate::math::Real;
 
@@ -100,7 +103,7 @@ impl ClosureVerdict {
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum NotClosure {
-    /// Fewer than `n + 3` primitive wrenches: they cannot positively span the space.
+    /// Fewer than `d + 1` primitive wrenches: they cannot positively span the space.
     TooFewWrenches {
         /// How many there are.
         count: usize,

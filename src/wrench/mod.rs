@@ -20,7 +20,9 @@ use crate::boundary::Boundary;
 use crate::kinematics::PosedModel;
 use crate::labels::SettingError;
 use crate::math::{cross, perp, Point2, Real, Vector2};
-use crate::model::ModelError;
+use crate::model::{ModelError, PlanarModel};
+use crate::surface::{Admission, BodyGraph, ContactWrenches, Zone};
+use std::borrow::Cow;
 
 /// The torque scale `λ`: torque components are divided by it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -339,6 +341,7 @@ impl BodyChart {
 /// A [`BodyChart`]'s non-zero rows `(k, [fx_k, fy_k, tau_k])`, in order: the region tests project
 /// every facet normal of a contact's zone through one chart, and a body's columns are zero
 /// outside its ancestors' joints.
+#[derive(Clone, Debug)]
 pub(crate) struct SparseChart {
     rows: Vec<(usize, [Real; 3])>,
 }
@@ -422,7 +425,9 @@ impl ContactModel {
 }
 
 /// The wrenches of every point of `Ω`, computed once: per point its normal-force wrench `W`
-/// (used by Algorithm 1) and its primitive wrenches `W^l, W^r` (paper eq. 4).
+/// (used by Algorithm 1) and its primitive wrenches `W^l, W^r` (paper eq. 4). With each body's
+/// [`BodyChart`] and each point's position and normal, for Algorithm 2's test in the charts
+/// ([`ContactWrenches::fast_test`]).
 #[derive(Clone, Debug)]
 pub struct WrenchTable {
     dim: usize,
@@ -431,6 +436,10 @@ pub struct WrenchTable {
     primitive: Vec<Real>,
     contact: ContactModel,
     charts: Vec<BodyChart>,
+    /// Each chart's non-zero rows, which the charts' region test projects facet normals with.
+    sparse: Vec<SparseChart>,
+    /// Each point's position and inward normal at the configuration.
+    points: Vec<(Point2, Vector2)>,
 }
 
 impl WrenchTable {
@@ -456,13 +465,20 @@ impl WrenchTable {
                 space.wrench_into(p.body, &p.position, f, &mut primitive[at..at + d]);
             }
         }
+        let charts: Vec<BodyChart> = (0..space.paths.len()).map(|b| space.chart(b)).collect();
         Ok(WrenchTable {
             dim: d,
             primitives_per_point: k,
             normal,
             primitive,
             contact: *contact,
-            charts: (0..space.paths.len()).map(|b| space.chart(b)).collect(),
+            sparse: charts.iter().map(BodyChart::sparse).collect(),
+            charts,
+            points: boundary
+                .points()
+                .iter()
+                .map(|p| (p.position, p.normal))
+                .collect(),
         })
     }
     /// The dimension of the wrench space.
@@ -504,6 +520,297 @@ impl WrenchTable {
             let at = i * self.primitives_per_point * self.dim;
             out.extend_from_slice(&self.primitive[at..at + self.primitives_per_point * self.dim]);
         }
+    }
+}
+
+/// The planar table through the seam: two primitive wrenches a point with friction (one
+/// without), and Algorithm 2's test in each body's three-number chart.
+impl ContactWrenches for WrenchTable {
+    type FastTest<'a> = ChartTest<'a>;
+
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn primitives_per_point(&self) -> usize {
+        self.primitives_per_point
+    }
+    fn point_primitives(&self, i: usize) -> &[Real] {
+        let n = self.primitives_per_point * self.dim;
+        &self.primitive[i * n..(i + 1) * n]
+    }
+    fn normal_wrench(&self, i: usize) -> Cow<'_, [Real]> {
+        Cow::Borrowed(WrenchTable::normal_wrench(self, i))
+    }
+    fn fast_test<'a>(&'a self, zone: &Zone<'_>, body: usize, q: Real) -> Option<ChartTest<'a>> {
+        Some(ChartTest::new(self, zone, body, q))
+    }
+}
+
+impl BodyGraph {
+    /// The bodies of a planar model, joined by its tree joints and its loop joints, with the
+    /// wrench space's dimension by the counts: `n + 2` for a tree, `3 +` Grübler's count for a
+    /// closed chain (which the constraint rank exceeds only at singular poses).
+    pub fn planar(model: &PlanarModel) -> BodyGraph {
+        let bodies = model
+            .bodies()
+            .iter()
+            .map(|b| (b.name.clone(), b.links.clone()))
+            .collect();
+        let joints: Vec<(usize, usize)> = (0..model.body_count())
+            .filter_map(|b| model.bodies()[b].parent.map(|p| (p, b)))
+            .chain(model.loops().iter().map(|l| (l.bodies[0], l.bodies[1])))
+            .collect();
+        BodyGraph::new(bodies, &joints, (3 + model.grubler_dof()).max(3) as usize)
+    }
+}
+
+/// The search zone `S` of one contact in its body's chart (see [`BodyChart`]): a list of
+/// constraint sets, each a list of projected facet normals `g_v = M_bᵀ u_v`; a point is
+/// admitted when, for every set, one of its primitives `x = (f_x, f_y, τ)` satisfies
+/// `g_v · x ≥ q_min` for all facets of the set. (`u_v · W = g_v · x` exactly: three numbers per
+/// facet instead of `n + 2`.)
+#[derive(Default)]
+struct ChartZone {
+    /// The sets' projected normals, one set after another.
+    normals: Vec<[Real; 3]>,
+    /// Where each set ends in `normals`.
+    ends: Vec<usize>,
+}
+
+thread_local! {
+    /// Zones of tests dropped on this thread, for the next tests to fill: the region search
+    /// floods thousands of bases, a contact each.
+    static SPARE_ZONES: std::cell::RefCell<Vec<ChartZone>> = const {
+        std::cell::RefCell::new(Vec::new())
+    };
+}
+
+impl ChartZone {
+    /// `zone`'s facet normals projected into `chart`, set by set, in order.
+    fn new(zone: &Zone<'_>, chart: &SparseChart) -> ChartZone {
+        let mut z = SPARE_ZONES
+            .try_with(|spare| spare.borrow_mut().pop())
+            .ok()
+            .flatten()
+            .unwrap_or_default();
+        z.normals.clear();
+        z.ends.clear();
+        for set in zone.sets() {
+            z.normals
+                .extend(set.iter().map(|&f| chart.project(zone.normal(f))));
+            z.ends.push(z.normals.len());
+        }
+        z
+    }
+    /// The constraint sets, in order.
+    fn sets(&self) -> impl Iterator<Item = &[[Real; 3]]> + '_ {
+        let starts = std::iter::once(0).chain(self.ends.iter().copied());
+        starts
+            .zip(self.ends.iter().copied())
+            .map(|(a, b)| &self.normals[a..b])
+    }
+}
+
+/// Relative size of the margins that separate "surely in" and "surely out" from "decide by the
+/// direct test": far above round-off, so the interval shortcut never changes a decision.
+const MARGIN: Real = 1e-9;
+
+/// For one normal direction (so fixed primitive forces `f_c`), the admission test of a constraint
+/// set and primitive `c` is an interval of the torque `τ`: `g_v·x ≥ q ⇔ g_v[2]·τ ≥ q − g_v[0..2]·f`.
+#[derive(Clone, Debug)]
+struct TauInterval {
+    /// Below `lo_out` some constraint surely fails; above `lo_in` every lower bound surely holds.
+    lo_out: Real,
+    lo_in: Real,
+    /// Above `hi_out` some constraint surely fails; below `hi_in` every upper bound surely holds.
+    hi_out: Real,
+    hi_in: Real,
+    /// A constraint independent of `τ` surely fails.
+    dead: bool,
+    /// A constraint independent of `τ` is too close to call: use the direct test.
+    unsure: bool,
+}
+impl TauInterval {
+    fn new(set: &[[Real; 3]], f: &Vector2, q: Real) -> TauInterval {
+        let mut t = TauInterval {
+            lo_out: Real::NEG_INFINITY,
+            lo_in: Real::NEG_INFINITY,
+            hi_out: Real::INFINITY,
+            hi_in: Real::INFINITY,
+            dead: false,
+            unsure: false,
+        };
+        for g in set {
+            let (gx, gy) = (g[0] * f.x, g[1] * f.y);
+            let b = q - (gx + gy);
+            let err = MARGIN * (q.abs() + gx.abs() + gy.abs());
+            let a = g[2];
+            if a == 0.0 {
+                if b > err {
+                    t.dead = true;
+                } else if b >= -err {
+                    t.unsure = true;
+                }
+                continue;
+            }
+            let bound = b / a;
+            let m = err / a.abs() + MARGIN * bound.abs();
+            if a > 0.0 {
+                t.lo_out = t.lo_out.max(bound - m);
+                t.lo_in = t.lo_in.max(bound + m);
+            } else {
+                t.hi_out = t.hi_out.min(bound + m);
+                t.hi_in = t.hi_in.min(bound - m);
+            }
+        }
+        t
+    }
+
+    /// `Some(verdict)` when `τ` (known to within `err`) is surely inside or outside, `None` when
+    /// the direct test must decide.
+    fn decide(&self, tau: Real, err: Real) -> Option<bool> {
+        if self.dead || tau + err < self.lo_out || tau - err > self.hi_out {
+            return Some(false);
+        }
+        if !self.unsure && tau - err > self.lo_in && tau + err < self.hi_in {
+            return Some(true);
+        }
+        None
+    }
+}
+
+/// The intervals of every (set, primitive) pair for one normal.
+struct NormalEntry {
+    key: (u64, u64),
+    forces: Vec<Vector2>,
+    intervals: Vec<TauInterval>,
+}
+
+/// The planar table's test of one contact's zone ([`ContactWrenches::fast_test`]): each facet
+/// normal projected once into the body's chart, and a small cache of intervals per normal
+/// (consecutive points of a polygon edge share their normal, so the test costs two cross products
+/// and a few comparisons there).
+pub struct ChartTest<'a> {
+    zone: ChartZone,
+    chart: &'a BodyChart,
+    contact: &'a ContactModel,
+    points: &'a [(Point2, Vector2)],
+    per: usize,
+    q: Real,
+    cache: Vec<NormalEntry>,
+    next_slot: usize,
+    last_miss: Option<((u64, u64), usize)>,
+}
+
+impl<'a> ChartTest<'a> {
+    const CACHE: usize = 4;
+    const DIRECT_FIRST: usize = 8;
+
+    /// The test of `zone` at `q_min = q` on `body` of `table`; the interval cache starts empty.
+    fn new(table: &'a WrenchTable, zone: &Zone<'_>, body: usize, q: Real) -> ChartTest<'a> {
+        let chart = &table.charts[body];
+        ChartTest {
+            zone: ChartZone::new(zone, &table.sparse[body]),
+            chart,
+            contact: &table.contact,
+            points: &table.points,
+            per: table.primitives_per_point,
+            q,
+            cache: Vec::new(),
+            next_slot: 0,
+            last_miss: None,
+        }
+    }
+
+    /// The cached intervals of this normal, built once it has come more than a few times in a row
+    /// (a polygon edge), so that curved outlines and short edges pay no interval set-up.
+    fn entry(&mut self, normal: &Vector2) -> Option<usize> {
+        let key = (normal.x.to_bits(), normal.y.to_bits());
+        if let Some(k) = self.cache.iter().position(|e| e.key == key) {
+            return Some(k);
+        }
+        // Direct tests for the first few points of a normal: the intervals pay off on long edges.
+        match &mut self.last_miss {
+            Some((k, count)) if *k == key && *count >= Self::DIRECT_FIRST => {}
+            Some((k, count)) if *k == key => {
+                *count += 1;
+                return None;
+            }
+            _ => {
+                self.last_miss = Some((key, 1));
+                return None;
+            }
+        }
+        let forces = self.contact.primitive_forces(normal);
+        let mut intervals = Vec::with_capacity(self.zone.ends.len() * self.per);
+        for set in self.zone.sets() {
+            for f in &forces {
+                intervals.push(TauInterval::new(set, f, self.q));
+            }
+        }
+        let e = NormalEntry {
+            key,
+            forces,
+            intervals,
+        };
+        if self.cache.len() < Self::CACHE {
+            self.cache.push(e);
+            Some(self.cache.len() - 1)
+        } else {
+            let k = self.next_slot;
+            self.next_slot = (k + 1) % Self::CACHE;
+            self.cache[k] = e;
+            Some(k)
+        }
+    }
+}
+
+impl Drop for ChartTest<'_> {
+    fn drop(&mut self) {
+        let zone = std::mem::take(&mut self.zone);
+        // A thread being torn down keeps no spares.
+        let _ = SPARE_ZONES.try_with(|spare| {
+            let mut spare = spare.borrow_mut();
+            if spare.len() < 8 {
+                spare.push(zone);
+            }
+        });
+    }
+}
+
+impl Admission for ChartTest<'_> {
+    #[inline]
+    fn admits(&mut self, i: usize) -> bool {
+        let (position, normal) = self.points[i];
+        let r = position - self.chart.reference;
+        let q = self.q;
+        let direct = |set: &[[Real; 3]], f: &Vector2, tau: Real| {
+            set.iter()
+                .all(|g| g[0] * f.x + g[1] * f.y + g[2] * tau >= q)
+        };
+        let Some(k) = self.entry(&normal) else {
+            // A normal met once: the direct test.
+            let forces = self.contact.primitive_array(&normal);
+            let forces = &forces[..self.per];
+            return self.zone.sets().all(|set| {
+                forces.iter().any(|f| {
+                    let tau = r.x * f.y - r.y * f.x;
+                    direct(set, f, tau)
+                })
+            });
+        };
+        let e = &self.cache[k];
+        self.zone.sets().enumerate().all(|(s, set)| {
+            e.forces.iter().enumerate().any(|(c, f)| {
+                let (a, b) = (r.x * f.y, r.y * f.x);
+                let tau = a - b;
+                let err = MARGIN * (a.abs() + b.abs());
+                match e.intervals[s * self.per + c].decide(tau, err) {
+                    Some(v) => v,
+                    None => direct(set, f, tau),
+                }
+            })
+        })
     }
 }
 
@@ -556,6 +863,83 @@ mod tests {
             }
             assert_relative_eq!(f[0].dot(&t), mu, epsilon = 1e-12);
             assert_relative_eq!(f[1].dot(&t), -mu, epsilon = 1e-12);
+        }
+    }
+
+    /// The body graph of every shipped model says what the model says: each body's joints,
+    /// the leaves, the names (and links) that name a body, loops, and the dimension by the counts
+    /// the contact plan checked before it read the graph.
+    #[test]
+    fn the_planar_body_graph_is_the_models() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+        let mut models = 0;
+        let mut closed = 0;
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_none_or(|e| e != "urdf") {
+                continue;
+            }
+            let model = crate::model::load_urdf(&path, &Default::default()).unwrap();
+            let g = BodyGraph::planar(&model);
+            assert_eq!(g.body_count(), model.body_count());
+            for (b, body) in model.bodies().iter().enumerate() {
+                assert_eq!(g.degree(b), model.degree(b), "{path:?} {}", body.name);
+                assert_eq!(g.name(b), body.name);
+                for name in std::iter::once(&body.name).chain(&body.links) {
+                    assert_eq!(g.body_index(name), model.body_index(name));
+                }
+            }
+            assert_eq!(g.body_index("no such body"), None);
+            assert!(g.leaves().eq(model.leaves()), "{path:?}");
+            assert_eq!(g.is_closed(), !model.loops().is_empty(), "{path:?}");
+            assert_eq!(g.dim(), (3 + model.grubler_dof()).max(3) as usize);
+            models += 1;
+            closed += usize::from(g.is_closed());
+        }
+        assert!(
+            models >= 10 && closed >= 2,
+            "{models} models, {closed} closed"
+        );
+    }
+
+    /// The seam's default normal-force wrench, the mean of a point's primitive wrenches, is the
+    /// planar table's own one to round-off: the two friction edges average to the normal force.
+    #[test]
+    fn the_mean_of_the_primitives_is_the_normal_force_wrench() {
+        struct MeanOnly<'a>(&'a WrenchTable);
+        impl ContactWrenches for MeanOnly<'_> {
+            type FastTest<'a>
+                = crate::surface::NoFastTest
+            where
+                Self: 'a;
+            fn dim(&self) -> usize {
+                self.0.dim()
+            }
+            fn primitives_per_point(&self) -> usize {
+                self.0.primitives_per_point()
+            }
+            fn point_primitives(&self, i: usize) -> &[Real] {
+                ContactWrenches::point_primitives(self.0, i)
+            }
+            fn fast_test(&self, _: &Zone<'_>, _: usize, _: Real) -> Option<Self::FastTest<'_>> {
+                None
+            }
+        }
+        let model = bar_chain(&[0.5, -0.8]).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new().with("j1", 0.3)).unwrap();
+        let boundary = sample_boundary(&posed, 0.05).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        for mu in [0.0, 0.4] {
+            let table =
+                WrenchTable::new(&space, &boundary, &ContactModel::PointWithFriction { mu })
+                    .unwrap();
+            let mean_only = MeanOnly(&table);
+            for i in 0..boundary.len() {
+                let mean = mean_only.normal_wrench(i);
+                for (a, b) in mean.iter().zip(table.normal_wrench(i)) {
+                    assert_relative_eq!(*a, *b, epsilon = 1e-12);
+                }
+            }
         }
     }
 

@@ -5,10 +5,12 @@
 #![allow(dead_code)]
 
 use chaingrasp::basis::BasisSettings;
+use chaingrasp::boundary::Boundary;
+use chaingrasp::closure::Wrenches;
 use chaingrasp::closure::{hull_analysis, ClosureSettings};
 use chaingrasp::objective::region_outcome;
+use chaingrasp::regions::RegionRule;
 use chaingrasp::wrench::WrenchTable;
-use chaingrasp::{Boundary, RegionRule};
 use std::ops::Range;
 
 /// Every ascending `k`-subset of `range`.
@@ -73,7 +75,10 @@ pub fn optimum(
         wider: 0,
     };
     for g in all {
-        let h = hull_analysis(&table.grasp_primitives(g), table.dim(), &closure);
+        let h = hull_analysis(
+            Wrenches::new(&table.grasp_primitives(g), table.dim()),
+            &closure,
+        );
         if !h.verdict.is_force_closure() || h.quality.is_none_or(|q| q < floor) {
             continue;
         }
