@@ -224,3 +224,27 @@ impl PrimitiveTable {
             .collect()
     }
 }
+
+/// The pyramid's rows through the geometry seam: `per_point` primitive wrenches a sample, tested
+/// on the rows themselves by Algorithm 2 (no chart of its own).
+impl crate::surface::ContactWrenches for PrimitiveTable {
+    type FastTest<'a> = crate::surface::NoFastTest;
+
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn primitives_per_point(&self) -> usize {
+        self.per_point
+    }
+    fn point_primitives(&self, i: usize) -> &[Real] {
+        self.rows_of(i)
+    }
+    fn fast_test(
+        &self,
+        _: &crate::surface::Zone<'_>,
+        _: usize,
+        _: Real,
+    ) -> Option<crate::surface::NoFastTest> {
+        None
+    }
+}
