@@ -58,6 +58,18 @@ pub enum ModelError {
         /// What is wrong with it.
         reason: String,
     },
+    /// The mechanism does not move in one plane: a hinge axis not parallel to the first hinge's,
+    /// or a slider that leaves the hinges' plane. The planar loader refuses it; the spatial
+    /// loader (`stages::spatial`) takes it, which is how `--geometry auto` chooses.
+    #[error("{file}: {element}: {reason}")]
+    NotPlanar {
+        /// The file.
+        file: PathBuf,
+        /// The joint at fault, such as `joint 'elbow'`.
+        element: String,
+        /// Which axis is out of the plane, and against which joint's.
+        reason: String,
+    },
     /// A feature that is recognised but not supported (yet).
     #[error("{file}: {element}: {what} is not supported{hint}")]
     Unsupported {

@@ -79,6 +79,32 @@ pub enum SpatialError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A contact written `BODY:INDEX` names no sample, or one an earlier contact named. The
+    /// message starts with the text in quotes, so a front end can put the option's name before
+    /// it (`--contact 'lid:9': ...`).
+    #[error("'{text}': {reason}")]
+    Contact {
+        /// The contact as written.
+        text: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// More contacts on a body than it has samples a finger reaches: no fingers can take the
+    /// grasp.
+    #[error(
+        "{file}: body '{body}': {contacts} contacts, but only {reachable} of its surface samples \
+         are reachable at this configuration (docs/spatial.md §7)"
+    )]
+    TooManyContacts {
+        /// The URDF file.
+        file: PathBuf,
+        /// The body.
+        body: String,
+        /// The contacts asked for on it.
+        contacts: usize,
+        /// Its reachable samples.
+        reachable: usize,
+    },
     /// A setting or an argument is out of range (a spacing, a friction coefficient, a joint
     /// value, a contact index).
     #[error("{name}: {value} is not allowed: {reason}")]

@@ -12,15 +12,41 @@
 //! 4. wrenches: a [`WrenchMap`] and a [`FrictionPyramid`] give the [`PrimitiveTable`], flat rows
 //!    `dim` wide;
 //! 5. decide: [`decide_grasp`] gives a [`GraspDecision`].
+//!
+//! Above them: [`load_in_geometry`] chooses between the planar and the spatial loader
+//! ([`Geometry`]); [`prepare_spatial`] runs stages 2–4 at validated [`SpatialSettings`], and
+//! [`check_spatial`] decides a given grasp on it and gives its report (`chaingrasp/report-v2`,
+//! [`SpatialReport`]), its text ([`check_summary`]) and its picture ([`render_spatial_svg`]).
 
+mod check;
 mod error;
+mod geometry;
 mod grasp;
 mod kinematics;
 mod model;
 mod reach;
+mod render;
+mod report;
 mod shapes;
+mod summary;
 mod surface;
 mod wrench;
+
+pub use check::{
+    check_spatial, configuration_of, prepare_spatial, PreparedSpatial, SpatialCheck,
+    SpatialSettings, SpatialSettingsBuilder,
+};
+pub use geometry::{load_in_geometry, load_in_geometry_str, Geometry, GeometryChoice, LoadedModel};
+pub use render::{
+    grasp_picture, model_picture, render_spatial_svg, PictureAxis, PictureContact3, PictureMesh,
+    SpatialPicture, MAX_DRAWN_TRIANGLES,
+};
+pub use report::{
+    check_report, contacts_report, inspect_report, model_report, PoseReport, SpatialBodyReport,
+    SpatialContactReport, SpatialGraspReport, SpatialJointReport, SpatialModelReport,
+    SpatialReport, SpatialSettingsReport, SpatialWrenchSpaceReport, SCHEMA_V2, TANGENT_RULE,
+};
+pub use summary::check_summary;
 
 pub use error::SpatialError;
 pub use grasp::{auto_contacts, contact_indices, decide_grasp, GraspDecision, DEFAULT_MAX_FACETS};

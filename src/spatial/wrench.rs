@@ -40,6 +40,11 @@ impl FrictionPyramid {
         self.mu
     }
 
+    /// The pyramid's edge count `m` (the primitives a contact has when `μ > 0`).
+    pub fn edges(&self) -> usize {
+        self.edges
+    }
+
     /// The number of primitive forces a contact has: `edges`, or 1 without friction.
     pub fn primitives(&self) -> usize {
         if self.mu == 0.0 {

@@ -80,13 +80,14 @@ impl Builder {
         p: &Vector3,
     ) -> Result<(), ModelError> {
         if (1.0 - p.dot(w).abs()) > PARALLEL_TOL {
-            return Err(self.invalid(
-                format!("joint '{}'", self.robot.joints[k].name),
-                format!(
+            return Err(ModelError::NotPlanar {
+                file: self.file.clone(),
+                element: format!("joint '{}'", self.robot.joints[k].name),
+                reason: format!(
                     "axis {:?} (in the world frame) is not parallel to the axis {:?} of joint '{}': the mechanism is not planar",
                     round3(w), round3(p), self.robot.joints[first].name
                 ),
-            ));
+            });
         }
         Ok(())
     }
@@ -106,11 +107,11 @@ impl Builder {
             });
         }
         if w.dot(&plane.normal).abs() > PARALLEL_TOL {
-            return Err(ModelError::Unsupported {
+            return Err(ModelError::NotPlanar {
                 file: self.file.clone(),
                 element: jn.to_string(),
-                what: "a prismatic joint that slides out of the motion plane".into(),
-                hint: String::new(),
+                reason: "a prismatic joint that slides out of the motion plane is not supported"
+                    .into(),
             });
         }
         Ok(JointKind::Prismatic {

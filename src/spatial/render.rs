@@ -1,0 +1,942 @@
+//! The SVG picture of a posed spatial object (docs/spatial.md §12): three orthographic views and
+//! an isometric one, the triangles painter-sorted and flat shaded by their normals, each body in
+//! its own tint; the joint axes as dash-dotted lines; every contact as a dot with its inward
+//! normal as an arrow (the finger's push) and its label; a legend and a scale bar.
+//!
+//! The bytes are stable for tests: every number is written with a fixed number of decimals, the
+//! sort is total (ties keep the input order) and nothing depends on a hash order. Meshes of many
+//! triangles are decimated for drawing ([`MAX_DRAWN_TRIANGLES`]) by vertex clustering, so a
+//! dataset object's picture stays a few megabytes. Non-finite items are skipped, never a panic.
+
+use super::check::PreparedSpatial;
+use super::kinematics::PosedSpatial;
+use super::model::SpatialJointKind;
+use super::report::SpatialReport;
+use super::shapes::{normal_of, transformed, Triangle};
+use crate::math::{Point3, Real, Vector3};
+use std::collections::HashMap;
+use std::fmt::Write;
+use svg::node::element::{Circle, Group, Line, Polygon, Rectangle, Text};
+use svg::Document;
+
+/// Triangles a picture draws at most, over every body (each view draws them all).
+pub const MAX_DRAWN_TRIANGLES: usize = 4000;
+
+/// The contact palette (Tableau 10, as the planar pictures): contact `k` is colour `k % 10`.
+const PALETTE: [&str; 10] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
+];
+/// Body tints, light and muted so the contacts' saturated colours stand out on them.
+const TINTS: [[u8; 3]; 8] = [
+    [176, 190, 208],
+    [222, 196, 160],
+    [178, 206, 170],
+    [214, 180, 206],
+    [222, 216, 150],
+    [160, 206, 204],
+    [206, 170, 160],
+    [190, 190, 190],
+];
+
+/// A view's square side, in pixels.
+const VIEW: Real = 360.0;
+/// Outer padding and the gap between views, in pixels.
+const PAD: Real = 16.0;
+const TITLE_FONT: Real = 16.0;
+const CAPTION_FONT: Real = 12.0;
+const LEGEND_FONT: Real = 12.0;
+/// The legend's row height, in pixels.
+const ROW: Real = 18.0;
+/// A contact arrow's length, as a share of the drawing's model size.
+const ARROW: Real = 0.14;
+/// A joint axis is drawn this share of the model size to each side of its anchor.
+const AXIS_HALF: Real = 0.12;
+/// Coordinates beyond this magnitude are treated as non-finite.
+const HUGE: Real = 1e150;
+
+/// A body to draw: its name and its triangles in the world frame.
+#[derive(Clone, Debug, Default)]
+pub struct PictureMesh {
+    /// The body's name (the legend's).
+    pub name: String,
+    /// Its triangles, posed (decimated for drawing when the object has many).
+    pub triangles: Vec<Triangle>,
+}
+
+/// A contact to draw.
+#[derive(Clone, Debug)]
+pub struct PictureContact3 {
+    /// The contact point.
+    pub point: Point3,
+    /// The inward unit normal (the arrow points along it, into the surface).
+    pub normal: Vector3,
+    /// The legend's label, such as `c1 lid:12`; its first word is written by the arrow.
+    pub label: String,
+}
+
+/// A joint axis to draw: the line through `anchor` along `axis`.
+#[derive(Clone, Debug)]
+pub struct PictureAxis {
+    /// The joint's anchor `Q_j`.
+    pub anchor: Point3,
+    /// The unit axis `a_j`.
+    pub axis: Vector3,
+    /// Whether it is a slider (drawn with an arrow head) rather than a hinge.
+    pub prismatic: bool,
+}
+
+/// A whole picture: a title, the bodies, the joint axes and the contacts.
+#[derive(Clone, Debug, Default)]
+pub struct SpatialPicture {
+    /// Shown at the top.
+    pub title: String,
+    /// The bodies, each in tint `k % 8`.
+    pub bodies: Vec<PictureMesh>,
+    /// The joint axes.
+    pub axes: Vec<PictureAxis>,
+    /// The contacts; contact `k` is drawn in palette colour `k % 10`.
+    pub contacts: Vec<PictureContact3>,
+    /// The cell of the vertex clustering that decimated the bodies (0: drawn as they are).
+    pub decimation_cell: Real,
+}
+
+/// The bodies of `posed` as the picture draws them: posed, and decimated together to at most
+/// `budget` triangles. Returns them with the clustering cell (0 when nothing was decimated).
+fn drawn_bodies(posed: &PosedSpatial<'_>, budget: usize) -> (Vec<PictureMesh>, Real) {
+    let m = posed.model;
+    let bodies: Vec<PictureMesh> = m
+        .bodies
+        .iter()
+        .zip(&posed.body_poses)
+        .map(|(b, pose)| PictureMesh {
+            name: b.name.clone(),
+            triangles: b.triangles.iter().map(|t| transformed(pose, t)).collect(),
+        })
+        .collect();
+    let total: usize = bodies.iter().map(|b| b.triangles.len()).sum();
+    if total <= budget {
+        return (bodies, 0.0);
+    }
+    let (lo, hi) = bounds(bodies.iter().flat_map(|b| b.triangles.iter().flatten()));
+    let mut cell = (hi - lo).norm() / 400.0;
+    loop {
+        let decimated: Vec<PictureMesh> = bodies
+            .iter()
+            .map(|b| PictureMesh {
+                name: b.name.clone(),
+                triangles: cluster(&b.triangles, cell),
+            })
+            .collect();
+        if decimated.iter().map(|b| b.triangles.len()).sum::<usize>() <= budget || !(cell > 0.0) {
+            return (decimated, cell);
+        }
+        cell *= 1.25;
+    }
+}
+
+/// The smallest and largest coordinates of finite points.
+fn bounds<'a>(points: impl Iterator<Item = &'a Point3>) -> (Point3, Point3) {
+    let mut lo = Point3::new(Real::INFINITY, Real::INFINITY, Real::INFINITY);
+    let mut hi = -lo;
+    for p in points.filter(|p| finite(p)) {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    if lo.x > hi.x {
+        (Point3::origin(), Point3::origin())
+    } else {
+        (lo, hi)
+    }
+}
+
+fn finite(p: &Point3) -> bool {
+    p.iter().all(|c| c.is_finite() && c.abs() < HUGE)
+}
+
+/// Vertex clustering: every corner moves to the mean of the corners in its cubic cell of side
+/// `cell`; triangles whose corners fall in fewer than three cells, or repeat an earlier
+/// triangle's cells, are dropped. Deterministic: cells are numbered in first-seen order.
+fn cluster(triangles: &[Triangle], cell: Real) -> Vec<Triangle> {
+    let key = |p: &Point3| {
+        let c = p.coords / cell;
+        (c.x.floor() as i64, c.y.floor() as i64, c.z.floor() as i64)
+    };
+    let mut ids: HashMap<(i64, i64, i64), usize> = HashMap::new();
+    let mut sums: Vec<(Vector3, usize)> = vec![];
+    let mut corners: Vec<[usize; 3]> = Vec::with_capacity(triangles.len());
+    for t in triangles {
+        if !t.iter().all(finite) {
+            continue;
+        }
+        let c = t.map(|p| {
+            let next = ids.len();
+            let id = *ids.entry(key(&p)).or_insert(next);
+            if id == sums.len() {
+                sums.push((Vector3::zeros(), 0));
+            }
+            sums[id].0 += p.coords;
+            sums[id].1 += 1;
+            id
+        });
+        corners.push(c);
+    }
+    let mean: Vec<Point3> = sums
+        .iter()
+        .map(|(s, n)| Point3::from(s / *n as Real))
+        .collect();
+    let mut seen = std::collections::HashSet::new();
+    corners
+        .into_iter()
+        .filter(|c| c[0] != c[1] && c[1] != c[2] && c[0] != c[2])
+        .filter(|c| {
+            let mut k = *c;
+            k.sort_unstable();
+            seen.insert(k)
+        })
+        .map(|c| c.map(|i| mean[i]))
+        .collect()
+}
+
+/// The joint axes of `posed`.
+fn axes_of(posed: &PosedSpatial<'_>) -> Vec<PictureAxis> {
+    posed
+        .model
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(j, joint)| PictureAxis {
+            anchor: posed.anchors[j],
+            axis: posed.axes[j],
+            prismatic: joint.kind == SpatialJointKind::Prismatic,
+        })
+        .collect()
+}
+
+/// The picture of `posed` with no contacts, titled `title`.
+pub fn model_picture(posed: &PosedSpatial<'_>, title: &str) -> SpatialPicture {
+    let (bodies, decimation_cell) = drawn_bodies(posed, MAX_DRAWN_TRIANGLES);
+    SpatialPicture {
+        title: title.to_string(),
+        bodies,
+        axes: axes_of(posed),
+        contacts: vec![],
+        decimation_cell,
+    }
+}
+
+/// The picture of a checked grasp: the posed object, the contacts of `grasp` (global sample
+/// indices) labelled `c1 BODY:INDEX, ...`, and a title with the verdict from `report`.
+pub fn grasp_picture(
+    prepared: &PreparedSpatial<'_>,
+    grasp: &[usize],
+    report: &SpatialReport,
+) -> SpatialPicture {
+    let verdict = match &report.grasp {
+        Some(g) => match g.quality {
+            Some(q) if g.hull.method == "lp-bound" => {
+                format!("force closure, Q >= {q:.4} (lp-bound)")
+            }
+            Some(q) => format!("force closure, Q = {q:.4}"),
+            None => "not force closure".to_string(),
+        },
+        None => String::new(),
+    };
+    let title = format!(
+        "{}: {verdict}, mu = {}, {}-edge pyramids",
+        report.model.name, report.settings.mu, report.settings.cone_edges
+    );
+    let mut picture = model_picture(&prepared.posed, &title);
+    let m = prepared.posed.model;
+    picture.contacts = grasp
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            let (b, index) = prepared.local(i);
+            PictureContact3 {
+                point: prepared.table.points[i],
+                normal: prepared.table.normals[i],
+                label: format!("c{} {}:{index}", k + 1, m.bodies[b].name),
+            }
+        })
+        .collect();
+    picture
+}
+
+/// An orthographic view: the screen's right and up directions and the direction toward the
+/// viewer, all unit and orthogonal, in the world frame.
+struct View {
+    caption: &'static str,
+    right: Vector3,
+    up: Vector3,
+    toward: Vector3,
+}
+
+impl View {
+    /// The view from direction `toward` (from the object to the viewer), `z` up on screen
+    /// (the top view, looking down, has `y` up).
+    fn new(caption: &'static str, toward: Vector3) -> View {
+        let toward = toward.normalize();
+        let right = Vector3::z().cross(&toward);
+        let right = if right.norm() < 1e-9 {
+            Vector3::x()
+        } else {
+            right.normalize()
+        };
+        View {
+            caption,
+            right,
+            up: toward.cross(&right),
+            toward,
+        }
+    }
+
+    /// Screen coordinates (right, up) and depth (larger is nearer the viewer).
+    fn project(&self, p: &Point3) -> (Real, Real, Real) {
+        (
+            p.coords.dot(&self.right),
+            p.coords.dot(&self.up),
+            p.coords.dot(&self.toward),
+        )
+    }
+}
+
+/// The four views: front (from −y), side (from +x), top (from +z) and isometric (from
+/// `(1, −1, 1)`), URDF's `z` up.
+fn views() -> [View; 4] {
+    [
+        View::new("front (from -y)", -Vector3::y()),
+        View::new("side (from +x)", Vector3::x()),
+        View::new("top (from +z)", Vector3::z()),
+        View::new("isometric (from +x, -y, +z)", Vector3::new(1.0, -1.0, 1.0)),
+    ]
+}
+
+/// A pixel value with two decimals, `-0.00` as `0.00`.
+fn num(v: Real) -> String {
+    let s = format!("{:.2}", if v.is_finite() { v } else { 0.0 });
+    if s == "-0.00" {
+        "0.00".into()
+    } else {
+        s
+    }
+}
+
+/// `#rrggbb` of the body tint `k` lit at `light` (0 to 1).
+fn shade(k: usize, light: Real) -> String {
+    let t = TINTS[k % TINTS.len()];
+    let f = 0.45 + 0.55 * light.clamp(0.0, 1.0);
+    let c = t.map(|v| ((v as Real * f).round().clamp(0.0, 255.0)) as u8);
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+/// A view's placement on the page: model (right, up) to pixels.
+struct Frame {
+    left: Real,
+    top: Real,
+    scale: Real,
+    centre: (Real, Real),
+}
+
+impl Frame {
+    fn map(&self, x: Real, y: Real) -> (Real, Real) {
+        (
+            self.left + VIEW / 2.0 + (x - self.centre.0) * self.scale,
+            self.top + VIEW / 2.0 - (y - self.centre.1) * self.scale,
+        )
+    }
+}
+
+/// Everything a view draws besides its triangles, in model units: the size the arrows and axes
+/// are made from.
+fn model_size(p: &SpatialPicture) -> Real {
+    let (lo, hi) = bounds(
+        p.bodies
+            .iter()
+            .flat_map(|b| b.triangles.iter().flatten())
+            .chain(p.contacts.iter().map(|c| &c.point)),
+    );
+    let s = (hi - lo).norm();
+    if s > 0.0 && s.is_finite() {
+        s
+    } else {
+        1.0
+    }
+}
+
+/// The points a view must hold: every corner, contact, arrow tail and axis end.
+fn extent_points(p: &SpatialPicture, size: Real) -> Vec<Point3> {
+    let mut pts: Vec<Point3> = p
+        .bodies
+        .iter()
+        .flat_map(|b| b.triangles.iter().flatten().copied())
+        .collect();
+    for c in &p.contacts {
+        pts.push(c.point);
+        pts.push(c.point - c.normal * ARROW * size);
+    }
+    for a in &p.axes {
+        pts.push(a.anchor + a.axis * AXIS_HALF * size);
+        pts.push(a.anchor - a.axis * AXIS_HALF * size);
+    }
+    pts.retain(finite);
+    pts
+}
+
+/// Renders the picture as a complete SVG document: a 2 × 2 grid of views under the title, the
+/// legend below. Never panics: non-finite items are skipped.
+pub fn render_spatial_svg(p: &SpatialPicture) -> String {
+    let views = views();
+    let size = model_size(p);
+    let pts = extent_points(p, size);
+    // One scale for every view, so the scale bar reads the same in each.
+    let spans: Vec<((Real, Real), (Real, Real))> = views
+        .iter()
+        .map(|v| {
+            let (mut x0, mut x1, mut y0, mut y1) = (
+                Real::INFINITY,
+                -Real::INFINITY,
+                Real::INFINITY,
+                -Real::INFINITY,
+            );
+            for q in &pts {
+                let (x, y, _) = v.project(q);
+                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+            }
+            if x0 > x1 {
+                ((0.0, 0.0), (0.0, 0.0))
+            } else {
+                ((x0, x1), (y0, y1))
+            }
+        })
+        .collect();
+    let widest = spans
+        .iter()
+        .map(|((x0, x1), (y0, y1))| (x1 - x0).max(y1 - y0))
+        .fold(0.0, Real::max);
+    let scale = if widest > 0.0 {
+        (VIEW - 40.0) / widest
+    } else {
+        1.0
+    };
+    let legend_rows = legend_rows(p);
+    let width = 2.0 * VIEW + 3.0 * PAD;
+    let title_h = TITLE_FONT + PAD;
+    let grid_top = PAD + title_h;
+    let height =
+        grid_top + 2.0 * (VIEW + CAPTION_FONT + 8.0) + PAD + legend_rows.len() as Real * ROW + PAD;
+    let mut doc = Document::new()
+        .set("width", num(width))
+        .set("height", num(height))
+        .set("viewBox", format!("0 0 {} {}", num(width), num(height)))
+        .set("font-family", "DejaVu Sans, Helvetica, Arial, sans-serif")
+        .add(
+            Rectangle::new()
+                .set("x", 0)
+                .set("y", 0)
+                .set("width", num(width))
+                .set("height", num(height))
+                .set("fill", "#ffffff"),
+        )
+        .add(
+            text(
+                &clean(&p.title),
+                width / 2.0,
+                PAD + TITLE_FONT,
+                TITLE_FONT,
+                "middle",
+            )
+            .set("font-weight", "bold"),
+        );
+    for (k, (view, ((x0, x1), (y0, y1)))) in views.iter().zip(&spans).enumerate() {
+        let left = PAD + (k % 2) as Real * (VIEW + PAD);
+        let top = grid_top + (k / 2) as Real * (VIEW + CAPTION_FONT + 8.0);
+        let frame = Frame {
+            left,
+            top,
+            scale,
+            centre: ((x0 + x1) / 2.0, (y0 + y1) / 2.0),
+        };
+        doc = doc.add(draw_view(p, view, &frame, size));
+        doc = doc.add(
+            text(
+                view.caption,
+                left + VIEW / 2.0,
+                top + VIEW + CAPTION_FONT + 2.0,
+                CAPTION_FONT,
+                "middle",
+            )
+            .set("fill", "#333333"),
+        );
+    }
+    let legend_top = grid_top + 2.0 * (VIEW + CAPTION_FONT + 8.0) + PAD;
+    doc = doc.add(draw_legend(&legend_rows, legend_top));
+    doc.to_string()
+}
+
+/// Text without characters XML forbids.
+fn clean(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .filter(|c| !matches!(c, '\u{FFFE}' | '\u{FFFF}'))
+        .collect()
+}
+
+fn text(content: &str, x: Real, y: Real, font: Real, anchor: &str) -> Text {
+    Text::new(content)
+        .set("x", num(x))
+        .set("y", num(y))
+        .set("font-size", num(font))
+        .set("text-anchor", anchor)
+        .set("fill", "#000000")
+}
+
+fn line(a: (Real, Real), b: (Real, Real), colour: &str, width: Real) -> Line {
+    Line::new()
+        .set("x1", num(a.0))
+        .set("y1", num(a.1))
+        .set("x2", num(b.0))
+        .set("y2", num(b.1))
+        .set("stroke", colour)
+        .set("stroke-width", num(width))
+}
+
+/// One drawn triangle of a view: its pixels, depth, body and light.
+struct Flat {
+    corners: [(Real, Real); 3],
+    screen: [(Real, Real); 3],
+    depth: [Real; 3],
+    body: usize,
+    light: Real,
+}
+
+/// The triangles of `p` as `view` sees them, far first.
+fn flats(p: &SpatialPicture, view: &View, frame: &Frame) -> Vec<Flat> {
+    // Light from the viewer's upper left, in view coordinates (right, up, toward).
+    let light = Vector3::new(-0.35, 0.45, 0.82).normalize();
+    let mut out: Vec<(Real, Flat)> = vec![];
+    for (b, body) in p.bodies.iter().enumerate() {
+        for t in &body.triangles {
+            if !t.iter().all(finite) {
+                continue;
+            }
+            let n = normal_of(t);
+            let len = n.norm();
+            if !(len > 0.0 && len.is_finite()) {
+                continue;
+            }
+            let n = n / len;
+            let nv = Vector3::new(n.dot(&view.right), n.dot(&view.up), n.dot(&view.toward));
+            let pr = t.map(|q| view.project(&q));
+            let screen = pr.map(|(x, y, _)| (x, y));
+            let corners = screen.map(|(x, y)| frame.map(x, y));
+            // Edge-on triangles cover no pixels.
+            let area = (corners[1].0 - corners[0].0) * (corners[2].1 - corners[0].1)
+                - (corners[2].0 - corners[0].0) * (corners[1].1 - corners[0].1);
+            if area.abs() < 1e-4 {
+                continue;
+            }
+            let depth = pr.map(|(_, _, d)| d);
+            let mean = (depth[0] + depth[1] + depth[2]) / 3.0;
+            out.push((
+                mean,
+                Flat {
+                    corners,
+                    screen,
+                    depth,
+                    body: b,
+                    // Soups wind some triangles inward: light either side alike.
+                    light: nv.dot(&light).abs(),
+                },
+            ));
+        }
+    }
+    // Stable: equal depths keep the bodies' and triangles' order.
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out.into_iter().map(|(_, f)| f).collect()
+}
+
+/// Whether some triangle covers the screen point `(x, y)` nearer the viewer than `depth + eps`.
+fn hidden(flats: &[Flat], x: Real, y: Real, depth: Real, eps: Real) -> bool {
+    flats.iter().any(|f| {
+        let [a, b, c] = f.screen;
+        let det = (b.0 - a.0) * (c.1 - a.1) - (c.0 - a.0) * (b.1 - a.1);
+        if det.abs() < 1e-300 {
+            return false;
+        }
+        let u = ((x - a.0) * (c.1 - a.1) - (c.0 - a.0) * (y - a.1)) / det;
+        let v = ((b.0 - a.0) * (y - a.1) - (x - a.0) * (b.1 - a.1)) / det;
+        if u < 0.0 || v < 0.0 || u + v > 1.0 {
+            return false;
+        }
+        let d = f.depth[0] + u * (f.depth[1] - f.depth[0]) + v * (f.depth[2] - f.depth[0]);
+        d > depth + eps
+    })
+}
+
+fn draw_view(p: &SpatialPicture, view: &View, frame: &Frame, size: Real) -> Group {
+    let mut g = Group::new().add(
+        Rectangle::new()
+            .set("x", num(frame.left))
+            .set("y", num(frame.top))
+            .set("width", num(VIEW))
+            .set("height", num(VIEW))
+            .set("fill", "#fbfbfb")
+            .set("stroke", "#dddddd")
+            .set("stroke-width", 1),
+    );
+    let flats = flats(p, view, frame);
+    // Each triangle is stroked in its own fill colour, so that anti-aliased seams between
+    // neighbours do not show the background through the surface.
+    let mut mesh = Group::new()
+        .set("class", "mesh")
+        .set("stroke-width", "0.6")
+        .set("stroke-linejoin", "round");
+    for f in &flats {
+        let colour = shade(f.body, f.light);
+        let mut pts = String::new();
+        for (k, (x, y)) in f.corners.iter().enumerate() {
+            let _ = write!(
+                pts,
+                "{}{},{}",
+                if k > 0 { " " } else { "" },
+                num1(*x),
+                num1(*y)
+            );
+        }
+        mesh = mesh.add(
+            Polygon::new()
+                .set("points", pts)
+                .set("fill", colour.clone())
+                .set("stroke", colour),
+        );
+    }
+    g = g.add(mesh);
+    let mut axes = Group::new().set("class", "axes");
+    for a in &p.axes {
+        if !(finite(&a.anchor) && a.axis.iter().all(|c| c.is_finite())) {
+            continue;
+        }
+        let end = |s: Real| {
+            let q = a.anchor + a.axis * s * AXIS_HALF * size;
+            let (x, y, _) = view.project(&q);
+            frame.map(x, y)
+        };
+        let (from, to) = (end(-1.0), end(1.0));
+        axes = axes.add(line(from, to, "#222222", 1.2).set("stroke-dasharray", "6 2 1.5 2"));
+        let (ax, ay, _) = view.project(&a.anchor);
+        let (cx, cy) = frame.map(ax, ay);
+        axes = axes.add(
+            Circle::new()
+                .set("cx", num(cx))
+                .set("cy", num(cy))
+                .set("r", "2.50")
+                .set("fill", "#ffffff")
+                .set("stroke", "#222222")
+                .set("stroke-width", "1.00"),
+        );
+        if a.prismatic {
+            axes = axes.add(arrow_head(from, to, "#222222", 6.0));
+        }
+    }
+    g = g.add(axes);
+    let eps = 0.01 * size + 2.0 * p.decimation_cell;
+    let mut contacts = Group::new().set("class", "contacts");
+    for (k, c) in p.contacts.iter().enumerate() {
+        if !(finite(&c.point) && c.normal.iter().all(|v| v.is_finite())) {
+            continue;
+        }
+        let colour = PALETTE[k % PALETTE.len()];
+        let (x, y, d) = view.project(&c.point);
+        let behind = hidden(&flats, x, y, d, eps);
+        let tip = frame.map(x, y);
+        let tail3 = c.point - c.normal * ARROW * size;
+        let (tx, ty, _) = view.project(&tail3);
+        let tail = frame.map(tx, ty);
+        let mut shaft = line(tail, tip, colour, 2.0);
+        if behind {
+            shaft = shaft.set("stroke-dasharray", "4 3");
+        }
+        contacts = contacts.add(shaft);
+        contacts = contacts.add(arrow_head(tail, tip, colour, 7.0));
+        contacts = contacts.add(
+            Circle::new()
+                .set("cx", num(tip.0))
+                .set("cy", num(tip.1))
+                .set("r", "3.50")
+                .set("fill", if behind { "#ffffff" } else { colour })
+                .set("stroke", colour)
+                .set("stroke-width", "1.50"),
+        );
+        let name = c.label.split_whitespace().next().unwrap_or("");
+        let name = if name.is_empty() {
+            format!("c{}", k + 1)
+        } else {
+            clean(name)
+        };
+        // The label beyond the arrow's tail, away from the surface.
+        let (dx, dy) = (tail.0 - tip.0, tail.1 - tip.1);
+        let len = (dx * dx + dy * dy).sqrt();
+        let (ux, uy) = if len > 1e-9 {
+            (dx / len, dy / len)
+        } else {
+            (0.0, -1.0)
+        };
+        contacts = contacts.add(
+            text(
+                &name,
+                tail.0 + 9.0 * ux,
+                tail.1 + 9.0 * uy + 4.0,
+                11.0,
+                "middle",
+            )
+            .set("fill", colour)
+            .set("font-weight", "bold"),
+        );
+    }
+    g = g.add(contacts);
+    if let Some(bar) = scale_bar(frame) {
+        g = g.add(bar);
+    }
+    g
+}
+
+/// Pixels with one decimal (the triangles: a tenth of a pixel is below what any viewer shows,
+/// and halves the bytes of a dataset object's picture).
+fn num1(v: Real) -> String {
+    let s = format!("{:.1}", if v.is_finite() { v } else { 0.0 });
+    if s == "-0.0" {
+        "0.0".into()
+    } else {
+        s
+    }
+}
+
+/// A filled arrow head at `to`, pointing away from `from`.
+fn arrow_head(from: (Real, Real), to: (Real, Real), colour: &str, size: Real) -> Polygon {
+    let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+    let len = (dx * dx + dy * dy).sqrt();
+    let (ux, uy) = if len > 1e-9 {
+        (dx / len, dy / len)
+    } else {
+        (0.0, 1.0)
+    };
+    let base = (to.0 - ux * size, to.1 - uy * size);
+    let (px_, py_) = (-uy * size * 0.45, ux * size * 0.45);
+    let pts = format!(
+        "{},{} {},{} {},{}",
+        num(to.0),
+        num(to.1),
+        num(base.0 + px_),
+        num(base.1 + py_),
+        num(base.0 - px_),
+        num(base.1 - py_)
+    );
+    Polygon::new().set("points", pts).set("fill", colour)
+}
+
+/// A scale bar in the view's lower left: a round length (1, 2 or 5 times a power of ten metres,
+/// URDF's unit) about a fifth of the view wide, labelled in mm, cm or m.
+fn scale_bar(frame: &Frame) -> Option<Group> {
+    if !(frame.scale > 0.0 && frame.scale.is_finite()) {
+        return None;
+    }
+    let target = 0.2 * VIEW / frame.scale;
+    let step = 10f64.powf(target.log10().floor());
+    let length = [5.0, 2.0, 1.0]
+        .iter()
+        .map(|m| m * step)
+        .find(|&l| l <= target)
+        .unwrap_or(step);
+    let label = if length < 0.01 {
+        format!("{} mm", round_label(length * 1e3))
+    } else if length < 1.0 {
+        format!("{} cm", round_label(length * 1e2))
+    } else {
+        format!("{} m", round_label(length))
+    };
+    let (x0, y) = (frame.left + 10.0, frame.top + VIEW - 10.0);
+    let x1 = x0 + length * frame.scale;
+    Some(
+        Group::new()
+            .set("class", "scale")
+            .add(line((x0, y), (x1, y), "#444444", 1.5))
+            .add(line((x0, y - 4.0), (x0, y + 1.0), "#444444", 1.5))
+            .add(line((x1, y - 4.0), (x1, y + 1.0), "#444444", 1.5))
+            .add(text(&label, (x0 + x1) / 2.0, y - 5.0, 10.0, "middle").set("fill", "#444444")),
+    )
+}
+
+/// A scale bar's number: whole where it is whole, else with the digits it needs.
+fn round_label(x: Real) -> String {
+    let r = (x * 1e6).round() / 1e6;
+    if (r - r.round()).abs() < 1e-9 {
+        format!("{}", r.round())
+    } else {
+        format!("{r}")
+    }
+}
+
+/// One legend row: a swatch (a contact's dot, a body's tint, or none) and its text.
+enum Swatch {
+    Contact(usize),
+    Body(usize),
+    None,
+}
+
+fn legend_rows(p: &SpatialPicture) -> Vec<(Swatch, String)> {
+    let mut rows: Vec<(Swatch, String)> = p
+        .contacts
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (Swatch::Contact(k), clean(&c.label)))
+        .collect();
+    rows.extend(
+        p.bodies
+            .iter()
+            .enumerate()
+            .map(|(b, body)| (Swatch::Body(b), format!("body {}", clean(&body.name)))),
+    );
+    let mut key = String::from("dash-dotted: joint axes (a slider's with an arrow head)");
+    if !p.contacts.is_empty() {
+        key.push_str("; arrows: each finger's push along the inward normal; hollow dot, dashed arrow: behind the surface in that view");
+    }
+    rows.push((Swatch::None, key));
+    if p.decimation_cell > 0.0 {
+        rows.push((
+            Swatch::None,
+            format!(
+                "meshes simplified for drawing (vertices merged within {} model units)",
+                round_label(p.decimation_cell)
+            ),
+        ));
+    }
+    rows
+}
+
+fn draw_legend(rows: &[(Swatch, String)], top: Real) -> Group {
+    let mut g = Group::new().set("class", "legend");
+    for (r, (swatch, label)) in rows.iter().enumerate() {
+        let y = top + r as Real * ROW;
+        let x = PAD + 4.0;
+        match swatch {
+            Swatch::Contact(k) => {
+                g = g.add(
+                    Circle::new()
+                        .set("cx", num(x + 5.0))
+                        .set("cy", num(y - 4.0))
+                        .set("r", "4.50")
+                        .set("fill", PALETTE[k % PALETTE.len()]),
+                );
+            }
+            Swatch::Body(b) => {
+                g = g.add(
+                    Rectangle::new()
+                        .set("x", num(x))
+                        .set("y", num(y - 10.0))
+                        .set("width", "11.00")
+                        .set("height", "11.00")
+                        .set("fill", shade(*b, 0.8))
+                        .set("stroke", "#666666")
+                        .set("stroke-width", "0.60"),
+                );
+            }
+            Swatch::None => {}
+        }
+        let indent = if matches!(swatch, Swatch::None) {
+            0.0
+        } else {
+            18.0
+        };
+        g = g.add(text(label, x + indent, y, LEGEND_FONT, "start"));
+    }
+    g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square_picture() -> SpatialPicture {
+        let a = Point3::new(0.0, 0.0, 0.0);
+        let b = Point3::new(0.1, 0.0, 0.0);
+        let c = Point3::new(0.1, 0.0, 0.1);
+        let d = Point3::new(0.0, 0.0, 0.1);
+        SpatialPicture {
+            title: "square".into(),
+            bodies: vec![PictureMesh {
+                name: "plate".into(),
+                triangles: vec![[a, b, c], [a, c, d]],
+            }],
+            axes: vec![],
+            contacts: vec![
+                PictureContact3 {
+                    point: Point3::new(0.05, 0.0, 0.05),
+                    normal: Vector3::y(),
+                    label: "c1 plate:0".into(),
+                },
+                PictureContact3 {
+                    point: Point3::new(0.05, 0.001, 0.05),
+                    normal: -Vector3::y(),
+                    label: "c2 plate:1".into(),
+                },
+            ],
+            decimation_cell: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_same_picture_gives_the_same_bytes_and_bad_numbers_do_not_panic() {
+        let p = square_picture();
+        let svg = render_spatial_svg(&p);
+        assert_eq!(svg, render_spatial_svg(&p));
+        assert!(svg.contains("c1 plate:0") && svg.contains("front (from -y)"));
+        let mut bad = p.clone();
+        bad.bodies[0].triangles[0][1] = Point3::new(Real::NAN, 0.0, 0.0);
+        bad.contacts[0].point = Point3::new(Real::INFINITY, 0.0, 0.0);
+        let svg = render_spatial_svg(&bad);
+        assert!(!svg.contains("NaN") && !svg.contains("inf"));
+        assert!(render_spatial_svg(&SpatialPicture::default()).starts_with("<svg"));
+    }
+
+    #[test]
+    fn a_contact_behind_the_plate_is_drawn_hollow_in_the_front_view() {
+        // Seen from −y the plate (at y = 0) hides c2 (at y = 0.001, behind it); c1 is on it.
+        let p = square_picture();
+        let view = &views()[0];
+        let frame = Frame {
+            left: 0.0,
+            top: 0.0,
+            scale: 1000.0,
+            centre: (0.05, 0.05),
+        };
+        let flats = flats(&p, view, &frame);
+        let eps = 1e-4;
+        let depth = |c: &PictureContact3| view.project(&c.point);
+        let (x, y, d) = depth(&p.contacts[0]);
+        assert!(!hidden(&flats, x, y, d, eps));
+        let (x, y, d) = depth(&p.contacts[1]);
+        assert!(hidden(&flats, x, y, d, eps));
+    }
+
+    #[test]
+    fn clustering_merges_close_corners_and_keeps_big_triangles() {
+        let big = [
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(0.0, 1.0, 0.0),
+        ];
+        let tiny = [
+            Point3::new(5.0, 5.0, 5.0),
+            Point3::new(5.001, 5.0, 5.0),
+            Point3::new(5.0, 5.001, 5.0),
+        ];
+        let out = cluster(&[big, tiny, big], 0.1);
+        assert_eq!(
+            out.len(),
+            1,
+            "the tiny one collapses, the repeat is dropped"
+        );
+        assert!((out[0][1] - big[1]).norm() < 1e-12);
+    }
+}

@@ -1,0 +1,401 @@
+//! The spatial report, schema `chaingrasp/report-v2` (docs/report-v2.md, designed in
+//! docs/spatial.md §10): everything in world coordinates at the analysed configuration, enough
+//! for an independent program to rebuild every primitive wrench and recompute the verdict and
+//! `Q`. The `grasp.hull` and `grasp.lp` objects are report-v1's ([`crate::report`]).
+
+use super::check::{PreparedSpatial, SpatialSettings};
+use super::grasp::GraspDecision;
+use super::model::SpatialJointKind;
+use crate::closure::{lp_distance, lp_ray_quality, LpAnalysis};
+use crate::math::{Isometry3, Point3, Real, Vector3};
+use crate::report::{HullReport, LpReport};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The schema identifier.
+pub const SCHEMA_V2: &str = "chaingrasp/report-v2";
+
+/// The tangent rule's name (docs/spatial.md §3), as `settings.tangent_rule` writes it.
+pub const TANGENT_RULE: &str = "body-frame-least-axis";
+
+/// The whole report: `check` writes every part, `inspect` every part but `grasp`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialReport {
+    /// [`SCHEMA_V2`].
+    pub schema: &'static str,
+    /// The object at its configuration.
+    pub model: SpatialModelReport,
+    /// The settings the wrenches were made with.
+    pub settings: SpatialSettingsReport,
+    /// The generalized wrench space.
+    pub wrench_space: SpatialWrenchSpaceReport,
+    /// The grasp and its verdicts (absent for `inspect`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grasp: Option<SpatialGraspReport>,
+}
+
+/// A rigid motion: a translation and a unit quaternion `[w, x, y, z]` (`w ≥ 0`).
+#[derive(Clone, Debug, Serialize)]
+pub struct PoseReport {
+    /// The translation.
+    pub translation: [Real; 3],
+    /// The rotation as a unit quaternion `[w, x, y, z]`, `w ≥ 0`.
+    pub rotation: [Real; 4],
+}
+
+impl PoseReport {
+    /// The pose of `iso`.
+    pub fn of(iso: &Isometry3) -> PoseReport {
+        let q = iso.rotation.quaternion();
+        let s = if q.w < 0.0 { -1.0 } else { 1.0 };
+        PoseReport {
+            translation: v3(&iso.translation.vector),
+            rotation: [s * q.w, s * q.i, s * q.j, s * q.k],
+        }
+    }
+}
+
+/// `model`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialModelReport {
+    /// `<robot name>`.
+    pub name: String,
+    /// The file it came from (`<memory>` for text).
+    pub source: String,
+    /// `"spatial"`.
+    pub geometry: &'static str,
+    /// Why the model is analysed in space: asked for, or what `auto` saw.
+    pub geometry_reason: String,
+    /// Bodies, the root first, parents before children.
+    pub bodies: Vec<SpatialBodyReport>,
+    /// Moving joints, in wrench-component order.
+    pub joints: Vec<SpatialJointReport>,
+    /// Joint values by name.
+    pub configuration: BTreeMap<String, Real>,
+    /// The root body's pose `T_0`.
+    pub root_pose: PoseReport,
+    /// The reference point `O` of the torques: the root body's area centroid, posed.
+    pub reference_point: [Real; 3],
+    /// Joints of a floating base dropped at load (empty when none).
+    pub floating_base: Vec<String>,
+    /// What loading noticed and worked around, one line each (empty when nothing).
+    pub warnings: Vec<String>,
+}
+
+/// One body.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialBodyReport {
+    /// Name (its topmost link).
+    pub name: String,
+    /// URDF links merged into it, topmost first.
+    pub links: Vec<String>,
+    /// Parent body name (`null` for the root).
+    pub parent: Option<String>,
+    /// The joint to the parent (`null` for the root).
+    pub joint: Option<String>,
+    /// The body frame's pose in the world.
+    pub frame: PoseReport,
+    /// Its surface area.
+    pub surface_area: Real,
+    /// Its samples of `Ω`.
+    pub samples: usize,
+    /// Its samples no finger reaches at the configuration (docs/spatial.md §7).
+    pub covered_samples: usize,
+}
+
+/// One moving joint, at the configuration.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialJointReport {
+    /// Name.
+    pub name: String,
+    /// `revolute` or `prismatic`.
+    pub kind: &'static str,
+    /// Parent body.
+    pub parent: String,
+    /// Child body.
+    pub child: String,
+    /// Value (radians or model units).
+    pub value: Real,
+    /// `[lower, upper]`, or `null` for none.
+    pub limits: Option<[Real; 2]>,
+    /// The unit axis `a_j` in the world.
+    pub axis: [Real; 3],
+    /// The anchor `Q_j` (the joint frame's origin) in the world.
+    pub anchor: [Real; 3],
+}
+
+/// `settings`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialSettingsReport {
+    /// μ.
+    pub mu: Real,
+    /// λ: torque entries are divided by it.
+    pub torque_scale: Real,
+    /// Where torques are measured from.
+    pub torque_reference: &'static str,
+    /// `m`, the inscribed pyramid's edges (one primitive a contact when `mu` is 0).
+    pub cone_edges: usize,
+    /// How the pyramid is turned about each normal: [`TANGENT_RULE`].
+    pub tangent_rule: &'static str,
+    /// The spacing `h` of `Ω`.
+    pub spacing: Real,
+    /// The approach clearance of reachability.
+    pub clearance: Real,
+    /// Above this many facets the hull is not enumerated and the LP decides (`lp-bound`).
+    pub hull_facet_budget: usize,
+    /// Above this dimension the hull is not tried at all.
+    pub max_hull_dimension: usize,
+    /// Contacts per body (absent for `inspect`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contacts: Option<BTreeMap<String, usize>>,
+    /// Relative tolerance of both closure tests.
+    pub closure_tolerance: Real,
+}
+
+/// `wrench_space`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialWrenchSpaceReport {
+    /// `d = 6 + DOF`.
+    pub dimension: usize,
+    /// The moving joints.
+    pub dof: usize,
+    /// λ.
+    pub torque_scale: Real,
+    /// What each component is: `fx fy fz tx ty tz`, then `angle:JOINT` or `slide:JOINT`.
+    pub components: Vec<String>,
+}
+
+/// One contact.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialContactReport {
+    /// Body name.
+    pub body: String,
+    /// Index among the body's samples (the same material point at every configuration).
+    pub index: usize,
+    /// Position.
+    pub point: [Real; 3],
+    /// Inward unit normal.
+    pub normal: [Real; 3],
+    /// The pyramid's `t̂₁` (docs/spatial.md §3).
+    pub tangent: [Real; 3],
+    /// The surface area the sample stands for.
+    pub area: Real,
+    /// The moving joints from the root to the body, root side first.
+    pub path: Vec<String>,
+}
+
+/// `grasp`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialGraspReport {
+    /// The verdict of the method that decided (`hull.method`).
+    pub force_closure: bool,
+    /// `Q` when force-closure: exact with `qhull`, a certified lower bound with `lp-bound`.
+    pub quality: Option<Real>,
+    /// The contacts.
+    pub contacts: Vec<SpatialContactReport>,
+    /// The hull test, as in report-v1.
+    pub hull: HullReport,
+    /// Why the hull was not enumerated, when it passed the facet budget.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hull_over_budget: Option<String>,
+    /// The LP test, as in report-v1.
+    pub lp: LpReport,
+}
+
+fn v3(v: &Vector3) -> [Real; 3] {
+    [v.x, v.y, v.z]
+}
+fn p3(p: &Point3) -> [Real; 3] {
+    [p.x, p.y, p.z]
+}
+
+/// The `model` object; `geometry_reason` says why the model is spatial.
+pub fn model_report(prepared: &PreparedSpatial<'_>, geometry_reason: &str) -> SpatialModelReport {
+    let posed = &prepared.posed;
+    let m = posed.model;
+    let s = &prepared.samples;
+    SpatialModelReport {
+        name: m.name.clone(),
+        source: m.source.display().to_string(),
+        geometry: "spatial",
+        geometry_reason: geometry_reason.to_string(),
+        bodies: m
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(b, body)| SpatialBodyReport {
+                name: body.name.clone(),
+                links: body.links.clone(),
+                parent: body
+                    .joint
+                    .map(|j| m.bodies[m.joints[j].parent].name.clone()),
+                joint: body.joint.map(|j| m.joints[j].name.clone()),
+                frame: PoseReport::of(&posed.body_poses[b]),
+                surface_area: s.ranges[b].clone().map(|i| s.area[i]).sum(),
+                samples: s.ranges[b].len(),
+                covered_samples: s.ranges[b]
+                    .clone()
+                    .filter(|&i| !prepared.reachable[i])
+                    .count(),
+            })
+            .collect(),
+        joints: m
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(j, joint)| SpatialJointReport {
+                name: joint.name.clone(),
+                kind: kind_label(joint.kind),
+                parent: m.bodies[joint.parent].name.clone(),
+                child: m.bodies[joint.child].name.clone(),
+                value: posed.configuration.values[j],
+                limits: joint.limits,
+                axis: v3(&posed.axes[j]),
+                anchor: p3(&posed.anchors[j]),
+            })
+            .collect(),
+        configuration: m
+            .joints
+            .iter()
+            .zip(&posed.configuration.values)
+            .map(|(j, v)| (j.name.clone(), *v))
+            .collect(),
+        root_pose: PoseReport::of(&posed.configuration.root_pose),
+        reference_point: p3(&prepared.reference),
+        floating_base: m.floating_base.clone(),
+        warnings: m.warnings.clone(),
+    }
+}
+
+fn kind_label(kind: SpatialJointKind) -> &'static str {
+    match kind {
+        SpatialJointKind::Revolute => "revolute",
+        SpatialJointKind::Prismatic => "prismatic",
+    }
+}
+
+fn settings_report(
+    prepared: &PreparedSpatial<'_>,
+    settings: &SpatialSettings,
+    contacts: Option<BTreeMap<String, usize>>,
+) -> SpatialSettingsReport {
+    SpatialSettingsReport {
+        mu: settings.pyramid().mu(),
+        torque_scale: prepared.torque_scale,
+        torque_reference: "the root body's area centroid (model.reference_point)",
+        cone_edges: settings.pyramid().edges(),
+        tangent_rule: TANGENT_RULE,
+        spacing: prepared.samples.spacing,
+        clearance: prepared.clearance,
+        hull_facet_budget: settings.max_facets(),
+        max_hull_dimension: settings.closure().max_hull_dim(),
+        contacts,
+        closure_tolerance: settings.closure().tolerance(),
+    }
+}
+
+fn wrench_space_report(prepared: &PreparedSpatial<'_>) -> SpatialWrenchSpaceReport {
+    let m = prepared.posed.model;
+    let mut components: Vec<String> = ["fx", "fy", "fz", "tx", "ty", "tz"]
+        .map(String::from)
+        .to_vec();
+    components.extend(m.joints.iter().map(|j| match j.kind {
+        SpatialJointKind::Revolute => format!("angle:{}", j.name),
+        SpatialJointKind::Prismatic => format!("slide:{}", j.name),
+    }));
+    SpatialWrenchSpaceReport {
+        dimension: m.wrench_dim(),
+        dof: m.joints.len(),
+        torque_scale: prepared.torque_scale,
+        components,
+    }
+}
+
+/// The report of `inspect`: the model, the settings and the wrench space, no grasp.
+pub fn inspect_report(
+    prepared: &PreparedSpatial<'_>,
+    settings: &SpatialSettings,
+    geometry_reason: &str,
+) -> SpatialReport {
+    SpatialReport {
+        schema: SCHEMA_V2,
+        model: model_report(prepared, geometry_reason),
+        settings: settings_report(prepared, settings, None),
+        wrench_space: wrench_space_report(prepared),
+        grasp: None,
+    }
+}
+
+/// The contacts of a grasp (global sample indices).
+pub fn contacts_report(
+    prepared: &PreparedSpatial<'_>,
+    grasp: &[usize],
+) -> Vec<SpatialContactReport> {
+    let m = prepared.posed.model;
+    let t = &prepared.table;
+    grasp
+        .iter()
+        .map(|&i| {
+            let (b, index) = prepared.local(i);
+            SpatialContactReport {
+                body: m.bodies[b].name.clone(),
+                index,
+                point: p3(&t.points[i]),
+                normal: v3(&t.normals[i]),
+                tangent: v3(&t.tangents[i]),
+                area: prepared.samples.area[i],
+                path: m
+                    .path(b)
+                    .into_iter()
+                    .map(|j| m.joints[j].name.clone())
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// The report of `check`: the grasp `grasp` (global sample indices) and its `decision`.
+pub fn check_report(
+    prepared: &PreparedSpatial<'_>,
+    settings: &SpatialSettings,
+    grasp: &[usize],
+    decision: &GraspDecision,
+    geometry_reason: &str,
+) -> SpatialReport {
+    let m = prepared.posed.model;
+    let mut per_body: BTreeMap<String, usize> = BTreeMap::new();
+    for &i in grasp {
+        *per_body
+            .entry(m.bodies[prepared.samples.body[i]].name.clone())
+            .or_default() += 1;
+    }
+    let rows = prepared.table.grasp_rows(grasp);
+    let dim = prepared.table.dim;
+    let hull = &decision.hull;
+    let fc = decision.lp.verdict.is_force_closure();
+    // The LP's two measures beside its verdict, as report-v1 has them: the ray quality along the
+    // hull's closest facet (which equals Q), and for a grasp that is not FC its distance from
+    // closure.
+    let lp = LpAnalysis {
+        verdict: decision.lp.clone(),
+        ray_quality: match (fc, hull.closest) {
+            (true, Some(k)) => lp_ray_quality(&rows, dim, &hull.facets[k].normal),
+            _ => None,
+        },
+        distance: if fc { None } else { lp_distance(&rows, dim) },
+    };
+    SpatialReport {
+        schema: SCHEMA_V2,
+        model: model_report(prepared, geometry_reason),
+        settings: settings_report(prepared, settings, Some(per_body)),
+        wrench_space: wrench_space_report(prepared),
+        grasp: Some(SpatialGraspReport {
+            force_closure: decision.is_force_closure(),
+            quality: decision.quality(),
+            contacts: contacts_report(prepared, grasp),
+            hull: crate::report::hull_report(hull),
+            hull_over_budget: decision.over_budget.as_ref().map(|o| o.to_string()),
+            lp: crate::report::lp_report(&lp, hull),
+        }),
+    }
+}
