@@ -611,3 +611,35 @@ fn a_geometry_less_root_on_one_moving_joint_is_a_floating_base() {
     assert!(matches!(two, SpatialError::NoSurface { .. }), "{two}");
     assert!(two.to_string().contains("body 'world'"), "{two}");
 }
+
+/// docs/spatial.md §7: a face that touches another body's face (a closed lid lying on its box)
+/// is covered from both sides: no finger gets between them. The approach ray starts just behind
+/// the sample, so the face it lies on is met at once.
+#[test]
+fn touching_faces_cover_each_other() {
+    let model = spatial_model("box-lid.urdf");
+    let shut = setup(&model, &SpatialConfiguration::zero(&model), 0.5);
+    // The lid's underside (inward normal +z) lies on the box's top (inward normal −z).
+    let underside: Vec<usize> = shut.samples.ranges[1]
+        .clone()
+        .filter(|&i| shut.table.normals[i].z > 0.9)
+        .collect();
+    let top: Vec<usize> = shut.samples.ranges[0]
+        .clone()
+        .filter(|&i| shut.table.normals[i].z < -0.9)
+        .collect();
+    assert!(!underside.is_empty() && !top.is_empty());
+    let covered = |s: &[usize]| s.iter().filter(|&&i| !shut.reachable[i]).count();
+    assert_eq!(covered(&underside), underside.len(), "the lid's underside");
+    assert_eq!(covered(&top), top.len(), "the box's top");
+    // Opened, both are reachable again.
+    let open = setup(
+        &model,
+        &SpatialConfiguration {
+            root_pose: Isometry3::identity(),
+            values: vec![1.5],
+        },
+        0.5,
+    );
+    assert!(underside.iter().chain(&top).all(|&i| open.reachable[i]));
+}

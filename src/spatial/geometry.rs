@@ -95,8 +95,8 @@ fn choose(
 ) -> Result<GeometryChoice, SpatialError> {
     let chosen = |model, reason: String| Ok(GeometryChoice { model, reason });
     match geometry {
-        Geometry::Planar => chosen(LoadedModel::Planar(planar()?), "planar, as asked".into()),
-        Geometry::Spatial => chosen(LoadedModel::Spatial(spatial()?), "spatial, as asked".into()),
+        Geometry::Planar => chosen(LoadedModel::Planar(planar()?), "asked for".into()),
+        Geometry::Spatial => chosen(LoadedModel::Spatial(spatial()?), "asked for".into()),
         Geometry::Auto => match planar() {
             Ok(m) => {
                 let n = m.plane().normal;

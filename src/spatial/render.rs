@@ -797,21 +797,40 @@ fn legend_rows(p: &SpatialPicture) -> Vec<(Swatch, String)> {
             .enumerate()
             .map(|(b, body)| (Swatch::Body(b), format!("body {}", clean(&body.name)))),
     );
-    let mut key = String::from("dash-dotted: joint axes (a slider's with an arrow head)");
+    let mut key = String::from("dash-dotted lines: the joint axes (a slider's with an arrow head)");
     if !p.contacts.is_empty() {
-        key.push_str("; arrows: each finger's push along the inward normal; hollow dot, dashed arrow: behind the surface in that view");
+        key.push_str("; arrows: each finger's push along the inward normal; a hollow dot and a dashed arrow: the contact is behind the surface in that view");
     }
-    rows.push((Swatch::None, key));
     if p.decimation_cell > 0.0 {
-        rows.push((
-            Swatch::None,
-            format!(
-                "meshes simplified for drawing (vertices merged within {} model units)",
-                round_label(p.decimation_cell)
-            ),
+        key.push_str(&format!(
+            "; meshes simplified for drawing (corners merged within {} model units)",
+            round_label(p.decimation_cell)
         ));
     }
+    let width = 2.0 * VIEW + PAD - 8.0;
+    rows.extend(wrap(&key, width, LEGEND_FONT).into_iter().map(|l| (Swatch::None, l)));
     rows
+}
+
+/// `s` in lines of at most `width` pixels at `font` (a rough width: 0.6 em a character),
+/// broken at spaces.
+fn wrap(s: &str, width: Real, font: Real) -> Vec<String> {
+    let max = ((width / (0.6 * font)).floor() as usize).max(10);
+    let mut lines = vec![];
+    let mut current = String::new();
+    for word in s.split_whitespace() {
+        if !current.is_empty() && current.chars().count() + 1 + word.chars().count() > max {
+            lines.push(std::mem::take(&mut current));
+        }
+        if !current.is_empty() {
+            current.push(' ');
+        }
+        current.push_str(word);
+    }
+    if !current.is_empty() {
+        lines.push(current);
+    }
+    lines
 }
 
 fn draw_legend(rows: &[(Swatch, String)], top: Real) -> Group {

@@ -1,13 +1,17 @@
 //! `chaingrasp check`.
 
-use crate::common::{json, load, write_output, ModelArgs, WrenchArgs};
+use crate::common::{configuration, json, load_any, write_output, ModelArgs, WrenchArgs};
 use anyhow::{anyhow, Result};
 use chaingrasp::stages::analysis::{
     check_grasp, contacts_too_close, parse_grasp, prepare, GraspCheck,
 };
 use chaingrasp::stages::closure::ClosureSettings;
 use chaingrasp::stages::model::{Configuration, PlanarModel};
+use chaingrasp::stages::render::{model_picture, render_svg, PictureContact};
 use chaingrasp::stages::report;
+use chaingrasp::stages::spatial::{
+    check_spatial, prepare_spatial, render_spatial_svg, LoadedModel, SpatialError, SpatialModel,
+};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -21,9 +25,14 @@ pub(crate) struct CheckArgs {
     /// A contact, BODY:INDEX (body name or number, index among its boundary points); repeatable.
     #[arg(long = "contact", value_name = "BODY:INDEX", required = true)]
     pub(crate) contacts: Vec<String>,
-    /// Write the report as JSON here (`-` for stdout).
+    /// Write the report as JSON here (`-` for stdout): report-v1 for a planar model, report-v2
+    /// for a spatial one.
     #[arg(long, value_name = "PATH")]
     pub(crate) json: Option<PathBuf>,
+    /// Write the picture as SVG here (`-` for stdout): the posed object and the contacts (a
+    /// spatial model in three orthographic views and an isometric one).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) svg: Option<PathBuf>,
 }
 
 /// The report of `check` for these arguments at the joint values `config` (what `view`'s
@@ -33,6 +42,15 @@ pub(crate) fn check_report(
     config: Configuration,
     a: &CheckArgs,
 ) -> Result<report::Report> {
+    Ok(planar_check(model, config, a)?.0)
+}
+
+/// [`check_report`] with the picture of the posed model and the contacts.
+fn planar_check(
+    model: &PlanarModel,
+    config: Configuration,
+    a: &CheckArgs,
+) -> Result<(report::Report, chaingrasp::Picture)> {
     let settings = a.wrench.settings(config, a.model.spacing)?.build()?;
     let chaingrasp::stages::analysis::Prepared {
         posed,
@@ -52,7 +70,7 @@ pub(crate) fn check_report(
     }
     let closure = ClosureSettings::default();
     let GraspCheck { hull, lp } = check_grasp(&table, &grasp, &closure);
-    Ok(report::check_report(
+    let r = report::check_report(
         &posed,
         &boundary,
         &space,
@@ -61,13 +79,44 @@ pub(crate) fn check_report(
         &hull,
         &lp,
         closure.tolerance(),
-    ))
+    );
+    let mut picture = model_picture(&posed);
+    picture.title = format!(
+        "{}: {}, mu = {}",
+        model.name(),
+        match r.grasp.quality {
+            Some(q) => format!("force closure, Q = {q:.4}"),
+            None => "not force closure".into(),
+        },
+        a.wrench.mu
+    );
+    if let Some(panel) = picture.panels.first_mut() {
+        panel.contacts = r
+            .grasp
+            .contacts
+            .iter()
+            .enumerate()
+            .map(|(k, c)| PictureContact {
+                point: c.point.into(),
+                normal: c.normal.into(),
+                mu: a.wrench.mu,
+                label: format!("c{} {}:{}", k + 1, c.body, c.index),
+            })
+            .collect();
+    }
+    Ok((r, picture))
 }
 
 pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
-    crate::common::claim_stdout(&[("--json", a.json.as_deref())])?;
-    let (model, config) = load(&a.model)?;
-    let r = check_report(&model, config, &a)?;
+    crate::common::claim_stdout(&[("--json", a.json.as_deref()), ("--svg", a.svg.as_deref())])?;
+    let choice = load_any(&a.model)?;
+    let model = match choice.model {
+        LoadedModel::Planar(m) => m,
+        LoadedModel::Spatial(m) => return check_spatial_model(&m, &choice.reason, &a),
+        _ => return Err(anyhow!("{}: an unknown geometry", a.model.model.display())),
+    };
+    let config = configuration(&a.model)?;
+    let (r, picture) = planar_check(&model, config, &a)?;
     let q0 = r.model.bodies[0].reference;
     say!(
         "torques about each body's proximal joint (root: ({:.4}, {:.4})), divided by the torque scale",
@@ -134,6 +183,40 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
     );
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
+    }
+    if let Some(path) = &a.svg {
+        write_output(path, &render_svg(&picture))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `check` on a spatial model (docs/spatial.md §12): the grasp decided by `decide_grasp`, the
+/// report-v2 and the four-view picture; `reason` says why the model is spatial.
+fn check_spatial_model(model: &SpatialModel, reason: &str, a: &CheckArgs) -> Result<ExitCode> {
+    let settings = crate::common::spatial_settings(&a.model, Some(&a.wrench))?;
+    let prepared = prepare_spatial(model, &settings)?;
+    let grasp = prepared
+        .parse_contacts(&a.contacts)
+        .map_err(|e| match e {
+            SpatialError::Contact { .. } => anyhow!("--contact {e}"),
+            e => e.into(),
+        })?;
+    for i in prepared.covered_contacts(&grasp) {
+        let (b, index) = prepared.local(i);
+        eprintln!(
+            "chaingrasp: warning: contact {}:{index} is covered at this configuration: inside another body, or its approach along the normal meets one within the clearance {:.4} (docs/spatial.md §7); its verdict is given all the same",
+            model.bodies[b].name, prepared.clearance
+        );
+    }
+    let c = check_spatial(&prepared, &settings, &grasp, reason)?;
+    for line in c.text.lines() {
+        say!("{line}");
+    }
+    if let Some(path) = &a.json {
+        write_output(path, &json(&c.report))?;
+    }
+    if let Some(path) = &a.svg {
+        write_output(path, &render_spatial_svg(&c.picture))?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -9,7 +9,10 @@ macro_rules! say {
 }
 
 use anyhow::{anyhow, Context, Result};
-use chaingrasp::stages::model::{load_urdf, parse_angle, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::stages::model::{parse_angle, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::stages::spatial::{
+    load_in_geometry, Geometry, GeometryChoice, LoadedModel, SpatialSettings, DEFAULT_CONE_EDGES,
+};
 use chaingrasp::stages::wrench::TorqueScale;
 use clap::Args;
 use std::io::Write;
@@ -35,6 +38,29 @@ pub(crate) struct ModelArgs {
     /// Print no warnings about the model on stderr (`analyze`: and no text summary on stdout).
     #[arg(long)]
     pub(crate) quiet: bool,
+    /// The geometry: `planar` (in the motion plane), `spatial` (in space, as the file is) or
+    /// `auto` (planar when every moving axis fits one plane, else spatial).
+    #[arg(long, default_value = "auto", value_name = "planar|spatial|auto", value_parser = geometry_label)]
+    pub(crate) geometry: Geometry,
+    /// Spatial models: the edges of the pyramid inscribed in each friction cone (at least 3).
+    #[arg(long, value_name = "M", default_value_t = DEFAULT_CONE_EDGES, value_parser = cone_edges, allow_negative_numbers = true)]
+    pub(crate) cone_edges: usize,
+}
+
+fn geometry_label(text: &str) -> Result<Geometry, String> {
+    text.parse()
+        .map_err(|e: chaingrasp::LabelError| e.to_string())
+}
+
+/// `--cone-edges`, refused below 3 here, once, with the library's reason.
+fn cone_edges(text: &str) -> Result<usize, String> {
+    let n: usize = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a whole number of edges (at least 3)"))?;
+    chaingrasp::stages::spatial::FrictionPyramid::new(0.0, n)
+        .map(|_| n)
+        .map_err(|e| e.to_string())
 }
 
 #[derive(Args)]
@@ -91,13 +117,30 @@ pub(crate) fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
+/// A planar model and its joint values; a model that goes spatial is refused in one line (only
+/// `inspect` and `check` take spatial models so far, through [`load_any`]).
 pub(crate) fn load(args: &ModelArgs) -> Result<(PlanarModel, Configuration)> {
     let model = load_model(args)?;
     Ok((model, configuration(args)?))
 }
 
-/// The model alone (its warnings kept for [`print_warnings`] unless `--quiet`).
+/// The planar model alone (its warnings kept for [`print_warnings`] unless `--quiet`); a model
+/// that goes spatial is refused in one line.
 pub(crate) fn load_model(args: &ModelArgs) -> Result<PlanarModel> {
+    let choice = load_any(args)?;
+    match choice.model {
+        LoadedModel::Planar(m) => Ok(m),
+        _ => Err(anyhow!(
+            "{}: a spatial model ({}): this command does not analyse spatial models yet (inspect and check do)",
+            args.model.display(),
+            choice.reason
+        )),
+    }
+}
+
+/// The model in the geometry `--geometry` chooses, with why (its warnings kept for
+/// [`print_warnings`] unless `--quiet`).
+pub(crate) fn load_any(args: &ModelArgs) -> Result<GeometryChoice> {
     let mut options = LoadOptions::default();
     for p in &args.package_paths {
         let (name, dir) = p
@@ -112,11 +155,45 @@ pub(crate) fn load_model(args: &ModelArgs) -> Result<PlanarModel> {
             .map_err(|e| anyhow!("--package-path '{p}': {e}"))?;
     }
     options.outlines = args.outlines.clone();
-    let model = load_urdf(&args.model, &options)?;
+    let choice = load_in_geometry(&args.model, &options, args.geometry)?;
+    let warnings = match &choice.model {
+        LoadedModel::Planar(m) => m.warnings().to_vec(),
+        LoadedModel::Spatial(m) => {
+            if let Some(o) = &args.outlines {
+                return Err(anyhow!(
+                    "--outlines {}: outline files replace planar outlines, but {} is analysed in space ({}); leave --outlines out, or give --geometry planar",
+                    o.display(),
+                    args.model.display(),
+                    choice.reason
+                ));
+            }
+            m.warnings.clone()
+        }
+        _ => vec![],
+    };
     if !args.quiet {
-        note_warnings(model.warnings().iter().cloned());
+        note_warnings(warnings);
     }
-    Ok(model)
+    Ok(choice)
+}
+
+/// The settings of a spatial check or inspection: the joint values and spacing of `model`, the
+/// friction and torque scale of `wrench` (the defaults without it).
+pub(crate) fn spatial_settings(
+    args: &ModelArgs,
+    wrench: Option<&WrenchArgs>,
+) -> Result<SpatialSettings> {
+    let mut b = SpatialSettings::builder()
+        .joints(configuration(args)?)
+        .spacing(args.spacing)
+        .cone_edges(args.cone_edges);
+    if let Some(w) = wrench {
+        b = b.mu(w.mu).torque_scale(match torque_scale(&w.torque_scale)? {
+            TorqueScale::Fixed(v) => Some(v),
+            _ => None,
+        });
+    }
+    Ok(b.build()?)
 }
 
 /// The joint values of `--joint` (a later value of the same joint wins).

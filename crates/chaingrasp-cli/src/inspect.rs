@@ -1,10 +1,13 @@
 //! `chaingrasp inspect`.
 
-use crate::common::{count, json, load, write_output, ModelArgs};
-use anyhow::Result;
+use crate::common::{configuration, count, json, load_any, write_output, ModelArgs};
+use anyhow::{anyhow, Result};
 use chaingrasp::stages::analysis::{prepare, AnalysisSettings};
 use chaingrasp::stages::model::{Configuration, PlanarModel};
 use chaingrasp::stages::report;
+use chaingrasp::stages::spatial::{
+    inspect_report, model_picture, prepare_spatial, render_spatial_svg, LoadedModel, SpatialModel,
+};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -13,9 +16,13 @@ use std::process::ExitCode;
 pub(crate) struct InspectArgs {
     #[command(flatten)]
     pub(crate) model: ModelArgs,
-    /// Write the report's `model` object as JSON here (`-` for stdout).
+    /// Write the report's `model` object as JSON here (`-` for stdout); for a spatial model the
+    /// report-v2 without its `grasp`.
     #[arg(long, value_name = "PATH")]
     pub(crate) json: Option<PathBuf>,
+    /// Write the picture of the posed model as SVG here (`-` for stdout).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) svg: Option<PathBuf>,
 }
 
 /// The report of `inspect` at the joint values `config` with the boundary spacing `spacing`
@@ -58,9 +65,15 @@ fn model_report_with_lengths(
 }
 
 pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
-    crate::common::claim_stdout(&[("--json", a.json.as_deref())])?;
-    let (model, config) = load(&a.model)?;
-    let (r, dim, sampled) = model_report_with_lengths(&model, config, a.model.spacing)?;
+    crate::common::claim_stdout(&[("--json", a.json.as_deref()), ("--svg", a.svg.as_deref())])?;
+    let choice = load_any(&a.model)?;
+    let model = match choice.model {
+        LoadedModel::Planar(m) => m,
+        LoadedModel::Spatial(m) => return inspect_spatial(&m, &choice.reason, &a),
+        _ => return Err(anyhow!("{}: an unknown geometry", a.model.model.display())),
+    };
+    let config = configuration(&a.model)?;
+    let (r, dim, sampled) = model_report_with_lengths(&model, config.clone(), a.model.spacing)?;
     let boundary_len: usize = r.bodies.iter().map(|b| b.boundary_points).sum();
     let n = r.plane_normal;
     say!(
@@ -73,6 +86,7 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         n[1],
         n[2]
     );
+    say!("geometry: planar ({})", choice.reason);
     if !r.floating_base.is_empty() {
         say!(
             "floating base: joints {} dropped: they are the object's own motion in the plane, already the wrench space's fx, fy and the angle of root body {}",
@@ -136,6 +150,115 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
     print_loops(&r)?;
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
+    }
+    if let Some(path) = &a.svg {
+        let settings = AnalysisSettings::builder()
+            .configuration(config)
+            .spacing(a.model.spacing)
+            .build()?;
+        let posed = prepare(&model, &settings)?.posed;
+        let picture = chaingrasp::stages::render::model_picture(&posed);
+        write_output(path, &chaingrasp::stages::render::render_svg(&picture))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `inspect` on a spatial model: bodies, joints with their world axes and anchors at the
+/// configuration, surface areas and sample counts, the geometry and why.
+fn inspect_spatial(model: &SpatialModel, reason: &str, a: &InspectArgs) -> Result<ExitCode> {
+    let settings = crate::common::spatial_settings(&a.model, None)?;
+    let prepared = prepare_spatial(model, &settings)?;
+    let r = inspect_report(&prepared, &settings, reason);
+    let m = &r.model;
+    say!(
+        "model {}: {}, {}, wrench space dimension {} ({})",
+        m.name,
+        count(m.bodies.len(), "body", "bodies"),
+        count(m.joints.len(), "moving joint", "moving joints"),
+        r.wrench_space.dimension,
+        r.wrench_space.components.join(", ")
+    );
+    say!("geometry: spatial ({})", m.geometry_reason);
+    if !m.floating_base.is_empty() {
+        say!(
+            "floating base: joints {} dropped: they are the object's own motion, already the wrench space's force and torque about O",
+            m.floating_base.join(", ")
+        );
+    }
+    let samples: usize = m.bodies.iter().map(|b| b.samples).sum();
+    say!(
+        "surface: {} samples at spacing {:.4}, spread evenly by area; covered: samples inside another body, or whose approach along the normal meets one within the clearance {:.4}, which no finger reaches",
+        samples,
+        r.settings.spacing,
+        r.settings.clearance
+    );
+    say!(
+        "torques about O = ({:.4}, {:.4}, {:.4}), the root body's area centroid, divided by the torque scale {:.6}",
+        m.reference_point[0],
+        m.reference_point[1],
+        m.reference_point[2],
+        r.wrench_space.torque_scale
+    );
+    say!(
+        "{:<16} {:<16} {:<16} {:>6} {:>10} {:>8} {:>8}  frame origin",
+        "body",
+        "parent",
+        "joint",
+        "links",
+        "area",
+        "samples",
+        "covered"
+    );
+    for b in &m.bodies {
+        let t = b.frame.translation;
+        say!(
+            "{:<16} {:<16} {:<16} {:>6} {:>10.5} {:>8} {:>8}  ({:.4}, {:.4}, {:.4})",
+            b.name,
+            b.parent.as_deref().unwrap_or("-"),
+            b.joint.as_deref().unwrap_or("-"),
+            b.links.len(),
+            b.surface_area,
+            b.samples,
+            b.covered_samples,
+            t[0],
+            t[1],
+            t[2]
+        );
+    }
+    for j in &m.joints {
+        let limits = j
+            .limits
+            .map_or("none".to_string(), |[l, u]| format!("[{l}, {u}]"));
+        say!(
+            "joint {} ({}): {} -> {}, value {}, limits {}, axis ({:.4}, {:.4}, {:.4}) through ({:.4}, {:.4}, {:.4}) in the world",
+            j.name,
+            j.kind,
+            j.parent,
+            j.child,
+            j.value,
+            limits,
+            j.axis[0],
+            j.axis[1],
+            j.axis[2],
+            j.anchor[0],
+            j.anchor[1],
+            j.anchor[2]
+        );
+    }
+    if let Some(path) = &a.json {
+        write_output(path, &json(&r))?;
+    }
+    if let Some(path) = &a.svg {
+        let picture = model_picture(
+            &prepared.posed,
+            &format!(
+                "{}: {}, {}",
+                m.name,
+                count(m.bodies.len(), "body", "bodies"),
+                count(m.joints.len(), "moving joint", "moving joints")
+            ),
+        );
+        write_output(path, &render_spatial_svg(&picture))?;
     }
     Ok(ExitCode::SUCCESS)
 }
