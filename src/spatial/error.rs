@@ -92,8 +92,10 @@ pub enum SpatialError {
     /// More contacts on a body than it has samples a finger reaches: no fingers can take the
     /// grasp.
     #[error(
-        "{file}: body '{body}': {contacts} contacts, but only {reachable} of its surface samples \
-         are reachable at this configuration (docs/spatial.md §7)"
+        "{}: body '{body}': {}, but only {reachable} of its surface samples are reachable at \
+         this configuration (docs/spatial.md §7)",
+        file.display(),
+        contacts_on(*.contacts)
     )]
     TooManyContacts {
         /// The URDF file.
@@ -116,6 +118,11 @@ pub enum SpatialError {
         /// What is allowed.
         reason: String,
     },
+}
+
+/// `1 contact on it`, `3 contacts on it`.
+fn contacts_on(n: usize) -> String {
+    format!("{n} contact{} on it", if n == 1 { "" } else { "s" })
 }
 
 impl SpatialError {

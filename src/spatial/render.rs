@@ -16,7 +16,7 @@ use super::shapes::{normal_of, transformed, Triangle};
 use crate::math::{Point3, Real, Vector3};
 use std::collections::HashMap;
 use std::fmt::Write;
-use svg::node::element::{Circle, Group, Line, Polygon, Rectangle, Text};
+use svg::node::element::{Circle, Group, Line, Path, Polygon, Rectangle, Style, Text};
 use svg::Document;
 
 /// Triangles a picture draws at most, over every body (each view draws them all).
@@ -325,7 +325,7 @@ fn num(v: Real) -> String {
 /// `#rrggbb` of the body tint `k` lit at `light` (0 to 1).
 fn shade(k: usize, light: Real) -> String {
     let t = TINTS[k % TINTS.len()];
-    let f = 0.45 + 0.55 * light.clamp(0.0, 1.0);
+    let f = 0.55 + 0.45 * light.clamp(0.0, 1.0);
     let c = t.map(|v| ((v as Real * f).round().clamp(0.0, 255.0)) as u8);
     format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
 }
@@ -419,17 +419,25 @@ pub fn render_spatial_svg(p: &SpatialPicture) -> String {
     } else {
         1.0
     };
-    let legend_rows = legend_rows(p);
+    let (legend, legend_rows) = legend_rows(p);
+    let creases: Vec<Vec<[bool; 3]>> = p
+        .bodies
+        .iter()
+        .map(|b| creases(&b.triangles, 1e-7 * size))
+        .collect();
     let width = 2.0 * VIEW + 3.0 * PAD;
     let title_h = TITLE_FONT + PAD;
     let grid_top = PAD + title_h;
     let height =
-        grid_top + 2.0 * (VIEW + CAPTION_FONT + 8.0) + PAD + legend_rows.len() as Real * ROW + PAD;
+        grid_top + 2.0 * (VIEW + CAPTION_FONT + 8.0) + PAD + legend_rows as Real * ROW + PAD;
     let mut doc = Document::new()
         .set("width", num(width))
         .set("height", num(height))
         .set("viewBox", format!("0 0 {} {}", num(width), num(height)))
         .set("font-family", "DejaVu Sans, Helvetica, Arial, sans-serif")
+        .add(Style::new(
+            ".e{fill:none;stroke:#303030;stroke-opacity:0.55;stroke-width:0.7;stroke-linecap:round}",
+        ))
         .add(
             Rectangle::new()
                 .set("x", 0)
@@ -457,7 +465,7 @@ pub fn render_spatial_svg(p: &SpatialPicture) -> String {
             scale,
             centre: ((x0 + x1) / 2.0, (y0 + y1) / 2.0),
         };
-        doc = doc.add(draw_view(p, view, &frame, size));
+        doc = doc.add(draw_view(p, view, &frame, size, &creases));
         doc = doc.add(
             text(
                 view.caption,
@@ -470,7 +478,7 @@ pub fn render_spatial_svg(p: &SpatialPicture) -> String {
         );
     }
     let legend_top = grid_top + 2.0 * (VIEW + CAPTION_FONT + 8.0) + PAD;
-    doc = doc.add(draw_legend(&legend_rows, legend_top));
+    doc = doc.add(draw_legend(&legend, legend_top));
     doc.to_string()
 }
 
@@ -508,15 +516,61 @@ struct Flat {
     depth: [Real; 3],
     body: usize,
     light: Real,
+    /// Which of its edges (corner `k` to `k + 1`) are drawn as lines: creases and borders.
+    creases: [bool; 3],
 }
 
-/// The triangles of `p` as `view` sees them, far first.
-fn flats(p: &SpatialPicture, view: &View, frame: &Frame) -> Vec<Flat> {
+/// The cosine of the smallest angle between two faces' normals that makes their common edge a
+/// crease drawn as a line (40°); an edge of one face (a border of an open mesh), or of more
+/// than two, is drawn too.
+const CREASE_COS: Real = 0.766;
+
+/// Which edges of each triangle are creases or borders: edges are matched by their corners'
+/// positions (rounded to `weld`), so a triangle soup's duplicated corners join too. Normals are
+/// compared up to sign, since soups wind some triangles the other way.
+fn creases(triangles: &[Triangle], weld: Real) -> Vec<[bool; 3]> {
+    let key = |p: &Point3| {
+        let c = p.coords / weld;
+        (c.x.round() as i64, c.y.round() as i64, c.z.round() as i64)
+    };
+    let normals: Vec<Vector3> = triangles
+        .iter()
+        .map(|t| normal_of(t).try_normalize(0.0).unwrap_or_else(Vector3::zeros))
+        .collect();
+    let mut edges: HashMap<((i64, i64, i64), (i64, i64, i64)), Vec<(usize, usize)>> =
+        HashMap::new();
+    for (i, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (key(&t[k]), key(&t[(k + 1) % 3]));
+            edges
+                .entry(if a < b { (a, b) } else { (b, a) })
+                .or_default()
+                .push((i, k));
+        }
+    }
+    let mut out = vec![[false; 3]; triangles.len()];
+    for sides in edges.values() {
+        let crease = match sides.as_slice() {
+            [(i, _), (j, _)] => normals[*i].dot(&normals[*j]).abs() < CREASE_COS,
+            _ => true,
+        };
+        if crease {
+            for &(i, k) in sides {
+                out[i][k] = true;
+            }
+        }
+    }
+    out
+}
+
+/// The triangles of `p` as `view` sees them, far first; `creases` holds each body's
+/// ([`creases`]).
+fn flats(p: &SpatialPicture, view: &View, frame: &Frame, creases: &[Vec<[bool; 3]>]) -> Vec<Flat> {
     // Light from the viewer's upper left, in view coordinates (right, up, toward).
     let light = Vector3::new(-0.35, 0.45, 0.82).normalize();
     let mut out: Vec<(Real, Flat)> = vec![];
     for (b, body) in p.bodies.iter().enumerate() {
-        for t in &body.triangles {
+        for (i, t) in body.triangles.iter().enumerate() {
             if !t.iter().all(finite) {
                 continue;
             }
@@ -547,6 +601,7 @@ fn flats(p: &SpatialPicture, view: &View, frame: &Frame) -> Vec<Flat> {
                     body: b,
                     // Soups wind some triangles inward: light either side alike.
                     light: nv.dot(&light).abs(),
+                    creases: creases[b][i],
                 },
             ));
         }
@@ -574,7 +629,13 @@ fn hidden(flats: &[Flat], x: Real, y: Real, depth: Real, eps: Real) -> bool {
     })
 }
 
-fn draw_view(p: &SpatialPicture, view: &View, frame: &Frame, size: Real) -> Group {
+fn draw_view(
+    p: &SpatialPicture,
+    view: &View,
+    frame: &Frame,
+    size: Real,
+    creases: &[Vec<[bool; 3]>],
+) -> Group {
     let mut g = Group::new().add(
         Rectangle::new()
             .set("x", num(frame.left))
@@ -585,7 +646,7 @@ fn draw_view(p: &SpatialPicture, view: &View, frame: &Frame, size: Real) -> Grou
             .set("stroke", "#dddddd")
             .set("stroke-width", 1),
     );
-    let flats = flats(p, view, frame);
+    let flats = flats(p, view, frame, creases);
     // Each triangle is stroked in its own fill colour, so that anti-aliased seams between
     // neighbours do not show the background through the surface.
     let mut mesh = Group::new()
@@ -610,6 +671,15 @@ fn draw_view(p: &SpatialPicture, view: &View, frame: &Frame, size: Real) -> Grou
                 .set("fill", colour.clone())
                 .set("stroke", colour),
         );
+        // Its creases right after it, so that nearer triangles cover them as they cover it.
+        let mut d = String::new();
+        for k in (0..3).filter(|&k| f.creases[k]) {
+            let (a, b) = (f.corners[k], f.corners[(k + 1) % 3]);
+            let _ = write!(d, "M{} {}L{} {}", num1(a.0), num1(a.1), num1(b.0), num1(b.1));
+        }
+        if !d.is_empty() {
+            mesh = mesh.add(Path::new().set("d", d).set("class", "e"));
+        }
     }
     g = g.add(mesh);
     let mut axes = Group::new().set("class", "axes");
@@ -674,13 +744,16 @@ fn draw_view(p: &SpatialPicture, view: &View, frame: &Frame, size: Real) -> Grou
         } else {
             clean(name)
         };
-        // The label beyond the arrow's tail, away from the surface.
+        // The label beyond the arrow's tail, away from the surface; an arrow seen end-on has
+        // no direction, so its label goes round the dot by the contact's number (labels of
+        // contacts at one spot do not cover each other).
         let (dx, dy) = (tail.0 - tip.0, tail.1 - tip.1);
         let len = (dx * dx + dy * dy).sqrt();
-        let (ux, uy) = if len > 1e-9 {
+        let (ux, uy) = if len > 6.0 {
             (dx / len, dy / len)
         } else {
-            (0.0, -1.0)
+            let a = -std::f64::consts::FRAC_PI_4 + k as Real * 2.0 * std::f64::consts::PI / 5.0;
+            (a.cos(), a.sin())
         };
         contacts = contacts.add(
             text(
@@ -784,32 +857,79 @@ enum Swatch {
     None,
 }
 
-fn legend_rows(p: &SpatialPicture) -> Vec<(Swatch, String)> {
-    let mut rows: Vec<(Swatch, String)> = p
-        .contacts
-        .iter()
-        .enumerate()
-        .map(|(k, c)| (Swatch::Contact(k), clean(&c.label)))
-        .collect();
-    rows.extend(
+/// Legend columns for the contacts and bodies.
+const LEGEND_COLUMNS: usize = 3;
+
+/// One legend entry at its column and row.
+struct LegendItem {
+    column: usize,
+    row: usize,
+    swatch: Swatch,
+    text: String,
+}
+
+/// The legend: the contacts, then the bodies, each in [`LEGEND_COLUMNS`] columns from a new row,
+/// then the key in full-width lines. Returns the items and the number of rows.
+fn legend_rows(p: &SpatialPicture) -> (Vec<LegendItem>, usize) {
+    let column_chars = ((2.0 * VIEW + PAD) / LEGEND_COLUMNS as Real - 24.0) / (0.6 * LEGEND_FONT);
+    let fit = |t: String| {
+        let max = column_chars.floor() as usize;
+        if t.chars().count() <= max {
+            t
+        } else {
+            let mut s: String = t.chars().take(max.saturating_sub(1)).collect();
+            s.push('…');
+            s
+        }
+    };
+    let mut items = vec![];
+    let mut row = 0;
+    let groups: [Vec<(Swatch, String)>; 2] = [
+        p.contacts
+            .iter()
+            .enumerate()
+            .map(|(k, c)| (Swatch::Contact(k), clean(&c.label)))
+            .collect(),
         p.bodies
             .iter()
             .enumerate()
-            .map(|(b, body)| (Swatch::Body(b), format!("body {}", clean(&body.name)))),
+            .map(|(b, body)| (Swatch::Body(b), format!("body {}", clean(&body.name))))
+            .collect(),
+    ];
+    for group in groups {
+        let n = group.len();
+        for (k, (swatch, text)) in group.into_iter().enumerate() {
+            items.push(LegendItem {
+                column: k % LEGEND_COLUMNS,
+                row: row + k / LEGEND_COLUMNS,
+                swatch,
+                text: fit(text),
+            });
+        }
+        row += n.div_ceil(LEGEND_COLUMNS);
+    }
+    let mut key = String::from(
+        "Views in the URDF frame, z up. Dash-dotted lines: the joint axes (a slider's with an arrow head).",
     );
-    let mut key = String::from("dash-dotted lines: the joint axes (a slider's with an arrow head)");
     if !p.contacts.is_empty() {
-        key.push_str("; arrows: each finger's push along the inward normal; a hollow dot and a dashed arrow: the contact is behind the surface in that view");
+        key.push_str(" Arrows: each finger's push along the inward normal; a hollow dot and a dashed arrow: the contact is behind the surface in that view.");
     }
     if p.decimation_cell > 0.0 {
         key.push_str(&format!(
-            "; meshes simplified for drawing (corners merged within {} model units)",
+            " Meshes simplified for drawing (corners merged within {} model units).",
             round_label(p.decimation_cell)
         ));
     }
-    let width = 2.0 * VIEW + PAD - 8.0;
-    rows.extend(wrap(&key, width, LEGEND_FONT).into_iter().map(|l| (Swatch::None, l)));
-    rows
+    for line in wrap(&key, 2.0 * VIEW + PAD - 8.0, LEGEND_FONT) {
+        items.push(LegendItem {
+            column: 0,
+            row,
+            swatch: Swatch::None,
+            text: line,
+        });
+        row += 1;
+    }
+    (items, row)
 }
 
 /// `s` in lines of at most `width` pixels at `font` (a rough width: 0.6 em a character),
@@ -833,12 +953,13 @@ fn wrap(s: &str, width: Real, font: Real) -> Vec<String> {
     lines
 }
 
-fn draw_legend(rows: &[(Swatch, String)], top: Real) -> Group {
+fn draw_legend(items: &[LegendItem], top: Real) -> Group {
     let mut g = Group::new().set("class", "legend");
-    for (r, (swatch, label)) in rows.iter().enumerate() {
-        let y = top + r as Real * ROW;
-        let x = PAD + 4.0;
-        match swatch {
+    let column_width = (2.0 * VIEW + PAD) / LEGEND_COLUMNS as Real;
+    for item in items {
+        let y = top + item.row as Real * ROW;
+        let x = PAD + 4.0 + item.column as Real * column_width;
+        match item.swatch {
             Swatch::Contact(k) => {
                 g = g.add(
                     Circle::new()
@@ -855,19 +976,19 @@ fn draw_legend(rows: &[(Swatch, String)], top: Real) -> Group {
                         .set("y", num(y - 10.0))
                         .set("width", "11.00")
                         .set("height", "11.00")
-                        .set("fill", shade(*b, 0.8))
+                        .set("fill", shade(b, 0.8))
                         .set("stroke", "#666666")
                         .set("stroke-width", "0.60"),
                 );
             }
             Swatch::None => {}
         }
-        let indent = if matches!(swatch, Swatch::None) {
+        let indent = if matches!(item.swatch, Swatch::None) {
             0.0
         } else {
             18.0
         };
-        g = g.add(text(label, x + indent, y, LEGEND_FONT, "start"));
+        g = g.add(text(&item.text, x + indent, y, LEGEND_FONT, "start"));
     }
     g
 }
@@ -929,7 +1050,8 @@ mod tests {
             scale: 1000.0,
             centre: (0.05, 0.05),
         };
-        let flats = flats(&p, view, &frame);
+        let creases: Vec<_> = p.bodies.iter().map(|b| creases(&b.triangles, 1e-9)).collect();
+        let flats = flats(&p, view, &frame, &creases);
         let eps = 1e-4;
         let depth = |c: &PictureContact3| view.project(&c.point);
         let (x, y, d) = depth(&p.contacts[0]);
