@@ -44,9 +44,13 @@ fn grasp(p: &PreparedSpatial<'_>, seed: u64, want_fc: bool) -> Vec<usize> {
                 }
             }
         }
-        let fc = lp_verdict(&p.table.grasp_rows(&g), p.table.dim, &ClosureSettings::default())
-            .verdict
-            .is_force_closure();
+        let fc = lp_verdict(
+            &p.table.grasp_rows(&g),
+            p.table.dim,
+            &ClosureSettings::default(),
+        )
+        .verdict
+        .is_force_closure();
         if fc == want_fc {
             return g;
         }
@@ -115,7 +119,10 @@ fn rebuild(report: &Value) -> (Vec<f64>, usize) {
                 let j = joints.iter().find(|j| j["name"] == name).unwrap();
                 let (a, q) = (v3(&j["axis"]), v3(&j["anchor"]));
                 let (entry, value) = match j["kind"].as_str().unwrap() {
-                    "revolute" => (format!("angle:{name}"), dot(a, cross(sub(p, q), f)) / lambda),
+                    "revolute" => (
+                        format!("angle:{name}"),
+                        dot(a, cross(sub(p, q), f)) / lambda,
+                    ),
                     "prismatic" => (format!("slide:{name}"), dot(a, f)),
                     other => panic!("joint kind {other}"),
                 };
@@ -166,7 +173,10 @@ fn rebuilt_matches(model: &SpatialModel, settings: &SpatialSettings, grasp: &[us
 #[test]
 fn the_report_rebuilds_every_wrench_of_revolute_and_prismatic_paths() {
     for (name, joints) in [
-        ("door-handle.urdf", vec![("leaf_hinge", 0.4), ("handle_turn", -0.3)]),
+        (
+            "door-handle.urdf",
+            vec![("leaf_hinge", 0.4), ("handle_turn", -0.3)],
+        ),
         ("drawer.urdf", vec![("slide", 0.1)]),
         ("box-lid.urdf", vec![("hinge", 1.0)]),
     ] {

@@ -72,7 +72,11 @@ pub fn reachability(
                 // From just behind the sample, so that a face of `c` lying on the sample's own
                 // face (a closed lid on its box) is met at once; `b` itself is never cast.
                 let blocked = meshes.meshes[c]
-                    .cast_local_ray(&Ray::new(local - dir * start, dir), clearance + start, false)
+                    .cast_local_ray(
+                        &Ray::new(local - dir * start, dir),
+                        clearance + start,
+                        false,
+                    )
                     .is_some();
                 let far = 2.0 * (hi - lo).norm() + margin;
                 blocked

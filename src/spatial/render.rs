@@ -535,7 +535,11 @@ fn creases(triangles: &[Triangle], weld: Real) -> Vec<[bool; 3]> {
     };
     let normals: Vec<Vector3> = triangles
         .iter()
-        .map(|t| normal_of(t).try_normalize(0.0).unwrap_or_else(Vector3::zeros))
+        .map(|t| {
+            normal_of(t)
+                .try_normalize(0.0)
+                .unwrap_or_else(Vector3::zeros)
+        })
         .collect();
     let mut edges: HashMap<((i64, i64, i64), (i64, i64, i64)), Vec<(usize, usize)>> =
         HashMap::new();
@@ -675,7 +679,14 @@ fn draw_view(
         let mut d = String::new();
         for k in (0..3).filter(|&k| f.creases[k]) {
             let (a, b) = (f.corners[k], f.corners[(k + 1) % 3]);
-            let _ = write!(d, "M{} {}L{} {}", num1(a.0), num1(a.1), num1(b.0), num1(b.1));
+            let _ = write!(
+                d,
+                "M{} {}L{} {}",
+                num1(a.0),
+                num1(a.1),
+                num1(b.0),
+                num1(b.1)
+            );
         }
         if !d.is_empty() {
             mesh = mesh.add(Path::new().set("d", d).set("class", "e"));
@@ -1050,7 +1061,11 @@ mod tests {
             scale: 1000.0,
             centre: (0.05, 0.05),
         };
-        let creases: Vec<_> = p.bodies.iter().map(|b| creases(&b.triangles, 1e-9)).collect();
+        let creases: Vec<_> = p
+            .bodies
+            .iter()
+            .map(|b| creases(&b.triangles, 1e-9))
+            .collect();
         let flats = flats(&p, view, &frame, &creases);
         let eps = 1e-4;
         let depth = |c: &PictureContact3| view.project(&c.point);

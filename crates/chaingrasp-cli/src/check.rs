@@ -195,12 +195,10 @@ pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
 fn check_spatial_model(model: &SpatialModel, reason: &str, a: &CheckArgs) -> Result<ExitCode> {
     let settings = crate::common::spatial_settings(&a.model, Some(&a.wrench))?;
     let prepared = prepare_spatial(model, &settings)?;
-    let grasp = prepared
-        .parse_contacts(&a.contacts)
-        .map_err(|e| match e {
-            SpatialError::Contact { .. } => anyhow!("--contact {e}"),
-            e => e.into(),
-        })?;
+    let grasp = prepared.parse_contacts(&a.contacts).map_err(|e| match e {
+        SpatialError::Contact { .. } => anyhow!("--contact {e}"),
+        e => e.into(),
+    })?;
     for i in prepared.covered_contacts(&grasp) {
         let (b, index) = prepared.local(i);
         eprintln!(

@@ -188,10 +188,12 @@ pub(crate) fn spatial_settings(
         .spacing(args.spacing)
         .cone_edges(args.cone_edges);
     if let Some(w) = wrench {
-        b = b.mu(w.mu).torque_scale(match torque_scale(&w.torque_scale)? {
-            TorqueScale::Fixed(v) => Some(v),
-            _ => None,
-        });
+        b = b
+            .mu(w.mu)
+            .torque_scale(match torque_scale(&w.torque_scale)? {
+                TorqueScale::Fixed(v) => Some(v),
+                _ => None,
+            });
     }
     Ok(b.build()?)
 }

@@ -1,0 +1,288 @@
+//! The binary on spatial models (docs/spatial.md §12): `--geometry`, `inspect` and `check` with
+//! their report-v2 and picture, `--cone-edges`.
+mod bin;
+#[path = "../../../tests/common/mod.rs"]
+mod common;
+use bin::*;
+use chaingrasp::stages::closure::lp_verdict;
+use chaingrasp::stages::spatial::{
+    auto_contacts, decide_grasp, load_in_geometry, prepare_spatial, Geometry, LoadedModel,
+    SpatialModel, SpatialSettings,
+};
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn spatial(name: &str) -> PathBuf {
+    common::repo().join("models/spatial").join(name)
+}
+
+fn read_json(path: &std::path::Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The model as the library loads it in `geometry`.
+fn spatial_model(path: &std::path::Path, geometry: Geometry) -> SpatialModel {
+    match load_in_geometry(path, &Default::default(), geometry)
+        .unwrap()
+        .model
+    {
+        LoadedModel::Spatial(m) => m,
+        _ => panic!("{} is not spatial", path.display()),
+    }
+}
+
+/// A force-closure grasp of `auto_contacts`' plan on reachable samples at the default settings,
+/// as `BODY:INDEX` texts, with the library's `Q` (a seeded search with its own small generator,
+/// so the test needs no `rand`).
+fn fc_grasp(model: &SpatialModel, settings: &SpatialSettings) -> (Vec<String>, f64) {
+    let p = prepare_spatial(model, settings).unwrap();
+    let plan = auto_contacts(model);
+    let pools: Vec<Vec<usize>> = p
+        .samples
+        .ranges
+        .iter()
+        .map(|r| r.clone().filter(|&i| p.reachable[i]).collect())
+        .collect();
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = |n: usize| {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 33) as usize) % n
+    };
+    for _ in 0..5000 {
+        let mut g: Vec<usize> = vec![];
+        for (b, &k) in plan.iter().enumerate() {
+            while g.iter().filter(|&&i| p.samples.body[i] == b).count() < k {
+                let i = pools[b][next(pools[b].len())];
+                if !g.contains(&i) {
+                    g.push(i);
+                }
+            }
+        }
+        let rows = p.table.grasp_rows(&g);
+        if !lp_verdict(&rows, p.table.dim, settings.closure())
+            .verdict
+            .is_force_closure()
+        {
+            continue;
+        }
+        let d = decide_grasp(&p.table, &g, settings.closure(), settings.max_facets()).unwrap();
+        if let Some(q) = d.quality() {
+            let texts = g
+                .iter()
+                .map(|&i| {
+                    let (b, k) = p.local(i);
+                    format!("{}:{k}", model.bodies[b].name)
+                })
+                .collect();
+            return (texts, q);
+        }
+    }
+    panic!("no force-closure grasp in 5000 tries");
+}
+
+/// `check` arguments for `contacts`.
+fn contact_args(contacts: &[String]) -> Vec<String> {
+    contacts
+        .iter()
+        .flat_map(|c| ["--contact".to_string(), c.clone()])
+        .collect()
+}
+
+#[test]
+fn inspect_takes_crossed_axes_into_space_and_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let (json, svg) = (dir.path().join("m.json"), dir.path().join("m.svg"));
+    let m = spatial("door-handle.urdf");
+    let o = run(&[
+        "inspect",
+        m.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    ok(&o);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("geometry: spatial (auto: not planar: joint 'handle_turn'"),
+        "{out}"
+    );
+    assert!(out.contains("wrench space dimension 8"), "{out}");
+    assert!(
+        out.contains("joint handle_turn (revolute): leaf -> handle")
+            && out.contains("axis (0.0000, 1.0000, 0.0000) through (0.7800, -0.0200, 1.0000)"),
+        "{out}"
+    );
+    let r = read_json(&json);
+    assert_eq!(r["schema"], "chaingrasp/report-v2");
+    assert_eq!(r["model"]["geometry"], "spatial");
+    assert!(r.get("grasp").is_none() && r["settings"].get("contacts").is_none());
+    let bodies = r["model"]["bodies"].as_array().unwrap();
+    assert_eq!(bodies.len(), 3);
+    for b in bodies {
+        assert!(b["samples"].as_u64().unwrap() > 0 && b["surface_area"].as_f64().unwrap() > 0.0);
+        let q = b["frame"]["rotation"].as_array().unwrap();
+        let norm: f64 = q.iter().map(|x| x.as_f64().unwrap().powi(2)).sum();
+        assert!((norm - 1.0).abs() < 1e-12);
+    }
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    roxmltree::Document::parse(&picture).expect("the picture is well-formed XML");
+    assert!(picture.contains("isometric") && picture.contains("body handle"));
+    // A model whose axes fit a plane stays planar, and says so.
+    let o = run(&["inspect", spatial("laptop.urdf").to_str().unwrap()]);
+    ok(&o);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains(
+            "geometry: planar (auto: every moving axis fits the plane of normal (1, 0, 0)"
+        ),
+        "{out}"
+    );
+}
+
+#[test]
+fn check_decides_a_spatial_grasp_as_the_library_does_and_twice_alike() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = spatial("box-lid.urdf");
+    let model = spatial_model(&m, Geometry::Spatial);
+    let (contacts, q) = fc_grasp(&model, &SpatialSettings::builder().build().unwrap());
+    let mut outputs = vec![];
+    for k in 0..2 {
+        let (json, svg) = (
+            dir.path().join(format!("{k}.json")),
+            dir.path().join(format!("{k}.svg")),
+        );
+        let mut args: Vec<String> = ["check", m.to_str().unwrap(), "--geometry", "spatial"]
+            .map(String::from)
+            .to_vec();
+        args.extend(contact_args(&contacts));
+        args.extend(["--json".into(), json.display().to_string()]);
+        args.extend(["--svg".into(), svg.display().to_string()]);
+        let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        ok(&o);
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        assert!(out.contains("model box_lid: spatial (asked for)"), "{out}");
+        assert!(
+            out.contains(&format!(
+                "force closure: Q = {q:.6} (qhull); hull and LP agree"
+            )),
+            "{out}"
+        );
+        let r = read_json(&json);
+        assert_eq!(r["grasp"]["force_closure"], true);
+        assert!((r["grasp"]["quality"].as_f64().unwrap() - q).abs() < 1e-12);
+        let reported: Vec<String> = r["grasp"]["contacts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| format!("{}:{}", c["body"].as_str().unwrap(), c["index"]))
+            .collect();
+        assert_eq!(reported, contacts);
+        assert_eq!(r["settings"]["cone_edges"], 8);
+        outputs.push((
+            std::fs::read(&json).unwrap(),
+            std::fs::read(&svg).unwrap(),
+            out,
+        ));
+    }
+    assert!(outputs[0] == outputs[1], "two runs gave different bytes");
+}
+
+/// The 4-edge pyramid's edges are among the 8-edge one's, which are among the 16-edge one's, so
+/// `Q` can only grow with `--cone-edges` (docs/spatial.md §3).
+#[test]
+fn more_cone_edges_never_lower_q() {
+    let m = spatial("laptop.urdf");
+    let model = spatial_model(&m, Geometry::Spatial);
+    let (contacts, _) = fc_grasp(&model, &SpatialSettings::builder().build().unwrap());
+    let q = |edges: &str| {
+        let mut args: Vec<String> = [
+            "check",
+            m.to_str().unwrap(),
+            "--geometry",
+            "spatial",
+            "--cone-edges",
+            edges,
+            "--json",
+            "-",
+        ]
+        .map(String::from)
+        .to_vec();
+        args.extend(contact_args(&contacts));
+        let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        ok(&o);
+        let r: Value = serde_json::from_slice(&o.stdout).expect("stdout is the report alone");
+        assert_eq!(
+            r["settings"]["cone_edges"].as_u64().unwrap().to_string(),
+            edges
+        );
+        r["grasp"]["hull"]["quality"].as_f64().unwrap()
+    };
+    let (q4, q8, q16) = (q("4"), q("8"), q("16"));
+    assert!(q4 <= q8 + 1e-12 && q8 <= q16 + 1e-12, "{q4} {q8} {q16}");
+    assert!(q4 < q16, "{q4} {q16}");
+}
+
+#[test]
+fn a_covered_contact_is_named_in_a_warning_and_still_decided() {
+    // The box's top lies under the closed lid: covered (docs/spatial.md §7).
+    let m = spatial("box-lid.urdf");
+    let model = spatial_model(&m, Geometry::Spatial);
+    let settings = SpatialSettings::builder().build().unwrap();
+    let p = prepare_spatial(&model, &settings).unwrap();
+    let covered = p.samples.ranges[0]
+        .clone()
+        .find(|&i| !p.reachable[i])
+        .expect("a covered sample on the box");
+    let text = format!("box:{}", p.local(covered).1);
+    let o = run(&[
+        "check",
+        m.to_str().unwrap(),
+        "--geometry",
+        "spatial",
+        "--contact",
+        &text,
+        "--contact",
+        "lid:0",
+    ]);
+    ok(&o);
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("warning: contact {text} is covered")),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("not force closure"));
+}
+
+#[test]
+fn planar_check_and_inspect_draw_their_pictures_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("check.svg"), dir.path().join("inspect.svg"));
+    let m = common::model_path("stapler.urdf");
+    let o = run(&[
+        "check",
+        m.to_str().unwrap(),
+        "--contact",
+        "base:3",
+        "--contact",
+        "arm:40",
+        "--svg",
+        a.to_str().unwrap(),
+    ]);
+    ok(&o);
+    let picture = std::fs::read_to_string(&a).unwrap();
+    roxmltree::Document::parse(&picture).unwrap();
+    assert!(
+        picture.contains("c1 base:3") && picture.contains("c2 arm:40"),
+        "{picture}"
+    );
+    ok(&run(&[
+        "inspect",
+        m.to_str().unwrap(),
+        "--svg",
+        b.to_str().unwrap(),
+    ]));
+    assert!(std::fs::read_to_string(&b).unwrap().contains("stapler"));
+}
