@@ -420,11 +420,7 @@ pub fn render_spatial_svg(p: &SpatialPicture) -> String {
         1.0
     };
     let (legend, legend_rows) = legend_rows(p);
-    let creases: Vec<Vec<[bool; 3]>> = p
-        .bodies
-        .iter()
-        .map(|b| creases(&b.triangles, 1e-7 * size))
-        .collect();
+    let pieces = drawn_pieces(p, size);
     let width = 2.0 * VIEW + 3.0 * PAD;
     let title_h = TITLE_FONT + PAD;
     let grid_top = PAD + title_h;
@@ -465,7 +461,7 @@ pub fn render_spatial_svg(p: &SpatialPicture) -> String {
             scale,
             centre: ((x0 + x1) / 2.0, (y0 + y1) / 2.0),
         };
-        doc = doc.add(draw_view(p, view, &frame, size, &creases));
+        doc = doc.add(draw_view(p, view, &frame, size, &pieces));
         doc = doc.add(
             text(
                 view.caption,
@@ -518,6 +514,8 @@ struct Flat {
     light: Real,
     /// Which of its edges (corner `k` to `k + 1`) are drawn as lines: creases and borders.
     creases: [bool; 3],
+    /// Its corners in the world, which name its edges.
+    world: Triangle,
 }
 
 /// The cosine of the smallest angle between two faces' normals that makes their common edge a
@@ -528,11 +526,8 @@ const CREASE_COS: Real = 0.766;
 /// Which edges of each triangle are creases or borders: edges are matched by their corners'
 /// positions (rounded to `weld`), so a triangle soup's duplicated corners join too. Normals are
 /// compared up to sign, since soups wind some triangles the other way.
-fn creases(triangles: &[Triangle], weld: Real) -> Vec<[bool; 3]> {
-    let key = |p: &Point3| {
-        let c = p.coords / weld;
-        (c.x.round() as i64, c.y.round() as i64, c.z.round() as i64)
-    };
+fn creases(triangles: &[Triangle], weld: Real) -> (Vec<[bool; 3]>, bool) {
+    let key = |p: &Point3| self_key(p, weld);
     let normals: Vec<Vector3> = triangles
         .iter()
         .map(|t| {
@@ -552,6 +547,25 @@ fn creases(triangles: &[Triangle], weld: Real) -> Vec<[bool; 3]> {
                 .push((i, k));
         }
     }
+    // Wound outward and closed: every edge is run as often one way as the other (so a closed
+    // surface, its neighbours wound alike) and the enclosed volume is positive. The faces of such
+    // a body turned away from the viewer are hidden by its others, and are not drawn.
+    let mut balanced = 0usize;
+    for (key, sides) in &edges {
+        let forward = sides
+            .iter()
+            .filter(|&&(i, k)| key.0 == self_key(&triangles[i][k], weld))
+            .count();
+        if 2 * forward == sides.len() {
+            balanced += 1;
+        }
+    }
+    let volume: Real = triangles
+        .iter()
+        .map(|t| t[0].coords.dot(&t[1].coords.cross(&t[2].coords)))
+        .sum();
+    let closed =
+        !edges.is_empty() && balanced as Real >= CLOSED_SHARE * edges.len() as Real && volume > 0.0;
     let mut out = vec![[false; 3]; triangles.len()];
     for sides in edges.values() {
         let crease = match sides.as_slice() {
@@ -564,17 +578,98 @@ fn creases(triangles: &[Triangle], weld: Real) -> Vec<[bool; 3]> {
             }
         }
     }
-    out
+    (out, closed)
 }
 
-/// The triangles of `p` as `view` sees them, far first; `creases` holds each body's
-/// ([`creases`]).
-fn flats(p: &SpatialPicture, view: &View, frame: &Frame, creases: &[Vec<[bool; 3]>]) -> Vec<Flat> {
+/// The share of a body's edges that must be balanced ([`creases`]) for its back faces to be
+/// left out.
+const CLOSED_SHARE: Real = 0.9;
+
+/// A corner's key for [`creases`], rounded to `weld`.
+fn self_key(p: &Point3, weld: Real) -> (i64, i64, i64) {
+    let c = p.coords / weld;
+    (c.x.round() as i64, c.y.round() as i64, c.z.round() as i64)
+}
+
+/// A drawn piece of a triangle and which of its edges are drawn as lines.
+type Piece = (Triangle, [bool; 3]);
+
+/// Splits `t` (with its edges' crease flags) by longest-edge bisection until no edge is longer
+/// than `max_edge`: the painter's sort is by centroid, which fails where a large triangle and a
+/// small one overlap (a cabinet's top over the drawer inside it); pieces of one size sort right.
+/// The halves of a split edge keep its flag; the new inner edge is never a crease.
+fn refine(t: &Triangle, flags: [bool; 3], max_edge: Real, out: &mut Vec<Piece>) {
+    let mut stack = vec![(*t, flags)];
+    while let Some((t, f)) = stack.pop() {
+        let e = [0, 1, 2].map(|k| (t[(k + 1) % 3] - t[k]).norm());
+        let k = (0..3)
+            .max_by(|&a, &b| e[a].total_cmp(&e[b]))
+            .expect("three edges");
+        if !(e[k] > max_edge) {
+            out.push((t, f));
+            continue;
+        }
+        let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+        let m = nalgebra::center(&a, &b);
+        let (fab, fbc, fca) = (f[k], f[(k + 1) % 3], f[(k + 2) % 3]);
+        stack.push(([m, b, c], [fab, fbc, false]));
+        stack.push(([a, m, c], [fab, false, fca]));
+    }
+}
+
+/// Objects of at most this many triangles are [`refine`]d for drawing.
+const REFINED_UP_TO: usize = MAX_DRAWN_TRIANGLES / 4;
+
+/// Every body's triangles as drawn: crease flags from the whole body ([`creases`]), and whether
+/// its back faces are left out; for an object of at most [`REFINED_UP_TO`] triangles,
+/// [`refine`]d to an eighth of the object's size, coarser when that would give more than one
+/// and a half times [`MAX_DRAWN_TRIANGLES`] pieces.
+fn drawn_pieces(p: &SpatialPicture, size: Real) -> (Vec<Vec<Piece>>, Vec<bool>) {
+    let (flags, closed): (Vec<Vec<[bool; 3]>>, Vec<bool>) = p
+        .bodies
+        .iter()
+        .map(|b| creases(&b.triangles, 1e-7 * size))
+        .unzip();
+    // Objects of few large triangles (built from primitives) are split; dataset meshes are
+    // finely cut already, and splitting their large outer faces lets the inner faces just behind
+    // them win the sort.
+    let total: usize = p.bodies.iter().map(|b| b.triangles.len()).sum();
+    let mut max_edge = if total <= REFINED_UP_TO {
+        size / 8.0
+    } else {
+        Real::INFINITY
+    };
+    loop {
+        let pieces: Vec<Vec<Piece>> = p
+            .bodies
+            .iter()
+            .zip(&flags)
+            .map(|(b, f)| {
+                let mut out = vec![];
+                for (t, f) in b.triangles.iter().zip(f) {
+                    if t.iter().all(finite) {
+                        refine(t, *f, max_edge, &mut out);
+                    }
+                }
+                out
+            })
+            .collect();
+        if pieces.iter().map(Vec::len).sum::<usize>() <= 3 * MAX_DRAWN_TRIANGLES / 2
+            || max_edge >= size
+        {
+            return (pieces, closed);
+        }
+        max_edge *= 1.5;
+    }
+}
+
+/// The pieces of `p` as `view` sees them, far first.
+fn flats(view: &View, frame: &Frame, (pieces, closed): &(Vec<Vec<Piece>>, Vec<bool>)) -> Vec<Flat> {
     // Light from the viewer's upper left, in view coordinates (right, up, toward).
     let light = Vector3::new(-0.35, 0.45, 0.82).normalize();
     let mut out: Vec<(Real, Flat)> = vec![];
-    for (b, body) in p.bodies.iter().enumerate() {
-        for (i, t) in body.triangles.iter().enumerate() {
+    for (b, body) in pieces.iter().enumerate() {
+        for (t, flags) in body {
             if !t.iter().all(finite) {
                 continue;
             }
@@ -585,6 +680,9 @@ fn flats(p: &SpatialPicture, view: &View, frame: &Frame, creases: &[Vec<[bool; 3
             }
             let n = n / len;
             let nv = Vector3::new(n.dot(&view.right), n.dot(&view.up), n.dot(&view.toward));
+            if closed[b] && nv.z < 0.0 {
+                continue;
+            }
             let pr = t.map(|q| view.project(&q));
             let screen = pr.map(|(x, y, _)| (x, y));
             let corners = screen.map(|(x, y)| frame.map(x, y));
@@ -605,7 +703,8 @@ fn flats(p: &SpatialPicture, view: &View, frame: &Frame, creases: &[Vec<[bool; 3
                     body: b,
                     // Soups wind some triangles inward: light either side alike.
                     light: nv.dot(&light).abs(),
-                    creases: creases[b][i],
+                    creases: *flags,
+                    world: *t,
                 },
             ));
         }
@@ -638,7 +737,7 @@ fn draw_view(
     view: &View,
     frame: &Frame,
     size: Real,
-    creases: &[Vec<[bool; 3]>],
+    pieces: &(Vec<Vec<Piece>>, Vec<bool>),
 ) -> Group {
     let mut g = Group::new().add(
         Rectangle::new()
@@ -650,14 +749,59 @@ fn draw_view(
             .set("stroke", "#dddddd")
             .set("stroke-width", 1),
     );
-    let flats = flats(p, view, frame, creases);
+    let flats = flats(view, frame, pieces);
     // Each triangle is stroked in its own fill colour, so that anti-aliased seams between
     // neighbours do not show the background through the surface.
     let mut mesh = Group::new()
         .set("class", "mesh")
         .set("stroke-width", "0.6")
         .set("stroke-linejoin", "round");
-    for f in &flats {
+    // The triangles and their crease lines, far first. A line sorts by its midpoint's depth
+    // brought a little toward the viewer, so that it is drawn over the faces it bounds (and
+    // coplanar pieces beside it) but under any surface truly in front of it.
+    let bias = 0.005 * size;
+    let mut items: Vec<(Real, usize, Option<usize>)> = vec![];
+    for (i, f) in flats.iter().enumerate() {
+        let mean = (f.depth[0] + f.depth[1] + f.depth[2]) / 3.0;
+        items.push((mean, i, None));
+        for k in (0..3).filter(|&k| f.creases[k]) {
+            let mid = (f.depth[k] + f.depth[(k + 1) % 3]) / 2.0;
+            items.push((mid + bias, i, Some(k)));
+        }
+    }
+    items.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut seen = std::collections::HashSet::new();
+    let mut d = String::new();
+    for (_, i, edge) in items {
+        let f = &flats[i];
+        if let Some(k) = edge {
+            // An edge two triangles share is drawn once, where it is first met: both sides
+            // sort alike, by the edge's own depth.
+            let weld = |p: &Point3| {
+                let c = p.coords / (1e-7 * size);
+                (c.x.round() as i64, c.y.round() as i64, c.z.round() as i64)
+            };
+            let (wa, wb) = (weld(&f.world[k]), weld(&f.world[(k + 1) % 3]));
+            if seen.insert(if wa < wb { (wa, wb) } else { (wb, wa) }) {
+                let (a, b) = (f.corners[k], f.corners[(k + 1) % 3]);
+                let _ = write!(
+                    d,
+                    "M{} {}L{} {}",
+                    num1(a.0),
+                    num1(a.1),
+                    num1(b.0),
+                    num1(b.1)
+                );
+            }
+            continue;
+        }
+        if !d.is_empty() {
+            mesh = mesh.add(
+                Path::new()
+                    .set("d", std::mem::take(&mut d))
+                    .set("class", "e"),
+            );
+        }
         let colour = shade(f.body, f.light);
         let mut pts = String::new();
         for (k, (x, y)) in f.corners.iter().enumerate() {
@@ -675,22 +819,9 @@ fn draw_view(
                 .set("fill", colour.clone())
                 .set("stroke", colour),
         );
-        // Its creases right after it, so that nearer triangles cover them as they cover it.
-        let mut d = String::new();
-        for k in (0..3).filter(|&k| f.creases[k]) {
-            let (a, b) = (f.corners[k], f.corners[(k + 1) % 3]);
-            let _ = write!(
-                d,
-                "M{} {}L{} {}",
-                num1(a.0),
-                num1(a.1),
-                num1(b.0),
-                num1(b.1)
-            );
-        }
-        if !d.is_empty() {
-            mesh = mesh.add(Path::new().set("d", d).set("class", "e"));
-        }
+    }
+    if !d.is_empty() {
+        mesh = mesh.add(Path::new().set("d", d).set("class", "e"));
     }
     g = g.add(mesh);
     let mut axes = Group::new().set("class", "axes");
@@ -1061,12 +1192,7 @@ mod tests {
             scale: 1000.0,
             centre: (0.05, 0.05),
         };
-        let creases: Vec<_> = p
-            .bodies
-            .iter()
-            .map(|b| creases(&b.triangles, 1e-9))
-            .collect();
-        let flats = flats(&p, view, &frame, &creases);
+        let flats = flats(view, &frame, &drawn_pieces(&p, 0.1));
         let eps = 1e-4;
         let depth = |c: &PictureContact3| view.project(&c.point);
         let (x, y, d) = depth(&p.contacts[0]);

@@ -1009,7 +1009,7 @@ fn run<'py>(
 #[allow(clippy::too_many_arguments)]
 pub fn analyze<'py>(
     py: Python<'py>,
-    model: &Bound<'py, Model>,
+    model: &Bound<'py, PyAny>,
     mu: Option<Bound<'py, PyAny>>,
     seed: Option<Bound<'py, PyAny>>,
     contacts: Option<Bound<'py, PyAny>>,
@@ -1051,5 +1051,12 @@ pub fn analyze<'py>(
             .position(|n| *n == k)
             .and_then(|i| values[i].clone())
     };
-    run(py, model, get)
+    if model.cast::<crate::spatial::SpatialModel>().is_ok() {
+        return Err(Failure::settings_type(
+            "model: a SpatialModel: analyze does not take spatial models yet (check and \
+             SpatialModel.inspect() do)",
+        )
+        .into());
+    }
+    run(py, crate::check::model_arg(model)?, get)
 }

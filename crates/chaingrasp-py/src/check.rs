@@ -299,16 +299,26 @@ fn none_is_absent(v: Option<Bound<'_, PyAny>>) -> Option<Bound<'_, PyAny>> {
 /// `torque_scale`: "auto" or a positive number (None: the library's defaults). The model keeps
 /// Ω and the wrench table per μ and torque scale, so repeated calls build them once. Raises
 /// `SettingsError` for an empty list or a contact that names no boundary point.
+///
+/// On a `SpatialModel` it returns a `SpatialCheck` (contacts `"BODY:INDEX"` or `(body, index)`,
+/// index among the body's surface samples), decided by the hull within its facet budget and by
+/// the LP.
 #[pyfunction]
 #[pyo3(signature = (model, contacts, mu=None, torque_scale=None))]
-pub fn check(
-    py: Python<'_>,
-    model: &Bound<'_, Model>,
-    contacts: &Bound<'_, PyAny>,
-    mu: Option<Bound<'_, PyAny>>,
-    torque_scale: Option<Bound<'_, PyAny>>,
-) -> PyResult<Check> {
+pub fn check<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyAny>,
+    contacts: &Bound<'py, PyAny>,
+    mu: Option<Bound<'py, PyAny>>,
+    torque_scale: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let (mu, torque_scale) = (none_is_absent(mu), none_is_absent(torque_scale));
+    if let Ok(spatial) = model.cast::<crate::spatial::SpatialModel>() {
+        let texts = grasp_texts(contacts, "contacts")?;
+        let c = crate::spatial::check(py, spatial, texts, mu, torque_scale)?;
+        return Ok(Bound::new(py, c)?.into_any());
+    }
+    let model = model_arg(model)?;
     let m = model.get();
     let texts = grasp_texts(contacts, "contacts")?;
     let (key, adjust) = table_options(mu.as_ref(), torque_scale.as_ref())?;
@@ -325,7 +335,7 @@ pub fn check(
         }
         Ok((stage, grasp, not_closure, hull))
     })?;
-    Ok(Check {
+    let c = Check {
         mu: stage.settings.mu(),
         closure: stage.settings.search().closure().clone(),
         stage,
@@ -336,6 +346,18 @@ pub fn check(
         model: model.clone().unbind(),
         mu_arg: mu.map(Bound::unbind),
         torque_scale_arg: torque_scale.map(Bound::unbind),
+    };
+    Ok(Bound::new(py, c)?.into_any())
+}
+
+/// `model` as a planar `Model`, or the `SettingsTypeError` naming what it is.
+pub(crate) fn model_arg<'a, 'py>(model: &'a Bound<'py, PyAny>) -> PyResult<&'a Bound<'py, Model>> {
+    model.cast::<Model>().map_err(|_| {
+        Failure::settings_type(format!(
+            "model: expected a chaingrasp.Model (from chaingrasp.load), got {}",
+            options::described(model)
+        ))
+        .into()
     })
 }
 

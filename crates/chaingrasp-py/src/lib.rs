@@ -12,6 +12,7 @@ mod check;
 mod experiment;
 mod model;
 mod options;
+mod spatial;
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyTypeError, PyValueError};
@@ -245,6 +246,9 @@ fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<analysis::Region>()?;
     m.add_class::<analysis::Verification>()?;
     m.add_class::<check::Check>()?;
+    m.add_class::<spatial::SpatialModel>()?;
+    m.add_class::<spatial::SpatialCheck>()?;
+    m.add_function(wrap_pyfunction!(spatial::_spatial_model_from, m)?)?;
     m.add_function(wrap_pyfunction!(model::load, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;
     m.add_function(wrap_pyfunction!(check::check, m)?)?;

@@ -5,9 +5,8 @@ use crate::options;
 use crate::{work, Failure};
 use chaingrasp::stages::analysis::{prepare, AnalysisSettings, AnalysisSettingsBuilder, Prepared};
 use chaingrasp::stages::boundary::Boundary;
-use chaingrasp::stages::model::{
-    load_urdf, load_urdf_str, Configuration, LoadOptions, PlanarModel,
-};
+use chaingrasp::stages::model::{load_urdf_str, Configuration, LoadOptions, PlanarModel};
+use chaingrasp::stages::spatial::{load_in_geometry, Geometry, LoadedModel};
 use chaingrasp::stages::wrench::TorqueScale;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
@@ -465,20 +464,29 @@ impl Model {
     }
 }
 
-/// Loads a URDF file as a planar model.
+/// Loads a URDF file as a planar model (a `Model`) or a spatial one (a `SpatialModel`).
 ///
 /// `joints`: joint values, name → radians (model units for a slider) or text as on the command
 /// line (`"30deg"`); others are 0.
 /// `package_paths`: where `package://NAME/` mesh URIs point, NAME → folder.
 /// `outlines`: an outline file replacing the URDF geometry of the links it names (default:
-/// NAME.outlines.yaml beside NAME.urdf, when it exists).
-/// `spacing`: the boundary spacing of Ω in model units (default: median body perimeter / 300).
+/// NAME.outlines.yaml beside NAME.urdf, when it exists); planar models only.
+/// `spacing`: the spacing of Ω in model units (default: median body perimeter / 300; for a
+/// spatial model, docs/spatial.md §6).
+/// `geometry`: "planar" (in the motion plane), "spatial" (in space, as the file is) or "auto"
+/// (the default: planar when every moving axis fits one plane, else spatial).
+/// `cone_edges`: spatial models, the edges of the pyramid inscribed in each friction cone
+/// (default 8, at least 3).
 ///
 /// Raises `ModelFileNotFoundError` (a `ModelError` and a `FileNotFoundError`) for a missing
 /// file, `ModelError` for a file that cannot be loaded (the command line's message) and
 /// `SettingsError` for a bad value.
 #[pyfunction]
-#[pyo3(signature = (path, joints=None, package_paths=None, outlines=None, spacing=None))]
+#[pyo3(signature = (
+    path, joints=None, package_paths=None, outlines=None, spacing=None, geometry=None,
+    cone_edges=None
+))]
+#[allow(clippy::too_many_arguments)]
 pub fn load(
     py: Python<'_>,
     path: &Bound<'_, PyAny>,
@@ -486,8 +494,25 @@ pub fn load(
     package_paths: Option<&Bound<'_, PyAny>>,
     outlines: Option<&Bound<'_, PyAny>>,
     spacing: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Model> {
+    geometry: Option<&Bound<'_, PyAny>>,
+    cone_edges: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Py<PyAny>> {
     let path = options::path(path, "path")?;
+    let geometry: Geometry = match geometry.filter(|g| !g.is_none()) {
+        Some(g) => options::text(g, "geometry")?
+            .parse()
+            .map_err(|e: chaingrasp::LabelError| Failure::settings(e.to_string()))?,
+        None => Geometry::Auto,
+    };
+    let cone_edges = match cone_edges.filter(|c| !c.is_none()) {
+        Some(c) => {
+            let n = options::count(c, "cone_edges")?;
+            chaingrasp::stages::spatial::FrictionPyramid::new(0.0, n)
+                .map_err(|e| Failure::settings(format!("cone_edges: {e}")))?;
+            n
+        }
+        None => chaingrasp::stages::spatial::DEFAULT_CONE_EDGES,
+    };
     let outlines = outlines.map(|o| options::path(o, "outlines")).transpose()?;
     let spacing = spacing.map(|s| options::number(s, "spacing")).transpose()?;
     let mut options = LoadOptions::default();
@@ -508,11 +533,43 @@ pub fn load(
         Some(j) => options::joints(j, "joints")?,
         None => Configuration::new(),
     };
-    work(py, move || {
-        let model = load_urdf(&path, &options).map_err(Failure::load)?;
+    let loaded = work(py, move || {
+        let choice =
+            load_in_geometry(&path, &options, geometry).map_err(crate::spatial::failure)?;
         // Read once more for pickles: the text the model came from (the load just read it).
         let urdf = std::fs::read_to_string(&path)
             .map_err(|e| Failure::Model(format!("{}: cannot read: {e}", path.display())))?;
+        let model = match choice.model {
+            LoadedModel::Planar(m) => m,
+            LoadedModel::Spatial(m) => {
+                if let Some(o) = &options.outlines {
+                    return Err(Failure::settings(format!(
+                        "outlines '{}': outline files replace planar outlines, but the model is analysed in space ({}); leave outlines out, or give geometry=\"planar\"",
+                        o.display(),
+                        choice.reason
+                    )));
+                }
+                let source = crate::spatial::SpatialSource {
+                    urdf: urdf.into(),
+                    absolute: absolute(&path),
+                    path,
+                    package_paths: package_list
+                        .into_iter()
+                        .map(|(name, dir)| (name, absolute(&dir)))
+                        .collect(),
+                };
+                return crate::spatial::prepared(
+                    Arc::new(m),
+                    choice.reason,
+                    configuration,
+                    spacing,
+                    cone_edges,
+                    source,
+                )
+                .map(Loaded::Spatial);
+            }
+            _ => return Err(Failure::Internal("an unknown geometry".into())),
+        };
         let source = Source {
             urdf: urdf.into(),
             absolute: absolute(&path),
@@ -523,8 +580,18 @@ pub fn load(
                 .collect(),
             outlines: model.outline_file().map(|o| (o.to_path_buf(), absolute(o))),
         };
-        prepared_model(Arc::new(model), configuration, spacing, source)
+        prepared_model(Arc::new(model), configuration, spacing, source).map(Loaded::Planar)
+    })?;
+    Ok(match loaded {
+        Loaded::Planar(m) => Py::new(py, m)?.into_any(),
+        Loaded::Spatial(m) => Py::new(py, m)?.into_any(),
     })
+}
+
+/// What `load` made, before it becomes a Python object.
+enum Loaded {
+    Planar(Model),
+    Spatial(crate::spatial::SpatialModel),
 }
 
 /// An unpickled `Model`: loaded from the URDF text its pickle carries, named as the first load

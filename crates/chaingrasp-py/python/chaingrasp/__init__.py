@@ -9,7 +9,9 @@ The Rust core of the ``chaingrasp`` command line, for Python::
 
 * ``load(path, ...)`` -> ``Model``: bodies, joints, limits, parents, wrench-space dimension,
   ``boundary(body)`` and ``outline(body)`` as numpy arrays, ``inspect()``, and
-  ``with_joints(...)`` for the model at other joint values.
+  ``with_joints(...)`` for the model at other joint values. A model whose moving axes do not
+  fit one plane (or ``geometry="spatial"``) loads as a ``SpatialModel``: ``surface(body)`` gives
+  arrays of shape (n, 3), and ``check`` on it gives a ``SpatialCheck``.
 * ``analyze(model, ...)`` -> ``Analysis``: a force-closure grasp (Algorithm 1), its independent
   contact regions (Algorithm 2) with the weakest marked, the settings and the search's
   statistics; ``str(analysis)`` is the command line's summary, ``to_json()`` its report and
@@ -40,6 +42,8 @@ from ._chaingrasp import (
     Region,
     SettingsError,
     SettingsTypeError,
+    SpatialCheck,
+    SpatialModel,
     Verification,
     __version__,
     analyze,
@@ -62,6 +66,8 @@ __all__ = [
     "Region",
     "SettingsError",
     "SettingsTypeError",
+    "SpatialCheck",
+    "SpatialModel",
     "Verification",
     "__version__",
     "analyze",

@@ -33,6 +33,8 @@ __all__ = [
     "Region",
     "SettingsError",
     "SettingsTypeError",
+    "SpatialCheck",
+    "SpatialModel",
     "Verification",
     "__version__",
     "analyze",
@@ -278,6 +280,117 @@ class Analysis:
     def _repr_html_(self) -> str: ...
 
 @final
+class SpatialModel:
+    """A spatial articulated object loaded from URDF (docs/spatial.md): bodies in space, joints
+    with any axes, each body's surface sampled evenly by area. `load` returns one for a model
+    whose moving axes do not fit one plane (or with geometry="spatial"); pass it to `check`.
+    Immutable; pickles with its URDF text."""
+
+    @property
+    def name(self) -> str:
+        """The `<robot name>`."""
+    @property
+    def source(self) -> "pathlib.Path":
+        """The URDF file it was loaded from."""
+    @property
+    def geometry(self) -> Literal["spatial"]:
+        """Always "spatial"."""
+    @property
+    def geometry_reason(self) -> str:
+        """Why the model is analysed in space: "asked for", or what geometry="auto" saw."""
+    @property
+    def bodies(self) -> List[str]:
+        """Body names, the root first."""
+    @property
+    def joints(self) -> List[str]:
+        """Names of the moving joints, in wrench-component order."""
+    @property
+    def configuration(self) -> Mapping[str, float]:
+        """Every moving joint's value; read-only."""
+    @property
+    def limits(self) -> Dict[str, Optional[Tuple[float, float]]]:
+        """Joint ranges, or None for a joint without limits."""
+    @property
+    def parents(self) -> Dict[str, Optional[str]]:
+        """Each body's parent body (None for the root)."""
+    @property
+    def dimension(self) -> int:
+        """The wrench space's dimension, 6 + the moving joints."""
+    @property
+    def spacing(self) -> float:
+        """The spacing of Ω in model units."""
+    @property
+    def cone_edges(self) -> int:
+        """The edges of the pyramid inscribed in each friction cone."""
+    @property
+    def samples(self) -> int:
+        """Samples of Ω in all."""
+    @property
+    def axes(self) -> Tuple[_Floats, _Floats]:
+        """The joints' unit axes and anchors in the world, two arrays of shape (k, 3)."""
+    def surface(self, body: Union[str, int]) -> Tuple[_Floats, _Floats]:
+        """One body's samples: (points, normals), arrays of shape (k, 3) in the world frame,
+        inward unit normals; row i is the sample BODY:i."""
+    def reachable(self, body: Union[str, int]) -> _Bools:
+        """Which of one body's samples a finger reaches, shape (k,)."""
+    def inspect(self) -> Dict[str, Any]:
+        """What `chaingrasp inspect --json` writes (report-v2 without a grasp)."""
+    def with_joints(self, **joints: _Joint) -> "SpatialModel":
+        """The same model at other joint values."""
+    def posed(self, joints: Mapping[str, _Joint]) -> "SpatialModel":
+        """The same model at the joint values of a mapping."""
+    def to_svg(self) -> str:
+        """Three orthographic views and an isometric one, as SVG."""
+    def _repr_svg_(self) -> str: ...
+
+@final
+class SpatialCheck:
+    """A given grasp on a spatial model decided by the hull (or past its facet budget the LP)
+    and by the LP (`chaingrasp check`, report-v2); `str(check)` is the command line's text."""
+
+    @property
+    def force_closure(self) -> bool:
+        """The verdict of the method that decided."""
+    @property
+    def quality(self) -> Optional[float]:
+        """Q when force-closure (a certified lower bound with method "lp-bound"), else None."""
+    @property
+    def method(self) -> Literal["qhull", "lp-bound"]:
+        """Which test gave the verdict and Q."""
+    @property
+    def hull_verdict(self) -> Literal["fc", "not_fc", "undecided"]: ...
+    @property
+    def lp_verdict(self) -> Literal["fc", "not_fc", "undecided"]: ...
+    @property
+    def lp_margin(self) -> Optional[float]: ...
+    @property
+    def agree(self) -> bool: ...
+    @property
+    def rank(self) -> int: ...
+    @property
+    def dimension(self) -> int: ...
+    @property
+    def contacts(self) -> List[str]:
+        """The contacts as "BODY:INDEX"."""
+    @property
+    def points(self) -> _Floats:
+        """The contact points, shape (n, 3)."""
+    @property
+    def normals(self) -> _Floats:
+        """The inward unit normals, shape (n, 3)."""
+    @property
+    def tangents(self) -> _Floats:
+        """Each pyramid's first tangent, shape (n, 3)."""
+    @property
+    def wrenches(self) -> _Floats:
+        """The primitive wrenches, shape (m, dimension)."""
+    def to_json(self) -> str:
+        """The report `chaingrasp check --json` writes (report-v2)."""
+    def to_svg(self) -> str:
+        """The picture `chaingrasp check --svg` writes."""
+    def _repr_svg_(self) -> str: ...
+
+@final
 class Check:
     """The verdicts on one given grasp, hull and LP side by side (`chaingrasp check`)."""
 
@@ -362,14 +475,18 @@ def load(
     package_paths: Optional[Mapping[str, _Path]] = None,
     outlines: Optional[_Path] = None,
     spacing: Optional[float] = None,
-) -> Model:
-    """Loads a URDF file as a planar model.
+    geometry: Optional[Literal["planar", "spatial", "auto"]] = None,
+    cone_edges: Optional[int] = None,
+) -> Union[Model, SpatialModel]:
+    """Loads a URDF file as a planar model (Model) or a spatial one (SpatialModel).
 
     joints: name -> radians (model units for a slider) or text as on the command line
     ("30deg"); others are 0. package_paths: where `package://NAME/` mesh URIs point, NAME ->
     folder. outlines: an outline file (default: NAME.outlines.yaml beside NAME.urdf, when it
-    exists). spacing: boundary spacing of Ω (default: median body perimeter / 300). Raises
-    ModelFileNotFoundError, ModelError or SettingsError."""
+    exists; planar models only). spacing: spacing of Ω (default: median body perimeter / 300).
+    geometry: "planar", "spatial" or "auto" (default: planar when every moving axis fits one
+    plane). cone_edges: spatial models, the friction pyramid's edges (default 8, at least 3).
+    Raises ModelFileNotFoundError, ModelError or SettingsError."""
 
 def analyze(
     model: Model,
@@ -396,11 +513,11 @@ def analyze(
     (also a TypeError) for a value of the wrong type."""
 
 def check(
-    model: Model,
+    model: Union[Model, SpatialModel],
     contacts: Sequence[_ContactArg],
     mu: Optional[float] = None,
     torque_scale: Union[None, Literal["auto"], float] = None,
-) -> Check:
+) -> Union[Check, SpatialCheck]:
     """Decides a given grasp by the convex hull and by linear programming (`chaingrasp
     check`), on the wrench table the model keeps per mu and torque scale. Raises SettingsError
     for an empty grasp or a contact that names no boundary point."""
