@@ -286,3 +286,48 @@ fn planar_check_and_inspect_draw_their_pictures_too() {
     ]));
     assert!(std::fs::read_to_string(&b).unwrap().contains("stapler"));
 }
+
+/// The commands of models/README.md that draw the spatial gallery run as written and show
+/// force-closure grasps.
+#[test]
+fn the_spatial_gallery_commands_show_force_closure_grasps() {
+    let readme = std::fs::read_to_string(common::repo().join("models/README.md")).unwrap();
+    let commands: Vec<&str> = readme
+        .lines()
+        .filter_map(|l| l.strip_prefix("$chaingrasp check models/spatial/"))
+        .collect();
+    assert_eq!(commands.len(), 5, "one command a spatial model");
+    let dir = tempfile::tempdir().unwrap();
+    for command in commands {
+        let mut args: Vec<String> = vec!["check".into()];
+        let mut words = command.split_whitespace();
+        args.push(
+            common::repo()
+                .join("models/spatial")
+                .join(words.next().unwrap())
+                .display()
+                .to_string(),
+        );
+        let mut picture = None;
+        while let Some(w) = words.next() {
+            if w == "--svg" {
+                let name = words.next().unwrap().rsplit('/').next().unwrap().to_string();
+                picture = Some(name.clone());
+                args.extend(["--svg".into(), dir.path().join(name).display().to_string()]);
+            } else {
+                args.push(w.to_string());
+            }
+        }
+        args.extend(["--json".into(), "-".into()]);
+        let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        ok(&o);
+        let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(r["grasp"]["force_closure"], true, "{command}");
+        let picture = picture.expect("the command writes a picture");
+        assert!(common::repo()
+            .join("models/spatial/gallery")
+            .join(&picture)
+            .is_file());
+        assert!(dir.path().join(&picture).is_file());
+    }
+}
