@@ -444,7 +444,7 @@ pub fn render_spatial_svg(p: &SpatialPicture) -> String {
         )
         .add(
             text(
-                &clean(&p.title),
+                &fit(&clean(&p.title), width - 2.0 * PAD, TITLE_FONT),
                 width / 2.0,
                 PAD + TITLE_FONT,
                 TITLE_FONT,
@@ -476,6 +476,34 @@ pub fn render_spatial_svg(p: &SpatialPicture) -> String {
     let legend_top = grid_top + 2.0 * (VIEW + CAPTION_FONT + 8.0) + PAD;
     doc = doc.add(draw_legend(&legend, legend_top));
     doc.to_string()
+}
+
+/// `s` shortened to fit `width` pixels at `font` (0.65 em a character: bold titles run a little
+/// wider than body text): a title `NAME: rest` loses the middle of its name to an ellipsis first
+/// (a dataset's `partnet_<hash>` names are long, the verdict after them matters), then the end
+/// of the rest.
+fn fit(s: &str, width: Real, font: Real) -> String {
+    let max = (width / (0.65 * font)).floor().max(1.0) as usize;
+    let chars: Vec<char> = s.chars().collect();
+    let n = chars.len();
+    if n <= max {
+        return s.to_string();
+    }
+    if let Some(colon) = s.find(": ").map(|b| s[..b].chars().count()) {
+        let rest = n - colon;
+        if rest + 9 <= max {
+            let keep = max - rest - 1;
+            let head = keep.div_ceil(2);
+            let tail = keep - head;
+            let mut out: String = chars[..head].iter().collect();
+            out.push('…');
+            out.extend(&chars[colon - tail..]);
+            return out;
+        }
+    }
+    let mut out: String = chars[..max - 1].iter().collect();
+    out.push('…');
+    out
 }
 
 /// Text without characters XML forbids.
@@ -1199,6 +1227,16 @@ mod tests {
         assert!(!hidden(&flats, x, y, d, eps));
         let (x, y, d) = depth(&p.contacts[1]);
         assert!(hidden(&flats, x, y, d, eps));
+    }
+
+    #[test]
+    fn a_long_title_loses_the_middle_of_its_name() {
+        let t = "partnet_34d5ae6e2a4ab7f63321831d2245cf06: force closure, Q = 0.0558, mu = 0.5";
+        let f = fit(t, 0.65 * 16.0 * 50.0 + 1.0, 16.0);
+        assert_eq!(f.chars().count(), 50, "{f}");
+        assert!(f.starts_with("partne") && f.contains('…'), "{f}");
+        assert!(f.ends_with(": force closure, Q = 0.0558, mu = 0.5"), "{f}");
+        assert_eq!(fit("short", 500.0, 16.0), "short");
     }
 
     #[test]
