@@ -128,7 +128,10 @@ fn drawn_bodies(posed: &PosedSpatial<'_>, budget: usize) -> (Vec<PictureMesh>, R
                 triangles: cluster(&b.triangles, cell),
             })
             .collect();
-        if decimated.iter().map(|b| b.triangles.len()).sum::<usize>() <= budget || !(cell > 0.0) {
+        if decimated.iter().map(|b| b.triangles.len()).sum::<usize>() <= budget
+            || cell.is_nan()
+            || cell <= 0.0
+        {
             return (decimated, cell);
         }
         cell *= 1.25;
@@ -564,8 +567,7 @@ fn creases(triangles: &[Triangle], weld: Real) -> (Vec<[bool; 3]>, bool) {
                 .unwrap_or_else(Vector3::zeros)
         })
         .collect();
-    let mut edges: HashMap<((i64, i64, i64), (i64, i64, i64)), Vec<(usize, usize)>> =
-        HashMap::new();
+    let mut edges: HashMap<(CornerKey, CornerKey), Vec<(usize, usize)>> = HashMap::new();
     for (i, t) in triangles.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (key(&t[k]), key(&t[(k + 1) % 3]));
@@ -613,8 +615,11 @@ fn creases(triangles: &[Triangle], weld: Real) -> (Vec<[bool; 3]>, bool) {
 /// left out.
 const CLOSED_SHARE: Real = 0.9;
 
+/// A corner's position rounded to a grid, which names it among the triangles.
+type CornerKey = (i64, i64, i64);
+
 /// A corner's key for [`creases`], rounded to `weld`.
-fn self_key(p: &Point3, weld: Real) -> (i64, i64, i64) {
+fn self_key(p: &Point3, weld: Real) -> CornerKey {
     let c = p.coords / weld;
     (c.x.round() as i64, c.y.round() as i64, c.z.round() as i64)
 }
@@ -633,7 +638,7 @@ fn refine(t: &Triangle, flags: [bool; 3], max_edge: Real, out: &mut Vec<Piece>) 
         let k = (0..3)
             .max_by(|&a, &b| e[a].total_cmp(&e[b]))
             .expect("three edges");
-        if !(e[k] > max_edge) {
+        if e[k].is_nan() || e[k] <= max_edge {
             out.push((t, f));
             continue;
         }
@@ -778,6 +783,17 @@ fn draw_view(
             .set("stroke-width", 1),
     );
     let flats = flats(view, frame, pieces);
+    g = g.add(draw_mesh(&flats, size));
+    g = g.add(draw_axes(p, view, frame, size));
+    g = g.add(draw_contacts(p, view, frame, size, &flats));
+    if let Some(bar) = scale_bar(frame) {
+        g = g.add(bar);
+    }
+    g
+}
+
+/// A view's triangles and crease lines, painter-sorted.
+fn draw_mesh(flats: &[Flat], size: Real) -> Group {
     // Each triangle is stroked in its own fill colour, so that anti-aliased seams between
     // neighbours do not show the background through the surface.
     let mut mesh = Group::new()
@@ -851,7 +867,11 @@ fn draw_view(
     if !d.is_empty() {
         mesh = mesh.add(Path::new().set("d", d).set("class", "e"));
     }
-    g = g.add(mesh);
+    mesh
+}
+
+/// A view's joint axes: dash-dotted lines through the anchors.
+fn draw_axes(p: &SpatialPicture, view: &View, frame: &Frame, size: Real) -> Group {
     let mut axes = Group::new().set("class", "axes");
     for a in &p.axes {
         if !(finite(&a.anchor) && a.axis.iter().all(|c| c.is_finite())) {
@@ -879,7 +899,18 @@ fn draw_view(
             axes = axes.add(arrow_head(from, to, "#222222", 6.0));
         }
     }
-    g = g.add(axes);
+    axes
+}
+
+/// A view's contacts: dots, push arrows and labels, hollow and dashed where a drawn triangle is
+/// in front.
+fn draw_contacts(
+    p: &SpatialPicture,
+    view: &View,
+    frame: &Frame,
+    size: Real,
+    flats: &[Flat],
+) -> Group {
     let eps = 0.01 * size + 2.0 * p.decimation_cell;
     let mut contacts = Group::new().set("class", "contacts");
     for (k, c) in p.contacts.iter().enumerate() {
@@ -888,7 +919,7 @@ fn draw_view(
         }
         let colour = PALETTE[k % PALETTE.len()];
         let (x, y, d) = view.project(&c.point);
-        let behind = hidden(&flats, x, y, d, eps);
+        let behind = hidden(flats, x, y, d, eps);
         let tip = frame.map(x, y);
         let tail3 = c.point - c.normal * ARROW * size;
         let (tx, ty, _) = view.project(&tail3);
@@ -937,11 +968,7 @@ fn draw_view(
             .set("font-weight", "bold"),
         );
     }
-    g = g.add(contacts);
-    if let Some(bar) = scale_bar(frame) {
-        g = g.add(bar);
-    }
-    g
+    contacts
 }
 
 /// Pixels with one decimal (the triangles: a tenth of a pixel is below what any viewer shows,

@@ -40,9 +40,14 @@ pub fn check_summary(r: &SpatialReport) -> String {
         "torques about O = {}, the root body's area centroid, divided by the torque scale",
         triple(&m.reference_point, 4)
     ));
-    let Some(g) = &r.grasp else {
-        return out;
-    };
+    if let Some(g) = &r.grasp {
+        grasp_lines(g, &mut line);
+    }
+    out
+}
+
+/// The contacts and the method table of a check's grasp.
+fn grasp_lines(g: &super::report::SpatialGraspReport, line: &mut impl FnMut(String)) {
     for c in &g.contacts {
         let path = if c.path.is_empty() {
             "the root".to_string()
@@ -133,5 +138,4 @@ pub fn check_summary(r: &SpatialReport) -> String {
             "DISAGREE"
         }
     ));
-    out
 }

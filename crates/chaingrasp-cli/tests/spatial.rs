@@ -311,7 +311,13 @@ fn the_spatial_gallery_commands_show_force_closure_grasps() {
         let mut picture = None;
         while let Some(w) = words.next() {
             if w == "--svg" {
-                let name = words.next().unwrap().rsplit('/').next().unwrap().to_string();
+                let name = words
+                    .next()
+                    .unwrap()
+                    .rsplit('/')
+                    .next()
+                    .unwrap()
+                    .to_string();
                 picture = Some(name.clone());
                 args.extend(["--svg".into(), dir.path().join(name).display().to_string()]);
             } else {

@@ -29,6 +29,9 @@ self_cell::self_cell!(
     }
 );
 
+/// Two float64 arrays of shape (k, 3).
+type Rows3<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
 /// What a `SpatialModel` pickles as, tagged so a pickle of another version is refused.
 const PICKLE_FORMAT: &str = "chaingrasp.SpatialModel/1";
 
@@ -316,7 +319,7 @@ impl SpatialModel {
     /// The joints' unit axes and anchors in the world at the configuration: two float64 arrays
     /// of shape (k, 3), row j the joint `joints[j]`.
     #[getter]
-    fn axes<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>) {
+    fn axes<'py>(&self, py: Python<'py>) -> Rows3<'py> {
         let posed = &self.p().posed;
         let a: Vec<[f64; 3]> = posed.axes.iter().map(|v| [v.x, v.y, v.z]).collect();
         let q: Vec<[f64; 3]> = posed.anchors.iter().map(|p| [p.x, p.y, p.z]).collect();
@@ -326,11 +329,7 @@ impl SpatialModel {
     /// The sampled surface of one body (name or number) at the model's configuration:
     /// `(points, normals)`, two float64 arrays of shape (k, 3) in the world frame; normals are
     /// inward unit normals. Row i is the sample `BODY:i` of `check` and of the report.
-    fn surface<'py>(
-        &self,
-        py: Python<'py>,
-        body: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+    fn surface<'py>(&self, py: Python<'py>, body: &Bound<'py, PyAny>) -> PyResult<Rows3<'py>> {
         let b = self.body(body)?;
         let p = self.p();
         let r = p.samples.ranges[b].clone();
