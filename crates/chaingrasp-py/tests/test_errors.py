@@ -61,8 +61,10 @@ def test_bad_model_files_raise_model_error_with_the_cli_message(tmp_path, case):
     args, command, given = materialize(case, tmp_path)
     assert command == "analyze"
     expected = cli_error("analyze", *args)
+    # A case about the planar loader's refusals names the geometry, as Python's load does.
+    geometry = args[args.index("--geometry") + 1] if "--geometry" in args else None
     with pytest.raises(chaingrasp.ModelError) as e:
-        chaingrasp.analyze(chaingrasp.load(given))
+        chaingrasp.analyze(chaingrasp.load(given, geometry=geometry))
     assert str(e.value) == expected
     assert isinstance(e.value, ValueError)
 
