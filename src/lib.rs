@@ -76,8 +76,11 @@
 //!     the hull and LP verdicts compared on random grasps.
 //! 12. [`report`]: the JSON report ([`analysis_report`]).
 //! 13. [`summary`], [`render`]: the report's text summary, and the SVG picture.
-//! 14. [`experiment`]: YAML sweeps, their runs and result rows.
-//! 15. [`plot`]: the plots of experiment results (`summary.svg`).
+//! 14. `spatial::report`, `spatial::summary`, `spatial::render`, `spatial::check`: a spatial
+//!     grasp's report (`docs/report-v2.md`, sharing report-v1's hull and LP objects), its text,
+//!     its picture, and a given grasp checked with all three.
+//! 15. [`experiment`]: YAML sweeps, their runs and result rows.
+//! 16. [`plot`]: the plots of experiment results (`summary.svg`).
 //!
 //! The library never prints and never touches the file system except to read the model and
 //! experiment files it is asked to load; the `chaingrasp` command line (`crates/chaingrasp-cli`)

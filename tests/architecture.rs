@@ -640,7 +640,7 @@ fn stage_order(lib: &str) -> Vec<Vec<String>> {
         if number.is_empty() || !number.chars().all(|c| c.is_ascii_digit()) {
             continue;
         }
-        let head = text.split_once(':').map_or(text, |(h, _)| h);
+        let head = text.split_once(": ").map_or(text, |(h, _)| h);
         let names: Vec<String> = head
             .split('`')
             .skip(1)
@@ -787,15 +787,26 @@ fn no_stage_imports_a_later_one() {
             "module `{m}` is in the stage order of src/lib.rs {times} times; give it one place"
         );
     }
+    let submodules: BTreeSet<String> = krate
+        .module_file
+        .keys()
+        .filter(|m| m.len() > 1)
+        .map(|m| m.join("::"))
+        .collect();
     for l in &listed {
         assert!(
-            declared.contains(*l),
+            declared.contains(*l) || submodules.contains(*l),
             "the stage order names `{l}`, which src/lib.rs does not declare"
         );
     }
+    // A file's stage is that of the longest module path the order names: `spatial` for the
+    // spatial stages, `spatial::report` for a submodule that the order places later.
     let stage = |file: &str| -> Option<usize> {
-        let m = krate.top_module(file)?;
-        order.iter().position(|s| s.contains(&m))
+        let (_, module) = krate.files.iter().find(|(f, _)| f == file)?;
+        (1..=module.len()).rev().find_map(|k| {
+            let name = module[..k].join("::");
+            order.iter().position(|s| s.contains(&name))
+        })
     };
     let edges = krate.edges();
     assert!(
@@ -803,7 +814,18 @@ fn no_stage_imports_a_later_one() {
         "only {} imports between files were found: the reader lost its way",
         edges.len()
     );
-    let back: Vec<String> = back_imports(&edges, &stage)
+    // A module's own file re-exporting its submodules' items is the container listing its
+    // contents, not a dependency on a later stage.
+    let module_of = |file: &str| krate.files.iter().find(|(f, _)| f == file).map(|(_, m)| m);
+    let uses: Vec<Edge> = edges
+        .iter()
+        .filter(|e| match (module_of(&e.from), module_of(&e.to)) {
+            (Some(a), Some(b)) => !(b.len() > a.len() && b.starts_with(a)),
+            _ => true,
+        })
+        .cloned()
+        .collect();
+    let back: Vec<String> = back_imports(&uses, &stage)
         .iter()
         .map(|e| {
             format!(

@@ -79,6 +79,34 @@ pub enum SpatialError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A contact written `BODY:INDEX` names no sample, or one an earlier contact named. The
+    /// message starts with the text in quotes, so a front end can put the option's name before
+    /// it (`--contact 'lid:9': ...`).
+    #[error("'{text}': {reason}")]
+    Contact {
+        /// The contact as written.
+        text: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// More contacts on a body than it has samples a finger reaches: no fingers can take the
+    /// grasp.
+    #[error(
+        "{}: body '{body}': {}, but only {reachable} of its surface samples are reachable at \
+         this configuration (docs/spatial.md §7)",
+        file.display(),
+        contacts_on(*.contacts)
+    )]
+    TooManyContacts {
+        /// The URDF file.
+        file: PathBuf,
+        /// The body.
+        body: String,
+        /// The contacts asked for on it.
+        contacts: usize,
+        /// Its reachable samples.
+        reachable: usize,
+    },
     /// A setting or an argument is out of range (a spacing, a friction coefficient, a joint
     /// value, a contact index).
     #[error("{name}: {value} is not allowed: {reason}")]
@@ -90,6 +118,11 @@ pub enum SpatialError {
         /// What is allowed.
         reason: String,
     },
+}
+
+/// `1 contact on it`, `3 contacts on it`.
+fn contacts_on(n: usize) -> String {
+    format!("{n} contact{} on it", if n == 1 { "" } else { "s" })
 }
 
 impl SpatialError {

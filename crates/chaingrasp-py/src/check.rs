@@ -2,7 +2,7 @@
 //! (`chaingrasp check`), on the stages the model prepared once.
 
 use crate::analysis::{contacts as contact_list, Contact};
-use crate::model::{Model, PreparedCell, Stage, TableKey};
+use crate::model::{model_arg, Model, PreparedCell, Stage, TableKey};
 use crate::{options, work, Failure};
 use chaingrasp::closure::clearly_not_force_closure;
 use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings, Wrenches};
@@ -298,16 +298,26 @@ fn none_is_absent(v: Option<Bound<'_, PyAny>>) -> Option<Bound<'_, PyAny>> {
 /// `torque_scale`: "auto" or a positive number (None: the library's defaults). The model keeps
 /// Ω and the wrench table per μ and torque scale, so repeated calls build them once. Raises
 /// `SettingsError` for an empty list or a contact that names no boundary point.
+///
+/// On a `SpatialModel` it returns a `SpatialCheck` (contacts `"BODY:INDEX"` or `(body, index)`,
+/// index among the body's surface samples), decided by the hull within its facet budget and by
+/// the LP.
 #[pyfunction]
 #[pyo3(signature = (model, contacts, mu=None, torque_scale=None))]
-pub fn check(
-    py: Python<'_>,
-    model: &Bound<'_, Model>,
-    contacts: &Bound<'_, PyAny>,
-    mu: Option<Bound<'_, PyAny>>,
-    torque_scale: Option<Bound<'_, PyAny>>,
-) -> PyResult<Check> {
+pub fn check<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyAny>,
+    contacts: &Bound<'py, PyAny>,
+    mu: Option<Bound<'py, PyAny>>,
+    torque_scale: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let (mu, torque_scale) = (none_is_absent(mu), none_is_absent(torque_scale));
+    if let Ok(spatial) = model.cast::<crate::spatial::SpatialModel>() {
+        let texts = grasp_texts(contacts, "contacts")?;
+        let c = crate::spatial::check(py, spatial, texts, mu, torque_scale)?;
+        return Ok(Bound::new(py, c)?.into_any());
+    }
+    let model = model_arg(model)?;
     let m = model.get();
     let texts = grasp_texts(contacts, "contacts")?;
     let (key, adjust) = table_options(mu.as_ref(), torque_scale.as_ref())?;
@@ -324,7 +334,7 @@ pub fn check(
         }
         Ok((stage, grasp, not_closure, hull))
     })?;
-    Ok(Check {
+    let c = Check {
         mu: stage.settings.mu(),
         closure: stage.settings.search().closure().clone(),
         stage,
@@ -335,7 +345,8 @@ pub fn check(
         model: model.clone().unbind(),
         mu_arg: mu.map(Bound::unbind),
         torque_scale_arg: torque_scale.map(Bound::unbind),
-    })
+    };
+    Ok(Bound::new(py, c)?.into_any())
 }
 
 /// Decides many grasps by the convex hull at once (for learning pipelines that score thousands):
