@@ -506,9 +506,9 @@ mod tests {
         let mask: Vec<bool> = (0..boundary.len()).map(|i| i % 3 != 0).collect();
         let covered = Covered::new(&boundary, &mask);
         let curves = covered.curves().unwrap();
-        for i in 0..boundary.len() {
-            assert_eq!(covered.reachable(i), mask[i]);
-            assert_eq!(curves.reachable(i), mask[i]);
+        for (i, &m) in mask.iter().enumerate() {
+            assert_eq!(covered.reachable(i), m);
+            assert_eq!(curves.reachable(i), m);
             assert_eq!(curves.next(i), boundary.points()[i].neighbors[1]);
             assert_eq!(covered.neighbors(i), surface.neighbors(i));
         }

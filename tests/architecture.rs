@@ -607,12 +607,6 @@ impl Crate {
         }
         out.into_iter().collect()
     }
-
-    /// The stage of a file: its top-level module (`None` for the crate root).
-    fn top_module(&self, file: &str) -> Option<String> {
-        let (_, module) = self.files.iter().find(|(f, _)| f == file)?;
-        module.first().cloned()
-    }
 }
 
 // ---------------------------------------------------------------------------------------------
