@@ -373,13 +373,46 @@ pub struct LatticeBodyReport {
 }
 
 fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveReport {
+    let weakest = a
+        .weakest_region()
+        .map_or(0.0, |k| boundary_fraction(&a.boundary, &a.regions[k]));
+    let bodies = a.posed.model().bodies();
+    objective_report_of(
+        ObjectiveParts {
+            min_quality: a.min_quality,
+            floor_base: a.floor_base,
+            floor_starts: a.floor_starts.as_ref(),
+            algorithm1_quality: a.algorithm1_quality,
+            region_search: a.region_search.as_ref(),
+            weakest,
+        },
+        settings,
+        &|b| bodies[b].name.clone(),
+    )
+}
+
+/// What [`objective_report_of`] reads of an analysis of either geometry.
+pub(crate) struct ObjectiveParts<'a> {
+    pub(crate) min_quality: Option<Real>,
+    pub(crate) floor_base: Option<FloorBase>,
+    pub(crate) floor_starts: Option<&'a crate::analysis::FloorStarts>,
+    pub(crate) algorithm1_quality: Option<Real>,
+    pub(crate) region_search: Option<&'a crate::analysis::RegionSearchReport>,
+    /// The weakest region's share (0 without regions).
+    pub(crate) weakest: Real,
+}
+
+/// The `objective` object of an analysis of either geometry; `body_name` names body `b`.
+pub(crate) fn objective_report_of(
+    a: ObjectiveParts<'_>,
+    settings: &AnalysisSettings,
+    body_name: &dyn Fn(usize) -> String,
+) -> ObjectiveReport {
     let (floor_source, floor_ratio) = match settings.floor() {
         QualityFloor::Ratio(r) => ("ratio", Some(r)),
         QualityFloor::Absolute(_) => ("absolute", None),
     };
-    let weakest = a
-        .weakest_region()
-        .map_or(0.0, |k| boundary_fraction(&a.boundary, &a.regions[k]));
+    let weakest = a.weakest;
     ObjectiveReport {
         name: settings.objective().label(),
         floor: a.min_quality,
@@ -389,7 +422,7 @@ fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveR
             FloorBase::Algorithm1 => "algorithm1",
             FloorBase::StartsMedian => "starts_median",
         }),
-        floor_starts: a.floor_starts.as_ref().map(|f| FloorStartsReport {
+        floor_starts: a.floor_starts.map(|f| FloorStartsReport {
             seeds: f.runs.iter().map(|r| r.seed).collect(),
             qualities: f
                 .runs
@@ -399,7 +432,7 @@ fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveR
             median_quality: f.median(),
         }),
         algorithm1_quality: a.algorithm1_quality,
-        search: a.region_search.as_ref().map(|r| {
+        search: a.region_search.map(|r| {
             let bound = r.lattice.as_ref().map(|l| l.bound);
             SearchEvidenceReport {
                 candidates: r.candidates,
@@ -416,7 +449,7 @@ fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveR
                         .iter()
                         .map(|b| {
                             (
-                                a.posed.model().bodies()[b.body].name.clone(),
+                                body_name(b.body),
                                 LatticeBodyReport {
                                     points: b.points,
                                     gap: b.gap,
@@ -440,7 +473,7 @@ fn objective_report(a: &Analysis<'_>, settings: &AnalysisSettings) -> ObjectiveR
     }
 }
 
-fn region_basis_report(b: &RegionBasisInfo) -> RegionBasisReport {
+pub(crate) fn region_basis_report(b: &RegionBasisInfo) -> RegionBasisReport {
     let (kind, rows, of, facets) = match *b {
         RegionBasisInfo::FullHull => ("full_hull", None, None, None),
         RegionBasisInfo::SubPolytope { rows, of, facets } => {
@@ -820,22 +853,7 @@ pub fn analysis_report(
     settings: &AnalysisSettings,
     with_timings: bool,
 ) -> Report {
-    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
-    let t = &a.timings;
-    let timings = with_timings.then(|| {
-        BTreeMap::from([
-            ("load", ms(t.setup)),
-            ("synthesis", ms(t.synthesis)),
-            ("objective", ms(t.objective)),
-            ("icr", ms(t.icr)),
-            ("lp", ms(t.lp)),
-            ("verify", ms(t.verify)),
-            (
-                "total",
-                ms(t.setup + t.synthesis + t.objective + t.icr + t.lp + t.verify),
-            ),
-        ])
-    });
+    let timings = with_timings.then(|| timings_ms(&a.timings));
     Report {
         schema: SCHEMA,
         model: model_report(&a.posed, &a.boundary),
@@ -903,6 +921,23 @@ pub fn analysis_report(
         verification: a.verification.as_ref().map(verification_report),
         timings_ms: timings,
     }
+}
+
+/// The `timings_ms` object: each stage's wall time and their total, in milliseconds.
+pub(crate) fn timings_ms(t: &crate::analysis::Timings) -> BTreeMap<&'static str, Real> {
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    BTreeMap::from([
+        ("load", ms(t.setup)),
+        ("synthesis", ms(t.synthesis)),
+        ("objective", ms(t.objective)),
+        ("icr", ms(t.icr)),
+        ("lp", ms(t.lp)),
+        ("verify", ms(t.verify)),
+        (
+            "total",
+            ms(t.setup + t.synthesis + t.objective + t.icr + t.lp + t.verify),
+        ),
+    ])
 }
 
 /// The verification object.

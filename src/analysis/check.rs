@@ -7,7 +7,7 @@ use crate::closure::{
 };
 use crate::math::Real;
 use crate::model::PlanarModel;
-use crate::surface::ContactSurface;
+use crate::surface::{ContactSurface, ContactWrenches};
 use crate::wrench::WrenchTable;
 
 /// Why a contact written `BODY:INDEX` names no boundary point. The message starts with the text
@@ -224,8 +224,8 @@ pub fn check_many(
 /// The LP test of a grasp whose hull analysis is `hull`, with the ray quality measured along the
 /// normal of the hull's closest facet: the LP half of [`check_grasp`], and what [`analyze`]
 /// reports beside the final grasp's hull.
-pub(super) fn lp_beside_hull(
-    table: &WrenchTable,
+pub(super) fn lp_beside_hull<W: ContactWrenches + ?Sized>(
+    table: &W,
     grasp: &[usize],
     hull: &HullAnalysis,
     closure: &ClosureSettings,

@@ -6,17 +6,22 @@
 mod check;
 mod pipeline;
 mod settings;
+mod spatial;
 
 pub use check::{
     check_grasp, check_many, contacts_too_close, parse_contact, parse_grasp, ContactError,
     GraspCheck,
 };
+pub(crate) use pipeline::analyze_shared;
 pub use pipeline::{
-    analyze, analyze_observed, analyze_prepared, prepare, Analysis, FloorBase, FloorRun,
-    FloorStarts, Prepared, Progress, RegionBasisInfo, RegionSearchReport, Timings,
+    analyze, analyze_observed, analyze_prepared, prepare, weakest_region, Analysis, FloorBase,
+    FloorRun, FloorStarts, Outcome, Prepared, Progress, RegionBasisInfo, RegionSearchReport,
+    Timings,
 };
-pub(crate) use pipeline::{analyze_shared, Outcome};
 pub use settings::{
     AnalysisError, AnalysisSettings, AnalysisSettingsBuilder, ContactSpec, Objective, QualityFloor,
     DEFAULT_QUALITY_CANDIDATES, DEFAULT_REGION_CANDIDATES, FLOOR_SEEDS,
+};
+pub use spatial::{
+    analyze_spatial, analyze_spatial_observed, analyze_spatial_prepared, SpatialAnalysis,
 };

@@ -16,7 +16,7 @@ use crate::regions::{
     ball_regions, boundary_fraction, contact_regions, verify_regions_observed, ContactRegion,
     RegionRule, Verification,
 };
-use crate::surface::BodyGraph;
+use crate::surface::{BodyGraph, ContactSurface, ContactWrenches};
 use crate::synthesis::{
     find_grasp, improve_grasp, ContactPlan, Improvement, SearchOutcome, SearchSettings,
 };
@@ -130,14 +130,18 @@ impl FloorStarts {
     /// answer does not depend on how many). `known` is a run already made with `settings` (the
     /// analysis's own seed), taken as it is when its seed is one of them: Algorithm 1 is
     /// deterministic.
-    pub fn new(
-        table: &WrenchTable,
-        boundary: &Boundary,
+    pub fn new<S, W>(
+        table: &W,
+        boundary: &S,
         plan: &ContactPlan,
         settings: &SearchSettings,
         known: Option<&SearchOutcome>,
         threads: usize,
-    ) -> FloorStarts {
+    ) -> FloorStarts
+    where
+        S: ContactSurface + ?Sized,
+        W: ContactWrenches,
+    {
         let seeds: Vec<u64> = FLOOR_SEEDS.collect();
         let run = |seed: u64| {
             let found =
@@ -248,10 +252,10 @@ pub struct RegionSearchReport {
     pub rate: Real,
 }
 
-fn basis_info(
+fn basis_info<W: ContactWrenches>(
     basis: &RegionBasis,
     full: bool,
-    table: &WrenchTable,
+    table: &W,
     grasp: &[usize],
 ) -> RegionBasisInfo {
     if full {
@@ -268,15 +272,19 @@ fn basis_info(
 /// The regions of the grasp the search settled on, for the objectives that do not choose the
 /// grasp for its regions: Algorithm 2 on the whole hull when it was built; on long chains
 /// (no hull) the best sub-polytope (`docs/regions.md` §3), falling back to balls.
-fn regions_of_grasp(
-    table: &WrenchTable,
-    boundary: &Boundary,
+fn regions_of_grasp<S, W>(
+    table: &W,
+    boundary: &S,
     search: &SearchOutcome,
     rule: RegionRule,
     floor: Real,
     basis: &BasisSettings,
     closure: &ClosureSettings,
-) -> (Vec<ContactRegion>, RegionBasisInfo) {
+) -> (Vec<ContactRegion>, RegionBasisInfo)
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
     if search.hull.method == HullMethod::Qhull {
         let r = contact_regions(table, boundary, &search.grasp, &search.hull, rule, floor);
         return (r, RegionBasisInfo::FullHull);
@@ -325,24 +333,30 @@ impl Analysis<'_> {
     /// The weakest region: the smallest share of its body's boundary (fewest points on a tie),
     /// which sets how far a finger may land off target.
     pub fn weakest_region(&self) -> Option<usize> {
-        let f = self.region_fractions();
-        (0..self.regions.len()).min_by(|&a, &b| {
-            f[a].total_cmp(&f[b]).then(
-                self.regions[a]
-                    .indices
-                    .len()
-                    .cmp(&self.regions[b].indices.len()),
-            )
-        })
+        weakest_region(&self.boundary, &self.regions)
     }
 
     /// `Some(Q)` when the grasp is force-closure but its quality is below an absolute floor, so
     /// that no region can carry the guarantee; `--objective regions` or `quality` may reach it.
     pub fn below_floor(&self) -> Option<Real> {
-        let q = self.search.hull.quality?;
-        let floor = self.min_quality?;
-        (self.search.found && self.regions.is_empty() && q < floor).then_some(q)
+        below_floor(&self.search, self.min_quality, &self.regions)
     }
+}
+
+/// The weakest of `regions` on `surface`: the smallest share of its body's measure (fewest
+/// samples on a tie), which sets how far a finger may land off target.
+pub fn weakest_region<S: ContactSurface + ?Sized>(
+    surface: &S,
+    regions: &[ContactRegion],
+) -> Option<usize> {
+    let f: Vec<Real> = regions
+        .iter()
+        .map(|r| boundary_fraction(surface, r))
+        .collect();
+    (0..regions.len()).min_by(|&a, &b| {
+        f[a].total_cmp(&f[b])
+            .then(regions[a].indices.len().cmp(&regions[b].indices.len()))
+    })
 }
 
 /// The posed model, `Ω`, the wrench map and the wrench table: what every stage after the model
@@ -393,15 +407,18 @@ struct ObjectiveOutcome {
 
 /// Runs the objective on Algorithm 1's grasp at the quality floor: nothing for
 /// [`Objective::First`], the hill climb on `Q`, or the region search.
-fn apply_objective(
-    p: &Prepared<'_>,
+fn apply_objective<S, W>(
+    (boundary, table): (&S, &W),
     search: &mut SearchOutcome,
     settings: &AnalysisSettings,
     (floor, floor_starts): (Real, Option<&FloorStarts>),
     observe: &mut dyn FnMut(Progress),
-) -> ObjectiveOutcome {
+) -> ObjectiveOutcome
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
     let closure = &settings.search.closure;
-    let (table, boundary) = (&p.table, &p.boundary);
     let mut out = ObjectiveOutcome::default();
     match settings.objective {
         Objective::First => {}
@@ -491,19 +508,23 @@ fn apply_objective(
 
 /// The floor, the regions and where they came from: none when no grasp was found or its `Q` is
 /// below an absolute floor.
-fn final_regions(
-    p: &Prepared<'_>,
+fn final_regions<S, W>(
+    (boundary, table): (&S, &W),
     search: &SearchOutcome,
     settings: &AnalysisSettings,
     floor: Option<Real>,
     chosen: Option<(Vec<ContactRegion>, RegionBasisInfo)>,
-) -> (Option<Real>, Vec<ContactRegion>, RegionBasisInfo) {
+) -> (Option<Real>, Vec<ContactRegion>, RegionBasisInfo)
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
     match (search.found, search.hull.quality, floor) {
         (true, Some(q), Some(floor)) if q >= floor * (1.0 - 1e-12) => {
             let (regions, basis) = chosen.unwrap_or_else(|| {
                 regions_of_grasp(
-                    &p.table,
-                    &p.boundary,
+                    table,
+                    boundary,
                     search,
                     settings.rule,
                     floor,
@@ -587,28 +608,63 @@ fn analyze_from<'m>(
     Ok(stages(model, &p, settings, observe, t0)?.into_analysis(p))
 }
 
-/// What the stages after [`prepare`] found: an [`Analysis`] without the prepared model, so that
-/// runs sharing one prepared model (an experiment's rows) borrow it rather than each take a
-/// copy of its boundary and wrench table.
-pub(crate) struct Outcome {
-    pub(crate) plan: ContactPlan,
-    pub(crate) search: SearchOutcome,
-    pub(crate) improvement: Option<Improvement>,
-    pub(crate) initial_hull: HullAnalysis,
-    pub(crate) lp: LpAnalysis,
-    pub(crate) min_quality: Option<Real>,
-    pub(crate) algorithm1_quality: Option<Real>,
-    pub(crate) floor: QualityFloor,
-    pub(crate) floor_base: Option<FloorBase>,
-    pub(crate) floor_starts: Option<FloorStarts>,
-    pub(crate) regions: Vec<ContactRegion>,
-    pub(crate) region_basis: RegionBasisInfo,
-    pub(crate) region_search: Option<RegionSearchReport>,
-    pub(crate) verification: Option<Verification>,
-    pub(crate) timings: Timings,
+/// What the stages after a geometry's preparation found, the same for either geometry: an
+/// [`Analysis`] without the prepared planar model (so that runs sharing one prepared model, an
+/// experiment's rows, borrow it rather than each take a copy of its boundary and wrench table),
+/// and what a spatial analysis found on its prepared model. The fields are [`Analysis`]'s.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The contact plan used.
+    pub plan: ContactPlan,
+    /// The search outcome ([`Analysis::search`]).
+    pub search: SearchOutcome,
+    /// What the quality improvement did, when it ran.
+    pub improvement: Option<Improvement>,
+    /// The hull analysis of the initial grasp.
+    pub initial_hull: HullAnalysis,
+    /// The LP analysis of the final grasp.
+    pub lp: LpAnalysis,
+    /// `q_min` (the floor), when a grasp was found.
+    pub min_quality: Option<Real>,
+    /// `Q` of Algorithm 1's grasp, when one was found.
+    pub algorithm1_quality: Option<Real>,
+    /// Where `min_quality` came from.
+    pub floor: QualityFloor,
+    /// What a ratio floor multiplied.
+    pub floor_base: Option<FloorBase>,
+    /// Algorithm 1 from the seeds [`FLOOR_SEEDS`], for the region search.
+    pub floor_starts: Option<FloorStarts>,
+    /// The ICRs ([`Analysis::regions`]).
+    pub regions: Vec<ContactRegion>,
+    /// Which facets the regions were computed from.
+    pub region_basis: RegionBasisInfo,
+    /// What the region search did, for [`Objective::Regions`].
+    pub region_search: Option<RegionSearchReport>,
+    /// The sampling check, when asked and a grasp was found.
+    pub verification: Option<Verification>,
+    /// Stage timings.
+    pub timings: Timings,
+}
+
+/// `Some(Q)` when the search found a force-closure grasp whose `Q` is below the floor
+/// `min_quality`, so that no region carries the guarantee.
+fn below_floor(
+    search: &SearchOutcome,
+    min_quality: Option<Real>,
+    regions: &[ContactRegion],
+) -> Option<Real> {
+    let q = search.hull.quality?;
+    let floor = min_quality?;
+    (search.found && regions.is_empty() && q < floor).then_some(q)
 }
 
 impl Outcome {
+    /// `Some(Q)` when the grasp is force-closure but its quality is below an absolute floor, so
+    /// that no region can carry the guarantee ([`Analysis::below_floor`]).
+    pub fn below_floor(&self) -> Option<Real> {
+        below_floor(&self.search, self.min_quality, &self.regions)
+    }
+
     /// The analysis of the model this outcome was computed on.
     pub(crate) fn into_analysis(self, p: Prepared<'_>) -> Analysis<'_> {
         let Prepared {
@@ -660,21 +716,36 @@ fn stages(
     t0: Instant,
 ) -> Result<Outcome, AnalysisError> {
     let plan = settings.contacts.plan(model)?;
-    plan.validate(
-        &BodyGraph::planar(model),
-        &p.boundary,
-        p.table.primitives_per_point(),
-    )?;
+    let graph = BodyGraph::planar(model);
+    stages_on(&graph, plan, (&p.boundary, &p.table), settings, observe, t0)
+}
+
+/// The stages after the geometry's preparation, on any sample set and its wrenches (the geometry
+/// seam, `ARCHITECTURE.md`): the contact plan checked against `graph`, Algorithm 1, the floor, the
+/// objective, the regions, the LP beside the hull and the sampling check, timed from `t0`.
+pub(crate) fn stages_on<S, W>(
+    graph: &BodyGraph,
+    plan: ContactPlan,
+    (boundary, table): (&S, &W),
+    settings: &AnalysisSettings,
+    observe: &mut dyn FnMut(Progress),
+    t0: Instant,
+) -> Result<Outcome, AnalysisError>
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
+    plan.validate(graph, boundary, table.primitives_per_point())?;
     let t1 = Instant::now();
-    let mut search = find_grasp(&p.table, &p.boundary, &plan, &settings.search);
+    let mut search = find_grasp(table, boundary, &plan, &settings.search);
     let t_algorithm1 = Instant::now();
     let closure = &settings.search.closure;
     // The region search's floor and starts come from fixed seeds; the other objectives keep the
     // paper's floor, `R·Q` of the grasp they start from.
     let floor_starts = (settings.objective == Objective::Regions && search.found).then(|| {
         FloorStarts::new(
-            &p.table,
-            &p.boundary,
+            table,
+            boundary,
             &plan,
             &settings.search,
             Some(&search),
@@ -694,7 +765,7 @@ fn stages(
     let algorithm1_quality = search.hull.quality.filter(|_| search.found);
     let objective = match (search.found, floor) {
         (true, Some(floor)) => apply_objective(
-            p,
+            (boundary, table),
             &mut search,
             settings,
             (floor, floor_starts.as_ref()),
@@ -706,18 +777,23 @@ fn stages(
     // The search hands on the first grasp's hull when it built it.
     let initial_hull = search.initial_hull.clone().unwrap_or_else(|| {
         hull_analysis(
-            Wrenches::new(&p.table.grasp_primitives(&search.initial), p.table.dim()),
+            Wrenches::new(&table.grasp_primitives(&search.initial), table.dim()),
             closure,
         )
     });
-    let (min_quality, regions, region_basis) =
-        final_regions(p, &search, settings, floor, objective.regions);
+    let (min_quality, regions, region_basis) = final_regions(
+        (boundary, table),
+        &search,
+        settings,
+        floor,
+        objective.regions,
+    );
     let t3 = Instant::now();
-    let lp = lp_beside_hull(&p.table, &search.grasp, &search.hull, closure);
+    let lp = lp_beside_hull(table, &search.grasp, &search.hull, closure);
     let t4 = Instant::now();
     let verification = match (settings.verify, min_quality) {
         (n, Some(q)) if n > 0 && !regions.is_empty() => Some(verify_regions_observed(
-            &p.table,
+            table,
             &regions,
             q,
             n,

@@ -29,6 +29,9 @@ pub enum AnalysisError {
     /// that uses it when the range depends on the model (a spacing too fine for a body).
     #[error(transparent)]
     Setting(#[from] SettingError),
+    /// The spatial model: its geometry, configuration or settings (docs/spatial.md).
+    #[error(transparent)]
+    Spatial(#[from] crate::spatial::SpatialError),
     /// Both an absolute floor and a ratio floor were given.
     #[error("min quality and min quality ratio: give one of the two floors, not both")]
     TwoFloors,
@@ -70,10 +73,19 @@ impl ContactSpec {
     /// The plan for a model.
     pub fn plan(&self, model: &PlanarModel) -> Result<ContactPlan, PlanError> {
         let graph = crate::surface::BodyGraph::planar(model);
+        self.plan_on(&graph, || ContactPlan::auto(&graph))
+    }
+
+    /// The plan on `graph`, `auto` giving the geometry's own automatic plan.
+    pub fn plan_on(
+        &self,
+        graph: &crate::surface::BodyGraph,
+        auto: impl FnOnce() -> ContactPlan,
+    ) -> Result<ContactPlan, PlanError> {
         Ok(match self {
-            ContactSpec::Auto => ContactPlan::auto(&graph),
-            ContactSpec::Total(n) => ContactPlan::total(&graph, *n),
-            ContactSpec::PerBody(c) => ContactPlan::explicit(&graph, c)?,
+            ContactSpec::Auto => auto(),
+            ContactSpec::Total(n) => ContactPlan::total(graph, *n),
+            ContactSpec::PerBody(c) => ContactPlan::explicit(graph, c)?,
         })
     }
 }

@@ -43,11 +43,12 @@ pub use render::{
     SpatialPicture, MAX_DRAWN_TRIANGLES,
 };
 pub use report::{
-    check_report, contacts_report, inspect_report, model_report, PoseReport, SpatialBodyReport,
-    SpatialContactReport, SpatialGraspReport, SpatialJointReport, SpatialModelReport,
-    SpatialReport, SpatialSettingsReport, SpatialWrenchSpaceReport, SCHEMA_V2, TANGENT_RULE,
+    analysis_report, check_report, contacts_report, inspect_report, model_report, patches_report,
+    PoseReport, SpatialBodyReport, SpatialContactReport, SpatialGraspReport, SpatialJointReport,
+    SpatialModelReport, SpatialPatchReport, SpatialReport, SpatialSearchSettingsReport,
+    SpatialSettingsReport, SpatialWrenchSpaceReport, SCHEMA_V2, TANGENT_RULE,
 };
-pub use summary::check_summary;
+pub use summary::{analysis_summary, check_summary};
 
 pub use error::SpatialError;
 pub use grasp::{auto_contacts, contact_indices, decide_grasp, GraspDecision, DEFAULT_MAX_FACETS};
@@ -59,8 +60,8 @@ pub use model::{
 pub use reach::{reachability, BodyMeshes};
 pub use shapes::Triangle;
 pub use surface::{
-    default_spacing, sample_surface, SurfaceSamples, DEFAULT_SAMPLES_PER_BODY,
-    DEFAULT_SAMPLES_TOTAL,
+    default_spacing, geodesic_radius, sample_surface, PosedSurface, SurfaceSamples,
+    DEFAULT_SAMPLES_PER_BODY, DEFAULT_SAMPLES_TOTAL,
 };
 pub use wrench::{
     default_torque_scale, tangent_rule, FrictionPyramid, PrimitiveTable, WrenchMap,

@@ -5,6 +5,7 @@ use super::error::SpatialError;
 use super::shapes::{self, normal_of, transformed, Triangle};
 use crate::math::{Isometry3, Point3, Real, Vector3};
 use crate::model::{parse_urdf, resolve_mesh, LoadOptions};
+use crate::surface::BodyGraph;
 use nalgebra::{Translation3, Unit, UnitQuaternion};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -123,6 +124,17 @@ impl SpatialModel {
     /// The wrench space's dimension `6 + DOF` (docs/spatial.md §1).
     pub fn wrench_dim(&self) -> usize {
         6 + self.joints.len()
+    }
+
+    /// The bodies and joints as the contact plan reads them (the geometry seam).
+    pub fn body_graph(&self) -> BodyGraph {
+        let bodies = self
+            .bodies
+            .iter()
+            .map(|b| (b.name.clone(), b.links.clone()))
+            .collect();
+        let joints: Vec<(usize, usize)> = self.joints.iter().map(|j| (j.parent, j.child)).collect();
+        BodyGraph::new(bodies, &joints, self.wrench_dim())
     }
 }
 

@@ -6,8 +6,11 @@ use super::grasp::DEFAULT_MAX_FACETS;
 use super::kinematics::{PosedSpatial, SpatialConfiguration};
 use super::model::SpatialModel;
 use super::reach::{reachability, BodyMeshes};
-use super::surface::{sample_surface, SurfaceSamples};
-use super::wrench::{FrictionPyramid, PrimitiveTable, WrenchMap, DEFAULT_CONE_EDGES};
+use super::surface::{sample_surface, PosedSurface, SurfaceSamples};
+use super::wrench::{
+    default_torque_scale, FrictionPyramid, PrimitiveTable, WrenchMap, DEFAULT_CONE_EDGES,
+};
+use crate::boundary::CoveredPoints;
 use crate::closure::ClosureSettings;
 use crate::math::{Isometry3, Point3, Real};
 use crate::model::{Configuration, ModelError};
@@ -184,6 +187,8 @@ pub struct PreparedSpatial<'m> {
     pub reference: Point3,
     /// The approach clearance used.
     pub clearance: Real,
+    /// Each sample's world position at the configuration.
+    pub world: Vec<Point3>,
 }
 
 /// The joint values of `joints` for `model`, by joint order: a joint `joints` names that the
@@ -255,7 +260,11 @@ pub fn prepare_spatial<'m>(
             map.reference,
         )
     };
+    let world = (0..samples.len())
+        .map(|i| posed.point(samples.body[i], &samples.points[i]))
+        .collect();
     Ok(PreparedSpatial {
+        world,
         posed,
         samples,
         reachable,
@@ -267,6 +276,20 @@ pub fn prepare_spatial<'m>(
 }
 
 impl PreparedSpatial<'_> {
+    /// `Ω` at the configuration through the geometry seam: world distances, fingers
+    /// `finger_width` wide, covered samples unreachable unless `covered` allows them.
+    pub fn surface(&self, covered: CoveredPoints, finger_width: Real) -> PosedSurface<'_> {
+        let reachable = (covered == CoveredPoints::Exclude).then_some(self.reachable.as_slice());
+        PosedSurface::new(&self.samples, &self.world, reachable, finger_width)
+    }
+
+    /// The default finger width (docs/spatial.md §15): an eighth of the model's characteristic
+    /// length, the default torque scale `median_b √(A_b / 4π)`, as the plane takes an eighth
+    /// of its characteristic length (conventions §9).
+    pub fn default_finger_width(&self) -> Real {
+        default_torque_scale(self.posed.model) / 8.0
+    }
+
     /// The body named `name`, or numbered so.
     pub fn body_index(&self, name: &str) -> Option<usize> {
         let bodies = &self.posed.model.bodies;

@@ -6,9 +6,11 @@
 use super::grasp::GraspDecision;
 use super::model::SpatialJointKind;
 use super::prepare::{PreparedSpatial, SpatialSettings};
+use crate::analysis::{AnalysisSettings, SpatialAnalysis};
 use crate::closure::{lp_distance, lp_ray_quality, LpAnalysis, Wrenches};
 use crate::math::{Isometry3, Point3, Real, Vector3};
-use crate::report::{HullReport, LpReport};
+use crate::report::{HullReport, LpReport, ObjectiveReport, RegionBasisReport, VerificationReport};
+use crate::synthesis::SearchMethod;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -32,6 +34,81 @@ pub struct SpatialReport {
     /// The grasp and its verdicts (absent for `inspect`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub grasp: Option<SpatialGraspReport>,
+    /// What the grasp was chosen for, the floor and the region search's evidence (report-v1's
+    /// object; `analyze` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<ObjectiveReport>,
+    /// The patches, one a contact (`analyze` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub icrs: Option<Vec<SpatialPatchReport>>,
+    /// The smallest distance between samples of two different patches (`analyze`, two patches or
+    /// more): at least `settings.finger_width`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub icr_separation: Option<Real>,
+    /// The sampling check (when asked).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verification: Option<VerificationReport>,
+    /// Stage times in milliseconds (the only part that varies between identical runs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timings_ms: Option<BTreeMap<&'static str, Real>>,
+}
+
+/// One patch of `icrs` (docs/spatial.md §14): its samples in the world at the configuration,
+/// enough to rebuild each sample's pyramid (`normal`, `tangent`, `settings.cone_edges`).
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialPatchReport {
+    /// The contact it belongs to (index into `grasp.contacts`).
+    pub contact: usize,
+    /// Body name.
+    pub body: String,
+    /// Indices among the body's samples, the contact's own first, in the order the patch grew.
+    pub indices: Vec<usize>,
+    /// Positions.
+    pub points: Vec<[Real; 3]>,
+    /// Inward unit normals.
+    pub normals: Vec<[Real; 3]>,
+    /// Each pyramid's `t̂₁` (docs/spatial.md §3).
+    pub tangents: Vec<[Real; 3]>,
+    /// The surface area each sample stands for.
+    pub areas: Vec<Real>,
+    /// Their sum, in model units squared.
+    pub area: Real,
+    /// The patch's share of its body's surface area.
+    pub area_fraction: Real,
+    /// How far a finger may slip from the contact over the surface graph and stay in the patch,
+    /// in model units.
+    pub geodesic_radius: Real,
+    /// The same in spacings `h`.
+    pub geodesic_radius_spacings: Real,
+    /// Whether this is the weakest patch (the smallest share).
+    pub weakest: bool,
+}
+
+/// The search's own settings in `settings`, as report-v1 writes them (`analyze` only).
+#[derive(Clone, Debug, Serialize)]
+pub struct SpatialSearchSettingsReport {
+    /// Region rule.
+    pub rule: &'static str,
+    /// Absolute `q_min`, when a grasp was found.
+    pub min_quality: Option<Real>,
+    /// `R`, when the floor is a ratio of `Q`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_quality_ratio: Option<Real>,
+    /// `first`, `quality` or `regions`.
+    pub objective: &'static str,
+    /// Candidate grasps the objective evaluates (absent for `first`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub candidates: Option<usize>,
+    /// Seed.
+    pub seed: u64,
+    /// `paper` or `random`.
+    pub search: &'static str,
+    /// The iteration bound of Algorithm 1.
+    pub max_iterations: usize,
+    /// Covered samples: `exclude` or `allow` (docs/spatial.md §7).
+    pub covered: &'static str,
+    /// The finger width in model units (0: no limit).
+    pub finger_width: Real,
 }
 
 /// A rigid motion: a translation and a unit quaternion `[w, x, y, z]` (`w ≥ 0`).
@@ -150,6 +227,9 @@ pub struct SpatialSettingsReport {
     pub contacts: Option<BTreeMap<String, usize>>,
     /// Relative tolerance of both closure tests.
     pub closure_tolerance: Real,
+    /// The search's settings (`analyze` only), flattened beside the others.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub search: Option<SpatialSearchSettingsReport>,
 }
 
 /// `wrench_space`.
@@ -198,6 +278,19 @@ pub struct SpatialGraspReport {
     /// Why the hull was not enumerated, when it passed the facet budget.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hull_over_budget: Option<String>,
+    /// Grasps Algorithm 1 tried (`analyze` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+    /// Algorithm 1's first grasp (`analyze` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_contacts: Option<Vec<SpatialContactReport>>,
+    /// The hill climb on `Q`, when it ran: `tries`, `accepted`, `quality_before`,
+    /// `quality_after`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub improvement: Option<BTreeMap<&'static str, Real>>,
+    /// Which facets the patches were grown from (`analyze` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub region_basis: Option<RegionBasisReport>,
     /// The LP test, as in report-v1.
     pub lp: LpReport,
 }
@@ -291,6 +384,7 @@ fn settings_report(
         max_hull_dimension: settings.closure().max_hull_dim(),
         contacts,
         closure_tolerance: settings.closure().tolerance(),
+        search: None,
     }
 }
 
@@ -323,6 +417,11 @@ pub fn inspect_report(
         settings: settings_report(prepared, settings, None),
         wrench_space: wrench_space_report(prepared),
         grasp: None,
+        objective: None,
+        icrs: None,
+        icr_separation: None,
+        verification: None,
+        timings_ms: None,
     }
 }
 
@@ -399,7 +498,142 @@ pub fn check_report(
             contacts: contacts_report(prepared, grasp),
             hull: crate::report::hull_report(hull),
             hull_over_budget: decision.over_budget.as_ref().map(|o| o.to_string()),
+            iterations: None,
+            initial_contacts: None,
+            improvement: None,
+            region_basis: None,
             lp: crate::report::lp_report(&lp, hull),
         }),
+        objective: None,
+        icrs: None,
+        icr_separation: None,
+        verification: None,
+        timings_ms: None,
     }
+}
+
+/// The patches of an analysis, in contact order, the weakest marked.
+pub fn patches_report(a: &SpatialAnalysis<'_>) -> Vec<SpatialPatchReport> {
+    let p = &a.prepared;
+    let m = p.posed.model;
+    let t = &p.table;
+    let shares = a.region_shares();
+    let weakest = a.weakest_region();
+    a.outcome
+        .regions
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let start = p.samples.ranges[r.body].start;
+            let areas: Vec<Real> = r.indices.iter().map(|&i| p.samples.area[i]).collect();
+            let radius = super::surface::geodesic_radius(&p.samples, r.indices[0], &r.indices);
+            SpatialPatchReport {
+                contact: r.contact,
+                body: m.bodies[r.body].name.clone(),
+                indices: r.indices.iter().map(|&i| i - start).collect(),
+                points: r.indices.iter().map(|&i| p3(&t.points[i])).collect(),
+                normals: r.indices.iter().map(|&i| v3(&t.normals[i])).collect(),
+                tangents: r.indices.iter().map(|&i| v3(&t.tangents[i])).collect(),
+                area: areas.iter().sum(),
+                areas,
+                area_fraction: shares[k],
+                geodesic_radius: radius,
+                geodesic_radius_spacings: radius / p.samples.spacing,
+                weakest: weakest == Some(k),
+            }
+        })
+        .collect()
+}
+
+/// The report of `analyze` on a spatial model: the grasp the objective settled on, reported as
+/// `check` reports a grasp, with the search's settings, Algorithm 1's first grasp and iteration
+/// count, the objective's evidence, the patches, the sampling check and (with `with_timings`)
+/// the stage times. `spatial` are the settings `a.prepared` was made with, `settings` the
+/// analysis's.
+pub fn analysis_report(
+    a: &SpatialAnalysis<'_>,
+    spatial: &SpatialSettings,
+    settings: &AnalysisSettings,
+    geometry_reason: &str,
+    with_timings: bool,
+) -> SpatialReport {
+    let o = &a.outcome;
+    let decision = GraspDecision {
+        hull: o.search.hull.clone(),
+        over_budget: None,
+        lp: o.lp.verdict.clone(),
+        dim: a.prepared.table.dim,
+    };
+    let mut r = check_report(
+        &a.prepared,
+        spatial,
+        &o.search.grasp,
+        &decision,
+        geometry_reason,
+    );
+    let m = a.prepared.posed.model;
+    // Every body of the plan, those with no contact too, as report-v1 lists them.
+    r.settings.contacts = Some(
+        m.bodies
+            .iter()
+            .zip(o.plan.per_body())
+            .map(|(b, &k)| (b.name.clone(), k))
+            .collect(),
+    );
+    r.settings.search = Some(SpatialSearchSettingsReport {
+        rule: settings.rule().label(),
+        min_quality: o.min_quality,
+        min_quality_ratio: settings.min_quality_ratio(),
+        objective: settings.objective().label(),
+        candidates: (settings.candidates() > 0)
+            .then(|| settings.candidates_for(a.prepared.table.dim)),
+        seed: settings.search().seed(),
+        search: match settings.search().method() {
+            SearchMethod::Paper => "paper",
+            SearchMethod::Random => "random",
+        },
+        max_iterations: settings.search().max_iterations(),
+        covered: settings.covered().label(),
+        finger_width: a.finger_width,
+    });
+    if let Some(g) = r.grasp.as_mut() {
+        g.iterations = Some(o.search.iterations);
+        g.initial_contacts = Some(contacts_report(&a.prepared, &o.search.initial));
+        g.improvement = o.improvement.as_ref().map(|im| {
+            BTreeMap::from([
+                ("tries", im.tries as Real),
+                ("accepted", im.accepted as Real),
+                ("quality_before", im.quality_before),
+                ("quality_after", im.quality_after),
+            ])
+        });
+        g.region_basis = Some(crate::report::region_basis_report(&o.region_basis));
+    }
+    let patches = patches_report(a);
+    let weakest = patches
+        .iter()
+        .find(|p| p.weakest)
+        .map_or(0.0, |p| p.area_fraction);
+    r.objective = Some(crate::report::objective_report_of(
+        crate::report::ObjectiveParts {
+            min_quality: o.min_quality,
+            floor_base: o.floor_base,
+            floor_starts: o.floor_starts.as_ref(),
+            algorithm1_quality: o.algorithm1_quality,
+            region_search: o.region_search.as_ref(),
+            weakest,
+        },
+        settings,
+        &|b| m.bodies[b].name.clone(),
+    ));
+    r.icrs = Some(patches);
+    let surface = a.surface();
+    r.icr_separation =
+        crate::regions::closest_between_regions(&surface, &o.regions).map(|(d, _, _)| d);
+    r.verification = o
+        .verification
+        .as_ref()
+        .map(crate::report::verification_report);
+    r.timings_ms = with_timings.then(|| crate::report::timings_ms(&o.timings));
+    r
 }

@@ -46,6 +46,175 @@ pub fn check_summary(r: &SpatialReport) -> String {
     out
 }
 
+/// The summary of an analysis report (what `chaingrasp analyze` prints on a spatial model), one
+/// line a row: the model, the settings and fingers, Algorithm 1, the floor, the objective's
+/// evidence, the grasp's method table, the patches with their shares and geodesic radii, the
+/// weakest, the sampling check and the stage times. The text ends with a newline.
+pub fn analysis_summary(r: &SpatialReport) -> String {
+    let mut out = String::new();
+    let mut line = |s: String| {
+        out.push_str(&s);
+        out.push('\n');
+    };
+    let m = &r.model;
+    let s = &r.settings;
+    let w = &r.wrench_space;
+    let samples: usize = m.bodies.iter().map(|b| b.samples).sum();
+    line(format!(
+        "model {}: spatial ({}), {} bodies, {} moving joints, wrench space dimension {}, {samples} surface samples (spacing {:.4})",
+        m.name,
+        m.geometry_reason,
+        m.bodies.len(),
+        w.dof,
+        w.dimension,
+        s.spacing
+    ));
+    let covered: Vec<String> = m
+        .bodies
+        .iter()
+        .filter(|b| b.covered_samples > 0)
+        .map(|b| format!("{} {}", b.name, b.covered_samples))
+        .collect();
+    if let Some(search) = &s.search {
+        if !covered.is_empty() {
+            line(format!(
+                "covered: samples inside another body or whose approach meets one within {:.4} ({}): {}",
+                s.clearance,
+                covered.join(", "),
+                if search.covered == "allow" {
+                    "kept as any other sample (--covered allow)"
+                } else {
+                    "no finger reaches them, so they are neither contacts nor patch samples"
+                }
+            ));
+        }
+        let total: usize = s.contacts.as_ref().map_or(0, |c| c.values().sum());
+        line(format!(
+            "settings: mu {}, pyramid of {} edges (inscribed: closure with it implies closure with the cone), torque scale {:.6}, rule {}, objective {}, search {}, seed {}, contacts {total}",
+            s.mu, s.cone_edges, s.torque_scale, search.rule, search.objective, search.search, search.seed
+        ));
+        line(format!(
+            "fingers: {:.4} wide (0: points): contacts and the samples of different patches at least that far apart{}",
+            search.finger_width,
+            r.icr_separation
+                .map_or(String::new(), |d| format!("; the patches stand at least {d:.4} apart"))
+        ));
+    }
+    line(format!(
+        "torques about O = {}, the root body's area centroid, divided by the torque scale",
+        triple(&m.reference_point, 4)
+    ));
+    let (Some(g), Some(o)) = (&r.grasp, &r.objective) else {
+        return out;
+    };
+    let t = r.timings_ms.as_ref();
+    let ms = |k: &str| {
+        t.and_then(|t| t.get(k))
+            .map_or(String::new(), |v| format!(" in {v:.0} ms"))
+    };
+    line(match o.algorithm1_quality {
+        Some(q) => format!(
+            "synthesis (Algorithm 1): force-closure after {} iterations{}; Q = {q:.6}",
+            g.iterations.unwrap_or(0),
+            ms("synthesis")
+        ),
+        None => format!(
+            "synthesis (Algorithm 1): no force-closure grasp in {} iterations{}",
+            g.iterations.unwrap_or(0),
+            ms("synthesis")
+        ),
+    });
+    if let Some(f) = o.floor {
+        let base = match o.floor_base {
+            Some("starts_median") => "the median Q of Algorithm 1's grasps from seeds 1–10",
+            Some(_) => "Q of Algorithm 1's grasp",
+            None => "given with --min-quality",
+        };
+        line(format!(
+            "floor: q_min = {f:.6} ({}{base}); every grasp of one sample a patch keeps Q >= q_min",
+            o.floor_ratio.map_or(String::new(), |r| format!("{r}·"))
+        ));
+    }
+    if let Some(e) = &o.search {
+        line(format!(
+            "objective regions: {} of {} candidate grasps ({} refused without a hull, {} hulls, {} patch sets computed{}){}; weakest patch {:.2}%, the best start grasp's {:.2}%",
+            e.candidates,
+            e.budget,
+            e.refused_without_hull,
+            e.hulls,
+            e.scored,
+            if e.too_close > 0 { format!(", {} too close", e.too_close) } else { String::new() },
+            ms("objective"),
+            100.0 * e.weakest_fraction,
+            100.0 * e.start_weakest_fraction
+        ));
+        if e.stopped_by_time {
+            line("objective: the time budget stopped the search before its candidate count".into());
+        }
+    }
+    if !g.force_closure && o.algorithm1_quality.is_none() {
+        line("no force-closure grasp found: try more --max-iterations, another --seed, more --contacts or a larger --mu".into());
+        return out;
+    }
+    grasp_lines(g, &mut line);
+    let Some(patches) = &r.icrs else {
+        return out;
+    };
+    if patches.is_empty() {
+        line("patches: none (the grasp's Q is below the floor)".into());
+    } else {
+        line(format!(
+            "{:<8} {:<16} {:>7} {:>8} {:>11} {:>8} {:>14}",
+            "contact", "body", "index", "samples", "area", "share", "radius (h)"
+        ));
+        for (k, p) in patches.iter().enumerate() {
+            line(format!(
+                "{:<8} {:<16} {:>7} {:>8} {:>11.3e} {:>7.2}% {:>8.4} ({:.1})",
+                format!("c{}", k + 1),
+                p.body,
+                p.indices[0],
+                p.indices.len(),
+                p.area,
+                100.0 * p.area_fraction,
+                p.geodesic_radius,
+                p.geodesic_radius_spacings
+            ));
+        }
+        if let Some((k, p)) = patches.iter().enumerate().find(|(_, p)| p.weakest) {
+            line(format!(
+                "weakest patch: c{} on {}, {} samples, area {:.3e} ({:.2}% of its body's surface), a finger may slip {:.4} over the surface from its contact",
+                k + 1,
+                p.body,
+                p.indices.len(),
+                p.area,
+                100.0 * p.area_fraction,
+                p.geodesic_radius
+            ));
+        }
+    }
+    if let Some(v) = &r.verification {
+        line(format!(
+            "verification: {} grasps sampled from the patches, {} violations, lowest Q {:.6}{}",
+            v.samples,
+            v.violations,
+            v.min_sampled_quality,
+            if v.undecided > 0 {
+                format!(", {} undecided", v.undecided)
+            } else {
+                String::new()
+            }
+        ));
+    }
+    if let Some(t) = t {
+        let get = |k: &str| t.get(k).copied().unwrap_or(0.0);
+        line(format!(
+            "times: setup {:.1} ms, Algorithm 1 {:.1} ms, objective {:.1} ms, patches {:.1} ms, lp {:.1} ms, verify {:.1} ms",
+            get("load"), get("synthesis"), get("objective"), get("icr"), get("lp"), get("verify")
+        ));
+    }
+    out
+}
+
 /// The contacts and the method table of a check's grasp.
 fn grasp_lines(g: &super::report::SpatialGraspReport, line: &mut impl FnMut(String)) {
     for c in &g.contacts {

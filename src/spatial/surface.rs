@@ -280,3 +280,128 @@ impl crate::surface::ContactSurface for SurfaceSamples {
         indices.iter().map(|&i| self.area[i]).sum()
     }
 }
+
+/// `Ω` at a configuration, as the dimension-free stages read it (the search, the regions and the
+/// sampling check through [`crate::surface`]): distances between the samples' **world** positions
+/// at that pose, so that the finger width (conventions §9) holds between bodies as on one body;
+/// which samples a finger reaches (docs/spatial.md §7, or every sample with `--covered allow`);
+/// and the surface graph and areas of [`SurfaceSamples`].
+#[derive(Clone, Copy, Debug)]
+pub struct PosedSurface<'a> {
+    samples: &'a SurfaceSamples,
+    world: &'a [Point3],
+    reachable: Option<&'a [bool]>,
+    finger_width: Real,
+}
+
+impl<'a> PosedSurface<'a> {
+    /// The view of `samples` whose world positions are `world` (one a sample), reachable where
+    /// `reachable` says (`None`: every sample, `--covered allow`), with fingers `finger_width`
+    /// wide (`0`: points, the paper's fingers).
+    pub fn new(
+        samples: &'a SurfaceSamples,
+        world: &'a [Point3],
+        reachable: Option<&'a [bool]>,
+        finger_width: Real,
+    ) -> Self {
+        assert_eq!(world.len(), samples.len(), "one world position a sample");
+        if let Some(r) = reachable {
+            assert_eq!(r.len(), samples.len(), "one reachability a sample");
+        }
+        PosedSurface {
+            samples,
+            world,
+            reachable,
+            finger_width,
+        }
+    }
+
+    /// The samples.
+    pub fn samples(&self) -> &'a SurfaceSamples {
+        self.samples
+    }
+
+    /// Sample `i`'s world position.
+    pub fn world(&self, i: usize) -> Point3 {
+        self.world[i]
+    }
+}
+
+impl crate::surface::ContactSurface for PosedSurface<'_> {
+    fn len(&self) -> usize {
+        self.samples.len()
+    }
+    fn body_count(&self) -> usize {
+        self.samples.ranges.len()
+    }
+    fn body(&self, i: usize) -> usize {
+        self.samples.body[i]
+    }
+    fn body_range(&self, body: usize) -> Range<usize> {
+        self.samples.ranges[body].clone()
+    }
+    fn reachable(&self, i: usize) -> bool {
+        self.reachable.is_none_or(|r| r[i])
+    }
+    fn neighbors(&self, i: usize) -> &[usize] {
+        self.samples.neighbors(i)
+    }
+    fn coordinates(&self, i: usize) -> &[Real] {
+        self.world[i].coords.as_slice()
+    }
+    fn distance_squared(&self, i: usize, j: usize) -> Real {
+        (self.world[i] - self.world[j]).norm_squared()
+    }
+    fn finger_width(&self) -> Real {
+        self.finger_width
+    }
+    fn body_measure(&self, body: usize) -> Real {
+        self.samples.area[self.samples.ranges[body].clone()]
+            .iter()
+            .sum()
+    }
+    fn region_measure(&self, indices: &[usize], _: &mut [bool]) -> Real {
+        indices.iter().map(|&i| self.samples.area[i]).sum()
+    }
+}
+
+/// The geodesic radius of a patch (docs/spatial.md §14): how far a finger may slip from the
+/// contact's sample `contact` along the surface and stay inside `patch` (sample indices, the
+/// contact's among them). It is the graph distance `d_G` (shortest paths over the surface graph,
+/// edges weighted by their length) from the contact to the nearest sample of its connected
+/// component outside the patch; when the patch covers its component, the largest `d_G` from the
+/// contact within it. `0` when the patch is the contact alone and a neighbour lies outside.
+pub fn geodesic_radius(samples: &SurfaceSamples, contact: usize, patch: &[usize]) -> Real {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    /// A distance ordered totally, so that the heap pops the nearest first.
+    #[derive(PartialEq, PartialOrd)]
+    struct D(Real);
+    impl Eq for D {}
+    impl Ord for D {
+        fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+            self.0.total_cmp(&other.0)
+        }
+    }
+    let inside: std::collections::HashSet<usize> = patch.iter().copied().collect();
+    let mut dist: HashMap<usize, Real> = HashMap::from([(contact, 0.0)]);
+    let mut heap = BinaryHeap::from([Reverse((D(0.0), contact))]);
+    let mut farthest: Real = 0.0;
+    while let Some(Reverse((D(d), i))) = heap.pop() {
+        if dist.get(&i).is_some_and(|&best| d > best) {
+            continue;
+        }
+        if !inside.contains(&i) {
+            return d;
+        }
+        farthest = farthest.max(d);
+        for &j in samples.neighbors(i) {
+            let nd = d + (samples.points[i] - samples.points[j]).norm();
+            if dist.get(&j).is_none_or(|&best| nd < best) {
+                dist.insert(j, nd);
+                heap.push(Reverse((D(nd), j)));
+            }
+        }
+    }
+    farthest
+}

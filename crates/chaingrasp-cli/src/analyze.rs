@@ -1,9 +1,12 @@
 //! `chaingrasp analyze`.
 
-use crate::common::{json, load, write_output, AnalysisArgs};
-use anyhow::Result;
-use chaingrasp::analysis::{analyze_observed, Progress};
+use crate::common::{configuration, json, load_any, spatial_settings, write_output, AnalysisArgs};
+use anyhow::{anyhow, Result};
+use chaingrasp::analysis::{analyze_observed, analyze_spatial_observed, Progress};
 use chaingrasp::report;
+use chaingrasp::spatial::{
+    analysis_report, analysis_summary, grasp_picture, render_spatial_svg, LoadedModel, SpatialModel,
+};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -30,23 +33,22 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
         ("--svg", a.svg.as_deref()),
         ("--html", a.html.as_deref()),
     ])?;
-    let (model, config) = load(&a.analysis.model)?;
+    let choice = load_any(&a.analysis.model)?;
+    let model = match choice.model {
+        LoadedModel::Planar(m) => m,
+        LoadedModel::Spatial(m) => return analyze_spatial_model(&m, &choice.reason, &a),
+        _ => {
+            return Err(anyhow!(
+                "{}: an unknown geometry",
+                a.analysis.model.model.display()
+            ))
+        }
+    };
+    let config = configuration(&a.analysis.model)?;
     let settings = a.analysis.settings(config)?;
     let quiet = a.analysis.model.quiet;
-    let mut verify_bar = crate::common::LazyBar::new("grasps verified", quiet);
-    let mut search_bar = crate::common::LazyBar::new("candidate grasps", quiet);
-    let analysis = analyze_observed(&model, &settings, &mut |p| match p {
-        Progress::Verify { done, total } => verify_bar.update(done, total),
-        Progress::RegionSearch {
-            done,
-            total,
-            best_weakest,
-        } => search_bar.update_with(done, total, || match best_weakest {
-            Some(w) => format!("best weakest region {:.2}%", 100.0 * w),
-            None => String::new(),
-        }),
-        _ => {}
-    })?;
+    let mut bars = Bars::new(quiet);
+    let analysis = analyze_observed(&model, &settings, &mut |p| bars.update(p))?;
     let r = report::analysis_report(&analysis, &settings, true);
     if !quiet {
         for line in chaingrasp::analysis_summary(&analysis, &settings, &r).lines() {
@@ -79,4 +81,78 @@ pub(crate) fn run(a: AnalyzeArgs) -> Result<ExitCode> {
             ExitCode::from(1)
         },
     )
+}
+
+/// The progress bars of the two long stages.
+struct Bars {
+    verify: crate::common::LazyBar,
+    search: crate::common::LazyBar,
+}
+
+impl Bars {
+    fn new(quiet: bool) -> Bars {
+        Bars {
+            verify: crate::common::LazyBar::new("grasps verified", quiet),
+            search: crate::common::LazyBar::new("candidate grasps", quiet),
+        }
+    }
+
+    fn update(&mut self, p: Progress) {
+        match p {
+            Progress::Verify { done, total } => self.verify.update(done, total),
+            Progress::RegionSearch {
+                done,
+                total,
+                best_weakest,
+            } => self.search.update_with(done, total, || match best_weakest {
+                Some(w) => format!("best weakest region {:.2}%", 100.0 * w),
+                None => String::new(),
+            }),
+            _ => {}
+        }
+    }
+}
+
+/// `analyze` on a spatial model (docs/spatial.md §15): the pipeline through the geometry seam,
+/// the report-v2 with the search and the patches, its text and the four-view picture; `reason`
+/// says why the model is spatial.
+fn analyze_spatial_model(model: &SpatialModel, reason: &str, a: &AnalyzeArgs) -> Result<ExitCode> {
+    let spatial = spatial_settings(&a.analysis.model, Some(&a.analysis.wrench))?;
+    let settings = a.analysis.settings(configuration(&a.analysis.model)?)?;
+    if a.html.is_some() {
+        return Err(anyhow!(
+            "--html: the page of a spatial model is not built yet; write the picture with --svg"
+        ));
+    }
+    let quiet = a.analysis.model.quiet;
+    let mut bars = Bars::new(quiet);
+    let analysis = analyze_spatial_observed(model, &spatial, &settings, &mut |p| bars.update(p))?;
+    let r = analysis_report(&analysis, &spatial, &settings, reason, true);
+    if !quiet {
+        for line in analysis_summary(&r).lines() {
+            say!("{line}");
+        }
+    }
+    if let Some(path) = &a.json {
+        write_output(path, &json(&r))?;
+    }
+    if let Some(path) = &a.svg {
+        let picture = grasp_picture(&analysis.prepared, &analysis.outcome.search.grasp, &r);
+        write_output(path, &render_spatial_svg(&picture))?;
+    }
+    let o = &analysis.outcome;
+    if let Some(v) = &o.verification {
+        if v.violations > 0 {
+            eprintln!(
+                "chaingrasp: {} of {} sampled grasps broke the region guarantee",
+                v.violations, v.samples
+            );
+        }
+    }
+    // A grasp below an absolute floor carries no patches: like "no grasp found", an answer.
+    Ok(if o.search.found && o.below_floor().is_none() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }

@@ -1,0 +1,121 @@
+//! The pipeline on a spatial model (docs/spatial.md §15): the stages of `pipeline.rs`, written once
+//! for both geometries, run through the geometry seam on `Ω` at the configuration
+//! ([`PosedSurface`]) and its pyramid rows ([`crate::spatial::PrimitiveTable`]). Nothing here
+//! searches or grows regions: it chooses the spatial contact plan and the spatial finger width,
+//! and hands the rest to the stages the plane runs.
+
+use super::pipeline::{stages_on, weakest_region, Outcome, Progress};
+use super::settings::{AnalysisError, AnalysisSettings};
+use crate::boundary::CoveredPoints;
+use crate::math::Real;
+use crate::regions::boundary_fraction;
+use crate::spatial::{
+    auto_contacts, prepare_spatial, PosedSurface, PreparedSpatial, SpatialModel, SpatialSettings,
+};
+use crate::synthesis::ContactPlan;
+use std::time::Instant;
+
+/// Everything [`analyze_spatial`] found on a prepared spatial model.
+#[derive(Clone, Debug)]
+pub struct SpatialAnalysis<'m> {
+    /// The model posed, sampled, with reachability and its wrench table.
+    pub prepared: PreparedSpatial<'m>,
+    /// The finger width used (conventions §9, docs/spatial.md §15).
+    pub finger_width: Real,
+    /// What covered samples were.
+    pub covered: CoveredPoints,
+    /// The grasp, the floor, the regions (patches), the LP and the sampling check: the same
+    /// stages, and the same fields, as a planar [`super::Analysis`].
+    pub outcome: Outcome,
+}
+
+impl SpatialAnalysis<'_> {
+    /// `Ω` at the configuration as the stages read it.
+    pub fn surface(&self) -> PosedSurface<'_> {
+        self.prepared.surface(self.covered, self.finger_width)
+    }
+
+    /// Each patch's share of its body's surface area, in contact order.
+    pub fn region_shares(&self) -> Vec<Real> {
+        let s = self.surface();
+        self.outcome
+            .regions
+            .iter()
+            .map(|r| boundary_fraction(&s, r))
+            .collect()
+    }
+
+    /// The weakest patch: the smallest share of its body's area (fewest samples on a tie).
+    pub fn weakest_region(&self) -> Option<usize> {
+        weakest_region(&self.surface(), &self.outcome.regions)
+    }
+}
+
+/// Runs the pipeline on a spatial model: prepares it at `spatial` (the configuration, spacing,
+/// pyramid and torque scale; [`prepare_spatial`]), then runs the stages. From `settings` it reads
+/// what is free of the geometry: the contact plan (`auto` is [`auto_contacts`], docs/spatial.md
+/// §5), the search, the objective, the floor, the region rule and basis, the region search,
+/// `--verify`, the finger width (default [`PreparedSpatial::default_finger_width`]) and
+/// `--covered`; its planar configuration, spacing, contact model and torque scale are not read.
+/// "No force-closure grasp" is an outcome (`outcome.search.found == false`), not an error.
+pub fn analyze_spatial<'m>(
+    model: &'m SpatialModel,
+    spatial: &SpatialSettings,
+    settings: &AnalysisSettings,
+) -> Result<SpatialAnalysis<'m>, AnalysisError> {
+    analyze_spatial_observed(model, spatial, settings, &mut |_| {})
+}
+
+/// [`analyze_spatial`], reporting the progress of its long stages to `observe`.
+pub fn analyze_spatial_observed<'m>(
+    model: &'m SpatialModel,
+    spatial: &SpatialSettings,
+    settings: &AnalysisSettings,
+    observe: &mut dyn FnMut(Progress),
+) -> Result<SpatialAnalysis<'m>, AnalysisError> {
+    let t0 = Instant::now();
+    let prepared = prepare_spatial(model, spatial)?;
+    stages_from(prepared, settings, observe, t0)
+}
+
+/// [`analyze_spatial`] on a model already prepared (runs sharing a preparation pose, sample and
+/// tabulate once); `timings.setup` then counts only the contact plan's checks.
+pub fn analyze_spatial_prepared<'m>(
+    prepared: PreparedSpatial<'m>,
+    settings: &AnalysisSettings,
+) -> Result<SpatialAnalysis<'m>, AnalysisError> {
+    stages_from(prepared, settings, &mut |_| {}, Instant::now())
+}
+
+fn stages_from<'m>(
+    prepared: PreparedSpatial<'m>,
+    settings: &AnalysisSettings,
+    observe: &mut dyn FnMut(Progress),
+    t0: Instant,
+) -> Result<SpatialAnalysis<'m>, AnalysisError> {
+    let model = prepared.posed.model;
+    let finger_width = settings
+        .finger_width
+        .unwrap_or_else(|| prepared.default_finger_width());
+    let graph = model.body_graph();
+    let plan = settings
+        .contacts
+        .plan_on(&graph, || ContactPlan::from_counts(auto_contacts(model)))?;
+    let outcome = {
+        let surface = prepared.surface(settings.covered, finger_width);
+        stages_on(
+            &graph,
+            plan,
+            (&surface, &prepared.table),
+            settings,
+            observe,
+            t0,
+        )?
+    };
+    Ok(SpatialAnalysis {
+        prepared,
+        finger_width,
+        covered: settings.covered,
+        outcome,
+    })
+}
