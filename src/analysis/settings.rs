@@ -284,6 +284,23 @@ impl AnalysisSettings {
     pub fn search(&self) -> &SearchSettings {
         &self.search
     }
+    /// The same settings with the closure tests' settings `closure`, the sub-polytope choice
+    /// `basis` and, when no count was given, the region search's candidate count `candidates`
+    /// (a spatial model's, which its geometry chooses).
+    pub(crate) fn with_geometry(
+        &self,
+        closure: ClosureSettings,
+        basis: BasisSettings,
+        candidates: usize,
+    ) -> AnalysisSettings {
+        let mut s = self.clone();
+        s.search.closure = closure;
+        s.basis = basis;
+        if s.objective == Objective::Regions && s.candidates.is_none() {
+            s.candidates = Some(candidates);
+        }
+        s
+    }
     /// The configuration.
     pub fn configuration(&self) -> &Configuration {
         &self.configuration

@@ -6,8 +6,10 @@
 
 use super::pipeline::{stages_on, weakest_region, Outcome, Progress};
 use super::settings::{AnalysisError, AnalysisSettings};
+use crate::basis::BasisSettings;
 use crate::boundary::CoveredPoints;
 use crate::math::Real;
+use crate::objective::default_candidates;
 use crate::regions::boundary_fraction;
 use crate::spatial::{
     auto_contacts, prepare_spatial, PosedSurface, PreparedSpatial, SpatialModel, SpatialSettings,
@@ -24,6 +26,9 @@ pub struct SpatialAnalysis<'m> {
     pub finger_width: Real,
     /// What covered samples were.
     pub covered: CoveredPoints,
+    /// The settings the stages ran with: those given, with the geometry's closure tests,
+    /// sub-polytope choice and default candidate count (docs/spatial.md §15).
+    pub settings: AnalysisSettings,
     /// The grasp, the floor, the regions (patches), the LP and the sampling check: the same
     /// stages, and the same fields, as a planar [`super::Analysis`].
     pub outcome: Outcome,
@@ -56,7 +61,8 @@ impl SpatialAnalysis<'_> {
 /// what is free of the geometry: the contact plan (`auto` is [`auto_contacts`], docs/spatial.md
 /// §5), the search, the objective, the floor, the region rule and basis, the region search,
 /// `--verify`, the finger width (default [`PreparedSpatial::default_finger_width`]) and
-/// `--covered`; its planar configuration, spacing, contact model and torque scale are not read.
+/// `--covered`; its planar configuration, spacing, contact model and torque scale are not read,
+/// and the closure tests' settings are `spatial`'s ([`crate::spatial::DEFAULT_MAX_HULL_DIM`]).
 /// "No force-closure grasp" is an outcome (`outcome.search.found == false`), not an error.
 pub fn analyze_spatial<'m>(
     model: &'m SpatialModel,
@@ -93,6 +99,16 @@ fn stages_from<'m>(
     observe: &mut dyn FnMut(Progress),
     t0: Instant,
 ) -> Result<SpatialAnalysis<'m>, AnalysisError> {
+    // The geometry chooses the closure tests' settings (its hull dimension), and above that
+    // dimension the whole hull is never tried: with 8 rows a contact, its partial builds up to a
+    // facet budget cost minutes in 18-D (docs/spatial.md §15).
+    // A candidate's hull has `m/2` times the planar one's rows at the same dimension, so the
+    // region search's default count is the plane's divided by `m/2`.
+    let edges = prepared.table.per_point.max(2);
+    let candidates = default_candidates(prepared.table.dim) * 2 / edges;
+    let settings =
+        settings.with_geometry(prepared.closure.clone(), BasisSettings::quick(), candidates);
+    let settings = &settings;
     let model = prepared.posed.model;
     let finger_width = settings
         .finger_width
@@ -116,6 +132,7 @@ fn stages_from<'m>(
         prepared,
         finger_width,
         covered: settings.covered,
+        settings: settings.clone(),
         outcome,
     })
 }

@@ -16,6 +16,13 @@ use crate::math::Real;
 /// `whole_hull_facets`).
 pub const DEFAULT_MAX_FACETS: usize = 10_000;
 
+/// The largest dimension in which a spatial model's hull is built (the spatial default of
+/// [`ClosureSettings::max_hull_dim`], 10 in the plane): a contact brings `m = 8` rows where a
+/// planar one brings 2, so the hulls of the searches' grasps reach thousands of facets at
+/// `d = 7–8` and pass the budget from `d = 9` on (docs/spatial.md §4, §15); there every figure is
+/// the LP's (`lp-bound`), and Algorithm 1 redraws where it has no facets to steer by.
+pub const DEFAULT_MAX_HULL_DIM: usize = 8;
+
 /// A grasp's verdicts: the hull's (or, past the facet budget, the LP-bound analysis's) and the
 /// verdict LP's, on the same rows.
 #[derive(Clone, Debug)]

@@ -51,7 +51,10 @@ pub use report::{
 pub use summary::{analysis_summary, check_summary};
 
 pub use error::SpatialError;
-pub use grasp::{auto_contacts, contact_indices, decide_grasp, GraspDecision, DEFAULT_MAX_FACETS};
+pub use grasp::{
+    auto_contacts, contact_indices, decide_grasp, GraspDecision, DEFAULT_MAX_FACETS,
+    DEFAULT_MAX_HULL_DIM,
+};
 pub use kinematics::{PosedSpatial, SpatialConfiguration};
 pub use model::{
     load_spatial_urdf, load_spatial_urdf_str, SpatialBody, SpatialJoint, SpatialJointKind,

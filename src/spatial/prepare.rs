@@ -2,7 +2,7 @@
 //! wrench table): what `chaingrasp check`, `inspect` and the report read of a spatial model.
 
 use super::error::SpatialError;
-use super::grasp::DEFAULT_MAX_FACETS;
+use super::grasp::{DEFAULT_MAX_FACETS, DEFAULT_MAX_HULL_DIM};
 use super::kinematics::{PosedSpatial, SpatialConfiguration};
 use super::model::SpatialModel;
 use super::reach::{reachability, BodyMeshes};
@@ -38,7 +38,10 @@ impl Default for SpatialSettings {
             spacing: None,
             clearance: None,
             max_facets: DEFAULT_MAX_FACETS,
-            closure: ClosureSettings::default(),
+            closure: ClosureSettings::builder()
+                .max_hull_dim(DEFAULT_MAX_HULL_DIM)
+                .build()
+                .expect("valid defaults"),
         }
     }
 }
@@ -189,6 +192,8 @@ pub struct PreparedSpatial<'m> {
     pub clearance: Real,
     /// Each sample's world position at the configuration.
     pub world: Vec<Point3>,
+    /// The closure tests' settings it was prepared with (the analysis runs its stages with them).
+    pub closure: ClosureSettings,
 }
 
 /// The joint values of `joints` for `model`, by joint order: a joint `joints` names that the
@@ -264,6 +269,7 @@ pub fn prepare_spatial<'m>(
         .map(|i| posed.point(samples.body[i], &samples.points[i]))
         .collect();
     Ok(PreparedSpatial {
+        closure: settings.closure.clone(),
         world,
         posed,
         samples,

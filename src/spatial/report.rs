@@ -6,7 +6,7 @@
 use super::grasp::GraspDecision;
 use super::model::SpatialJointKind;
 use super::prepare::{PreparedSpatial, SpatialSettings};
-use crate::analysis::{AnalysisSettings, SpatialAnalysis};
+use crate::analysis::SpatialAnalysis;
 use crate::closure::{lp_distance, lp_ray_quality, LpAnalysis, Wrenches};
 use crate::math::{Isometry3, Point3, Real, Vector3};
 use crate::report::{HullReport, LpReport, ObjectiveReport, RegionBasisReport, VerificationReport};
@@ -548,16 +548,16 @@ pub fn patches_report(a: &SpatialAnalysis<'_>) -> Vec<SpatialPatchReport> {
 /// The report of `analyze` on a spatial model: the grasp the objective settled on, reported as
 /// `check` reports a grasp, with the search's settings, Algorithm 1's first grasp and iteration
 /// count, the objective's evidence, the patches, the sampling check and (with `with_timings`)
-/// the stage times. `spatial` are the settings `a.prepared` was made with, `settings` the
-/// analysis's.
+/// the stage times. `spatial` are the settings `a.prepared` was made with; the search's are those
+/// the stages ran with (`a.settings`).
 pub fn analysis_report(
     a: &SpatialAnalysis<'_>,
     spatial: &SpatialSettings,
-    settings: &AnalysisSettings,
     geometry_reason: &str,
     with_timings: bool,
 ) -> SpatialReport {
     let o = &a.outcome;
+    let settings = &a.settings;
     let decision = GraspDecision {
         hull: o.search.hull.clone(),
         over_budget: None,

@@ -61,11 +61,11 @@ pub fn analysis_summary(r: &SpatialReport) -> String {
     let w = &r.wrench_space;
     let samples: usize = m.bodies.iter().map(|b| b.samples).sum();
     line(format!(
-        "model {}: spatial ({}), {} bodies, {} moving joints, wrench space dimension {}, {samples} surface samples (spacing {:.4})",
+        "model {}: spatial ({}), {}, {}, wrench space dimension {}, {samples} surface samples (spacing {:.4})",
         m.name,
         m.geometry_reason,
-        m.bodies.len(),
-        w.dof,
+        crate::labels::count(m.bodies.len(), "body", "bodies"),
+        crate::labels::count(w.dof, "moving joint", "moving joints"),
         w.dimension,
         s.spacing
     ));
@@ -182,10 +182,10 @@ pub fn analysis_summary(r: &SpatialReport) -> String {
         }
         if let Some((k, p)) = patches.iter().enumerate().find(|(_, p)| p.weakest) {
             line(format!(
-                "weakest patch: c{} on {}, {} samples, area {:.3e} ({:.2}% of its body's surface), a finger may slip {:.4} over the surface from its contact",
+                "weakest patch: c{} on {}, {}, area {:.3e} ({:.2}% of its body's surface), a finger may slip {:.4} over the surface from its contact",
                 k + 1,
                 p.body,
-                p.indices.len(),
+                crate::labels::count(p.indices.len(), "sample", "samples"),
                 p.area,
                 100.0 * p.area_fraction,
                 p.geodesic_radius

@@ -366,11 +366,12 @@ impl crate::surface::ContactSurface for PosedSurface<'_> {
 }
 
 /// The geodesic radius of a patch (docs/spatial.md §14): how far a finger may slip from the
-/// contact's sample `contact` along the surface and stay inside `patch` (sample indices, the
-/// contact's among them). It is the graph distance `d_G` (shortest paths over the surface graph,
-/// edges weighted by their length) from the contact to the nearest sample of its connected
-/// component outside the patch; when the patch covers its component, the largest `d_G` from the
-/// contact within it. `0` when the patch is the contact alone and a neighbour lies outside.
+/// contact's sample `contact` over the surface and still land on a sample of `patch` (sample
+/// indices, the contact's among them) wherever it stops on a sample. With `d_G` the graph
+/// distance (shortest paths over the surface graph, edges weighted by their length), it is the
+/// largest `d_G` from the contact among the patch's samples nearer to it than every sample of
+/// the component outside the patch: every sample within that distance is in the patch. `0` for
+/// a patch that is the contact alone.
 pub fn geodesic_radius(samples: &SurfaceSamples, contact: usize, patch: &[usize]) -> Real {
     use std::cmp::Reverse;
     use std::collections::BinaryHeap;
@@ -392,7 +393,8 @@ pub fn geodesic_radius(samples: &SurfaceSamples, contact: usize, patch: &[usize]
             continue;
         }
         if !inside.contains(&i) {
-            return d;
+            // Samples at this distance or beyond may lie outside: only nearer ones count.
+            return farthest;
         }
         farthest = farthest.max(d);
         for &j in samples.neighbors(i) {
@@ -404,4 +406,47 @@ pub fn geodesic_radius(samples: &SurfaceSamples, contact: usize, patch: &[usize]
         }
     }
     farthest
+}
+
+#[cfg(test)]
+mod radius_tests {
+    use super::*;
+
+    /// Samples on a line, 1 apart, each the neighbour of the next: a path graph.
+    fn line(n: usize) -> SurfaceSamples {
+        let mut neighbor_start = vec![0];
+        let mut neighbor_list = vec![];
+        for i in 0..n {
+            if i > 0 {
+                neighbor_list.push(i - 1);
+            }
+            if i + 1 < n {
+                neighbor_list.push(i + 1);
+            }
+            neighbor_start.push(neighbor_list.len());
+        }
+        SurfaceSamples {
+            spacing: 1.0,
+            points: (0..n).map(|i| Point3::new(i as Real, 0.0, 0.0)).collect(),
+            normals: vec![Vector3::z(); n],
+            area: vec![1.0; n],
+            body: vec![0; n],
+            ranges: vec![0..n],
+            neighbor_start,
+            neighbor_list,
+        }
+    }
+
+    #[test]
+    fn the_radius_is_the_farthest_patch_sample_nearer_than_every_outside_one() {
+        let s = line(10);
+        // The contact alone: a finger must land on it.
+        assert_eq!(geodesic_radius(&s, 4, &[4]), 0.0);
+        // Two samples each side of 4, then 7 outside at distance 3 and 1 at 3: radius 2.
+        assert_eq!(geodesic_radius(&s, 4, &[4, 3, 5, 2, 6]), 2.0);
+        // Lopsided: the nearest outside sample (3, at 1) bounds it though 5..8 are inside.
+        assert_eq!(geodesic_radius(&s, 4, &[4, 5, 6, 7, 8]), 0.0);
+        // A patch covering its component: the farthest sample.
+        assert_eq!(geodesic_radius(&s, 0, &(0..10).collect::<Vec<_>>()), 9.0);
+    }
 }

@@ -41,16 +41,16 @@ pub enum PlanError {
         /// The leaf body.
         body: String,
     },
-    /// A body has fewer boundary points than contacts.
+    /// A body has fewer points a finger reaches than contacts.
     #[error(
-        "contacts: body '{body}' has {} for {}",
-        crate::labels::count(*.points, "boundary point", "boundary points"),
+        "contacts: body '{body}' has {} a finger reaches for {}",
+        crate::labels::count(*.points, "point", "points"),
         crate::labels::count(*.contacts, "contact", "contacts")
     )]
     TooManyOnBody {
         /// The body.
         body: String,
-        /// Its points.
+        /// Its points a finger reaches (all of them with `--covered allow`).
         points: usize,
         /// The contacts asked for.
         contacts: usize,
@@ -148,7 +148,7 @@ impl ContactPlan {
 
     /// Checks the plan against the bodies, `Ω` and the primitive wrenches a point has: enough
     /// primitives for the graph's dimension by the counts, a contact on every leaf, no body with
-    /// more contacts than points.
+    /// more contacts than points a finger reaches.
     pub fn validate<S: ContactSurface + ?Sized>(
         &self,
         graph: &BodyGraph,
@@ -173,7 +173,12 @@ impl ContactPlan {
             }
         }
         for (b, &k) in self.per_body.iter().enumerate() {
-            let points = surface.body_range(b).len();
+            // Only reachable points can take a contact, and with none Algorithm 1 would draw a
+            // covered one.
+            let points = surface
+                .body_range(b)
+                .filter(|&i| surface.reachable(i))
+                .count();
             if k > points {
                 return Err(PlanError::TooManyOnBody {
                     body: graph.name(b).to_string(),

@@ -127,7 +127,7 @@ fn analyze_spatial_model(model: &SpatialModel, reason: &str, a: &AnalyzeArgs) ->
     let quiet = a.analysis.model.quiet;
     let mut bars = Bars::new(quiet);
     let analysis = analyze_spatial_observed(model, &spatial, &settings, &mut |p| bars.update(p))?;
-    let r = analysis_report(&analysis, &spatial, &settings, reason, true);
+    let r = analysis_report(&analysis, &spatial, reason, true);
     if !quiet {
         for line in analysis_summary(&r).lines() {
             say!("{line}");

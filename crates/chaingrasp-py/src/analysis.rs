@@ -858,7 +858,14 @@ fn analysis_settings<'py>(
     model: &Model,
     get: impl Fn(&str) -> Option<Bound<'py, PyAny>>,
 ) -> Result<(chaingrasp::AnalysisSettingsBuilder, &'static str), Failure> {
-    let mut b = model.settings();
+    options_into(model.settings(), get)
+}
+
+/// The keyword options of `analyze` applied to `b`, with where the floor came from.
+pub(crate) fn options_into<'py>(
+    mut b: chaingrasp::AnalysisSettingsBuilder,
+    get: impl Fn(&str) -> Option<Bound<'py, PyAny>>,
+) -> Result<(chaingrasp::AnalysisSettingsBuilder, &'static str), Failure> {
     if let Some(v) = get("mu") {
         b = b.mu(options::number(&v, "mu")?);
     }
@@ -1018,7 +1025,7 @@ pub fn analyze<'py>(
     improve: Option<Bound<'py, PyAny>>,
     covered: Option<Bound<'py, PyAny>>,
     finger_width: Option<Bound<'py, PyAny>>,
-) -> PyResult<Analysis> {
+) -> PyResult<Py<PyAny>> {
     let values = [
         mu,
         seed,
@@ -1043,12 +1050,19 @@ pub fn analyze<'py>(
             .position(|n| *n == k)
             .and_then(|i| values[i].clone())
     };
-    if model.cast::<crate::spatial::SpatialModel>().is_ok() {
-        return Err(Failure::settings_type(
-            "model: a SpatialModel: analyze does not take spatial models yet (check and \
-             SpatialModel.inspect() do)",
-        )
-        .into());
+    if let Ok(spatial) = model.cast::<crate::spatial::SpatialModel>() {
+        let (b, _) = options_into(chaingrasp::AnalysisSettings::builder(), &get)?;
+        return crate::spatial::analyze(py, spatial, b, get("mu"), get("torque_scale")).map(|a| {
+            a.into_pyobject(py)
+                .expect("a new object")
+                .into_any()
+                .unbind()
+        });
     }
-    run(py, crate::model::model_arg(model)?, get)
+    run(py, crate::model::model_arg(model)?, get).map(|a| {
+        a.into_pyobject(py)
+            .expect("a new object")
+            .into_any()
+            .unbind()
+    })
 }

@@ -175,6 +175,7 @@ impl From<chaingrasp::AnalysisError> for Failure {
         let text = one_line(&e.to_string());
         match e {
             AnalysisError::Model(_) => Failure::Model(text),
+            AnalysisError::Spatial(e) => crate::spatial::failure(e),
             AnalysisError::TwoFloors => Failure::Settings(
                 "min_quality and min_quality_ratio: give one of the two floors, not both".into(),
             ),
@@ -248,6 +249,7 @@ fn _chaingrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<check::Check>()?;
     m.add_class::<spatial::SpatialModel>()?;
     m.add_class::<spatial::SpatialCheck>()?;
+    m.add_class::<spatial::SpatialAnalysis>()?;
     m.add_function(wrap_pyfunction!(spatial::_spatial_model_from, m)?)?;
     m.add_function(wrap_pyfunction!(model::load, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::analyze, m)?)?;

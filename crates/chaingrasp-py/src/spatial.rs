@@ -673,3 +673,213 @@ pub(crate) fn check(
         torque_scale_arg: torque_scale.map(Bound::unbind),
     })
 }
+
+/// What `analyze` found on a spatial model (docs/spatial.md §15): the grasp, its verdicts, the
+/// floor and one patch a contact, as `chaingrasp analyze --json` reports them (report-v2).
+/// Points, normals and tangents are float64 arrays of shape (n, 3) in the world frame.
+#[pyclass(frozen, module = "chaingrasp", name = "SpatialAnalysis")]
+pub struct SpatialAnalysis {
+    report: chaingrasp::spatial::SpatialReport,
+    text: String,
+    picture: chaingrasp::spatial::SpatialPicture,
+}
+
+impl SpatialAnalysis {
+    fn grasp(&self) -> &chaingrasp::spatial::SpatialGraspReport {
+        self.report
+            .grasp
+            .as_ref()
+            .expect("an analysis report has its grasp")
+    }
+    fn patches(&self) -> &[chaingrasp::spatial::SpatialPatchReport] {
+        self.report.icrs.as_deref().unwrap_or_default()
+    }
+}
+
+#[pymethods]
+impl SpatialAnalysis {
+    /// Whether a force-closure grasp was found.
+    #[getter]
+    fn found(&self) -> bool {
+        self.report
+            .objective
+            .as_ref()
+            .is_some_and(|o| o.algorithm1_quality.is_some())
+            && self.grasp().force_closure
+    }
+    /// Whether the grasp is force-closure, by the method that decided (`method`).
+    #[getter]
+    fn force_closure(&self) -> bool {
+        self.grasp().force_closure
+    }
+    /// Q of the grasp when force-closure (exact with "qhull", a certified lower bound with
+    /// "lp-bound"), else None.
+    #[getter]
+    fn quality(&self) -> Option<f64> {
+        self.grasp().quality
+    }
+    /// Which test gave the verdict and Q: "qhull" or "lp-bound".
+    #[getter]
+    fn method(&self) -> &'static str {
+        self.grasp().hull.method
+    }
+    /// Whether the hull and the LP agree.
+    #[getter]
+    fn agree(&self) -> bool {
+        self.grasp().lp.agrees_with_hull
+    }
+    /// q_min, the floor every grasp of one sample a patch keeps (None without a grasp).
+    #[getter]
+    fn floor(&self) -> Option<f64> {
+        self.report.objective.as_ref().and_then(|o| o.floor)
+    }
+    /// The wrench space's dimension, 6 + the moving joints.
+    #[getter]
+    fn dimension(&self) -> usize {
+        self.report.wrench_space.dimension
+    }
+    /// The contacts as `BODY:INDEX`, in order (`check` takes them back).
+    #[getter]
+    fn contacts(&self) -> Vec<String> {
+        self.grasp()
+            .contacts
+            .iter()
+            .map(|c| format!("{}:{}", c.body, c.index))
+            .collect()
+    }
+    /// The contact points: a float64 array of shape (n, 3).
+    #[getter]
+    fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let v: Vec<[f64; 3]> = self.grasp().contacts.iter().map(|c| c.point).collect();
+        rows3(py, &v)
+    }
+    /// The inward unit normals at the contacts: a float64 array of shape (n, 3).
+    #[getter]
+    fn normals<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let v: Vec<[f64; 3]> = self.grasp().contacts.iter().map(|c| c.normal).collect();
+        rows3(py, &v)
+    }
+    /// One patch a contact, as dicts: `contact`, `body`, `indices` (int64 array of the body's
+    /// sample indices, the contact's first), `points`, `normals`, `tangents` ((k, 3) arrays),
+    /// `areas` ((k,) array), `area`, `area_fraction`, `geodesic_radius`, `weakest`.
+    #[getter]
+    fn regions<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.patches()
+            .iter()
+            .map(|p| {
+                let d = PyDict::new(py);
+                d.set_item("contact", p.contact)?;
+                d.set_item("body", &p.body)?;
+                let idx: Vec<i64> = p.indices.iter().map(|&i| i as i64).collect();
+                d.set_item("indices", Array1::from(idx).into_pyarray(py))?;
+                d.set_item("points", rows3(py, &p.points))?;
+                d.set_item("normals", rows3(py, &p.normals))?;
+                d.set_item("tangents", rows3(py, &p.tangents))?;
+                d.set_item("areas", Array1::from(p.areas.clone()).into_pyarray(py))?;
+                d.set_item("area", p.area)?;
+                d.set_item("area_fraction", p.area_fraction)?;
+                d.set_item("geodesic_radius", p.geodesic_radius)?;
+                d.set_item("weakest", p.weakest)?;
+                Ok(d)
+            })
+            .collect()
+    }
+    /// The index of the weakest patch (the smallest share of its body's area), or None.
+    #[getter]
+    fn weakest(&self) -> Option<usize> {
+        self.patches().iter().position(|p| p.weakest)
+    }
+    /// The weakest patch's share of its body's surface area (0 without patches).
+    #[getter]
+    fn weakest_fraction(&self) -> f64 {
+        self.patches()
+            .iter()
+            .find(|p| p.weakest)
+            .map_or(0.0, |p| p.area_fraction)
+    }
+    /// The sampling check (`verify=N`): a dict of `samples`, `violations`,
+    /// `min_sampled_quality`, `undecided`, or None.
+    #[getter]
+    fn verification<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.report
+            .verification
+            .as_ref()
+            .map(|v| {
+                let d = PyDict::new(py);
+                d.set_item("samples", v.samples)?;
+                d.set_item("violations", v.violations)?;
+                d.set_item("min_sampled_quality", v.min_sampled_quality)?;
+                d.set_item("undecided", v.undecided)?;
+                Ok(d)
+            })
+            .transpose()
+    }
+    /// The text `chaingrasp analyze` prints.
+    fn summary(&self) -> String {
+        self.text.clone()
+    }
+    /// The JSON report `chaingrasp analyze --json` writes (schema report-v2), timings included.
+    fn to_json(&self) -> String {
+        chaingrasp::report::to_json(&self.report)
+    }
+    /// The picture `chaingrasp analyze --svg` writes.
+    fn to_svg(&self, py: Python<'_>) -> PyResult<String> {
+        let picture = &self.picture;
+        work(py, || Ok(render_spatial_svg(picture)))
+    }
+    /// Jupyter's inline picture.
+    fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
+        self.to_svg(py)
+    }
+    fn __str__(&self) -> String {
+        self.text.trim_end().to_string()
+    }
+    fn __repr__(&self) -> String {
+        match (self.quality(), self.weakest()) {
+            (Some(q), Some(_)) => format!(
+                "<chaingrasp.SpatialAnalysis force-closure, Q = {q:.6} ({}), weakest patch {:.2}%>",
+                self.method(),
+                100.0 * self.weakest_fraction()
+            ),
+            (Some(q), None) => format!(
+                "<chaingrasp.SpatialAnalysis force-closure, Q = {q:.6} ({}), no patches>",
+                self.method()
+            ),
+            _ => "<chaingrasp.SpatialAnalysis no force-closure grasp>".to_string(),
+        }
+    }
+}
+
+/// `analyze` on a spatial model with the analysis settings `b` (the keyword options already
+/// applied) and the contact model's `mu` and `torque_scale` as given.
+pub(crate) fn analyze(
+    py: Python<'_>,
+    model: &Bound<'_, SpatialModel>,
+    b: chaingrasp::AnalysisSettingsBuilder,
+    mu: Option<Bound<'_, PyAny>>,
+    torque_scale: Option<Bound<'_, PyAny>>,
+) -> PyResult<SpatialAnalysis> {
+    let mu = mu.as_ref().map(|v| options::number(v, "mu")).transpose()?;
+    let torque = torque_scale
+        .as_ref()
+        .map(options::torque_scale)
+        .transpose()?;
+    let m = model.get();
+    let spatial = settings(&m.joints, m.spacing, m.cone_edges, mu, torque.as_ref())?;
+    let owner = m.cell.borrow_owner().clone();
+    let reason = m.reason.clone();
+    work(py, move || {
+        let analysis_settings = b.build().map_err(Failure::from)?;
+        let a = chaingrasp::analysis::analyze_spatial(&owner, &spatial, &analysis_settings)
+            .map_err(Failure::from)?;
+        let report = chaingrasp::spatial::analysis_report(&a, &spatial, &reason, true);
+        let text = chaingrasp::spatial::analysis_summary(&report);
+        let picture =
+            chaingrasp::spatial::grasp_picture(&a.prepared, &a.outcome.search.grasp, &report);
+        Ok(SpatialAnalysis {
+            report,
+            text,
+            picture,
+        })
+    })
+}

@@ -1,0 +1,117 @@
+//! `chaingrasp analyze` on spatial models (docs/spatial.md §15): the pipeline through the geometry
+//! seam gives the library's grasp and patches, byte-identical reports on identical runs (timings
+//! apart), the text's rows, and a grasp `check` confirms from the report's contacts.
+mod bin;
+#[path = "../../../tests/common/mod.rs"]
+mod common;
+use bin::*;
+use chaingrasp::analysis::{analyze_spatial, AnalysisSettings, Objective};
+use chaingrasp::spatial::{load_spatial_urdf, SpatialSettings};
+use serde_json::Value;
+
+fn read_json(path: &std::path::Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn analyze_gives_the_librarys_grasp_and_patches_and_check_confirms_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = common::repo().join("models/spatial/laptop.urdf");
+    let mut reports = vec![];
+    for k in 0..2 {
+        let (json, svg) = (
+            dir.path().join(format!("{k}.json")),
+            dir.path().join(format!("{k}.svg")),
+        );
+        let o = run(&[
+            "analyze",
+            m.to_str().unwrap(),
+            "--geometry",
+            "spatial",
+            "--candidates",
+            "40",
+            "--verify",
+            "50",
+            "--json",
+            json.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ]);
+        ok(&o);
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        assert!(text.contains("model laptop: spatial (asked for)"), "{text}");
+        assert!(text.contains("weakest patch: c"), "{text}");
+        assert!(
+            text.contains("verification: 50 grasps sampled from the patches, 0 violations"),
+            "{text}"
+        );
+        let svg = std::fs::read_to_string(&svg).unwrap();
+        assert!(
+            svg.starts_with("<svg") || svg.starts_with("<?xml"),
+            "an SVG"
+        );
+        let mut r = read_json(&json);
+        r.as_object_mut().unwrap().remove("timings_ms");
+        reports.push(r);
+    }
+    assert_eq!(
+        reports[0], reports[1],
+        "two identical runs, two identical reports"
+    );
+    let r = &reports[0];
+    assert_eq!(r["schema"], "chaingrasp/report-v2");
+    assert_eq!(r["settings"]["candidates"], 40);
+
+    // The library, at the same settings.
+    let model = load_spatial_urdf(&m, &Default::default()).unwrap();
+    let settings = AnalysisSettings::builder()
+        .objective(Objective::Regions)
+        .candidates(Some(40))
+        .verify(50)
+        .build()
+        .unwrap();
+    let a = analyze_spatial(&model, &SpatialSettings::default(), &settings).unwrap();
+    let contacts: Vec<String> = r["grasp"]["contacts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| format!("{}:{}", c["body"].as_str().unwrap(), c["index"]))
+        .collect();
+    let ours: Vec<String> = a
+        .outcome
+        .search
+        .grasp
+        .iter()
+        .map(|&i| {
+            let (b, k) = a.prepared.local(i);
+            format!("{}:{k}", model.bodies[b].name)
+        })
+        .collect();
+    assert_eq!(contacts, ours);
+    let shares: Vec<f64> = r["icrs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["area_fraction"].as_f64().unwrap())
+        .collect();
+    assert_eq!(shares, a.region_shares());
+
+    // `check` on the reported contacts gives the reported verdict and Q.
+    let cj = dir.path().join("check.json");
+    let mut args: Vec<String> = ["check", m.to_str().unwrap(), "--geometry", "spatial"]
+        .map(String::from)
+        .to_vec();
+    for c in &contacts {
+        args.extend(["--contact".to_string(), c.clone()]);
+    }
+    args.extend(["--json".to_string(), cj.to_str().unwrap().to_string()]);
+    let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    ok(&o);
+    let c = read_json(&cj);
+    assert_eq!(c["grasp"]["force_closure"], true);
+    let (q1, q2) = (
+        c["grasp"]["quality"].as_f64().unwrap(),
+        r["grasp"]["quality"].as_f64().unwrap(),
+    );
+    assert!((q1 - q2).abs() <= 1e-9 * q2, "{q1} vs {q2}");
+}

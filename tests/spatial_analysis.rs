@@ -1,0 +1,308 @@
+//! The pipeline on spatial models (docs/spatial.md §15): `analysis::analyze_spatial` finds a
+//! force-closure grasp on every shipped spatial model and PartNet-Mobility fixture, hull and LP
+//! agreeing; its patches are connected on the surface graph, reachable, a finger width apart, and
+//! keep the guarantee on grasps sampled from them, checked from the report's JSON alone by an
+//! independent rebuild of each sample's pyramid.
+mod common;
+
+use chaingrasp::analysis::{analyze_spatial, AnalysisSettings, Objective, SpatialAnalysis};
+use chaingrasp::closure::Wrenches;
+use chaingrasp::closure::{hull_analysis, ClosureSettings, HullMethod};
+use chaingrasp::model::LoadOptions;
+use chaingrasp::regions::verify_regions;
+use chaingrasp::spatial::{
+    analysis_report, auto_contacts, load_spatial_urdf, SpatialModel, SpatialSettings,
+};
+use chaingrasp::surface::ContactSurface;
+use rand::{Rng, SeedableRng};
+use serde_json::Value;
+use std::collections::{HashSet, VecDeque};
+
+fn model(name: &str) -> SpatialModel {
+    let path = common::repo().join("models/spatial").join(name);
+    load_spatial_urdf(&path, &LoadOptions::default()).unwrap()
+}
+
+fn settings(objective: Objective, candidates: Option<usize>, verify: usize) -> AnalysisSettings {
+    AnalysisSettings::builder()
+        .objective(objective)
+        .candidates(candidates)
+        .verify(verify)
+        .build()
+        .unwrap()
+}
+
+/// The grasp is force-closure by the method that decided, the LP agrees, and the contacts are
+/// reachable samples of the plan's bodies standing a finger width apart in the world.
+fn check_grasp(name: &str, a: &SpatialAnalysis<'_>) {
+    let o = &a.outcome;
+    assert!(
+        o.search.found,
+        "{name}: no grasp in {} iterations",
+        o.search.iterations
+    );
+    assert!(o.search.hull.verdict.is_force_closure(), "{name}");
+    assert_eq!(
+        o.lp.verdict.verdict.is_force_closure(),
+        o.search.hull.verdict.is_force_closure(),
+        "{name}: hull and LP disagree"
+    );
+    assert!(o.search.hull.quality.unwrap() > 0.0, "{name}");
+    let s = a.surface();
+    let g = &o.search.grasp;
+    assert_eq!(g.len(), o.plan.total_contacts(), "{name}");
+    for (k, &i) in g.iter().enumerate() {
+        assert!(a.prepared.reachable[i], "{name}: contact {k} is covered");
+        for &j in &g[..k] {
+            let d = (a.prepared.world[i] - a.prepared.world[j]).norm();
+            assert!(d >= a.finger_width, "{name}: contacts {d} apart");
+        }
+    }
+    assert!(s.fits(g));
+}
+
+#[test]
+fn every_primitive_model_gets_a_force_closure_grasp_from_the_pipeline() {
+    for (name, dim) in [
+        ("box-lid.urdf", 7),
+        ("pliers-3d.urdf", 7),
+        ("door-handle.urdf", 8),
+        ("drawer.urdf", 7),
+        ("laptop.urdf", 7),
+    ] {
+        let m = model(name);
+        let a = analyze_spatial(
+            &m,
+            &SpatialSettings::default(),
+            &settings(Objective::First, None, 0),
+        )
+        .unwrap();
+        assert_eq!(a.prepared.table.dim, dim, "{name}");
+        assert_eq!(a.outcome.plan.per_body(), auto_contacts(&m).as_slice());
+        // At 7–8 dimensions every figure is the hull's (docs/spatial.md §15).
+        assert_eq!(a.outcome.search.hull.method, HullMethod::Qhull, "{name}");
+        check_grasp(name, &a);
+    }
+}
+
+/// Samples reachable from the contact's over the surface graph without leaving the patch.
+fn connected(a: &SpatialAnalysis<'_>, patch: &[usize]) -> bool {
+    let inside: HashSet<usize> = patch.iter().copied().collect();
+    let mut seen = HashSet::from([patch[0]]);
+    let mut queue = VecDeque::from([patch[0]]);
+    while let Some(i) = queue.pop_front() {
+        for &j in a.prepared.samples.neighbors(i) {
+            if inside.contains(&j) && seen.insert(j) {
+                queue.push_back(j);
+            }
+        }
+    }
+    seen.len() == inside.len()
+}
+
+fn v3(v: &Value) -> [f64; 3] {
+    [0, 1, 2].map(|k| v[k].as_f64().unwrap())
+}
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The pyramid rows of a sample `(point, normal, tangent)` of a body moved by the joints `path`,
+/// from the report alone (docs/report-v2.md, "Rebuilding the wrenches").
+fn rows_of(r: &Value, p: [f64; 3], n: [f64; 3], t1: [f64; 3], path: &[Value]) -> Vec<f64> {
+    let dim = r["wrench_space"]["dimension"].as_u64().unwrap() as usize;
+    let components: Vec<&str> = r["wrench_space"]["components"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    let mu = r["settings"]["mu"].as_f64().unwrap();
+    let m = r["settings"]["cone_edges"].as_u64().unwrap() as usize;
+    let lambda = r["settings"]["torque_scale"].as_f64().unwrap();
+    let o = v3(&r["model"]["reference_point"]);
+    let joints = r["model"]["joints"].as_array().unwrap();
+    let t2 = cross(n, t1);
+    let mut rows = vec![];
+    for l in 0..m {
+        let th = 2.0 * std::f64::consts::PI * l as f64 / m as f64;
+        let f = [0, 1, 2].map(|k| n[k] + mu * (th.cos() * t1[k] + th.sin() * t2[k]));
+        let mut w = vec![0.0; dim];
+        w[..3].copy_from_slice(&f);
+        let tau = cross(sub(p, o), f);
+        for k in 0..3 {
+            w[3 + k] = tau[k] / lambda;
+        }
+        for name in path {
+            let name = name.as_str().unwrap();
+            let j = joints.iter().find(|j| j["name"] == name).unwrap();
+            let (a, q) = (v3(&j["axis"]), v3(&j["anchor"]));
+            let (entry, value) = match j["kind"].as_str().unwrap() {
+                "revolute" => (
+                    format!("angle:{name}"),
+                    dot(a, cross(sub(p, q), f)) / lambda,
+                ),
+                _ => (format!("slide:{name}"), dot(a, f)),
+            };
+            let at = components.iter().position(|c| *c == entry).unwrap();
+            w[at] = value;
+        }
+        rows.extend(w);
+    }
+    rows
+}
+
+/// Patches of the default objective (at a small candidate count, for the test's time): one a
+/// contact, each connected on the surface graph, of reachable samples of the contact's body, the
+/// contact's own first; a finger width apart; the shares the areas' sums; `--verify` finds no
+/// violation; and grasps of one sample a patch, rebuilt from the report's JSON alone, are
+/// force-closure with `Q ≥ q_min` by an independent hull.
+#[test]
+fn patches_keep_the_guarantee_checked_from_the_report_alone() {
+    // The region search on one model (its floor's ten runs of Algorithm 1 are the cost), the
+    // patches of Algorithm 1's grasp (Algorithm 2 on the whole hull) on two more.
+    for (name, objective) in [
+        ("laptop.urdf", Objective::Regions),
+        ("box-lid.urdf", Objective::First),
+        ("drawer.urdf", Objective::First),
+    ] {
+        let m = model(name);
+        let spatial = SpatialSettings::default();
+        let candidates = (objective == Objective::Regions).then_some(30);
+        let a = analyze_spatial(&m, &spatial, &settings(objective, candidates, 100)).unwrap();
+        check_grasp(name, &a);
+        let o = &a.outcome;
+        let floor = o.min_quality.unwrap();
+        assert!(
+            o.search.hull.quality.unwrap() >= floor * (1.0 - 1e-12),
+            "{name}"
+        );
+        assert_eq!(o.regions.len(), o.search.grasp.len(), "{name}");
+        let s = a.surface();
+        for (k, r) in o.regions.iter().enumerate() {
+            assert_eq!(
+                r.indices[0], o.search.grasp[k],
+                "{name}: patch {k} starts at its contact"
+            );
+            assert!(r.indices.iter().all(|&i| a.prepared.reachable[i]), "{name}");
+            assert!(r.indices.iter().all(|&i| s.body(i) == r.body), "{name}");
+            assert!(
+                connected(&a, &r.indices),
+                "{name}: patch {k} is not connected"
+            );
+        }
+        let v = o.verification.as_ref().unwrap();
+        assert_eq!((v.samples, v.violations), (100, 0), "{name}");
+        let check = verify_regions(
+            &a.prepared.table,
+            &o.regions,
+            floor,
+            100,
+            7,
+            &ClosureSettings::default(),
+        );
+        assert_eq!(check.violations, 0, "{name}");
+
+        let text = chaingrasp::report::to_json(&analysis_report(&a, &spatial, "asked for", false));
+        let r: Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(r["schema"], "chaingrasp/report-v2");
+        let patches = r["icrs"].as_array().unwrap();
+        assert_eq!(patches.len(), o.regions.len());
+        assert_eq!(patches.iter().filter(|p| p["weakest"] == true).count(), 1);
+        let w = r["settings"]["finger_width"].as_f64().unwrap();
+        if let Some(sep) = r["icr_separation"].as_f64() {
+            assert!(sep >= w, "{name}: patches {sep} apart, fingers {w}");
+        }
+        let bodies = r["model"]["bodies"].as_array().unwrap();
+        for p in patches {
+            let areas: f64 = p["areas"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|a| a.as_f64().unwrap())
+                .sum();
+            let body = bodies.iter().find(|b| b["name"] == p["body"]).unwrap();
+            let share = areas / body["surface_area"].as_f64().unwrap();
+            assert!(
+                (share - p["area_fraction"].as_f64().unwrap()).abs() < 1e-12,
+                "{name}"
+            );
+            assert!(p["geodesic_radius"].as_f64().unwrap() >= 0.0);
+        }
+        let contacts = r["grasp"]["contacts"].as_array().unwrap();
+        let q_min = r["objective"]["floor"].as_f64().unwrap();
+        let dim = r["wrench_space"]["dimension"].as_u64().unwrap() as usize;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..60 {
+            let mut rows = vec![];
+            for p in patches {
+                let k = p["contact"].as_u64().unwrap() as usize;
+                let at = rng.random_range(0..p["points"].as_array().unwrap().len());
+                rows.extend(rows_of(
+                    &r,
+                    v3(&p["points"][at]),
+                    v3(&p["normals"][at]),
+                    v3(&p["tangents"][at]),
+                    contacts[k]["path"].as_array().unwrap(),
+                ));
+            }
+            let h = hull_analysis(Wrenches::new(&rows, dim), &ClosureSettings::default());
+            assert!(
+                h.verdict.is_force_closure(),
+                "{name}: a sampled grasp is not FC"
+            );
+            let q = h.quality.unwrap();
+            assert!(
+                q >= q_min * (1.0 - 1e-9),
+                "{name}: Q {q} below the floor {q_min}"
+            );
+        }
+    }
+}
+
+/// Every PartNet-Mobility fixture gets a force-closure grasp through the pipeline (hull and LP
+/// agreeing, or the LP deciding above the hull's dimension, labelled).
+#[test]
+fn every_partnet_fixture_gets_a_force_closure_grasp() {
+    let dir = common::repo().join("../shared/fixtures/partnet");
+    if !dir.is_dir() {
+        eprintln!("skipped: the PartNet-Mobility fixtures (../shared/fixtures/partnet beside the checkout) are not here");
+        return;
+    }
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.ok()?.path().join("mobility.urdf");
+            p.is_file().then_some(p)
+        })
+        .collect();
+    files.sort();
+    assert!(!files.is_empty());
+    for path in files {
+        let name = path.display().to_string();
+        let m = load_spatial_urdf(&path, &LoadOptions::default()).unwrap();
+        let a = analyze_spatial(
+            &m,
+            &SpatialSettings::default(),
+            &settings(Objective::First, None, 0),
+        )
+        .unwrap();
+        check_grasp(&name, &a);
+        let expected = if a.prepared.table.dim <= chaingrasp::spatial::DEFAULT_MAX_HULL_DIM {
+            HullMethod::Qhull
+        } else {
+            HullMethod::LpBound
+        };
+        assert_eq!(a.outcome.search.hull.method, expected, "{name}");
+    }
+}
