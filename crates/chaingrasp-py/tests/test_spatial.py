@@ -1,6 +1,7 @@
 """Spatial models in Python (docs/spatial.md): `load(..., geometry=...)`, `SpatialModel`'s arrays
 of shape (n, 3) and `inspect()`, and `check` on them, the same as the command line's."""
 
+import json
 import pickle
 
 import numpy as np
@@ -102,12 +103,37 @@ def test_spatial_models_and_checks_pickle():
     assert c2.to_json() == c.to_json()
 
 
-def test_bad_contacts_and_analyze_say_what_is_wrong():
+def test_bad_contacts_say_what_is_wrong():
     m = chaingrasp.load(DOOR)
     with pytest.raises(chaingrasp.SettingsError, match="surface samples"):
         chaingrasp.check(m, ["leaf:999999", "frame:0"])
     with pytest.raises(chaingrasp.SettingsError, match="no body 'lid'"):
         chaingrasp.check(m, ["lid:1"])
-    with pytest.raises(chaingrasp.SettingsTypeError, match="analyze does not take spatial"):
-        chaingrasp.analyze(m)
-    assert "does not analyse spatial models yet" in cli_error("analyze", DOOR)
+    with pytest.raises(chaingrasp.SettingsError, match="a finger reaches"):
+        chaingrasp.analyze(chaingrasp.load(BOX, geometry="spatial"), contacts={"box": 2, "lid": 100000})
+    assert "a finger reaches" in cli_error(
+        "analyze", BOX, "--geometry", "spatial", "--contacts", "box=2,lid=100000"
+    )
+
+
+def test_analyze_is_the_command_lines_and_gives_patches_as_arrays(tmp_path):
+    m = chaingrasp.load(BOX, geometry="spatial")
+    a = chaingrasp.analyze(m, candidates=20, verify=30)
+    assert isinstance(a, chaingrasp.SpatialAnalysis)
+    assert a.found and a.force_closure and a.agree and a.method == "qhull"
+    assert a.points.shape == a.normals.shape == (4, 3) and a.dimension == 7
+    assert len(a.regions) == 4 and a.weakest is not None
+    for k, r in enumerate(a.regions):
+        n = len(r["indices"])
+        assert r["contact"] == k and r["indices"].dtype == np.int64
+        assert r["points"].shape == r["normals"].shape == r["tangents"].shape == (n, 3)
+        assert r["areas"].shape == (n,) and np.isclose(r["areas"].sum(), r["area"])
+        body, index = a.contacts[k].split(":")
+        assert r["body"] == body and r["indices"][0] == int(index)
+        assert np.array_equal(r["points"][0], a.points[k])
+    assert a.verification["violations"] == 0 and a.verification["samples"] == 30
+    args = ["analyze", BOX, "--geometry", "spatial", "--candidates", "20", "--verify", "30"]
+    ours, theirs = json.loads(a.to_json()), json.loads(cli_json(tmp_path, *args))
+    ours.pop("timings_ms"), theirs.pop("timings_ms")
+    assert ours == theirs
+    assert a.to_svg().startswith("<svg")

@@ -11,7 +11,8 @@ The Rust core of the ``chaingrasp`` command line, for Python::
   ``boundary(body)`` and ``outline(body)`` as numpy arrays, ``inspect()``, and
   ``with_joints(...)`` for the model at other joint values. A model whose moving axes do not
   fit one plane (or ``geometry="spatial"``) loads as a ``SpatialModel``: ``surface(body)`` gives
-  arrays of shape (n, 3), and ``check`` on it gives a ``SpatialCheck``.
+  arrays of shape (n, 3), ``check`` on it gives a ``SpatialCheck`` and ``analyze`` a
+  ``SpatialAnalysis`` (the grasp and one patch a contact, as numpy arrays).
 * ``analyze(model, ...)`` -> ``Analysis``: a force-closure grasp (Algorithm 1), its independent
   contact regions (Algorithm 2) with the weakest marked, the settings and the search's
   statistics; ``str(analysis)`` is the command line's summary, ``to_json()`` its report and
@@ -42,6 +43,7 @@ from ._chaingrasp import (
     Region,
     SettingsError,
     SettingsTypeError,
+    SpatialAnalysis,
     SpatialCheck,
     SpatialModel,
     Verification,
@@ -66,6 +68,7 @@ __all__ = [
     "Region",
     "SettingsError",
     "SettingsTypeError",
+    "SpatialAnalysis",
     "SpatialCheck",
     "SpatialModel",
     "Verification",

@@ -33,6 +33,7 @@ __all__ = [
     "Region",
     "SettingsError",
     "SettingsTypeError",
+    "SpatialAnalysis",
     "SpatialCheck",
     "SpatialModel",
     "Verification",
@@ -391,6 +392,60 @@ class SpatialCheck:
     def _repr_svg_(self) -> str: ...
 
 @final
+class SpatialAnalysis:
+    """What `analyze` found on a spatial model (`chaingrasp analyze`, report-v2): the grasp, its
+    verdicts, the floor and one patch a contact; `str(analysis)` is the command line's text."""
+
+    @property
+    def found(self) -> bool:
+        """Whether a force-closure grasp was found."""
+    @property
+    def force_closure(self) -> bool: ...
+    @property
+    def quality(self) -> Optional[float]:
+        """Q when force-closure (a certified lower bound with method "lp-bound"), else None."""
+    @property
+    def method(self) -> Literal["qhull", "lp-bound"]: ...
+    @property
+    def agree(self) -> bool:
+        """Whether hull and LP agree."""
+    @property
+    def floor(self) -> Optional[float]:
+        """q_min: every grasp of one sample a patch keeps Q >= q_min."""
+    @property
+    def dimension(self) -> int: ...
+    @property
+    def contacts(self) -> List[str]:
+        """The contacts as "BODY:INDEX" (`check` takes them back)."""
+    @property
+    def points(self) -> _Floats:
+        """The contact points, shape (n, 3)."""
+    @property
+    def normals(self) -> _Floats:
+        """The inward unit normals, shape (n, 3)."""
+    @property
+    def regions(self) -> List[Dict[str, Any]]:
+        """One patch a contact: contact, body, indices (int64 array), points, normals,
+        tangents ((k, 3) arrays), areas ((k,) array), area, area_fraction, geodesic_radius,
+        weakest."""
+    @property
+    def weakest(self) -> Optional[int]:
+        """The weakest patch's index."""
+    @property
+    def weakest_fraction(self) -> float:
+        """The weakest patch's share of its body's surface area."""
+    @property
+    def verification(self) -> Optional[Dict[str, float]]:
+        """The sampling check of `verify=N`."""
+    def summary(self) -> str:
+        """The text `chaingrasp analyze` prints."""
+    def to_json(self) -> str:
+        """The report `chaingrasp analyze --json` writes (report-v2)."""
+    def to_svg(self) -> str:
+        """The picture `chaingrasp analyze --svg` writes."""
+    def _repr_svg_(self) -> str: ...
+
+@final
 class Check:
     """The verdicts on one given grasp, hull and LP side by side (`chaingrasp check`)."""
 
@@ -489,7 +544,7 @@ def load(
     Raises ModelFileNotFoundError, ModelError or SettingsError."""
 
 def analyze(
-    model: Model,
+    model: Union[Model, SpatialModel],
     mu: Optional[float] = None,
     seed: Optional[int] = None,
     contacts: Union[None, str, int, Mapping[str, int]] = None,
@@ -506,10 +561,10 @@ def analyze(
     improve: Optional[int] = None,
     covered: Optional[Literal["exclude", "allow"]] = None,
     finger_width: Optional[float] = None,
-) -> Analysis:
+) -> Union[Analysis, SpatialAnalysis]:
     """Finds a force-closure grasp (Algorithm 1) and its independent contact regions
-    (Algorithm 2), with the command line's options; None takes the library's default (the
-    command line's). Raises SettingsError naming the option for a bad value, SettingsTypeError
+    (Algorithm 2; patches on a spatial model, as a SpatialAnalysis), with the command line's
+    options; None takes the library's default (the command line's). Raises SettingsError naming the option for a bad value, SettingsTypeError
     (also a TypeError) for a value of the wrong type."""
 
 def check(
