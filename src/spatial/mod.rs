@@ -39,8 +39,8 @@ pub use prepare::{
     configuration_of, prepare_spatial, PreparedSpatial, SpatialSettings, SpatialSettingsBuilder,
 };
 pub use render::{
-    grasp_picture, model_picture, render_spatial_svg, PictureAxis, PictureContact3, PictureMesh,
-    SpatialPicture, MAX_DRAWN_TRIANGLES,
+    body_colour, contact_colour, grasp_picture, model_picture, render_spatial_svg, PictureAxis,
+    PictureContact3, PictureMesh, PicturePatch, SpatialPicture, MAX_DRAWN_TRIANGLES,
 };
 pub use report::{
     check_report, contacts_report, inspect_report, model_report, PoseReport, SpatialBodyReport,

@@ -1,7 +1,9 @@
 //! The SVG picture of a posed spatial object (docs/spatial.md §12): three orthographic views and
 //! an isometric one, the triangles painter-sorted and flat shaded by their normals, each body in
 //! its own tint; the joint axes as dash-dotted lines; every contact as a dot with its inward
-//! normal as an arrow (the finger's push) and its label; a legend and a scale bar.
+//! normal as an arrow (the finger's push) and its label; each contact's patch (its independent
+//! contact region on the surface) as small dots in the contact's colour, the weakest named; a
+//! legend and a scale bar.
 //!
 //! The bytes are stable for tests: every number is written with a fixed number of decimals, the
 //! sort is total (ties keep the input order) and nothing depends on a hash order. Meshes of many
@@ -86,7 +88,22 @@ pub struct PictureAxis {
     pub prismatic: bool,
 }
 
-/// A whole picture: a title, the bodies, the joint axes and the contacts.
+/// A contact's patch to draw: the surface samples of its independent contact region.
+#[derive(Clone, Debug)]
+pub struct PicturePatch {
+    /// The contact it belongs to (an index into [`SpatialPicture::contacts`]); it is drawn in
+    /// that contact's colour.
+    pub contact: usize,
+    /// The samples' positions in the world frame.
+    pub points: Vec<Point3>,
+    /// The samples' inward unit normals, as the contacts' (one a point; the page lifts each dot
+    /// off the surface against its normal, so that the surface does not hide it).
+    pub normals: Vec<Vector3>,
+    /// The share of its body's surface area the patch covers, from 0 to 1.
+    pub share: Real,
+}
+
+/// A whole picture: a title, the bodies, the joint axes, the contacts and their patches.
 #[derive(Clone, Debug, Default)]
 pub struct SpatialPicture {
     /// Shown at the top.
@@ -99,6 +116,32 @@ pub struct SpatialPicture {
     pub contacts: Vec<PictureContact3>,
     /// The cell of the vertex clustering that decimated the bodies (0: drawn as they are).
     pub decimation_cell: Real,
+    /// The contacts' patches, drawn under the contacts (none for a grasp without regions).
+    pub patches: Vec<PicturePatch>,
+    /// Which of [`SpatialPicture::patches`] is the weakest (the smallest share), named in the
+    /// legend; an index past the patches names none.
+    pub weakest: Option<usize>,
+}
+
+impl SpatialPicture {
+    /// The picture with `patches` drawn under its contacts and `weakest` (an index into
+    /// `patches`) named in the legend as `weakest: contact k, x % of its body's area`.
+    pub fn with_patches(mut self, patches: Vec<PicturePatch>, weakest: Option<usize>) -> Self {
+        self.patches = patches;
+        self.weakest = weakest;
+        self
+    }
+
+    /// The weakest patch, when [`SpatialPicture::weakest`] names one.
+    pub fn weakest_patch(&self) -> Option<&PicturePatch> {
+        self.weakest.and_then(|w| self.patches.get(w))
+    }
+
+    /// The legend's line on the weakest patch, `weakest: contact k, x % of its body's area`
+    /// (`k` from 1, as the contacts' labels), so that every picture of it says the same.
+    pub fn weakest_line(&self) -> Option<String> {
+        self.weakest_patch().map(weakest_text)
+    }
 }
 
 /// The bodies of `posed` as the picture draws them: posed, and decimated together to at most
@@ -225,6 +268,8 @@ pub fn model_picture(posed: &PosedSpatial<'_>, title: &str) -> SpatialPicture {
         axes: axes_of(posed),
         contacts: vec![],
         decimation_cell,
+        patches: vec![],
+        weakest: None,
     }
 }
 
@@ -325,6 +370,17 @@ fn num(v: Real) -> String {
     }
 }
 
+/// The colour contact `k` (from 0) and its patch are drawn in, `#rrggbb`: every picture of a
+/// grasp, the SVG and the page, colours it alike.
+pub fn contact_colour(k: usize) -> &'static str {
+    PALETTE[k % PALETTE.len()]
+}
+
+/// Body `b`'s tint as the SVG's legend shows it, `#rrggbb` (its faces are this tint shaded).
+pub fn body_colour(b: usize) -> String {
+    shade(b, 0.8)
+}
+
 /// `#rrggbb` of the body tint `k` lit at `light` (0 to 1).
 fn shade(k: usize, light: Real) -> String {
     let t = TINTS[k % TINTS.len()];
@@ -382,6 +438,11 @@ fn extent_points(p: &SpatialPicture, size: Real) -> Vec<Point3> {
         pts.push(a.anchor + a.axis * AXIS_HALF * size);
         pts.push(a.anchor - a.axis * AXIS_HALF * size);
     }
+    pts.extend(
+        p.patches
+            .iter()
+            .flat_map(|patch| patch.points.iter().copied()),
+    );
     pts.retain(finite);
     pts
 }
@@ -785,6 +846,7 @@ fn draw_view(
     let flats = flats(view, frame, pieces);
     g = g.add(draw_mesh(&flats, size));
     g = g.add(draw_axes(p, view, frame, size));
+    g = g.add(draw_patches(p, view, frame, size, &flats));
     g = g.add(draw_contacts(p, view, frame, size, &flats));
     if let Some(bar) = scale_bar(frame) {
         g = g.add(bar);
@@ -900,6 +962,55 @@ fn draw_axes(p: &SpatialPicture, view: &View, frame: &Frame, size: Real) -> Grou
         }
     }
     axes
+}
+
+/// A view's patches: one dot a sample in its contact's colour, faint where a drawn triangle is in
+/// front (by the contacts' margin). The dots of a patch are one path of zero-length round-capped
+/// strokes, a tenth of the bytes of as many circles (a dataset object's patch has thousands).
+fn draw_patches(
+    p: &SpatialPicture,
+    view: &View,
+    frame: &Frame,
+    size: Real,
+    flats: &[Flat],
+) -> Group {
+    let eps = 0.01 * size + 2.0 * p.decimation_cell;
+    let mut g = Group::new()
+        .set("class", "patches")
+        .set("fill", "none")
+        .set("stroke-linecap", "round");
+    for patch in &p.patches {
+        let colour = PALETTE[patch.contact % PALETTE.len()];
+        let (mut front, mut back) = (String::new(), String::new());
+        for q in patch.points.iter().filter(|q| finite(q)) {
+            let (x, y, d) = view.project(q);
+            let (px, py) = frame.map(x, y);
+            let d_ = if hidden(flats, x, y, d, eps) {
+                &mut back
+            } else {
+                &mut front
+            };
+            let _ = write!(d_, "M{} {}h0", num1(px), num1(py));
+        }
+        if !back.is_empty() {
+            g = g.add(
+                Path::new()
+                    .set("d", back)
+                    .set("stroke", colour)
+                    .set("stroke-opacity", "0.30")
+                    .set("stroke-width", "2.40"),
+            );
+        }
+        if !front.is_empty() {
+            g = g.add(
+                Path::new()
+                    .set("d", front)
+                    .set("stroke", colour)
+                    .set("stroke-width", "3.20"),
+            );
+        }
+    }
+    g
 }
 
 /// A view's contacts: dots, push arrows and labels, hollow and dashed where a drawn triangle is
@@ -1050,6 +1161,8 @@ fn round_label(x: Real) -> String {
 /// One legend row: a swatch (a contact's dot, a body's tint, or none) and its text.
 enum Swatch {
     Contact(usize),
+    /// A patch's dots, in its contact's colour.
+    Patch(usize),
     Body(usize),
     None,
 }
@@ -1081,11 +1194,24 @@ fn legend_rows(p: &SpatialPicture) -> (Vec<LegendItem>, usize) {
     };
     let mut items = vec![];
     let mut row = 0;
-    let groups: [Vec<(Swatch, String)>; 2] = [
+    let groups: [Vec<(Swatch, String)>; 3] = [
         p.contacts
             .iter()
             .enumerate()
             .map(|(k, c)| (Swatch::Contact(k), clean(&c.label)))
+            .collect(),
+        p.patches
+            .iter()
+            .map(|patch| {
+                (
+                    Swatch::Patch(patch.contact),
+                    format!(
+                        "patch c{}: {}% of its body",
+                        patch.contact + 1,
+                        percent(patch.share)
+                    ),
+                )
+            })
             .collect(),
         p.bodies
             .iter()
@@ -1105,11 +1231,23 @@ fn legend_rows(p: &SpatialPicture) -> (Vec<LegendItem>, usize) {
         }
         row += n.div_ceil(LEGEND_COLUMNS);
     }
+    if let Some(w) = p.weakest_patch() {
+        items.push(LegendItem {
+            column: 0,
+            row,
+            swatch: Swatch::Patch(w.contact),
+            text: weakest_text(w),
+        });
+        row += 1;
+    }
     let mut key = String::from(
         "Views in the URDF frame, z up. Dash-dotted lines: the joint axes (a slider's with an arrow head).",
     );
     if !p.contacts.is_empty() {
         key.push_str(" Arrows: each finger's push along the inward normal; a hollow dot and a dashed arrow: the contact is behind the surface in that view.");
+    }
+    if !p.patches.is_empty() {
+        key.push_str(" Small dots: each contact's patch, the surface samples where its finger may land while every choice of one per patch stays force closure; faint where the surface hides them in that view.");
     }
     if p.decimation_cell > 0.0 {
         key.push_str(&format!(
@@ -1127,6 +1265,20 @@ fn legend_rows(p: &SpatialPicture) -> (Vec<LegendItem>, usize) {
         row += 1;
     }
     (items, row)
+}
+
+/// A share (0 to 1) as a percentage with two decimals.
+fn percent(share: Real) -> String {
+    num(100.0 * share)
+}
+
+/// The legend's line on a weakest patch.
+fn weakest_text(w: &PicturePatch) -> String {
+    format!(
+        "weakest: contact {}, {} % of its body's area",
+        w.contact + 1,
+        percent(w.share)
+    )
 }
 
 /// `s` in lines of at most `width` pixels at `font` (a rough width: 0.6 em a character),
@@ -1165,6 +1317,18 @@ fn draw_legend(items: &[LegendItem], top: Real) -> Group {
                         .set("r", "4.50")
                         .set("fill", PALETTE[k % PALETTE.len()]),
                 );
+            }
+            Swatch::Patch(k) => {
+                let colour = PALETTE[k % PALETTE.len()];
+                for (dx, dy) in [(1.5, -7.0), (7.5, -7.0), (4.5, -1.5)] {
+                    g = g.add(
+                        Circle::new()
+                            .set("cx", num(x + dx))
+                            .set("cy", num(y + dy))
+                            .set("r", "1.60")
+                            .set("fill", colour),
+                    );
+                }
             }
             Swatch::Body(b) => {
                 g = g.add(
@@ -1219,6 +1383,8 @@ mod tests {
                 },
             ],
             decimation_cell: 0.0,
+            patches: vec![],
+            weakest: None,
         }
     }
 
@@ -1264,6 +1430,121 @@ mod tests {
         assert!(f.starts_with("partne") && f.contains('…'), "{f}");
         assert!(f.ends_with(": force closure, Q = 0.0558, mu = 0.5"), "{f}");
         assert_eq!(fit("short", 500.0, 16.0), "short");
+    }
+
+    /// `square_picture` with a patch of three samples on the plate's front round c1 and one of
+    /// two behind it round c2, the second the weakest.
+    fn patched_picture() -> SpatialPicture {
+        let on = |x: Real, y: Real, z: Real| Point3::new(x, y, z);
+        square_picture().with_patches(
+            vec![
+                PicturePatch {
+                    contact: 0,
+                    points: vec![
+                        on(0.04, 0.0, 0.05),
+                        on(0.05, 0.0, 0.05),
+                        on(0.06, 0.0, 0.05),
+                    ],
+                    normals: vec![Vector3::y(); 3],
+                    share: 0.0321,
+                },
+                PicturePatch {
+                    contact: 1,
+                    points: vec![on(0.05, 0.001, 0.04), on(0.05, 0.001, 0.06)],
+                    normals: vec![-Vector3::y(); 2],
+                    share: 0.015,
+                },
+            ],
+            Some(1),
+        )
+    }
+
+    /// The `d` of each patch path of each view, with its colour and whether it is faint.
+    fn patch_paths(svg: &str) -> Vec<Vec<(String, bool, usize)>> {
+        let doc = roxmltree::Document::parse(svg).expect("well-formed");
+        doc.descendants()
+            .filter(|n| n.attribute("class") == Some("patches"))
+            .map(|g| {
+                g.children()
+                    .filter(|n| n.is_element())
+                    .map(|n| {
+                        (
+                            n.attribute("stroke").unwrap_or("").to_string(),
+                            n.attribute("stroke-opacity").is_some(),
+                            n.attribute("d").unwrap_or("").matches("h0").count(),
+                        )
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn patches_are_dots_in_their_contacts_colours_in_every_view_and_the_weakest_is_named() {
+        let p = patched_picture();
+        let svg = render_spatial_svg(&p);
+        assert_eq!(svg, render_spatial_svg(&p), "the bytes are stable");
+        let views = patch_paths(&svg);
+        assert_eq!(views.len(), 4, "a patch group in each view");
+        for (v, paths) in views.iter().enumerate() {
+            let dots = |colour: &str| -> usize {
+                paths
+                    .iter()
+                    .filter(|(c, _, _)| c == colour)
+                    .map(|(_, _, n)| n)
+                    .sum()
+            };
+            assert_eq!(dots(PALETTE[0]), 3, "view {v}: {paths:?}");
+            assert_eq!(dots(PALETTE[1]), 2, "view {v}: {paths:?}");
+        }
+        // From the front (−y) the plate hides c2's patch, behind it, and not c1's, on it.
+        assert_eq!(
+            views[0],
+            vec![
+                (PALETTE[0].to_string(), false, 3),
+                (PALETTE[1].to_string(), true, 2)
+            ]
+        );
+        // The patches are drawn under the contacts: their group comes first in each view.
+        let (dots, marker) = (
+            svg.find("class=\"patches\"").unwrap(),
+            svg.find("class=\"contacts\"").unwrap(),
+        );
+        assert!(dots < marker);
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let legend: Vec<&str> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("legend"))
+            .flat_map(|g| g.descendants().filter_map(|n| n.text()))
+            .collect();
+        assert!(
+            legend.contains(&"weakest: contact 2, 1.50 % of its body's area"),
+            "{legend:?}"
+        );
+        assert!(
+            legend.contains(&"patch c1: 3.21% of its body"),
+            "{legend:?}"
+        );
+        assert_eq!(
+            p.weakest_line().as_deref(),
+            Some("weakest: contact 2, 1.50 % of its body's area")
+        );
+        // Without patches nothing of them is drawn or said.
+        let plain = render_spatial_svg(&square_picture());
+        assert!(!plain.contains("weakest") && !plain.contains("h0"));
+    }
+
+    #[test]
+    fn bad_patches_do_not_panic_and_a_weakest_past_the_patches_names_none() {
+        let mut p = patched_picture();
+        p.patches[0].points[1] = Point3::new(Real::NAN, 0.0, 0.0);
+        p.patches[1].contact = 17;
+        p.weakest = Some(5);
+        let svg = render_spatial_svg(&p);
+        assert!(!svg.contains("NaN") && !svg.contains("weakest"));
+        let views = patch_paths(&svg);
+        assert_eq!(views[1].iter().map(|(_, _, n)| n).sum::<usize>(), 4);
+        assert!(views[1].iter().any(|(c, _, _)| c == PALETTE[7]));
     }
 
     #[test]

@@ -31,6 +31,10 @@ pub(crate) struct CheckArgs {
     /// spatial model in three orthographic views and an isometric one).
     #[arg(long, value_name = "PATH")]
     pub(crate) svg: Option<PathBuf>,
+    /// Write a self-contained page here (`-` for stdout) in which the posed spatial object, its
+    /// contacts and their normals can be turned with the mouse (spatial models only).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) html: Option<PathBuf>,
 }
 
 /// The report of `check` for these arguments at the joint values `config` (what `view`'s
@@ -106,13 +110,18 @@ fn planar_check(
 }
 
 pub(crate) fn check(a: CheckArgs) -> Result<ExitCode> {
-    crate::common::claim_stdout(&[("--json", a.json.as_deref()), ("--svg", a.svg.as_deref())])?;
+    crate::common::claim_stdout(&[
+        ("--json", a.json.as_deref()),
+        ("--svg", a.svg.as_deref()),
+        ("--html", a.html.as_deref()),
+    ])?;
     let choice = load_any(&a.model)?;
     let model = match choice.model {
         LoadedModel::Planar(m) => m,
         LoadedModel::Spatial(m) => return check_spatial_model(&m, &choice.reason, &a),
         _ => return Err(anyhow!("{}: an unknown geometry", a.model.model.display())),
     };
+    crate::page3d::refuse_planar(&a.model.model, a.html.as_deref(), &choice.reason)?;
     let config = configuration(&a.model)?;
     let (r, picture) = planar_check(&model, config, &a)?;
     let q0 = r.model.bodies[0].reference;
@@ -213,6 +222,10 @@ fn check_spatial_model(model: &SpatialModel, reason: &str, a: &CheckArgs) -> Res
     }
     if let Some(path) = &a.svg {
         write_output(path, &render_spatial_svg(&c.picture))?;
+    }
+    if let Some(path) = &a.html {
+        let title = format!("chaingrasp check: {}", model.name);
+        write_output(path, &crate::page3d::spatial_page(&c.picture, &title))?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -23,6 +23,10 @@ pub(crate) struct InspectArgs {
     /// Write the picture of the posed model as SVG here (`-` for stdout).
     #[arg(long, value_name = "PATH")]
     pub(crate) svg: Option<PathBuf>,
+    /// Write a self-contained page here (`-` for stdout) in which the posed spatial object and
+    /// its joint axes can be turned with the mouse (spatial models only).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) html: Option<PathBuf>,
 }
 
 /// The report of `inspect` at the joint values `config` with the boundary spacing `spacing`
@@ -65,13 +69,18 @@ fn model_report_with_lengths(
 }
 
 pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
-    crate::common::claim_stdout(&[("--json", a.json.as_deref()), ("--svg", a.svg.as_deref())])?;
+    crate::common::claim_stdout(&[
+        ("--json", a.json.as_deref()),
+        ("--svg", a.svg.as_deref()),
+        ("--html", a.html.as_deref()),
+    ])?;
     let choice = load_any(&a.model)?;
     let model = match choice.model {
         LoadedModel::Planar(m) => m,
         LoadedModel::Spatial(m) => return inspect_spatial(&m, &choice.reason, &a),
         _ => return Err(anyhow!("{}: an unknown geometry", a.model.model.display())),
     };
+    crate::page3d::refuse_planar(&a.model.model, a.html.as_deref(), &choice.reason)?;
     let config = configuration(&a.model)?;
     let (r, dim, sampled) = model_report_with_lengths(&model, config.clone(), a.model.spacing)?;
     let boundary_len: usize = r.bodies.iter().map(|b| b.boundary_points).sum();
@@ -248,7 +257,7 @@ fn inspect_spatial(model: &SpatialModel, reason: &str, a: &InspectArgs) -> Resul
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
     }
-    if let Some(path) = &a.svg {
+    if a.svg.is_some() || a.html.is_some() {
         let picture = model_picture(
             &prepared.posed,
             &format!(
@@ -258,7 +267,13 @@ fn inspect_spatial(model: &SpatialModel, reason: &str, a: &InspectArgs) -> Resul
                 count(m.joints.len(), "moving joint", "moving joints")
             ),
         );
-        write_output(path, &render_spatial_svg(&picture))?;
+        if let Some(path) = &a.svg {
+            write_output(path, &render_spatial_svg(&picture))?;
+        }
+        if let Some(path) = &a.html {
+            let title = format!("chaingrasp inspect: {}", m.name);
+            write_output(path, &crate::page3d::spatial_page(&picture, &title))?;
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

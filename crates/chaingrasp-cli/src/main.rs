@@ -12,6 +12,7 @@ mod experiment;
 mod generate;
 mod inspect;
 mod page;
+mod page3d;
 mod plot;
 mod view;
 

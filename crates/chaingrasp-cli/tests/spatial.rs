@@ -337,3 +337,232 @@ fn the_spatial_gallery_commands_show_force_closure_grasps() {
         assert!(dir.path().join(&picture).is_file());
     }
 }
+
+/// The JSON blob of a spatial page (`--html`).
+fn page_blob(page: &str) -> Value {
+    let open = "<script id=\"picture-data\" type=\"application/json\">";
+    let rest = &page[page.find(open).expect("the page has its data blob") + open.len()..];
+    serde_json::from_str(&rest[..rest.find("</script>").unwrap()]).expect("the blob is JSON")
+}
+
+#[test]
+fn check_html_writes_a_self_contained_page_of_the_grasp_alike_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = spatial("box-lid.urdf");
+    let model = spatial_model(&m, Geometry::Spatial);
+    let (contacts, q) = fc_grasp(&model, &SpatialSettings::builder().build().unwrap());
+    let mut pages = vec![];
+    for k in 0..2 {
+        let (json, html) = (
+            dir.path().join(format!("{k}.json")),
+            dir.path().join(format!("{k}.html")),
+        );
+        let mut args: Vec<String> = ["check", m.to_str().unwrap(), "--geometry", "spatial"]
+            .map(String::from)
+            .to_vec();
+        args.extend(contact_args(&contacts));
+        args.extend(["--json".into(), json.display().to_string()]);
+        args.extend(["--html".into(), html.display().to_string()]);
+        ok(&run(&args.iter().map(String::as_str).collect::<Vec<_>>()));
+        let page = std::fs::read_to_string(&html).unwrap();
+        let r = read_json(&json);
+        let data = page_blob(&page);
+        // The contacts are the report's, in its order, each with its inward normal.
+        let drawn = data["contacts"].as_array().unwrap();
+        let reported = r["grasp"]["contacts"].as_array().unwrap();
+        assert_eq!(drawn.len(), contacts.len());
+        for (d, c) in drawn.iter().zip(reported) {
+            for i in 0..3 {
+                let (a, b) = (
+                    d["point"][i].as_f64().unwrap(),
+                    c["point"][i].as_f64().unwrap(),
+                );
+                assert!((a - b).abs() < 1e-4, "{d} {c}");
+                let (a, b) = (
+                    d["normal"][i].as_f64().unwrap(),
+                    c["normal"][i].as_f64().unwrap(),
+                );
+                assert!((a + b).abs() < 1e-4 || (a - b).abs() < 1e-4, "{d} {c}");
+            }
+        }
+        assert_eq!(data["bodies"].as_array().unwrap().len(), 2);
+        assert_eq!(data["axes"].as_array().unwrap().len(), 1);
+        assert!(data["patches"].as_array().unwrap().is_empty());
+        assert!(
+            page.contains(&format!("force closure, Q = {q:.4}")),
+            "the verdict"
+        );
+        assert!(page.contains("<title>chaingrasp check: box_lid</title>"));
+        // Nothing to fetch: three.js is inline and the page forbids every request.
+        assert!(page.contains("var THREE=") && page.contains("default-src 'none'"));
+        assert!(!page.contains("src=\"") && !page.contains("href=\""));
+        pages.push(page);
+    }
+    assert!(pages[0] == pages[1], "two runs gave different pages");
+}
+
+#[test]
+fn check_html_to_stdout_sends_the_text_to_stderr_and_refuses_two_on_stdout() {
+    let m = spatial("drawer.urdf");
+    let model = spatial_model(&m, Geometry::Spatial);
+    let (contacts, _) = fc_grasp(&model, &SpatialSettings::builder().build().unwrap());
+    let mut args: Vec<String> = ["check", m.to_str().unwrap(), "--geometry", "spatial"]
+        .map(String::from)
+        .to_vec();
+    args.extend(contact_args(&contacts));
+    let mut page = args.clone();
+    page.extend(["--html".into(), "-".into()]);
+    let o = run(&page.iter().map(String::as_str).collect::<Vec<_>>());
+    ok(&o);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.starts_with("<!DOCTYPE html>") && out.trim_end().ends_with("</html>"));
+    assert!(stderr(&o).contains("force closure"), "{}", stderr(&o));
+    args.extend(["--html", "-", "--json", "-"].map(String::from));
+    let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("only one output can be written to stdout"));
+}
+
+#[test]
+fn inspect_html_draws_every_body_and_joint_axis() {
+    let dir = tempfile::tempdir().unwrap();
+    let html = dir.path().join("door.html");
+    ok(&run(&[
+        "inspect",
+        spatial("door-handle.urdf").to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
+    ]));
+    let page = std::fs::read_to_string(&html).unwrap();
+    let data = page_blob(&page);
+    let names: Vec<&str> = data["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names.len(), 3, "{names:?}");
+    assert!(names.contains(&"handle"));
+    for b in data["bodies"].as_array().unwrap() {
+        let n = b["positions"].as_array().unwrap().len();
+        assert!(n > 0 && n % 9 == 0, "whole triangles: {n}");
+    }
+    let axes = data["axes"].as_array().unwrap();
+    assert_eq!(axes.len(), 2);
+    // The handle's axis as inspect prints it: (0, 1, 0) through (0.78, -0.02, 1).
+    assert!(axes
+        .iter()
+        .any(|a| a["axis"] == serde_json::json!([0.0, 1.0, 0.0])
+            && a["anchor"] == serde_json::json!([0.78, -0.02, 1.0])));
+    assert!(data["contacts"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn html_to_a_bad_path_or_of_a_planar_model_is_one_line_and_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("no-such-folder/page.html");
+    let o = run(&[
+        "inspect",
+        spatial("drawer.urdf").to_str().unwrap(),
+        "--geometry",
+        "spatial",
+        "--html",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains(&format!("{}: cannot write", bad.display())),
+        "{err}"
+    );
+    assert!(!dir.path().join("no-such-folder").exists());
+    // A planar model has no spatial page: refused before anything is written.
+    let page = dir.path().join("stapler.html");
+    for command in [
+        vec!["inspect", "--html"],
+        vec![
+            "check",
+            "--contact",
+            "base:3",
+            "--contact",
+            "arm:40",
+            "--html",
+        ],
+    ] {
+        let mut args = vec![command[0]];
+        let stapler = common::model_path("stapler.urdf");
+        args.push(stapler.to_str().unwrap());
+        args.extend(&command[1..]);
+        args.push(page.to_str().unwrap());
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{command:?}");
+        let err = stderr(&o);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(
+            err.contains("--html draws spatial models only, and this one is planar"),
+            "{err}"
+        );
+        assert!(!page.exists());
+    }
+}
+
+/// The page of every shipped spatial model, and of each PartNet-Mobility fixture, stays small:
+/// three.js (about 570 kB) and the drawn triangles, which the picture caps.
+#[test]
+fn spatial_pages_stay_small_on_the_shipped_models_and_the_fixtures() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut models: Vec<PathBuf> = [
+        "box-lid.urdf",
+        "pliers-3d.urdf",
+        "door-handle.urdf",
+        "drawer.urdf",
+        "laptop.urdf",
+    ]
+    .iter()
+    .map(|m| spatial(m))
+    .collect();
+    let shipped = models.len();
+    if let Some(found) = partnet() {
+        models.extend(found.into_iter().take(2));
+    }
+    for (k, m) in models.iter().enumerate() {
+        let html = dir.path().join(format!("{k}.html"));
+        ok(&run(&[
+            "inspect",
+            m.to_str().unwrap(),
+            "--geometry",
+            "spatial",
+            "--html",
+            html.to_str().unwrap(),
+        ]));
+        let bytes = std::fs::metadata(&html).unwrap().len();
+        let limit = if k < shipped { 700_000 } else { 1_500_000 };
+        eprintln!("{}: page {bytes} bytes", m.display());
+        assert!(bytes < limit, "{}: {bytes} bytes", m.display());
+    }
+}
+
+/// The PartNet-Mobility fixtures (`../shared/fixtures/partnet/*/mobility.urdf`), or `None` with
+/// one line where the folder is absent.
+fn partnet() -> Option<Vec<PathBuf>> {
+    let dir = common::repo().join("../shared/fixtures/partnet");
+    if !dir.is_dir() {
+        assert!(
+            std::env::var("CI").map_or(true, |v| v != "true"),
+            "CI=true but the fixtures folder {} is missing",
+            dir.display()
+        );
+        eprintln!(
+            "skipped the fixtures: ../shared/fixtures/partnet beside the checkout is not here"
+        );
+        return None;
+    }
+    let mut found: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path().join("mobility.urdf"))
+        .filter(|p| p.is_file())
+        .collect();
+    found.sort();
+    Some(found)
+}
