@@ -10,7 +10,7 @@
 #                                    with the committed files (exit 1 when they differ)
 #
 # Needs node and npm (the npm registry). Change THREE_VERSION, or the names in the entry when the
-# page (crates/chaingrasp-cli/src/page3d.js) uses others, and run it again.
+# page (crates/chaingrasp-cli/assets/page3d/page3d.js) uses others, and run it again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
