@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The page of `chaingrasp view` in a real browser: installs Debian's chromium and
-# chromium-driver with apt-get when they are missing (as root), makes a fresh virtual
+# The page of `chaingrasp view`, and the spatial page of `--html` (WebGL through SwiftShader), in
+# a real browser: installs Debian's chromium and chromium-driver with apt-get when they are
+# missing (as root), makes a fresh virtual
 # environment with selenium and pytest, builds the release binary and runs
 # crates/chaingrasp-cli/tests/browser/ against it; each test starts its own server on a free
 # loopback port. Screenshots of every state go to target/browser-screenshots/ (or

@@ -1206,7 +1206,7 @@ fn legend_rows(p: &SpatialPicture) -> (Vec<LegendItem>, usize) {
                 (
                     Swatch::Patch(patch.contact),
                     format!(
-                        "patch c{}: {}% of its body",
+                        "patch c{}: {} % of its body",
                         patch.contact + 1,
                         percent(patch.share)
                     ),
@@ -1450,7 +1450,7 @@ mod tests {
                 },
                 PicturePatch {
                     contact: 1,
-                    points: vec![on(0.05, 0.001, 0.04), on(0.05, 0.001, 0.06)],
+                    points: vec![on(0.05, 0.005, 0.04), on(0.05, 0.005, 0.06)],
                     normals: vec![-Vector3::y(); 2],
                     share: 0.015,
                 },
@@ -1516,13 +1516,14 @@ mod tests {
             .descendants()
             .filter(|n| n.attribute("class") == Some("legend"))
             .flat_map(|g| g.descendants().filter_map(|n| n.text()))
+            .map(str::trim)
             .collect();
         assert!(
             legend.contains(&"weakest: contact 2, 1.50 % of its body's area"),
             "{legend:?}"
         );
         assert!(
-            legend.contains(&"patch c1: 3.21% of its body"),
+            legend.contains(&"patch c1: 3.21 % of its body"),
             "{legend:?}"
         );
         assert_eq!(

@@ -357,7 +357,8 @@ mod tests {
         assert!(page.contains("plate &lt;1&gt;") && !page.contains("plate <1>"));
         assert!(page.contains("var THREE=") && page.contains("OrbitControls"));
         assert!(!page.contains("{{"), "every slot is filled");
-        assert!(!page.contains("http://") && !page.contains("https://threejs"));
+        // Nothing loaded from elsewhere: no element names a source.
+        assert!(!page.contains(" src=") && !page.contains(" href="));
     }
 
     #[test]
