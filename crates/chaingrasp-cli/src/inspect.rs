@@ -69,11 +69,12 @@ fn model_report_with_lengths(
 }
 
 pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
-    crate::common::claim_stdout(&[
+    let outputs = [
         ("--json", a.json.as_deref()),
         ("--svg", a.svg.as_deref()),
         ("--html", a.html.as_deref()),
-    ])?;
+    ];
+    crate::common::claim_stdout(&outputs)?;
     let choice = load_any(&a.model)?;
     let model = match choice.model {
         LoadedModel::Planar(m) => m,
@@ -161,15 +162,25 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         write_output(path, &json(&r))?;
     }
     if let Some(path) = &a.svg {
-        let settings = AnalysisSettings::builder()
-            .configuration(config)
-            .spacing(a.model.spacing)
-            .build()?;
-        let posed = prepare(&model, &settings)?.posed;
-        let picture = chaingrasp::render::model_picture(&posed);
-        write_output(path, &chaingrasp::render::render_svg(&picture))?;
+        write_planar_svg(&model, config, a.model.spacing, path)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The planar `inspect`'s `--svg`: the posed model.
+fn write_planar_svg(
+    model: &PlanarModel,
+    config: Configuration,
+    spacing: Option<f64>,
+    path: &std::path::Path,
+) -> Result<()> {
+    let settings = AnalysisSettings::builder()
+        .configuration(config)
+        .spacing(spacing)
+        .build()?;
+    let posed = prepare(model, &settings)?.posed;
+    let picture = chaingrasp::render::model_picture(&posed);
+    write_output(path, &chaingrasp::render::render_svg(&picture))
 }
 
 /// `inspect` on a spatial model: bodies, joints with their world axes and anchors at the
@@ -257,25 +268,36 @@ fn inspect_spatial(model: &SpatialModel, reason: &str, a: &InspectArgs) -> Resul
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
     }
-    if a.svg.is_some() || a.html.is_some() {
-        let picture = model_picture(
-            &prepared.posed,
-            &format!(
-                "{}: {}, {}",
-                m.name,
-                count(m.bodies.len(), "body", "bodies"),
-                count(m.joints.len(), "moving joint", "moving joints")
-            ),
-        );
-        if let Some(path) = &a.svg {
-            write_output(path, &render_spatial_svg(&picture))?;
-        }
-        if let Some(path) = &a.html {
-            let title = format!("chaingrasp inspect: {}", m.name);
-            write_output(path, &crate::page3d::spatial_page(&picture, &title))?;
-        }
-    }
+    write_spatial_pictures(&prepared, m, a)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The spatial `inspect`'s `--svg` and `--html`: the posed object with its joint axes.
+fn write_spatial_pictures(
+    prepared: &chaingrasp::spatial::PreparedSpatial<'_>,
+    m: &chaingrasp::spatial::SpatialModelReport,
+    a: &InspectArgs,
+) -> Result<()> {
+    if a.svg.is_none() && a.html.is_none() {
+        return Ok(());
+    }
+    let picture = model_picture(
+        &prepared.posed,
+        &format!(
+            "{}: {}, {}",
+            m.name,
+            count(m.bodies.len(), "body", "bodies"),
+            count(m.joints.len(), "moving joint", "moving joints")
+        ),
+    );
+    if let Some(path) = &a.svg {
+        write_output(path, &render_spatial_svg(&picture))?;
+    }
+    if let Some(path) = &a.html {
+        let title = format!("chaingrasp inspect: {}", m.name);
+        write_output(path, &crate::page3d::spatial_page(&picture, &title))?;
+    }
+    Ok(())
 }
 
 /// The loop joints and how they were closed (nothing for a tree).
