@@ -354,6 +354,7 @@ mod tests {
         // Rounded to a hundred-thousandth of the model size (0.1414…: 1e-6).
         assert_eq!(patch["points"][5], 0.012346);
         assert!(page.contains("weakest: contact 1, 1.25 % of its body&#39;s area"));
+        assert!(page.contains("c1 plate:3, patch 2 samples, 1.25 % of its body&#39;s area"));
         assert!(page.contains("plate &lt;1&gt;") && !page.contains("plate <1>"));
         assert!(page.contains("var THREE=") && page.contains("OrbitControls"));
         assert!(!page.contains("{{"), "every slot is filled");

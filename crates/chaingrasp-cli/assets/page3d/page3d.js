@@ -120,11 +120,20 @@
     for (let i = 0; i < 3 * n; i++) at[i] = patch.points[i] - lift * (patch.normals[i] || 0);
     const g = new THREE.BufferGeometry();
     g.setAttribute("position", new THREE.Float32BufferAttribute(at, 3));
-    const dots = new THREE.Points(
-      g,
-      new THREE.PointsMaterial({ color: patch.colour, size: patch.weakest ? 6 : 5, sizeAttenuation: false })
-    );
-    scene.add(dots);
+    const material = new THREE.PointsMaterial({
+      color: patch.colour,
+      size: patch.weakest ? 7 : 6,
+      sizeAttenuation: false,
+    });
+    // Round dots, as the SVG's: the square sprite's corners are discarded (should a later three
+    // name its shader chunks otherwise, the dots stay square).
+    material.onBeforeCompile = (shader) => {
+      shader.fragmentShader = shader.fragmentShader.replace(
+        "#include <clipping_planes_fragment>",
+        "if (length(gl_PointCoord - vec2(0.5)) > 0.5) discard;\n#include <clipping_planes_fragment>"
+      );
+    };
+    scene.add(new THREE.Points(g, material));
   }
 
   if (box.isEmpty()) box.set(new THREE.Vector3(-0.5, -0.5, -0.5), new THREE.Vector3(0.5, 0.5, 0.5));
