@@ -23,6 +23,10 @@ pub(crate) struct InspectArgs {
     /// Write the picture of the posed model as SVG here (`-` for stdout).
     #[arg(long, value_name = "PATH")]
     pub(crate) svg: Option<PathBuf>,
+    /// Write a self-contained page here (`-` for stdout) in which the posed spatial object and
+    /// its joint axes can be turned with the mouse (spatial models only).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) html: Option<PathBuf>,
 }
 
 /// The report of `inspect` at the joint values `config` with the boundary spacing `spacing`
@@ -65,13 +69,19 @@ fn model_report_with_lengths(
 }
 
 pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
-    crate::common::claim_stdout(&[("--json", a.json.as_deref()), ("--svg", a.svg.as_deref())])?;
+    let outputs = [
+        ("--json", a.json.as_deref()),
+        ("--svg", a.svg.as_deref()),
+        ("--html", a.html.as_deref()),
+    ];
+    crate::common::claim_stdout(&outputs)?;
     let choice = load_any(&a.model)?;
     let model = match choice.model {
         LoadedModel::Planar(m) => m,
         LoadedModel::Spatial(m) => return inspect_spatial(&m, &choice.reason, &a),
         _ => return Err(anyhow!("{}: an unknown geometry", a.model.model.display())),
     };
+    crate::page3d::refuse_planar(&a.model.model, a.html.as_deref(), &choice.reason)?;
     let config = configuration(&a.model)?;
     let (r, dim, sampled) = model_report_with_lengths(&model, config.clone(), a.model.spacing)?;
     let boundary_len: usize = r.bodies.iter().map(|b| b.boundary_points).sum();
@@ -152,15 +162,25 @@ pub(crate) fn inspect(a: InspectArgs) -> Result<ExitCode> {
         write_output(path, &json(&r))?;
     }
     if let Some(path) = &a.svg {
-        let settings = AnalysisSettings::builder()
-            .configuration(config)
-            .spacing(a.model.spacing)
-            .build()?;
-        let posed = prepare(&model, &settings)?.posed;
-        let picture = chaingrasp::render::model_picture(&posed);
-        write_output(path, &chaingrasp::render::render_svg(&picture))?;
+        write_planar_svg(&model, config, a.model.spacing, path)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The planar `inspect`'s `--svg`: the posed model.
+fn write_planar_svg(
+    model: &PlanarModel,
+    config: Configuration,
+    spacing: Option<f64>,
+    path: &std::path::Path,
+) -> Result<()> {
+    let settings = AnalysisSettings::builder()
+        .configuration(config)
+        .spacing(spacing)
+        .build()?;
+    let posed = prepare(model, &settings)?.posed;
+    let picture = chaingrasp::render::model_picture(&posed);
+    write_output(path, &chaingrasp::render::render_svg(&picture))
 }
 
 /// `inspect` on a spatial model: bodies, joints with their world axes and anchors at the
@@ -248,19 +268,36 @@ fn inspect_spatial(model: &SpatialModel, reason: &str, a: &InspectArgs) -> Resul
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
     }
+    write_spatial_pictures(&prepared, m, a)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The spatial `inspect`'s `--svg` and `--html`: the posed object with its joint axes.
+fn write_spatial_pictures(
+    prepared: &chaingrasp::spatial::PreparedSpatial<'_>,
+    m: &chaingrasp::spatial::SpatialModelReport,
+    a: &InspectArgs,
+) -> Result<()> {
+    if a.svg.is_none() && a.html.is_none() {
+        return Ok(());
+    }
+    let picture = model_picture(
+        &prepared.posed,
+        &format!(
+            "{}: {}, {}",
+            m.name,
+            count(m.bodies.len(), "body", "bodies"),
+            count(m.joints.len(), "moving joint", "moving joints")
+        ),
+    );
     if let Some(path) = &a.svg {
-        let picture = model_picture(
-            &prepared.posed,
-            &format!(
-                "{}: {}, {}",
-                m.name,
-                count(m.bodies.len(), "body", "bodies"),
-                count(m.joints.len(), "moving joint", "moving joints")
-            ),
-        );
         write_output(path, &render_spatial_svg(&picture))?;
     }
-    Ok(ExitCode::SUCCESS)
+    if let Some(path) = &a.html {
+        let title = format!("chaingrasp inspect: {}", m.name);
+        write_output(path, &crate::page3d::spatial_page(&picture, &title))?;
+    }
+    Ok(())
 }
 
 /// The loop joints and how they were closed (nothing for a tree).
