@@ -39,8 +39,9 @@ pub use prepare::{
     configuration_of, prepare_spatial, PreparedSpatial, SpatialSettings, SpatialSettingsBuilder,
 };
 pub use render::{
-    body_colour, contact_colour, grasp_picture, model_picture, render_spatial_svg, PictureAxis,
-    PictureContact3, PictureMesh, PicturePatch, SpatialPicture, MAX_DRAWN_TRIANGLES,
+    analysis_picture, body_colour, contact_colour, grasp_picture, model_picture,
+    render_spatial_svg, PictureAxis, PictureContact3, PictureMesh, PicturePatch, SpatialPicture,
+    MAX_DRAWN_TRIANGLES,
 };
 pub use report::{
     analysis_report, check_report, contacts_report, inspect_report, model_report, patches_report,

@@ -273,6 +273,30 @@ pub fn model_picture(posed: &PosedSpatial<'_>, title: &str) -> SpatialPicture {
     }
 }
 
+/// The picture of a spatial analysis from its report (`analysis_report`): the grasp as
+/// [`grasp_picture`] draws it, with each patch's samples in its contact's colour and the weakest
+/// named.
+pub fn analysis_picture(
+    prepared: &PreparedSpatial<'_>,
+    grasp: &[usize],
+    report: &SpatialReport,
+) -> SpatialPicture {
+    let icrs = report.icrs.as_deref().unwrap_or_default();
+    let point = |p: &[Real; 3]| Point3::new(p[0], p[1], p[2]);
+    let vector = |v: &[Real; 3]| Vector3::new(v[0], v[1], v[2]);
+    let patches = icrs
+        .iter()
+        .map(|p| PicturePatch {
+            contact: p.contact,
+            points: p.points.iter().map(point).collect(),
+            normals: p.normals.iter().map(vector).collect(),
+            share: p.area_fraction,
+        })
+        .collect();
+    grasp_picture(prepared, grasp, report)
+        .with_patches(patches, icrs.iter().position(|p| p.weakest))
+}
+
 /// The picture of a checked grasp: the posed object, the contacts of `grasp` (global sample
 /// indices) labelled `c1 BODY:INDEX, ...`, and a title with the verdict from `report`.
 pub fn grasp_picture(

@@ -5,7 +5,8 @@ use anyhow::{anyhow, Result};
 use chaingrasp::analysis::{analyze_observed, analyze_spatial_observed, Progress};
 use chaingrasp::report;
 use chaingrasp::spatial::{
-    analysis_report, analysis_summary, grasp_picture, render_spatial_svg, LoadedModel, SpatialModel,
+    analysis_picture, analysis_report, analysis_summary, render_spatial_svg, LoadedModel,
+    SpatialModel,
 };
 use clap::Args;
 use std::path::PathBuf;
@@ -22,7 +23,8 @@ pub(crate) struct AnalyzeArgs {
     #[arg(long, value_name = "PATH")]
     pub(crate) svg: Option<PathBuf>,
     /// Write one self-contained HTML page here: the picture and the contact table, each region
-    /// showing its contact, arc length and share under the pointer.
+    /// showing its contact, arc length and share under the pointer (on a spatial model, the
+    /// object with its contacts and patches, turned with the mouse).
     #[arg(long, value_name = "PATH")]
     pub(crate) html: Option<PathBuf>,
 }
@@ -119,11 +121,6 @@ impl Bars {
 fn analyze_spatial_model(model: &SpatialModel, reason: &str, a: &AnalyzeArgs) -> Result<ExitCode> {
     let spatial = spatial_settings(&a.analysis.model, Some(&a.analysis.wrench))?;
     let settings = a.analysis.settings(configuration(&a.analysis.model)?)?;
-    if a.html.is_some() {
-        return Err(anyhow!(
-            "--html: the page of a spatial model is not built yet; write the picture with --svg"
-        ));
-    }
     let quiet = a.analysis.model.quiet;
     let mut bars = Bars::new(quiet);
     let analysis = analyze_spatial_observed(model, &spatial, &settings, &mut |p| bars.update(p))?;
@@ -136,9 +133,15 @@ fn analyze_spatial_model(model: &SpatialModel, reason: &str, a: &AnalyzeArgs) ->
     if let Some(path) = &a.json {
         write_output(path, &json(&r))?;
     }
-    if let Some(path) = &a.svg {
-        let picture = grasp_picture(&analysis.prepared, &analysis.outcome.search.grasp, &r);
-        write_output(path, &render_spatial_svg(&picture))?;
+    if a.svg.is_some() || a.html.is_some() {
+        let picture = analysis_picture(&analysis.prepared, &analysis.outcome.search.grasp, &r);
+        if let Some(path) = &a.svg {
+            write_output(path, &render_spatial_svg(&picture))?;
+        }
+        if let Some(path) = &a.html {
+            let title = format!("chaingrasp analyze: {}", model.name);
+            write_output(path, &crate::page3d::spatial_page(&picture, &title))?;
+        }
     }
     let o = &analysis.outcome;
     if let Some(v) = &o.verification {

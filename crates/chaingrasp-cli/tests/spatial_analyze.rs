@@ -19,9 +19,10 @@ fn analyze_gives_the_librarys_grasp_and_patches_and_check_confirms_it() {
     let m = common::repo().join("models/spatial/laptop.urdf");
     let mut reports = vec![];
     for k in 0..2 {
-        let (json, svg) = (
+        let (json, svg, html) = (
             dir.path().join(format!("{k}.json")),
             dir.path().join(format!("{k}.svg")),
+            dir.path().join(format!("{k}.html")),
         );
         let o = run(&[
             "analyze",
@@ -36,8 +37,14 @@ fn analyze_gives_the_librarys_grasp_and_patches_and_check_confirms_it() {
             json.to_str().unwrap(),
             "--svg",
             svg.to_str().unwrap(),
+            "--html",
+            html.to_str().unwrap(),
         ]);
         ok(&o);
+        // The page and the picture draw the patches and name the weakest.
+        let page = std::fs::read_to_string(&html).unwrap();
+        assert!(page.contains("\"patches\""), "the page's data has patches");
+        assert!(page.contains("weakest: contact"), "the page names the weakest patch");
         let text = String::from_utf8_lossy(&o.stdout).to_string();
         assert!(text.contains("model laptop: spatial (asked for)"), "{text}");
         assert!(text.contains("weakest patch: c"), "{text}");

@@ -875,7 +875,7 @@ pub(crate) fn analyze(
         let report = chaingrasp::spatial::analysis_report(&a, &spatial, &reason, true);
         let text = chaingrasp::spatial::analysis_summary(&report);
         let picture =
-            chaingrasp::spatial::grasp_picture(&a.prepared, &a.outcome.search.grasp, &report);
+            chaingrasp::spatial::analysis_picture(&a.prepared, &a.outcome.search.grasp, &report);
         Ok(SpatialAnalysis {
             report,
             text,
