@@ -69,37 +69,7 @@ pub fn analysis_summary(r: &SpatialReport) -> String {
         w.dimension,
         s.spacing
     ));
-    let covered: Vec<String> = m
-        .bodies
-        .iter()
-        .filter(|b| b.covered_samples > 0)
-        .map(|b| format!("{} {}", b.name, b.covered_samples))
-        .collect();
-    if let Some(search) = &s.search {
-        if !covered.is_empty() {
-            line(format!(
-                "covered: samples inside another body or whose approach meets one within {:.4} ({}): {}",
-                s.clearance,
-                covered.join(", "),
-                if search.covered == "allow" {
-                    "kept as any other sample (--covered allow)"
-                } else {
-                    "no finger reaches them, so they are neither contacts nor patch samples"
-                }
-            ));
-        }
-        let total: usize = s.contacts.as_ref().map_or(0, |c| c.values().sum());
-        line(format!(
-            "settings: mu {}, pyramid of {} edges (inscribed: closure with it implies closure with the cone), torque scale {:.6}, rule {}, objective {}, search {}, seed {}, contacts {total}",
-            s.mu, s.cone_edges, s.torque_scale, search.rule, search.objective, search.search, search.seed
-        ));
-        line(format!(
-            "fingers: {:.4} wide (0: points): contacts and the samples of different patches at least that far apart{}",
-            search.finger_width,
-            r.icr_separation
-                .map_or(String::new(), |d| format!("; the patches stand at least {d:.4} apart"))
-        ));
-    }
+    settings_lines(r, &mut line);
     line(format!(
         "torques about O = {}, the root body's area centroid, divided by the torque scale",
         triple(&m.reference_point, 4)
@@ -157,40 +127,8 @@ pub fn analysis_summary(r: &SpatialReport) -> String {
         return out;
     }
     grasp_lines(g, &mut line);
-    let Some(patches) = &r.icrs else {
-        return out;
-    };
-    if patches.is_empty() {
-        line("patches: none (the grasp's Q is below the floor)".into());
-    } else {
-        line(format!(
-            "{:<8} {:<16} {:>7} {:>8} {:>11} {:>8} {:>14}",
-            "contact", "body", "index", "samples", "area", "share", "radius (h)"
-        ));
-        for (k, p) in patches.iter().enumerate() {
-            line(format!(
-                "{:<8} {:<16} {:>7} {:>8} {:>11.3e} {:>7.2}% {:>8.4} ({:.1})",
-                format!("c{}", k + 1),
-                p.body,
-                p.indices[0],
-                p.indices.len(),
-                p.area,
-                100.0 * p.area_fraction,
-                p.geodesic_radius,
-                p.geodesic_radius_spacings
-            ));
-        }
-        if let Some((k, p)) = patches.iter().enumerate().find(|(_, p)| p.weakest) {
-            line(format!(
-                "weakest patch: c{} on {}, {}, area {:.3e} ({:.2}% of its body's surface), a finger may slip {:.4} over the surface from its contact",
-                k + 1,
-                p.body,
-                crate::labels::count(p.indices.len(), "sample", "samples"),
-                p.area,
-                100.0 * p.area_fraction,
-                p.geodesic_radius
-            ));
-        }
+    if let Some(patches) = &r.icrs {
+        patch_lines(patches, &mut line);
     }
     if let Some(v) = &r.verification {
         line(format!(
@@ -307,4 +245,76 @@ fn grasp_lines(g: &super::report::SpatialGraspReport, line: &mut impl FnMut(Stri
             "DISAGREE"
         }
     ));
+}
+
+/// The patch table and the weakest patch's line.
+fn patch_lines(patches: &[super::report::SpatialPatchReport], line: &mut impl FnMut(String)) {
+    if patches.is_empty() {
+        line("patches: none (the grasp's Q is below the floor)".into());
+    } else {
+        line(format!(
+            "{:<8} {:<16} {:>7} {:>8} {:>11} {:>8} {:>14}",
+            "contact", "body", "index", "samples", "area", "share", "radius (h)"
+        ));
+        for (k, p) in patches.iter().enumerate() {
+            line(format!(
+                "{:<8} {:<16} {:>7} {:>8} {:>11.3e} {:>7.2}% {:>8.4} ({:.1})",
+                format!("c{}", k + 1),
+                p.body,
+                p.indices[0],
+                p.indices.len(),
+                p.area,
+                100.0 * p.area_fraction,
+                p.geodesic_radius,
+                p.geodesic_radius_spacings
+            ));
+        }
+        if let Some((k, p)) = patches.iter().enumerate().find(|(_, p)| p.weakest) {
+            line(format!(
+                "weakest patch: c{} on {}, {}, area {:.3e} ({:.2}% of its body's surface), a finger may slip {:.4} over the surface from its contact",
+                k + 1,
+                p.body,
+                crate::labels::count(p.indices.len(), "sample", "samples"),
+                p.area,
+                100.0 * p.area_fraction,
+                p.geodesic_radius
+            ));
+        }
+    }
+}
+
+/// The covered samples, the settings and the fingers of an analysis report.
+fn settings_lines(r: &SpatialReport, line: &mut impl FnMut(String)) {
+    let (m, s) = (&r.model, &r.settings);
+    let covered: Vec<String> = m
+        .bodies
+        .iter()
+        .filter(|b| b.covered_samples > 0)
+        .map(|b| format!("{} {}", b.name, b.covered_samples))
+        .collect();
+    if let Some(search) = &s.search {
+        if !covered.is_empty() {
+            line(format!(
+                "covered: samples inside another body or whose approach meets one within {:.4} ({}): {}",
+                s.clearance,
+                covered.join(", "),
+                if search.covered == "allow" {
+                    "kept as any other sample (--covered allow)"
+                } else {
+                    "no finger reaches them, so they are neither contacts nor patch samples"
+                }
+            ));
+        }
+        let total: usize = s.contacts.as_ref().map_or(0, |c| c.values().sum());
+        line(format!(
+            "settings: mu {}, pyramid of {} edges (inscribed: closure with it implies closure with the cone), torque scale {:.6}, rule {}, objective {}, search {}, seed {}, contacts {total}",
+            s.mu, s.cone_edges, s.torque_scale, search.rule, search.objective, search.search, search.seed
+        ));
+        line(format!(
+            "fingers: {:.4} wide (0: points): contacts and the samples of different patches at least that far apart{}",
+            search.finger_width,
+            r.icr_separation
+                .map_or(String::new(), |d| format!("; the patches stand at least {d:.4} apart"))
+        ));
+    }
 }

@@ -376,9 +376,18 @@ pub fn geodesic_radius(samples: &SurfaceSamples, contact: usize, patch: &[usize]
     use std::cmp::Reverse;
     use std::collections::BinaryHeap;
     /// A distance ordered totally, so that the heap pops the nearest first.
-    #[derive(PartialEq, PartialOrd)]
     struct D(Real);
+    impl PartialEq for D {
+        fn eq(&self, other: &Self) -> bool {
+            self.cmp(other).is_eq()
+        }
+    }
     impl Eq for D {}
+    impl PartialOrd for D {
+        fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+            Some(self.cmp(other))
+        }
+    }
     impl Ord for D {
         fn cmp(&self, other: &Self) -> std::cmp::Ordering {
             self.0.total_cmp(&other.0)
@@ -431,7 +440,7 @@ mod radius_tests {
             normals: vec![Vector3::z(); n],
             area: vec![1.0; n],
             body: vec![0; n],
-            ranges: vec![0..n],
+            ranges: std::iter::once(0..n).collect(),
             neighbor_start,
             neighbor_list,
         }

@@ -44,7 +44,10 @@ fn analyze_gives_the_librarys_grasp_and_patches_and_check_confirms_it() {
         // The page and the picture draw the patches and name the weakest.
         let page = std::fs::read_to_string(&html).unwrap();
         assert!(page.contains("\"patches\""), "the page's data has patches");
-        assert!(page.contains("weakest: contact"), "the page names the weakest patch");
+        assert!(
+            page.contains("weakest: contact"),
+            "the page names the weakest patch"
+        );
         let text = String::from_utf8_lossy(&o.stdout).to_string();
         assert!(text.contains("model laptop: spatial (asked for)"), "{text}");
         assert!(text.contains("weakest patch: c"), "{text}");
@@ -103,12 +106,17 @@ fn analyze_gives_the_librarys_grasp_and_patches_and_check_confirms_it() {
         .collect();
     assert_eq!(shares, a.region_shares());
 
-    // `check` on the reported contacts gives the reported verdict and Q.
+    check_confirms(&m, &contacts, r["grasp"]["quality"].as_f64().unwrap());
+}
+
+/// `check` on the reported contacts gives the reported verdict and `Q`.
+fn check_confirms(m: &std::path::Path, contacts: &[String], q2: f64) {
+    let dir = tempfile::tempdir().unwrap();
     let cj = dir.path().join("check.json");
     let mut args: Vec<String> = ["check", m.to_str().unwrap(), "--geometry", "spatial"]
         .map(String::from)
         .to_vec();
-    for c in &contacts {
+    for c in contacts {
         args.extend(["--contact".to_string(), c.clone()]);
     }
     args.extend(["--json".to_string(), cj.to_str().unwrap().to_string()]);
@@ -116,9 +124,6 @@ fn analyze_gives_the_librarys_grasp_and_patches_and_check_confirms_it() {
     ok(&o);
     let c = read_json(&cj);
     assert_eq!(c["grasp"]["force_closure"], true);
-    let (q1, q2) = (
-        c["grasp"]["quality"].as_f64().unwrap(),
-        r["grasp"]["quality"].as_f64().unwrap(),
-    );
+    let q1 = c["grasp"]["quality"].as_f64().unwrap();
     assert!((q1 - q2).abs() <= 1e-9 * q2, "{q1} vs {q2}");
 }

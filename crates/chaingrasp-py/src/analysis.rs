@@ -1051,7 +1051,7 @@ pub fn analyze<'py>(
             .and_then(|i| values[i].clone())
     };
     if let Ok(spatial) = model.cast::<crate::spatial::SpatialModel>() {
-        let (b, _) = options_into(chaingrasp::AnalysisSettings::builder(), &get)?;
+        let (b, _) = options_into(chaingrasp::AnalysisSettings::builder(), get)?;
         return crate::spatial::analyze(py, spatial, b, get("mu"), get("torque_scale")).map(|a| {
             a.into_pyobject(py)
                 .expect("a new object")
