@@ -218,7 +218,7 @@ pub(crate) fn load_model(args: &ModelArgs) -> Result<PlanarModel> {
     match choice.model {
         LoadedModel::Planar(m) => Ok(m),
         _ => Err(anyhow!(
-            "{}: a spatial model ({}): this command does not analyse spatial models yet (inspect and check do)",
+            "{}: a spatial model ({}): this command does not analyse spatial models yet (inspect, check and analyze do)",
             args.model.display(),
             choice.reason
         )),

@@ -177,8 +177,9 @@ fn bad_inputs_exit_2_with_one_line() {
         (vec!["check", ms, "--contact", "blade_a:99999"], "99999"),
         (vec!["check", ms, "--contact", "nobody:1"], "nobody"),
     ];
-    // A real file whose joint axes are not parallel, when the fixtures are beside the checkout.
-    cases.extend(furuta.map(|f| (vec!["analyze", f], "not parallel")));
+    // A real file whose joint axes are not parallel, analysed in the plane, when the fixtures are
+    // beside the checkout (`auto` takes it into space, where analyze answers).
+    cases.extend(furuta.map(|f| (vec!["analyze", f, "--geometry", "planar"], "not parallel")));
     for (mut args, needle) in cases {
         args.extend(["--json", out_s]);
         let o = run(&args);
@@ -248,7 +249,9 @@ fn model_warnings_go_to_stderr_one_line_each_and_quiet_silences_them() {
     for c in commands {
         let mut args = vec![c[0], m.as_str()];
         args.extend(&c[1..]);
-        let o = run(&args);
+        // A progress line would come after a second of a stage, which a loaded machine reaches;
+        // an hour keeps the stderr lines those of the model whatever the machine's speed.
+        let o = run_with_env(&args, &[("CHAINGRASP_PROGRESS_MS", "3600000")]);
         let e = stderr(&o);
         assert!(matches!(o.status.code(), Some(0 | 1)), "{args:?}: {e}");
         let lines: Vec<&str> = e.lines().collect();
