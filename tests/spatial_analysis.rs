@@ -4,6 +4,7 @@
 //! keep the guarantee on grasps sampled from them, checked from the report's JSON alone by an
 //! independent rebuild of each sample's pyramid.
 mod common;
+use common::report_v2::{pyramid_rows, v3};
 
 use chaingrasp::analysis::{analyze_spatial, AnalysisSettings, Objective, SpatialAnalysis};
 use chaingrasp::closure::Wrenches;
@@ -100,68 +101,6 @@ fn connected(a: &SpatialAnalysis<'_>, patch: &[usize]) -> bool {
     seen.len() == inside.len()
 }
 
-fn v3(v: &Value) -> [f64; 3] {
-    [0, 1, 2].map(|k| v[k].as_f64().unwrap())
-}
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-/// The pyramid rows of a sample `(point, normal, tangent)` of a body moved by the joints `path`,
-/// from the report alone (docs/report-v2.md, "Rebuilding the wrenches").
-fn rows_of(r: &Value, p: [f64; 3], n: [f64; 3], t1: [f64; 3], path: &[Value]) -> Vec<f64> {
-    let dim = r["wrench_space"]["dimension"].as_u64().unwrap() as usize;
-    let components: Vec<&str> = r["wrench_space"]["components"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c.as_str().unwrap())
-        .collect();
-    let mu = r["settings"]["mu"].as_f64().unwrap();
-    let m = r["settings"]["cone_edges"].as_u64().unwrap() as usize;
-    let lambda = r["settings"]["torque_scale"].as_f64().unwrap();
-    let o = v3(&r["model"]["reference_point"]);
-    let joints = r["model"]["joints"].as_array().unwrap();
-    let t2 = cross(n, t1);
-    let mut rows = vec![];
-    for l in 0..m {
-        let th = 2.0 * std::f64::consts::PI * l as f64 / m as f64;
-        let f = [0, 1, 2].map(|k| n[k] + mu * (th.cos() * t1[k] + th.sin() * t2[k]));
-        let mut w = vec![0.0; dim];
-        w[..3].copy_from_slice(&f);
-        let tau = cross(sub(p, o), f);
-        for k in 0..3 {
-            w[3 + k] = tau[k] / lambda;
-        }
-        for name in path {
-            let name = name.as_str().unwrap();
-            let j = joints.iter().find(|j| j["name"] == name).unwrap();
-            let (a, q) = (v3(&j["axis"]), v3(&j["anchor"]));
-            let (entry, value) = match j["kind"].as_str().unwrap() {
-                "revolute" => (
-                    format!("angle:{name}"),
-                    dot(a, cross(sub(p, q), f)) / lambda,
-                ),
-                _ => (format!("slide:{name}"), dot(a, f)),
-            };
-            let at = components.iter().position(|c| *c == entry).unwrap();
-            w[at] = value;
-        }
-        rows.extend(w);
-    }
-    rows
-}
-
 /// Patches of the default objective (at a small candidate count, for the test's time): one a
 /// contact, each connected on the surface graph, of reachable samples of the contact's body, the
 /// contact's own first; a finger width apart; the shares the areas' sums; `--verify` finds no
@@ -248,7 +187,7 @@ fn patches_keep_the_guarantee_checked_from_the_report_alone() {
             for p in patches {
                 let k = p["contact"].as_u64().unwrap() as usize;
                 let at = rng.random_range(0..p["points"].as_array().unwrap().len());
-                rows.extend(rows_of(
+                rows.extend(pyramid_rows(
                     &r,
                     v3(&p["points"][at]),
                     v3(&p["normals"][at]),

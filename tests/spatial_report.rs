@@ -3,6 +3,7 @@
 //! (the pyramid's edges from `normal`, `tangent` and `mu`; the map from `point`, `O`, `λ` and the
 //! joints on each contact's `path`), and gets the library's verdict and `Q` back.
 mod common;
+use common::report_v2::{pyramid_rows, v3};
 
 use chaingrasp::closure::{hull_analysis, lp_verdict, ClosureSettings, Wrenches};
 use chaingrasp::model::{Configuration, LoadOptions};
@@ -57,79 +58,19 @@ fn grasp(p: &PreparedSpatial<'_>, seed: u64, want_fc: bool) -> Vec<usize> {
     panic!("no grasp with force closure {want_fc} in 5000 tries");
 }
 
-fn v3(v: &Value) -> [f64; 3] {
-    let a = v.as_array().expect("a 3-vector");
-    assert_eq!(a.len(), 3);
-    [0, 1, 2].map(|k| a[k].as_f64().unwrap())
-}
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
 /// Every primitive wrench of the report's grasp, rebuilt from the JSON alone
 /// (docs/report-v2.md, "Rebuilding the wrenches"), flat, `dimension` wide.
 fn rebuild(report: &Value) -> (Vec<f64>, usize) {
     let dim = report["wrench_space"]["dimension"].as_u64().unwrap() as usize;
-    let components: Vec<&str> = report["wrench_space"]["components"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c.as_str().unwrap())
-        .collect();
-    assert_eq!(components.len(), dim);
-    let mu = report["settings"]["mu"].as_f64().unwrap();
-    let m = report["settings"]["cone_edges"].as_u64().unwrap() as usize;
-    let lambda = report["settings"]["torque_scale"].as_f64().unwrap();
-    let o = v3(&report["model"]["reference_point"]);
-    let joints = report["model"]["joints"].as_array().unwrap();
     let mut rows = vec![];
     for c in report["grasp"]["contacts"].as_array().unwrap() {
-        let (p, n, t1) = (v3(&c["point"]), v3(&c["normal"]), v3(&c["tangent"]));
-        let t2 = cross(n, t1);
-        let forces: Vec<[f64; 3]> = if mu == 0.0 {
-            vec![n]
-        } else {
-            (0..m)
-                .map(|l| {
-                    let th = 2.0 * std::f64::consts::PI * l as f64 / m as f64;
-                    [0, 1, 2].map(|k| n[k] + mu * (th.cos() * t1[k] + th.sin() * t2[k]))
-                })
-                .collect()
-        };
-        for f in forces {
-            let mut w = vec![0.0; dim];
-            w[..3].copy_from_slice(&f);
-            let tau = cross(sub(p, o), f);
-            for k in 0..3 {
-                w[3 + k] = tau[k] / lambda;
-            }
-            for name in c["path"].as_array().unwrap() {
-                let name = name.as_str().unwrap();
-                let j = joints.iter().find(|j| j["name"] == name).unwrap();
-                let (a, q) = (v3(&j["axis"]), v3(&j["anchor"]));
-                let (entry, value) = match j["kind"].as_str().unwrap() {
-                    "revolute" => (
-                        format!("angle:{name}"),
-                        dot(a, cross(sub(p, q), f)) / lambda,
-                    ),
-                    "prismatic" => (format!("slide:{name}"), dot(a, f)),
-                    other => panic!("joint kind {other}"),
-                };
-                let at = components.iter().position(|c| *c == entry).unwrap();
-                w[at] = value;
-            }
-            rows.extend(w);
-        }
+        rows.extend(pyramid_rows(
+            report,
+            v3(&c["point"]),
+            v3(&c["normal"]),
+            v3(&c["tangent"]),
+            c["path"].as_array().unwrap(),
+        ));
     }
     (rows, dim)
 }

@@ -7,7 +7,9 @@ use super::grasp::GraspDecision;
 use super::model::SpatialJointKind;
 use super::prepare::{PreparedSpatial, SpatialSettings};
 use crate::analysis::SpatialAnalysis;
-use crate::closure::{lp_distance, lp_ray_quality, LpAnalysis, Wrenches};
+use crate::closure::{
+    lp_distance, lp_ray_quality, HullAnalysis, HullOverBudget, LpAnalysis, Wrenches,
+};
 use crate::math::{Isometry3, Point3, Real, Vector3};
 use crate::report::{HullReport, LpReport, ObjectiveReport, RegionBasisReport, VerificationReport};
 use crate::synthesis::SearchMethod;
@@ -461,13 +463,6 @@ pub fn check_report(
     decision: &GraspDecision,
     geometry_reason: &str,
 ) -> SpatialReport {
-    let m = prepared.posed.model;
-    let mut per_body: BTreeMap<String, usize> = BTreeMap::new();
-    for &i in grasp {
-        *per_body
-            .entry(m.bodies[prepared.samples.body[i]].name.clone())
-            .or_default() += 1;
-    }
     let rows = prepared.table.grasp_rows(grasp);
     let dim = prepared.table.dim;
     let hull = &decision.hull;
@@ -487,22 +482,47 @@ pub fn check_report(
             lp_distance(Wrenches::new(&rows, dim))
         },
     };
+    grasp_report_of(
+        prepared,
+        settings,
+        grasp,
+        (hull, decision.over_budget.as_ref(), &lp),
+        geometry_reason,
+    )
+}
+
+/// The report of a grasp whose hull test, over-budget note and LP analysis are known.
+fn grasp_report_of(
+    prepared: &PreparedSpatial<'_>,
+    settings: &SpatialSettings,
+    grasp: &[usize],
+    (hull, over_budget, lp): (&HullAnalysis, Option<&HullOverBudget>, &LpAnalysis),
+    geometry_reason: &str,
+) -> SpatialReport {
+    let m = prepared.posed.model;
+    let mut per_body: BTreeMap<String, usize> = BTreeMap::new();
+    for &i in grasp {
+        *per_body
+            .entry(m.bodies[prepared.samples.body[i]].name.clone())
+            .or_default() += 1;
+    }
+    let fc = hull.verdict.is_force_closure();
     SpatialReport {
         schema: SCHEMA_V2,
         model: model_report(prepared, geometry_reason),
         settings: settings_report(prepared, settings, Some(per_body)),
         wrench_space: wrench_space_report(prepared),
         grasp: Some(SpatialGraspReport {
-            force_closure: decision.is_force_closure(),
-            quality: decision.quality(),
+            force_closure: fc,
+            quality: hull.quality.filter(|_| fc),
             contacts: contacts_report(prepared, grasp),
             hull: crate::report::hull_report(hull),
-            hull_over_budget: decision.over_budget.as_ref().map(|o| o.to_string()),
+            hull_over_budget: over_budget.map(|o| o.to_string()),
             iterations: None,
             initial_contacts: None,
             improvement: None,
             region_basis: None,
-            lp: crate::report::lp_report(&lp, hull),
+            lp: crate::report::lp_report(lp, hull),
         }),
         objective: None,
         icrs: None,
@@ -558,17 +578,12 @@ pub fn analysis_report(
 ) -> SpatialReport {
     let o = &a.outcome;
     let settings = &a.settings;
-    let decision = GraspDecision {
-        hull: o.search.hull.clone(),
-        over_budget: None,
-        lp: o.lp.verdict.clone(),
-        dim: a.prepared.table.dim,
-    };
-    let mut r = check_report(
+    // The analysis already holds the LP's measures beside its verdict (`lp_beside_hull`).
+    let mut r = grasp_report_of(
         &a.prepared,
         spatial,
         &o.search.grasp,
-        &decision,
+        (&o.search.hull, None, &o.lp),
         geometry_reason,
     );
     let m = a.prepared.posed.model;

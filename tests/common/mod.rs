@@ -150,6 +150,7 @@ pub fn random_tree(r: &[f64], with_sliders: bool) -> PlanarModel {
     b.build().expect("valid tree")
 }
 pub mod enumerate;
+pub mod report_v2;
 
 /// The paper's pipeline (`--objective first`) on `model` with every other setting at its default.
 pub fn paper_pipeline(model: &chaingrasp::PlanarModel) -> chaingrasp::Analysis<'_> {
