@@ -24,5 +24,5 @@ pub use settings::{
 };
 pub use spatial::{
     analyze_spatial, analyze_spatial_observed, analyze_spatial_prepared, RadiusLimit,
-    RadiusLimitReason, SpatialAnalysis,
+    RadiusLimitReason, ShareLimit, SpatialAnalysis,
 };

@@ -68,7 +68,10 @@ impl SpatialAnalysis<'_> {
         certified
             .iter()
             .zip(&self.outcome.regions)
-            .map(|(c, r)| c.iter().map(|&i| s.area[i]).sum::<Real>() / surface.body_measure(r.body))
+            .map(|(c, r)| {
+                // An empty sum of floats is -0.0, which would print as "-0.00%".
+                c.iter().map(|&i| s.area[i]).fold(0.0, |a, b| a + b) / surface.body_measure(r.body)
+            })
             .collect()
     }
 
@@ -127,51 +130,155 @@ impl SpatialAnalysis<'_> {
     /// is shown not force-closure or with `Q < q_min` (by the hull; an LP bound below `q_min`
     /// proves nothing, and the search goes on). At most `max_tests` grasps are tested a patch.
     pub fn radius_limits(&self, within: Real, max_tests: usize) -> Vec<Option<RadiusLimit>> {
-        let o = &self.outcome;
-        let Some(q_min) = o.min_quality.filter(|_| o.search.found) else {
-            return vec![None; o.regions.len()];
+        let Some(moves) = SingleMoves::of(self) else {
+            return vec![None; self.outcome.regions.len()];
         };
-        let surface = self.surface();
-        let table = &self.prepared.table;
-        let closure = &self.prepared.closure;
-        let grasp = &o.search.grasp;
-        o.regions
+        self.outcome
+            .regions
             .iter()
             .map(|r| {
-                let k = r.contact;
                 let mut tests = 0;
                 nearest_outside(&self.prepared.samples, r, within, |i| {
-                    if !surface.reachable(i) {
-                        return Verdict::Limit(RadiusLimitReason::Covered);
-                    }
-                    let near = (0..grasp.len()).find(|&j| j != k && !surface.apart(i, grasp[j]));
-                    if let Some(other) = near {
-                        return Verdict::Limit(RadiusLimitReason::Finger { other });
-                    }
-                    if tests == max_tests {
-                        return Verdict::Stop;
-                    }
-                    tests += 1;
-                    let mut moved = grasp.clone();
-                    moved[k] = i;
-                    let h = hull_analysis(
-                        Wrenches::new(&table.grasp_primitives(&moved), table.dim()),
-                        closure,
-                    );
-                    let slack = 1e-9 * q_min;
-                    match (&h.verdict, h.method, h.quality) {
-                        (ClosureVerdict::NotForceClosure(_), _, _) => {
-                            Verdict::Limit(RadiusLimitReason::Quality { quality: None })
-                        }
-                        (_, HullMethod::Qhull, Some(q)) if q < q_min - slack => {
-                            Verdict::Limit(RadiusLimitReason::Quality { quality: Some(q) })
-                        }
-                        _ => Verdict::Pass,
+                    match moves.decide(r.contact, i, &mut tests, max_tests) {
+                        Some(Some(reason)) => Verdict::Limit(reason),
+                        Some(None) => Verdict::Pass,
+                        None => Verdict::Stop,
                     }
                 })
             })
             .collect()
     }
+
+    /// For each patch, in contact order, an upper bound on the share of its body's area that
+    /// **any** sound patch of this grasp around its contact may cover, when that bound is below
+    /// `below` (docs/spatial.md §14, "What limits a patch"). A sound patch is connected, holds its
+    /// contact, and holds only samples that no sound patch is barred from (covered, within a
+    /// finger width of another contact, or breaking `Q ≥ q_min` when its contact alone moves
+    /// there: the tests of [`SpatialAnalysis::radius_limits`]); so it lies inside the component
+    /// of its contact among the samples that pass those tests, and the component's share bounds
+    /// it. The component is flooded breadth first from the contact. `None` where the flooded area
+    /// reaches `below` of the body's area first (the grasp's single moves leave room for a patch
+    /// that large; at once for a patch that large itself), or where `max_tests` grasps were
+    /// tested before the component closed. The patch's own samples pass without a test: the
+    /// guarantee says they do.
+    pub fn share_limits(&self, below: Real, max_tests: usize) -> Vec<Option<ShareLimit>> {
+        let Some(moves) = SingleMoves::of(self) else {
+            return vec![None; self.outcome.regions.len()];
+        };
+        let samples = &self.prepared.samples;
+        let surface = self.surface();
+        self.outcome
+            .regions
+            .iter()
+            .map(|r| {
+                let &contact = r.indices.first()?;
+                let body = surface.body_measure(r.body);
+                // The patch is sound, so its samples pass: it lies in the component, and a
+                // patch as large as `below` leaves no bound below it.
+                let members: std::collections::HashSet<usize> = r.indices.iter().copied().collect();
+                if members.iter().map(|&i| samples.area[i]).sum::<Real>() >= below * body {
+                    return None;
+                }
+                let mut seen = std::collections::HashSet::from([contact]);
+                let mut queue = std::collections::VecDeque::from([contact]);
+                let (mut area, mut count, mut tests) = (0.0, 0, 0);
+                while let Some(i) = queue.pop_front() {
+                    if !members.contains(&i)
+                        && moves.decide(r.contact, i, &mut tests, max_tests)?.is_some()
+                    {
+                        continue;
+                    }
+                    area += samples.area[i];
+                    count += 1;
+                    if area >= below * body {
+                        return None;
+                    }
+                    queue.extend(samples.neighbors(i).iter().filter(|&&j| seen.insert(j)));
+                }
+                Some(ShareLimit {
+                    area_fraction: area / body,
+                    samples: count,
+                    tests,
+                })
+            })
+            .collect()
+    }
+}
+
+/// The single-move tests of [`SpatialAnalysis::radius_limits`] and
+/// [`SpatialAnalysis::share_limits`] on one analysis's grasp.
+struct SingleMoves<'a, 'm> {
+    analysis: &'a SpatialAnalysis<'m>,
+    surface: PosedSurface<'a>,
+    q_min: Real,
+}
+
+impl<'a, 'm> SingleMoves<'a, 'm> {
+    /// The tests, when the analysis has patches and a floor.
+    fn of(analysis: &'a SpatialAnalysis<'m>) -> Option<Self> {
+        let o = &analysis.outcome;
+        let q_min = o.min_quality.filter(|_| o.search.found)?;
+        Some(SingleMoves {
+            analysis,
+            surface: analysis.surface(),
+            q_min,
+        })
+    }
+
+    /// Why no sound patch of contact `k` may hold sample `i` (`Some(Some(reason))`), or that one
+    /// may (`Some(None)`); `None` once `*tests` has reached `max_tests` and a grasp would have to
+    /// be tested. A covered sample, or one within a finger width of another contact, needs no
+    /// grasp; otherwise the grasp with contact `k` moved to `i` is built by the hull, and an LP
+    /// bound below `q_min` proves nothing (the sample may belong).
+    fn decide(
+        &self,
+        k: usize,
+        i: usize,
+        tests: &mut usize,
+        max_tests: usize,
+    ) -> Option<Option<RadiusLimitReason>> {
+        let (a, surface) = (self.analysis, &self.surface);
+        let grasp = &a.outcome.search.grasp;
+        if !surface.reachable(i) {
+            return Some(Some(RadiusLimitReason::Covered));
+        }
+        if let Some(other) = (0..grasp.len()).find(|&j| j != k && !surface.apart(i, grasp[j])) {
+            return Some(Some(RadiusLimitReason::Finger { other }));
+        }
+        if *tests == max_tests {
+            return None;
+        }
+        *tests += 1;
+        let table = &a.prepared.table;
+        let mut moved = grasp.clone();
+        moved[k] = i;
+        let h = hull_analysis(
+            Wrenches::new(&table.grasp_primitives(&moved), table.dim()),
+            &a.prepared.closure,
+        );
+        let slack = 1e-9 * self.q_min;
+        Some(match (&h.verdict, h.method, h.quality) {
+            (ClosureVerdict::NotForceClosure(_), _, _) => {
+                Some(RadiusLimitReason::Quality { quality: None })
+            }
+            (_, HullMethod::Qhull, Some(q)) if q < self.q_min - slack => {
+                Some(RadiusLimitReason::Quality { quality: Some(q) })
+            }
+            _ => None,
+        })
+    }
+}
+
+/// An upper bound on the share of a patch ([`SpatialAnalysis::share_limits`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShareLimit {
+    /// The share of the body's surface area that no sound patch of the grasp around the contact
+    /// may exceed: its contact's component among the samples a sound patch may hold.
+    pub area_fraction: Real,
+    /// The samples of that component.
+    pub samples: usize,
+    /// The grasps tested to close it.
+    pub tests: usize,
 }
 
 /// Why no sound patch of a grasp may hold a sample ([`SpatialAnalysis::radius_limits`]).

@@ -50,10 +50,10 @@ pub use render::{
 };
 pub use report::{
     analysis_report, check_report, contacts_report, inspect_report, model_report, patches_report,
-    PoseReport, RadiusLimitReport, SpatialBodyReport, SpatialContactReport, SpatialGraspReport,
-    SpatialJointReport, SpatialModelReport, SpatialPatchReport, SpatialReport,
+    PoseReport, RadiusLimitReport, ShareLimitReport, SpatialBodyReport, SpatialContactReport,
+    SpatialGraspReport, SpatialJointReport, SpatialModelReport, SpatialPatchReport, SpatialReport,
     SpatialSearchSettingsReport, SpatialSettingsReport, SpatialWrenchSpaceReport,
-    SurfaceVerificationReport, RADIUS_LIMIT_SPACINGS, SCHEMA_V2, TANGENT_RULE,
+    SurfaceVerificationReport, RADIUS_LIMIT_SPACINGS, SCHEMA_V2, SHARE_LIMIT_BELOW, TANGENT_RULE,
 };
 pub use summary::{analysis_summary, check_summary};
 

@@ -102,6 +102,31 @@ pub struct SpatialPatchReport {
     /// contact, that no sound patch of this grasp may hold: the patch's radius cannot exceed its
     /// distance (docs/spatial.md §14, "What limits a patch"). `null` when none lies that near.
     pub radius_limit: Option<RadiusLimitReport>,
+    /// For a patch under [`SHARE_LIMIT_BELOW`] of its body: the largest share that any sound
+    /// patch of this grasp around its contact may cover, when it is under that share too
+    /// (docs/spatial.md §14, "What limits a patch"). `null` for a larger patch, where the
+    /// grasp's single moves leave room for that share, or where the bound did not close within
+    /// [`SHARE_LIMIT_TESTS`] grasps.
+    pub share_limit: Option<ShareLimitReport>,
+}
+
+/// The share under which a patch's report bounds what any sound patch of its grasp may cover
+/// ([`SpatialPatchReport::share_limit`]): 1 %, the share the README's spatial targets ask of the
+/// weakest patch.
+pub const SHARE_LIMIT_BELOW: Real = 0.01;
+
+/// The grasps [`SpatialPatchReport::share_limit`] tests at most a patch.
+const SHARE_LIMIT_TESTS: usize = 48;
+
+/// An upper bound on the share of any sound patch of a grasp around one contact.
+#[derive(Clone, Debug, Serialize)]
+pub struct ShareLimitReport {
+    /// The bound, a share of the body's surface area.
+    pub area_fraction: Real,
+    /// The samples of the component that gives it.
+    pub samples: usize,
+    /// The grasps tested to close the component.
+    pub tests: usize,
 }
 
 /// How far [`SpatialPatchReport::radius_limit`] looks from the contact, in spacings.
@@ -620,6 +645,7 @@ pub fn patches_report(a: &SpatialAnalysis<'_>) -> Vec<SpatialPatchReport> {
     let weakest = a.weakest_region();
     let h = p.samples.spacing;
     let limits = a.radius_limits(RADIUS_LIMIT_SPACINGS * h, RADIUS_LIMIT_TESTS);
+    let share_limits = a.share_limits(SHARE_LIMIT_BELOW, SHARE_LIMIT_TESTS);
     let certified_shares = a.certified_shares();
     a.outcome
         .regions
@@ -665,6 +691,11 @@ pub fn patches_report(a: &SpatialAnalysis<'_>) -> Vec<SpatialPatchReport> {
                         other_contact,
                         quality,
                     }
+                }),
+                share_limit: share_limits[k].map(|l| ShareLimitReport {
+                    area_fraction: l.area_fraction,
+                    samples: l.samples,
+                    tests: l.tests,
                 }),
             }
         })

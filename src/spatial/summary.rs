@@ -314,7 +314,7 @@ fn patch_lines(patches: &[super::report::SpatialPatchReport], line: &mut impl Fn
         line("patches: none (the grasp's Q is below the floor)".into());
     } else {
         line(format!(
-            "{:<8} {:<16} {:>7} {:>8} {:>11} {:>8} {:>10} {:>14}  {}",
+            "{:<8} {:<16} {:>7} {:>8} {:>11} {:>8} {:>10} {:>13} {:>14}  {}",
             "contact",
             "body",
             "index",
@@ -322,12 +322,13 @@ fn patch_lines(patches: &[super::report::SpatialPatchReport], line: &mut impl Fn
             "area",
             "share",
             "certified",
+            "share at most",
             "radius (h)",
             "radius at most"
         ));
         for (k, p) in patches.iter().enumerate() {
             line(format!(
-                "{:<8} {:<16} {:>7} {:>8} {:>11.3e} {:>7.2}% {:>9.2}% {:>8.4} ({:.1})  {}",
+                "{:<8} {:<16} {:>7} {:>8} {:>11.3e} {:>7.2}% {:>9.2}% {:>13} {:>8.4} ({:.1})  {}",
                 format!("c{}", k + 1),
                 p.body,
                 p.indices[0],
@@ -335,6 +336,9 @@ fn patch_lines(patches: &[super::report::SpatialPatchReport], line: &mut impl Fn
                 p.area,
                 100.0 * p.area_fraction,
                 100.0 * p.certified_area_fraction,
+                p.share_limit
+                    .as_ref()
+                    .map_or("-".into(), |l| format!("{:.2}%", 100.0 * l.area_fraction)),
                 p.geodesic_radius,
                 p.geodesic_radius_spacings,
                 limit_text(p.radius_limit.as_ref())
@@ -350,6 +354,17 @@ fn patch_lines(patches: &[super::report::SpatialPatchReport], line: &mut impl Fn
                 100.0 * p.area_fraction,
                 p.geodesic_radius
             ));
+            if let Some(l) = &p.share_limit {
+                line(format!(
+                    "share at most: no sound patch of this grasp around c{} may cover more than {:.2}% of {}: beyond its {} every sample is covered, within a finger of another contact, or breaks Q >= q_min with c{} moved there alone ({} tested)",
+                    k + 1,
+                    100.0 * l.area_fraction,
+                    p.body,
+                    crate::labels::count(l.samples, "sample", "samples"),
+                    k + 1,
+                    crate::labels::count(l.tests, "grasp", "grasps"),
+                ));
+            }
         }
     }
 }

@@ -337,3 +337,75 @@ fn radius_limits_are_true_bounds() {
         "no patch had a limit: the test checked nothing"
     );
 }
+
+/// The share limit is the share of the contact's component among the samples a single move
+/// keeps at the floor, flooded here again without a budget and without trusting the patch's
+/// own samples: so it bounds every sound patch of the grasp, the reported one included.
+#[test]
+fn share_limits_are_true_bounds() {
+    let mut limits_seen = 0;
+    for name in ["drawer.urdf", "box-lid.urdf"] {
+        let m = model(name);
+        let spatial = SpatialSettings::default();
+        let a = analyze_spatial(&m, &spatial, &settings(Objective::First, None, 0)).unwrap();
+        let o = &a.outcome;
+        let q_min = o.min_quality.unwrap();
+        let limits = a.share_limits(0.01, 48);
+        let report = analysis_report(&a, &spatial, "test", false);
+        let patches = report.icrs.as_ref().unwrap();
+        let (s, samples, t) = (a.surface(), &a.prepared.samples, &a.prepared.table);
+        let grasp = &o.search.grasp;
+        let shares = a.region_shares();
+        for (((r, limit), p), share) in o.regions.iter().zip(&limits).zip(patches).zip(&shares) {
+            assert_eq!(
+                p.share_limit.as_ref().map(|l| l.area_fraction),
+                limit.map(|l| l.area_fraction),
+                "{name}"
+            );
+            let Some(l) = limit else { continue };
+            limits_seen += 1;
+            assert!(l.area_fraction < 0.01, "{name}");
+            assert!(*share <= l.area_fraction * (1.0 + 1e-12), "{name}");
+            let passes = |i: usize| {
+                if !s.reachable(i)
+                    || (0..grasp.len()).any(|j| j != r.contact && !s.apart(i, grasp[j]))
+                {
+                    return false;
+                }
+                let mut moved = grasp.clone();
+                moved[r.contact] = i;
+                let hull = hull_analysis(
+                    Wrenches::new(&t.grasp_primitives(&moved), t.dim()),
+                    &ClosureSettings::default(),
+                );
+                hull.verdict.is_force_closure() && hull.quality.unwrap() >= q_min * (1.0 - 1e-9)
+            };
+            let contact = grasp[r.contact];
+            let mut seen = HashSet::from([contact]);
+            let mut queue = VecDeque::from([contact]);
+            let mut component = Vec::new();
+            while let Some(i) = queue.pop_front() {
+                if i != contact && !passes(i) {
+                    continue;
+                }
+                component.push(i);
+                queue.extend(samples.neighbors(i).iter().filter(|&&j| seen.insert(j)));
+            }
+            assert!(
+                r.indices.iter().all(|i| component.contains(i)),
+                "{name}: a patch sample outside the component"
+            );
+            let area: f64 = component.iter().map(|&i| samples.area[i]).sum();
+            approx::assert_relative_eq!(
+                area / s.body_measure(r.body),
+                l.area_fraction,
+                max_relative = 1e-9
+            );
+            assert_eq!(component.len(), l.samples, "{name}");
+        }
+    }
+    assert!(
+        limits_seen > 0,
+        "no patch had a share limit: the test checked nothing"
+    );
+}

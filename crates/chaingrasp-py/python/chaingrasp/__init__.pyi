@@ -429,7 +429,10 @@ class SpatialAnalysis:
         tangents ((k, 3) arrays), areas ((k,) array), area, area_fraction, geodesic_radius,
         weakest; and between samples (docs/spatial.md §14): certified (int64 array of the
         body's sample indices that keep the guarantee with their margin), margins (their
-        margins, float64 array) and certified_area_fraction."""
+        margins, float64 array) and certified_area_fraction; what limits the patch
+        (docs/spatial.md §14): radius_limit (the distance no sound patch's radius may exceed,
+        or None) and share_limit (for a patch under 1 % of its body, the share no sound patch
+        of the grasp around its contact may exceed, or None)."""
     @property
     def weakest(self) -> Optional[int]:
         """The weakest patch's index."""
