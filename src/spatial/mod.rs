@@ -50,10 +50,11 @@ pub use render::{
 };
 pub use report::{
     analysis_report, check_report, contacts_report, inspect_report, model_report, patches_report,
-    PoseReport, RadiusLimitReport, ShareLimitReport, SpatialBodyReport, SpatialContactReport,
-    SpatialGraspReport, SpatialJointReport, SpatialModelReport, SpatialPatchReport, SpatialReport,
-    SpatialSearchSettingsReport, SpatialSettingsReport, SpatialWrenchSpaceReport,
-    SurfaceVerificationReport, RADIUS_LIMIT_SPACINGS, SCHEMA_V2, SHARE_LIMIT_BELOW, TANGENT_RULE,
+    AimReport, PoseReport, RadiusLimitReport, ShareLimitReport, SpatialBodyReport,
+    SpatialContactReport, SpatialGraspReport, SpatialJointReport, SpatialModelReport,
+    SpatialPatchReport, SpatialReport, SpatialSearchSettingsReport, SpatialSettingsReport,
+    SpatialWrenchSpaceReport, SurfaceVerificationReport, RADIUS_LIMIT_SPACINGS, SCHEMA_V2,
+    SHARE_LIMIT_BELOW, TANGENT_RULE,
 };
 pub use summary::{analysis_summary, check_summary};
 
@@ -71,8 +72,8 @@ pub use reach::{reachability, BodyMeshes};
 pub use shapes::Triangle;
 pub(crate) use surface::nearest_first;
 pub use surface::{
-    default_spacing, geodesic_radius, sample_surface, PosedSurface, SurfacePiece, SurfaceSamples,
-    DEFAULT_SAMPLES_PER_BODY, DEFAULT_SAMPLES_TOTAL,
+    aim_point, default_spacing, geodesic_radius, sample_surface, PosedSurface, SurfacePiece,
+    SurfaceSamples, DEFAULT_SAMPLES_PER_BODY, DEFAULT_SAMPLES_TOTAL,
 };
 pub use wrench::{
     default_torque_scale, tangent_rule, FrictionPyramid, PrimitiveTable, WrenchMap,

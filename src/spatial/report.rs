@@ -86,6 +86,9 @@ pub struct SpatialPatchReport {
     pub geodesic_radius: Real,
     /// The same in spacings `h`.
     pub geodesic_radius_spacings: Real,
+    /// Where to aim the finger (docs/spatial.md §14, "Where to aim"): the patch's sample with
+    /// the largest geodesic radius in the patch, and that radius.
+    pub aim: AimReport,
     /// Whether this is the weakest patch (the smallest share).
     pub weakest: bool,
     /// The share of its body's surface area that its certified samples stand for: the guarantee
@@ -117,6 +120,20 @@ pub const SHARE_LIMIT_BELOW: Real = 0.01;
 
 /// The grasps [`SpatialPatchReport::share_limit`] tests at most a patch.
 const SHARE_LIMIT_TESTS: usize = 48;
+
+/// The sample of a patch to aim a finger at: every sample within its radius is in the patch.
+#[derive(Clone, Debug, Serialize)]
+pub struct AimReport {
+    /// Its index among the body's samples.
+    pub index: usize,
+    /// Its position.
+    pub point: [Real; 3],
+    /// How far a finger aimed there may slip over the surface and stay in the patch, in model
+    /// units ([`SpatialPatchReport::geodesic_radius`] measured from this sample).
+    pub radius: Real,
+    /// The same in spacings `h`.
+    pub radius_spacings: Real,
+}
 
 /// An upper bound on the share of any sound patch of a grasp around one contact.
 #[derive(Clone, Debug, Serialize)]
@@ -655,6 +672,8 @@ pub fn patches_report(a: &SpatialAnalysis<'_>) -> Vec<SpatialPatchReport> {
             let start = p.samples.ranges[r.body].start;
             let areas: Vec<Real> = r.indices.iter().map(|&i| p.samples.area[i]).collect();
             let radius = super::surface::geodesic_radius(&p.samples, r.indices[0], &r.indices);
+            let (aim, aim_radius) =
+                super::surface::aim_point(&p.samples, &r.indices).unwrap_or((r.indices[0], 0.0));
             let certified: &[usize] = a
                 .outcome
                 .certified
@@ -673,6 +692,12 @@ pub fn patches_report(a: &SpatialAnalysis<'_>) -> Vec<SpatialPatchReport> {
                 area_fraction: shares[k],
                 geodesic_radius: radius,
                 geodesic_radius_spacings: radius / p.samples.spacing,
+                aim: AimReport {
+                    index: aim - start,
+                    point: p3(&t.points[aim]),
+                    radius: aim_radius,
+                    radius_spacings: aim_radius / h,
+                },
                 weakest: weakest == Some(k),
                 certified_area_fraction: certified_shares.get(k).copied().unwrap_or(0.0),
                 certified: certified.iter().map(|&i| i - start).collect(),

@@ -314,7 +314,7 @@ fn patch_lines(patches: &[super::report::SpatialPatchReport], line: &mut impl Fn
         line("patches: none (the grasp's Q is below the floor)".into());
     } else {
         line(format!(
-            "{:<8} {:<16} {:>7} {:>8} {:>11} {:>8} {:>10} {:>13} {:>14}  {}",
+            "{:<8} {:<16} {:>7} {:>8} {:>11} {:>8} {:>10} {:>13} {:>14} {:>16}  {}",
             "contact",
             "body",
             "index",
@@ -324,11 +324,12 @@ fn patch_lines(patches: &[super::report::SpatialPatchReport], line: &mut impl Fn
             "certified",
             "share at most",
             "radius (h)",
+            "aim: index (h)",
             "radius at most"
         ));
         for (k, p) in patches.iter().enumerate() {
             line(format!(
-                "{:<8} {:<16} {:>7} {:>8} {:>11.3e} {:>7.2}% {:>9.2}% {:>13} {:>8.4} ({:.1})  {}",
+                "{:<8} {:<16} {:>7} {:>8} {:>11.3e} {:>7.2}% {:>9.2}% {:>13} {:>8.4} ({:.1}) {:>16}  {}",
                 format!("c{}", k + 1),
                 p.body,
                 p.indices[0],
@@ -341,18 +342,25 @@ fn patch_lines(patches: &[super::report::SpatialPatchReport], line: &mut impl Fn
                     .map_or("-".into(), |l| format!("{:.2}%", 100.0 * l.area_fraction)),
                 p.geodesic_radius,
                 p.geodesic_radius_spacings,
+                format!("{} ({:.1})", p.aim.index, p.aim.radius_spacings),
                 limit_text(p.radius_limit.as_ref())
             ));
         }
         if let Some((k, p)) = patches.iter().enumerate().find(|(_, p)| p.weakest) {
             line(format!(
-                "weakest patch: c{} on {}, {}, area {:.3e} ({:.2}% of its body's surface), a finger may slip {:.4} over the surface from its contact",
+                "weakest patch: c{} on {}, {}, area {:.3e} ({:.2}% of its body's surface), a finger may slip {:.4} over the surface from its contact, {:.4} ({:.1} h) aimed at sample {} ({:.4}, {:.4}, {:.4})",
                 k + 1,
                 p.body,
                 crate::labels::count(p.indices.len(), "sample", "samples"),
                 p.area,
                 100.0 * p.area_fraction,
-                p.geodesic_radius
+                p.geodesic_radius,
+                p.aim.radius,
+                p.aim.radius_spacings,
+                p.aim.index,
+                p.aim.point[0],
+                p.aim.point[1],
+                p.aim.point[2],
             ));
             if let Some(l) = &p.share_limit {
                 line(format!(

@@ -5,7 +5,7 @@ use super::error::SpatialError;
 use super::model::SpatialModel;
 use super::shapes::{normal_of, Triangle};
 use crate::math::{Point3, Real, Vector3};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::ops::ControlFlow;
 use std::ops::Range;
 
@@ -537,9 +537,13 @@ impl crate::surface::ContactSurface for PosedSurface<'_> {
 /// the component outside the patch: every sample within that distance is in the patch. `0` for
 /// a patch that is the contact alone.
 pub fn geodesic_radius(samples: &SurfaceSamples, contact: usize, patch: &[usize]) -> Real {
-    let inside: std::collections::HashSet<usize> = patch.iter().copied().collect();
+    radius_in(samples, contact, &patch.iter().copied().collect())
+}
+
+/// [`geodesic_radius`] from `from` in the patch whose samples are `inside`.
+fn radius_in(samples: &SurfaceSamples, from: usize, inside: &HashSet<usize>) -> Real {
     let mut farthest: Real = 0.0;
-    nearest_first(samples, contact, |i, d| {
+    nearest_first(samples, from, |i, d| {
         if !inside.contains(&i) {
             // Samples at this distance or beyond may lie outside: only nearer ones count.
             return ControlFlow::Break(());
@@ -548,6 +552,23 @@ pub fn geodesic_radius(samples: &SurfaceSamples, contact: usize, patch: &[usize]
         ControlFlow::Continue(())
     });
     farthest
+}
+
+/// Where to aim a finger in a patch (docs/spatial.md §14, "Where to aim"): the sample of `patch`
+/// whose [`geodesic_radius`] in the patch is largest, with that radius. Every sample of a patch
+/// carries the guarantee, so a finger may aim at any of them; the contact is only where the patch
+/// was grown from, and often lies at its rim. Ties go to the earlier sample of `patch` (the
+/// contact first, when it is given first). `None` for an empty patch.
+pub fn aim_point(samples: &SurfaceSamples, patch: &[usize]) -> Option<(usize, Real)> {
+    let inside = patch.iter().copied().collect();
+    let mut best: Option<(usize, Real)> = None;
+    for &i in patch {
+        let r = radius_in(samples, i, &inside);
+        if best.is_none_or(|(_, b)| r > b) {
+            best = Some((i, r));
+        }
+    }
+    best
 }
 
 /// Visits the samples of `from`'s component of the surface graph nearest first by the graph

@@ -14,7 +14,8 @@ use chaingrasp::closure::{hull_analysis, ClosureSettings, HullMethod};
 use chaingrasp::planar::model::LoadOptions;
 use chaingrasp::regions::verify_regions;
 use chaingrasp::spatial::{
-    analysis_report, auto_contacts, load_spatial_urdf, SpatialModel, SpatialSettings,
+    analysis_report, auto_contacts, geodesic_radius, load_spatial_urdf, SpatialModel,
+    SpatialSettings,
 };
 use chaingrasp::surface::{ContactSurface, ContactWrenches};
 use rand::{Rng, SeedableRng};
@@ -407,5 +408,40 @@ fn share_limits_are_true_bounds() {
     assert!(
         limits_seen > 0,
         "no patch had a share limit: the test checked nothing"
+    );
+}
+
+/// The aim point is the patch's sample with the largest geodesic radius in the patch, found
+/// again here by measuring the radius from every sample; it is never worse than the contact.
+#[test]
+fn the_aim_point_has_the_largest_radius_in_its_patch() {
+    let m = model("laptop.urdf");
+    let spatial = SpatialSettings::default();
+    let a = analyze_spatial(&m, &spatial, &settings(Objective::First, None, 0)).unwrap();
+    let report = analysis_report(&a, &spatial, "test", false);
+    let samples = &a.prepared.samples;
+    let mut better = 0;
+    for (r, p) in a.outcome.regions.iter().zip(report.icrs.as_ref().unwrap()) {
+        let start = samples.ranges[r.body].start;
+        let radii: Vec<f64> = r
+            .indices
+            .iter()
+            .map(|&i| geodesic_radius(samples, i, &r.indices))
+            .collect();
+        let best = radii.iter().copied().fold(0.0, f64::max);
+        assert!(r.indices.contains(&(p.aim.index + start)));
+        assert_eq!(p.aim.radius, best);
+        assert_eq!(
+            geodesic_radius(samples, p.aim.index + start, &r.indices),
+            best
+        );
+        assert!(p.aim.radius >= p.geodesic_radius);
+        if p.aim.radius > p.geodesic_radius {
+            better += 1;
+        }
+    }
+    assert!(
+        better > 0,
+        "no patch's aim beats its contact: the test shows nothing"
     );
 }

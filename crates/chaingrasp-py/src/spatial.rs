@@ -764,7 +764,8 @@ impl SpatialAnalysis {
     /// `areas` ((k,) array), `area`, `area_fraction`, `geodesic_radius`, `weakest`, and the
     /// guarantee between samples (docs/spatial.md §14): `certified` (int64 array of the body's
     /// sample indices that keep it with their margin), `margins` (their margins, (c,) array) and
-    /// `certified_area_fraction`; and what limits the patch (docs/spatial.md §14): `radius_limit`
+    /// `certified_area_fraction`; where to aim (`aim`, the body's sample index with the largest
+    /// geodesic radius in the patch, and `aim_radius`); and what limits the patch (docs/spatial.md §14): `radius_limit`
     /// (the distance no sound patch's radius may exceed, or None) and `share_limit` (for a patch
     /// under 1 % of its body, the share no sound patch of the grasp around the contact may
     /// exceed, or None).
@@ -790,6 +791,8 @@ impl SpatialAnalysis {
                 d.set_item("certified", Array1::from(certified).into_pyarray(py))?;
                 d.set_item("margins", Array1::from(p.margins.clone()).into_pyarray(py))?;
                 d.set_item("certified_area_fraction", p.certified_area_fraction)?;
+                d.set_item("aim", p.aim.index)?;
+                d.set_item("aim_radius", p.aim.radius)?;
                 d.set_item("radius_limit", p.radius_limit.as_ref().map(|l| l.distance))?;
                 d.set_item(
                     "share_limit",

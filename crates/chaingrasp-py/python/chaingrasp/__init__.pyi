@@ -429,7 +429,9 @@ class SpatialAnalysis:
         tangents ((k, 3) arrays), areas ((k,) array), area, area_fraction, geodesic_radius,
         weakest; and between samples (docs/spatial.md §14): certified (int64 array of the
         body's sample indices that keep the guarantee with their margin), margins (their
-        margins, float64 array) and certified_area_fraction; what limits the patch
+        margins, float64 array) and certified_area_fraction; where to aim (aim, the body's
+        sample index with the largest geodesic radius in the patch, and aim_radius); what
+        limits the patch
         (docs/spatial.md §14): radius_limit (the distance no sound patch's radius may exceed,
         or None) and share_limit (for a patch under 1 % of its body, the share no sound patch
         of the grasp around its contact may exceed, or None)."""
