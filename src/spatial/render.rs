@@ -101,6 +101,12 @@ pub struct PicturePatch {
     pub normals: Vec<Vector3>,
     /// The share of its body's surface area the patch covers, from 0 to 1.
     pub share: Real,
+    /// Where to aim the finger (an index into `points`: the sample with the largest geodesic
+    /// radius inside the patch, docs/spatial.md §14), drawn as a ring; `None` draws none.
+    pub aim: Option<usize>,
+    /// How far a finger aimed there may slip and stay in the patch (model units); the page draws
+    /// a circle that wide round the aim.
+    pub aim_radius: Real,
 }
 
 /// A whole picture: a title, the bodies, the joint axes, the contacts and their patches.
@@ -291,6 +297,8 @@ pub fn analysis_picture(
             points: p.points.iter().map(point).collect(),
             normals: p.normals.iter().map(vector).collect(),
             share: p.area_fraction,
+            aim: p.indices.iter().position(|&i| i == p.aim.index),
+            aim_radius: p.aim.radius,
         })
         .collect();
     grasp_picture(prepared, grasp, report)
@@ -1033,6 +1041,26 @@ fn draw_patches(
                     .set("stroke-width", "3.20"),
             );
         }
+        // The aim: a ring round the sample a finger should aim at, faint where hidden.
+        if let Some(q) = patch
+            .aim
+            .and_then(|a| patch.points.get(a))
+            .filter(|q| finite(q))
+        {
+            let (x, y, d) = view.project(q);
+            let (px, py) = frame.map(x, y);
+            let mut ring = Circle::new()
+                .set("class", "aim")
+                .set("cx", num1(px))
+                .set("cy", num1(py))
+                .set("r", "5.0")
+                .set("stroke", colour)
+                .set("stroke-width", "1.60");
+            if hidden(flats, x, y, d, eps) {
+                ring = ring.set("stroke-opacity", "0.30");
+            }
+            g = g.add(ring);
+        }
     }
     g
 }
@@ -1272,6 +1300,11 @@ fn legend_rows(p: &SpatialPicture) -> (Vec<LegendItem>, usize) {
     }
     if !p.patches.is_empty() {
         key.push_str(" Small dots: each contact's patch, the surface samples where its finger may land while every choice of one per patch stays force closure; faint where the surface hides them in that view.");
+        if p.patches.iter().any(|q| q.aim.is_some()) {
+            key.push_str(
+                " Rings: where to aim each finger, the patch's sample farthest inside it.",
+            );
+        }
     }
     if p.decimation_cell > 0.0 {
         key.push_str(&format!(
@@ -1471,12 +1504,16 @@ mod tests {
                     ],
                     normals: vec![Vector3::y(); 3],
                     share: 0.0321,
+                    aim: Some(1),
+                    aim_radius: 0.01,
                 },
                 PicturePatch {
                     contact: 1,
                     points: vec![on(0.05, 0.005, 0.04), on(0.05, 0.005, 0.06)],
                     normals: vec![-Vector3::y(); 2],
                     share: 0.015,
+                    aim: None,
+                    aim_radius: 0.0,
                 },
             ],
             Some(1),
@@ -1490,7 +1527,7 @@ mod tests {
             .filter(|n| n.attribute("class") == Some("patches"))
             .map(|g| {
                 g.children()
-                    .filter(|n| n.is_element())
+                    .filter(|n| n.is_element() && n.tag_name().name() == "path")
                     .map(|n| {
                         (
                             n.attribute("stroke").unwrap_or("").to_string(),
@@ -1501,6 +1538,28 @@ mod tests {
                     .collect()
             })
             .collect()
+    }
+
+    #[test]
+    fn each_patch_with_an_aim_gets_one_ring_a_view_at_its_aim_sample() {
+        let p = patched_picture();
+        let svg = render_spatial_svg(&p);
+        let doc = roxmltree::Document::parse(&svg).expect("well-formed");
+        let rings: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("aim"))
+            .collect();
+        // Patch c1 names its middle sample; c2's names none.
+        assert_eq!(rings.len(), 4, "one ring a view");
+        for r in &rings {
+            assert_eq!(r.attribute("stroke"), Some(PALETTE[0]));
+            assert_eq!(r.tag_name().name(), "circle");
+        }
+        assert!(svg.contains("Rings: where to aim each finger"));
+        let mut none = patched_picture();
+        none.patches[0].aim = None;
+        let svg = render_spatial_svg(&none);
+        assert!(!svg.contains("class=\"aim\"") && !svg.contains("Rings:"));
     }
 
     #[test]

@@ -150,6 +150,18 @@ fn picture_data(p: &SpatialPicture) -> Value {
                 points.extend([r(q.x), r(q.y), r(q.z)]);
                 normals.extend([n.x, n.y, n.z].map(|c| (c * 1e4).round() / 1e4));
             }
+            // Where to aim, with the normal the page lifts it by, as the dots.
+            let aim = patch
+                .aim
+                .and_then(|a| Some((patch.points.get(a)?, patch.normals.get(a)?)))
+                .filter(|(q, n)| finite(q) && n.iter().all(|c| c.is_finite()))
+                .map(|(q, n)| {
+                    json!({
+                        "point": [r(q.x), r(q.y), r(q.z)],
+                        "normal": v3(n),
+                        "radius": r(patch.aim_radius),
+                    })
+                });
             json!({
                 "contact": patch.contact,
                 "colour": contact_colour(patch.contact),
@@ -157,6 +169,7 @@ fn picture_data(p: &SpatialPicture) -> Value {
                 "normals": normals,
                 "share": patch.share,
                 "weakest": p.weakest == Some(i),
+                "aim": aim,
             })
         })
         .collect();
@@ -226,6 +239,11 @@ fn legend(p: &SpatialPicture) -> String {
     }
     if !p.patches.is_empty() {
         key.push_str(" Dots: each contact's patch, the surface samples where its finger may land while every choice of one per patch stays force closure.");
+        if p.patches.iter().any(|q| q.aim.is_some()) {
+            key.push_str(
+                " Circles: where to aim each finger, the patch's sample farthest inside it, as wide as the slip it allows.",
+            );
+        }
     }
     if p.decimation_cell > 0.0 {
         let _ = write!(
@@ -324,6 +342,8 @@ mod tests {
                 ],
                 normals: vec![Vector3::y(); 2],
                 share: 0.0125,
+                aim: Some(1),
+                aim_radius: 0.01,
             }],
             Some(0),
         )
@@ -353,6 +373,9 @@ mod tests {
         assert_eq!(patch["weakest"], true);
         // Rounded to a hundred-thousandth of the model size (0.1414…: 1e-6).
         assert_eq!(patch["points"][5], 0.012346);
+        assert_eq!(patch["aim"]["point"][0], 0.03);
+        assert_eq!(patch["aim"]["normal"][1], 1.0);
+        assert_eq!(patch["aim"]["radius"], 0.01);
         assert!(page.contains("weakest: contact 1, 1.25 % of its body&#39;s area"));
         assert!(page.contains("c1 plate:3, patch 2 samples, 1.25 % of its body&#39;s area"));
         assert!(page.contains("plate &lt;1&gt;") && !page.contains("plate <1>"));

@@ -134,6 +134,25 @@
       );
     };
     scene.add(new THREE.Points(g, material));
+    // Where to aim the finger: a circle on the surface round the patch's sample farthest inside
+    // it, as wide as the slip it allows (a small one where it allows none), in the tangent plane.
+    if (patch.aim) {
+      const n = new THREE.Vector3(...patch.aim.normal).normalize();
+      const at = new THREE.Vector3(...patch.aim.point).addScaledVector(n, -1.5 * lift);
+      const t1 = new THREE.Vector3(Math.abs(n.x) < 0.9 ? 1 : 0, Math.abs(n.x) < 0.9 ? 0 : 1, 0).cross(n).normalize();
+      const t2 = n.clone().cross(t1);
+      for (const r of [Math.max(patch.aim.radius, 0.012 * size), 0.8 * Math.max(patch.aim.radius, 0.012 * size)]) {
+        const ring = [];
+        for (let k = 0; k <= 48; k++) {
+          const a = (2 * Math.PI * k) / 48;
+          const q = at.clone().addScaledVector(t1, r * Math.cos(a)).addScaledVector(t2, r * Math.sin(a));
+          ring.push(q.x, q.y, q.z);
+        }
+        const g = new THREE.BufferGeometry();
+        g.setAttribute("position", new THREE.Float32BufferAttribute(ring, 3));
+        scene.add(new THREE.Line(g, new THREE.LineBasicMaterial({ color: patch.colour })));
+      }
+    }
   }
 
   if (box.isEmpty()) box.set(new THREE.Vector3(-0.5, -0.5, -0.5), new THREE.Vector3(0.5, 0.5, 0.5));
