@@ -294,6 +294,9 @@ impl AnalysisSettings {
         candidates: usize,
     ) -> AnalysisSettings {
         let mut s = self.clone();
+        // The region search keeps its own copy, made when the settings were built: it must follow,
+        // or a spatial search builds Qhull's hulls up to the plane's dimension (minutes in 10-D).
+        s.region_search = s.region_search.with_closure(closure.clone());
         s.search.closure = closure;
         s.basis = basis;
         if s.objective == Objective::Regions && s.candidates.is_none() {
@@ -492,6 +495,16 @@ impl AnalysisSettingsBuilder {
 mod tests {
     use super::*;
     use crate::planar::model::bar_chain;
+
+    #[test]
+    fn a_geometry_s_closure_settings_reach_the_region_search_too() {
+        let spatial = ClosureSettings::builder().max_hull_dim(8).build().unwrap();
+        let s = AnalysisSettings::builder().build().unwrap();
+        assert_eq!(s.region_search.closure().max_hull_dim(), 10);
+        let g = s.with_geometry(spatial.clone(), BasisSettings::quick(), 500);
+        assert_eq!(g.search.closure, spatial);
+        assert_eq!(g.region_search.closure(), &spatial);
+    }
 
     #[test]
     fn a_spacing_too_fine_for_a_body_is_a_setting_error_of_the_analysis() {

@@ -124,6 +124,18 @@ impl RegionSearchSettings {
             ..self.clone()
         }
     }
+    /// The same settings with the closure tests' settings `closure` (a geometry's own: a spatial
+    /// model's hull dimension, docs/spatial.md §15).
+    pub(crate) fn with_closure(&self, closure: ClosureSettings) -> RegionSearchSettings {
+        RegionSearchSettings {
+            closure,
+            ..self.clone()
+        }
+    }
+    /// The closure tests' settings.
+    pub fn closure(&self) -> &ClosureSettings {
+        &self.closure
+    }
     /// Threads of the lattice phase (at least 1): the setting, or every core when it is 0.
     pub fn threads(&self) -> usize {
         match self.threads {
