@@ -47,11 +47,12 @@ pub struct SurfaceSamples {
     neighbor_start: Vec<usize>,
     neighbor_list: Vec<usize>,
     /// Sample `i`'s pieces are `pieces[piece_start[i]..piece_start[i + 1]]`: 12 bytes a piece
-    /// that is a whole triangle (dataset meshes are finer than the spacing), and the corners
-    /// (`split`) only of pieces cut from a larger triangle.
+    /// that is a whole triangle (dataset meshes are finer than the spacing), and 8 more (`paths`,
+    /// its path in the bisection of its triangle, [`Bisection`]) only for a piece cut from a larger
+    /// triangle, whose corners are rebuilt from it.
     piece_start: Vec<u32>,
     pieces: Vec<SurfacePiece>,
-    split: Vec<Triangle>,
+    paths: Vec<Bisection>,
 }
 
 /// [`SurfacePiece::split`] of a piece that is its whole triangle.
@@ -59,7 +60,8 @@ const WHOLE: u32 = u32::MAX;
 
 /// One piece of a triangle that a sample stands for (docs/spatial.md §6, step 1): the triangle,
 /// by its index among its body's triangles, with the piece's area; the piece is the whole
-/// triangle, or one cut from it whose corners the samples keep ([`SurfaceSamples::piece_corners`]).
+/// triangle, or one cut from it whose place in the triangle's bisection the samples keep
+/// ([`SurfaceSamples::piece_corners`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfacePiece {
     triangle: u32,
@@ -118,7 +120,7 @@ impl SurfaceSamples {
         let t = &model.bodies[self.body[i]].triangles[piece.triangle()];
         let corners = match piece.split {
             WHOLE => *t,
-            k => self.split[k as usize],
+            k => self.paths[k as usize].corners(t),
         };
         let n = normal_of(t);
         (corners, -n / n.norm())
@@ -161,61 +163,97 @@ pub fn default_spacing(model: &SpatialModel) -> Real {
     median.max((total / DEFAULT_SAMPLES_TOTAL).sqrt())
 }
 
-/// A piece of a triangle small enough to be one candidate: its centroid, area and normal, its
-/// triangle, and where its corners are kept when it was cut from the triangle ([`WHOLE`]: it is
-/// the whole triangle, whose corners the body has; nothing more is kept for dataset meshes).
+/// A piece of a triangle small enough to be one candidate: its centroid and area, its triangle
+/// (whose normal it has), and where its path is kept when it was cut from the triangle
+/// ([`WHOLE`]: it is the whole triangle, whose corners the body has; nothing more is kept for
+/// dataset meshes).
 struct Candidate {
     point: Point3,
     area: Real,
-    normal: Vector3,
     triangle: u32,
+    /// [`WHOLE`], or the index of its [`Bisection`] among the body's cut pieces.
     cut: u32,
 }
 
-/// Splits `t` by longest-edge bisection until no edge exceeds `max_edge`, giving each piece's
-/// corners to `out`.
-fn split(t: &Triangle, max_edge: Real, out: &mut impl FnMut(Triangle)) {
-    let mut stack = vec![*t];
-    while let Some(t) = stack.pop() {
-        let e = [
-            (t[1] - t[0]).norm(),
-            (t[2] - t[1]).norm(),
-            (t[0] - t[2]).norm(),
-        ];
-        let k = (0..3)
-            .max_by(|&a, &b| e[a].total_cmp(&e[b]))
-            .expect("three edges");
-        if e[k] <= max_edge {
-            out(t);
-            continue;
-        }
-        // Edge k joins corners k and k + 1; the opposite corner is k + 2.
-        let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
-        let m = nalgebra::center(&a, &b);
-        stack.push([m, b, c]);
-        stack.push([a, m, c]);
+/// Where a piece lies in the longest-edge bisection of its triangle ([`split`]): the halves
+/// chosen from the triangle down, one bit a step (0 the half `[a, m, c]`, 1 the half
+/// `[m, b, c]`), behind a leading 1 that marks the depth. Eight bytes instead of the piece's
+/// 72 of corners, which a dataset object's hundreds of thousands of cut pieces made the largest
+/// part of the sampling's memory; [`Bisection::corners`] rebuilds the corners bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Bisection(u64);
+
+impl Bisection {
+    /// The whole triangle.
+    const ROOT: Bisection = Bisection(1);
+
+    /// The half `half` (0 or 1) of this piece.
+    fn child(self, half: u64) -> Bisection {
+        assert!(
+            self.0.leading_zeros() > 0,
+            "a bisection deeper than 63 steps"
+        );
+        Bisection(self.0 << 1 | half)
+    }
+
+    /// The piece's corners, cut from `t` as [`split`] cut them.
+    fn corners(self, t: &Triangle) -> Triangle {
+        let depth = 63 - self.0.leading_zeros();
+        (0..depth)
+            .rev()
+            .fold(*t, |t, step| halves(&t).0[((self.0 >> step) & 1) as usize])
     }
 }
 
-/// The candidates of triangle `triangle` (`t`, with inward unit normal `normal`): its pieces'
-/// centroids and areas, the corners of pieces cut from it kept in `cuts`.
+/// The two halves of `t` cut at the midpoint of its longest edge (`[a, m, c]` and `[m, b, c]`),
+/// and that edge's length.
+fn halves(t: &Triangle) -> ([Triangle; 2], Real) {
+    let e = [
+        (t[1] - t[0]).norm(),
+        (t[2] - t[1]).norm(),
+        (t[0] - t[2]).norm(),
+    ];
+    let k = (0..3)
+        .max_by(|&a, &b| e[a].total_cmp(&e[b]))
+        .expect("three edges");
+    // Edge k joins corners k and k + 1; the opposite corner is k + 2.
+    let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+    let m = nalgebra::center(&a, &b);
+    ([[a, m, c], [m, b, c]], e[k])
+}
+
+/// Splits `t` by longest-edge bisection until no edge exceeds `max_edge`, giving each piece's
+/// corners and its [`Bisection`] to `out`.
+fn split(t: &Triangle, max_edge: Real, out: &mut impl FnMut(Triangle, Bisection)) {
+    let mut stack = vec![(*t, Bisection::ROOT)];
+    while let Some((t, path)) = stack.pop() {
+        let ([low, high], longest) = halves(&t);
+        if longest <= max_edge {
+            out(t, path);
+            continue;
+        }
+        stack.push((high, path.child(1)));
+        stack.push((low, path.child(0)));
+    }
+}
+
+/// The candidates of triangle `triangle` (`t`): its pieces' centroids and areas, the paths of
+/// pieces cut from it kept in `cuts`.
 fn candidates(
     t: &Triangle,
     triangle: usize,
     max_edge: Real,
-    normal: &Vector3,
-    (out, cuts): (&mut Vec<Candidate>, &mut Vec<Triangle>),
+    (out, cuts): (&mut Vec<Candidate>, &mut Vec<Bisection>),
 ) {
     let (start, first_cut) = (out.len(), cuts.len());
-    split(t, max_edge, &mut |t| {
+    split(t, max_edge, &mut |t, path| {
         out.push(Candidate {
             point: Point3::from((t[0].coords + t[1].coords + t[2].coords) / 3.0),
             area: normal_of(&t).norm() / 2.0,
-            normal: *normal,
             triangle: u32::try_from(triangle).expect("fewer than 2^32 triangles a body"),
             cut: u32::try_from(cuts.len()).expect("fewer than 2^32 pieces a body"),
         });
-        cuts.push(t);
+        cuts.push(path);
     });
     if out.len() == start + 1 {
         out[start].cut = WHOLE;
@@ -256,16 +294,24 @@ pub fn sample_surface(
         neighbor_list: vec![],
         piece_start: vec![0],
         pieces: vec![],
-        split: vec![],
+        paths: vec![],
     };
     for (b, body) in model.bodies.iter().enumerate() {
         let start = out.points.len();
         let (mut cands, mut cuts) = (Vec::new(), Vec::new());
+        // Inward: the files wind outward.
+        let normals: Vec<Vector3> = body
+            .triangles
+            .iter()
+            .map(|t| {
+                let n = normal_of(t);
+                -n / n.norm()
+            })
+            .collect();
         for (k, t) in body.triangles.iter().enumerate() {
-            let n = normal_of(t);
-            // Inward: the files wind outward.
-            candidates(t, k, h / 2.0, &(-n / n.norm()), (&mut cands, &mut cuts));
+            candidates(t, k, h / 2.0, (&mut cands, &mut cuts));
         }
+        let normal = |c: &Candidate| normals[c.triangle as usize];
         let (lo, _) = body.bounds();
         let corner = lo.coords - Vector3::repeat(h / 2.0);
         let cell = |p: &Point3| {
@@ -277,11 +323,11 @@ pub fn sample_surface(
             let groups = cells.entry(cell(&c.point)).or_default();
             match groups
                 .iter_mut()
-                .find(|g| g.normal.dot(&c.normal) >= GROUP_COS)
+                .find(|g| g.normal.dot(&normal(c)) >= GROUP_COS)
             {
                 Some(g) => g.members.push(i),
                 None => groups.push(Group {
-                    normal: c.normal,
+                    normal: normal(c),
                     members: vec![i],
                 }),
             }
@@ -308,7 +354,7 @@ pub fn sample_surface(
                     .expect("a group has members");
                 push_sample(
                     &mut out,
-                    (b, &body.triangles),
+                    (b, &body.triangles, &normals),
                     (&cands, &cuts),
                     (pick, &g.members, area),
                 );
@@ -321,31 +367,33 @@ pub fn sample_surface(
 }
 
 /// Pushes the sample of a group (`members` of `cands`, `pick` the sample's candidate, `area` the
-/// group's) on body `b` (`triangles` its triangles): its point, normal and area, and what it
-/// stands for (its pieces, `δ_i` and `θ_i`, docs/spatial.md §14).
+/// group's) on body `b` (`triangles` its triangles, `normals` their inward unit normals): its
+/// point, normal and area, and what it stands for (its pieces, `δ_i` and `θ_i`, docs/spatial.md
+/// §14).
 fn push_sample(
     out: &mut SurfaceSamples,
-    (b, triangles): (usize, &[Triangle]),
-    (cands, cuts): (&[Candidate], &[Triangle]),
+    (b, triangles, normals): (usize, &[Triangle], &[Vector3]),
+    (cands, cuts): (&[Candidate], &[Bisection]),
     (pick, members, area): (usize, &[usize], Real),
 ) {
-    let (p, n) = (cands[pick].point, cands[pick].normal);
+    let (p, n) = (cands[pick].point, normals[cands[pick].triangle as usize]);
     let (mut delta, mut theta): (Real, Real) = (0.0, 0.0);
     for &i in members {
         let c = &cands[i];
+        let t = &triangles[c.triangle as usize];
         let corners = match c.cut {
-            WHOLE => &triangles[c.triangle as usize],
-            k => &cuts[k as usize],
+            WHOLE => *t,
+            k => cuts[k as usize].corners(t),
         };
-        for v in corners {
+        for v in &corners {
             delta = delta.max((v - p).norm());
         }
-        theta = theta.max(n.dot(&c.normal).clamp(-1.0, 1.0).acos());
+        theta = theta.max(n.dot(&normals[c.triangle as usize]).clamp(-1.0, 1.0).acos());
         let split = match c.cut {
             WHOLE => WHOLE,
-            _ => {
-                out.split.push(*corners);
-                u32::try_from(out.split.len() - 1).expect("fewer than 2^32 pieces")
+            k => {
+                out.paths.push(cuts[k as usize]);
+                u32::try_from(out.paths.len() - 1).expect("fewer than 2^32 pieces")
             }
         };
         out.pieces.push(SurfacePiece {
@@ -649,8 +697,31 @@ mod radius_tests {
             neighbor_list,
             piece_start: vec![0; n + 1],
             pieces: vec![],
-            split: vec![],
+            paths: vec![],
         }
+    }
+
+    #[test]
+    fn a_piece_s_bisection_path_rebuilds_its_corners_bit_for_bit() {
+        let t = [
+            Point3::new(0.1, -0.3, 0.7),
+            Point3::new(1.9, 0.2, -0.4),
+            Point3::new(-0.6, 1.3, 0.25),
+        ];
+        let mut pieces = vec![];
+        split(&t, 0.05, &mut |c, path| pieces.push((c, path)));
+        assert!(pieces.len() > 1000, "{} pieces", pieces.len());
+        let deepest = pieces.iter().map(|(_, p)| 63 - p.0.leading_zeros()).max();
+        assert!(deepest > Some(10));
+        for (corners, path) in &pieces {
+            assert_eq!(&path.corners(&t), corners);
+        }
+        // The root is the triangle itself, and distinct pieces have distinct paths.
+        assert_eq!(Bisection::ROOT.corners(&t), t);
+        let mut paths: Vec<u64> = pieces.iter().map(|(_, p)| p.0).collect();
+        paths.sort_unstable();
+        paths.dedup();
+        assert_eq!(paths.len(), pieces.len());
     }
 
     #[test]
