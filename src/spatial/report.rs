@@ -109,7 +109,7 @@ pub struct SpatialPatchReport {
     /// patch of this grasp around its contact may cover, when it is under that share too
     /// (docs/spatial.md §14, "What limits a patch"). `null` for a larger patch, where the
     /// grasp's single moves leave room for that share, or where the bound did not close within
-    /// [`SHARE_LIMIT_TESTS`] grasps.
+    /// 48 grasps.
     pub share_limit: Option<ShareLimitReport>,
 }
 
@@ -118,7 +118,7 @@ pub struct SpatialPatchReport {
 /// weakest patch.
 pub const SHARE_LIMIT_BELOW: Real = 0.01;
 
-/// The grasps [`SpatialPatchReport::share_limit`] tests at most a patch.
+/// The grasps [`SpatialPatchReport::share_limit`] tests at most a patch (its doc says 48).
 const SHARE_LIMIT_TESTS: usize = 48;
 
 /// The sample of a patch to aim a finger at: every sample within its radius is in the patch.

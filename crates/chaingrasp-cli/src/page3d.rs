@@ -6,7 +6,7 @@
 //! needs no network and no file beside it; its Content-Security-Policy forbids every request.
 
 use chaingrasp::math::{Point3, Real, Vector3};
-use chaingrasp::spatial::{body_colour, contact_colour, SpatialPicture};
+use chaingrasp::spatial::{body_colour, contact_colour, PicturePatch, SpatialPicture};
 use serde_json::{json, Value};
 use std::fmt::Write;
 
@@ -135,43 +135,7 @@ fn picture_data(p: &SpatialPicture) -> Value {
         .patches
         .iter()
         .enumerate()
-        .map(|(i, patch)| {
-            let (mut points, mut normals) = (vec![], vec![]);
-            for (k, q) in patch.points.iter().enumerate() {
-                if !finite(q) {
-                    continue;
-                }
-                let n = patch
-                    .normals
-                    .get(k)
-                    .filter(|n| n.iter().all(|c| c.is_finite()))
-                    .copied()
-                    .unwrap_or_else(Vector3::zeros);
-                points.extend([r(q.x), r(q.y), r(q.z)]);
-                normals.extend([n.x, n.y, n.z].map(|c| (c * 1e4).round() / 1e4));
-            }
-            // Where to aim, with the normal the page lifts it by, as the dots.
-            let aim = patch
-                .aim
-                .and_then(|a| Some((patch.points.get(a)?, patch.normals.get(a)?)))
-                .filter(|(q, n)| finite(q) && n.iter().all(|c| c.is_finite()))
-                .map(|(q, n)| {
-                    json!({
-                        "point": [r(q.x), r(q.y), r(q.z)],
-                        "normal": v3(n),
-                        "radius": r(patch.aim_radius),
-                    })
-                });
-            json!({
-                "contact": patch.contact,
-                "colour": contact_colour(patch.contact),
-                "points": points,
-                "normals": normals,
-                "share": patch.share,
-                "weakest": p.weakest == Some(i),
-                "aim": aim,
-            })
-        })
+        .map(|(i, patch)| patch_data(patch, p.weakest == Some(i), &r))
         .collect();
     json!({
         "title": p.title,
@@ -181,6 +145,47 @@ fn picture_data(p: &SpatialPicture) -> Value {
         "axes": axes,
         "contacts": contacts,
         "patches": patches,
+    })
+}
+
+/// One patch as the page's script reads it: its dots, their normals, its share, whether it is
+/// the weakest, and its aim (coordinates rounded by `r`, as [`picture_data`] rounds them).
+fn patch_data(patch: &PicturePatch, weakest: bool, r: &dyn Fn(Real) -> Real) -> Value {
+    let v3 = |v: &Vector3| json!([r(v.x), r(v.y), r(v.z)]);
+    let (mut points, mut normals) = (vec![], vec![]);
+    for (k, q) in patch.points.iter().enumerate() {
+        if !finite(q) {
+            continue;
+        }
+        let n = patch
+            .normals
+            .get(k)
+            .filter(|n| n.iter().all(|c| c.is_finite()))
+            .copied()
+            .unwrap_or_else(Vector3::zeros);
+        points.extend([r(q.x), r(q.y), r(q.z)]);
+        normals.extend([n.x, n.y, n.z].map(|c| (c * 1e4).round() / 1e4));
+    }
+    // Where to aim, with the normal the page lifts it by, as the dots.
+    let aim = patch
+        .aim
+        .and_then(|a| Some((patch.points.get(a)?, patch.normals.get(a)?)))
+        .filter(|(q, n)| finite(q) && n.iter().all(|c| c.is_finite()))
+        .map(|(q, n)| {
+            json!({
+                "point": [r(q.x), r(q.y), r(q.z)],
+                "normal": v3(n),
+                "radius": r(patch.aim_radius),
+            })
+        });
+    json!({
+        "contact": patch.contact,
+        "colour": contact_colour(patch.contact),
+        "points": points,
+        "normals": normals,
+        "share": patch.share,
+        "weakest": weakest,
+        "aim": aim,
     })
 }
 
@@ -312,7 +317,7 @@ fn fill(template: &str, values: &[(&str, String)]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use chaingrasp::spatial::{PictureContact3, PictureMesh, PicturePatch};
+    use chaingrasp::spatial::{PictureContact3, PictureMesh};
 
     fn picture() -> SpatialPicture {
         let (a, b, c) = (
