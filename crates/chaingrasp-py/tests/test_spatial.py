@@ -135,6 +135,14 @@ def test_analyze_is_the_command_lines_and_gives_patches_as_arrays(tmp_path):
         assert r["certified"].dtype == np.int64 and r["margins"].shape == r["certified"].shape
         assert set(r["certified"].tolist()) <= set(r["indices"].tolist())
         assert 0.0 <= r["certified_area_fraction"] <= r["area_fraction"]
+    # Where to aim and what limits each patch: the report's, in the Python terms.
+    report = json.loads(a.to_json())["icrs"]
+    for r, p in zip(a.regions, report):
+        assert r["aim"] == p["aim"]["index"] and r["aim"] in set(r["indices"].tolist())
+        assert r["aim_radius"] == p["aim"]["radius"] >= p["geodesic_radius"]
+        assert r["radius_limit"] == (p["radius_limit"] or {}).get("distance")
+        assert r["share_limit"] == (p["share_limit"] or {}).get("area_fraction")
+        assert r["share_limit"] is None or r["area_fraction"] <= r["share_limit"] < 0.01
     assert a.verification["violations"] == 0 and a.verification["samples"] == 30
     args = ["analyze", BOX, "--geometry", "spatial", "--candidates", "20", "--verify", "30"]
     ours, theirs = json.loads(a.to_json()), json.loads(cli_json(tmp_path, *args))
