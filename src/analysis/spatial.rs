@@ -7,7 +7,7 @@
 use super::pipeline::{stages_on, weakest_region, Outcome, Progress};
 use super::settings::{AnalysisError, AnalysisSettings};
 use crate::basis::BasisSettings;
-use crate::closure::{hull_analysis, ClosureVerdict, HullMethod, Wrenches};
+use crate::closure::{hull_analysis, lp_verdict, ClosureVerdict, HullMethod, Wrenches};
 use crate::math::Real;
 use crate::objective::default_candidates;
 use crate::planar::boundary::CoveredPoints;
@@ -252,10 +252,22 @@ impl<'a, 'm> SingleMoves<'a, 'm> {
         let table = &a.prepared.table;
         let mut moved = grasp.clone();
         moved[k] = i;
-        let h = hull_analysis(
-            Wrenches::new(&table.grasp_primitives(&moved), table.dim()),
-            &a.prepared.closure,
-        );
+        let rows = table.grasp_primitives(&moved);
+        let w = Wrenches::new(&rows, table.dim());
+        let closure = &a.prepared.closure;
+        // Above the hull's dimension only the LP's "not force-closure" can bar the sample (a
+        // bound below the floor proves nothing), so its verdict is all that is needed: the
+        // certified bound's 2d further LPs would be thrown away.
+        if table.dim() > closure.max_hull_dim() {
+            return Some(
+                matches!(
+                    lp_verdict(w, closure).verdict,
+                    ClosureVerdict::NotForceClosure(_)
+                )
+                .then_some(RadiusLimitReason::Quality { quality: None }),
+            );
+        }
+        let h = hull_analysis(w, closure);
         let slack = 1e-9 * self.q_min;
         Some(match (&h.verdict, h.method, h.quality) {
             (ClosureVerdict::NotForceClosure(_), _, _) => {
