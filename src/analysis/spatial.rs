@@ -139,11 +139,7 @@ impl SpatialAnalysis<'_> {
             .map(|r| {
                 let mut tests = 0;
                 nearest_outside(&self.prepared.samples, r, within, |i| {
-                    match moves.decide(r.contact, i, &mut tests, max_tests) {
-                        Some(Some(reason)) => Verdict::Limit(reason),
-                        Some(None) => Verdict::Pass,
-                        None => Verdict::Stop,
-                    }
+                    moves.decide(r.contact, i, &mut tests, max_tests)
                 })
             })
             .collect()
@@ -172,21 +168,23 @@ impl SpatialAnalysis<'_> {
             .iter()
             .map(|r| {
                 let &contact = r.indices.first()?;
-                let body = surface.body_measure(r.body);
                 // The patch is sound, so its samples pass: it lies in the component, and a
                 // patch as large as `below` leaves no bound below it.
-                let members: std::collections::HashSet<usize> = r.indices.iter().copied().collect();
-                if members.iter().map(|&i| samples.area[i]).sum::<Real>() >= below * body {
+                if boundary_fraction(&surface, r) >= below {
                     return None;
                 }
+                let body = surface.body_measure(r.body);
+                let members: std::collections::HashSet<usize> = r.indices.iter().copied().collect();
                 let mut seen = std::collections::HashSet::from([contact]);
                 let mut queue = std::collections::VecDeque::from([contact]);
                 let (mut area, mut count, mut tests) = (0.0, 0, 0);
                 while let Some(i) = queue.pop_front() {
-                    if !members.contains(&i)
-                        && moves.decide(r.contact, i, &mut tests, max_tests)?.is_some()
-                    {
-                        continue;
+                    if !members.contains(&i) {
+                        match moves.decide(r.contact, i, &mut tests, max_tests) {
+                            Verdict::Stop => return None,
+                            Verdict::Limit(_) => continue,
+                            Verdict::Pass => {}
+                        }
                     }
                     area += samples.area[i];
                     count += 1;
@@ -225,28 +223,22 @@ impl<'a, 'm> SingleMoves<'a, 'm> {
         })
     }
 
-    /// Why no sound patch of contact `k` may hold sample `i` (`Some(Some(reason))`), or that one
-    /// may (`Some(None)`); `None` once `*tests` has reached `max_tests` and a grasp would have to
-    /// be tested. A covered sample, or one within a finger width of another contact, needs no
+    /// Why no sound patch of contact `k` may hold sample `i` ([`Verdict::Limit`]), or that one
+    /// may ([`Verdict::Pass`]); [`Verdict::Stop`] once `*tests` has reached `max_tests` and a
+    /// grasp would have to be tested. A covered sample, or one within a finger width of another contact, needs no
     /// grasp; otherwise the grasp with contact `k` moved to `i` is built by the hull, and an LP
     /// bound below `q_min` proves nothing (the sample may belong).
-    fn decide(
-        &self,
-        k: usize,
-        i: usize,
-        tests: &mut usize,
-        max_tests: usize,
-    ) -> Option<Option<RadiusLimitReason>> {
+    fn decide(&self, k: usize, i: usize, tests: &mut usize, max_tests: usize) -> Verdict {
         let (a, surface) = (self.analysis, &self.surface);
         let grasp = &a.outcome.search.grasp;
         if !surface.reachable(i) {
-            return Some(Some(RadiusLimitReason::Covered));
+            return Verdict::Limit(RadiusLimitReason::Covered);
         }
         if let Some(other) = (0..grasp.len()).find(|&j| j != k && !surface.apart(i, grasp[j])) {
-            return Some(Some(RadiusLimitReason::Finger { other }));
+            return Verdict::Limit(RadiusLimitReason::Finger { other });
         }
         if *tests == max_tests {
-            return None;
+            return Verdict::Stop;
         }
         *tests += 1;
         let table = &a.prepared.table;
@@ -258,26 +250,22 @@ impl<'a, 'm> SingleMoves<'a, 'm> {
         // Above the hull's dimension only the LP's "not force-closure" can bar the sample (a
         // bound below the floor proves nothing), so its verdict is all that is needed: the
         // certified bound's 2d further LPs would be thrown away.
-        if table.dim() > closure.max_hull_dim() {
-            return Some(
-                matches!(
-                    lp_verdict(w, closure).verdict,
-                    ClosureVerdict::NotForceClosure(_)
-                )
-                .then_some(RadiusLimitReason::Quality { quality: None }),
-            );
+        let (verdict, quality) = if table.dim() > closure.max_hull_dim() {
+            (lp_verdict(w, closure).verdict, None)
+        } else {
+            let h = hull_analysis(w, closure);
+            let below = h
+                .quality
+                .filter(|&q| h.method == HullMethod::Qhull && q < self.q_min - 1e-9 * self.q_min);
+            (h.verdict, below)
+        };
+        match (verdict, quality) {
+            (ClosureVerdict::NotForceClosure(_), _) => {
+                Verdict::Limit(RadiusLimitReason::Quality { quality: None })
+            }
+            (_, Some(q)) => Verdict::Limit(RadiusLimitReason::Quality { quality: Some(q) }),
+            _ => Verdict::Pass,
         }
-        let h = hull_analysis(w, closure);
-        let slack = 1e-9 * self.q_min;
-        Some(match (&h.verdict, h.method, h.quality) {
-            (ClosureVerdict::NotForceClosure(_), _, _) => {
-                Some(RadiusLimitReason::Quality { quality: None })
-            }
-            (_, HullMethod::Qhull, Some(q)) if q < self.q_min - slack => {
-                Some(RadiusLimitReason::Quality { quality: Some(q) })
-            }
-            _ => None,
-        })
     }
 }
 
@@ -324,7 +312,7 @@ pub struct RadiusLimit {
     pub reason: RadiusLimitReason,
 }
 
-/// What [`nearest_outside`] makes of a sample outside the patch.
+/// What [`SingleMoves::decide`] makes of a sample outside a patch.
 enum Verdict {
     /// It bounds the radius.
     Limit(RadiusLimitReason),

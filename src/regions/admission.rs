@@ -106,12 +106,12 @@ impl<'a, W: ContactWrenches + ?Sized> RowTest<'a, W> {
     pub(super) fn new(table: &'a W, zone: Zone<'a>, q: Real) -> Self {
         RowTest { table, zone, q }
     }
-    /// Whether a convex piece of surface passes the zone at `q`: for every set, one primitive
+    /// Whether a convex piece of surface passes the zone: for every set, one primitive
     /// whose rows at every corner of the piece (`corners` blocks of `primitives_per_point` rows
     /// in `rows`) satisfy `u_F · w ≥ q` for every facet `F` of the set. The rows are affine on
     /// the piece, so the primitive then passes at each of its points (`super::certify`).
-    pub(super) fn admits_corners(&self, rows: &[Real], corners: usize, q: Real) -> bool {
-        let (table, zone) = (self.table, &self.zone);
+    pub(super) fn admits_corners(&self, rows: &[Real], corners: usize) -> bool {
+        let (table, zone, q) = (self.table, &self.zone, self.q);
         let (per, d) = (table.primitives_per_point(), table.dim());
         zone.sets().all(|set| {
             (0..per).any(|c| {

@@ -79,9 +79,7 @@ pub(crate) fn certified_points<W: ContactWrenches + ?Sized>(
                         .iter()
                         .copied()
                         .filter(|&i| {
-                            pieces_pass(i, &mut |p, corners| {
-                                test.admits_corners(p, corners, min_quality)
-                            })
+                            pieces_pass(i, &mut |p, corners| test.admits_corners(p, corners))
                         })
                         .collect()
                 })

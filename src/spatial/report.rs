@@ -118,7 +118,8 @@ pub struct SpatialPatchReport {
 /// weakest patch.
 pub const SHARE_LIMIT_BELOW: Real = 0.01;
 
-/// The grasps [`SpatialPatchReport::share_limit`] tests at most a patch (its doc says 48).
+/// The grasps [`SpatialPatchReport::share_limit`] tests at most a patch (the number its doc
+/// gives).
 const SHARE_LIMIT_TESTS: usize = 48;
 
 /// The sample of a patch to aim a finger at: every sample within its radius is in the patch.

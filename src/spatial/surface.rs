@@ -381,21 +381,19 @@ fn push_sample(
     for &i in members {
         let c = &cands[i];
         let t = &triangles[c.triangle as usize];
-        let corners = match c.cut {
-            WHOLE => *t,
-            k => cuts[k as usize].corners(t),
+        let (corners, split) = match c.cut {
+            WHOLE => (*t, WHOLE),
+            k => {
+                let path = cuts[k as usize];
+                out.paths.push(path);
+                let split = u32::try_from(out.paths.len() - 1).expect("fewer than 2^32 pieces");
+                (path.corners(t), split)
+            }
         };
         for v in &corners {
             delta = delta.max((v - p).norm());
         }
         theta = theta.max(n.dot(&normals[c.triangle as usize]).clamp(-1.0, 1.0).acos());
-        let split = match c.cut {
-            WHOLE => WHOLE,
-            k => {
-                out.paths.push(cuts[k as usize]);
-                u32::try_from(out.paths.len() - 1).expect("fewer than 2^32 pieces")
-            }
-        };
         out.pieces.push(SurfacePiece {
             triangle: c.triangle,
             split,

@@ -173,7 +173,7 @@ fn patch_data(patch: &PicturePatch, weakest: bool, r: &dyn Fn(Real) -> Real) -> 
         .filter(|(q, n)| finite(q) && n.iter().all(|c| c.is_finite()))
         .map(|(q, n)| {
             json!({
-                "point": [r(q.x), r(q.y), r(q.z)],
+                "point": v3(&q.coords),
                 "normal": v3(n),
                 "radius": r(patch.aim_radius),
             })

@@ -141,7 +141,8 @@
       const at = new THREE.Vector3(...patch.aim.point).addScaledVector(n, -1.5 * lift);
       const t1 = new THREE.Vector3(Math.abs(n.x) < 0.9 ? 1 : 0, Math.abs(n.x) < 0.9 ? 0 : 1, 0).cross(n).normalize();
       const t2 = n.clone().cross(t1);
-      for (const r of [Math.max(patch.aim.radius, 0.012 * size), 0.8 * Math.max(patch.aim.radius, 0.012 * size)]) {
+      const outer = Math.max(patch.aim.radius, 0.012 * size);
+      for (const r of [outer, 0.8 * outer]) {
         const ring = [];
         for (let k = 0; k <= 48; k++) {
           const a = (2 * Math.PI * k) / 48;
