@@ -252,13 +252,16 @@ fn between_samples_lines(r: &SpatialReport, line: &mut impl FnMut(String)) {
         patch_lines(patches, line);
     }
     if let Some(patches) = r.icrs.as_ref().filter(|p| !p.is_empty()) {
-        let weakest = patches
+        // The smallest certified share, which need not be the weakest patch's: a patch's
+        // certified core depends on its margins, not on its share.
+        let (k, smallest) = patches
             .iter()
-            .map(|p| p.certified_area_fraction)
-            .fold(Real::INFINITY, Real::min);
+            .map(|p| (p.contact, p.certified_area_fraction))
+            .fold((0, Real::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
         line(format!(
-            "certified between samples: the weakest patch's certified share {:.2}% (samples that keep Q >= q_min with their margin, so that any point of the surface they stand for does)",
-            100.0 * weakest
+            "certified between samples: the smallest certified share is c{}'s, {:.2}% (samples that keep Q >= q_min with their margin, so that any point of the surface they stand for does)",
+            k + 1,
+            100.0 * smallest
         ));
     }
     if let Some(v) = &r.surface_verification {

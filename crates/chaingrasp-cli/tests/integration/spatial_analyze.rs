@@ -177,6 +177,22 @@ fn verify_surface_checks_the_certified_pieces_and_is_refused_on_planar_models() 
         certified += c.len();
     }
     assert!(certified > 0, "some sample is certified: {r}");
+    // The line names the patch with the smallest certified share, whichever is weakest.
+    let (k, smallest) = r["icrs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            let c = p["contact"].as_u64().unwrap();
+            (c, p["certified_area_fraction"].as_f64().unwrap())
+        })
+        .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+    let expected = format!(
+        "certified between samples: the smallest certified share is c{}'s, {:.2}%",
+        k + 1,
+        100.0 * smallest
+    );
+    assert!(text.contains(&expected), "{expected}\n{text}");
 
     let planar = common::repo().join("models/nutcracker.urdf");
     let out = dir.path().join("planar.json");
