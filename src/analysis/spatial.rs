@@ -7,7 +7,7 @@
 use super::pipeline::{stages_on, weakest_region, Outcome, Progress};
 use super::settings::{AnalysisError, AnalysisSettings};
 use crate::basis::BasisSettings;
-use crate::closure::{hull_analysis, lp_verdict, ClosureVerdict, HullMethod, Wrenches};
+use crate::closure::{lp_verdict, small_hull_refusal, ClosureVerdict, HullMethod, Wrenches};
 use crate::math::Real;
 use crate::objective::default_candidates;
 use crate::planar::boundary::CoveredPoints;
@@ -253,7 +253,11 @@ impl<'a, 'm> SingleMoves<'a, 'm> {
         let (verdict, quality) = if table.dim() > closure.max_hull_dim() {
             (lp_verdict(w, closure).verdict, None)
         } else {
-            let h = hull_analysis(w, closure);
+            // The small hull, which serves these grasps also with the origin on a facet's
+            // hyperplane (`Q` is then 0 there and below `q_min` in Qhull's hull too): it bars a
+            // sample exactly when Qhull's hull would, at a tenth of the cost, and most single
+            // moves are such grasps.
+            let h = small_hull_refusal(w, closure);
             let below = h
                 .quality
                 .filter(|&q| h.method == HullMethod::Qhull && q < self.q_min - 1e-9 * self.q_min);
