@@ -1,5 +1,5 @@
 //! A convex hull of its own for the searches' many small hulls (conventions §3): dimension 2–12,
-//! at most 32 rows, in general position.
+//! at most 64 rows, in general position.
 //!
 //! The region search and Algorithm 1 score thousands of grasps whose hulls are a dozen points in
 //! 4–8 dimensions, and the region search's bases are sub-polytopes of `d + 1` to `d + 3` rows up
@@ -28,10 +28,14 @@ use std::cell::RefCell;
 
 /// The largest dimension served.
 const MAX_DIM: usize = 12;
-/// The most rows served (vertex sets are bit masks of one `u32`).
-const MAX_ROWS: usize = 32;
-/// The most facets built, live or removed, before giving the input to Qhull.
-const MAX_FACETS: usize = 16_384;
+/// The most rows served (vertex sets are bit masks of one [`Mask`]): eight 8-edge pyramids.
+const MAX_ROWS: usize = Mask::BITS as usize;
+/// A set of rows as a bit mask.
+type Mask = u64;
+/// The most facets built, live or removed, before giving the input to Qhull. A grasp of five
+/// 8-edge pyramids in 8-D (40 rows) builds more than 16,384 about four times in five, and its
+/// Qhull call then costs twenty times this hull's; the scratch grows only as far as a build goes.
+const MAX_FACETS: usize = 131_072;
 /// A row closer than this (relative to the largest coordinate) to a facet's hyperplane that it
 /// is not a vertex of makes the input degenerate here. Far above the round-off of the facets'
 /// own normals and offsets (about `1e-15`), and far above the distances at which Qhull merges
@@ -62,7 +66,7 @@ struct Face {
     /// `neigh[i]`: the facet across the ridge opposite `verts[i]`.
     neigh: [u32; MAX_DIM],
     /// The vertices as a bit mask.
-    mask: u32,
+    mask: Mask,
     /// How many rows of the insertion order had been taken in when the facet was made.
     born: usize,
     alive: bool,
@@ -78,15 +82,15 @@ struct Scratch {
     visible: Vec<u32>,
     is_visible: Vec<bool>,
     created: Vec<u32>,
-    ridges: Vec<(u32, u32, u8)>,
+    ridges: Vec<(Mask, u32, u8)>,
     /// Each facet's distance to the row being taken in.
     dist: Vec<Real>,
     /// Open-addressing table pairing the new facets' ridges: (key, facet, slot).
-    table: Vec<(u32, u32, u8)>,
+    table: Vec<(Mask, u32, u8)>,
     /// Union-find parents over facets (merging those on one hyperplane).
     parent: Vec<u32>,
     /// The merged facets: a representative facet and the union of the vertex masks.
-    groups: Vec<(u32, u32)>,
+    groups: Vec<(u32, Mask)>,
 }
 
 thread_local! {
@@ -94,7 +98,7 @@ thread_local! {
 }
 
 /// [`hull_analysis`], built by this module's beneath-beyond hull when the input suits it (2–12
-/// dimensions, at most 32 rows, in general position) and by Qhull otherwise: the same verdict,
+/// dimensions, at most 64 rows, in general position) and by Qhull otherwise: the same verdict,
 /// rank, facets, `Q`, closest facet and vertices, with the facets in another order. For the
 /// searches' candidate scoring ([`crate::objective::search_regions`], [`crate::synthesis::find_grasp`],
 /// `improve_grasp`); the hull a report shows stays Qhull's.
@@ -425,7 +429,7 @@ impl<const D: usize> Builder<'_, D> {
             }
             offset = -offset;
         }
-        let mask = verts[..d].iter().fold(0u32, |a, &v| a | (1 << v));
+        let mask = verts[..d].iter().fold(0 as Mask, |a, &v| a | (1 << v));
         Some(Face {
             normal,
             offset,
@@ -581,7 +585,7 @@ impl<const D: usize> Builder<'_, D> {
             offset,
             verts,
             neigh,
-            mask: verts[..d].iter().fold(0u32, |m, &v| m | (1 << v)),
+            mask: verts[..d].iter().fold(0 as Mask, |m, &v| m | (1 << v)),
             born,
             alive: true,
         })
@@ -590,8 +594,8 @@ impl<const D: usize> Builder<'_, D> {
     /// Pairs the new facets across the ridges through the new vertex (a hash table on the
     /// ridges' vertex masks); each such ridge must be shared by exactly two of them.
     fn link_cones(&mut self) -> Option<()> {
-        const FREE: u32 = u32::MAX;
-        const USED: u32 = u32::MAX - 1;
+        const FREE: Mask = Mask::MAX;
+        const USED: Mask = Mask::MAX - 1;
         let ridges = std::mem::take(&mut self.s.ridges);
         let bits = (2 * ridges.len())
             .next_power_of_two()
@@ -603,7 +607,7 @@ impl<const D: usize> Builder<'_, D> {
         table.resize(size, (FREE, 0, 0));
         let mut paired = 0;
         for &(key, f, slot) in &ridges {
-            let mut h = ((key as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
+            let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
             loop {
                 let (k2, f2, s2) = table[h];
                 if k2 == FREE {
@@ -690,7 +694,7 @@ impl<const D: usize> Builder<'_, D> {
     /// left to Qhull.
     fn check_vertices(&self) -> Option<()> {
         let d = D;
-        let all = self.s.groups.iter().fold(0u32, |a, g| a | g.1);
+        let all = self.s.groups.iter().fold(0 as Mask, |a, g| a | g.1);
         for v in bits(all) {
             let mut basis = [[0.0; MAX_DIM]; D];
             let mut rank = 0;
@@ -725,7 +729,7 @@ impl<const D: usize> Builder<'_, D> {
 }
 
 /// The set bits of `mask` (row indices of a vertex set), lowest first.
-fn bits(mut mask: u32) -> impl Iterator<Item = usize> {
+fn bits(mut mask: Mask) -> impl Iterator<Item = usize> {
     std::iter::from_fn(move || {
         (mask != 0).then(|| {
             let v = mask.trailing_zeros() as usize;
@@ -796,7 +800,7 @@ fn hyperplane_normal<const D: usize>(
 /// The [`HullAnalysis`] of the merged facets, as [`hull_analysis`] would state it (flat).
 fn analysis(
     faces: &[Face],
-    groups: &[(u32, u32)],
+    groups: &[(u32, Mask)],
     w: &[Real],
     d: usize,
     scale: Real,
@@ -912,6 +916,35 @@ mod tests {
         assert!(served > 590, "{served} of 600 in general position");
     }
 
+    /// Spatial grasps are the hardest input served: each contact's `m` pyramid edges lie on one
+    /// plane (an `m`-gon), so most facets are merged, and five 8-edge contacts are 40 rows.
+    #[test]
+    fn pyramid_rows_of_five_contacts_agree_with_qhull() {
+        let s = ClosureSettings::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(33);
+        let mut served = 0;
+        let trials = 12;
+        for trial in 0..trials {
+            let d = 6 + trial % 3;
+            let mut w = Vec::new();
+            for _ in 0..5 {
+                // A random linear map of the contact force into the wrench space.
+                let map: Vec<Real> = (0..3 * d).map(|_| rng.random_range(-1.0..1.0)).collect();
+                for e in 0..8 {
+                    let t = e as Real * std::f64::consts::TAU / 8.0;
+                    let f = [0.5 * t.cos(), 0.5 * t.sin(), 1.0];
+                    w.extend((0..d).map(|r| (0..3).map(|c| map[r * 3 + c] * f[c]).sum::<Real>()));
+                }
+            }
+            let q = hull_analysis(Wrenches::new(&w, d), &s);
+            if let Some(h) = try_small_hull(Wrenches::new(&w, d), &s) {
+                served += 1;
+                same_hull(&h, &q, 1e-9).unwrap_or_else(|e| panic!("{d}-D, 40 rows: {e}"));
+            }
+        }
+        assert!(served >= trials / 2, "{served} of {trials} served");
+    }
+
     #[test]
     fn degenerate_input_goes_to_qhull() {
         let s = ClosureSettings::default();
@@ -920,7 +953,9 @@ mod tests {
         let (mut sq, _, _) = square();
         sq.extend([1.0, 1.0]);
         let nan = vec![1.0, Real::NAN, -1.0, 1.0, -1.0, -1.0, 1.0, -1.0];
-        let many: Vec<Real> = (0..40 * 3).map(|k| (k as Real * 0.37).sin()).collect();
+        let many: Vec<Real> = (0..(MAX_ROWS + 1) * 3)
+            .map(|k| (k as Real * 0.37).sin())
+            .collect();
         let cases: Vec<(&[Real], usize)> =
             vec![(&fw, fd), (&fw[..9], fd), (&sq, 2), (&nan, 2), (&many, 3)];
         for (w, d) in cases {
