@@ -180,7 +180,7 @@ const MANY_PER_THREAD: usize = 64;
 /// it), on up to `threads` threads: `Q` of each force-closure grasp, `None` for the others. The
 /// verdict is [`check_grasp`]'s hull verdict; `Q` is its hull's to a relative `1e-9`. One build of
 /// the small hull ([`quick_closure`]) decides what it can: a grasp it shows not force-closure, as
-/// the hull would, and a force-closure grasp it serves (2–8 dimensions, at most 32 rows, in
+/// the hull would, and a force-closure grasp it serves (2–12 dimensions, at most 64 rows, in
 /// general position, the origin clear of every facet's hyperplane), whose facets are Qhull's to
 /// round-off; Qhull decides the rest. Each grasp is decided on its own, so the answer does not
 /// depend on `threads`.
