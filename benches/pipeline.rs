@@ -11,12 +11,12 @@ use chaingrasp::analysis::{analyze, AnalysisSettings};
 use chaingrasp::closure::Wrenches;
 use chaingrasp::closure::{hull_analysis, lp_verdict, small_hull_analysis, ClosureSettings};
 use chaingrasp::objective::{search_regions, search_starts, RegionSearchSettings};
-use chaingrasp::planar::boundary::{default_spacing, sample_boundary};
+use chaingrasp::planar::boundary::{default_spacing, sample_boundary, CoveredPoints};
 use chaingrasp::planar::kinematics::PosedModel;
 use chaingrasp::planar::model::{load_urdf, LoadOptions, PlanarModel};
 use chaingrasp::planar::wrench::{ContactModel, TorqueScale, WrenchSpace, WrenchTable};
 use chaingrasp::regions::{contact_regions, RegionRule};
-use chaingrasp::synthesis::{find_grasp, SearchMethod};
+use chaingrasp::synthesis::{find_grasp, find_grasp_steered, OmegaC, SearchMethod, Steering};
 use chaingrasp::Configuration;
 use common::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -244,6 +244,43 @@ fn region_search_per_candidate(c: &mut Criterion) {
     g.finish();
 }
 
+/// Algorithm 1 as the paper runs it (`--objective first --covered allow --finger-width 0`) on the
+/// paper models, seeds 0–9 in turn (the time is the mean over those seeds): `margin-small` is
+/// the default (`Ω_C` by the margin, steered by the small hull), `margin-qhull` the same rule
+/// steered by Qhull at every step (the same course, `tests/integration/synthesis_steering.rs`,
+/// so the ratio of the two is the small hull's gain alone), and `exact-qhull` Algorithm 1 as
+/// the default floor runs it (`OmegaC::Exact`), another course wherever a step met a point on a
+/// critical hyperplane.
+fn algorithm1_steering(c: &mut Criterion) {
+    let mut g = c.benchmark_group("algorithm1_steering");
+    for name in PAPER_MODELS {
+        let model = paper_model(name);
+        let settings = AnalysisSettings::builder()
+            .objective(chaingrasp::Objective::First)
+            .covered(CoveredPoints::Allow)
+            .finger_width(Some(0.0))
+            .build()
+            .expect("valid settings");
+        let (boundary, table, plan) = setup(&model, &settings);
+        for (label, rule, steering) in [
+            ("margin-small", OmegaC::Margin, Steering::SmallHull),
+            ("margin-qhull", OmegaC::Margin, Steering::Qhull),
+            ("exact-qhull", OmegaC::Exact, Steering::Qhull),
+        ] {
+            let search = settings.search().with_omega_c(rule);
+            g.bench_function(BenchmarkId::new(label, name), |b| {
+                let mut seed = 9u64;
+                b.iter(|| {
+                    seed = (seed + 1) % 10;
+                    let s = search.with_seed(seed);
+                    black_box(find_grasp_steered(&table, &boundary, &plan, &s, steering).iterations)
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
 fn settings_for(case: &Case, method: SearchMethod) -> AnalysisSettings {
     if case.name.starts_with("chain") {
         peer_settings(&case.model, 0.005, method, 1)
@@ -294,6 +331,6 @@ criterion_group! {
     name = benches;
     config = config();
     targets = load_and_sample, wrench_table, hull_and_lp, searches, algorithm1_per_iteration,
-        region_search_per_candidate, algorithm2, whole_analysis
+        algorithm1_steering, region_search_per_candidate, algorithm2, whole_analysis
 }
 criterion_main!(benches);

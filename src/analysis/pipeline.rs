@@ -19,7 +19,7 @@ use crate::regions::{
 };
 use crate::surface::{BodyGraph, ContactSurface, ContactWrenches};
 use crate::synthesis::{
-    find_grasp, improve_grasp, ContactPlan, Improvement, SearchOutcome, SearchSettings,
+    find_grasp, improve_grasp, ContactPlan, Improvement, OmegaC, SearchOutcome, SearchSettings,
 };
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, PoisonError};
@@ -128,8 +128,14 @@ impl FloorStarts {
     /// Runs Algorithm 1 from every seed of [`FLOOR_SEEDS`] with `settings`' method, iteration
     /// bound and closure settings, on up to `threads` threads (the runs are independent, so the
     /// answer does not depend on how many). `known` is a run already made with `settings` (the
-    /// analysis's own seed), taken as it is when its seed is one of them: Algorithm 1 is
-    /// deterministic.
+    /// analysis's own seed), taken as it is when its seed is one of them and `settings` asks for
+    /// the same rule: Algorithm 1 is deterministic.
+    ///
+    /// The runs take `Ω_C` by the exact sign ([`OmegaC::Exact`], steered by Qhull), whatever
+    /// `settings` asks: the default floor the issue pins is their median, and the margin of
+    /// [`OmegaC::Margin`] changes Algorithm 1's course where a step meets a point on a critical
+    /// hyperplane, which moved that median on 9 of the 15 shipped models, down on some
+    /// (`docs/regions.md` §4.6).
     pub fn new<S, W>(
         table: &W,
         boundary: &S,
@@ -143,17 +149,15 @@ impl FloorStarts {
         W: ContactWrenches,
     {
         let seeds: Vec<u64> = FLOOR_SEEDS.collect();
+        let exact = settings.with_omega_c(OmegaC::Exact);
         let run = |seed: u64| {
             let found =
                 |o: &SearchOutcome| o.force_closure().map(|f| (f.grasp.to_vec(), f.quality));
             match known {
-                Some(o) if seed == settings.seed() => found(o),
-                _ => found(&find_grasp(
-                    table,
-                    boundary,
-                    plan,
-                    &settings.with_seed(seed),
-                )),
+                Some(o) if seed == settings.seed() && settings.omega_c() == OmegaC::Exact => {
+                    found(o)
+                }
+                _ => found(&find_grasp(table, boundary, plan, &exact.with_seed(seed))),
             }
         };
         let next = AtomicUsize::new(0);
@@ -775,6 +779,20 @@ pub(crate) fn analyze_shared(
     stages(model, prepared, settings, &mut |_| {}, Instant::now())
 }
 
+/// The search settings of the analysis's own run of Algorithm 1. The region search (the default
+/// objective) takes `Ω_C` by the exact sign ([`OmegaC::Exact`]): its grasp is one of the floor's
+/// starts ([`FloorStarts::new`] reuses it at a seed of [`FLOOR_SEEDS`]), the grasp it reports as
+/// Algorithm 1's, and with its climb two more starts of the search, all as before the margin
+/// (`docs/regions.md` §4.6). The objectives `first` and `quality` run Algorithm 1 as a grasp
+/// search of its own, with no bar depending on its course, so they keep the settings' rule
+/// ([`OmegaC::Margin`] by default, conventions §4).
+fn algorithm1_settings(settings: &AnalysisSettings) -> SearchSettings {
+    match settings.objective {
+        Objective::Regions => settings.search.with_omega_c(OmegaC::Exact),
+        _ => settings.search.clone(),
+    }
+}
+
 /// The stages after [`prepare`] on `p`, timed from `t0`.
 fn stages(
     model: &PlanarModel,
@@ -805,7 +823,8 @@ where
 {
     plan.validate(graph, boundary, table.primitives_per_point())?;
     let t1 = Instant::now();
-    let mut search = find_grasp(table, boundary, &plan, &settings.search);
+    let search_settings = algorithm1_settings(settings);
+    let mut search = find_grasp(table, boundary, &plan, &search_settings);
     let t_algorithm1 = Instant::now();
     let closure = &settings.search.closure;
     // The region search's floor and starts come from fixed seeds; the other objectives keep the
@@ -815,7 +834,7 @@ where
             table,
             boundary,
             &plan,
-            &settings.search,
+            &search_settings,
             Some(&search),
             settings.region_search.threads(),
         )

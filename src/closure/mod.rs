@@ -29,7 +29,9 @@ pub(crate) use separation::{clearly_outside, dot, separating_facet};
 pub use small_hull::{
     clearly_not_force_closure, quick_closure, small_hull_analysis, try_small_hull, QuickClosure,
 };
-pub(crate) use small_hull::{small_hull_flat, small_hull_refusal, small_hull_refusal_flat};
+pub(crate) use small_hull::{
+    small_hull_flat, small_hull_refusal, small_hull_refusal_flat, small_hull_steering,
+};
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
 pub(crate) use witness::Witnesses;

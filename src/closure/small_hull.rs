@@ -143,6 +143,20 @@ pub(crate) fn small_hull_refusal(w: Wrenches<'_>, settings: &ClosureSettings) ->
         .unwrap_or_else(|| hull_analysis(w, settings))
 }
 
+/// This module's hull of the rows, also when the origin lies on a facet's hyperplane (where
+/// [`small_hull_analysis`] leaves the input to Qhull, whose perturbed hull may answer there);
+/// `None` on any other input it leaves to Qhull. The hull of the rows as given, exact to
+/// round-off: what Algorithm 1 steers by under the margin rule for `Ω_C`
+/// (`synthesis::OmegaC::Margin`, conventions §4), whose decisions at a facet through the origin
+/// are made with a margin that round-off and Qhull's perturbations stay below.
+pub(crate) fn small_hull_steering(w: Wrenches<'_>, settings: &ClosureSettings) -> Option<FlatHull> {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
+    build_small(wrenches, dim, settings, false)
+}
+
 /// [`small_hull_refusal`], flat (the region search's floor test).
 pub(crate) fn small_hull_refusal_flat(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
     let Wrenches {

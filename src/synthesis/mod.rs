@@ -11,8 +11,8 @@ pub use plan::{ContactPlan, PlanError};
 
 use crate::closure::Wrenches;
 use crate::closure::{
-    clearly_outside, dot, hull_analysis, separating_facet, small_hull_refusal, strictly_separated,
-    ClosureSettings, HullAnalysis, Witnesses,
+    clearly_outside, dot, hull_analysis, separating_facet, small_hull_refusal, small_hull_steering,
+    strictly_separated, ClosureSettings, FlatHull, HullAnalysis, HullMethod, Witnesses,
 };
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
@@ -34,6 +34,60 @@ crate::labels::labelled_enum!(SearchMethod, "search", {
     Random => "random",
 });
 
+/// How far beyond the hyperplane through the origin parallel to a critical facet a point's
+/// normal wrench `W` must lie to join Algorithm 1's candidate set `Ω_C` under [`OmegaC::Margin`]:
+/// `u · W > δ ‖W‖` for the facet's unit normal `u`, `δ` this margin (conventions §4). A point
+/// whose wrench lies on that hyperplane in exact arithmetic (a body whose torque component the
+/// facet does not see, where the product is `±1e-16` of round-off) is not beyond it, whichever
+/// hull computed `u`: Qhull's normals and the small hull's differ by about `1e-13`, a perturbed
+/// Qhull build's by at most `1e-10`, both far below `δ`.
+pub const OMEGA_C_MARGIN: Real = 1e-9;
+
+/// The rule by which a point joins Algorithm 1's candidate set `Ω_C` (conventions §4), and with
+/// it which hull the search steers by.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum OmegaC {
+    /// `u · W > OMEGA_C_MARGIN · ‖W‖` for every critical facet's unit normal `u`: a point on a
+    /// critical hyperplane in exact arithmetic is not beyond it, so the course does not depend
+    /// on the last bits of a hull's normals, and the search steers by the crate's small hull
+    /// where it serves ([`Steering::SmallHull`]), Qhull's hull deciding the grasp it hands out.
+    /// The default, for every run of Algorithm 1 as a grasp search of its own.
+    #[default]
+    Margin,
+    /// `u · W > 0`, the sign as Qhull's normals give it, steered by Qhull at every step
+    /// ([`Steering::Qhull`]): Algorithm 1 exactly as it ran before the margin. The default
+    /// region search's floor and its seed-free starts ask for it by name (`analysis::FloorStarts`,
+    /// `docs/regions.md` §4.6), because the floor the issue pins is the median of these runs
+    /// and a changed course would move it.
+    Exact,
+}
+
+/// Which hull Algorithm 1 steers by ([`find_grasp_steered`]); the hull it hands out is Qhull's
+/// either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Steering {
+    /// The crate's own beneath-beyond hull wherever it serves the grasp (2–12 dimensions, at most
+    /// 32 rows, in general position, the origin on a facet's hyperplane included), Qhull
+    /// elsewhere: what [`OmegaC::Margin`] steers by.
+    SmallHull,
+    /// Qhull at every step: what [`OmegaC::Exact`] steers by, and the reference the small hull's
+    /// course is compared with.
+    Qhull,
+}
+
+impl OmegaC {
+    /// The hull [`find_grasp`] steers by under this rule: the small hull only where the margin
+    /// makes its course Qhull's.
+    pub fn steering(self) -> Steering {
+        match self {
+            OmegaC::Margin => Steering::SmallHull,
+            OmegaC::Exact => Steering::Qhull,
+        }
+    }
+}
+
 /// Validated settings of the grasp search; [`SearchSettings::default`] or
 /// [`SearchSettings::builder`].
 #[derive(Clone, Debug, PartialEq)]
@@ -42,6 +96,7 @@ pub struct SearchSettings {
     pub(crate) seed: u64,
     pub(crate) max_iterations: usize,
     pub(crate) closure: ClosureSettings,
+    pub(crate) omega_c: OmegaC,
 }
 
 /// The search's iteration bound when none is given.
@@ -54,6 +109,7 @@ impl Default for SearchSettings {
             seed: 1,
             max_iterations: DEFAULT_MAX_ITERATIONS,
             closure: ClosureSettings::default(),
+            omega_c: OmegaC::default(),
         }
     }
 }
@@ -78,7 +134,7 @@ pub struct SearchSettingsBuilder {
 
 impl SearchSettings {
     /// A builder from the defaults: Algorithm 1, seed 1, at most 20 000 iterations, default
-    /// closure settings.
+    /// closure settings, `Ω_C` by the margin ([`OmegaC::Margin`]).
     pub fn builder() -> SearchSettingsBuilder {
         SearchSettingsBuilder {
             s: SearchSettings::default(),
@@ -100,6 +156,10 @@ impl SearchSettings {
     pub fn closure(&self) -> &ClosureSettings {
         &self.closure
     }
+    /// The rule of Algorithm 1's candidate set `Ω_C` (and the hull it steers by).
+    pub fn omega_c(&self) -> OmegaC {
+        self.omega_c
+    }
     /// The same settings with another seed (every seed is valid), for runs over seeds.
     pub fn with_seed(&self, seed: u64) -> SearchSettings {
         SearchSettings {
@@ -111,6 +171,13 @@ impl SearchSettings {
     pub fn with_method(&self, method: SearchMethod) -> SearchSettings {
         SearchSettings {
             method,
+            ..self.clone()
+        }
+    }
+    /// The same settings with another rule for `Ω_C` (every rule is valid).
+    pub fn with_omega_c(&self, omega_c: OmegaC) -> SearchSettings {
+        SearchSettings {
+            omega_c,
             ..self.clone()
         }
     }
@@ -135,6 +202,11 @@ impl SearchSettingsBuilder {
     /// Closure tolerances.
     pub fn closure(mut self, c: ClosureSettings) -> Self {
         self.s.closure = c;
+        self
+    }
+    /// The rule of Algorithm 1's candidate set `Ω_C` ([`OmegaC::Margin`] unless told).
+    pub fn omega_c(mut self, rule: OmegaC) -> Self {
+        self.s.omega_c = rule;
         self
     }
     /// Validates.
@@ -231,6 +303,10 @@ fn centroid_distance<W: ContactWrenches + ?Sized>(table: &W, grasp: &[usize]) ->
 /// (when none has, those on **any** critical facet), and a replacement stays on its slot's body so
 /// the per-body contact counts hold. A grasp whose wrenches have no full-dimensional hull has no
 /// facets to steer by; one random contact is then redrawn. Visited grasps are never accepted again.
+/// `Ω_C` keeps the points beyond every critical hyperplane by the settings' rule
+/// ([`SearchSettings::omega_c`]), which also says which hull the steps are steered by
+/// ([`OmegaC::steering`]); the hull of the grasp handed out (and of the first grasp, when handed
+/// on) is Qhull's either way.
 pub fn find_grasp<S, W>(
     table: &W,
     boundary: &S,
@@ -241,15 +317,28 @@ where
     S: ContactSurface + ?Sized,
     W: ContactWrenches + ?Sized,
 {
+    find_grasp_steered(table, boundary, plan, settings, settings.omega_c.steering())
+}
+
+/// [`find_grasp`] steered by the hull `steering` names, whatever the rule of `Ω_C`. Under
+/// [`OmegaC::Margin`] the two steer alike up to round-off (`tests/integration/synthesis_steering.rs`
+/// compares their courses on the shipped models); under [`OmegaC::Exact`] the small hull's last
+/// bits may send a step another way than Qhull's. The outcome's hulls are Qhull's either way.
+pub fn find_grasp_steered<S, W>(
+    table: &W,
+    boundary: &S,
+    plan: &ContactPlan,
+    settings: &SearchSettings,
+    steering: Steering,
+) -> SearchOutcome
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches + ?Sized,
+{
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let slots = plan.slots();
     let d = table.dim();
-    let analyse = |g: &[usize]| {
-        hull_analysis(
-            Wrenches::new(&table.grasp_primitives(g), d),
-            &settings.closure,
-        )
-    };
+    let qhull = |rows: &[Real]| hull_analysis(Wrenches::new(rows, d), &settings.closure);
     let initial = random_grasp(&mut rng, &slots, boundary);
     let mut grasp = initial.clone();
     let mut visited: HashSet<Vec<usize>> = HashSet::new();
@@ -261,11 +350,11 @@ where
     let mut scratch = Vec::new();
     loop {
         let is_last = iterations >= settings.max_iterations;
+        table.grasp_primitives_into(&grasp, &mut scratch);
         if settings.method == SearchMethod::Random && !is_last {
             // The random search needs only the verdict until it meets an FC grasp: a grasp whose
             // wrenches a hyperplane through the origin separates is not FC, which the hull test
             // would say too, so it is skipped without building the hull.
-            table.grasp_primitives_into(&grasp, &mut scratch);
             if strictly_separated(Wrenches::new(&scratch, d))
                 || clearly_outside(Wrenches::new(&scratch, d), &settings.closure)
             {
@@ -275,21 +364,42 @@ where
                 continue;
             }
         }
-        let hull = analyse(&grasp);
+        // The hull a step steers by: the small hull's (flat, as it is built) where it serves,
+        // else Qhull's, which is also the one to hand out.
+        let small = match (settings.method, steering) {
+            (SearchMethod::Paper, Steering::SmallHull) => {
+                small_hull_steering(Wrenches::new(&scratch, d), &settings.closure)
+            }
+            _ => None,
+        };
+        let mut by_qhull = small.is_none().then(|| qhull(&scratch));
         if first {
             first = false;
-            initial_hull = Some(hull.clone());
+            // The next stage builds Qhull's hull of the first grasp itself when this is not it.
+            initial_hull = by_qhull.clone();
         }
+        let verdict = match (&small, &by_qhull) {
+            (_, Some(h)) => &h.verdict,
+            (Some(h), None) => &h.verdict,
+            (None, None) => unreachable!("one of the two hulls is built"),
+        };
         // A force-closure grasp whose fingers do not fit is no answer (conventions §9).
-        let fc = hull.verdict.is_force_closure() && boundary.fits(&grasp);
+        let mut fc = verdict.is_force_closure() && boundary.fits(&grasp);
+        if (fc || is_last) && by_qhull.is_none() {
+            // The grasp handed out gets Qhull's hull, and Qhull's verdict decides: the two
+            // differ only within round-off of the threshold, and then the search goes on by
+            // Qhull's facets.
+            let h = qhull(&scratch);
+            fc = h.verdict.is_force_closure() && boundary.fits(&grasp);
+            by_qhull = Some(h);
+        }
         if fc || is_last {
-            let found = fc;
             return SearchOutcome {
                 grasp,
                 initial,
-                found,
+                found: fc,
                 iterations,
-                hull,
+                hull: by_qhull.expect("Qhull's hull is built for the grasp handed out"),
                 initial_hull,
             };
         }
@@ -298,39 +408,121 @@ where
             grasp = random_grasp(&mut rng, &slots, boundary);
             continue;
         }
-        let tol = settings.closure.tolerance();
-        let synthetic;
-        let critical: Vec<&crate::closure::Facet> =
-            if hull.method == crate::closure::HullMethod::LpBound {
-                // No hull: steer by the supporting hyperplane nearest the origin.
-                synthetic = separating_facet(Wrenches::new(&table.grasp_primitives(&grasp), d));
-                synthetic.iter().filter(|f| f.offset <= tol).collect()
-            } else {
-                hull.facets.iter().filter(|f| f.offset <= tol).collect()
-            };
-        let next = if critical.is_empty() {
-            None
-        } else {
-            paper_step(
-                table, boundary, &slots, &grasp, &critical, per, &mut rng, &visited,
-            )
-        };
-        grasp = match next {
-            Some(g) => g,
-            None => {
-                // Nothing to steer by (a flat hull) or every candidate visited: redraw one contact.
-                let mut g = grasp.clone();
-                for _ in 0..64 {
-                    let k = rng.random_range(0..slots.len());
-                    g[k] = boundary.draw_reachable(&mut rng, slots[k]);
-                    if !visited.contains(&g) && boundary.fits(&g) {
-                        break;
-                    }
-                }
-                g
-            }
-        };
+        let next = steer_step(
+            (table, boundary),
+            (&slots, &grasp, per),
+            (small.as_ref(), by_qhull.as_ref()),
+            &scratch,
+            settings,
+            &mut rng,
+            &visited,
+        );
+        grasp = next.unwrap_or_else(|| redraw_one(&grasp, boundary, &slots, &mut rng, &visited));
         visited.insert(grasp.clone());
+    }
+}
+
+/// One step of Algorithm 1 from a grasp that is not the answer: its critical facets, read from
+/// Qhull's hull when it was built (as before the small hull steered) and from the small hull's
+/// otherwise, and the replacement [`paper_step`] chooses by them; `None` when there is nothing
+/// to steer by.
+fn steer_step<S, W>(
+    (table, boundary): (&W, &S),
+    (slots, grasp, per): (&[usize], &[usize], usize),
+    (small, by_qhull): (Option<&FlatHull>, Option<&HullAnalysis>),
+    rows: &[Real],
+    settings: &SearchSettings,
+    rng: &mut ChaCha8Rng,
+    visited: &HashSet<Vec<usize>>,
+) -> Option<Vec<usize>>
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches + ?Sized,
+{
+    let tol = settings.closure.tolerance();
+    let synthetic;
+    let method = match (by_qhull, small) {
+        (Some(h), _) => h.method,
+        (None, Some(h)) => h.method,
+        (None, None) => unreachable!("one of the two hulls is built"),
+    };
+    let critical: Vec<Critical<'_>> = if method == HullMethod::LpBound {
+        // No hull: steer by the supporting hyperplane nearest the origin.
+        synthetic = separating_facet(Wrenches::new(rows, table.dim()));
+        synthetic
+            .iter()
+            .filter(|f| f.offset <= tol)
+            .map(|f| (&f.normal[..], &f.wrenches[..]))
+            .collect()
+    } else if let Some(h) = by_qhull {
+        h.facets
+            .iter()
+            .filter(|f| f.offset <= tol)
+            .map(|f| (&f.normal[..], &f.wrenches[..]))
+            .collect()
+    } else {
+        let h = small.expect("one of the two hulls is built");
+        (0..h.facet_count())
+            .filter(|&f| h.offset(f) <= tol)
+            .map(|f| (h.normal(f), h.vertices(f)))
+            .collect()
+    };
+    if critical.is_empty() {
+        return None;
+    }
+    paper_step(
+        table,
+        boundary,
+        slots,
+        grasp,
+        &critical,
+        per,
+        settings.omega_c,
+        rng,
+        visited,
+    )
+}
+
+/// Nothing to steer by (a flat hull) or every candidate visited: one contact of `grasp` drawn
+/// again on its slot's body, until the grasp is new and fits (a bounded number of times).
+fn redraw_one<S: ContactSurface + ?Sized>(
+    grasp: &[usize],
+    boundary: &S,
+    slots: &[usize],
+    rng: &mut ChaCha8Rng,
+    visited: &HashSet<Vec<usize>>,
+) -> Vec<usize> {
+    let mut g = grasp.to_vec();
+    for _ in 0..64 {
+        let k = rng.random_range(0..slots.len());
+        g[k] = boundary.draw_reachable(rng, slots[k]);
+        if !visited.contains(&g) && boundary.fits(&g) {
+            break;
+        }
+    }
+    g
+}
+
+/// A critical facet as Algorithm 1 reads it: its unit outer normal and its vertices (row
+/// indices, ascending).
+type Critical<'a> = (&'a [Real], &'a [usize]);
+
+/// Whether a point's normal wrench `w` lies beyond every critical hyperplane through the origin
+/// by `rule`: the smallest product first (most points fail at a facet with a product below 0),
+/// the norm only for a point past them all.
+fn beyond_every(critical: &[Critical<'_>], w: &[Real], rule: OmegaC) -> bool {
+    let mut least = Real::INFINITY;
+    for &(normal, _) in critical {
+        let p = dot(normal, w);
+        // Not `p <= 0`: a product that is not a number fails, as it always did.
+        if p.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return false;
+        }
+        least = least.min(p);
+    }
+    match rule {
+        OmegaC::Exact => true,
+        OmegaC::Margin => least > OMEGA_C_MARGIN * dot(w, w).sqrt(),
     }
 }
 
@@ -340,8 +532,9 @@ fn paper_step<S, W>(
     boundary: &S,
     slots: &[usize],
     grasp: &[usize],
-    critical: &[&crate::closure::Facet],
+    critical: &[Critical<'_>],
     per: usize,
+    rule: OmegaC,
     rng: &mut ChaCha8Rng,
     visited: &HashSet<Vec<usize>>,
 ) -> Option<Vec<usize>>
@@ -350,8 +543,8 @@ where
     W: ContactWrenches + ?Sized,
 {
     // G_R: contacts with a primitive on every critical facet, else on any.
-    let on = |k: usize, f: &crate::closure::Facet| {
-        (0..per).any(|c| f.wrenches.binary_search(&(k * per + c)).is_ok())
+    let on = |k: usize, &(_, vertices): &Critical<'_>| {
+        (0..per).any(|c| vertices.binary_search(&(k * per + c)).is_ok())
     };
     let mut g_r: Vec<usize> = (0..grasp.len())
         .filter(|&k| critical.iter().all(|f| on(k, f)))
@@ -365,13 +558,14 @@ where
         return None;
     }
     // Ω_C: points whose generalized wrench lies beyond every hyperplane through the origin parallel
-    // to a critical facet, on the side away from the centroid (u_v · W > 0), on a body of G_R.
+    // to a critical facet, on the side away from the centroid (u_v · W > 0, by the margin under
+    // `OmegaC::Margin`), on a body of G_R.
     let bodies: std::collections::BTreeSet<usize> = g_r.iter().map(|&k| slots[k]).collect();
     let mut candidates: Vec<usize> = Vec::new();
     for &b in &bodies {
         for i in boundary.body_range(b).filter(|&i| boundary.reachable(i)) {
             let w = table.normal_wrench(i);
-            if critical.iter().all(|f| dot(&f.normal, &w) > 0.0) {
+            if beyond_every(critical, &w, rule) {
                 candidates.push(i);
             }
         }

@@ -3,8 +3,10 @@
 //! `FLOOR_SEEDS`, whatever the analysis's seed; an absolute floor is taken as given; the paper's
 //! pipeline and the climb on `Q` keep `R·Q` of Algorithm 1's grasp at their seed.
 use crate::common::model_path;
-use chaingrasp::analysis::{FloorBase, FloorRun, FloorStarts, FLOOR_SEEDS};
+use chaingrasp::analysis::{prepare, FloorBase, FloorRun, FloorStarts, FLOOR_SEEDS};
 use chaingrasp::planar::model::{load_urdf, LoadOptions};
+use chaingrasp::surface::BodyGraph;
+use chaingrasp::synthesis::{find_grasp, ContactPlan, OmegaC};
 use chaingrasp::{analyze, AnalysisSettings, CoveredPoints, Objective, PlanarModel};
 
 fn load(name: &str) -> PlanarModel {
@@ -16,15 +18,17 @@ fn regions(seed: u64) -> chaingrasp::AnalysisSettingsBuilder {
     AnalysisSettings::builder().seed(seed).candidates(Some(120))
 }
 
-/// `Q` of Algorithm 1's grasp at `seed`, from the paper's pipeline: computed apart from the
-/// region search's own runs.
+/// `Q` of Algorithm 1's grasp at `seed` with the default settings and `Ω_C` by the exact sign,
+/// the rule the floor's runs ask for by name (`OmegaC::Exact`, `docs/regions.md` §4.6):
+/// computed apart from the region search's own runs.
 fn algorithm1_quality(model: &PlanarModel, seed: u64) -> Option<f64> {
-    let s = AnalysisSettings::builder()
-        .objective(Objective::First)
-        .seed(seed)
-        .build()
-        .unwrap();
-    analyze(model, &s).unwrap().algorithm1_quality
+    let s = AnalysisSettings::default();
+    let p = prepare(model, &s).unwrap();
+    let plan = ContactPlan::auto(&BodyGraph::planar(model));
+    let search = s.search().with_seed(seed).with_omega_c(OmegaC::Exact);
+    find_grasp(&p.table, &p.boundary, &plan, &search)
+        .force_closure()
+        .map(|f| f.quality)
 }
 
 fn median(mut q: Vec<f64>) -> f64 {
@@ -39,7 +43,8 @@ fn median(mut q: Vec<f64>) -> f64 {
 
 /// On the two models where the seed moved the floor most (issue 34: paper-3link's floor was
 /// 0.031, 0.178, 0.0050 and 0.172 at seeds 1–4), the default floor is one number at seeds inside
-/// and outside `FLOOR_SEEDS`, and it is the median of the paper pipeline's `Q` over those seeds.
+/// and outside `FLOOR_SEEDS`, and it is the median of Algorithm 1's `Q` over those seeds, by the
+/// exact sign for `Ω_C`.
 #[test]
 fn default_floor_is_the_same_at_every_seed() {
     for name in ["paper-3link.urdf", "stapler.urdf"] {
@@ -137,6 +142,41 @@ fn the_paper_pipeline_keeps_its_floor() {
             assert!(a.floor_starts.is_none());
         }
     }
+}
+
+/// The floor's runs take `Ω_C` by the exact sign whatever rule the search settings ask for, and
+/// a run made by another rule is not reused as one of them: the default floor stays the median
+/// of Algorithm 1 as it ran before the margin (`docs/regions.md` §4.6), although the margin,
+/// the default of a grasp search of its own, takes another course on this model.
+#[test]
+fn the_floor_runs_take_the_exact_sign_whatever_the_rule_asked() {
+    let model = load("stapler.urdf");
+    let s = AnalysisSettings::default();
+    let p = prepare(&model, &s).unwrap();
+    let plan = ContactPlan::auto(&BodyGraph::planar(&model));
+    let margin = s.search().with_omega_c(OmegaC::Margin).with_seed(1);
+    let found = |o: chaingrasp::synthesis::SearchOutcome| {
+        o.force_closure().map(|f| (f.grasp.to_vec(), f.quality))
+    };
+    let known = find_grasp(&p.table, &p.boundary, &plan, &margin);
+    let starts = FloorStarts::new(&p.table, &p.boundary, &plan, &margin, Some(&known), 2);
+    let mut other_course = false;
+    for run in &starts.runs {
+        let rule = |r| {
+            found(find_grasp(
+                &p.table,
+                &p.boundary,
+                &plan,
+                &margin.with_seed(run.seed).with_omega_c(r),
+            ))
+        };
+        assert_eq!(run.found, rule(OmegaC::Exact), "seed {}", run.seed);
+        other_course |= run.found != rule(OmegaC::Margin);
+    }
+    assert!(
+        other_course,
+        "the margin took Algorithm 1's course at every seed"
+    );
 }
 
 /// The median over the seeds that found a grasp: the middle one, the mean of the middle two, and

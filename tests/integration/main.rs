@@ -31,5 +31,6 @@ mod spatial_analysis;
 mod spatial_certify;
 mod spatial_report;
 mod subpolytope;
+mod synthesis_steering;
 mod urdf_quirks;
 mod wrench;
