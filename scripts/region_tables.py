@@ -5,6 +5,7 @@
     python3 scripts/region_tables.py anytime [MODEL ...]   # default vs 30x the candidates, seeds 1-5
     python3 scripts/region_tables.py floor   [MODEL ...]   # the default floor and weakest region, seeds 1-10
     python3 scripts/region_tables.py verify  [MODEL ...]   # --verify 1000 at seed 1: violations
+    python3 scripts/region_tables.py paper   [MODEL ...]   # Algorithm 1 as the paper runs it, seeds 0-9
 
 Runs the release binary (`cargo build --release -p chaingrasp-cli` first) on models/*.urdf (or
 the models named) and prints Markdown rows. Weakest regions are shares of their body's boundary,
@@ -108,6 +109,31 @@ def verify(names, pool):
               f"{v.get('samples', '—')} | {v.get('violations', '—')} |", flush=True)
 
 
+def paper(names, pool):
+    """Algorithm 1 as the paper runs it (`--objective first --covered allow --finger-width 0`) at
+    seeds 0-9: the report's synthesis time (the fastest of `--repeat` runs a seed; the median over
+    the seeds, and the largest), the iterations at every seed, the median Q, and a digest of the
+    ten grasps, so that two builds' tables show at a glance where Algorithm 1 went another way."""
+    import hashlib
+    print("| model | synthesis ms, median (max) | iterations, seeds 0–9 | median Q | grasps |")
+    print("|---|---:|---|---:|---|")
+    args = ["--objective", "first", "--covered", "allow", "--finger-width", "0"]
+    for m in models(names):
+        runs = []
+        for s in range(0, 10):
+            reps = list(pool.map(lambda _: analyze(m, "--seed", str(s), *args)[0], range(REPEAT)))
+            fastest = min(reps, key=lambda r: r["timings_ms"]["synthesis"])
+            runs.append(fastest)
+        ms = sorted(r["timings_ms"]["synthesis"] for r in runs)
+        its = [r["grasp"]["iterations"] for r in runs]
+        qs = sorted(r["grasp"]["quality"] for r in runs)
+        grasps = json.dumps([[(c["body"], c["index"]) for c in r["grasp"]["contacts"]]
+                             for r in runs])
+        digest = hashlib.sha256(grasps.encode()).hexdigest()[:10]
+        print(f"| {os.path.basename(m)[:-5]} | {(ms[4] + ms[5]) / 2:.3f} ({ms[-1]:.3f}) | "
+              f"{' '.join(map(str, its))} | {(qs[4] + qs[5]) / 2:.5f} | {digest} |", flush=True)
+
+
 def anytime(names, pool):
     print("| model | default (seed 1) | 30× the candidates, seeds 1–5 | best of them | default ÷ best | CPU s (default, 30×) |")
     print("|---|---:|---|---:|---:|---|")
@@ -126,20 +152,28 @@ def anytime(names, pool):
               f"{fmt(best)} | {ratio} | {cpu:.2f}, {cpus:.1f} |", flush=True)
 
 
+# Runs a seed of the `paper` table, the fastest kept.
+REPEAT = 1
+
+
 def main():
-    global BIN
+    global BIN, REPEAT
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("table", choices=["spread", "anytime", "floor", "verify"])
+    p.add_argument("table", choices=["spread", "anytime", "floor", "verify", "paper"])
     p.add_argument("models", nargs="*")
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--bin", default=BIN, help="the chaingrasp binary (default: the release build)")
+    p.add_argument("--repeat", type=int, default=1,
+                   help="paper: runs a seed, the fastest synthesis time kept (default 1)")
     a = p.parse_intermixed_args()
     BIN = os.path.abspath(a.bin)
+    REPEAT = max(1, a.repeat)
     if not os.path.exists(BIN):
         sys.exit(f"{BIN}: build it first with cargo build --release -p chaingrasp-cli")
     os.chdir(ROOT)
     with cf.ThreadPoolExecutor(a.jobs) as pool:
-        {"spread": spread, "anytime": anytime, "floor": floor, "verify": verify}[a.table](a.models, pool)
+        {"spread": spread, "anytime": anytime, "floor": floor, "verify": verify,
+         "paper": paper}[a.table](a.models, pool)
 
 
 if __name__ == "__main__":
