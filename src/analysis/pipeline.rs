@@ -132,9 +132,9 @@ impl FloorStarts {
     /// the same rule: Algorithm 1 is deterministic.
     ///
     /// The runs take `Ω_C` by the exact sign ([`OmegaC::Exact`], steered by Qhull), whatever
-    /// `settings` asks: the default floor the issue pins is their median, and the margin of
-    /// [`OmegaC::Margin`] changes Algorithm 1's course where a step meets a point on a critical
-    /// hyperplane, which moved that median on 9 of the 15 shipped models, down on some
+    /// `settings` asks: the default floor is their median, which must not move, and the margin
+    /// of [`OmegaC::Margin`] changes Algorithm 1's course where a step meets a point on a
+    /// critical hyperplane, which moves that median on 10 of the 15 shipped models, down on four
     /// (`docs/regions.md` §4.6).
     pub fn new<S, W>(
         table: &W,

@@ -58,8 +58,8 @@ pub enum OmegaC {
     /// `u · W > 0`, the sign as Qhull's normals give it, steered by Qhull at every step
     /// ([`Steering::Qhull`]): Algorithm 1 exactly as it ran before the margin. The default
     /// region search's floor and its seed-free starts ask for it by name (`analysis::FloorStarts`,
-    /// `docs/regions.md` §4.6), because the floor the issue pins is the median of these runs
-    /// and a changed course would move it.
+    /// `docs/regions.md` §4.6): that floor is the median `Q` of these runs, and a changed course
+    /// would move it, down on some models.
     Exact,
 }
 
