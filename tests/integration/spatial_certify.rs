@@ -180,7 +180,10 @@ fn surface_grasps_keep_the_floor_on_a_partnet_object() {
 
 /// The margin matters: at a coarse spacing a sample stands for a large piece of surface, and
 /// taking every patch sample as certified (every margin forced to 0) lets grasps of surface
-/// points fall below `q_min`, while the certified samples' pieces do not.
+/// points fall below `q_min`, while the certified samples' pieces do not. Whether one grasp's
+/// patches show the first depends on the grasp Algorithm 1 finds (whose course the rule of
+/// `Ω_C` decides, conventions §4: at seed 1 the margin's grasp shows none), so it is asked of
+/// five seeds together, and the second of each.
 #[test]
 fn without_the_margin_surface_grasps_fall_below_the_floor() {
     let m = shipped("box-lid.urdf");
@@ -188,20 +191,33 @@ fn without_the_margin_surface_grasps_fall_below_the_floor() {
         .spacing(Some(0.05))
         .build()
         .unwrap();
-    let a = analyze(&m, &spatial);
-    let q = a.outcome.min_quality.unwrap();
-    let all: Vec<Vec<usize>> = a
-        .outcome
-        .regions
-        .iter()
-        .map(|r| r.indices.clone())
-        .collect();
-    let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let closure = &a.settings.search().closure().clone();
-    let unmargined = verify_surface(&a.prepared, &all, &all, q, 600, &mut rng, closure);
-    assert!(unmargined.violations > 0, "{unmargined:?}");
-    let certified = a.outcome.certified.clone().unwrap();
-    let with = verify_surface(&a.prepared, &all, &certified, q, 600, &mut rng, closure);
-    assert_eq!(with.violations, 0, "{with:?}");
-    eprintln!("without margins: {unmargined:?}; with: {with:?}");
+    let mut fell = 0;
+    for seed in 1..=5 {
+        let settings = AnalysisSettings::builder()
+            .objective(Objective::First)
+            .min_quality_ratio(0.5)
+            .seed(seed)
+            .build()
+            .unwrap();
+        let a = analyze_spatial(&m, &spatial, &settings).unwrap();
+        let q = a.outcome.min_quality.unwrap();
+        let all: Vec<Vec<usize>> = a
+            .outcome
+            .regions
+            .iter()
+            .map(|r| r.indices.clone())
+            .collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let closure = &a.settings.search().closure().clone();
+        let unmargined = verify_surface(&a.prepared, &all, &all, q, 600, &mut rng, closure);
+        let certified = a.outcome.certified.clone().unwrap();
+        let with = verify_surface(&a.prepared, &all, &certified, q, 600, &mut rng, closure);
+        assert_eq!(with.violations, 0, "seed {seed}: {with:?}");
+        eprintln!("seed {seed}: without margins: {unmargined:?}; with: {with:?}");
+        fell += unmargined.violations;
+    }
+    assert!(
+        fell > 0,
+        "no grasp of surface points fell below the floor without the margins"
+    );
 }
