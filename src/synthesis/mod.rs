@@ -69,7 +69,7 @@ pub enum OmegaC {
 #[non_exhaustive]
 pub enum Steering {
     /// The crate's own beneath-beyond hull wherever it serves the grasp (2–12 dimensions, at most
-    /// 32 rows, in general position, the origin on a facet's hyperplane included), Qhull
+    /// 64 rows, in general position, the origin on a facet's hyperplane included), Qhull
     /// elsewhere: what [`OmegaC::Margin`] steers by.
     SmallHull,
     /// Qhull at every step: what [`OmegaC::Exact`] steers by, and the reference the small hull's
