@@ -348,10 +348,39 @@ pub(crate) fn write_output(path: &Path, contents: &str) -> Result<()> {
 
 /// Writes `path` as [`write_output`] does (a temporary file beside it, renamed into place, so a
 /// failure never leaves it half-written), with the text written by `write` as it is made.
+///
+/// A path that is not a regular file or a symbolic link to one (`/dev/null`, a named pipe) is
+/// written in place: renaming onto it would replace the device or pipe with a regular file, which
+/// as root destroys `/dev/null` for every other program. A symbolic link is followed, and the
+/// file it names is replaced, so that the link stays.
 pub(crate) fn write_output_with(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> Result<()>,
 ) -> Result<()> {
+    if let Ok(meta) = std::fs::metadata(path) {
+        if meta.is_dir() {
+            return Err(anyhow!("{}: cannot write: is a directory", path.display()));
+        }
+        if !meta.is_file() {
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .with_context(|| format!("{}: cannot write", path.display()))?;
+            let mut w = std::io::BufWriter::new(f);
+            write(&mut w)?;
+            return w
+                .flush()
+                .with_context(|| format!("{}: cannot write", path.display()));
+        }
+    }
+    let resolved;
+    let path = if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+        resolved = std::fs::canonicalize(path)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+        resolved.as_path()
+    } else {
+        path
+    };
     let name = path
         .file_name()
         .ok_or_else(|| anyhow!("{}: not a file path", path.display()))?;

@@ -714,3 +714,59 @@ fn the_initial_grasp_has_its_own_contact_names_and_a_tie_is_flagged_in_the_legen
         .count();
     assert_eq!(tied, 2, "c1 and c2 tie: {texts:?}");
 }
+
+/// An output path that is a named pipe (as `/dev/null` is a device) is written in place, not
+/// replaced by a regular file renamed onto it, and a symbolic link stays a link to the file it
+/// names, which gets the report.
+#[cfg(unix)]
+#[test]
+fn a_pipe_or_a_link_as_the_output_path_stays_what_it_is() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let m = model_path("stapler.urdf");
+    let fifo = dir.path().join("report.pipe");
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let o = run(&[
+        "inspect",
+        m.to_str().unwrap(),
+        "--json",
+        fifo.to_str().unwrap(),
+    ]);
+    if !o.status.success() {
+        // Release the reader, which waits for a writer, before failing.
+        drop(std::fs::OpenOptions::new().write(true).open(&fifo));
+    }
+    ok(&o);
+    // Checked before the reader is joined: a pipe renamed over would leave it waiting forever.
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the pipe is still a pipe: {kind:?}");
+    let text = reader.join().unwrap();
+    let r: serde_json::Value = serde_json::from_str(&text).expect("the pipe carried the JSON");
+    assert!(r.is_object());
+
+    let target = dir.path().join("target.json");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.path().join("link.json");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    ok(&run(&[
+        "inspect",
+        m.to_str().unwrap(),
+        "--json",
+        link.to_str().unwrap(),
+    ]));
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&target).unwrap()).unwrap();
+    assert!(written.is_object());
+}
