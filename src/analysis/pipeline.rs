@@ -20,6 +20,7 @@ use crate::regions::{
 use crate::surface::{BodyGraph, ContactSurface, ContactWrenches};
 use crate::synthesis::{
     find_grasp, improve_grasp, ContactPlan, Improvement, OmegaC, SearchOutcome, SearchSettings,
+    Steering,
 };
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, PoisonError};
@@ -38,7 +39,9 @@ pub struct Timings {
     pub objective: Duration,
     /// Algorithm 2 on the final grasp, when the objective did not already compute its regions.
     pub icr: Duration,
-    /// The LP cross-check of the final grasp.
+    /// The LP cross-check of the final grasp, and Qhull's hull of Algorithm 1's grasp where its
+    /// search handed out the small hull's (`synthesis::SearchOutcome::hull_built_by`): the two
+    /// verdicts a report shows.
     pub lp: Duration,
     /// The sampling check.
     pub verify: Duration,
@@ -672,7 +675,7 @@ fn analyze_from<'m>(
     observe: &mut dyn FnMut(Progress),
     t0: Instant,
 ) -> Result<Analysis<'m>, AnalysisError> {
-    Ok(stages(model, &p, settings, observe, t0)?.into_analysis(p))
+    Ok(stages(model, &p, settings, observe, t0)?.into_analysis(p, &settings.search.closure))
 }
 
 /// What the stages after a geometry's preparation found, the same for either geometry: an
@@ -687,8 +690,11 @@ pub struct Outcome {
     pub search: SearchOutcome,
     /// What the quality improvement did, when it ran.
     pub improvement: Option<Improvement>,
-    /// The hull analysis of the initial grasp.
-    pub initial_hull: HullAnalysis,
+    /// Qhull's hull analysis of the initial grasp where the search built it, or Algorithm 1's
+    /// grasp's when that is the initial grasp; `None` otherwise, and then built when the outcome
+    /// becomes an [`Analysis`] (only a report's picture reads it, so the experiments' rows do not
+    /// pay for it).
+    pub initial_hull: Option<HullAnalysis>,
     /// The LP analysis of the final grasp.
     pub lp: LpAnalysis,
     /// `q_min` (the floor), when a grasp was found.
@@ -737,14 +743,25 @@ impl Outcome {
         below_floor(&self.search, self.min_quality, &self.regions)
     }
 
-    /// The analysis of the model this outcome was computed on.
-    pub(crate) fn into_analysis(self, p: Prepared<'_>) -> Analysis<'_> {
+    /// The analysis of the model this outcome was computed on, with the closure settings it
+    /// was computed with (for the initial grasp's hull, where it was not built).
+    pub(crate) fn into_analysis<'m>(
+        self,
+        p: Prepared<'m>,
+        closure: &ClosureSettings,
+    ) -> Analysis<'m> {
         let Prepared {
             posed,
             boundary,
             space,
             table,
         } = p;
+        let initial_hull = self.initial_hull.unwrap_or_else(|| {
+            hull_analysis(
+                Wrenches::new(&table.grasp_primitives(&self.search.initial), table.dim()),
+                closure,
+            )
+        });
         Analysis {
             posed,
             boundary,
@@ -753,7 +770,7 @@ impl Outcome {
             plan: self.plan,
             search: self.search,
             improvement: self.improvement,
-            initial_hull: self.initial_hull,
+            initial_hull,
             lp: self.lp,
             min_quality: self.min_quality,
             algorithm1_quality: self.algorithm1_quality,
@@ -793,6 +810,29 @@ fn algorithm1_settings(settings: &AnalysisSettings) -> SearchSettings {
     }
 }
 
+/// Gives `search` Qhull's hull where Algorithm 1 handed out the small hull's (the same to
+/// round-off): the hull a report shows, and every later stage reads, is Qhull's, and its verdict
+/// decides (conventions §4). Returns Qhull's hull of the first grasp where it is known without
+/// another build: handed on by the search, or the final hull when the first grasp is the answer.
+fn show_qhull<W: ContactWrenches>(
+    table: &W,
+    search: &mut SearchOutcome,
+    closure: &ClosureSettings,
+) -> Option<HullAnalysis> {
+    if search.hull_built_by == Steering::SmallHull {
+        search.hull = hull_analysis(
+            Wrenches::new(&table.grasp_primitives(&search.grasp), table.dim()),
+            closure,
+        );
+        search.hull_built_by = Steering::Qhull;
+        search.found = search.hull.verdict.is_force_closure();
+    }
+    search
+        .initial_hull
+        .clone()
+        .or_else(|| (search.initial == search.grasp).then(|| search.hull.clone()))
+}
+
 /// The stages after [`prepare`] on `p`, timed from `t0`.
 fn stages(
     model: &PlanarModel,
@@ -827,6 +867,8 @@ where
     let mut search = find_grasp(table, boundary, &plan, &search_settings);
     let t_algorithm1 = Instant::now();
     let closure = &settings.search.closure;
+    let initial_hull = show_qhull(table, &mut search, closure);
+    let t_shown = Instant::now();
     // The region search's floor and starts come from fixed seeds; the other objectives keep the
     // paper's floor, `R·Q` of the grasp they start from.
     let floor_starts = (settings.objective == Objective::Regions && search.found).then(|| {
@@ -861,13 +903,6 @@ where
         _ => ObjectiveOutcome::default(),
     };
     let t2 = Instant::now();
-    // The search hands on the first grasp's hull when it built it.
-    let initial_hull = search.initial_hull.clone().unwrap_or_else(|| {
-        hull_analysis(
-            Wrenches::new(&table.grasp_primitives(&search.initial), table.dim()),
-            closure,
-        )
-    });
     let (min_quality, regions, region_basis, grown) = final_regions(
         (boundary, table),
         &search,
@@ -916,9 +951,9 @@ where
         timings: Timings {
             setup: t1 - t0,
             synthesis: t_algorithm1 - t1,
-            objective: t2 - t_algorithm1,
+            objective: t2 - t_shown,
             icr: t3 - t2,
-            lp: t4 - t3,
+            lp: (t4 - t3) + (t_shown - t_algorithm1),
             verify: t5 - t4,
         },
     })

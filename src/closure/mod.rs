@@ -26,11 +26,12 @@ pub use lp::{
     LpStatus, LpVerdict,
 };
 pub(crate) use separation::{clearly_outside, dot, separating_facet};
+pub(crate) use small_hull::{
+    clearly_force_closure, small_hull_flat, small_hull_refusal, small_hull_refusal_flat,
+    small_hull_steering,
+};
 pub use small_hull::{
     clearly_not_force_closure, quick_closure, small_hull_analysis, try_small_hull, QuickClosure,
-};
-pub(crate) use small_hull::{
-    small_hull_flat, small_hull_refusal, small_hull_refusal_flat, small_hull_steering,
 };
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;

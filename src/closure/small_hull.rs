@@ -223,17 +223,28 @@ pub fn quick_closure(rows: Wrenches<'_>, settings: &ClosureSettings) -> QuickClo
     let Some(q) = h.quality else {
         return QuickClosure::Undecided;
     };
-    let threshold = settings.tolerance() * scale;
-    if q < threshold - 1e-12 * scale {
+    if q < (settings.tolerance() - 1e-12) * scale {
         return QuickClosure::NotForceClosure;
     }
-    // The strict build refuses exactly this: the origin on a facet's hyperplane, where Qhull may
-    // answer from its perturbation.
-    let on_origin = h.offsets().iter().any(|o| o.abs() <= DEGENERATE * scale);
-    if on_origin || q <= threshold + 1e-12 * scale {
+    if !clearly_force_closure(&h, w, settings) {
         return QuickClosure::Undecided;
     }
     QuickClosure::ForceClosure(q)
+}
+
+/// Whether `h`, this module's hull of the rows `w`, is force-closure as [`hull_analysis`]'s
+/// would be, facet for facet: no facet's hyperplane within `1e-9·scale` of the origin (the strict
+/// build refuses exactly those, where Qhull may answer from its perturbation) and `Q` above the
+/// hull test's threshold by more than round-off (`1e-12·scale`). Where it holds, `h` may stand
+/// for Qhull's hull ([`quick_closure`], and the grasp Algorithm 1 hands out under the margin
+/// rule, `synthesis::OmegaC::Margin`).
+pub(crate) fn clearly_force_closure(h: &FlatHull, w: &[Real], settings: &ClosureSettings) -> bool {
+    let scale = wrench_scale(w);
+    let on_origin = h.offsets().iter().any(|o| o.abs() <= DEGENERATE * scale);
+    h.verdict.is_force_closure()
+        && !on_origin
+        && h.quality
+            .is_some_and(|q| q > (settings.tolerance() + 1e-12) * scale)
 }
 
 fn build_small(

@@ -340,7 +340,7 @@ fn run_planar<'m>(
             svg: None,
         };
     }
-    let a = o.into_analysis(prepared.clone());
+    let a = o.into_analysis(prepared.clone(), &settings.search.closure);
     let report = outputs
         .report
         .then(|| crate::report::to_json(&analysis_report(&a, &settings, true)));

@@ -11,8 +11,9 @@ pub use plan::{ContactPlan, PlanError};
 
 use crate::closure::Wrenches;
 use crate::closure::{
-    clearly_outside, dot, hull_analysis, separating_facet, small_hull_refusal, small_hull_steering,
-    strictly_separated, ClosureSettings, FlatHull, HullAnalysis, HullMethod, Witnesses,
+    clearly_force_closure, clearly_outside, dot, hull_analysis, separating_facet,
+    small_hull_refusal, small_hull_steering, strictly_separated, ClosureSettings, FlatHull,
+    HullAnalysis, HullMethod, Witnesses,
 };
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
@@ -51,7 +52,8 @@ pub enum OmegaC {
     /// `u · W > OMEGA_C_MARGIN · ‖W‖` for every critical facet's unit normal `u`: a point on a
     /// critical hyperplane in exact arithmetic is not beyond it, so the course does not depend
     /// on the last bits of a hull's normals, and the search steers by the crate's small hull
-    /// where it serves ([`Steering::SmallHull`]), Qhull's hull deciding the grasp it hands out.
+    /// where it serves ([`Steering::SmallHull`]), which also hands out the grasp where its answer
+    /// is Qhull's facet for facet (Qhull's hull decides the others).
     /// The default, for every run of Algorithm 1 as a grasp search of its own.
     #[default]
     Margin,
@@ -63,14 +65,16 @@ pub enum OmegaC {
     Exact,
 }
 
-/// Which hull Algorithm 1 steers by ([`find_grasp_steered`]); the hull it hands out is Qhull's
-/// either way.
+/// Which hull Algorithm 1 steers by ([`find_grasp_steered`]), and which it may hand out
+/// ([`SearchOutcome::hull_built_by`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Steering {
     /// The crate's own beneath-beyond hull wherever it serves the grasp (2–12 dimensions, at most
     /// 64 rows, in general position, the origin on a facet's hyperplane included), Qhull
-    /// elsewhere: what [`OmegaC::Margin`] steers by.
+    /// elsewhere: what [`OmegaC::Margin`] steers by. The force-closure grasp is handed out with
+    /// this hull where its answer is Qhull's facet for facet (no facet's hyperplane within `1e-9`
+    /// of the origin, `Q` clear of the threshold by more than round-off), with Qhull's otherwise.
     SmallHull,
     /// Qhull at every step: what [`OmegaC::Exact`] steers by, and the reference the small hull's
     /// course is compared with.
@@ -229,8 +233,15 @@ pub struct SearchOutcome {
     pub found: bool,
     /// Grasps tried (the paper's `m`).
     pub iterations: usize,
-    /// The hull analysis of the final grasp.
+    /// The hull analysis of the final grasp: Qhull's, or under [`Steering::SmallHull`] the
+    /// crate's small hull's where it answered for a force-closure grasp, which is Qhull's to
+    /// round-off (the same verdict, rank, vertices and facets, the facets in another order, their
+    /// normals and `Q` within a relative `1e-9`, conventions §4; [`SearchOutcome::hull_built_by`]
+    /// says which). The
+    /// analysis pipeline shows Qhull's: it builds it where this is the small hull's.
     pub hull: HullAnalysis,
+    /// Which hull built [`SearchOutcome::hull`].
+    pub hull_built_by: Steering,
     /// The hull analysis of the first grasp, when the search built it (the random search skips
     /// the hull of a grasp a hyperplane through the origin separates). Handed on so that the next
     /// stage need not build it again, which for a long chain costs seconds.
@@ -305,8 +316,9 @@ fn centroid_distance<W: ContactWrenches + ?Sized>(table: &W, grasp: &[usize]) ->
 /// facets to steer by; one random contact is then redrawn. Visited grasps are never accepted again.
 /// `Ω_C` keeps the points beyond every critical hyperplane by the settings' rule
 /// ([`SearchSettings::omega_c`]), which also says which hull the steps are steered by
-/// ([`OmegaC::steering`]); the hull of the grasp handed out (and of the first grasp, when handed
-/// on) is Qhull's either way.
+/// ([`OmegaC::steering`]). The hull of the first grasp, when handed on, is Qhull's; the hull of
+/// the grasp handed out is Qhull's, or the small hull's where that steered and its answer is
+/// Qhull's facet for facet ([`SearchOutcome::hull_built_by`]).
 pub fn find_grasp<S, W>(
     table: &W,
     boundary: &S,
@@ -323,7 +335,8 @@ where
 /// [`find_grasp`] steered by the hull `steering` names, whatever the rule of `Ω_C`. Under
 /// [`OmegaC::Margin`] the two steer alike up to round-off (`tests/integration/synthesis_steering.rs`
 /// compares their courses on the shipped models); under [`OmegaC::Exact`] the small hull's last
-/// bits may send a step another way than Qhull's. The outcome's hulls are Qhull's either way.
+/// bits may send a step another way than Qhull's. Steered by the small hull, the outcome's hull
+/// is the small hull's where it answered clearly ([`SearchOutcome::hull`]).
 pub fn find_grasp_steered<S, W>(
     table: &W,
     boundary: &S,
@@ -385,6 +398,22 @@ where
         };
         // A force-closure grasp whose fingers do not fit is no answer (conventions §9).
         let mut fc = verdict.is_force_closure() && boundary.fits(&grasp);
+        if let (true, Some(h)) = (fc, &small) {
+            // Where the small hull's answer is Qhull's facet for facet, it is handed out: the one
+            // Qhull hull left was most of a short search's time (BENCHMARKS.md, "Against the
+            // peer: Algorithm 1 on the 4- and 6-link chains").
+            if by_qhull.is_none() && clearly_force_closure(h, &scratch, &settings.closure) {
+                return SearchOutcome {
+                    grasp,
+                    initial,
+                    found: true,
+                    iterations,
+                    hull: h.to_analysis(),
+                    hull_built_by: Steering::SmallHull,
+                    initial_hull,
+                };
+            }
+        }
         if (fc || is_last) && by_qhull.is_none() {
             // The grasp handed out gets Qhull's hull, and Qhull's verdict decides: the two
             // differ only within round-off of the threshold, and then the search goes on by
@@ -400,6 +429,7 @@ where
                 found: fc,
                 iterations,
                 hull: by_qhull.expect("Qhull's hull is built for the grasp handed out"),
+                hull_built_by: Steering::Qhull,
                 initial_hull,
             };
         }

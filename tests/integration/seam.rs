@@ -80,8 +80,10 @@ fn algorithm_1(s: &Spatial) -> (Vec<usize>, GraspDecision, ContactPlan) {
     let d = decide(s, &found.grasp);
     assert!(d.is_force_closure() && d.methods_agree());
     assert_eq!(d.method(), HullMethod::Qhull);
-    // The search's own hull is the verdict's: the same rows, the same Q.
-    assert_eq!(found.hull.quality, d.quality());
+    // The search's own hull is the verdict's: the same rows, the same Q (within a relative
+    // `1e-9` where the search handed out the small hull's, conventions §4).
+    let (q, dq) = (found.hull.quality.unwrap(), d.quality().unwrap());
+    assert!((q - dq).abs() <= 1e-9 * dq, "Q {q} vs the verdict's {dq}");
     (found.grasp, d, plan)
 }
 
