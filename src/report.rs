@@ -331,6 +331,9 @@ pub struct SearchEvidenceReport {
     pub weakest_fraction: Real,
     /// The lattice phase, when the plan allowed one.
     pub lattice: Option<LatticeReport>,
+    /// The refinement, when it ran: a finer lattice and climbs from its best grasps, on top of
+    /// the budget (`docs/regions.md` §4.1).
+    pub refinement: Option<RefinementReport>,
     /// An upper bound on the weakest region's share of every ICR set of this contact plan at
     /// this floor (the lattice's box bound), when computed.
     pub bound_fraction: Option<Real>,
@@ -342,6 +345,17 @@ pub struct SearchEvidenceReport {
     pub still_improving: bool,
     /// Whether the wall-time budget stopped the search.
     pub stopped_by_time: bool,
+}
+
+/// `objective.search.refinement`: the finer lattice and its climbs after the first climbs.
+#[derive(Clone, Debug, Serialize)]
+pub struct RefinementReport {
+    /// The finer lattice, as `objective.search.lattice` reports the first.
+    pub lattice: LatticeReport,
+    /// Candidates it added to the budget (its lattice grasps and its climbs' moves).
+    pub candidates: usize,
+    /// Whether its grasp replaced the first climbs' (it is kept only when better).
+    pub improved: bool,
 }
 
 /// `objective.search.lattice`: the coarse lattice every grasp of which was tested.
@@ -443,26 +457,11 @@ pub(crate) fn objective_report_of(
                 too_close: r.counts.too_close,
                 start_weakest_fraction: r.start_weakest,
                 weakest_fraction: weakest,
-                lattice: r.lattice.as_ref().map(|l| LatticeReport {
-                    bodies: l
-                        .bodies
-                        .iter()
-                        .map(|b| {
-                            (
-                                body_name(b.body),
-                                LatticeBodyReport {
-                                    points: b.points,
-                                    gap: b.gap,
-                                },
-                            )
-                        })
-                        .collect(),
-                    grasps: l.grasps,
-                    tested: l.tested,
-                    refuted: l.refuted,
-                    scored: l.scored,
-                    exhaustive: l.exhaustive,
-                    optimum_weakest_fraction: l.optimum.map(|o| o.weakest),
+                lattice: r.lattice.as_ref().map(|l| lattice_report(l, body_name)),
+                refinement: r.refinement.as_ref().map(|f| RefinementReport {
+                    lattice: lattice_report(&f.lattice, body_name),
+                    candidates: f.candidates,
+                    improved: f.improved,
                 }),
                 bound_fraction: bound,
                 of_bound: bound.filter(|&b| b > 0.0).map(|b| (weakest / b).min(1.0)),
@@ -470,6 +469,34 @@ pub(crate) fn objective_report_of(
                 stopped_by_time: r.stopped_by_time,
             }
         }),
+    }
+}
+
+/// The report of a lattice phase; `body_name` names body `b`.
+fn lattice_report(
+    l: &crate::objective::LatticeEvidence,
+    body_name: &dyn Fn(usize) -> String,
+) -> LatticeReport {
+    LatticeReport {
+        bodies: l
+            .bodies
+            .iter()
+            .map(|b| {
+                (
+                    body_name(b.body),
+                    LatticeBodyReport {
+                        points: b.points,
+                        gap: b.gap,
+                    },
+                )
+            })
+            .collect(),
+        grasps: l.grasps,
+        tested: l.tested,
+        refuted: l.refuted,
+        scored: l.scored,
+        exhaustive: l.exhaustive,
+        optimum_weakest_fraction: l.optimum.map(|o| o.weakest),
     }
 }
 

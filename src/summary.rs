@@ -325,6 +325,27 @@ fn evidence_lines(out: &mut String, e: &SearchEvidenceReport) {
             count(e.budget, "candidate grasp", "candidate grasps")
         );
     }
+    if let Some(f) = &e.refinement {
+        let sizes: Vec<String> = f
+            .lattice
+            .bodies
+            .iter()
+            .map(|(name, b)| format!("{name} {}", b.points))
+            .collect();
+        line!(
+            out,
+            "refinement: {} more candidates on top of the {}: a finer lattice of {} ({} lattice points a body) and climbs from its best grasps; {}",
+            f.candidates,
+            e.budget,
+            count(f.lattice.grasps, "grasp", "grasps"),
+            sizes.join(", "),
+            if f.improved {
+                "its grasp is the answer"
+            } else {
+                "the first climbs' grasp stands"
+            }
+        );
+    }
     if let (Some(b), Some(of)) = (e.bound_fraction, e.of_bound) {
         line!(
             out,

@@ -243,6 +243,8 @@ pub struct RegionSearchReport {
     pub counts: crate::objective::SearchCounts,
     /// The lattice phase: its resolution, the lattice optimum and the box bound.
     pub lattice: Option<crate::objective::LatticeEvidence>,
+    /// The refinement (a finer lattice and its climbs, on top of the count), when it ran.
+    pub refinement: Option<crate::objective::Refinement>,
     /// Whether the best grasp came late enough that more candidates would likely help.
     pub still_improving: bool,
     /// Moves kept.
@@ -548,6 +550,7 @@ where
                     rate: found.rate(),
                     counts: found.counts,
                     lattice: found.lattice.clone(),
+                    refinement: found.refinement.clone(),
                     still_improving: found.still_improving(),
                 });
                 let info = basis_info(

@@ -15,12 +15,15 @@
 //!    floor, get random grasps too.
 //! 3. **Climbs** (local, full resolution): hill climbs from the best few grasps by successive
 //!    halving, until the best one climbs on alone.
+//! 4. **Refinement** (up to [`REFINE_MAX_DIM`] dimensions): a finer lattice and climbs from its
+//!    best grasps, on top of the count, kept only when they find a better grasp ([`Refinement`]).
 //!
 //! Every candidate is scored with `q_min` = the floor: its hull (or the hull-free bound on long
 //! chains), the `Q ≥ floor` check, then `choose_basis` with [`BasisSettings::quick`]. The bound
-//! is a **count of candidates** (starts, lattice grasps and moves alike), so one seed gives one
-//! result on every machine, whatever the thread count; a wall-time budget may stop it earlier
-//! (then the result depends on the machine, and the outcome says so).
+//! is a **count of candidates** (starts, lattice grasps and moves alike; the refinement adds a
+//! count of its own, a function of the count and the plan), so one seed gives one result on every
+//! machine, whatever the thread count; a wall-time budget may stop it earlier (then the result
+//! depends on the machine, and the outcome says so).
 
 mod global;
 mod lattice;
@@ -50,6 +53,7 @@ pub struct RegionSearchSettings {
     basis: BasisSettings,
     final_basis: BasisSettings,
     threads: usize,
+    refine: bool,
 }
 
 /// A region-search setting out of range.
@@ -85,7 +89,8 @@ pub struct RegionSearchSettingsBuilder {
 impl RegionSearchSettings {
     /// Defaults around a floor: [`DEFAULT_CANDIDATES`] candidates, no time budget, seed 1, the
     /// primitive rule, default closure settings, [`BasisSettings::quick`] per candidate,
-    /// [`BasisSettings::default`] for the final grasp, and every core of the machine.
+    /// [`BasisSettings::default`] for the final grasp, every core of the machine, and the
+    /// refinement on.
     pub fn builder(floor: Real) -> RegionSearchSettingsBuilder {
         RegionSearchSettingsBuilder {
             s: RegionSearchSettings {
@@ -98,6 +103,7 @@ impl RegionSearchSettings {
                 basis: BasisSettings::quick(),
                 final_basis: BasisSettings::default(),
                 threads: 0,
+                refine: true,
             },
         }
     }
@@ -202,6 +208,12 @@ impl RegionSearchSettingsBuilder {
         self.s.threads = n;
         self
     }
+    /// Whether the refinement may run ([`Refinement`]; on by default): off, the search is the
+    /// count alone, which is what the refinement is compared with.
+    pub fn refine(mut self, on: bool) -> Self {
+        self.s.refine = on;
+        self
+    }
     /// Validates.
     pub fn build(self) -> Result<RegionSearchSettings, RegionSearchError> {
         let s = self.s;
@@ -281,7 +293,8 @@ pub struct RegionSearchOutcome {
     pub outcome: RegionOutcome,
     /// The score of the best start grasp, for comparison.
     pub start_score: RegionScore,
-    /// Candidate grasps evaluated (the deterministic count: starts, lattice grasps and moves).
+    /// Candidate grasps evaluated (the deterministic count: starts, lattice grasps and moves,
+    /// the refinement's included).
     pub candidates: usize,
     /// Moves kept.
     pub accepted: usize,
@@ -289,6 +302,8 @@ pub struct RegionSearchOutcome {
     pub counts: SearchCounts,
     /// The lattice phase's evidence (`None` when the plan was too large for a lattice).
     pub lattice: Option<LatticeEvidence>,
+    /// The refinement, when it ran ([`Refinement`]).
+    pub refinement: Option<Refinement>,
     /// The candidate count at which the best grasp was first scored.
     pub best_found_at: usize,
     /// Whether the time budget stopped the search before the candidate count.
@@ -380,6 +395,29 @@ const SCORE_PERCENT: usize = 10;
 const PROBE_TENTHS: (usize, usize) = (3, 4);
 /// Grasps kept for climbing: the best of the starts and the lattice (or random) grasps.
 const POOL: usize = 6;
+/// The refinement runs in wrench spaces of at most this dimension, where a candidate costs least
+/// (the default run of every shipped 4-D model stays under 1 s of CPU with it, 0.19–0.73 s on
+/// average over seeds 1–10; BENCHMARKS.md, "The seed spread on folding-ruler-10 and the
+/// scissors' mean").
+pub const REFINE_MAX_DIM: usize = 4;
+/// Tenths of the candidate count the refinement's lattice may take: the finest lattice whose
+/// grasp count fits them.
+const REFINE_LATTICE_TENTHS: usize = 9;
+/// The refinement's climbs take the candidate count divided by this.
+const REFINE_CLIMB_SHARE: usize = 3;
+
+/// The refinement of a region search (`docs/regions.md` §4.1, step 5): a second, finer lattice
+/// phase after the climbs, and climbs from its best grasps, on top of the candidate count; its
+/// answer replaces the first only when better.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refinement {
+    /// The finer lattice's phase.
+    pub lattice: LatticeEvidence,
+    /// Candidates it added to the count: the finer lattice's grasps and its climbs' moves.
+    pub candidates: usize,
+    /// Whether its grasp replaced the first answer.
+    pub improved: bool,
+}
 
 /// Searches FC grasps with `Q ≥ floor` for the largest weakest region (module docs,
 /// `docs/regions.md` §4).
@@ -402,6 +440,12 @@ const POOL: usize = 6;
 ///    contact (the weakest region's half of the time, else a random one) to a reachable point
 ///    of its own body: a random one, or one within a tenth of the body's points of where it is.
 ///    It is kept when the score improves (weakest share, then total, then `Q`).
+/// 4. **Refinement**, in wrench spaces of at most [`REFINE_MAX_DIM`] dimensions after a lattice
+///    that was not the whole boundary: the finest lattice whose grasp count fits nine tenths of
+///    the count, when it is finer, is tested and branch-and-bounded as in 1 into a pool of its
+///    own, whose grasps climb as in 3 for a third of the count; its grasp replaces the first
+///    when it ranks above. Its lattice grasps and moves are counted on top of the count
+///    ([`RegionSearchOutcome::refinement`] says how many).
 ///
 /// A grasp seen twice is scored once, and a candidate that one of the directions of earlier
 /// refusals shows below the floor is refused without its hull; both only save time. The final
@@ -469,7 +513,13 @@ where
     if probes.1 > 0 {
         search.explore(&mut pool, &bodies, probes, POOL);
     }
-    let best = search.climb_pool(pool);
+    let mut best = search.climb_pool(pool);
+    let mut refinement = None;
+    if let (Some(curves), Some(first)) = (curves, lattice.as_ref()) {
+        if settings.refine && table.dim() <= REFINE_MAX_DIM {
+            refinement = refine(&mut search, curves, &bodies, first, &mut best);
+        }
+    }
     let outcome = search.final_outcome(&best.grasp)?;
     Some(RegionSearchOutcome {
         grasp: best.grasp,
@@ -479,8 +529,66 @@ where
         accepted: search.accepted,
         counts: search.counts(),
         lattice,
+        refinement,
         best_found_at: search.best.map_or(0, |(_, at)| at),
         stopped_by_time: search.stopped_by_time,
         elapsed: t0.elapsed(),
+    })
+}
+
+/// The refinement (`docs/regions.md` §4.1, step 5): when a lattice finer than `first` fits
+/// [`REFINE_LATTICE_TENTHS`] of the count, its phase runs (every grasp tested, the branch and bound
+/// at most a tenth of the count of scorings) into a pool of its own, whose grasps are climbed by
+/// successive halving for the count over [`REFINE_CLIMB_SHARE`] moves; `best` becomes its grasp
+/// when that ranks above. Both add to the count. A lattice a few points a body coarser can miss
+/// a basin that the climbs do not reach from its grasps (the scissors: 7.37 % from a lattice of
+/// 10 × 9 points, 7.71 % from one of 12 × 13), and a finer lattice alone changes which grasps the
+/// first climbs start from, which loses elsewhere (paper-2link); kept only when better, it can
+/// only raise the answer.
+fn refine<S, W>(
+    search: &mut Search<'_, '_, S, W>,
+    curves: &dyn crate::surface::Curves,
+    bodies: &[usize],
+    first: &LatticeEvidence,
+    best: &mut search::Entry,
+) -> Option<Refinement>
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
+    let n = search.scorer.settings.candidates;
+    let perimeters = search.scorer.perimeters;
+    let (fine, count) =
+        lattice::choose_lattice(curves, perimeters, bodies, n * REFINE_LATTICE_TENTHS / 10)?;
+    if count <= first.grasps || search.out_of_time() {
+        return None;
+    }
+    let before = search.done;
+    search.extra += count + n / REFINE_CLIMB_SHARE;
+    let mut pool = vec![];
+    let evidence = global::lattice_phase(
+        search,
+        &fine,
+        bodies,
+        &mut pool,
+        POOL,
+        n * SCORE_PERCENT / 100,
+    );
+    let mut improved = false;
+    if !pool.is_empty() {
+        let found = search.climb_pool(pool);
+        if search::better(&found.key, &best.key) {
+            *best = found;
+            improved = true;
+        }
+    }
+    // What the time budget or the branch and bound left unused is not counted.
+    search.extra = search
+        .done
+        .saturating_sub(search.scorer.settings.candidates);
+    Some(Refinement {
+        lattice: evidence,
+        candidates: search.done - before,
+        improved,
     })
 }

@@ -231,6 +231,8 @@ pub(super) struct Search<'a, 'p, S: ?Sized, W> {
     pub(super) best: Option<(Key, usize)>,
     /// Work done on other threads (the lattice phase).
     pub(super) side_counts: SearchCounts,
+    /// Candidates added to the settings' count (the refinement, [`super::search_regions`]).
+    pub(super) extra: usize,
     progress: &'p mut dyn FnMut(SearchProgress),
 }
 
@@ -248,6 +250,7 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
             seen: HashMap::new(),
             best: None,
             side_counts: SearchCounts::default(),
+            extra: 0,
             progress,
         }
     }
@@ -277,9 +280,14 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
         over
     }
 
+    /// The candidates this search may count: the settings' count, and what the refinement added.
+    pub(super) fn total(&self) -> usize {
+        self.settings().candidates + self.extra
+    }
+
     /// Counts a candidate if the count and the time budget allow one more.
     fn next(&mut self) -> bool {
-        if self.done >= self.settings().candidates || self.out_of_time() {
+        if self.done >= self.total() || self.out_of_time() {
             return false;
         }
         self.done += 1;
@@ -290,7 +298,7 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
     pub(super) fn report(&mut self) {
         let p = SearchProgress {
             done: self.done,
-            total: self.settings().candidates,
+            total: self.total(),
             best_weakest: self.best.map(|(k, _)| k.0.weakest),
         };
         (self.progress)(p);
@@ -321,7 +329,7 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
         let mut pool = vec![];
         for g in starts {
             // Starts are not cut short by the time budget: the search needs an incumbent.
-            if self.done >= self.settings().candidates {
+            if self.done >= self.total() {
                 break;
             }
             self.done += 1;
@@ -390,7 +398,7 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
     /// one climb only after several rounds keeps a seed's early luck from deciding the basin.
     /// Returns the best.
     pub(super) fn climb_pool(&mut self, mut pool: Vec<Entry>) -> Entry {
-        let total = self.settings().candidates;
+        let total = self.total();
         let mut rng = ChaCha8Rng::seed_from_u64(self.settings().seed ^ 0x2545_f491_4f6c_dd1d);
         let left = total.saturating_sub(self.done);
         let rounds = (usize::BITS - pool.len().max(1).leading_zeros()) as usize;

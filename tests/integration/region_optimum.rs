@@ -163,3 +163,83 @@ fn the_search_gives_the_same_grasp_on_one_thread_and_on_three() {
         })
     );
 }
+
+/// The refinement (`docs/regions.md` §4.1, step 5) only ever raises the answer: with it, the
+/// search's grasp is the one without it unless the refinement's ranks above, its candidates are
+/// counted on top of the count, and its lattice is finer than the first. On the scissors at the
+/// default count, the first lattice (10 × 9 points) leads the climbs to a smaller weakest region
+/// than the finer one does, so there the refinement is what finds the answer.
+#[test]
+fn the_refinement_only_ever_raises_the_answer() {
+    let model = load_urdf(
+        &common::model_path("scissors.urdf"),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let settings = AnalysisSettings::builder()
+        .objective(Objective::First)
+        .build()
+        .unwrap();
+    let first = analyze(&model, &settings).unwrap();
+    // The default floor (the median `Q` of Algorithm 1 from the seeds 1–10) and its starts.
+    let default = analyze(&model, &AnalysisSettings::default()).unwrap();
+    let floor = default.min_quality.expect("a floor");
+    let mut starts = search_starts(
+        &first.table,
+        &first.boundary,
+        &first.search.grasp,
+        &first.search.hull,
+        1,
+        &ClosureSettings::default(),
+    )
+    .to_vec();
+    starts.extend(
+        default
+            .floor_starts
+            .iter()
+            .flat_map(|f| f.grasps())
+            .map(<[usize]>::to_vec),
+    );
+    let mut improved = 0;
+    for seed in [1, 2] {
+        let run = |refine| {
+            let rs = RegionSearchSettings::builder(floor)
+                .seed(seed)
+                .refine(refine)
+                .build()
+                .unwrap();
+            search_regions(&first.table, &first.boundary, &starts, &rs, &mut |_| {}).unwrap()
+        };
+        let (without, with) = (run(false), run(true));
+        assert!(without.refinement.is_none());
+        let r = with.refinement.as_ref().expect("a finer lattice fits");
+        let coarse = with.lattice.as_ref().unwrap();
+        assert_eq!(without.lattice.as_ref().unwrap().grasps, coarse.grasps);
+        assert!(r.lattice.grasps > coarse.grasps, "{r:?}");
+        assert_eq!(with.candidates, without.candidates + r.candidates);
+        if r.improved {
+            improved += 1;
+            assert!(with.outcome.score.weakest >= without.outcome.score.weakest);
+            assert!(
+                with.outcome.score.better_than(&without.outcome.score)
+                    || with.grasp != without.grasp
+            );
+        } else {
+            assert_eq!(with.grasp, without.grasp, "seed {seed}");
+            assert_eq!(with.outcome.regions, without.outcome.regions);
+        }
+        let v = verify_regions(
+            &first.table,
+            with.regions(),
+            floor,
+            300,
+            1,
+            &ClosureSettings::default(),
+        );
+        assert_eq!(v.violations, 0, "seed {seed}: {v:?}");
+    }
+    assert!(
+        improved >= 1,
+        "the finer lattice found a better grasp at seed 1 or 2"
+    );
+}
