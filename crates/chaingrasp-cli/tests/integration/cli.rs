@@ -645,9 +645,10 @@ fn a_long_run_reports_progress_on_stderr_at_most_once_a_second_unless_quiet() {
 
 #[test]
 fn a_tie_for_the_weakest_region_is_named() {
-    // The stapler's c1 and c2 have regions of the same share at seed 1.
+    // The stapler's c1 and c2 have regions of the same share at seed 2 (at seed 1 the
+    // refinement's grasp has no tie).
     let m = model_path("stapler.urdf");
-    let o = run(&["analyze", m.to_str().unwrap(), "--json", "-"]);
+    let o = run(&["analyze", m.to_str().unwrap(), "--seed", "2", "--json", "-"]);
     ok(&o);
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let shares: Vec<String> = r["icrs"]
@@ -683,9 +684,12 @@ fn the_initial_grasp_has_its_own_contact_names_and_a_tie_is_flagged_in_the_legen
     let dir = tempfile::tempdir().unwrap();
     let svg = dir.path().join("s.svg");
     let m = model_path("stapler.urdf");
+    // At seed 2 the chosen grasp's c1 and c2 tie for the weakest region.
     ok(&run(&[
         "analyze",
         m.to_str().unwrap(),
+        "--seed",
+        "2",
         "--svg",
         svg.to_str().unwrap(),
         "--quiet",

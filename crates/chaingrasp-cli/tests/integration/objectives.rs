@@ -95,13 +95,21 @@ fn analyze_with_no_options_searches_for_regions_and_reports_its_evidence() {
     assert_eq!(o["floor"], r["settings"]["min_quality"]);
     let s = &o["search"];
     let n = s["candidates"].as_u64().unwrap();
-    assert_eq!(n, s["budget"].as_u64().unwrap());
+    // The count, and what the refinement (up to 4-D, docs/regions.md §4.1) added to it.
+    let refined = s["refinement"]["candidates"].as_u64().unwrap_or(0);
+    assert_eq!(n, s["budget"].as_u64().unwrap() + refined);
     let refused = s["refused_without_hull"].as_u64().unwrap();
     let hulls = s["hulls"].as_u64().unwrap();
     assert!(refused + hulls <= n && hulls > 0, "{s}");
     let l = &s["lattice"];
     assert!(l["grasps"].as_u64().unwrap() > 100, "{l}");
     assert_eq!(l["tested"], l["grasps"]);
+    // The pliers are 4-D: the refinement's lattice is finer than the first.
+    let fine = &s["refinement"]["lattice"];
+    assert!(
+        fine["grasps"].as_u64().unwrap() > l["grasps"].as_u64().unwrap(),
+        "{s}"
+    );
     let weakest = s["weakest_fraction"].as_f64().unwrap();
     let bound = s["bound_fraction"].as_f64().unwrap();
     assert!(weakest > 0.05 && weakest <= bound, "{s}");
