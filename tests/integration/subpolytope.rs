@@ -126,13 +126,16 @@ fn region_search_beats_the_first_grasp_and_keeps_the_floor() {
             std::slice::from_ref(&a.search.grasp),
             &settings,
             &mut |p| {
-                assert!(p.done >= last && p.done <= p.total && p.total == 150);
+                // The total is the count, and on 4-D models the refinement's on top of it once
+                // it starts.
+                assert!(p.done >= last && p.done <= p.total && p.total >= 150);
                 last = p.done;
             },
         )
         .unwrap();
-        assert_eq!(out.candidates, 150);
-        assert_eq!(last, 150, "the last report is the whole count");
+        let refined = out.refinement.as_ref().map_or(0, |r| r.candidates);
+        assert_eq!(out.candidates, 150 + refined);
+        assert_eq!(last, out.candidates, "the last report is the whole count");
         assert!(!out.stopped_by_time);
         let after = out.outcome.score;
         assert!(
@@ -199,7 +202,8 @@ fn the_region_search_leaves_the_stapler_s_local_optimum_and_keeps_the_floor() {
             last = p.done;
         })
         .unwrap();
-        assert_eq!((out.candidates, last), (600, 600));
+        let refined = out.refinement.as_ref().map_or(0, |r| r.candidates);
+        assert_eq!((out.candidates, last), (600 + refined, 600 + refined));
         let (start, after) = (out.start_score, out.outcome.score);
         // Where the start is the climb's local optimum (below 2 %), the search ends far above
         // it; from any start, it never ends below it.
