@@ -279,11 +279,25 @@ fn floor_line(out: &mut String, a: &Analysis<'_>) {
 /// What the region search did, and how close to the optimum it got (`docs/regions.md` §4.5).
 fn evidence_lines(out: &mut String, e: &SearchEvidenceReport) {
     let pct = |x: f64| format!("{:.2}%", 100.0 * x);
+    // The refinement's candidates come on top of the count, so "N of budget" would read as
+    // more than the budget allows.
+    let done = match &e.refinement {
+        Some(f) => format!(
+            "{}, {} and the refinement's {}",
+            count(e.candidates, "candidate grasp", "candidate grasps"),
+            e.candidates - f.candidates,
+            f.candidates
+        ),
+        None => format!(
+            "{} of {}",
+            e.candidates,
+            count(e.budget, "candidate grasp", "candidate grasps")
+        ),
+    };
     line!(
         out,
-        "objective regions: {} of {}{} ({} refused without a hull, {}, {} computed); weakest region {}, the best start grasp's {}",
-        e.candidates,
-        count(e.budget, "candidate grasp", "candidate grasps"),
+        "objective regions: {}{} ({} refused without a hull, {}, {} computed); weakest region {}, the best start grasp's {}",
+        done,
         if e.stopped_by_time { ", stopped by --budget-ms" } else { "" },
         e.refused_without_hull,
         count(e.hulls, "hull", "hulls"),

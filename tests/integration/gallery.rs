@@ -48,3 +48,40 @@ fn contact_tags_in_the_gallery_never_overlap() {
     }
     assert!(pictures >= 10);
 }
+
+/// Every panel's caption fits the panel's width, as the renderer estimates text (0.6 em a
+/// character): the median floor's caption once ran past the panel's edge.
+#[test]
+fn panel_captions_in_the_gallery_fit_their_panels() {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/models/gallery"));
+    let mut captions = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "svg") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        for panel in doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("panel"))
+        {
+            let frame = panel.children().find(|n| n.has_tag_name("rect")).unwrap();
+            let width: f64 = frame.attribute("width").unwrap().parse().unwrap();
+            // The caption is the text drawn right after its panel.
+            let next = panel.next_siblings().skip(1).find(|n| n.is_element());
+            if let Some(caption) = next.filter(|n| n.has_tag_name("text")) {
+                let font: f64 = caption.attribute("font-size").unwrap().parse().unwrap();
+                let line = caption.text().unwrap_or("").trim();
+                let estimate = 0.6 * font * line.chars().count() as f64;
+                assert!(
+                    estimate <= width,
+                    "{}: caption {line:?} is about {estimate:.0} wide in a panel {width} wide",
+                    path.display()
+                );
+                captions += 1;
+            }
+        }
+    }
+    assert!(captions >= 15, "{captions} captions");
+}

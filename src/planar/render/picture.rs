@@ -171,11 +171,13 @@ fn final_caption(analysis: &Analysis<'_>, second: bool) -> String {
             (
                 crate::analysis::QualityFloor::Ratio(r),
                 Some(crate::analysis::FloorBase::StartsMedian),
-            ) => format!("q_min = {r}·median Q of Algorithm 1"),
+            ) => format!("q_min = {r}·median Q"),
             (crate::analysis::QualityFloor::Ratio(r), _) => format!("q_min = {r}·Q of Algorithm 1"),
             (crate::analysis::QualityFloor::Absolute(_), _) => "q_min given".to_string(),
         };
-        return format!("{letter}chosen for its regions ({floor}) and its ICRs");
+        // Short enough for a panel's width at the caption's size (the legend and the title say
+        // the rest): the median floor's longer wording ran past the panel's edge.
+        return format!("{letter}grasp chosen for its ICRs ({floor})");
     }
     if analysis.improvement.is_some() {
         return format!("{letter}FC grasp after the climb on Q and its ICRs");
