@@ -12,17 +12,25 @@ fn tag_box(node: roxmltree::Node) -> (f64, f64, f64, f64) {
     (x - w, cy - font / 2.0, x + w, cy + font / 2.0)
 }
 
-#[test]
-fn contact_tags_in_the_gallery_never_overlap() {
+/// The gallery's pictures: each SVG's path and text.
+fn gallery_svgs() -> Vec<(PathBuf, String)> {
     let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/models/gallery"));
-    let mut pictures = 0;
+    let mut svgs = vec![];
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "svg") {
-            continue;
+        if path.extension().is_some_and(|e| e == "svg") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            svgs.push((path, text));
         }
+    }
+    svgs
+}
+
+#[test]
+fn contact_tags_in_the_gallery_never_overlap() {
+    let mut pictures = 0;
+    for (path, text) in gallery_svgs() {
         pictures += 1;
-        let text = std::fs::read_to_string(&path).unwrap();
         let doc = roxmltree::Document::parse(&text).unwrap();
         let groups = doc
             .descendants()
@@ -53,14 +61,8 @@ fn contact_tags_in_the_gallery_never_overlap() {
 /// character): the median floor's caption once ran past the panel's edge.
 #[test]
 fn panel_captions_in_the_gallery_fit_their_panels() {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/models/gallery"));
     let mut captions = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "svg") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).unwrap();
+    for (path, text) in gallery_svgs() {
         let doc = roxmltree::Document::parse(&text).unwrap();
         for panel in doc
             .descendants()
