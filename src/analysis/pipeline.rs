@@ -474,6 +474,7 @@ fn apply_objective<S, W>(
     search: &mut SearchOutcome,
     settings: &AnalysisSettings,
     (floor, floor_starts): (Real, Option<&FloorStarts>),
+    climbed: Option<[Vec<usize>; 2]>,
     observe: &mut dyn FnMut(Progress),
 ) -> ObjectiveOutcome
 where
@@ -502,15 +503,18 @@ where
             let rs = settings
                 .region_search
                 .around(floor, settings.candidates_for(table.dim()));
-            let mut starts = search_starts(
-                table,
-                boundary,
-                &search.grasp,
-                &search.hull,
-                settings.search.seed,
-                closure,
-            )
-            .to_vec();
+            let mut starts = climbed
+                .unwrap_or_else(|| {
+                    search_starts(
+                        table,
+                        boundary,
+                        &search.grasp,
+                        &search.hull,
+                        settings.search.seed,
+                        closure,
+                    )
+                })
+                .to_vec();
             // The fixed seeds' grasps, at least half of which reach a ratio floor of `R ≤ 1`,
             // so that the search runs from the same grasps whatever the seed.
             for g in floor_starts.iter().flat_map(|f| f.grasps()) {
@@ -836,6 +840,60 @@ fn show_qhull<W: ContactWrenches>(
         .or_else(|| (search.initial == search.grasp).then(|| search.hull.clone()))
 }
 
+/// The region search's fixed-seed runs of Algorithm 1 ([`FloorStarts`]) and its climbed start
+/// ([`search_starts`]), for the default objective on an FC grasp (else neither). The climbed
+/// start depends only on Algorithm 1's grasp, so with more than one thread it is climbed beside
+/// the floor's runs: the same answer, sooner.
+fn floor_and_climb<S, W>(
+    (boundary, table): (&S, &W),
+    plan: &ContactPlan,
+    search: &SearchOutcome,
+    search_settings: &SearchSettings,
+    settings: &AnalysisSettings,
+) -> (Option<FloorStarts>, Option<[Vec<usize>; 2]>)
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
+    if settings.objective != Objective::Regions || !search.found {
+        return (None, None);
+    }
+    let threads = settings.region_search.threads();
+    let climb = || {
+        search_starts(
+            table,
+            boundary,
+            &search.grasp,
+            &search.hull,
+            settings.search.seed,
+            &settings.search.closure,
+        )
+    };
+    let floor = || {
+        FloorStarts::new(
+            table,
+            boundary,
+            plan,
+            search_settings,
+            Some(search),
+            threads,
+        )
+    };
+    let (floor_starts, climbed) = if threads > 1 {
+        std::thread::scope(|s| {
+            let climbing = s.spawn(climb);
+            let floor_starts = floor();
+            match climbing.join() {
+                Ok(c) => (floor_starts, c),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        })
+    } else {
+        (floor(), climb())
+    };
+    (Some(floor_starts), Some(climbed))
+}
+
 /// The stages after [`prepare`] on `p`, timed from `t0`.
 fn stages(
     model: &PlanarModel,
@@ -874,16 +932,13 @@ where
     let t_shown = Instant::now();
     // The region search's floor and starts come from fixed seeds; the other objectives keep the
     // paper's floor, `R·Q` of the grasp they start from.
-    let floor_starts = (settings.objective == Objective::Regions && search.found).then(|| {
-        FloorStarts::new(
-            table,
-            boundary,
-            &plan,
-            &search_settings,
-            Some(&search),
-            settings.region_search.threads(),
-        )
-    });
+    let (floor_starts, climbed) = floor_and_climb(
+        (boundary, table),
+        &plan,
+        &search,
+        &search_settings,
+        settings,
+    );
     let (floor, floor_base) = match (settings.floor, search.force_closure()) {
         (QualityFloor::Absolute(q), _) => (Some(q), None),
         (QualityFloor::Ratio(r), Some(found)) => {
@@ -901,6 +956,7 @@ where
             &mut search,
             settings,
             (floor, floor_starts.as_ref()),
+            climbed,
             observe,
         ),
         _ => ObjectiveOutcome::default(),

@@ -12,8 +12,8 @@ pub use plan::{ContactPlan, PlanError};
 use crate::closure::Wrenches;
 use crate::closure::{
     clearly_force_closure, clearly_outside, dot, hull_analysis, separating_facet,
-    small_hull_refusal, small_hull_steering, strictly_separated, ClosureSettings, FlatHull,
-    HullAnalysis, HullMethod, Witnesses,
+    small_hull_steering, strictly_separated, ClosureSettings, FlatHull, HullAnalysis, HullMethod,
+    Witnesses,
 };
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
@@ -646,6 +646,11 @@ fn dist(a: &[Real], b: &[Real]) -> Real {
         .sqrt()
 }
 
+/// How far above the best `Q` (relatively) the small hull's `Q` must be for `improve_grasp` to
+/// keep a move on the small hull's word: above both hulls' stated agreement (`1e-9` each), so
+/// that Qhull's `Q` is above the best's too and the same moves are kept.
+const CLEARLY_BETTER: Real = 1e-8;
+
 /// What `improve_grasp` did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Improvement {
@@ -693,6 +698,10 @@ where
         let mut witnesses = Witnesses::new(16);
         witnesses.push_closest(&best.1);
         let mut rows = Vec::new();
+        // Whether `best.1` is Qhull's hull; else the small hull's, kept only where that is
+        // Qhull's facet for facet with `Q` within a relative `1e-9` (`clearly_force_closure`).
+        let mut by_qhull = true;
+        let d = table.dim();
         for _ in 0..tries {
             let k = rng.random_range(0..grasp.len());
             let body = boundary.body(best.0[k]);
@@ -707,18 +716,53 @@ where
             }
             table.grasp_primitives_into(&g, &mut rows);
             let Some(b) = best.1.quality else { break };
-            if witnesses.refute(Wrenches::new(&rows, table.dim()), b) {
+            // Below the best's `Q` by the small hull's `Q` of the best may be within `1e-9` of
+            // Qhull's: refusals then take the bar that much lower, so that no move Qhull would
+            // keep is refused.
+            let bar = if by_qhull { b } else { b - 1e-9 * b.abs() };
+            if witnesses.refute(Wrenches::new(&rows, d), bar) {
                 continue;
             }
             // The small hull refuses what is clearly not better (its `Q` below the best by far
-            // more than round-off, so Qhull's is too); Qhull decides the rest, ties included,
-            // so that the same moves are kept.
-            let small = small_hull_refusal(Wrenches::new(&rows, table.dim()), settings);
-            if small.quality.is_none_or(|q| q < b - 1e-9 * b.abs()) {
-                witnesses.learn(&small, b);
-                continue;
+            // more than round-off, so Qhull's is too) and keeps what is clearly better where its
+            // hull is Qhull's (its `Q` above the best's by more than both hulls' tolerance);
+            // Qhull decides the rest, ties included, so that the same moves are kept.
+            let small = small_hull_steering(Wrenches::new(&rows, d), settings);
+            let small_q = |f: &FlatHull| f.quality.filter(|_| f.verdict.is_force_closure());
+            let qhull = match small {
+                Some(f) if small_q(&f).is_none_or(|q| q < bar - 1e-9 * bar.abs()) => {
+                    witnesses.learn_flat(&f, bar);
+                    continue;
+                }
+                Some(f)
+                    if small_q(&f).is_some_and(|q| q > b + CLEARLY_BETTER * b.abs())
+                        && clearly_force_closure(&f, &rows, settings) =>
+                {
+                    let h = f.to_analysis();
+                    witnesses.push_closest(&h);
+                    best = (g, h);
+                    by_qhull = false;
+                    accepted += 1;
+                    continue;
+                }
+                Some(_) => None,
+                None => {
+                    let h = hull_analysis(Wrenches::new(&rows, d), settings);
+                    if h.quality.is_none_or(|q| q < bar - 1e-9 * bar.abs()) {
+                        witnesses.learn(&h, bar);
+                        continue;
+                    }
+                    Some(h)
+                }
+            };
+            // Qhull decides, against Qhull's `Q` of the best.
+            if !by_qhull {
+                best.1 =
+                    hull_analysis(Wrenches::new(&table.grasp_primitives(&best.0), d), settings);
+                by_qhull = true;
             }
-            let h = hull_analysis(Wrenches::new(&rows, table.dim()), settings);
+            let Some(b) = best.1.quality else { break };
+            let h = qhull.unwrap_or_else(|| hull_analysis(Wrenches::new(&rows, d), settings));
             let better = h.verdict.is_force_closure() && h.quality.is_some_and(|q| q > b);
             if better {
                 witnesses.push_closest(&h);
@@ -727,6 +771,10 @@ where
             } else {
                 witnesses.learn(&h, b);
             }
+        }
+        // What a caller reads is Qhull's hull of the grasp.
+        if !by_qhull {
+            best.1 = hull_analysis(Wrenches::new(&table.grasp_primitives(&best.0), d), settings);
         }
     }
     let after = best.1.quality.unwrap_or(Real::NEG_INFINITY);
@@ -830,6 +878,20 @@ mod tests {
             assert_eq!(report.accepted, accepted);
             assert!(accepted > 0, "the climb moved");
             assert_eq!(hull.quality, Some(report.quality_after));
+            // Moves kept on the small hull's word still hand out Qhull's hull of the grasp.
+            let qhull = hull_analysis(
+                Wrenches::new(&table.grasp_primitives(&grasp), table.dim()),
+                &ClosureSettings::default(),
+            );
+            assert_eq!(hull.quality, qhull.quality);
+            let vertex_sets = |h: &HullAnalysis| -> Vec<Vec<usize>> {
+                h.facets.iter().map(|f| f.wrenches.clone()).collect()
+            };
+            assert_eq!(
+                vertex_sets(&hull),
+                vertex_sets(&qhull),
+                "Qhull's facets, in its order"
+            );
         }
     }
 
