@@ -2,7 +2,10 @@
 //! follow its facets (`docs/regions.md` §2).
 
 use crate::closure::Wrenches;
-use crate::closure::{hull_analysis, ClosureSettings, ClosureVerdict, FlatHull, HullAnalysis};
+use crate::closure::{
+    hull_analysis, small_hull_flat, ClosureSettings, ClosureVerdict, FlatHull, GrowingHull,
+    HullAnalysis,
+};
 use crate::math::Real;
 use crate::regions::{facet_regions, ContactRegion, EarlyStop, RegionRule};
 use crate::surface::{ContactSurface, ContactWrenches};
@@ -91,16 +94,95 @@ pub(crate) fn basis_hull_by<W: ContactWrenches + ?Sized>(
     for &r in rows {
         w.extend_from_slice(table.primitive(grasp[r / per], r % per));
     }
-    // Always Qhull, whatever `max_hull_dim` says: the caller keeps `S` small enough (a basis of
-    // `d + k` points has few facets in any dimension), and the rule needs facets.
-    let always = ClosureSettings::builder()
+    FlatBasis {
+        rows: rows.to_vec(),
+        hull: hull(Wrenches::new(&w, d), &always(settings)),
+    }
+}
+
+/// `settings` with a hull in any dimension, whatever `max_hull_dim` says: the caller keeps `S`
+/// small enough (a basis of `d + k` points has few facets in any dimension), and the rule needs
+/// facets.
+fn always(settings: &ClosureSettings) -> ClosureSettings {
+    ClosureSettings::builder()
         .tolerance(settings.tolerance())
         .max_hull_dim(usize::MAX)
         .build()
-        .expect("the tolerance comes from valid settings");
-    FlatBasis {
-        rows: rows.to_vec(),
-        hull: hull(Wrenches::new(&w, d), &always),
+        .expect("the tolerance comes from valid settings")
+}
+
+/// The hulls of a basis that gains rows one or a few at a time (a grown basis, then its extra
+/// rows): with the small hull, each new row is inserted into the hull of the rows before
+/// ([`GrowingHull`]) instead of the hull being rebuilt from scratch; with Qhull, each is built
+/// from scratch. Either way a hull handed out is the one [`basis_hull_by`] gives, to rounding and
+/// in another facet order (the tests compare them).
+pub(crate) struct BasisHulls {
+    /// Whether hulls are the small hull's ([`small_hull_flat`], Qhull for what it leaves).
+    small: bool,
+    /// The hull grown so far, and the grasp rows it took in, in its order.
+    growing: Option<(GrowingHull, Vec<usize>)>,
+}
+
+impl BasisHulls {
+    /// Hulls by the small hull, grown (`small`), or by Qhull from scratch.
+    pub(crate) fn new(small: bool) -> BasisHulls {
+        BasisHulls {
+            small,
+            growing: None,
+        }
+    }
+
+    /// The hull of the grasp rows `rows` (sorted, distinct): grown from the hull of the last call
+    /// when `rows` holds all its rows, from scratch otherwise.
+    pub(crate) fn of<W: ContactWrenches + ?Sized>(
+        &mut self,
+        table: &W,
+        grasp: &[usize],
+        rows: &[usize],
+        settings: &ClosureSettings,
+    ) -> FlatBasis {
+        if !self.small {
+            return basis_hull_by(table, grasp, rows, settings, qhull_flat);
+        }
+        let (d, per) = (table.dim(), table.primitives_per_point());
+        let row = |r: usize| table.primitive(grasp[r / per], r % per);
+        let grows = self.growing.as_ref().is_some_and(|(_, taken)| {
+            taken.len() <= rows.len() && taken.iter().all(|r| rows.binary_search(r).is_ok())
+        });
+        let (hull, taken) = match self.growing.as_mut().filter(|_| grows) {
+            Some((hull, taken)) => {
+                for &r in rows {
+                    if !taken.contains(&r) {
+                        hull.push(row(r));
+                        taken.push(r);
+                    }
+                }
+                (hull, taken)
+            }
+            None => {
+                let mut w = Vec::with_capacity(rows.len() * d);
+                for &r in rows {
+                    w.extend_from_slice(row(r));
+                }
+                let hull = GrowingHull::new(Wrenches::new(&w, d));
+                let (hull, taken) = self.growing.insert((hull, rows.to_vec()));
+                (hull, taken)
+            }
+        };
+        let positions: Vec<usize> = taken
+            .iter()
+            .map(|r| {
+                rows.binary_search(r)
+                    .expect("every row taken in is in `rows`")
+            })
+            .collect();
+        match hull.hull(&positions, &always(settings)) {
+            Some(h) => FlatBasis {
+                rows: rows.to_vec(),
+                hull: h,
+            },
+            None => basis_hull_by(table, grasp, rows, settings, small_hull_flat),
+        }
     }
 }
 

@@ -21,7 +21,9 @@
 mod hull;
 
 pub use hull::{basis_hull, subpolytope_regions, BasisError, RegionBasis};
-pub(crate) use hull::{basis_hull_by, qhull_flat, subpolytope_regions_of, FlatBasis, HullFn};
+pub(crate) use hull::{
+    basis_hull_by, qhull_flat, subpolytope_regions_of, BasisHulls, FlatBasis, HullFn,
+};
 
 use crate::closure::Wrenches;
 use crate::closure::{
@@ -305,18 +307,20 @@ pub fn grow_basis<W: ContactWrenches + ?Sized>(
     hulls: &mut usize,
 ) -> Option<RegionBasis> {
     let limits = (max_facets, closure);
-    grow_basis_by(table, grasp, q_target, forbidden, limits, qhull_flat, hulls)
+    let mut by = BasisHulls::new(false);
+    grow_basis_by(table, grasp, q_target, forbidden, limits, &mut by, hulls)
         .map(FlatBasis::into_basis)
 }
 
-/// [`grow_basis`] with the hulls built by `hull` (Qhull's [`hull_analysis`] or the small hull).
+/// [`grow_basis`] with the hulls built by `by` (Qhull's [`hull_analysis`] from scratch, or the
+/// small hull grown a row at a time), which keeps the last hull for rows added after.
 fn grow_basis_by<W: ContactWrenches + ?Sized>(
     table: &W,
     grasp: &[usize],
     q_target: Real,
     forbidden: &[bool],
     (max_facets, closure): (usize, &ClosureSettings),
-    hull: HullFn,
+    by: &mut BasisHulls,
     hulls: &mut usize,
 ) -> Option<FlatBasis> {
     let d = table.dim();
@@ -332,7 +336,7 @@ fn grow_basis_by<W: ContactWrenches + ?Sized>(
     let mut s = initial_simplex(&allowed, d, &row)?;
     loop {
         s.sort_unstable();
-        let b = basis_hull_by(table, grasp, &s, closure, hull);
+        let b = by.of(table, grasp, &s, closure);
         *hulls += 1;
         let facets = b.hull.facet_count();
         if facets == 0 || facets > max_facets {
@@ -593,15 +597,15 @@ impl<S: ContactSurface + ?Sized, W: ContactWrenches> Chooser<'_, S, W> {
         }
     }
 
-    /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted.
-    fn grow(&mut self, forbidden: &[bool]) -> Option<FlatBasis> {
+    /// [`grow_basis`] to `q_min` without the `forbidden` rows, counted, its hulls built by `by`.
+    fn grow(&mut self, forbidden: &[bool], by: &mut BasisHulls) -> Option<FlatBasis> {
         grow_basis_by(
             self.table,
             self.grasp,
             self.min_quality,
             forbidden,
             (self.settings.max_facets, self.closure),
-            self.hull_fn(),
+            by,
             &mut self.hulls,
         )
     }
@@ -639,7 +643,9 @@ impl<S: ContactSurface + ?Sized, W: ContactWrenches> Chooser<'_, S, W> {
     /// contact's closest facets, each new basis considered.
     fn grown(&mut self) {
         let none = vec![false; self.total];
-        let Some(mut current) = self.grow(&none) else {
+        // The extra rows are inserted into the grown basis's hull, as its rows were.
+        let mut by = BasisHulls::new(self.settings.small_hulls);
+        let Some(mut current) = self.grow(&none, &mut by) else {
             return;
         };
         self.consider((&current.rows, &current.hull), false);
@@ -650,7 +656,8 @@ impl<S: ContactSurface + ?Sized, W: ContactWrenches> Chooser<'_, S, W> {
             let mut rows = current.rows.clone();
             rows.push(next);
             rows.sort_unstable();
-            let b = self.hull_of(&rows);
+            self.hulls += 1;
+            let b = by.of(self.table, self.grasp, &rows, self.closure);
             let facets = b.hull.facet_count();
             if facets == 0 || facets > self.settings.max_facets {
                 break;
@@ -699,7 +706,8 @@ impl<S: ContactSurface + ?Sized, W: ContactWrenches> Chooser<'_, S, W> {
                     self.consider((&b.rows, &b.hull), false);
                 }
             }
-            if let Some(g) = self.grow(&forbidden) {
+            if let Some(g) = self.grow(&forbidden, &mut BasisHulls::new(self.settings.small_hulls))
+            {
                 self.consider((&g.rows, &g.hull), false);
             }
         }
@@ -757,6 +765,87 @@ mod tests {
     use crate::surface::BodyGraph;
     use crate::synthesis::ContactPlan;
     use rand::{Rng, SeedableRng};
+
+    /// The region search's grown bases, each row inserted into the hull of the rows before, have
+    /// the hulls a build from scratch gives of their rows: on random force-closure grasps of a
+    /// bent three-bar chain, at three floors, every grown basis and each of two extra rows has
+    /// the same facets by vertex set, with normals and offsets within `1e-9`, and the same `Q`.
+    #[test]
+    fn grown_basis_hulls_are_the_hulls_built_from_scratch() {
+        let model = bar_chain(&[0.6, -0.9]).build().unwrap();
+        let posed = PosedModel::new(&model, &Configuration::new()).unwrap();
+        let boundary = sample_boundary(&posed, 0.02).unwrap();
+        let space = WrenchSpace::new(&posed, TorqueScale::Auto).unwrap();
+        let contact = ContactModel::PointWithFriction { mu: 0.5 };
+        let table = WrenchTable::new(&space, &boundary, &contact).unwrap();
+        let slots = ContactPlan::auto(&BodyGraph::planar(&model)).slots();
+        let closure = ClosureSettings::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(34);
+        let facets = |h: &FlatHull| {
+            let mut v: Vec<(Vec<usize>, Vec<Real>, Real)> = (0..h.facet_count())
+                .map(|f| (h.vertices(f).to_vec(), h.normal(f).to_vec(), h.offset(f)))
+                .collect();
+            v.sort_by(|a, b| a.0.cmp(&b.0));
+            v
+        };
+        let mut compared = 0;
+        for _ in 0..200 {
+            let g: Vec<usize> = slots
+                .iter()
+                .map(|&b| rng.random_range(boundary.body_range(b)))
+                .collect();
+            let hull = hull_analysis(
+                Wrenches::new(&table.grasp_primitives(&g), table.dim()),
+                &closure,
+            );
+            let Some(q) = hull.quality.filter(|_| hull.verdict.is_force_closure()) else {
+                continue;
+            };
+            for ratio in [1.0, 0.5, 0.25] {
+                let none = vec![false; g.len() * table.primitives_per_point()];
+                let mut by = BasisHulls::new(true);
+                let limits = (50_000, &closure);
+                let mut n = 0;
+                let Some(mut b) =
+                    grow_basis_by(&table, &g, ratio * q, &none, limits, &mut by, &mut n)
+                else {
+                    continue;
+                };
+                for extra in 0..3 {
+                    if extra > 0 {
+                        let all: Vec<usize> = (0..none.len()).collect();
+                        let per = table.primitives_per_point();
+                        let row = |r: usize| table.primitive(g[r / per], r % per);
+                        let Some((fi, off)) = closest_facet(&b.hull) else {
+                            break;
+                        };
+                        let Some(next) =
+                            farthest_beyond(b.hull.normal(fi), off, &all, &b.rows, &row)
+                        else {
+                            break;
+                        };
+                        let mut rows = b.rows.clone();
+                        rows.push(next);
+                        rows.sort_unstable();
+                        b = by.of(&table, &g, &rows, &closure);
+                    }
+                    let fresh = basis_hull_by(&table, &g, &b.rows, &closure, small_hull_flat);
+                    let (x, y) = (facets(&b.hull), facets(&fresh.hull));
+                    assert_eq!(x.len(), y.len(), "grasp {g:?}, rows {:?}", b.rows);
+                    for (f, e) in x.iter().zip(&y) {
+                        assert_eq!(f.0, e.0, "grasp {g:?}, rows {:?}", b.rows);
+                        let dn = f.1.iter().zip(&e.1).map(|(a, c)| (a - c).abs());
+                        assert!(dn.fold(0.0, Real::max) <= 1e-9 && (f.2 - e.2).abs() <= 1e-9);
+                    }
+                    assert_eq!(b.hull.is_vertex, fresh.hull.is_vertex);
+                    let (qa, qb) = (b.hull.quality.unwrap(), fresh.hull.quality.unwrap());
+                    assert!((qa - qb).abs() <= 1e-9, "Q {qa} vs {qb}");
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared >= 150, "{compared} hulls compared");
+    }
 
     /// Stopping a basis's floods once it cannot win changes nothing: on random force-closure
     /// grasps of a bent three-bar chain, at three floors, with the quick and the thorough

@@ -54,6 +54,27 @@ const FIT: Real = 1e-13;
 /// inverse times the round-off.
 const PIVOT: Real = 1e-6;
 
+/// One call of the function `f::<D>(args)` per dimension `D` served, so that every loop over
+/// coordinates has a known length; `None` in any other dimension.
+macro_rules! by_dim {
+    ($dim:expr, $f:ident ( $($arg:expr),* )) => {
+        match $dim {
+            2 => $f::<2>($($arg),*),
+            3 => $f::<3>($($arg),*),
+            4 => $f::<4>($($arg),*),
+            5 => $f::<5>($($arg),*),
+            6 => $f::<6>($($arg),*),
+            7 => $f::<7>($($arg),*),
+            8 => $f::<8>($($arg),*),
+            9 => $f::<9>($($arg),*),
+            10 => $f::<10>($($arg),*),
+            11 => $f::<11>($($arg),*),
+            12 => $f::<12>($($arg),*),
+            _ => None,
+        }
+    };
+}
+
 /// One simplicial facet while the hull is built.
 #[derive(Clone, Copy, Debug)]
 struct Face {
@@ -253,45 +274,30 @@ fn build_small(
     settings: &ClosureSettings,
     strict: bool,
 ) -> Option<FlatHull> {
-    if !(2..=MAX_DIM.min(settings.max_hull_dim())).contains(&dim)
-        || !wrenches.len().is_multiple_of(dim)
-    {
-        return None;
-    }
-    let m = wrenches.len() / dim;
-    if m < dim + 1 || m > MAX_ROWS || wrenches.iter().any(|x| !x.is_finite()) {
+    if dim > settings.max_hull_dim() {
         return None;
     }
     let scale = wrench_scale(wrenches);
-    // Two rows at one point (a contact taken twice): which is Qhull's vertex is its own choice.
-    let rows: Vec<&[Real]> = wrenches.chunks_exact(dim).collect();
-    let near = |a: &[Real], b: &[Real]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * scale);
-    if (1..m).any(|i| (0..i).any(|j| near(rows[i], rows[j]))) {
+    if !suits(wrenches, dim, scale) {
         return None;
     }
     SCRATCH.with(|s| {
         let mut s = s.borrow_mut();
-        let tolerances = (DEGENERATE * scale, COPLANAR * scale, PIVOT * scale);
-        // One build per dimension, so that every loop over coordinates has a known length.
-        let built = match dim {
-            2 => build_in::<2>(wrenches, tolerances, strict, &mut s),
-            3 => build_in::<3>(wrenches, tolerances, strict, &mut s),
-            4 => build_in::<4>(wrenches, tolerances, strict, &mut s),
-            5 => build_in::<5>(wrenches, tolerances, strict, &mut s),
-            6 => build_in::<6>(wrenches, tolerances, strict, &mut s),
-            7 => build_in::<7>(wrenches, tolerances, strict, &mut s),
-            8 => build_in::<8>(wrenches, tolerances, strict, &mut s),
-            9 => build_in::<9>(wrenches, tolerances, strict, &mut s),
-            10 => build_in::<10>(wrenches, tolerances, strict, &mut s),
-            11 => build_in::<11>(wrenches, tolerances, strict, &mut s),
-            12 => build_in::<12>(wrenches, tolerances, strict, &mut s),
-            _ => None,
-        };
-        built?;
+        let tolerances = tolerances(scale);
+        by_dim!(dim, build_in(wrenches, tolerances, strict, &mut s))?;
         Some(analysis(
-            &s.faces, &s.groups, wrenches, dim, scale, settings,
+            (&s.faces, &s.groups),
+            wrenches,
+            (dim, scale),
+            settings,
+            None,
         ))
     })
+}
+
+/// The tolerances `(eps, cop, pivot)` of a build whose largest coordinate is `scale`.
+fn tolerances(scale: Real) -> (Real, Real, Real) {
+    (DEGENERATE * scale, COPLANAR * scale, PIVOT * scale)
 }
 
 /// [`Builder::build`] in dimension `D`, with the tolerances `(eps, cop, pivot)`.
@@ -314,6 +320,220 @@ fn build_in<const D: usize>(
     .build()
 }
 
+/// Whether `m` rows of dimension `dim` (flat in `w`, largest coordinate `scale`) suit this
+/// module's hull: the checks [`build_small`] makes before building, but for the settings'
+/// dimension limit.
+fn suits(w: &[Real], dim: usize, scale: Real) -> bool {
+    if !(2..=MAX_DIM).contains(&dim) || !w.len().is_multiple_of(dim) {
+        return false;
+    }
+    let m = w.len() / dim;
+    if m < dim + 1 || m > MAX_ROWS || w.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    let rows: Vec<&[Real]> = w.chunks_exact(dim).collect();
+    !(1..m).any(|i| (0..i).any(|j| near(rows[i], rows[j], scale)))
+}
+
+/// Two rows at one point, within `1e-9` of the largest coordinate (a contact taken twice): which
+/// is Qhull's vertex is its own choice, so such input is Qhull's.
+fn near(a: &[Real], b: &[Real], scale: Real) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * scale)
+}
+
+/// This module's hull grown one row at a time, for the region search's grown bases
+/// (`basis::grow_basis`), which gain a row at each step and were rebuilt from scratch for each
+/// (BENCHMARKS.md, "Grown basis hulls by insertion"): the rows taken in so far stay built, and a
+/// new row is inserted as [`small_hull_analysis`]'s own build inserts every row after its first
+/// simplex, so that a basis of `d + k` rows costs one build rather than `k`.
+///
+/// Its hull is the one the strict build ([`small_hull_flat`]) would give of the same rows
+/// (conventions §4: Qhull's, facet for facet, to rounding), with the rows taken in another
+/// order: every check of that build is made on this one too, with the tolerances of the largest
+/// coordinate of all rows (a row that raises it rebuilds from scratch, so that no decision was
+/// taken at a smaller tolerance). Where a check fails, [`GrowingHull::hull`] says `None` and the
+/// caller builds from scratch; the next row then rebuilds from scratch here too.
+pub(crate) struct GrowingHull {
+    dim: usize,
+    /// The rows taken in, flat, in the order given (row `i` is bit `i` of a facet's mask).
+    rows: Vec<Real>,
+    scale: Real,
+    /// The order the rows were inserted in (the first simplex first).
+    order: Vec<usize>,
+    /// The first simplex's centre, inside every hull grown from it.
+    centre: [Real; MAX_DIM],
+    /// Whether the build so far passed every check; when not, the next row rebuilds.
+    ok: bool,
+    /// Facets below this index passed the final check against the rows before them
+    /// ([`Builder::check_final`]); later rows were tested against them as they came in.
+    checked: usize,
+    s: Scratch,
+}
+
+thread_local! {
+    /// The buffers of dropped [`GrowingHull`]s, so that a search's many growths reuse them.
+    static GROWING: RefCell<Vec<Scratch>> = const { RefCell::new(Vec::new()) };
+}
+
+impl GrowingHull {
+    /// The hull of the rows of `w`, built from scratch (the first simplex from among them).
+    pub(crate) fn new(w: Wrenches<'_>) -> GrowingHull {
+        let s = GROWING.with(|g| g.borrow_mut().pop()).unwrap_or_default();
+        let mut h = GrowingHull {
+            dim: w.dim,
+            rows: w.rows.to_vec(),
+            scale: wrench_scale(w.rows),
+            order: Vec::new(),
+            centre: [0.0; MAX_DIM],
+            ok: false,
+            checked: 0,
+            s,
+        };
+        h.rebuild();
+        h
+    }
+
+    /// How many rows were taken in.
+    pub(crate) fn len(&self) -> usize {
+        self.rows.len() / self.dim.max(1)
+    }
+
+    /// Takes in one more row (of the hull's dimension): its index is the count before.
+    pub(crate) fn push(&mut self, row: &[Real]) {
+        let (d, scale) = (self.dim, self.scale);
+        let fresh = wrench_scale(row) > scale
+            || row.len() != d
+            || row.iter().any(|x| !x.is_finite())
+            || self.rows.chunks_exact(d).any(|r| near(r, row, scale));
+        self.rows.extend_from_slice(row);
+        if !self.ok || fresh || self.len() > MAX_ROWS {
+            self.scale = wrench_scale(&self.rows);
+            self.rebuild();
+            return;
+        }
+        let p = self.len() - 1;
+        self.order.push(p);
+        let born = self.order.len();
+        let centre = self.centre;
+        self.ok = by_dim!(
+            d,
+            insert_in(
+                &self.rows,
+                tolerances(scale),
+                (p, born, &centre),
+                &mut self.s
+            )
+        )
+        .is_some();
+    }
+
+    /// The hull of the rows taken in, flat, with row `i` numbered `positions[i]` (a permutation
+    /// of `0..len`); `None` where the strict build would leave the rows to Qhull, or where this
+    /// order of insertion met a check that another might pass (build from scratch then).
+    pub(crate) fn hull(
+        &mut self,
+        positions: &[usize],
+        settings: &ClosureSettings,
+    ) -> Option<FlatHull> {
+        if !self.ok || self.dim > settings.max_hull_dim() || positions.len() != self.len() {
+            return None;
+        }
+        let tol = tolerances(self.scale);
+        let done = by_dim!(
+            self.dim,
+            finish_in(&self.rows, tol, (&self.order, self.checked), &mut self.s)
+        );
+        if done.is_none() {
+            self.ok = false;
+            return None;
+        }
+        self.checked = self.s.faces.len();
+        Some(analysis(
+            (&self.s.faces, &self.s.groups),
+            &self.rows,
+            (self.dim, self.scale),
+            settings,
+            Some(positions),
+        ))
+    }
+
+    /// Builds the hull of every row from scratch, as [`build_small`] would (strict).
+    fn rebuild(&mut self) {
+        self.checked = 0;
+        self.order.clear();
+        self.ok = suits(&self.rows, self.dim, self.scale)
+            && by_dim!(
+                self.dim,
+                start_in(&self.rows, tolerances(self.scale), &mut self.s)
+            )
+            .map(|(order, centre)| {
+                self.order = order;
+                self.centre = centre;
+            })
+            .is_some();
+    }
+}
+
+impl Drop for GrowingHull {
+    fn drop(&mut self) {
+        let s = std::mem::take(&mut self.s);
+        // A few buffers are enough: growths are nested at most a level deep.
+        GROWING.with(|g| {
+            let mut g = g.borrow_mut();
+            if g.len() < 4 {
+                g.push(s);
+            }
+        });
+    }
+}
+
+/// A builder in dimension `D` over the flat rows `w` (whole rows) and the buffers `s`.
+fn builder<'a, const D: usize>(
+    w: &'a [Real],
+    (eps, cop, pivot): (Real, Real, Real),
+    s: &'a mut Scratch,
+) -> Builder<'a, D> {
+    Builder::<D> {
+        w: w.as_chunks::<D>().0,
+        eps,
+        cop,
+        pivot,
+        strict: true,
+        s,
+    }
+}
+
+/// [`Builder::start`] in dimension `D`.
+fn start_in<const D: usize>(
+    w: &[Real],
+    tol: (Real, Real, Real),
+    s: &mut Scratch,
+) -> Option<(Vec<usize>, [Real; MAX_DIM])> {
+    builder::<D>(w, tol, s).start()
+}
+
+/// [`Builder::insert`] in dimension `D` of row `p`, the `born`-th taken in, with the first
+/// simplex's `centre`.
+fn insert_in<const D: usize>(
+    w: &[Real],
+    tol: (Real, Real, Real),
+    (p, born, centre): (usize, usize, &[Real; MAX_DIM]),
+    s: &mut Scratch,
+) -> Option<()> {
+    builder::<D>(w, tol, s).insert(p, born, centre)
+}
+
+/// [`Builder::finish`] in dimension `D`, for the rows inserted in `order`, the facets from
+/// `from` on not yet checked against the rows before them.
+fn finish_in<const D: usize>(
+    w: &[Real],
+    tol: (Real, Real, Real),
+    (order, from): (&[usize], usize),
+    s: &mut Scratch,
+) -> Option<()> {
+    builder::<D>(w, tol, s).finish(order, from)
+}
+
 /// One build: the rows, the tolerances and the buffers.
 struct Builder<'a, const D: usize> {
     /// The rows.
@@ -334,6 +554,13 @@ impl<const D: usize> Builder<'_, D> {
 
     /// The whole hull, or `None` on input this module leaves to Qhull.
     fn build(mut self) -> Option<()> {
+        let (order, _) = self.start()?;
+        self.finish(&order, 0)
+    }
+
+    /// Every row taken in, from the first simplex on: the order they were taken in and the
+    /// simplex's centre (inside every hull grown from it), or `None` on input left to Qhull.
+    fn start(&mut self) -> Option<(Vec<usize>, [Real; MAX_DIM])> {
         let m = self.w.len();
         let simplex = self.initial_simplex()?;
         let mut centre = [0.0; MAX_DIM];
@@ -351,7 +578,14 @@ impl<const D: usize> Builder<'_, D> {
         for (step, &p) in order.iter().enumerate().skip(D + 1) {
             self.insert(p, step + 1, &centre)?;
         }
-        self.check_final(&order)?;
+        Some((order, centre))
+    }
+
+    /// The checks after the rows of `order` were taken in (the live facets from index `from` on
+    /// against the rows before them; those below were checked before), then the merged facets
+    /// into the scratch buffer's groups; `None` on input left to Qhull.
+    fn finish(&mut self, order: &[usize], from: usize) -> Option<()> {
+        self.check_final(order, from)?;
         self.merge()?;
         self.check_vertices()?;
         // The origin on a facet's hyperplane: the grasp is on the boundary of closure, where
@@ -658,8 +892,8 @@ impl<const D: usize> Builder<'_, D> {
     /// Every row not a vertex of a live facet is on its hyperplane or inside it by more than
     /// the degeneracy margin. Rows taken in after a facet was made were tested against it then;
     /// the rest are here.
-    fn check_final(&self, order: &[usize]) -> Option<()> {
-        for f in self.s.faces.iter().filter(|f| f.alive) {
+    fn check_final(&self, order: &[usize], from: usize) -> Option<()> {
+        for f in self.s.faces[from..].iter().filter(|f| f.alive) {
             for &p in &order[..f.born] {
                 let h = self.distance(f, p);
                 if f.mask & (1 << p) == 0 && h >= -self.eps && h.abs() > self.cop {
@@ -720,11 +954,25 @@ impl<const D: usize> Builder<'_, D> {
     fn check_vertices(&self) -> Option<()> {
         let d = D;
         let all = self.s.groups.iter().fold(0 as Mask, |a, g| a | g.1);
-        for v in bits(all) {
+        // A vertex of a facet merged with no other is a vertex of the hull (that facet is a
+        // simplex on the hull's boundary, and a simplex's vertices are its extreme points): only
+        // the vertices of merged facets alone are tested. In 12-D a vertex has hundreds of
+        // facets, and this test was most of a grown basis's hull (BENCHMARKS.md, "Grown basis
+        // hulls by insertion").
+        let simple = self
+            .s
+            .groups
+            .iter()
+            .filter(|g| g.1.count_ones() as usize == d)
+            .fold(0 as Mask, |a, g| a | g.1);
+        for v in bits(all & !simple) {
             let mut basis = [[0.0; MAX_DIM]; D];
             let mut rank = 0;
             for &(rep, mask) in &self.s.groups {
-                if mask & (1 << v) == 0 || rank == d {
+                if rank == d {
+                    break;
+                }
+                if mask & (1 << v) == 0 {
                     continue;
                 }
                 let mut u = self.s.faces[rep as usize].normal;
@@ -822,23 +1070,33 @@ fn hyperplane_normal<const D: usize>(
     Some(n)
 }
 
-/// The [`HullAnalysis`] of the merged facets, as [`hull_analysis`] would state it (flat).
+/// The [`HullAnalysis`] of the merged facets, as [`hull_analysis`] would state it (flat), with
+/// row `i` numbered `positions[i]` when given (its own index otherwise).
 fn analysis(
-    faces: &[Face],
-    groups: &[(u32, Mask)],
+    (faces, groups): (&[Face], &[(u32, Mask)]),
     w: &[Real],
-    d: usize,
-    scale: Real,
+    (d, scale): (usize, Real),
     settings: &ClosureSettings,
+    positions: Option<&[usize]>,
 ) -> FlatHull {
     let m = w.len() / d;
     let mut hull = FlatHull::new(d, groups.len(), vec![false; m]);
+    let mut verts: Vec<usize> = Vec::with_capacity(MAX_ROWS);
     for &(rep, mask) in groups {
         let f = &faces[rep as usize];
-        hull.push(&f.normal, f.offset, bits(mask));
+        match positions {
+            None => hull.push(&f.normal, f.offset, bits(mask)),
+            Some(p) => {
+                // Ascending, as a build of the rows in that order lists them.
+                verts.clear();
+                verts.extend(bits(mask).map(|v| p[v]));
+                verts.sort_unstable();
+                hull.push(&f.normal, f.offset, verts.iter().copied());
+            }
+        }
     }
     for v in bits(groups.iter().fold(0, |a, g| a | g.1)) {
-        hull.is_vertex[v] = true;
+        hull.is_vertex[positions.map_or(v, |p| p[v])] = true;
     }
     let (closest, q) = hull
         .offsets()
@@ -968,6 +1226,133 @@ mod tests {
             }
         }
         assert!(served >= trials / 2, "{served} of {trials} served");
+    }
+
+    /// Grows a hull from the first `start` rows of `w` (dimension `d`), a row at a time, and
+    /// compares each hull with a build from scratch of the same rows laid out in the order
+    /// `layout` (`layout[i]`: where row `i` goes; rows beyond the count so far are skipped) and
+    /// with Qhull's. Returns how many grown hulls answered and how many scratch builds did.
+    fn grow_and_compare(w: &[Real], d: usize, start: usize, layout: &[usize]) -> (usize, usize) {
+        let s = ClosureSettings::default();
+        let m = w.len() / d;
+        let mut g = GrowingHull::new(Wrenches::new(&w[..start * d], d));
+        let (mut grown, mut scratch) = (0, 0);
+        for n in start..=m {
+            if n > start {
+                g.push(&w[(n - 1) * d..n * d]);
+            }
+            assert_eq!(g.len(), n);
+            // The rows taken in, in the layout's order restricted to them.
+            let mut ids: Vec<usize> = (0..n).collect();
+            ids.sort_by_key(|&i| layout[i]);
+            let mut positions = vec![0; n];
+            let mut laid = Vec::with_capacity(n * d);
+            for (k, &i) in ids.iter().enumerate() {
+                positions[i] = k;
+                laid.extend_from_slice(&w[i * d..(i + 1) * d]);
+            }
+            let fresh = try_small_hull(Wrenches::new(&laid, d), &s);
+            scratch += usize::from(fresh.is_some());
+            let Some(h) = g.hull(&positions, &s) else {
+                continue;
+            };
+            grown += 1;
+            let h = h.to_analysis();
+            let q = hull_analysis(Wrenches::new(&laid, d), &s);
+            same_hull(&h, &q, 1e-9).unwrap_or_else(|e| panic!("{d}-D, {n} rows, Qhull: {e}"));
+            if let Some(f) = fresh {
+                same_hull(&h, &f, 1e-9)
+                    .unwrap_or_else(|e| panic!("{d}-D, {n} rows, from scratch: {e}"));
+            }
+        }
+        (grown, scratch)
+    }
+
+    /// A hull grown a row at a time is the hull built from scratch (and Qhull's): facets by
+    /// vertex set, normals and offsets within `1e-9`, in every served dimension, with the rows
+    /// numbered in another order than they were taken in, and up to the 12-D bases of 13–20 rows
+    /// the region search grows on a 10-link chain.
+    #[test]
+    fn grown_hulls_are_the_hulls_built_from_scratch() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(34);
+        let (mut grown, mut scratch) = (0, 0);
+        for trial in 0..120 {
+            let d = 2 + trial % 11;
+            let m = (d + 1 + rng.random_range(1..=d.min(8))).min(MAX_ROWS);
+            let shift: Real = rng.random_range(-0.3..0.3);
+            let w: Vec<Real> = (0..m * d)
+                .map(|_| rng.random_range(-1.0..1.0) + shift)
+                .collect();
+            let mut layout: Vec<usize> = (0..m).collect();
+            for i in (1..m).rev() {
+                layout.swap(i, rng.random_range(0..=i));
+            }
+            let (g, f) = grow_and_compare(&w, d, d + 1, &layout);
+            grown += g;
+            scratch += f;
+        }
+        // Random rows are in general position: nearly every hull answers, grown as from scratch.
+        assert!(
+            grown * 100 >= scratch * 98,
+            "{grown} grown, {scratch} from scratch"
+        );
+        assert!(scratch > 400, "{scratch} answered from scratch");
+    }
+
+    /// A row that raises the largest coordinate rebuilds (the tolerances follow it), a repeated
+    /// row leaves the hull to Qhull as a build from scratch does, and the hull grows on after.
+    #[test]
+    fn grown_hulls_follow_the_scale_and_refuse_repeated_rows() {
+        let s = ClosureSettings::default();
+        let tetra = [
+            1.0, 1.0, 1.0, 1.0, -1.0, -1.0, -1.0, 1.0, -1.0, -1.0, -1.0, 1.0,
+        ];
+        let mut g = GrowingHull::new(Wrenches::new(&tetra, 3));
+        let id = |n: usize| (0..n).collect::<Vec<_>>();
+        assert_eq!(g.hull(&id(4), &s).unwrap().facet_count(), 4);
+        g.push(&[1.0, 1.0, 1.0]);
+        assert!(g.hull(&id(5), &s).is_none(), "a repeated row is Qhull's");
+        let mut w = tetra.to_vec();
+        w.extend([1.0, 1.0, 1.0]);
+        assert!(try_small_hull(Wrenches::new(&w, 3), &s).is_none());
+        // The octahedron's far vertices, one of them beyond the scale so far.
+        let mut g = GrowingHull::new(Wrenches::new(&tetra, 3));
+        let mut w = tetra.to_vec();
+        for row in [[3.0, 0.0, 0.0], [0.0, -2.0, 0.5], [0.2, 0.1, -4.0]] {
+            g.push(&row);
+            w.extend(row);
+            let n = w.len() / 3;
+            let h = g
+                .hull(&id(n), &s)
+                .expect("in general position")
+                .to_analysis();
+            same_hull(&h, &hull_analysis(Wrenches::new(&w, 3), &s), 1e-12).unwrap();
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Over random rows (2–8 dimensions, a simplex and up to 2·d more rows, shifted off the
+        /// origin or not), the grown hull is the hull built from scratch of the same rows laid
+        /// out in a random order, and Qhull's.
+        #[test]
+        fn grown_hull_is_the_scratch_hull(
+            d in 2usize..=8,
+            extra in 1usize..=16,
+            shift in -0.4f64..0.4,
+            seed in proptest::prelude::any::<u64>(),
+        ) {
+            let m = d + 1 + extra.min(2 * d);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let w: Vec<Real> = (0..m * d).map(|_| rng.random_range(-1.0..1.0) + shift).collect();
+            let mut layout: Vec<usize> = (0..m).collect();
+            for i in (1..m).rev() {
+                layout.swap(i, rng.random_range(0..=i));
+            }
+            let start = rng.random_range(d + 1..=m);
+            let (grown, scratch) = grow_and_compare(&w, d, start, &layout);
+            proptest::prop_assert!(grown + 1 >= scratch, "{} grown, {} from scratch", grown, scratch);
+        }
     }
 
     #[test]
