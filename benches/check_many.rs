@@ -5,14 +5,21 @@
 //!   force-closure without Qhull gets no hull; every other grasp gets Qhull's);
 //! - `check_grasp_loop`: `analysis::check_grasp`, what `chaingrasp check` runs (Qhull's hull and
 //!   the LP test);
+//! - `quick_closure_loop`: what `check_many` did before it refuted grasps without a hull, on one
+//!   thread: one build of the small hull a grasp (`quick_closure`), Qhull for what it leaves;
 //! - `check_many/1` and `check_many/N`: one thread and every core.
+//!
+//! Before the timings, each model's line says how many of the grasps each method decided
+//! (`check_many_labelled` on one thread) and how many are force-closure.
 //!
 //! `cargo bench --bench check_many`; criterion's options after `--`. A measurement, not a test.
 
 mod common;
 
-use chaingrasp::analysis::{check_grasp, check_many, prepare};
-use chaingrasp::closure::{clearly_not_force_closure, hull_analysis, Wrenches};
+use chaingrasp::analysis::{check_grasp, check_many, check_many_labelled, prepare};
+use chaingrasp::closure::{
+    clearly_not_force_closure, hull_analysis, quick_closure, QuickClosure, Wrenches,
+};
 use chaingrasp::surface::BodyGraph;
 use chaingrasp::synthesis::{ContactPlan, SearchMethod};
 use common::*;
@@ -41,6 +48,13 @@ fn bench(c: &mut Criterion) {
             })
             .collect();
         let d = p.table.dim();
+        let mut decided = std::collections::BTreeMap::new();
+        let mut fc = 0;
+        for m in check_many_labelled(&p.table, &grasps, &closure, 1) {
+            *decided.entry(m.method.label()).or_insert(0) += 1;
+            fc += usize::from(m.quality.is_some());
+        }
+        println!("check_many/{name}: {GRASPS} grasps, {fc} force-closure; decided by {decided:?}");
         let mut g = c.benchmark_group(format!("check_many/{name}"));
         g.bench_function("check_loop", |b| {
             b.iter(|| {
@@ -66,6 +80,24 @@ fn bench(c: &mut Criterion) {
                             .hull
                             .verdict
                             .is_force_closure()
+                    })
+                    .count();
+                black_box(n)
+            })
+        });
+        g.bench_function("quick_closure_loop", |b| {
+            b.iter(|| {
+                let n = grasps
+                    .iter()
+                    .filter(|g| {
+                        let w = p.table.grasp_primitives(g);
+                        match quick_closure(Wrenches::new(&w, d), &closure) {
+                            QuickClosure::NotForceClosure => false,
+                            QuickClosure::ForceClosure(_) => true,
+                            _ => hull_analysis(Wrenches::new(&w, d), &closure)
+                                .verdict
+                                .is_force_closure(),
+                        }
                     })
                     .count();
                 black_box(n)

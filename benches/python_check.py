@@ -7,8 +7,8 @@ For each model: 1,000 random grasps (on the bodies of the analysis's contacts, a
 `benches/python_overhead.py` draws them; fixed seed), decided three ways in the
 same process: a loop of `chaingrasp.check`, a loop of `scipy.spatial.ConvexHull` on each grasp's
 primitive wrenches (`Check.wrenches`, taken beforehand) with its quality read off the facet
-offsets, and then 10,000 grasps by `check_many` against a loop of `check`. Prints the best of
-three repeats of each.
+offsets, and then 10,000 grasps by `check_many` (all cores, then one thread: `jobs=1`) against a
+loop of `check`. Prints the best of three repeats of each (one for the loop of 10,000).
 """
 
 import sys
@@ -39,8 +39,15 @@ def best(f, repeats=3):
 
 
 def random_grasps(model, bodies, n, rng):
+    """n grasps with a contact on each of `bodies` (a body named twice gets two), each at a point
+    drawn at random, never one point twice (a grasp takes each point once)."""
     sizes = {b: len(model.boundary(b)[0]) for b in model.bodies}
-    return [[f"{b}:{rng.integers(sizes[b])}" for b in bodies] for _ in range(n)]
+    counts = {b: bodies.count(b) for b in bodies}
+    grasps = []
+    for _ in range(n):
+        picks = {b: iter(rng.choice(sizes[b], size=k, replace=False)) for b, k in counts.items()}
+        grasps.append([f"{b}:{next(picks[b])}" for b in bodies])
+    return grasps
 
 
 def scipy_quality(w):
@@ -54,7 +61,7 @@ def scipy_quality(w):
 def main(paths):
     rng = np.random.default_rng(7)
     print(f"{'model':<16} {'dim':>3} {'check x1000':>12} {'scipy x1000':>12} {'ratio':>6}"
-          f" {'check x1e4':>11} {'check_many x1e4':>16} {'ratio':>6}")
+          f" {'check x1e4':>11} {'check_many x1e4':>16} {'ratio':>6} {'jobs=1':>9} {'ratio':>6}")
     for path in paths:
         model = chaingrasp.load(path)
         bodies = [c.body for c in chaingrasp.analyze(model).contacts]
@@ -65,10 +72,12 @@ def main(paths):
         many = random_grasps(model, bodies, 10_000, rng)
         t_loop = best(lambda: [chaingrasp.check(model, g) for g in many], repeats=1)
         t_many = best(lambda: chaingrasp.check_many(model, many))
+        t_one = best(lambda: chaingrasp.check_many(model, many, jobs=1))
         fc = chaingrasp.check_many(model, many)["force_closure"].mean()
         print(f"{model.name:<16} {model.dimension:>3} {t_check * 1e3:>10.1f}ms {t_scipy * 1e3:>10.1f}ms"
               f" {t_scipy / t_check:>5.2f}x {t_loop * 1e3:>9.0f}ms {t_many * 1e3:>14.1f}ms"
-              f" {t_loop / t_many:>5.1f}x  ({fc:.0%} force-closure)")
+              f" {t_loop / t_many:>5.1f}x {t_one * 1e3:>7.1f}ms {t_loop / t_one:>5.1f}x"
+              f"  ({fc:.0%} force-closure)")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
 //! A given grasp: contacts written `BODY:INDEX`, and the grasp decided by the hull and by LP.
 
 use crate::closure::{
-    hull_analysis, lp_analysis, quick_closure, ClosureSettings, HullAnalysis, LpAnalysis,
-    QuickClosure, Wrenches,
+    clearly_force_closure, hull_analysis, lp_analysis, small_hull_steering, wrench_scale,
+    ClosureSettings, HullAnalysis, LpAnalysis, Separators, Wrenches, SEPARATION,
 };
 use crate::math::Real;
 use crate::planar::boundary::Boundary;
@@ -176,40 +176,103 @@ pub fn check_grasp(table: &WrenchTable, grasp: &[usize], closure: &ClosureSettin
 /// thread costs more than the hulls.
 const MANY_PER_THREAD: usize = 64;
 
+/// Directions each thread of [`check_many`] keeps to refute grasps without a hull: enough for the
+/// few ways random grasps of one contact plan fail, few enough that a force-closure grasp, which
+/// none of them separates, pays little for trying them.
+const MANY_SEPARATORS: usize = 16;
+
+/// What decided a grasp in [`check_many_labelled`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ManyMethod {
+    /// Not force-closure: one coordinate of the wrench space has no negative (or no positive)
+    /// entry, so the origin is not inside the hull.
+    Coordinate,
+    /// Not force-closure: a direction that separated an earlier grasp has every row beyond a
+    /// hyperplane through the origin by more than round-off, so the origin is outside the hull.
+    Separator,
+    /// The small hull ([`crate::closure::quick_closure`]'s build): not force-closure, or
+    /// force-closure with its `Q`, which is Qhull's to round-off.
+    SmallHull,
+    /// Qhull's hull, where the small hull does not serve the rows.
+    Qhull,
+}
+
+impl ManyMethod {
+    /// A short label: `coordinate`, `separator`, `small_hull` or `qhull`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            ManyMethod::Coordinate => "coordinate",
+            ManyMethod::Separator => "separator",
+            ManyMethod::SmallHull => "small_hull",
+            ManyMethod::Qhull => "qhull",
+        }
+    }
+}
+
+/// One grasp decided by [`check_many_labelled`]: its `Q` when force-closure, and what decided.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ManyCheck {
+    /// `Q` of a force-closure grasp, `None` for the others.
+    pub quality: Option<Real>,
+    /// What decided the grasp.
+    pub method: ManyMethod,
+}
+
 /// The hull test of many grasps at once (global indices into `Ω`, each as [`check_grasp`] takes
 /// it), on up to `threads` threads: `Q` of each force-closure grasp, `None` for the others. The
-/// verdict is [`check_grasp`]'s hull verdict; `Q` is its hull's to a relative `1e-9`. One build of
-/// the small hull ([`quick_closure`]) decides what it can: a grasp it shows not force-closure, as
-/// the hull would, and a force-closure grasp it serves (2–12 dimensions, at most 64 rows, in
-/// general position, the origin clear of every facet's hyperplane), whose facets are Qhull's to
-/// round-off; Qhull decides the rest. Each grasp is decided on its own, so the answer does not
-/// depend on `threads`.
-pub fn check_many(
-    table: &WrenchTable,
+/// verdict is [`check_grasp`]'s hull verdict; `Q` is its hull's to a relative `1e-9`
+/// ([`check_many_labelled`] says how each grasp was decided). The answer does not depend on
+/// `threads`.
+pub fn check_many<W: ContactWrenches + ?Sized>(
+    table: &W,
     grasps: &[Vec<usize>],
     closure: &ClosureSettings,
     threads: usize,
 ) -> Vec<Option<Real>> {
-    let one = |g: &Vec<usize>| {
-        let w = table.grasp_primitives(g);
-        match quick_closure(Wrenches::new(&w, table.dim()), closure) {
-            QuickClosure::NotForceClosure => None,
-            QuickClosure::ForceClosure(q) => Some(q),
-            _ => {
-                let h = hull_analysis(Wrenches::new(&w, table.dim()), closure);
-                h.quality.filter(|_| h.verdict.is_force_closure())
-            }
-        }
+    check_many_labelled(table, grasps, closure, threads)
+        .into_iter()
+        .map(|c| c.quality)
+        .collect()
+}
+
+/// [`check_many`], with what decided each grasp. In this order, the first that answers:
+///
+/// - a coordinate with no negative or no positive entry ([`ManyMethod::Coordinate`]);
+/// - a direction `u` that refuted an earlier grasp of the same thread, with
+///   `u · w_i < −1e-9·scale` for every row ([`ManyMethod::Separator`]): the origin is then
+///   outside the hull by more than round-off, so every hull of the rows says "not force-closure";
+/// - the small hull, built once ([`ManyMethod::SmallHull`]): not force-closure when its `Q` is
+///   below the hull test's threshold by more than round-off, force-closure with its `Q` where it
+///   serves the rows (2–12 dimensions, at most 64 rows, in general position, no facet's
+///   hyperplane within `1e-9` of the origin, `Q` clear of the threshold), whose facets are
+///   Qhull's to round-off;
+/// - Qhull ([`ManyMethod::Qhull`]).
+///
+/// The closest facet of each hull that shows a grasp not force-closure, with the origin beyond it
+/// by more than the separators' margin, becomes a direction to try on the grasps after it. The
+/// quality of every grasp is independent of the order and of `threads` (a separator only answers
+/// where every hull would say "not force-closure"); the label may not be, since each thread
+/// learns its own directions.
+pub fn check_many_labelled<W: ContactWrenches + ?Sized>(
+    table: &W,
+    grasps: &[Vec<usize>],
+    closure: &ClosureSettings,
+    threads: usize,
+) -> Vec<ManyCheck> {
+    let run = |part: &[Vec<usize>]| {
+        let mut decider = ManyDecider::new(table, closure);
+        part.iter().map(|g| decider.decide(g)).collect::<Vec<_>>()
     };
     let threads = threads.clamp(1, grasps.len().div_ceil(MANY_PER_THREAD).max(1));
     if threads == 1 {
-        return grasps.iter().map(one).collect();
+        return run(grasps);
     }
     let chunk = grasps.len().div_ceil(threads);
     std::thread::scope(|s| {
         let handles: Vec<_> = grasps
             .chunks(chunk)
-            .map(|part| s.spawn(move || part.iter().map(one).collect::<Vec<_>>()))
+            .map(|part| s.spawn(move || run(part)))
             .collect();
         handles
             .into_iter()
@@ -218,6 +281,90 @@ pub fn check_many(
                 Err(panic) => std::panic::resume_unwind(panic),
             })
             .collect()
+    })
+}
+
+/// One thread's state in [`check_many_labelled`]: the rows' buffer and the directions learnt.
+struct ManyDecider<'a, W: ?Sized> {
+    table: &'a W,
+    closure: &'a ClosureSettings,
+    rows: Vec<Real>,
+    separators: Separators,
+}
+
+impl<'a, W: ContactWrenches + ?Sized> ManyDecider<'a, W> {
+    fn new(table: &'a W, closure: &'a ClosureSettings) -> Self {
+        ManyDecider {
+            table,
+            closure,
+            rows: Vec::new(),
+            separators: Separators::new(table.dim(), MANY_SEPARATORS),
+        }
+    }
+
+    fn decide(&mut self, grasp: &[usize]) -> ManyCheck {
+        let d = self.table.dim();
+        self.table.grasp_primitives_into(grasp, &mut self.rows);
+        let w = Wrenches::new(&self.rows, d);
+        let scale = wrench_scale(&self.rows);
+        let not = |method| ManyCheck {
+            quality: None,
+            method,
+        };
+        if one_signed_coordinate(w) {
+            return not(ManyMethod::Coordinate);
+        }
+        let limit = (self.closure.tolerance() - SEPARATION) * scale;
+        if self.separators.separate(w, limit) || self.separators.find(w, limit) {
+            return not(ManyMethod::Separator);
+        }
+        if let Some(h) = small_hull_steering(w, self.closure) {
+            if let Some(q) = h.quality {
+                if q < limit {
+                    if let Some(k) = h.closest {
+                        self.separators.keep(h.normal(k));
+                    }
+                    return not(ManyMethod::SmallHull);
+                }
+                if clearly_force_closure(&h, &self.rows, self.closure) {
+                    return ManyCheck {
+                        quality: Some(q),
+                        method: ManyMethod::SmallHull,
+                    };
+                }
+            }
+        }
+        let h = hull_analysis(w, self.closure);
+        let fc = h.verdict.is_force_closure();
+        if !fc {
+            if let Some(f) = h.closest.and_then(|k| h.facets.get(k)) {
+                self.separators.keep(&f.normal);
+            }
+        }
+        ManyCheck {
+            quality: h.quality.filter(|_| fc),
+            method: ManyMethod::Qhull,
+        }
+    }
+}
+
+/// Whether some coordinate of the rows has no negative or no positive entry: the origin is then
+/// not inside their hull (on its boundary at best), which is not force-closure.
+fn one_signed_coordinate(w: Wrenches<'_>) -> bool {
+    let Wrenches { rows, dim: d } = w;
+    if rows.is_empty() {
+        return false;
+    }
+    (0..d).any(|k| {
+        let (mut pos, mut neg) = (false, false);
+        for row in rows.chunks_exact(d) {
+            pos |= row[k] > 0.0;
+            neg |= row[k] < 0.0;
+            if pos && neg {
+                return false;
+            }
+        }
+        true
     })
 }
 

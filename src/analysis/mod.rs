@@ -9,8 +9,8 @@ mod settings;
 mod spatial;
 
 pub use check::{
-    check_grasp, check_many, contacts_too_close, parse_contact, parse_grasp, ContactError,
-    GraspCheck,
+    check_grasp, check_many, check_many_labelled, contacts_too_close, parse_contact, parse_grasp,
+    ContactError, GraspCheck, ManyCheck, ManyMethod,
 };
 pub(crate) use pipeline::analyze_shared;
 pub use pipeline::{

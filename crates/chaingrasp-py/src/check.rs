@@ -204,7 +204,13 @@ impl Check {
 /// number) or a `Contact`.
 fn contact_text(item: &Bound<'_, PyAny>, name: &str) -> Result<String, Failure> {
     if let Ok(s) = item.cast::<PyString>() {
-        return Ok(s.to_string());
+        // The UTF-8 text as it is, without the formatting machinery `to_string` goes through
+        // (visible in `check_many`'s profile on 10^4 grasps); text that is not valid UTF-8 (lone
+        // surrogates) still gets the lossy copy, and the message that names no such body.
+        return Ok(s
+            .to_cow()
+            .map(|t| t.into_owned())
+            .unwrap_or_else(|_| s.to_string()));
     }
     if let Ok(c) = item.cast::<Contact>() {
         let c = c.get();
@@ -356,10 +362,13 @@ pub fn check<'py>(
 /// `(body, index)` or `Contact`). Returns a dict of two numpy arrays, one entry per grasp:
 /// `force_closure` (bool) and `quality` (float64, Q when force-closure, NaN otherwise), what
 /// `check(model, grasps[i])` gives as `hull_force_closure` and `quality` (`check` has the rest:
-/// the hull's facets and rank, and the LP side). A grasp shown not force-closure without Qhull
-/// (as `check` shows it) gets no hull, and a force-closure grasp the small hull serves (up to
-/// 8 dimensions and 32 wrenches, in general position) gets its Q, which is Qhull's to a relative
-/// 1e-9 (`check` keeps Qhull's, bit for bit).
+/// the hull's facets and rank, and the LP side). A grasp shown not force-closure without a hull
+/// gets none: a coordinate of its wrenches with one sign, or a direction with every wrench below
+/// the hull test's threshold along it (one that refuted an earlier grasp, or one the simplex
+/// method finds), which proves Qhull's verdict "not force-closure" too. A force-closure grasp the
+/// small hull serves (2 to 12 dimensions, at most 64 wrenches, in general position) gets its Q,
+/// which is Qhull's to a relative 1e-9 (`check` keeps Qhull's, bit for bit). The answers do not
+/// depend on `jobs`.
 /// `mu` and `torque_scale` as for `check` (one wrench table serves every grasp). `jobs`: worker
 /// threads (default: all cores).
 #[pyfunction]
@@ -428,7 +437,8 @@ pub fn check_many<'py>(
 }
 
 /// `Q` of every force-closure grasp (None for the others), over `jobs` threads: the library's
-/// `check_many` (the small hull's answer where it serves, Qhull's elsewhere).
+/// `check_many` (refutations without a hull, the small hull's answer where it serves, Qhull's
+/// elsewhere).
 fn decide_all(stage: &Stage, grasps: &[Vec<usize>], jobs: usize) -> Vec<Option<f64>> {
     let table = &stage.cell.borrow_dependent().table;
     chaingrasp::analysis::check_many(table, grasps, stage.settings.search().closure(), jobs)

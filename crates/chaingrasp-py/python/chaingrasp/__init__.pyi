@@ -599,8 +599,10 @@ def check_many(
     jobs: Optional[int] = None,
 ) -> Dict[str, Union[_Bools, _Floats]]:
     """The hull test of many grasps at once, on worker threads: force_closure and quality (NaN
-    when not FC) arrays, one entry per grasp, as check's hull_force_closure and quality. mu and
-    torque_scale as for check; jobs: worker threads (default: all cores)."""
+    when not FC) arrays, one entry per grasp, as check's hull_force_closure and quality (Q from
+    the small hull where it serves, check's to a relative 1e-9; grasps refuted without a hull
+    where a separating direction proves the hull's verdict). mu and torque_scale as for check;
+    jobs: worker threads (default: all cores); the answers do not depend on it."""
 
 def run_experiment(
     path: _Path,
