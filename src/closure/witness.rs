@@ -286,7 +286,9 @@ mod tests {
     /// in the torques of joints it is not beyond (which puts the origin on facets).
     fn rows(d: usize, m: usize, seed: u64, shift: Real, zeros: bool) -> Vec<Real> {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let centre: Vec<Real> = (0..d).map(|_| shift * rng.random_range(-1.0..1.0)).collect();
+        let centre: Vec<Real> = (0..d)
+            .map(|_| shift * rng.random_range(-1.0..1.0))
+            .collect();
         let mut w = Vec::with_capacity(m * d);
         for i in 0..m {
             for (k, c) in centre.iter().enumerate() {
@@ -347,7 +349,8 @@ mod tests {
     #[test]
     fn separators_refute_what_lies_beyond_a_hyperplane_and_nothing_around_the_origin() {
         let settings = ClosureSettings::default();
-        let limit = |w: &[Real]| (settings.tolerance() - SEPARATION) * super::super::wrench_scale(w);
+        let limit =
+            |w: &[Real]| (settings.tolerance() - SEPARATION) * super::super::wrench_scale(w);
         let (square, d, _) = square();
         let (beyond, _) = shifted((square.clone(), d, 1.0), 3.0);
         let mut s = Separators::new(d, 2);

@@ -123,7 +123,11 @@ fn labelled_against_qhull<W: ContactWrenches>(
     let two = check_many_labelled(table, grasps, &closure, 2);
     let quality = |c: &[ManyCheck]| c.iter().map(|c| c.quality).collect::<Vec<_>>();
     assert_eq!(quality(&one), quality(&two), "{what}: 1 and 2 threads");
-    assert_eq!(quality(&one), check_many(table, grasps, &closure, 2), "{what}");
+    assert_eq!(
+        quality(&one),
+        check_many(table, grasps, &closure, 2),
+        "{what}"
+    );
     let mut methods = BTreeMap::new();
     let mut fc = 0;
     for (k, (g, c)) in grasps.iter().zip(&one).enumerate() {
