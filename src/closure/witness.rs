@@ -222,10 +222,7 @@ fn farkas_direction(w: Wrenches<'_>, t: &mut Vec<Real>, out: &mut Vec<Real>) -> 
     let mut basis: Vec<usize> = (m..m + r).collect();
     let eps = 1e-11 * super::wrench_scale(rows).max(1.0);
     let mut pivots = 0;
-    loop {
-        let Some(enter) = (0..m).find(|&c| t[r * width + c] < -eps) else {
-            break;
-        };
+    while let Some(enter) = (0..m).find(|&c| t[r * width + c] < -eps) {
         let mut leave: Option<usize> = None;
         for k in 0..r {
             let a = t[k * width + enter];
