@@ -19,6 +19,12 @@
 //! perturbation), or more rows, dimensions or facets than it is meant for. When it answers, the
 //! answer is the one [`hull_analysis`] gives, facet for facet (normals and offsets to rounding),
 //! in another facet order; the unit tests and `examples/small_hull.rs` compare the two.
+//!
+//! The region search's grown bases keep their hull built and insert each new row into it
+//! (`GrowingHull`), as the build inserts every row after its simplex, with every check of a
+//! build from scratch; a row that raises the largest coordinate rebuilds from scratch (the
+//! tolerances are relative to it), and a failed check falls back to a build from scratch, then
+//! to Qhull, so a grown hull is the hull built from scratch of the same rows.
 
 use super::flat::FlatHull;
 use super::hull::{hull_analysis, HullAnalysis};
