@@ -473,8 +473,7 @@ fn apply_objective<S, W>(
     (boundary, table): (&S, &W),
     search: &mut SearchOutcome,
     settings: &AnalysisSettings,
-    (floor, floor_starts): (Real, Option<&FloorStarts>),
-    climbed: Option<[Vec<usize>; 2]>,
+    (floor, region_starts): (Real, Option<&RegionStarts>),
     observe: &mut dyn FnMut(Progress),
 ) -> ObjectiveOutcome
 where
@@ -503,21 +502,14 @@ where
             let rs = settings
                 .region_search
                 .around(floor, settings.candidates_for(table.dim()));
-            let mut starts = climbed
-                .unwrap_or_else(|| {
-                    search_starts(
-                        table,
-                        boundary,
-                        &search.grasp,
-                        &search.hull,
-                        settings.search.seed,
-                        closure,
-                    )
-                })
-                .to_vec();
+            // `floor_and_climb` gives them for every FC grasp under this objective.
+            let Some((floor_starts, climbed)) = region_starts else {
+                return out;
+            };
+            let mut starts = climbed.to_vec();
             // The fixed seeds' grasps, at least half of which reach a ratio floor of `R ≤ 1`,
             // so that the search runs from the same grasps whatever the seed.
-            for g in floor_starts.iter().flat_map(|f| f.grasps()) {
+            for g in floor_starts.grasps() {
                 if !starts.iter().any(|s| s == g) {
                     starts.push(g.to_vec());
                 }
@@ -840,6 +832,9 @@ fn show_qhull<W: ContactWrenches>(
         .or_else(|| (search.initial == search.grasp).then(|| search.hull.clone()))
 }
 
+/// The region search's fixed-seed runs of Algorithm 1 and its climbed start.
+type RegionStarts = (FloorStarts, [Vec<usize>; 2]);
+
 /// The region search's fixed-seed runs of Algorithm 1 ([`FloorStarts`]) and its climbed start
 /// ([`search_starts`]), for the default objective on an FC grasp (else neither). The climbed
 /// start depends only on Algorithm 1's grasp, so with more than one thread it is climbed beside
@@ -850,13 +845,13 @@ fn floor_and_climb<S, W>(
     search: &SearchOutcome,
     search_settings: &SearchSettings,
     settings: &AnalysisSettings,
-) -> (Option<FloorStarts>, Option<[Vec<usize>; 2]>)
+) -> Option<RegionStarts>
 where
     S: ContactSurface + ?Sized,
     W: ContactWrenches,
 {
     if settings.objective != Objective::Regions || !search.found {
-        return (None, None);
+        return None;
     }
     let threads = settings.region_search.threads();
     let climb = || {
@@ -891,7 +886,7 @@ where
     } else {
         (floor(), climb())
     };
-    (Some(floor_starts), Some(climbed))
+    Some((floor_starts, climbed))
 }
 
 /// The stages after [`prepare`] on `p`, timed from `t0`.
@@ -932,7 +927,7 @@ where
     let t_shown = Instant::now();
     // The region search's floor and starts come from fixed seeds; the other objectives keep the
     // paper's floor, `R·Q` of the grasp they start from.
-    let (floor_starts, climbed) = floor_and_climb(
+    let region_starts = floor_and_climb(
         (boundary, table),
         &plan,
         &search,
@@ -942,7 +937,7 @@ where
     let (floor, floor_base) = match (settings.floor, search.force_closure()) {
         (QualityFloor::Absolute(q), _) => (Some(q), None),
         (QualityFloor::Ratio(r), Some(found)) => {
-            match floor_starts.as_ref().and_then(FloorStarts::median) {
+            match region_starts.as_ref().and_then(|(f, _)| f.median()) {
                 Some(m) => (Some(r * m), Some(FloorBase::StartsMedian)),
                 None => (Some(r * found.quality), Some(FloorBase::Algorithm1)),
             }
@@ -955,8 +950,7 @@ where
             (boundary, table),
             &mut search,
             settings,
-            (floor, floor_starts.as_ref()),
-            climbed,
+            (floor, region_starts.as_ref()),
             observe,
         ),
         _ => ObjectiveOutcome::default(),
@@ -1001,7 +995,7 @@ where
         algorithm1_quality,
         floor: settings.floor,
         floor_base,
-        floor_starts,
+        floor_starts: region_starts.map(|(f, _)| f),
         regions,
         certified,
         region_basis,
