@@ -8,7 +8,8 @@ For each model: 1,000 random grasps (on the bodies of the analysis's contacts, a
 same process: a loop of `chaingrasp.check`, a loop of `scipy.spatial.ConvexHull` on each grasp's
 primitive wrenches (`Check.wrenches`, taken beforehand) with its quality read off the facet
 offsets, and then 10,000 grasps by `check_many` (all cores, then one thread: `jobs=1`) against a
-loop of `check`. Prints the best of three repeats of each (one for the loop of 10,000).
+loop of `check`. Prints the best of three repeats of each: a shared machine's noise only ever
+adds time, and the loop of 10,000 once varied by a third from one run to the next.
 """
 
 import sys
@@ -70,7 +71,7 @@ def main(paths):
         t_check = best(lambda: [chaingrasp.check(model, g) for g in grasps])
         t_scipy = best(lambda: [scipy_quality(w) for w in wrenches])
         many = random_grasps(model, bodies, 10_000, rng)
-        t_loop = best(lambda: [chaingrasp.check(model, g) for g in many], repeats=1)
+        t_loop = best(lambda: [chaingrasp.check(model, g) for g in many])
         t_many = best(lambda: chaingrasp.check_many(model, many))
         t_one = best(lambda: chaingrasp.check_many(model, many, jobs=1))
         fc = chaingrasp.check_many(model, many)["force_closure"].mean()

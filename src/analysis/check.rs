@@ -261,8 +261,8 @@ pub fn check_many_labelled<W: ContactWrenches + ?Sized>(
     threads: usize,
 ) -> Vec<ManyCheck> {
     let run = |part: &[Vec<usize>]| {
-        let mut decider = ManyDecider::new(table, closure);
-        part.iter().map(|g| decider.decide(g)).collect::<Vec<_>>()
+        let mut checker = ManyChecker::new(table, closure);
+        part.iter().map(|g| checker.check(g)).collect::<Vec<_>>()
     };
     let threads = threads.clamp(1, grasps.len().div_ceil(MANY_PER_THREAD).max(1));
     if threads == 1 {
@@ -284,17 +284,21 @@ pub fn check_many_labelled<W: ContactWrenches + ?Sized>(
     })
 }
 
-/// One thread's state in [`check_many_labelled`]: the rows' buffer and the directions learnt.
-struct ManyDecider<'a, W: ?Sized> {
+/// One thread's state in [`check_many_labelled`]: the rows' buffer and the directions learnt,
+/// for callers that feed grasps as they come (the Python binding converts a chunk of grasps while
+/// the threads decide the chunks before it). [`ManyChecker::check`] decides a grasp as
+/// [`check_many_labelled`] does; its `Q` does not depend on the grasps checked before.
+pub struct ManyChecker<'a, W: ?Sized> {
     table: &'a W,
     closure: &'a ClosureSettings,
     rows: Vec<Real>,
     separators: Separators,
 }
 
-impl<'a, W: ContactWrenches + ?Sized> ManyDecider<'a, W> {
-    fn new(table: &'a W, closure: &'a ClosureSettings) -> Self {
-        ManyDecider {
+impl<'a, W: ContactWrenches + ?Sized> ManyChecker<'a, W> {
+    /// A checker of grasps of `table` under `closure`, with no direction learnt yet.
+    pub fn new(table: &'a W, closure: &'a ClosureSettings) -> Self {
+        ManyChecker {
             table,
             closure,
             rows: Vec::new(),
@@ -302,7 +306,8 @@ impl<'a, W: ContactWrenches + ?Sized> ManyDecider<'a, W> {
         }
     }
 
-    fn decide(&mut self, grasp: &[usize]) -> ManyCheck {
+    /// Decides one grasp (global indices into `Ω`), learning from it for the next.
+    pub fn check(&mut self, grasp: &[usize]) -> ManyCheck {
         let d = self.table.dim();
         self.table.grasp_primitives_into(grasp, &mut self.rows);
         let w = Wrenches::new(&self.rows, d);

@@ -10,7 +10,7 @@ mod spatial;
 
 pub use check::{
     check_grasp, check_many, check_many_labelled, contacts_too_close, parse_contact, parse_grasp,
-    ContactError, GraspCheck, ManyCheck, ManyMethod,
+    ContactError, GraspCheck, ManyCheck, ManyChecker, ManyMethod,
 };
 pub(crate) use pipeline::analyze_shared;
 pub use pipeline::{

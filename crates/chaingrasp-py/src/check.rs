@@ -3,7 +3,8 @@
 
 use crate::analysis::{contacts as contact_list, Contact};
 use crate::model::{model_arg, Model, PreparedCell, Stage, TableKey};
-use crate::{options, work, Failure};
+use crate::{options, panic_message, work, Failure};
+use chaingrasp::analysis::ManyChecker;
 use chaingrasp::closure::clearly_not_force_closure;
 use chaingrasp::closure::{hull_analysis, lp_analysis, ClosureSettings, Wrenches};
 use chaingrasp::report;
@@ -12,8 +13,10 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyDeprecationWarning;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString, PyTuple};
-use std::sync::{Arc, OnceLock};
+use pyo3::types::{PyDict, PyList, PyString, PyTuple};
+use std::borrow::Cow;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc, Mutex, OnceLock};
 
 /// The verdicts on one given grasp: the hull test and the LP test side by side. The fields carry
 /// the names of `chaingrasp check --json`'s report (`to_json()`). Force closure and `Q` are
@@ -200,71 +203,108 @@ impl Check {
     }
 }
 
-/// One contact as `BODY:INDEX` text: from that text, a `(body, index)` pair (body name or
-/// number) or a `Contact`.
-fn contact_text(item: &Bound<'_, PyAny>, name: &str) -> Result<String, Failure> {
+/// One contact as `BODY:INDEX` text: from that text (borrowed, not copied), a `(body, index)`
+/// pair (body name or number) or a `Contact`. `name` says where the contact sits in the
+/// arguments; it is formatted only for a message, since `check_many` converts 10^4 grasps at a
+/// time and formatting every contact's name showed in its profile.
+fn contact_text<'a>(
+    item: &'a Bound<'_, PyAny>,
+    name: &dyn Fn() -> String,
+) -> Result<Cow<'a, str>, Failure> {
     if let Ok(s) = item.cast::<PyString>() {
-        // The UTF-8 text as it is, without the formatting machinery `to_string` goes through
-        // (visible in `check_many`'s profile on 10^4 grasps); text that is not valid UTF-8 (lone
+        // The UTF-8 text Python caches in the object; text that is not valid UTF-8 (lone
         // surrogates) still gets the lossy copy, and the message that names no such body.
         return Ok(s
-            .to_cow()
-            .map(|t| t.into_owned())
-            .unwrap_or_else(|_| s.to_string()));
+            .to_str()
+            .map(Cow::Borrowed)
+            .unwrap_or_else(|_| Cow::Owned(s.to_string())));
     }
     if let Ok(c) = item.cast::<Contact>() {
         let c = c.get();
-        return Ok(format!("{}:{}", c.body_name(), c.local_index()));
+        return Ok(Cow::Owned(format!("{}:{}", c.body_name(), c.local_index())));
     }
     if let Ok(t) = item.cast::<PyTuple>() {
         if t.len() == 2 {
             let (body, index) = (t.get_item(0)?, t.get_item(1)?);
             let body = match body.cast::<PyString>() {
                 Ok(s) => s.to_string(),
-                Err(_) => options::integer(&body, &format!("{name} body"))?.to_string(),
+                Err(_) => options::integer(&body, &format!("{} body", name()))?.to_string(),
             };
-            let index = options::integer(&index, &format!("{name} index"))?;
-            return Ok(format!("{body}:{index}"));
+            let index = options::integer(&index, &format!("{} index", name()))?;
+            return Ok(Cow::Owned(format!("{body}:{index}")));
         }
     }
     Err(Failure::settings_type(format!(
-        "{name}: expected 'BODY:INDEX', (body, index) or a Contact, got {}",
+        "{}: expected 'BODY:INDEX', (body, index) or a Contact, got {}",
+        name(),
         options::described(item)
     )))
 }
 
-/// A grasp's contacts as text, each checked for its form; empty or not a list raises.
-fn grasp_texts(value: &Bound<'_, PyAny>, name: &str) -> Result<Vec<String>, Failure> {
+/// A grasp's contacts as Python objects, checked to be a non-empty list that is not a string.
+fn grasp_items<'py>(
+    value: &Bound<'py, PyAny>,
+    name: &dyn Fn() -> String,
+) -> Result<Vec<Bound<'py, PyAny>>, Failure> {
     let what = "a list of contacts ('BODY:INDEX', (body, index) or Contact)";
     if value.is_instance_of::<PyString>() {
         return Err(Failure::settings_type(format!(
-            "{name}: expected {what}, got {}; wrap one contact in a list",
+            "{}: expected {what}, got {}; wrap one contact in a list",
+            name(),
             options::described(value)
         )));
     }
-    let items: Vec<Bound<'_, PyAny>> = match value.try_iter() {
-        Ok(it) => it.collect::<PyResult<_>>()?,
-        Err(_) => {
-            return Err(Failure::settings_type(format!(
-                "{name}: expected {what}, got {}",
-                options::described(value)
-            )))
+    // A list or a tuple is read directly: a general iterator asks Python for its length hint
+    // (`operator.length_hint`, a call), which showed in `check_many`'s profile.
+    let items: Vec<Bound<'py, PyAny>> = if let Ok(l) = value.cast::<PyList>() {
+        l.iter().collect()
+    } else if let Ok(t) = value.cast::<PyTuple>() {
+        t.iter().collect()
+    } else {
+        match value.try_iter() {
+            Ok(it) => it.collect::<PyResult<_>>()?,
+            Err(_) => {
+                return Err(Failure::settings_type(format!(
+                    "{}: expected {what}, got {}",
+                    name(),
+                    options::described(value)
+                )))
+            }
         }
     };
     if items.is_empty() {
         return Err(Failure::settings(format!(
-            "{name}: an empty grasp: give at least one contact"
+            "{}: an empty grasp: give at least one contact",
+            name()
         )));
     }
+    Ok(items)
+}
+
+/// The texts of a grasp's contacts, each checked for its form; empty or not a list raises.
+fn item_texts<'a>(
+    items: &'a [Bound<'_, PyAny>],
+    name: &dyn Fn() -> String,
+) -> Result<Vec<Cow<'a, str>>, Failure> {
     items
         .iter()
         .enumerate()
-        .map(|(k, item)| contact_text(item, &format!("{name}[{k}]")))
+        .map(|(k, item)| contact_text(item, &|| format!("{}[{k}]", name())))
         .collect()
 }
 
+/// A grasp's contacts as owned text, each checked for its form; empty or not a list raises.
+fn grasp_texts(value: &Bound<'_, PyAny>, name: &str) -> Result<Vec<String>, Failure> {
+    let name = || name.to_string();
+    let items = grasp_items(value, &name)?;
+    Ok(item_texts(&items, &name)?
+        .into_iter()
+        .map(Cow::into_owned)
+        .collect())
+}
+
 /// The global indices of a grasp written as text, with the command line's messages.
-fn parse_grasp(cell: &PreparedCell, texts: &[String]) -> Result<Vec<usize>, Failure> {
+fn parse_grasp<S: AsRef<str>>(cell: &PreparedCell, texts: &[S]) -> Result<Vec<usize>, Failure> {
     let p = cell.borrow_dependent();
     chaingrasp::analysis::parse_grasp(p.posed.model(), &p.boundary, texts)
         .map_err(|e| Failure::settings(format!("contact {e}")))
@@ -396,6 +436,8 @@ pub fn check_many<'py>(
             options::described(grasps)
         ))
         .into());
+    } else if let Ok(l) = grasps.cast::<PyList>() {
+        l.iter().collect()
     } else {
         match grasps.try_iter() {
             Ok(it) => it.collect::<PyResult<_>>()?,
@@ -408,26 +450,9 @@ pub fn check_many<'py>(
             }
         }
     };
-    let texts: Vec<Vec<String>> = list
-        .iter()
-        .enumerate()
-        .map(|(k, g)| grasp_texts(g, &format!("grasps[{k}]")))
-        .collect::<Result<_, _>>()?;
     let (key, adjust) = table_options(mu.as_ref(), torque_scale.as_ref())?;
-    let qualities = work(py, || {
-        let stage = m.stage(key, adjust)?;
-        let parsed: Vec<Vec<usize>> = texts
-            .iter()
-            .enumerate()
-            .map(|(k, t)| {
-                parse_grasp(&stage.cell, t).map_err(|e| match e {
-                    Failure::Settings(s) => Failure::Settings(format!("grasps[{k}]: {s}")),
-                    e => e,
-                })
-            })
-            .collect::<Result<_, _>>()?;
-        Ok(decide_all(&stage, &parsed, jobs))
-    })?;
+    let stage = work(py, || m.stage(key, adjust))?;
+    let qualities = convert_and_decide(py, &stage, &list, jobs)?;
     let fc: Vec<bool> = qualities.iter().map(Option::is_some).collect();
     let quality: Vec<f64> = qualities.iter().map(|q| q.unwrap_or(f64::NAN)).collect();
     let d = PyDict::new(py);
@@ -436,10 +461,121 @@ pub fn check_many<'py>(
     Ok(d)
 }
 
-/// `Q` of every force-closure grasp (None for the others), over `jobs` threads: the library's
-/// `check_many` (refutations without a hull, the small hull's answer where it serves, Qhull's
-/// elsewhere).
-fn decide_all(stage: &Stage, grasps: &[Vec<usize>], jobs: usize) -> Vec<Option<f64>> {
-    let table = &stage.cell.borrow_dependent().table;
-    chaingrasp::analysis::check_many(table, grasps, stage.settings.search().closure(), jobs)
+/// Grasps converted and parsed before they go to a deciding thread.
+const CHUNK: usize = 256;
+
+/// `Q` of every force-closure grasp (None for the others), decided as the library's
+/// `check_many` decides them (refutations without a hull, the small hull's answer where it
+/// serves, Qhull's elsewhere), on `jobs` threads.
+///
+/// This thread converts and parses the grasps, with the interpreter held, a chunk at a time,
+/// while `jobs - 1` threads decide the chunks already parsed; then it releases the interpreter
+/// and decides what is left beside them. The conversion is about a third of the call on 4-D
+/// models, so it runs beside the hulls instead of before them. A grasp's `Q` does not depend on
+/// which thread decided it, nor on the grasps that thread decided before.
+fn convert_and_decide(
+    py: Python<'_>,
+    stage: &Stage,
+    list: &[Bound<'_, PyAny>],
+    jobs: usize,
+) -> PyResult<Vec<Option<f64>>> {
+    let p = stage.cell.borrow_dependent();
+    let (table, closure) = (&p.table, stage.settings.search().closure());
+    let helpers = (jobs - 1).min(list.len().div_ceil(CHUNK).saturating_sub(1));
+    let (send, receive) = mpsc::channel::<(usize, Vec<Vec<usize>>)>();
+    let receive = Mutex::new(receive);
+    let failed = AtomicBool::new(false);
+    let decide = || {
+        let mut checker = ManyChecker::new(table, closure);
+        let mut out = Vec::new();
+        loop {
+            // The lock is let go before the chunk is decided (a guard in a `while let`
+            // scrutinee would live through the loop's body and serialize the threads).
+            let next = receive.lock().unwrap_or_else(|e| e.into_inner()).recv();
+            let Ok((start, chunk)) = next else { break };
+            if failed.load(Ordering::Relaxed) {
+                break;
+            }
+            let q: Vec<Option<f64>> = chunk.iter().map(|g| checker.check(g).quality).collect();
+            out.push((start, q));
+        }
+        out
+    };
+    let (converted, parts) = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..helpers).map(|_| s.spawn(decide)).collect();
+        let converted = send_parsed(list, &stage.cell, &send);
+        drop(send);
+        if converted.is_err() {
+            failed.store(true, Ordering::Relaxed);
+        }
+        let mut parts = work(py, || Ok(decide()));
+        for w in workers {
+            match (w.join(), &mut parts) {
+                (Ok(part), Ok(all)) => all.extend(part),
+                (Err(panic), _) => parts = Err(Failure::Internal(panic_message(&*panic)).into()),
+                (Ok(_), Err(_)) => {}
+            }
+        }
+        (converted, parts)
+    });
+    converted?;
+    let mut qualities = vec![None; list.len()];
+    for (start, q) in parts? {
+        qualities[start..start + q.len()].copy_from_slice(&q);
+    }
+    Ok(qualities)
+}
+
+/// Parses the grasps in order and sends them in chunks of [`CHUNK`], each with the index of its
+/// first grasp; stops at the first grasp in error, with its message.
+fn send_parsed(
+    list: &[Bound<'_, PyAny>],
+    cell: &PreparedCell,
+    send: &mpsc::Sender<(usize, Vec<Vec<usize>>)>,
+) -> Result<(), Failure> {
+    let mut start = 0;
+    let mut chunk = Vec::with_capacity(CHUNK);
+    for (k, g) in list.iter().enumerate() {
+        chunk.push(parse_listed(g, cell).map_or_else(|| parse_named(g, cell, k), Ok)?);
+        if chunk.len() == CHUNK {
+            // A receiver gone means every thread stopped early: nothing to send to.
+            let _ = send.send((
+                start,
+                std::mem::replace(&mut chunk, Vec::with_capacity(CHUNK)),
+            ));
+            start = k + 1;
+        }
+    }
+    if !chunk.is_empty() {
+        let _ = send.send((start, chunk));
+    }
+    Ok(())
+}
+
+/// The common case without a message: a list of `"BODY:INDEX"` strings that all parse, no point
+/// twice. Anything else (`None`) goes to [`parse_named`], which gives the message.
+fn parse_listed(g: &Bound<'_, PyAny>, cell: &PreparedCell) -> Option<Vec<usize>> {
+    let l = g.cast::<PyList>().ok()?;
+    let p = cell.borrow_dependent();
+    let mut grasp = Vec::with_capacity(l.len());
+    for item in l.iter() {
+        let text = item.cast::<PyString>().ok()?.to_str().ok()?;
+        let i = chaingrasp::analysis::parse_contact(p.posed.model(), &p.boundary, text).ok()?;
+        if grasp.contains(&i) {
+            return None;
+        }
+        grasp.push(i);
+    }
+    (!grasp.is_empty()).then_some(grasp)
+}
+
+/// Grasp `k` converted and parsed with `check`'s forms and messages, each naming `grasps[k]`.
+fn parse_named(g: &Bound<'_, PyAny>, cell: &PreparedCell, k: usize) -> Result<Vec<usize>, Failure> {
+    let name = || format!("grasps[{k}]");
+    let items = grasp_items(g, &name)?;
+    let texts = item_texts(&items, &name)?;
+    parse_grasp(cell, &texts).map_err(|e| match e {
+        Failure::Settings(s) => Failure::Settings(format!("{}: {s}", name())),
+        e => e,
+    })
 }

@@ -211,16 +211,20 @@ pub(crate) fn work<T: Send>(
     f: impl FnOnce() -> Result<T, Failure> + Send,
 ) -> PyResult<T> {
     py.detach(|| {
-        std::panic::catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            Err(Failure::Internal(format!("internal error (a bug): {what}")))
-        })
+        std::panic::catch_unwind(AssertUnwindSafe(f))
+            .unwrap_or_else(|payload| Err(Failure::Internal(panic_message(&*payload))))
     })
     .map_err(PyErr::from)
+}
+
+/// The message of an `InternalError` raised for a Rust panic with this payload.
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    format!("internal error (a bug): {what}")
 }
 
 /// Panics inside the guarded work with `message`: lets the tests see that a Rust panic reaches

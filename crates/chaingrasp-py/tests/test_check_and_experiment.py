@@ -205,6 +205,43 @@ def test_check_reuses_the_models_table_and_check_many_agrees():
         chaingrasp.check_many(m, [["blade_a:99999", "blade_b:1"]])
 
 
+def test_check_many_in_chunks_on_threads():
+    """check_many parses while its threads decide, a chunk of grasps at a time: many chunks, the
+    forms mixed, give check's answers whatever the thread count, and a grasp in error far down the
+    list is named."""
+    m = chaingrasp.load("models/paper-2link.urdf")
+    sizes = {b: len(m.boundary(b)[0]) for b in m.bodies}
+    rng = np.random.default_rng(11)
+    grasps = []
+    for k in range(1000):
+        picks = [(b, int(i)) for b in m.bodies for i in rng.choice(sizes[b], 2, replace=False)]
+        # Mostly "BODY:INDEX" lists (the quick path), some tuples of pairs and mixed lists.
+        if k % 7 == 3:
+            grasps.append(tuple(picks))
+        elif k % 7 == 5:
+            grasps.append([picks[0], *(f"{b}:{i}" for b, i in picks[1:])])
+        else:
+            grasps.append([f"{b}:{i}" for b, i in picks])
+    answers = [chaingrasp.check_many(m, grasps, jobs=j) for j in (1, 2, 3)]
+    for other in answers[1:]:
+        for key in other:
+            assert np.array_equal(answers[0][key], other[key], equal_nan=True)
+    fc = answers[0]["force_closure"]
+    assert 0 < fc.sum() < len(grasps)
+    for k in range(0, len(grasps), 37):
+        c = chaingrasp.check(m, list(grasps[k]))
+        assert fc[k] == c.hull_force_closure
+        assert (c.quality is None) == np.isnan(answers[0]["quality"][k])
+    bad = list(grasps)
+    first = bad[700][0] if isinstance(bad[700][0], str) else "{}:{}".format(*bad[700][0])
+    bad[700] = [first, first]
+    with pytest.raises(chaingrasp.SettingsError, match=r"grasps\[700\]: contact .*the same point as contact 1"):
+        chaingrasp.check_many(m, bad)
+    bad[700] = ["no_such_body:1"]
+    with pytest.raises(chaingrasp.SettingsError, match=r"grasps\[700\]: contact 'no_such_body:1'"):
+        chaingrasp.check_many(m, bad, jobs=2)
+
+
 def test_checks_shortcut_is_the_hulls_verdict():
     """A grasp decided without its hull (a separating hyperplane) gets the answer its hull gives
     when asked for."""
