@@ -188,16 +188,6 @@ pub(crate) fn small_hull_steering(w: Wrenches<'_>, settings: &ClosureSettings) -
     build_small(wrenches, dim, settings, false)
 }
 
-/// [`small_hull_refusal`], flat (the region search's floor test).
-pub(crate) fn small_hull_refusal_flat(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
-    let Wrenches {
-        rows: wrenches,
-        dim,
-    } = w;
-    build_small(wrenches, dim, settings, false)
-        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(w, settings)))
-}
-
 /// Whether the wrenches (rows of `w`, dimension `dim`) are shown not force-closure without
 /// Qhull, so that [`hull_analysis`] would say "not FC" too: a hyperplane through the origin
 /// separates them ([`super::strictly_separated`]), or this module's hull puts the closest facet

@@ -16,6 +16,9 @@ use crate::math::Real;
 pub(crate) struct Witnesses {
     dirs: Vec<Vec<Real>>,
     cap: usize,
+    /// Scratch of [`Witnesses::find`]'s simplex, and its direction.
+    tableau: Vec<Real>,
+    found: Vec<Real>,
 }
 
 impl Witnesses {
@@ -24,6 +27,8 @@ impl Witnesses {
         Witnesses {
             dirs: Vec::new(),
             cap,
+            tableau: Vec::new(),
+            found: Vec::new(),
         }
     }
 
@@ -43,6 +48,30 @@ impl Witnesses {
             self.dirs.insert(0, u);
         }
         hit.is_some()
+    }
+
+    /// Whether a new direction refutes the rows as [`Witnesses::refute`] does: when the origin is
+    /// outside their hull, Farkas' direction from the simplex method ([`farkas_direction`]),
+    /// checked on the rows themselves (so the pivots' round-off cannot refuse a grasp the hull
+    /// would keep) and kept in front. `false` means "not shown": an origin inside the hull, or on
+    /// its boundary, is never shown here. For rows whose hull is costly (the small hull leaves
+    /// them to Qhull): a few hundred multiplications instead of a hull of thousands of facets.
+    pub(crate) fn find(&mut self, wrenches: Wrenches<'_>, limit: Real) -> bool {
+        let Wrenches { rows: w, dim: d } = wrenches;
+        if d == 0 || w.is_empty() {
+            return false;
+        }
+        let below = limit - 1e-9 * limit.abs();
+        let mut u = std::mem::take(&mut self.found);
+        let shown = farkas_direction(wrenches, &mut self.tableau, &mut u)
+            && normalize(&mut u)
+            && w.chunks_exact(d)
+                .all(|row| u.iter().zip(row).map(|(a, b)| a * b).sum::<Real>() < below);
+        if shown {
+            self.push(&u);
+        }
+        self.found = u;
+        shown
     }
 
     /// Keeps the closest facet's normal of `hull` when its offset is below `limit`.
@@ -325,6 +354,19 @@ mod tests {
             if h.quality.is_some_and(|q| q < -1e-6) {
                 prop_assert!(found, "not refuted with Q = {:?}", h.quality);
             }
+            // The floor test's find: never below a floor the hull clears, always where the origin
+            // is clearly outside, and the direction kept refutes the rows again.
+            let floor = 0.05;
+            let mut wit = Witnesses::new(4);
+            let shown = wit.find(rows, floor);
+            prop_assert!(
+                !(shown && fc && h.quality.is_some_and(|q| q >= floor)),
+                "find refuted a grasp above the floor: {h:?}"
+            );
+            if h.quality.is_some_and(|q| q < -1e-6) {
+                prop_assert!(shown, "Witnesses::find missed Q = {:?}", h.quality);
+            }
+            prop_assert_eq!(shown, shown && wit.refute(rows, floor));
             // Random directions, and the closest facet's normal (which refutes a grasp on the
             // boundary too): only non-force-closure grasps are refuted.
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 1);

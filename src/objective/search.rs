@@ -4,7 +4,7 @@
 use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::closure::Wrenches;
-use crate::closure::{hull_analysis, small_hull_refusal_flat, ClosureVerdict, FlatHull, Witnesses};
+use crate::closure::{hull_analysis, small_hull_steering, ClosureVerdict, FlatHull, Witnesses};
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
 use rand::{Rng, SeedableRng};
@@ -117,10 +117,17 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
         self.counts.hulls += 1;
         // The small hull refuses what is clearly below the floor (by more than round-off, so
         // Qhull's hull would too); Qhull's hull decides the rest.
-        let small = small_hull_refusal_flat(
-            Wrenches::new(&self.rows, table.dim()),
-            &self.settings.closure,
-        );
+        let w = Wrenches::new(&self.rows, table.dim());
+        let small = match small_hull_steering(w, &self.settings.closure) {
+            Some(small) => small,
+            // Rows the small hull leaves to Qhull (in space, pyramid rows on a facet's
+            // hyperplane: eight a contact on one plane) cost Qhull a hundred milliseconds and
+            // more in 8-D; most of those below the floor have the origin outside their hull,
+            // which the simplex shows for far less (BENCHMARKS.md, "The door handle's floor
+            // tests").
+            None if self.witnesses.find(w, floor) => return FloorTest::Below,
+            None => FlatHull::from_analysis(&hull_analysis(w, &self.settings.closure)),
+        };
         let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
         let q_small = small.quality.filter(|_| small.verdict.is_force_closure());
         if !undecided && q_small.is_none_or(|q| q < floor * (1.0 - 1e-9)) {
