@@ -9,7 +9,7 @@ use super::settings::{AnalysisError, AnalysisSettings};
 use crate::basis::BasisSettings;
 use crate::closure::{lp_verdict, small_hull_refusal, ClosureVerdict, HullMethod, Wrenches};
 use crate::math::Real;
-use crate::objective::default_candidates;
+use crate::objective::{default_candidates, DEFAULT_CANDIDATES};
 use crate::planar::boundary::CoveredPoints;
 use crate::regions::boundary_fraction;
 use crate::spatial::nearest_first;
@@ -404,9 +404,15 @@ fn stages_from<'m>(
     // dimension the whole hull is never tried: with 8 rows a contact, its partial builds up to a
     // facet budget cost minutes in 18-D (docs/spatial.md §15).
     // A candidate's hull has `m/2` times the planar one's rows at the same dimension, so the
-    // region search's default count is the plane's divided by `m/2`.
+    // region search's default count is the plane's divided by `m/2`; above 8-D, where every
+    // candidate is decided by the LP bound, a tenth of the plane's 6,000 (the camera's 18-D
+    // search already takes a minute).
     let edges = prepared.table.per_point.max(2);
-    let candidates = default_candidates(prepared.table.dim) * 2 / edges;
+    let plane = match prepared.table.dim {
+        0..=8 => default_candidates(prepared.table.dim),
+        _ => DEFAULT_CANDIDATES / 10,
+    };
+    let candidates = plane * 2 / edges;
     let settings =
         settings.with_geometry(prepared.closure.clone(), BasisSettings::quick(), candidates);
     let settings = &settings;

@@ -155,14 +155,15 @@ impl RegionSearchSettings {
 /// in BENCHMARKS.md, "Near-optimal regions by default").
 pub const DEFAULT_CANDIDATES: usize = 6000;
 
-/// The default candidate count for a wrench space of dimension `dim`: [`DEFAULT_CANDIDATES`] up
-/// to 6, then less as each candidate's hull grows (a third at 7–8, a tenth above), so that a
-/// default run stays within seconds.
+/// The default candidate count for a planar wrench space of dimension `dim`:
+/// [`DEFAULT_CANDIDATES`] up to 6, then a third of it, as each candidate's hull grows, so that
+/// a default run stays within seconds. Not less above 8-D: in 12-D a tenth (600) left each of the
+/// climbs about 22 moves, and the weakest region moved with the seed (folding-ruler-10: spread
+/// 0.70 over seeds 1–10, 0.85 with 2,000; BENCHMARKS.md, "The seed spread on folding-ruler-10").
 pub fn default_candidates(dim: usize) -> usize {
     match dim {
         0..=6 => DEFAULT_CANDIDATES,
-        7..=8 => DEFAULT_CANDIDATES / 3,
-        _ => DEFAULT_CANDIDATES / 10,
+        _ => DEFAULT_CANDIDATES / 3,
     }
 }
 

@@ -126,7 +126,7 @@ pub(crate) struct AnalysisArgs {
     /// hill climb on Q).
     #[arg(long, default_value = "regions", value_parser = label::<Objective>)]
     pub(crate) objective: Objective,
-    /// Candidate grasps the objective evaluates [default: 300 for quality; for regions 6000 up to dimension 6, 2000 at 7–8, 600 above, divided by m/2 on spatial models with m-edge pyramids]: a
+    /// Candidate grasps the objective evaluates [default: 300 for quality; for regions 6000 up to dimension 6, 2000 above; on spatial models with m-edge pyramids 6000 or 2000 up to 8-D and 600 above, divided by m/2]: a
     /// count, so one seed gives one result on every machine.
     #[arg(long)]
     pub(crate) candidates: Option<usize>,
