@@ -16,9 +16,8 @@ use crate::math::Real;
 pub(crate) struct Witnesses {
     dirs: Vec<Vec<Real>>,
     cap: usize,
-    /// Scratch of [`Witnesses::find`]'s simplex, and its direction.
-    tableau: Vec<Real>,
-    found: Vec<Real>,
+    /// [`Witnesses::find`]'s simplex.
+    farkas: Farkas,
 }
 
 impl Witnesses {
@@ -27,8 +26,7 @@ impl Witnesses {
         Witnesses {
             dirs: Vec::new(),
             cap,
-            tableau: Vec::new(),
-            found: Vec::new(),
+            farkas: Farkas::default(),
         }
     }
 
@@ -37,12 +35,8 @@ impl Witnesses {
     /// never refused): then the wrenches (rows of `w`, length `d`) are not FC with `Q ≥ limit`.
     /// The direction that refutes moves to the front.
     pub(crate) fn refute(&mut self, wrenches: Wrenches<'_>, limit: Real) -> bool {
-        let Wrenches { rows: w, dim: d } = wrenches;
         let below = limit - 1e-9 * limit.abs();
-        let hit = self.dirs.iter().position(|u| {
-            w.chunks_exact(d)
-                .all(|row| u.iter().zip(row).map(|(a, b)| a * b).sum::<Real>() < below)
-        });
+        let hit = self.dirs.iter().position(|u| all_below(wrenches, u, below));
         if let Some(i) = hit {
             let u = self.dirs.remove(i);
             self.dirs.insert(0, u);
@@ -57,20 +51,16 @@ impl Witnesses {
     /// its boundary, is never shown here. For rows whose hull is costly (the small hull leaves
     /// them to Qhull): a few hundred multiplications instead of a hull of thousands of facets.
     pub(crate) fn find(&mut self, wrenches: Wrenches<'_>, limit: Real) -> bool {
-        let Wrenches { rows: w, dim: d } = wrenches;
-        if d == 0 || w.is_empty() {
+        if wrenches.dim == 0 || wrenches.rows.is_empty() {
             return false;
         }
         let below = limit - 1e-9 * limit.abs();
-        let mut u = std::mem::take(&mut self.found);
-        let shown = farkas_direction(wrenches, &mut self.tableau, &mut u)
-            && normalize(&mut u)
-            && w.chunks_exact(d)
-                .all(|row| u.iter().zip(row).map(|(a, b)| a * b).sum::<Real>() < below);
-        if shown {
-            self.push(&u);
-        }
-        self.found = u;
+        let mut farkas = std::mem::take(&mut self.farkas);
+        let shown = farkas
+            .direction_below(wrenches, below)
+            .inspect(|u| self.push(u));
+        let shown = shown.is_some();
+        self.farkas = farkas;
         shown
     }
 
@@ -133,9 +123,8 @@ pub(crate) struct Separators {
     cap: usize,
     /// The directions, `dim` numbers each, most recently useful first.
     dirs: Vec<Real>,
-    /// Buffers of [`Separators::find`], kept between calls.
-    tableau: Vec<Real>,
-    found: Vec<Real>,
+    /// [`Separators::find`]'s simplex.
+    farkas: Farkas,
 }
 
 impl Separators {
@@ -145,8 +134,7 @@ impl Separators {
             dim,
             cap,
             dirs: Vec::with_capacity(cap * dim),
-            tableau: Vec::new(),
-            found: Vec::new(),
+            farkas: Farkas::default(),
         }
     }
 
@@ -158,12 +146,10 @@ impl Separators {
         if wrenches.dim != d || d == 0 || wrenches.rows.is_empty() {
             return false;
         }
-        let hit = self.dirs.chunks_exact(d).position(|u| {
-            wrenches
-                .rows
-                .chunks_exact(d)
-                .all(|row| u.iter().zip(row).map(|(a, b)| a * b).sum::<Real>() < limit)
-        });
+        let hit = self
+            .dirs
+            .chunks_exact(d)
+            .position(|u| all_below(wrenches, u, limit));
         if let Some(k) = hit {
             self.dirs[..(k + 1) * d].rotate_right(d);
         }
@@ -179,17 +165,12 @@ impl Separators {
         if wrenches.dim != self.dim || wrenches.rows.is_empty() {
             return false;
         }
-        let mut u = std::mem::take(&mut self.found);
-        let shown = farkas_direction(wrenches, &mut self.tableau, &mut u)
-            && normalize(&mut u)
-            && wrenches
-                .rows
-                .chunks_exact(self.dim)
-                .all(|row| u.iter().zip(row).map(|(a, b)| a * b).sum::<Real>() < limit);
-        if shown {
-            self.keep(&u);
-        }
-        self.found = u;
+        let mut farkas = std::mem::take(&mut self.farkas);
+        let shown = farkas
+            .direction_below(wrenches, limit)
+            .inspect(|u| self.keep(u));
+        let shown = shown.is_some();
+        self.farkas = farkas;
         shown
     }
 
@@ -204,6 +185,33 @@ impl Separators {
             self.dirs.truncate((self.cap - 1) * self.dim);
         }
         self.dirs.splice(0..0, u.iter().map(|x| x / n));
+    }
+}
+
+/// Whether every row of `w` lies below `limit` along `u`: `u · w_i < limit` for all `i`.
+fn all_below(w: Wrenches<'_>, u: &[Real], limit: Real) -> bool {
+    w.rows
+        .chunks_exact(w.dim)
+        .all(|row| u.iter().zip(row).map(|(a, b)| a * b).sum::<Real>() < limit)
+}
+
+/// The simplex of [`farkas_direction`] with its buffers, kept between calls.
+#[derive(Clone, Debug, Default)]
+struct Farkas {
+    tableau: Vec<Real>,
+    direction: Vec<Real>,
+}
+
+impl Farkas {
+    /// Farkas' unit direction `u` of the rows when the origin is outside their hull and every
+    /// row lies below `limit` along it, checked on the rows themselves (so the pivots' round-off
+    /// cannot refute rows that no hull refutes); `None` means "not shown", and an origin on the
+    /// hull's boundary is never shown.
+    fn direction_below(&mut self, w: Wrenches<'_>, limit: Real) -> Option<&[Real]> {
+        let shown = farkas_direction(w, &mut self.tableau, &mut self.direction)
+            && normalize(&mut self.direction)
+            && all_below(w, &self.direction, limit);
+        shown.then_some(self.direction.as_slice())
     }
 }
 
