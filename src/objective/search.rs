@@ -4,7 +4,9 @@
 use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::closure::Wrenches;
-use crate::closure::{hull_analysis, small_hull_steering, ClosureVerdict, FlatHull, Witnesses};
+use crate::closure::{
+    hull_analysis, small_hull_steering, ClosureVerdict, FlatHull, HullAnalysis, Witnesses,
+};
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
 use rand::{Rng, SeedableRng};
@@ -126,7 +128,10 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
             // which the simplex shows for far less (BENCHMARKS.md, "The door handle's floor
             // tests").
             None if self.witnesses.find(w, floor) => return FloorTest::Below,
-            None => FlatHull::from_analysis(&hull_analysis(w, &self.settings.closure)),
+            None => {
+                let hull = hull_analysis(w, &self.settings.closure);
+                return self.qhull_floor_test(&hull);
+            }
         };
         let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
         let q_small = small.quality.filter(|_| small.verdict.is_force_closure());
@@ -140,19 +145,24 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
         if let Some(q) = q_small.filter(|&q| !undecided && q > floor * (1.0 + 1e-9)) {
             return FloorTest::Above(small, q);
         }
-        let hull = hull_analysis(
-            Wrenches::new(&self.rows, table.dim()),
-            &self.settings.closure,
-        );
+        let hull = hull_analysis(w, &self.settings.closure);
+        self.qhull_floor_test(&hull)
+    }
+
+    /// The floor test decided by Qhull's hull of the candidate's rows (the small hull's answer
+    /// too close to the floor, or none): a hull that refuses lends its closest facet as the next
+    /// witness.
+    fn qhull_floor_test(&mut self, hull: &HullAnalysis) -> FloorTest {
+        let floor = self.settings.floor;
         if matches!(hull.verdict, ClosureVerdict::Undecided { .. }) {
             return FloorTest::Undecided;
         }
         match hull.quality.filter(|_| hull.verdict.is_force_closure()) {
             Some(q) if q >= floor * (1.0 - 1e-9) => {
-                FloorTest::Above(FlatHull::from_analysis(&hull), q)
+                FloorTest::Above(FlatHull::from_analysis(hull), q)
             }
             _ => {
-                self.witnesses.learn(&hull, floor);
+                self.witnesses.learn(hull, floor);
                 FloorTest::Below
             }
         }
