@@ -3,7 +3,7 @@
 
 use crate::closure::Wrenches;
 use crate::closure::{
-    hull_analysis, small_hull_flat, ClosureSettings, ClosureVerdict, FlatHull, GrowingHull,
+    hull_analysis, small_hull_growing, ClosureSettings, ClosureVerdict, FlatHull, GrowingHull,
     HullAnalysis,
 };
 use crate::math::Real;
@@ -115,9 +115,11 @@ fn always(settings: &ClosureSettings) -> ClosureSettings {
 /// rows): with the small hull, each new row is inserted into the hull of the rows before
 /// ([`GrowingHull`]) instead of the hull being rebuilt from scratch; with Qhull, each is built
 /// from scratch. Either way a hull handed out is the one [`basis_hull_by`] gives, to rounding and
-/// in another facet order (the tests compare them).
+/// in another facet order (the tests compare them); the small hull's also where the origin lies
+/// on a facet's hyperplane, as a growth passes through on its way to `q_min`
+/// ([`GrowingHull`]'s docs).
 pub(crate) struct BasisHulls {
-    /// Whether hulls are the small hull's ([`small_hull_flat`], Qhull for what it leaves).
+    /// Whether hulls are the small hull's ([`small_hull_growing`], Qhull for what it leaves).
     small: bool,
     /// The hull grown so far, and the grasp rows it took in, in its order.
     growing: Option<(GrowingHull, Vec<usize>)>,
@@ -181,7 +183,7 @@ impl BasisHulls {
                 rows: rows.to_vec(),
                 hull: h,
             },
-            None => basis_hull_by(table, grasp, rows, settings, small_hull_flat),
+            None => basis_hull_by(table, grasp, rows, settings, small_hull_growing),
         }
     }
 }

@@ -27,7 +27,8 @@ pub use lp::{
 };
 pub(crate) use separation::{clearly_outside, dot, separating_facet};
 pub(crate) use small_hull::{
-    clearly_force_closure, small_hull_flat, small_hull_refusal, small_hull_steering, GrowingHull,
+    clearly_force_closure, small_hull_flat, small_hull_growing, small_hull_refusal,
+    small_hull_steering, GrowingHull,
 };
 pub use small_hull::{
     clearly_not_force_closure, quick_closure, small_hull_analysis, try_small_hull, QuickClosure,

@@ -188,6 +188,17 @@ pub(crate) fn small_hull_steering(w: Wrenches<'_>, settings: &ClosureSettings) -
     build_small(wrenches, dim, settings, false)
 }
 
+/// The hull of a basis as the region search grows it (`basis::grow_basis`): this module's hull
+/// also where the origin lies on a facet's hyperplane ([`small_hull_steering`]), Qhull's where
+/// this module leaves the rows. Such a basis has `Q` within round-off of 0, below every floor,
+/// so it is never handed out as a sub-polytope; the growth only steers by its closest facet, as
+/// it does by Qhull's, and where Qhull would perturb the rows the exact hull steers at least as
+/// well (GrowingHull's docs).
+pub(crate) fn small_hull_growing(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
+    small_hull_steering(w, settings)
+        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(w, settings)))
+}
+
 /// Whether the wrenches (rows of `w`, dimension `dim`) are shown not force-closure without
 /// Qhull, so that [`hull_analysis`] would say "not FC" too: a hyperplane through the origin
 /// separates them ([`super::strictly_separated`]), or this module's hull puts the closest facet
@@ -343,12 +354,21 @@ fn near(a: &[Real], b: &[Real], scale: Real) -> bool {
 /// new row is inserted as [`small_hull_analysis`]'s own build inserts every row after its first
 /// simplex, so that a basis of `d + k` rows costs one build rather than `k`.
 ///
-/// Its hull is the one the strict build ([`small_hull_flat`]) would give of the same rows
-/// (conventions §4: Qhull's, facet for facet, to rounding), with the rows taken in another
-/// order: every check of that build is made on this one too, with the tolerances of the largest
-/// coordinate of all rows (a row that raises it rebuilds from scratch, so that no decision was
-/// taken at a smaller tolerance). Where a check fails, [`GrowingHull::hull`] says `None` and the
-/// caller builds from scratch; the next row then rebuilds from scratch here too.
+/// Its hull is the one the build from scratch would give of the same rows (conventions §4:
+/// Qhull's, facet for facet, to rounding), with the rows taken in another order: every check of
+/// that build is made on this one too, with the tolerances of the largest coordinate of all rows
+/// (a row that raises it rebuilds from scratch, so that no decision was taken at a smaller
+/// tolerance). Where a check fails, [`GrowingHull::hull`] says `None` and the caller builds from
+/// scratch ([`small_hull_growing`]); the next row then rebuilds from scratch here too.
+///
+/// Unlike [`small_hull_flat`], it answers also where the origin lies on a facet's hyperplane. A
+/// growth's hull is there on the boundary of closure, `Q` within round-off of 0 and below every
+/// floor, so it is never a basis handed out; the growth only reads its closest facet to steer by.
+/// The strict build left those rows to Qhull, which on the 12-D folding-ruler-10 was 4,463 Qhull
+/// builds and 4.3 s of a default `analyze` (BENCHMARKS.md, "Basis growths keep their own hull
+/// through the origin"). Where several facets pass through the origin, which one is closest is
+/// a matter of round-off either way; any of them steers the growth soundly (`basis::grow_basis`
+/// stops only on a hull with `Q ≥ q_min`).
 pub(crate) struct GrowingHull {
     dim: usize,
     /// The rows taken in, flat, in the order given (row `i` is bit `i` of a facet's mask).
@@ -424,8 +444,9 @@ impl GrowingHull {
     }
 
     /// The hull of the rows taken in, flat, with row `i` numbered `positions[i]` (a permutation
-    /// of `0..len`); `None` where the strict build would leave the rows to Qhull, or where this
-    /// order of insertion met a check that another might pass (build from scratch then).
+    /// of `0..len`); `None` where the build would leave the rows to Qhull (but for the origin on
+    /// a facet's hyperplane, answered here), or where this order of insertion met a check that
+    /// another might pass (build from scratch then).
     pub(crate) fn hull(
         &mut self,
         positions: &[usize],
@@ -453,7 +474,7 @@ impl GrowingHull {
         ))
     }
 
-    /// Builds the hull of every row from scratch, as [`build_small`] would (strict).
+    /// Builds the hull of every row from scratch, as [`build_small`] would.
     fn rebuild(&mut self) {
         self.checked = 0;
         self.order.clear();
@@ -527,7 +548,13 @@ fn finish_in<const D: usize>(
     (order, from): (&[usize], usize),
     s: &mut Scratch,
 ) -> Option<()> {
-    builder::<D>(w, tol, s).finish(order, from)
+    // Not strict: the growths' hulls steer by their closest facet also where it passes through
+    // the origin (GrowingHull's docs).
+    Builder {
+        strict: false,
+        ..builder::<D>(w, tol, s)
+    }
+    .finish(order, from)
 }
 
 /// One build: the rows, the tolerances and the buffers.
@@ -1323,6 +1350,33 @@ mod tests {
                 .expect("in general position")
                 .to_analysis();
             same_hull(&h, &hull_analysis(Wrenches::new(&w, 3), &s), 1e-12).unwrap();
+        }
+    }
+
+    /// A growth's hull with the origin on a facet's hyperplane (a face of the tetrahedron in the
+    /// plane `z = 0`, around the origin) is answered here, grown or built from scratch, where the
+    /// strict build leaves it to Qhull; it is Qhull's hull facet for facet, with `Q` at 0.
+    #[test]
+    fn grown_hulls_answer_with_the_origin_on_a_facet() {
+        let s = ClosureSettings::default();
+        let w = [
+            1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, -1.0, 0.0, 0.2, 0.3, 1.0, 0.1, 0.1, 0.5,
+        ];
+        assert!(
+            try_small_hull(Wrenches::new(&w, 3), &s).is_none(),
+            "strict: Qhull's"
+        );
+        let qhull = hull_analysis(Wrenches::new(&w, 3), &s);
+        assert_eq!(qhull.joggle, 0.0);
+        let mut g = GrowingHull::new(Wrenches::new(&w[..12], 3));
+        g.push(&w[12..]);
+        let grown = g.hull(&[0, 1, 2, 3, 4], &s).expect("answered here");
+        let scratch = small_hull_growing(Wrenches::new(&w, 3), &s);
+        for h in [grown, scratch] {
+            let h = h.to_analysis();
+            same_hull(&h, &qhull, 1e-12).unwrap();
+            assert!(h.quality.unwrap().abs() <= 1e-15);
+            assert!(!h.verdict.is_force_closure());
         }
     }
 
