@@ -747,6 +747,12 @@ where
                 }
                 Some(_) => None,
                 None => {
+                    // Rows the small hull leaves (in space, a pyramid's coplanar rows) cost
+                    // Qhull's merging; a candidate with the origin outside their hull is refused
+                    // by Farkas' direction first, as Qhull would refuse it (`Q < 0 < bar`).
+                    if witnesses.find(Wrenches::new(&rows, d), bar) {
+                        continue;
+                    }
                     let h = hull_analysis(Wrenches::new(&rows, d), settings);
                     if h.quality.is_none_or(|q| q < bar - 1e-9 * bar.abs()) {
                         witnesses.learn(&h, bar);
@@ -822,9 +828,9 @@ mod tests {
 
     /// `improve_grasp` without the witness directions, the reference it must agree with: one
     /// hull per candidate.
-    fn improve_with_every_hull(
-        table: &WrenchTable,
-        boundary: &Boundary,
+    fn improve_with_every_hull<S: ContactSurface + ?Sized, W: ContactWrenches + ?Sized>(
+        table: &W,
+        boundary: &S,
         grasp: &[usize],
         hull: &HullAnalysis,
         tries: usize,
@@ -842,6 +848,9 @@ mod tests {
             }
             let mut g = best.0.clone();
             g[k] = candidate;
+            if !boundary.fits(&g) {
+                continue;
+            }
             let h = hull_analysis(
                 Wrenches::new(&table.grasp_primitives(&g), table.dim()),
                 &settings,
@@ -854,6 +863,42 @@ mod tests {
             }
         }
         (best.0, accepted)
+    }
+
+    /// In space, where the small hull leaves a pyramid's coplanar rows to Qhull and the climb
+    /// refuses some of those by Farkas' direction before Qhull's hull: the same moves as one
+    /// hull per candidate, on the door handle (five 8-edge pyramids in 8-D; of its 30 tries one
+    /// is left to Qhull by the small hull, and refused by Farkas' direction).
+    #[test]
+    fn the_spatial_climb_keeps_every_move_of_one_hull_per_candidate() {
+        use crate::spatial::{auto_contacts, load_spatial_urdf, prepare_spatial, SpatialSettings};
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("models/spatial/door-handle.urdf");
+        let model =
+            load_spatial_urdf(&path, &crate::planar::model::LoadOptions::default()).unwrap();
+        let prepared = prepare_spatial(&model, &SpatialSettings::default()).unwrap();
+        let surface = prepared.surface(
+            crate::planar::boundary::CoveredPoints::Exclude,
+            prepared.default_finger_width(),
+        );
+        let plan = ContactPlan::from_counts(auto_contacts(&model));
+        let table = &prepared.table;
+        let found = find_grasp(
+            table,
+            &surface,
+            &plan,
+            &SearchSettings::default().with_seed(1),
+        );
+        assert!(found.found);
+        let closure = prepared.closure.clone();
+        let (grasp, hull, report) =
+            improve_grasp(table, &surface, &found.grasp, &found.hull, 30, 1, &closure);
+        let (want, accepted) =
+            improve_with_every_hull(table, &surface, &found.grasp, &found.hull, 30, 1);
+        assert_eq!(grasp, want);
+        assert_eq!(report.accepted, accepted);
+        assert!(accepted > 0, "the climb moved");
+        assert_eq!(hull.quality, Some(report.quality_after));
     }
 
     #[test]
