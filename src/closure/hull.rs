@@ -114,6 +114,40 @@ pub fn hull_free_analysis(w: Wrenches<'_>, settings: &ClosureSettings) -> HullAn
     }
 }
 
+/// [`hull_analysis`] for rows whose origin is known not to lie clearly outside their hull (the
+/// region search's floor test asks Farkas' direction first): above
+/// [`ClosureSettings::max_hull_dim`], the certified bound on `Q` is computed first, and when it is
+/// positive the verdict LP is skipped. The bound puts a ball of that radius around the origin
+/// inside the hull, so the origin is interior and the verdict is force-closure, the answer
+/// [`hull_free_analysis`] gives with the same bound; where the bound is not positive it decides as
+/// there. On rows with the origin outside, the bound's failing rays are what cost, which is why
+/// [`hull_free_analysis`] asks the verdict first.
+pub(crate) fn hull_analysis_bound_first(
+    w: Wrenches<'_>,
+    settings: &ClosureSettings,
+) -> HullAnalysis {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
+    if dim == 0 || dim <= settings.max_hull_dim() || !wrenches.len().is_multiple_of(dim) {
+        return hull_analysis(w, settings);
+    }
+    match lp_quality_lower_bound(w).filter(|&q| q > 0.0) {
+        Some(q) => HullAnalysis {
+            verdict: ClosureVerdict::ForceClosure,
+            rank: linear_rank(wrenches, dim, settings.tolerance()),
+            quality: Some(q),
+            facets: vec![],
+            closest: None,
+            is_vertex: vec![false; wrenches.len() / dim],
+            method: HullMethod::LpBound,
+            joggle: 0.0,
+        },
+        None => hull_free_analysis(w, settings),
+    }
+}
+
 /// The hull test of conventions §3: rank check, then the convex hull of the primitive wrenches
 /// (rows of `wrenches`, each of length `dim`) with Qhull.
 ///
@@ -578,6 +612,7 @@ mod tests {
     use super::super::test_sets::{flat, octahedron, shifted, square};
     use super::*;
     use approx::assert_relative_eq;
+    use rand::{Rng, SeedableRng};
 
     #[test]
     fn sets_around_the_origin_are_fc_with_the_known_quality() {
@@ -613,6 +648,38 @@ mod tests {
             // The closest facet is on the far side of the origin: a negative offset.
             assert!(h.quality.unwrap() < 0.0);
         }
+    }
+
+    /// Above the hull's dimension the bound-first test gives `hull_free_analysis`'s answer: on
+    /// random rows around the origin (force-closure, the bound positive) and shifted off it (not
+    /// force-closure), and in the hull's own dimensions it is `hull_analysis`.
+    #[test]
+    fn the_bound_first_is_the_hull_free_answer() {
+        let low = ClosureSettings::builder().max_hull_dim(3).build().unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut fc = 0;
+        for trial in 0..60 {
+            let d = 4 + trial % 4;
+            let m = 2 * d + 2 + trial % 5;
+            let shift = if trial % 3 == 0 { 1.5 } else { 0.0 };
+            let w: Vec<Real> = (0..m * d)
+                .map(|i| rng.random_range(-1.0..1.0) + if i % d == 0 { shift } else { 0.0 })
+                .collect();
+            let rows = Wrenches::new(&w, d);
+            let (a, b) = (
+                hull_analysis_bound_first(rows, &low),
+                hull_free_analysis(rows, &low),
+            );
+            assert_eq!(a.verdict, b.verdict, "trial {trial}");
+            assert_eq!(a.quality, b.quality, "trial {trial}");
+            assert_eq!((a.rank, a.method), (b.rank, b.method));
+            fc += usize::from(a.verdict.is_force_closure());
+        }
+        assert!((10..60).contains(&fc), "{fc} of 60 force-closure");
+        let (w, d, _) = octahedron();
+        let rows = Wrenches::new(&w, d);
+        let s = ClosureSettings::default();
+        assert_eq!(hull_analysis_bound_first(rows, &s), hull_analysis(rows, &s));
     }
 
     #[test]

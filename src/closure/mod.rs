@@ -17,6 +17,7 @@ mod witness;
 mod wrenches;
 
 pub(crate) use flat::FlatHull;
+pub(crate) use hull::hull_analysis_bound_first;
 pub use hull::{
     hull_analysis, hull_analysis_within, hull_free_analysis, Facet, HullAnalysis, HullMethod,
     HullOverBudget,

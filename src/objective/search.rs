@@ -5,7 +5,8 @@ use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::closure::Wrenches;
 use crate::closure::{
-    hull_analysis, small_hull_steering, ClosureVerdict, FlatHull, HullAnalysis, Witnesses,
+    hull_analysis, hull_analysis_bound_first, small_hull_steering, ClosureVerdict, FlatHull,
+    HullAnalysis, Witnesses,
 };
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
@@ -129,7 +130,9 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
             // tests").
             None if self.witnesses.find(w, floor) => return FloorTest::Below,
             None => {
-                let hull = hull_analysis(w, &self.settings.closure);
+                // Not clearly outside (Farkas showed nothing): above the hull's dimension the
+                // certified bound comes first and spares the verdict LP where it is positive.
+                let hull = hull_analysis_bound_first(w, &self.settings.closure);
                 return self.qhull_floor_test(&hull);
             }
         };
