@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 /// The band around the boundary of closure inside which the two methods may disagree: a grasp
 /// whose hull quality `|Q|` (signed distance of the closest facet) is below `BAND` times the
 /// largest wrench component is "on the boundary" to within round-off.
-pub(crate) const BAND: Real = 1e-6;
+pub(crate) const BAND: Real = crate::closure::LP_BAND;
 
 /// Counts of a crosscheck.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]

@@ -269,6 +269,12 @@ pub fn lp_ray_quality(w: Wrenches<'_>, u: &[Real]) -> Option<Real> {
     (status == SolverStatus::Solved).then_some(s)
 }
 
+/// The band around the boundary of closure, relative to the largest wrench coordinate, inside
+/// which the verdict LP and the hull may disagree (conventions §3, `chaingrasp crosscheck`): a
+/// grasp the verdict LP calls not force-closure has `Q` at most this times the largest
+/// coordinate.
+pub(crate) const LP_BAND: Real = 1e-6;
+
 /// A certified lower bound on the quality `Q`, with no hull: the ray qualities `a_k^±` along the
 /// `2d` coordinate directions `±e_k` put the cross-polytope `conv{±a_k e_k}`,
 /// `a_k = min(a_k^+, a_k^-)`, inside the hull, and that contains the ball of radius

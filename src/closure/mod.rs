@@ -22,6 +22,7 @@ pub use hull::{
     hull_analysis, hull_analysis_within, hull_free_analysis, Facet, HullAnalysis, HullMethod,
     HullOverBudget,
 };
+pub(crate) use lp::LP_BAND;
 pub use lp::{
     lp_analysis, lp_distance, lp_quality_lower_bound, lp_ray_quality, lp_verdict, LpAnalysis,
     LpStatus, LpVerdict,

@@ -5,8 +5,8 @@ use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::closure::Wrenches;
 use crate::closure::{
-    hull_analysis, hull_analysis_bound_first, small_hull_steering, ClosureVerdict, FlatHull,
-    HullAnalysis, Witnesses,
+    hull_analysis, hull_analysis_bound_first, small_hull_steering, wrench_scale, ClosureVerdict,
+    FlatHull, HullAnalysis, HullMethod, Witnesses, LP_BAND,
 };
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
@@ -157,14 +157,10 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
     /// witness.
     fn qhull_floor_test(&mut self, hull: &HullAnalysis) -> FloorTest {
         let floor = self.settings.floor;
-        if matches!(hull.verdict, ClosureVerdict::Undecided { .. }) {
-            return FloorTest::Undecided;
-        }
-        match hull.quality.filter(|_| hull.verdict.is_force_closure()) {
-            Some(q) if q >= floor * (1.0 - 1e-9) => {
-                FloorTest::Above(FlatHull::from_analysis(hull), q)
-            }
-            _ => {
+        match floor_answer(hull, floor, wrench_scale(&self.rows)) {
+            Answer::Undecided => FloorTest::Undecided,
+            Answer::Above(q) => FloorTest::Above(FlatHull::from_analysis(hull), q),
+            Answer::Below => {
                 self.witnesses.learn(hull, floor);
                 FloorTest::Below
             }
@@ -521,6 +517,33 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
     }
 }
 
+/// What a hull analysis of a candidate says against the floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Answer {
+    Below,
+    Undecided,
+    Above(Real),
+}
+
+/// The floor test's reading of `hull` (rows of largest coordinate `scale`): above when `Q` is at
+/// the floor up to round-off, below when the analysis proves `Q` under it. Qhull's hull proves it
+/// by its closest facet. Above the hull's dimension ([`HullMethod::LpBound`]) only the verdict
+/// LP's "not FC" does, and only where the floor is above the LP's band around 0 (`LP_BAND`); a
+/// certified lower bound below the floor proves nothing of `Q`, so that grasp is undecided: not
+/// scored, and not refuted in the lattice's box table (docs/regions.md §4.3).
+fn floor_answer(hull: &HullAnalysis, floor: Real, scale: Real) -> Answer {
+    if matches!(hull.verdict, ClosureVerdict::Undecided { .. }) {
+        return Answer::Undecided;
+    }
+    let lp = hull.method == HullMethod::LpBound;
+    match hull.quality.filter(|_| hull.verdict.is_force_closure()) {
+        Some(q) if q >= floor * (1.0 - 1e-9) => Answer::Above(q),
+        Some(_) if lp => Answer::Undecided,
+        None if lp && floor <= LP_BAND * scale => Answer::Undecided,
+        _ => Answer::Below,
+    }
+}
+
 /// One move of the search: a contact (the weakest region's, `weakest`, half of the time, else a
 /// random one) and the point of its body it moves to (a random one, or one within a tenth of the
 /// body's points of where it is, wrapping around). The draws are in a fixed order, so a seed
@@ -548,4 +571,51 @@ fn random_move<S: ContactSurface + ?Sized>(
         range.start + (local + step).rem_euclid(n) as usize
     };
     (k, candidate)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::closure::NotClosure;
+
+    fn analysis(
+        method: HullMethod,
+        verdict: ClosureVerdict,
+        quality: Option<Real>,
+    ) -> HullAnalysis {
+        HullAnalysis {
+            verdict,
+            rank: 3,
+            quality,
+            facets: vec![],
+            closest: None,
+            is_vertex: vec![],
+            method,
+            joggle: 0.0,
+        }
+    }
+
+    /// Qhull's hull refutes by its `Q`; the LP path refutes only by its verdict, and only where
+    /// the floor clears the LP's band: a certified bound below the floor leaves the grasp
+    /// undecided, never refuted (the box bound counts only proofs).
+    #[test]
+    fn only_proofs_refute_above_the_hulls_dimension() {
+        let fc = || ClosureVerdict::ForceClosure;
+        let not = || ClosureVerdict::NotForceClosure(NotClosure::OriginNotInterior);
+        let (floor, scale) = (0.01, 1.0);
+        for method in [HullMethod::Qhull, HullMethod::LpBound] {
+            let above = analysis(method, fc(), Some(0.02));
+            assert_eq!(floor_answer(&above, floor, scale), Answer::Above(0.02));
+        }
+        let low = Some(0.005);
+        let qhull_low = analysis(HullMethod::Qhull, fc(), low);
+        assert_eq!(floor_answer(&qhull_low, floor, scale), Answer::Below);
+        let bound_low = analysis(HullMethod::LpBound, fc(), low);
+        assert_eq!(floor_answer(&bound_low, floor, scale), Answer::Undecided);
+        let lp_not = analysis(HullMethod::LpBound, not(), None);
+        assert_eq!(floor_answer(&lp_not, floor, scale), Answer::Below);
+        assert_eq!(floor_answer(&lp_not, 1e-7, scale), Answer::Undecided);
+        let qhull_not = analysis(HullMethod::Qhull, not(), Some(-0.1));
+        assert_eq!(floor_answer(&qhull_not, 1e-7, scale), Answer::Below);
+    }
 }
