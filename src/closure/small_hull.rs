@@ -192,8 +192,8 @@ pub(crate) fn small_hull_steering(w: Wrenches<'_>, settings: &ClosureSettings) -
 /// also where the origin lies on a facet's hyperplane ([`small_hull_steering`]), Qhull's where
 /// this module leaves the rows. Such a basis has `Q` within round-off of 0, below every floor,
 /// so it is never handed out as a sub-polytope; the growth only steers by its closest facet, as
-/// it does by Qhull's, and where Qhull would perturb the rows the exact hull steers at least as
-/// well (GrowingHull's docs).
+/// it did by Qhull's, and where Qhull would have perturbed the rows it now steers by the rows' own
+/// hull (GrowingHull's docs).
 pub(crate) fn small_hull_growing(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
     small_hull_steering(w, settings)
         .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(w, settings)))
