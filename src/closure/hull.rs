@@ -81,37 +81,7 @@ impl HullAnalysis {
 /// decide; for FC grasps `quality` is [`lp_quality_lower_bound`] (`≤ Q`, certified), never more;
 /// no facets. [`hull_analysis`] answers this way above [`ClosureSettings::max_hull_dim`].
 pub fn hull_free_analysis(w: Wrenches<'_>, settings: &ClosureSettings) -> HullAnalysis {
-    let Wrenches {
-        rows: wrenches,
-        dim,
-    } = w;
-    let m = wrenches.len() / dim;
-    let tol = settings.tolerance();
-    let rank = linear_rank(wrenches, dim, tol);
-    let lp = lp_verdict(w, settings);
-    let quality = if lp.verdict.is_force_closure() {
-        lp_quality_lower_bound(w)
-    } else {
-        None
-    };
-    let verdict = match (lp.verdict, quality) {
-        // FC needs its certified quality too: without it the grasp is undecided, never FC.
-        (ClosureVerdict::ForceClosure, Some(q)) if q > 0.0 => ClosureVerdict::ForceClosure,
-        (ClosureVerdict::ForceClosure, _) => ClosureVerdict::Undecided {
-            reason: UndecidedReason::NoQualityBound,
-        },
-        (v, _) => v,
-    };
-    HullAnalysis {
-        verdict,
-        rank,
-        quality,
-        facets: vec![],
-        closest: None,
-        is_vertex: vec![false; m],
-        method: HullMethod::LpBound,
-        joggle: 0.0,
-    }
+    lp_path(w, settings, None)
 }
 
 /// [`hull_analysis`] for rows whose origin is known not to lie clearly outside their hull (the
@@ -126,25 +96,55 @@ pub(crate) fn hull_analysis_bound_first(
     w: Wrenches<'_>,
     settings: &ClosureSettings,
 ) -> HullAnalysis {
+    if w.dim == 0 || w.dim <= settings.max_hull_dim() || !w.rows.len().is_multiple_of(w.dim) {
+        return hull_analysis(w, settings);
+    }
+    lp_path(w, settings, Some(lp_quality_lower_bound(w)))
+}
+
+/// [`hull_free_analysis`], with the certified bound on `Q` given when already computed
+/// (`Some(bound)`): a positive one decides force-closure without the verdict LP, any other is
+/// the bound the verdict's force-closure needs.
+fn lp_path(
+    w: Wrenches<'_>,
+    settings: &ClosureSettings,
+    bound: Option<Option<Real>>,
+) -> HullAnalysis {
     let Wrenches {
         rows: wrenches,
         dim,
     } = w;
-    if dim == 0 || dim <= settings.max_hull_dim() || !wrenches.len().is_multiple_of(dim) {
-        return hull_analysis(w, settings);
-    }
-    match lp_quality_lower_bound(w).filter(|&q| q > 0.0) {
-        Some(q) => HullAnalysis {
-            verdict: ClosureVerdict::ForceClosure,
-            rank: linear_rank(wrenches, dim, settings.tolerance()),
-            quality: Some(q),
-            facets: vec![],
-            closest: None,
-            is_vertex: vec![false; wrenches.len() / dim],
-            method: HullMethod::LpBound,
-            joggle: 0.0,
-        },
-        None => hull_free_analysis(w, settings),
+    let m = wrenches.len() / dim;
+    let rank = linear_rank(wrenches, dim, settings.tolerance());
+    let (verdict, quality) = match bound {
+        Some(Some(q)) if q > 0.0 => (ClosureVerdict::ForceClosure, Some(q)),
+        _ => {
+            let lp = lp_verdict(w, settings);
+            let quality = if lp.verdict.is_force_closure() {
+                bound.unwrap_or_else(|| lp_quality_lower_bound(w))
+            } else {
+                None
+            };
+            let verdict = match (lp.verdict, quality) {
+                // FC needs its certified quality too: without it the grasp is undecided, never FC.
+                (ClosureVerdict::ForceClosure, Some(q)) if q > 0.0 => ClosureVerdict::ForceClosure,
+                (ClosureVerdict::ForceClosure, _) => ClosureVerdict::Undecided {
+                    reason: UndecidedReason::NoQualityBound,
+                },
+                (v, _) => v,
+            };
+            (verdict, quality)
+        }
+    };
+    HullAnalysis {
+        verdict,
+        rank,
+        quality,
+        facets: vec![],
+        closest: None,
+        is_vertex: vec![false; m],
+        method: HullMethod::LpBound,
+        joggle: 0.0,
     }
 }
 

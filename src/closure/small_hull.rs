@@ -142,11 +142,13 @@ pub fn small_hull_analysis(w: Wrenches<'_>, settings: &ClosureSettings) -> HullA
 /// [`small_hull_analysis`], flat: for the region search's bases, which read the facets many
 /// times and keep few of them.
 pub(crate) fn small_hull_flat(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
-    let Wrenches {
-        rows: wrenches,
-        dim,
-    } = w;
-    build_small(wrenches, dim, settings, true)
+    small_or_qhull(w, settings, true)
+}
+
+/// This module's hull of the rows, built `strict` or not ([`Builder::strict`]), Qhull's where it
+/// leaves them.
+fn small_or_qhull(w: Wrenches<'_>, settings: &ClosureSettings, strict: bool) -> FlatHull {
+    build_small(w.rows, w.dim, settings, strict)
         .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(w, settings)))
 }
 
@@ -195,8 +197,7 @@ pub(crate) fn small_hull_steering(w: Wrenches<'_>, settings: &ClosureSettings) -
 /// it did by Qhull's, and where Qhull would have perturbed the rows it now steers by the rows' own
 /// hull (GrowingHull's docs).
 pub(crate) fn small_hull_growing(w: Wrenches<'_>, settings: &ClosureSettings) -> FlatHull {
-    small_hull_steering(w, settings)
-        .unwrap_or_else(|| FlatHull::from_analysis(&hull_analysis(w, settings)))
+    small_or_qhull(w, settings, false)
 }
 
 /// Whether the wrenches (rows of `w`, dimension `dim`) are shown not force-closure without

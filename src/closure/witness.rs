@@ -55,13 +55,11 @@ impl Witnesses {
             return false;
         }
         let below = limit - 1e-9 * limit.abs();
-        let mut farkas = std::mem::take(&mut self.farkas);
-        let shown = farkas
+        let Witnesses { dirs, cap, farkas } = self;
+        farkas
             .direction_below(wrenches, below)
-            .inspect(|u| self.push(u));
-        let shown = shown.is_some();
-        self.farkas = farkas;
-        shown
+            .map(|u| push_front(dirs, *cap, u))
+            .is_some()
     }
 
     /// Keeps the closest facet's normal of `hull` when its offset is below `limit`.
@@ -92,13 +90,18 @@ impl Witnesses {
 
     /// Keeps the direction of `u`, normalized (a zero or non-finite `u` is ignored), in front.
     fn push(&mut self, u: &[Real]) {
-        let n = u.iter().map(|x| x * x).sum::<Real>().sqrt();
-        if !(n.is_finite() && n > 0.0) || self.cap == 0 {
-            return;
-        }
-        self.dirs.insert(0, u.iter().map(|x| x / n).collect());
-        self.dirs.truncate(self.cap);
+        push_front(&mut self.dirs, self.cap, u);
     }
+}
+
+/// [`Witnesses::push`] on its list `dirs` of at most `cap` directions.
+fn push_front(dirs: &mut Vec<Vec<Real>>, cap: usize, u: &[Real]) {
+    let n = u.iter().map(|x| x * x).sum::<Real>().sqrt();
+    if !(n.is_finite() && n > 0.0) || cap == 0 {
+        return;
+    }
+    dirs.insert(0, u.iter().map(|x| x / n).collect());
+    dirs.truncate(cap);
 }
 
 /// How far below the hull test's threshold (relative to the largest coordinate) a direction must
@@ -165,27 +168,35 @@ impl Separators {
         if wrenches.dim != self.dim || wrenches.rows.is_empty() {
             return false;
         }
-        let mut farkas = std::mem::take(&mut self.farkas);
-        let shown = farkas
+        let Separators {
+            dim,
+            cap,
+            dirs,
+            farkas,
+        } = self;
+        farkas
             .direction_below(wrenches, limit)
-            .inspect(|u| self.keep(u));
-        let shown = shown.is_some();
-        self.farkas = farkas;
-        shown
+            .map(|u| keep_front(dirs, (*dim, *cap), u))
+            .is_some()
     }
 
     /// Keeps the direction of `u` in front (a zero or non-finite `u`, or one of another length,
     /// is ignored), dropping the least recently useful past the cap.
     pub(crate) fn keep(&mut self, u: &[Real]) {
-        let n = u.iter().map(|x| x * x).sum::<Real>().sqrt();
-        if !(n.is_finite() && n > 0.0) || self.cap == 0 || u.len() != self.dim {
-            return;
-        }
-        if self.dirs.len() == self.cap * self.dim {
-            self.dirs.truncate((self.cap - 1) * self.dim);
-        }
-        self.dirs.splice(0..0, u.iter().map(|x| x / n));
+        keep_front(&mut self.dirs, (self.dim, self.cap), u);
     }
+}
+
+/// [`Separators::keep`] on its flat list `dirs` of at most `cap` directions of length `dim`.
+fn keep_front(dirs: &mut Vec<Real>, (dim, cap): (usize, usize), u: &[Real]) {
+    let n = u.iter().map(|x| x * x).sum::<Real>().sqrt();
+    if !(n.is_finite() && n > 0.0) || cap == 0 || u.len() != dim {
+        return;
+    }
+    if dirs.len() == cap * dim {
+        dirs.truncate((cap - 1) * dim);
+    }
+    dirs.splice(0..0, u.iter().map(|x| x / n));
 }
 
 /// Whether every row of `w` lies below `limit` along `u`: `u · w_i < limit` for all `i`.

@@ -133,7 +133,7 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
                 // Not clearly outside (Farkas showed nothing): above the hull's dimension the
                 // certified bound comes first and spares the verdict LP where it is positive.
                 let hull = hull_analysis_bound_first(w, &self.settings.closure);
-                return self.qhull_floor_test(&hull);
+                return self.hull_floor_test(&hull);
             }
         };
         let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
@@ -149,13 +149,14 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
             return FloorTest::Above(small, q);
         }
         let hull = hull_analysis(w, &self.settings.closure);
-        self.qhull_floor_test(&hull)
+        self.hull_floor_test(&hull)
     }
 
-    /// The floor test decided by Qhull's hull of the candidate's rows (the small hull's answer
-    /// too close to the floor, or none): a hull that refuses lends its closest facet as the next
+    /// The floor test decided by the hull analysis of the candidate's rows (the small hull's
+    /// answer too close to the floor, or none): Qhull's hull, or the LP path above the hull's
+    /// dimension ([`floor_answer`]); a hull that refuses lends its closest facet as the next
     /// witness.
-    fn qhull_floor_test(&mut self, hull: &HullAnalysis) -> FloorTest {
+    fn hull_floor_test(&mut self, hull: &HullAnalysis) -> FloorTest {
         let floor = self.settings.floor;
         match floor_answer(hull, floor, wrench_scale(&self.rows)) {
             Answer::Undecided => FloorTest::Undecided,
