@@ -37,7 +37,7 @@ pub use small_hull::{
 };
 // Public rather than crate-only: the benchmarks time the random search's separation filter.
 pub use separation::strictly_separated;
-pub(crate) use witness::{Separators, Witnesses, SEPARATION};
+pub(crate) use witness::{lesson, lesson_flat, Farkas, Separators, Witnesses, SEPARATION};
 pub use wrenches::Wrenches;
 
 use crate::math::Real;

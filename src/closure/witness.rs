@@ -51,32 +51,31 @@ impl Witnesses {
     /// its boundary, is never shown here. For rows whose hull is costly (the small hull leaves
     /// them to Qhull): a few hundred multiplications instead of a hull of thousands of facets.
     pub(crate) fn find(&mut self, wrenches: Wrenches<'_>, limit: Real) -> bool {
-        if wrenches.dim == 0 || wrenches.rows.is_empty() {
-            return false;
-        }
-        let below = limit - 1e-9 * limit.abs();
         let Witnesses { dirs, cap, farkas } = self;
         farkas
-            .direction_below(wrenches, below)
+            .refuting(wrenches, limit)
             .map(|u| push_front(dirs, *cap, u))
             .is_some()
     }
 
-    /// Keeps the closest facet's normal of `hull` when its offset is below `limit`.
+    /// Whether [`Witnesses::refute`] would refute the rows, without moving a direction.
+    pub(crate) fn would_refute(&self, wrenches: Wrenches<'_>, limit: Real) -> bool {
+        let below = limit - 1e-9 * limit.abs();
+        self.dirs.iter().any(|u| all_below(wrenches, u, below))
+    }
+
+    /// Keeps the closest facet's normal of `hull` when its offset is below `limit`
+    /// ([`lesson`]).
     pub(crate) fn learn(&mut self, hull: &HullAnalysis, limit: Real) {
-        if let Some(f) = hull.closest.and_then(|k| hull.facets.get(k)) {
-            if f.offset < limit {
-                self.push(&f.normal);
-            }
+        if let Some(u) = lesson(hull, limit) {
+            self.push(u);
         }
     }
 
-    /// [`Witnesses::learn`] of a flat hull.
+    /// [`Witnesses::learn`] of a flat hull ([`lesson_flat`]).
     pub(crate) fn learn_flat(&mut self, hull: &FlatHull, limit: Real) {
-        if let Some(k) = hull.closest.filter(|&k| k < hull.facet_count()) {
-            if hull.offset(k) < limit {
-                self.push(hull.normal(k));
-            }
+        if let Some(u) = lesson_flat(hull, limit) {
+            self.push(u);
         }
     }
 
@@ -88,10 +87,25 @@ impl Witnesses {
         }
     }
 
-    /// Keeps the direction of `u`, normalized (a zero or non-finite `u` is ignored), in front.
-    fn push(&mut self, u: &[Real]) {
+    /// Keeps the direction of `u`, normalized (a zero or non-finite `u` is ignored), in front:
+    /// a direction learnt elsewhere ([`lesson`], [`Farkas::refuting`]) as
+    /// [`Witnesses::learn`] and [`Witnesses::find`] keep theirs.
+    pub(crate) fn push(&mut self, u: &[Real]) {
         push_front(&mut self.dirs, self.cap, u);
     }
+}
+
+/// The direction [`Witnesses::learn`] keeps of `hull`: its closest facet's normal when the
+/// facet's offset is below `limit` (a hull that refuses the limit lends it to the next grasps).
+pub(crate) fn lesson(hull: &HullAnalysis, limit: Real) -> Option<&[Real]> {
+    let f = hull.closest.and_then(|k| hull.facets.get(k))?;
+    (f.offset < limit).then_some(f.normal.as_slice())
+}
+
+/// [`lesson`] of a flat hull.
+pub(crate) fn lesson_flat(hull: &FlatHull, limit: Real) -> Option<&[Real]> {
+    let k = hull.closest.filter(|&k| k < hull.facet_count())?;
+    (hull.offset(k) < limit).then(|| hull.normal(k))
 }
 
 /// [`Witnesses::push`] on its list `dirs` of at most `cap` directions.
@@ -206,14 +220,24 @@ fn all_below(w: Wrenches<'_>, u: &[Real], limit: Real) -> bool {
         .all(|row| u.iter().zip(row).map(|(a, b)| a * b).sum::<Real>() < limit)
 }
 
-/// The simplex of [`farkas_direction`] with its buffers, kept between calls.
+/// The simplex of [`farkas_direction`] with its buffers, kept between calls. Its answers depend
+/// on the rows alone (the buffers are scratch), so any thread's simplex gives the same direction.
 #[derive(Clone, Debug, Default)]
-struct Farkas {
+pub(crate) struct Farkas {
     tableau: Vec<Real>,
     direction: Vec<Real>,
 }
 
 impl Farkas {
+    /// [`Farkas::direction_below`] with the limit that [`Witnesses::refute`] applies (below
+    /// `limit` by a relative `1e-9`): the direction [`Witnesses::find`] keeps.
+    pub(crate) fn refuting(&mut self, w: Wrenches<'_>, limit: Real) -> Option<&[Real]> {
+        if w.dim == 0 || w.rows.is_empty() {
+            return None;
+        }
+        self.direction_below(w, limit - 1e-9 * limit.abs())
+    }
+
     /// Farkas' unit direction `u` of the rows when the origin is outside their hull and every
     /// row lies below `limit` along it, checked on the rows themselves (so the pivots' round-off
     /// cannot refute rows that no hull refutes); `None` means "not shown", and an origin on the

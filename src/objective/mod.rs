@@ -25,6 +25,7 @@
 //! machine, whatever the thread count; a wall-time budget may stop it earlier (then the result
 //! depends on the machine, and the outcome says so).
 
+mod ahead;
 mod global;
 mod lattice;
 mod search;
@@ -309,6 +310,10 @@ pub struct RegionSearchOutcome {
     pub best_found_at: usize,
     /// Whether the time budget stopped the search before the candidate count.
     pub stopped_by_time: bool,
+    /// Candidates whose scoring was done ahead of their turn, by a second thread or by this one
+    /// while it waited for the second (§4.7 of `docs/regions.md`; 0 on one thread and below
+    /// [`AHEAD_MIN_DIM`]): time saved, not a different course.
+    pub decided_ahead: usize,
     /// Wall time of the search.
     pub elapsed: Duration,
 }
@@ -396,6 +401,11 @@ const SCORE_PERCENT: usize = 10;
 const PROBE_TENTHS: (usize, usize) = (3, 4);
 /// Grasps kept for climbing: the best of the starts and the lattice (or random) grasps.
 const POOL: usize = 6;
+/// With more than one thread, the region search decides the candidates it expects to score next
+/// on a second thread (`docs/regions.md` §4.7) in wrench spaces of at least this dimension, where
+/// one costs far more than handing it over (BENCHMARKS.md, "Candidates decided ahead"). The
+/// search's course, answer and counts are those of one thread.
+pub const AHEAD_MIN_DIM: usize = 7;
 /// The refinement runs in wrench spaces of at most this dimension, where a candidate costs least
 /// (the default run of every shipped 4-D model stays under 1 s of CPU with it, 0.19–0.73 s on
 /// average over seeds 1–10; BENCHMARKS.md, "The seed spread on folding-ruler-10 and the
@@ -466,7 +476,36 @@ where
     let t0 = Instant::now();
     let perimeters = Perimeters::new(boundary);
     let scorer = Scorer::new(table, boundary, &perimeters, settings);
-    let mut search = Search::new(scorer, progress);
+    if settings.threads() > 1 && table.dim() >= AHEAD_MIN_DIM {
+        std::thread::scope(|s| {
+            let perimeters = &perimeters;
+            let ahead = ahead::Ahead::spawn(s, move || {
+                let mut scorer = Scorer::new(table, boundary, perimeters, settings);
+                move |g: &[usize]| scorer.decide(g)
+            });
+            search_with(Search::new(scorer, Some(ahead), progress), starts, t0)
+        })
+    } else {
+        search_with(Search::new(scorer, None, progress), starts, t0)
+    }
+}
+
+/// [`search_regions`] by `search`, from the `starts`, timed from `t0`.
+fn search_with<S, W>(
+    mut search: Search<'_, '_, S, W>,
+    starts: &[Vec<usize>],
+    t0: Instant,
+) -> Option<RegionSearchOutcome>
+where
+    S: ContactSurface + ?Sized,
+    W: ContactWrenches,
+{
+    let (table, boundary, settings) = (
+        search.scorer.table,
+        search.scorer.boundary,
+        search.scorer.settings,
+    );
+    let perimeters = search.scorer.perimeters;
     let mut pool = search.starts(starts, POOL);
     let first = pool.first()?;
     let start_score = first.key.0;
@@ -479,12 +518,12 @@ where
     let curves = boundary.curves();
     let whole = curves
         .zip(most)
-        .map(|(c, p)| lattice::lattices_with(c, &perimeters, &bodies, p));
+        .map(|(c, p)| lattice::lattices_with(c, perimeters, &bodies, p));
     let lattices = match whole {
         Some((l, count)) if count <= room * WHOLE_TENTHS / 10 => Some(l),
         _ => curves
             .and_then(|c| {
-                lattice::choose_lattice(c, &perimeters, &bodies, room * LATTICE_TENTHS / 10)
+                lattice::choose_lattice(c, perimeters, &bodies, room * LATTICE_TENTHS / 10)
             })
             .map(|(l, _)| l),
     };
@@ -532,6 +571,7 @@ where
         lattice,
         refinement,
         best_found_at: search.best.map_or(0, |(_, at)| at),
+        decided_ahead: search.decided_ahead,
         stopped_by_time: search.stopped_by_time,
         elapsed: t0.elapsed(),
     })

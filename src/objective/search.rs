@@ -1,12 +1,13 @@
 //! The state of one region search: scoring candidates, the starts, the random exploration (for
 //! plans too large for a lattice) and the hill climbs (`docs/regions.md` §4).
 
+use super::ahead::{Ahead, DEPTH};
 use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::closure::Wrenches;
 use crate::closure::{
-    hull_analysis, hull_analysis_bound_first, small_hull_steering, wrench_scale, ClosureVerdict,
-    FlatHull, HullAnalysis, HullMethod, Witnesses, LP_BAND,
+    hull_analysis, hull_analysis_bound_first, lesson, lesson_flat, small_hull_steering,
+    wrench_scale, ClosureVerdict, Farkas, FlatHull, HullAnalysis, HullMethod, Witnesses, LP_BAND,
 };
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
@@ -76,8 +77,96 @@ pub(super) struct Scorer<'a, S: ?Sized, W> {
     pub(super) perimeters: &'a Perimeters,
     pub(super) settings: &'a RegionSearchSettings,
     witnesses: Witnesses,
-    rows: Vec<Real>,
+    decider: Decider,
     pub(super) counts: SearchCounts,
+}
+
+/// The costly part of the floor test, past the witnesses: the candidate's rows, its hulls and
+/// Farkas' simplex. What it finds depends on the rows alone, not on the witnesses, so a grasp
+/// may be decided ahead of its turn, on another thread, and committed in the search's order
+/// ([`Decided`]).
+#[derive(Default)]
+struct Decider {
+    rows: Vec<Real>,
+    farkas: Farkas,
+}
+
+impl Decider {
+    /// The rows of `grasp`, kept for the test.
+    fn fill<W: ContactWrenches>(&mut self, table: &W, grasp: &[usize]) -> Wrenches<'_> {
+        table.grasp_primitives_into(grasp, &mut self.rows);
+        Wrenches::new(&self.rows, table.dim())
+    }
+
+    /// The floor test of the rows last filled (in `dim` dimensions), once no witness refused
+    /// them, with the direction the witnesses are to keep: the small hull refuses what is
+    /// clearly below the floor (by more than round-off, so Qhull's hull would too), and Qhull's
+    /// hull decides the rest.
+    fn floor_test(
+        &mut self,
+        dim: usize,
+        settings: &RegionSearchSettings,
+    ) -> (FloorTest, Option<Vec<Real>>) {
+        let floor = settings.floor;
+        let w = Wrenches::new(&self.rows, dim);
+        let small = match small_hull_steering(w, &settings.closure) {
+            Some(small) => small,
+            None => {
+                // Rows the small hull leaves to Qhull (in space, pyramid rows on a facet's
+                // hyperplane: eight a contact on one plane) cost Qhull a hundred milliseconds
+                // and more in 8-D; most of those below the floor have the origin outside their
+                // hull, which the simplex shows for far less (BENCHMARKS.md, "The door handle's
+                // floor tests").
+                if let Some(u) = self.farkas.refuting(w, floor) {
+                    return (FloorTest::Below, Some(u.to_vec()));
+                }
+                // Not clearly outside (Farkas showed nothing): above the hull's dimension the
+                // certified bound comes first and spares the verdict LP where it is positive.
+                let hull = hull_analysis_bound_first(w, &settings.closure);
+                return hull_floor_test(&hull, floor, wrench_scale(&self.rows));
+            }
+        };
+        let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
+        let q_small = small.quality.filter(|_| small.verdict.is_force_closure());
+        if !undecided && q_small.is_none_or(|q| q < floor * (1.0 - 1e-9)) {
+            let u = lesson_flat(&small, floor).map(<[Real]>::to_vec);
+            return (FloorTest::Below, u);
+        }
+        // Clearly above the floor, the small hull's answer is Qhull's to round-off (the origin is
+        // well inside, so the refusal's relaxed rule did not apply); within round-off of the
+        // floor, as the start grasps whose `Q` is the floor are, Qhull's own bits decide.
+        if let Some(q) = q_small.filter(|&q| !undecided && q > floor * (1.0 + 1e-9)) {
+            return (FloorTest::Above(small, q), None);
+        }
+        let hull = hull_analysis(w, &settings.closure);
+        hull_floor_test(&hull, floor, wrench_scale(&self.rows))
+    }
+}
+
+/// The floor test decided by the hull analysis of a candidate's rows of largest coordinate
+/// `scale` (the small hull's answer too close to the floor, or none): Qhull's hull, or the LP
+/// path above the hull's dimension ([`floor_answer`]); a hull that refuses lends its closest
+/// facet as the next witness.
+fn hull_floor_test(
+    hull: &HullAnalysis,
+    floor: Real,
+    scale: Real,
+) -> (FloorTest, Option<Vec<Real>>) {
+    match floor_answer(hull, floor, scale) {
+        Answer::Undecided => (FloorTest::Undecided, None),
+        Answer::Above(q) => (FloorTest::Above(FlatHull::from_analysis(hull), q), None),
+        Answer::Below => (FloorTest::Below, lesson(hull, floor).map(<[Real]>::to_vec)),
+    }
+}
+
+/// A grasp decided ahead of its turn ([`Scorer::decide`]), past the witnesses: what its floor
+/// test lends them, whether its regions were computed, and its key (`None` below the floor).
+/// [`Scorer::key_with`] commits it in the search's order, so that the witnesses and the counts
+/// are those of a search that decided it then.
+pub(super) struct Decided {
+    lesson: Option<Vec<Real>>,
+    scored: bool,
+    key: Option<Key>,
 }
 
 impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
@@ -93,79 +182,50 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
             perimeters,
             settings,
             witnesses: Witnesses::new(WITNESSES),
-            rows: Vec::new(),
+            decider: Decider::default(),
             counts: SearchCounts::default(),
         }
+    }
+
+    /// Whether the floor test refuses `grasp` before any hull (counted): its fingers do not fit
+    /// side by side, or a witness direction shows `Q < floor`. Otherwise its rows are filled.
+    fn refused(&mut self, grasp: &[usize]) -> bool {
+        // Fingers that do not fit side by side are no grasp (conventions §9); no ICR set holds
+        // both points either, so the lattice's bound may count such a grasp as refuted.
+        if !self.boundary.fits(grasp) {
+            self.counts.too_close += 1;
+            return true;
+        }
+        let w = self.decider.fill(self.table, grasp);
+        if self.witnesses.refute(w, self.settings.floor) {
+            self.counts.refused_without_hull += 1;
+            return true;
+        }
+        false
+    }
+
+    /// Whether `grasp` would get past [`Scorer::refused`] now, counting nothing and moving no
+    /// witness: a grasp worth deciding ahead of its turn.
+    pub(super) fn would_pass(&mut self, grasp: &[usize]) -> bool {
+        self.boundary.fits(grasp)
+            && !self
+                .witnesses
+                .would_refute(self.decider.fill(self.table, grasp), self.settings.floor)
     }
 
     /// The floor test: a witness direction that shows `Q < floor` refuses the grasp before its
     /// hull is built (the hull would refuse it too); a hull that refuses one lends its closest
     /// facet as the next witness.
     pub(super) fn floor_test(&mut self, grasp: &[usize]) -> FloorTest {
-        let (table, floor) = (self.table, self.settings.floor);
-        // Fingers that do not fit side by side are no grasp (conventions §9); no ICR set holds
-        // both points either, so the lattice's bound may count such a grasp as refuted.
-        if !self.boundary.fits(grasp) {
-            self.counts.too_close += 1;
-            return FloorTest::Below;
-        }
-        table.grasp_primitives_into(grasp, &mut self.rows);
-        if self
-            .witnesses
-            .refute(Wrenches::new(&self.rows, table.dim()), floor)
-        {
-            self.counts.refused_without_hull += 1;
+        if self.refused(grasp) {
             return FloorTest::Below;
         }
         self.counts.hulls += 1;
-        // The small hull refuses what is clearly below the floor (by more than round-off, so
-        // Qhull's hull would too); Qhull's hull decides the rest.
-        let w = Wrenches::new(&self.rows, table.dim());
-        let small = match small_hull_steering(w, &self.settings.closure) {
-            Some(small) => small,
-            // Rows the small hull leaves to Qhull (in space, pyramid rows on a facet's
-            // hyperplane: eight a contact on one plane) cost Qhull a hundred milliseconds and
-            // more in 8-D; most of those below the floor have the origin outside their hull,
-            // which the simplex shows for far less (BENCHMARKS.md, "The door handle's floor
-            // tests").
-            None if self.witnesses.find(w, floor) => return FloorTest::Below,
-            None => {
-                // Not clearly outside (Farkas showed nothing): above the hull's dimension the
-                // certified bound comes first and spares the verdict LP where it is positive.
-                let hull = hull_analysis_bound_first(w, &self.settings.closure);
-                return self.hull_floor_test(&hull);
-            }
-        };
-        let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
-        let q_small = small.quality.filter(|_| small.verdict.is_force_closure());
-        if !undecided && q_small.is_none_or(|q| q < floor * (1.0 - 1e-9)) {
-            self.witnesses.learn_flat(&small, floor);
-            return FloorTest::Below;
+        let (test, lesson) = self.decider.floor_test(self.table.dim(), self.settings);
+        if let Some(u) = lesson {
+            self.witnesses.push(&u);
         }
-        // Clearly above the floor, the small hull's answer is Qhull's to round-off (the origin is
-        // well inside, so the refusal's relaxed rule did not apply); within round-off of the
-        // floor, as the start grasps whose `Q` is the floor are, Qhull's own bits decide.
-        if let Some(q) = q_small.filter(|&q| !undecided && q > floor * (1.0 + 1e-9)) {
-            return FloorTest::Above(small, q);
-        }
-        let hull = hull_analysis(w, &self.settings.closure);
-        self.hull_floor_test(&hull)
-    }
-
-    /// The floor test decided by the hull analysis of the candidate's rows (the small hull's
-    /// answer too close to the floor, or none): Qhull's hull, or the LP path above the hull's
-    /// dimension ([`floor_answer`]); a hull that refuses lends its closest facet as the next
-    /// witness.
-    fn hull_floor_test(&mut self, hull: &HullAnalysis) -> FloorTest {
-        let floor = self.settings.floor;
-        match floor_answer(hull, floor, wrench_scale(&self.rows)) {
-            Answer::Undecided => FloorTest::Undecided,
-            Answer::Above(q) => FloorTest::Above(FlatHull::from_analysis(hull), q),
-            Answer::Below => {
-                self.witnesses.learn(hull, floor);
-                FloorTest::Below
-            }
-        }
+        test
     }
 
     /// The regions of a grasp that passed the floor test, with `q_min` = the floor and the
@@ -176,11 +236,16 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
         hull: &FlatHull,
         q: Real,
     ) -> Option<BasisChoice> {
-        let settings = self.settings;
-        if q < settings.floor {
+        if q < self.settings.floor {
             return None;
         }
         self.counts.scored += 1;
+        self.basis(grasp, hull)
+    }
+
+    /// [`Scorer::regions`] of a grasp at the floor, counting nothing.
+    fn basis(&self, grasp: &[usize], hull: &FlatHull) -> Option<BasisChoice> {
+        let settings = self.settings;
         choose_basis(
             self.table,
             self.boundary,
@@ -203,6 +268,43 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
             FloorTest::Above(hull, q) => self.regions(grasp, &hull, q).map(|c| (c, q)),
             _ => None,
         }
+    }
+
+    /// Decides `grasp` past the witnesses, touching neither them nor the counts: what
+    /// [`Scorer::evaluate`] would find of a grasp that no witness refuses, for a grasp decided
+    /// ahead of its turn. The caller has checked that its fingers fit.
+    pub(super) fn decide(&mut self, grasp: &[usize]) -> Decided {
+        self.decider.fill(self.table, grasp);
+        let (test, lesson) = self.decider.floor_test(self.table.dim(), self.settings);
+        let (scored, key) = match test {
+            FloorTest::Above(hull, q) if q >= self.settings.floor => {
+                (true, self.basis(grasp, &hull).map(|c| (c.score, q)))
+            }
+            _ => (false, None),
+        };
+        Decided {
+            lesson,
+            scored,
+            key,
+        }
+    }
+
+    /// The key of [`Scorer::evaluate`] (`None` below the floor), with `ahead` the grasp's
+    /// decision made earlier, if there is one: the witnesses are asked first, as they are now,
+    /// and the counts and the witnesses end as if the grasp had been decided now.
+    pub(super) fn key_with(&mut self, grasp: &[usize], ahead: Option<Decided>) -> Option<Key> {
+        let Some(d) = ahead else {
+            return self.evaluate(grasp).map(|(c, q)| (c.score, q));
+        };
+        if self.refused(grasp) {
+            return None;
+        }
+        self.counts.hulls += 1;
+        if let Some(u) = &d.lesson {
+            self.witnesses.push(u);
+        }
+        self.counts.scored += usize::from(d.scored);
+        d.key
     }
 }
 
@@ -250,12 +352,17 @@ pub(super) struct Search<'a, 'p, S: ?Sized, W> {
     pub(super) side_counts: SearchCounts,
     /// Candidates added to the settings' count (the refinement, [`super::search_regions`]).
     pub(super) extra: usize,
+    /// The other thread that decides candidates ahead of their turn, when there is one.
+    ahead: Option<Ahead<Decided>>,
+    /// Candidates scored by a decision made ahead of their turn.
+    pub(super) decided_ahead: usize,
     progress: &'p mut dyn FnMut(SearchProgress),
 }
 
 impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W> {
     pub(super) fn new(
         scorer: Scorer<'a, S, W>,
+        ahead: Option<Ahead<Decided>>,
         progress: &'p mut dyn FnMut(SearchProgress),
     ) -> Self {
         Search {
@@ -268,6 +375,8 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
             best: None,
             side_counts: SearchCounts::default(),
             extra: 0,
+            ahead,
+            decided_ahead: 0,
             progress,
         }
     }
@@ -333,12 +442,40 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
         if let Some(k) = self.seen.get(grasp) {
             return *k;
         }
-        let k = self.scorer.evaluate(grasp).map(|(c, q)| (c.score, q));
+        let Search { ahead, scorer, .. } = self;
+        let decided = ahead
+            .as_ref()
+            .and_then(|a| a.take(grasp, &mut |g| scorer.decide(g)));
+        self.decided_ahead += usize::from(decided.is_some());
+        let k = self.scorer.key_with(grasp, decided);
         self.seen.insert(grasp.to_vec(), k);
         if let Some(k) = &k {
             self.offer(k);
         }
         k
+    }
+
+    /// Has `next`, the grasps the search expects to score after `current` (earliest first), decided
+    /// ahead of their turn: by the other thread, and by this one while it waits for the other.
+    /// Only grasps not scored before and that no witness refuses now are worth it. The search's
+    /// course, its counts and its witnesses are those of a search without it
+    /// ([`Scorer::key_with`]); it only saves time, where a candidate costs far more than
+    /// handing it over ([`super::AHEAD_MIN_DIM`]).
+    fn look_ahead(&mut self, current: &[usize], next: Vec<Vec<usize>>) {
+        let Some(ahead) = self.ahead.as_ref() else {
+            return;
+        };
+        let mut worth = Vec::with_capacity(next.len());
+        for g in next {
+            if g != current
+                && !worth.contains(&g)
+                && !self.seen.contains_key(&g)
+                && self.scorer.would_pass(&g)
+            {
+                worth.push(g);
+            }
+        }
+        ahead.plan(current, worth);
     }
 
     /// The start grasps that reach the floor, best first, each start counted as a candidate.
@@ -384,22 +521,17 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
         // gives a climb nothing to follow (coarse boundaries), so exploring goes on.
         let flat = |pool: &Vec<Entry>| pool.first().is_none_or(|e| e.key.0.weakest <= 0.0);
         while (self.done < end || (self.done < longest && flat(pool))) && self.next() {
-            let mut g: Vec<usize> = Vec::with_capacity(bodies.len());
-            for &b in bodies {
-                let range = boundary.body_range(b);
-                let mut p = rng.random_range(range.clone());
-                // A point taken already (or out of reach) is drawn again, a few times at most: a
-                // body with fewer points than contacts gives a repeated point, and that grasp is
-                // skipped.
-                for _ in 0..8 {
-                    if !g.contains(&p) && boundary.reachable(p) {
-                        break;
-                    }
-                    p = rng.random_range(range.clone());
-                }
-                g.push(p);
-            }
+            let g = random_grasp(&mut rng, boundary, bodies);
             if distinct(&g) && g.iter().all(|&p| boundary.reachable(p)) {
+                if self.ahead.is_some() && !self.seen.contains_key(&g) {
+                    // The next draws, from a copy of the stream.
+                    let mut r = rng.clone();
+                    let next = (0..DEPTH.min(longest.saturating_sub(self.done)))
+                        .map(|_| random_grasp(&mut r, boundary, bodies))
+                        .filter(|n| distinct(n) && n.iter().all(|&p| boundary.reachable(p)))
+                        .collect();
+                    self.look_ahead(&g, next);
+                }
                 if let Some(key) = self.key(&g) {
                     insert(pool, Entry { grasp: g, key }, keep);
                 }
@@ -444,22 +576,16 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
         let mut best = e.clone();
         let (mut stale, mut repeats) = (0usize, 0usize);
         while self.done < end && self.next() {
-            let kick = stale >= PATIENCE && repeats * 2 >= stale;
-            let from = if kick { &best } else { &e };
-            let mut g = from.grasp.clone();
-            let (k, candidate) = random_move(rng, boundary, &g, from.key.0.weakest_contact);
-            g[k] = candidate;
-            // A quarter of the moves (and every kick) take a second contact along: a basin that
-            // needs two contacts moved at once is out of reach of single moves.
-            if kick || rng.random_bool(PAIR_MOVES) {
-                let (k2, c2) = random_move(rng, boundary, &from.grasp, k);
-                if k2 != k {
-                    g[k2] = c2;
-                }
-            }
+            let (g, kick) = propose(rng, boundary, (&e, &best), (stale, repeats));
             let mut kept = false;
-            if distinct(&g) && g != from.grasp && g.iter().all(|&p| boundary.reachable(p)) {
-                repeats += usize::from(self.seen.contains_key(&g));
+            if movable(boundary, &g, if kick { &best } else { &e }) {
+                let repeat = self.seen.contains_key(&g);
+                if !repeat && self.ahead.is_some() {
+                    let steps = end.min(self.total()).saturating_sub(self.done);
+                    let next = self.next_moves(rng, (&e, &best), (stale, repeats), steps);
+                    self.look_ahead(&g, next);
+                }
+                repeats += usize::from(repeat);
                 if let Some(next) = self.key(&g).filter(|n| kick || better(n, &e.key)) {
                     e = Entry {
                         grasp: g,
@@ -480,6 +606,35 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
             self.report();
         }
         best
+    }
+
+    /// The moves a climb in state `(e, best)`, `(stale, repeats)` draws after its current move
+    /// (one not scored before) if none of them is kept, at most `steps` and [`DEPTH`] of them:
+    /// the same draws from the same state, on a copy of the stream. A move to a grasp scored
+    /// before counts as a repeat, and one that would be kept ends the list.
+    fn next_moves(
+        &self,
+        rng: &ChaCha8Rng,
+        (e, best): (&Entry, &Entry),
+        (stale, mut repeats): (usize, usize),
+        steps: usize,
+    ) -> Vec<Vec<usize>> {
+        let boundary = self.scorer.boundary;
+        let mut r = rng.clone();
+        let mut next: Vec<Vec<usize>> = Vec::with_capacity(DEPTH);
+        for j in 1..=DEPTH.min(steps) {
+            let (g, kick) = propose(&mut r, boundary, (e, best), (stale + j, repeats));
+            if !movable(boundary, &g, if kick { best } else { e }) {
+                continue;
+            }
+            match self.seen.get(&g) {
+                Some(k) if k.is_some_and(|k| kick || better(&k, &e.key)) => break,
+                Some(_) => repeats += 1,
+                None if next.contains(&g) => repeats += 1,
+                None => next.push(g),
+            }
+        }
+        next
     }
 
     /// The final grasp's regions, thoroughly: the better of the thorough and the quick basis
@@ -543,6 +698,61 @@ fn floor_answer(hull: &HullAnalysis, floor: Real, scale: Real) -> Answer {
         None if lp && floor <= LP_BAND * scale => Answer::Undecided,
         _ => Answer::Below,
     }
+}
+
+/// A random grasp of the plan `bodies`: each contact on a random reachable point of its body,
+/// all points distinct where a few draws allow (the caller checks).
+fn random_grasp<S: ContactSurface + ?Sized>(
+    rng: &mut ChaCha8Rng,
+    boundary: &S,
+    bodies: &[usize],
+) -> Vec<usize> {
+    let mut g: Vec<usize> = Vec::with_capacity(bodies.len());
+    for &b in bodies {
+        let range = boundary.body_range(b);
+        let mut p = rng.random_range(range.clone());
+        // A point taken already (or out of reach) is drawn again, a few times at most: a body
+        // with fewer points than contacts gives a repeated point, and that grasp is skipped.
+        for _ in 0..8 {
+            if !g.contains(&p) && boundary.reachable(p) {
+                break;
+            }
+            p = rng.random_range(range.clone());
+        }
+        g.push(p);
+    }
+    g
+}
+
+/// A climb's next grasp, moved from `e`, or from `best` when the climb is kicked (of the last
+/// `stale` moves, none improved and `repeats` drew grasps scored before: see `Search::climb`),
+/// and whether it is a kick. The draws depend on the climb's state alone, so the next move can
+/// be drawn ahead from a copy of the stream.
+fn propose<S: ContactSurface + ?Sized>(
+    rng: &mut ChaCha8Rng,
+    boundary: &S,
+    (e, best): (&Entry, &Entry),
+    (stale, repeats): (usize, usize),
+) -> (Vec<usize>, bool) {
+    let kick = stale >= PATIENCE && repeats * 2 >= stale;
+    let from = if kick { best } else { e };
+    let mut g = from.grasp.clone();
+    let (k, candidate) = random_move(rng, boundary, &g, from.key.0.weakest_contact);
+    g[k] = candidate;
+    // A quarter of the moves (and every kick) take a second contact along: a basin that needs
+    // two contacts moved at once is out of reach of single moves.
+    if kick || rng.random_bool(PAIR_MOVES) {
+        let (k2, c2) = random_move(rng, boundary, &from.grasp, k);
+        if k2 != k {
+            g[k2] = c2;
+        }
+    }
+    (g, kick)
+}
+
+/// Whether a move from `from` to `g` is one to score: distinct reachable points, not `from`.
+fn movable<S: ContactSurface + ?Sized>(boundary: &S, g: &[usize], from: &Entry) -> bool {
+    distinct(g) && g != from.grasp && g.iter().all(|&p| boundary.reachable(p))
 }
 
 /// One move of the search: a contact (the weakest region's, `weakest`, half of the time, else a

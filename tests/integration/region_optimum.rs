@@ -164,6 +164,39 @@ fn the_search_gives_the_same_grasp_on_one_thread_and_on_three() {
     );
 }
 
+/// In 7-D and above a second thread decides the candidates a search expects to score next
+/// (`docs/regions.md` §4.7): on the folding ruler (8-D) one thread and two follow the same
+/// course, move for move, to the same grasp, regions and counts.
+#[test]
+fn deciding_ahead_on_a_second_thread_keeps_the_course() {
+    let c = coarse("folding-ruler.urdf", 20.0);
+    let p = prepare(&c.model, &c.settings).unwrap();
+    assert!(p.table.dim() >= 7);
+    let run = |threads| {
+        let rs = RegionSearchSettings::builder(c.floor)
+            .candidates(800)
+            .threads(threads)
+            .build()
+            .unwrap();
+        search_regions(&p.table, &p.boundary, &c.starts, &rs, &mut |_| {}).unwrap()
+    };
+    let (one, two) = (run(1), run(2));
+    assert!(one.accepted > 0, "the climbs kept moves");
+    assert_eq!(one.decided_ahead, 0);
+    assert!(
+        two.decided_ahead > 100,
+        "{} decided ahead",
+        two.decided_ahead
+    );
+    assert_eq!(one.grasp, two.grasp);
+    assert_eq!(one.outcome.regions, two.outcome.regions);
+    assert_eq!(one.counts, two.counts, "the work counted is the same too");
+    assert_eq!(
+        (one.candidates, one.accepted, one.best_found_at),
+        (two.candidates, two.accepted, two.best_found_at)
+    );
+}
+
 /// The refinement (`docs/regions.md` §4.1, step 5) only ever raises the answer: with it, the
 /// search's grasp is the one without it unless the refinement's ranks above, its candidates are
 /// counted on top of the count, and its lattice is finer than the first. On the scissors at the

@@ -224,13 +224,28 @@ fn the_region_search_runs_on_a_spatial_model_without_a_lattice() {
         1,
         &ClosureSettings::default(),
     );
-    let settings = RegionSearchSettings::builder(floor)
-        .candidates(300)
-        .threads(1)
-        .build()
-        .unwrap();
-    let found = search_regions(&s.table, &surface, &starts, &settings, &mut |_| {})
-        .expect("the starts reach the floor");
+    let run = |threads| {
+        let settings = RegionSearchSettings::builder(floor)
+            .candidates(300)
+            .threads(threads)
+            .build()
+            .unwrap();
+        search_regions(&s.table, &surface, &starts, &settings, &mut |_| {})
+            .expect("the starts reach the floor")
+    };
+    let found = run(1);
+    // On two threads the box lid (7-D) decides candidates ahead of their turn on the second
+    // (`docs/regions.md` §4.7): the same course, answer and counts.
+    let two = run(2);
+    assert!(two.decided_ahead > 0);
+    assert_eq!(
+        (&two.grasp, &two.outcome.regions, two.counts),
+        (&found.grasp, &found.outcome.regions, found.counts)
+    );
+    assert_eq!(
+        (two.candidates, two.accepted, two.best_found_at),
+        (found.candidates, found.accepted, found.best_found_at)
+    );
     // The samples have no curves to lay a lattice on: the search took its random grasps.
     assert!(found.lattice.is_none());
     assert_eq!(found.candidates, 300);
