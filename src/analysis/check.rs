@@ -374,8 +374,8 @@ fn one_signed_coordinate(w: Wrenches<'_>) -> bool {
 }
 
 /// The LP test of a grasp whose hull analysis is `hull`, with the ray quality measured along the
-/// normal of the hull's closest facet: the LP half of [`check_grasp`], and what [`analyze`]
-/// reports beside the final grasp's hull.
+/// normal of the hull's closest facet: the LP half of [`check_grasp`], and what
+/// [`analyze`](super::analyze) reports beside the final grasp's hull.
 pub(super) fn lp_beside_hull<W: ContactWrenches + ?Sized>(
     table: &W,
     grasp: &[usize],
