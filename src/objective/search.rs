@@ -99,14 +99,15 @@ impl Decider {
     }
 
     /// The floor test of the rows last filled (in `dim` dimensions), once no witness refused
-    /// them, with the direction the witnesses are to keep: the small hull refuses what is
-    /// clearly below the floor (by more than round-off, so Qhull's hull would too), and Qhull's
-    /// hull decides the rest.
+    /// them, handing `keep` the direction the witnesses are to keep when it refuses: the small
+    /// hull refuses what is clearly below the floor (by more than round-off, so Qhull's hull
+    /// would too), and Qhull's hull decides the rest.
     fn floor_test(
         &mut self,
         dim: usize,
         settings: &RegionSearchSettings,
-    ) -> (FloorTest, Option<Vec<Real>>) {
+        keep: &mut dyn FnMut(&[Real]),
+    ) -> FloorTest {
         let floor = settings.floor;
         let w = Wrenches::new(&self.rows, dim);
         let small = match small_hull_steering(w, &settings.closure) {
@@ -118,44 +119,49 @@ impl Decider {
                 // hull, which the simplex shows for far less (BENCHMARKS.md, "The door handle's
                 // floor tests").
                 if let Some(u) = self.farkas.refuting(w, floor) {
-                    return (FloorTest::Below, Some(u.to_vec()));
+                    keep(u);
+                    return FloorTest::Below;
                 }
                 // Not clearly outside (Farkas showed nothing): above the hull's dimension the
                 // certified bound comes first and spares the verdict LP where it is positive.
                 let hull = hull_analysis_bound_first(w, &settings.closure);
-                return hull_floor_test(&hull, floor, wrench_scale(&self.rows));
+                return hull_floor_test(&hull, floor, wrench_scale(&self.rows), keep);
             }
         };
         let undecided = matches!(small.verdict, ClosureVerdict::Undecided { .. });
         let q_small = small.quality.filter(|_| small.verdict.is_force_closure());
         if !undecided && q_small.is_none_or(|q| q < floor * (1.0 - 1e-9)) {
-            let u = lesson_flat(&small, floor).map(<[Real]>::to_vec);
-            return (FloorTest::Below, u);
+            lesson_flat(&small, floor).map(keep);
+            return FloorTest::Below;
         }
         // Clearly above the floor, the small hull's answer is Qhull's to round-off (the origin is
         // well inside, so the refusal's relaxed rule did not apply); within round-off of the
         // floor, as the start grasps whose `Q` is the floor are, Qhull's own bits decide.
         if let Some(q) = q_small.filter(|&q| !undecided && q > floor * (1.0 + 1e-9)) {
-            return (FloorTest::Above(small, q), None);
+            return FloorTest::Above(small, q);
         }
         let hull = hull_analysis(w, &settings.closure);
-        hull_floor_test(&hull, floor, wrench_scale(&self.rows))
+        hull_floor_test(&hull, floor, wrench_scale(&self.rows), keep)
     }
 }
 
 /// The floor test decided by the hull analysis of a candidate's rows of largest coordinate
 /// `scale` (the small hull's answer too close to the floor, or none): Qhull's hull, or the LP
 /// path above the hull's dimension ([`floor_answer`]); a hull that refuses lends its closest
-/// facet as the next witness.
+/// facet to `keep` as the next witness.
 fn hull_floor_test(
     hull: &HullAnalysis,
     floor: Real,
     scale: Real,
-) -> (FloorTest, Option<Vec<Real>>) {
+    keep: &mut dyn FnMut(&[Real]),
+) -> FloorTest {
     match floor_answer(hull, floor, scale) {
-        Answer::Undecided => (FloorTest::Undecided, None),
-        Answer::Above(q) => (FloorTest::Above(FlatHull::from_analysis(hull), q), None),
-        Answer::Below => (FloorTest::Below, lesson(hull, floor).map(<[Real]>::to_vec)),
+        Answer::Undecided => FloorTest::Undecided,
+        Answer::Above(q) => FloorTest::Above(FlatHull::from_analysis(hull), q),
+        Answer::Below => {
+            lesson(hull, floor).map(keep);
+            FloorTest::Below
+        }
     }
 }
 
@@ -221,11 +227,8 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
             return FloorTest::Below;
         }
         self.counts.hulls += 1;
-        let (test, lesson) = self.decider.floor_test(self.table.dim(), self.settings);
-        if let Some(u) = lesson {
-            self.witnesses.push(&u);
-        }
-        test
+        let (decider, witnesses) = (&mut self.decider, &mut self.witnesses);
+        decider.floor_test(self.table.dim(), self.settings, &mut |u| witnesses.push(u))
     }
 
     /// The regions of a grasp that passed the floor test, with `q_min` = the floor and the
@@ -275,7 +278,12 @@ impl<'a, S: ContactSurface + ?Sized, W: ContactWrenches> Scorer<'a, S, W> {
     /// ahead of its turn. The caller has checked that its fingers fit.
     pub(super) fn decide(&mut self, grasp: &[usize]) -> Decided {
         self.decider.fill(self.table, grasp);
-        let (test, lesson) = self.decider.floor_test(self.table.dim(), self.settings);
+        let mut lesson = None;
+        let test = self
+            .decider
+            .floor_test(self.table.dim(), self.settings, &mut |u| {
+                lesson = Some(u.to_vec());
+            });
         let (scored, key) = match test {
             FloorTest::Above(hull, q) if q >= self.settings.floor => {
                 (true, self.basis(grasp, &hull).map(|c| (c.score, q)))
@@ -522,13 +530,13 @@ impl<'a, 'p, S: ContactSurface + ?Sized, W: ContactWrenches> Search<'a, 'p, S, W
         let flat = |pool: &Vec<Entry>| pool.first().is_none_or(|e| e.key.0.weakest <= 0.0);
         while (self.done < end || (self.done < longest && flat(pool))) && self.next() {
             let g = random_grasp(&mut rng, boundary, bodies);
-            if distinct(&g) && g.iter().all(|&p| boundary.reachable(p)) {
+            if drawable(boundary, &g) {
                 if self.ahead.is_some() && !self.seen.contains_key(&g) {
                     // The next draws, from a copy of the stream.
                     let mut r = rng.clone();
                     let next = (0..DEPTH.min(longest.saturating_sub(self.done)))
                         .map(|_| random_grasp(&mut r, boundary, bodies))
-                        .filter(|n| distinct(n) && n.iter().all(|&p| boundary.reachable(p)))
+                        .filter(|n| drawable(boundary, n))
                         .collect();
                     self.look_ahead(&g, next);
                 }
@@ -750,9 +758,14 @@ fn propose<S: ContactSurface + ?Sized>(
     (g, kick)
 }
 
-/// Whether a move from `from` to `g` is one to score: distinct reachable points, not `from`.
+/// Whether a drawn grasp is one to score: distinct reachable points.
+fn drawable<S: ContactSurface + ?Sized>(boundary: &S, g: &[usize]) -> bool {
+    distinct(g) && g.iter().all(|&p| boundary.reachable(p))
+}
+
+/// Whether a move from `from` to `g` is one to score: a [`drawable`] grasp other than `from`.
 fn movable<S: ContactSurface + ?Sized>(boundary: &S, g: &[usize], from: &Entry) -> bool {
-    distinct(g) && g != from.grasp && g.iter().all(|&p| boundary.reachable(p))
+    g != from.grasp && drawable(boundary, g)
 }
 
 /// One move of the search: a contact (the weakest region's, `weakest`, half of the time, else a
