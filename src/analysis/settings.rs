@@ -181,6 +181,8 @@ pub struct AnalysisSettings {
     /// The region search's settings apart from its floor and candidate count, which depend on
     /// Algorithm 1's grasp and the wrench space ([`RegionSearchSettings::around`]).
     pub(crate) region_search: RegionSearchSettings,
+    /// Threads the analysis may use (0: every core).
+    pub(crate) threads: usize,
 }
 
 impl Default for AnalysisSettings {
@@ -215,6 +217,7 @@ impl AnalysisSettings {
                 region_search: RegionSearchSettings::builder(1.0)
                     .build()
                     .expect("the region search's defaults are valid"),
+                threads: 0,
             },
             ratio_set: false,
             absolute_set: false,
@@ -257,6 +260,10 @@ impl AnalysisSettings {
     /// What the grasp is chosen for.
     pub fn objective(&self) -> Objective {
         self.objective
+    }
+    /// Threads the analysis may use (at least 1): the setting, or every core when it is 0.
+    pub fn threads(&self) -> usize {
+        self.region_search.threads()
     }
     /// Candidate grasps the objective evaluates in a wrench space of dimension `dim`: the count
     /// given, else the objective's default (0 for [`Objective::First`]).
@@ -427,6 +434,14 @@ impl AnalysisSettingsBuilder {
         self.s.verify = n;
         self
     }
+    /// Threads the analysis may use: the region search's lattice phase, the floor's runs of
+    /// Algorithm 1 and the climb beside them, and the candidates decided ahead (0, the default:
+    /// every core). The result does not depend on it (docs/regions.md §4.4, §4.7); an
+    /// experiment's runs take 1 each, as its workers already share the cores.
+    pub fn threads(mut self, n: usize) -> Self {
+        self.s.threads = n;
+        self
+    }
     /// Validates and returns the settings, with the region search's own (so that a built value
     /// never fails later for a setting's sake).
     pub fn build(self) -> Result<AnalysisSettings, AnalysisError> {
@@ -486,6 +501,7 @@ impl AnalysisSettingsBuilder {
             .seed(s.search.seed)
             .rule(s.rule)
             .closure(s.search.closure.clone())
+            .threads(s.threads)
             .build()?;
         Ok(s)
     }
@@ -504,6 +520,17 @@ mod tests {
         let g = s.with_geometry(spatial.clone(), BasisSettings::quick(), 500);
         assert_eq!(g.search.closure, spatial);
         assert_eq!(g.region_search.closure(), &spatial);
+    }
+
+    #[test]
+    fn the_threads_reach_the_region_search_and_its_geometry_s_copy() {
+        let s = AnalysisSettings::builder().threads(3).build().unwrap();
+        assert_eq!((s.threads(), s.region_search.threads()), (3, 3));
+        let spatial = ClosureSettings::builder().max_hull_dim(8).build().unwrap();
+        let g = s.with_geometry(spatial, BasisSettings::quick(), 500);
+        assert_eq!(g.region_search.threads(), 3);
+        let every = AnalysisSettings::builder().build().unwrap();
+        assert!(every.threads() >= 1);
     }
 
     #[test]

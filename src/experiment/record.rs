@@ -165,13 +165,18 @@ fn joints_text(j: &BTreeMap<String, Real>) -> String {
         .join(";")
 }
 
-/// Which per-run files [`run_one`] renders besides the row.
+/// Which per-run files [`run_one`] renders besides the row, and the threads its analysis may
+/// use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RunOutputs {
     /// The JSON report.
     pub report: bool,
     /// The SVG picture.
     pub svg: bool,
+    /// Threads one run's analysis may use ([`AnalysisSettings::threads`]; 0: every core). A
+    /// pool of workers that runs several at once gives each 1: the runs already share the
+    /// cores, and the rows do not depend on it.
+    pub threads: usize,
 }
 
 /// Prepared models ([`prepare`]: posed model, `Ω`, wrench map and table) shared by the runs that
@@ -295,7 +300,7 @@ pub fn run_one_cached<'m>(
         Ok(m) => m,
         Err(e) => return failed(row, e.to_string()),
     };
-    let settings = match run_settings(spec) {
+    let settings = match run_settings(spec, outputs.threads) {
         Ok(s) => s,
         Err(e) => return failed(row, e.to_string()),
     };
@@ -444,7 +449,7 @@ fn settings_row(spec: &RunSpec) -> RunRow {
 
 /// The analysis settings of a run (validated again by the builder, which the experiment file's
 /// checks mirror).
-fn run_settings(spec: &RunSpec) -> Result<AnalysisSettings, AnalysisError> {
+fn run_settings(spec: &RunSpec, threads: usize) -> Result<AnalysisSettings, AnalysisError> {
     let mut config = Configuration::new();
     for (k, v) in &spec.joints {
         config.set(k.clone(), *v);
@@ -464,7 +469,8 @@ fn run_settings(spec: &RunSpec) -> Result<AnalysisSettings, AnalysisError> {
         .max_iterations(spec.max_iterations)
         .spacing(spec.spacing)
         .finger_width(spec.finger_width)
-        .verify(spec.verify);
+        .verify(spec.verify)
+        .threads(threads);
     match spec.min_quality {
         Some(_) => settings,
         None => settings.min_quality_ratio(spec.min_quality_ratio),
@@ -667,4 +673,34 @@ pub fn summarize(rows: &[RunRow]) -> Summary {
         b.add(r);
     }
     b.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::Experiment;
+    use std::path::Path;
+
+    /// A run's row does not depend on the threads its analysis may use (timings apart): a pool
+    /// gives each run one, and an 8-D model decides candidates ahead on two.
+    #[test]
+    fn a_run_s_row_does_not_depend_on_its_threads() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let yaml = "name: threads\nmodels:\n  - path: models/folding-ruler.urdf\n\
+                    seeds: [1]\ncandidates: 80\nverify: 20\n";
+        let exp = Experiment::from_yaml(yaml, Path::new("threads.yaml"), root).unwrap();
+        let spec = exp.runs.first().cloned().unwrap();
+        let model = load_model(&spec);
+        let row = |threads| {
+            let outputs = RunOutputs {
+                threads,
+                ..RunOutputs::default()
+            };
+            let mut row = run_one(&spec, model.as_ref().map_err(|e| e.as_str()), outputs).row;
+            assert!(row.error.is_empty(), "{}", row.error);
+            (row.synthesis_ms, row.icr_ms) = (None, None);
+            row
+        };
+        assert_eq!(row(1), row(2));
+    }
 }

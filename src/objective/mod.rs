@@ -143,7 +143,8 @@ impl RegionSearchSettings {
     pub fn closure(&self) -> &ClosureSettings {
         &self.closure
     }
-    /// Threads of the lattice phase (at least 1): the setting, or every core when it is 0.
+    /// Threads of the lattice phase and of the candidates decided ahead (at least 1): the
+    /// setting, or every core when it is 0.
     pub fn threads(&self) -> usize {
         match self.threads {
             0 => std::thread::available_parallelism().map_or(1, usize::from),
@@ -204,8 +205,9 @@ impl RegionSearchSettingsBuilder {
         self.s.final_basis = b;
         self
     }
-    /// Threads for the lattice phase; 0 (the default) uses every core. The result does not
-    /// depend on it.
+    /// Threads for the lattice phase and the candidates decided ahead (§4.7 of
+    /// docs/regions.md, from [`AHEAD_MIN_DIM`] dimensions with more than one); 0 (the default)
+    /// uses every core. The result does not depend on it.
     pub fn threads(mut self, n: usize) -> Self {
         self.s.threads = n;
         self

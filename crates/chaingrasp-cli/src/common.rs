@@ -8,7 +8,7 @@ macro_rules! say {
     };
 }
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use chaingrasp::planar::model::{parse_angle, Configuration, LoadOptions, PlanarModel};
 use chaingrasp::planar::wrench::TorqueScale;
 use chaingrasp::spatial::{
@@ -140,12 +140,19 @@ pub(crate) struct AnalysisArgs {
     /// Sample this many grasps from the regions and check each (0: off).
     #[arg(long, default_value_t = 0)]
     pub(crate) verify: usize,
+    /// Threads the analysis may use (the region search's lattice, the floor's runs of Algorithm 1,
+    /// the candidates decided ahead) [default: every core]; the result does not depend on it.
+    #[arg(long, value_name = "N")]
+    pub(crate) threads: Option<usize>,
 }
 
 impl AnalysisArgs {
     /// The validated settings of these arguments at the joint values `config` (what `analyze`
     /// runs; `view` answers with the same).
     pub(crate) fn settings(&self, config: Configuration) -> Result<AnalysisSettings> {
+        if self.threads == Some(0) {
+            bail!("--threads 0: expected at least 1");
+        }
         let contacts = ContactSpec::parse(&self.contacts)?;
         let settings = self
             .wrench
@@ -159,7 +166,8 @@ impl AnalysisArgs {
             .objective(self.objective)
             .candidates(self.candidates)
             .budget(self.budget_ms.map(std::time::Duration::from_millis))
-            .verify(self.verify);
+            .verify(self.verify)
+            .threads(self.threads.unwrap_or(0));
         // `--improve N` is `--objective quality --candidates N` (clap refuses it beside either).
         let settings = match self.improve {
             0 => settings,

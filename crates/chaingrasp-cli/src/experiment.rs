@@ -24,7 +24,7 @@ pub(crate) struct ExperimentArgs {
     /// Output folder [default: the file's `output`].
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Worker threads [default: all cores].
+    /// Worker threads, each running one run at a time on one thread [default: all cores].
     #[arg(long)]
     jobs: Option<usize>,
     /// Run only the K-th of N disjoint slices of the run list (runs with index ≡ K−1 mod N).
@@ -474,9 +474,12 @@ fn run_pending(
                         return;
                     };
                     let model = model.as_ref().map_err(|e| e.as_str());
+                    // One thread a run: `--jobs` is the experiment's threads, and its runs
+                    // already share them.
                     let outputs = RunOutputs {
                         report: exp.save_json,
                         svg: exp.save_svg,
+                        threads: 1,
                     };
                     let outcome = run_one_cached(&spec, model, &cache, outputs);
                     let _ = tx.send(outcome);

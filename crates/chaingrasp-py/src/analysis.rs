@@ -833,7 +833,7 @@ pub fn _analysis_from(model: &Bound<'_, Model>, state: &Bound<'_, PyDict>) -> Py
 }
 
 /// The keyword arguments of `analyze`, in its order.
-pub(crate) const ANALYZE_OPTIONS: [&str; 17] = [
+pub(crate) const ANALYZE_OPTIONS: [&str; 18] = [
     "mu",
     "seed",
     "contacts",
@@ -851,6 +851,7 @@ pub(crate) const ANALYZE_OPTIONS: [&str; 17] = [
     "covered",
     "finger_width",
     "verify_surface",
+    "threads",
 ];
 
 /// The settings of `analyze` from its keyword values (`get(name)`: the value given, None for the
@@ -933,6 +934,12 @@ pub(crate) fn options_into<'py>(
         let ms = options::count(&ms, "budget_ms")?;
         b = b.budget(Some(std::time::Duration::from_millis(ms as u64)));
     }
+    if let Some(v) = get("threads") {
+        b = match options::count(&v, "threads")? {
+            0 => return Err(Failure::settings("threads = 0: must be ≥ 1")),
+            n => b.threads(n),
+        };
+    }
     Ok((b, source))
 }
 
@@ -998,6 +1005,8 @@ fn run<'py>(
 /// `verify_surface`: on a spatial model, grasps of random surface points on the patches'
 /// certified pieces, each checked with its transported pyramid (`--verify-surface N`,
 /// docs/spatial.md §14; `SpatialAnalysis.surface_verification`); refused on a planar model.
+/// `threads`: the threads one analysis may use (default: every core; 1 inside a pool of
+/// processes or threads that runs analyses side by side); the result does not depend on it.
 ///
 /// No grasp within `max_iterations` is an answer (`force_closure` False), not an error. Bad
 /// options raise `SettingsError` naming the option (`SettingsTypeError`, also a `TypeError`, for a
@@ -1007,7 +1016,7 @@ fn run<'py>(
     model, mu=None, seed=None, contacts=None, rule=None, min_quality_ratio=None,
     min_quality=None, objective=None, search=None, verify=None, torque_scale=None,
     max_iterations=None, candidates=None, budget_ms=None, improve=None, covered=None,
-    finger_width=None, verify_surface=None
+    finger_width=None, verify_surface=None, threads=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn analyze<'py>(
@@ -1030,6 +1039,7 @@ pub fn analyze<'py>(
     covered: Option<Bound<'py, PyAny>>,
     finger_width: Option<Bound<'py, PyAny>>,
     verify_surface: Option<Bound<'py, PyAny>>,
+    threads: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Py<PyAny>> {
     let values = [
         mu,
@@ -1049,6 +1059,7 @@ pub fn analyze<'py>(
         covered,
         finger_width,
         verify_surface,
+        threads,
     ];
     let get = |k: &str| {
         ANALYZE_OPTIONS

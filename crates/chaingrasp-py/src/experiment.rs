@@ -283,9 +283,11 @@ fn run_all(
     jobs: usize,
     out: Option<&Path>,
 ) -> Result<Vec<RunRow>, Failure> {
+    // One thread a run: `jobs` is the experiment's threads, and its runs already share them.
     let outputs = RunOutputs {
         report: out.is_some() && exp.save_json,
         svg: out.is_some() && exp.save_svg,
+        threads: 1,
     };
     let runs_dir = out.map(|d| d.join("runs"));
     if let (Some(dir), true) = (&runs_dir, outputs.report || outputs.svg) {

@@ -573,13 +573,15 @@ def analyze(
     covered: Optional[Literal["exclude", "allow"]] = None,
     finger_width: Optional[float] = None,
     verify_surface: Optional[int] = None,
+    threads: Optional[int] = None,
 ) -> Union[Analysis, SpatialAnalysis]:
     """Finds a force-closure grasp (Algorithm 1) and its independent contact regions
     (Algorithm 2; patches on a spatial model, as a SpatialAnalysis), with the command line's
     options; None takes the library's default (the command line's). verify_surface: spatial
     models only, grasps of random surface points on the patches' certified pieces (SettingsError
-    on a planar model). Raises SettingsError naming the option for a bad value, SettingsTypeError
-    (also a TypeError) for a value of the wrong type."""
+    on a planar model). threads: the threads one analysis may use (default: every core; the
+    result does not depend on it). Raises SettingsError naming the option for a bad value,
+    SettingsTypeError (also a TypeError) for a value of the wrong type."""
 
 def check(
     model: Union[Model, SpatialModel],
