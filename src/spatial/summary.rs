@@ -121,6 +121,10 @@ pub fn analysis_summary(r: &SpatialReport) -> String {
         if e.stopped_by_time {
             line("objective: the time budget stopped the search before its candidate count".into());
         }
+        if e.bound_fraction.is_none() {
+            // Said, not left out: the planar text gives a bound over every grasp here.
+            line("bound: none over every grasp of the plan (the planar lattice's box bound needs an outline's order, docs/spatial.md §14); \"radius at most\" and \"share at most\" bound this grasp's patches".into());
+        }
     }
     if !g.force_closure && o.algorithm1_quality.is_none() {
         line("no force-closure grasp found: try more --max-iterations, another --seed, more --contacts or a larger --mu".into());
