@@ -3,6 +3,7 @@
 
 use super::report::SpatialReport;
 use crate::math::Real;
+use crate::report::SearchEvidenceReport;
 use std::fmt::Write;
 
 /// `(x, y, z)` with `digits` decimals.
@@ -106,25 +107,7 @@ pub fn analysis_summary(r: &SpatialReport) -> String {
         ));
     }
     if let Some(e) = &o.search {
-        line(format!(
-            "objective regions: {} of {} candidate grasps ({} refused without a hull, {} hulls, {} patch sets computed{}){}; weakest patch {:.2}%, the best start grasp's {:.2}%",
-            e.candidates,
-            e.budget,
-            e.refused_without_hull,
-            e.hulls,
-            e.scored,
-            if e.too_close > 0 { format!(", {} too close", e.too_close) } else { String::new() },
-            ms("objective"),
-            100.0 * e.weakest_fraction,
-            100.0 * e.start_weakest_fraction
-        ));
-        if e.stopped_by_time {
-            line("objective: the time budget stopped the search before its candidate count".into());
-        }
-        if e.bound_fraction.is_none() {
-            // Said, not left out: the planar text gives a bound over every grasp here.
-            line("bound: none over every grasp of the plan (the planar lattice's box bound needs an outline's order, docs/spatial.md §14); \"radius at most\" and \"share at most\" bound this grasp's patches".into());
-        }
+        search_lines(e, &ms("objective"), &mut line);
     }
     if !g.force_closure && o.algorithm1_quality.is_none() {
         line("no force-closure grasp found: try more --max-iterations, another --seed, more --contacts or a larger --mu".into());
@@ -251,6 +234,30 @@ fn grasp_lines(g: &super::report::SpatialGraspReport, line: &mut impl FnMut(Stri
 
 /// The patch table, the certified share of the weakest patch and `--verify-surface`'s line
 /// (docs/spatial.md §14).
+/// The region search's evidence: its counts, the weakest patch found and the best start's, and
+/// what stands for the planar search's bound; `took` is the stage's time (" in N ms" or "").
+fn search_lines(e: &SearchEvidenceReport, took: &str, line: &mut impl FnMut(String)) {
+    line(format!(
+        "objective regions: {} of {} candidate grasps ({} refused without a hull, {} hulls, {} patch sets computed{}){}; weakest patch {:.2}%, the best start grasp's {:.2}%",
+        e.candidates,
+        e.budget,
+        e.refused_without_hull,
+        e.hulls,
+        e.scored,
+        if e.too_close > 0 { format!(", {} too close", e.too_close) } else { String::new() },
+        took,
+        100.0 * e.weakest_fraction,
+        100.0 * e.start_weakest_fraction
+    ));
+    if e.stopped_by_time {
+        line("objective: the time budget stopped the search before its candidate count".into());
+    }
+    if e.bound_fraction.is_none() {
+        // Said, not left out: the planar text gives a bound over every grasp here.
+        line("bound: none over every grasp of the plan (the planar lattice's box bound needs an outline's order, docs/spatial.md §14); \"radius at most\" and \"share at most\" bound this grasp's patches".into());
+    }
+}
+
 fn between_samples_lines(r: &SpatialReport, line: &mut impl FnMut(String)) {
     if let Some(patches) = &r.icrs {
         patch_lines(patches, line);
