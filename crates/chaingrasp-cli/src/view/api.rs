@@ -353,7 +353,15 @@ fn analysis_reply(state: &Arc<State>, query: &str, svg: bool) -> Result<Reply, R
     let answer = match cached {
         Some(answer) => answer,
         None => {
-            let answer = Arc::new(capped(state, move |s| analyzed(s, &a))?);
+            let answer = Arc::new(capped(state, move |s| {
+                // Beside other computations, one thread: they already share the cores, and
+                // the answer does not depend on it (as an experiment's runs).
+                let mut a = a;
+                if s.running.load(Ordering::SeqCst) > 1 {
+                    a.threads = Some(1);
+                }
+                analyzed(s, &a)
+            })?);
             let mut cache = state.cache.lock().unwrap_or_else(|e| e.into_inner());
             if cache.len() >= CACHED {
                 cache.pop_front();
