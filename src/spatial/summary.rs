@@ -232,8 +232,6 @@ fn grasp_lines(g: &super::report::SpatialGraspReport, line: &mut impl FnMut(Stri
     ));
 }
 
-/// The patch table, the certified share of the weakest patch and `--verify-surface`'s line
-/// (docs/spatial.md §14).
 /// The region search's evidence: its counts, the weakest patch found and the best start's, and
 /// what stands for the planar search's bound; `took` is the stage's time (" in N ms" or "").
 fn search_lines(e: &SearchEvidenceReport, took: &str, line: &mut impl FnMut(String)) {
@@ -258,6 +256,8 @@ fn search_lines(e: &SearchEvidenceReport, took: &str, line: &mut impl FnMut(Stri
     }
 }
 
+/// The patch table, the certified share of the weakest patch and `--verify-surface`'s line
+/// (docs/spatial.md §14).
 fn between_samples_lines(r: &SpatialReport, line: &mut impl FnMut(String)) {
     if let Some(patches) = &r.icrs {
         patch_lines(patches, line);
