@@ -30,7 +30,7 @@ pub use lp::{
 pub(crate) use separation::{clearly_outside, dot, separating_facet};
 pub(crate) use small_hull::{
     clearly_force_closure, small_hull_flat, small_hull_growing, small_hull_refusal,
-    small_hull_steering, GrowingHull,
+    small_hull_steering, small_hull_steering_or_bound, GrowingHull,
 };
 pub use small_hull::{
     clearly_not_force_closure, quick_closure, small_hull_analysis, try_small_hull, QuickClosure,

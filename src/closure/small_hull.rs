@@ -190,6 +190,98 @@ pub(crate) fn small_hull_steering(w: Wrenches<'_>, settings: &ClosureSettings) -
     build_small(wrenches, dim, settings, false)
 }
 
+/// An upper bound on `Q` along one direction: `Q ≤ max_i u · w_i` for the unit `u` (the
+/// witnesses' bound, `closure::witness`).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct QBound {
+    /// `max_i u · w_i` over the rows.
+    pub(crate) bound: Real,
+    /// The unit direction `u`.
+    pub(crate) direction: Vec<Real>,
+}
+
+/// [`small_hull_steering`], and where it leaves the rows to Qhull, the lowest bound on `Q` that
+/// the facets made before it stopped give ([`QBound`]; `None` when it stopped before any).
+///
+/// Such rows cost Qhull a hundred milliseconds and more in 8-D (a row between `1e-13` and
+/// `1e-9` of a facet's hyperplane, as the pyramids of contacts on nearly flat mesh faces give,
+/// where Qhull merges facets). Whatever the build made of them, every facet's normal `u` is a
+/// direction, and the ball `B(0, Q)` inside the hull puts `Q ≤ max_i u · w_i` over all the rows:
+/// a search refusing grasps below a limit refuses with it what Qhull's hull would refuse, without
+/// the hull, wherever the facets already pass below the limit (BENCHMARKS.md, "The small hull's
+/// facets as witnesses where it leaves the rows to Qhull").
+pub(crate) fn small_hull_steering_or_bound(
+    w: Wrenches<'_>,
+    settings: &ClosureSettings,
+) -> Result<FlatHull, Option<QBound>> {
+    let Wrenches {
+        rows: wrenches,
+        dim,
+    } = w;
+    if dim > settings.max_hull_dim() {
+        return Err(None);
+    }
+    let scale = wrench_scale(wrenches);
+    if !suits(wrenches, dim, scale) {
+        return Err(None);
+    }
+    SCRATCH.with(|s| {
+        let mut s = s.borrow_mut();
+        // The facets a failed build leaves are then its own, not a previous build's: the
+        // bound depends on the rows alone, whichever thread computes it.
+        s.faces.clear();
+        let tolerances = tolerances(scale);
+        if by_dim!(dim, build_in(wrenches, tolerances, false, &mut s)).is_none() {
+            return Err(lowest_bound(&s.faces, w));
+        }
+        Ok(analysis(
+            (&s.faces, &s.groups),
+            wrenches,
+            (dim, scale),
+            settings,
+            None,
+        ))
+    })
+}
+
+/// The facet normal of `faces` (live or removed) whose bound `max_i u · w_i` over the rows of `w`
+/// is lowest, normalized, with its bound recomputed for the unit direction; the first such facet
+/// on ties. `None` when there is no facet.
+fn lowest_bound(faces: &[Face], w: Wrenches<'_>) -> Option<QBound> {
+    let d = w.dim;
+    let rows = || w.rows.chunks_exact(d);
+    let dot = |u: &[Real], r: &[Real]| u.iter().zip(r).map(|(a, b)| a * b).sum::<Real>();
+    let mut best: Option<(Real, usize)> = None;
+    for (k, f) in faces.iter().enumerate() {
+        let u = &f.normal[..d];
+        if !u.iter().all(|x| x.is_finite()) {
+            continue;
+        }
+        let mut top = Real::NEG_INFINITY;
+        for r in rows() {
+            top = top.max(dot(u, r));
+            // No lower than the best already: this facet cannot win.
+            if best.is_some_and(|(b, _)| top >= b) {
+                break;
+            }
+        }
+        if best.is_none_or(|(b, _)| top < b) {
+            best = Some((top, k));
+        }
+    }
+    let (_, k) = best?;
+    let mut direction = faces[k].normal[..d].to_vec();
+    let n = direction.iter().map(|x| x * x).sum::<Real>().sqrt();
+    if !(n.is_finite() && n > 0.0) {
+        return None;
+    }
+    direction.iter_mut().for_each(|x| *x /= n);
+    let bound = rows()
+        .map(|r| dot(&direction, r))
+        .fold(Real::NEG_INFINITY, Real::max);
+    Some(QBound { bound, direction })
+}
+
 /// The hull of a basis as the region search grows it (`basis::grow_basis`): this module's hull
 /// also where the origin lies on a facet's hyperplane ([`small_hull_steering`]), Qhull's where
 /// this module leaves the rows. Such a basis has `Q` within round-off of 0, below every floor,
@@ -1144,6 +1236,7 @@ mod tests {
     use super::super::hull::Facet;
     use super::super::test_sets::{flat, octahedron, shifted, square};
     use super::*;
+    use approx::assert_abs_diff_eq;
     use rand::{Rng, SeedableRng};
 
     /// Whether `a` (this module's) and `b` (Qhull's) are the same analysis: verdict, rank,
@@ -1223,6 +1316,34 @@ mod tests {
         assert!(served > 590, "{served} of 600 in general position");
     }
 
+    /// The rows of five contacts' 8-edge pyramids in `d` dimensions, each contact's force mapped
+    /// by a random linear map; a share `noisy` of the rows is moved by up to `1e-11` in each
+    /// coordinate, as a nearly flat mesh face moves them.
+    fn pyramid_rows(rng: &mut rand_chacha::ChaCha8Rng, d: usize, noisy: f64) -> Vec<Real> {
+        let mut w = Vec::new();
+        for _ in 0..5 {
+            let map: Vec<Real> = (0..3 * d).map(|_| rng.random_range(-1.0..1.0)).collect();
+            for e in 0..8 {
+                let t = e as Real * std::f64::consts::TAU / 8.0;
+                let f = [0.5 * t.cos(), 0.5 * t.sin(), 1.0];
+                let noise = if noisy > 0.0 && rng.random_bool(noisy) {
+                    1e-11
+                } else {
+                    0.0
+                };
+                w.extend((0..d).map(|r| {
+                    let exact = (0..3).map(|c| map[r * 3 + c] * f[c]).sum::<Real>();
+                    if noise > 0.0 {
+                        exact + noise * rng.random_range(-1.0..1.0)
+                    } else {
+                        exact
+                    }
+                }));
+            }
+        }
+        w
+    }
+
     /// Spatial grasps are the hardest input served: each contact's `m` pyramid edges lie on one
     /// plane (an `m`-gon), so most facets are merged, and five 8-edge contacts are 40 rows.
     #[test]
@@ -1233,16 +1354,7 @@ mod tests {
         let trials = 12;
         for trial in 0..trials {
             let d = 6 + trial % 3;
-            let mut w = Vec::new();
-            for _ in 0..5 {
-                // A random linear map of the contact force into the wrench space.
-                let map: Vec<Real> = (0..3 * d).map(|_| rng.random_range(-1.0..1.0)).collect();
-                for e in 0..8 {
-                    let t = e as Real * std::f64::consts::TAU / 8.0;
-                    let f = [0.5 * t.cos(), 0.5 * t.sin(), 1.0];
-                    w.extend((0..d).map(|r| (0..3).map(|c| map[r * 3 + c] * f[c]).sum::<Real>()));
-                }
-            }
+            let w = pyramid_rows(&mut rng, d, 0.0);
             let q = hull_analysis(Wrenches::new(&w, d), &s);
             if let Some(h) = try_small_hull(Wrenches::new(&w, d), &s) {
                 served += 1;
@@ -1250,6 +1362,50 @@ mod tests {
             }
         }
         assert!(served >= trials / 2, "{served} of {trials} served");
+    }
+
+    /// Pyramid rows as a mesh gives them: each contact's plane off by `1e-11` here and there
+    /// (nearly flat faces), which leaves many builds to Qhull. Where it does, the facets made on
+    /// the way still bound `Q` from above, along a unit direction, and where the build answers,
+    /// it is [`small_hull_steering`]'s answer.
+    #[test]
+    fn facets_of_a_build_left_to_qhull_bound_its_quality() {
+        let s = ClosureSettings::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(34);
+        let (mut left, mut bounded) = (0, 0);
+        for trial in 0..24 {
+            let d = 6 + trial % 3;
+            let w = pyramid_rows(&mut rng, d, 0.3);
+            let rows = Wrenches::new(&w, d);
+            match small_hull_steering_or_bound(rows, &s) {
+                Ok(h) => assert_eq!(Some(h), small_hull_steering(rows, &s)),
+                Err(bound) => {
+                    left += 1;
+                    assert_eq!(small_hull_steering(rows, &s), None);
+                    let Some(b) = bound else { continue };
+                    bounded += 1;
+                    let norm = b.direction.iter().map(|x| x * x).sum::<Real>().sqrt();
+                    assert_abs_diff_eq!(norm, 1.0, epsilon = 1e-12);
+                    let top = w
+                        .chunks_exact(d)
+                        .map(|r| b.direction.iter().zip(r).map(|(a, x)| a * x).sum::<Real>())
+                        .fold(Real::NEG_INFINITY, Real::max);
+                    assert_abs_diff_eq!(b.bound, top, epsilon = 1e-15);
+                    let q = hull_analysis(rows, &s);
+                    if let Some(qq) = q.quality.filter(|_| q.verdict.is_force_closure()) {
+                        assert!(
+                            qq <= b.bound + 1e-12,
+                            "{d}-D: Q {qq} above the bound {}",
+                            b.bound
+                        );
+                    }
+                }
+            }
+        }
+        assert!(
+            left >= 4 && bounded == left,
+            "{left} left to Qhull, {bounded} bounded"
+        );
     }
 
     /// Grows a hull from the first `start` rows of `w` (dimension `d`), a row at a time, and

@@ -6,7 +6,7 @@ use super::{RegionOutcome, RegionSearchSettings, SearchProgress};
 use crate::basis::{choose_basis, BasisChoice, Perimeters, RegionScore};
 use crate::closure::Wrenches;
 use crate::closure::{
-    hull_analysis, hull_analysis_bound_first, lesson, lesson_flat, small_hull_steering,
+    hull_analysis, hull_analysis_bound_first, lesson, lesson_flat, small_hull_steering_or_bound,
     wrench_scale, ClosureVerdict, Farkas, FlatHull, HullAnalysis, HullMethod, Witnesses, LP_BAND,
 };
 use crate::math::Real;
@@ -110,16 +110,21 @@ impl Decider {
     ) -> FloorTest {
         let floor = settings.floor;
         let w = Wrenches::new(&self.rows, dim);
-        let small = match small_hull_steering(w, &settings.closure) {
-            Some(small) => small,
-            None => {
+        let small = match small_hull_steering_or_bound(w, &settings.closure) {
+            Ok(small) => small,
+            Err(bound) => {
                 // Rows the small hull leaves to Qhull (in space, pyramid rows on a facet's
                 // hyperplane: eight a contact on one plane) cost Qhull a hundred milliseconds
                 // and more in 8-D; most of those below the floor have the origin outside their
                 // hull, which the simplex shows for far less (BENCHMARKS.md, "The door handle's
-                // floor tests").
+                // floor tests"), and most of the others a facet the small hull made before it
+                // stopped, by the witnesses' rule.
                 if let Some(u) = self.farkas.refuting(w, floor) {
                     keep(u);
+                    return FloorTest::Below;
+                }
+                if let Some(b) = bound.filter(|b| b.bound < floor - 1e-9 * floor.abs()) {
+                    keep(&b.direction);
                     return FloorTest::Below;
                 }
                 // Not clearly outside (Farkas showed nothing): above the hull's dimension the

@@ -12,8 +12,8 @@ pub use plan::{ContactPlan, PlanError};
 use crate::closure::Wrenches;
 use crate::closure::{
     clearly_force_closure, clearly_outside, dot, hull_analysis, separating_facet,
-    small_hull_steering, strictly_separated, ClosureSettings, FlatHull, HullAnalysis, HullMethod,
-    Witnesses,
+    small_hull_steering, small_hull_steering_or_bound, strictly_separated, ClosureSettings,
+    FlatHull, HullAnalysis, HullMethod, Witnesses,
 };
 use crate::math::Real;
 use crate::surface::{ContactSurface, ContactWrenches};
@@ -727,14 +727,14 @@ where
             // more than round-off, so Qhull's is too) and keeps what is clearly better where its
             // hull is Qhull's (its `Q` above the best's by more than both hulls' tolerance);
             // Qhull decides the rest, ties included, so that the same moves are kept.
-            let small = small_hull_steering(Wrenches::new(&rows, d), settings);
+            let small = small_hull_steering_or_bound(Wrenches::new(&rows, d), settings);
             let small_q = |f: &FlatHull| f.quality.filter(|_| f.verdict.is_force_closure());
             let qhull = match small {
-                Some(f) if small_q(&f).is_none_or(|q| q < bar - 1e-9 * bar.abs()) => {
+                Ok(f) if small_q(&f).is_none_or(|q| q < bar - 1e-9 * bar.abs()) => {
                     witnesses.learn_flat(&f, bar);
                     continue;
                 }
-                Some(f)
+                Ok(f)
                     if small_q(&f).is_some_and(|q| q > b + CLEARLY_BETTER * b.abs())
                         && clearly_force_closure(&f, &rows, settings) =>
                 {
@@ -745,12 +745,18 @@ where
                     accepted += 1;
                     continue;
                 }
-                Some(_) => None,
-                None => {
+                Ok(_) => None,
+                Err(bound) => {
                     // Rows the small hull leaves (in space, a pyramid's coplanar rows) cost
                     // Qhull's merging; a candidate with the origin outside their hull is refused
-                    // by Farkas' direction first, as Qhull would refuse it (`Q < 0 < bar`).
+                    // by Farkas' direction first, as Qhull would refuse it (`Q < 0 < bar`), then
+                    // one whose `Q` a facet the small hull made shows below the bar, by the
+                    // witnesses' rule (`small_hull_steering_or_bound`).
                     if witnesses.find(Wrenches::new(&rows, d), bar) {
+                        continue;
+                    }
+                    if let Some(b) = bound.filter(|b| b.bound < bar - 1e-9 * bar.abs()) {
+                        witnesses.push(&b.direction);
                         continue;
                     }
                     let h = hull_analysis(Wrenches::new(&rows, d), settings);
