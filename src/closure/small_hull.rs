@@ -208,8 +208,8 @@ pub(crate) struct QBound {
 /// where Qhull merges facets). Whatever the build made of them, every facet's normal `u` is a
 /// direction, and the ball `B(0, Q)` inside the hull puts `Q ≤ max_i u · w_i` over all the rows:
 /// a search refusing grasps below a limit refuses with it what Qhull's hull would refuse, without
-/// the hull, wherever the facets already pass below the limit (BENCHMARKS.md, "The small hull's
-/// facets as witnesses where it leaves the rows to Qhull").
+/// the hull, wherever the facets already pass below the limit (BENCHMARKS.md, "Spatial objects:
+/// the floor's runs are the time").
 pub(crate) fn small_hull_steering_or_bound(
     w: Wrenches<'_>,
     settings: &ClosureSettings,
