@@ -28,7 +28,8 @@
 
 use super::flat::FlatHull;
 use super::hull::{hull_analysis, HullAnalysis};
-use super::{wrench_scale, ClosureSettings, ClosureVerdict, NotClosure, Wrenches};
+use super::witness::normalize;
+use super::{dot, wrench_scale, ClosureSettings, ClosureVerdict, NotClosure, Wrenches};
 use crate::math::Real;
 use std::cell::RefCell;
 
@@ -200,6 +201,14 @@ pub(crate) struct QBound {
     pub(crate) direction: Vec<Real>,
 }
 
+impl QBound {
+    /// Whether the bound shows `Q` below `limit` by the witnesses' rule (a relative `1e-9`,
+    /// `Witnesses::refute`), so that Qhull's hull would refuse the rows too.
+    pub(crate) fn refutes(&self, limit: Real) -> bool {
+        self.bound < limit - 1e-9 * limit.abs()
+    }
+}
+
 /// [`small_hull_steering`], and where it leaves the rows to Qhull, the lowest bound on `Q` that
 /// the facets made before it stopped give ([`QBound`]; `None` when it stopped before any).
 ///
@@ -214,34 +223,7 @@ pub(crate) fn small_hull_steering_or_bound(
     w: Wrenches<'_>,
     settings: &ClosureSettings,
 ) -> Result<FlatHull, Option<QBound>> {
-    let Wrenches {
-        rows: wrenches,
-        dim,
-    } = w;
-    if dim > settings.max_hull_dim() {
-        return Err(None);
-    }
-    let scale = wrench_scale(wrenches);
-    if !suits(wrenches, dim, scale) {
-        return Err(None);
-    }
-    SCRATCH.with(|s| {
-        let mut s = s.borrow_mut();
-        // The facets a failed build leaves are then its own, not a previous build's: the
-        // bound depends on the rows alone, whichever thread computes it.
-        s.faces.clear();
-        let tolerances = tolerances(scale);
-        if by_dim!(dim, build_in(wrenches, tolerances, false, &mut s)).is_none() {
-            return Err(lowest_bound(&s.faces, w));
-        }
-        Ok(analysis(
-            (&s.faces, &s.groups),
-            wrenches,
-            (dim, scale),
-            settings,
-            None,
-        ))
-    })
+    build_small_or(w.rows, w.dim, settings, false, true)
 }
 
 /// The facet normal of `faces` (live or removed) whose bound `max_i u · w_i` over the rows of `w`
@@ -250,7 +232,6 @@ pub(crate) fn small_hull_steering_or_bound(
 fn lowest_bound(faces: &[Face], w: Wrenches<'_>) -> Option<QBound> {
     let d = w.dim;
     let rows = || w.rows.chunks_exact(d);
-    let dot = |u: &[Real], r: &[Real]| u.iter().zip(r).map(|(a, b)| a * b).sum::<Real>();
     let mut best: Option<(Real, usize)> = None;
     for (k, f) in faces.iter().enumerate() {
         let u = &f.normal[..d];
@@ -271,11 +252,9 @@ fn lowest_bound(faces: &[Face], w: Wrenches<'_>) -> Option<QBound> {
     }
     let (_, k) = best?;
     let mut direction = faces[k].normal[..d].to_vec();
-    let n = direction.iter().map(|x| x * x).sum::<Real>().sqrt();
-    if !(n.is_finite() && n > 0.0) {
+    if !normalize(&mut direction) {
         return None;
     }
-    direction.iter_mut().for_each(|x| *x /= n);
     let bound = rows()
         .map(|r| dot(&direction, r))
         .fold(Real::NEG_INFINITY, Real::max);
@@ -374,18 +353,37 @@ fn build_small(
     settings: &ClosureSettings,
     strict: bool,
 ) -> Option<FlatHull> {
+    build_small_or(wrenches, dim, settings, strict, false).ok()
+}
+
+/// [`build_small`], and where the build was tried and left the rows to Qhull, the lowest bound
+/// on `Q` of the facets it made when `bound` asks for it ([`lowest_bound`]; `Err(None)` otherwise).
+fn build_small_or(
+    wrenches: &[Real],
+    dim: usize,
+    settings: &ClosureSettings,
+    strict: bool,
+    bound: bool,
+) -> Result<FlatHull, Option<QBound>> {
     if dim > settings.max_hull_dim() {
-        return None;
+        return Err(None);
     }
     let scale = wrench_scale(wrenches);
     if !suits(wrenches, dim, scale) {
-        return None;
+        return Err(None);
     }
     SCRATCH.with(|s| {
         let mut s = s.borrow_mut();
+        // The facets a failed build leaves are then its own, not a previous build's: the
+        // bound depends on the rows alone, whichever thread computes it.
+        s.faces.clear();
         let tolerances = tolerances(scale);
-        by_dim!(dim, build_in(wrenches, tolerances, strict, &mut s))?;
-        Some(analysis(
+        if by_dim!(dim, build_in(wrenches, tolerances, strict, &mut s)).is_none() {
+            return Err(bound
+                .then(|| lowest_bound(&s.faces, Wrenches::new(wrenches, dim)))
+                .flatten());
+        }
+        Ok(analysis(
             (&s.faces, &s.groups),
             wrenches,
             (dim, scale),

@@ -251,7 +251,7 @@ impl Farkas {
 }
 
 /// Scales `u` to unit length; `false` (and `u` as it was) when its length is zero or not finite.
-fn normalize(u: &mut [Real]) -> bool {
+pub(super) fn normalize(u: &mut [Real]) -> bool {
     let n = u.iter().map(|x| x * x).sum::<Real>().sqrt();
     if !(n.is_finite() && n > 0.0) {
         return false;

@@ -123,7 +123,7 @@ impl Decider {
                     keep(u);
                     return FloorTest::Below;
                 }
-                if let Some(b) = bound.filter(|b| b.bound < floor - 1e-9 * floor.abs()) {
+                if let Some(b) = bound.filter(|b| b.refutes(floor)) {
                     keep(&b.direction);
                     return FloorTest::Below;
                 }

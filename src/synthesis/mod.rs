@@ -755,7 +755,7 @@ where
                     if witnesses.find(Wrenches::new(&rows, d), bar) {
                         continue;
                     }
-                    if let Some(b) = bound.filter(|b| b.bound < bar - 1e-9 * bar.abs()) {
+                    if let Some(b) = bound.filter(|b| b.refutes(bar)) {
                         witnesses.push(&b.direction);
                         continue;
                     }
