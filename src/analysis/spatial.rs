@@ -7,7 +7,9 @@
 use super::pipeline::{stages_on, weakest_region, Outcome, Progress};
 use super::settings::{AnalysisError, AnalysisSettings};
 use crate::basis::BasisSettings;
-use crate::closure::{lp_verdict, small_hull_refusal, ClosureVerdict, HullMethod, Wrenches};
+use crate::closure::{
+    lp_verdict, small_hull_refusal, ClosureSettings, ClosureVerdict, HullMethod, Wrenches,
+};
 use crate::math::Real;
 use crate::objective::{default_candidates, DEFAULT_CANDIDATES};
 use crate::planar::boundary::CoveredPoints;
@@ -15,7 +17,7 @@ use crate::regions::boundary_fraction;
 use crate::spatial::nearest_first;
 use crate::spatial::{
     auto_contacts, prepare_spatial, verify_surface_observed, PosedSurface, PreparedSpatial,
-    SpatialModel, SpatialSettings, SurfaceVerification,
+    SpatialModel, SpatialSettings, SurfaceVerification, MAX_HULL_ROWS,
 };
 use crate::surface::{ContactSurface, ContactWrenches};
 use crate::synthesis::ContactPlan;
@@ -246,7 +248,9 @@ impl<'a, 'm> SingleMoves<'a, 'm> {
         moved[k] = i;
         let rows = table.grasp_primitives(&moved);
         let w = Wrenches::new(&rows, table.dim());
-        let closure = &a.prepared.closure;
+        // The stages' closure tests, which leave out the hull where the grasp's rows pass
+        // `MAX_HULL_ROWS` too.
+        let closure = &a.settings.search.closure;
         // Above the hull's dimension only the LP's "not force-closure" can bar the sample (a
         // bound below the floor proves nothing), so its verdict is all that is needed: the
         // certified bound's 2d further LPs would be thrown away.
@@ -363,7 +367,8 @@ fn nearest_outside(
 /// §5), the search, the objective, the floor, the region rule and basis, the region search,
 /// `--verify`, the finger width (default [`PreparedSpatial::default_finger_width`]) and
 /// `--covered`; its planar configuration, spacing, contact model and torque scale are not read,
-/// and the closure tests' settings are `spatial`'s ([`crate::spatial::DEFAULT_MAX_HULL_DIM`]).
+/// and the closure tests' settings are `spatial`'s ([`crate::spatial::DEFAULT_MAX_HULL_DIM`]),
+/// with the hull left out where a grasp's rows pass [`MAX_HULL_ROWS`].
 /// "No force-closure grasp" is an outcome (`outcome.search.found == false`), not an error.
 pub fn analyze_spatial<'m>(
     model: &'m SpatialModel,
@@ -394,6 +399,21 @@ pub fn analyze_spatial_prepared<'m>(
     stages_from(prepared, settings, &mut |_| {}, Instant::now())
 }
 
+/// The closure settings of an analysis whose grasps have `rows` rows in `dim` dimensions:
+/// `closure`, with the hull not tried in `dim` when the rows pass [`MAX_HULL_ROWS`], so that
+/// every grasp is decided as above the hull's dimension (the LP's verdict and certified bound,
+/// docs/spatial.md §15).
+fn closure_for_rows(closure: &ClosureSettings, dim: usize, rows: usize) -> ClosureSettings {
+    if rows <= MAX_HULL_ROWS || dim > closure.max_hull_dim() || dim < 2 {
+        return closure.clone();
+    }
+    closure
+        .to_builder()
+        .max_hull_dim(dim - 1)
+        .build()
+        .expect("a dimension of at least 1 and the settings' own tolerance")
+}
+
 fn stages_from<'m>(
     prepared: PreparedSpatial<'m>,
     settings: &AnalysisSettings,
@@ -407,23 +427,25 @@ fn stages_from<'m>(
     // region search's default count is the plane's divided by `m/2`; above 8-D, where every
     // candidate is decided by the LP bound, a tenth of the plane's 6,000 (the camera's 18-D
     // search already takes a minute).
-    let edges = prepared.table.per_point.max(2);
-    let plane = match prepared.table.dim {
-        0..=8 => default_candidates(prepared.table.dim),
-        _ => DEFAULT_CANDIDATES / 10,
-    };
-    let candidates = plane * 2 / edges;
-    let settings =
-        settings.with_geometry(prepared.closure.clone(), BasisSettings::quick(), candidates);
-    let settings = &settings;
     let model = prepared.posed.model;
-    let finger_width = settings
-        .finger_width
-        .unwrap_or_else(|| prepared.default_finger_width());
     let graph = model.body_graph();
     let plan = settings
         .contacts
         .plan_on(&graph, || ContactPlan::from_counts(auto_contacts(model)))?;
+    let edges = prepared.table.per_point.max(2);
+    let dim = prepared.table.dim;
+    let closure = closure_for_rows(&prepared.closure, dim, plan.total_contacts() * edges);
+    let plane = if dim <= closure.max_hull_dim() {
+        default_candidates(dim)
+    } else {
+        DEFAULT_CANDIDATES / 10
+    };
+    let candidates = plane * 2 / edges;
+    let settings = settings.with_geometry(closure, BasisSettings::quick(), candidates);
+    let settings = &settings;
+    let finger_width = settings
+        .finger_width
+        .unwrap_or_else(|| prepared.default_finger_width());
     let outcome = {
         let surface = prepared.surface(settings.covered, finger_width);
         // The table with the surface its samples stand for, so that the patches are certified

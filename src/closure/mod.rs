@@ -201,6 +201,12 @@ impl ClosureSettings {
     pub fn max_hull_dim(&self) -> usize {
         self.max_hull_dim
     }
+    /// A builder starting from these settings.
+    pub fn to_builder(&self) -> ClosureSettingsBuilder {
+        ClosureSettingsBuilder {
+            settings: self.clone(),
+        }
+    }
 }
 
 /// Builder for [`ClosureSettings`].

@@ -23,6 +23,15 @@ pub const DEFAULT_MAX_FACETS: usize = 10_000;
 /// the LP's (`lp-bound`), and Algorithm 1 redraws where it has no facets to steer by.
 pub const DEFAULT_MAX_HULL_DIM: usize = 8;
 
+/// The most rows a grasp of a spatial analysis may have for its searches to build hulls (the
+/// contacts times the pyramid's edges; the searches' own hull takes up to 64 rows,
+/// `closure::small_hull`): past it every grasp of the analysis is decided without the hull, as
+/// above [`DEFAULT_MAX_HULL_DIM`]. A pyramid's rows lie on one plane of the wrench space, so
+/// Qhull merges facets through them, and the merging grows with the edges: Algorithm 1 on a
+/// one-joint box took 1.5 s with 12 edges, 3.3 s with 16 (64 rows) and more than two minutes
+/// with 24 (96 rows) before this limit (docs/spatial.md §15).
+pub const MAX_HULL_ROWS: usize = 64;
+
 /// A grasp's verdicts: the hull's (or, past the facet budget, the LP-bound analysis's) and the
 /// verdict LP's, on the same rows.
 #[derive(Clone, Debug)]

@@ -61,7 +61,7 @@ pub use summary::{analysis_summary, check_summary};
 pub use error::SpatialError;
 pub use grasp::{
     auto_contacts, contact_indices, decide_grasp, GraspDecision, DEFAULT_MAX_FACETS,
-    DEFAULT_MAX_HULL_DIM,
+    DEFAULT_MAX_HULL_DIM, MAX_HULL_ROWS,
 };
 pub use kinematics::{PosedSpatial, SpatialConfiguration};
 pub use model::{

@@ -400,6 +400,11 @@ pub struct SpatialGraspReport {
     /// Why the hull was not enumerated, when it passed the facet budget.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hull_over_budget: Option<String>,
+    /// Why `analyze` did not try the hull at all, when the grasp's dimension or its rows are above
+    /// the limits every stage of the analysis takes ([`super::DEFAULT_MAX_HULL_DIM`],
+    /// [`super::MAX_HULL_ROWS`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hull_not_tried: Option<String>,
     /// Grasps Algorithm 1 tried (`analyze` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub iterations: Option<usize>,
@@ -639,6 +644,7 @@ fn grasp_report_of(
             contacts: contacts_report(prepared, grasp),
             hull: crate::report::hull_report(hull),
             hull_over_budget: over_budget.map(|o| o.to_string()),
+            hull_not_tried: None,
             iterations: None,
             initial_contacts: None,
             improvement: None,
@@ -728,6 +734,25 @@ pub fn patches_report(a: &SpatialAnalysis<'_>) -> Vec<SpatialPatchReport> {
         .collect()
 }
 
+/// Why the analysis `a` decided its grasps without the hull, when it did: the dimension above
+/// `spatial`'s hull dimension, or the grasp's rows above [`super::MAX_HULL_ROWS`].
+fn hull_not_tried(a: &SpatialAnalysis<'_>, spatial: &SpatialSettings) -> Option<String> {
+    let (dim, per_point) = (a.prepared.table.dim, a.prepared.table.per_point);
+    if dim <= a.settings.search().closure.max_hull_dim() {
+        return None;
+    }
+    let max_dim = spatial.closure().max_hull_dim();
+    Some(if dim > max_dim {
+        format!("the dimension {dim} is above the hull's limit of {max_dim}")
+    } else {
+        let rows = a.outcome.search.grasp.len() * per_point;
+        format!(
+            "the grasp's {rows} rows, {per_point} a contact, are above the analysis's limit of {}",
+            super::MAX_HULL_ROWS
+        )
+    })
+}
+
 /// The report of `analyze` on a spatial model: the grasp the objective settled on, reported as
 /// `check` reports a grasp, with the search's settings, Algorithm 1's first grasp and iteration
 /// count, the objective's evidence, the patches, the sampling check and (with `with_timings`)
@@ -775,6 +800,7 @@ pub fn analysis_report(
         finger_width: a.finger_width,
     });
     if let Some(g) = r.grasp.as_mut() {
+        g.hull_not_tried = hull_not_tried(a, spatial);
         g.iterations = Some(o.search.iterations);
         g.initial_contacts = Some(contacts_report(&a.prepared, &o.search.initial));
         g.improvement = o.improvement.as_ref().map(|im| {

@@ -165,6 +165,7 @@ fn grasp_lines(g: &super::report::SpatialGraspReport, line: &mut impl FnMut(Stri
             "no hull ({}): the verdict LP decides, the value is a certified lower bound on Q; rank {}",
             g.hull_over_budget
                 .as_deref()
+                .or(g.hull_not_tried.as_deref())
                 .unwrap_or("the dimension is above the hull's limit"),
             g.hull.rank
         )

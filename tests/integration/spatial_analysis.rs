@@ -15,7 +15,7 @@ use chaingrasp::planar::model::LoadOptions;
 use chaingrasp::regions::verify_regions;
 use chaingrasp::spatial::{
     analysis_report, auto_contacts, geodesic_radius, load_spatial_urdf, SpatialModel,
-    SpatialSettings,
+    SpatialSettings, MAX_HULL_ROWS,
 };
 use chaingrasp::surface::{ContactSurface, ContactWrenches};
 use rand::{Rng, SeedableRng};
@@ -87,6 +87,41 @@ fn every_primitive_model_gets_a_force_closure_grasp_from_the_pipeline() {
         assert_eq!(a.outcome.search.hull.method, HullMethod::Qhull, "{name}");
         check_grasp(name, &a);
     }
+}
+
+/// A pyramid of many edges gives a grasp more rows than the analysis builds hulls of
+/// (`spatial::MAX_HULL_ROWS`): every stage decides without the hull, as above the hull's
+/// dimension, the patches still keep the guarantee, and the report says why there is no hull.
+/// Before the limit, Algorithm 1 on the box lid with 24 edges ran for minutes in Qhull's merging.
+#[test]
+fn a_pyramid_of_many_edges_is_decided_without_the_hull() {
+    let m = model("box-lid.urdf");
+    let spatial = SpatialSettings::builder().cone_edges(24).build().unwrap();
+    let a = analyze_spatial(&m, &spatial, &settings(Objective::First, None, 200)).unwrap();
+    let rows = a.outcome.plan.total_contacts() * 24;
+    assert!(rows > MAX_HULL_ROWS, "{rows} rows");
+    assert_eq!(a.outcome.search.hull.method, HullMethod::LpBound);
+    assert!(a.settings.search().closure().max_hull_dim() < a.prepared.table.dim);
+    check_grasp("box-lid, 24 edges", &a);
+    let v = a.outcome.verification.as_ref().unwrap();
+    assert_eq!((v.samples, v.violations), (200, 0));
+    let r: Value = serde_json::from_str(&chaingrasp::report::to_json(&analysis_report(
+        &a, &spatial, "test", false,
+    )))
+    .unwrap();
+    let why = r["grasp"]["hull_not_tried"].as_str().unwrap();
+    assert!(why.contains(&format!("{rows} rows")), "{why}");
+    assert_eq!(r["grasp"]["hull"]["method"], "lp-bound");
+
+    // With the default eight edges the same model's grasps have their hulls, and no such note.
+    let spatial = SpatialSettings::default();
+    let a = analyze_spatial(&m, &spatial, &settings(Objective::First, None, 0)).unwrap();
+    assert_eq!(a.outcome.search.hull.method, HullMethod::Qhull);
+    let r: Value = serde_json::from_str(&chaingrasp::report::to_json(&analysis_report(
+        &a, &spatial, "test", false,
+    )))
+    .unwrap();
+    assert!(r["grasp"].get("hull_not_tried").is_none());
 }
 
 /// Samples reachable from the contact's over the surface graph without leaving the patch.

@@ -2,7 +2,7 @@
 //! the library's functions (`load`, `analyze`, `check`, `run_experiment`) that take Python values,
 //! run the work with the interpreter released, and hand back results with numpy arrays.
 //!
-//! Every piece of work runs in [`work`]: outside the GIL (so Python threads analyse in parallel)
+//! Every piece of work runs in `work`: outside the GIL (so Python threads analyse in parallel)
 //! and inside `catch_unwind` (so a Rust panic becomes `chaingrasp.InternalError`, never a
 //! `PanicException`).
 #![forbid(unsafe_code)]

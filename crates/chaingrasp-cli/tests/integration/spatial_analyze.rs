@@ -213,3 +213,36 @@ fn verify_surface_checks_the_certified_pieces_and_is_refused_on_planar_models() 
     );
     assert!(!out.exists(), "no report written");
 }
+
+/// A pyramid of 24 edges gives the box lid's grasps 96 rows, above the 64 the analysis builds
+/// hulls of (`spatial::MAX_HULL_ROWS`): the command answers by the LP, and its method table says
+/// why there is no hull. Before the limit it ran for minutes in Qhull's merging.
+#[test]
+fn analyze_with_many_cone_edges_answers_without_the_hull_and_says_why() {
+    let m = common::repo().join("models/spatial/box-lid.urdf");
+    let o = run(&[
+        "analyze",
+        m.to_str().unwrap(),
+        "--geometry",
+        "spatial",
+        "--cone-edges",
+        "24",
+        "--objective",
+        "first",
+        "--verify",
+        "50",
+    ]);
+    ok(&o);
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        text.contains(
+            "no hull (the grasp's 96 rows, 24 a contact, are above the analysis's limit of 64)"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("(lp-bound); hull and LP agree"), "{text}");
+    assert!(
+        text.contains("verification: 50 grasps sampled from the patches, 0 violations"),
+        "{text}"
+    );
+}
