@@ -73,7 +73,7 @@ pub use shapes::Triangle;
 pub(crate) use surface::nearest_first;
 pub use surface::{
     aim_point, default_spacing, geodesic_radius, sample_surface, PosedSurface, SurfacePiece,
-    SurfaceSamples, DEFAULT_SAMPLES_PER_BODY, DEFAULT_SAMPLES_TOTAL,
+    SurfaceSamples, DEFAULT_SAMPLES_PER_BODY, DEFAULT_SAMPLES_TOTAL, MAX_SAMPLES,
 };
 pub use wrench::{
     default_torque_scale, tangent_rule, FrictionPyramid, PrimitiveTable, WrenchMap,

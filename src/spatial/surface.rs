@@ -15,6 +15,11 @@ pub const DEFAULT_SAMPLES_PER_BODY: Real = 1500.0;
 /// parts (a camera's twelve buttons) would otherwise be sampled at its buttons' scale, with
 /// hundreds of thousands of samples on its body.
 pub const DEFAULT_SAMPLES_TOTAL: Real = 30_000.0;
+/// The most samples [`sample_surface`] takes on one object, about its surface area divided by the
+/// spacing squared: the samples, their surface graph and their pieces take about 1.5 KB each, so a
+/// million is about 1.5 GB, and `--spacing 1e-6` on a laptop of 0.3 m² would ask for 3·10¹¹ (the
+/// process was killed for its memory before this limit).
+pub const MAX_SAMPLES: usize = 1_000_000;
 /// The largest angle between a cell's group's first normal and a member's (30°, as its cosine).
 const GROUP_COS: Real = 0.866_025_403_784_438_6;
 /// Neighbours are at most this many spacings apart.
@@ -267,12 +272,9 @@ struct Group {
     members: Vec<usize>,
 }
 
-/// Samples every body of `model` at spacing `spacing` (the default of [`default_spacing`] when
-/// `None`), as docs/spatial.md §6 describes.
-pub fn sample_surface(
-    model: &SpatialModel,
-    spacing: Option<Real>,
-) -> Result<SurfaceSamples, SpatialError> {
+/// The spacing `spacing` (or the model's default), refused when it is not positive and finite or
+/// would give the model more than [`MAX_SAMPLES`] samples.
+fn checked_spacing(model: &SpatialModel, spacing: Option<Real>) -> Result<Real, SpatialError> {
     let h = spacing.unwrap_or_else(|| default_spacing(model));
     if !(h.is_finite() && h > 0.0) {
         return Err(SpatialError::setting(
@@ -281,6 +283,35 @@ pub fn sample_surface(
             "the spacing must be positive and finite",
         ));
     }
+    let area: Real = model
+        .bodies
+        .iter()
+        .flat_map(|b| &b.triangles)
+        .map(|t| normal_of(t).norm() / 2.0)
+        .sum();
+    let expected = area / (h * h);
+    if expected > MAX_SAMPLES as Real {
+        return Err(SpatialError::setting(
+            "spacing",
+            h,
+            &format!(
+                "it would give about {expected:.1e} surface samples (the surface's area {area:.4} \
+                 over the spacing squared), over the limit of {MAX_SAMPLES} an object; choose a \
+                 spacing of at least {:.3e}",
+                (area / MAX_SAMPLES as Real).sqrt()
+            ),
+        ));
+    }
+    Ok(h)
+}
+
+/// Samples every body of `model` at spacing `spacing` (the default of [`default_spacing`] when
+/// `None`), as docs/spatial.md §6 describes.
+pub fn sample_surface(
+    model: &SpatialModel,
+    spacing: Option<Real>,
+) -> Result<SurfaceSamples, SpatialError> {
+    let h = checked_spacing(model, spacing)?;
     let mut out = SurfaceSamples {
         spacing: h,
         points: vec![],

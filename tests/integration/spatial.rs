@@ -331,6 +331,20 @@ fn verdicts_and_quality_do_not_change_when_the_whole_object_moves() {
     }
 }
 
+/// A spacing that would give more than `MAX_SAMPLES` samples is refused before any is taken,
+/// naming the estimate and the smallest spacing allowed (which gives about `MAX_SAMPLES`).
+#[test]
+fn a_spacing_too_small_for_the_sample_limit_is_refused() {
+    let model = load_str(
+        r#"<robot name="brick"><link name="brick"><collision><geometry><box size="0.3 0.2 0.1"/></geometry></collision></link></robot>"#,
+    );
+    let e = sample_surface(&model, Some(1e-5)).unwrap_err().to_string();
+    assert!(e.starts_with("spacing: 0.00001 is not allowed"), "{e}");
+    assert!(e.contains("2.2e9 surface samples"), "{e}");
+    let least = (0.22 / chaingrasp::spatial::MAX_SAMPLES as f64).sqrt();
+    assert!(e.contains(&format!("at least {least:.3e}")), "{e}");
+}
+
 #[test]
 fn box_samples_weigh_its_area_point_inward_and_connect_each_face() {
     let (a, b, c) = (0.3, 0.2, 0.1);
