@@ -199,15 +199,17 @@ impl Default for PreparedCache<'_> {
     }
 }
 
-/// The key of a run's configuration: the runs that share it share one preparation.
+/// The key of a run's configuration: the runs that share it share one preparation (a spatial
+/// one holds the pyramid's rows, so its edges are part of it).
 fn configuration_key(spec: &RunSpec) -> String {
     format!(
-        "{}|{:?}|{:?}|{:?}|{:?}",
+        "{}|{:?}|{:?}|{:?}|{:?}|{}",
         spec.model_path.display(),
         spec.joints,
         spec.spacing,
         spec.mu,
-        spec.torque_scale
+        spec.torque_scale,
+        spec.cone_edges
     )
 }
 
@@ -394,7 +396,7 @@ fn run_spatial<'m>(
 }
 
 /// The spatial preparation's settings of a run: its joint values, spacing, friction and a fixed
-/// torque scale (`auto`: the model's, docs/spatial.md §2), the default pyramid.
+/// torque scale (`auto`: the model's, docs/spatial.md §2), its pyramid's edges.
 fn spatial_run_settings(spec: &RunSpec) -> Result<SpatialSettings, String> {
     let mut config = Configuration::new();
     for (k, v) in &spec.joints {
@@ -404,6 +406,7 @@ fn spatial_run_settings(spec: &RunSpec) -> Result<SpatialSettings, String> {
         .joints(config)
         .spacing(spec.spacing)
         .mu(spec.mu)
+        .cone_edges(spec.cone_edges)
         .torque_scale(match spec.torque_scale {
             TorqueScale::Fixed(v) => Some(v),
             _ => None,

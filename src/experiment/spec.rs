@@ -10,7 +10,7 @@ use crate::planar::boundary::CoveredPoints;
 use crate::planar::model::parse_angle;
 use crate::planar::wrench::TorqueScale;
 use crate::regions::RegionRule;
-use crate::spatial::Geometry;
+use crate::spatial::{FrictionPyramid, Geometry, DEFAULT_CONE_EDGES};
 use crate::synthesis::SearchMethod;
 use serde::{Deserialize, Serialize};
 use serde_saphyr::Spanned;
@@ -141,6 +141,8 @@ struct ExperimentFile {
     finger_width: Option<Spanned<Real>>,
     #[serde(default)]
     geometry: Option<Spanned<String>>,
+    #[serde(default)]
+    cone_edges: Option<Spanned<usize>>,
 }
 
 /// The most runs an experiment may expand to unless its file raises the bound with `max_runs:`.
@@ -206,6 +208,14 @@ pub struct RunSpec {
     /// when `auto`, the default.
     #[serde(default, skip_serializing_if = "is_auto")]
     pub geometry: Geometry,
+    /// Spatial runs: the edges of the pyramid inscribed in each friction cone (`cone_edges: M`,
+    /// at least 3; `analyze --cone-edges`); planar runs have no pyramid. Left out of the
+    /// fingerprint at the default, [`DEFAULT_CONE_EDGES`].
+    #[serde(
+        default = "default_cone_edges",
+        skip_serializing_if = "is_default_cone_edges"
+    )]
+    pub cone_edges: usize,
 }
 
 impl RunSpec {
@@ -225,6 +235,14 @@ impl RunSpec {
             n => Some(n),
         }
     }
+}
+
+fn default_cone_edges() -> usize {
+    DEFAULT_CONE_EDGES
+}
+
+fn is_default_cone_edges(m: &usize) -> bool {
+    *m == DEFAULT_CONE_EDGES
 }
 
 fn is_auto(g: &Geometry) -> bool {
@@ -381,6 +399,7 @@ struct FixedSettings {
     covered: CoveredPoints,
     finger_width: Option<Real>,
     geometry: Geometry,
+    cone_edges: usize,
 }
 
 impl Axes {
@@ -435,6 +454,7 @@ impl Axes {
             covered: fixed.covered,
             finger_width: fixed.finger_width,
             geometry: fixed.geometry,
+            cone_edges: fixed.cone_edges,
             max_iterations: fixed.max_iterations,
             spacing: fixed.spacing,
             verify: fixed.verify,
@@ -724,6 +744,16 @@ impl Ctx<'_> {
         }
     }
 
+    /// `cone_edges: M`, refused below 3 with the pyramid's own reason.
+    fn cone_edges(&self, s: &Option<Spanned<usize>>) -> Result<usize, ExperimentError> {
+        match s {
+            None => Ok(DEFAULT_CONE_EDGES),
+            Some(sp) => FrictionPyramid::new(0.0, sp.value)
+                .map(|_| sp.value)
+                .or_else(|e| self.err(&sp.referenced, e.to_string())),
+        }
+    }
+
     fn model_path(&self, entry: &ModelEntry, base: &Path) -> Result<PathBuf, ExperimentError> {
         let model_path = base.join(&entry.path.value);
         if model_path.is_file() {
@@ -883,6 +913,7 @@ impl ExperimentPlan {
             max_iterations: cx.max_iterations(&f.max_iterations)?,
             spacing: cx.spacing(&f.spacing)?,
             finger_width: cx.finger_width(&f.finger_width)?,
+            cone_edges: cx.cone_edges(&f.cone_edges)?,
             verify: f.verify,
             candidates: cx.candidates(&f.candidates)?,
             covered: match &f.covered {
@@ -1015,5 +1046,28 @@ min_quality_ratio: [1.0, 0.5]
             .iter()
             .all(|r| r.model_path == files[0].0 && r.model == "scissors.urdf"));
         assert_eq!(plan.clone().expand().runs, exp.runs);
+    }
+
+    /// `cone_edges: M` reaches every run, keeps the fingerprint of files without it at the
+    /// default, and is refused below 3 at its line.
+    #[test]
+    fn cone_edges_reach_every_run_and_are_checked() {
+        let (file, base) = (Path::new("grid.yaml"), models());
+        let at = |extra: &str| Experiment::from_yaml(&format!("{GRID}{extra}"), file, &base);
+        let plain = at("").unwrap();
+        assert!(plain
+            .runs
+            .iter()
+            .all(|r| r.cone_edges == DEFAULT_CONE_EDGES));
+        assert_eq!(
+            at("cone_edges: 8\n").unwrap().fingerprint(),
+            plain.fingerprint()
+        );
+        let fine = at("cone_edges: 12\n").unwrap();
+        assert!(fine.runs.iter().all(|r| r.cone_edges == 12));
+        assert_ne!(fine.fingerprint(), plain.fingerprint());
+        let e = at("cone_edges: 2\n").unwrap_err().to_string();
+        assert!(e.contains("grid.yaml:11"), "{e}");
+        assert!(e.contains("2 is below 3"), "{e}");
     }
 }

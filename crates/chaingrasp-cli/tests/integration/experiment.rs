@@ -397,6 +397,67 @@ fn a_spatial_experiment_gives_the_rows_of_analyze() {
     }
 }
 
+/// `cone_edges: M` gives a spatial experiment's runs the pyramid `analyze --cone-edges M` takes:
+/// the same grasp and `Q`, another for each count.
+#[test]
+fn a_spatial_experiment_takes_the_pyramid_it_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let lid = repo("models/spatial/box-lid.urdf");
+    let mut qualities = vec![];
+    for edges in [4, 24] {
+        let exp = write(
+            dir.path(),
+            &format!("edges-{edges}.yaml"),
+            &format!(
+                "name: edges\nmodels:\n  - path: {}\nseeds: [1]\ngeometry: spatial\n\
+                 objective: first\ncone_edges: {edges}\nverify: 30\n",
+                lid.display()
+            ),
+        );
+        let out = dir.path().join(format!("out-{edges}"));
+        let o = run(&[
+            "experiment",
+            exp.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let rows = rows(&out);
+        assert_eq!(rows.len(), 1);
+        let row = &rows[0];
+        assert_eq!(row["status"], "fc", "{row}");
+        assert_eq!(row["verify_violations"], 0, "{row}");
+        let json = dir.path().join(format!("analyze-{edges}.json"));
+        let a = run(&[
+            "analyze",
+            lid.to_str().unwrap(),
+            "--geometry",
+            "spatial",
+            "--cone-edges",
+            &edges.to_string(),
+            "--seed",
+            "1",
+            "--objective",
+            "first",
+            "--json",
+            json.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert_eq!(a.status.code(), Some(0));
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(report["settings"]["cone_edges"], edges);
+        assert_eq!(row["quality"], report["grasp"]["quality"], "{edges} edges");
+        qualities.push(row["quality"].as_f64().unwrap());
+    }
+    assert_ne!(qualities[0], qualities[1]);
+}
+
 #[test]
 fn crosscheck_agrees_on_every_model() {
     for m in common::shipped_models() {
