@@ -27,6 +27,23 @@ fn rows(dir: &Path) -> Vec<serde_json::Value> {
     v
 }
 
+/// Runs the experiment file `exp` into `out`, expects it to succeed and returns its rows.
+fn experiment_rows(exp: &Path, out: &Path) -> Vec<serde_json::Value> {
+    let o = run(&[
+        "experiment",
+        exp.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    rows(out)
+}
+
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -281,19 +298,7 @@ fn a_failing_model_becomes_error_rows_and_the_rest_go_on() {
     );
     let exp = write(dir.path(), "mixed.yaml", &text);
     let out = dir.path().join("out");
-    let o = run(&[
-        "experiment",
-        exp.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let r = rows(&out);
+    let r = experiment_rows(&exp, &out);
     assert_eq!(r.len(), 4);
     assert_eq!(r[0]["status"], "error");
     assert!(r[0]["error"].as_str().unwrap().contains("bad.urdf"));
@@ -330,19 +335,7 @@ fn a_spatial_experiment_gives_the_rows_of_analyze() {
         ),
     );
     let out = dir.path().join("out");
-    let o = run(&[
-        "experiment",
-        exp.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let rows = rows(&out);
+    let rows = experiment_rows(&exp, &out);
     assert_eq!(rows.len(), 2);
     for (row, hinge) in rows.iter().zip(["0", "0.5"]) {
         assert_eq!(row["status"], "fc", "{row}");
@@ -415,19 +408,7 @@ fn a_spatial_experiment_takes_the_pyramid_it_names() {
             ),
         );
         let out = dir.path().join(format!("out-{edges}"));
-        let o = run(&[
-            "experiment",
-            exp.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        let rows = rows(&out);
+        let rows = experiment_rows(&exp, &out);
         assert_eq!(rows.len(), 1);
         let row = &rows[0];
         assert_eq!(row["status"], "fc", "{row}");
