@@ -283,12 +283,7 @@ fn checked_spacing(model: &SpatialModel, spacing: Option<Real>) -> Result<Real, 
             "the spacing must be positive and finite",
         ));
     }
-    let area: Real = model
-        .bodies
-        .iter()
-        .flat_map(|b| &b.triangles)
-        .map(|t| normal_of(t).norm() / 2.0)
-        .sum();
+    let area: Real = model.bodies.iter().map(|b| b.area()).sum();
     let expected = area / (h * h);
     if expected > MAX_SAMPLES as Real {
         return Err(SpatialError::setting(
